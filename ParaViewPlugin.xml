@@ -122,6 +122,22 @@
         <IntRangeDomain name="range" min="0" max="2147483647" />
         <Documentation>Seed of CPCA's random initial cluster centres (the same seed gives the same file).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PreservePointOrder"
+                         command="SetPreservePointOrder"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          On (the default), the file keeps the input's point and cell order,
+          storing the permutation of the connectivity coder (Draco's
+          Edgebreaker). Off, points and triangles are stored in the coder's
+          order: the connectivity costs several times less, and the reader
+          outputs that order, so compare against the original with the
+          Animation Compression filter rather than by point index. Only
+          triangle meshes are reordered.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="SubtractiveRadius"
                             command="SetSubtractiveRadius"
                             number_of_elements="1"
@@ -210,6 +226,7 @@
           <Property name="BitAllocation" />
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
+          <Property name="PreservePointOrder" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -254,6 +271,7 @@
         <Property name="BitAllocation" />
         <Property name="RandomSeed" />
         <Property name="SubtractiveRadius" />
+        <Property name="PreservePointOrder" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -309,6 +327,7 @@
           <Property name="BitAllocation" />
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
+          <Property name="PreservePointOrder" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -320,6 +339,7 @@
         <Property name="BitAllocation" />
         <Property name="RandomSeed" />
         <Property name="SubtractiveRadius" />
+        <Property name="PreservePointOrder" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

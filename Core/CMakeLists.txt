@@ -2,6 +2,8 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
+# Edgebreaker triangle connectivity (libdraco-dev).
+find_package(draco CONFIG REQUIRED)
 
 add_library(AnimGCCore STATIC
   animgc/ClusteredCodec.cpp
@@ -10,6 +12,7 @@ add_library(AnimGCCore STATIC
   animgc/Corrections.cpp
   animgc/Container.cpp
   animgc/Lossless.cpp
+  animgc/MeshConnectivity.cpp
   animgc/Distortion.cpp
   animgc/MeshGraph.cpp
   animgc/Metrics.cpp
@@ -23,5 +26,5 @@ add_library(AnimGC::Core ALIAS AnimGCCore)
 # Linked into the plugin's shared modules.
 set_target_properties(AnimGCCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(AnimGCCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD)
+target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD draco::draco)
 target_compile_options(AnimGCCore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)

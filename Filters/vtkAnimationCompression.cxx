@@ -27,11 +27,13 @@ struct vtkAnimationCompression::Internals
   std::optional<animgc::SequenceBuilder> Builder;
   std::vector<std::string> Skipped;
   std::unique_ptr<animgc::CompressedSequence> Decoded;
+  std::vector<std::int64_t> PointFromFile; // empty when the file keeps the input's point order
 
   void Reset()
   {
     Builder.reset();
     Decoded.reset();
+    PointFromFile.clear();
   }
 };
 
@@ -95,10 +97,10 @@ bool vtkAnimationCompression::CompressCollected()
   Internals& in = *this->Internal;
   try
   {
-    const animgc::Sequence sequence = in.Builder->Finish();
+    animgc::Sequence sequence = in.Builder->Finish();
     in.Builder.reset();
-    const animgc::RateOutcome outcome = animgc::bridge::Compress(sequence, this->Settings,
-      [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); });
+    const animgc::RateOutcome outcome = animgc::bridge::Compress(
+      sequence, this->Settings, [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); }, in.PointFromFile);
     const animgc::EncodedFile& encoded = outcome.File;
     this->SelectedEnergyThreshold = outcome.EnergyThreshold;
     this->SelectedQuantizationBits = outcome.QuantizationBits;
@@ -196,6 +198,16 @@ int vtkAnimationCompression::RequestData(
   const vtkIdType n = input->GetNumberOfPoints();
   std::vector<double> xyz(static_cast<std::size_t>(3 * n));
   decoded.FramePoints(static_cast<std::int64_t>(frame), xyz.data());
+  if (!in.PointFromFile.empty())
+  {
+    // The file holds the coder's order; the output keeps the input's.
+    std::vector<double> stored = std::move(xyz);
+    xyz.resize(stored.size());
+    for (std::size_t j = 0; j < in.PointFromFile.size(); ++j)
+    {
+      std::copy_n(&stored[3 * j], 3, &xyz[3 * static_cast<std::size_t>(in.PointFromFile[j])]);
+    }
+  }
   vtkNew<vtkPoints> points;
   points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
   points->SetNumberOfPoints(n);

@@ -3,6 +3,7 @@
 #include "vtkAnimGCCompressionSettings.h"
 
 #include "animgc/Errors.h"
+#include "animgc/MeshConnectivity.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
@@ -354,8 +355,17 @@ void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)
   portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
 }
 
-RateOutcome Compress(const Sequence& sequence, vtkAnimGCCompressionSettings* p, const ProgressCallback& progress)
+RateOutcome Compress(Sequence& sequence, vtkAnimGCCompressionSettings* p, const ProgressCallback& progress,
+  std::vector<std::int64_t>& pointFromFile)
 {
+  pointFromFile.clear();
+  if (!p->GetPreservePointOrder())
+  {
+    if (auto order = ReorderToCoderOrder(sequence))
+    {
+      pointFromFile = std::move(*order);
+    }
+  }
   EncoderOptions options;
   options.Codec = static_cast<Method>(p->GetMethod());
   options.Pca.EnergyThreshold = p->GetEnergyThreshold();

@@ -60,9 +60,12 @@ ANIMGCIO_EXPORT std::size_t DataTimeIndex(vtkDataObject* data, const std::vector
 /// Restricts an input port to vtkPolyData and vtkUnstructuredGrid.
 ANIMGCIO_EXPORT void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo);
 
-/// Encodes with the settings' method and rate (targets included).
-ANIMGCIO_EXPORT RateOutcome Compress(
-  const Sequence& sequence, vtkAnimGCCompressionSettings* settings, const ProgressCallback& progress);
+/// Encodes with the settings' method and rate (targets included). With
+/// PreservePointOrder off, sequence is first reordered in place to the
+/// connectivity coder's order and pointFromFile receives the original index
+/// of each stored point; otherwise pointFromFile is left empty.
+ANIMGCIO_EXPORT RateOutcome Compress(Sequence& sequence, vtkAnimGCCompressionSettings* settings,
+  const ProgressCallback& progress, std::vector<std::int64_t>& pointFromFile);
 
 /// Drives an algorithm through every time step of its input(s) with the
 /// pipeline's CONTINUE_EXECUTING loop (ParaView 5.11 has no

@@ -85,6 +85,16 @@ public:
   vtkGetMacro(MaxVertexError, double);
   ///@}
 
+  ///@{
+  /// On (default): the file keeps the input's point and cell order. Off:
+  /// points and triangles are stored in the order of the connectivity coder,
+  /// which needs no permutation (several times smaller connectivity); the
+  /// reader then outputs that order. Only triangle meshes are reordered.
+  vtkSetClampMacro(PreservePointOrder, int, 0, 1);
+  vtkGetMacro(PreservePointOrder, int);
+  vtkBooleanMacro(PreservePointOrder, int);
+  ///@}
+
 protected:
   vtkAnimGCCompressionSettings() = default;
   ~vtkAnimGCCompressionSettings() override = default;
@@ -100,6 +110,7 @@ protected:
   double TargetBitsPerVertexFrame = 0.0;
   double TargetKGError = 0.0;
   double MaxVertexError = 0.0;
+  int PreservePointOrder = 1;
 
 private:
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;

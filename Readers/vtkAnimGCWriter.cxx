@@ -174,9 +174,10 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   }
   try
   {
-    const animgc::Sequence sequence = in.Builder->Finish();
-    const animgc::RateOutcome outcome = animgc::bridge::Compress(sequence, this->Settings,
-      [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); });
+    animgc::Sequence sequence = in.Builder->Finish();
+    std::vector<std::int64_t> pointFromFile;
+    const animgc::RateOutcome outcome = animgc::bridge::Compress(
+      sequence, this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
     const animgc::EncodedFile& encoded = outcome.File;
     this->SelectedEnergyThreshold = outcome.EnergyThreshold;
     this->SelectedQuantizationBits = outcome.QuantizationBits;

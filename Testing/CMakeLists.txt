@@ -4,6 +4,7 @@ add_executable(AnimGCCoreTests
   Core/TestClustering.cxx
   Core/TestContainer.cxx
   Core/TestHausdorff.cxx
+  Core/TestMeshConnectivity.cxx
   Core/TestPca.cxx
   Core/TestRangeCoder.cxx
   Core/TestRateControl.cxx)

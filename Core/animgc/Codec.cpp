@@ -2,6 +2,7 @@
 
 #include "animgc/Errors.h"
 #include "animgc/Lossless.h"
+#include "animgc/MeshConnectivity.h"
 #include "animgc/RangeCoder.h"
 
 #include <algorithm>
@@ -166,6 +167,14 @@ FileHeader ParseHeader(ByteReader r)
   return h;
 }
 
+/// How a TOPO cell list is stored (part of the file format).
+enum class CellListCoding : std::uint8_t
+{
+  General = 0,            // EncodeCellList: any cells
+  Triangles = 1,          // EncodeTriangles: Draco's Edgebreaker, original orders kept
+  TrianglesCoderOrder = 2, // EncodeTrianglesInCoderOrder (PreservePointOrder off)
+};
+
 /// Cell lists coded as cell sizes and index deltas with adaptive integer
 /// models: a cell's first index relative to the previous cell's first, the
 /// others relative to their cell's first. Mesh files list neighbouring
@@ -194,13 +203,37 @@ Bytes EncodeCellList(const CellList& list)
   return encoder.Finish();
 }
 
-CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader)
+CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t numberOfPoints)
 {
   const std::uint64_t cells = r.Count(0);
   const std::uint64_t indices = r.U64();
   if (cells > static_cast<std::uint64_t>(cellsInHeader) || indices > static_cast<std::uint64_t>(MaxPoints) * 512)
   {
     r.Fail("implausible cell counts");
+  }
+  const std::uint8_t coding = r.U8();
+  if (coding == static_cast<std::uint8_t>(CellListCoding::Triangles) ||
+    coding == static_cast<std::uint8_t>(CellListCoding::TrianglesCoderOrder))
+  {
+    if (indices != 3 * cells)
+    {
+      r.Fail("a triangle list whose index count is not three per cell");
+    }
+    const std::int64_t triangles = static_cast<std::int64_t>(cells);
+    CellList list;
+    list.Connectivity = coding == static_cast<std::uint8_t>(CellListCoding::Triangles)
+      ? DecodeTriangles(r, numberOfPoints, triangles)
+      : DecodeTrianglesInCoderOrder(r, numberOfPoints, triangles);
+    list.Offsets.resize(cells + 1);
+    for (std::uint64_t c = 0; c <= cells; ++c)
+    {
+      list.Offsets[c] = static_cast<std::int64_t>(3 * c);
+    }
+    return list;
+  }
+  if (coding != static_cast<std::uint8_t>(CellListCoding::General))
+  {
+    r.Fail("unknown cell list coding " + std::to_string(coding));
   }
   const std::uint64_t size = r.Count(1);
   const std::uint8_t* stream = r.Take(size);
@@ -234,7 +267,23 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader)
   return list; // indices are range-checked by Topology::Validate
 }
 
-Bytes SerializeTopology(const Topology& t)
+/// Whether a coder-order stream (ReorderToCoderOrder) still decodes to the list.
+bool DecodesTo(const Bytes& trianglesInCoderOrder, const std::vector<std::int64_t>& connectivity, std::int64_t points)
+{
+  ByteWriter framed;
+  framed.Blob(trianglesInCoderOrder);
+  ByteReader r(framed.Data.data(), framed.Data.size(), "triangles in coder order");
+  try
+  {
+    return DecodeTrianglesInCoderOrder(r, points, static_cast<std::int64_t>(connectivity.size() / 3)) == connectivity;
+  }
+  catch (const FormatError&)
+  {
+    return false;
+  }
+}
+
+Bytes SerializeTopology(const Topology& t, std::int64_t numberOfPoints, const Bytes& trianglesInCoderOrder)
 {
   for (const CellList& list : t.Lists)
   {
@@ -249,11 +298,32 @@ Bytes SerializeTopology(const Topology& t)
   ByteWriter w;
   w.U8(static_cast<std::uint8_t>(t.Kind));
   w.U32(static_cast<std::uint32_t>(t.Lists.size()));
-  for (const CellList& list : t.Lists)
+  for (std::size_t l = 0; l < t.Lists.size(); ++l)
   {
+    const CellList& list = t.Lists[l];
     w.U64(static_cast<std::uint64_t>(list.NumberOfCells()));
     w.U64(list.Connectivity.size());
-    w.Blob(EncodeCellList(list));
+    if (IsTriangleList(t, l) && !trianglesInCoderOrder.empty() &&
+      DecodesTo(trianglesInCoderOrder, list.Connectivity, numberOfPoints))
+    {
+      w.U8(static_cast<std::uint8_t>(CellListCoding::TrianglesCoderOrder));
+      w.Blob(trianglesInCoderOrder);
+      continue;
+    }
+    std::optional<Bytes> triangles;
+    if (IsTriangleList(t, l))
+    {
+      triangles = EncodeTriangles(list.Connectivity, numberOfPoints);
+    }
+    w.U8(static_cast<std::uint8_t>(triangles ? CellListCoding::Triangles : CellListCoding::General));
+    if (triangles)
+    {
+      w.Raw(triangles->data(), triangles->size());
+    }
+    else
+    {
+      w.Blob(EncodeCellList(list));
+    }
   }
   ByteWriter rest;
   rest.U64(t.CellTypes.size());
@@ -282,7 +352,7 @@ Topology ParseTopology(ByteReader r, const FileHeader& h)
   }
   for (std::uint32_t l = 0; l < lists; ++l)
   {
-    t.Lists.push_back(DecodeCellList(r, h.NumberOfCells));
+    t.Lists.push_back(DecodeCellList(r, h.NumberOfCells, h.NumberOfPoints));
   }
   const Bytes raw = DecompressLossless(r, MaxLosslessBytes, "cell types and faces");
   if (!r.AtEnd())
@@ -493,7 +563,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     throw InputError("the sequence is empty");
   }
-  SideChunks.push_back(SerializeTopology(sequence.Cells));
+  SideChunks.push_back(SerializeTopology(sequence.Cells, sequence.NumberOfPoints, sequence.TrianglesInCoderOrder));
   for (const ArrayTrack& track : sequence.Arrays)
   {
     SideChunks.push_back(SerializeArray(track));

@@ -128,6 +128,9 @@ struct Sequence
   /// Trajectory matrix B (thesis eq. 1.7-1.8): row i is vertex i,
   /// columns 3f..3f+2 its x, y, z in frame f.
   Eigen::MatrixXd Trajectories;
+  /// Set by ReorderToCoderOrder: a coded stream that decodes to the triangle
+  /// list exactly, stored instead of coding it again.
+  Bytes TrianglesInCoderOrder;
 
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
 };

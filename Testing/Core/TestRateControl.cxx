@@ -120,11 +120,11 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
     o.Clustered.Clusters = 3;
     {
       RateTarget t;
-      t.BitsPerVertexFrame = 4.5;
+      t.BitsPerVertexFrame = 4.0;
       const RateOutcome r = EncodeToTarget(s, o, t);
       const double bpvf = BitsPerVertexFrame(r.File.File.size(), s.NumberOfPoints, s.NumberOfFrames());
-      EXPECT_LE(bpvf, 4.5);
-      EXPECT_GE(bpvf, 0.97 * 4.5) << r.Note;
+      EXPECT_LE(bpvf, 4.0);
+      EXPECT_GE(bpvf, 0.97 * 4.0) << r.Note;
       EXPECT_TRUE(r.Met);
     }
     {

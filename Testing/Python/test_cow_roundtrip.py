@@ -54,6 +54,55 @@ class CowRoundTrip(unittest.TestCase):
         print("cow: %d bytes, %.3f bpvf, KG %.4f %%, %.0fx smaller than the series" %
               (size, 8.0 * size / (2904 * 204), kg, series_size / size))
 
+    def test_coder_order(self):
+        """PreservePointOrder off: a smaller file whose points and triangles are
+        a consistent renumbering of the input's, told by id arrays stored
+        with it; the compression filter still reports in the input's order."""
+        source = simple.PVDReader(FileName=COW)
+        times = list(source.TimestepValues)
+        ids = simple.GenerateIds(Input=source, PointIdsArrayName="PointIds", CellIdsArrayName="CellIds")
+        kept, coder = os.path.join(WORK, "kept.agc"), os.path.join(WORK, "coder.agc")
+        simple.SaveData(kept, proxy=ids, Method="PCA", EnergyThreshold=99.9)
+        simple.SaveData(coder, proxy=ids, Method="PCA", EnergyThreshold=99.9, PreservePointOrder=0)
+        # Without the id arrays (a permuted id array costs more than an
+        # ordered one), the coder's order saves most of the connectivity.
+        sizes = []
+        for preserve in (1, 0):
+            path = os.path.join(WORK, "plain%d.agc" % preserve)
+            simple.SaveData(path, proxy=source, Method="PCA", EnergyThreshold=99.9, PreservePointOrder=preserve)
+            sizes.append(os.path.getsize(path))
+        self.assertLess(sizes[1], sizes[0] - 3000)
+
+        first = series.fetch(source, times[0])
+        original = numpy_support.vtk_to_numpy(first.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+        decoded = simple.OpenDataFile(coder)
+        d = series.fetch(decoded, times[0])
+        point_from = numpy_support.vtk_to_numpy(d.GetPointData().GetArray("PointIds"))
+        cell_from = numpy_support.vtk_to_numpy(d.GetCellData().GetArray("CellIds"))
+        np.testing.assert_array_equal(np.sort(point_from), np.arange(2904))
+        self.assertFalse(np.array_equal(point_from, np.arange(2904)), "the coder's order differs")
+        triangles = point_from[numpy_support.vtk_to_numpy(d.GetPolys().GetConnectivityArray()).reshape(-1, 3)]
+
+        def canonical(t):
+            r = int(np.argmin(t))
+            return tuple(np.roll(t, -r))
+
+        for c in range(len(triangles)):
+            self.assertEqual(canonical(triangles[c]), canonical(original[cell_from[c]]), "cell %d" % c)
+        # Same geometry coder on the same rows, renumbered: the same error.
+        kg_kept = series.kg_error(series.trajectories(source, times), series.trajectories(simple.OpenDataFile(kept), times))
+        b = series.trajectories(decoded, times)
+        unscrambled = np.empty_like(b)
+        unscrambled[point_from] = b
+        kg_coder = series.kg_error(series.trajectories(source, times), unscrambled)
+        self.assertAlmostEqual(kg_coder, kg_kept, delta=0.02 * kg_kept)
+
+        filtered = simple.AnimationCompression(Input=source, Method="PCA", EnergyThreshold=99.9, PreservePointOrder=0)
+        out = series.fetch(filtered, times[50])
+        error = numpy_support.vtk_to_numpy(out.GetPointData().GetArray("ReconstructionError"))
+        self.assertLessEqual(error.max(), out.GetFieldData().GetArray("MaxError").GetValue(0) * (1 + 1e-9))
+        self.assertAlmostEqual(out.GetFieldData().GetArray("KGError").GetValue(0), kg_coder, delta=1e-6 * kg_coder)
+
 
 if __name__ == "__main__":
     animgc_test.main()

@@ -1,0 +1,267 @@
+// Triangle lists through Draco's Edgebreaker with both orders kept.
+#include "TestSupport.h"
+
+#include "animgc/Codec.h"
+#include "animgc/Errors.h"
+#include "animgc/MeshConnectivity.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <numeric>
+#include <random>
+
+using namespace animgc;
+
+namespace
+{
+
+std::vector<std::int64_t> GridConnectivity(int nx, int ny)
+{
+  return test::GridTriangles(nx, ny).Lists[2].Connectivity;
+}
+
+/// The same surface with points renumbered, triangles shuffled and each
+/// triangle's first corner rotated: every order a mesh file may have.
+std::vector<std::int64_t> Scrambled(const std::vector<std::int64_t>& triangles, std::int64_t points, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::vector<std::int64_t> renumber(static_cast<std::size_t>(points));
+  std::iota(renumber.begin(), renumber.end(), 0);
+  std::shuffle(renumber.begin(), renumber.end(), rng);
+  std::vector<std::size_t> order(triangles.size() / 3);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<std::int64_t> out;
+  for (std::size_t t : order)
+  {
+    const std::size_t r = rng() % 3;
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      out.push_back(renumber[static_cast<std::size_t>(triangles[3 * t + (k + r) % 3])]);
+    }
+  }
+  return out;
+}
+
+std::vector<std::int64_t> RoundTrip(const Bytes& stream, std::int64_t points, std::int64_t triangles)
+{
+  ByteReader r(stream.data(), stream.size(), "test");
+  std::vector<std::int64_t> out = DecodeTriangles(r, points, triangles);
+  EXPECT_TRUE(r.AtEnd());
+  return out;
+}
+
+std::uint64_t TopologyBytes(const Bytes& file)
+{
+  for (const ChunkSummary& c : CompressedSequence::FromBytes(file).Chunks)
+  {
+    if (c.Type == "TOPO")
+    {
+      return c.Size;
+    }
+  }
+  return 0;
+}
+
+/// Through the whole file, whichever coder the list takes: decoded exactly.
+void ExpectFileRoundTrip(const std::vector<std::int64_t>& triangles, std::int64_t points)
+{
+  Sequence s;
+  s.Cells = test::GridTriangles(2, 2);
+  s.Cells.Lists[2].Connectivity = triangles;
+  s.Cells.Lists[2].Offsets.resize(triangles.size() / 3 + 1);
+  for (std::size_t c = 0; c < s.Cells.Lists[2].Offsets.size(); ++c)
+  {
+    s.Cells.Lists[2].Offsets[c] = static_cast<std::int64_t>(3 * c);
+  }
+  s.NumberOfPoints = points;
+  s.Times = { 0.0 };
+  s.Trajectories = test::ExactRankTrajectories(points, 1, 1, 4);
+  EXPECT_EQ(CompressedSequence::FromBytes(EncodeSequence(s, {}).File).Cells, s.Cells);
+}
+
+} // namespace
+
+TEST(MeshConnectivity, GridRoundTripsWithEveryOrderKept)
+{
+  const std::vector<std::int64_t> grid = GridConnectivity(30, 20);
+  for (unsigned seed : { 0u, 1u, 2u })
+  {
+    const std::vector<std::int64_t> input = seed == 0 ? grid : Scrambled(grid, 600, seed);
+    const std::optional<Bytes> coded = EncodeTriangles(input, 600);
+    ASSERT_TRUE(coded.has_value()) << "seed " << seed;
+    EXPECT_EQ(RoundTrip(*coded, 600, static_cast<std::int64_t>(input.size() / 3)), input) << "seed " << seed;
+  }
+}
+
+TEST(MeshConnectivity, OrderedGridCostsFarLessThanAScrambledOne)
+{
+  // A scrambled order carries about log2(T!) bits of order information that
+  // no coder can remove; a file's natural order carries little.
+  const std::vector<std::int64_t> grid = GridConnectivity(40, 40);
+  const std::size_t ordered = EncodeTriangles(grid, 1600)->size();
+  const std::size_t scrambled = EncodeTriangles(Scrambled(grid, 1600, 7), 1600)->size();
+  const double triangles = static_cast<double>(grid.size() / 3);
+  const double orderBits = std::lgamma(triangles + 1) / std::log(2.0);
+  EXPECT_LT(8.0 * ordered, 0.25 * orderBits);
+  EXPECT_GT(8.0 * scrambled, orderBits);
+}
+
+TEST(MeshConnectivity, UnusedPointsNonManifoldEdgesAndVerticesRoundTrip)
+{
+  std::vector<std::int64_t> grid = GridConnectivity(6, 6);
+  // Three triangles on one edge (0, 1), and a fan touching the grid at
+  // vertex 35 only; points 36-39 unused, point 45 beyond the fan.
+  for (std::int64_t v : { 0, 1, 40, 1, 0, 41, 35, 42, 43, 35, 43, 44 })
+  {
+    grid.push_back(v);
+  }
+  const std::optional<Bytes> coded = EncodeTriangles(grid, 46);
+  ASSERT_TRUE(coded.has_value()); // Draco splits the non-manifold parts; the index attribute undoes it
+  EXPECT_EQ(RoundTrip(*coded, 46, static_cast<std::int64_t>(grid.size() / 3)), grid);
+  ExpectFileRoundTrip(grid, 46);
+}
+
+TEST(MeshConnectivity, DegenerateTrianglesFallBackRepeatedOnesRoundTrip)
+{
+  std::vector<std::int64_t> degenerate = GridConnectivity(5, 5);
+  degenerate.insert(degenerate.end(), { 3, 3, 7 });
+  EXPECT_FALSE(EncodeTriangles(degenerate, 25).has_value());
+  ExpectFileRoundTrip(degenerate, 25);
+
+  std::vector<std::int64_t> repeated = GridConnectivity(5, 5);
+  repeated.insert(repeated.end(), repeated.begin(), repeated.begin() + 3);
+  const std::optional<Bytes> coded = EncodeTriangles(repeated, 25);
+  ASSERT_TRUE(coded.has_value()); // Draco keeps a repeated triangle
+  EXPECT_EQ(RoundTrip(*coded, 25, static_cast<std::int64_t>(repeated.size() / 3)), repeated);
+}
+
+TEST(MeshConnectivity, CorruptStreamsAreFormatErrors)
+{
+  const std::vector<std::int64_t> grid = GridConnectivity(12, 12);
+  const Bytes coded = *EncodeTriangles(grid, 144);
+  const std::int64_t triangles = static_cast<std::int64_t>(grid.size() / 3);
+  EXPECT_THROW(RoundTrip(coded, 144, triangles + 1), FormatError);
+  EXPECT_THROW(RoundTrip(coded, 100, triangles), FormatError); // point indices out of range
+  for (std::size_t cut = 0; cut < coded.size(); cut += 7)
+  {
+    const Bytes truncated(coded.begin(), coded.begin() + static_cast<std::ptrdiff_t>(cut));
+    EXPECT_THROW(RoundTrip(truncated, 144, triangles), FormatError) << "cut at " << cut;
+  }
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    Bytes flipped = coded;
+    flipped[rng() % flipped.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+    try
+    {
+      const std::vector<std::int64_t> out = RoundTrip(flipped, 144, triangles);
+      // Without the chunk CRC a flip may decode to another valid list; it
+      // must still be a list of in-range points.
+      EXPECT_EQ(out.size(), grid.size());
+      EXPECT_TRUE(std::all_of(out.begin(), out.end(), [](std::int64_t v) { return v >= 0 && v < 144; }));
+    }
+    catch (const FormatError&)
+    {
+    }
+  }
+}
+
+TEST(MeshConnectivity, FileConnectivityShrinksAndRoundTrips)
+{
+  // A polydata grid with a few lines and vertices beside the triangles:
+  // the triangles take the Edgebreaker path, the rest the general one.
+  Sequence s;
+  s.Cells = test::GridTriangles(40, 30);
+  s.Cells.Lists[0].Connectivity = { 5 };
+  s.Cells.Lists[0].Offsets = { 0, 1 };
+  s.Cells.Lists[1].Connectivity = { 0, 1, 2 };
+  s.Cells.Lists[1].Offsets = { 0, 3 };
+  s.NumberOfPoints = 1200;
+  s.Times = { 0.0, 1.0 };
+  s.Trajectories = test::ExactRankTrajectories(1200, 2, 1, 4);
+  const EncodedFile file = EncodeSequence(s, {});
+  const CompressedSequence back = CompressedSequence::FromBytes(file.File);
+  EXPECT_EQ(back.Cells, s.Cells);
+  // 2262 triangles: a general delta coder needs well over a byte each.
+  EXPECT_LT(TopologyBytes(file.File), 2262u / 2);
+}
+
+TEST(MeshConnectivity, CoderOrderRenumbersEverythingConsistently)
+{
+  // Point arrays, cell arrays and the geometry follow the new numbering:
+  // the point array holds each point's original index, the cell array each
+  // cell's, so the reordered sequence is checked against the original.
+  Sequence s;
+  s.Cells = test::GridTriangles(20, 15);
+  s.Cells.Lists[2].Connectivity = Scrambled(s.Cells.Lists[2].Connectivity, 300, 9);
+  s.Cells.Lists[1].Connectivity = { 0, 21, 42 };
+  s.Cells.Lists[1].Offsets = { 0, 3 };
+  const std::int64_t points = 300, polygons = s.Cells.Lists[2].NumberOfCells();
+  s.NumberOfPoints = points;
+  s.Times = { 0.0, 1.0 };
+  s.Trajectories = test::ExactRankTrajectories(points, 2, 1, 5);
+  const auto indexArray = [](Association where, std::int64_t n)
+  {
+    ArrayTrack track;
+    track.Info.Name = where == Association::Point ? "PointIndex" : "CellIndex";
+    track.Info.Where = where;
+    track.Info.Type = ScalarType::LongLong;
+    ArrayValues v;
+    v.Tuples = n;
+    v.Values.resize(static_cast<std::size_t>(8 * n));
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      std::memcpy(v.Values.data() + 8 * i, &i, 8);
+    }
+    track.Frames.push_back(v);
+    return track;
+  };
+  s.Arrays.push_back(indexArray(Association::Point, points));
+  s.Arrays.push_back(indexArray(Association::Cell, 1 + polygons));
+  const Sequence original = s;
+  const std::optional<std::vector<std::int64_t>> from = ReorderToCoderOrder(s);
+  ASSERT_TRUE(from.has_value());
+  ASSERT_EQ(from->size(), static_cast<std::size_t>(points));
+  const auto value = [](const ArrayTrack& t, std::int64_t i)
+  {
+    std::int64_t v = 0;
+    std::memcpy(&v, t.Frames[0].Values.data() + 8 * i, 8);
+    return v;
+  };
+  for (std::int64_t j = 0; j < points; ++j)
+  {
+    EXPECT_EQ(value(s.Arrays[0], j), (*from)[static_cast<std::size_t>(j)]);
+    EXPECT_EQ(s.Trajectories.row(j), original.Trajectories.row((*from)[static_cast<std::size_t>(j)]));
+  }
+  // The line keeps its cell index 0 and its points, renumbered.
+  EXPECT_EQ(value(s.Arrays[1], 0), 0);
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_EQ((*from)[static_cast<std::size_t>(s.Cells.Lists[1].Connectivity[k])], original.Cells.Lists[1].Connectivity[k]);
+  }
+  // Every new triangle is its original cell's triangle, up to rotation.
+  const CellList& before = original.Cells.Lists[2];
+  const CellList& after = s.Cells.Lists[2];
+  for (std::int64_t c = 0; c < polygons; ++c)
+  {
+    const std::int64_t old = value(s.Arrays[1], 1 + c) - 1;
+    std::array<std::int64_t, 3> mapped{}, expected{};
+    for (int k = 0; k < 3; ++k)
+    {
+      mapped[k] = (*from)[static_cast<std::size_t>(after.Connectivity[3 * c + k])];
+      expected[k] = before.Connectivity[3 * old + k];
+    }
+    std::rotate(mapped.begin(), std::min_element(mapped.begin(), mapped.end()), mapped.end());
+    std::rotate(expected.begin(), std::min_element(expected.begin(), expected.end()), expected.end());
+    EXPECT_EQ(mapped, expected) << "cell " << c;
+  }
+  // The file stores the coder's order, without the orders' information.
+  const EncodedFile reordered = EncodeSequence(s, {});
+  const CompressedSequence back = CompressedSequence::FromBytes(reordered.File);
+  EXPECT_EQ(back.Cells, s.Cells);
+  EXPECT_LT(2 * TopologyBytes(reordered.File), TopologyBytes(EncodeSequence(original, {}).File));
+}
