@@ -4,6 +4,7 @@
 // usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS [METHOD [K [ALLOCATION]]]
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
+//        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
 // TRIANGLES.i64: u64 count, then count x 3 int64 point indices.
 // The metrics mode compares the sequence with its PCA reconstruction
@@ -11,10 +12,13 @@
 #include "animgc/Codec.h"
 #include "animgc/Distortion.h"
 #include "animgc/Metrics.h"
+#include "animgc/MeshConnectivity.h"
+#include "animgc/Lossless.h"
 #include "BenchInput.h"
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 
@@ -149,6 +153,37 @@ int Codec(int argc, char* argv[])
   return 0;
 }
 
+/// Bytes of one triangle list under each connectivity coder.
+int Connectivity(const char* trianglesPath, std::int64_t points)
+{
+  animgc::CellList list;
+  list.Connectivity = bench::ReadTriangles(trianglesPath);
+  for (std::size_t c = 1; c <= list.Connectivity.size() / 3; ++c)
+  {
+    list.Offsets.push_back(static_cast<std::int64_t>(3 * c));
+  }
+  animgc::Bytes raw(list.Connectivity.size() * 4);
+  for (std::size_t i = 0; i < list.Connectivity.size(); ++i)
+  {
+    const auto v = static_cast<std::uint32_t>(list.Connectivity[i]);
+    std::memcpy(raw.data() + 4 * i, &v, 4);
+  }
+  const std::size_t zstd = animgc::CompressLossless(raw).size();
+  const std::size_t general = animgc::GeneralCellListStream(list).size();
+  auto start = std::chrono::steady_clock::now();
+  const std::optional<animgc::Bytes> kept = animgc::EncodeTriangles(list.Connectivity, points);
+  const double keptSeconds = Seconds(start);
+  start = std::chrono::steady_clock::now();
+  const std::optional<animgc::CoderOrder> coder = animgc::EncodeTrianglesInCoderOrder(list.Connectivity, points);
+  const double coderSeconds = Seconds(start);
+  std::printf("{\"triangles\": %zu, \"uint32_zstd_bytes\": %zu, \"general_bytes\": %zu, "
+              "\"edgebreaker_order_kept_bytes\": %lld, \"edgebreaker_coder_order_bytes\": %lld, "
+              "\"order_kept_seconds\": %.4f, \"coder_order_seconds\": %.4f}\n",
+    list.Connectivity.size() / 3, zstd, general, kept ? static_cast<long long>(kept->size()) : -1LL,
+    coder ? static_cast<long long>(coder->Stream.size()) : -1LL, keptSeconds, coderSeconds);
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   try
@@ -156,6 +191,10 @@ int main(int argc, char* argv[])
     if (argc >= 2 && std::string(argv[1]) == "codec")
     {
       return Codec(argc, argv);
+    }
+    if (argc == 4 && std::string(argv[1]) == "connectivity")
+    {
+      return Connectivity(argv[2], std::stoll(argv[3]));
     }
     if (argc == 4 && std::string(argv[1]) == "metrics")
     {
@@ -168,6 +207,7 @@ int main(int argc, char* argv[])
     return 2;
   }
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
-               "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n";
+               "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
+               "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n";
   return 1;
 }

@@ -528,6 +528,11 @@ std::array<double, 6> ComputeBounds(const Eigen::MatrixXd& trajectories)
   }
   return b;
 }
+} // namespace
+
+Bytes GeneralCellListStream(const CellList& list)
+{
+  return EncodeCellList(list);
 }
 
 const char* MethodName(Method method)

@@ -134,6 +134,10 @@ public:
   }
 };
 
+/// The general cell-list coder's stream (cell sizes and index deltas), which
+/// TOPO uses for lists the triangle coder does not take; for benchmarks.
+Bytes GeneralCellListStream(const CellList& list);
+
 /// Rate in bits per vertex per frame (thesis eq. 1.12).
 double BitsPerVertexFrame(std::uint64_t bytes, std::int64_t numberOfPoints, std::int64_t numberOfFrames);
 
