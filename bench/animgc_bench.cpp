@@ -102,16 +102,15 @@ int Codec(int argc, char* argv[])
     std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS [METHOD [K [ALLOCATION]]]\n";
     return 1;
   }
-  const Eigen::MatrixXd rows = bench::ReadTrajectories(argv[2]);
-  const std::uint64_t nv = rows.rows(), nf = rows.cols() / 3;
   animgc::Sequence sequence;
+  sequence.Trajectories = bench::ReadTrajectories(argv[2]);
+  const std::uint64_t nv = sequence.Trajectories.rows(), nf = sequence.Trajectories.cols() / 3;
   sequence.NumberOfPoints = static_cast<std::int64_t>(nv);
   sequence.Cells.Lists.resize(4);
   for (std::uint64_t f = 0; f < nf; ++f)
   {
     sequence.Times.push_back(static_cast<double>(f));
   }
-  sequence.Trajectories = rows;
   animgc::EncoderOptions options;
   options.Pca.EnergyThreshold = std::stod(argv[3]);
   options.Pca.QuantizationBits = std::stoi(argv[4]);

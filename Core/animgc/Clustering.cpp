@@ -121,11 +121,13 @@ std::vector<std::int64_t> SelectCentres(Eigen::VectorXd& potential, int clusters
 std::vector<std::int64_t> SubtractiveCentres(
   const Eigen::MatrixXd& trajectories, int clusters, const SubtractiveOptions& o)
 {
-  const Eigen::MatrixXd x = Normalized(trajectories);
   // Reduced space: the leading principal coordinates of the normalized
   // trajectories; distances shrink by at most the discarded energy.
-  const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
-  const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(x.rows(), x.cols()));
+  // Centred in place: one copy of the input's size, not two.
+  Eigen::MatrixXd centred = Normalized(trajectories);
+  centred.rowwise() -= centred.colwise().mean().eval();
+  const Eigen::Index maxDims =
+    std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(centred.rows(), centred.cols()));
   const PrincipalTrajectories pca = ComputePrincipalTrajectories(centred, maxDims);
   Eigen::Index dims = o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
   dims = std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
