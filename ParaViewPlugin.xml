@@ -547,5 +547,61 @@
         <ShowInMenu category="AnimGC" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="AnimationSegmentation"
+                 class="vtkAnimationSegmentation"
+                 label="Animation Segmentation">
+      <Documentation short_help="Find the isomorphic blocks and the objects of a mesh animation."
+                     long_help="Temporal segmentation into isomorphic blocks, objects per block, objects tracked across blocks, static objects.">
+        Visits every time step of the input once. A new block starts
+        whenever the point count, the cell count or the connectivity changes
+        (compared exactly). The objects of a block are its connected
+        components; they are tracked across blocks by shape and nearness, so
+        an object that leaves and comes back keeps its UniqueObjectId.
+        Output 0 is the input at the current time with point arrays
+        ObjectId, UniqueObjectId and StaticObject, cell array ObjectId and
+        field data BlockId; output 1 is a table with one row per block
+        (BlockId, FirstTimeIndex, LastTimeIndex, NumberOfPoints,
+        NumberOfCells, NumberOfObjects).
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+          <DataType value="vtkUnstructuredGrid" />
+        </DataTypeDomain>
+        <Documentation>The time series to segment; its connectivity may change between time steps.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="StaticTolerance"
+                            command="SetStaticTolerance"
+                            number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          An object is static (StaticObject = 1) when none of its points ever
+          moves farther than this from its position in the object's first
+          frame. 0: only objects that do not move at all.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MinimumObjectPoints"
+                         command="SetMinimumObjectPoints"
+                         number_of_elements="1"
+                         default_values="0">
+        <IntRangeDomain name="range" min="0" />
+        <Documentation>
+          Connected components with fewer points join the nearest larger
+          object of their block (by the distance between their centroids,
+          averaged over the block's frames), as the thesis's M-OPCA merges
+          small objects. 0 keeps every component.
+        </Documentation>
+      </IntVectorProperty>
+      <OutputPort name="Segmentation" index="0" />
+      <OutputPort name="Blocks" index="1" />
+      <Hints>
+        <ShowInMenu category="AnimGC" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

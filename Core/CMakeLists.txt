@@ -20,6 +20,7 @@ add_library(AnimGCCore STATIC
   animgc/PcaCodec.cpp
   animgc/Quantizer.cpp
   animgc/RateControl.cpp
+  animgc/Segmentation.cpp
   animgc/RangeCoder.cpp
   animgc/Sequence.cpp)
 add_library(AnimGC::Core ALIAS AnimGCCore)

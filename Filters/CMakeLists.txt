@@ -1,6 +1,7 @@
 set(classes
   vtkAnimationCompression
-  vtkAnimationDistortion)
+  vtkAnimationDistortion
+  vtkAnimationSegmentation)
 
 vtk_module_add_module(AnimGC::Filters
   CLASSES ${classes})

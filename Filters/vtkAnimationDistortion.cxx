@@ -105,28 +105,7 @@ int vtkAnimationDistortion::FillOutputPortInformation(int port, vtkInformation* 
 int vtkAnimationDistortion::RequestDataObject(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
-  if (!input)
-  {
-    return 0;
-  }
-  vtkInformation* info = outputVector->GetInformationObject(0);
-  vtkDataObject* output = vtkDataObject::GetData(info);
-  if (!output || !output->IsA(input->GetClassName()))
-  {
-    vtkSmartPointer<vtkDataObject> created;
-    created.TakeReference(input->NewInstance());
-    info->Set(vtkDataObject::DATA_OBJECT(), created);
-  }
-  for (int port = 1; port < 3; ++port)
-  {
-    vtkInformation* tableInfo = outputVector->GetInformationObject(port);
-    if (!vtkTable::GetData(tableInfo))
-    {
-      tableInfo->Set(vtkDataObject::DATA_OBJECT(), vtkSmartPointer<vtkTable>::New());
-    }
-  }
-  return 1;
+  return animgc::bridge::CreateDataSetAndTableOutputs(inputVector, outputVector) ? 1 : 0;
 }
 
 int vtkAnimationDistortion::RequestInformation(

@@ -13,11 +13,13 @@
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
+#include <vtkInformationVector.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
+#include <vtkTable.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
@@ -236,6 +238,20 @@ Topology ToTopology(vtkPointSet* data)
   return t;
 }
 
+std::vector<double> PointCoordinates(vtkPointSet* data)
+{
+  const vtkIdType n = data->GetNumberOfPoints();
+  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+  if (vtkPoints* points = data->GetPoints())
+  {
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      points->GetPoint(i, &xyz[3 * i]);
+    }
+  }
+  return xyz;
+}
+
 namespace
 {
 void AddFrameWith(SequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions* excluded,
@@ -243,16 +259,9 @@ void AddFrameWith(SequenceBuilder& builder, vtkPointSet* data, double time, cons
 {
   Topology topology = ToTopology(data);
   const vtkIdType n = data->GetNumberOfPoints();
-  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  ScalarType pointType = ScalarType::Float;
-  if (vtkPoints* points = data->GetPoints())
-  {
-    pointType = points->GetDataType() == VTK_DOUBLE ? ScalarType::Double : ScalarType::Float;
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      points->GetPoint(i, &xyz[3 * i]);
-    }
-  }
+  const std::vector<double> xyz = PointCoordinates(data);
+  vtkPoints* points = data->GetPoints();
+  const ScalarType pointType = points && points->GetDataType() == VTK_DOUBLE ? ScalarType::Double : ScalarType::Float;
   std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
   if (excluded && skipped)
   {
@@ -346,6 +355,32 @@ std::size_t DataTimeIndex(vtkDataObject* data, const std::vector<double>& times)
     return 0;
   }
   return TimeIndex(times, data->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()));
+}
+
+bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  if (!input)
+  {
+    return false;
+  }
+  vtkInformation* info = outputVector->GetInformationObject(0);
+  vtkDataObject* output = vtkDataObject::GetData(info);
+  if (!output || !output->IsA(input->GetClassName()))
+  {
+    vtkSmartPointer<vtkDataObject> created;
+    created.TakeReference(input->NewInstance());
+    info->Set(vtkDataObject::DATA_OBJECT(), created);
+  }
+  for (int port = 1; port < outputVector->GetNumberOfInformationObjects(); ++port)
+  {
+    vtkInformation* tableInfo = outputVector->GetInformationObject(port);
+    if (!vtkTable::GetData(tableInfo))
+    {
+      tableInfo->Set(vtkDataObject::DATA_OBJECT(), vtkSmartPointer<vtkTable>::New());
+    }
+  }
+  return true;
 }
 
 void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)

@@ -19,6 +19,7 @@ class vtkAnimGCCompressionSettings;
 class vtkDataObject;
 class vtkDataSetAttributes;
 class vtkInformation;
+class vtkInformationVector;
 class vtkPointSet;
 
 namespace animgc
@@ -36,6 +37,9 @@ struct ArrayExclusions
 
 /// Cells of a vtkPolyData or vtkUnstructuredGrid; throws InputError otherwise.
 ANIMGCIO_EXPORT Topology ToTopology(vtkPointSet* data);
+
+/// The points of data as 3 * N doubles.
+ANIMGCIO_EXPORT std::vector<double> PointCoordinates(vtkPointSet* data);
 
 /// Adds data as the next frame of builder. Arrays that cannot be stored
 /// (bit arrays, variant arrays) are reported in skipped.
@@ -56,6 +60,10 @@ ANIMGCIO_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractAr
 
 /// Index of the time step a dataset holds (its DATA_TIME_STEP), 0 when untimed.
 ANIMGCIO_EXPORT std::size_t DataTimeIndex(vtkDataObject* data, const std::vector<double>& times);
+
+/// RequestDataObject of the filters: output 0 of the input's type, the
+/// other outputs vtkTables. Returns false without an input.
+ANIMGCIO_EXPORT bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
 
 /// Restricts an input port to vtkPolyData and vtkUnstructuredGrid.
 ANIMGCIO_EXPORT void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo);

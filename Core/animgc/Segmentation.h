@@ -1,0 +1,77 @@
+// Segmentation of block-isomorphic sequences (thesis chapter 4): temporal
+// segmentation into isomorphic multi-object (IMO) blocks (Algorithm 4.1,
+// with an exact connectivity test), objects as connected components per
+// block (Algorithm 4.2), objects tracked across blocks (section 4.5.1),
+// static objects flagged and small objects merged with their nearest one.
+#pragma once
+
+#include "animgc/Sequence.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace animgc
+{
+
+struct SegmentationOptions
+{
+  /// An object is static when no point of it moves farther than this from
+  /// its position in the object's first frame, in any of its frames.
+  double StaticTolerance = 0.0;
+  /// Objects with fewer points are merged with the nearest object that has
+  /// at least this many (by the distance between their mean centroids over
+  /// the block); 0 keeps every connected component.
+  std::int64_t MinimumObjectPoints = 0;
+};
+
+struct SegmentedBlock
+{
+  std::int64_t FirstFrame = 0;
+  std::int64_t LastFrame = 0;
+  std::int64_t NumberOfPoints = 0;
+  std::int64_t NumberOfCells = 0;
+  /// Object of each point and cell (VTK cell order: verts, lines, polygons,
+  /// strips), 0 .. objects-1, numbered by their smallest point index.
+  std::vector<std::int32_t> PointObject;
+  std::vector<std::int32_t> CellObject;
+  /// Per object: its sequence-wide identity and whether it is static.
+  std::vector<std::int32_t> UniqueObject;
+  std::vector<bool> Static;
+  /// The connected components before small ones were merged.
+  std::int32_t NumberOfComponents = 0;
+  std::int32_t NumberOfObjects() const { return static_cast<std::int32_t>(UniqueObject.size()); }
+};
+
+struct SegmentationResult
+{
+  std::vector<SegmentedBlock> Blocks;
+  std::vector<std::int32_t> FrameBlock; // block of each frame
+  std::int32_t NumberOfUniqueObjects = 0;
+};
+
+/// Consumes frames one at a time (a pipeline visits time steps in order),
+/// keeping one frame of coordinates and the per-object bookkeeping.
+class Segmenter
+{
+public:
+  explicit Segmenter(SegmentationOptions options = {});
+  ~Segmenter();
+  Segmenter(Segmenter&&) noexcept;
+  Segmenter& operator=(Segmenter&&) noexcept;
+
+  /// xyz: 3 * numberOfPoints coordinates; cells index them.
+  void AddFrame(std::int64_t numberOfPoints, const double* xyz, const Topology& cells);
+  SegmentationResult Finish();
+
+private:
+  struct State;
+  std::unique_ptr<State> Impl;
+};
+
+/// Connected components of the points through the cells (union-find,
+/// O(points + indices)); points in no cell are components of their own.
+/// Components are numbered by their smallest point index.
+std::vector<std::int32_t> ConnectedComponents(std::int64_t numberOfPoints, const Topology& cells);
+
+} // namespace animgc

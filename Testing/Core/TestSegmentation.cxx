@@ -1,0 +1,276 @@
+// Block and object segmentation against sequences built with known blocks,
+// objects, motion and static parts.
+#include "TestSupport.h"
+
+#include "animgc/Errors.h"
+#include "animgc/Segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <queue>
+#include <random>
+
+using namespace animgc;
+
+namespace
+{
+
+/// One frame made of objects: each a grid of nx x ny points at an offset,
+/// its points and triangles appended in the order given.
+struct Scene
+{
+  struct Object
+  {
+    int Nx, Ny;
+    double X, Y, Z;
+  };
+  std::vector<Object> Objects;
+
+  void Build(std::int64_t& points, std::vector<double>& xyz, Topology& cells) const
+  {
+    cells = Topology();
+    cells.Lists.resize(4);
+    xyz.clear();
+    points = 0;
+    for (const Object& o : Objects)
+    {
+      Topology grid = test::GridTriangles(o.Nx, o.Ny);
+      for (std::int64_t v : grid.Lists[2].Connectivity)
+      {
+        cells.Lists[2].Connectivity.push_back(points + v);
+      }
+      for (std::size_t c = 1; c < grid.Lists[2].Offsets.size(); ++c)
+      {
+        cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(cells.Lists[2].Connectivity.size()) -
+          static_cast<std::int64_t>(grid.Lists[2].Connectivity.size()) + grid.Lists[2].Offsets[c]);
+      }
+      for (int j = 0; j < o.Ny; ++j)
+      {
+        for (int i = 0; i < o.Nx; ++i)
+        {
+          xyz.insert(xyz.end(), { o.X + i, o.Y + j, o.Z });
+        }
+      }
+      points += o.Nx * o.Ny;
+    }
+  }
+};
+
+void Add(Segmenter& s, const Scene& scene)
+{
+  std::int64_t points = 0;
+  std::vector<double> xyz;
+  Topology cells;
+  scene.Build(points, xyz, cells);
+  s.AddFrame(points, xyz.data(), cells);
+}
+
+std::vector<std::int32_t> BreadthFirstComponents(std::int64_t n, const Topology& t)
+{
+  std::vector<std::vector<std::int64_t>> neighbours(static_cast<std::size_t>(n));
+  for (const CellList& list : t.Lists)
+  {
+    for (std::int64_t c = 0; c < list.NumberOfCells(); ++c)
+    {
+      for (std::int64_t a = list.Offsets[c]; a < list.Offsets[c + 1]; ++a)
+      {
+        for (std::int64_t b = list.Offsets[c]; b < list.Offsets[c + 1]; ++b)
+        {
+          neighbours[static_cast<std::size_t>(list.Connectivity[a])].push_back(list.Connectivity[b]);
+        }
+      }
+    }
+  }
+  std::vector<std::int32_t> label(static_cast<std::size_t>(n), -1);
+  std::int32_t next = 0;
+  for (std::int64_t start = 0; start < n; ++start)
+  {
+    if (label[static_cast<std::size_t>(start)] >= 0)
+    {
+      continue;
+    }
+    std::queue<std::int64_t> queue;
+    queue.push(start);
+    label[static_cast<std::size_t>(start)] = next;
+    while (!queue.empty())
+    {
+      const std::int64_t p = queue.front();
+      queue.pop();
+      for (std::int64_t q : neighbours[static_cast<std::size_t>(p)])
+      {
+        if (label[static_cast<std::size_t>(q)] < 0)
+        {
+          label[static_cast<std::size_t>(q)] = next;
+          queue.push(q);
+        }
+      }
+    }
+    ++next;
+  }
+  return label;
+}
+
+} // namespace
+
+TEST(Segmentation, ComponentsEqualABreadthFirstSearch)
+{
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    const std::int64_t n = 200;
+    Topology t;
+    t.Lists.resize(4);
+    std::uniform_int_distribution<std::int64_t> point(0, n - 1);
+    for (int c = 0; c < 120; ++c)
+    {
+      const int size = 1 + static_cast<int>(rng() % 3);
+      CellList& list = t.Lists[static_cast<std::size_t>(size - 1 == 2 ? 2 : size - 1)];
+      for (int k = 0; k < size; ++k)
+      {
+        list.Connectivity.push_back(point(rng));
+      }
+      list.Offsets.push_back(static_cast<std::int64_t>(list.Connectivity.size()));
+    }
+    EXPECT_EQ(ConnectedComponents(n, t), BreadthFirstComponents(n, t)) << "trial " << trial;
+  }
+}
+
+TEST(Segmentation, FindsTheBlocksObjectsTracksAndStaticFlagsItWasBuiltWith)
+{
+  // Frames 0-2: A moving; 3-5: A and a static B; 6-7: B alone; 8-9: A back.
+  SegmentationOptions options;
+  options.StaticTolerance = 1e-9;
+  Segmenter s(options);
+  for (int f = 0; f < 10; ++f)
+  {
+    const Scene::Object a{ 4, 4, 0.1 * f, 0.0, 0.0 }, b{ 3, 5, 20.0, 0.0, 1.0 };
+    Scene scene;
+    if (f < 6 || f >= 8)
+    {
+      scene.Objects.push_back(a);
+    }
+    if (f >= 3 && f < 8)
+    {
+      scene.Objects.push_back(b);
+    }
+    Add(s, scene);
+  }
+  const SegmentationResult r = s.Finish();
+  ASSERT_EQ(r.Blocks.size(), 4u);
+  const std::vector<std::pair<std::int64_t, std::int64_t>> frames{ { 0, 2 }, { 3, 5 }, { 6, 7 }, { 8, 9 } };
+  const std::vector<std::vector<std::int32_t>> uniques{ { 0 }, { 0, 1 }, { 1 }, { 0 } };
+  const std::vector<std::vector<bool>> statics{ { false }, { false, true }, { true }, { false } };
+  for (std::size_t b = 0; b < 4; ++b)
+  {
+    EXPECT_EQ(r.Blocks[b].FirstFrame, frames[b].first);
+    EXPECT_EQ(r.Blocks[b].LastFrame, frames[b].second);
+    EXPECT_EQ(r.Blocks[b].UniqueObject, uniques[b]) << "block " << b;
+    EXPECT_EQ(r.Blocks[b].Static, statics[b]) << "block " << b;
+  }
+  EXPECT_EQ(r.NumberOfUniqueObjects, 2);
+  EXPECT_EQ(r.Blocks[1].NumberOfPoints, 31);
+  EXPECT_EQ(r.Blocks[1].NumberOfCells, 18 + 16);
+  for (std::int64_t p = 0; p < 31; ++p)
+  {
+    EXPECT_EQ(r.Blocks[1].PointObject[static_cast<std::size_t>(p)], p < 16 ? 0 : 1);
+  }
+  for (std::int64_t c = 0; c < 34; ++c)
+  {
+    EXPECT_EQ(r.Blocks[1].CellObject[static_cast<std::size_t>(c)], c < 18 ? 0 : 1);
+  }
+  EXPECT_EQ(r.FrameBlock, (std::vector<std::int32_t>{ 0, 0, 0, 1, 1, 1, 2, 2, 3, 3 }));
+}
+
+TEST(Segmentation, ObjectsKeepTheirIdentityWithinABlock)
+{
+  // Two objects of the same shape swap places in the point list between
+  // blocks (same counts, different connectivity: a new block).
+  Segmenter s;
+  const Scene::Object left{ 3, 3, 0.0, 0.0, 0.0 }, right{ 3, 3, 10.0, 0.0, 0.0 };
+  Add(s, Scene{ { left, right } });
+  Add(s, Scene{ { left, right } });
+  Scene swapped{ { right, left } };
+  swapped.Objects[0].X += 0.2; // right moved a little
+  Add(s, swapped);
+  const SegmentationResult r = s.Finish();
+  ASSERT_EQ(r.Blocks.size(), 1u) << "the swap renumbers points but keeps the connectivity";
+  EXPECT_EQ(r.Blocks[0].UniqueObject, (std::vector<std::int32_t>{ 0, 1 }));
+}
+
+TEST(Segmentation, TracksAcrossBlocksByNearestLastFrame)
+{
+  Segmenter s;
+  const Scene::Object small{ 2, 2, 0.0, 0.0, 0.0 };
+  Scene first{ { Scene::Object{ 3, 3, 0.0, 0.0, 0.0 }, Scene::Object{ 3, 3, 10.0, 0.0, 0.0 } } };
+  Add(s, first);
+  // A third object enters first in the list: the two 3x3 grids are found
+  // again at their positions, the right one listed first.
+  Scene second{ { small, Scene::Object{ 3, 3, 10.5, 0.0, 0.0 }, Scene::Object{ 3, 3, 0.5, 0.0, 0.0 } } };
+  Add(s, second);
+  const SegmentationResult r = s.Finish();
+  ASSERT_EQ(r.Blocks.size(), 2u);
+  EXPECT_EQ(r.Blocks[0].UniqueObject, (std::vector<std::int32_t>{ 0, 1 }));
+  EXPECT_EQ(r.Blocks[1].UniqueObject, (std::vector<std::int32_t>{ 2, 1, 0 }));
+}
+
+TEST(Segmentation, EqualCountsWithOtherConnectivityStartABlock)
+{
+  Segmenter s;
+  std::vector<double> xyz{ 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0 };
+  Topology a;
+  a.Lists.resize(4);
+  a.Lists[2].Connectivity = { 0, 1, 2, 1, 3, 2 };
+  a.Lists[2].Offsets = { 0, 3, 6 };
+  Topology b = a;
+  b.Lists[2].Connectivity = { 0, 1, 3, 0, 3, 2 }; // same counts, same index sum per cell order
+  s.AddFrame(4, xyz.data(), a);
+  s.AddFrame(4, xyz.data(), b);
+  s.AddFrame(4, xyz.data(), b);
+  // A frame with no points, then a block of one frame.
+  s.AddFrame(0, nullptr, Topology{ DatasetKind::PolyData, std::vector<CellList>(4), {}, {}, {} });
+  s.AddFrame(4, xyz.data(), a);
+  const SegmentationResult r = s.Finish();
+  ASSERT_EQ(r.Blocks.size(), 4u);
+  EXPECT_EQ(r.Blocks[1].FirstFrame, 1);
+  EXPECT_EQ(r.Blocks[1].LastFrame, 2);
+  EXPECT_EQ(r.Blocks[2].NumberOfPoints, 0);
+  EXPECT_EQ(r.Blocks[2].NumberOfObjects(), 0);
+  EXPECT_EQ(r.Blocks[3].FirstFrame, 4);
+  EXPECT_EQ(r.Blocks[3].LastFrame, 4);
+  // Same shape, same place: the object of block 0 is found again in 1 and 3.
+  EXPECT_EQ(r.Blocks[3].UniqueObject, r.Blocks[0].UniqueObject);
+}
+
+TEST(Segmentation, SmallObjectsJoinTheNearestLargeOne)
+{
+  SegmentationOptions options;
+  options.MinimumObjectPoints = 5;
+  Segmenter s(options);
+  // Big grids centred at x = 1.5 and x = 21.5, a triangle at x = 18.
+  Scene scene{ { Scene::Object{ 4, 4, 0.0, 0.0, 0.0 }, Scene::Object{ 2, 2, 18.0, 0.0, 0.0 },
+    Scene::Object{ 4, 4, 20.0, 0.0, 0.0 } } };
+  Add(s, scene);
+  const SegmentationResult r = s.Finish();
+  ASSERT_EQ(r.Blocks.size(), 1u);
+  const SegmentedBlock& b = r.Blocks[0];
+  EXPECT_EQ(b.NumberOfComponents, 3);
+  EXPECT_EQ(b.NumberOfObjects(), 2);
+  for (std::int64_t p = 0; p < 36; ++p)
+  {
+    EXPECT_EQ(b.PointObject[static_cast<std::size_t>(p)], p < 16 ? 0 : 1) << "point " << p;
+  }
+  EXPECT_EQ(b.UniqueObject, (std::vector<std::int32_t>{ 0, 2 }));
+}
+
+TEST(Segmentation, RejectsBadFrames)
+{
+  Segmenter s;
+  std::vector<double> xyz{ 0, 0, 0, 1, 0, 0, 0, std::nan(""), 0 };
+  Topology t;
+  t.Lists.resize(4);
+  EXPECT_THROW(s.AddFrame(3, xyz.data(), t), InputError);
+  xyz[7] = 1.0;
+  t.Lists[2].Connectivity = { 0, 1, 5 };
+  t.Lists[2].Offsets = { 0, 3 };
+  EXPECT_THROW(s.AddFrame(3, xyz.data(), t), InputError);
+}
