@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 
 add_executable(AnimGCCoreTests
+  Core/TestBlocks.cxx
   Core/TestClustering.cxx
   Core/TestContainer.cxx
   Core/TestHausdorff.cxx

@@ -127,9 +127,9 @@ FileHeader ParseHeader(ByteReader r)
   h.QuantizationBits = r.U8();
   const std::uint64_t points = r.U64();
   const std::uint64_t cells = r.U64();
-  if (points < 1 || points > static_cast<std::uint64_t>(MaxPoints))
+  if (points > static_cast<std::uint64_t>(MaxPoints))
   {
-    r.Fail("number of points " + std::to_string(points) + " outside 1.." + std::to_string(MaxPoints));
+    r.Fail("number of points " + std::to_string(points) + " outside 0.." + std::to_string(MaxPoints));
   }
   if (cells > static_cast<std::uint64_t>(MaxPoints) * 64)
   {
@@ -514,6 +514,10 @@ ArrayTrack ParseArray(ByteReader r, const FileHeader& h)
 std::array<double, 6> ComputeBounds(const Eigen::MatrixXd& trajectories)
 {
   std::array<double, 6> b{};
+  if (trajectories.size() == 0)
+  {
+    return b;
+  }
   for (int k = 0; k < 3; ++k)
   {
     double lo = std::numeric_limits<double>::infinity();
@@ -564,7 +568,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   : Source(sequence)
   , Settings(options)
 {
-  if (sequence.NumberOfPoints < 1 || sequence.NumberOfFrames() < 1)
+  if (sequence.NumberOfPoints < 0 || sequence.NumberOfFrames() < 1)
   {
     throw InputError("the sequence is empty");
   }
@@ -584,7 +588,11 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
       progress(0.05 + 0.95 * p);
     }
   };
-  if (options.Codec == Method::PCA)
+  if (sequence.NumberOfPoints == 0)
+  {
+    // An empty block of a block-isomorphic sequence: no geometry.
+  }
+  else if (options.Codec == Method::PCA)
   {
     Spectrum = PcaSpectrum(sequence.Trajectories);
   }
@@ -621,7 +629,11 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   EncodedFile result;
   Bytes geometry;
   const char* geometryChunk = chunk::PcaGeometry;
-  if (Settings.Codec == Method::PCA)
+  if (Source.NumberOfPoints == 0)
+  {
+    geometryChunk = nullptr;
+  }
+  else if (Settings.Codec == Method::PCA)
   {
     PcaSettings pcaRate;
     pcaRate.EnergyThreshold = rate.EnergyThreshold;
@@ -648,8 +660,11 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
     }
     result.ComponentsPerCluster = clustered.ComponentsPerCluster;
   }
-  container.Add(geometryChunk, geometry);
-  result.GeometryBytes = geometry.size() + ChunkOverhead;
+  if (geometryChunk)
+  {
+    container.Add(geometryChunk, geometry);
+    result.GeometryBytes = geometry.size() + ChunkOverhead;
+  }
   if (rate.Corrections)
   {
     const Bytes corrections = rate.Corrections->Serialize();
@@ -667,19 +682,18 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   return result;
 }
 
-CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
+namespace
 {
-  const std::vector<Chunk> chunks = ParseContainer(file);
+/// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
+/// before end.
+CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end)
+{
   CompressedSequence s;
-  s.FileBytes = file.size();
-  if (chunks.empty() || chunks.front().Type != chunk::Header)
-  {
-    throw FormatError("the first chunk at offset " + std::to_string(FilePreambleSize) + " is not HEAD");
-  }
-  s.Header = ParseHeader(chunks.front().Reader());
+  s.Header = ParseHeader(chunks[begin].Reader());
+  s.Chunks.push_back({ chunks[begin].Type, chunks[begin].Offset, chunks[begin].Size });
   bool haveTopology = false;
   bool haveGeometry = false;
-  for (std::size_t i = 1; i < chunks.size(); ++i)
+  for (std::size_t i = begin + 1; i < end; ++i)
   {
     const Chunk& c = chunks[i];
     s.Chunks.push_back({ c.Type, c.Offset, c.Size });
@@ -687,7 +701,7 @@ CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
     {
       if (haveTopology)
       {
-        throw FormatError("second TOPO chunk at offset " + std::to_string(c.Offset));
+        throw FormatError("second TOPO chunk in a block at offset " + std::to_string(c.Offset));
       }
       s.Cells = ParseTopology(c.Reader(), s.Header);
       haveTopology = true;
@@ -699,7 +713,7 @@ CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
     else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
     {
       const bool clustered = c.Type == chunk::ClusteredGeometry;
-      if (haveGeometry || clustered != (s.Header.Codec != Method::PCA))
+      if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0)
       {
         throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
       }
@@ -726,16 +740,104 @@ CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
         " (written by a newer AnimGC?)");
     }
   }
-  s.Chunks.insert(s.Chunks.begin(), { chunks.front().Type, chunks.front().Offset, chunks.front().Size });
+  const std::string where = " in the block at offset " + std::to_string(chunks[begin].Offset);
   if (!haveTopology)
   {
-    throw FormatError("the file has no TOPO chunk");
+    throw FormatError("no TOPO chunk" + where);
   }
-  if (!haveGeometry)
+  if (!haveGeometry && s.Header.NumberOfPoints > 0)
   {
-    throw FormatError("the file has no geometry chunk");
+    throw FormatError("no geometry chunk" + where);
   }
   return s;
+}
+}
+
+CompressedFile CompressedFile::FromBytes(const Bytes& file)
+{
+  const std::vector<Chunk> chunks = ParseContainer(file);
+  if (chunks.empty() || chunks.front().Type != chunk::Header)
+  {
+    throw FormatError("the first chunk at offset " + std::to_string(FilePreambleSize) + " is not HEAD");
+  }
+  CompressedFile f;
+  f.FileBytes = file.size();
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= chunks.size(); ++i)
+  {
+    if (i < chunks.size() && chunks[i].Type == chunk::Header)
+    {
+      throw FormatError("second HEAD chunk at offset " + std::to_string(chunks[i].Offset));
+    }
+    if (i < chunks.size() && chunks[i].Type != chunk::Block)
+    {
+      continue;
+    }
+    CompressedSequence block = ParseBlock(chunks, begin, i);
+    if (!f.Blocks.empty())
+    {
+      const CompressedSequence& previous = f.Blocks.back();
+      if (block.Header.Kind != previous.Header.Kind || !(block.Header.Times.front() > f.Times.back()))
+      {
+        throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) +
+          " does not continue the previous one (dataset kind or time values)");
+      }
+    }
+    f.FirstFrame.push_back(f.NumberOfFrames());
+    f.Times.insert(f.Times.end(), block.Header.Times.begin(), block.Header.Times.end());
+    f.GeometryBytes += block.GeometryBytes;
+    f.VertexFrames += block.Header.NumberOfPoints * block.NumberOfFrames();
+    f.Chunks.insert(f.Chunks.end(), block.Chunks.begin(), block.Chunks.end());
+    block.FileBytes = file.size();
+    f.Blocks.push_back(std::move(block));
+    begin = i;
+  }
+  if (f.NumberOfFrames() > MaxFrames)
+  {
+    throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
+  }
+  return f;
+}
+
+CompressedFile CompressedFile::FromFile(const std::string& path)
+{
+  return FromBytes(ReadWholeFile(path));
+}
+
+std::pair<std::size_t, std::int64_t> CompressedFile::Locate(std::int64_t f) const
+{
+  const auto next = std::upper_bound(FirstFrame.begin(), FirstFrame.end(), f);
+  const std::size_t block = static_cast<std::size_t>(next - FirstFrame.begin()) - 1;
+  return { block, f - FirstFrame[block] };
+}
+
+CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
+{
+  CompressedFile f = CompressedFile::FromBytes(file);
+  if (f.Blocks.size() != 1)
+  {
+    throw FormatError("the file holds a block-isomorphic sequence of " + std::to_string(f.Blocks.size()) +
+      " blocks; read it as a CompressedFile");
+  }
+  return std::move(f.Blocks.front());
+}
+
+Bytes JoinBlockFiles(const std::vector<Bytes>& files)
+{
+  if (files.size() == 1)
+  {
+    return files.front();
+  }
+  ContainerWriter container;
+  for (std::size_t b = 0; b < files.size(); ++b)
+  {
+    for (const Chunk& c : ParseContainer(files[b]))
+    {
+      const bool header = c.Type == chunk::Header;
+      container.Add(header && b > 0 ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
+    }
+  }
+  return container.Finish();
 }
 
 void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const

@@ -106,7 +106,8 @@ private:
 class CompressedSequence
 {
 public:
-  /// Throws FormatError naming the chunk and offset on any corruption.
+  /// Throws FormatError naming the chunk and offset on any corruption, and
+  /// for a file of several blocks (read those with CompressedFile).
   static CompressedSequence FromBytes(const Bytes& file);
   static CompressedSequence FromFile(const std::string& path);
 
@@ -133,6 +134,30 @@ public:
     return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
   }
 };
+
+/// A decoded file of one or more isomorphic blocks (a block-isomorphic
+/// sequence: the block's HEAD is BLCK for every block after the first).
+struct CompressedFile
+{
+  /// Throws FormatError naming the chunk and offset on any corruption.
+  static CompressedFile FromBytes(const Bytes& file);
+  static CompressedFile FromFile(const std::string& path);
+
+  std::vector<CompressedSequence> Blocks;
+  std::vector<std::int64_t> FirstFrame; // of each block
+  std::vector<double> Times;            // of all frames
+  std::vector<ChunkSummary> Chunks;
+  std::uint64_t FileBytes = 0;
+  std::uint64_t GeometryBytes = 0;
+  std::int64_t VertexFrames = 0;        // sum over frames of their point count, for bpvf
+
+  std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
+  /// The block of frame f and f's index within it.
+  std::pair<std::size_t, std::int64_t> Locate(std::int64_t f) const;
+};
+
+/// One file of the blocks' single-block files, in time order.
+Bytes JoinBlockFiles(const std::vector<Bytes>& files);
 
 /// The general cell-list coder's stream (cell sizes and index deltas), which
 /// TOPO uses for lists the triangle coder does not take; for benchmarks.

@@ -25,6 +25,7 @@ constexpr std::size_t ChunkOverhead = 16;
 namespace chunk
 {
 constexpr const char* Header = "HEAD";
+constexpr const char* Block = "BLCK"; // the header of each further block
 constexpr const char* Topology = "TOPO";
 constexpr const char* Array = "ARAY";
 constexpr const char* PcaGeometry = "GPCA";

@@ -1,5 +1,7 @@
 #include "animgc/Metrics.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace animgc
@@ -23,16 +25,17 @@ double Percent(double numerator, double denominator)
 }
 }
 
-double KGError(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+namespace
+{
+double SquaredSpread(const Eigen::MatrixXd& original)
 {
   // A column of B is one coordinate of one frame; its mean over the rows is
   // that frame's centroid coordinate.
   const Eigen::RowVectorXd frameCentroids = original.colwise().mean();
-  const double spread = (original.rowwise() - frameCentroids).norm();
-  return Percent((original - reconstructed).norm(), spread);
+  return (original.rowwise() - frameCentroids).squaredNorm();
 }
 
-double KGErrorTemporalMean(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+double SquaredSpreadTemporalMean(const Eigen::MatrixXd& original)
 {
   const Eigen::Index nv = original.rows();
   const Eigen::Index nf = original.cols() / 3;
@@ -47,7 +50,18 @@ double KGErrorTemporalMean(const Eigen::MatrixXd& original, const Eigen::MatrixX
   {
     spread2 += (original.middleCols(3 * f, 3) - meanFrame).squaredNorm();
   }
-  return Percent((original - reconstructed).norm(), std::sqrt(spread2));
+  return spread2;
+}
+}
+
+double KGError(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+{
+  return Percent((original - reconstructed).norm(), std::sqrt(SquaredSpread(original)));
+}
+
+double KGErrorTemporalMean(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+{
+  return Percent((original - reconstructed).norm(), std::sqrt(SquaredSpreadTemporalMean(original)));
 }
 
 Eigen::MatrixXd VertexDistances(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
@@ -64,11 +78,29 @@ Eigen::MatrixXd VertexDistances(const Eigen::MatrixXd& original, const Eigen::Ma
 ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
 {
   ErrorSummary s;
-  s.KGError = KGError(original, reconstructed);
-  s.KGErrorTemporalMean = KGErrorTemporalMean(original, reconstructed);
   const Eigen::MatrixXd d = VertexDistances(original, reconstructed);
+  s.SquaredError = d.squaredNorm();
+  s.Spread = SquaredSpread(original);
+  s.SpreadTemporalMean = SquaredSpreadTemporalMean(original);
+  s.VertexFrames = static_cast<double>(d.size());
   s.MaxError = d.size() > 0 ? d.maxCoeff() : 0.0;
-  s.RMS = d.size() > 0 ? std::sqrt(d.squaredNorm() / static_cast<double>(d.size())) : 0.0;
+  return CombineErrors({ s });
+}
+
+ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)
+{
+  ErrorSummary s;
+  for (const ErrorSummary& b : blocks)
+  {
+    s.SquaredError += b.SquaredError;
+    s.Spread += b.Spread;
+    s.SpreadTemporalMean += b.SpreadTemporalMean;
+    s.VertexFrames += b.VertexFrames;
+    s.MaxError = std::max(s.MaxError, b.MaxError);
+  }
+  s.KGError = Percent(std::sqrt(s.SquaredError), std::sqrt(s.Spread));
+  s.KGErrorTemporalMean = Percent(std::sqrt(s.SquaredError), std::sqrt(s.SpreadTemporalMean));
+  s.RMS = s.VertexFrames > 0 ? std::sqrt(s.SquaredError / s.VertexFrames) : 0.0;
   return s;
 }
 

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace animgc
 {
 
@@ -23,8 +25,17 @@ struct ErrorSummary
   double KGErrorTemporalMean = 0.0;
   double MaxError = 0.0; // largest vertex distance over all frames
   double RMS = 0.0;      // root mean square vertex distance over all vertices and frames
+  // The sums behind them, for combining blocks.
+  double SquaredError = 0.0;        // sum of squared vertex distances
+  double Spread = 0.0;              // KGError's squared denominator
+  double SpreadTemporalMean = 0.0;  // KGErrorTemporalMean's
+  double VertexFrames = 0.0;
 };
 
 ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed);
+
+/// The errors of a sequence made of blocks (each measured against its own
+/// centroids or mean frame): the sums add, the maximum is the largest.
+ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks);
 
 } // namespace animgc

@@ -228,4 +228,65 @@ RateOutcome EncodeToTarget(
   return out;
 }
 
+RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+  const RateTarget& target, const ProgressCallback& progress)
+{
+  if (blocks.size() == 1)
+  {
+    return EncodeToTarget(blocks.front(), options, target, progress);
+  }
+  if (blocks.empty())
+  {
+    throw InputError("the sequence has no block");
+  }
+  double vertexFrames = 0.0;
+  for (const Sequence& b : blocks)
+  {
+    vertexFrames += static_cast<double>(b.NumberOfPoints) * static_cast<double>(b.NumberOfFrames());
+  }
+  RateOutcome total;
+  std::vector<Bytes> files;
+  std::vector<ErrorSummary> errors;
+  double done = 0.0, largest = -1.0;
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+  {
+    const Sequence& block = blocks[i];
+    const double share = static_cast<double>(block.NumberOfPoints) * static_cast<double>(block.NumberOfFrames());
+    RateOutcome r;
+    if (block.NumberOfPoints == 0)
+    {
+      r.File = SequenceEncoder(block, options).Encode(
+        { options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits });
+    }
+    else
+    {
+      r = EncodeToTarget(block, options, target, [&](double p)
+        { if (progress) progress((done + p * share) / vertexFrames); });
+    }
+    done += share;
+    if (share > largest)
+    {
+      largest = share;
+      total.EnergyThreshold = r.EnergyThreshold;
+      total.QuantizationBits = r.QuantizationBits;
+    }
+    total.File.GeometryBytes += r.File.GeometryBytes;
+    total.File.CorrectionBytes += r.File.CorrectionBytes;
+    total.File.CorrectedVertices += r.File.CorrectedVertices;
+    total.File.Components += r.File.Components;
+    total.Evaluations += r.Evaluations;
+    total.Met = total.Met && r.Met;
+    if (!r.Note.empty())
+    {
+      total.Note += (total.Note.empty() ? "" : "; ") + ("block " + std::to_string(i) + ": " + r.Note);
+    }
+    errors.push_back(r.Errors);
+    files.push_back(std::move(r.File.File));
+  }
+  total.File.File = JoinBlockFiles(files);
+  total.Errors = CombineErrors(errors);
+  total.BitsPerVertexFrame = vertexFrames > 0.0 ? 8.0 * static_cast<double>(total.File.File.size()) / vertexFrames : 0.0;
+  return total;
+}
+
 } // namespace animgc

@@ -37,4 +37,13 @@ struct RateOutcome
 RateOutcome EncodeToTarget(const Sequence& sequence, const EncoderOptions& options, const RateTarget& target,
   const ProgressCallback& progress = {});
 
+/// EncodeToTarget for a block-isomorphic sequence: each block is encoded
+/// on its own with the same options and target (so each method becomes its
+/// segment-adaptive form, SA-PCA, SA-S-CPCA...) and the files are joined.
+/// The targets hold for the whole file because they hold for every block:
+/// bits and squared errors add, KG's denominators add. The reported energy
+/// and bits are those of the block with the most vertex-frames.
+RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+  const RateTarget& target, const ProgressCallback& progress = {});
+
 } // namespace animgc

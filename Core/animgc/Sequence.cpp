@@ -2,6 +2,7 @@
 
 #include "animgc/Errors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -113,8 +114,9 @@ Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames)
   return trajectories;
 }
 
-SequenceBuilder::SequenceBuilder(std::int64_t numberOfFrames)
+SequenceBuilder::SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints)
   : Expected(numberOfFrames)
+  , AllowNoPoints(allowNoPoints)
 {
   if (numberOfFrames < 1)
   {
@@ -142,7 +144,7 @@ void SequenceBuilder::AddFrame(double time, const double* points, std::int64_t n
   }
   if (f == 0)
   {
-    if (numberOfPoints < 1)
+    if (numberOfPoints < (AllowNoPoints ? 0 : 1))
     {
       throw InputError("the first time step has no points");
     }
@@ -157,12 +159,11 @@ void SequenceBuilder::AddFrame(double time, const double* points, std::int64_t n
     if (numberOfPoints != Result.NumberOfPoints)
     {
       throw InputError("the number of points changes at " + step + ": " + std::to_string(Result.NumberOfPoints) +
-        " before, " + std::to_string(numberOfPoints) + " now (block-isomorphic sequences are not supported yet)");
+        " before, " + std::to_string(numberOfPoints) + " now");
     }
     if (!(topology == Result.Cells))
     {
-      throw InputError("the connectivity changes at " + step +
-        " (block-isomorphic sequences are not supported yet)");
+      throw InputError("the connectivity changes at " + step);
     }
   }
   for (std::int64_t i = 0; i < numberOfPoints; ++i)
@@ -219,6 +220,71 @@ void SequenceBuilder::AddFrame(double time, const double* points, std::int64_t n
   }
   Result.Times.push_back(time);
   ++Added;
+}
+
+Sequence SequenceBuilder::FinishEarly()
+{
+  Result.Trajectories.conservativeResize(Eigen::NoChange, 3 * Added);
+  Expected = Added;
+  return Finish();
+}
+
+BlockSequenceBuilder::BlockSequenceBuilder(std::int64_t numberOfFrames)
+  : Expected(numberOfFrames)
+{
+  if (numberOfFrames < 1)
+  {
+    throw InputError("the sequence has no time step");
+  }
+}
+
+void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int64_t numberOfPoints,
+  ScalarType pointType, Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+{
+  if (Added >= Expected)
+  {
+    throw InputError("more frames than announced at time step " + std::to_string(Added));
+  }
+  if (Added > 0 && !(time > LastTime))
+  {
+    throw InputError("time values must increase: time step " + std::to_string(Added) + " (t = " +
+      std::to_string(time) + ") follows t = " + std::to_string(LastTime));
+  }
+  if (Current && !Current->Continues(numberOfPoints, topology))
+  {
+    Blocks.push_back(Current->FinishEarly());
+    Current.reset();
+  }
+  if (!Current)
+  {
+    Current = std::make_unique<SequenceBuilder>(Expected - Added, true);
+  }
+  try
+  {
+    Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays));
+  }
+  catch (const InputError& e)
+  {
+    // The block builder counts from the block's start; name the sequence's step.
+    throw InputError(std::string(e.what()) + " (time step " + std::to_string(Added) + " of the sequence)");
+  }
+  LastTime = time;
+  ++Added;
+}
+
+std::vector<Sequence> BlockSequenceBuilder::Finish()
+{
+  if (Added != Expected)
+  {
+    throw InputError("expected " + std::to_string(Expected) + " time steps, got " + std::to_string(Added));
+  }
+  Blocks.push_back(Current->FinishEarly());
+  Current.reset();
+  if (std::all_of(Blocks.begin(), Blocks.end(), [](const Sequence& b) { return b.NumberOfPoints == 0; }))
+  {
+    throw InputError("no time step has points");
+  }
+  return std::move(Blocks);
 }
 
 Sequence SequenceBuilder::Finish()

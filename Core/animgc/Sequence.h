@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -144,7 +145,9 @@ Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames);
 class SequenceBuilder
 {
 public:
-  SequenceBuilder(std::int64_t numberOfFrames);
+  /// allowNoPoints: frames without points are accepted (a block of a
+  /// block-isomorphic sequence may be empty).
+  explicit SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints = false);
   /// points: 3 * numberOfPoints coordinates. Arrays whose name appears in
   /// excluded are skipped by the caller, not here.
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
@@ -152,11 +155,41 @@ public:
   std::int64_t FramesAdded() const { return Added; }
   /// Finishes the sequence; throws InputError if frames are missing.
   Sequence Finish();
+  /// Finishes after the frames added so far (at most the announced number).
+  Sequence FinishEarly();
+  /// Whether a frame with these points and cells continues the sequence.
+  bool Continues(std::int64_t numberOfPoints, const Topology& topology) const
+  {
+    return Added == 0 || (numberOfPoints == Result.NumberOfPoints && topology == Result.Cells);
+  }
 
 private:
   Sequence Result;
   std::int64_t Expected;
   std::int64_t Added = 0;
+  bool AllowNoPoints = false;
+};
+
+/// Builds a block-isomorphic sequence frame by frame: a new block, an
+/// isomorphic Sequence of its own, starts whenever the number of points or
+/// the connectivity changes (thesis Algorithm 4.1, compared exactly).
+class BlockSequenceBuilder
+{
+public:
+  explicit BlockSequenceBuilder(std::int64_t numberOfFrames);
+  void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
+    Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+  std::int64_t FramesAdded() const { return Added; }
+  /// The blocks in time order; throws InputError if frames are missing or
+  /// no frame has points.
+  std::vector<Sequence> Finish();
+
+private:
+  std::vector<Sequence> Blocks;
+  std::unique_ptr<SequenceBuilder> Current;
+  std::int64_t Expected;
+  std::int64_t Added = 0;
+  double LastTime = 0.0;
 };
 
 } // namespace animgc

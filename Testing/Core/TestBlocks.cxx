@@ -1,0 +1,196 @@
+// Block-isomorphic sequences: built frame by frame, encoded block by block,
+// decoded with every block's connectivity, arrays and geometry.
+#include "TestSupport.h"
+
+#include "animgc/Codec.h"
+#include "animgc/Errors.h"
+#include "animgc/Metrics.h"
+#include "animgc/RateControl.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace animgc;
+
+namespace
+{
+
+struct Frame
+{
+  std::int64_t Points = 0;
+  std::vector<double> Xyz;
+  Topology Cells;
+};
+
+/// A nx x ny grid waving in z at time t; flip swaps the diagonal of every
+/// square (same counts, other connectivity).
+Frame Grid(int nx, int ny, double t, bool flip = false)
+{
+  Frame f;
+  f.Cells = test::GridTriangles(nx, ny);
+  if (flip)
+  {
+    auto& c = f.Cells.Lists[2].Connectivity;
+    for (std::size_t k = 0; k + 5 < c.size(); k += 6)
+    {
+      const std::int64_t a = c[k], b = c[k + 1], d = c[k + 2], e = c[k + 5];
+      c[k] = a; c[k + 1] = b; c[k + 2] = e;
+      c[k + 3] = b; c[k + 4] = d; c[k + 5] = e;
+    }
+  }
+  f.Points = nx * ny;
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      f.Xyz.insert(f.Xyz.end(), { double(i), double(j), std::sin(0.5 * i + t) * std::cos(0.3 * j - t) });
+    }
+  }
+  return f;
+}
+
+Frame Empty()
+{
+  Frame f;
+  f.Cells.Lists.resize(4);
+  return f;
+}
+
+std::vector<std::pair<ArrayInfo, ArrayValues>> PointIds(std::int64_t n)
+{
+  ArrayInfo info;
+  info.Name = "Id";
+  info.Type = ScalarType::Int;
+  ArrayValues v;
+  v.Tuples = n;
+  v.Values.resize(static_cast<std::size_t>(4 * n));
+  for (std::int32_t i = 0; i < n; ++i)
+  {
+    std::memcpy(v.Values.data() + 4 * i, &i, 4);
+  }
+  return { { info, v } };
+}
+
+/// Frames 0-3 a 6x5 grid, 4 an empty frame, 5-7 a 4x4 grid, 8 the 4x4 grid
+/// with its diagonals flipped (a block of one frame).
+std::vector<Frame> Frames()
+{
+  std::vector<Frame> frames;
+  for (int f = 0; f < 4; ++f)
+  {
+    frames.push_back(Grid(6, 5, 0.2 * f));
+  }
+  frames.push_back(Empty());
+  for (int f = 5; f < 8; ++f)
+  {
+    frames.push_back(Grid(4, 4, 0.2 * f));
+  }
+  frames.push_back(Grid(4, 4, 1.6, true));
+  return frames;
+}
+
+std::vector<Sequence> Build(const std::vector<Frame>& frames)
+{
+  BlockSequenceBuilder builder(static_cast<std::int64_t>(frames.size()));
+  for (std::size_t f = 0; f < frames.size(); ++f)
+  {
+    Topology cells = frames[f].Cells;
+    builder.AddFrame(0.5 * static_cast<double>(f), frames[f].Xyz.data(), frames[f].Points, ScalarType::Double,
+      std::move(cells), PointIds(frames[f].Points));
+  }
+  return builder.Finish();
+}
+
+} // namespace
+
+TEST(Blocks, BuilderCutsWhereThePointsOrTheConnectivityChange)
+{
+  const std::vector<Sequence> blocks = Build(Frames());
+  ASSERT_EQ(blocks.size(), 4u);
+  const std::vector<std::int64_t> frames{ 4, 1, 3, 1 }, points{ 30, 0, 16, 16 };
+  for (std::size_t b = 0; b < 4; ++b)
+  {
+    EXPECT_EQ(blocks[b].NumberOfFrames(), frames[b]) << "block " << b;
+    EXPECT_EQ(blocks[b].NumberOfPoints, points[b]) << "block " << b;
+    EXPECT_EQ(blocks[b].Trajectories.cols(), 3 * frames[b]);
+  }
+  EXPECT_EQ(blocks[2].Times.front(), 2.5);
+  EXPECT_FALSE(blocks[2].Cells == blocks[3].Cells);
+}
+
+TEST(Blocks, FilesRoundTripEveryBlockAndCombineTheErrors)
+{
+  const std::vector<Frame> frames = Frames();
+  const std::vector<Sequence> blocks = Build(frames);
+  for (Method method : { Method::PCA, Method::SCPCA })
+  {
+    EncoderOptions options;
+    options.Codec = method;
+    options.Clustered.Clusters = 2;
+    options.Pca.EnergyThreshold = 99.99;
+    const RateOutcome r = EncodeBlocksToTarget(blocks, options, {});
+    const CompressedFile file = CompressedFile::FromBytes(r.File.File);
+    ASSERT_EQ(file.Blocks.size(), 4u);
+    EXPECT_EQ(file.NumberOfFrames(), 9);
+    EXPECT_EQ(file.VertexFrames, 4 * 30 + 3 * 16 + 16);
+    double squared = 0.0, spread = 0.0;
+    for (std::int64_t f = 0; f < 9; ++f)
+    {
+      EXPECT_EQ(file.Times[static_cast<std::size_t>(f)], 0.5 * static_cast<double>(f));
+      const auto [b, local] = file.Locate(f);
+      const CompressedSequence& block = file.Blocks[b];
+      EXPECT_EQ(block.Cells, frames[static_cast<std::size_t>(f)].Cells) << "frame " << f;
+      ASSERT_EQ(block.Header.NumberOfPoints, frames[static_cast<std::size_t>(f)].Points);
+      ASSERT_EQ(block.Arrays.size(), 1u);
+      EXPECT_EQ(block.ArrayAt(0, local).Values, PointIds(block.Header.NumberOfPoints).front().second.Values);
+      std::vector<double> xyz(static_cast<std::size_t>(3 * block.Header.NumberOfPoints));
+      if (!xyz.empty())
+      {
+        block.FramePoints(local, xyz.data());
+      }
+      // KG's denominator, from this frame's own centroid.
+      const std::vector<double>& original = frames[static_cast<std::size_t>(f)].Xyz;
+      double centroid[3] = { 0, 0, 0 };
+      for (std::size_t i = 0; i < original.size(); ++i)
+      {
+        centroid[i % 3] += original[i] / static_cast<double>(original.size() / 3);
+      }
+      for (std::size_t i = 0; i < original.size(); ++i)
+      {
+        squared += (xyz[i] - original[i]) * (xyz[i] - original[i]);
+        spread += (original[i] - centroid[i % 3]) * (original[i] - centroid[i % 3]);
+      }
+    }
+    EXPECT_NEAR(r.Errors.KGError, 100.0 * std::sqrt(squared / spread), 1e-9 * r.Errors.KGError + 1e-12);
+    EXPECT_LT(r.Errors.KGError, 2.0);
+    EXPECT_THROW(CompressedSequence::FromBytes(r.File.File), FormatError);
+  }
+}
+
+TEST(Blocks, TargetsHoldForTheWholeFile)
+{
+  const std::vector<Sequence> blocks = Build(Frames());
+  EncoderOptions options;
+  RateTarget kg;
+  kg.KGError = 1.0;
+  const RateOutcome a = EncodeBlocksToTarget(blocks, options, kg);
+  EXPECT_LE(a.Errors.KGError, 1.0);
+  EXPECT_TRUE(a.Met) << a.Note;
+  RateTarget bound;
+  bound.MaxVertexError = 1e-3;
+  const RateOutcome b = EncodeBlocksToTarget(blocks, options, bound);
+  EXPECT_LE(b.Errors.MaxError, 1e-3);
+}
+
+TEST(Blocks, SingleBlockFilesAreUnchanged)
+{
+  std::vector<Frame> moving;
+  for (int f = 0; f < 4; ++f)
+  {
+    moving.push_back(Grid(5, 5, 0.1 * f));
+  }
+  const std::vector<Sequence> blocks = Build(moving);
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(EncodeBlocksToTarget(blocks, {}, {}).File.File, EncodeToTarget(blocks[0], {}, {}).File.File);
+}
