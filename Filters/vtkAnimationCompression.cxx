@@ -24,10 +24,10 @@ vtkStandardNewMacro(vtkAnimationCompression);
 struct vtkAnimationCompression::Internals
 {
   animgc::bridge::TimeStepSweep Sweep;
-  std::optional<animgc::SequenceBuilder> Builder;
+  std::optional<animgc::BlockSequenceBuilder> Builder;
   std::vector<std::string> Skipped;
-  std::unique_ptr<animgc::CompressedSequence> Decoded;
-  std::vector<std::int64_t> PointFromFile; // empty when the file keeps the input's point order
+  std::unique_ptr<animgc::CompressedFile> Decoded;
+  std::vector<std::vector<std::int64_t>> PointFromFile; // per block; empty when it keeps the input's order
 
   void Reset()
   {
@@ -97,10 +97,10 @@ bool vtkAnimationCompression::CompressCollected()
   Internals& in = *this->Internal;
   try
   {
-    animgc::Sequence sequence = in.Builder->Finish();
+    std::vector<animgc::Sequence> blocks = in.Builder->Finish();
     in.Builder.reset();
     const animgc::RateOutcome outcome = animgc::bridge::Compress(
-      sequence, this->Settings, [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); }, in.PointFromFile);
+      blocks, this->Settings, [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); }, in.PointFromFile);
     const animgc::EncodedFile& encoded = outcome.File;
     this->SelectedEnergyThreshold = outcome.EnergyThreshold;
     this->SelectedQuantizationBits = outcome.QuantizationBits;
@@ -111,15 +111,13 @@ bool vtkAnimationCompression::CompressCollected()
       vtkWarningMacro("Rate control: " << outcome.Note);
     }
     // The figures below were measured on the decoded file (EncodeToTarget).
-    in.Decoded = std::make_unique<animgc::CompressedSequence>(animgc::CompressedSequence::FromBytes(encoded.File));
+    in.Decoded = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromBytes(encoded.File));
     const animgc::ErrorSummary& errors = outcome.Errors;
-    const std::int64_t nv = sequence.NumberOfPoints;
-    const std::int64_t nf = sequence.NumberOfFrames();
     this->CompressedBytes = encoded.File.size();
-    this->BitsPerVertexFrame = animgc::BitsPerVertexFrame(encoded.File.size(), nv, nf);
-    this->GeometryBitsPerVertexFrame = animgc::BitsPerVertexFrame(encoded.GeometryBytes, nv, nf);
+    this->BitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.File.size(), blocks);
+    this->GeometryBitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.GeometryBytes, blocks);
     // Raw float32 geometry over the whole file (thesis eq. 1.11).
-    this->CompressionRatio = 12.0 * nv * nf / static_cast<double>(encoded.File.size());
+    this->CompressionRatio = 12.0 * static_cast<double>(in.Decoded->VertexFrames) / static_cast<double>(encoded.File.size());
     this->KGError = errors.KGError;
     this->KGErrorTemporalMean = errors.KGErrorTemporalMean;
     this->MaxError = errors.MaxError;
@@ -186,26 +184,31 @@ int vtkAnimationCompression::RequestData(
     }
   }
 
-  const animgc::CompressedSequence& decoded = *in.Decoded;
+  const std::size_t frame = animgc::bridge::DataTimeIndex(input, in.Sweep.Times());
+  const auto [blockIndex, local] = in.Decoded->Locate(static_cast<std::int64_t>(frame));
+  const animgc::CompressedSequence& decoded = in.Decoded->Blocks[blockIndex];
   if (input->GetNumberOfPoints() != decoded.Header.NumberOfPoints)
   {
     vtkErrorMacro("The input changed its number of points after compression.");
     return stop(false);
   }
-  const std::size_t frame = animgc::bridge::DataTimeIndex(input, in.Sweep.Times());
 
   output->ShallowCopy(input);
   const vtkIdType n = input->GetNumberOfPoints();
   std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  decoded.FramePoints(static_cast<std::int64_t>(frame), xyz.data());
-  if (!in.PointFromFile.empty())
+  if (n > 0)
+  {
+    decoded.FramePoints(local, xyz.data());
+  }
+  const std::vector<std::int64_t>& pointFromFile = in.PointFromFile[blockIndex];
+  if (!pointFromFile.empty())
   {
     // The file holds the coder's order; the output keeps the input's.
     std::vector<double> stored = std::move(xyz);
     xyz.resize(stored.size());
-    for (std::size_t j = 0; j < in.PointFromFile.size(); ++j)
+    for (std::size_t j = 0; j < pointFromFile.size(); ++j)
     {
-      std::copy_n(&stored[3 * j], 3, &xyz[3 * static_cast<std::size_t>(in.PointFromFile[j])]);
+      std::copy_n(&stored[3 * j], 3, &xyz[3 * static_cast<std::size_t>(pointFromFile[j])]);
     }
   }
   vtkNew<vtkPoints> points;

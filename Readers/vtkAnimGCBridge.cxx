@@ -254,7 +254,8 @@ std::vector<double> PointCoordinates(vtkPointSet* data)
 
 namespace
 {
-void AddFrameWith(SequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions* excluded,
+template <typename Builder>
+void AddFrameWith(Builder& builder, vtkPointSet* data, double time, const ArrayExclusions* excluded,
   std::vector<std::string>* skipped)
 {
   Topology topology = ToTopology(data);
@@ -274,6 +275,12 @@ void AddFrameWith(SequenceBuilder& builder, vtkPointSet* data, double time, cons
 }
 
 void AddFrame(SequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions& excluded,
+  std::vector<std::string>& skipped)
+{
+  AddFrameWith(builder, data, time, &excluded, &skipped);
+}
+
+void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions& excluded,
   std::vector<std::string>& skipped)
 {
   AddFrameWith(builder, data, time, &excluded, &skipped);
@@ -390,15 +397,18 @@ void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)
   portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
 }
 
-RateOutcome Compress(Sequence& sequence, vtkAnimGCCompressionSettings* p, const ProgressCallback& progress,
-  std::vector<std::int64_t>& pointFromFile)
+RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings* p,
+  const ProgressCallback& progress, std::vector<std::vector<std::int64_t>>& pointFromFile)
 {
-  pointFromFile.clear();
+  pointFromFile.assign(blocks.size(), {});
   if (!p->GetPreservePointOrder())
   {
-    if (auto order = ReorderToCoderOrder(sequence))
+    for (std::size_t b = 0; b < blocks.size(); ++b)
     {
-      pointFromFile = std::move(*order);
+      if (auto order = ReorderToCoderOrder(blocks[b]))
+      {
+        pointFromFile[b] = std::move(*order);
+      }
     }
   }
   EncoderOptions options;
@@ -414,7 +424,35 @@ RateOutcome Compress(Sequence& sequence, vtkAnimGCCompressionSettings* p, const 
   target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
   target.KGError = p->GetTargetKGError();
   target.MaxVertexError = p->GetMaxVertexError();
-  return EncodeToTarget(sequence, options, target, progress);
+  return EncodeBlocksToTarget(blocks, options, target, progress);
+}
+
+double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& blocks)
+{
+  double vertexFrames = 0.0;
+  for (const Sequence& b : blocks)
+  {
+    vertexFrames += static_cast<double>(b.NumberOfPoints) * static_cast<double>(b.NumberOfFrames());
+  }
+  return vertexFrames > 0.0 ? 8.0 * static_cast<double>(bytes) / vertexFrames : 0.0;
+}
+
+vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f)
+{
+  const vtkIdType n = static_cast<vtkIdType>(block.Header.NumberOfPoints);
+  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+  if (n > 0)
+  {
+    block.FramePoints(f, xyz.data());
+  }
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  points->SetNumberOfPoints(n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    points->SetPoint(i, &xyz[3 * i]);
+  }
+  return points;
 }
 
 void TimeStepSweep::Reset(std::vector<double> times)

@@ -21,6 +21,7 @@ class vtkDataSetAttributes;
 class vtkInformation;
 class vtkInformationVector;
 class vtkPointSet;
+class vtkPoints;
 
 namespace animgc
 {
@@ -45,6 +46,8 @@ ANIMGCIO_EXPORT std::vector<double> PointCoordinates(vtkPointSet* data);
 /// (bit arrays, variant arrays) are reported in skipped.
 ANIMGCIO_EXPORT void AddFrame(SequenceBuilder& builder, vtkPointSet* data, double time,
   const ArrayExclusions& excluded, std::vector<std::string>& skipped);
+ANIMGCIO_EXPORT void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* data, double time,
+  const ArrayExclusions& excluded, std::vector<std::string>& skipped);
 
 /// Adds data's points and cells as the next frame of builder, without arrays.
 ANIMGCIO_EXPORT void AddGeometryFrame(SequenceBuilder& builder, vtkPointSet* data, double time);
@@ -54,6 +57,9 @@ ANIMGCIO_EXPORT vtkSmartPointer<vtkAbstractArray> ToVTKArray(const ArrayInfo& in
 
 /// An empty dataset of the stored kind with the stored connectivity.
 ANIMGCIO_EXPORT vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const CompressedSequence& sequence);
+
+/// The decoded geometry of frame f of a file, with what the reader attaches.
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f);
 
 /// Attaches array as the given attribute role (ArrayInfo::Role) or plain array.
 ANIMGCIO_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role);
@@ -68,12 +74,16 @@ ANIMGCIO_EXPORT bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVe
 /// Restricts an input port to vtkPolyData and vtkUnstructuredGrid.
 ANIMGCIO_EXPORT void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo);
 
-/// Encodes with the settings' method and rate (targets included). With
-/// PreservePointOrder off, sequence is first reordered in place to the
-/// connectivity coder's order and pointFromFile receives the original index
-/// of each stored point; otherwise pointFromFile is left empty.
-ANIMGCIO_EXPORT RateOutcome Compress(Sequence& sequence, vtkAnimGCCompressionSettings* settings,
-  const ProgressCallback& progress, std::vector<std::int64_t>& pointFromFile);
+/// Encodes the blocks of a sequence (one block when it is isomorphic) with
+/// the settings' method and rate (targets included). With
+/// PreservePointOrder off, each block is first reordered in place to the
+/// connectivity coder's order and pointFromFile[b] receives the original
+/// index of each point block b stores; otherwise pointFromFile[b] is empty.
+ANIMGCIO_EXPORT RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings* settings,
+  const ProgressCallback& progress, std::vector<std::vector<std::int64_t>>& pointFromFile);
+
+/// Bits per vertex per frame of a file of bytes over these blocks.
+ANIMGCIO_EXPORT double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& blocks);
 
 /// Drives an algorithm through every time step of its input(s) with the
 /// pipeline's CONTINUE_EXECUTING loop (ParaView 5.11 has no

@@ -24,7 +24,7 @@ vtkStandardNewMacro(vtkAnimGCReader);
 
 struct vtkAnimGCReader::Internals
 {
-  std::unique_ptr<animgc::CompressedSequence> Sequence;
+  std::unique_ptr<animgc::CompressedFile> File;
   std::string LoadedName;
   std::filesystem::file_time_type LoadedTime;
   std::uintmax_t LoadedSize = 0;
@@ -32,9 +32,9 @@ struct vtkAnimGCReader::Internals
   std::string FailedName;
   std::filesystem::file_time_type FailedTime;
   std::uintmax_t FailedSize = 0;
-  // Decoded once: the connectivity and the arrays that never change.
-  vtkSmartPointer<vtkPointSet> Topology;
-  std::vector<vtkSmartPointer<vtkAbstractArray>> ConstantArrays;
+  // Decoded once, per block: the connectivity and the arrays that never change.
+  std::vector<vtkSmartPointer<vtkPointSet>> Topology;
+  std::vector<std::vector<vtkSmartPointer<vtkAbstractArray>>> ConstantArrays;
 };
 
 vtkAnimGCReader::vtkAnimGCReader()
@@ -74,11 +74,11 @@ bool vtkAnimGCReader::Load()
   const auto size = std::filesystem::file_size(this->FileName, ec);
   if (ec)
   {
-    in.Sequence.reset();
+    in.File.reset();
     vtkErrorMacro("Cannot open AnimGC file '" << this->FileName << "': " << ec.message());
     return false;
   }
-  if (in.Sequence && in.LoadedName == this->FileName && in.LoadedTime == time && in.LoadedSize == size)
+  if (in.File && in.LoadedName == this->FileName && in.LoadedTime == time && in.LoadedSize == size)
   {
     return true;
   }
@@ -86,14 +86,13 @@ bool vtkAnimGCReader::Load()
   {
     return false;
   }
-  in.Sequence.reset();
-  in.Topology = nullptr;
+  in.File.reset();
+  in.Topology.clear();
   in.ConstantArrays.clear();
   try
   {
     this->UpdateProgress(0.0);
-    in.Sequence = std::make_unique<animgc::CompressedSequence>(
-      animgc::CompressedSequence::FromFile(this->FileName));
+    in.File = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromFile(this->FileName));
     this->UpdateProgress(0.8);
   }
   catch (const std::exception& e)
@@ -108,11 +107,15 @@ bool vtkAnimGCReader::Load()
   in.LoadedTime = time;
   in.LoadedSize = size;
   in.FailedName.clear();
-  in.Topology = animgc::bridge::NewDataSetWithTopology(*in.Sequence);
-  for (const animgc::ArrayTrack& track : in.Sequence->Arrays)
+  for (const animgc::CompressedSequence& block : in.File->Blocks)
   {
-    in.ConstantArrays.push_back(
-      track.Constant ? animgc::bridge::ToVTKArray(track.Info, track.Frames.front()) : nullptr);
+    in.Topology.push_back(animgc::bridge::NewDataSetWithTopology(block));
+    in.ConstantArrays.emplace_back();
+    for (const animgc::ArrayTrack& track : block.Arrays)
+    {
+      in.ConstantArrays.back().push_back(
+        track.Constant ? animgc::bridge::ToVTKArray(track.Info, track.Frames.front()) : nullptr);
+    }
   }
   this->UpdateProgress(1.0);
   return true;
@@ -132,7 +135,7 @@ int vtkAnimGCReader::RequestDataObject(vtkInformation*, vtkInformationVector**, 
   }
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkDataObject* output = outInfo->Get(vtkDataObject::DATA_OBJECT());
-  vtkPointSet* prototype = this->Internal->Topology;
+  vtkPointSet* prototype = this->Internal->Topology.front();
   if (!output || !output->IsA(prototype->GetClassName()))
   {
     vtkSmartPointer<vtkPointSet> created;
@@ -149,7 +152,7 @@ int vtkAnimGCReader::RequestInformation(vtkInformation*, vtkInformationVector**,
     return 0;
   }
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  const std::vector<double>& times = this->Internal->Sequence->Header.Times;
+  const std::vector<double>& times = this->Internal->File->Times;
   // Set, not appended: a second RequestInformation must not duplicate steps.
   outInfo->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), static_cast<int>(times.size()));
   const double range[2] = { times.front(), times.back() };
@@ -163,7 +166,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   {
     return 0;
   }
-  const animgc::CompressedSequence& sequence = *this->Internal->Sequence;
+  const animgc::CompressedFile& file = *this->Internal->File;
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkPointSet* output = vtkPointSet::GetData(outInfo);
   if (!output)
@@ -171,33 +174,25 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     vtkErrorMacro("Output is not a vtkPointSet.");
     return 0;
   }
-  const std::vector<double>& times = sequence.Header.Times;
+  const std::vector<double>& times = file.Times;
   std::size_t f = 0;
   if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()))
   {
     f = animgc::bridge::TimeIndex(times, outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()));
   }
+  const auto [blockIndex, local] = file.Locate(static_cast<std::int64_t>(f));
+  const animgc::CompressedSequence& sequence = file.Blocks[blockIndex];
 
-  output->ShallowCopy(this->Internal->Topology);
-  const vtkIdType n = static_cast<vtkIdType>(sequence.Header.NumberOfPoints);
-  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  sequence.FramePoints(static_cast<std::int64_t>(f), xyz.data());
-  vtkNew<vtkPoints> points;
-  points->SetDataType(sequence.Header.PointType == animgc::ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  points->SetNumberOfPoints(n);
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    points->SetPoint(i, &xyz[3 * i]);
-  }
-  output->SetPoints(points);
+  output->ShallowCopy(this->Internal->Topology[blockIndex]);
+  output->SetPoints(animgc::bridge::FramePoints(sequence, local));
 
   for (std::size_t a = 0; a < sequence.Arrays.size(); ++a)
   {
     const animgc::ArrayTrack& track = sequence.Arrays[a];
-    vtkSmartPointer<vtkAbstractArray> array = this->Internal->ConstantArrays[a];
+    vtkSmartPointer<vtkAbstractArray> array = this->Internal->ConstantArrays[blockIndex][a];
     if (!array)
     {
-      array = animgc::bridge::ToVTKArray(track.Info, sequence.ArrayAt(a, static_cast<std::int64_t>(f)));
+      array = animgc::bridge::ToVTKArray(track.Info, sequence.ArrayAt(a, local));
     }
     switch (track.Info.Where)
     {
@@ -218,42 +213,45 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
 
 vtkIdType vtkAnimGCReader::GetNumberOfPoints()
 {
-  return this->Load() ? static_cast<vtkIdType>(this->Internal->Sequence->Header.NumberOfPoints) : 0;
+  return this->Load() ? static_cast<vtkIdType>(this->Internal->File->Blocks.front().Header.NumberOfPoints) : 0;
 }
 
 vtkIdType vtkAnimGCReader::GetNumberOfCells()
 {
-  return this->Load() ? static_cast<vtkIdType>(this->Internal->Sequence->Header.NumberOfCells) : 0;
+  return this->Load() ? static_cast<vtkIdType>(this->Internal->File->Blocks.front().Header.NumberOfCells) : 0;
 }
 
 int vtkAnimGCReader::GetNumberOfTimeSteps()
 {
-  return this->Load() ? static_cast<int>(this->Internal->Sequence->NumberOfFrames()) : 0;
+  return this->Load() ? static_cast<int>(this->Internal->File->NumberOfFrames()) : 0;
+}
+
+int vtkAnimGCReader::GetNumberOfBlocks()
+{
+  return this->Load() ? static_cast<int>(this->Internal->File->Blocks.size()) : 0;
+}
+
+namespace
+{
+double FileBitsPerVertexFrame(std::uint64_t bytes, const animgc::CompressedFile& file)
+{
+  return file.VertexFrames > 0 ? 8.0 * static_cast<double>(bytes) / static_cast<double>(file.VertexFrames) : 0.0;
+}
 }
 
 double vtkAnimGCReader::GetBitsPerVertexFrame()
 {
-  if (!this->Load())
-  {
-    return 0.0;
-  }
-  const auto& s = *this->Internal->Sequence;
-  return animgc::BitsPerVertexFrame(s.FileBytes, s.Header.NumberOfPoints, s.NumberOfFrames());
+  return this->Load() ? FileBitsPerVertexFrame(this->Internal->File->FileBytes, *this->Internal->File) : 0.0;
 }
 
 double vtkAnimGCReader::GetGeometryBitsPerVertexFrame()
 {
-  if (!this->Load())
-  {
-    return 0.0;
-  }
-  const auto& s = *this->Internal->Sequence;
-  return animgc::BitsPerVertexFrame(s.GeometryBytes, s.Header.NumberOfPoints, s.NumberOfFrames());
+  return this->Load() ? FileBitsPerVertexFrame(this->Internal->File->GeometryBytes, *this->Internal->File) : 0.0;
 }
 
 vtkTypeUInt64 vtkAnimGCReader::GetFileSize()
 {
-  return this->Load() ? this->Internal->Sequence->FileBytes : 0;
+  return this->Load() ? this->Internal->File->FileBytes : 0;
 }
 
 void vtkAnimGCReader::PrintSelf(ostream& os, vtkIndent indent)

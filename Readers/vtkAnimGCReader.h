@@ -32,10 +32,13 @@ public:
   static int CanReadFile(const char* fileName);
 
   ///@{
-  /// Figures of the loaded file (valid after UpdateInformation).
+  /// Figures of the loaded file (valid after UpdateInformation); points and
+  /// cells are those of its first block.
   vtkIdType GetNumberOfPoints();
   vtkIdType GetNumberOfCells();
   int GetNumberOfTimeSteps();
+  /// Isomorphic blocks of the file (1 unless its connectivity changes).
+  int GetNumberOfBlocks();
   double GetBitsPerVertexFrame();
   double GetGeometryBitsPerVertexFrame();
   vtkTypeUInt64 GetFileSize();

@@ -23,7 +23,7 @@ struct vtkAnimGCWriter::Internals
 {
   animgc::bridge::ArrayExclusions Excluded;
   animgc::bridge::TimeStepSweep Sweep;
-  std::optional<animgc::SequenceBuilder> Builder;
+  std::optional<animgc::BlockSequenceBuilder> Builder;
   std::vector<std::string> Skipped;
 };
 
@@ -174,10 +174,10 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   }
   try
   {
-    animgc::Sequence sequence = in.Builder->Finish();
-    std::vector<std::int64_t> pointFromFile;
+    std::vector<animgc::Sequence> blocks = in.Builder->Finish();
+    std::vector<std::vector<std::int64_t>> pointFromFile;
     const animgc::RateOutcome outcome = animgc::bridge::Compress(
-      sequence, this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
+      blocks, this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
     const animgc::EncodedFile& encoded = outcome.File;
     this->SelectedEnergyThreshold = outcome.EnergyThreshold;
     this->SelectedQuantizationBits = outcome.QuantizationBits;
@@ -189,10 +189,8 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     }
     animgc::WriteFileAtomically(this->FileName, encoded.File);
     this->CompressedBytes = encoded.File.size();
-    this->BitsPerVertexFrame =
-      animgc::BitsPerVertexFrame(encoded.File.size(), sequence.NumberOfPoints, sequence.NumberOfFrames());
-    this->GeometryBitsPerVertexFrame =
-      animgc::BitsPerVertexFrame(encoded.GeometryBytes, sequence.NumberOfPoints, sequence.NumberOfFrames());
+    this->BitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.File.size(), blocks);
+    this->GeometryBitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.GeometryBytes, blocks);
     this->NumberOfComponentsUsed = static_cast<int>(encoded.Components);
   }
   catch (const std::exception& e)

@@ -4,6 +4,6 @@ target_link_libraries(TestAnimGCPipeline PRIVATE
   AnimGC::IO AnimGC::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
 foreach (case IN ITEMS WriterReaderRoundTrip FilterMatchesFile UnstructuredGridRoundTrip
-                       ChangingTopologyIsAnError NonFiniteIsAnError CorruptFilesAreErrors SingleStep)
+                       ChangingTopologyMakesBlocks NonFiniteIsAnError CorruptFilesAreErrors SingleStep)
   add_test(NAME VTK.${case} COMMAND TestAnimGCPipeline ${case} "${CMAKE_CURRENT_BINARY_DIR}/${case}")
 endforeach ()

@@ -288,7 +288,7 @@ bool WriteWith(vtkAlgorithm* source, const std::string& file, ErrorRecorder* err
 }
 
 /// Writes the source to a file with each method and checks the reader's playback of it.
-void RoundTrip(vtkWavingGridSource* source, const std::string& dir)
+void RoundTrip(vtkWavingGridSource* source, const std::string& dir, double tolerance = 1e-2)
 {
   for (int method : { vtkAnimGCCompressionSettings::PCA, vtkAnimGCCompressionSettings::CPCA,
          vtkAnimGCCompressionSettings::SCPCA })
@@ -316,7 +316,7 @@ void RoundTrip(vtkWavingGridSource* source, const std::string& dir)
       "Label at " << t);
     CHECK(decoded->GetPoints()->GetDataType() == original->GetPoints()->GetDataType(), "point type");
     // 99.99 % energy and 12-bit levels on a unit-size grid: errors under a percent.
-    CHECK(MaxPointDistance(decoded, original) < 1e-2,
+    CHECK(MaxPointDistance(decoded, original) < tolerance,
       "geometry error " << MaxPointDistance(decoded, original) << " with method " << method);
   }
   }
@@ -393,17 +393,37 @@ int main(int argc, char* argv[])
     }
     CHECK(filter->GetMaxError() > 0.0 && filter->GetKGError() > 0.0, "errors measured");
   }
-  else if (test == "ChangingTopologyIsAnError" || test == "NonFiniteIsAnError")
+  else if (test == "ChangingTopologyMakesBlocks")
   {
-    const bool topology = test == "ChangingTopologyIsAnError";
-    (topology ? source->ChangeSizeAtStep : source->NanAtStep) = 3;
+    // Steps 0-2 a 8 x 6 grid, 3-7 a 9 x 6 grid: two isomorphic blocks.
+    source->ChangeSizeAtStep = 3;
+    // A 3-frame block has two components; 99.99 % energy may keep one.
+    RoundTrip(source, dir, 3e-2);
+    vtkNew<vtkAnimGCReader> reader;
+    reader->SetFileName((dir + "/out3.agc").c_str());
+    reader->UpdateInformation();
+    CHECK(reader->GetNumberOfBlocks() == 2, "blocks: " << reader->GetNumberOfBlocks());
+    vtkNew<vtkAnimationCompression> filter;
+    filter->GetSettings()->SetEnergyThreshold(99.99);
+    filter->SetInputConnection(source->GetOutputPort());
+    for (double t : { 0.5, 2.5 })
+    {
+      filter->UpdateTimeStep(t);
+      vtkPointSet* out = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
+      CHECK(out->GetNumberOfPoints() == (t < 1.5 ? 48 : 54), "filter points at " << t);
+      CHECK(MaxPointDistance(out, OutputAt(source, t)) < 3e-2, "filter geometry at " << t);
+    }
+  }
+  else if (test == "NonFiniteIsAnError")
+  {
+    source->NanAtStep = 3;
     vtkNew<ErrorRecorder> errors;
     const std::string file = dir + "/bad.agc";
     CHECK(!WriteWith(source, file, errors), "the write must fail");
     CHECK(!std::filesystem::exists(file), "no file may be left behind");
     CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 0,
       "no temporary file may be left behind");
-    const std::string expected = topology ? "number of points changes at time step 3" : "non-finite coordinate at time step 3";
+    const std::string expected = "non-finite coordinate at time step 3";
     CHECK(errors->Text.find(expected) != std::string::npos, "error names the step: " << errors->Text);
     // The filter reports the same and produces no output.
     vtkNew<vtkAnimationCompression> filter;

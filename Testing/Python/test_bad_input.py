@@ -41,12 +41,21 @@ def save(kind):
 
 
 class BadInput(unittest.TestCase):
-    def test_changing_point_count_names_the_step_and_writes_nothing(self):
+    def test_changing_point_count_makes_a_block_isomorphic_file(self):
         rc, output = save("size")
         self.assertEqual(rc, 0, output)
-        self.assertIn("number of points changes at time step 2", output)
-        self.assertFalse(os.path.exists(os.path.join(WORK, "size.agc")))
-        self.assertEqual([n for n in os.listdir(WORK) if ".agc" in n], [])
+        self.assertIn("SAVED", output)
+        rc, output = animgc_test.run_pvpython(
+            "from paraview.simple import *\n"
+            "from paraview import servermanager\n"
+            "r = OpenDataFile(%r)\n"
+            "for t in r.TimestepValues:\n"
+            "    r.UpdatePipeline(t)\n"
+            "    print('POINTS', int(t), servermanager.Fetch(r).GetNumberOfPoints())\n" % os.path.join(WORK, "size.agc"))
+        self.assertEqual(rc, 0, output)
+        # vtkPlaneSource: 6 x 6 points, then 7 x 6 from step 2 on.
+        for step, points in ((0, 36), (1, 36), (2, 42), (3, 42)):
+            self.assertIn("POINTS %d %d" % (step, points), output)
 
     def test_nan_names_the_step_and_point(self):
         rc, output = save("nan")
