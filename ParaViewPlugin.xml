@@ -10,6 +10,7 @@
           <Entry value="1" text="PCA" />
           <Entry value="2" text="CPCA" />
           <Entry value="3" text="S-CPCA" />
+          <Entry value="4" text="OPCA" />
         </EnumerationDomain>
         <Documentation>
           Geometry codec. PCA: principal component analysis of the vertex
@@ -17,8 +18,12 @@
           al. (random initial centres, clusters by reconstruction error).
           S-CPCA (default): the thesis's subtractive-clustering CPCA (stable
           centres, K-means), with non-uniform bits and block arithmetic
-          coding. Both clustered methods use NumberOfClusters and
-          BitAllocation.
+          coding. OPCA: PCA per object, the objects being the connected
+          components (thesis chapter 4; small ones merged by
+          MinimumObjectPoints). The clustered methods use BitAllocation,
+          CPCA and S-CPCA NumberOfClusters. Sequences whose connectivity
+          changes are coded block by block with the chosen method (SA-PCA,
+          SA-OPCA, ...).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="EnergyThreshold"
@@ -121,6 +126,18 @@
                          panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="2147483647" />
         <Documentation>Seed of CPCA's random initial cluster centres (the same seed gives the same file).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="MinimumObjectPoints"
+                         command="SetMinimumObjectPoints"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" />
+        <Documentation>
+          OPCA: connected components with fewer points join the nearest
+          larger object of their block (centroid distance). 0 keeps every
+          component; a block may hold at most 255 objects.
+        </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
@@ -227,6 +244,7 @@
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
           <Property name="PreservePointOrder" />
+          <Property name="MinimumObjectPoints" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -272,6 +290,7 @@
         <Property name="RandomSeed" />
         <Property name="SubtractiveRadius" />
         <Property name="PreservePointOrder" />
+        <Property name="MinimumObjectPoints" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -328,6 +347,7 @@
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
           <Property name="PreservePointOrder" />
+          <Property name="MinimumObjectPoints" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -340,6 +360,7 @@
         <Property name="RandomSeed" />
         <Property name="SubtractiveRadius" />
         <Property name="PreservePointOrder" />
+        <Property name="MinimumObjectPoints" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

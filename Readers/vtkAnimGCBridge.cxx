@@ -420,6 +420,7 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
   options.Clustered.RandomSeed = static_cast<std::uint64_t>(p->GetRandomSeed());
   options.Clustered.Subtractive.RadiusA = p->GetSubtractiveRadius();
   options.Allocation = p->GetBitAllocation() ? BitAllocation::NonUniform : BitAllocation::Uniform;
+  options.MinimumObjectPoints = static_cast<std::int64_t>(p->GetMinimumObjectPoints());
   RateTarget target;
   target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
   target.KGError = p->GetTargetKGError();

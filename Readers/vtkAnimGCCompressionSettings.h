@@ -21,11 +21,12 @@ public:
   {
     PCA = 1,
     CPCA = 2,
-    SCPCA = 3
+    SCPCA = 3,
+    OPCA = 4
   };
   ///@{
-  /// Geometry codec: PCA, CPCA or S-CPCA (the default).
-  vtkSetClampMacro(Method, int, PCA, SCPCA);
+  /// Geometry codec: PCA, CPCA, S-CPCA (the default) or OPCA (PCA per object).
+  vtkSetClampMacro(Method, int, PCA, OPCA);
   vtkGetMacro(Method, int);
   ///@}
 
@@ -86,6 +87,13 @@ public:
   ///@}
 
   ///@{
+  /// OPCA: objects (connected components) with fewer points join their
+  /// nearest object (0: every component is an object).
+  vtkSetClampMacro(MinimumObjectPoints, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(MinimumObjectPoints, vtkIdType);
+  ///@}
+
+  ///@{
   /// On (default): the file keeps the input's point and cell order. Off:
   /// points and triangles are stored in the order of the connectivity coder,
   /// which needs no permutation (several times smaller connectivity); the
@@ -111,6 +119,7 @@ protected:
   double TargetKGError = 0.0;
   double MaxVertexError = 0.0;
   int PreservePointOrder = 1;
+  vtkIdType MinimumObjectPoints = 0;
 
 private:
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;

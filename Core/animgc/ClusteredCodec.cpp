@@ -172,6 +172,35 @@ std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceB
 
 ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress)
 {
+  if (s.Method == Clusterer::Fixed)
+  {
+    if (static_cast<Eigen::Index>(s.Labels.size()) != b.rows() || b.rows() == 0)
+    {
+      throw InputError("the given clusters do not label every vertex");
+    }
+    const int k = *std::max_element(s.Labels.begin(), s.Labels.end()) + 1;
+    if (*std::min_element(s.Labels.begin(), s.Labels.end()) < 0 || k > MaxClusters)
+    {
+      throw InputError("OPCA stores at most " + std::to_string(MaxClusters) + " objects per block, the input has " +
+        std::to_string(k) + " (raise MinimumObjectPoints to merge small ones)");
+    }
+    ClusterModel model;
+    model.Labels = s.Labels;
+    std::vector<ClusterModel::Cluster> clusters(static_cast<std::size_t>(k));
+    for (std::size_t i = 0; i < s.Labels.size(); ++i)
+    {
+      clusters[static_cast<std::size_t>(s.Labels[i])].Members.push_back(static_cast<std::int64_t>(i));
+    }
+    for (std::size_t c = 0; c < clusters.size(); ++c)
+    {
+      const Eigen::MatrixXd rows = Rows(b, clusters[c].Members);
+      const Eigen::MatrixXd centred = rows.rowwise() - rows.colwise().mean();
+      clusters[c].Pca = ComputePrincipalTrajectories(centred, std::min(centred.rows(), centred.cols()));
+      Report(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
+    }
+    model.Clusters = std::move(clusters);
+    return model;
+  }
   if (s.Clusters < 1 || s.Clusters > MaxClusters)
   {
     throw InputError("NumberOfClusters must be within 1.." + std::to_string(MaxClusters));

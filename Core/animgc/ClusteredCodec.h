@@ -19,6 +19,7 @@ enum class Clusterer : std::uint8_t
 {
   ReconstructionError = 0, // CPCA: random centres, assignment by eq. 2.8
   Subtractive = 1,         // S-CPCA: subtractive centres, then K-means
+  Fixed = 2,               // OPCA: the clusters are given (the objects)
 };
 
 enum class BitAllocation : std::uint8_t
@@ -35,6 +36,7 @@ struct ClusteredSettings
   std::uint64_t RandomSeed = 1;    // CPCA
   int MaxIterations = 30;
   double Tolerance = 1e-3;         // CPCA: relative change of the mean reconstruction error
+  std::vector<int> Labels;         // Fixed: the cluster of each vertex, 0 .. K-1 (K is then ignored)
 };
 
 struct ClusteredRate

@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/Lossless.h"
 #include "animgc/MeshConnectivity.h"
+#include "animgc/Segmentation.h"
 #include "animgc/RangeCoder.h"
 
 #include <algorithm>
@@ -105,7 +106,7 @@ FileHeader ParseHeader(ByteReader r)
 {
   FileHeader h;
   const std::uint8_t method = r.U8();
-  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::SCPCA))
+  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::OPCA))
   {
     r.Fail("unknown geometry method " + std::to_string(method));
   }
@@ -549,6 +550,8 @@ const char* MethodName(Method method)
       return "CPCA";
     case Method::SCPCA:
       return "S-CPCA";
+    case Method::OPCA:
+      return "OPCA";
   }
   return "unknown";
 }
@@ -600,6 +603,11 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     ClusteredSettings settings = options.Clustered;
     settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
+    if (options.Codec == Method::OPCA)
+    {
+      settings.Method = Clusterer::Fixed;
+      settings.Labels = ObjectLabels(sequence, options.MinimumObjectPoints);
+    }
     Clusters = AnalyzeClusters(sequence.Trajectories, settings, stage);
   }
   stage(1.0);

@@ -21,6 +21,7 @@ enum class Method : std::uint8_t
   PCA = 1,
   CPCA = 2,
   SCPCA = 3,
+  OPCA = 4, // PCA per object (connected component), chunk CPCA with the objects as clusters
 };
 
 const char* MethodName(Method method);
@@ -35,7 +36,8 @@ struct EncoderOptions
   Method Codec = Method::PCA;
   PcaSettings Pca; // energy, components and bits: every method's rate settings
   ClusteredSettings Clustered;
-  BitAllocation Allocation = BitAllocation::NonUniform; // CPCA and S-CPCA
+  BitAllocation Allocation = BitAllocation::NonUniform; // CPCA, S-CPCA, OPCA
+  std::int64_t MinimumObjectPoints = 0; // OPCA: smaller objects join their nearest object
 };
 
 struct FileHeader

@@ -379,4 +379,25 @@ SegmentationResult Segmenter::Finish()
   return std::move(s.Result);
 }
 
+std::vector<int> ObjectLabels(const Sequence& sequence, std::int64_t minimumObjectPoints)
+{
+  SegmentationOptions options;
+  options.MinimumObjectPoints = minimumObjectPoints;
+  Segmenter segmenter(options);
+  std::vector<double> xyz(static_cast<std::size_t>(3 * sequence.NumberOfPoints));
+  for (std::int64_t f = 0; f < sequence.NumberOfFrames(); ++f)
+  {
+    for (std::int64_t i = 0; i < sequence.NumberOfPoints; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        xyz[static_cast<std::size_t>(3 * i + k)] = sequence.Trajectories(i, 3 * f + k);
+      }
+    }
+    segmenter.AddFrame(sequence.NumberOfPoints, xyz.data(), sequence.Cells);
+  }
+  const SegmentationResult r = segmenter.Finish();
+  return std::vector<int>(r.Blocks.front().PointObject.begin(), r.Blocks.front().PointObject.end());
+}
+
 } // namespace animgc

@@ -69,6 +69,10 @@ private:
   std::unique_ptr<State> Impl;
 };
 
+/// The objects of an isomorphic sequence (Segmenter over its frames, one
+/// block): each point's object, small ones merged as the options say.
+std::vector<int> ObjectLabels(const Sequence& sequence, std::int64_t minimumObjectPoints);
+
 /// Connected components of the points through the cells (union-find,
 /// O(points + indices)); points in no cell are components of their own.
 /// Components are numbered by their smallest point index.

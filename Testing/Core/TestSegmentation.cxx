@@ -3,6 +3,8 @@
 #include "TestSupport.h"
 
 #include "animgc/Errors.h"
+#include "animgc/Codec.h"
+#include "animgc/Metrics.h"
 #include "animgc/Segmentation.h"
 
 #include <gtest/gtest.h>
@@ -273,4 +275,58 @@ TEST(Segmentation, RejectsBadFrames)
   t.Lists[2].Connectivity = { 0, 1, 5 };
   t.Lists[2].Offsets = { 0, 3 };
   EXPECT_THROW(s.AddFrame(3, xyz.data(), t), InputError);
+}
+
+TEST(Segmentation, OpcaCodesEachObjectAsACluster)
+{
+  // Two grids moving differently: OPCA's clusters are exactly the objects.
+  Sequence s;
+  Scene scene{ { Scene::Object{ 5, 4, 0.0, 0.0, 0.0 }, Scene::Object{ 3, 3, 10.0, 0.0, 0.0 } } };
+  std::vector<double> xyz;
+  std::int64_t points = 0;
+  scene.Build(points, xyz, s.Cells);
+  s.NumberOfPoints = points;
+  const std::int64_t frames = 6;
+  s.Trajectories.resize(points, 3 * frames);
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    s.Times.push_back(static_cast<double>(f));
+    for (std::int64_t i = 0; i < points; ++i)
+    {
+      const bool first = i < 20;
+      const double wave = first ? std::sin(0.7 * f + 0.3 * xyz[3 * i]) : 0.2 * f * xyz[3 * i + 1];
+      s.Trajectories(i, 3 * f) = xyz[3 * i] + (first ? 0.0 : 0.1 * f);
+      s.Trajectories(i, 3 * f + 1) = xyz[3 * i + 1];
+      s.Trajectories(i, 3 * f + 2) = wave;
+    }
+  }
+  EncoderOptions opca;
+  opca.Codec = Method::OPCA;
+  const CompressedSequence decoded = CompressedSequence::FromBytes(EncodeSequence(s, opca).File);
+  EXPECT_EQ(decoded.Header.Codec, Method::OPCA);
+  const std::vector<std::int32_t> components = ConnectedComponents(points, s.Cells);
+  EXPECT_EQ(decoded.Geometry.Labels, std::vector<int>(components.begin(), components.end()));
+  EXPECT_LT(KGError(s.Trajectories, decoded.Trajectories()), 1.0);
+
+  // One object: OPCA's geometry is CPCA's with a single cluster.
+  Sequence one = s;
+  one.Cells.Lists[2].Connectivity.push_back(0);
+  one.Cells.Lists[2].Connectivity.push_back(20);
+  one.Cells.Lists[2].Connectivity.push_back(21);
+  one.Cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(one.Cells.Lists[2].Connectivity.size()));
+  EncoderOptions cpca;
+  cpca.Codec = Method::CPCA;
+  cpca.Clustered.Clusters = 1;
+  const auto geometry = [](const Bytes& file)
+  {
+    for (const Chunk& c : ParseContainer(file))
+    {
+      if (c.Type == chunk::ClusteredGeometry)
+      {
+        return Bytes(c.Payload, c.Payload + c.Size);
+      }
+    }
+    return Bytes();
+  };
+  EXPECT_EQ(geometry(EncodeSequence(one, opca).File), geometry(EncodeSequence(one, cpca).File));
 }

@@ -40,26 +40,27 @@ class Segmentation(unittest.TestCase):
         import os
         reader = simple.PVDReader(FileName=self.path)
         times = list(reader.TimestepValues)
-        agc = os.path.join(WORK, "cow-dance.agc")
-        simple.SaveData(agc, proxy=reader, Method="PCA", EnergyThreshold=99.99)
-        decoded = simple.OpenDataFile(agc)
-        self.assertEqual(list(decoded.TimestepValues), times)
-        squared = spread = 0.0
-        for f, t in enumerate(times):
-            original, back = series.fetch(reader, t), series.fetch(decoded, t)
-            self.assertEqual(back.GetNumberOfPoints(), sum(n for _, _, n in self.layouts[f]), "frame %d" % f)
-            for name in ("GetOffsetsArray", "GetConnectivityArray"):
-                np.testing.assert_array_equal(numpy_support.vtk_to_numpy(getattr(back.GetPolys(), name)()),
-                                              numpy_support.vtk_to_numpy(getattr(original.GetPolys(), name)()))
-            a, r = series.points(original), series.points(back)
-            squared += ((a - r) ** 2).sum()
-            spread += ((a - a.mean(axis=0)) ** 2).sum()
-        kg = 100.0 * np.sqrt(squared / spread)
-        self.assertLess(kg, 1.0)
-        series_bytes = sum(os.path.getsize(os.path.join(WORK, n)) for n in os.listdir(WORK) if n.endswith(".vtp"))
-        self.assertLess(os.path.getsize(agc) * 5, series_bytes)
-        print("cow-dance: %d frames, %d bytes (series %d), KG %.4f %%" % (len(times), os.path.getsize(agc),
-                                                                        series_bytes, kg))
+        for method in ("PCA", "OPCA"):
+            agc = os.path.join(WORK, "cow-dance-%s.agc" % method)
+            simple.SaveData(agc, proxy=reader, Method=method, EnergyThreshold=99.99)
+            decoded = simple.OpenDataFile(agc)
+            self.assertEqual(list(decoded.TimestepValues), times)
+            squared = spread = 0.0
+            for f, t in enumerate(times):
+                original, back = series.fetch(reader, t), series.fetch(decoded, t)
+                self.assertEqual(back.GetNumberOfPoints(), sum(n for _, _, n in self.layouts[f]), "frame %d" % f)
+                for name in ("GetOffsetsArray", "GetConnectivityArray"):
+                    np.testing.assert_array_equal(numpy_support.vtk_to_numpy(getattr(back.GetPolys(), name)()),
+                                                  numpy_support.vtk_to_numpy(getattr(original.GetPolys(), name)()))
+                a, r = series.points(original), series.points(back)
+                squared += ((a - r) ** 2).sum()
+                spread += ((a - a.mean(axis=0)) ** 2).sum()
+            kg = 100.0 * np.sqrt(squared / spread)
+            self.assertLess(kg, 1.0)
+            series_bytes = sum(os.path.getsize(os.path.join(WORK, n)) for n in os.listdir(WORK) if n.endswith(".vtp"))
+            self.assertLess(os.path.getsize(agc) * 5, series_bytes)
+            print("cow-dance %s: %d frames, %d bytes (series %d), KG %.4f %%" % (
+                method, len(times), os.path.getsize(agc), series_bytes, kg))
 
     def test_blocks_objects_tracking_static(self):
         path, layouts = self.path, self.layouts
