@@ -5,6 +5,8 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
+//        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
+//        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
 // TRIANGLES.i64: u64 count, then count x 3 int64 point indices.
 // The metrics mode compares the sequence with its PCA reconstruction
@@ -12,6 +14,7 @@
 #include "animgc/Codec.h"
 #include "animgc/Distortion.h"
 #include "animgc/Metrics.h"
+#include "animgc/Segmentation.h"
 #include "animgc/MeshConnectivity.h"
 #include "animgc/Lossless.h"
 #include "BenchInput.h"
@@ -183,6 +186,59 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
   return 0;
 }
 
+/// Times the Segmenter alone on a generated block-isomorphic sequence.
+int Segmentation(std::int64_t targetPoints, std::int64_t frames)
+{
+  const int side = 32; // 1024 points per grid object
+  const std::int64_t grids = std::max<std::int64_t>(1, targetPoints / (side * side));
+  double seconds = 0.0;
+  animgc::Segmenter segmenter;
+  std::int64_t points = 0;
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    // One more grid every 100 frames, up to all of them in the last block:
+    // a new block each time, the grids already there tracked.
+    const std::int64_t present = std::max<std::int64_t>(1, grids - (frames - 1) / 100 + f / 100);
+    animgc::Topology cells;
+    cells.Lists.resize(4);
+    std::vector<double> xyz;
+    points = 0;
+    for (std::int64_t g = 0; g < present; ++g)
+    {
+      for (int j = 0; j + 1 < side; ++j)
+      {
+        for (int i = 0; i + 1 < side; ++i)
+        {
+          const std::int64_t a = points + j * side + i, b = a + 1, c = a + side, d = c + 1;
+          cells.Lists[2].Connectivity.insert(cells.Lists[2].Connectivity.end(), { a, b, d, a, d, c });
+          cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(cells.Lists[2].Connectivity.size()) - 3);
+          cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(cells.Lists[2].Connectivity.size()));
+        }
+      }
+      for (int j = 0; j < side; ++j)
+      {
+        for (int i = 0; i < side; ++i)
+        {
+          xyz.insert(xyz.end(), { 40.0 * static_cast<double>(g) + i, static_cast<double>(j),
+            std::sin(0.1 * static_cast<double>(f) + 0.2 * i + static_cast<double>(g)) });
+        }
+      }
+      points += side * side;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    segmenter.AddFrame(points, xyz.data(), cells);
+    seconds += Seconds(start);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const animgc::SegmentationResult r = segmenter.Finish();
+  seconds += Seconds(start);
+  std::printf("{\"points\": %lld, \"frames\": %lld, \"blocks\": %zu, \"unique_objects\": %d, "
+              "\"segmentation_seconds\": %.4f, \"peak_mb\": %.1f}\n",
+    static_cast<long long>(grids * side * side), static_cast<long long>(frames), r.Blocks.size(),
+    r.NumberOfUniqueObjects, seconds, PeakMegabytes());
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   try
@@ -190,6 +246,10 @@ int main(int argc, char* argv[])
     if (argc >= 2 && std::string(argv[1]) == "codec")
     {
       return Codec(argc, argv);
+    }
+    if (argc == 4 && std::string(argv[1]) == "segmentation")
+    {
+      return Segmentation(std::stoll(argv[2]), std::stoll(argv[3]));
     }
     if (argc == 4 && std::string(argv[1]) == "connectivity")
     {
@@ -207,6 +267,7 @@ int main(int argc, char* argv[])
   }
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
-               "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n";
+               "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
+               "       animgc_bench segmentation POINTS FRAMES\n";
   return 1;
 }

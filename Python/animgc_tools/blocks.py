@@ -26,8 +26,14 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 from . import series
 
-COW_DANCE = [(range(0, 4), ("cow", "still")), (range(4, 8), ("cow", "dance", "still")),
-             (range(8, 11), ("dance", "still")), (range(11, 14), ("cow", "still"))]
+def cow_dance_schedule(lengths=(4, 4, 3, 3)):
+    """The recipe's blocks with the given numbers of frames."""
+    objects = [("cow", "still"), ("cow", "dance", "still"), ("dance", "still"), ("cow", "still")]
+    starts = [sum(lengths[:b]) for b in range(len(lengths))]
+    return [(range(s, s + n), o) for s, n, o in zip(starts, lengths, objects)]
+
+
+COW_DANCE = cow_dance_schedule()
 
 
 def load_frames(data, name, count):
