@@ -219,9 +219,10 @@
           <Group name="sources" />
           <Group name="filters" />
         </ProxyGroupDomain>
-        <DataTypeDomain name="input_type" composite_data_supported="0">
+        <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
           <DataType value="vtkUnstructuredGrid" />
+          <DataType value="vtkMultiBlockDataSet" />
         </DataTypeDomain>
       </InputProperty>
       <StringVectorProperty name="FileName"
@@ -329,6 +330,7 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
           <DataType value="vtkUnstructuredGrid" />
+          <DataType value="vtkMultiBlockDataSet" />
         </DataTypeDomain>
         <Documentation>A time series of meshes with fixed connectivity.</Documentation>
       </InputProperty>

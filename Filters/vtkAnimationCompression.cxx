@@ -63,8 +63,14 @@ vtkMTimeType vtkAnimationCompression::GetMTime()
 
 int vtkAnimationCompression::FillInputPortInformation(int, vtkInformation* info)
 {
-  animgc::bridge::RequirePolyDataOrUnstructuredGrid(info);
+  animgc::bridge::RequireMeshOrComposite(info);
   return 1;
+}
+
+int vtkAnimationCompression::RequestDataObject(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return animgc::bridge::CreateDataSetAndTableOutputs(inputVector, outputVector) ? 1 : 0;
 }
 
 int vtkAnimationCompression::ExecuteInformation(
@@ -138,7 +144,7 @@ int vtkAnimationCompression::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   Internals& in = *this->Internal;
-  vtkPointSet* input = vtkPointSet::GetData(inputVector[0]);
+  vtkDataObject* data = vtkDataObject::GetData(inputVector[0]);
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkPointSet* output = vtkPointSet::GetData(outInfo);
   const std::size_t steps = in.Sweep.NumberOfSteps();
@@ -151,6 +157,17 @@ int vtkAnimationCompression::RequestData(
     }
     return ok ? 1 : 0;
   };
+  vtkSmartPointer<vtkPointSet> input;
+  try
+  {
+    std::vector<std::string> dropped; // absent from the appended output, where the user sees it
+    input = animgc::bridge::FlattenInput(data, dropped);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Cannot compress the input: " << e.what());
+    return stop(false);
+  }
 
   if (!in.Decoded)
   {
@@ -184,7 +201,7 @@ int vtkAnimationCompression::RequestData(
     }
   }
 
-  const std::size_t frame = animgc::bridge::DataTimeIndex(input, in.Sweep.Times());
+  const std::size_t frame = animgc::bridge::DataTimeIndex(data, in.Sweep.Times());
   const auto [blockIndex, local] = in.Decoded->Locate(static_cast<std::int64_t>(frame));
   const animgc::CompressedSequence& decoded = in.Decoded->Blocks[blockIndex];
   if (input->GetNumberOfPoints() != decoded.Header.NumberOfPoints)

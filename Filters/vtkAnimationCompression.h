@@ -9,6 +9,10 @@
  * sequence. Later time requests are answered from the cache. The cache is
  * dropped when the input or a property changes.
  *
+ * A vtkMultiBlockDataSet input is compressed as one mesh of its blocks
+ * (each an object, numbered by the point and cell array BlockIndex); the
+ * output is then that appended mesh.
+ *
  * Output: the input at the requested time with its points replaced by the
  * reconstruction, a point array ReconstructionError (distance to the
  * original vertex) and field data BitsPerVertexFrame,
@@ -70,6 +74,7 @@ protected:
   ~vtkAnimationCompression() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int ExecuteInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int ComputeInputUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;

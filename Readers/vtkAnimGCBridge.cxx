@@ -6,14 +6,18 @@
 #include "animgc/MeshConnectivity.h"
 
 #include <vtkAlgorithm.h>
+#include <vtkAppendDataSets.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkDataObjectTree.h>
+#include <vtkDataObjectTreeIterator.h>
 #include <vtkDataSetAttributes.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -26,6 +30,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <set>
 
 namespace animgc
 {
@@ -371,12 +376,38 @@ bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInforma
   {
     return false;
   }
+  // A composite input gives what FlattenInput makes of it.
+  const char* type = input->GetClassName();
+  if (auto* tree = vtkDataObjectTree::SafeDownCast(input))
+  {
+    type = "vtkPolyData";
+    vtkSmartPointer<vtkDataObjectTreeIterator> it;
+    it.TakeReference(tree->NewTreeIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (!vtkPolyData::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        type = "vtkUnstructuredGrid";
+      }
+    }
+  }
   vtkInformation* info = outputVector->GetInformationObject(0);
   vtkDataObject* output = vtkDataObject::GetData(info);
-  if (!output || !output->IsA(input->GetClassName()))
+  if (!output || !output->IsA(type))
   {
     vtkSmartPointer<vtkDataObject> created;
-    created.TakeReference(input->NewInstance());
+    if (std::string(type) == "vtkPolyData")
+    {
+      created = vtkSmartPointer<vtkPolyData>::New();
+    }
+    else if (std::string(type) == "vtkUnstructuredGrid")
+    {
+      created = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    }
+    else
+    {
+      created.TakeReference(input->NewInstance());
+    }
     info->Set(vtkDataObject::DATA_OBJECT(), created);
   }
   for (int port = 1; port < outputVector->GetNumberOfInformationObjects(); ++port)
@@ -388,6 +419,88 @@ bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInforma
     }
   }
   return true;
+}
+
+vtkSmartPointer<vtkPointSet> FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped)
+{
+  if (auto* mesh = vtkPointSet::SafeDownCast(input))
+  {
+    return mesh;
+  }
+  auto* tree = vtkDataObjectTree::SafeDownCast(input);
+  if (!tree)
+  {
+    throw InputError(std::string("AnimGC compresses vtkPolyData, vtkUnstructuredGrid and vtkMultiBlockDataSet, not ") +
+      (input ? input->GetClassName() : "an empty input"));
+  }
+  std::vector<vtkSmartPointer<vtkPointSet>> leaves;
+  vtkSmartPointer<vtkDataObjectTreeIterator> it;
+  it.TakeReference(tree->NewTreeIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    if (!vtkPolyData::SafeDownCast(leaf) && !vtkUnstructuredGrid::SafeDownCast(leaf))
+    {
+      throw InputError(std::string("a block of the composite input is a ") + leaf->GetClassName() +
+        "; AnimGC compresses vtkPolyData and vtkUnstructuredGrid blocks");
+    }
+    auto copy = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(leaf)->NewInstance());
+    copy->ShallowCopy(leaf);
+    const int index = static_cast<int>(leaves.size());
+    for (vtkDataSetAttributes* attributes : { static_cast<vtkDataSetAttributes*>(copy->GetPointData()),
+           static_cast<vtkDataSetAttributes*>(copy->GetCellData()) })
+    {
+      vtkNew<vtkIntArray> block;
+      block->SetName("BlockIndex");
+      block->SetNumberOfTuples(attributes == copy->GetPointData() ? copy->GetNumberOfPoints() : copy->GetNumberOfCells());
+      block->FillValue(index);
+      attributes->AddArray(block);
+    }
+    leaves.push_back(copy);
+  }
+  if (leaves.empty())
+  {
+    throw InputError("the composite input has no blocks");
+  }
+  const bool allPolyData = std::all_of(leaves.begin(), leaves.end(),
+    [](const vtkSmartPointer<vtkPointSet>& leaf) { return vtkPolyData::SafeDownCast(leaf) != nullptr; });
+  vtkNew<vtkAppendDataSets> append;
+  append->SetOutputDataSetType(allPolyData ? VTK_POLY_DATA : VTK_UNSTRUCTURED_GRID);
+  append->SetMergePoints(false);
+  for (const auto& leaf : leaves)
+  {
+    append->AddInputData(leaf);
+  }
+  append->Update();
+  vtkSmartPointer<vtkPointSet> flat = vtkPointSet::SafeDownCast(append->GetOutputDataObject(0));
+  // vtkAppendDataSets keeps only the arrays every leaf has: name the others.
+  std::set<std::string> names;
+  for (const auto& leaf : leaves)
+  {
+    for (vtkFieldData* data : { static_cast<vtkFieldData*>(leaf->GetPointData()),
+           static_cast<vtkFieldData*>(leaf->GetCellData()) })
+    {
+      for (int a = 0; a < data->GetNumberOfArrays(); ++a)
+      {
+        const char* name = data->GetArrayName(a);
+        vtkFieldData* kept = data == leaf->GetPointData() ? static_cast<vtkFieldData*>(flat->GetPointData())
+                                                          : static_cast<vtkFieldData*>(flat->GetCellData());
+        if (name && !kept->HasArray(name))
+        {
+          names.insert(name);
+        }
+      }
+    }
+  }
+  dropped.insert(dropped.end(), names.begin(), names.end());
+  flat->GetFieldData()->ShallowCopy(input->GetFieldData());
+  return flat;
+}
+
+void RequireMeshOrComposite(vtkInformation* portInfo)
+{
+  RequirePolyDataOrUnstructuredGrid(portInfo);
+  portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkMultiBlockDataSet");
 }
 
 void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)

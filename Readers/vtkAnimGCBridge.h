@@ -71,6 +71,17 @@ ANIMGCIO_EXPORT std::size_t DataTimeIndex(vtkDataObject* data, const std::vector
 /// other outputs vtkTables. Returns false without an input.
 ANIMGCIO_EXPORT bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
 
+/// A composite input's leaves (vtkPolyData or vtkUnstructuredGrid, each an
+/// object) appended into one dataset, vtkPolyData when every leaf is one,
+/// with point and cell arrays BlockIndex (the leaf's number in traversal
+/// order); arrays not on every leaf are named in dropped. A vtkPointSet
+/// comes back as it is. Throws InputError for other leaves.
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPointSet> FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped);
+
+/// Restricts an input port to vtkPolyData, vtkUnstructuredGrid and
+/// vtkMultiBlockDataSet (flattened with FlattenInput).
+ANIMGCIO_EXPORT void RequireMeshOrComposite(vtkInformation* portInfo);
+
 /// Restricts an input port to vtkPolyData and vtkUnstructuredGrid.
 ANIMGCIO_EXPORT void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo);
 

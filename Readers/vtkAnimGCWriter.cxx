@@ -25,6 +25,7 @@ struct vtkAnimGCWriter::Internals
   animgc::bridge::TimeStepSweep Sweep;
   std::optional<animgc::BlockSequenceBuilder> Builder;
   std::vector<std::string> Skipped;
+  std::vector<std::string> Dropped; // arrays not on every block of a composite input
 };
 
 vtkAnimGCWriter::vtkAnimGCWriter()
@@ -90,7 +91,7 @@ void vtkAnimGCWriter::ClearExcludedFieldArrays()
 
 int vtkAnimGCWriter::FillInputPortInformation(int, vtkInformation* info)
 {
-  animgc::bridge::RequirePolyDataOrUnstructuredGrid(info);
+  animgc::bridge::RequireMeshOrComposite(info);
   return 1;
 }
 
@@ -140,7 +141,6 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     vtkErrorMacro("No FileName set.");
     return stop(false);
   }
-  vtkPointSet* input = vtkPointSet::GetData(inputVector[0]);
   const std::size_t steps = in.Sweep.NumberOfSteps();
   try
   {
@@ -148,7 +148,10 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     {
       in.Builder.emplace(static_cast<std::int64_t>(steps));
       in.Skipped.clear();
+      in.Dropped.clear();
     }
+    const vtkSmartPointer<vtkPointSet> input =
+      animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped);
     animgc::bridge::AddFrame(*in.Builder, input, in.Sweep.Time(), in.Excluded, in.Skipped);
   }
   catch (const std::exception& e)
@@ -162,6 +165,17 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     return 1;
   }
 
+  if (!in.Dropped.empty())
+  {
+    const std::set<std::string> unique(in.Dropped.begin(), in.Dropped.end());
+    std::string names;
+    for (const std::string& name : unique)
+    {
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    vtkWarningMacro("Arrays not present on every block of the composite input were left out of '" << this->FileName
+                                                                                                 << "': " << names);
+  }
   if (!in.Skipped.empty())
   {
     const std::set<std::string> unique(in.Skipped.begin(), in.Skipped.end());
