@@ -11,6 +11,7 @@
           <Entry value="2" text="CPCA" />
           <Entry value="3" text="S-CPCA" />
           <Entry value="4" text="OPCA" />
+          <Entry value="5" text="M-OPCA" />
         </EnumerationDomain>
         <Documentation>
           Geometry codec. PCA: principal component analysis of the vertex
@@ -20,10 +21,13 @@
           centres, K-means), with non-uniform bits and block arithmetic
           coding. OPCA: PCA per object, the objects being the connected
           components (thesis chapter 4; small ones merged by
-          MinimumObjectPoints). The clustered methods use BitAllocation,
-          CPCA and S-CPCA NumberOfClusters. Sequences whose connectivity
-          changes are coded block by block with the chosen method (SA-PCA,
-          SA-OPCA, ...).
+          MinimumObjectPoints). M-OPCA: the objects are tracked across the
+          blocks of a sequence whose connectivity changes and each is coded
+          once over all its frames; static ones (StaticTolerance) as one
+          frame. The clustered methods use BitAllocation, CPCA and S-CPCA
+          NumberOfClusters. With the other methods a sequence whose
+          connectivity changes is coded block by block (SA-PCA, SA-OPCA,
+          ...).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="EnergyThreshold"
@@ -134,11 +138,24 @@
                          panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" />
         <Documentation>
-          OPCA: connected components with fewer points join the nearest
-          larger object of their block (centroid distance). 0 keeps every
-          component; a block may hold at most 255 objects.
+          OPCA and M-OPCA: connected components with fewer points join the
+          nearest larger object (OPCA: of their block, by centroid; M-OPCA:
+          present in the same blocks). 0 keeps every component; with OPCA a
+          block may hold at most 255 objects.
         </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="StaticTolerance"
+                            command="SetStaticTolerance"
+                            number_of_elements="1"
+                            default_values="0"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          M-OPCA: an object none of whose points ever moves farther than
+          this from its first position is stored as one frame. 0: only
+          objects that do not move at all.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
                          number_of_elements="1"
@@ -246,6 +263,7 @@
           <Property name="SubtractiveRadius" />
           <Property name="PreservePointOrder" />
           <Property name="MinimumObjectPoints" />
+          <Property name="StaticTolerance" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -292,6 +310,7 @@
         <Property name="SubtractiveRadius" />
         <Property name="PreservePointOrder" />
         <Property name="MinimumObjectPoints" />
+        <Property name="StaticTolerance" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -350,6 +369,7 @@
           <Property name="SubtractiveRadius" />
           <Property name="PreservePointOrder" />
           <Property name="MinimumObjectPoints" />
+          <Property name="StaticTolerance" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -363,6 +383,7 @@
         <Property name="SubtractiveRadius" />
         <Property name="PreservePointOrder" />
         <Property name="MinimumObjectPoints" />
+        <Property name="StaticTolerance" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

@@ -13,6 +13,7 @@ add_library(AnimGCCore STATIC
   animgc/Container.cpp
   animgc/Lossless.cpp
   animgc/MeshConnectivity.cpp
+  animgc/ObjectCodec.cpp
   animgc/Distortion.cpp
   animgc/MeshGraph.cpp
   animgc/Metrics.cpp

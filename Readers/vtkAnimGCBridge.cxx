@@ -534,6 +534,7 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
   options.Clustered.Subtractive.RadiusA = p->GetSubtractiveRadius();
   options.Allocation = p->GetBitAllocation() ? BitAllocation::NonUniform : BitAllocation::Uniform;
   options.MinimumObjectPoints = static_cast<std::int64_t>(p->GetMinimumObjectPoints());
+  options.StaticTolerance = p->GetStaticTolerance();
   RateTarget target;
   target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
   target.KGError = p->GetTargetKGError();

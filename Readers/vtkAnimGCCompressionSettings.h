@@ -22,11 +22,13 @@ public:
     PCA = 1,
     CPCA = 2,
     SCPCA = 3,
-    OPCA = 4
+    OPCA = 4,
+    MOPCA = 5
   };
   ///@{
-  /// Geometry codec: PCA, CPCA, S-CPCA (the default) or OPCA (PCA per object).
-  vtkSetClampMacro(Method, int, PCA, OPCA);
+  /// Geometry codec: PCA, CPCA, S-CPCA (the default), OPCA (PCA per object)
+  /// or M-OPCA (objects tracked across blocks, each coded once).
+  vtkSetClampMacro(Method, int, PCA, MOPCA);
   vtkGetMacro(Method, int);
   ///@}
 
@@ -94,6 +96,12 @@ public:
   ///@}
 
   ///@{
+  /// M-OPCA: objects that never move farther than this are stored as one frame.
+  vtkSetClampMacro(StaticTolerance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(StaticTolerance, double);
+  ///@}
+
+  ///@{
   /// On (default): the file keeps the input's point and cell order. Off:
   /// points and triangles are stored in the order of the connectivity coder,
   /// which needs no permutation (several times smaller connectivity); the
@@ -120,6 +128,7 @@ protected:
   double MaxVertexError = 0.0;
   int PreservePointOrder = 1;
   vtkIdType MinimumObjectPoints = 0;
+  double StaticTolerance = 0.0;
 
 private:
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace animgc
 {
@@ -106,7 +107,7 @@ FileHeader ParseHeader(ByteReader r)
 {
   FileHeader h;
   const std::uint8_t method = r.U8();
-  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::OPCA))
+  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::MOPCA))
   {
     r.Fail("unknown geometry method " + std::to_string(method));
   }
@@ -552,6 +553,8 @@ const char* MethodName(Method method)
       return "S-CPCA";
     case Method::OPCA:
       return "OPCA";
+    case Method::MOPCA:
+      return "M-OPCA";
   }
   return "unknown";
 }
@@ -591,9 +594,13 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
       progress(0.05 + 0.95 * p);
     }
   };
-  if (sequence.NumberOfPoints == 0)
+  if (options.Codec == Method::MOPCA && !options.OmitGeometry)
   {
-    // An empty block of a block-isomorphic sequence: no geometry.
+    throw InputError("M-OPCA codes a whole sequence of blocks (EncodeBlocksToTarget)");
+  }
+  if (sequence.NumberOfPoints == 0 || options.OmitGeometry)
+  {
+    // An empty block, or an M-OPCA block whose geometry is in OBJS.
   }
   else if (options.Codec == Method::PCA)
   {
@@ -637,7 +644,7 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   EncodedFile result;
   Bytes geometry;
   const char* geometryChunk = chunk::PcaGeometry;
-  if (Source.NumberOfPoints == 0)
+  if (Source.NumberOfPoints == 0 || Settings.OmitGeometry)
   {
     geometryChunk = nullptr;
   }
@@ -721,7 +728,8 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
     {
       const bool clustered = c.Type == chunk::ClusteredGeometry;
-      if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0)
+      if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0 ||
+        s.Header.Codec == Method::MOPCA)
       {
         throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
       }
@@ -742,23 +750,140 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       ByteReader r = c.Reader();
       s.EncoderVersion = r.String();
     }
+    else if (c.Type == chunk::ObjectMap && s.Header.Codec == Method::MOPCA && s.ObjectMap.empty())
+    {
+      s.ObjectMap.assign(c.Payload, c.Payload + c.Size);
+    }
     else if (c.Type[0] >= 'A' && c.Type[0] <= 'Z')
     {
-      throw FormatError("unknown critical chunk " + c.Type + " at offset " + std::to_string(c.Offset) +
+      throw FormatError("unexpected or unknown critical chunk " + c.Type + " at offset " + std::to_string(c.Offset) +
         " (written by a newer AnimGC?)");
     }
   }
   const std::string where = " in the block at offset " + std::to_string(chunks[begin].Offset);
+  if (s.Header.Codec == Method::MOPCA && s.ObjectMap.empty())
+  {
+    throw FormatError("no OMAP chunk" + where);
+  }
   if (!haveTopology)
   {
     throw FormatError("no TOPO chunk" + where);
   }
-  if (!haveGeometry && s.Header.NumberOfPoints > 0)
+  if (!haveGeometry && s.Header.NumberOfPoints > 0 && s.Header.Codec != Method::MOPCA)
   {
     throw FormatError("no geometry chunk" + where);
   }
   return s;
 }
+
+ObjectGeometry ParseObjects(const Chunk& c, const CompressedFile& f)
+{
+  ByteReader r = c.Reader();
+  ObjectGeometry g;
+  const std::uint64_t count = r.Count(9);
+  for (std::uint64_t o = 0; o < count; ++o)
+  {
+    CodedObject object;
+    object.Static = r.U8() != 0;
+    const std::uint64_t blocks = r.Count(4);
+    for (std::uint64_t k = 0; k < blocks; ++k)
+    {
+      const std::uint32_t b = r.U32();
+      if (b >= f.Blocks.size() || (k > 0 && !(b > static_cast<std::uint32_t>(f.Locate(object.Frames.back()).first))))
+      {
+        r.Fail("object " + std::to_string(o) + " lists block " + std::to_string(b) + " out of order or range");
+      }
+      for (std::int64_t t = 0; t < f.Blocks[b].NumberOfFrames(); ++t)
+      {
+        object.Frames.push_back(f.FirstFrame[b] + t);
+      }
+    }
+    const Bytes nested = r.Blob();
+    try
+    {
+      object.Geometry = CompressedSequence::FromBytes(nested);
+    }
+    catch (const FormatError& e)
+    {
+      r.Fail("object " + std::to_string(o) + ": " + e.what());
+    }
+    const std::int64_t frames = object.Static ? 1 : static_cast<std::int64_t>(object.Frames.size());
+    if (object.Geometry.Header.Codec == Method::MOPCA || object.Geometry.NumberOfFrames() != frames ||
+      object.Frames.empty())
+    {
+      r.Fail("object " + std::to_string(o) + " does not match its frames");
+    }
+    g.Objects.push_back(std::move(object));
+  }
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the objects");
+  }
+  return g;
+}
+
+/// Resolves a block's OMAP: each connected component's object and rows.
+void PlaceBlock(CompressedSequence& block, const std::shared_ptr<const ObjectGeometry>& objects)
+{
+  ByteReader r(block.ObjectMap.data(), block.ObjectMap.size(), "chunk OMAP of the block at frame " +
+    std::to_string(block.FirstFrame));
+  const std::vector<std::int32_t> components = ConnectedComponents(block.Header.NumberOfPoints, block.Cells);
+  const std::uint64_t count = r.Count(12);
+  const std::int32_t expected = components.empty() ? 0 : *std::max_element(components.begin(), components.end()) + 1;
+  if (count != static_cast<std::uint64_t>(expected))
+  {
+    r.Fail("places " + std::to_string(count) + " components, the block has " + std::to_string(expected));
+  }
+  std::vector<ObjectPlacement> placement(count);
+  for (ObjectPlacement& p : placement)
+  {
+    p.Object = static_cast<std::int32_t>(r.U32());
+    p.FirstRow = static_cast<std::int64_t>(r.U64());
+    if (p.Object < 0 || static_cast<std::size_t>(p.Object) >= objects->Objects.size())
+    {
+      r.Fail("a component refers to a missing object");
+    }
+    const CodedObject& o = objects->Objects[static_cast<std::size_t>(p.Object)];
+    for (std::int64_t f : { block.FirstFrame, block.FirstFrame + block.NumberOfFrames() - 1 })
+    {
+      if (!std::binary_search(o.Frames.begin(), o.Frames.end(), f))
+      {
+        r.Fail("a component's object is not present in the block's frames");
+      }
+    }
+  }
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the placements");
+  }
+  block.PointObject.resize(components.size());
+  block.PointRow.resize(components.size());
+  std::vector<std::int64_t> next(placement.size());
+  for (std::size_t c = 0; c < placement.size(); ++c)
+  {
+    next[c] = placement[c].FirstRow;
+  }
+  for (std::size_t p = 0; p < components.size(); ++p)
+  {
+    const std::size_t c = static_cast<std::size_t>(components[p]);
+    block.PointObject[p] = placement[c].Object;
+    block.PointRow[p] = next[c]++;
+    if (block.PointRow[p] >= objects->Objects[static_cast<std::size_t>(placement[c].Object)].Geometry.Header.NumberOfPoints)
+    {
+      r.Fail("a component has more points than its object's rows");
+    }
+  }
+  block.Objects = objects;
+}
+}
+
+std::int64_t CodedObject::LocalFrame(std::int64_t f) const
+{
+  if (Static)
+  {
+    return 0;
+  }
+  return static_cast<std::int64_t>(std::lower_bound(Frames.begin(), Frames.end(), f) - Frames.begin());
 }
 
 CompressedFile CompressedFile::FromBytes(const Bytes& file)
@@ -770,18 +895,26 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
   }
   CompressedFile f;
   f.FileBytes = file.size();
+  // M-OPCA's objects come last, after every block.
+  const bool withObjects = chunks.back().Type == chunk::Objects;
+  const std::size_t blockChunks = chunks.size() - (withObjects ? 1 : 0);
   std::size_t begin = 0;
-  for (std::size_t i = 1; i <= chunks.size(); ++i)
+  for (std::size_t i = 1; i <= blockChunks; ++i)
   {
-    if (i < chunks.size() && chunks[i].Type == chunk::Header)
+    if (i < blockChunks && chunks[i].Type == chunk::Header)
     {
       throw FormatError("second HEAD chunk at offset " + std::to_string(chunks[i].Offset));
     }
-    if (i < chunks.size() && chunks[i].Type != chunk::Block)
+    if (i < blockChunks && chunks[i].Type != chunk::Block)
     {
       continue;
     }
     CompressedSequence block = ParseBlock(chunks, begin, i);
+    if (!f.Blocks.empty() && (block.Header.Codec == Method::MOPCA) != (f.Blocks.front().Header.Codec == Method::MOPCA))
+    {
+      throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
+    }
+    block.FirstFrame = f.NumberOfFrames();
     if (!f.Blocks.empty())
     {
       const CompressedSequence& previous = f.Blocks.back();
@@ -803,6 +936,23 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
   if (f.NumberOfFrames() > MaxFrames)
   {
     throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
+  }
+  const bool mopca = f.Blocks.front().Header.Codec == Method::MOPCA;
+  if (mopca != withObjects)
+  {
+    throw FormatError(mopca ? "an M-OPCA file without its OBJS chunk" : "an OBJS chunk in a file that is not M-OPCA");
+  }
+  if (mopca)
+  {
+    const Chunk& objects = chunks.back();
+    f.Chunks.push_back({ objects.Type, objects.Offset, objects.Size });
+    f.GeometryBytes += objects.Size + ChunkOverhead;
+    const auto geometry = std::make_shared<const ObjectGeometry>(ParseObjects(objects, f));
+    for (CompressedSequence& block : f.Blocks)
+    {
+      PlaceBlock(block, geometry);
+      f.GeometryBytes += block.ObjectMap.size() + ChunkOverhead;
+    }
   }
   return f;
 }
@@ -850,6 +1000,24 @@ Bytes JoinBlockFiles(const std::vector<Bytes>& files)
 
 void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 {
+  if (Objects)
+  {
+    // Each object present decoded once, its rows scattered to the points.
+    std::map<std::int32_t, std::vector<double>> frames;
+    for (std::size_t p = 0; p < PointObject.size(); ++p)
+    {
+      auto it = frames.find(PointObject[p]);
+      if (it == frames.end())
+      {
+        const CodedObject& o = Objects->Objects[static_cast<std::size_t>(PointObject[p])];
+        std::vector<double> rows(static_cast<std::size_t>(3 * o.Geometry.Header.NumberOfPoints));
+        o.Geometry.FramePoints(o.LocalFrame(FirstFrame + f), rows.data());
+        it = frames.emplace(PointObject[p], std::move(rows)).first;
+      }
+      std::copy_n(&it->second[static_cast<std::size_t>(3 * PointRow[p])], 3, xyz + 3 * p);
+    }
+    return;
+  }
   Geometry.FramePoints(f, xyz);
   Corrections.Apply(f, xyz);
   if (Header.PointType == ScalarType::Float)
@@ -863,6 +1031,23 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 
 Eigen::MatrixXd CompressedSequence::Trajectories() const
 {
+  if (Objects)
+  {
+    Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());
+    std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
+    for (std::int64_t f = 0; f < NumberOfFrames(); ++f)
+    {
+      FramePoints(f, xyz.data());
+      for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          b(i, 3 * f + k) = xyz[static_cast<std::size_t>(3 * i + k)];
+        }
+      }
+    }
+    return b;
+  }
   Eigen::MatrixXd b = Geometry.Trajectories();
   std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
   for (std::int64_t f = 0; f + 1 < static_cast<std::int64_t>(Corrections.FrameOffsets.size()); ++f)

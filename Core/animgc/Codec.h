@@ -8,6 +8,7 @@
 #include "animgc/Sequence.h"
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ enum class Method : std::uint8_t
   CPCA = 2,
   SCPCA = 3,
   OPCA = 4, // PCA per object (connected component), chunk CPCA with the objects as clusters
+  MOPCA = 5, // objects tracked across blocks, each coded once (chunks OMAP per block, OBJS once)
 };
 
 const char* MethodName(Method method);
@@ -37,7 +39,9 @@ struct EncoderOptions
   PcaSettings Pca; // energy, components and bits: every method's rate settings
   ClusteredSettings Clustered;
   BitAllocation Allocation = BitAllocation::NonUniform; // CPCA, S-CPCA, OPCA
-  std::int64_t MinimumObjectPoints = 0; // OPCA: smaller objects join their nearest object
+  std::int64_t MinimumObjectPoints = 0; // OPCA, M-OPCA: smaller objects join their nearest object
+  double StaticTolerance = 0.0;          // M-OPCA: objects that move less are stored once
+  bool OmitGeometry = false;             // M-OPCA's blocks: their geometry is in OBJS
 };
 
 struct FileHeader
@@ -103,6 +107,15 @@ private:
   ClusterModel Clusters;          // CPCA, S-CPCA
 };
 
+struct ObjectGeometry;
+
+/// M-OPCA: where the points of one connected component of a block are.
+struct ObjectPlacement
+{
+  std::int32_t Object = 0;   // coded object (OBJS entry)
+  std::int64_t FirstRow = 0; // of the component's first point among the object's points
+};
+
 /// A decoded .agc file: everything but the per-frame geometry is expanded at
 /// load time; frames are reconstructed on demand from the decoded basis.
 class CompressedSequence
@@ -122,6 +135,12 @@ public:
   std::uint64_t FileBytes = 0;
   std::uint64_t GeometryBytes = 0;
   std::string EncoderVersion;
+  // M-OPCA: the block's points live in the file's coded objects.
+  std::shared_ptr<const ObjectGeometry> Objects;
+  std::vector<std::int32_t> PointObject; // coded object of each point
+  std::vector<std::int64_t> PointRow;    // its row in that object
+  std::int64_t FirstFrame = 0;           // the block's first frame in the file
+  Bytes ObjectMap;                       // the OMAP payload, resolved by CompressedFile
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
@@ -135,6 +154,21 @@ public:
     const ArrayTrack& t = Arrays[a];
     return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
   }
+};
+
+/// M-OPCA's objects: each coded once over the frames it is present in.
+struct CodedObject
+{
+  bool Static = false;               // one frame stored for all
+  std::vector<std::int64_t> Frames;  // the file's frames it is present in, ascending
+  CompressedSequence Geometry;       // a single-block file of its points (one frame if static)
+  /// Frame of Geometry for file frame f (which must be one of Frames).
+  std::int64_t LocalFrame(std::int64_t f) const;
+};
+
+struct ObjectGeometry
+{
+  std::vector<CodedObject> Objects;
 };
 
 /// A decoded file of one or more isomorphic blocks (a block-isomorphic

@@ -31,6 +31,8 @@ constexpr const char* Array = "ARAY";
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";
 constexpr const char* Corrections = "VCOR";
+constexpr const char* ObjectMap = "OMAP"; // M-OPCA: a block's components in the coded objects
+constexpr const char* Objects = "OBJS";   // M-OPCA: the coded objects, once, last
 constexpr const char* End = "AEND";
 constexpr const char* EncoderInfo = "info";
 }

@@ -2,6 +2,7 @@
 
 #include "animgc/Errors.h"
 #include "animgc/Metrics.h"
+#include "animgc/ObjectCodec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -231,6 +232,10 @@ RateOutcome EncodeToTarget(
 RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& options,
   const RateTarget& target, const ProgressCallback& progress)
 {
+  if (options.Codec == Method::MOPCA)
+  {
+    return EncodeMergedObjects(blocks, options, target, progress);
+  }
   if (blocks.size() == 1)
   {
     return EncodeToTarget(blocks.front(), options, target, progress);

@@ -5,6 +5,7 @@
 #include "animgc/Errors.h"
 #include "animgc/Codec.h"
 #include "animgc/Metrics.h"
+#include "animgc/RateControl.h"
 #include "animgc/Segmentation.h"
 
 #include <gtest/gtest.h>
@@ -329,4 +330,77 @@ TEST(Segmentation, OpcaCodesEachObjectAsACluster)
     return Bytes();
   };
   EXPECT_EQ(geometry(EncodeSequence(one, opca).File), geometry(EncodeSequence(one, cpca).File));
+}
+
+TEST(Segmentation, MergedObjectsAreCodedOnceAcrossBlocks)
+{
+  // A moves in every frame; B is still and present in frames 0-5; C joins
+  // in frames 3-8. Blocks: 0-2 (A, B), 3-5 (A, B, C), 6-8 (A, C).
+  BlockSequenceBuilder builder(9);
+  std::vector<std::vector<double>> originals;
+  for (int f = 0; f < 9; ++f)
+  {
+    Scene scene;
+    scene.Objects.push_back({ 5, 4, 0.0, 0.1 * f, 0.0 });
+    if (f < 6)
+    {
+      scene.Objects.push_back({ 3, 3, 20.0, 0.0, 0.0 });
+    }
+    if (f >= 3)
+    {
+      scene.Objects.push_back({ 4, 4, 40.0, 0.0, 0.05 * f });
+    }
+    std::int64_t points = 0;
+    std::vector<double> xyz;
+    Topology cells;
+    scene.Build(points, xyz, cells);
+    originals.push_back(xyz);
+    builder.AddFrame(static_cast<double>(f), xyz.data(), points, ScalarType::Double, std::move(cells), {});
+  }
+  const std::vector<Sequence> blocks = builder.Finish();
+  ASSERT_EQ(blocks.size(), 3u);
+  EncoderOptions options;
+  options.Codec = Method::MOPCA;
+  options.Pca.QuantizationBits = 16;
+  options.Pca.EnergyThreshold = 99.9999;
+  const RateOutcome r = EncodeBlocksToTarget(blocks, options, {});
+  const CompressedFile file = CompressedFile::FromBytes(r.File.File);
+  ASSERT_EQ(file.Blocks.size(), 3u);
+  ASSERT_TRUE(file.Blocks[0].Objects);
+  const ObjectGeometry& objects = *file.Blocks[0].Objects;
+  ASSERT_EQ(objects.Objects.size(), 3u);
+  // A in every frame, B (static) one stored frame for frames 0-5, C in 3-8.
+  EXPECT_EQ(objects.Objects[0].Frames.size(), 9u);
+  EXPECT_FALSE(objects.Objects[0].Static);
+  EXPECT_TRUE(objects.Objects[1].Static);
+  EXPECT_EQ(objects.Objects[1].Frames, (std::vector<std::int64_t>{ 0, 1, 2, 3, 4, 5 }));
+  EXPECT_EQ(objects.Objects[1].Geometry.NumberOfFrames(), 1);
+  EXPECT_EQ(objects.Objects[2].Frames.front(), 3);
+  double worst = 0.0;
+  for (std::int64_t f = 0; f < 9; ++f)
+  {
+    const auto [b, local] = file.Locate(f);
+    std::vector<double> xyz(static_cast<std::size_t>(3 * file.Blocks[b].Header.NumberOfPoints));
+    file.Blocks[b].FramePoints(local, xyz.data());
+    ASSERT_EQ(xyz.size(), originals[static_cast<std::size_t>(f)].size());
+    for (std::size_t i = 0; i < xyz.size(); ++i)
+    {
+      worst = std::max(worst, std::abs(xyz[i] - originals[static_cast<std::size_t>(f)][i]));
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_NEAR(r.Errors.MaxError, worst, 2.0 * worst + 1e-12);
+  // An object map pointing at a missing object, with valid CRCs, is a format error.
+  ContainerWriter rewritten;
+  for (const Chunk& c : ParseContainer(r.File.File))
+  {
+    Bytes payload(c.Payload, c.Payload + c.Size);
+    if (c.Type == chunk::ObjectMap && c.Offset == ParseContainer(r.File.File)[2].Offset)
+    {
+      payload[8] = 9; // the first component's object
+    }
+    rewritten.Add(c.Type.c_str(), payload);
+  }
+  ASSERT_EQ(ParseContainer(r.File.File)[2].Type, chunk::ObjectMap);
+  EXPECT_THROW(CompressedFile::FromBytes(rewritten.Finish()), FormatError);
 }

@@ -40,7 +40,7 @@ class Segmentation(unittest.TestCase):
         import os
         reader = simple.PVDReader(FileName=self.path)
         times = list(reader.TimestepValues)
-        for method in ("PCA", "OPCA"):
+        for method in ("PCA", "OPCA", "M-OPCA"):
             agc = os.path.join(WORK, "cow-dance-%s.agc" % method)
             simple.SaveData(agc, proxy=reader, Method=method, EnergyThreshold=99.99)
             decoded = simple.OpenDataFile(agc)
