@@ -12,6 +12,7 @@
           <Entry value="3" text="S-CPCA" />
           <Entry value="4" text="OPCA" />
           <Entry value="5" text="M-OPCA" />
+          <Entry value="6" text="G-PCA" />
         </EnumerationDomain>
         <Documentation>
           Geometry codec. PCA: principal component analysis of the vertex
@@ -24,7 +25,9 @@
           MinimumObjectPoints). M-OPCA: the objects are tracked across the
           blocks of a sequence whose connectivity changes and each is coded
           once over all its frames; static ones (StaticTolerance) as one
-          frame. The clustered methods use BitAllocation, CPCA and S-CPCA
+          frame. G-PCA: one PCA over all frames, each padded with zero
+          points to the largest block (the thesis's baseline). The
+          clustered methods use BitAllocation, CPCA and S-CPCA
           NumberOfClusters. With the other methods a sequence whose
           connectivity changes is coded block by block (SA-PCA, SA-OPCA,
           ...).

@@ -23,12 +23,14 @@ public:
     CPCA = 2,
     SCPCA = 3,
     OPCA = 4,
-    MOPCA = 5
+    MOPCA = 5,
+    GPCA = 6
   };
   ///@{
   /// Geometry codec: PCA, CPCA, S-CPCA (the default), OPCA (PCA per object)
-  /// or M-OPCA (objects tracked across blocks, each coded once).
-  vtkSetClampMacro(Method, int, PCA, MOPCA);
+  /// M-OPCA (objects tracked across blocks, each coded once) or G-PCA (one
+  /// PCA over zero-padded blocks, the thesis's baseline).
+  vtkSetClampMacro(Method, int, PCA, GPCA);
   vtkGetMacro(Method, int);
   ///@}
 

@@ -28,7 +28,7 @@ series_bytes = sum(os.path.getsize(os.path.join(work, f)) for f in os.listdir(wo
 print("cow-dance, %d frames in 4 blocks of %d; the .vtp series: %d bytes\n" % (len(times), n, series_bytes))
 print("| method | energy % | bits | .agc B | bpvf | geometry bpvf | KG % | max vertex error | encode s |")
 print("|---|---|---|---|---|---|---|---|---|")
-for method in ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA"):
+for method in ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA", "G-PCA"):
     for energy in (99.0, 99.9, 99.99, 99.999):
         start = time.perf_counter()
         f = simple.AnimationCompression(Input=reader, Method=method, EnergyThreshold=energy, QuantizationBits=12)
@@ -36,7 +36,7 @@ for method in ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA"):
         seconds = time.perf_counter() - start
         value = lambda name: field.GetArray(name).GetValue(0)
         print("| %s | %g | 12 | %d | %.3f | %.3f | %.4f | %.4g | %.1f |" % (
-            method if method == "M-OPCA" else "SA-" + method, energy, value("CompressedBytes"), value("BitsPerVertexFrame"),
+            method if method in ("M-OPCA", "G-PCA") else "SA-" + method, energy, value("CompressedBytes"), value("BitsPerVertexFrame"),
             value("GeometryBitsPerVertexFrame"), value("KGError"), value("MaxError"), seconds))
         simple.Delete(f)
 print("\nSegmentation of a generated 20,000-vertex, 600-frame sequence (6 blocks), Core alone:\n")

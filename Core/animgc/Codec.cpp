@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 
 namespace animgc
 {
@@ -107,7 +108,7 @@ FileHeader ParseHeader(ByteReader r)
 {
   FileHeader h;
   const std::uint8_t method = r.U8();
-  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::MOPCA))
+  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::GPCA))
   {
     r.Fail("unknown geometry method " + std::to_string(method));
   }
@@ -555,6 +556,8 @@ const char* MethodName(Method method)
       return "OPCA";
     case Method::MOPCA:
       return "M-OPCA";
+    case Method::GPCA:
+      return "G-PCA";
   }
   return "unknown";
 }
@@ -594,9 +597,9 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
       progress(0.05 + 0.95 * p);
     }
   };
-  if (options.Codec == Method::MOPCA && !options.OmitGeometry)
+  if (UsesObjects(options.Codec) && !options.OmitGeometry)
   {
-    throw InputError("M-OPCA codes a whole sequence of blocks (EncodeBlocksToTarget)");
+    throw InputError(std::string(MethodName(options.Codec)) + " codes a whole sequence of blocks (EncodeBlocksToTarget)");
   }
   if (sequence.NumberOfPoints == 0 || options.OmitGeometry)
   {
@@ -729,7 +732,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     {
       const bool clustered = c.Type == chunk::ClusteredGeometry;
       if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0 ||
-        s.Header.Codec == Method::MOPCA)
+        UsesObjects(s.Header.Codec))
       {
         throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
       }
@@ -750,7 +753,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       ByteReader r = c.Reader();
       s.EncoderVersion = r.String();
     }
-    else if (c.Type == chunk::ObjectMap && s.Header.Codec == Method::MOPCA && s.ObjectMap.empty())
+    else if (c.Type == chunk::ObjectMap && UsesObjects(s.Header.Codec) && s.ObjectMap.empty())
     {
       s.ObjectMap.assign(c.Payload, c.Payload + c.Size);
     }
@@ -761,7 +764,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     }
   }
   const std::string where = " in the block at offset " + std::to_string(chunks[begin].Offset);
-  if (s.Header.Codec == Method::MOPCA && s.ObjectMap.empty())
+  if (UsesObjects(s.Header.Codec) && s.ObjectMap.empty())
   {
     throw FormatError("no OMAP chunk" + where);
   }
@@ -769,7 +772,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   {
     throw FormatError("no TOPO chunk" + where);
   }
-  if (!haveGeometry && s.Header.NumberOfPoints > 0 && s.Header.Codec != Method::MOPCA)
+  if (!haveGeometry && s.Header.NumberOfPoints > 0 && !UsesObjects(s.Header.Codec))
   {
     throw FormatError("no geometry chunk" + where);
   }
@@ -808,7 +811,7 @@ ObjectGeometry ParseObjects(const Chunk& c, const CompressedFile& f)
       r.Fail("object " + std::to_string(o) + ": " + e.what());
     }
     const std::int64_t frames = object.Static ? 1 : static_cast<std::int64_t>(object.Frames.size());
-    if (object.Geometry.Header.Codec == Method::MOPCA || object.Geometry.NumberOfFrames() != frames ||
+    if (UsesObjects(object.Geometry.Header.Codec) || object.Geometry.NumberOfFrames() != frames ||
       object.Frames.empty())
     {
       r.Fail("object " + std::to_string(o) + " does not match its frames");
@@ -827,6 +830,25 @@ void PlaceBlock(CompressedSequence& block, const std::shared_ptr<const ObjectGeo
 {
   ByteReader r(block.ObjectMap.data(), block.ObjectMap.size(), "chunk OMAP of the block at frame " +
     std::to_string(block.FirstFrame));
+  const std::uint8_t mode = r.U8();
+  if (mode == 1)
+  {
+    // G-PCA: point p is row p of the one object.
+    if (objects->Objects.size() != 1 || block.Header.NumberOfPoints > objects->Objects[0].Geometry.Header.NumberOfPoints ||
+      !r.AtEnd())
+    {
+      r.Fail("an identity placement needs one object with rows for every point");
+    }
+    block.PointObject.assign(static_cast<std::size_t>(block.Header.NumberOfPoints), 0);
+    block.PointRow.resize(static_cast<std::size_t>(block.Header.NumberOfPoints));
+    std::iota(block.PointRow.begin(), block.PointRow.end(), 0);
+    block.Objects = objects;
+    return;
+  }
+  if (mode != 0)
+  {
+    r.Fail("unknown placement mode " + std::to_string(mode));
+  }
   const std::vector<std::int32_t> components = ConnectedComponents(block.Header.NumberOfPoints, block.Cells);
   const std::uint64_t count = r.Count(12);
   const std::int32_t expected = components.empty() ? 0 : *std::max_element(components.begin(), components.end()) + 1;
@@ -910,7 +932,7 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
       continue;
     }
     CompressedSequence block = ParseBlock(chunks, begin, i);
-    if (!f.Blocks.empty() && (block.Header.Codec == Method::MOPCA) != (f.Blocks.front().Header.Codec == Method::MOPCA))
+    if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
     }
@@ -937,10 +959,10 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
   {
     throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
   }
-  const bool mopca = f.Blocks.front().Header.Codec == Method::MOPCA;
+  const bool mopca = UsesObjects(f.Blocks.front().Header.Codec);
   if (mopca != withObjects)
   {
-    throw FormatError(mopca ? "an M-OPCA file without its OBJS chunk" : "an OBJS chunk in a file that is not M-OPCA");
+    throw FormatError(mopca ? "an M-OPCA or G-PCA file without its OBJS chunk" : "an OBJS chunk in a file that is neither M-OPCA nor G-PCA");
   }
   if (mopca)
   {

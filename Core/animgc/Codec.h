@@ -24,9 +24,16 @@ enum class Method : std::uint8_t
   SCPCA = 3,
   OPCA = 4, // PCA per object (connected component), chunk CPCA with the objects as clusters
   MOPCA = 5, // objects tracked across blocks, each coded once (chunks OMAP per block, OBJS once)
+  GPCA = 6,  // one PCA over zero-padded blocks (the same chunks, one object)
 };
 
 const char* MethodName(Method method);
+
+/// Methods whose geometry spans blocks (chunks OMAP and OBJS).
+inline bool UsesObjects(Method m)
+{
+  return m == Method::MOPCA || m == Method::GPCA;
+}
 
 /// Sanity limits checked before anything is allocated from header values.
 constexpr std::int64_t MaxPoints = std::int64_t(1) << 31;

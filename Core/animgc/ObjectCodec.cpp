@@ -35,6 +35,83 @@ struct Unique
   double Centroid[3] = { 0.0, 0.0, 0.0 }; // in its first frame
 };
 
+/// OMAP modes (part of the file format).
+constexpr std::uint8_t ComponentPlacement = 0; // per component: object and first row
+constexpr std::uint8_t IdentityPlacement = 1;  // point p at row p of object 0 (G-PCA)
+
+/// Blocks without geometry, each with its OMAP after TOPO, then OBJS.
+Bytes AssembleFile(const std::vector<Sequence>& blocks, const EncoderOptions& options, const std::vector<Bytes>& maps,
+  const Bytes& objects)
+{
+  EncoderOptions blockOptions = options;
+  blockOptions.OmitGeometry = true;
+  ContainerWriter container;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    const Bytes file = SequenceEncoder(blocks[b], blockOptions).Encode(
+      { options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits }).File;
+    for (const Chunk& c : ParseContainer(file))
+    {
+      const bool header = c.Type == chunk::Header;
+      container.Add(header && b > 0 ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
+      if (c.Type == chunk::Topology)
+      {
+        container.Add(chunk::ObjectMap, maps[b]);
+      }
+    }
+  }
+  container.Add(chunk::Objects, objects);
+  return container.Finish();
+}
+
+/// The file's errors measured on its decoded blocks, its rate and geometry bytes.
+void Measure(RateOutcome& total, const std::vector<Sequence>& blocks, const RateTarget& target)
+{
+  const CompressedFile decoded = CompressedFile::FromBytes(total.File.File);
+  std::vector<ErrorSummary> errors;
+  double vertexFrames = 0.0;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    errors.push_back(SummarizeErrors(blocks[b].Trajectories, decoded.Blocks[b].Trajectories()));
+    vertexFrames += static_cast<double>(blocks[b].NumberOfPoints) * static_cast<double>(blocks[b].NumberOfFrames());
+  }
+  total.Errors = CombineErrors(errors);
+  total.File.GeometryBytes = decoded.GeometryBytes;
+  total.BitsPerVertexFrame = vertexFrames > 0.0 ? 8.0 * static_cast<double>(total.File.File.size()) / vertexFrames : 0.0;
+  if (target.KGError > 0.0 && total.Errors.KGError > target.KGError)
+  {
+    total.Met = false;
+    total.Note += (total.Note.empty() ? "" : "; ") + std::string("the file's KG error is above the target");
+  }
+}
+
+/// Appends one coded object's entry to OBJS and its figures to total.
+void AddObject(ByteWriter& objects, RateOutcome& total, double& largest, const RateOutcome& r, bool isStatic,
+  const std::vector<std::size_t>& present, double share, std::size_t index)
+{
+  objects.U8(isStatic ? 1 : 0);
+  objects.U64(present.size());
+  for (std::size_t b : present)
+  {
+    objects.U32(static_cast<std::uint32_t>(b));
+  }
+  objects.Blob(r.File.File);
+  total.File.Components += r.File.Components;
+  total.File.CorrectedVertices += r.File.CorrectedVertices;
+  total.Evaluations += r.Evaluations;
+  total.Met = total.Met && r.Met;
+  if (!r.Note.empty())
+  {
+    total.Note += (total.Note.empty() ? "" : "; ") + ("object " + std::to_string(index) + ": " + r.Note);
+  }
+  if (share > largest)
+  {
+    largest = share;
+    total.EnergyThreshold = r.EnergyThreshold;
+    total.QuantizationBits = r.QuantizationBits;
+  }
+}
+
 } // namespace
 
 RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const EncoderOptions& options,
@@ -194,38 +271,17 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
     }
     const RateOutcome r = EncodeToTarget(object, objectOptions, target, [&](double p)
       { if (progress) progress(0.9 * (static_cast<double>(o) + p) / static_cast<double>(parts.size())); });
-    objects.U8(lead.Static ? 1 : 0);
-    objects.U64(lead.Blocks.size());
-    for (std::size_t b : lead.Blocks)
-    {
-      objects.U32(static_cast<std::uint32_t>(b));
-    }
-    objects.Blob(r.File.File);
-    total.File.Components += r.File.Components;
-    total.File.CorrectedVertices += r.File.CorrectedVertices;
-    total.Evaluations += r.Evaluations;
-    total.Met = total.Met && r.Met;
-    if (!r.Note.empty())
-    {
-      total.Note += (total.Note.empty() ? "" : "; ") + ("object " + std::to_string(o) + ": " + r.Note);
-    }
-    const double share = static_cast<double>(object.NumberOfPoints) * static_cast<double>(frames);
-    if (share > largest)
-    {
-      largest = share;
-      total.EnergyThreshold = r.EnergyThreshold;
-      total.QuantizationBits = r.QuantizationBits;
-    }
+    AddObject(objects, total, largest, r, lead.Static, lead.Blocks,
+      static_cast<double>(object.NumberOfPoints) * static_cast<double>(frames), o);
   }
 
   // The blocks: connectivity and arrays, and where their components are.
-  EncoderOptions blockOptions = options;
-  blockOptions.OmitGeometry = true;
-  ContainerWriter container;
+  std::vector<Bytes> maps;
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
     const SegmentedBlock& s = segmentation.Blocks[b];
     ByteWriter map;
+    map.U8(ComponentPlacement);
     map.U64(static_cast<std::uint64_t>(s.NumberOfObjects()));
     for (std::int32_t c = 0; c < s.NumberOfObjects(); ++c)
     {
@@ -233,38 +289,58 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
       map.U32(static_cast<std::uint32_t>(codedOf[static_cast<std::size_t>(u)]));
       map.U64(static_cast<std::uint64_t>(firstRow[static_cast<std::size_t>(u)]));
     }
-    const Bytes file = SequenceEncoder(blocks[b], blockOptions).Encode(
-      { options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits }).File;
-    for (const Chunk& c : ParseContainer(file))
-    {
-      const bool header = c.Type == chunk::Header;
-      container.Add(header && b > 0 ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
-      if (c.Type == chunk::Topology)
-      {
-        container.Add(chunk::ObjectMap, map.Data);
-      }
-    }
+    maps.push_back(std::move(map.Data));
   }
-  container.Add(chunk::Objects, objects.Data);
-  total.File.File = container.Finish();
+  total.File.File = AssembleFile(blocks, options, maps, objects.Data);
+  Measure(total, blocks, target);
+  if (progress)
+  {
+    progress(1.0);
+  }
+  return total;
+}
 
-  // Measured on the decoded file, block by block.
-  const CompressedFile decoded = CompressedFile::FromBytes(total.File.File);
-  std::vector<ErrorSummary> errors;
-  double vertexFrames = 0.0;
+RateOutcome EncodePaddedGlobal(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+  const RateTarget& target, const ProgressCallback& progress)
+{
+  // One PCA over every frame, each frame's points padded with zero rows to
+  // the largest block's count (thesis section 4.6, G-PCA).
+  Sequence padded;
+  padded.PointType = blocks.front().PointType;
+  padded.Cells.Kind = DatasetKind::PolyData;
+  padded.Cells.Lists.resize(4);
+  std::int64_t frames = 0;
+  std::vector<std::size_t> all;
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
-    errors.push_back(SummarizeErrors(blocks[b].Trajectories, decoded.Blocks[b].Trajectories()));
-    vertexFrames += static_cast<double>(blocks[b].NumberOfPoints) * static_cast<double>(blocks[b].NumberOfFrames());
+    padded.NumberOfPoints = std::max(padded.NumberOfPoints, blocks[b].NumberOfPoints);
+    frames += blocks[b].NumberOfFrames();
+    padded.Times.insert(padded.Times.end(), blocks[b].Times.begin(), blocks[b].Times.end());
+    all.push_back(b);
   }
-  total.Errors = CombineErrors(errors);
-  total.File.GeometryBytes = decoded.GeometryBytes;
-  total.BitsPerVertexFrame = vertexFrames > 0.0 ? 8.0 * static_cast<double>(total.File.File.size()) / vertexFrames : 0.0;
-  if (target.KGError > 0.0 && total.Errors.KGError > target.KGError)
+  padded.Trajectories = Eigen::MatrixXd::Zero(padded.NumberOfPoints, 3 * frames);
+  std::int64_t column = 0;
+  for (const Sequence& block : blocks)
   {
-    total.Met = false;
-    total.Note += (total.Note.empty() ? "" : "; ") + std::string("the file's KG error is above the target");
+    padded.Trajectories.block(0, column, block.NumberOfPoints, block.Trajectories.cols()) = block.Trajectories;
+    column += block.Trajectories.cols();
   }
+  EncoderOptions objectOptions = options;
+  objectOptions.Codec = Method::PCA;
+  objectOptions.OmitGeometry = false;
+  const RateOutcome r = EncodeToTarget(padded, objectOptions, target, [&](double p) { if (progress) progress(0.9 * p); });
+  RateOutcome total;
+  double largest = -1.0;
+  ByteWriter objects;
+  objects.U64(1);
+  AddObject(objects, total, largest, r, false, all, 1.0, 0);
+  std::vector<Bytes> maps;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    maps.push_back({ IdentityPlacement });
+  }
+  total.File.File = AssembleFile(blocks, options, maps, objects.Data);
+  Measure(total, blocks, target);
   if (progress)
   {
     progress(1.0);

@@ -17,4 +17,10 @@ namespace animgc
 RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const EncoderOptions& options,
   const RateTarget& target, const ProgressCallback& progress = {});
 
+/// G-PCA (thesis section 4.6), the baseline: one PCA over all frames with
+/// every frame's points padded by zero rows to the largest block's count;
+/// the same layout as M-OPCA with one object that holds point p at row p.
+RateOutcome EncodePaddedGlobal(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+  const RateTarget& target, const ProgressCallback& progress = {});
+
 } // namespace animgc

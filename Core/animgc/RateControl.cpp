@@ -236,6 +236,10 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
   {
     return EncodeMergedObjects(blocks, options, target, progress);
   }
+  if (options.Codec == Method::GPCA)
+  {
+    return EncodePaddedGlobal(blocks, options, target, progress);
+  }
   if (blocks.size() == 1)
   {
     return EncodeToTarget(blocks.front(), options, target, progress);

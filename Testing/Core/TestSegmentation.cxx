@@ -397,10 +397,36 @@ TEST(Segmentation, MergedObjectsAreCodedOnceAcrossBlocks)
     Bytes payload(c.Payload, c.Payload + c.Size);
     if (c.Type == chunk::ObjectMap && c.Offset == ParseContainer(r.File.File)[2].Offset)
     {
-      payload[8] = 9; // the first component's object
+      payload[9] = 9; // the first component's object
     }
     rewritten.Add(c.Type.c_str(), payload);
   }
   ASSERT_EQ(ParseContainer(r.File.File)[2].Type, chunk::ObjectMap);
   EXPECT_THROW(CompressedFile::FromBytes(rewritten.Finish()), FormatError);
+
+  // G-PCA: one object of the largest block's point count, zero-padded.
+  options.Codec = Method::GPCA;
+  const RateOutcome g = EncodeBlocksToTarget(blocks, options, {});
+  const CompressedFile global = CompressedFile::FromBytes(g.File.File);
+  ASSERT_EQ(global.Blocks[1].Objects->Objects.size(), 1u);
+  EXPECT_EQ(global.Blocks[1].Objects->Objects[0].Geometry.Header.NumberOfPoints, 20 + 9 + 16);
+  EXPECT_EQ(global.Blocks[1].Objects->Objects[0].Frames.size(), 9u);
+  double worstGlobal = 0.0;
+  for (std::int64_t f = 0; f < 9; ++f)
+  {
+    const auto [b, local] = global.Locate(f);
+    std::vector<double> xyz(static_cast<std::size_t>(3 * global.Blocks[b].Header.NumberOfPoints));
+    global.Blocks[b].FramePoints(local, xyz.data());
+    const std::vector<double>& original = originals[static_cast<std::size_t>(f)];
+    for (std::size_t i = 0; i < xyz.size(); i += 3)
+    {
+      const double dx = xyz[i] - original[i], dy = xyz[i + 1] - original[i + 1], dz = xyz[i + 2] - original[i + 2];
+      worstGlobal = std::max(worstGlobal, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  }
+  // Padding puts C's points in other rows in each block: the baseline is
+  // worse than M-OPCA, but every frame decodes in place.
+  EXPECT_LT(worstGlobal, 0.1);
+  EXPECT_GT(worstGlobal, worst);
+  EXPECT_NEAR(g.Errors.MaxError, worstGlobal, 1e-9 + 1e-6 * worstGlobal);
 }

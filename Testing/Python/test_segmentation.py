@@ -40,7 +40,7 @@ class Segmentation(unittest.TestCase):
         import os
         reader = simple.PVDReader(FileName=self.path)
         times = list(reader.TimestepValues)
-        for method in ("PCA", "OPCA", "M-OPCA"):
+        for method in ("PCA", "OPCA", "M-OPCA", "G-PCA"):
             agc = os.path.join(WORK, "cow-dance-%s.agc" % method)
             simple.SaveData(agc, proxy=reader, Method=method, EnergyThreshold=99.99)
             decoded = simple.OpenDataFile(agc)
@@ -56,7 +56,8 @@ class Segmentation(unittest.TestCase):
                 squared += ((a - r) ** 2).sum()
                 spread += ((a - a.mean(axis=0)) ** 2).sum()
             kg = 100.0 * np.sqrt(squared / spread)
-            self.assertLess(kg, 1.0)
+            # G-PCA, the thesis's baseline, pads blocks and is the worst.
+            self.assertLess(kg, 3.0 if method == "G-PCA" else 1.0)
             series_bytes = sum(os.path.getsize(os.path.join(WORK, n)) for n in os.listdir(WORK) if n.endswith(".vtp"))
             self.assertLess(os.path.getsize(agc) * 5, series_bytes)
             print("cow-dance %s: %d frames, %d bytes (series %d), KG %.4f %%" % (
