@@ -23,7 +23,9 @@ add_library(AnimGCCore STATIC
   animgc/RateControl.cpp
   animgc/Segmentation.cpp
   animgc/RangeCoder.cpp
-  animgc/Sequence.cpp)
+  animgc/Sequence.cpp
+  animgc/SpatialLayers.cpp
+  animgc/SvdCodec.cpp)
 add_library(AnimGC::Core ALIAS AnimGCCore)
 # Linked into the plugin's shared modules.
 set_target_properties(AnimGCCore PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -9,7 +9,8 @@ add_executable(AnimGCCoreTests
   Core/TestPca.cxx
   Core/TestRangeCoder.cxx
   Core/TestRateControl.cxx
-  Core/TestSegmentation.cxx)
+  Core/TestSegmentation.cxx
+  Core/TestSvd.cxx)
 target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(AnimGCCoreTests TEST_PREFIX "Core." DISCOVERY_TIMEOUT 60)
 

@@ -108,7 +108,7 @@ FileHeader ParseHeader(ByteReader r)
 {
   FileHeader h;
   const std::uint8_t method = r.U8();
-  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::GPCA))
+  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::SVD))
   {
     r.Fail("unknown geometry method " + std::to_string(method));
   }
@@ -558,6 +558,8 @@ const char* MethodName(Method method)
       return "M-OPCA";
     case Method::GPCA:
       return "G-PCA";
+    case Method::SVD:
+      return "SVD";
   }
   return "unknown";
 }
@@ -609,6 +611,10 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     Spectrum = PcaSpectrum(sequence.Trajectories);
   }
+  else if (options.Codec == Method::SVD)
+  {
+    Svd = AnalyzeSvd(sequence.Trajectories, sequence.Cells, options.Svd);
+  }
   else
   {
     ClusteredSettings settings = options.Clustered;
@@ -646,6 +652,7 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   }
   EncodedFile result;
   Bytes geometry;
+  SvdEncoding layered;
   const char* geometryChunk = chunk::PcaGeometry;
   if (Source.NumberOfPoints == 0 || Settings.OmitGeometry)
   {
@@ -661,6 +668,18 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
     geometry = pca.Payload;
     result.Components = pca.Components;
     result.RetainedEnergyPercent = pca.RetainedEnergyPercent;
+  }
+  else if (Settings.Codec == Method::SVD)
+  {
+    ClusteredRate svdRate;
+    svdRate.EnergyThreshold = rate.EnergyThreshold;
+    svdRate.Components = rate.Components;
+    svdRate.QuantizationBits = rate.QuantizationBits;
+    svdRate.Allocation = Settings.Allocation;
+    layered = EncodeSvdGeometry(Source.Trajectories, Svd, svdRate);
+    result.Components = layered.Components;
+    result.RetainedEnergyPercent = layered.RetainedEnergyPercent;
+    geometryChunk = nullptr; // the layers go last, so that a cut file keeps the lower ones
   }
   else
   {
@@ -696,6 +715,21 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   info.U32(static_cast<std::uint32_t>(result.Components));
   info.F64(result.RetainedEnergyPercent);
   container.Add(chunk::EncoderInfo, info.Data);
+  if (!layered.Base.empty())
+  {
+    container.Add(chunk::SvdBase, layered.Base);
+    result.GeometryBytes = layered.Base.size() + ChunkOverhead;
+    for (const Bytes& layer : layered.Spatial)
+    {
+      container.Add(chunk::SvdSpatial, layer);
+      result.GeometryBytes += layer.size() + ChunkOverhead;
+    }
+    for (const Bytes& layer : layered.Temporal)
+    {
+      container.Add(chunk::SvdTemporal, layer);
+      result.GeometryBytes += layer.size() + ChunkOverhead;
+    }
+  }
   result.File = container.Finish();
   return result;
 }
@@ -704,7 +738,7 @@ namespace
 {
 /// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
 /// before end.
-CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end)
+CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated)
 {
   CompressedSequence s;
   s.Header = ParseHeader(chunks[begin].Reader());
@@ -732,7 +766,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     {
       const bool clustered = c.Type == chunk::ClusteredGeometry;
       if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0 ||
-        UsesObjects(s.Header.Codec))
+        UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
       {
         throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
       }
@@ -742,6 +776,32 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
         : ClusteredGeometry::FromPca(DecodePcaGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames()));
       s.GeometryBytes = c.Size + ChunkOverhead;
       haveGeometry = true;
+    }
+    else if (c.Type == chunk::SvdBase)
+    {
+      if (s.Scalable || s.Header.Codec != Method::SVD || s.Header.NumberOfPoints == 0 || !haveTopology)
+      {
+        throw FormatError("unexpected SVDB chunk at offset " + std::to_string(c.Offset));
+      }
+      ByteReader r = c.Reader();
+      const int layers = r.U8();
+      ByteReader base = c.Reader();
+      s.Scalable = std::make_shared<ScalableGeometry>(base,
+        DecomposeSpatialLayers(s.Cells, s.Header.NumberOfPoints, std::max(layers, 1)), s.Header.NumberOfFrames());
+      s.GeometryBytes += c.Size + ChunkOverhead;
+    }
+    else if ((c.Type == chunk::SvdSpatial || c.Type == chunk::SvdTemporal) && s.Scalable)
+    {
+      ByteReader r = c.Reader();
+      if (c.Type == chunk::SvdSpatial)
+      {
+        s.Scalable->AddSpatialLayer(r);
+      }
+      else
+      {
+        s.Scalable->AddTemporalLayer(r);
+      }
+      s.GeometryBytes += c.Size + ChunkOverhead;
     }
     else if (c.Type == chunk::Corrections)
     {
@@ -771,6 +831,18 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   if (!haveTopology)
   {
     throw FormatError("no TOPO chunk" + where);
+  }
+  if (s.Scalable)
+  {
+    if (s.Scalable->Complete())
+    {
+      s.Geometry = ClusteredGeometry::FromPca(s.Scalable->Full());
+    }
+    else if (!truncated)
+    {
+      throw FormatError("SVD layers missing" + where);
+    }
+    haveGeometry = true;
   }
   if (!haveGeometry && s.Header.NumberOfPoints > 0 && !UsesObjects(s.Header.Codec))
   {
@@ -910,10 +982,18 @@ std::int64_t CodedObject::LocalFrame(std::int64_t f) const
 
 CompressedFile CompressedFile::FromBytes(const Bytes& file)
 {
-  const std::vector<Chunk> chunks = ParseContainer(file);
+  std::uint64_t truncatedAt = 0;
+  const std::vector<Chunk> chunks = ParseContainer(file, &truncatedAt);
   if (chunks.empty() || chunks.front().Type != chunk::Header)
   {
     throw FormatError("the first chunk at offset " + std::to_string(FilePreambleSize) + " is not HEAD");
+  }
+  // Only an SVD file's enhancement layers may be missing: a cut anywhere
+  // else is an error, as without truncatedAt.
+  const std::string& lastType = chunks.back().Type;
+  if (truncatedAt > 0 && lastType != chunk::SvdBase && lastType != chunk::SvdSpatial && lastType != chunk::SvdTemporal)
+  {
+    throw FormatError("truncated file: it ends at offset " + std::to_string(truncatedAt) + " before its end chunk");
   }
   CompressedFile f;
   f.FileBytes = file.size();
@@ -931,7 +1011,7 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
     {
       continue;
     }
-    CompressedSequence block = ParseBlock(chunks, begin, i);
+    CompressedSequence block = ParseBlock(chunks, begin, i, truncatedAt > 0 && i == blockChunks);
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
@@ -958,6 +1038,13 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
   if (f.NumberOfFrames() > MaxFrames)
   {
     throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
+  }
+  if (truncatedAt > 0)
+  {
+    const ScalableGeometry& g = *f.Blocks.back().Scalable;
+    f.Truncation = "the file ends at offset " + std::to_string(truncatedAt) + ", before its end chunk: the last block holds spatial layers 1.." +
+      std::to_string(g.DecodedSpatialLayers()) + " of " + std::to_string(g.SpatialLayerCount()) + " and temporal layers 1.." +
+      std::to_string(g.DecodedTemporalLayers()) + " of " + std::to_string(g.TemporalLayerCount());
   }
   const bool mopca = UsesObjects(f.Blocks.front().Header.Codec);
   if (mopca != withObjects)
@@ -1022,6 +1109,10 @@ Bytes JoinBlockFiles(const std::vector<Bytes>& files)
 
 void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 {
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
   if (Objects)
   {
     // Each object present decoded once, its rows scattered to the points.
@@ -1053,6 +1144,10 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 
 Eigen::MatrixXd CompressedSequence::Trajectories() const
 {
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
   if (Objects)
   {
     Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());

@@ -6,6 +6,7 @@
 #include "animgc/Corrections.h"
 #include "animgc/PcaCodec.h"
 #include "animgc/Sequence.h"
+#include "animgc/SvdCodec.h"
 
 #include <array>
 #include <memory>
@@ -25,6 +26,7 @@ enum class Method : std::uint8_t
   OPCA = 4, // PCA per object (connected component), chunk CPCA with the objects as clusters
   MOPCA = 5, // objects tracked across blocks, each coded once (chunks OMAP per block, OBJS once)
   GPCA = 6,  // one PCA over zero-padded blocks (the same chunks, one object)
+  SVD = 7,   // scalable SVD of B (chunks SVDB, SVDS per spatial and SVDT per temporal layer, last)
 };
 
 const char* MethodName(Method method);
@@ -49,6 +51,7 @@ struct EncoderOptions
   std::int64_t MinimumObjectPoints = 0; // OPCA, M-OPCA: smaller objects join their nearest object
   double StaticTolerance = 0.0;          // M-OPCA: objects that move less are stored once
   bool OmitGeometry = false;             // M-OPCA's blocks: their geometry is in OBJS
+  SvdLayerSettings Svd;                  // SVD: spatial and temporal layers
 };
 
 struct FileHeader
@@ -112,6 +115,7 @@ private:
   std::vector<Bytes> SideChunks; // TOPO, then one ARAY per array
   PrincipalTrajectories Spectrum; // PCA
   ClusterModel Clusters;          // CPCA, S-CPCA
+  SvdModel Svd;                   // SVD
 };
 
 struct ObjectGeometry;
@@ -148,6 +152,11 @@ public:
   std::vector<std::int64_t> PointRow;    // its row in that object
   std::int64_t FirstFrame = 0;           // the block's first frame in the file
   Bytes ObjectMap;                       // the OMAP payload, resolved by CompressedFile
+  // SVD: the decoded layers. A truncated file may hold only the lower ones;
+  // then Geometry is empty and frames come from Scalable alone.
+  std::shared_ptr<ScalableGeometry> Scalable;
+  /// Whether full-resolution frames can be reconstructed (FramePoints, Trajectories).
+  bool HasFullGeometry() const { return !Scalable || Scalable->Complete(); }
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
@@ -193,6 +202,9 @@ struct CompressedFile
   std::uint64_t FileBytes = 0;
   std::uint64_t GeometryBytes = 0;
   std::int64_t VertexFrames = 0;        // sum over frames of their point count, for bpvf
+  /// Empty, or why the file holds fewer layers than it was written with
+  /// (an SVD file cut inside or after its enhancement layers).
+  std::string Truncation;
 
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
   /// The block of frame f and f's index within it.

@@ -82,7 +82,7 @@ Bytes ContainerWriter::Finish()
   return std::move(File);
 }
 
-std::vector<Chunk> ParseContainer(const Bytes& file)
+std::vector<Chunk> ParseContainer(const Bytes& file, std::uint64_t* truncatedAt)
 {
   ByteReader preamble(file.data(), file.size(), "file preamble");
   const std::uint8_t* magic = preamble.Take(FileMagic.size());
@@ -103,6 +103,10 @@ std::vector<Chunk> ParseContainer(const Bytes& file)
   while (offset < file.size())
   {
     const std::string where = " at offset " + std::to_string(offset);
+    if (file.size() - offset < ChunkOverhead && truncatedAt)
+    {
+      break;
+    }
     if (file.size() - offset < ChunkOverhead)
     {
       throw FormatError("truncated chunk" + where + ": " + std::to_string(file.size() - offset) + " bytes left");
@@ -116,6 +120,10 @@ std::vector<Chunk> ParseContainer(const Bytes& file)
     c.Type.assign(reinterpret_cast<const char*>(p), 4);
     ByteReader lengthReader(p + 4, 8, "chunk " + c.Type, offset + 4);
     c.Size = lengthReader.U64();
+    if (c.Size > file.size() - offset - ChunkOverhead && truncatedAt)
+    {
+      break;
+    }
     if (c.Size > file.size() - offset - ChunkOverhead)
     {
       throw FormatError("chunk " + c.Type + where + " claims " + std::to_string(c.Size) +
@@ -136,6 +144,15 @@ std::vector<Chunk> ParseContainer(const Bytes& file)
       break;
     }
     chunks.push_back(c);
+  }
+  if (!ended && truncatedAt)
+  {
+    *truncatedAt = offset;
+    return chunks;
+  }
+  if (truncatedAt)
+  {
+    *truncatedAt = 0;
   }
   if (!ended)
   {

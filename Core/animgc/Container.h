@@ -33,6 +33,9 @@ constexpr const char* ClusteredGeometry = "CPCA";
 constexpr const char* Corrections = "VCOR";
 constexpr const char* ObjectMap = "OMAP"; // M-OPCA: a block's components in the coded objects
 constexpr const char* Objects = "OBJS";   // M-OPCA: the coded objects, once, last
+constexpr const char* SvdBase = "SVDB";     // SVD: singular values and the base layers
+constexpr const char* SvdSpatial = "SVDS";  // SVD: one spatial enhancement layer
+constexpr const char* SvdTemporal = "SVDT"; // SVD: one temporal enhancement layer
 constexpr const char* End = "AEND";
 constexpr const char* EncoderInfo = "info";
 }
@@ -62,7 +65,10 @@ private:
 };
 
 /// Checks magic, version, every CRC and the end chunk. The chunks point into file.
-std::vector<Chunk> ParseContainer(const Bytes& file);
+/// With truncatedAt, a file that ends early (inside a chunk or before the end
+/// chunk) is no error: the complete chunks before that are returned and
+/// *truncatedAt is the offset of the first missing byte (0 if complete).
+std::vector<Chunk> ParseContainer(const Bytes& file, std::uint64_t* truncatedAt = nullptr);
 
 /// Writes to path via a temporary file and a rename, so a failure never leaves
 /// a partial file under the target name. Throws std::runtime_error.

@@ -1,0 +1,98 @@
+// The spatio-temporally scalable SVD geometry (thesis chapter 3): B = U S W^T
+// truncated to k singular triplets by energy; U's rows split into spatial
+// layers (SpatialLayers) and predicted from the 1-ring below (eq. 3.19-3.20);
+// W's rows split into dyadic temporal layers (eq. 3.21-3.23) and predicted
+// bidirectionally (eq. 3.25). Chunk SVDB holds the base layer, one chunk
+// SVDS per spatial and SVDT per temporal enhancement layer follows, in that
+// order, so a file cut after any of them decodes to the layers it holds.
+#pragma once
+
+#include "animgc/Bytes.h"
+#include "animgc/ClusteredCodec.h"
+#include "animgc/Pca.h"
+#include "animgc/SpatialLayers.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace animgc
+{
+
+struct SvdLayerSettings
+{
+  int SpatialLayers = 8;  // S
+  int TemporalLayers = 4; // T
+};
+
+/// Temporal layer (1..T) of frame f (0-based): base frames are the
+/// multiples of 2^(T-1), layer l adds the odd multiples of 2^(T-l).
+int TemporalLayerOfFrame(std::int64_t f, int temporalLayers);
+/// The frames of temporal layers 1..t, ascending.
+std::vector<std::int64_t> FramesUpTo(std::int64_t numberOfFrames, int temporalLayers, int t);
+
+/// Rate-independent part of the encoder: the spectrum of B (not centred,
+/// eq. 3.1) and the spatial decomposition of the cells.
+struct SvdModel
+{
+  PrincipalTrajectories Spectrum; // eigenvalues of B^T B = sigma^2; W in Basis
+  SpatialLayers Spatial;
+  int TemporalLayers = 4;
+};
+
+SvdModel AnalyzeSvd(const Eigen::MatrixXd& trajectories, const Topology& cells, const SvdLayerSettings& layers);
+
+struct SvdEncoding
+{
+  Bytes Base;                  // SVDB
+  std::vector<Bytes> Spatial;  // SVDS for layers 2..S
+  std::vector<Bytes> Temporal; // SVDT for layers 2..T
+  Eigen::Index Components = 0;
+  double RetainedEnergyPercent = 100.0;
+  /// Per enhancement layer, how many residual levels are not zero (prediction quality).
+  std::vector<std::int64_t> NonZeroSpatialResiduals;
+  std::vector<std::int64_t> NonZeroTemporalResiduals;
+};
+
+SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& trajectories, const SvdModel& model, const ClusteredRate& rate);
+
+/// Decoded layers; rows of U and W of layers not (yet) decoded are zero.
+class ScalableGeometry
+{
+public:
+  /// Parses SVDB; spatial: the decomposition of the block's decoded cells.
+  ScalableGeometry(ByteReader& base, SpatialLayers spatial, std::int64_t numberOfFrames);
+  /// Adds the next spatial (SVDS) or temporal (SVDT) layer; they must come in order.
+  void AddSpatialLayer(ByteReader& r);
+  void AddTemporalLayer(ByteReader& r);
+
+  int SpatialLayerCount() const { return Spatial.Count; }
+  int TemporalLayerCount() const { return TemporalLayers; }
+  int DecodedSpatialLayers() const { return SpatialDecoded; }
+  int DecodedTemporalLayers() const { return TemporalDecoded; }
+  bool Complete() const { return SpatialDecoded == Spatial.Count && TemporalDecoded == TemporalLayers; }
+  const SpatialLayers& Decomposition() const { return Spatial; }
+  std::int64_t NumberOfFrames() const { return Frames; }
+  Eigen::Index Components() const { return Sigma.size(); }
+
+  /// Positions (3 per point) of the given points at frame f; both must lie in
+  /// decoded layers.
+  void Points(const std::vector<std::int64_t>& points, std::int64_t f, double* xyz) const;
+  /// The full reconstruction B~ = U S W^T as a PCA geometry with a zero mean.
+  PcaGeometry Full() const;
+
+private:
+  SpatialLayers Spatial;
+  int TemporalLayers = 1;
+  std::int64_t Frames = 0;
+  std::vector<int> Bits;
+  std::vector<double> StepU, StepW, CentreU, CentreW;
+  Eigen::VectorXd Sigma;
+  Eigen::MatrixXd U; // N_v x k
+  Eigen::MatrixXd W; // 3N_f x k
+  int SpatialDecoded = 1;
+  int TemporalDecoded = 1;
+};
+
+} // namespace animgc
