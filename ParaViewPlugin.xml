@@ -13,6 +13,7 @@
           <Entry value="4" text="OPCA" />
           <Entry value="5" text="M-OPCA" />
           <Entry value="6" text="G-PCA" />
+          <Entry value="7" text="SVD" />
         </EnumerationDomain>
         <Documentation>
           Geometry codec. PCA: principal component analysis of the vertex
@@ -26,7 +27,10 @@
           blocks of a sequence whose connectivity changes and each is coded
           once over all its frames; static ones (StaticTolerance) as one
           frame. G-PCA: one PCA over all frames, each padded with zero
-          points to the largest block (the thesis's baseline). The
+          points to the largest block (the thesis's baseline). SVD: the
+          spatio-temporally scalable SVD of thesis chapter 3
+          (SpatialLayers, TemporalLayers); the reader then shows coarser
+          levels of detail on request. The
           clustered methods use BitAllocation, CPCA and S-CPCA
           NumberOfClusters. With the other methods a sequence whose
           connectivity changes is coded block by block (SA-PCA, SA-OPCA,
@@ -159,6 +163,30 @@
           objects that do not move at all.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="SpatialLayers"
+                         command="SetSpatialLayers"
+                         number_of_elements="1"
+                         default_values="8"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="16" />
+        <Documentation>
+          SVD: spatial layers of the file. Layer 1 is the coarsest mesh;
+          each higher layer adds back the centres of patches of valence 3-6
+          that one decimation pass removed.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TemporalLayers"
+                         command="SetTemporalLayers"
+                         number_of_elements="1"
+                         default_values="4"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="16" />
+        <Documentation>
+          SVD: temporal layers of the file. Layer 1 holds every
+          2^(TemporalLayers-1)-th frame; each higher layer doubles the frame
+          rate.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
                          number_of_elements="1"
@@ -209,6 +237,43 @@
         <FileListDomain name="files" />
         <Documentation>The .agc file to read.</Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="SpatialLayer"
+                         command="SetSpatialLayer"
+                         number_of_elements="1"
+                         default_values="0">
+        <IntRangeDomain name="range" min="0" max="16" />
+        <Documentation>
+          SVD files: the spatial level of detail, 1 (the coarsest mesh) up to
+          the file's SpatialLayers; 0 shows every layer the file holds. A
+          coarser layer outputs its points on its simplified triangles, with
+          the point arrays and OriginalPointId (cell arrays are left out).
+          Switching is immediate: the file is decoded once.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TemporalLayer"
+                         command="SetTemporalLayer"
+                         number_of_elements="1"
+                         default_values="0">
+        <IntRangeDomain name="range" min="0" max="16" />
+        <Documentation>
+          SVD files: the temporal level of detail, 1 (every
+          2^(TemporalLayers-1)-th frame) up to the file's TemporalLayers; 0
+          shows every frame the file holds. The time steps list only the
+          chosen layer's frames.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfSpatialLayers"
+                         command="GetNumberOfSpatialLayers"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>Spatial layers of the file's SVD geometry (1 for other methods).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfTemporalLayers"
+                         command="GetNumberOfTemporalLayers"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>Temporal layers of the file's SVD geometry (1 for other methods).</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="TimestepValues"
                             information_only="1"
                             repeatable="1">
@@ -267,6 +332,8 @@
           <Property name="PreservePointOrder" />
           <Property name="MinimumObjectPoints" />
           <Property name="StaticTolerance" />
+          <Property name="SpatialLayers" />
+          <Property name="TemporalLayers" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -314,6 +381,8 @@
         <Property name="PreservePointOrder" />
         <Property name="MinimumObjectPoints" />
         <Property name="StaticTolerance" />
+        <Property name="SpatialLayers" />
+        <Property name="TemporalLayers" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -373,6 +442,8 @@
           <Property name="PreservePointOrder" />
           <Property name="MinimumObjectPoints" />
           <Property name="StaticTolerance" />
+          <Property name="SpatialLayers" />
+          <Property name="TemporalLayers" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -387,6 +458,8 @@
         <Property name="PreservePointOrder" />
         <Property name="MinimumObjectPoints" />
         <Property name="StaticTolerance" />
+        <Property name="SpatialLayers" />
+        <Property name="TemporalLayers" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

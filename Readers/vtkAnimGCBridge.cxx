@@ -335,7 +335,11 @@ void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std:
 
 vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const CompressedSequence& sequence)
 {
-  const Topology& t = sequence.Cells;
+  return NewDataSetWithTopology(sequence.Cells);
+}
+
+vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const Topology& t)
+{
   if (t.Kind == DatasetKind::PolyData)
   {
     auto poly = vtkSmartPointer<vtkPolyData>::New();
@@ -535,6 +539,8 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
   options.Allocation = p->GetBitAllocation() ? BitAllocation::NonUniform : BitAllocation::Uniform;
   options.MinimumObjectPoints = static_cast<std::int64_t>(p->GetMinimumObjectPoints());
   options.StaticTolerance = p->GetStaticTolerance();
+  options.Svd.SpatialLayers = p->GetSpatialLayers();
+  options.Svd.TemporalLayers = p->GetTemporalLayers();
   RateTarget target;
   target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
   target.KGError = p->GetTargetKGError();
@@ -568,6 +574,20 @@ vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int
     points->SetPoint(i, &xyz[3 * i]);
   }
   return points;
+}
+
+vtkSmartPointer<vtkPoints> LayerPoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)
+{
+  std::vector<double> xyz(3 * points.size());
+  block.Scalable->Points(points, f, xyz.data());
+  auto out = vtkSmartPointer<vtkPoints>::New();
+  out->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  out->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    out->SetPoint(static_cast<vtkIdType>(i), &xyz[3 * i]);
+  }
+  return out;
 }
 
 void TimeStepSweep::Reset(std::vector<double> times)

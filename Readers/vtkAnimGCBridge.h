@@ -57,9 +57,13 @@ ANIMGCIO_EXPORT vtkSmartPointer<vtkAbstractArray> ToVTKArray(const ArrayInfo& in
 
 /// An empty dataset of the stored kind with the stored connectivity.
 ANIMGCIO_EXPORT vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const CompressedSequence& sequence);
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const Topology& cells);
 
 /// The decoded geometry of frame f of a file, with what the reader attaches.
 ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f);
+/// The same for some points of an SVD block (a spatial layer's), from its decoded layers.
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> LayerPoints(
+  const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f);
 
 /// Attaches array as the given attribute role (ArrayInfo::Role) or plain array.
 ANIMGCIO_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role);

@@ -17,5 +17,7 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "SubtractiveRadius: " << this->SubtractiveRadius << "\n"
      << indent << "TargetBitsPerVertexFrame: " << this->TargetBitsPerVertexFrame << "\n"
      << indent << "TargetKGError: " << this->TargetKGError << "\n"
-     << indent << "MaxVertexError: " << this->MaxVertexError << "\n";
+     << indent << "MaxVertexError: " << this->MaxVertexError << "\n"
+     << indent << "SpatialLayers: " << this->SpatialLayers << "\n"
+     << indent << "TemporalLayers: " << this->TemporalLayers << "\n";
 }

@@ -24,13 +24,15 @@ public:
     SCPCA = 3,
     OPCA = 4,
     MOPCA = 5,
-    GPCA = 6
+    GPCA = 6,
+    SVD = 7
   };
   ///@{
   /// Geometry codec: PCA, CPCA, S-CPCA (the default), OPCA (PCA per object)
   /// M-OPCA (objects tracked across blocks, each coded once) or G-PCA (one
-  /// PCA over zero-padded blocks, the thesis's baseline).
-  vtkSetClampMacro(Method, int, PCA, GPCA);
+  /// PCA over zero-padded blocks, the thesis's baseline) or SVD (the
+  /// spatio-temporally scalable SVD of chapter 3).
+  vtkSetClampMacro(Method, int, PCA, SVD);
   vtkGetMacro(Method, int);
   ///@}
 
@@ -113,6 +115,15 @@ public:
   vtkBooleanMacro(PreservePointOrder, int);
   ///@}
 
+  ///@{
+  /// SVD: the number of spatial layers (patch decimation passes + 1) and of
+  /// dyadic temporal layers the file holds; the reader can show any prefix.
+  vtkSetClampMacro(SpatialLayers, int, 1, 16);
+  vtkGetMacro(SpatialLayers, int);
+  vtkSetClampMacro(TemporalLayers, int, 1, 16);
+  vtkGetMacro(TemporalLayers, int);
+  ///@}
+
 protected:
   vtkAnimGCCompressionSettings() = default;
   ~vtkAnimGCCompressionSettings() override = default;
@@ -131,6 +142,8 @@ protected:
   int PreservePointOrder = 1;
   vtkIdType MinimumObjectPoints = 0;
   double StaticTolerance = 0.0;
+  int SpatialLayers = 8;
+  int TemporalLayers = 4;
 
 private:
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;

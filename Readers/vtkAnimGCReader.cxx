@@ -8,6 +8,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
@@ -16,6 +17,7 @@
 #include <vtkPoints.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +37,15 @@ struct vtkAnimGCReader::Internals
   // Decoded once, per block: the connectivity and the arrays that never change.
   std::vector<vtkSmartPointer<vtkPointSet>> Topology;
   std::vector<std::vector<vtkSmartPointer<vtkAbstractArray>>> ConstantArrays;
+  // A coarser spatial layer, built on demand per block: its points and cells.
+  struct Layer
+  {
+    int Shown = -1;
+    std::vector<std::int64_t> Points;
+    vtkSmartPointer<vtkPointSet> Topology;
+  };
+  std::vector<Layer> Layers;
+  std::vector<std::int64_t> Frames; // the time steps published, as file frame indices
 };
 
 vtkAnimGCReader::vtkAnimGCReader()
@@ -89,6 +100,7 @@ bool vtkAnimGCReader::Load()
   in.File.reset();
   in.Topology.clear();
   in.ConstantArrays.clear();
+  in.Layers.clear();
   try
   {
     this->UpdateProgress(0.0);
@@ -107,6 +119,11 @@ bool vtkAnimGCReader::Load()
   in.LoadedTime = time;
   in.LoadedSize = size;
   in.FailedName.clear();
+  if (!in.File->Truncation.empty())
+  {
+    vtkWarningMacro("AnimGC file '" << this->FileName << "' is incomplete: " << in.File->Truncation);
+  }
+  in.Layers.resize(in.File->Blocks.size());
   for (const animgc::CompressedSequence& block : in.File->Blocks)
   {
     in.Topology.push_back(animgc::bridge::NewDataSetWithTopology(block));
@@ -152,7 +169,12 @@ int vtkAnimGCReader::RequestInformation(vtkInformation*, vtkInformationVector**,
     return 0;
   }
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  const std::vector<double>& times = this->Internal->File->Times;
+  this->Internal->Frames = this->VisibleFrames();
+  std::vector<double> times;
+  for (std::int64_t f : this->Internal->Frames)
+  {
+    times.push_back(this->Internal->File->Times[static_cast<std::size_t>(f)]);
+  }
   // Set, not appended: a second RequestInformation must not duplicate steps.
   outInfo->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), static_cast<int>(times.size()));
   const double range[2] = { times.front(), times.back() };
@@ -174,22 +196,72 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     vtkErrorMacro("Output is not a vtkPointSet.");
     return 0;
   }
-  const std::vector<double>& times = file.Times;
-  std::size_t f = 0;
+  Internals& in = *this->Internal;
+  in.Frames = this->VisibleFrames();
+  std::vector<double> times;
+  for (std::int64_t frame : in.Frames)
+  {
+    times.push_back(file.Times[static_cast<std::size_t>(frame)]);
+  }
+  std::size_t visible = 0;
   if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()))
   {
-    f = animgc::bridge::TimeIndex(times, outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()));
+    visible = animgc::bridge::TimeIndex(times, outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()));
   }
+  const std::size_t f = static_cast<std::size_t>(in.Frames[visible]);
   const auto [blockIndex, local] = file.Locate(static_cast<std::int64_t>(f));
   const animgc::CompressedSequence& sequence = file.Blocks[blockIndex];
 
-  output->ShallowCopy(this->Internal->Topology[blockIndex]);
-  output->SetPoints(animgc::bridge::FramePoints(sequence, local));
+  const int layer = this->ShownSpatialLayer(blockIndex);
+  Internals::Layer& coarse = in.Layers[blockIndex];
+  if (layer > 0 && coarse.Shown != layer)
+  {
+    const animgc::SpatialLayers& decomposition = sequence.Scalable->Decomposition();
+    coarse.Points = decomposition.PointsUpTo(layer);
+    coarse.Topology = animgc::bridge::NewDataSetWithTopology(
+      animgc::LayerTopology(sequence.Cells, decomposition, layer, coarse.Points));
+    coarse.Shown = layer;
+  }
+  try
+  {
+    if (layer > 0)
+    {
+      output->ShallowCopy(coarse.Topology);
+      output->SetPoints(animgc::bridge::LayerPoints(sequence, coarse.Points, local));
+      auto ids = vtkSmartPointer<vtkIdTypeArray>::New();
+      ids->SetName("OriginalPointId");
+      ids->SetNumberOfValues(static_cast<vtkIdType>(coarse.Points.size()));
+      std::copy(coarse.Points.begin(), coarse.Points.end(), ids->GetPointer(0));
+      output->GetPointData()->AddArray(ids);
+    }
+    else
+    {
+      output->ShallowCopy(in.Topology[blockIndex]);
+      output->SetPoints(animgc::bridge::FramePoints(sequence, local));
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Cannot reconstruct frame " << f << " of '" << this->FileName << "': " << e.what());
+    return 0;
+  }
 
   for (std::size_t a = 0; a < sequence.Arrays.size(); ++a)
   {
     const animgc::ArrayTrack& track = sequence.Arrays[a];
-    vtkSmartPointer<vtkAbstractArray> array = this->Internal->ConstantArrays[blockIndex][a];
+    if (layer > 0 && track.Info.Where == animgc::Association::Cell)
+    {
+      continue; // the layer's triangles are not the file's cells
+    }
+    vtkSmartPointer<vtkAbstractArray> array;
+    if (layer > 0 && track.Info.Where == animgc::Association::Point)
+    {
+      array = animgc::bridge::ToVTKArray(track.Info, animgc::SelectTuples(track.Info, sequence.ArrayAt(a, local), coarse.Points));
+    }
+    else
+    {
+      array = in.ConstantArrays[blockIndex][a];
+    }
     if (!array)
     {
       array = animgc::bridge::ToVTKArray(track.Info, sequence.ArrayAt(a, local));
@@ -209,6 +281,66 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   }
   output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[f]);
   return 1;
+}
+
+std::vector<std::int64_t> vtkAnimGCReader::VisibleFrames() const
+{
+  const animgc::CompressedFile& file = *this->Internal->File;
+  std::vector<std::int64_t> frames;
+  for (std::size_t b = 0; b < file.Blocks.size(); ++b)
+  {
+    const animgc::CompressedSequence& block = file.Blocks[b];
+    const std::int64_t first = file.FirstFrame[b];
+    if (!block.Scalable)
+    {
+      for (std::int64_t f = 0; f < block.NumberOfFrames(); ++f)
+      {
+        frames.push_back(first + f);
+      }
+      continue;
+    }
+    const animgc::ScalableGeometry& g = *block.Scalable;
+    const int held = g.DecodedTemporalLayers();
+    const int shown = this->TemporalLayer > 0 ? std::min(this->TemporalLayer, held) : held;
+    for (std::int64_t f : animgc::FramesUpTo(block.NumberOfFrames(), g.TemporalLayerCount(), shown))
+    {
+      frames.push_back(first + f);
+    }
+  }
+  return frames;
+}
+
+int vtkAnimGCReader::ShownSpatialLayer(std::size_t b) const
+{
+  const animgc::CompressedSequence& block = this->Internal->File->Blocks[b];
+  if (!block.Scalable)
+  {
+    return 0;
+  }
+  const animgc::ScalableGeometry& g = *block.Scalable;
+  const int held = g.DecodedSpatialLayers();
+  const int shown = this->SpatialLayer > 0 ? std::min(this->SpatialLayer, held) : held;
+  return shown == g.SpatialLayerCount() && block.HasFullGeometry() ? 0 : shown;
+}
+
+int vtkAnimGCReader::GetNumberOfSpatialLayers()
+{
+  if (!this->Load())
+  {
+    return 0;
+  }
+  const auto& block = this->Internal->File->Blocks.front();
+  return block.Scalable ? block.Scalable->SpatialLayerCount() : 1;
+}
+
+int vtkAnimGCReader::GetNumberOfTemporalLayers()
+{
+  if (!this->Load())
+  {
+    return 0;
+  }
+  const auto& block = this->Internal->File->Blocks.front();
+  return block.Scalable ? block.Scalable->TemporalLayerCount() : 1;
 }
 
 vtkIdType vtkAnimGCReader::GetNumberOfPoints()
@@ -257,5 +389,7 @@ vtkTypeUInt64 vtkAnimGCReader::GetFileSize()
 void vtkAnimGCReader::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n"
+     << indent << "SpatialLayer: " << this->SpatialLayer << "\n"
+     << indent << "TemporalLayer: " << this->TemporalLayer << "\n";
 }

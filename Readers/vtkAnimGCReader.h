@@ -8,6 +8,15 @@
  * the file name or the file changes; each RequestData reconstructs only the
  * requested frame. The output has the input's data type, point order,
  * connectivity and arrays.
+ *
+ * SVD files are scalable: SpatialLayer and TemporalLayer (0 = all) choose a
+ * coarser level of detail, reconstructed from the cached decoded layers.
+ * At a lower spatial layer the output is that layer's points (with their
+ * point arrays and a point array OriginalPointId) on its simplified
+ * triangles; cell arrays are left out, the triangles being new. At a lower
+ * temporal layer TIME_STEPS lists only that layer's frames. A file cut
+ * inside or after its enhancement layers shows the layers it holds, with a
+ * warning.
  */
 #ifndef vtkAnimGCReader_h
 #define vtkAnimGCReader_h
@@ -17,6 +26,7 @@
 #include <vtkDataObjectAlgorithm.h>
 
 #include <memory>
+#include <vector>
 
 class ANIMGCIO_EXPORT vtkAnimGCReader : public vtkDataObjectAlgorithm
 {
@@ -30,6 +40,22 @@ public:
 
   /// Whether the file looks like an AnimGC file (magic bytes); for ParaView's reader factory.
   static int CanReadFile(const char* fileName);
+
+  ///@{
+  /// SVD files: the level of detail to output, 1 (coarsest) up to the file's
+  /// layer count; 0 (default) or more than the file holds gives all it holds.
+  /// Other methods ignore them.
+  vtkSetClampMacro(SpatialLayer, int, 0, 255);
+  vtkGetMacro(SpatialLayer, int);
+  vtkSetClampMacro(TemporalLayer, int, 0, 255);
+  vtkGetMacro(TemporalLayer, int);
+  ///@}
+
+  ///@{
+  /// Layers of the loaded file's SVD geometry (first block; 1 for other methods).
+  int GetNumberOfSpatialLayers();
+  int GetNumberOfTemporalLayers();
+  ///@}
 
   ///@{
   /// Figures of the loaded file (valid after UpdateInformation); points and
@@ -54,6 +80,8 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   char* FileName = nullptr;
+  int SpatialLayer = 0;
+  int TemporalLayer = 0;
 
 private:
   vtkAnimGCReader(const vtkAnimGCReader&) = delete;
@@ -61,6 +89,10 @@ private:
 
   /// Loads and decodes the file unless the cached copy is current.
   bool Load();
+  /// The frames (file indices) of the chosen temporal layer.
+  std::vector<std::int64_t> VisibleFrames() const;
+  /// The spatial layer block b is shown at, or 0 for its full geometry.
+  int ShownSpatialLayer(std::size_t b) const;
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

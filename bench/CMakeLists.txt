@@ -21,3 +21,7 @@ if (draco_FOUND AND meshoptimizer_FOUND AND ZFP_LIBRARY AND ZFP_INCLUDE_DIR)
 else ()
   message(STATUS "AnimGC: rd_bench not built (needs libdraco-dev, libmeshoptimizer-dev, libzfp-dev)")
 endif ()
+
+# The scalable SVD codec's layer tables and the B-against-A comparison (bench/run_svd.py).
+add_executable(svd_bench svd_bench.cpp)
+target_link_libraries(svd_bench PRIVATE AnimGC::Core)

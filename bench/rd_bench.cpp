@@ -306,7 +306,7 @@ int main(int argc, char* argv[])
   c.Graph = animgc::BuildMeshGraph(c.Cells, c.Nv);
   const int seeds = argc > 3 ? std::stoi(argv[3]) : 5;
   const std::string codecs = argc > 4 ? argv[4] : "all";
-  // CODECS: "all" or a comma-separated list of pca, scpca, cpca, peers.
+  // CODECS: "all" or a comma-separated list of pca, scpca, svd, cpca, peers.
   auto wanted = [&](const std::string& name)
   { return codecs == "all" || ("," + codecs + ",").find("," + name + ",") != std::string::npos; };
   if (wanted("pca"))
@@ -317,6 +317,10 @@ int main(int argc, char* argv[])
   {
     AnimGC(c, animgc::Method::SCPCA, animgc::BitAllocation::NonUniform, "S-CPCA non-uniform", 0);
     AnimGC(c, animgc::Method::SCPCA, animgc::BitAllocation::Uniform, "S-CPCA uniform", 0);
+  }
+  if (wanted("svd"))
+  {
+    AnimGC(c, animgc::Method::SVD, animgc::BitAllocation::NonUniform, "SVD", 0);
   }
   if (wanted("cpca"))
   {

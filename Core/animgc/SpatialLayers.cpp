@@ -353,6 +353,120 @@ SpatialLayers DecomposeSpatialLayers(const Topology& cells, std::int64_t numberO
   return result;
 }
 
+Topology LayerTopology(const Topology& cells, const SpatialLayers& layers, int l, const std::vector<std::int64_t>& points)
+{
+  std::vector<std::int64_t> index(layers.Layer.size(), -1);
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    index[static_cast<std::size_t>(points[i])] = static_cast<std::int64_t>(i);
+  }
+  const auto renumber = [&index](std::int64_t p)
+  {
+    const std::int64_t q = index[static_cast<std::size_t>(p)];
+    if (q < 0)
+    {
+      throw FormatError("a cell refers to a point outside its spatial layer");
+    }
+    return q;
+  };
+  Topology out;
+  out.Kind = cells.Kind;
+  out.Lists.resize(cells.Lists.size());
+  const bool polyhedra = !cells.Faces.empty();
+  std::int64_t cellIndex = 0;
+  for (std::size_t list = 0; list < cells.Lists.size(); ++list)
+  {
+    const CellList& in = cells.Lists[list];
+    CellList& o = out.Lists[list];
+    for (std::int64_t c = 0; c < in.NumberOfCells(); ++c, ++cellIndex)
+    {
+      const std::int64_t begin = in.Offsets[static_cast<std::size_t>(c)];
+      const std::int64_t end = in.Offsets[static_cast<std::size_t>(c) + 1];
+      const bool triangle = end - begin == 3 &&
+        (cells.Kind == DatasetKind::PolyData ? list == 2
+                                             : cells.CellTypes[static_cast<std::size_t>(cellIndex)] == TriangleCellType);
+      if (triangle)
+      {
+        continue;
+      }
+      for (std::int64_t k = begin; k < end; ++k)
+      {
+        o.Connectivity.push_back(renumber(in.Connectivity[static_cast<std::size_t>(k)]));
+      }
+      o.Offsets.push_back(static_cast<std::int64_t>(o.Connectivity.size()));
+      if (cells.Kind == DatasetKind::UnstructuredGrid)
+      {
+        out.CellTypes.push_back(cells.CellTypes[static_cast<std::size_t>(cellIndex)]);
+      }
+      if (polyhedra)
+      {
+        // VTK's legacy face stream: count of faces, then each face's count and points.
+        const std::int64_t at = cells.FaceLocations[static_cast<std::size_t>(cellIndex)];
+        if (at < 0)
+        {
+          out.FaceLocations.push_back(-1);
+          continue;
+        }
+        out.FaceLocations.push_back(static_cast<std::int64_t>(out.Faces.size()));
+        std::size_t k = static_cast<std::size_t>(at);
+        const std::int64_t faces = cells.Faces.at(k++);
+        out.Faces.push_back(faces);
+        for (std::int64_t face = 0; face < faces; ++face)
+        {
+          const std::int64_t n = cells.Faces.at(k++);
+          out.Faces.push_back(n);
+          for (std::int64_t v = 0; v < n; ++v)
+          {
+            out.Faces.push_back(renumber(cells.Faces.at(k++)));
+          }
+        }
+      }
+    }
+  }
+  CellList& triangles = out.Lists[cells.Kind == DatasetKind::PolyData ? 2 : 0];
+  for (const Triangle& t : layers.Triangles.at(static_cast<std::size_t>(l - 1)))
+  {
+    for (std::int64_t p : t)
+    {
+      triangles.Connectivity.push_back(renumber(p));
+    }
+    triangles.Offsets.push_back(static_cast<std::int64_t>(triangles.Connectivity.size()));
+    if (cells.Kind == DatasetKind::UnstructuredGrid)
+    {
+      out.CellTypes.push_back(TriangleCellType);
+      if (polyhedra)
+      {
+        out.FaceLocations.push_back(-1);
+      }
+    }
+  }
+  return out;
+}
+
+ArrayValues SelectTuples(const ArrayInfo& info, const ArrayValues& values, const std::vector<std::int64_t>& tuples)
+{
+  ArrayValues out;
+  out.Tuples = static_cast<std::int64_t>(tuples.size());
+  const std::size_t components = static_cast<std::size_t>(info.Components);
+  if (info.Type == ScalarType::String)
+  {
+    for (std::int64_t t : tuples)
+    {
+      const auto first = values.Strings.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(t) * components);
+      out.Strings.insert(out.Strings.end(), first, first + static_cast<std::ptrdiff_t>(components));
+    }
+    return out;
+  }
+  const std::size_t tupleBytes = components * static_cast<std::size_t>(ScalarSize(info.Type));
+  out.Values.reserve(tuples.size() * tupleBytes);
+  for (std::int64_t t : tuples)
+  {
+    const auto first = values.Values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(t) * tupleBytes);
+    out.Values.insert(out.Values.end(), first, first + static_cast<std::ptrdiff_t>(tupleBytes));
+  }
+  return out;
+}
+
 std::vector<std::int64_t> SpatialLayers::PointsUpTo(int l) const
 {
   std::vector<std::int64_t> points;

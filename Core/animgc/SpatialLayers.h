@@ -45,4 +45,13 @@ SpatialLayers DecomposeSpatialLayers(const Topology& cells, std::int64_t numberO
 /// cells), and a mark on the points used by any other cell.
 std::vector<Triangle> TriangleCells(const Topology& cells, std::int64_t numberOfPoints, std::vector<bool>& pinned);
 
+/// The cells of the mesh of layer l over points (V_l ascending, as
+/// PointsUpTo(l)), renumbered to their positions there: the cells other
+/// than triangles as they are (their points are in every layer), then the
+/// layer's triangles.
+Topology LayerTopology(const Topology& cells, const SpatialLayers& layers, int l, const std::vector<std::int64_t>& points);
+
+/// The tuples of values at the given indices (an array over points restricted to a layer's points).
+ArrayValues SelectTuples(const ArrayInfo& info, const ArrayValues& values, const std::vector<std::int64_t>& tuples);
+
 } // namespace animgc

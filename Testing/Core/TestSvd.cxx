@@ -5,6 +5,8 @@
 #include "animgc/Codec.h"
 #include "animgc/Container.h"
 #include "animgc/Errors.h"
+#include "animgc/Metrics.h"
+#include "animgc/RateControl.h"
 #include "animgc/SpatialLayers.h"
 #include "animgc/SvdCodec.h"
 
@@ -380,4 +382,23 @@ TEST(SvdCodec, CorruptLayerIsAnError)
     w.Add(chunks[c].Type.c_str(), Bytes(chunks[c].Payload, chunks[c].Payload + chunks[c].Size));
   }
   EXPECT_THROW(CompressedFile::FromBytes(w.Finish()), FormatError);
+}
+
+TEST(SvdCodec, RateControlMeetsTargets)
+{
+  const Eigen::MatrixXd b = WavingTorus(24, 16, 33);
+  const Sequence s = MakeSequence(b, TorusTriangles(24, 16));
+  const EncoderOptions o = SvdOptions(4, 3, 12, 99.9);
+  RateTarget kg;
+  kg.KGError = 0.5;
+  const RateOutcome byError = EncodeToTarget(s, o, kg);
+  ASSERT_TRUE(byError.Met) << byError.Note;
+  // Measured here, independently of the search's own bookkeeping.
+  const double measured = KGError(b, CompressedSequence::FromBytes(byError.File.File).Trajectories());
+  EXPECT_LE(measured, 0.5);
+  RateTarget size;
+  size.BitsPerVertexFrame = 2.0;
+  const RateOutcome bySize = EncodeToTarget(s, o, size);
+  ASSERT_TRUE(bySize.Met) << bySize.Note;
+  EXPECT_LE(8.0 * static_cast<double>(bySize.File.File.size()) / (24.0 * 16.0 * 33.0), 2.0);
 }
