@@ -22,7 +22,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 IMAGES = os.path.join(HERE, "..", "docs", "images")
-OURS = ["S-CPCA non-uniform", "S-CPCA uniform", "CPCA", "PCA"]
+OURS = ["S-CPCA non-uniform", "S-CPCA uniform", "CPCA", "PCA", "SVD"]
 PEERS = ["ZFP", "Draco", "meshoptimizer+zstd"]
 TARGETS = [2.0, 0.5, 0.1]
 THESIS = {"cow": "S-CPCA (thesis Table 2.5): KG 0.1740 at 2.09 bpvf, 0.0737 at 3.33, 0.0294 at 5.07; "
@@ -87,7 +87,7 @@ for path in sorted(glob.glob(os.path.join(HERE, "results", "rd-*.jsonl"))):
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
     for ax, metric, label in ((axes[0], "kg", "KG error (%)"), (axes[1], "sted", "STED")):
-        for codec in OURS[:2] + ["PCA"] + PEERS:
+        for codec in OURS[:2] + ["PCA", "SVD"] + PEERS:
             pts = front(by_codec.get(codec, []), metric)
             if pts:
                 ax.plot([p["bpvf"] for p in pts], [p[metric] for p in pts], marker="o", ms=3,

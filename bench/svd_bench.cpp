@@ -1,6 +1,6 @@
 // The scalable SVD codec on a sequence dumped by bench/run_svd.py, as JSON lines.
 //
-// usage: svd_bench layers TRAJECTORIES.f64 TRIANGLES.i64 ENERGY BITS [SPATIAL TEMPORAL]
+// usage: svd_bench layers TRAJECTORIES.f64 TRIANGLES.i64 ENERGY|bpvf=TARGET BITS [SPATIAL TEMPORAL]
 //          one line per (spatial layer, temporal layer): the bits of the file
 //          up to those layers per vertex and frame of the full sequence (the
 //          thesis's Tables 3.2-3.4), and KG and STED of those layers' points
@@ -16,6 +16,7 @@
 #include "animgc/Pca.h"
 #include "animgc/Quantizer.h"
 #include "animgc/RangeCoder.h"
+#include "animgc/RateControl.h"
 #include "BenchInput.h"
 
 #include <Eigen/Cholesky>
@@ -75,12 +76,28 @@ int Layers(int argc, char* argv[])
   const animgc::Sequence s = ReadSequence(argv[2], argv[3]);
   animgc::EncoderOptions o;
   o.Codec = animgc::Method::SVD;
-  o.Pca.EnergyThreshold = std::stod(argv[4]);
+  const std::string rateArgument = argv[4];
+  o.Pca.EnergyThreshold = rateArgument.rfind("bpvf=", 0) == 0 ? 99.9 : std::stod(rateArgument);
   o.Pca.QuantizationBits = std::stoi(argv[5]);
   o.Svd.SpatialLayers = argc > 6 ? std::stoi(argv[6]) : 8;
   o.Svd.TemporalLayers = argc > 7 ? std::stoi(argv[7]) : 4;
   auto start = std::chrono::steady_clock::now();
-  const animgc::EncodedFile e = animgc::EncodeSequence(s, o);
+  animgc::EncodedFile e;
+  const std::string rate = argv[4];
+  if (rate.rfind("bpvf=", 0) == 0)
+  {
+    // The whole file at most this rate, by the rate control's search.
+    animgc::RateTarget target;
+    target.BitsPerVertexFrame = std::stod(rate.substr(5));
+    const animgc::RateOutcome r = animgc::EncodeToTarget(s, o, target);
+    e = r.File;
+    std::printf("{\"target_bpvf\": %g, \"energy\": %.6g, \"bits\": %d}\n", target.BitsPerVertexFrame, r.EnergyThreshold,
+      r.QuantizationBits);
+  }
+  else
+  {
+    e = animgc::EncodeSequence(s, o);
+  }
   const double encodeSeconds = Seconds(start);
   start = std::chrono::steady_clock::now();
   const animgc::CompressedSequence d = animgc::CompressedSequence::FromBytes(e.File);

@@ -17,6 +17,9 @@ namespace
 {
 constexpr int MaxLayers = 16;
 constexpr int MinimumBits = 2;
+// Residual symbols take three bits more than their column (SymbolBits) and
+// the range coder's symbols at most 24: finer requests are coded with 21.
+constexpr int MaximumBits = 21;
 
 /// Symbols are zig-zagged residual levels; a residual spans up to twice the
 /// value range, hence two bits above the column's bits, and one for the sign.
@@ -229,17 +232,18 @@ SvdModel AnalyzeSvd(const Eigen::MatrixXd& b, const Topology& cells, const SvdLa
 
 SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, const ClusteredRate& rate)
 {
-  if (rate.QuantizationBits < MinimumBits || rate.QuantizationBits > 20)
+  if (rate.QuantizationBits < MinimumBits || rate.QuantizationBits > 24)
   {
-    throw InputError("QuantizationBits must be within 2..20 for SVD");
+    throw InputError("QuantizationBits must be within 2..24 for SVD");
   }
+  const int referenceBits = std::min(rate.QuantizationBits, MaximumBits);
   const int spatialLayers = model.Spatial.Count, temporalLayers = model.TemporalLayers;
   const std::int64_t frames = b.cols() / 3;
   const Eigen::VectorXd& energy = model.Spectrum.Eigenvalues;
   Eigen::Index k = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, model.Spectrum.Basis.cols())
                                        : ComponentsForEnergy(energy, rate.EnergyThreshold);
   k = std::min<Eigen::Index>(k, model.Spectrum.Basis.cols());
-  const std::vector<int> bits = AllocateBits(energy.head(k), rate.QuantizationBits, rate.Allocation);
+  const std::vector<int> bits = AllocateBits(energy.head(k), referenceBits, rate.Allocation);
   k = static_cast<Eigen::Index>(bits.size());
 
   SvdEncoding result;
@@ -305,13 +309,13 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
     sigma = normal.ldlt().solve(rhs).cwiseMax(0.0);
   }
   const double sigmaMax = k > 0 ? sigma.maxCoeff() : 0.0;
-  const int sb = SigmaBits(rate.QuantizationBits);
+  const int sb = SigmaBits(referenceBits);
   const double sigmaStep = sigmaMax / (std::ldexp(1.0, sb) - 1.0);
 
   ByteWriter out;
   out.U8(static_cast<std::uint8_t>(spatialLayers));
   out.U8(static_cast<std::uint8_t>(temporalLayers));
-  out.U8(static_cast<std::uint8_t>(rate.QuantizationBits));
+  out.U8(static_cast<std::uint8_t>(referenceBits));
   out.U8(static_cast<std::uint8_t>(rate.Allocation));
   out.U32(static_cast<std::uint32_t>(k));
   for (int q : bits)
@@ -346,7 +350,7 @@ ScalableGeometry::ScalableGeometry(ByteReader& r, SpatialLayers spatial, std::in
   TemporalLayers = r.U8();
   const int q = r.U8();
   r.U8(); // the allocation, for information
-  if (spatialLayers != Spatial.Count || TemporalLayers < 1 || TemporalLayers > MaxLayers || q < MinimumBits || q > 20)
+  if (spatialLayers != Spatial.Count || TemporalLayers < 1 || TemporalLayers > MaxLayers || q < MinimumBits || q > MaximumBits)
   {
     r.Fail("bad layer counts or quantization bits");
   }
