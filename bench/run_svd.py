@@ -97,8 +97,8 @@ print("\n### Switching layers in the reader (dance)\n")
 source, times, _, _ = dumps["dance"]
 agc = os.path.join(work, "dance.agc")
 simple.SaveData(agc, proxy=source, Method="SVD", EnergyThreshold=100, QuantizationBits=14)
-reader = simple.OpenDataFile(agc)
 start = time.perf_counter()
+reader = simple.OpenDataFile(agc)
 reader.UpdatePipeline(times[100])
 first = time.perf_counter() - start
 switches = []
