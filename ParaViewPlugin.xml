@@ -187,6 +187,19 @@
           rate.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="QualityLayers"
+                         command="SetQualityLayers"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="16" />
+        <Documentation>
+          SVD: refinement bit planes stored after the layers. Each halves the
+          quantization step of every stored value, so a file cut between
+          planes still plays at full resolution with a coarser quality.
+          0 (default): none.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
                          number_of_elements="1"
@@ -334,6 +347,7 @@
           <Property name="StaticTolerance" />
           <Property name="SpatialLayers" />
           <Property name="TemporalLayers" />
+          <Property name="QualityLayers" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -383,6 +397,7 @@
         <Property name="StaticTolerance" />
         <Property name="SpatialLayers" />
         <Property name="TemporalLayers" />
+        <Property name="QualityLayers" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -444,6 +459,7 @@
           <Property name="StaticTolerance" />
           <Property name="SpatialLayers" />
           <Property name="TemporalLayers" />
+          <Property name="QualityLayers" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -460,6 +476,7 @@
         <Property name="StaticTolerance" />
         <Property name="SpatialLayers" />
         <Property name="TemporalLayers" />
+        <Property name="QualityLayers" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

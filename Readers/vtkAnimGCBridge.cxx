@@ -541,6 +541,7 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
   options.StaticTolerance = p->GetStaticTolerance();
   options.Svd.SpatialLayers = p->GetSpatialLayers();
   options.Svd.TemporalLayers = p->GetTemporalLayers();
+  options.Svd.QualityLayers = p->GetQualityLayers();
   RateTarget target;
   target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
   target.KGError = p->GetTargetKGError();

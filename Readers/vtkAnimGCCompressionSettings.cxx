@@ -19,5 +19,6 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "TargetKGError: " << this->TargetKGError << "\n"
      << indent << "MaxVertexError: " << this->MaxVertexError << "\n"
      << indent << "SpatialLayers: " << this->SpatialLayers << "\n"
-     << indent << "TemporalLayers: " << this->TemporalLayers << "\n";
+     << indent << "TemporalLayers: " << this->TemporalLayers << "\n"
+     << indent << "QualityLayers: " << this->QualityLayers << "\n";
 }

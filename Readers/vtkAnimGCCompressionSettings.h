@@ -122,6 +122,10 @@ public:
   vtkGetMacro(SpatialLayers, int);
   vtkSetClampMacro(TemporalLayers, int, 1, 16);
   vtkGetMacro(TemporalLayers, int);
+  /// SVD: refinement bit planes after the layers, each halving every value's
+  /// quantization step (a file cut between them decodes at a coarser quality).
+  vtkSetClampMacro(QualityLayers, int, 0, 16);
+  vtkGetMacro(QualityLayers, int);
   ///@}
 
 protected:
@@ -144,6 +148,7 @@ protected:
   double StaticTolerance = 0.0;
   int SpatialLayers = 8;
   int TemporalLayers = 4;
+  int QualityLayers = 0;
 
 private:
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;

@@ -729,6 +729,11 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
       container.Add(chunk::SvdTemporal, layer);
       result.GeometryBytes += layer.size() + ChunkOverhead;
     }
+    for (const Bytes& layer : layered.Quality)
+    {
+      container.Add(chunk::SvdQuality, layer);
+      result.GeometryBytes += layer.size() + ChunkOverhead;
+    }
   }
   result.File = container.Finish();
   return result;
@@ -790,16 +795,20 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
         DecomposeSpatialLayers(s.Cells, s.Header.NumberOfPoints, std::max(layers, 1)), s.Header.NumberOfFrames());
       s.GeometryBytes += c.Size + ChunkOverhead;
     }
-    else if ((c.Type == chunk::SvdSpatial || c.Type == chunk::SvdTemporal) && s.Scalable)
+    else if ((c.Type == chunk::SvdSpatial || c.Type == chunk::SvdTemporal || c.Type == chunk::SvdQuality) && s.Scalable)
     {
       ByteReader r = c.Reader();
       if (c.Type == chunk::SvdSpatial)
       {
         s.Scalable->AddSpatialLayer(r);
       }
-      else
+      else if (c.Type == chunk::SvdTemporal)
       {
         s.Scalable->AddTemporalLayer(r);
+      }
+      else
+      {
+        s.Scalable->AddQualityLayer(r);
       }
       s.GeometryBytes += c.Size + ChunkOverhead;
     }
@@ -991,7 +1000,8 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
   // Only an SVD file's enhancement layers may be missing: a cut anywhere
   // else is an error, as without truncatedAt.
   const std::string& lastType = chunks.back().Type;
-  if (truncatedAt > 0 && lastType != chunk::SvdBase && lastType != chunk::SvdSpatial && lastType != chunk::SvdTemporal)
+  if (truncatedAt > 0 && lastType != chunk::SvdBase && lastType != chunk::SvdSpatial && lastType != chunk::SvdTemporal &&
+    lastType != chunk::SvdQuality)
   {
     throw FormatError("truncated file: it ends at offset " + std::to_string(truncatedAt) + " before its end chunk");
   }
@@ -1045,6 +1055,11 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
     f.Truncation = "the file ends at offset " + std::to_string(truncatedAt) + ", before its end chunk: the last block holds spatial layers 1.." +
       std::to_string(g.DecodedSpatialLayers()) + " of " + std::to_string(g.SpatialLayerCount()) + " and temporal layers 1.." +
       std::to_string(g.DecodedTemporalLayers()) + " of " + std::to_string(g.TemporalLayerCount());
+    if (g.QualityLayerCount() > 0)
+    {
+      f.Truncation += ", refinement planes " + std::to_string(g.DecodedQualityLayers()) + " of " +
+        std::to_string(g.QualityLayerCount());
+    }
   }
   const bool mopca = UsesObjects(f.Blocks.front().Header.Codec);
   if (mopca != withObjects)

@@ -36,6 +36,7 @@ constexpr const char* Objects = "OBJS";   // M-OPCA: the coded objects, once, la
 constexpr const char* SvdBase = "SVDB";     // SVD: singular values and the base layers
 constexpr const char* SvdSpatial = "SVDS";  // SVD: one spatial enhancement layer
 constexpr const char* SvdTemporal = "SVDT"; // SVD: one temporal enhancement layer
+constexpr const char* SvdQuality = "SVDQ";  // SVD: one refinement bit plane
 constexpr const char* End = "AEND";
 constexpr const char* EncoderInfo = "info";
 }

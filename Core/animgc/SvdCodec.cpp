@@ -181,6 +181,58 @@ Eigen::MatrixXd Centres(const ColumnQuantizers& q, std::size_t rows)
   return p;
 }
 
+/// sigma minimizing ||B - U diag(sigma) W^T||: (U^T U o W^T W) sigma = diag(U^T B W).
+Eigen::VectorXd FitSigma(const Eigen::MatrixXd& b, const Eigen::MatrixXd& u, const Eigen::MatrixXd& w)
+{
+  if (u.cols() == 0)
+  {
+    return Eigen::VectorXd();
+  }
+  const Eigen::MatrixXd normal = (u.transpose() * u).cwiseProduct(w.transpose() * w);
+  const Eigen::VectorXd rhs = (u.transpose() * b * w).diagonal();
+  return normal.ldlt().solve(rhs).cwiseMax(0.0);
+}
+
+/// Bit plane p of every value: after p - 1 planes a value is known within
+/// +-step / 2^p of its reconstruction; one bit says on which side it is.
+double PlaneOffset(double step, int plane)
+{
+  return std::ldexp(step, -(plane + 1));
+}
+
+void Refine(Eigen::MatrixXd& m, const Eigen::MatrixXd& exact, const std::vector<double>& step, int plane, ByteWriter& out)
+{
+  std::vector<std::uint32_t> sides;
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+  {
+    const double offset = PlaneOffset(step[static_cast<std::size_t>(j)], plane);
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      const bool above = exact(i, j) >= m(i, j);
+      sides.push_back(above ? 1u : 0u);
+      m(i, j) += above ? offset : -offset;
+    }
+  }
+  out.Blob(EncodeSymbols(sides, 1));
+}
+
+void ApplyRefinement(ByteReader& r, Eigen::MatrixXd& m, const std::vector<double>& step, int plane)
+{
+  const std::uint64_t size = r.Count(1);
+  const std::uint8_t* coded = r.Take(size);
+  const std::vector<std::uint32_t> sides =
+    DecodeSymbols(coded, size, static_cast<std::size_t>(m.size()), 1, "SVDQ");
+  std::size_t k = 0;
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+  {
+    const double offset = PlaneOffset(step[static_cast<std::size_t>(j)], plane);
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      m(i, j) += sides[k++] ? offset : -offset;
+    }
+  }
+}
+
 int SigmaBits(int q)
 {
   return std::max(16, q + 4);
@@ -223,10 +275,15 @@ std::vector<std::int64_t> FramesUpTo(std::int64_t numberOfFrames, int layers, in
 SvdModel AnalyzeSvd(const Eigen::MatrixXd& b, const Topology& cells, const SvdLayerSettings& layers)
 {
   CheckLayers(layers.SpatialLayers, layers.TemporalLayers);
+  if (layers.QualityLayers < 0 || layers.QualityLayers > MaxLayers)
+  {
+    throw InputError("QualityLayers must be within 0.." + std::to_string(MaxLayers));
+  }
   SvdModel model;
   model.Spectrum = ComputePrincipalTrajectories(b, std::min(b.rows(), b.cols()));
   model.Spatial = DecomposeSpatialLayers(cells, b.rows(), layers.SpatialLayers);
   model.TemporalLayers = layers.TemporalLayers;
+  model.QualityLayers = layers.QualityLayers;
   return model;
 }
 
@@ -253,7 +310,8 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
 
   // Temporal vectors first (closed loop), then the spatial ones fitted to
   // the decoded W, then the singular values fitted to both.
-  Eigen::MatrixXd w = model.Spectrum.Basis.leftCols(k);
+  const Eigen::MatrixXd exactW = model.Spectrum.Basis.leftCols(k);
+  Eigen::MatrixXd w = exactW;
   const ColumnQuantizers quantizerW = ForColumns(w, bits);
   const std::vector<double>& stepW = quantizerW.Step;
   ByteWriter baseW;
@@ -284,6 +342,7 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
       }
     }
   }
+  const Eigen::MatrixXd exactU = u;
   const ColumnQuantizers quantizerU = ForColumns(u, bits);
   const std::vector<double>& stepU = quantizerU.Step;
   ByteWriter baseU;
@@ -300,21 +359,34 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
     result.Spatial.push_back(std::move(layer.Data));
   }
 
-  // sigma minimizing ||B - U diag(sigma) W^T||: (U^T U o W^T W) sigma = diag(U^T B W).
-  Eigen::VectorXd sigma = Eigen::VectorXd::Zero(k);
-  if (k > 0)
-  {
-    const Eigen::MatrixXd normal = (u.transpose() * u).cwiseProduct(w.transpose() * w);
-    const Eigen::VectorXd rhs = (u.transpose() * b * w).diagonal();
-    sigma = normal.ldlt().solve(rhs).cwiseMax(0.0);
-  }
+  const Eigen::VectorXd sigma = FitSigma(b, u, w);
   const double sigmaMax = k > 0 ? sigma.maxCoeff() : 0.0;
   const int sb = SigmaBits(referenceBits);
   const double sigmaStep = sigmaMax / (std::ldexp(1.0, sb) - 1.0);
+  const auto writeSigma = [&](const Eigen::VectorXd& values, ByteWriter& out)
+  {
+    for (Eigen::Index j = 0; j < k; ++j)
+    {
+      const double level = sigmaStep > 0.0 ? std::round(std::min(values[j], sigmaMax) / sigmaStep) : 0.0;
+      out.U32(static_cast<std::uint32_t>(level));
+    }
+  };
+
+  // Refinement planes: each halves every value's quantization interval.
+  for (int plane = 1; plane <= model.QualityLayers; ++plane)
+  {
+    ByteWriter layer;
+    layer.U8(static_cast<std::uint8_t>(plane));
+    Refine(u, exactU, quantizerU.Step, plane, layer);
+    Refine(w, exactW, quantizerW.Step, plane, layer);
+    writeSigma(FitSigma(b, u, w), layer);
+    result.Quality.push_back(std::move(layer.Data));
+  }
 
   ByteWriter out;
   out.U8(static_cast<std::uint8_t>(spatialLayers));
   out.U8(static_cast<std::uint8_t>(temporalLayers));
+  out.U8(static_cast<std::uint8_t>(model.QualityLayers));
   out.U8(static_cast<std::uint8_t>(referenceBits));
   out.U8(static_cast<std::uint8_t>(rate.Allocation));
   out.U32(static_cast<std::uint32_t>(k));
@@ -323,10 +395,7 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
     out.U8(static_cast<std::uint8_t>(q));
   }
   out.F64(sigmaMax);
-  for (Eigen::Index j = 0; j < k; ++j)
-  {
-    out.U32(sigmaStep > 0.0 ? static_cast<std::uint32_t>(std::lround(sigma[j] / sigmaStep)) : 0u);
-  }
+  writeSigma(sigma, out);
   for (const ColumnQuantizers* q : { &quantizerU, &quantizerW })
   {
     for (std::size_t j = 0; j < bits.size(); ++j)
@@ -348,9 +417,11 @@ ScalableGeometry::ScalableGeometry(ByteReader& r, SpatialLayers spatial, std::in
 {
   const int spatialLayers = r.U8();
   TemporalLayers = r.U8();
+  QualityLayers = r.U8();
   const int q = r.U8();
   r.U8(); // the allocation, for information
-  if (spatialLayers != Spatial.Count || TemporalLayers < 1 || TemporalLayers > MaxLayers || q < MinimumBits || q > MaximumBits)
+  if (spatialLayers != Spatial.Count || TemporalLayers < 1 || TemporalLayers > MaxLayers || QualityLayers > MaxLayers ||
+    q < MinimumBits || q > MaximumBits)
   {
     r.Fail("bad layer counts or quantization bits");
   }
@@ -372,12 +443,9 @@ ScalableGeometry::ScalableGeometry(ByteReader& r, SpatialLayers spatial, std::in
   {
     r.Fail("bad singular value range");
   }
-  const double sigmaStep = sigmaMax / (std::ldexp(1.0, SigmaBits(q)) - 1.0);
-  Sigma.resize(static_cast<Eigen::Index>(k));
-  for (std::uint64_t j = 0; j < k; ++j)
-  {
-    Sigma[static_cast<Eigen::Index>(j)] = sigmaStep * r.U32();
-  }
+  SigmaMax = sigmaMax;
+  SigmaStep = sigmaMax / (std::ldexp(1.0, SigmaBits(q)) - 1.0);
+  Sigma = ReadSigma(r, static_cast<Eigen::Index>(k));
   for (std::vector<double>* step : { &StepU, &StepW })
   {
     std::vector<double>& centre = step == &StepU ? CentreU : CentreW;
@@ -439,6 +507,37 @@ void ScalableGeometry::AddTemporalLayer(ByteReader& r)
     r.Fail("unexpected bytes after the layer");
   }
   TemporalDecoded = l;
+}
+
+Eigen::VectorXd ScalableGeometry::ReadSigma(ByteReader& r, Eigen::Index k) const
+{
+  Eigen::VectorXd sigma(k);
+  for (Eigen::Index j = 0; j < k; ++j)
+  {
+    sigma[j] = SigmaStep * r.U32();
+    if (sigma[j] > SigmaMax * (1.0 + 1e-12))
+    {
+      r.Fail("singular value above its range");
+    }
+  }
+  return sigma;
+}
+
+void ScalableGeometry::AddQualityLayer(ByteReader& r)
+{
+  const int plane = r.U8();
+  if (!Complete() || plane != QualityDecoded + 1 || plane > QualityLayers)
+  {
+    r.Fail("refinement plane " + std::to_string(plane) + " out of order or before the last layer");
+  }
+  ApplyRefinement(r, U, StepU, plane);
+  ApplyRefinement(r, W, StepW, plane);
+  Sigma = ReadSigma(r, Sigma.size());
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the plane");
+  }
+  QualityDecoded = plane;
 }
 
 void ScalableGeometry::Points(const std::vector<std::int64_t>& points, std::int64_t f, double* xyz) const

@@ -5,6 +5,8 @@
 // bidirectionally (eq. 3.25). Chunk SVDB holds the base layer, one chunk
 // SVDS per spatial and SVDT per temporal enhancement layer follows, in that
 // order, so a file cut after any of them decodes to the layers it holds.
+// Optional SVDQ chunks last refine every value by one bit each (quality
+// scalability): a prefix gives a coarser quality at full resolution.
 #pragma once
 
 #include "animgc/Bytes.h"
@@ -24,6 +26,7 @@ struct SvdLayerSettings
 {
   int SpatialLayers = 8;  // S
   int TemporalLayers = 4; // T
+  int QualityLayers = 0;  // refinement bit planes after the layers (thesis future work v)
 };
 
 /// Temporal layer (1..T) of frame f (0-based): base frames are the
@@ -39,6 +42,7 @@ struct SvdModel
   PrincipalTrajectories Spectrum; // eigenvalues of B^T B = sigma^2; W in Basis
   SpatialLayers Spatial;
   int TemporalLayers = 4;
+  int QualityLayers = 0;
 };
 
 SvdModel AnalyzeSvd(const Eigen::MatrixXd& trajectories, const Topology& cells, const SvdLayerSettings& layers);
@@ -48,6 +52,7 @@ struct SvdEncoding
   Bytes Base;                  // SVDB
   std::vector<Bytes> Spatial;  // SVDS for layers 2..S
   std::vector<Bytes> Temporal; // SVDT for layers 2..T
+  std::vector<Bytes> Quality;  // SVDQ for bit planes 1..Q
   Eigen::Index Components = 0;
   double RetainedEnergyPercent = 100.0;
   /// Per enhancement layer, how many residual levels are not zero (prediction quality).
@@ -66,11 +71,16 @@ public:
   /// Adds the next spatial (SVDS) or temporal (SVDT) layer; they must come in order.
   void AddSpatialLayer(ByteReader& r);
   void AddTemporalLayer(ByteReader& r);
+  /// Adds the next refinement bit plane (SVDQ), after every spatial and temporal layer.
+  void AddQualityLayer(ByteReader& r);
 
   int SpatialLayerCount() const { return Spatial.Count; }
   int TemporalLayerCount() const { return TemporalLayers; }
   int DecodedSpatialLayers() const { return SpatialDecoded; }
   int DecodedTemporalLayers() const { return TemporalDecoded; }
+  int QualityLayerCount() const { return QualityLayers; }
+  int DecodedQualityLayers() const { return QualityDecoded; }
+  /// Every spatial and temporal layer is decoded (refinement planes may be missing).
   bool Complete() const { return SpatialDecoded == Spatial.Count && TemporalDecoded == TemporalLayers; }
   const SpatialLayers& Decomposition() const { return Spatial; }
   std::int64_t NumberOfFrames() const { return Frames; }
@@ -83,16 +93,21 @@ public:
   PcaGeometry Full() const;
 
 private:
+  Eigen::VectorXd ReadSigma(ByteReader& r, Eigen::Index k) const;
+
   SpatialLayers Spatial;
   int TemporalLayers = 1;
   std::int64_t Frames = 0;
   std::vector<int> Bits;
   std::vector<double> StepU, StepW, CentreU, CentreW;
+  double SigmaMax = 0.0, SigmaStep = 0.0;
   Eigen::VectorXd Sigma;
   Eigen::MatrixXd U; // N_v x k
   Eigen::MatrixXd W; // 3N_f x k
+  int QualityLayers = 0;
   int SpatialDecoded = 1;
   int TemporalDecoded = 1;
+  int QualityDecoded = 0;
 };
 
 } // namespace animgc

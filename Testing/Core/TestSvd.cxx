@@ -402,3 +402,39 @@ TEST(SvdCodec, RateControlMeetsTargets)
   ASSERT_TRUE(bySize.Met) << bySize.Note;
   EXPECT_LE(8.0 * static_cast<double>(bySize.File.File.size()) / (24.0 * 16.0 * 33.0), 2.0);
 }
+
+TEST(SvdCodec, RefinementPlanesRefineAtFullResolution)
+{
+  // Each plane halves every value's quantization interval: the error falls
+  // plane by plane, and a file cut between planes decodes at that quality.
+  const int nx = 24, ny = 16, nf = 17;
+  const Eigen::MatrixXd b = test::ExactRankTrajectories(nx * ny, nf, 3, 5);
+  EncoderOptions o = SvdOptions(4, 3, 8, 99.999999);
+  o.Svd.QualityLayers = 3;
+  const EncodedFile e = EncodeSequence(MakeSequence(b, TorusTriangles(nx, ny)), o);
+  std::vector<std::uint64_t> planeEnds;
+  for (const Chunk& c : ParseContainer(e.File))
+  {
+    if (c.Type == chunk::SvdQuality)
+    {
+      planeEnds.push_back(c.Offset + ChunkOverhead + c.Size);
+    }
+  }
+  ASSERT_EQ(planeEnds.size(), 3u);
+  EncoderOptions coarseOptions = o;
+  coarseOptions.Svd.QualityLayers = 0;
+  const EncodedFile coarse = EncodeSequence(MakeSequence(b, TorusTriangles(nx, ny)), coarseOptions);
+  std::vector<double> errors{ (CompressedSequence::FromBytes(coarse.File).Trajectories() - b).norm() };
+  for (std::size_t p = 0; p < planeEnds.size(); ++p)
+  {
+    const Bytes prefix(e.File.begin(), e.File.begin() + static_cast<std::ptrdiff_t>(planeEnds[p]));
+    const CompressedFile f = CompressedFile::FromBytes(p + 1 == planeEnds.size() ? e.File : prefix);
+    ASSERT_TRUE(f.Blocks[0].HasFullGeometry());
+    EXPECT_EQ(f.Blocks[0].Scalable->DecodedQualityLayers(), static_cast<int>(p + 1));
+    errors.push_back((f.Blocks[0].Trajectories() - b).norm());
+    // A plane halves the interval: the error shrinks by well over a quarter.
+    EXPECT_LT(errors.back(), 0.75 * errors[errors.size() - 2]) << "plane " << p + 1;
+  }
+  // The planes are what the file without them lacks.
+  EXPECT_LT(coarse.File.size(), planeEnds.front());
+}
