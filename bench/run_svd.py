@@ -93,6 +93,18 @@ for name, thesis in THESIS_MATRICES.items():
             name, r["matrix"], r["rows"], r["cols"], r["svd_seconds"], t[0], r["cr"], t[1], r["components"], t[2],
             r["bpvf"], t[3], r["kg"], t[4]))
 
+print("\n### Quality scalability (refinement planes, cow)\n")
+print("`svd_bench quality ... 100 10 4`: the file through its last temporal layer, then through each plane; "
+      "for comparison, files without planes at more bits.\n")
+print("| file | bpvf | KG |")
+print("|---|---|---|")
+_, _, raw, tri = dumps["cow"]
+for r in run("quality", raw, tri, "100", "10", "4"):
+    print("| 10 bits + %d planes | %.4f | %.4f |" % (r["planes"], r["bpvf"], r["kg"]))
+for bits in (11, 12, 13, 14):
+    r = run("quality", raw, tri, "100", str(bits), "0")[-1]
+    print("| %d bits, no planes | %.4f | %.4f |" % (bits, r["bpvf"], r["kg"]))
+
 print("\n### Switching layers in the reader (dance)\n")
 source, times, _, _ = dumps["dance"]
 agc = os.path.join(work, "dance.agc")

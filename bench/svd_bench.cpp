@@ -6,6 +6,9 @@
 //          thesis's Tables 3.2-3.4), and KG and STED of those layers' points
 //          and frames on that layer's connectivity against the original
 //          points and frames; then the encode and layer-decode times.
+//        svd_bench quality TRAJECTORIES.f64 TRIANGLES.i64 ENERGY BITS PLANES
+//          bpvf and KG of the file through its last temporal layer and through
+//          each refinement plane (quality scalability).
 //        svd_bench matrices TRAJECTORIES.f64 ENERGY BITS
 //          Table 3.1: SVD of the trajectory matrix B against the frame matrix
 //          A, both quantized uniformly with the same coder.
@@ -178,6 +181,39 @@ int Layers(int argc, char* argv[])
   return 0;
 }
 
+/// Rate and error of each prefix of a file with refinement planes: through
+/// the last temporal layer, then through each plane.
+int Quality(char* argv[])
+{
+  const animgc::Sequence s = ReadSequence(argv[2], argv[3]);
+  animgc::EncoderOptions o;
+  o.Codec = animgc::Method::SVD;
+  o.Pca.EnergyThreshold = std::stod(argv[4]);
+  o.Pca.QuantizationBits = std::stoi(argv[5]);
+  o.Svd.QualityLayers = std::stoi(argv[6]);
+  const animgc::EncodedFile e = animgc::EncodeSequence(s, o);
+  std::vector<std::uint64_t> ends;
+  for (const animgc::Chunk& c : animgc::ParseContainer(e.File))
+  {
+    if (c.Type == animgc::chunk::SvdTemporal || c.Type == animgc::chunk::SvdQuality)
+    {
+      ends.push_back(c.Offset + animgc::ChunkOverhead + c.Size);
+    }
+  }
+  const std::size_t firstPlane = ends.size() - static_cast<std::size_t>(o.Svd.QualityLayers) - 1;
+  const double vertexFrames = static_cast<double>(s.NumberOfPoints) * static_cast<double>(s.Times.size());
+  for (std::size_t i = firstPlane; i < ends.size(); ++i)
+  {
+    const animgc::CompressedFile f = animgc::CompressedFile::FromBytes(
+      i + 1 == ends.size() ? e.File : animgc::Bytes(e.File.begin(), e.File.begin() + static_cast<std::ptrdiff_t>(ends[i])));
+    const Eigen::MatrixXd decoded = f.Blocks[0].Trajectories();
+    std::printf("{\"planes\": %d, \"bytes\": %llu, \"bpvf\": %.4f, \"kg\": %.4f}\n",
+      f.Blocks[0].Scalable->DecodedQualityLayers(), static_cast<unsigned long long>(ends[i]),
+      8.0 * static_cast<double>(ends[i]) / vertexFrames, animgc::KGError(s.Trajectories, decoded));
+  }
+  return 0;
+}
+
 /// Bytes of both factors of m ~ L S R^T, k by energy, every element of L and
 /// R quantized uniformly with bits over its column's range and range coded;
 /// the singular values as float32. Returns the bytes and the reconstruction.
@@ -245,6 +281,10 @@ int main(int argc, char* argv[])
     {
       return Layers(argc, argv);
     }
+    if (argc == 7 && std::string(argv[1]) == "quality")
+    {
+      return Quality(argv);
+    }
     if (argc == 5 && std::string(argv[1]) == "matrices")
     {
       return Matrices(argv);
@@ -256,6 +296,7 @@ int main(int argc, char* argv[])
     return 2;
   }
   std::cerr << "usage: svd_bench layers TRAJECTORIES.f64 TRIANGLES.i64 ENERGY BITS [SPATIAL TEMPORAL]\n"
+               "       svd_bench quality TRAJECTORIES.f64 TRIANGLES.i64 ENERGY BITS PLANES\n"
                "       svd_bench matrices TRAJECTORIES.f64 ENERGY BITS\n";
   return 1;
 }
