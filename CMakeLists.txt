@@ -10,6 +10,11 @@ endif ()
 
 option(BUILD_SHARED_LIBS "Build shared libraries (required for a loadable plugin)" ON)
 option(ANIMGC_BUILD_PLUGIN "Build the ParaView plugin (needs ParaView development files)" ON)
+set(ANIMGC_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (scripts/sanitize.sh)")
+if (ANIMGC_SANITIZE)
+  add_compile_options(-fsanitize=${ANIMGC_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ANIMGC_SANITIZE})
+endif ()
 include(CTest)
 
 # Everything ends up under build/bin and build/lib so the launchers find it.

@@ -10,8 +10,15 @@ add_executable(AnimGCCoreTests
   Core/TestRangeCoder.cxx
   Core/TestRateControl.cxx
   Core/TestSegmentation.cxx
-  Core/TestSvd.cxx)
+  Core/TestSvd.cxx
+  Core/TestFuzzRegressions.cxx)
 target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
+target_compile_definitions(AnimGCCoreTests PRIVATE
+  ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions")
+
+# The fuzzer's seed corpus (scripts/fuzz.sh; the fuzzer itself is built with clang in Fuzz/).
+add_executable(animgc_fuzz_seeds Fuzz/MakeSeeds.cxx)
+target_link_libraries(animgc_fuzz_seeds PRIVATE AnimGC::Core)
 gtest_discover_tests(AnimGCCoreTests TEST_PREFIX "Core." DISCOVERY_TIMEOUT 60)
 
 # The TTK rule: Core stays free of VTK.

@@ -16,6 +16,7 @@ packages=(
   libzstd-dev libgtest-dev libzfp-dev libdraco-dev libmeshoptimizer-dev
   python3-numpy python3-scipy python3-matplotlib python3-pytest
   xvfb xauth
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -145,6 +145,11 @@ FileHeader ParseHeader(ByteReader r)
   {
     r.Fail("number of frames " + std::to_string(frames) + " outside 1.." + std::to_string(MaxFrames));
   }
+  if (points * frames > static_cast<std::uint64_t>(MaxVertexFrames))
+  {
+    r.Fail(std::to_string(points) + " points in " + std::to_string(frames) + " frames exceed the limit of " +
+      std::to_string(MaxVertexFrames) + " vertex-frames");
+  }
   h.Times.resize(static_cast<std::size_t>(frames));
   for (auto& t : h.Times)
   {

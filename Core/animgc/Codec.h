@@ -40,6 +40,8 @@ inline bool UsesObjects(Method m)
 /// Sanity limits checked before anything is allocated from header values.
 constexpr std::int64_t MaxPoints = std::int64_t(1) << 31;
 constexpr std::int64_t MaxFrames = std::int64_t(1) << 24;
+/// N_v x N_f of one block: 2^36 is 768 GiB of float32 coordinates.
+constexpr std::int64_t MaxVertexFrames = std::int64_t(1) << 36;
 constexpr std::uint64_t MaxLosslessBytes = std::uint64_t(1) << 36;
 
 struct EncoderOptions

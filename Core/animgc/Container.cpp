@@ -133,7 +133,12 @@ std::vector<Chunk> ParseContainer(const Bytes& file, std::uint64_t* truncatedAt)
     c.Payload = p + 12;
     const std::uint32_t stored = ByteReader(p + 12 + c.Size, 4, "chunk " + c.Type, offset + 12 + c.Size).U32();
     const std::uint32_t preambleCrc = offset == FilePreambleSize ? Crc32(file.data(), FilePreambleSize) : 0;
+    // Fuzzing builds skip the check so that mutated payloads reach the decoders.
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
     if (Crc32(p, 12 + c.Size, preambleCrc) != stored)
+#else
+    if (false && stored != Crc32(p, 12 + c.Size, preambleCrc))
+#endif
     {
       throw FormatError("chunk " + c.Type + where + ": CRC mismatch (corrupt data)");
     }

@@ -27,6 +27,11 @@ Bytes CompressLossless(const Bytes& raw)
   return std::move(w.Data);
 }
 
+namespace
+{
+constexpr std::uint64_t MaxLosslessRatio = 32768;
+}
+
 Bytes DecompressLossless(ByteReader& reader, std::uint64_t maxRawSize, const std::string& context)
 {
   const std::uint64_t rawSize = reader.U64();
@@ -37,6 +42,12 @@ Bytes DecompressLossless(ByteReader& reader, std::uint64_t maxRawSize, const std
   }
   const std::uint64_t packedSize = reader.U64();
   const std::uint8_t* packed = reader.Take(packedSize);
+  // zstd's densest form, an RLE block, codes at most 128 KiB in 4 bytes.
+  if (rawSize / MaxLosslessRatio > packedSize + 64)
+  {
+    reader.Fail(context + ": claims " + std::to_string(rawSize) + " bytes from " + std::to_string(packedSize) +
+      " compressed ones (corrupt sizes)");
+  }
   Bytes raw(static_cast<std::size_t>(rawSize));
   const std::size_t n = ZSTD_decompress(raw.data(), raw.size(), packed, packedSize);
   if (ZSTD_isError(n) || n != rawSize)

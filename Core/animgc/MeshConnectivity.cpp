@@ -134,15 +134,23 @@ class Incidence
 {
 public:
   /// Returns false if a point is in more than MaxTrianglesPerVertex triangles.
-  bool Build(const std::vector<Triangle>& triangles, std::int64_t numberOfPoints)
+  /// Memory follows the triangles, not the point count a file claims.
+  bool Build(const std::vector<Triangle>& triangles, std::int64_t)
   {
-    Corners.assign(static_cast<std::size_t>(numberOfPoints), {});
+    Points.clear();
+    for (const Triangle& t : triangles)
+    {
+      Points.insert(Points.end(), t.begin(), t.end());
+    }
+    std::sort(Points.begin(), Points.end());
+    Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
+    Corners.assign(Points.size(), {});
     Used.assign(triangles.size(), false);
     for (std::size_t t = 0; t < triangles.size(); ++t)
     {
       for (int k = 0; k < 3; ++k)
       {
-        auto& list = Corners[static_cast<std::size_t>(triangles[t][k])];
+        auto& list = Corners[static_cast<std::size_t>(Slot(triangles[t][k]))];
         if (list.size() == MaxTrianglesPerVertex)
         {
           return false;
@@ -160,7 +168,13 @@ public:
   /// The unused triangles at point p, as (next, previous, triangle).
   const std::vector<std::array<std::int64_t, 3>>& Candidates(std::int64_t p)
   {
-    auto& list = Corners[static_cast<std::size_t>(p)];
+    static const std::vector<std::array<std::int64_t, 3>> none;
+    const std::int64_t slot = Slot(p);
+    if (slot < 0)
+    {
+      return none;
+    }
+    auto& list = Corners[static_cast<std::size_t>(slot)];
     list.erase(std::remove_if(list.begin(), list.end(),
                  [this](const std::array<std::int64_t, 3>& c) { return Used[static_cast<std::size_t>(c[2])]; }),
       list.end());
@@ -170,6 +184,14 @@ public:
   void Use(std::int64_t triangle) { Used[static_cast<std::size_t>(triangle)] = true; }
 
 private:
+  /// Index of p among the points of the triangles, or -1.
+  std::int64_t Slot(std::int64_t p) const
+  {
+    const auto it = std::lower_bound(Points.begin(), Points.end(), p);
+    return it != Points.end() && *it == p ? it - Points.begin() : -1;
+  }
+
+  std::vector<std::int64_t> Points; // the points of the triangles, ascending
   std::vector<std::vector<std::array<std::int64_t, 3>>> Corners;
   std::vector<bool> Used;
 };

@@ -199,6 +199,11 @@ Bytes EncodeSymbols(const std::vector<std::uint32_t>& symbols, int bits)
 std::vector<std::uint32_t> DecodeSymbols(
   const std::uint8_t* data, std::size_t size, std::size_t count, int bits, const std::string& context)
 {
+  if (count / MaxSymbolsPerByte(bits) > size + 8)
+  {
+    throw FormatError(context + ": " + std::to_string(count) + " symbols cannot come from " + std::to_string(size) +
+      " coded bytes (corrupt sizes)");
+  }
   SymbolModel model(bits);
   RangeDecoder decoder(data, size, context);
   std::vector<std::uint32_t> symbols(count);

@@ -97,6 +97,16 @@ inline std::int32_t UnZigZag(std::uint32_t u)
   return static_cast<std::int32_t>(u >> 1) ^ -static_cast<std::int32_t>(u & 1);
 }
 
+/// An adaptive probability never exceeds 1 - 31/2^15 (the adaptation stops
+/// there), so every binary decision costs more than 1/1024 bit and a symbol
+/// of b bits more than b/1024: a stream of n bytes holds fewer than
+/// 8192 n / b symbols. Decoders check counts from headers against this
+/// before allocating.
+inline std::size_t MaxSymbolsPerByte(int bits)
+{
+  return static_cast<std::size_t>(8192 / (bits > 0 ? bits : 1));
+}
+
 /// Codes a whole vector of symbols of the given width into a standalone stream.
 Bytes EncodeSymbols(const std::vector<std::uint32_t>& symbols, int bits);
 /// Decodes count symbols; errors name context.

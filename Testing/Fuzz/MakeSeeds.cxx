@@ -1,0 +1,157 @@
+// Writes the fuzzer's seed corpus: small valid .agc files covering every
+// method, both dataset kinds, blocks, empty blocks, vertex corrections,
+// arrays of several types and the SVD layers and planes.
+//
+// usage: animgc_fuzz_seeds DIRECTORY
+#include "animgc/Codec.h"
+#include "animgc/Container.h"
+#include "animgc/RateControl.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+using namespace animgc;
+
+namespace
+{
+Topology Grid(int nx, int ny, std::int64_t first = 0)
+{
+  Topology t;
+  t.Kind = DatasetKind::PolyData;
+  t.Lists.resize(4);
+  CellList& polys = t.Lists[2];
+  for (int j = 0; j + 1 < ny; ++j)
+  {
+    for (int i = 0; i + 1 < nx; ++i)
+    {
+      const std::int64_t a = first + j * nx + i, b = a + 1, c = a + nx, d = c + 1;
+      for (std::int64_t v : { a, b, d, a, d, c })
+      {
+        polys.Connectivity.push_back(v);
+      }
+      polys.Offsets.push_back(polys.Offsets.back() + 3);
+      polys.Offsets.push_back(polys.Offsets.back() + 3);
+    }
+  }
+  return t;
+}
+
+/// Two separate grids (two objects) waving over the frames, with a point
+/// array, a cell array and a field string.
+void AddFrames(BlockSequenceBuilder& builder, int frames, int firstFrame, int nx, int ny, bool twoObjects, DatasetKind kind)
+{
+  for (int f = 0; f < frames; ++f)
+  {
+    Topology t = Grid(nx, ny);
+    std::int64_t points = nx * ny;
+    if (twoObjects)
+    {
+      const Topology second = Grid(nx, ny, points);
+      t.Lists[2].Connectivity.insert(t.Lists[2].Connectivity.end(), second.Lists[2].Connectivity.begin(),
+        second.Lists[2].Connectivity.end());
+      for (std::size_t c = 1; c < second.Lists[2].Offsets.size(); ++c)
+      {
+        t.Lists[2].Offsets.push_back(t.Lists[2].Offsets.back() + 3);
+      }
+      points *= 2;
+    }
+    if (kind == DatasetKind::UnstructuredGrid)
+    {
+      Topology u;
+      u.Kind = kind;
+      u.Lists.push_back(t.Lists[2]);
+      u.CellTypes.assign(static_cast<std::size_t>(u.Lists[0].NumberOfCells()), 5);
+      t = u;
+    }
+    std::vector<double> xyz(static_cast<std::size_t>(3 * points));
+    for (std::int64_t i = 0; i < points; ++i)
+    {
+      const double x = static_cast<double>(i % nx), y = static_cast<double>((i / nx) % ny), t0 = 0.3 * (firstFrame + f);
+      xyz[3 * i] = x + (i >= nx * ny ? 10.0 : 0.0);
+      xyz[3 * i + 1] = y + 0.1 * std::sin(x + t0);
+      xyz[3 * i + 2] = 0.2 * std::cos(y + 2 * t0);
+    }
+    std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
+    ArrayInfo temperature{ "Temperature", Association::Point, ScalarType::Float, 1, {} };
+    ArrayValues tv;
+    tv.Tuples = points;
+    for (std::int64_t i = 0; i < points; ++i)
+    {
+      const float v = static_cast<float>(i + f);
+      tv.Values.insert(tv.Values.end(), reinterpret_cast<const std::uint8_t*>(&v), reinterpret_cast<const std::uint8_t*>(&v) + 4);
+    }
+    arrays.emplace_back(temperature, tv);
+    ArrayInfo label{ "Label", Association::Field, ScalarType::String, 1, {} };
+    ArrayValues lv;
+    lv.Tuples = 1;
+    lv.Strings = { "frame " + std::to_string(f) };
+    arrays.emplace_back(label, lv);
+    builder.AddFrame(0.1 * (firstFrame + f), xyz.data(), points, ScalarType::Float, std::move(t), std::move(arrays));
+  }
+}
+
+void Write(const std::string& directory, const std::string& name, const Bytes& file)
+{
+  std::ofstream out(directory + "/" + name + ".agc", std::ios::binary);
+  out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+  std::cout << name << ": " << file.size() << " bytes\n";
+}
+}
+
+int main(int argc, char* argv[])
+{
+  if (argc != 2)
+  {
+    std::cerr << "usage: animgc_fuzz_seeds DIRECTORY\n";
+    return 1;
+  }
+  const std::string dir = argv[1];
+  try
+  {
+    for (Method method : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA, Method::SVD })
+    {
+      for (DatasetKind kind : { DatasetKind::PolyData, DatasetKind::UnstructuredGrid })
+      {
+        BlockSequenceBuilder builder(9);
+        AddFrames(builder, 9, 0, 5, 4, method == Method::OPCA, kind);
+        EncoderOptions options;
+        options.Codec = method;
+        options.Clustered.Clusters = 2;
+        options.Pca.QuantizationBits = 8;
+        options.Svd = { 3, 2, 1 };
+        const std::string name = std::string(MethodName(method)) + (kind == DatasetKind::PolyData ? "-poly" : "-grid");
+        Write(dir, name, EncodeBlocksToTarget(builder.Finish(), options, {}).File.File);
+      }
+    }
+    // Blocks: one object, then two, then one again.
+    for (Method method : { Method::PCA, Method::MOPCA, Method::GPCA, Method::SVD })
+    {
+      BlockSequenceBuilder builder(10);
+      AddFrames(builder, 3, 0, 4, 4, false, DatasetKind::PolyData);
+      AddFrames(builder, 3, 3, 4, 4, true, DatasetKind::PolyData);
+      AddFrames(builder, 4, 6, 4, 4, false, DatasetKind::PolyData);
+      EncoderOptions options;
+      options.Codec = method;
+      options.Pca.QuantizationBits = 8;
+      options.Svd = { 2, 2, 0 };
+      Write(dir, std::string("blocks-") + MethodName(method), EncodeBlocksToTarget(builder.Finish(), options, {}).File.File);
+    }
+    // Vertex corrections.
+    BlockSequenceBuilder builder(6);
+    AddFrames(builder, 6, 0, 5, 4, false, DatasetKind::PolyData);
+    EncoderOptions options;
+    options.Pca.QuantizationBits = 6;
+    RateTarget bound;
+    bound.MaxVertexError = 1e-3;
+    Write(dir, "PCA-corrections", EncodeBlocksToTarget(builder.Finish(), options, bound).File.File);
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "animgc_fuzz_seeds: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Fuzzes the Core decoder with libFuzzer (with ASan and UBSan) for SECONDS
+# (default 600), starting from generated seed files and the recorded
+# regressions. A crash, a sanitizer report, a leak, an allocation above
+# 1 GiB or an input taking over 20 s fails the run and leaves the input in
+# build-fuzz/crashes/: add it to Testing/Fuzz/regressions once fixed.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds="${1:-600}"
+build="${ANIMGC_BUILD_DIR:-$root/build}"
+fuzz="${ANIMGC_FUZZ_DIR:-$root/build-fuzz}"
+bash "$root/scripts/install-deps.sh"
+cmake -S "$root" -B "$build" -G Ninja -DBUILD_SHARED_LIBS=ON -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$build" --target animgc_fuzz_seeds
+cmake -S "$root/Testing/Fuzz" -B "$fuzz" -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
+cmake --build "$fuzz" -j "$(nproc)"
+mkdir -p "$fuzz/seeds" "$fuzz/corpus" "$fuzz/crashes"
+"$build/bin/animgc_fuzz_seeds" "$fuzz/seeds" > /dev/null
+# The corpus grows in build-fuzz/corpus across runs.
+"$fuzz/animgc_fuzz_decoder" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 \
+  -max_len=65536 -print_final_stats=1 -artifact_prefix="$fuzz/crashes/" \
+  "$fuzz/corpus" "$fuzz/seeds" "$root/Testing/Fuzz/regressions"
