@@ -5,7 +5,7 @@ add_subdirectory(ExpatFix)
 # plugin auto-loaded, the expat fix preloaded and the animgc Python helpers on
 # the path.
 if (ANIMGC_BUILD_PLUGIN)
-  foreach (program IN ITEMS pvpython pvbatch paraview)
+  foreach (program IN ITEMS pvpython pvbatch paraview pvserver)
     file(GENERATE
       OUTPUT "${CMAKE_BINARY_DIR}/bin/animgc-${program}"
       CONTENT "#!/bin/sh

@@ -3,7 +3,8 @@
 # (default 600), starting from generated seed files and the recorded
 # regressions. A crash, a sanitizer report, a leak, an allocation above
 # 1 GiB or an input taking over 20 s fails the run and leaves the input in
-# build-fuzz/crashes/: add it to Testing/Fuzz/regressions once fixed.
+# build-fuzz/crashes/: add it to Testing/Fuzz/regressions once fixed. The
+# mutations follow ANIMGC_FUZZ_SEED (default 1), so a run is repeatable.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-600}"
@@ -18,5 +19,5 @@ mkdir -p "$fuzz/seeds" "$fuzz/corpus" "$fuzz/crashes"
 "$build/bin/animgc_fuzz_seeds" "$fuzz/seeds" > /dev/null
 # The corpus grows in build-fuzz/corpus across runs.
 "$fuzz/animgc_fuzz_decoder" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 \
-  -max_len=65536 -print_final_stats=1 -artifact_prefix="$fuzz/crashes/" \
+  -max_len=65536 -seed="${ANIMGC_FUZZ_SEED:-1}" -print_final_stats=1 -artifact_prefix="$fuzz/crashes/" \
   "$fuzz/corpus" "$fuzz/seeds" "$root/Testing/Fuzz/regressions"
