@@ -5,6 +5,8 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
+//        animgc_bench large POINTS FRAMES METHOD (a generated waving sheet,
+//        float32, compressed and decoded with progress; peak memory against raw)
 //        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
 //        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
@@ -20,6 +22,7 @@
 #include "BenchInput.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -187,6 +190,84 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 }
 
 /// Times the Segmenter alone on a generated block-isomorphic sequence.
+/// A generated sheet of about POINTS points waving over FRAMES frames
+/// (float32 input), compressed and decoded by the Core with progress on
+/// stderr; peak memory against the raw float32 size.
+int Large(std::int64_t targetPoints, std::int64_t frames, int method)
+{
+  const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
+  animgc::Sequence s;
+  s.NumberOfPoints = side * side;
+  s.PointType = animgc::ScalarType::Float;
+  s.Cells.Lists.resize(4);
+  for (std::int64_t j = 0; j + 1 < side; ++j)
+  {
+    for (std::int64_t i = 0; i + 1 < side; ++i)
+    {
+      const std::int64_t a = j * side + i, b = a + 1, c = a + side, d = c + 1;
+      s.Cells.Lists[2].Connectivity.insert(s.Cells.Lists[2].Connectivity.end(), { a, b, d, a, d, c });
+      s.Cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(s.Cells.Lists[2].Connectivity.size()) - 3);
+      s.Cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(s.Cells.Lists[2].Connectivity.size()));
+    }
+  }
+  s.Trajectories.resize(s.NumberOfPoints, 3 * frames);
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    s.Times.push_back(static_cast<double>(f));
+    const double t = 0.05 * static_cast<double>(f);
+    for (std::int64_t v = 0; v < s.NumberOfPoints; ++v)
+    {
+      const double x = static_cast<double>(v % side) / side, y = static_cast<double>(v / side) / side;
+      s.Trajectories(v, 3 * f) = static_cast<float>(x + 0.02 * std::sin(6 * y + t));
+      s.Trajectories(v, 3 * f + 1) = static_cast<float>(y);
+      s.Trajectories(v, 3 * f + 2) = static_cast<float>(0.1 * std::sin(8 * x - 3 * t) * std::cos(5 * y + t) + 0.05 * x * y * std::sin(2 * t));
+    }
+  }
+  const double rawMegabytes = 12.0 * static_cast<double>(s.NumberOfPoints) * static_cast<double>(frames) / (1024.0 * 1024.0);
+  const double loaded = PeakMegabytes();
+  animgc::EncoderOptions options;
+  options.Codec = static_cast<animgc::Method>(method);
+  options.Pca.EnergyThreshold = 99.99;
+  int lastPercent = -1;
+  const auto progress = [&lastPercent](double p)
+  {
+    const int percent = static_cast<int>(100.0 * p);
+    if (percent / 10 != lastPercent / 10)
+    {
+      std::cerr << "encode " << percent << " %\n";
+      lastPercent = percent;
+    }
+  };
+  auto start = std::chrono::steady_clock::now();
+  const animgc::EncodedFile encoded = animgc::EncodeSequence(s, options, progress);
+  const double encodeSeconds = Seconds(start);
+  const double encodePeak = PeakMegabytes();
+  start = std::chrono::steady_clock::now();
+  const animgc::CompressedSequence decoded = animgc::CompressedSequence::FromBytes(encoded.File);
+  std::vector<double> xyz(static_cast<std::size_t>(3 * s.NumberOfPoints));
+  double error = 0.0;
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    decoded.FramePoints(f, xyz.data());
+    for (std::int64_t v = 0; v < s.NumberOfPoints; v += 97)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        error = std::max(error, std::abs(xyz[static_cast<std::size_t>(3 * v + c)] - s.Trajectories(v, 3 * f + c)));
+      }
+    }
+  }
+  const double decodeSeconds = Seconds(start);
+  std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"raw_float32_mb\": %.1f, "
+              "\"input_float64_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.1f, "
+              "\"decode_all_frames_seconds\": %.1f, \"max_error_sampled\": %.3g, \"peak_mb_after_input\": %.1f, "
+              "\"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, \"peak_over_raw\": %.2f}\n",
+    static_cast<long long>(s.NumberOfPoints), static_cast<long long>(frames), animgc::MethodName(options.Codec),
+    rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(), static_cast<int>(encoded.Components), encodeSeconds,
+    decodeSeconds, error, loaded, encodePeak, PeakMegabytes(), PeakMegabytes() / rawMegabytes);
+  return 0;
+}
+
 int Segmentation(std::int64_t targetPoints, std::int64_t frames)
 {
   const int side = 32; // 1024 points per grid object
@@ -247,6 +328,10 @@ int main(int argc, char* argv[])
     {
       return Codec(argc, argv);
     }
+    if (argc == 5 && std::string(argv[1]) == "large")
+    {
+      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]));
+    }
     if (argc == 4 && std::string(argv[1]) == "segmentation")
     {
       return Segmentation(std::stoll(argv[2]), std::stoll(argv[3]));
@@ -268,6 +353,7 @@ int main(int argc, char* argv[])
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
-               "       animgc_bench segmentation POINTS FRAMES\n";
+               "       animgc_bench segmentation POINTS FRAMES\n"
+               "       animgc_bench large POINTS FRAMES METHOD\n";
   return 1;
 }
