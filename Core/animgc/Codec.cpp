@@ -795,6 +795,19 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       }
       ByteReader r = c.Reader();
       const int layers = r.U8();
+      // Every point's row of U is coded in the block's SVD chunks, at least
+      // 5 bits per symbol: the points must fit those bytes before the
+      // decomposition allocates per point.
+      std::uint64_t svdBytes = 0;
+      for (std::size_t k = i; k < end; ++k)
+      {
+        svdBytes += chunks[k].Size + ChunkOverhead;
+      }
+      if (static_cast<std::uint64_t>(s.Header.NumberOfPoints) / MaxSymbolsPerByte(5) > svdBytes + (1u << 10))
+      {
+        r.Fail(std::to_string(s.Header.NumberOfPoints) + " points cannot be coded in " + std::to_string(svdBytes) +
+          " bytes of SVD layers");
+      }
       ByteReader base = c.Reader();
       s.Scalable = std::make_shared<ScalableGeometry>(base,
         DecomposeSpatialLayers(s.Cells, s.Header.NumberOfPoints, std::max(layers, 1)), s.Header.NumberOfFrames());
