@@ -68,6 +68,14 @@ const std::vector<std::vector<std::array<int, 3>>>& Triangulations(int d)
   return all[static_cast<std::size_t>(d)];
 }
 
+/// Whether cell cellIndex (in list l, of size points) is a triangle: a
+/// polygon of three points, or a VTK_TRIANGLE cell.
+bool IsTriangleCell(const Topology& cells, std::size_t l, std::int64_t points, std::int64_t cellIndex)
+{
+  return points == 3 &&
+    (cells.Kind == DatasetKind::PolyData ? l == 2 : cells.CellTypes[static_cast<std::size_t>(cellIndex)] == TriangleCellType);
+}
+
 /// The mesh one decimation pass works on.
 class Decimator
 {
@@ -297,10 +305,7 @@ std::vector<Triangle> TriangleCells(const Topology& cells, std::int64_t numberOf
     {
       const std::int64_t begin = list.Offsets[static_cast<std::size_t>(c)];
       const std::int64_t end = list.Offsets[static_cast<std::size_t>(c) + 1];
-      const bool triangle = end - begin == 3 &&
-        (cells.Kind == DatasetKind::PolyData ? l == 2
-                                             : cells.CellTypes[static_cast<std::size_t>(cellIndex)] == TriangleCellType);
-      if (triangle)
+      if (IsTriangleCell(cells, l, end - begin, cellIndex))
       {
         const std::int64_t* p = &list.Connectivity[static_cast<std::size_t>(begin)];
         triangles.push_back({ p[0], p[1], p[2] });
@@ -382,10 +387,7 @@ Topology LayerTopology(const Topology& cells, const SpatialLayers& layers, int l
     {
       const std::int64_t begin = in.Offsets[static_cast<std::size_t>(c)];
       const std::int64_t end = in.Offsets[static_cast<std::size_t>(c) + 1];
-      const bool triangle = end - begin == 3 &&
-        (cells.Kind == DatasetKind::PolyData ? list == 2
-                                             : cells.CellTypes[static_cast<std::size_t>(cellIndex)] == TriangleCellType);
-      if (triangle)
+      if (IsTriangleCell(cells, list, end - begin, cellIndex))
       {
         continue;
       }
@@ -467,30 +469,31 @@ ArrayValues SelectTuples(const ArrayInfo& info, const ArrayValues& values, const
   return out;
 }
 
-std::vector<std::int64_t> SpatialLayers::PointsUpTo(int l) const
+namespace
+{
+template <typename Predicate>
+std::vector<std::int64_t> PointsWhere(const std::vector<std::uint8_t>& layer, Predicate keep)
 {
   std::vector<std::int64_t> points;
-  for (std::size_t i = 0; i < Layer.size(); ++i)
+  for (std::size_t i = 0; i < layer.size(); ++i)
   {
-    if (Layer[i] <= l)
+    if (keep(layer[i]))
     {
       points.push_back(static_cast<std::int64_t>(i));
     }
   }
   return points;
 }
+}
+
+std::vector<std::int64_t> SpatialLayers::PointsUpTo(int l) const
+{
+  return PointsWhere(Layer, [l](std::uint8_t layer) { return layer <= l; });
+}
 
 std::vector<std::int64_t> SpatialLayers::PointsOf(int l) const
 {
-  std::vector<std::int64_t> points;
-  for (std::size_t i = 0; i < Layer.size(); ++i)
-  {
-    if (Layer[i] == l)
-    {
-      points.push_back(static_cast<std::int64_t>(i));
-    }
-  }
-  return points;
+  return PointsWhere(Layer, [l](std::uint8_t layer) { return layer == l; });
 }
 
 } // namespace animgc

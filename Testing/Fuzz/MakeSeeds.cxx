@@ -3,6 +3,8 @@
 // arrays of several types and the SVD layers and planes.
 //
 // usage: animgc_fuzz_seeds DIRECTORY
+#include "../Core/TestSupport.h"
+
 #include "animgc/Codec.h"
 #include "animgc/Container.h"
 #include "animgc/RateControl.h"
@@ -17,42 +19,23 @@ using namespace animgc;
 
 namespace
 {
-Topology Grid(int nx, int ny, std::int64_t first = 0)
-{
-  Topology t;
-  t.Kind = DatasetKind::PolyData;
-  t.Lists.resize(4);
-  CellList& polys = t.Lists[2];
-  for (int j = 0; j + 1 < ny; ++j)
-  {
-    for (int i = 0; i + 1 < nx; ++i)
-    {
-      const std::int64_t a = first + j * nx + i, b = a + 1, c = a + nx, d = c + 1;
-      for (std::int64_t v : { a, b, d, a, d, c })
-      {
-        polys.Connectivity.push_back(v);
-      }
-      polys.Offsets.push_back(polys.Offsets.back() + 3);
-      polys.Offsets.push_back(polys.Offsets.back() + 3);
-    }
-  }
-  return t;
-}
-
 /// Two separate grids (two objects) waving over the frames, with a point
 /// array, a cell array and a field string.
 void AddFrames(BlockSequenceBuilder& builder, int frames, int firstFrame, int nx, int ny, bool twoObjects, DatasetKind kind)
 {
   for (int f = 0; f < frames; ++f)
   {
-    Topology t = Grid(nx, ny);
+    Topology t = test::GridTriangles(nx, ny);
     std::int64_t points = nx * ny;
     if (twoObjects)
     {
-      const Topology second = Grid(nx, ny, points);
-      t.Lists[2].Connectivity.insert(t.Lists[2].Connectivity.end(), second.Lists[2].Connectivity.begin(),
-        second.Lists[2].Connectivity.end());
-      for (std::size_t c = 1; c < second.Lists[2].Offsets.size(); ++c)
+      // The same grid again, on the next points.
+      const CellList first = t.Lists[2];
+      for (std::size_t k = 0; k < first.Connectivity.size(); ++k)
+      {
+        t.Lists[2].Connectivity.push_back(first.Connectivity[k] + points);
+      }
+      for (std::size_t c = 1; c < first.Offsets.size(); ++c)
       {
         t.Lists[2].Offsets.push_back(t.Lists[2].Offsets.back() + 3);
       }

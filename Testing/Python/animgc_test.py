@@ -71,6 +71,60 @@ def write_series(work, name, frames, triangles, times=None):
     return path
 
 
+def dataset_arrays(dataset):
+    """(association, name) -> (VTK type, components, component names, values)
+    of every array; numeric values as their raw bytes, so that equality is
+    bit for bit."""
+    from vtkmodules.util import numpy_support
+
+    found = {}
+    for where, data in (("point", dataset.GetPointData()), ("cell", dataset.GetCellData()),
+                        ("field", dataset.GetFieldData())):
+        for i in range(data.GetNumberOfArrays()):
+            a = data.GetAbstractArray(i)
+            if a.IsA("vtkStringArray"):
+                values = [a.GetValue(k) for k in range(a.GetNumberOfValues())]
+            else:
+                values = numpy_support.vtk_to_numpy(a).tobytes()
+            names = [a.GetComponentName(c) for c in range(a.GetNumberOfComponents())] if a.HasAComponentName() else []
+            found[(where, a.GetName())] = (a.GetDataType(), a.GetNumberOfComponents(), names, values)
+    return found
+
+
+def assert_same_grid(test, original, decoded, cells):
+    """decoded is an unstructured grid with original's point type and exactly
+    cells, a list of (VTK cell type, point ids)."""
+    test.assertEqual(decoded.GetClassName(), "vtkUnstructuredGrid")
+    test.assertEqual(decoded.GetPoints().GetDataType(), original.GetPoints().GetDataType())
+    test.assertEqual([decoded.GetCellType(c) for c in range(decoded.GetNumberOfCells())], [c for c, _ in cells])
+    for c, (_, ids) in enumerate(cells):
+        cell = decoded.GetCell(c)
+        test.assertEqual([cell.GetPointId(k) for k in range(cell.GetNumberOfPoints())], ids)
+
+
+def write_collection(work, name, datasets, times, mode="binary"):
+    """Writes datasets (vtkUnstructuredGrid) as a .pvd series of .vtu files
+    (mode "binary" or "appended"); returns the .pvd path."""
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+
+    entries = []
+    for f, (data, t) in enumerate(zip(datasets, times)):
+        fname = "%s_%02d.vtu" % (name, f)
+        writer = vtkXMLUnstructuredGridWriter()
+        writer.SetFileName(os.path.join(work, fname))
+        writer.SetInputData(data)
+        if mode == "appended":
+            writer.SetDataModeToAppended()
+        else:
+            writer.SetDataModeToBinary()
+        writer.Write()
+        entries.append('<DataSet timestep="%r" file="%s"/>' % (t, fname))
+    path = os.path.join(work, name + ".pvd")
+    with open(path, "w") as out:
+        out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
+    return path
+
+
 def main():
     result = unittest.main(exit=False, verbosity=2).result
     sys.exit(0 if result.wasSuccessful() and result.testsRun > 0 else 1)

@@ -9,10 +9,10 @@ import unittest
 import numpy as np
 import animgc_test
 from paraview import servermanager, simple
+from vtkmodules import vtkCommonCore
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonCore import vtkDataArray, vtkPoints, vtkStringArray
 from vtkmodules.vtkCommonDataModel import VTK_HEXAHEDRON, VTK_TETRA, VTK_TRIANGLE, vtkUnstructuredGrid
-from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
 
 WORK = animgc_test.workdir()
 TYPES = ["char", "signed_char", "unsigned_char", "short", "unsigned_short", "int", "unsigned_int", "long",
@@ -23,8 +23,7 @@ POINTS = 9
 
 
 def typed_array(kind, tuples, components, frame, seed):
-    array = vtkDataArray.CreateDataArray(getattr(__import__("vtkmodules.vtkCommonCore", fromlist=["x"]),
-                                                 "VTK_" + kind.upper()))
+    array = vtkDataArray.CreateDataArray(getattr(vtkCommonCore, "VTK_" + kind.upper()))
     array.SetNumberOfComponents(components)
     array.SetNumberOfTuples(tuples)
     values = numpy_support.vtk_to_numpy(array)
@@ -74,35 +73,9 @@ def frame(f):
     return grid
 
 
-def arrays(dataset):
-    found = {}
-    for where, data in (("point", dataset.GetPointData()), ("cell", dataset.GetCellData()),
-                        ("field", dataset.GetFieldData())):
-        for i in range(data.GetNumberOfArrays()):
-            a = data.GetAbstractArray(i)
-            if a.IsA("vtkStringArray"):
-                values = [a.GetValue(k) for k in range(a.GetNumberOfValues())]
-            else:
-                values = numpy_support.vtk_to_numpy(a).tobytes()
-            names = [a.GetComponentName(c) for c in range(a.GetNumberOfComponents())] if a.HasAComponentName() else []
-            found[(where, a.GetName())] = (a.GetDataType(), a.GetNumberOfComponents(), names, values)
-    return found
-
-
 class NothingLost(unittest.TestCase):
     def test_every_array_type_and_cell_comes_back_exactly(self):
-        entries = []
-        for f, t in enumerate(TIMES):
-            name = "rich_%02d.vtu" % f
-            writer = vtkXMLUnstructuredGridWriter()
-            writer.SetFileName(os.path.join(WORK, name))
-            writer.SetInputData(frame(f))
-            writer.SetDataModeToBinary()
-            writer.Write()
-            entries.append('<DataSet timestep="%r" file="%s"/>' % (t, name))
-        pvd = os.path.join(WORK, "rich.pvd")
-        with open(pvd, "w") as out:
-            out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
+        pvd = animgc_test.write_collection(WORK, "rich", [frame(f) for f in range(len(TIMES))], TIMES)
         source = simple.OpenDataFile(pvd)
         agc = os.path.join(WORK, "rich.agc")
         simple.SaveData(agc, proxy=source, Method="PCA")
@@ -112,13 +85,8 @@ class NothingLost(unittest.TestCase):
             source.UpdatePipeline(t)
             decoded.UpdatePipeline(t)
             a, b = servermanager.Fetch(source), servermanager.Fetch(decoded)
-            self.assertEqual(b.GetClassName(), "vtkUnstructuredGrid")
-            self.assertEqual(b.GetPoints().GetDataType(), a.GetPoints().GetDataType())
-            self.assertEqual([b.GetCellType(c) for c in range(b.GetNumberOfCells())], [c for c, _ in CELLS])
-            for c, (_, ids) in enumerate(CELLS):
-                cell = b.GetCell(c)
-                self.assertEqual([cell.GetPointId(k) for k in range(cell.GetNumberOfPoints())], ids)
-            want, got = arrays(a), arrays(b)
+            animgc_test.assert_same_grid(self, a, b, CELLS)
+            want, got = animgc_test.dataset_arrays(a), animgc_test.dataset_arrays(b)
             # The reader may add arrays (none here); every input array must be back, exactly.
             self.assertGreaterEqual(len(want), 3 * len(TYPES) + 2)
             for key, value in want.items():

@@ -13,21 +13,6 @@ WORK = animgc_test.workdir()
 PVD = sample.write_sample(os.path.join(WORK, "sample"), frames=12, resolution=24)
 
 
-def arrays(dataset):
-    """name -> (association, VTK type, components, values) of every array."""
-    found = {}
-    for where, data in (("point", dataset.GetPointData()), ("cell", dataset.GetCellData()),
-                        ("field", dataset.GetFieldData())):
-        for i in range(data.GetNumberOfArrays()):
-            a = data.GetAbstractArray(i)
-            if a.IsA("vtkStringArray"):
-                values = [a.GetValue(k) for k in range(a.GetNumberOfValues())]
-            else:
-                values = numpy_support.vtk_to_numpy(a).copy()
-            found[(where, a.GetName())] = (a.GetDataType(), a.GetNumberOfComponents(), values)
-    return found
-
-
 def connectivity(dataset):
     polys = dataset.GetPolys()
     return (numpy_support.vtk_to_numpy(polys.GetOffsetsArray()).copy(),
@@ -58,11 +43,10 @@ class SampleRoundTrip(unittest.TestCase):
             self.assertEqual(b.GetClassName(), "vtkPolyData")
             for x, y in zip(connectivity(a), connectivity(b)):
                 np.testing.assert_array_equal(x, y)
-            expected, got = arrays(a), arrays(b)
+            expected, got = animgc_test.dataset_arrays(a), animgc_test.dataset_arrays(b)
             self.assertEqual(sorted(expected), sorted(got))
             for key in expected:
-                self.assertEqual(expected[key][:2], got[key][:2], key)
-                np.testing.assert_array_equal(np.asarray(expected[key][2]), np.asarray(got[key][2]), err_msg=str(key))
+                self.assertEqual(expected[key], got[key], key)
             self.assertEqual(b.GetPointData().GetScalars().GetName(), a.GetPointData().GetScalars().GetName())
             self.assertEqual(b.GetPoints().GetDataType(), a.GetPoints().GetDataType())
 
@@ -106,7 +90,7 @@ class SampleRoundTrip(unittest.TestCase):
         simple.SaveData(path, proxy=self.original, ExcludePointArrays=["Temperature"],
                         ExcludeCellArrays=["Region"])
         reader = simple.OpenDataFile(path)
-        names = sorted(arrays(series.fetch(reader, self.times[2])))
+        names = sorted(animgc_test.dataset_arrays(series.fetch(reader, self.times[2])))
         self.assertEqual(names, [("field", "Label")])
         self.assertLess(os.path.getsize(path), os.path.getsize(self.agc))
 

@@ -12,7 +12,6 @@ from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonCore import vtkPoints, vtkDoubleArray, vtkIdTypeArray, vtkUnsignedShortArray
 from vtkmodules.vtkCommonDataModel import (VTK_HEXAHEDRON, VTK_LINE, VTK_PYRAMID, VTK_QUAD, VTK_TETRA,
                                            VTK_VERTEX, VTK_WEDGE, vtkUnstructuredGrid)
-from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
 
 WORK = animgc_test.workdir()
 CELLS = [(VTK_TETRA, [0, 1, 2, 4]), (VTK_HEXAHEDRON, [0, 1, 3, 2, 4, 5, 7, 6]), (VTK_WEDGE, [4, 5, 6, 8, 9, 10]),
@@ -50,18 +49,8 @@ def frame(f):
 
 class UnstructuredRoundTrip(unittest.TestCase):
     def test_cells_types_and_arrays_survive(self):
-        entries = []
-        for f in range(6):
-            name = "grid_%02d.vtu" % f
-            writer = vtkXMLUnstructuredGridWriter()
-            writer.SetFileName(os.path.join(WORK, name))
-            writer.SetInputData(frame(f))
-            writer.SetDataModeToAppended()
-            writer.Write()
-            entries.append('<DataSet timestep="%d" file="%s"/>' % (2 * f, name))
-        pvd = os.path.join(WORK, "grid.pvd")
-        with open(pvd, "w") as out:
-            out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
+        pvd = animgc_test.write_collection(WORK, "grid", [frame(f) for f in range(6)], [2 * f for f in range(6)],
+                                           mode="appended")
         source = simple.OpenDataFile(pvd)
         agc = os.path.join(WORK, "grid.agc")
         simple.SaveData(agc, proxy=source, QuantizationBits=16)
@@ -70,12 +59,7 @@ class UnstructuredRoundTrip(unittest.TestCase):
         for t in (0, 6, 10):
             a = series.fetch(source, t)
             b = series.fetch(decoded, t)
-            self.assertEqual(b.GetClassName(), "vtkUnstructuredGrid")
-            self.assertEqual(b.GetPoints().GetDataType(), a.GetPoints().GetDataType())
-            self.assertEqual([b.GetCellType(c) for c in range(b.GetNumberOfCells())], [c for c, _ in CELLS])
-            for c, (_, ids) in enumerate(CELLS):
-                cell = b.GetCell(c)
-                self.assertEqual([cell.GetPointId(k) for k in range(cell.GetNumberOfPoints())], ids)
+            animgc_test.assert_same_grid(self, a, b, CELLS)
             for name in ("Pressure", "GlobalIds"):
                 x = a.GetPointData().GetArray(name)
                 y = b.GetPointData().GetArray(name)
