@@ -1,6 +1,7 @@
 """Plots and tables of the rate-distortion benchmark (docs/BENCHMARKS.md).
 
-Run after bench/run_rd.py:  python3 bench/report_rd.py > bench/results/rd-report.md
+Run after bench/run_rd.py:  /usr/bin/python3 bench/report_rd.py > bench/results/rd-report.md
+(Debian's Python with python3-matplotlib; build/bin/animgc-pvpython works too)
 Reads bench/results/rd-*.jsonl, writes docs/images/rd-<sequence>.png and
 prints the Markdown report. Rates are geometry-only bits per vertex per frame;
 KG is the per-frame-centroid form (docs/METRICS.md).
