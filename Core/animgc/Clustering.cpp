@@ -140,9 +140,39 @@ std::vector<std::int64_t> SubtractiveCentres(
   const double cutoffB = std::sqrt(o.Truncation * rb2);
   const Grid grid(z, cutoffA);
   Eigen::VectorXd potential = Eigen::VectorXd::Zero(z.rows());
-  for (Eigen::Index i = 0; i < z.rows(); ++i)
+  if (z.rows() <= o.MaxPotentialSources)
   {
-    grid.Near(i, cutoffA, [&](Eigen::Index, double d2) { potential[i] += std::exp(-d2 / ra2); }); // eq. 2.9
+    for (Eigen::Index i = 0; i < z.rows(); ++i)
+    {
+      grid.Near(i, cutoffA, [&](Eigen::Index, double d2) { potential[i] += std::exp(-d2 / ra2); }); // eq. 2.9
+    }
+  }
+  else
+  {
+    // Eq. 2.9 over evenly spaced sources, by blocks of rows:
+    // |z_i - z_s|^2 = |z_i|^2 + |z_s|^2 - 2 z_i.z_s as one matrix product.
+    const Eigen::Index stride = (z.rows() + o.MaxPotentialSources - 1) / o.MaxPotentialSources;
+    std::vector<Eigen::Index> picked;
+    for (Eigen::Index i = 0; i < z.rows(); i += stride)
+    {
+      picked.push_back(i);
+    }
+    Eigen::MatrixXd sources(static_cast<Eigen::Index>(picked.size()), z.cols());
+    for (std::size_t s = 0; s < picked.size(); ++s)
+    {
+      sources.row(static_cast<Eigen::Index>(s)) = z.row(picked[s]);
+    }
+    const Eigen::RowVectorXd sourceNorms = sources.rowwise().squaredNorm().transpose();
+    const double weight = static_cast<double>(z.rows()) / static_cast<double>(picked.size());
+    constexpr Eigen::Index BlockRows = 1024;
+    for (Eigen::Index first = 0; first < z.rows(); first += BlockRows)
+    {
+      const Eigen::Index rows = std::min(BlockRows, z.rows() - first);
+      Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, rows) * sources.transpose();
+      d2.rowwise() += sourceNorms;
+      d2.colwise() += z.middleRows(first, rows).rowwise().squaredNorm();
+      potential.segment(first, rows) = weight * (-d2.cwiseMax(0.0) / ra2).array().exp().rowwise().sum().matrix();
+    }
   }
   return SelectCentres(potential, clusters,
     [&](Eigen::Index centre, double peak)

@@ -22,6 +22,11 @@ struct SubtractiveOptions
   int MaxReducedDimensions = 64;
   /// exp(-x) is treated as 0 beyond x = Truncation (e^-36 ~ 2e-16).
   double Truncation = 36.0;
+  /// Above this many vertices, eq. 2.9's sum over all vertices runs over
+  /// this many evenly spaced ones, each standing for its share (the
+  /// Gaussian of radius r_a is wide in the unit cube: its neighbourhoods
+  /// hold most points, so the exact sum is quadratic).
+  Eigen::Index MaxPotentialSources = 16384;
 };
 
 /// Indices of K vertices chosen as initial centres by subtractive clustering

@@ -180,3 +180,24 @@ TEST(ClusteredCodec, FilesAreDeterministic)
     EXPECT_LT(KGError(b, d.Trajectories()), 5.0);
   }
 }
+
+TEST(Subtractive, SampledPotentialsFindTheSameGroups)
+{
+  // Above MaxPotentialSources, eq. 2.9 sums over evenly spaced sources:
+  // on well-separated groups the centres fall in the same groups as the
+  // literal computation's, one per group.
+  const auto [b, truth] = SeparatedGroups(5, 80, 8, 17);
+  SubtractiveOptions sampled;
+  sampled.MaxPotentialSources = 37; // 400 points: every 11th one is a source
+  const std::vector<std::int64_t> literal = SubtractiveCentresLiteral(b, 5);
+  const std::vector<std::int64_t> approximate = SubtractiveCentres(b, 5, sampled);
+  std::set<int> literalGroups, sampledGroups;
+  for (std::size_t c = 0; c < literal.size(); ++c)
+  {
+    literalGroups.insert(truth[literal[c]]);
+    sampledGroups.insert(truth[approximate[c]]);
+  }
+  EXPECT_EQ(sampledGroups.size(), 5u);
+  EXPECT_EQ(sampledGroups, literalGroups);
+  EXPECT_NE(approximate, SubtractiveCentres(b, 5)) << "the sampled path ran (it picks other points of the groups)";
+}
