@@ -207,7 +207,8 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
   }
   const int k = static_cast<int>(std::min<Eigen::Index>(s.Clusters, b.rows()));
   ClusterModel model;
-  std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive ? SubtractiveCentres(b, k, s.Subtractive)
+  std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive
+    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { Report(progress, 0.3 * p); })
                                                                        : RandomCentres(b.rows(), k, s.RandomSeed);
   Report(progress, 0.3);
   // Both start from the nearest-centre assignment around the seed trajectories.

@@ -118,8 +118,8 @@ std::vector<std::int64_t> SelectCentres(Eigen::VectorXd& potential, int clusters
 }
 }
 
-std::vector<std::int64_t> SubtractiveCentres(
-  const Eigen::MatrixXd& trajectories, int clusters, const SubtractiveOptions& o)
+std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
+  const SubtractiveOptions& o, const std::function<void(double)>& progress)
 {
   // Reduced space: the leading principal coordinates of the normalized
   // trajectories; distances shrink by at most the discarded energy.
@@ -140,7 +140,7 @@ std::vector<std::int64_t> SubtractiveCentres(
   const double cutoffB = std::sqrt(o.Truncation * rb2);
   const Grid grid(z, cutoffA);
   Eigen::VectorXd potential = Eigen::VectorXd::Zero(z.rows());
-  if (z.rows() <= o.MaxPotentialSources)
+  if (z.rows() <= o.ExactPotentialLimit)
   {
     for (Eigen::Index i = 0; i < z.rows(); ++i)
     {
@@ -151,27 +151,32 @@ std::vector<std::int64_t> SubtractiveCentres(
   {
     // Eq. 2.9 over evenly spaced sources, by blocks of rows:
     // |z_i - z_s|^2 = |z_i|^2 + |z_s|^2 - 2 z_i.z_s as one matrix product.
-    const Eigen::Index stride = (z.rows() + o.MaxPotentialSources - 1) / o.MaxPotentialSources;
+    const Eigen::Index sources = std::max<Eigen::Index>(1, o.PotentialSources);
+    const Eigen::Index stride = (z.rows() + sources - 1) / sources;
     std::vector<Eigen::Index> picked;
     for (Eigen::Index i = 0; i < z.rows(); i += stride)
     {
       picked.push_back(i);
     }
-    Eigen::MatrixXd sources(static_cast<Eigen::Index>(picked.size()), z.cols());
+    Eigen::MatrixXd source(static_cast<Eigen::Index>(picked.size()), z.cols());
     for (std::size_t s = 0; s < picked.size(); ++s)
     {
-      sources.row(static_cast<Eigen::Index>(s)) = z.row(picked[s]);
+      source.row(static_cast<Eigen::Index>(s)) = z.row(picked[s]);
     }
-    const Eigen::RowVectorXd sourceNorms = sources.rowwise().squaredNorm().transpose();
+    const Eigen::RowVectorXd sourceNorms = source.rowwise().squaredNorm().transpose();
     const double weight = static_cast<double>(z.rows()) / static_cast<double>(picked.size());
     constexpr Eigen::Index BlockRows = 1024;
     for (Eigen::Index first = 0; first < z.rows(); first += BlockRows)
     {
       const Eigen::Index rows = std::min(BlockRows, z.rows() - first);
-      Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, rows) * sources.transpose();
+      Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, rows) * source.transpose();
       d2.rowwise() += sourceNorms;
       d2.colwise() += z.middleRows(first, rows).rowwise().squaredNorm();
       potential.segment(first, rows) = weight * (-d2.cwiseMax(0.0) / ra2).array().exp().rowwise().sum().matrix();
+      if (progress && (first / BlockRows) % 64 == 0)
+      {
+        progress(static_cast<double>(first + rows) / static_cast<double>(z.rows()));
+      }
     }
   }
   return SelectCentres(potential, clusters,

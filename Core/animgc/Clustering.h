@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+
 #include <cstdint>
 #include <vector>
 
@@ -22,18 +24,20 @@ struct SubtractiveOptions
   int MaxReducedDimensions = 64;
   /// exp(-x) is treated as 0 beyond x = Truncation (e^-36 ~ 2e-16).
   double Truncation = 36.0;
-  /// Above this many vertices, eq. 2.9's sum over all vertices runs over
-  /// this many evenly spaced ones, each standing for its share (the
-  /// Gaussian of radius r_a is wide in the unit cube: its neighbourhoods
-  /// hold most points, so the exact sum is quadratic).
-  Eigen::Index MaxPotentialSources = 16384;
+  /// Above ExactPotentialLimit vertices, eq. 2.9's sum over all vertices
+  /// runs over PotentialSources evenly spaced ones, each standing for its
+  /// share (the Gaussian of radius r_a is wide in the unit cube: its
+  /// neighbourhoods hold most points, so the exact sum is quadratic).
+  Eigen::Index ExactPotentialLimit = 65536;
+  Eigen::Index PotentialSources = 8192;
 };
 
 /// Indices of K vertices chosen as initial centres by subtractive clustering
 /// (eq. 2.9-2.11) on min-max normalized trajectories, computed in a reduced
 /// PCA space with a grid neighbour search that truncates the Gaussians.
-std::vector<std::int64_t> SubtractiveCentres(
-  const Eigen::MatrixXd& trajectories, int clusters, const SubtractiveOptions& options = {});
+/// progress, if given, receives values in [0, 1] while the potentials are summed.
+std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
+  const SubtractiveOptions& options = {}, const std::function<void(double)>& progress = {});
 
 /// The literal O(N_v^2 * 3N_f) computation of eq. 2.9-2.11, for tests.
 std::vector<std::int64_t> SubtractiveCentresLiteral(

@@ -183,12 +183,13 @@ TEST(ClusteredCodec, FilesAreDeterministic)
 
 TEST(Subtractive, SampledPotentialsFindTheSameGroups)
 {
-  // Above MaxPotentialSources, eq. 2.9 sums over evenly spaced sources:
+  // Above ExactPotentialLimit, eq. 2.9 sums over evenly spaced sources:
   // on well-separated groups the centres fall in the same groups as the
   // literal computation's, one per group.
   const auto [b, truth] = SeparatedGroups(5, 80, 8, 17);
   SubtractiveOptions sampled;
-  sampled.MaxPotentialSources = 37; // 400 points: every 11th one is a source
+  sampled.ExactPotentialLimit = 100;
+  sampled.PotentialSources = 37; // 400 points: every 11th one is a source
   const std::vector<std::int64_t> literal = SubtractiveCentresLiteral(b, 5);
   const std::vector<std::int64_t> approximate = SubtractiveCentres(b, 5, sampled);
   std::set<int> literalGroups, sampledGroups;
