@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes the Core decoder with libFuzzer (with ASan and UBSan) for SECONDS
-# (default 600), starting from generated seed files and the recorded
+# (default 600), or for ANIMGC_FUZZ_RUNS inputs when that is set (then the
+# run is the same on every machine: the test command's short run uses it),
+# starting from generated seed files and the recorded
 # regressions. A crash, a sanitizer report, a leak, an allocation above
 # 1 GiB or an input taking over 20 s fails the run and leaves the input in
 # build-fuzz/crashes/: add it to Testing/Fuzz/regressions once fixed. The
@@ -18,6 +20,11 @@ cmake --build "$fuzz" -j "$(nproc)"
 mkdir -p "$fuzz/seeds" "$fuzz/corpus" "$fuzz/crashes"
 "$build/bin/animgc_fuzz_seeds" "$fuzz/seeds" > /dev/null
 # The corpus grows in build-fuzz/corpus across runs.
-"$fuzz/animgc_fuzz_decoder" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 \
+if [ -n "${ANIMGC_FUZZ_RUNS:-}" ]; then
+  bound=(-runs="$ANIMGC_FUZZ_RUNS")
+else
+  bound=(-max_total_time="$seconds")
+fi
+"$fuzz/animgc_fuzz_decoder" "${bound[@]}" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 \
   -max_len=65536 -seed="${ANIMGC_FUZZ_SEED:-1}" -print_final_stats=1 -artifact_prefix="$fuzz/crashes/" \
   "$fuzz/corpus" "$fuzz/seeds" "$root/Testing/Fuzz/regressions"

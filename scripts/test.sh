@@ -8,5 +8,7 @@ bash "$root/scripts/build.sh"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
 # The Core and VTK-level tests again under ASan and UBSan (build-asan/).
 bash "$root/scripts/sanitize.sh"
-# A short run of the decoder fuzzer (build-fuzz/); scripts/fuzz.sh 600 for a longer one.
-bash "$root/scripts/fuzz.sh" "${ANIMGC_FUZZ_SECONDS:-60}"
+# A short, repeatable run of the decoder fuzzer (build-fuzz/, a fresh corpus,
+# a fixed number of inputs); scripts/fuzz.sh 600 for a longer campaign.
+rm -rf "$root/build-fuzz/corpus"
+ANIMGC_FUZZ_RUNS="${ANIMGC_FUZZ_RUNS:-150000}" bash "$root/scripts/fuzz.sh"

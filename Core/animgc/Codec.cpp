@@ -959,11 +959,16 @@ void PlaceBlock(CompressedSequence& block, const std::shared_ptr<const ObjectGeo
   for (ObjectPlacement& p : placement)
   {
     p.Object = static_cast<std::int32_t>(r.U32());
-    p.FirstRow = static_cast<std::int64_t>(r.U64());
+    const std::uint64_t firstRow = r.U64();
     if (p.Object < 0 || static_cast<std::size_t>(p.Object) >= objects->Objects.size())
     {
       r.Fail("a component refers to a missing object");
     }
+    if (firstRow >= static_cast<std::uint64_t>(objects->Objects[static_cast<std::size_t>(p.Object)].Geometry.Header.NumberOfPoints))
+    {
+      r.Fail("a component starts past its object's rows");
+    }
+    p.FirstRow = static_cast<std::int64_t>(firstRow);
     const CodedObject& o = objects->Objects[static_cast<std::size_t>(p.Object)];
     for (std::int64_t f : { block.FirstFrame, block.FirstFrame + block.NumberOfFrames() - 1 })
     {
