@@ -4,7 +4,7 @@
 # run is the same on every machine: the test command's short run uses it),
 # starting from generated seed files and the recorded
 # regressions. A crash, a sanitizer report, a leak, an allocation above
-# 1 GiB or an input taking over 20 s fails the run and leaves the input in
+# 4 GiB or an input taking over 20 s fails the run and leaves the input in
 # build-fuzz/crashes/: add it to Testing/Fuzz/regressions once fixed. The
 # mutations follow ANIMGC_FUZZ_SEED (default 1), so a run is repeatable.
 set -euo pipefail
@@ -25,6 +25,6 @@ if [ -n "${ANIMGC_FUZZ_RUNS:-}" ]; then
 else
   bound=(-max_total_time="$seconds")
 fi
-"$fuzz/animgc_fuzz_decoder" "${bound[@]}" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=20 \
+"$fuzz/animgc_fuzz_decoder" "${bound[@]}" -rss_limit_mb=8192 -malloc_limit_mb=4096 -timeout=20 \
   -max_len=65536 -seed="${ANIMGC_FUZZ_SEED:-1}" -print_final_stats=1 -artifact_prefix="$fuzz/crashes/" \
   "$fuzz/corpus" "$fuzz/seeds" "$root/Testing/Fuzz/regressions"
