@@ -45,7 +45,6 @@ struct vtkAnimGCReader::Internals
     vtkSmartPointer<vtkPointSet> Topology;
   };
   std::vector<Layer> Layers;
-  std::vector<std::int64_t> Frames; // the time steps published, as file frame indices
 };
 
 vtkAnimGCReader::vtkAnimGCReader()
@@ -169,9 +168,8 @@ int vtkAnimGCReader::RequestInformation(vtkInformation*, vtkInformationVector**,
     return 0;
   }
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  this->Internal->Frames = this->VisibleFrames();
   std::vector<double> times;
-  for (std::int64_t f : this->Internal->Frames)
+  for (std::int64_t f : this->VisibleFrames())
   {
     times.push_back(this->Internal->File->Times[static_cast<std::size_t>(f)]);
   }
@@ -197,9 +195,10 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     return 0;
   }
   Internals& in = *this->Internal;
-  in.Frames = this->VisibleFrames();
+  // The time steps published, as file frame indices.
+  const std::vector<std::int64_t> frames = this->VisibleFrames();
   std::vector<double> times;
-  for (std::int64_t frame : in.Frames)
+  for (std::int64_t frame : frames)
   {
     times.push_back(file.Times[static_cast<std::size_t>(frame)]);
   }
@@ -208,7 +207,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   {
     visible = animgc::bridge::TimeIndex(times, outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()));
   }
-  const std::size_t f = static_cast<std::size_t>(in.Frames[visible]);
+  const std::size_t f = static_cast<std::size_t>(frames[visible]);
   const auto [blockIndex, local] = file.Locate(static_cast<std::int64_t>(f));
   const animgc::CompressedSequence& sequence = file.Blocks[blockIndex];
 
