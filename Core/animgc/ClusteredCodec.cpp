@@ -39,6 +39,43 @@ Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& 
   return m;
 }
 
+Eigen::RowVectorXd MeanOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+{
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(b.cols());
+  for (std::int64_t i : members)
+  {
+    sum += b.row(i);
+  }
+  return sum / static_cast<double>(members.size());
+}
+
+/// Members first .. first + block.rows() - 1 of b, minus mean, into block.
+void GatherCentred(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const Eigen::RowVectorXd& mean,
+  Eigen::Index first, Eigen::MatrixXd& block)
+{
+  for (Eigen::Index k = 0; k < block.rows(); ++k)
+  {
+    block.row(k) = b.row(members[static_cast<std::size_t>(first + k)]) - mean;
+  }
+}
+
+/// PCA of a cluster's centred rows; a cluster larger than the trajectory
+/// length is summed by blocks, never copied whole (large sequences).
+PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, Eigen::Index maxComponents)
+{
+  const Eigen::RowVectorXd mean = MeanOfRows(b, members);
+  const Eigen::Index n = static_cast<Eigen::Index>(members.size());
+  const Eigen::Index kept = std::min({ n, b.cols(), maxComponents });
+  const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block) { GatherCentred(b, members, mean, first, block); };
+  if (n >= b.cols())
+  {
+    return PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept);
+  }
+  Eigen::MatrixXd centred(n, b.cols());
+  source(0, centred);
+  return ComputePrincipalTrajectories(centred, kept);
+}
+
 /// A quantization range stored as two float32: widened outward so every
 /// value stays inside after rounding to float.
 UniformQuantizer FloatRange(const double* values, Eigen::Index count, int bits)
@@ -132,16 +169,21 @@ Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<
   return m;
 }
 
-/// Squared reconstruction error of every row of b in every cluster (eq. 2.8).
+/// Squared reconstruction error of every row of b in every cluster (eq. 2.8),
+/// by blocks of rows.
 Eigen::MatrixXd ReconstructionErrors(const Eigen::MatrixXd& b, const std::vector<Eigen::RowVectorXd>& means,
   const std::vector<Eigen::MatrixXd>& bases)
 {
   Eigen::MatrixXd e(b.rows(), static_cast<Eigen::Index>(means.size()));
-  for (std::size_t j = 0; j < means.size(); ++j)
+  for (Eigen::Index first = 0; first < b.rows(); first += RowBlock)
   {
-    const Eigen::MatrixXd centred = b.rowwise() - means[j];
-    e.col(static_cast<Eigen::Index>(j)) =
-      centred.rowwise().squaredNorm() - (centred * bases[j]).rowwise().squaredNorm();
+    const Eigen::Index rows = std::min(RowBlock, b.rows() - first);
+    for (std::size_t j = 0; j < means.size(); ++j)
+    {
+      const Eigen::MatrixXd centred = b.middleRows(first, rows).rowwise() - means[j];
+      e.col(static_cast<Eigen::Index>(j)).segment(first, rows) =
+        centred.rowwise().squaredNorm() - (centred * bases[j]).rowwise().squaredNorm();
+    }
   }
   return e;
 }
@@ -193,9 +235,7 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
     }
     for (std::size_t c = 0; c < clusters.size(); ++c)
     {
-      const Eigen::MatrixXd rows = Rows(b, clusters[c].Members);
-      const Eigen::MatrixXd centred = rows.rowwise() - rows.colwise().mean();
-      clusters[c].Pca = ComputePrincipalTrajectories(centred, std::min(centred.rows(), centred.cols()));
+      clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols());
       Report(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
     }
     model.Clusters = std::move(clusters);
@@ -229,9 +269,7 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
     {
       if (!c.Members.empty())
       {
-        const Eigen::MatrixXd rows = Rows(b, c.Members);
-        const Eigen::MatrixXd centred = rows.rowwise() - rows.colwise().mean();
-        c.Pca = ComputePrincipalTrajectories(centred, std::min({ centred.rows(), centred.cols(), maxComponents }));
+        c.Pca = AnalyzeRows(b, c.Members, maxComponents);
       }
     }
     return clusters;
@@ -255,7 +293,7 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
           bases.push_back(Eigen::MatrixXd::Zero(b.cols(), 0));
           continue;
         }
-        means.push_back(Rows(b, c.Members).colwise().mean());
+        means.push_back(MeanOfRows(b, c.Members));
         const Eigen::Index count = std::min<Eigen::Index>(
           ComponentsForEnergy(c.Pca.Eigenvalues, 99.9), c.Pca.Basis.cols());
         bases.push_back(c.Pca.Basis.leftCols(count));
@@ -309,14 +347,12 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
       result.ComponentsPerCluster.push_back(0);
       continue;
     }
-    const Eigen::MatrixXd rows = Rows(b, cluster.Members);
     // Mean trajectory, uniformly quantized with q_ref bits (step xi).
-    Eigen::MatrixXd mean = rows.colwise().mean().transpose();
+    Eigen::MatrixXd mean = MeanOfRows(b, cluster.Members).transpose();
     ByteWriter meanRanges;
     const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, rate.QuantizationBits, meanRanges);
     out.Raw(meanRanges.Data.data(), meanRanges.Data.size());
     out.Blob(EncodeSymbols(meanLevels, rate.QuantizationBits));
-    const Eigen::MatrixXd centred = rows.rowwise() - mean.col(0).transpose();
 
     // Components by energy (or fixed), then bits by eq. 2.15.
     Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, cluster.Pca.Basis.cols())
@@ -341,9 +377,18 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     {
       basisLevels.push_back(QuantizeColumn(basis, j, bits[j], ranges));
     }
-    // Closed loop, as for PCA: coefficients fit the dequantized basis.
-    const Eigen::MatrixXd gram = basis.transpose() * basis;
-    Eigen::MatrixXd coefficients = gram.ldlt().solve(basis.transpose() * centred.transpose()).transpose();
+    // Closed loop, as for PCA: coefficients fit the dequantized basis (and
+    // the dequantized mean), by blocks of the cluster's rows.
+    const Eigen::LDLT<Eigen::MatrixXd> gram(basis.transpose() * basis);
+    const Eigen::Index n = static_cast<Eigen::Index>(cluster.Members.size());
+    Eigen::MatrixXd coefficients(n, c);
+    Eigen::MatrixXd block;
+    for (Eigen::Index first = 0; first < n; first += RowBlock)
+    {
+      block.resize(std::min(RowBlock, n - first), b.cols());
+      GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
+      coefficients.middleRows(first, block.rows()) = gram.solve(basis.transpose() * block.transpose()).transpose();
+    }
     std::vector<std::vector<std::uint32_t>> coefficientLevels;
     for (Eigen::Index j = 0; j < c; ++j)
     {

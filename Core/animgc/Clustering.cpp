@@ -16,24 +16,31 @@ namespace animgc
 namespace
 {
 /// Each column scaled to [0, 1] (constant columns become 0), as the
-/// subtractive clustering's hypercube normalization asks.
-Eigen::MatrixXd Normalized(const Eigen::MatrixXd& b)
+/// subtractive clustering's hypercube normalization asks: x = (b - Low) * Scale.
+struct ColumnScaling
 {
-  Eigen::MatrixXd x(b.rows(), b.cols());
-  for (Eigen::Index c = 0; c < b.cols(); ++c)
+  explicit ColumnScaling(const Eigen::MatrixXd& b)
+    : Low(b.colwise().minCoeff())
+    , Scale(b.cols())
   {
-    const double lo = b.col(c).minCoeff();
-    const double range = b.col(c).maxCoeff() - lo;
-    if (range > 0.0)
+    const Eigen::RowVectorXd range = b.colwise().maxCoeff() - Low;
+    for (Eigen::Index c = 0; c < b.cols(); ++c)
     {
-      x.col(c) = (b.col(c).array() - lo) / range;
-    }
-    else
-    {
-      x.col(c).setZero();
+      Scale[c] = range[c] > 0.0 ? 1.0 / range[c] : 0.0;
     }
   }
-  return x;
+
+  Eigen::MatrixXd operator()(const Eigen::MatrixXd& rows) const
+  {
+    return ((rows.rowwise() - Low).array().rowwise() * Scale.array()).matrix();
+  }
+
+  Eigen::RowVectorXd Low, Scale;
+};
+
+Eigen::MatrixXd Normalized(const Eigen::MatrixXd& b)
+{
+  return ColumnScaling(b)(b);
 }
 
 /// Points hashed into cubic cells of the first (up to) three coordinates.
@@ -122,16 +129,35 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   const SubtractiveOptions& o, const std::function<void(double)>& progress)
 {
   // Reduced space: the leading principal coordinates of the normalized
-  // trajectories; distances shrink by at most the discarded energy.
-  // Centred in place: one copy of the input's size, not two.
-  Eigen::MatrixXd centred = Normalized(trajectories);
-  centred.rowwise() -= centred.colwise().mean().eval();
-  const Eigen::Index maxDims =
-    std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(centred.rows(), centred.cols()));
-  const PrincipalTrajectories pca = ComputePrincipalTrajectories(centred, maxDims);
+  // trajectories; distances shrink by at most the discarded energy. The
+  // normalized, centred matrix is made by blocks of rows, never whole.
+  const ColumnScaling scaling(trajectories);
+  const Eigen::RowVectorXd mean = scaling(trajectories.colwise().mean());
+  const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block)
+  { block = scaling(trajectories.middleRows(first, block.rows())).rowwise() - mean; };
+  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
+  const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(rows, cols));
+  PrincipalTrajectories pca;
+  if (rows >= cols)
+  {
+    pca = PrincipalTrajectoriesByBlocks(rows, cols, source, maxDims);
+  }
+  else
+  {
+    Eigen::MatrixXd centred(rows, cols);
+    source(0, centred);
+    pca = ComputePrincipalTrajectories(centred, maxDims);
+  }
   Eigen::Index dims = o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
   dims = std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
-  const Eigen::MatrixXd z = centred * pca.Basis.leftCols(dims);
+  Eigen::MatrixXd z(rows, dims);
+  Eigen::MatrixXd block;
+  for (Eigen::Index first = 0; first < rows; first += RowBlock)
+  {
+    block.resize(std::min(RowBlock, rows - first), cols);
+    source(first, block);
+    z.middleRows(first, block.rows()) = block * pca.Basis.leftCols(dims);
+  }
 
   const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
   const double rb = o.RadiusBFactor * o.RadiusA;

@@ -23,6 +23,10 @@ using Triangle = std::array<std::int64_t, 3>;
 /// Draco's best-compression setting; its streams are deterministic.
 constexpr int DracoSpeed = 0;
 
+/// The bitstream version Draco 1.5 writes, the only one a file of ours holds.
+constexpr std::uint32_t DracoStreamMajor = 2;
+constexpr std::uint32_t DracoStreamMinor = 2;
+
 /// Draco's mesh of the triangles with one integer attribute per point as
 /// its "position": the point's original index (Draco predicts it from the
 /// neighbours, parallelogram, which is how the permutation gets cheap), or 0
@@ -62,8 +66,69 @@ struct DracoTriangles
   std::vector<std::int64_t> PointValues; // the integer attribute of each Draco point
 };
 
-DracoTriangles DracoDecode(const Bytes& stream, std::int64_t numberOfPoints, ByteReader& r)
+/// Draco's decoder sizes its corner table from the face count in its own
+/// stream, before it reads a symbol. Every stream of ours is one Draco 1.5
+/// writes (bitstream 2.2, triangular mesh, Edgebreaker, no metadata), so its
+/// header and connectivity counts are read here first (the layout of
+/// MeshEdgebreakerDecoderImpl::DecodeConnectivity) and the face count must
+/// be the list's, and plausible for the stream's size.
+void CheckDracoCounts(const Bytes& stream, std::int64_t triangles, ByteReader& r)
 {
+  std::size_t at = 0;
+  const auto byte = [&]() -> std::uint32_t {
+    if (at >= stream.size())
+    {
+      r.Fail("the Draco stream ends inside its header");
+    }
+    return stream[at++];
+  };
+  const auto varint = [&]() {
+    std::uint64_t value = 0;
+    for (int shift = 0; shift < 35; shift += 7)
+    {
+      const std::uint32_t b = byte();
+      value |= static_cast<std::uint64_t>(b & 0x7F) << shift;
+      if ((b & 0x80) == 0)
+      {
+        return value;
+      }
+    }
+    r.Fail("a Draco count is longer than 5 bytes");
+  };
+  static const char magic[] = "DRACO";
+  for (int k = 0; k < 5; ++k)
+  {
+    if (byte() != static_cast<std::uint8_t>(magic[k]))
+    {
+      r.Fail("the triangle stream is not a Draco stream");
+    }
+  }
+  const std::uint32_t major = byte(), minor = byte(), geometry = byte(), method = byte();
+  const std::uint32_t flags = byte() | (byte() << 8);
+  const std::uint32_t traversal = byte();
+  if (major != DracoStreamMajor || minor != DracoStreamMinor || geometry != draco::TRIANGULAR_MESH ||
+    method != draco::MESH_EDGEBREAKER_ENCODING || flags != 0 ||
+    (traversal != draco::MESH_EDGEBREAKER_STANDARD_ENCODING && traversal != draco::MESH_EDGEBREAKER_VALENCE_ENCODING))
+  {
+    r.Fail("the Draco stream is not an Edgebreaker mesh of bitstream " + std::to_string(DracoStreamMajor) + "." +
+      std::to_string(DracoStreamMinor));
+  }
+  varint(); // encoded vertices: Draco checks them against 3 faces
+  const std::uint64_t faces = varint() & 0xFFFFFFFFu;
+  if (faces != static_cast<std::uint64_t>(triangles))
+  {
+    r.Fail("the Draco stream announces " + std::to_string(faces) + " triangles, the list " +
+      std::to_string(triangles));
+  }
+  if (faces / MaxDracoTrianglesPerByte > stream.size())
+  {
+    r.Fail("the Draco stream is too short for " + std::to_string(faces) + " triangles");
+  }
+}
+
+DracoTriangles DracoDecode(const Bytes& stream, std::int64_t numberOfPoints, std::int64_t triangles, ByteReader& r)
+{
+  CheckDracoCounts(stream, triangles, r);
   draco::DecoderBuffer in;
   in.Init(reinterpret_cast<const char*>(stream.data()), stream.size());
   draco::Decoder decoder;
@@ -107,9 +172,10 @@ DracoTriangles DracoDecode(const Bytes& stream, std::int64_t numberOfPoints, Byt
 }
 
 /// The triangles of a stream with point indices, in original point numbers.
-std::vector<Triangle> DracoDecodeOriginal(const Bytes& stream, std::int64_t numberOfPoints, ByteReader& r)
+std::vector<Triangle> DracoDecodeOriginal(
+  const Bytes& stream, std::int64_t numberOfPoints, std::int64_t triangles, ByteReader& r)
 {
-  DracoTriangles d = DracoDecode(stream, numberOfPoints, r);
+  DracoTriangles d = DracoDecode(stream, numberOfPoints, triangles, r);
   for (Triangle& t : d.Triangles)
   {
     for (std::int64_t& p : t)
@@ -225,7 +291,7 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
   try
   {
     ByteReader context(draco.data(), draco.size(), "Draco triangles");
-    set = DracoDecodeOriginal(draco, numberOfPoints, context);
+    set = DracoDecodeOriginal(draco, numberOfPoints, count, context);
   }
   catch (const FormatError&)
   {
@@ -293,7 +359,7 @@ std::vector<std::int64_t> DecodeTriangles(ByteReader& r, std::int64_t numberOfPo
   const Bytes draco = r.Blob();
   const std::uint64_t orderSize = r.Count(1);
   const std::uint8_t* order = r.Take(orderSize);
-  const std::vector<Triangle> set = DracoDecodeOriginal(draco, numberOfPoints, r);
+  const std::vector<Triangle> set = DracoDecodeOriginal(draco, numberOfPoints, triangles, r);
   if (static_cast<std::int64_t>(set.size()) != triangles)
   {
     r.Fail("the Draco stream holds " + std::to_string(set.size()) + " triangles, the list " +
@@ -387,18 +453,18 @@ std::optional<CoderOrder> EncodeTrianglesInCoderOrder(
   {
     return std::nullopt;
   }
+  const std::size_t count = connectivity.size() / 3;
   DracoTriangles withIndex, stored;
   try
   {
     ByteReader context(indexed.data(), indexed.size(), "Draco triangles");
-    withIndex = DracoDecode(indexed, numberOfPoints, context);
-    stored = DracoDecode(order.Stream, numberOfPoints, context);
+    withIndex = DracoDecode(indexed, numberOfPoints, static_cast<std::int64_t>(count), context);
+    stored = DracoDecode(order.Stream, numberOfPoints, static_cast<std::int64_t>(count), context);
   }
   catch (const FormatError&)
   {
     return std::nullopt;
   }
-  const std::size_t count = connectivity.size() / 3;
   if (withIndex.Triangles != stored.Triangles || withIndex.PointValues.size() != stored.PointValues.size() ||
     withIndex.Triangles.size() != count)
   {
@@ -449,7 +515,7 @@ std::optional<CoderOrder> EncodeTrianglesInCoderOrder(
 std::vector<std::int64_t> DecodeTrianglesInCoderOrder(ByteReader& r, std::int64_t numberOfPoints, std::int64_t triangles)
 {
   const Bytes stream = r.Blob();
-  const DracoTriangles d = DracoDecode(stream, numberOfPoints, r);
+  const DracoTriangles d = DracoDecode(stream, numberOfPoints, triangles, r);
   if (static_cast<std::int64_t>(d.Triangles.size()) != triangles)
   {
     r.Fail("the Draco stream holds " + std::to_string(d.Triangles.size()) + " triangles, the list " +

@@ -17,6 +17,14 @@ namespace animgc
 /// keeps that linear in the triangle count (for encoder and decoder alike).
 constexpr std::size_t MaxTrianglesPerVertex = 4096;
 
+/// A ceiling on how many triangles a byte of Draco's stream holds. Draco
+/// sizes its tables from the face count its stream announces; the decoder
+/// refuses a count other than the list's, or above this per byte, before
+/// Draco allocates. A regular grid without point indices, Draco's best case,
+/// levels off near 1,300 per byte (TestMeshConnectivity); a list above the
+/// bound would take the general coder.
+constexpr std::uint64_t MaxDracoTrianglesPerByte = 2048;
+
 /// Codes 3 point indices per triangle so that DecodeTriangles returns them
 /// exactly: same points, same triangle order, same first corner. Draco codes
 /// the triangle set with each point's original index as an integer

@@ -7,60 +7,76 @@
 namespace animgc
 {
 
+namespace
+{
+/// Eigen-decomposition of a Gram matrix whose lower triangle is filled.
+/// Eigen sorts ascending; the file format and energy selection want descending.
+void Decompose(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, PrincipalTrajectories& result,
+  Eigen::MatrixXd& vectors)
+{
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
+  result.Eigenvalues = solver.eigenvalues().reverse().cwiseMax(0.0);
+  const Eigen::Index c = std::min(maxComponents, gram.rows());
+  vectors = solver.eigenvectors().rowwise().reverse().leftCols(c);
+}
+}
+
 PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centred, Eigen::Index maxComponents)
 {
   const Eigen::Index rows = centred.rows();
   const Eigen::Index cols = centred.cols();
+  if (rows >= cols)
+  {
+    return PrincipalTrajectoriesByBlocks(
+      rows, cols, [&centred](Eigen::Index first, Eigen::MatrixXd& block) { block = centred.middleRows(first, block.rows()); },
+      maxComponents);
+  }
   PrincipalTrajectories result;
-  const bool trajectorySide = rows >= cols;
-  Eigen::MatrixXd gram(trajectorySide ? cols : rows, trajectorySide ? cols : rows);
-  if (trajectorySide)
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(rows, rows);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(centred);
+  Eigen::MatrixXd vectors;
+  Decompose(gram, maxComponents, result, vectors);
+  const Eigen::Index c = vectors.cols();
+  // u = B^T v / sigma maps the vertex-side eigenvectors to trajectory space;
+  // re-orthonormalize to remove the rounding that division amplifies.
+  Eigen::MatrixXd basis = centred.transpose() * vectors;
+  Eigen::Index kept = 0;
+  for (Eigen::Index j = 0; j < c; ++j)
   {
-    gram.setZero();
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(centred.transpose());
-  }
-  else
-  {
-    gram.setZero();
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(centred);
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
-  // Eigen sorts ascending; the file format and energy selection want descending.
-  const Eigen::Index n = gram.rows();
-  result.Eigenvalues = solver.eigenvalues().reverse().cwiseMax(0.0);
-  const Eigen::Index c = std::min(maxComponents, n);
-  Eigen::MatrixXd vectors = solver.eigenvectors().rowwise().reverse().leftCols(c);
-  if (trajectorySide)
-  {
-    result.Basis = vectors;
-  }
-  else
-  {
-    // u = B^T v / sigma maps the vertex-side eigenvectors to trajectory space;
-    // re-orthonormalize to remove the rounding that division amplifies.
-    Eigen::MatrixXd basis = centred.transpose() * vectors;
-    Eigen::Index kept = 0;
-    for (Eigen::Index j = 0; j < c; ++j)
+    const double norm = basis.col(j).norm();
+    if (norm > 0.0)
     {
-      const double norm = basis.col(j).norm();
-      if (norm > 0.0)
-      {
-        basis.col(kept++) = basis.col(j) / norm;
-      }
+      basis.col(kept++) = basis.col(j) / norm;
     }
-    basis.conservativeResize(Eigen::NoChange, kept);
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(basis);
-    Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(basis.rows(), kept);
-    // Keep the signs of the unorthogonalized vectors.
-    for (Eigen::Index j = 0; j < kept; ++j)
-    {
-      if (q.col(j).dot(basis.col(j)) < 0.0)
-      {
-        q.col(j) = -q.col(j);
-      }
-    }
-    result.Basis = q;
   }
+  basis.conservativeResize(Eigen::NoChange, kept);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(basis);
+  Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(basis.rows(), kept);
+  // Keep the signs of the unorthogonalized vectors.
+  for (Eigen::Index j = 0; j < kept; ++j)
+  {
+    if (q.col(j).dot(basis.col(j)) < 0.0)
+    {
+      q.col(j) = -q.col(j);
+    }
+  }
+  result.Basis = q;
+  return result;
+}
+
+PrincipalTrajectories PrincipalTrajectoriesByBlocks(
+  Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source, Eigen::Index maxComponents)
+{
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
+  Eigen::MatrixXd block;
+  for (Eigen::Index first = 0; first < rows; first += RowBlock)
+  {
+    block.resize(std::min(RowBlock, rows - first), cols);
+    source(first, block);
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+  }
+  PrincipalTrajectories result;
+  Decompose(gram, maxComponents, result, result.Basis);
   return result;
 }
 

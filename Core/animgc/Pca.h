@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+
 namespace animgc
 {
 
@@ -19,6 +21,18 @@ struct PrincipalTrajectories
 /// Works on the smaller Gram matrix: B^T B (3N_f x 3N_f) when N_v >= 3N_f,
 /// otherwise B B^T (N_v x N_v), never a full SVD of both sides.
 PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centred, Eigen::Index maxComponents);
+
+/// Fills block with rows first .. first + block.rows() - 1 of a centred matrix.
+using RowBlockSource = std::function<void(Eigen::Index first, Eigen::MatrixXd& block)>;
+
+/// ComputePrincipalTrajectories of a rows x cols centred matrix given by
+/// blocks of rows, for rows >= cols: B^T B is summed block by block, so no
+/// more than one block of the matrix exists at a time (large sequences).
+PrincipalTrajectories PrincipalTrajectoriesByBlocks(
+  Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source, Eigen::Index maxComponents);
+
+/// Rows per block for PrincipalTrajectoriesByBlocks and similar passes.
+constexpr Eigen::Index RowBlock = 4096;
 
 /// Smallest c whose leading eigenvalues hold at least percent of the total
 /// energy (0 when the total is 0).

@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <functional>
+#include <optional>
+#include <string>
 #include <numeric>
 #include <random>
 
@@ -264,4 +267,94 @@ TEST(MeshConnectivity, CoderOrderRenumbersEverythingConsistently)
   const CompressedSequence back = CompressedSequence::FromBytes(reordered.File);
   EXPECT_EQ(back.Cells, s.Cells);
   EXPECT_LT(2 * TopologyBytes(reordered.File), TopologyBytes(EncodeSequence(original, {}).File));
+}
+
+namespace
+{
+
+/// A Draco stream whose face count (the second varint after the 12-byte
+/// header and traversal byte) is replaced by faces.
+Bytes WithAnnouncedFaces(const Bytes& stream, std::uint32_t faces)
+{
+  constexpr std::size_t header = 12;
+  std::size_t at = header;
+  while (stream[at] & 0x80)
+  {
+    ++at;
+  }
+  const std::size_t facesBegin = ++at;
+  while (stream[at] & 0x80)
+  {
+    ++at;
+  }
+  Bytes out(stream.begin(), stream.begin() + static_cast<std::ptrdiff_t>(facesBegin));
+  for (std::uint32_t v = faces; ; v >>= 7)
+  {
+    out.push_back(static_cast<std::uint8_t>((v & 0x7F) | (v >= 0x80 ? 0x80 : 0)));
+    if (v < 0x80)
+    {
+      break;
+    }
+  }
+  out.insert(out.end(), stream.begin() + static_cast<std::ptrdiff_t>(at + 1), stream.end());
+  return out;
+}
+
+std::vector<std::int64_t> DecodeFramed(const Bytes& coderOrderStream, std::int64_t points, std::int64_t triangles)
+{
+  ByteWriter framed;
+  framed.Blob(coderOrderStream);
+  ByteReader r(framed.Data.data(), framed.Data.size(), "test");
+  return DecodeTrianglesInCoderOrder(r, points, triangles);
+}
+
+std::string FormatErrorOf(const std::function<void()>& f)
+{
+  try
+  {
+    f();
+  }
+  catch (const FormatError& e)
+  {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(MeshConnectivity, DracoBestCaseStaysFarBelowTheTrianglesPerByteBound)
+{
+  // A regular grid without point indices: the cheapest connectivity Draco
+  // codes. Triangles per byte grow with the grid and level off (measured:
+  // 119 at 100^2 vertices, 636 at 360^2, 993 at 720^2, 1216 at 1440^2), so
+  // the decoder's bound must leave a margin here already.
+  const int side = 360;
+  const std::optional<CoderOrder> coded = EncodeTrianglesInCoderOrder(GridConnectivity(side, side), side * side);
+  ASSERT_TRUE(coded.has_value());
+  const std::uint64_t triangles = 2ull * (side - 1) * (side - 1);
+  EXPECT_LT(triangles / coded->Stream.size(), MaxDracoTrianglesPerByte / 2);
+}
+
+TEST(MeshConnectivity, DracoCountsAreCheckedBeforeDracoAllocates)
+{
+  const std::vector<std::int64_t> grid = GridConnectivity(12, 12);
+  const std::optional<CoderOrder> coded = EncodeTrianglesInCoderOrder(grid, 144);
+  ASSERT_TRUE(coded.has_value());
+  const std::int64_t triangles = static_cast<std::int64_t>(grid.size() / 3);
+  // Rewriting the count with itself keeps a valid stream (the helper is right).
+  EXPECT_EQ(DecodeFramed(WithAnnouncedFaces(coded->Stream, static_cast<std::uint32_t>(triangles)), 144, triangles),
+    coded->Connectivity);
+  // A count other than the list's.
+  const Bytes other = WithAnnouncedFaces(coded->Stream, static_cast<std::uint32_t>(triangles + 1));
+  EXPECT_NE(FormatErrorOf([&] { DecodeFramed(other, 144, triangles); }).find("announces"), std::string::npos);
+  // The list's own count, but 700M triangles from a few hundred bytes: Draco
+  // would allocate gigabytes of corner table for it.
+  const std::uint32_t huge = 700000000;
+  const Bytes crafted = WithAnnouncedFaces(coded->Stream, huge);
+  EXPECT_NE(FormatErrorOf([&] { DecodeFramed(crafted, 144, huge); }).find("too short"), std::string::npos);
+  // Not a stream of the version and method our encoder writes.
+  Bytes version = coded->Stream;
+  version[6] ^= 1;
+  EXPECT_NE(FormatErrorOf([&] { DecodeFramed(version, 144, triangles); }).find("bitstream"), std::string::npos);
 }
