@@ -106,6 +106,67 @@ class BadInput(unittest.TestCase):
         self.assertIn("CRC mismatch", output)
         self.assertIn("bad magic at offset 0", output)
 
+    def test_empty_points_only_and_duplicate_points(self):
+        # Three steps moving along x by 0.1: no points at all, points without
+        # cells, and two points at the same place (points 2 and 3).
+        code = ("import sys; sys.argv = ['x', %r]\n" % WORK) + r'''
+import os
+from paraview.simple import *
+from paraview import servermanager
+from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkCellArray
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+work = sys.argv[1]
+cases = {"nopoints": ([], []), "nocells": ([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)], []),
+         "duplicates": ([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 1, 0), (1, 1, 0)], [(0, 1, 2), (1, 4, 3)])}
+for name, (points, triangles) in cases.items():
+    entries = []
+    for f in range(3):
+        poly, xyz, polys = vtkPolyData(), vtkPoints(), vtkCellArray()
+        for p in points:
+            xyz.InsertNextPoint(p[0] + 0.1 * f, p[1], p[2])
+        for t in triangles:
+            polys.InsertNextCell(3, t)
+        poly.SetPoints(xyz)
+        poly.SetPolys(polys)
+        step = os.path.join(work, "%s_%d.vtp" % (name, f))
+        w = vtkXMLPolyDataWriter(); w.SetFileName(step); w.SetInputData(poly); w.Write()
+        entries.append('<DataSet timestep="%d" file="%s"/>' % (f, step))
+    open(os.path.join(work, name + ".pvd"), "w").write(
+        '<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
+    agc = os.path.join(work, name + ".agc")
+    SaveData(agc, proxy=OpenDataFile(os.path.join(work, name + ".pvd")))
+    print("FILE", name, os.path.exists(agc))
+    if os.path.exists(agc):
+        r = OpenDataFile(agc)
+        for t in r.TimestepValues:
+            r.UpdatePipeline(t)
+            d = servermanager.Fetch(r)
+            cells = [[d.GetCell(c).GetPointId(k) for k in range(3)] for c in range(d.GetNumberOfCells())]
+            print("STEP", name, int(t), d.GetNumberOfPoints(), cells,
+                  " ".join("%.6f" % v for i in range(d.GetNumberOfPoints()) for v in d.GetPoint(i)))
+'''
+        rc, output = animgc_test.run_pvpython(code)
+        self.assertEqual(rc, 0, output)
+        self.assertIn("no time step has points", output)
+        self.assertIn("FILE nopoints False", output)
+        steps = {}
+        for line in output.splitlines():
+            if line.startswith("STEP "):
+                _, name, step, count, rest = line.split(" ", 4)
+                cells, coordinates = rest.rsplit("]", 1)
+                steps[(name, int(step))] = (int(count), cells + "]", [float(v) for v in coordinates.split()])
+        for name, points, cells in (("nocells", [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)], "[]"),
+                                    ("duplicates", [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 1, 0), (1, 1, 0)],
+                                     "[[0, 1, 2], [1, 4, 3]]")):
+            for f in range(3):
+                count, got_cells, xyz = steps[(name, f)]
+                self.assertEqual(count, len(points))
+                self.assertEqual(got_cells, cells)
+                expected = [c + (0.1 * f if k == 0 else 0.0) for p in points for k, c in enumerate(p)]
+                # Lossy geometry: within 0.1 % of the 1.2-wide bounding box.
+                self.assertLess(max(abs(a - b) for a, b in zip(xyz, expected)), 1.2e-3, (name, f))
+
 
 if __name__ == "__main__":
     animgc_test.main()
