@@ -19,7 +19,6 @@ namespace animgc
 namespace
 {
 constexpr int MaxClusters = 255;
-constexpr int MinimumBits = 2;
 
 void Report(const ProgressCallback& progress, double value)
 {

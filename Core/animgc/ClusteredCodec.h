@@ -63,8 +63,11 @@ struct ClusterModel
 ClusterModel AnalyzeClusters(
   const Eigen::MatrixXd& trajectories, const ClusteredSettings& settings, const ProgressCallback& progress = {});
 
+/// Fewest bits a quantized component (or the reference) may have.
+constexpr int MinimumBits = 2;
+
 /// Bits per component by eq. 2.15 for descending eigenvalues; components
-/// that would get fewer than 2 bits are dropped (the result is shorter).
+/// that would get fewer than MinimumBits are dropped (the result is shorter).
 std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceBits, BitAllocation allocation);
 
 struct ClusteredEncoding

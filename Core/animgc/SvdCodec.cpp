@@ -16,7 +16,6 @@ namespace animgc
 namespace
 {
 constexpr int MaxLayers = 16;
-constexpr int MinimumBits = 2;
 // Residual symbols take three bits more than their column (SymbolBits) and
 // the range coder's symbols at most 24: finer requests are coded with 21.
 constexpr int MaximumBits = 21;
