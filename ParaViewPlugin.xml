@@ -383,6 +383,39 @@
           keeps every array.
         </Documentation>
       </StringVectorProperty>
+      <IdTypeVectorProperty name="CompressedBytes" command="GetCompressedBytes" information_only="1">
+        <SimpleIdTypeInformationHelper />
+        <Documentation>Size of the last file written, in bytes.</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="AchievedBitsPerVertexFrame" command="GetBitsPerVertexFrame" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The last file's bits per vertex per frame (the whole file).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AchievedGeometryBitsPerVertexFrame" command="GetGeometryBitsPerVertexFrame"
+                            information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The last file's geometry chunks alone, in bits per vertex per frame.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfComponentsUsed" command="GetNumberOfComponentsUsed" information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>Principal components the last file keeps (summed over clusters and blocks).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SelectedEnergyThreshold" command="GetSelectedEnergyThreshold" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The energy threshold rate control chose for the last file.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="SelectedQuantizationBits" command="GetSelectedQuantizationBits" information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>The quantization bits rate control chose for the last file.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="CorrectedVertices" command="GetCorrectedVertices" information_only="1">
+        <SimpleIdTypeInformationHelper />
+        <Documentation>Vertex-frames the last file corrects to meet MaxVertexError.</Documentation>
+      </IdTypeVectorProperty>
+      <IntVectorProperty name="TargetMet" command="GetTargetMet" information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>1 when the last file met its rate-control target (or had none).</Documentation>
+      </IntVectorProperty>
       <PropertyGroup label="Compression">
         <Property name="Method" />
         <Property name="EnergyThreshold" />
