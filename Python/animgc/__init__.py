@@ -180,7 +180,9 @@ def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, 
     """Writes source to the .agc file output and returns the figures of that file.
 
     method: one of METHODS. At most one rate-control target: target_bpvf
-    (bits per vertex per frame of the geometry), target_kg (KG error in %),
+    (bits per vertex per frame of the whole file, connectivity and lossless
+    arrays included, as the writer's TargetBitsPerVertexFrame), target_kg
+    (KG error in %),
     max_error (largest vertex error, in the data's units). Other writer
     properties pass as keywords (EnergyThreshold=99.9, QuantizationBits=12,
     NumberOfClusters=5, ...). progress, if given, is called with fractions.
@@ -232,20 +234,40 @@ def decompress(agc, output, progress=None):
     """Writes every frame of a .agc file to a .pvd series (one .vtp or .vtu per frame).
 
     Returns {"File": output, "Frames": count}."""
-    proxy = open_input(agc)
     output = os.path.abspath(os.fspath(output))
     if not output.endswith(".pvd"):
         raise UserError("the output must be a .pvd file: '%s'" % output)
-    os.makedirs(os.path.dirname(output), exist_ok=True)
     with _Errors() as errors:
+        proxy = open_input(agc)
         proxy.UpdatePipelineInformation()
         frames = len(proxy.TimestepValues) or 1
-        simple.SaveData(output, proxy=proxy, WriteTimeSteps=1)
+        if not errors.messages:
+            os.makedirs(os.path.dirname(output), exist_ok=True)
+            try:
+                simple.SaveData(output, proxy=proxy, WriteTimeSteps=1)
+            except AttributeError:  # paraview.simple when the reader failed
+                pass
     if errors.messages or not os.path.exists(output):
         raise UserError(errors.first() or "the series '%s' was not written" % output)
+    _exact_times(output, list(proxy.TimestepValues))
     if progress:
         progress(1.0)
     return {"File": output, "Frames": frames}
+
+
+def _exact_times(pvd, times):
+    """ParaView's .pvd writer prints times with 6 digits (0.3 for
+    0.30000000000000004), and its reader then takes the next step for the
+    exact time: the collection gets the file's time values back, exactly."""
+    with open(pvd) as f:
+        text = f.read()
+    stamps = re.findall(r'timestep="[^"]*"', text)
+    if len(stamps) != len(times):
+        return
+    values = iter(times)
+    text = re.sub(r'timestep="[^"]*"', lambda _m: 'timestep="%r"' % next(values), text)
+    with open(pvd, "w") as f:
+        f.write(text)
 
 
 def compare(original, reconstructed, **properties):
@@ -289,11 +311,12 @@ def info(path):
 
 def rd_curve(source, methods=("PCA", "S-CPCA"), rates=(0.5, 1.0, 2.0, 4.0), png=None, workdir=None, progress=None,
              **properties):
-    """Rate-distortion points: every method at every target rate (geometry bpvf).
+    """Rate-distortion points: every method at every target rate (whole-file bpvf).
 
     Returns a list of dicts (Method, TargetBitsPerVertexFrame, the achieved
     GeometryBitsPerVertexFrame and BitsPerVertexFrame, KGError, STED, ...);
-    with png, also draws KG error against geometry rate with matplotlib.
+    with png, also draws KG error against the achieved geometry rate (the
+    part the methods differ in) with matplotlib.
     The files go to workdir (a temporary directory by default)."""
     import tempfile
 

@@ -102,7 +102,7 @@ def parser():
     c.add_argument("output", metavar="OUT.agc")
     c.add_argument("--method", default="S-CPCA", help="PCA, CPCA, S-CPCA (default), OPCA, M-OPCA, G-PCA or SVD")
     target = c.add_mutually_exclusive_group()
-    target.add_argument("--target-bpvf", type=float, help="geometry bits per vertex per frame to reach")
+    target.add_argument("--target-bpvf", type=float, help="bits per vertex per frame of the whole file to stay within")
     target.add_argument("--target-kg", type=float, help="KG error (%%) not to exceed")
     target.add_argument("--max-error", type=float, help="largest vertex error allowed, in the data's units")
     c.add_argument("--set", action="append", metavar="NAME=VALUE",
@@ -125,7 +125,7 @@ def parser():
     r = sub.add_parser("rd", help="rate-distortion points and a plot")
     r.add_argument("input", metavar="IN")
     r.add_argument("--methods", default="PCA,S-CPCA", help="comma-separated (default PCA,S-CPCA)")
-    r.add_argument("--rates", default="0.5,1,2,4", help="target geometry bpvf, comma-separated")
+    r.add_argument("--rates", default="0.5,1,2,4", help="target bits per vertex-frame of the file, comma-separated")
     r.add_argument("--png", help="write the KG-error plot here")
     r.add_argument("--workdir", help="keep the .agc files here")
     r.add_argument("--json", action="store_true")
@@ -162,7 +162,7 @@ def run(args):
         else:
             _print_table(rows, keys)
         if args.png:
-            print("plot: " + args.png)
+            print("animgc: plot in " + args.png, file=sys.stderr)
 
 
 def quiet():
