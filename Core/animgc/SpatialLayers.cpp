@@ -342,12 +342,24 @@ SpatialLayers DecomposeSpatialLayers(const Topology& cells, std::int64_t numberO
   Decimator mesh(std::move(triangles), numberOfPoints, std::move(pinned));
   for (int l = layers; l >= 2; --l)
   {
-    for (auto& [v, ring] : mesh.Pass())
+    auto removed = mesh.Pass();
+    for (auto& [v, ring] : removed)
     {
       result.Layer[static_cast<std::size_t>(v)] = static_cast<std::uint8_t>(l);
       rings[static_cast<std::size_t>(v)] = std::move(ring);
     }
     result.Triangles[static_cast<std::size_t>(l - 2)] = mesh.Current();
+    if (removed.empty())
+    {
+      // The mesh no longer changes, so neither would later passes: the
+      // coarser layers are this one (and a file claiming 255 layers of
+      // points without triangles costs one pass, not 255).
+      for (int coarser = l - 1; coarser >= 2; --coarser)
+      {
+        result.Triangles[static_cast<std::size_t>(coarser - 2)] = result.Triangles[static_cast<std::size_t>(l - 2)];
+      }
+      break;
+    }
   }
   result.RingOffsets.assign(1, 0);
   for (const std::vector<std::int64_t>& ring : rings)
