@@ -20,4 +20,11 @@ if (XVFB)
             "${CMAKE_CURRENT_BINARY_DIR}/demo")
   set_tests_properties(Demo.runs PROPERTIES TIMEOUT 600
     ENVIRONMENT "ANIMGC_LAUNCHER=${launcher}")
+  # The tutorial's screenshots are made by a script that keeps working.
+  add_test(NAME Tutorial.pictures
+    COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh"
+            "${launcher}" "${CMAKE_CURRENT_SOURCE_DIR}/check_tutorial.py" "${PROJECT_SOURCE_DIR}/docs/make_tutorial.py"
+            "${CMAKE_CURRENT_BINARY_DIR}/tutorial")
+  set_tests_properties(Tutorial.pictures PROPERTIES TIMEOUT 600
+    ENVIRONMENT "ANIMGC_LAUNCHER=${launcher}")
 endif ()
