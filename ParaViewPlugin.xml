@@ -322,6 +322,10 @@
           <DataType value="vtkUnstructuredGrid" />
           <DataType value="vtkMultiBlockDataSet" />
         </DataTypeDomain>
+        <Documentation>
+          The time series to compress: every time step is read. A multiblock
+          input is stored as one mesh of its blocks.
+        </Documentation>
       </InputProperty>
       <StringVectorProperty name="FileName"
                             command="SetFileName"

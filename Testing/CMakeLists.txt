@@ -26,6 +26,12 @@ gtest_discover_tests(AnimGCCoreTests TEST_PREFIX "Core." DISCOVERY_TIMEOUT 60)
 add_test(NAME AnimGC.CoreHasNoVTK
   COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/Core -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreHasNoVTK.cmake)
 
+# The per-proxy documentation page is generated from the XML and stays current.
+find_package(Python3 COMPONENTS Interpreter)
+if (Python3_Interpreter_FOUND)
+  add_test(NAME Docs.filter_pages COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/Docs/test_filter_pages.py")
+endif ()
+
 if (ANIMGC_BUILD_PLUGIN)
   add_subdirectory(Cxx)
   add_subdirectory(Python)

@@ -1,0 +1,40 @@
+"""docs/FILTERS.md is what docs/make_filter_pages.py makes of the current
+ParaViewPlugin.xml, and every property there is documented, every number
+has a domain (the GUI's promise of issue 8)."""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+import xml.etree.ElementTree as ET
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+
+
+class FilterPages(unittest.TestCase):
+    def test_the_page_is_current(self):
+        with tempfile.TemporaryDirectory() as scratch:
+            fresh = os.path.join(scratch, "FILTERS.md")
+            subprocess.run([sys.executable, os.path.join(ROOT, "docs", "make_filter_pages.py"), fresh], check=True,
+                           capture_output=True)
+            with open(fresh) as a, open(os.path.join(ROOT, "docs", "FILTERS.md")) as b:
+                self.assertEqual(a.read(), b.read(), "run python3 docs/make_filter_pages.py and commit docs/FILTERS.md")
+
+    def test_every_property_is_documented_with_a_domain(self):
+        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+        for proxy in root.iter():
+            if proxy.tag not in ("Proxy", "SourceProxy", "WriterProxy") or proxy.get("class") is None:
+                continue
+            for prop in proxy:
+                if not prop.tag.endswith("Property") or prop.get("panel_visibility") == "never":
+                    continue
+                where = "%s.%s" % (proxy.get("name"), prop.get("name"))
+                doc = prop.find("Documentation")
+                self.assertTrue(doc is not None and (doc.text or "").strip(), where + " has no documentation")
+                if prop.tag in ("IntVectorProperty", "DoubleVectorProperty") and prop.get("information_only") != "1":
+                    domains = [d for d in prop if d.tag.endswith("Domain")]
+                    self.assertTrue(domains, where + " has no domain")
+
+
+if __name__ == "__main__":
+    unittest.main()
