@@ -36,21 +36,12 @@ lod = simple.CreateLayout("AnimGC: levels of detail")
 lod.SplitHorizontal(0, 0.5)
 for cell, layer in ((1, 3), (2, 0)):
     reader = simple.AnimGCReader(FileName=agc, SpatialLayer=layer)
-    view = simple.CreateView("RenderView")
+    view = views.titled_view("spatial layer %s" % (layer or "8 (all)"))
     simple.AssignViewToLayout(view=view, layout=lod, hint=cell)
-    view.OrientationAxesVisibility = 0
-    view.Background = [1.0, 1.0, 1.0]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
     display = simple.Show(reader, view)
     simple.ColorBy(display, None)
     display.SetRepresentationType("Surface With Edges")
-    display.DiffuseColor = [0.62, 0.66, 0.72]
-    label = simple.Show(simple.Text(Text="spatial layer %s" % (layer or "8 (all)")), view)
-    label.Color = [0.1, 0.1, 0.1]
-    label.WindowLocation = "Upper Center"
+    display.DiffuseColor = views.SURFACE_COLOUR
     view.ResetCamera()
     view.GetActiveCamera().Azimuth(30)
     view.GetActiveCamera().Elevation(20)

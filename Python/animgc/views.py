@@ -12,6 +12,8 @@ import os
 from paraview import simple
 
 ERROR_PRESET = "AnimGC Error"
+SURFACE_COLOUR = [0.62, 0.66, 0.72]  # a neutral grey-blue for uncoloured surfaces
+TEXT_COLOUR = [0.1, 0.1, 0.1]
 _PRESET_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "error-preset.json")
 
 
@@ -25,6 +27,23 @@ def error_colour_map(array, maximum):
     lut.RescaleTransferFunction(0.0, max(float(maximum), 1e-300))
     lut.AutomaticRescaleRangeMode = "Never"
     return lut
+
+
+def titled_view(title, time=None):
+    """A render view on white, without axes, with title at its top."""
+    view = simple.CreateView("RenderView")
+    if time is not None:
+        view.ViewTime = time
+    view.OrientationAxesVisibility = 0
+    view.Background = [1.0, 1.0, 1.0]
+    try:
+        view.UseColorPaletteForBackground = 0  # ParaView 5.10+: the palette would override Background
+    except AttributeError:
+        pass
+    label = simple.Show(simple.Text(Text=title), view)
+    label.Color = TEXT_COLOUR
+    label.WindowLocation = "Upper Center"
+    return view
 
 
 def side_by_side(source, time=None, size=(1500, 520), **compression):
@@ -42,16 +61,8 @@ def side_by_side(source, time=None, size=(1500, 520), **compression):
     largest = compressed.PointData["ReconstructionError"].GetRange()[1]
     layout = simple.CreateLayout("AnimGC: original | reconstruction | error")
     views = []
-    for hint, (proxy, title) in enumerate(((source, "original"), (compressed, "reconstruction"),
-                                           (compressed, "error"))):
-        view = simple.CreateView("RenderView")
-        view.ViewTime = time
-        view.OrientationAxesVisibility = 0
-        view.Background = [1.0, 1.0, 1.0]
-        try:
-            view.UseColorPaletteForBackground = 0
-        except AttributeError:
-            pass
+    for proxy, title in ((source, "original"), (compressed, "reconstruction"), (compressed, "error")):
+        view = titled_view(title, time)
         display = simple.Show(proxy, view)
         if title == "error":
             simple.ColorBy(display, ("POINTS", "ReconstructionError"))
@@ -60,14 +71,10 @@ def side_by_side(source, time=None, size=(1500, 520), **compression):
             bar = simple.GetScalarBar(lut, view)
             bar.Title = "vertex error"
             bar.ComponentTitle = ""
-            bar.TitleColor = bar.LabelColor = [0.1, 0.1, 0.1]
+            bar.TitleColor = bar.LabelColor = TEXT_COLOUR
         else:
             simple.ColorBy(display, None)
-            display.AmbientColor = display.DiffuseColor = [0.62, 0.66, 0.72]
-        text = simple.Text(Text=title)
-        label = simple.Show(text, view)
-        label.Color = [0.1, 0.1, 0.1]
-        label.WindowLocation = "Upper Center"
+            display.AmbientColor = display.DiffuseColor = SURFACE_COLOUR
         views.append(view)
     # Three cells side by side: a third, then the rest halved (cells 1, 5, 6).
     layout.SplitHorizontal(0, 1.0 / 3.0)
