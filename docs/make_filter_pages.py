@@ -1,8 +1,10 @@
-"""Writes docs/FILTERS.md, a page per proxy of ParaViewPlugin.xml (reader,
-writer, filters) with every property: type, default, domain, whether the
-GUI shows it by default, and its documentation. Run:
-    python3 docs/make_filter_pages.py [OUT.md]
-The test Docs.filter_pages checks that the committed page is current.
+"""Writes docs/filters/NAME.md, a page per proxy of ParaViewPlugin.xml
+(reader, writer, filters) with every property: type, default, domain,
+whether the GUI shows it by default, and its documentation; and
+docs/FILTERS.md, their index. Run:
+    python3 docs/make_filter_pages.py [OUTDIR]
+(OUTDIR defaults to docs/). The test Docs.filter_pages checks that the
+committed pages are current.
 """
 import os
 import re
@@ -59,45 +61,55 @@ def rows(proxy, settings):
     return out
 
 
-def page(root):
+NOTE = ["Generated from `ParaViewPlugin.xml` by `python3 docs/make_filter_pages.py`; do not edit.", ""]
+
+
+def proxy_page(group, proxy, settings):
+    label = proxy.get("label") or proxy.get("name")
+    doc = proxy.find("Documentation")
+    short = doc.get("short_help", "") if doc is not None else ""
+    where = {"sources": "File > Open", "writers": "File > Save Data", "filters": "Filters > AnimGC"}[group]
+    call = "SaveData('out.agc', proxy=source, ...)" if group == "writers" else proxy.get("name") + "(...)"
+    lines = ["# %s" % label, ""] + NOTE + [
+        "`%s` (VTK class `%s`), %s; in pvpython `%s`." % (proxy.get("name"), proxy.get("class"), where, call), ""]
+    if short:
+        lines += ["**%s**" % short, ""]
+    if text(proxy):
+        lines += [text(proxy), ""]
+    lines += ["\"GUI\" says where ParaView's properties panel shows a property: *default* (always), *advanced*",
+              "(after the gear button), *info* (read-only information), *hidden*.", "",
+              "| property | type | default | domain | GUI | what it does |", "|---|---|---|---|---|---|"]
+    for prop, kind in rows(proxy, settings):
+        if prop.get("information_only") == "1":
+            shown = "info"
+        else:
+            shown = {"advanced": "advanced", "never": "hidden"}.get(prop.get("panel_visibility"), "default")
+        cells = [prop.get("name"), kind, default(prop, kind), domain(prop), shown, text(prop).replace("|", "\\|")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return label, short, "\n".join(lines) + "\n"
+
+
+def pages(root):
+    """{relative path: text} of the index and every proxy's page."""
     settings = root.find("./ProxyGroup[@name='animgc_settings']/Proxy")
-    lines = ["# The plugin's reader, writer and filters", "",
-             "Generated from `ParaViewPlugin.xml` by `python3 docs/make_filter_pages.py`; do not edit.",
-             "\"GUI\" says where ParaView's properties panel shows a property: *default* (always),",
-             "*advanced* (after the gear button), *info* (read-only information), *hidden*.", ""]
+    files = {}
+    index = ["# The plugin's reader, writer and filters", ""] + NOTE
     for group in root.findall("ProxyGroup"):
         if group.get("name") == "animgc_settings":
             continue
         for proxy in group:
-            label = proxy.get("label") or proxy.get("name")
-            doc = proxy.find("Documentation")
-            short = doc.get("short_help", "") if doc is not None else ""
-            where = {"sources": "File > Open", "writers": "File > Save Data",
-                     "filters": "Filters > AnimGC"}[group.get("name")]
-            call = "SaveData('out.agc', proxy=source, ...)" if group.get("name") == "writers" else (
-                proxy.get("name") + "(...)")
-            lines += ["## %s" % label, "",
-                      "`%s` (VTK class `%s`), %s; in pvpython `%s`." % (
-                          proxy.get("name"), proxy.get("class"), where, call), ""]
-            if short:
-                lines += ["**%s**" % short, ""]
-            if text(proxy):
-                lines += [text(proxy), ""]
-            lines += ["| property | type | default | domain | GUI | what it does |", "|---|---|---|---|---|---|"]
-            for prop, kind in rows(proxy, settings):
-                if prop.get("information_only") == "1":
-                    shown = "info"
-                else:
-                    shown = {"advanced": "advanced", "never": "hidden"}.get(prop.get("panel_visibility"), "default")
-                cells = [prop.get("name"), kind, default(prop, kind), domain(prop), shown,
-                         text(prop).replace("|", "\\|")]
-                lines.append("| " + " | ".join(c.replace("\n", " ") for c in cells) + " |")
-            lines.append("")
-    return "\n".join(lines)
+            label, short, body = proxy_page(group.get("name"), proxy, settings)
+            path = "filters/%s.md" % proxy.get("name")
+            files[path] = body
+            index.append("- [%s](%s): %s" % (label, path, short))
+    files["FILTERS.md"] = "\n".join(index) + "\n"
+    return files
 
 
 if __name__ == "__main__":
-    target = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "FILTERS.md")
-    with open(target, "w") as out:
-        out.write(page(ET.parse(XML).getroot()))
-    print(target)
+    target = sys.argv[1] if len(sys.argv) > 1 else HERE
+    for path, body in pages(ET.parse(XML).getroot()).items():
+        os.makedirs(os.path.dirname(os.path.join(target, path)), exist_ok=True)
+        with open(os.path.join(target, path), "w") as out:
+            out.write(body)
+        print(os.path.join(target, path))

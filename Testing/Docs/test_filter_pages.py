@@ -1,4 +1,4 @@
-"""docs/FILTERS.md is what docs/make_filter_pages.py makes of the current
+"""docs/FILTERS.md and docs/filters/ are what docs/make_filter_pages.py makes of the current
 ParaViewPlugin.xml, and every property there is documented, every number
 has a domain (the GUI's promise of issue 8)."""
 import os
@@ -12,13 +12,16 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 
 
 class FilterPages(unittest.TestCase):
-    def test_the_page_is_current(self):
+    def test_the_pages_are_current(self):
         with tempfile.TemporaryDirectory() as scratch:
-            fresh = os.path.join(scratch, "FILTERS.md")
-            subprocess.run([sys.executable, os.path.join(ROOT, "docs", "make_filter_pages.py"), fresh], check=True,
-                           capture_output=True)
-            with open(fresh) as a, open(os.path.join(ROOT, "docs", "FILTERS.md")) as b:
-                self.assertEqual(a.read(), b.read(), "run python3 docs/make_filter_pages.py and commit docs/FILTERS.md")
+            done = subprocess.run([sys.executable, os.path.join(ROOT, "docs", "make_filter_pages.py"), scratch],
+                                  check=True, capture_output=True, text=True)
+            made = [os.path.relpath(p, scratch) for p in done.stdout.split()]
+            self.assertIn("FILTERS.md", made)
+            self.assertGreaterEqual(len(made), 6)  # the index, reader, writer and three filters
+            for path in made:
+                with open(os.path.join(scratch, path)) as a, open(os.path.join(ROOT, "docs", path)) as b:
+                    self.assertEqual(a.read(), b.read(), "run python3 docs/make_filter_pages.py and commit docs/")
 
     def test_every_property_is_documented_with_a_domain(self):
         root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
