@@ -81,6 +81,28 @@ class CommandLine(unittest.TestCase):
         self.assertEqual(json.loads(out)["frames"], 5)
         rc, out, err = animgc("compress", os.path.join(frames, "frame_*.vtp"), os.path.join(WORK, "glob.agc"))
         self.assertEqual(rc, 0, err)
+        # OBJ (whose ParaView reader takes one file) and PLY frames of the same surfaces.
+        from vtkmodules.vtkIOGeometry import vtkOBJWriter
+        from vtkmodules.vtkIOPLY import vtkPLYWriter
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+        for extension, writer_type in (("obj", vtkOBJWriter), ("ply", vtkPLYWriter)):
+            folder = os.path.join(WORK, extension)
+            os.makedirs(folder)
+            for f in range(1, 4):
+                reader = vtkXMLPolyDataReader()
+                reader.SetFileName(os.path.join(frames, "frame_%04d.vtp" % f))
+                reader.Update()
+                writer = writer_type()
+                writer.SetFileName(os.path.join(folder, "frame_%04d.%s" % (f, extension)))
+                writer.SetInputData(reader.GetOutput())
+                writer.Write()
+            agc = os.path.join(WORK, extension + ".agc")
+            rc, out, err = animgc("compress", folder, agc)
+            self.assertEqual(rc, 0, err)
+            rc, out, err = animgc("info", agc, "--json")
+            self.assertEqual(json.loads(out)["frames"], 3, extension)
+            self.assertGreaterEqual(json.loads(out)["blocks"][0]["points"], 40 * 38 + 2, extension)
         os.remove(os.path.join(frames, "frame_0003.vtp"))
         rc, out, err = animgc("compress", frames, os.path.join(WORK, "gap.agc"))
         self.assertEqual(rc, 1)
