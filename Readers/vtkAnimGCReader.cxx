@@ -278,7 +278,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
         break;
     }
   }
-  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[f]);
+  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[visible]);
   return 1;
 }
 

@@ -74,6 +74,12 @@ class SvdLevels(unittest.TestCase):
             # Eq. 3.21-3.22: every stride-th frame from the first.
             self.assertEqual(list(reader.TimestepValues), self.times[::stride], "layer %d" % t)
             self.assertEqual(len(reader.TimestepValues), math.ceil(len(self.times) / stride))
+            # The last listed frame: its own time and the full reconstruction's points.
+            last = reader.TimestepValues[-1]
+            coarse = numpy_support.vtk_to_numpy(fetch(reader, last).GetPoints().GetData()).copy()
+            self.assertEqual(reader.GetDataInformation().DataInformation.GetTime(), last, "layer %d" % t)
+            reader.TemporalLayer = 0
+            np.testing.assert_array_equal(coarse, numpy_support.vtk_to_numpy(fetch(reader, last).GetPoints().GetData()))
         simple.Delete(reader)
 
     def test_spatial_layers_are_coarse_closed_surfaces(self):
