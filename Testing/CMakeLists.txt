@@ -12,7 +12,8 @@ add_executable(AnimGCCoreTests
   Core/TestSegmentation.cxx
   Core/TestSvd.cxx
   Core/TestFuzzRegressions.cxx
-  Core/TestHostileInput.cxx)
+  Core/TestHostileInput.cxx
+  Core/TestPieces.cxx)
 target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
 target_compile_definitions(AnimGCCoreTests PRIVATE
   ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions")

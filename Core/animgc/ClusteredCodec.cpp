@@ -434,6 +434,23 @@ void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz) const
   }
 }
 
+void ClusteredGeometry::Points(const std::vector<std::int64_t>& points, Eigen::Index f, double* xyz) const
+{
+  for (std::size_t k = 0; k < points.size(); ++k)
+  {
+    const int j = Labels[static_cast<std::size_t>(points[k])];
+    const std::vector<std::int64_t>& members = Members[static_cast<std::size_t>(j)];
+    const Eigen::Index row = std::lower_bound(members.begin(), members.end(), points[k]) - members.begin();
+    const PcaGeometry& c = Clusters[static_cast<std::size_t>(j)];
+    Eigen::Map<Eigen::RowVector3d> out(xyz + 3 * k);
+    out = c.Mean.segment<3>(3 * f);
+    if (c.Basis.cols() > 0)
+    {
+      out.noalias() += c.Coefficients.row(row) * c.Basis.middleRows(3 * f, 3).transpose();
+    }
+  }
+}
+
 Eigen::MatrixXd ClusteredGeometry::Trajectories() const
 {
   Eigen::MatrixXd b(NumberOfPoints, 3 * NumberOfFrames);

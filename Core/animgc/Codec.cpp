@@ -1153,10 +1153,35 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
   }
   if (Objects)
   {
+    std::vector<std::int64_t> all(PointObject.size());
+    std::iota(all.begin(), all.end(), 0);
+    FramePoints(f, all, xyz);
+    return;
+  }
+  Geometry.FramePoints(f, xyz);
+  Corrections.Apply(f, xyz);
+  if (Header.PointType == ScalarType::Float)
+  {
+    for (std::int64_t i = 0; i < 3 * Header.NumberOfPoints; ++i)
+    {
+      xyz[i] = static_cast<float>(xyz[i]);
+    }
+  }
+}
+
+void CompressedSequence::FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const
+{
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
+  if (Objects)
+  {
     // Each object present decoded once, its rows scattered to the points.
     std::map<std::int32_t, std::vector<double>> frames;
-    for (std::size_t p = 0; p < PointObject.size(); ++p)
+    for (std::size_t k = 0; k < points.size(); ++k)
     {
+      const std::size_t p = static_cast<std::size_t>(points[k]);
       auto it = frames.find(PointObject[p]);
       if (it == frames.end())
       {
@@ -1165,15 +1190,15 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
         o.Geometry.FramePoints(o.LocalFrame(FirstFrame + f), rows.data());
         it = frames.emplace(PointObject[p], std::move(rows)).first;
       }
-      std::copy_n(&it->second[static_cast<std::size_t>(3 * PointRow[p])], 3, xyz + 3 * p);
+      std::copy_n(&it->second[static_cast<std::size_t>(3 * PointRow[p])], 3, xyz + 3 * k);
     }
     return;
   }
-  Geometry.FramePoints(f, xyz);
-  Corrections.Apply(f, xyz);
+  Geometry.Points(points, f, xyz);
+  Corrections.Apply(f, points, xyz);
   if (Header.PointType == ScalarType::Float)
   {
-    for (std::int64_t i = 0; i < 3 * Header.NumberOfPoints; ++i)
+    for (std::size_t i = 0; i < 3 * points.size(); ++i)
     {
       xyz[i] = static_cast<float>(xyz[i]);
     }

@@ -164,6 +164,9 @@ public:
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
   /// type: exactly what a reader outputs.
   void FramePoints(std::int64_t f, double* xyz) const;
+  /// The same for the given points only (ascending, in range; 3 values per
+  /// point): a piece of a distributed dataset decodes its own rows.
+  void FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const;
   /// The trajectory matrix of all reconstructed frames, rounded likewise.
   Eigen::MatrixXd Trajectories() const;
   /// Values of array a at frame f.

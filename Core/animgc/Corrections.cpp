@@ -1,5 +1,7 @@
 #include "animgc/Corrections.h"
 
+#include <algorithm>
+
 #include "animgc/Errors.h"
 #include "animgc/RangeCoder.h"
 
@@ -27,6 +29,25 @@ void VertexCorrections::Apply(std::int64_t f, double* xyz) const
     for (int c = 0; c < 3; ++c)
     {
       xyz[3 * Vertices[k] + c] += Step * Levels[3 * k + c];
+    }
+  }
+}
+
+void VertexCorrections::Apply(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const
+{
+  if (FrameOffsets.empty())
+  {
+    return;
+  }
+  for (std::int64_t k = FrameOffsets[f]; k < FrameOffsets[f + 1]; ++k)
+  {
+    const auto at = std::lower_bound(points.begin(), points.end(), Vertices[k]);
+    if (at != points.end() && *at == Vertices[k])
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        xyz[3 * (at - points.begin()) + c] += Step * Levels[3 * k + c];
+      }
     }
   }
 }

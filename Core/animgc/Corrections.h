@@ -22,6 +22,8 @@ struct VertexCorrections
   std::int64_t Count() const { return static_cast<std::int64_t>(Vertices.size()); }
   /// Adds the corrections of frame f to xyz (3 * N_v values).
   void Apply(std::int64_t f, double* xyz) const;
+  /// The same for the given points only (ascending; xyz holds 3 per point).
+  void Apply(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const;
   Bytes Serialize() const;
   static VertexCorrections Parse(ByteReader& reader, std::int64_t numberOfPoints, std::int64_t numberOfFrames);
 };

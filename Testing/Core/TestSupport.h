@@ -7,9 +7,31 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace animgc::test
 {
+
+/// Frames of a waving grid (scaled), through the builder the VTK layer uses.
+inline std::vector<Sequence> WavingGridBlocks(int nx, int ny, int frames, double scale, Topology cells, const std::vector<double>& times = {})
+{
+  BlockSequenceBuilder builder(frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    std::vector<double> xyz(static_cast<std::size_t>(3 * nx * ny));
+    for (int i = 0; i < nx * ny; ++i)
+    {
+      const double x = i % nx, y = i / nx;
+      xyz[3 * i] = scale * (x + 0.1 * std::sin(0.4 * f + y));
+      xyz[3 * i + 1] = scale * y;
+      xyz[3 * i + 2] = scale * 0.3 * std::cos(0.3 * f + x);
+    }
+    Topology t = cells;
+    builder.AddFrame(times.empty() ? 0.5 * f : times[static_cast<std::size_t>(f)], xyz.data(), nx * ny,
+      ScalarType::Double, std::move(t), {});
+  }
+  return builder.Finish();
+}
 
 /// A grid of nx x ny vertices in two triangles per square.
 inline Topology GridTriangles(int nx, int ny)
