@@ -13,6 +13,8 @@
 #include <vtkDataObjectTree.h>
 #include <vtkDataObjectTreeIterator.h>
 #include <vtkDataSetAttributes.h>
+#include <vtkExtractPolyDataPiece.h>
+#include <vtkExtractUnstructuredGridPiece.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
@@ -30,7 +32,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <numeric>
 #include <set>
+#include <tuple>
 
 namespace animgc
 {
@@ -587,6 +591,86 @@ vtkSmartPointer<vtkPoints> LayerPoints(const CompressedSequence& block, const st
   for (std::size_t i = 0; i < points.size(); ++i)
   {
     out->SetPoint(static_cast<vtkIdType>(i), &xyz[3 * i]);
+  }
+  return out;
+}
+
+Piece ExtractPiece(vtkPointSet* topology, std::int64_t numberOfPoints, int piece, int pieces, int ghostLevels)
+{
+  // Dummy points and the whole dataset's point and cell indices as arrays:
+  // what the extraction keeps of them says which rows to decode.
+  auto input = vtkSmartPointer<vtkPointSet>::Take(topology->NewInstance());
+  input->ShallowCopy(topology);
+  const vtkIdType n = static_cast<vtkIdType>(numberOfPoints);
+  auto zeros = vtkSmartPointer<vtkPoints>::New();
+  zeros->SetNumberOfPoints(n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    zeros->SetPoint(i, 0.0, 0.0, 0.0);
+  }
+  input->SetPoints(zeros);
+  input->GetPointData()->Initialize();
+  input->GetCellData()->Initialize();
+  input->GetFieldData()->Initialize();
+  const char* pointIds = "AnimGCPiecePointId";
+  const char* cellIds = "AnimGCPieceCellId";
+  for (const auto& [attributes, count, name] :
+    { std::make_tuple(static_cast<vtkDataSetAttributes*>(input->GetPointData()), n, pointIds),
+      std::make_tuple(static_cast<vtkDataSetAttributes*>(input->GetCellData()), input->GetNumberOfCells(), cellIds) })
+  {
+    auto ids = vtkSmartPointer<vtkIdTypeArray>::New();
+    ids->SetName(name);
+    ids->SetNumberOfValues(count);
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      ids->SetValue(i, i);
+    }
+    attributes->AddArray(ids);
+  }
+  vtkSmartPointer<vtkAlgorithm> extract;
+  if (vtkPolyData::SafeDownCast(input))
+  {
+    extract = vtkSmartPointer<vtkExtractPolyDataPiece>::New();
+  }
+  else
+  {
+    extract = vtkSmartPointer<vtkExtractUnstructuredGridPiece>::New();
+  }
+  extract->SetInputDataObject(input);
+  extract->UpdatePiece(piece, pieces, ghostLevels);
+  Piece out;
+  out.Cells = vtkPointSet::SafeDownCast(extract->GetOutputDataObject(0));
+  for (const auto& [attributes, name, target] :
+    { std::make_tuple(static_cast<vtkDataSetAttributes*>(out.Cells->GetPointData()), pointIds, &out.Points),
+      std::make_tuple(static_cast<vtkDataSetAttributes*>(out.Cells->GetCellData()), cellIds, &out.CellIds) })
+  {
+    vtkIdTypeArray* ids = vtkIdTypeArray::SafeDownCast(attributes->GetArray(name));
+    target->assign(ids->GetPointer(0), ids->GetPointer(0) + ids->GetNumberOfValues());
+    attributes->RemoveArray(name);
+  }
+  out.Cells->SetPoints(nullptr);
+  return out;
+}
+
+vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)
+{
+  // The Core decodes ascending points; the piece lists them in its own order.
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&points](std::size_t a, std::size_t b) { return points[a] < points[b]; });
+  std::vector<std::int64_t> ascending(points.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+  {
+    ascending[k] = points[order[k]];
+  }
+  std::vector<double> xyz(3 * points.size());
+  block.FramePoints(f, ascending, xyz.data());
+  auto out = vtkSmartPointer<vtkPoints>::New();
+  out->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  out->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
+  for (std::size_t k = 0; k < order.size(); ++k)
+  {
+    out->SetPoint(static_cast<vtkIdType>(order[k]), &xyz[3 * k]);
   }
   return out;
 }

@@ -65,6 +65,28 @@ ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence&
 ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> LayerPoints(
   const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f);
 
+/// One piece of a distributed dataset: its cells (with VTK's ghost arrays)
+/// and, for each of its points and cells, the index in the whole dataset.
+struct Piece
+{
+  vtkSmartPointer<vtkPointSet> Cells;
+  std::vector<std::int64_t> Points;
+  std::vector<std::int64_t> CellIds;
+};
+
+/// Piece piece of pieces of a topology (a dataset of cells over
+/// numberOfPoints points it does not hold), by VTK's
+/// own piece extraction (vtkExtractPolyDataPiece, or
+/// vtkExtractUnstructuredGridPiece: contiguous cell ranges, shared points
+/// owned by one piece and ghost on the others), with ghostLevels layers of
+/// ghost cells.
+ANIMGCIO_EXPORT Piece ExtractPiece(
+  vtkPointSet* topology, std::int64_t numberOfPoints, int piece, int pieces, int ghostLevels);
+
+/// The decoded geometry of frame f at the given points (any order).
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> PiecePoints(
+  const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f);
+
 /// Attaches array as the given attribute role (ArrayInfo::Role) or plain array.
 ANIMGCIO_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role);
 

@@ -16,6 +16,7 @@
 #include <vtkPointSet.h>
 #include <vtkPoints.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkAlgorithm.h>
 
 #include <algorithm>
 #include <cstring>
@@ -45,6 +46,13 @@ struct vtkAnimGCReader::Internals
     vtkSmartPointer<vtkPointSet> Topology;
   };
   std::vector<Layer> Layers;
+  // This process's piece of a block (parallel runs), built on demand.
+  struct PieceCache
+  {
+    int Piece = -1, Pieces = 0, GhostLevels = -1;
+    animgc::bridge::Piece Cells;
+  };
+  std::vector<PieceCache> Pieces;
 };
 
 vtkAnimGCReader::vtkAnimGCReader()
@@ -100,6 +108,7 @@ bool vtkAnimGCReader::Load()
   in.Topology.clear();
   in.ConstantArrays.clear();
   in.Layers.clear();
+  in.Pieces.clear();
   try
   {
     this->UpdateProgress(0.0);
@@ -123,6 +132,7 @@ bool vtkAnimGCReader::Load()
     vtkWarningMacro("AnimGC file '" << this->FileName << "' is incomplete: " << in.File->Truncation);
   }
   in.Layers.resize(in.File->Blocks.size());
+  in.Pieces.resize(in.File->Blocks.size());
   for (const animgc::CompressedSequence& block : in.File->Blocks)
   {
     in.Topology.push_back(animgc::bridge::NewDataSetWithTopology(block));
@@ -177,6 +187,8 @@ int vtkAnimGCReader::RequestInformation(vtkInformation*, vtkInformationVector**,
   outInfo->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), static_cast<int>(times.size()));
   const double range[2] = { times.front(), times.back() };
   outInfo->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+  // Each process of a parallel run decodes only the points of its piece.
+  outInfo->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
   return 1;
 }
 
@@ -221,9 +233,49 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
       animgc::LayerTopology(sequence.Cells, decomposition, layer, coarse.Points));
     coarse.Shown = layer;
   }
+  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
+  const int pieces = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    : 1;
+  const int ghostLevels = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS())
+    : 0;
+  if (pieces > 1 && layer > 0 && piece > 0)
+  {
+    // A coarse spatial layer is small: the first process shows it whole.
+    output->Initialize();
+    output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[visible]);
+    return 1;
+  }
+  const animgc::bridge::Piece* part = nullptr;
+  if (pieces > 1 && layer == 0)
+  {
+    Internals::PieceCache& cache = in.Pieces[blockIndex];
+    if (cache.Piece != piece || cache.Pieces != pieces || cache.GhostLevels != ghostLevels)
+    {
+      cache.Cells = animgc::bridge::ExtractPiece(
+        in.Topology[blockIndex], sequence.Header.NumberOfPoints, piece, pieces, ghostLevels);
+      cache.Piece = piece;
+      cache.Pieces = pieces;
+      cache.GhostLevels = ghostLevels;
+    }
+    part = &cache.Cells;
+  }
   try
   {
-    if (layer > 0)
+    if (part)
+    {
+      output->ShallowCopy(part->Cells);
+      output->SetPoints(animgc::bridge::PiecePoints(sequence, part->Points, local));
+      auto ids = vtkSmartPointer<vtkIdTypeArray>::New();
+      ids->SetName("OriginalPointId");
+      ids->SetNumberOfValues(static_cast<vtkIdType>(part->Points.size()));
+      std::copy(part->Points.begin(), part->Points.end(), ids->GetPointer(0));
+      output->GetPointData()->AddArray(ids);
+    }
+    else if (layer > 0)
     {
       output->ShallowCopy(coarse.Topology);
       output->SetPoints(animgc::bridge::LayerPoints(sequence, coarse.Points, local));
@@ -253,7 +305,13 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
       continue; // the layer's triangles are not the file's cells
     }
     vtkSmartPointer<vtkAbstractArray> array;
-    if (layer > 0 && track.Info.Where == animgc::Association::Point)
+    if (part && track.Info.Where != animgc::Association::Field)
+    {
+      array = animgc::bridge::ToVTKArray(track.Info,
+        animgc::SelectTuples(track.Info, sequence.ArrayAt(a, local),
+          track.Info.Where == animgc::Association::Point ? part->Points : part->CellIds));
+    }
+    else if (layer > 0 && track.Info.Where == animgc::Association::Point)
     {
       array = animgc::bridge::ToVTKArray(track.Info, animgc::SelectTuples(track.Info, sequence.ArrayAt(a, local), coarse.Points));
     }

@@ -17,6 +17,13 @@
  * temporal layer TIME_STEPS lists only that layer's frames. A file cut
  * inside or after its enhancement layers shows the layers it holds, with a
  * warning.
+ *
+ * In a parallel run (pvbatch, pvserver with MPI) the reader honours piece
+ * requests: piece k of N holds the k-th contiguous range of cells (VTK's
+ * piece extraction, with the ghost levels asked for) and only the points of
+ * those cells are reconstructed, with OriginalPointId giving each one's
+ * index in the whole mesh. The file is still read whole on every process.
+ * A coarse spatial layer is shown whole by the first process.
  */
 #ifndef vtkAnimGCReader_h
 #define vtkAnimGCReader_h

@@ -17,6 +17,7 @@ packages=(
   python3-numpy python3-scipy python3-matplotlib python3-pytest
   xvfb xauth
   clang-14 libclang-rt-14-dev
+  openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do
