@@ -9,6 +9,7 @@
 #include <vtkErrorCode.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointSet.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
@@ -139,6 +140,18 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   if (!this->FileName || !*this->FileName)
   {
     vtkErrorMacro("No FileName set.");
+    return stop(false);
+  }
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    // Each process would compress its own piece into the same file.
+    if (controller->GetLocalProcessId() == 0)
+    {
+      vtkErrorMacro("Cannot write '" << this->FileName << "': AnimGC compresses in one process and this run has "
+                                     << controller->GetNumberOfProcesses()
+                                     << " (save from a serial pvpython or pvbatch, or a single-process pvserver)");
+    }
     return stop(false);
   }
   const std::size_t steps = in.Sweep.NumberOfSteps();
