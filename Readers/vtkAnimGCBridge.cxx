@@ -649,28 +649,29 @@ Piece ExtractPiece(vtkPointSet* topology, std::int64_t numberOfPoints, int piece
     attributes->RemoveArray(name);
   }
   out.Cells->SetPoints(nullptr);
+  // The Core decodes ascending points; the piece lists them in its own order.
+  out.Position.resize(out.Points.size());
+  std::iota(out.Position.begin(), out.Position.end(), 0);
+  std::sort(out.Position.begin(), out.Position.end(),
+    [&out](std::size_t a, std::size_t b) { return out.Points[a] < out.Points[b]; });
+  out.Ascending.resize(out.Points.size());
+  for (std::size_t k = 0; k < out.Position.size(); ++k)
+  {
+    out.Ascending[k] = out.Points[out.Position[k]];
+  }
   return out;
 }
 
-vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)
+vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block, const Piece& piece, std::int64_t f)
 {
-  // The Core decodes ascending points; the piece lists them in its own order.
-  std::vector<std::size_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&points](std::size_t a, std::size_t b) { return points[a] < points[b]; });
-  std::vector<std::int64_t> ascending(points.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-  {
-    ascending[k] = points[order[k]];
-  }
-  std::vector<double> xyz(3 * points.size());
-  block.FramePoints(f, ascending, xyz.data());
+  std::vector<double> xyz(3 * piece.Ascending.size());
+  block.FramePoints(f, piece.Ascending, xyz.data());
   auto out = vtkSmartPointer<vtkPoints>::New();
   out->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  out->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
-  for (std::size_t k = 0; k < order.size(); ++k)
+  out->SetNumberOfPoints(static_cast<vtkIdType>(piece.Ascending.size()));
+  for (std::size_t k = 0; k < piece.Position.size(); ++k)
   {
-    out->SetPoint(static_cast<vtkIdType>(order[k]), &xyz[3 * k]);
+    out->SetPoint(static_cast<vtkIdType>(piece.Position[k]), &xyz[3 * k]);
   }
   return out;
 }

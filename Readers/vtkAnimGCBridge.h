@@ -72,6 +72,9 @@ struct Piece
   vtkSmartPointer<vtkPointSet> Cells;
   std::vector<std::int64_t> Points;
   std::vector<std::int64_t> CellIds;
+  // Points in ascending order (what the Core decodes) and where each goes.
+  std::vector<std::int64_t> Ascending;
+  std::vector<std::size_t> Position;
 };
 
 /// Piece piece of pieces of a topology (a dataset of cells over
@@ -83,9 +86,8 @@ struct Piece
 ANIMGCIO_EXPORT Piece ExtractPiece(
   vtkPointSet* topology, std::int64_t numberOfPoints, int piece, int pieces, int ghostLevels);
 
-/// The decoded geometry of frame f at the given points (any order).
-ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> PiecePoints(
-  const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f);
+/// The decoded geometry of frame f at a piece's points.
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block, const Piece& piece, std::int64_t f);
 
 /// Attaches array as the given attribute role (ArrayInfo::Role) or plain array.
 ANIMGCIO_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role);

@@ -268,7 +268,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     if (part)
     {
       output->ShallowCopy(part->Cells);
-      output->SetPoints(animgc::bridge::PiecePoints(sequence, part->Points, local));
+      output->SetPoints(animgc::bridge::PiecePoints(sequence, *part, local));
       auto ids = vtkSmartPointer<vtkIdTypeArray>::New();
       ids->SetName("OriginalPointId");
       ids->SetNumberOfValues(static_cast<vtkIdType>(part->Points.size()));

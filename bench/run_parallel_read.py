@@ -1,0 +1,65 @@
+"""Parallel playback (issue 9, reader side): every frame of a .agc file read
+by 1 and by 2 pvbatch processes, each decoding only its piece.
+
+Run:  build/bin/animgc-pvpython bench/run_parallel_read.py [--sequence dance]
+Prints a Markdown table: the reader's own time for all frames (the slowest
+process's; ParaView's per-update collectives left out), per-frame time, and
+the peak resident memory of the busiest process.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+
+from paraview import simple
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+parser = argparse.ArgumentParser()
+parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data"))
+parser.add_argument("--sequence", default="dance")
+parser.add_argument("--launcher", default=os.path.join(HERE, "..", "build", "bin", "animgc-pvbatch"))
+parser.add_argument("--agc", help="an existing .agc file instead of compressing the sequence (defaults)")
+args = parser.parse_args()
+
+PLAY = r'''
+import json, resource, sys, time
+from paraview import simple
+from paraview.modules.vtkRemotingCore import vtkProcessModule
+rank = vtkProcessModule.GetProcessModule().GetPartitionId()
+size = vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+reader = simple.AnimGCReader(FileName=sys.argv[1])
+reader.UpdatePipelineInformation()
+algorithm = reader.GetClientSideObject()
+# The reader itself, each process asking for its piece: no ParaView
+# collective (data information) in the timing. The file is parsed first.
+algorithm.UpdateTimeStep(reader.TimestepValues[0], rank, size, 0)
+start = time.perf_counter()
+for t in reader.TimestepValues:
+    algorithm.UpdateTimeStep(t, rank, size, 0)
+seconds = time.perf_counter() - start
+points = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
+print("RESULT " + json.dumps({"rank": rank, "seconds": seconds, "frames": len(reader.TimestepValues),
+      "points": points, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+'''
+
+work = tempfile.mkdtemp(prefix="animgc-parallel-")
+agc = args.agc or os.path.join(work, args.sequence + ".agc")
+if not args.agc:
+    simple.SaveData(agc, proxy=simple.OpenDataFile(os.path.join(args.data, args.sequence, args.sequence + ".pvd")))
+script = os.path.join(work, "play.py")
+with open(script, "w") as out:
+    out.write(PLAY)
+env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
+print("| processes | points per process | all frames of %s (s) | per frame (ms) | peak memory per process (MB) |" %
+      os.path.basename(agc))
+print("|---|---|---|---|---|")
+for processes in (1, 2):
+    done = subprocess.run([shutil.which("mpirun"), "--allow-run-as-root", "--oversubscribe", "-np", str(processes),
+                           args.launcher, "--sym", script, agc], capture_output=True, text=True, env=env, check=True)
+    results = [json.loads(line[7:]) for line in done.stdout.splitlines() if line.startswith("RESULT ")]
+    slowest = max(r["seconds"] for r in results)
+    print("| %d | %s | %.3f | %.2f | %.0f |" % (processes, ", ".join(str(r["points"]) for r in sorted(
+        results, key=lambda r: r["rank"])), slowest, 1000 * slowest / results[0]["frames"],
+        max(r["peak_mb"] for r in results)))
