@@ -662,10 +662,11 @@ Piece ExtractPiece(vtkPointSet* topology, std::int64_t numberOfPoints, int piece
   return out;
 }
 
-vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block, const Piece& piece, std::int64_t f)
+vtkSmartPointer<vtkPoints> PiecePoints(
+  const CompressedSequence& block, const CompressedSequence::GatheredPoints& gathered, const Piece& piece, std::int64_t f)
 {
   std::vector<double> xyz(3 * piece.Ascending.size());
-  block.FramePoints(f, piece.Ascending, xyz.data());
+  block.FramePoints(f, gathered, xyz.data());
   auto out = vtkSmartPointer<vtkPoints>::New();
   out->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
   out->SetNumberOfPoints(static_cast<vtkIdType>(piece.Ascending.size()));

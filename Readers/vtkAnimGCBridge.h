@@ -86,8 +86,10 @@ struct Piece
 ANIMGCIO_EXPORT Piece ExtractPiece(
   vtkPointSet* topology, std::int64_t numberOfPoints, int piece, int pieces, int ghostLevels);
 
-/// The decoded geometry of frame f at a piece's points.
-ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block, const Piece& piece, std::int64_t f);
+/// The decoded geometry of frame f at a piece's points, from their rows
+/// gathered once (block.Gather(piece.Ascending)).
+ANIMGCIO_EXPORT vtkSmartPointer<vtkPoints> PiecePoints(const CompressedSequence& block,
+  const CompressedSequence::GatheredPoints& gathered, const Piece& piece, std::int64_t f);
 
 /// Attaches array as the given attribute role (ArrayInfo::Role) or plain array.
 ANIMGCIO_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role);

@@ -51,6 +51,7 @@ struct vtkAnimGCReader::Internals
   {
     int Piece = -1, Pieces = 0, GhostLevels = -1;
     animgc::bridge::Piece Cells;
+    animgc::CompressedSequence::GatheredPoints Rows; // the piece's rows of the geometry
   };
   std::vector<PieceCache> Pieces;
 };
@@ -250,6 +251,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     return 1;
   }
   const animgc::bridge::Piece* part = nullptr;
+  const animgc::CompressedSequence::GatheredPoints* partRows = nullptr;
   if (pieces > 1 && layer == 0)
   {
     Internals::PieceCache& cache = in.Pieces[blockIndex];
@@ -257,18 +259,20 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     {
       cache.Cells = animgc::bridge::ExtractPiece(
         in.Topology[blockIndex], sequence.Header.NumberOfPoints, piece, pieces, ghostLevels);
+      cache.Rows = sequence.Gather(cache.Cells.Ascending);
       cache.Piece = piece;
       cache.Pieces = pieces;
       cache.GhostLevels = ghostLevels;
     }
     part = &cache.Cells;
+    partRows = &cache.Rows;
   }
   try
   {
     if (part)
     {
       output->ShallowCopy(part->Cells);
-      output->SetPoints(animgc::bridge::PiecePoints(sequence, *part, local));
+      output->SetPoints(animgc::bridge::PiecePoints(sequence, *partRows, *part, local));
       auto ids = vtkSmartPointer<vtkIdTypeArray>::New();
       ids->SetName("OriginalPointId");
       ids->SetNumberOfValues(static_cast<vtkIdType>(part->Points.size()));

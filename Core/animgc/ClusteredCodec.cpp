@@ -434,21 +434,33 @@ void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz) const
   }
 }
 
-void ClusteredGeometry::Points(const std::vector<std::int64_t>& points, Eigen::Index f, double* xyz) const
+ClusteredGeometry ClusteredGeometry::Restricted(const std::vector<std::int64_t>& points) const
 {
+  ClusteredGeometry g;
+  g.NumberOfPoints = static_cast<Eigen::Index>(points.size());
+  g.NumberOfFrames = NumberOfFrames;
+  g.Members.resize(Clusters.size());
+  std::vector<std::vector<Eigen::Index>> rows(Clusters.size());
   for (std::size_t k = 0; k < points.size(); ++k)
   {
-    const int j = Labels[static_cast<std::size_t>(points[k])];
-    const std::vector<std::int64_t>& members = Members[static_cast<std::size_t>(j)];
-    const Eigen::Index row = std::lower_bound(members.begin(), members.end(), points[k]) - members.begin();
-    const PcaGeometry& c = Clusters[static_cast<std::size_t>(j)];
-    Eigen::Map<Eigen::RowVector3d> out(xyz + 3 * k);
-    out = c.Mean.segment<3>(3 * f);
-    if (c.Basis.cols() > 0)
-    {
-      out.noalias() += c.Coefficients.row(row) * c.Basis.middleRows(3 * f, 3).transpose();
-    }
+    const std::size_t j = static_cast<std::size_t>(Labels[static_cast<std::size_t>(points[k])]);
+    g.Labels.push_back(static_cast<int>(j));
+    g.Members[j].push_back(static_cast<std::int64_t>(k));
+    rows[j].push_back(std::lower_bound(Members[j].begin(), Members[j].end(), points[k]) - Members[j].begin());
   }
+  for (std::size_t j = 0; j < Clusters.size(); ++j)
+  {
+    PcaGeometry c;
+    c.Mean = Clusters[j].Mean;
+    c.Basis = Clusters[j].Basis;
+    c.Coefficients.resize(static_cast<Eigen::Index>(rows[j].size()), Clusters[j].Coefficients.cols());
+    for (std::size_t r = 0; r < rows[j].size(); ++r)
+    {
+      c.Coefficients.row(static_cast<Eigen::Index>(r)) = Clusters[j].Coefficients.row(rows[j][r]);
+    }
+    g.Clusters.push_back(std::move(c));
+  }
+  return g;
 }
 
 Eigen::MatrixXd ClusteredGeometry::Trajectories() const

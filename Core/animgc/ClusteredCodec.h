@@ -90,9 +90,9 @@ struct ClusteredGeometry
 
   static ClusteredGeometry FromPca(PcaGeometry pca);
   void FramePoints(Eigen::Index f, double* xyz) const;
-  /// Positions (3 per point) of the given points, ascending, at frame f:
-  /// each point costs its own row, not the whole frame's.
-  void Points(const std::vector<std::int64_t>& points, Eigen::Index f, double* xyz) const;
+  /// The geometry of the given points (ascending) alone: their coefficient
+  /// rows gathered, so that a frame of them is one product per cluster.
+  ClusteredGeometry Restricted(const std::vector<std::int64_t>& points) const;
   Eigen::MatrixXd Trajectories() const;
   int TotalComponents() const;
 };

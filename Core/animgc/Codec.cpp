@@ -1171,10 +1171,27 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 
 void CompressedSequence::FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const
 {
+  FramePoints(f, Gather(points), xyz);
+}
+
+CompressedSequence::GatheredPoints CompressedSequence::Gather(std::vector<std::int64_t> ascending) const
+{
+  GatheredPoints g;
+  if (!Objects && HasFullGeometry())
+  {
+    g.Geometry = Geometry.Restricted(ascending);
+  }
+  g.Points = std::move(ascending);
+  return g;
+}
+
+void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const
+{
   if (!HasFullGeometry())
   {
     throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
   }
+  const std::vector<std::int64_t>& points = gathered.Points;
   if (Objects)
   {
     // Each object present decoded once, its rows scattered to the points.
@@ -1194,7 +1211,7 @@ void CompressedSequence::FramePoints(std::int64_t f, const std::vector<std::int6
     }
     return;
   }
-  Geometry.Points(points, f, xyz);
+  gathered.Geometry.FramePoints(f, xyz);
   Corrections.Apply(f, points, xyz);
   if (Header.PointType == ScalarType::Float)
   {

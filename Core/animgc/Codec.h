@@ -167,6 +167,15 @@ public:
   /// The same for the given points only (ascending, in range; 3 values per
   /// point): a piece of a distributed dataset decodes its own rows.
   void FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const;
+  /// Some points with their rows of the geometry gathered once, for a piece
+  /// read frame after frame (FramePoints with it is one product per cluster).
+  struct GatheredPoints
+  {
+    std::vector<std::int64_t> Points; // ascending
+    ClusteredGeometry Geometry;       // of Points alone; unused for M-OPCA blocks
+  };
+  GatheredPoints Gather(std::vector<std::int64_t> ascending) const;
+  void FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const;
   /// The trajectory matrix of all reconstructed frames, rounded likewise.
   Eigen::MatrixXd Trajectories() const;
   /// Values of array a at frame f.
