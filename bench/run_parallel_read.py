@@ -2,6 +2,8 @@
 by 1 and by 2 pvbatch processes, each decoding only its piece.
 
 Run:  build/bin/animgc-pvpython bench/run_parallel_read.py [--sequence dance]
+      build/bin/animgc-pvpython bench/run_parallel_read.py --sheet 700   (a generated
+      700 x 700 sheet over 30 frames, compressed with PCA; about 2 minutes)
 Prints a Markdown table: the reader's own time for all frames (the slowest
 process's; ParaView's per-update collectives left out), per-frame time, and
 the peak resident memory of the busiest process.
@@ -21,6 +23,7 @@ parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "
 parser.add_argument("--sequence", default="dance")
 parser.add_argument("--launcher", default=os.path.join(HERE, "..", "build", "bin", "animgc-pvbatch"))
 parser.add_argument("--agc", help="an existing .agc file instead of compressing the sequence (defaults)")
+parser.add_argument("--sheet", type=int, help="instead, a generated waving sheet of SHEET x SHEET points")
 args = parser.parse_args()
 
 PLAY = r'''
@@ -44,9 +47,49 @@ print("RESULT " + json.dumps({"rank": rank, "seconds": seconds, "frames": len(re
       "points": points, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
 '''
 
+
+
+def write_sheet(directory, side, frames=30):
+    """A triangulated side x side plane waving over frames, as a .pvd of binary .vtp."""
+    import numpy as np
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkFiltersCore import vtkTriangleFilter
+    from vtkmodules.vtkFiltersSources import vtkPlaneSource
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    os.makedirs(directory, exist_ok=True)
+    plane = vtkPlaneSource()
+    plane.SetResolution(side - 1, side - 1)
+    triangles = vtkTriangleFilter()
+    triangles.SetInputConnection(plane.GetOutputPort())
+    triangles.Update()
+    base = triangles.GetOutput()
+    rest = numpy_support.vtk_to_numpy(base.GetPoints().GetData()).astype(np.float64)
+    entries = []
+    for f in range(frames):
+        xyz = rest.copy()
+        xyz[:, 2] = 0.05 * np.sin(8 * xyz[:, 0] + 0.2 * f) * np.cos(5 * xyz[:, 1] - 0.2 * f)
+        frame = type(base)()
+        frame.DeepCopy(base)
+        frame.GetPoints().SetData(numpy_support.numpy_to_vtk(xyz.astype(np.float32), deep=1))
+        writer = vtkXMLPolyDataWriter()
+        writer.SetFileName(os.path.join(directory, "sheet_%02d.vtp" % f))
+        writer.SetInputData(frame)
+        writer.SetDataModeToBinary()
+        writer.Write()
+        entries.append('<DataSet timestep="%d" file="sheet_%02d.vtp"/>' % (f, f))
+    pvd = os.path.join(directory, "sheet.pvd")
+    with open(pvd, "w") as out:
+        out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
+    return pvd
+
+
 work = tempfile.mkdtemp(prefix="animgc-parallel-")
 agc = args.agc or os.path.join(work, args.sequence + ".agc")
-if not args.agc:
+if args.sheet:
+    agc = os.path.join(work, "sheet.agc")
+    simple.SaveData(agc, proxy=simple.OpenDataFile(write_sheet(os.path.join(work, "sheet"), args.sheet)), Method="PCA")
+elif not args.agc:
     simple.SaveData(agc, proxy=simple.OpenDataFile(os.path.join(args.data, args.sequence, args.sequence + ".pvd")))
 script = os.path.join(work, "play.py")
 with open(script, "w") as out:
