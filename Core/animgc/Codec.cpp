@@ -540,6 +540,51 @@ std::array<double, 6> ComputeBounds(const Eigen::MatrixXd& trajectories)
   }
   return b;
 }
+
+/// TOPO, then one ARAY per array.
+std::vector<Bytes> SideChunksOf(const Sequence& s)
+{
+  std::vector<Bytes> chunks{ SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) };
+  for (const ArrayTrack& track : s.Arrays)
+  {
+    chunks.push_back(SerializeArray(track));
+  }
+  return chunks;
+}
+
+/// A container started with the file's header and side chunks.
+ContainerWriter StartFile(const Sequence& s, Method codec, const std::array<double, 6>& bounds,
+  const RateSettings& rate, const std::vector<Bytes>& sideChunks)
+{
+  FileHeader header;
+  header.Codec = codec;
+  header.Kind = s.Cells.Kind;
+  header.PointType = s.PointType;
+  header.NumberOfPoints = s.NumberOfPoints;
+  header.NumberOfCells = s.Cells.NumberOfCells();
+  header.Times = s.Times;
+  header.Bounds = bounds;
+  header.QuantizationBits = rate.QuantizationBits;
+  header.EnergyThreshold = rate.EnergyThreshold;
+  header.RequestedComponents = rate.Components;
+  ContainerWriter container;
+  container.Add(chunk::Header, SerializeHeader(header));
+  container.Add(chunk::Topology, sideChunks.front());
+  for (std::size_t a = 1; a < sideChunks.size(); ++a)
+  {
+    container.Add(chunk::Array, sideChunks[a]);
+  }
+  return container;
+}
+
+void AddEncoderInfo(ContainerWriter& container, const EncodedFile& result)
+{
+  ByteWriter info;
+  info.String(EncoderName);
+  info.U32(static_cast<std::uint32_t>(result.Components));
+  info.F64(result.RetainedEnergyPercent);
+  container.Add(chunk::EncoderInfo, info.Data);
+}
 } // namespace
 
 Bytes GeneralCellListStream(const CellList& list)
@@ -588,11 +633,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     throw InputError("the sequence is empty");
   }
-  SideChunks.push_back(SerializeTopology(sequence.Cells, sequence.NumberOfPoints, sequence.TrianglesInCoderOrder));
-  for (const ArrayTrack& track : sequence.Arrays)
-  {
-    SideChunks.push_back(SerializeArray(track));
-  }
+  SideChunks = SideChunksOf(sequence);
   if (progress)
   {
     progress(0.05);
@@ -636,25 +677,8 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
 
 EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
 {
-  FileHeader header;
-  header.Codec = Settings.Codec;
-  header.Kind = Source.Cells.Kind;
-  header.PointType = Source.PointType;
-  header.NumberOfPoints = Source.NumberOfPoints;
-  header.NumberOfCells = Source.Cells.NumberOfCells();
-  header.Times = Source.Times;
-  header.Bounds = ComputeBounds(Source.Trajectories);
-  header.QuantizationBits = rate.QuantizationBits;
-  header.EnergyThreshold = rate.EnergyThreshold;
-  header.RequestedComponents = rate.Components;
-
-  ContainerWriter container;
-  container.Add(chunk::Header, SerializeHeader(header));
-  container.Add(chunk::Topology, SideChunks.front());
-  for (std::size_t a = 1; a < SideChunks.size(); ++a)
-  {
-    container.Add(chunk::Array, SideChunks[a]);
-  }
+  ContainerWriter container =
+    StartFile(Source, Settings.Codec, ComputeBounds(Source.Trajectories), rate, SideChunks);
   EncodedFile result;
   Bytes geometry;
   SvdEncoding layered;
@@ -715,11 +739,7 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
     result.CorrectedVertices = rate.Corrections->Count();
   }
 
-  ByteWriter info;
-  info.String(EncoderName);
-  info.U32(static_cast<std::uint32_t>(result.Components));
-  info.F64(result.RetainedEnergyPercent);
-  container.Add(chunk::EncoderInfo, info.Data);
+  AddEncoderInfo(container, result);
   if (!layered.Base.empty())
   {
     container.Add(chunk::SvdBase, layered.Base);
@@ -740,6 +760,20 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
       result.GeometryBytes += layer.size() + ChunkOverhead;
     }
   }
+  result.File = container.Finish();
+  return result;
+}
+
+EncodedFile AssemblePcaFile(
+  const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate, const PcaEncoding& geometry)
+{
+  ContainerWriter container = StartFile(side, Method::PCA, bounds, rate, SideChunksOf(side));
+  EncodedFile result;
+  container.Add(chunk::PcaGeometry, geometry.Payload);
+  result.GeometryBytes = geometry.Payload.size() + ChunkOverhead;
+  result.Components = geometry.Components;
+  result.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
+  AddEncoderInfo(container, result);
   result.File = container.Finish();
   return result;
 }

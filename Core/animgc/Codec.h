@@ -120,6 +120,12 @@ private:
   SvdModel Svd;                   // SVD
 };
 
+/// A single-block PCA file from a sequence's side data (cells, arrays and
+/// times; its Trajectories are not read), the bounds of its geometry and a
+/// GPCA payload: the file a distributed encoding assembles.
+EncodedFile AssemblePcaFile(
+  const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate, const PcaEncoding& geometry);
+
 struct ObjectGeometry;
 
 /// M-OPCA: where the points of one connected component of a block are.

@@ -18,6 +18,18 @@ void Decompose(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, Principa
   result.Eigenvalues = solver.eigenvalues().reverse().cwiseMax(0.0);
   const Eigen::Index c = std::min(maxComponents, gram.rows());
   vectors = solver.eigenvectors().rowwise().reverse().leftCols(c);
+  // An eigenvector's sign is arbitrary and may follow rounding; fix it (the
+  // largest entry positive) so that Gram matrices summed in another order,
+  // as by a parallel run, give the same basis.
+  for (Eigen::Index j = 0; j < c; ++j)
+  {
+    Eigen::Index largest = 0;
+    vectors.col(j).cwiseAbs().maxCoeff(&largest);
+    if (vectors(largest, j) < 0.0)
+    {
+      vectors.col(j) = -vectors.col(j);
+    }
+  }
 }
 }
 

@@ -27,21 +27,12 @@ void Report(const ProgressCallback& progress, double value)
 /// dequantized values, and appends the ranges and the coded levels.
 void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out)
 {
-  std::vector<std::uint32_t> levels;
-  levels.reserve(static_cast<std::size_t>(m.size()));
+  std::vector<UniformQuantizer> quantizers;
   for (Eigen::Index j = 0; j < m.cols(); ++j)
   {
-    const UniformQuantizer q = UniformQuantizer::ForValues(m.col(j).data(), m.rows(), bits);
-    out.F64(q.Minimum);
-    out.F64(q.Maximum);
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
-    {
-      const std::uint32_t level = q.Quantize(m(i, j));
-      levels.push_back(level);
-      m(i, j) = q.Dequantize(level);
-    }
+    quantizers.push_back(UniformQuantizer::ForValues(m.col(j).data(), m.rows(), bits));
   }
-  out.Blob(EncodeSymbols(levels, bits));
+  WriteQuantizedColumns(quantizers, QuantizeColumns(m, quantizers), bits, out);
 }
 
 Eigen::MatrixXd DecodeColumns(ByteReader& in, Eigen::Index rows, Eigen::Index cols, int bits, const char* what)
@@ -74,6 +65,34 @@ Eigen::MatrixXd DecodeColumns(ByteReader& in, Eigen::Index rows, Eigen::Index co
 }
 }
 
+std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector<UniformQuantizer>& quantizers)
+{
+  std::vector<std::uint32_t> levels;
+  levels.reserve(static_cast<std::size_t>(m.size()));
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+  {
+    const UniformQuantizer& q = quantizers[static_cast<std::size_t>(j)];
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      const std::uint32_t level = q.Quantize(m(i, j));
+      levels.push_back(level);
+      m(i, j) = q.Dequantize(level);
+    }
+  }
+  return levels;
+}
+
+void WriteQuantizedColumns(
+  const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels, int bits, ByteWriter& out)
+{
+  for (const UniformQuantizer& q : quantizers)
+  {
+    out.F64(q.Minimum);
+    out.F64(q.Maximum);
+  }
+  out.Blob(EncodeSymbols(levels, bits));
+}
+
 void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
 {
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> out(xyz, NumberOfPoints(), 3);
@@ -101,55 +120,77 @@ PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories)
   return ComputePrincipalTrajectories(centred, std::min(centred.rows(), centred.cols()));
 }
 
-PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const PcaSettings& settings,
-  const ProgressCallback& progress, const PrincipalTrajectories* spectrum)
+void CheckQuantizationBits(int bits)
 {
-  const int bits = settings.QuantizationBits;
   if (bits < 1 || bits > 24)
   {
     throw InputError("QuantizationBits must be within 1..24, got " + std::to_string(bits));
   }
-  ByteWriter out;
-  PcaEncoding result;
+}
 
+PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories& pca, const PcaSettings& settings)
+{
+  const int bits = settings.QuantizationBits;
+  CheckQuantizationBits(bits);
+  PcaModel model;
   // Closed loop: each stage is computed from the already-quantized earlier
   // stages, so quantization errors of the mean and basis are compensated.
-  Eigen::MatrixXd mean = trajectories.colwise().mean().transpose();
-  out.U8(static_cast<std::uint8_t>(bits));
-  EncodeColumns(mean, bits, out);
-  const Eigen::MatrixXd centred = trajectories.rowwise() - mean.col(0).transpose();
-  Report(progress, 0.1);
+  Eigen::MatrixXd quantizedMean = mean;
+  model.Prefix.U8(static_cast<std::uint8_t>(bits));
+  EncodeColumns(quantizedMean, bits, model.Prefix);
+  model.Mean = quantizedMean.col(0);
 
+  Eigen::Index c = settings.Components > 0 ? std::min<Eigen::Index>(settings.Components, pca.Basis.cols())
+                                           : ComponentsForEnergy(pca.Eigenvalues, settings.EnergyThreshold);
+  c = std::min(c, static_cast<Eigen::Index>(pca.Basis.cols()));
+  const double total = pca.Eigenvalues.sum();
+  model.Components = c;
+  model.RetainedEnergyPercent = total > 0.0 ? 100.0 * pca.Eigenvalues.head(c).sum() / total : 100.0;
+
+  model.Basis = pca.Basis.leftCols(c);
+  model.Prefix.U32(static_cast<std::uint32_t>(c));
+  if (c > 0)
+  {
+    EncodeColumns(model.Basis, bits, model.Prefix);
+  }
+  return model;
+}
+
+Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model)
+{
+  // Least squares for the dequantized (slightly non-orthogonal) basis,
+  // around the dequantized mean.
+  const Eigen::MatrixXd centred = trajectories.rowwise() - model.Mean.transpose();
+  const Eigen::MatrixXd gram = model.Basis.transpose() * model.Basis;
+  return gram.ldlt().solve(model.Basis.transpose() * centred.transpose()).transpose();
+}
+
+PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const PcaSettings& settings,
+  const ProgressCallback& progress, const PrincipalTrajectories* spectrum)
+{
+  CheckQuantizationBits(settings.QuantizationBits);
+  Report(progress, 0.1);
   // The basis comes from the data around its exact mean; the coefficients
-  // below are fitted to the data around the dequantized mean.
+  // are fitted to the data around the dequantized mean.
   PrincipalTrajectories computed;
   if (!spectrum)
   {
     computed = PcaSpectrum(trajectories);
     spectrum = &computed;
   }
-  const PrincipalTrajectories& pca = *spectrum;
   Report(progress, 0.6);
-  Eigen::Index c = settings.Components > 0 ? std::min<Eigen::Index>(settings.Components, pca.Basis.cols())
-                                           : ComponentsForEnergy(pca.Eigenvalues, settings.EnergyThreshold);
-  c = std::min(c, static_cast<Eigen::Index>(pca.Basis.cols()));
-  const double total = pca.Eigenvalues.sum();
-  result.Components = c;
-  result.RetainedEnergyPercent = total > 0.0 ? 100.0 * pca.Eigenvalues.head(c).sum() / total : 100.0;
-
-  Eigen::MatrixXd basis = pca.Basis.leftCols(c);
-  out.U32(static_cast<std::uint32_t>(c));
-  if (c > 0)
+  PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, settings);
+  Report(progress, 0.75);
+  if (model.Components > 0)
   {
-    EncodeColumns(basis, bits, out);
-    Report(progress, 0.75);
-    // Least-squares coefficients for the dequantized (slightly non-orthogonal) basis.
-    const Eigen::MatrixXd gram = basis.transpose() * basis;
-    Eigen::MatrixXd coefficients = gram.ldlt().solve(basis.transpose() * centred.transpose()).transpose();
-    EncodeColumns(coefficients, bits, out);
+    Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
+    EncodeColumns(coefficients, settings.QuantizationBits, model.Prefix);
   }
   Report(progress, 1.0);
-  result.Payload = std::move(out.Data);
+  PcaEncoding result;
+  result.Payload = std::move(model.Prefix.Data);
+  result.Components = model.Components;
+  result.RetainedEnergyPercent = model.RetainedEnergyPercent;
   return result;
 }
 

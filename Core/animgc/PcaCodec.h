@@ -4,10 +4,13 @@
 
 #include "animgc/Bytes.h"
 #include "animgc/Pca.h"
+#include "animgc/Quantizer.h"
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <functional>
+#include <vector>
 
 namespace animgc
 {
@@ -51,6 +54,32 @@ PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories);
 /// encodes many times); the file is the same either way.
 PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const PcaSettings& settings,
   const ProgressCallback& progress = {}, const PrincipalTrajectories* spectrum = nullptr);
+
+/// The part of a GPCA payload that does not depend on the points: the
+/// quantized mean and eigen-trajectories. Coefficients fitted to it
+/// (FitPcaCoefficients) and coded with WriteQuantizedColumns complete it.
+struct PcaModel
+{
+  ByteWriter Prefix;     // quantization bits, mean, component count, basis
+  Eigen::VectorXd Mean;  // dequantized, 3N_f
+  Eigen::MatrixXd Basis; // dequantized, 3N_f x c
+  Eigen::Index Components = 0;
+  double RetainedEnergyPercent = 100.0;
+};
+
+/// mean: the exact mean trajectory; spectrum: the principal trajectories around it.
+PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories& spectrum, const PcaSettings& settings);
+
+/// Coefficients of some rows of B for the model's dequantized mean and basis.
+Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model);
+
+/// Levels of each column of m for its quantizer, column after column; m is
+/// replaced by the dequantized values.
+std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector<UniformQuantizer>& quantizers);
+
+/// Appends the columns' ranges and their levels (column-major), coded.
+void WriteQuantizedColumns(
+  const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels, int bits, ByteWriter& out);
 
 /// Decodes a GPCA payload for a sequence of the given size.
 PcaGeometry DecodePcaGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames);
