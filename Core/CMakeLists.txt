@@ -10,6 +10,7 @@ add_library(AnimGCCore STATIC
   animgc/Clustering.cpp
   animgc/Codec.cpp
   animgc/Corrections.cpp
+  animgc/Distributed.cpp
   animgc/Container.cpp
   animgc/Lossless.cpp
   animgc/MeshConnectivity.cpp

@@ -87,6 +87,11 @@ PrincipalTrajectories PrincipalTrajectoriesByBlocks(
     source(first, block);
     gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
   }
+  return PrincipalTrajectoriesOfGram(gram, maxComponents);
+}
+
+PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, Eigen::Index maxComponents)
+{
   PrincipalTrajectories result;
   Decompose(gram, maxComponents, result, result.Basis);
   return result;

@@ -31,6 +31,10 @@ using RowBlockSource = std::function<void(Eigen::Index first, Eigen::MatrixXd& b
 PrincipalTrajectories PrincipalTrajectoriesByBlocks(
   Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source, Eigen::Index maxComponents);
 
+/// The same from B^T B of a centred matrix (its lower triangle is read),
+/// however it was summed (a parallel run adds the processes' parts).
+PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, Eigen::Index maxComponents);
+
 /// Rows per block for PrincipalTrajectoriesByBlocks and similar passes.
 constexpr Eigen::Index RowBlock = 4096;
 

@@ -1,0 +1,893 @@
+#include "animgc/Distributed.h"
+
+#include "animgc/Errors.h"
+#include "animgc/MeshConnectivity.h"
+#include "animgc/Pca.h"
+#include "animgc/PcaCodec.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <numeric>
+
+namespace animgc
+{
+
+namespace
+{
+Bytes DoublesToBytes(const double* values, std::size_t count)
+{
+  Bytes b(count * sizeof(double));
+  std::memcpy(b.data(), values, b.size());
+  return b;
+}
+
+/// Folds every process's doubles into values with op.
+template <typename Op>
+void Reduce(Communicator& comm, double* values, std::size_t count, Op op)
+{
+  const std::vector<Bytes> all = comm.AllGather(DoublesToBytes(values, count));
+  std::vector<double> other(count);
+  for (int r = 0; r < comm.Size(); ++r)
+  {
+    std::memcpy(other.data(), all[static_cast<std::size_t>(r)].data(), count * sizeof(double));
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      values[i] = r == 0 ? other[i] : op(values[i], other[i]);
+    }
+  }
+}
+
+void Report(const ProgressCallback& progress, double value)
+{
+  if (progress)
+  {
+    progress(value);
+  }
+}
+
+// What a piece sends rank 0: everything but its geometry, over global point
+// indices and without its ghost cells. Trusted (the same program wrote it),
+// but read with bounds checks all the same.
+struct Skeleton
+{
+  std::vector<std::int64_t> Points;
+  std::vector<double> Times;
+  ScalarType PointType = ScalarType::Float;
+  DatasetKind Kind = DatasetKind::PolyData;
+  std::vector<CellList> Lists;          // over global point indices
+  std::vector<std::uint8_t> CellTypes;  // of the kept cells
+  std::vector<std::int64_t> GlobalCells; // of the kept cells, or empty
+  std::vector<ArrayTrack> Arrays;       // cell arrays of the kept cells only
+};
+
+void WriteArray(ByteWriter& w, const ArrayTrack& track)
+{
+  const ArrayInfo& info = track.Info;
+  w.String(info.Name);
+  w.U8(static_cast<std::uint8_t>(info.Where));
+  w.U8(static_cast<std::uint8_t>(info.Type));
+  w.U32(static_cast<std::uint32_t>(info.Components));
+  w.U32(static_cast<std::uint32_t>(info.ComponentNames.size()));
+  for (const std::string& name : info.ComponentNames)
+  {
+    w.String(name);
+  }
+  w.U8(info.Role);
+  w.U8(track.Constant ? 1 : 0);
+  w.U64(track.Frames.size());
+  for (const ArrayValues& v : track.Frames)
+  {
+    w.I64(v.Tuples);
+    w.Blob(v.Values);
+    w.U64(v.Strings.size());
+    for (const std::string& s : v.Strings)
+    {
+      w.String(s);
+    }
+  }
+}
+
+ArrayTrack ReadArray(ByteReader& r)
+{
+  ArrayTrack track;
+  ArrayInfo& info = track.Info;
+  info.Name = r.String();
+  info.Where = static_cast<Association>(r.U8());
+  info.Type = static_cast<ScalarType>(r.U8());
+  info.Components = static_cast<int>(r.U32());
+  info.ComponentNames.resize(r.U32());
+  for (std::string& name : info.ComponentNames)
+  {
+    name = r.String();
+  }
+  info.Role = r.U8();
+  track.Constant = r.U8() != 0;
+  track.Frames.resize(static_cast<std::size_t>(r.Count(16)));
+  for (ArrayValues& v : track.Frames)
+  {
+    v.Tuples = r.I64();
+    v.Values = r.Blob();
+    v.Strings.resize(static_cast<std::size_t>(r.Count(4)));
+    for (std::string& s : v.Strings)
+    {
+      s = r.String();
+    }
+  }
+  return track;
+}
+
+void WriteIds(ByteWriter& w, const std::vector<std::int64_t>& ids)
+{
+  w.U64(ids.size());
+  for (std::int64_t id : ids)
+  {
+    w.I64(id);
+  }
+}
+
+std::vector<std::int64_t> ReadIds(ByteReader& r)
+{
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(r.Count(8)));
+  for (std::int64_t& id : ids)
+  {
+    id = r.I64();
+  }
+  return ids;
+}
+
+/// Values of the tuples keep of an array frame (a cell array's kept cells).
+ArrayValues SelectTuples(const ArrayValues& v, const ArrayInfo& info, const std::vector<std::int64_t>& keep)
+{
+  ArrayValues out;
+  out.Tuples = static_cast<std::int64_t>(keep.size());
+  const std::size_t components = static_cast<std::size_t>(info.Components);
+  if (info.Type == ScalarType::String)
+  {
+    for (std::int64_t t : keep)
+    {
+      const auto first = v.Strings.begin() + static_cast<std::ptrdiff_t>(t * info.Components);
+      out.Strings.insert(out.Strings.end(), first, first + info.Components);
+    }
+    return out;
+  }
+  const std::size_t tupleBytes = components * static_cast<std::size_t>(ScalarSize(info.Type));
+  out.Values.resize(keep.size() * tupleBytes);
+  for (std::size_t i = 0; i < keep.size(); ++i)
+  {
+    std::memcpy(out.Values.data() + i * tupleBytes, v.Values.data() + static_cast<std::size_t>(keep[i]) * tupleBytes,
+      tupleBytes);
+  }
+  return out;
+}
+
+Bytes SerializeSkeleton(const SequencePiece& piece)
+{
+  const Sequence& s = piece.Local;
+  const std::int64_t cells = s.Cells.NumberOfCells();
+  std::vector<std::int64_t> keptCells;
+  for (std::int64_t c = 0; c < cells; ++c)
+  {
+    if (piece.GhostCells.empty() || piece.GhostCells[static_cast<std::size_t>(c)] == 0)
+    {
+      keptCells.push_back(c);
+    }
+  }
+  ByteWriter w;
+  WriteIds(w, piece.GlobalPoints);
+  w.U64(s.Times.size());
+  for (double t : s.Times)
+  {
+    w.F64(t);
+  }
+  w.U8(static_cast<std::uint8_t>(s.PointType));
+  w.U8(static_cast<std::uint8_t>(s.Cells.Kind));
+  w.U32(static_cast<std::uint32_t>(s.Cells.Lists.size()));
+  std::int64_t first = 0; // VTK numbers the cells of all lists in turn
+  for (const CellList& list : s.Cells.Lists)
+  {
+    CellList kept;
+    for (std::int64_t c = 0; c < list.NumberOfCells(); ++c)
+    {
+      if (!piece.GhostCells.empty() && piece.GhostCells[static_cast<std::size_t>(first + c)] != 0)
+      {
+        continue;
+      }
+      for (std::int64_t k = list.Offsets[c]; k < list.Offsets[c + 1]; ++k)
+      {
+        kept.Connectivity.push_back(piece.GlobalPoints[static_cast<std::size_t>(list.Connectivity[k])]);
+      }
+      kept.Offsets.push_back(static_cast<std::int64_t>(kept.Connectivity.size()));
+    }
+    first += list.NumberOfCells();
+    WriteIds(w, kept.Offsets);
+    WriteIds(w, kept.Connectivity);
+  }
+  std::vector<std::uint8_t> types;
+  std::vector<std::int64_t> globalCells;
+  for (std::int64_t c : keptCells)
+  {
+    if (!s.Cells.CellTypes.empty())
+    {
+      types.push_back(s.Cells.CellTypes[static_cast<std::size_t>(c)]);
+    }
+    if (!piece.GlobalCells.empty())
+    {
+      globalCells.push_back(piece.GlobalCells[static_cast<std::size_t>(c)]);
+    }
+  }
+  w.Blob(Bytes(types.begin(), types.end()));
+  w.U8(piece.GlobalCells.empty() ? 0 : 1);
+  WriteIds(w, globalCells);
+  w.U32(static_cast<std::uint32_t>(s.Arrays.size()));
+  for (const ArrayTrack& track : s.Arrays)
+  {
+    if (track.Info.Where != Association::Cell)
+    {
+      WriteArray(w, track);
+      continue;
+    }
+    ArrayTrack kept{ track.Info, track.Constant, {} };
+    for (const ArrayValues& v : track.Frames)
+    {
+      kept.Frames.push_back(SelectTuples(v, track.Info, keptCells));
+    }
+    WriteArray(w, kept);
+  }
+  return w.Data;
+}
+
+Skeleton ParseSkeleton(const Bytes& bytes, int rank)
+{
+  ByteReader r(bytes.data(), bytes.size(), "the piece of process " + std::to_string(rank));
+  Skeleton k;
+  k.Points = ReadIds(r);
+  k.Times.resize(static_cast<std::size_t>(r.Count(8)));
+  for (double& t : k.Times)
+  {
+    t = r.F64();
+  }
+  k.PointType = static_cast<ScalarType>(r.U8());
+  k.Kind = static_cast<DatasetKind>(r.U8());
+  k.Lists.resize(r.U32());
+  for (CellList& list : k.Lists)
+  {
+    list.Offsets = ReadIds(r);
+    list.Connectivity = ReadIds(r);
+  }
+  const Bytes types = r.Blob();
+  k.CellTypes.assign(types.begin(), types.end());
+  const bool hasGlobalCells = r.U8() != 0;
+  k.GlobalCells = ReadIds(r);
+  if (!hasGlobalCells)
+  {
+    k.GlobalCells.clear();
+  }
+  k.Arrays.resize(r.U32());
+  for (ArrayTrack& track : k.Arrays)
+  {
+    track = ReadArray(r);
+  }
+  return k;
+}
+
+/// Where the points and cells of the whole sequence come from.
+struct Assembly
+{
+  Sequence Side;                         // everything but the geometry (Trajectories has no columns)
+  std::vector<int> PointOwner;           // rank storing each global point
+  std::vector<std::int64_t> PointLocal;  // its index in that rank's piece
+  std::vector<std::int64_t> FileRow;     // row of each global point in the file
+};
+
+std::size_t TupleBytes(const ArrayInfo& info)
+{
+  return static_cast<std::size_t>(info.Components) * static_cast<std::size_t>(ScalarSize(info.Type));
+}
+
+/// One frame of an assembled array: tuple t comes from source[t] = (rank, tuple there).
+ArrayValues AssembleValues(const std::vector<Skeleton>& pieces, std::size_t a, std::size_t f,
+  const std::vector<std::pair<int, std::int64_t>>& source)
+{
+  const ArrayInfo& info = pieces.front().Arrays[a].Info;
+  ArrayValues out;
+  out.Tuples = static_cast<std::int64_t>(source.size());
+  const std::size_t components = static_cast<std::size_t>(info.Components);
+  const std::size_t tupleBytes = TupleBytes(info);
+  if (info.Type == ScalarType::String)
+  {
+    out.Strings.resize(source.size() * components);
+  }
+  else
+  {
+    out.Values.resize(source.size() * tupleBytes);
+  }
+  for (std::size_t t = 0; t < source.size(); ++t)
+  {
+    const ArrayTrack& track = pieces[static_cast<std::size_t>(source[t].first)].Arrays[a];
+    const ArrayValues& v = track.Constant ? track.Frames.front() : track.Frames[f];
+    const std::size_t from = static_cast<std::size_t>(source[t].second);
+    if (info.Type == ScalarType::String)
+    {
+      std::copy_n(v.Strings.begin() + static_cast<std::ptrdiff_t>(from * components), components,
+        out.Strings.begin() + static_cast<std::ptrdiff_t>(t * components));
+    }
+    else
+    {
+      std::memcpy(out.Values.data() + t * tupleBytes, v.Values.data() + from * tupleBytes, tupleBytes);
+    }
+  }
+  return out;
+}
+
+Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
+{
+  Assembly result;
+  Sequence& side = result.Side;
+  const Skeleton& root = pieces.front();
+  std::int64_t points = 0;
+  for (const Skeleton& k : pieces)
+  {
+    for (std::int64_t g : k.Points)
+    {
+      if (g < 0 || g >= MaxPoints)
+      {
+        throw InputError("a piece has the global point id " + std::to_string(g) + ", outside 0 .. " +
+          std::to_string(MaxPoints - 1));
+      }
+      points = std::max(points, g + 1);
+    }
+  }
+  if (points == 0)
+  {
+    throw InputError("no piece has points");
+  }
+  side.NumberOfPoints = points;
+  side.Times = root.Times;
+  side.Cells.Kind = root.Kind;
+  side.Cells.Lists.resize(root.Lists.size());
+  result.PointOwner.assign(static_cast<std::size_t>(points), -1);
+  result.PointLocal.assign(static_cast<std::size_t>(points), -1);
+  bool anyPoints = false;
+  for (std::size_t r = 0; r < pieces.size(); ++r)
+  {
+    const Skeleton& k = pieces[r];
+    if (k.Times != root.Times)
+    {
+      throw InputError("process " + std::to_string(r) + " has other time steps than process 0");
+    }
+    if (k.Kind != root.Kind || k.Lists.size() != root.Lists.size() || k.Arrays.size() != root.Arrays.size())
+    {
+      throw InputError("the pieces of processes 0 and " + std::to_string(r) +
+        " differ in dataset type or in their arrays");
+    }
+    for (std::size_t a = 0; a < k.Arrays.size(); ++a)
+    {
+      if (!k.Arrays[a].Info.SameLayout(root.Arrays[a].Info))
+      {
+        throw InputError("array '" + root.Arrays[a].Info.Name + "' differs between the pieces of processes 0 and " +
+          std::to_string(r));
+      }
+    }
+    if (!k.Points.empty())
+    {
+      side.PointType = anyPoints && side.PointType == ScalarType::Double ? side.PointType : k.PointType;
+      anyPoints = true;
+    }
+    for (std::size_t i = 0; i < k.Points.size(); ++i)
+    {
+      const std::size_t g = static_cast<std::size_t>(k.Points[i]);
+      if (result.PointOwner[g] == static_cast<int>(r))
+      {
+        throw InputError("the piece of process " + std::to_string(r) + " holds global point " + std::to_string(g) +
+          " twice");
+      }
+      if (result.PointOwner[g] < 0)
+      {
+        result.PointOwner[g] = static_cast<int>(r);
+        result.PointLocal[g] = static_cast<std::int64_t>(i);
+      }
+    }
+  }
+  for (std::size_t g = 0; g < result.PointOwner.size(); ++g)
+  {
+    if (result.PointOwner[g] < 0)
+    {
+      throw InputError("global point id " + std::to_string(g) + " is in no piece (the ids must number the points "
+        "0 .. N-1)");
+    }
+  }
+
+  // Cells: in global cell order when every piece numbers its cells, else piece after piece.
+  struct CellSource
+  {
+    std::int64_t Global;
+    int Rank;
+    std::size_t List;
+    std::int64_t Index;     // in its list of that piece
+    std::int64_t KeptIndex; // among that piece's kept cells
+  };
+  std::vector<CellSource> cells;
+  bool numbered = true;
+  for (std::size_t r = 0; r < pieces.size(); ++r)
+  {
+    const Skeleton& k = pieces[r];
+    std::int64_t kept = 0;
+    for (std::size_t l = 0; l < k.Lists.size(); ++l)
+    {
+      for (std::int64_t c = 0; c < k.Lists[l].NumberOfCells(); ++c, ++kept)
+      {
+        cells.push_back({ 0, static_cast<int>(r), l, c, kept });
+      }
+    }
+    numbered = numbered && (kept == 0 || static_cast<std::int64_t>(k.GlobalCells.size()) == kept);
+    if (!k.CellTypes.empty() && static_cast<std::int64_t>(k.CellTypes.size()) != kept)
+    {
+      throw InputError("the piece of process " + std::to_string(r) + " has cell types for some cells only");
+    }
+  }
+  if (numbered)
+  {
+    for (CellSource& c : cells)
+    {
+      c.Global = pieces[static_cast<std::size_t>(c.Rank)].GlobalCells[static_cast<std::size_t>(c.KeptIndex)];
+    }
+    std::stable_sort(cells.begin(), cells.end(), [](const CellSource& a, const CellSource& b) { return a.Global < b.Global; });
+    for (std::size_t i = 1; i < cells.size(); ++i)
+    {
+      if (cells[i].Global == cells[i - 1].Global)
+      {
+        throw InputError("global cell id " + std::to_string(cells[i].Global) + " is in two pieces (mark one as a ghost cell)");
+      }
+    }
+  }
+  // VTK numbers polydata cells list after list.
+  std::stable_sort(cells.begin(), cells.end(), [](const CellSource& a, const CellSource& b) { return a.List < b.List; });
+  for (const CellSource& c : cells)
+  {
+    const CellList& from = pieces[static_cast<std::size_t>(c.Rank)].Lists[c.List];
+    CellList& to = side.Cells.Lists[c.List];
+    to.Connectivity.insert(to.Connectivity.end(), from.Connectivity.begin() + from.Offsets[c.Index],
+      from.Connectivity.begin() + from.Offsets[c.Index + 1]);
+    to.Offsets.push_back(static_cast<std::int64_t>(to.Connectivity.size()));
+    const std::vector<std::uint8_t>& types = pieces[static_cast<std::size_t>(c.Rank)].CellTypes;
+    if (!types.empty())
+    {
+      side.Cells.CellTypes.push_back(types[static_cast<std::size_t>(c.KeptIndex)]);
+    }
+  }
+  side.Cells.Validate(points);
+
+  std::vector<std::pair<int, std::int64_t>> pointSource(static_cast<std::size_t>(points));
+  for (std::size_t g = 0; g < pointSource.size(); ++g)
+  {
+    pointSource[g] = { result.PointOwner[g], result.PointLocal[g] };
+  }
+  std::vector<std::pair<int, std::int64_t>> cellSource;
+  for (const CellSource& c : cells)
+  {
+    cellSource.emplace_back(c.Rank, c.KeptIndex);
+  }
+  for (std::size_t a = 0; a < root.Arrays.size(); ++a)
+  {
+    const ArrayInfo& info = root.Arrays[a].Info;
+    ArrayTrack track{ info, true, {} };
+    if (info.Where == Association::Field)
+    {
+      side.Arrays.push_back(root.Arrays[a]); // field data is the whole dataset's on every piece
+      continue;
+    }
+    for (const Skeleton& k : pieces)
+    {
+      track.Constant = track.Constant && k.Arrays[a].Constant;
+    }
+    const std::size_t frames = track.Constant ? 1 : side.Times.size();
+    for (const Skeleton& k : pieces)
+    {
+      if (!k.Arrays[a].Constant && k.Arrays[a].Frames.size() != frames)
+      {
+        throw InputError("array '" + info.Name + "' has another number of frames on some piece");
+      }
+    }
+    for (std::size_t f = 0; f < frames; ++f)
+    {
+      track.Frames.push_back(
+        AssembleValues(pieces, a, f, info.Where == Association::Point ? pointSource : cellSource));
+    }
+    side.Arrays.push_back(std::move(track));
+  }
+
+  side.Trajectories.resize(points, 0);
+  result.FileRow.resize(static_cast<std::size_t>(points));
+  std::iota(result.FileRow.begin(), result.FileRow.end(), std::int64_t(0));
+  if (reorder)
+  {
+    if (auto pointFromFile = ReorderToCoderOrder(side))
+    {
+      for (std::size_t row = 0; row < pointFromFile->size(); ++row)
+      {
+        result.FileRow[static_cast<std::size_t>((*pointFromFile)[row])] = static_cast<std::int64_t>(row);
+      }
+    }
+  }
+  return result;
+}
+
+/// Runs work on rank 0 and agrees on its outcome (an error thrown there
+/// is thrown on every process).
+template <typename Work>
+void OnRoot(Communicator& comm, Work work)
+{
+  std::string error;
+  if (comm.Rank() == 0)
+  {
+    try
+    {
+      work();
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+      if (error.empty())
+      {
+        error = "unknown error";
+      }
+    }
+  }
+  AgreeOnErrors(comm, error);
+}
+
+/// Rows rows of m, for the block of owned rows that starts at first.
+void GatherRows(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& rows, Eigen::Index first, Eigen::MatrixXd& block)
+{
+  for (Eigen::Index i = 0; i < block.rows(); ++i)
+  {
+    block.row(i) = m.row(rows[static_cast<std::size_t>(first + i)]);
+  }
+}
+} // namespace
+
+void Communicator::Sum(double* values, std::size_t count)
+{
+  Reduce(*this, values, count, [](double a, double b) { return a + b; });
+}
+
+void Communicator::Minimum(double* values, std::size_t count)
+{
+  Reduce(*this, values, count, [](double a, double b) { return std::min(a, b); });
+}
+
+void Communicator::Maximum(double* values, std::size_t count)
+{
+  Reduce(*this, values, count, [](double a, double b) { return std::max(a, b); });
+}
+
+void Communicator::Broadcast(Bytes& bytes)
+{
+  bytes = AllGather(Rank() == 0 ? bytes : Bytes{}).front();
+}
+
+std::vector<Bytes> Communicator::Gather(const Bytes& mine)
+{
+  std::vector<Bytes> all = AllGather(mine);
+  if (Rank() != 0)
+  {
+    all.clear();
+  }
+  return all;
+}
+
+Bytes Communicator::Scatter(const std::vector<Bytes>& parts)
+{
+  ByteWriter w;
+  if (Rank() == 0)
+  {
+    for (const Bytes& part : parts)
+    {
+      w.Blob(part);
+    }
+  }
+  Broadcast(w.Data);
+  ByteReader r(w.Data.data(), w.Data.size(), "a scattered message");
+  for (int k = 0; k < Rank(); ++k)
+  {
+    r.Blob();
+  }
+  return r.Blob();
+}
+
+void AgreeOnErrors(Communicator& comm, const std::string& localError)
+{
+  double failed = localError.empty() ? 0.0 : 1.0;
+  comm.Sum(&failed, 1);
+  if (failed == 0.0)
+  {
+    return;
+  }
+  const std::vector<Bytes> messages = comm.AllGather(Bytes(localError.begin(), localError.end()));
+  for (std::size_t r = 0; r < messages.size(); ++r)
+  {
+    if (!messages[r].empty())
+    {
+      const std::string what(messages[r].begin(), messages[r].end());
+      throw InputError(messages.size() > 1 ? "process " + std::to_string(r) + ": " + what : what);
+    }
+  }
+  throw InputError("a process failed");
+}
+
+DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
+  const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
+{
+  const Sequence& local = piece.Local;
+  {
+    std::string error;
+    if (options.Codec != Method::PCA)
+    {
+      error = std::string("a parallel run compresses with PCA only, not ") + MethodName(options.Codec);
+    }
+    else if (rate.Corrections)
+    {
+      error = "a parallel run does not bound the error of single vertices (MaxVertexError)";
+    }
+    else if (static_cast<std::int64_t>(piece.GlobalPoints.size()) != local.NumberOfPoints)
+    {
+      error = "the piece has " + std::to_string(local.NumberOfPoints) + " points but " +
+        std::to_string(piece.GlobalPoints.size()) + " global point ids";
+    }
+    else if ((!piece.GhostCells.empty() &&
+               static_cast<std::int64_t>(piece.GhostCells.size()) != local.Cells.NumberOfCells()) ||
+      (!piece.GlobalCells.empty() && static_cast<std::int64_t>(piece.GlobalCells.size()) != local.Cells.NumberOfCells()))
+    {
+      error = "the piece's ghost or global cell ids do not match its cells";
+    }
+    else if (!local.Cells.Faces.empty())
+    {
+      error = "a parallel run cannot store polyhedra";
+    }
+    else if (local.NumberOfFrames() < 1)
+    {
+      error = "the piece has no frames";
+    }
+    AgreeOnErrors(comm, error);
+  }
+
+  // Rank 0 assembles the side data; each piece learns its points' file rows.
+  const std::vector<Bytes> skeletons = comm.Gather(SerializeSkeleton(piece));
+  Assembly assembly;
+  std::vector<Bytes> rowsOfPieces;
+  OnRoot(comm,
+    [&]
+    {
+      std::vector<Skeleton> pieces;
+      for (std::size_t r = 0; r < skeletons.size(); ++r)
+      {
+        pieces.push_back(ParseSkeleton(skeletons[r], static_cast<int>(r)));
+      }
+      assembly = Assemble(pieces, reorder);
+      for (std::size_t r = 0; r < pieces.size(); ++r)
+      {
+        ByteWriter w;
+        for (std::size_t i = 0; i < pieces[r].Points.size(); ++i)
+        {
+          const std::size_t g = static_cast<std::size_t>(pieces[r].Points[i]);
+          const bool owned = assembly.PointOwner[g] == static_cast<int>(r) &&
+            assembly.PointLocal[g] == static_cast<std::int64_t>(i);
+          w.I64(owned ? assembly.FileRow[g] : -1);
+        }
+        rowsOfPieces.push_back(std::move(w.Data));
+      }
+    });
+  Report(progress, 0.2);
+  DistributedEncoding result;
+  {
+    const Bytes mine = comm.Scatter(rowsOfPieces);
+    ByteReader r(mine.data(), mine.size(), "the file rows of this piece");
+    result.FileRows.resize(piece.GlobalPoints.size());
+    for (std::int64_t& row : result.FileRows)
+    {
+      row = r.I64();
+    }
+  }
+  // Every process agrees on the whole sequence's size (rank 0 checked the times).
+  Bytes size;
+  if (comm.Rank() == 0)
+  {
+    ByteWriter w;
+    w.I64(assembly.Side.NumberOfPoints);
+    size = std::move(w.Data);
+  }
+  comm.Broadcast(size);
+  result.NumberOfPoints = ByteReader(size.data(), size.size(), "the sequence size").I64();
+  result.NumberOfFrames = local.NumberOfFrames();
+  const Eigen::Index points = static_cast<Eigen::Index>(result.NumberOfPoints);
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(result.NumberOfFrames);
+  std::vector<Eigen::Index> owned;
+  for (std::size_t i = 0; i < result.FileRows.size(); ++i)
+  {
+    if (result.FileRows[i] >= 0)
+    {
+      owned.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
+  const Eigen::Index ownedRows = static_cast<Eigen::Index>(owned.size());
+
+  // The reduced quantities: bounds, mean trajectory, Gram matrix around it.
+  double lower[3], upper[3];
+  std::fill_n(lower, 3, std::numeric_limits<double>::infinity());
+  std::fill_n(upper, 3, -std::numeric_limits<double>::infinity());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(cols);
+  for (Eigen::Index i : owned)
+  {
+    for (Eigen::Index c = 0; c < cols; ++c)
+    {
+      const double v = local.Trajectories(i, c);
+      lower[c % 3] = std::min(lower[c % 3], v);
+      upper[c % 3] = std::max(upper[c % 3], v);
+    }
+    mean += local.Trajectories.row(i).transpose();
+  }
+  comm.Minimum(lower, 3);
+  comm.Maximum(upper, 3);
+  comm.Sum(mean.data(), static_cast<std::size_t>(cols));
+  mean /= static_cast<double>(points);
+  std::array<double, 6> bounds{};
+  for (int k = 0; k < 3; ++k)
+  {
+    bounds[2 * k] = lower[k];
+    bounds[2 * k + 1] = upper[k];
+  }
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
+  Eigen::MatrixXd block;
+  for (Eigen::Index first = 0; first < ownedRows; first += RowBlock)
+  {
+    block.resize(std::min(RowBlock, ownedRows - first), cols);
+    GatherRows(local.Trajectories, owned, first, block);
+    block.rowwise() -= mean.transpose();
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+  }
+  comm.Sum(gram.data(), static_cast<std::size_t>(gram.size()));
+  Report(progress, 0.5);
+
+  // Rank 0 decomposes and quantizes the model; every process fits its points to it.
+  PcaSettings settings;
+  settings.EnergyThreshold = rate.EnergyThreshold;
+  settings.Components = rate.Components;
+  settings.QuantizationBits = rate.QuantizationBits;
+  PcaModel model;
+  Bytes modelBytes;
+  OnRoot(comm,
+    [&]
+    {
+      model = EncodePcaModel(mean, PrincipalTrajectoriesOfGram(gram, std::min(points, cols)), settings);
+      ByteWriter w;
+      w.I64(model.Components);
+      w.F64(model.RetainedEnergyPercent);
+      w.Raw(model.Mean.data(), sizeof(double) * static_cast<std::size_t>(model.Mean.size()));
+      w.Raw(model.Basis.data(), sizeof(double) * static_cast<std::size_t>(model.Basis.size()));
+      modelBytes = std::move(w.Data);
+    });
+  gram.resize(0, 0);
+  comm.Broadcast(modelBytes);
+  if (comm.Rank() != 0)
+  {
+    ByteReader r(modelBytes.data(), modelBytes.size(), "the PCA model");
+    model.Components = static_cast<Eigen::Index>(r.I64());
+    model.RetainedEnergyPercent = r.F64();
+    model.Mean.resize(cols);
+    std::memcpy(model.Mean.data(), r.Take(sizeof(double) * static_cast<std::size_t>(cols)), sizeof(double) * cols);
+    model.Basis.resize(cols, model.Components);
+    std::memcpy(model.Basis.data(), r.Take(sizeof(double) * static_cast<std::size_t>(model.Basis.size())),
+      sizeof(double) * static_cast<std::size_t>(model.Basis.size()));
+  }
+  Report(progress, 0.7);
+
+  const Eigen::Index c = model.Components;
+  std::vector<UniformQuantizer> quantizers(static_cast<std::size_t>(c));
+  ByteWriter mine;
+  if (c > 0)
+  {
+    Eigen::MatrixXd coefficients(ownedRows, c);
+    for (Eigen::Index first = 0; first < ownedRows; first += RowBlock)
+    {
+      block.resize(std::min(RowBlock, ownedRows - first), cols);
+      GatherRows(local.Trajectories, owned, first, block);
+      coefficients.middleRows(first, block.rows()) = FitPcaCoefficients(block, model);
+    }
+    std::vector<double> low(static_cast<std::size_t>(c), std::numeric_limits<double>::infinity());
+    std::vector<double> high(static_cast<std::size_t>(c), -std::numeric_limits<double>::infinity());
+    if (ownedRows > 0)
+    {
+      for (Eigen::Index j = 0; j < c; ++j)
+      {
+        low[static_cast<std::size_t>(j)] = coefficients.col(j).minCoeff();
+        high[static_cast<std::size_t>(j)] = coefficients.col(j).maxCoeff();
+      }
+    }
+    comm.Minimum(low.data(), low.size());
+    comm.Maximum(high.data(), high.size());
+    for (std::size_t j = 0; j < quantizers.size(); ++j)
+    {
+      quantizers[j].Bits = rate.QuantizationBits;
+      quantizers[j].Minimum = low[j];
+      quantizers[j].Maximum = high[j];
+    }
+    const std::vector<std::uint32_t> levels = QuantizeColumns(coefficients, quantizers);
+    mine.U64(owned.size());
+    for (Eigen::Index i : owned)
+    {
+      mine.I64(result.FileRows[static_cast<std::size_t>(i)]);
+    }
+    for (std::uint32_t level : levels)
+    {
+      mine.U32(level);
+    }
+  }
+  const std::vector<Bytes> parts = comm.Gather(mine.Data);
+  Report(progress, 0.9);
+
+  // Rank 0 codes all coefficients in file order and writes the file.
+  OnRoot(comm,
+    [&]
+    {
+      if (c > 0)
+      {
+        std::vector<std::uint32_t> levels(static_cast<std::size_t>(points * c));
+        std::vector<bool> filled(static_cast<std::size_t>(points), false);
+        for (std::size_t p = 0; p < parts.size(); ++p)
+        {
+          ByteReader r(parts[p].data(), parts[p].size(), "the coefficients of process " + std::to_string(p));
+          const std::size_t n = static_cast<std::size_t>(r.Count(8));
+          std::vector<std::int64_t> rows(n);
+          for (std::int64_t& row : rows)
+          {
+            row = r.I64();
+            if (row < 0 || row >= points || filled[static_cast<std::size_t>(row)])
+            {
+              throw InputError("process " + std::to_string(p) + " sent coefficients for row " + std::to_string(row) +
+                ", which is not its own");
+            }
+            filled[static_cast<std::size_t>(row)] = true;
+          }
+          for (Eigen::Index j = 0; j < c; ++j)
+          {
+            for (std::size_t i = 0; i < n; ++i)
+            {
+              levels[static_cast<std::size_t>(j * points + rows[i])] = r.U32();
+            }
+          }
+        }
+        if (std::find(filled.begin(), filled.end(), false) != filled.end())
+        {
+          throw InputError("some points of the sequence have no coefficients");
+        }
+        WriteQuantizedColumns(quantizers, levels, rate.QuantizationBits, model.Prefix);
+      }
+      PcaEncoding pca;
+      pca.Payload = std::move(model.Prefix.Data);
+      pca.Components = c;
+      pca.RetainedEnergyPercent = model.RetainedEnergyPercent;
+      result.File = AssemblePcaFile(assembly.Side, bounds, rate, pca);
+    });
+
+  // The figures, on every process.
+  Bytes figures;
+  if (comm.Rank() == 0)
+  {
+    ByteWriter w;
+    w.U64(result.File.File.size());
+    w.U64(result.File.GeometryBytes);
+    figures = std::move(w.Data);
+  }
+  comm.Broadcast(figures);
+  ByteReader r(figures.data(), figures.size(), "the file's figures");
+  const std::uint64_t fileBytes = r.U64();
+  result.File.GeometryBytes = r.U64();
+  result.File.Components = c;
+  result.File.RetainedEnergyPercent = model.RetainedEnergyPercent;
+  result.FileBytes = fileBytes;
+  Report(progress, 1.0);
+  return result;
+}
+
+} // namespace animgc

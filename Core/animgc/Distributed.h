@@ -1,0 +1,88 @@
+// Compression of a sequence whose points are distributed over processes
+// (ParaView's MPI ranks): the sums PCA needs are reduced across processes,
+// each process fits its own points' coefficients, and rank 0 assembles the
+// one file from the pieces' cells, arrays and quantized coefficients.
+#pragma once
+
+#include "animgc/Bytes.h"
+#include "animgc/Codec.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace animgc
+{
+
+/// Collective operations of a parallel run: every process calls each one,
+/// in the same order. Rank 0 is the root. The VTK layer implements them with
+/// vtkMultiProcessController; every operation has a default made of
+/// AllGather, which is all a test double must provide.
+class Communicator
+{
+public:
+  virtual ~Communicator() = default;
+  virtual int Rank() const = 0;
+  virtual int Size() const = 0;
+  /// Every process's bytes, in rank order, on every process.
+  virtual std::vector<Bytes> AllGather(const Bytes& mine) = 0;
+  /// Element-wise sum, minimum and maximum over the processes, on every process.
+  virtual void Sum(double* values, std::size_t count);
+  virtual void Minimum(double* values, std::size_t count);
+  virtual void Maximum(double* values, std::size_t count);
+  /// Rank 0's bytes on every process.
+  virtual void Broadcast(Bytes& bytes);
+  /// Every process's bytes, in rank order, on rank 0; empty elsewhere.
+  virtual std::vector<Bytes> Gather(const Bytes& mine);
+  /// parts[r], given on rank 0 (ignored elsewhere), to process r.
+  virtual Bytes Scatter(const std::vector<Bytes>& parts);
+};
+
+/// The communicator of a run of one process.
+class SerialCommunicator final : public Communicator
+{
+public:
+  int Rank() const override { return 0; }
+  int Size() const override { return 1; }
+  std::vector<Bytes> AllGather(const Bytes& mine) override { return { mine }; }
+};
+
+/// Throws InputError on every process when any process reports an error
+/// (the first in rank order), so that no process waits in a collective
+/// operation another has left.
+void AgreeOnErrors(Communicator& comm, const std::string& localError);
+
+/// One process's piece of an isomorphic sequence distributed by points.
+/// Points shared by pieces (on their boundaries) are stored by the first
+/// piece in rank order that holds them.
+struct SequencePiece
+{
+  Sequence Local; // the piece's points, its cells over them, its arrays
+  /// Index of each local point in the whole sequence (0 .. N-1 over all pieces).
+  std::vector<std::int64_t> GlobalPoints;
+  /// Index of each local cell in the whole sequence; empty: the cells are
+  /// numbered piece after piece, in rank order.
+  std::vector<std::int64_t> GlobalCells;
+  /// Nonzero for a cell another piece owns (a ghost cell, left out); empty: none.
+  std::vector<std::uint8_t> GhostCells;
+};
+
+struct DistributedEncoding
+{
+  EncodedFile File;                 // the bytes on rank 0 only; the figures on every process
+  std::uint64_t FileBytes = 0;      // the file's size, on every process
+  std::int64_t NumberOfPoints = 0;  // of the whole sequence
+  std::int64_t NumberOfFrames = 0;
+  /// For each local point, its row in the file where this piece stores it, else -1.
+  std::vector<std::int64_t> FileRows;
+};
+
+/// Collective: the file of the sequence the pieces make up, compressed with
+/// PCA at the given rate. reorder: points and cells in the connectivity
+/// coder's order (as ReorderToCoderOrder), else in global order. The file
+/// equals a serial encoding of the whole sequence but for the rounding of
+/// sums taken in another order. Throws InputError on every process when any
+/// piece is unusable.
+DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
+  const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress = {});
+
+} // namespace animgc

@@ -1,0 +1,365 @@
+// A sequence split into pieces and encoded by processes (threads here, MPI
+// ranks in ParaView) gives the file a serial encoding of the whole gives,
+// up to the rounding of sums taken in another order.
+#include "TestSupport.h"
+
+#include "animgc/Distributed.h"
+#include "animgc/Errors.h"
+#include "animgc/MeshConnectivity.h"
+
+#include <gtest/gtest.h>
+
+#include <condition_variable>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+using namespace animgc;
+
+namespace
+{
+/// Processes as threads: AllGather is a barrier at which each thread leaves
+/// its bytes and takes everyone's.
+class ThreadExchange
+{
+public:
+  explicit ThreadExchange(int size)
+    : Slots(static_cast<std::size_t>(size))
+  {
+  }
+  std::vector<Bytes> AllGather(int rank, const Bytes& mine)
+  {
+    std::unique_lock<std::mutex> lock(Mutex);
+    Slots[static_cast<std::size_t>(rank)] = mine;
+    const std::uint64_t generation = Generation;
+    if (++Arrived == Slots.size())
+    {
+      Last = std::make_shared<std::vector<Bytes>>(Slots);
+      Arrived = 0;
+      ++Generation;
+      Changed.notify_all();
+    }
+    else
+    {
+      Changed.wait(lock, [&] { return Generation != generation; });
+    }
+    return *Last;
+  }
+
+private:
+  std::mutex Mutex;
+  std::condition_variable Changed;
+  std::vector<Bytes> Slots;
+  std::size_t Arrived = 0;
+  std::uint64_t Generation = 0;
+  std::shared_ptr<std::vector<Bytes>> Last;
+};
+
+class ThreadCommunicator final : public Communicator
+{
+public:
+  ThreadCommunicator(ThreadExchange& exchange, int rank, int size)
+    : Exchange(exchange)
+    , MyRank(rank)
+    , MySize(size)
+  {
+  }
+  int Rank() const override { return MyRank; }
+  int Size() const override { return MySize; }
+  std::vector<Bytes> AllGather(const Bytes& mine) override { return Exchange.AllGather(MyRank, mine); }
+
+private:
+  ThreadExchange& Exchange;
+  int MyRank, MySize;
+};
+
+/// Runs body(rank, communicator) on size threads; the exceptions they throw, by rank.
+std::vector<std::string> RunProcesses(int size, const std::function<void(int, Communicator&)>& body)
+{
+  ThreadExchange exchange(size);
+  std::vector<std::string> errors(static_cast<std::size_t>(size));
+  std::vector<std::thread> threads;
+  for (int r = 0; r < size; ++r)
+  {
+    threads.emplace_back(
+      [&, r]
+      {
+        ThreadCommunicator comm(exchange, r, size);
+        try
+        {
+          body(r, comm);
+        }
+        catch (const std::exception& e)
+        {
+          errors[static_cast<std::size_t>(r)] = e.what();
+        }
+      });
+  }
+  for (std::thread& t : threads)
+  {
+    t.join();
+  }
+  return errors;
+}
+
+Bytes FloatBytes(const std::vector<float>& values)
+{
+  Bytes b(values.size() * sizeof(float));
+  std::memcpy(b.data(), values.data(), b.size());
+  return b;
+}
+
+constexpr int GridX = 13, GridY = 11, Frames = 9;
+
+/// The waving grid with a per-frame point array, a constant cell array and a field array.
+Sequence WholeSequence()
+{
+  const Eigen::MatrixXd b = test::WavingSheet(GridX, GridY, Frames);
+  const Topology cells = test::GridTriangles(GridX, GridY);
+  const std::int64_t n = b.rows();
+  SequenceBuilder builder(Frames);
+  for (int f = 0; f < Frames; ++f)
+  {
+    std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+    std::vector<float> heat(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        xyz[static_cast<std::size_t>(3 * i + k)] = b(i, 3 * f + k);
+      }
+      heat[static_cast<std::size_t>(i)] = static_cast<float>(i * 0.5 + f);
+    }
+    std::vector<float> material(static_cast<std::size_t>(cells.NumberOfCells()));
+    for (std::size_t c = 0; c < material.size(); ++c)
+    {
+      material[c] = static_cast<float>(c % 7);
+    }
+    std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
+    arrays.push_back({ { "heat", Association::Point, ScalarType::Float, 1, {}, 0 }, { n, FloatBytes(heat), {} } });
+    arrays.push_back({ { "material", Association::Cell, ScalarType::Float, 1, {}, ArrayInfo::NoRole },
+      { static_cast<std::int64_t>(material.size()), FloatBytes(material), {} } });
+    arrays.push_back({ { "label", Association::Field, ScalarType::String, 1, {}, ArrayInfo::NoRole },
+      { 1, {}, { "sheet" } } });
+    Topology t = cells;
+    builder.AddFrame(0.25 * f, xyz.data(), n, ScalarType::Double, std::move(t), std::move(arrays));
+  }
+  return builder.Finish();
+}
+
+/// Piece r of pieces: a contiguous range of the cells, plus the next range's
+/// first cells as ghost cells; its points numbered locally in descending
+/// global order (any order must do).
+SequencePiece PieceOf(const Sequence& whole, int r, int pieces)
+{
+  const CellList& polys = whole.Cells.Lists[2];
+  const std::int64_t cells = polys.NumberOfCells();
+  const std::int64_t begin = cells * r / pieces, end = cells * (r + 1) / pieces;
+  const std::int64_t ghostEnd = std::min(cells, end + GridX);
+  std::vector<std::int64_t> globalPoints;
+  for (std::int64_t c = begin; c < ghostEnd; ++c)
+  {
+    for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+    {
+      globalPoints.push_back(polys.Connectivity[k]);
+    }
+  }
+  std::sort(globalPoints.begin(), globalPoints.end(), std::greater<>());
+  globalPoints.erase(std::unique(globalPoints.begin(), globalPoints.end()), globalPoints.end());
+  std::vector<std::int64_t> localOf(static_cast<std::size_t>(whole.NumberOfPoints), -1);
+  for (std::size_t i = 0; i < globalPoints.size(); ++i)
+  {
+    localOf[static_cast<std::size_t>(globalPoints[i])] = static_cast<std::int64_t>(i);
+  }
+  SequencePiece piece;
+  piece.GlobalPoints = globalPoints;
+  Topology t;
+  t.Kind = DatasetKind::PolyData;
+  t.Lists.resize(4);
+  for (std::int64_t c = begin; c < ghostEnd; ++c)
+  {
+    for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+    {
+      t.Lists[2].Connectivity.push_back(localOf[static_cast<std::size_t>(polys.Connectivity[k])]);
+    }
+    t.Lists[2].Offsets.push_back(static_cast<std::int64_t>(t.Lists[2].Connectivity.size()));
+    piece.GlobalCells.push_back(c);
+    piece.GhostCells.push_back(c >= end ? 1 : 0);
+  }
+  const std::int64_t n = static_cast<std::int64_t>(globalPoints.size());
+  SequenceBuilder builder(whole.NumberOfFrames(), true);
+  for (std::int64_t f = 0; f < whole.NumberOfFrames(); ++f)
+  {
+    std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        xyz[static_cast<std::size_t>(3 * i + k)] = whole.Trajectories(globalPoints[static_cast<std::size_t>(i)], 3 * f + k);
+      }
+    }
+    std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
+    for (const ArrayTrack& track : whole.Arrays)
+    {
+      const ArrayValues& v = track.Constant ? track.Frames.front() : track.Frames[static_cast<std::size_t>(f)];
+      ArrayValues mine;
+      if (track.Info.Where == Association::Field)
+      {
+        mine = v;
+      }
+      else
+      {
+        const bool points = track.Info.Where == Association::Point;
+        const std::int64_t tuples = points ? n : ghostEnd - begin;
+        mine.Tuples = tuples;
+        for (std::int64_t i = 0; i < tuples; ++i)
+        {
+          const std::int64_t from = points ? globalPoints[static_cast<std::size_t>(i)] : begin + i;
+          mine.Values.insert(mine.Values.end(), v.Values.begin() + 4 * from, v.Values.begin() + 4 * from + 4);
+        }
+      }
+      arrays.push_back({ track.Info, mine });
+    }
+    Topology frameCells = t;
+    builder.AddFrame(whole.Times[static_cast<std::size_t>(f)], xyz.data(), n, ScalarType::Double,
+      std::move(frameCells), std::move(arrays));
+  }
+  piece.Local = builder.Finish();
+  return piece;
+}
+
+struct Outcome
+{
+  Bytes File;
+  std::vector<std::string> Errors;
+  std::vector<DistributedEncoding> PerRank;
+};
+
+Outcome EncodeInPieces(const Sequence& whole, int pieces, const EncoderOptions& options, const RateSettings& rate,
+  bool reorder, const std::function<void(int, SequencePiece&)>& spoil = {})
+{
+  Outcome out;
+  out.PerRank.resize(static_cast<std::size_t>(pieces));
+  out.Errors = RunProcesses(pieces,
+    [&](int r, Communicator& comm)
+    {
+      SequencePiece piece = PieceOf(whole, r, pieces);
+      if (spoil)
+      {
+        spoil(r, piece);
+      }
+      out.PerRank[static_cast<std::size_t>(r)] = EncodeDistributed(piece, options, rate, reorder, comm);
+    });
+  out.File = out.PerRank.front().File.File;
+  return out;
+}
+
+double Diagonal(const std::array<double, 6>& b)
+{
+  return std::sqrt(std::pow(b[1] - b[0], 2) + std::pow(b[3] - b[2], 2) + std::pow(b[5] - b[4], 2));
+}
+}
+
+TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
+{
+  for (bool reorder : { true, false })
+  {
+    for (int pieces : { 1, 2, 3 })
+    {
+      for (int components : { 0, 4 })
+      {
+        SCOPED_TRACE(std::to_string(pieces) + " pieces, components " + std::to_string(components) +
+          (reorder ? ", coder order" : ", input order"));
+        const Sequence whole = WholeSequence();
+        Sequence serialInput = whole;
+        if (reorder)
+        {
+          ASSERT_TRUE(ReorderToCoderOrder(serialInput));
+        }
+        EncoderOptions options;
+        options.Pca.EnergyThreshold = 99.5;
+        options.Pca.Components = components;
+        options.Pca.QuantizationBits = 11;
+        const RateSettings rate{ 99.5, components, 11, nullptr };
+        const EncodedFile serial = EncodeSequence(serialInput, options);
+        const Outcome parallel = EncodeInPieces(whole, pieces, options, rate, reorder);
+        for (const std::string& e : parallel.Errors)
+        {
+          ASSERT_EQ(e, "");
+        }
+        for (const DistributedEncoding& d : parallel.PerRank)
+        {
+          EXPECT_EQ(d.FileBytes, serial.File.size());
+          EXPECT_EQ(d.File.Components, serial.Components);
+          EXPECT_EQ(d.NumberOfPoints, whole.NumberOfPoints);
+        }
+        EXPECT_EQ(parallel.File.size(), serial.File.size());
+
+        const CompressedSequence a = CompressedSequence::FromBytes(serial.File);
+        const CompressedSequence b = CompressedSequence::FromBytes(parallel.File);
+        EXPECT_EQ(b.Header.Times, a.Header.Times);
+        EXPECT_EQ(b.Header.Bounds, a.Header.Bounds);
+        EXPECT_TRUE(b.Cells == a.Cells);
+        ASSERT_EQ(b.Arrays.size(), a.Arrays.size());
+        for (std::size_t k = 0; k < a.Arrays.size(); ++k)
+        {
+          EXPECT_TRUE(b.Arrays[k].Info.SameLayout(a.Arrays[k].Info));
+          EXPECT_EQ(b.Arrays[k].Constant, a.Arrays[k].Constant);
+          EXPECT_TRUE(b.Arrays[k].Frames == a.Arrays[k].Frames) << a.Arrays[k].Info.Name;
+        }
+        const double tolerance = 1e-9 * Diagonal(a.Header.Bounds);
+        EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), tolerance);
+        // Each point is stored by exactly one piece, at the row the serial file has it.
+        std::vector<int> stored(static_cast<std::size_t>(whole.NumberOfPoints), 0);
+        for (const DistributedEncoding& d : parallel.PerRank)
+        {
+          for (std::int64_t row : d.FileRows)
+          {
+            if (row >= 0)
+            {
+              ++stored[static_cast<std::size_t>(row)];
+            }
+          }
+        }
+        EXPECT_EQ(std::count(stored.begin(), stored.end(), 1), whole.NumberOfPoints);
+      }
+    }
+  }
+}
+
+TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
+{
+  const Sequence whole = WholeSequence();
+  EncoderOptions options;
+  const RateSettings rate{ 99.9, 0, 12, nullptr };
+  // A point that no piece holds: the last point's id is raised past the others.
+  const Outcome missing = EncodeInPieces(whole, 2, options, rate, true,
+    [](int r, SequencePiece& piece)
+    {
+      if (r == 1)
+      {
+        piece.GlobalPoints.front() += 5;
+      }
+    });
+  for (const std::string& e : missing.Errors)
+  {
+    EXPECT_NE(e.find("is in no piece"), std::string::npos) << e;
+  }
+  // A cell on two pieces that neither marks as a ghost.
+  const Outcome twice = EncodeInPieces(whole, 2, options, rate, true,
+    [](int, SequencePiece& piece) { std::fill(piece.GhostCells.begin(), piece.GhostCells.end(), 0); });
+  for (const std::string& e : twice.Errors)
+  {
+    EXPECT_NE(e.find("is in two pieces"), std::string::npos) << e;
+  }
+  // A method the parallel encoder does not run, refused on every process.
+  EncoderOptions svd;
+  svd.Codec = Method::SVD;
+  const Outcome refused = EncodeInPieces(whole, 2, svd, rate, true);
+  for (const std::string& e : refused.Errors)
+  {
+    EXPECT_NE(e.find("PCA only"), std::string::npos) << e;
+  }
+}
