@@ -286,10 +286,9 @@ std::size_t TupleBytes(const ArrayInfo& info)
 }
 
 /// One frame of an assembled array: tuple t comes from source[t] = (rank, tuple there).
-ArrayValues AssembleValues(const std::vector<Skeleton>& pieces, std::size_t a, std::size_t f,
+ArrayValues AssembleValues(const std::vector<Skeleton>& pieces, const ArrayInfo& info, std::size_t a, std::size_t f,
   const std::vector<std::pair<int, std::int64_t>>& source)
 {
-  const ArrayInfo& info = pieces.front().Arrays[a].Info;
   ArrayValues out;
   out.Tuples = static_cast<std::int64_t>(source.size());
   const std::size_t components = static_cast<std::size_t>(info.Components);
@@ -324,7 +323,14 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
 {
   Assembly result;
   Sequence& side = result.Side;
-  const Skeleton& root = pieces.front();
+  // Pieces without points (a process with no share of the data) may lack
+  // the arrays too; the first piece with points is the reference.
+  const auto reference = std::find_if(pieces.begin(), pieces.end(), [](const Skeleton& k) { return !k.Points.empty(); });
+  if (reference == pieces.end())
+  {
+    throw InputError("no piece has points");
+  }
+  const Skeleton& root = *reference;
   std::int64_t points = 0;
   for (const Skeleton& k : pieces)
   {
@@ -337,10 +343,6 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
       }
       points = std::max(points, g + 1);
     }
-  }
-  if (points == 0)
-  {
-    throw InputError("no piece has points");
   }
   side.NumberOfPoints = points;
   side.Times = root.Times;
@@ -356,24 +358,25 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     {
       throw InputError("process " + std::to_string(r) + " has other time steps than process 0");
     }
+    if (k.Points.empty())
+    {
+      continue;
+    }
     if (k.Kind != root.Kind || k.Lists.size() != root.Lists.size() || k.Arrays.size() != root.Arrays.size())
     {
-      throw InputError("the pieces of processes 0 and " + std::to_string(r) +
-        " differ in dataset type or in their arrays");
+      throw InputError("the pieces of processes " + std::to_string(reference - pieces.begin()) + " and " +
+        std::to_string(r) + " differ in dataset type or in their arrays");
     }
     for (std::size_t a = 0; a < k.Arrays.size(); ++a)
     {
       if (!k.Arrays[a].Info.SameLayout(root.Arrays[a].Info))
       {
-        throw InputError("array '" + root.Arrays[a].Info.Name + "' differs between the pieces of processes 0 and " +
-          std::to_string(r));
+        throw InputError("array '" + root.Arrays[a].Info.Name + "' differs between the pieces of processes " +
+          std::to_string(reference - pieces.begin()) + " and " + std::to_string(r));
       }
     }
-    if (!k.Points.empty())
-    {
-      side.PointType = anyPoints && side.PointType == ScalarType::Double ? side.PointType : k.PointType;
-      anyPoints = true;
-    }
+    side.PointType = anyPoints && side.PointType == ScalarType::Double ? side.PointType : k.PointType;
+    anyPoints = true;
     for (std::size_t i = 0; i < k.Points.size(); ++i)
     {
       const std::size_t g = static_cast<std::size_t>(k.Points[i]);
@@ -412,6 +415,10 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
   for (std::size_t r = 0; r < pieces.size(); ++r)
   {
     const Skeleton& k = pieces[r];
+    if (k.Points.empty())
+    {
+      continue;
+    }
     std::int64_t kept = 0;
     for (std::size_t l = 0; l < k.Lists.size(); ++l)
     {
@@ -479,12 +486,12 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     }
     for (const Skeleton& k : pieces)
     {
-      track.Constant = track.Constant && k.Arrays[a].Constant;
+      track.Constant = track.Constant && (k.Points.empty() || k.Arrays[a].Constant);
     }
     const std::size_t frames = track.Constant ? 1 : side.Times.size();
     for (const Skeleton& k : pieces)
     {
-      if (!k.Arrays[a].Constant && k.Arrays[a].Frames.size() != frames)
+      if (!k.Points.empty() && !k.Arrays[a].Constant && k.Arrays[a].Frames.size() != frames)
       {
         throw InputError("array '" + info.Name + "' has another number of frames on some piece");
       }
@@ -492,7 +499,7 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     for (std::size_t f = 0; f < frames; ++f)
     {
       track.Frames.push_back(
-        AssembleValues(pieces, a, f, info.Where == Association::Point ? pointSource : cellSource));
+        AssembleValues(pieces, info, a, f, info.Where == Association::Point ? pointSource : cellSource));
     }
     side.Arrays.push_back(std::move(track));
   }

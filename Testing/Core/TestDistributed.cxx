@@ -363,3 +363,46 @@ TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
     EXPECT_NE(e.find("PCA only"), std::string::npos) << e;
   }
 }
+
+TEST(Distributed, AProcessWithoutPointsOrArraysTakesPart)
+{
+  const Sequence whole = WholeSequence();
+  Sequence serialInput = whole;
+  ASSERT_TRUE(ReorderToCoderOrder(serialInput));
+  EncoderOptions options;
+  const RateSettings rate{ options.Pca.EnergyThreshold, 0, options.Pca.QuantizationBits, nullptr };
+  const EncodedFile serial = EncodeSequence(serialInput, options);
+  std::vector<Bytes> files(3);
+  const std::vector<std::string> errors = RunProcesses(3,
+    [&](int r, Communicator& comm)
+    {
+      SequencePiece piece;
+      if (r == 0)
+      {
+        // The empty process is rank 0 here: the one that assembles the file.
+        SequenceBuilder builder(whole.NumberOfFrames(), true);
+        for (double t : whole.Times)
+        {
+          Topology none;
+          none.Lists.resize(4);
+          builder.AddFrame(t, nullptr, 0, ScalarType::Float, std::move(none), {});
+        }
+        piece.Local = builder.Finish();
+      }
+      else
+      {
+        piece = PieceOf(whole, r - 1, 2);
+      }
+      files[static_cast<std::size_t>(r)] = EncodeDistributed(piece, options, rate, true, comm).File.File;
+    });
+  for (const std::string& e : errors)
+  {
+    ASSERT_EQ(e, "");
+  }
+  EXPECT_TRUE(files[1].empty() && files[2].empty());
+  ASSERT_EQ(files[0].size(), serial.File.size());
+  const CompressedSequence a = CompressedSequence::FromBytes(serial.File);
+  const CompressedSequence b = CompressedSequence::FromBytes(files[0]);
+  EXPECT_TRUE(b.Cells == a.Cells);
+  EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), 1e-9 * Diagonal(a.Header.Bounds));
+}
