@@ -304,13 +304,17 @@
     <WriterProxy name="AnimGCWriter"
                  class="vtkAnimGCWriter"
                  base_proxygroup="writers"
+                 supports_parallel="1"
                  label="AnimGC Compressed Animation">
       <Documentation short_help="Compress all time steps into an AnimGC file (.agc).">
         Visits every time step of the input, compresses the geometry with
         the chosen method and stores connectivity, time values and all other
         arrays losslessly in one .agc file. The file is written to a
         temporary name and renamed, so a failed save never leaves a partial
-        file.
+        file. With several processes (pvbatch, pvserver), each keeps its
+        piece of the points (identified by global point ids) and the
+        pieces are compressed together with PCA; the first process writes
+        the file.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

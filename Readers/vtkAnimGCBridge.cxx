@@ -20,6 +20,7 @@
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
+#include <vtkMultiProcessController.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -532,6 +533,15 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
       }
     }
   }
+  RateTarget target;
+  target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
+  target.KGError = p->GetTargetKGError();
+  target.MaxVertexError = p->GetMaxVertexError();
+  return EncodeBlocksToTarget(blocks, OptionsOf(p), target, progress);
+}
+
+EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
+{
   EncoderOptions options;
   options.Codec = static_cast<Method>(p->GetMethod());
   options.Pca.EnergyThreshold = p->GetEnergyThreshold();
@@ -546,11 +556,214 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
   options.Svd.SpatialLayers = p->GetSpatialLayers();
   options.Svd.TemporalLayers = p->GetTemporalLayers();
   options.Svd.QualityLayers = p->GetQualityLayers();
-  RateTarget target;
-  target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
-  target.KGError = p->GetTargetKGError();
-  target.MaxVertexError = p->GetMaxVertexError();
-  return EncodeBlocksToTarget(blocks, options, target, progress);
+  return options;
+}
+
+namespace
+{
+std::vector<vtkIdType> Lengths(vtkMultiProcessController* controller, vtkIdType mine, bool all)
+{
+  std::vector<vtkIdType> lengths(static_cast<std::size_t>(controller->GetNumberOfProcesses()));
+  if (all)
+  {
+    controller->AllGather(&mine, lengths.data(), 1);
+  }
+  else
+  {
+    controller->Gather(&mine, lengths.data(), 1, 0);
+  }
+  return lengths;
+}
+
+std::vector<vtkIdType> Offsets(const std::vector<vtkIdType>& lengths)
+{
+  std::vector<vtkIdType> offsets(lengths.size(), 0);
+  for (std::size_t r = 1; r < lengths.size(); ++r)
+  {
+    offsets[r] = offsets[r - 1] + lengths[r - 1];
+  }
+  return offsets;
+}
+
+std::vector<Bytes> Split(const std::vector<char>& joined, const std::vector<vtkIdType>& lengths)
+{
+  std::vector<Bytes> parts;
+  vtkIdType at = 0;
+  for (vtkIdType n : lengths)
+  {
+    parts.emplace_back(joined.begin() + at, joined.begin() + at + n);
+    at += n;
+  }
+  return parts;
+}
+
+const char* Chars(const Bytes& b)
+{
+  return reinterpret_cast<const char*>(b.data());
+}
+}
+
+int ControllerCommunicator::Rank() const
+{
+  return Controller->GetLocalProcessId();
+}
+
+int ControllerCommunicator::Size() const
+{
+  return Controller->GetNumberOfProcesses();
+}
+
+std::vector<Bytes> ControllerCommunicator::AllGather(const Bytes& mine)
+{
+  std::vector<vtkIdType> lengths = Lengths(Controller, static_cast<vtkIdType>(mine.size()), true);
+  std::vector<vtkIdType> offsets = Offsets(lengths);
+  std::vector<char> joined(static_cast<std::size_t>(offsets.back() + lengths.back()) + 1);
+  Controller->AllGatherV(Chars(mine), joined.data(), static_cast<vtkIdType>(mine.size()), lengths.data(), offsets.data());
+  return Split(joined, lengths);
+}
+
+void ControllerCommunicator::Sum(double* values, std::size_t count)
+{
+  std::vector<double> in(values, values + count);
+  Controller->AllReduce(in.data(), values, static_cast<vtkIdType>(count), vtkCommunicator::SUM_OP);
+}
+
+void ControllerCommunicator::Minimum(double* values, std::size_t count)
+{
+  std::vector<double> in(values, values + count);
+  Controller->AllReduce(in.data(), values, static_cast<vtkIdType>(count), vtkCommunicator::MIN_OP);
+}
+
+void ControllerCommunicator::Maximum(double* values, std::size_t count)
+{
+  std::vector<double> in(values, values + count);
+  Controller->AllReduce(in.data(), values, static_cast<vtkIdType>(count), vtkCommunicator::MAX_OP);
+}
+
+void ControllerCommunicator::Broadcast(Bytes& bytes)
+{
+  vtkIdType length = static_cast<vtkIdType>(bytes.size());
+  Controller->Broadcast(&length, 1, 0);
+  bytes.resize(static_cast<std::size_t>(length));
+  if (length > 0)
+  {
+    Controller->Broadcast(reinterpret_cast<char*>(bytes.data()), length, 0);
+  }
+}
+
+std::vector<Bytes> ControllerCommunicator::Gather(const Bytes& mine)
+{
+  std::vector<vtkIdType> lengths = Lengths(Controller, static_cast<vtkIdType>(mine.size()), false);
+  const bool root = Rank() == 0;
+  std::vector<vtkIdType> offsets = root ? Offsets(lengths) : std::vector<vtkIdType>(lengths.size(), 0);
+  std::vector<char> joined(root ? static_cast<std::size_t>(offsets.back() + lengths.back()) + 1 : 1);
+  Controller->GatherV(Chars(mine), joined.data(), static_cast<vtkIdType>(mine.size()), lengths.data(), offsets.data(), 0);
+  return root ? Split(joined, lengths) : std::vector<Bytes>{};
+}
+
+Bytes ControllerCommunicator::Scatter(const std::vector<Bytes>& parts)
+{
+  const bool root = Rank() == 0;
+  std::vector<vtkIdType> lengths(static_cast<std::size_t>(Size()), 0);
+  std::vector<char> joined(1);
+  if (root)
+  {
+    for (std::size_t r = 0; r < parts.size(); ++r)
+    {
+      lengths[r] = static_cast<vtkIdType>(parts[r].size());
+      joined.insert(joined.end() - 1, parts[r].begin(), parts[r].end());
+    }
+  }
+  vtkIdType mine = 0;
+  Controller->Scatter(lengths.data(), &mine, 1, 0);
+  std::vector<vtkIdType> offsets = Offsets(lengths);
+  Bytes out(static_cast<std::size_t>(mine) + 1);
+  Controller->ScatterV(joined.data(), reinterpret_cast<char*>(out.data()), lengths.data(), offsets.data(), mine, 0);
+  out.pop_back();
+  return out;
+}
+
+namespace
+{
+/// Integer ids of an attribute's GlobalIds, else of the first array named in names.
+vtkDataArray* IdArray(vtkDataSetAttributes* attributes, std::initializer_list<const char*> names)
+{
+  if (vtkDataArray* ids = attributes->GetGlobalIds())
+  {
+    return ids;
+  }
+  for (const char* name : names)
+  {
+    if (vtkDataArray* ids = attributes->GetArray(name))
+    {
+      return ids;
+    }
+  }
+  return nullptr;
+}
+
+std::vector<std::int64_t> IdValues(vtkDataArray* ids)
+{
+  std::vector<std::int64_t> values(static_cast<std::size_t>(ids ? ids->GetNumberOfTuples() : 0));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = static_cast<std::int64_t>(ids->GetComponent(static_cast<vtkIdType>(i), 0));
+  }
+  return values;
+}
+}
+
+PieceCollector::PieceCollector(std::int64_t numberOfFrames)
+  : Builder(numberOfFrames, true)
+{
+}
+
+void PieceCollector::AddFrame(vtkPointSet* data, double time, ArrayExclusions excluded, std::vector<std::string>& skipped)
+{
+  vtkDataArray* pointIds = IdArray(data->GetPointData(), { "vtkOriginalPointIds", "OriginalPointId" });
+  vtkDataArray* cellIds = IdArray(data->GetCellData(), { "vtkOriginalCellIds", "OriginalCellId" });
+  if (!pointIds && data->GetNumberOfPoints() > 0)
+  {
+    throw InputError("a parallel run needs each piece's global point ids: a GlobalIds point attribute, or an array "
+                     "vtkOriginalPointIds or OriginalPointId (apply Generate Global Ids to data without them)");
+  }
+  std::vector<std::int64_t> points = IdValues(pointIds);
+  std::vector<std::int64_t> cells = IdValues(cellIds);
+  std::vector<std::uint8_t> ghosts;
+  if (vtkUnsignedCharArray* ghost = data->GetCellData()->GetGhostArray())
+  {
+    for (vtkIdType c = 0; c < ghost->GetNumberOfTuples(); ++c)
+    {
+      ghosts.push_back((ghost->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0);
+    }
+  }
+  if (Builder.FramesAdded() == 0)
+  {
+    Piece.GlobalPoints = std::move(points);
+    Piece.GlobalCells = std::move(cells);
+    Piece.GhostCells = std::move(ghosts);
+  }
+  else if (points != Piece.GlobalPoints || cells != Piece.GlobalCells || ghosts != Piece.GhostCells)
+  {
+    throw InputError("the piece's points or cells change at time " + std::to_string(time) +
+      " (AnimGC needs each process to hold the same points at every time step)");
+  }
+  for (vtkDataArray* ids : { pointIds, cellIds })
+  {
+    if (ids && ids->GetName())
+    {
+      (ids == pointIds ? excluded.Point : excluded.Cell).insert(ids->GetName());
+    }
+  }
+  excluded.Point.insert(vtkDataSetAttributes::GhostArrayName());
+  excluded.Cell.insert(vtkDataSetAttributes::GhostArrayName());
+  bridge::AddFrame(Builder, data, time, excluded, skipped);
+}
+
+SequencePiece PieceCollector::Finish()
+{
+  Piece.Local = Builder.Finish();
+  return std::move(Piece);
 }
 
 double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& blocks)

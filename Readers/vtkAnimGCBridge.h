@@ -6,6 +6,7 @@
 #include "AnimGCIOModule.h"
 
 #include "animgc/Codec.h"
+#include "animgc/Distributed.h"
 #include "animgc/RateControl.h"
 
 #include <vtkSmartPointer.h>
@@ -20,6 +21,7 @@ class vtkDataObject;
 class vtkDataSetAttributes;
 class vtkInformation;
 class vtkInformationVector;
+class vtkMultiProcessController;
 class vtkPointSet;
 class vtkPoints;
 
@@ -122,6 +124,52 @@ ANIMGCIO_EXPORT void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)
 /// index of each point block b stores; otherwise pointFromFile[b] is empty.
 ANIMGCIO_EXPORT RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings* settings,
   const ProgressCallback& progress, std::vector<std::vector<std::int64_t>>& pointFromFile);
+
+/// The encoder options the settings choose (method and rate settings).
+ANIMGCIO_EXPORT EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* settings);
+
+/// ParaView's processes as the Core's communicator.
+class ANIMGCIO_EXPORT ControllerCommunicator final : public Communicator
+{
+public:
+  explicit ControllerCommunicator(vtkMultiProcessController* controller)
+    : Controller(controller)
+  {
+  }
+  int Rank() const override;
+  int Size() const override;
+  std::vector<Bytes> AllGather(const Bytes& mine) override;
+  void Sum(double* values, std::size_t count) override;
+  void Minimum(double* values, std::size_t count) override;
+  void Maximum(double* values, std::size_t count) override;
+  void Broadcast(Bytes& bytes) override;
+  std::vector<Bytes> Gather(const Bytes& mine) override;
+  Bytes Scatter(const std::vector<Bytes>& parts) override;
+
+private:
+  vtkMultiProcessController* Controller;
+};
+
+/// One process's piece of a distributed dataset, collected time step after
+/// time step for EncodeDistributed. The point ids in the whole dataset come
+/// from the point GlobalIds attribute, else from an array
+/// vtkOriginalPointIds (VTK's extraction filters) or OriginalPointId (the
+/// AnimGC reader's pieces); cell ids likewise (optional). Cells marked
+/// DUPLICATECELL in vtkGhostType are another piece's. The id and ghost
+/// arrays describe the partition and are not stored.
+class ANIMGCIO_EXPORT PieceCollector
+{
+public:
+  explicit PieceCollector(std::int64_t numberOfFrames);
+  /// Throws InputError for a piece without global point ids, or whose ids
+  /// or ghost cells change between time steps.
+  void AddFrame(vtkPointSet* data, double time, ArrayExclusions excluded, std::vector<std::string>& skipped);
+  SequencePiece Finish();
+
+private:
+  SequenceBuilder Builder;
+  SequencePiece Piece;
+};
 
 /// Bits per vertex per frame of a file of bytes over these blocks.
 ANIMGCIO_EXPORT double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& blocks);

@@ -25,6 +25,10 @@ struct vtkAnimGCWriter::Internals
   animgc::bridge::ArrayExclusions Excluded;
   animgc::bridge::TimeStepSweep Sweep;
   std::optional<animgc::BlockSequenceBuilder> Builder;
+  // A parallel run: this process's piece, and the first error it met (kept
+  // until all processes have visited every step, then agreed on).
+  std::optional<animgc::bridge::PieceCollector> Piece;
+  std::string PieceError;
   std::vector<std::string> Skipped;
   std::vector<std::string> Dropped; // arrays not on every block of a composite input
 };
@@ -123,7 +127,15 @@ int vtkAnimGCWriter::RequestInformation(vtkInformation*, vtkInformationVector** 
 
 int vtkAnimGCWriter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  this->Internal->Sweep.RequestCurrent(inputVector[0]->GetInformationObject(0));
+  vtkInformation* inputInfo = inputVector[0]->GetInformationObject(0);
+  this->Internal->Sweep.RequestCurrent(inputInfo);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    // Each process its own piece (ParaView asks a writer for the whole data).
+    inputInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), controller->GetLocalProcessId());
+    inputInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), controller->GetNumberOfProcesses());
+  }
   return 1;
 }
 
@@ -135,6 +147,7 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     this->SetErrorCode(ok ? vtkErrorCode::NoError : vtkErrorCode::UserError);
     in.Sweep.Stop(request);
     in.Builder.reset();
+    in.Piece.reset();
     return ok ? 1 : 0;
   };
   if (!this->FileName || !*this->FileName)
@@ -145,14 +158,7 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   if (controller && controller->GetNumberOfProcesses() > 1)
   {
-    // Each process would compress its own piece into the same file.
-    if (controller->GetLocalProcessId() == 0)
-    {
-      vtkErrorMacro("Cannot write '" << this->FileName << "': AnimGC compresses in one process and this run has "
-                                     << controller->GetNumberOfProcesses()
-                                     << " (save from a serial pvpython or pvbatch, or a single-process pvserver)");
-    }
-    return stop(false);
+    return this->WritePiece(request, inputVector, controller) ? 1 : stop(false);
   }
   const std::size_t steps = in.Sweep.NumberOfSteps();
   try
@@ -178,27 +184,7 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     return 1;
   }
 
-  if (!in.Dropped.empty())
-  {
-    const std::set<std::string> unique(in.Dropped.begin(), in.Dropped.end());
-    std::string names;
-    for (const std::string& name : unique)
-    {
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    vtkWarningMacro("Arrays not present on every block of the composite input were left out of '" << this->FileName
-                                                                                                 << "': " << names);
-  }
-  if (!in.Skipped.empty())
-  {
-    const std::set<std::string> unique(in.Skipped.begin(), in.Skipped.end());
-    std::string names;
-    for (const std::string& name : unique)
-    {
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    vtkWarningMacro("Arrays of a type AnimGC cannot store were left out of '" << this->FileName << "': " << names);
-  }
+  this->WarnAboutLeftOutArrays();
   try
   {
     std::vector<animgc::Sequence> blocks = in.Builder->Finish();
@@ -227,6 +213,134 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   }
   this->UpdateProgress(1.0);
   return stop(true);
+}
+
+bool vtkAnimGCWriter::WritePiece(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkMultiProcessController* controller)
+{
+  Internals& in = *this->Internal;
+  const std::size_t steps = in.Sweep.NumberOfSteps();
+  if (in.Sweep.Index() == 0)
+  {
+    in.Piece.emplace(static_cast<std::int64_t>(steps));
+    in.PieceError.clear();
+    in.Skipped.clear();
+    in.Dropped.clear();
+  }
+  // Errors wait for the end of the sweep: every process must visit every
+  // step, or the others would wait for it in a collective operation.
+  if (in.PieceError.empty())
+  {
+    try
+    {
+      const vtkSmartPointer<vtkPointSet> input =
+        animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped);
+      in.Piece->AddFrame(input, in.Sweep.Time(), in.Excluded, in.Skipped);
+    }
+    catch (const std::exception& e)
+    {
+      in.PieceError = e.what();
+    }
+  }
+  this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
+  if (in.Sweep.Advance(request))
+  {
+    return true;
+  }
+
+  const bool root = controller->GetLocalProcessId() == 0;
+  animgc::bridge::ControllerCommunicator comm(controller);
+  try
+  {
+    std::string error = in.PieceError;
+    animgc::SequencePiece piece;
+    if (error.empty())
+    {
+      if (this->Settings->GetTargetBitsPerVertexFrame() > 0 || this->Settings->GetTargetKGError() > 0 ||
+        this->Settings->GetMaxVertexError() > 0)
+      {
+        error = "a parallel run encodes at the given energy or components and bits; rate and error targets "
+                "(TargetBitsPerVertexFrame, TargetKGError, MaxVertexError) need a serial run";
+      }
+      else
+      {
+        piece = in.Piece->Finish();
+      }
+    }
+    animgc::AgreeOnErrors(comm, error);
+    const animgc::EncoderOptions options = animgc::bridge::OptionsOf(this->Settings);
+    const animgc::RateSettings rate{ options.Pca.EnergyThreshold, options.Pca.Components,
+      options.Pca.QuantizationBits, nullptr };
+    const animgc::DistributedEncoding encoded = animgc::EncodeDistributed(piece, options, rate,
+      !this->Settings->GetPreservePointOrder(), comm, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); });
+    std::string writeError;
+    if (root)
+    {
+      try
+      {
+        animgc::WriteFileAtomically(this->FileName, encoded.File.File);
+      }
+      catch (const std::exception& e)
+      {
+        writeError = e.what();
+      }
+    }
+    animgc::AgreeOnErrors(comm, writeError);
+    this->SelectedEnergyThreshold = options.Pca.EnergyThreshold;
+    this->SelectedQuantizationBits = options.Pca.QuantizationBits;
+    this->CorrectedVertices = 0;
+    this->TargetMet = 1;
+    this->CompressedBytes = encoded.FileBytes;
+    this->BitsPerVertexFrame =
+      animgc::BitsPerVertexFrame(encoded.FileBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
+    this->GeometryBitsPerVertexFrame =
+      animgc::BitsPerVertexFrame(encoded.File.GeometryBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
+    this->NumberOfComponentsUsed = static_cast<int>(encoded.File.Components);
+  }
+  catch (const std::exception& e)
+  {
+    if (root)
+    {
+      vtkErrorMacro("Cannot write '" << this->FileName << "' from " << controller->GetNumberOfProcesses()
+                                     << " processes: " << e.what());
+    }
+    return false;
+  }
+  if (root)
+  {
+    this->WarnAboutLeftOutArrays();
+  }
+  this->UpdateProgress(1.0);
+  this->SetErrorCode(vtkErrorCode::NoError);
+  in.Sweep.Stop(request);
+  in.Piece.reset();
+  return true;
+}
+
+void vtkAnimGCWriter::WarnAboutLeftOutArrays()
+{
+  Internals& in = *this->Internal;
+  if (!in.Dropped.empty())
+  {
+    const std::set<std::string> unique(in.Dropped.begin(), in.Dropped.end());
+    std::string names;
+    for (const std::string& name : unique)
+    {
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    vtkWarningMacro("Arrays not present on every block of the composite input were left out of '" << this->FileName
+                                                                                                 << "': " << names);
+  }
+  if (!in.Skipped.empty())
+  {
+    const std::set<std::string> unique(in.Skipped.begin(), in.Skipped.end());
+    std::string names;
+    for (const std::string& name : unique)
+    {
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    vtkWarningMacro("Arrays of a type AnimGC cannot store were left out of '" << this->FileName << "': " << names);
+  }
 }
 
 void vtkAnimGCWriter::PrintSelf(ostream& os, vtkIndent indent)

@@ -8,6 +8,10 @@
  * geometry method and writes the file atomically (temporary file, then
  * rename). Connectivity, time values and every other array are stored
  * losslessly unless excluded by name.
+ *
+ * In a parallel run (pvbatch or pvserver with several processes) each
+ * process keeps its own piece; the pieces are encoded together with PCA
+ * (their sums reduced across processes) and process 0 writes the one file.
  */
 #ifndef vtkAnimGCWriter_h
 #define vtkAnimGCWriter_h
@@ -19,6 +23,7 @@
 #include <memory>
 
 class vtkAnimGCCompressionSettings;
+class vtkMultiProcessController;
 
 class ANIMGCIO_EXPORT vtkAnimGCWriter : public vtkWriter
 {
@@ -75,6 +80,10 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   void WriteData() override {}
+  /// RequestData of a parallel run: collects this process's piece and,
+  /// after the last step, encodes the pieces together (EncodeDistributed).
+  bool WritePiece(vtkInformation* request, vtkInformationVector** inputVector, vtkMultiProcessController* controller);
+  void WarnAboutLeftOutArrays();
 
   char* FileName = nullptr;
   vtkAnimGCCompressionSettings* Settings = nullptr;

@@ -1,6 +1,6 @@
 """The reader in a 2-process pvbatch: each process decodes only its piece
-of cow, and the pieces are the serial reconstruction, point for point; the
-writer refuses to run there."""
+of cow, and the pieces are the serial reconstruction, point for point
+(the writer there: test_mpi_writer)."""
 import os
 import shutil
 import subprocess
@@ -30,17 +30,6 @@ for step in (0, 100):
              points=numpy_support.vtk_to_numpy(data.GetPoints().GetData()),
              ids=numpy_support.vtk_to_numpy(data.GetPointData().GetArray("OriginalPointId")),
              owned_cells=int((numpy_support.vtk_to_numpy(ghost) == 0).sum()) if ghost else data.GetNumberOfCells())
-# Writing from two processes is refused, not two pieces racing into one file:
-# ParaView offers no writer for .agc there, and the writer itself refuses.
-try:
-    simple.SaveData("%s/parallel.agc" % sys.argv[2], proxy=reader)
-except AttributeError:
-    print("NO WRITER OFFERED")
-from paraview import servermanager
-writer = servermanager._getPyProxy(servermanager.ProxyManager().NewProxy("writers", "AnimGCWriter"))
-writer.Input = reader
-writer.FileName = "%s/parallel.agc" % sys.argv[2]
-writer.UpdatePipeline()
 '''
 
 
@@ -64,9 +53,6 @@ class Pieces(unittest.TestCase):
         done = subprocess.run([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2", pvbatch, "--sym", script,
                                agc, WORK], capture_output=True, text=True, timeout=300, env=env)
         self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-        self.assertIn("NO WRITER OFFERED", done.stdout)
-        self.assertIn("AnimGC compresses in one process and this run has 2", done.stdout + done.stderr)
-        self.assertFalse(os.path.exists(os.path.join(WORK, "parallel.agc")))
         for step in (0, 100):
             time = serial.TimestepValues[step]
             whole = series.fetch(serial, time)
