@@ -15,6 +15,7 @@ import shutil
 import subprocess
 import tempfile
 
+from animgc_tools import collection
 from paraview import simple
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -49,46 +50,12 @@ print("RESULT " + json.dumps({"rank": rank, "seconds": seconds, "frames": len(re
 
 
 
-def write_sheet(directory, side, frames=30):
-    """A triangulated side x side plane waving over frames, as a .pvd of binary .vtp."""
-    import numpy as np
-    from vtkmodules.util import numpy_support
-    from vtkmodules.vtkFiltersCore import vtkTriangleFilter
-    from vtkmodules.vtkFiltersSources import vtkPlaneSource
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-
-    os.makedirs(directory, exist_ok=True)
-    plane = vtkPlaneSource()
-    plane.SetResolution(side - 1, side - 1)
-    triangles = vtkTriangleFilter()
-    triangles.SetInputConnection(plane.GetOutputPort())
-    triangles.Update()
-    base = triangles.GetOutput()
-    rest = numpy_support.vtk_to_numpy(base.GetPoints().GetData()).astype(np.float64)
-    entries = []
-    for f in range(frames):
-        xyz = rest.copy()
-        xyz[:, 2] = 0.05 * np.sin(8 * xyz[:, 0] + 0.2 * f) * np.cos(5 * xyz[:, 1] - 0.2 * f)
-        frame = type(base)()
-        frame.DeepCopy(base)
-        frame.GetPoints().SetData(numpy_support.numpy_to_vtk(xyz.astype(np.float32), deep=1))
-        writer = vtkXMLPolyDataWriter()
-        writer.SetFileName(os.path.join(directory, "sheet_%02d.vtp" % f))
-        writer.SetInputData(frame)
-        writer.SetDataModeToBinary()
-        writer.Write()
-        entries.append('<DataSet timestep="%d" file="sheet_%02d.vtp"/>' % (f, f))
-    pvd = os.path.join(directory, "sheet.pvd")
-    with open(pvd, "w") as out:
-        out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
-    return pvd
-
-
 work = tempfile.mkdtemp(prefix="animgc-parallel-")
 agc = args.agc or os.path.join(work, args.sequence + ".agc")
 if args.sheet:
     agc = os.path.join(work, "sheet.agc")
-    simple.SaveData(agc, proxy=simple.OpenDataFile(write_sheet(os.path.join(work, "sheet"), args.sheet)), Method="PCA")
+    simple.SaveData(agc, proxy=simple.OpenDataFile(
+        collection.write_series(os.path.join(work, "sheet"), "sheet", collection.waving_sheet(args.sheet))), Method="PCA")
 elif not args.agc:
     simple.SaveData(agc, proxy=simple.OpenDataFile(os.path.join(args.data, args.sequence, args.sequence + ".pvd")))
 script = os.path.join(work, "play.py")

@@ -7,14 +7,14 @@ in VTK's default appended mode (the mode Debian's expat breaks; see
 docs/PLATFORM.md).
 """
 import math
-import os
 
 import numpy as np
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonCore import vtkStringArray
 from vtkmodules.vtkFiltersSources import vtkSphereSource
-from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+from animgc_tools import collection
 
 
 def sphere_frames(frames=48, resolution=40):
@@ -53,22 +53,7 @@ def sphere_frames(frames=48, resolution=40):
 
 def write_sample(directory, frames=48, resolution=40):
     """Writes sample.pvd and its frames into directory; returns the .pvd path."""
-    os.makedirs(directory, exist_ok=True)
-    entries = []
-    for f, (time, poly) in enumerate(sphere_frames(frames, resolution)):
-        name = "sample_%04d.vtp" % f
-        writer = vtkXMLPolyDataWriter()
-        writer.SetFileName(os.path.join(directory, name))
-        writer.SetInputData(poly)
-        writer.SetDataModeToAppended()
-        writer.Write()
-        entries.append('    <DataSet timestep="%r" part="0" file="%s"/>' % (time, name))
-    pvd = os.path.join(directory, "sample.pvd")
-    with open(pvd, "w") as out:
-        out.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n')
-        out.write("\n".join(entries))
-        out.write("\n  </Collection>\n</VTKFile>\n")
-    return pvd
+    return collection.write_series(directory, "sample", sphere_frames(frames, resolution), mode="appended")
 
 
 if __name__ == "__main__":

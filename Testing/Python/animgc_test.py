@@ -46,10 +46,10 @@ def write_series(work, name, frames, triangles, times=None):
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonCore import vtkPoints
     from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
-    entries = []
-    for f, pts in enumerate(frames):
+    from animgc_tools import collection
+
+    def polydata(pts):
         poly = vtkPolyData()
         points = vtkPoints()
         points.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(pts, dtype=np.float64), deep=1))
@@ -58,17 +58,10 @@ def write_series(work, name, frames, triangles, times=None):
         for tri in triangles:
             cells.InsertNextCell(len(tri), tri)
         poly.SetPolys(cells)
-        fname = "%s_%02d.vtp" % (name, f)
-        writer = vtkXMLPolyDataWriter()
-        writer.SetFileName(os.path.join(work, fname))
-        writer.SetInputData(poly)
-        writer.SetDataModeToBinary()
-        writer.Write()
-        entries.append('<DataSet timestep="%r" file="%s"/>' % (times[f] if times else 0.5 * f, fname))
-    path = os.path.join(work, name + ".pvd")
-    with open(path, "w") as out:
-        out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
-    return path
+        return poly
+
+    return collection.write_series(
+        work, name, ((times[f] if times else 0.5 * f, polydata(pts)) for f, pts in enumerate(frames)))
 
 
 def dataset_arrays(dataset):
@@ -103,26 +96,11 @@ def assert_same_grid(test, original, decoded, cells):
 
 
 def write_collection(work, name, datasets, times, mode="binary"):
-    """Writes datasets (vtkUnstructuredGrid) as a .pvd series of .vtu files
-    (mode "binary" or "appended"); returns the .pvd path."""
-    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
+    """Writes datasets as a .pvd series (mode "binary" or "appended");
+    returns the .pvd path."""
+    from animgc_tools import collection
 
-    entries = []
-    for f, (data, t) in enumerate(zip(datasets, times)):
-        fname = "%s_%02d.vtu" % (name, f)
-        writer = vtkXMLUnstructuredGridWriter()
-        writer.SetFileName(os.path.join(work, fname))
-        writer.SetInputData(data)
-        if mode == "appended":
-            writer.SetDataModeToAppended()
-        else:
-            writer.SetDataModeToBinary()
-        writer.Write()
-        entries.append('<DataSet timestep="%r" file="%s"/>' % (t, fname))
-    path = os.path.join(work, name + ".pvd")
-    with open(path, "w") as out:
-        out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
-    return path
+    return collection.write_series(work, name, zip(times, datasets), mode)
 
 
 def main():

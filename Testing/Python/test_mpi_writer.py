@@ -11,12 +11,9 @@ import unittest
 
 import numpy as np
 import animgc_test
-from animgc_tools import series
+from animgc_tools import collection, series
 from paraview import simple
 from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonCore import vtkIdTypeArray, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 WORK = animgc_test.workdir()
 
@@ -37,58 +34,6 @@ writer.UpdatePipeline()
 writer.UpdatePropertyInformation()
 print("RANK %d BPVF %.17g" % (rank, writer.GetProperty("AchievedBitsPerVertexFrame").GetElement(0)))
 '''
-
-
-def polydata_piece(points, triangles, point_ids, cell_ids):
-    """A vtkPolyData of triangles (global point indices) over points[point_ids]."""
-    local = np.full(len(points), -1, dtype=np.int64)
-    local[point_ids] = np.arange(len(point_ids))
-    data = vtkPolyData()
-    vtk_points = vtkPoints()
-    vtk_points.SetData(numpy_support.numpy_to_vtk(points[point_ids].copy(), deep=1))
-    data.SetPoints(vtk_points)
-    cells = vtkCellArray()
-    cells.SetData(3, numpy_support.numpy_to_vtkIdTypeArray(local[triangles].ravel().copy(), deep=1))
-    data.SetPolys(cells)
-    for name, values in (("vtkOriginalPointIds", point_ids), ("vtkOriginalCellIds", cell_ids)):
-        ids = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(values, dtype=np.int64), deep=1)
-        ids.SetName(name)
-        (data.GetPointData() if name.endswith("PointIds") else data.GetCellData()).AddArray(ids)
-    return data
-
-
-def write_partitioned(source, name):
-    """source's time steps as a .pvd of .pvtp files of two pieces: the first
-    and second half of the cells, each with the points they use."""
-    entries = []
-    for f, time in enumerate(source.TimestepValues):
-        frame = series.fetch(source, time)
-        points = numpy_support.vtk_to_numpy(frame.GetPoints().GetData())
-        triangles = numpy_support.vtk_to_numpy(frame.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-        halves = np.array_split(np.arange(len(triangles)), 2)
-        files = []
-        for p, cells in enumerate(halves):
-            fname = "%s_%03d_%d.vtp" % (name, f, p)
-            writer = vtkXMLPolyDataWriter()
-            writer.SetFileName(os.path.join(WORK, fname))
-            writer.SetInputData(polydata_piece(points, triangles[cells], np.unique(triangles[cells]), cells))
-            writer.SetDataModeToBinary()
-            writer.Write()
-            files.append(fname)
-        pvtp = "%s_%03d.pvtp" % (name, f)
-        point_type = "Float32" if points.dtype == np.float32 else "Float64"
-        with open(os.path.join(WORK, pvtp), "w") as out:
-            out.write('<VTKFile type="PPolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">'
-                      '<PPolyData GhostLevel="0"><PPointData>'
-                      '<PDataArray type="Int64" Name="vtkOriginalPointIds"/></PPointData>'
-                      '<PCellData><PDataArray type="Int64" Name="vtkOriginalCellIds"/></PCellData>'
-                      '<PPoints><PDataArray type="%s" NumberOfComponents="3"/></PPoints>%s'
-                      '</PPolyData></VTKFile>' % (point_type, "".join('<Piece Source="%s"/>' % s for s in files)))
-        entries.append('<DataSet timestep="%r" file="%s"/>' % (time, pvtp))
-    path = os.path.join(WORK, name + ".pvd")
-    with open(path, "w") as out:
-        out.write('<VTKFile type="Collection"><Collection>%s</Collection></VTKFile>' % "".join(entries))
-    return path
 
 
 def frames(agc):
@@ -113,7 +58,8 @@ class Writer(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.cow = simple.OpenDataFile(animgc_test.shared_data("cow", "cow.pvd"))
-        cls.partitioned = write_partitioned(cls.cow, "cow-pieces")
+        cls.partitioned = collection.write_pieces(
+            WORK, "cow-pieces", ((t, series.fetch(cls.cow, t)) for t in cls.cow.TimestepValues))
 
     def run_pvbatch(self, *args):
         mpirun = shutil.which("mpirun")

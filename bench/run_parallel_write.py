@@ -1,0 +1,78 @@
+"""Parallel compression (issue 9, writer side): a sequence written to .agc
+with PCA by 1 pvbatch process from the whole series, and by 2 processes
+from the series split into two pieces per step (each process reads and
+keeps only its piece; the sums are reduced, process 0 writes the file).
+
+Run:  build/bin/animgc-pvpython bench/run_parallel_write.py [--sequence dance]
+      build/bin/animgc-pvpython bench/run_parallel_write.py --sheet 1415 [--frames 20]
+          (a generated 1415 x 1415 = 2,002,225-point sheet; several minutes)
+Prints a Markdown table: wall time of the writer's whole update (reading
+the steps included) on the slowest process, peak resident memory of each
+process, and the file size.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+
+from animgc_tools import collection, series
+from paraview import simple
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+parser = argparse.ArgumentParser()
+parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data"))
+parser.add_argument("--sequence", default="dance")
+parser.add_argument("--launcher", default=os.path.join(HERE, "..", "build", "bin", "animgc-pvbatch"))
+parser.add_argument("--sheet", type=int, help="instead, a generated waving sheet of SHEET x SHEET points")
+parser.add_argument("--frames", type=int, default=20, help="frames of the generated sheet")
+parser.add_argument("--keep", action="store_true", help="keep the temporary directory")
+args = parser.parse_args()
+
+WRITE = r'''
+import json, resource, sys, time
+from paraview import simple
+from paraview.modules.vtkRemotingCore import vtkProcessModule
+rank = vtkProcessModule.GetProcessModule().GetPartitionId()
+reader = simple.OpenDataFile(sys.argv[1])
+writer = simple.CreateWriter(sys.argv[2], reader)
+writer.Method = "PCA"
+start = time.perf_counter()
+writer.UpdatePipeline()
+seconds = time.perf_counter() - start
+print("RESULT " + json.dumps({"rank": rank, "seconds": seconds,
+      "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+'''
+
+work = tempfile.mkdtemp(prefix="animgc-parallel-write-")
+if args.sheet:
+    label = "sheet %d x %d, %d frames" % (args.sheet, args.sheet, args.frames)
+    whole = collection.write_series(os.path.join(work, "whole"), "sheet", collection.waving_sheet(args.sheet, args.frames))
+    pieces = collection.write_pieces(os.path.join(work, "pieces"), "sheet",
+                                     collection.waving_sheet(args.sheet, args.frames))
+else:
+    label = args.sequence
+    whole = os.path.join(args.data, args.sequence, args.sequence + ".pvd")
+    source = simple.OpenDataFile(whole)
+    pieces = collection.write_pieces(os.path.join(work, "pieces"), args.sequence,
+                                     ((t, series.fetch(source, t)) for t in source.TimestepValues))
+script = os.path.join(work, "write.py")
+with open(script, "w") as out:
+    out.write(WRITE)
+env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
+print("| %s | input | write (s) | peak memory per process (MB) | file (bytes) |" % label)
+print("|---|---|---|---|---|")
+for processes, source in ((1, whole), (2, pieces)):
+    agc = os.path.join(work, "out-%d.agc" % processes)
+    done = subprocess.run([shutil.which("mpirun"), "--allow-run-as-root", "--oversubscribe", "-np", str(processes),
+                           args.launcher, "--sym", script, source, agc], capture_output=True, text=True, env=env)
+    results = [json.loads(line[7:]) for line in done.stdout.splitlines() if line.startswith("RESULT ")]
+    if done.returncode != 0 or not os.path.exists(agc):
+        raise SystemExit("the %d-process run failed:\n%s%s" % (processes, done.stdout[-3000:], done.stderr[-3000:]))
+    print("| %d process%s | %s | %.1f | %s | %d |" % (
+        processes, "" if processes == 1 else "es", "whole steps" if processes == 1 else "2 pieces per step",
+        max(r["seconds"] for r in results),
+        ", ".join("%.0f" % r["peak_mb"] for r in sorted(results, key=lambda r: r["rank"])), os.path.getsize(agc)))
+if not args.keep:
+    shutil.rmtree(work)
