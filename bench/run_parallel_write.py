@@ -53,8 +53,11 @@ if args.sheet:
                                      collection.waving_sheet(args.sheet, args.frames))
 else:
     label = args.sequence
-    whole = os.path.join(args.data, args.sequence, args.sequence + ".pvd")
-    source = simple.OpenDataFile(whole)
+    source = simple.OpenDataFile(os.path.join(args.data, args.sequence, args.sequence + ".pvd"))
+    # Both inputs rewritten alike (zlib-compressed binary .vtp), so that
+    # neither run pays for another file format.
+    whole = collection.write_series(os.path.join(work, "whole"), args.sequence,
+                                    ((t, series.fetch(source, t)) for t in source.TimestepValues))
     pieces = collection.write_pieces(os.path.join(work, "pieces"), args.sequence,
                                      ((t, series.fetch(source, t)) for t in source.TimestepValues))
 script = os.path.join(work, "write.py")

@@ -1,5 +1,7 @@
 #include "animgc/Distortion.h"
 
+#include "animgc/Distributed.h"
+#include "animgc/Errors.h"
 #include "animgc/Metrics.h"
 
 #include <Eigen/Geometry>
@@ -33,18 +35,6 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 Points Frame(const Eigen::MatrixXd& b, Eigen::Index f)
 {
   return b.middleCols(3 * f, 3);
-}
-
-double BoundingBoxDiagonal(const Eigen::MatrixXd& b)
-{
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (Eigen::Index c = 0; c < b.cols(); ++c)
-  {
-    lo[c % 3] = std::min(lo[c % 3], b.col(c).minCoeff());
-    hi[c % 3] = std::max(hi[c % 3], b.col(c).maxCoeff());
-  }
-  return (hi - lo).norm();
 }
 
 Eigen::VectorXd EdgeLengths(const MeshGraph& g, const Points& p)
@@ -245,21 +235,19 @@ double PointSetDiameter(const Eigen::MatrixXd& points)
   return best;
 }
 
-Similarity FitSimilarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to)
+namespace
+{
+/// The similarity of eq. 5.44-5.53 from the moments of the point pairs:
+/// the means, the variance of `from` and the cross-covariance (eq. 5.48).
+Similarity SimilarityFromMoments(const Eigen::RowVector3d& muFrom, const Eigen::RowVector3d& muTo,
+  double varianceFrom, const Eigen::Matrix3d& covariance)
 {
   Similarity s;
-  const Eigen::Index n = from.rows();
-  const Eigen::RowVector3d muFrom = from.colwise().mean();
-  const Eigen::RowVector3d muTo = to.colwise().mean();
-  const Eigen::MatrixXd x = from.rowwise() - muFrom;
-  const Eigen::MatrixXd y = to.rowwise() - muTo;
-  const double varianceFrom = x.squaredNorm() / static_cast<double>(n);
   if (!(varianceFrom > 0.0))
   {
     s.Translation = (muTo - muFrom).transpose();
     return s;
   }
-  const Eigen::Matrix3d covariance = y.transpose() * x / static_cast<double>(n); // eq. 5.48
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Vector3d sign = Eigen::Vector3d::Ones();
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0)
@@ -272,28 +260,265 @@ Similarity FitSimilarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to)
   return s;
 }
 
+/// Sums over the vertices and edges this process counts, added over the
+/// processes: in a serial run all of them; in a parallel one the owned
+/// vertices and the edges whose endpoint of smaller global id is owned.
+class Pool
+{
+public:
+  Pool(const MeshGraph& g, Eigen::Index nv, const DistortionPiece* piece)
+    : Comm(piece ? piece->Comm : nullptr)
+  {
+    double counts[2] = { static_cast<double>(nv), static_cast<double>(g.NumberOfEdges()) };
+    if (piece)
+    {
+      if (static_cast<Eigen::Index>(piece->Owned.size()) != nv ||
+        static_cast<Eigen::Index>(piece->GlobalIds.size()) != nv)
+      {
+        throw InputError("the piece's owned flags or global ids do not match its points");
+      }
+      VertexMask = piece->Owned;
+      EdgeMask.resize(static_cast<std::size_t>(g.NumberOfEdges()));
+      for (std::int64_t k = 0; k < g.NumberOfEdges(); ++k)
+      {
+        const std::int64_t a = g.Edges[k][0], b = g.Edges[k][1];
+        EdgeMask[static_cast<std::size_t>(k)] = VertexMask[static_cast<std::size_t>(
+          piece->GlobalIds[static_cast<std::size_t>(a)] < piece->GlobalIds[static_cast<std::size_t>(b)] ? a : b)];
+      }
+      counts[0] = static_cast<double>(std::count(VertexMask.begin(), VertexMask.end(), 1));
+      counts[1] = static_cast<double>(std::count(EdgeMask.begin(), EdgeMask.end(), 1));
+      Sum(counts, 2);
+    }
+    Vertices = counts[0];
+    Edges = counts[1];
+  }
+  bool Vertex(Eigen::Index i) const { return VertexMask.empty() || VertexMask[static_cast<std::size_t>(i)]; }
+  bool Edge(std::int64_t k) const { return EdgeMask.empty() || EdgeMask[static_cast<std::size_t>(k)]; }
+  bool Parallel() const { return Comm != nullptr; }
+  void Sum(double* v, std::size_t n)
+  {
+    if (Comm)
+    {
+      Comm->Sum(v, n);
+    }
+  }
+  void Sum(Eigen::VectorXd& v) { Sum(v.data(), static_cast<std::size_t>(v.size())); }
+  void Maximum(double* v, std::size_t n)
+  {
+    if (Comm)
+    {
+      Comm->Maximum(v, n);
+    }
+  }
+  /// Sum over the counted vertices of column c of m.
+  double SumOfColumn(const Eigen::MatrixXd& m, Eigen::Index c) const
+  {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      sum += Vertex(i) ? m(i, c) : 0.0;
+    }
+    return sum;
+  }
+  /// Sum over the counted vertices of |values|^power.
+  double SumOfPowers(const Eigen::VectorXd& values, double power) const
+  {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+    {
+      sum += Vertex(i) ? std::pow(std::abs(values[i]), power) : 0.0;
+    }
+    return sum;
+  }
+  /// The counted rows of m.
+  Eigen::MatrixXd CountedRows(const Eigen::MatrixXd& m) const
+  {
+    if (VertexMask.empty())
+    {
+      return m;
+    }
+    Eigen::MatrixXd rows(std::count(VertexMask.begin(), VertexMask.end(), 1), m.cols());
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      if (Vertex(i))
+      {
+        rows.row(k++) = m.row(i);
+      }
+    }
+    return rows;
+  }
+
+  Communicator* Comm;
+  double Vertices = 0.0;
+  double Edges = 0.0;
+
+private:
+  std::vector<std::uint8_t> VertexMask;
+  std::vector<std::uint8_t> EdgeMask;
+};
+
+/// FitSimilarity over the counted vertices of all processes.
+Similarity PooledSimilarity(const Points& from, const Points& to, Pool& pool)
+{
+  double sums[6] = {};
+  for (Eigen::Index i = 0; i < from.rows(); ++i)
+  {
+    if (pool.Vertex(i))
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        sums[k] += from(i, k);
+        sums[3 + k] += to(i, k);
+      }
+    }
+  }
+  pool.Sum(sums, 6);
+  const double n = pool.Vertices;
+  const Eigen::RowVector3d muFrom(sums[0] / n, sums[1] / n, sums[2] / n);
+  const Eigen::RowVector3d muTo(sums[3] / n, sums[4] / n, sums[5] / n);
+  double moments[10] = {}; // the variance of from, then the covariance
+  for (Eigen::Index i = 0; i < from.rows(); ++i)
+  {
+    if (pool.Vertex(i))
+    {
+      const Eigen::RowVector3d x = from.row(i) - muFrom;
+      const Eigen::RowVector3d y = to.row(i) - muTo;
+      moments[0] += x.squaredNorm();
+      Eigen::Map<Eigen::Matrix3d>(moments + 1) += y.transpose() * x;
+    }
+  }
+  pool.Sum(moments, 10);
+  return SimilarityFromMoments(muFrom, muTo, moments[0] / n, Eigen::Map<Eigen::Matrix3d>(moments + 1) / n);
+}
+
+double PooledBoundingBoxDiagonal(const Eigen::MatrixXd& b, Pool& pool)
+{
+  double extremes[6]; // -lo, hi: both maxima
+  std::fill_n(extremes, 6, -std::numeric_limits<double>::infinity());
+  for (Eigen::Index c = 0; c < b.cols(); ++c)
+  {
+    for (Eigen::Index i = 0; i < b.rows(); ++i)
+    {
+      extremes[c % 3] = std::max(extremes[c % 3], -b(i, c));
+      extremes[3 + c % 3] = std::max(extremes[3 + c % 3], b(i, c));
+    }
+  }
+  pool.Maximum(extremes, 6);
+  return Eigen::Vector3d(extremes[3] + extremes[0], extremes[4] + extremes[1], extremes[5] + extremes[2]).norm();
+}
+
+/// KG and the other summaries of Metrics over the counted vertices of all processes.
+ErrorSummary PooledErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed, Pool& pool)
+{
+  if (!pool.Parallel())
+  {
+    return SummarizeErrors(original, reconstructed);
+  }
+  const Eigen::Index nf = original.cols() / 3;
+  const Eigen::MatrixXd a = pool.CountedRows(original);
+  const Eigen::MatrixXd d = VertexDistances(a, pool.CountedRows(reconstructed));
+  Eigen::VectorXd centroids = a.colwise().sum().transpose();
+  pool.Sum(centroids);
+  centroids /= pool.Vertices;
+  Eigen::MatrixXd meanFrame = Eigen::MatrixXd::Zero(a.rows(), 3);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    meanFrame += a.middleCols(3 * f, 3) / static_cast<double>(nf);
+  }
+  double sums[4] = { d.squaredNorm(), (a.rowwise() - centroids.transpose()).squaredNorm(), 0.0,
+    d.size() > 0 ? d.maxCoeff() : 0.0 };
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    sums[2] += (a.middleCols(3 * f, 3) - meanFrame).squaredNorm();
+  }
+  pool.Sum(sums, 3);
+  pool.Maximum(sums + 3, 1);
+  ErrorSummary s;
+  s.SquaredError = sums[0];
+  s.Spread = sums[1];
+  s.SpreadTemporalMean = sums[2];
+  s.MaxError = sums[3];
+  s.VertexFrames = pool.Vertices * static_cast<double>(nf);
+  return CombineErrors({ s });
+}
+
+/// PointSetDiameter of the counted rows of all processes (gathered: exact).
+double PooledDiameter(const Points& p, Pool& pool)
+{
+  const Eigen::MatrixXd mine = pool.CountedRows(p);
+  if (!pool.Parallel())
+  {
+    return PointSetDiameter(mine);
+  }
+  Bytes bytes(sizeof(double) * static_cast<std::size_t>(mine.size()));
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+    reinterpret_cast<double*>(bytes.data()), mine.rows(), 3) = mine;
+  std::vector<Eigen::RowVector3d> all;
+  for (const Bytes& part : pool.Comm->AllGather(bytes))
+  {
+    const double* v = reinterpret_cast<const double*>(part.data());
+    for (std::size_t k = 0; k + 2 < part.size() / sizeof(double); k += 3)
+    {
+      all.emplace_back(v[k], v[k + 1], v[k + 2]);
+    }
+  }
+  Eigen::MatrixXd points(static_cast<Eigen::Index>(all.size()), 3);
+  for (std::size_t k = 0; k < all.size(); ++k)
+  {
+    points.row(static_cast<Eigen::Index>(k)) = all[k];
+  }
+  return PointSetDiameter(points);
+}
+}
+
+Similarity FitSimilarity(const Eigen::MatrixXd& from, const Eigen::MatrixXd& to)
+{
+  const Eigen::Index n = from.rows();
+  const Eigen::RowVector3d muFrom = from.colwise().mean();
+  const Eigen::RowVector3d muTo = to.colwise().mean();
+  const Eigen::MatrixXd x = from.rowwise() - muFrom;
+  const Eigen::MatrixXd y = to.rowwise() - muTo;
+  return SimilarityFromMoments(
+    muFrom, muTo, x.squaredNorm() / static_cast<double>(n), y.transpose() * x / static_cast<double>(n));
+}
+
 DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
-  const MeshGraph& g, const DistortionOptions& o, const ProgressCallback& progress)
+  const MeshGraph& g, const DistortionOptions& o, const ProgressCallback& progress, const DistortionPiece* piece)
 {
   const Eigen::Index nv = original.rows();
   const Eigen::Index nf = original.cols() / 3;
   const std::int64_t ne = g.NumberOfEdges();
   DistortionReport r;
+  if (piece && o.ComputeAHD)
+  {
+    throw InputError("AHD compares whole vertex sets and is not computed in a parallel run");
+  }
+  // Means over vertices and norms over edges are pooled: local sums of the
+  // counted vertices and edges, added over the processes of a parallel run.
+  Pool pool(g, nv, piece);
+  const double vertices = pool.Vertices;
 
   // Non-perceptual metrics.
-  const ErrorSummary summary = SummarizeErrors(original, reconstructed);
+  const ErrorSummary summary = PooledErrors(original, reconstructed, pool);
   r.KGError = summary.KGError;
   r.KGErrorTemporalMean = summary.KGErrorTemporalMean;
   r.MaxError = summary.MaxError;
   r.RMS = summary.RMS;
-  const double squaredError = (original - reconstructed).squaredNorm();
-  r.MSE = squaredError / static_cast<double>(3 * nv * nf);                        // eq. 5.8
+  const double squaredError = summary.SquaredError;
+  double energy = pool.CountedRows(original).squaredNorm();
+  pool.Sum(&energy, 1);
+  r.MSE = squaredError / (3.0 * vertices * static_cast<double>(nf));          // eq. 5.8
   r.SNR = squaredError == 0.0 ? std::numeric_limits<double>::infinity()            // eq. 5.9
-                              : 10.0 * std::log10(original.squaredNorm() / squaredError);
+                              : 10.0 * std::log10(energy / squaredError);
   r.VertexError = VertexDistances(original, reconstructed);
-  r.FrameRMS = (r.VertexError.array().square().colwise().sum() / static_cast<double>(nv))
-                 .sqrt()
-                 .transpose();
+  r.FrameRMS.setZero(nf);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    r.FrameRMS[f] = pool.SumOfPowers(r.VertexError.col(f), 2.0);
+  }
+  pool.Sum(r.FrameRMS);
+  r.FrameRMS = (r.FrameRMS / vertices).cwiseSqrt();
   r.ARMS = r.FrameRMS.mean(); // eq. 5.1
 
   // Neighbourhoods n_e(i, d) for STED.
@@ -313,10 +538,13 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
   r.FrameSpeed.setZero(nf);
   r.FrameAngle.setZero(nf);
 
-  const double diagonalOriginal = BoundingBoxDiagonal(original);
-  const double diagonalReconstructed = BoundingBoxDiagonal(reconstructed);
+  const double diagonalOriginal = PooledBoundingBoxDiagonal(original, pool);
+  const double diagonalReconstructed = PooledBoundingBoxDiagonal(reconstructed, pool);
   Points previousAligned;
   Eigen::VectorXd relative(ne);
+  // Per frame: the squared norms behind the edge errors (eq. 5.57, 5.60), pooled after the loop.
+  Eigen::VectorXd spatialError = Eigen::VectorXd::Zero(nf), spatialLength = Eigen::VectorXd::Zero(nf);
+  Eigen::VectorXd temporalError = Eigen::VectorXd::Zero(nf), temporalLength = Eigen::VectorXd::Zero(nf);
   for (Eigen::Index f = 0; f < nf; ++f)
   {
     const Points p = Frame(original, f);
@@ -353,7 +581,7 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
         }
         r.STEDSpatialField(i, f) = deviation;
       }
-      r.FrameSTEDSpatial[f] = r.STEDSpatialField.col(f).mean();
+      r.FrameSTEDSpatial[f] = pool.SumOfColumn(r.STEDSpatialField, f);
 
     }
     if (o.ComputeAISTED)
@@ -362,16 +590,25 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
       // reconstructed frame, then compare unique edges and temporal edges.
       // Identical frames need no alignment (and would pick up SVD rounding).
       Points aligned = q;
-      if (p != q)
+      double differs = p != q ? 1.0 : 0.0;
+      pool.Maximum(&differs, 1);
+      if (differs > 0.0)
       {
-        const Similarity sim = FitSimilarity(p, q);
+        const Similarity sim = PooledSimilarity(p, q, pool);
         if (sim.Scale > 0.0 && std::isfinite(sim.Scale))
         {
           aligned = ((q.rowwise() - sim.Translation.transpose()) * sim.Rotation) / sim.Scale;
         }
       }
       const Eigen::VectorXd ela = EdgeLengths(g, aligned);
-      r.FrameSpatialEdgeError[f] = Ratio((el - ela).norm(), el.norm()); // eq. 5.57
+      for (std::int64_t k = 0; k < ne; ++k)
+      {
+        if (pool.Edge(k))
+        {
+          spatialError[f] += (el[k] - ela[k]) * (el[k] - ela[k]);
+          spatialLength[f] += el[k] * el[k];
+        }
+      }
       for (Eigen::Index i = 0; i < nv; ++i)
       {
         double sum = 0.0;
@@ -391,7 +628,8 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
       {
         const Eigen::VectorXd tel = (p - Frame(original, f - 1)).rowwise().norm();
         const Eigen::VectorXd tela = (aligned - previousAligned).rowwise().norm();
-        r.FrameTemporalEdgeError[f] = Ratio((tel - tela).norm(), (tel + tela).norm()); // eq. 5.60
+        temporalError[f] = pool.SumOfPowers(tel - tela, 2.0);
+        temporalLength[f] = pool.SumOfPowers(tel + tela, 2.0);
         for (Eigen::Index i = 0; i < nv; ++i)
         {
           r.AISTEDTemporalField(i, f) = Ratio(std::abs(tel[i] - tela[i]), tel[i] + tela[i]);
@@ -432,8 +670,8 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
       }
       r.DMPDRoughnessField.col(f) = roughnessDistance;
       r.DMPDSpeedField.col(f) = speedDistance;
-      r.FrameRoughness[f] = Minkowski(roughnessDistance, 3.0); // eq. 5.30
-      r.FrameSpeed[f] = Minkowski(speedDistance, 5.0);         // eq. 5.34
+      r.FrameRoughness[f] = pool.SumOfPowers(roughnessDistance, 3.0);
+      r.FrameSpeed[f] = pool.SumOfPowers(speedDistance, 5.0);
       if (f > 0 && f + 1 < nf)
       {
         // Angle between the motion into and out of frame f.
@@ -447,13 +685,30 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
           angleDistance[i] = std::abs(a - b) / (a + b + o.AngleConstant); // eq. 5.36
         }
         r.DMPDAngleField.col(f) = angleDistance;
-        r.FrameAngle[f] = Minkowski(angleDistance, 5.0); // eq. 5.37
+        r.FrameAngle[f] = pool.SumOfPowers(angleDistance, 5.0);
       }
     }
     if (progress)
     {
       progress(0.9 * (f + 1) / nf);
     }
+  }
+
+  // The pooled per-frame sums: means over all vertices, Minkowski means
+  // (eq. 5.30, 5.34, 5.37) and the edge errors (eq. 5.57, 5.60).
+  for (Eigen::VectorXd* sums : { &r.FrameSTEDSpatial, &r.FrameRoughness, &r.FrameSpeed, &r.FrameAngle, &spatialError,
+         &spatialLength, &temporalError, &temporalLength })
+  {
+    pool.Sum(*sums);
+  }
+  r.FrameSTEDSpatial /= vertices;
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    r.FrameRoughness[f] = std::pow(r.FrameRoughness[f] / vertices, 1.0 / 3.0);
+    r.FrameSpeed[f] = std::pow(r.FrameSpeed[f] / vertices, 1.0 / 5.0);
+    r.FrameAngle[f] = std::pow(r.FrameAngle[f] / vertices, 1.0 / 5.0);
+    r.FrameSpatialEdgeError[f] = Ratio(std::sqrt(spatialError[f]), std::sqrt(spatialLength[f]));
+    r.FrameTemporalEdgeError[f] = f > 0 ? Ratio(std::sqrt(temporalError[f]), std::sqrt(temporalLength[f])) : 0.0;
   }
 
   r.FrameHausdorff.setZero(nf);
@@ -473,7 +728,7 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
   r.FrameSTEDTemporal.setZero(nf);
   if (nf > 1 && o.ComputeSTED)
   {
-    const double ld = PointSetDiameter(Frame(original, 0));
+    const double ld = PooledDiameter(Frame(original, 0), pool);
     const double scale = ld > 0.0 ? ld : 1.0;
     const double dt2 = o.TemporalEdgeOffset * o.TemporalEdgeOffset;
     Eigen::MatrixXd tel(nv, nf - 1), telq(nv, nf - 1);
@@ -499,11 +754,13 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
       {
         const double ted = Ratio(std::abs(tel(i, f) - telq(i, f)), speed[i]);
         r.STEDTemporalField(i, f) = ted;
-        sum += ted;
       }
-      r.FrameSTEDTemporal[f] = r.STEDTemporalField.col(f).mean();
+      r.FrameSTEDTemporal[f] = pool.SumOfColumn(r.STEDTemporalField, f);
     }
-    r.STEDTemporal = sum / static_cast<double>(nv * (nf - 1));
+    pool.Sum(r.FrameSTEDTemporal);
+    sum = r.FrameSTEDTemporal.sum();
+    r.FrameSTEDTemporal /= vertices;
+    r.STEDTemporal = sum / (vertices * static_cast<double>(nf - 1));
     // The last frame has no forward edge: show the edge into it.
     r.STEDTemporalField.col(nf - 1) = r.STEDTemporalField.col(nf - 2);
   }
@@ -517,7 +774,7 @@ DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen:
 
   r.MEESpatial = r.FrameSpatialEdgeError.mean(); // eq. 5.58
   r.MEETemporal = nf > 1 ? r.FrameTemporalEdgeError.tail(nf - 1).mean() : 0.0; // eq. 5.61
-  r.AistedWeight = o.AistedWeight >= 0.0 ? o.AistedWeight : static_cast<double>(ne) / static_cast<double>(ne + nv);
+  r.AistedWeight = o.AistedWeight >= 0.0 ? o.AistedWeight : pool.Edges / (pool.Edges + vertices);
   r.AISTED = std::sqrt(r.AistedWeight * r.MEESpatial * r.MEESpatial + (1.0 - r.AistedWeight) * r.MEETemporal * r.MEETemporal);
 
   // SWSPD: frames sorted by error, weighted by (rank / N_f)^pw (eq. 5.31-5.32).

@@ -9,6 +9,9 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <vector>
+
 namespace animgc
 {
 
@@ -71,9 +74,26 @@ struct DistortionReport
   Eigen::MatrixXd DMPDAngleField;         // delta a(i, f), eq. 5.36
 };
 
-/// original, reconstructed: trajectory matrices B (N_v x 3N_f) of the same size.
+class Communicator;
+
+/// A process's share of a mesh distributed over the processes of a parallel
+/// run. Each owned vertex must have its whole neighbourhood on this process
+/// (ghost cells: at least TopologicalDistance layers); the other vertices
+/// only complete neighbourhoods. Global values count the owned vertices and
+/// the edges whose endpoint of smaller global id is owned, over all processes.
+struct DistortionPiece
+{
+  Communicator* Comm = nullptr;
+  std::vector<std::int64_t> GlobalIds; // of each local vertex
+  std::vector<std::uint8_t> Owned;     // nonzero: this process counts the vertex
+};
+
+/// original, reconstructed: trajectory matrices B (N_v x 3N_f) of the same
+/// size. With a piece: collective over its communicator; per-vertex fields
+/// are this piece's, global and per-frame values the whole mesh's.
 DistortionReport ComputeDistortion(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
-  const MeshGraph& graph, const DistortionOptions& options, const ProgressCallback& progress = {});
+  const MeshGraph& graph, const DistortionOptions& options, const ProgressCallback& progress = {},
+  const DistortionPiece* piece = nullptr);
 
 /// Largest distance between two rows of points (N x 3), exactly, pruned by
 /// the triangle inequality around the bounding-box centre.

@@ -3,6 +3,7 @@
 // up to the rounding of sums taken in another order.
 #include "TestSupport.h"
 
+#include "animgc/Distortion.h"
 #include "animgc/Distributed.h"
 #include "animgc/Errors.h"
 #include "animgc/MeshConnectivity.h"
@@ -14,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <thread>
 
 using namespace animgc;
@@ -405,4 +407,184 @@ TEST(Distributed, AProcessWithoutPointsOrArraysTakesPart)
   const CompressedSequence b = CompressedSequence::FromBytes(files[0]);
   EXPECT_TRUE(b.Cells == a.Cells);
   EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), 1e-9 * Diagonal(a.Header.Bounds));
+}
+
+namespace
+{
+/// Piece r of pieces of the grid's triangles with layers rings of ghost
+/// cells around its own; its points in ascending global order, each owned
+/// by the first piece whose own cells use it.
+struct GhostedPiece
+{
+  std::vector<std::int64_t> Points;
+  Topology Cells;
+  std::vector<std::uint8_t> Owned;
+};
+
+GhostedPiece GhostedPieceOf(const Topology& whole, std::int64_t points, int r, int pieces, int layers)
+{
+  const CellList& polys = whole.Lists[2];
+  const std::int64_t cells = polys.NumberOfCells();
+  auto pieceOf = [&](std::int64_t c) { return static_cast<int>(c * pieces / cells); };
+  std::vector<int> owner(static_cast<std::size_t>(points), pieces);
+  for (std::int64_t c = 0; c < cells; ++c)
+  {
+    for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+    {
+      int& o = owner[static_cast<std::size_t>(polys.Connectivity[k])];
+      o = std::min(o, pieceOf(c));
+    }
+  }
+  std::vector<bool> taken(static_cast<std::size_t>(cells), false), reached(static_cast<std::size_t>(points), false);
+  for (std::int64_t c = 0; c < cells; ++c)
+  {
+    taken[static_cast<std::size_t>(c)] = pieceOf(c) == r;
+  }
+  for (int layer = 0; layer < layers; ++layer)
+  {
+    for (std::int64_t c = 0; c < cells; ++c)
+    {
+      if (taken[static_cast<std::size_t>(c)])
+      {
+        for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+        {
+          reached[static_cast<std::size_t>(polys.Connectivity[k])] = true;
+        }
+      }
+    }
+    for (std::int64_t c = 0; c < cells; ++c)
+    {
+      for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+      {
+        if (reached[static_cast<std::size_t>(polys.Connectivity[k])])
+        {
+          taken[static_cast<std::size_t>(c)] = true;
+        }
+      }
+    }
+  }
+  GhostedPiece piece;
+  std::vector<std::int64_t> local(static_cast<std::size_t>(points), -1);
+  for (std::int64_t c = 0; c < cells; ++c)
+  {
+    if (taken[static_cast<std::size_t>(c)])
+    {
+      for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+      {
+        local[static_cast<std::size_t>(polys.Connectivity[k])] = 0;
+      }
+    }
+  }
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    if (local[static_cast<std::size_t>(p)] == 0)
+    {
+      local[static_cast<std::size_t>(p)] = static_cast<std::int64_t>(piece.Points.size());
+      piece.Points.push_back(p);
+      piece.Owned.push_back(owner[static_cast<std::size_t>(p)] == r ? 1 : 0);
+    }
+  }
+  piece.Cells.Kind = DatasetKind::PolyData;
+  piece.Cells.Lists.resize(4);
+  CellList& mine = piece.Cells.Lists[2];
+  for (std::int64_t c = 0; c < cells; ++c)
+  {
+    if (taken[static_cast<std::size_t>(c)])
+    {
+      for (std::int64_t k = polys.Offsets[c]; k < polys.Offsets[c + 1]; ++k)
+      {
+        mine.Connectivity.push_back(local[static_cast<std::size_t>(polys.Connectivity[k])]);
+      }
+      mine.Offsets.push_back(static_cast<std::int64_t>(mine.Connectivity.size()));
+    }
+  }
+  return piece;
+}
+
+Eigen::MatrixXd Rows(const Eigen::MatrixXd& m, const std::vector<std::int64_t>& rows)
+{
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+  {
+    out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  }
+  return out;
+}
+}
+
+TEST(Distributed, DistortionOfPiecesWithGhostCellsIsTheWholeMeshs)
+{
+  const int nx = 10, ny = 30, nf = 7;
+  const Eigen::MatrixXd original = test::WavingSheet(nx, ny, nf);
+  Eigen::MatrixXd reconstructed = original;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (Eigen::Index k = 0; k < reconstructed.size(); ++k)
+  {
+    reconstructed.data()[k] += noise(rng);
+  }
+  const Topology cells = test::GridTriangles(nx, ny);
+  const std::int64_t points = nx * ny;
+  for (int d : { 1, 3 })
+  {
+    SCOPED_TRACE("topological distance " + std::to_string(d));
+    DistortionOptions options;
+    options.TopologicalDistance = d;
+    const DistortionReport whole =
+      ComputeDistortion(original, reconstructed, BuildMeshGraph(cells, points), options);
+    const int pieces = 3;
+    std::vector<DistortionReport> reports(pieces);
+    std::vector<GhostedPiece> parts(pieces);
+    const std::vector<std::string> errors = RunProcesses(pieces,
+      [&](int r, Communicator& comm)
+      {
+        GhostedPiece& part = parts[static_cast<std::size_t>(r)];
+        part = GhostedPieceOf(cells, points, r, pieces, std::max(2, d));
+        DistortionPiece piece{ &comm, part.Points, part.Owned };
+        reports[static_cast<std::size_t>(r)] = ComputeDistortion(Rows(original, part.Points),
+          Rows(reconstructed, part.Points), BuildMeshGraph(part.Cells, static_cast<std::int64_t>(part.Points.size())),
+          options, {}, &piece);
+      });
+    for (const std::string& e : errors)
+    {
+      ASSERT_EQ(e, "");
+    }
+    for (int r = 0; r < pieces; ++r)
+    {
+      const DistortionReport& p = reports[static_cast<std::size_t>(r)];
+      const GhostedPiece& part = parts[static_cast<std::size_t>(r)];
+      EXPECT_LT(part.Points.size(), static_cast<std::size_t>(points)) << "a piece, not the whole mesh";
+      const std::pair<const char*, std::pair<double, double>> globals[] = { { "KG", { p.KGError, whole.KGError } },
+        { "KG temporal mean", { p.KGErrorTemporalMean, whole.KGErrorTemporalMean } }, { "ARMS", { p.ARMS, whole.ARMS } },
+        { "MaxError", { p.MaxError, whole.MaxError } }, { "MSE", { p.MSE, whole.MSE } }, { "SNR", { p.SNR, whole.SNR } },
+        { "STED", { p.STED, whole.STED } }, { "STEDSpatial", { p.STEDSpatial, whole.STEDSpatial } },
+        { "STEDTemporal", { p.STEDTemporal, whole.STEDTemporal } }, { "AISTED", { p.AISTED, whole.AISTED } },
+        { "MEESpatial", { p.MEESpatial, whole.MEESpatial } }, { "MEETemporal", { p.MEETemporal, whole.MEETemporal } },
+        { "AISTED weight", { p.AistedWeight, whole.AistedWeight } }, { "DMPD", { p.DMPD, whole.DMPD } },
+        { "SWSPD", { p.SWSPD, whole.SWSPD } }, { "SPPD", { p.SPPD, whole.SPPD } }, { "APD", { p.APD, whole.APD } } };
+      for (const auto& [name, values] : globals)
+      {
+        EXPECT_NEAR(values.first, values.second, 1e-9 * std::max(1.0, std::abs(values.second))) << name;
+      }
+      EXPECT_LE((p.FrameRMS - whole.FrameRMS).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LE((p.FrameSTEDSpatial - whole.FrameSTEDSpatial).cwiseAbs().maxCoeff(), 1e-12);
+      // Owned vertices have their whole neighbourhood: their fields are the whole mesh's.
+      for (std::size_t i = 0; i < part.Points.size(); ++i)
+      {
+        if (!part.Owned[i])
+        {
+          continue;
+        }
+        const Eigen::Index w = part.Points[i], l = static_cast<Eigen::Index>(i);
+        for (const auto& [mine, all] : { std::make_pair(&p.STEDSpatialField, &whole.STEDSpatialField),
+               std::make_pair(&p.STEDTemporalField, &whole.STEDTemporalField),
+               std::make_pair(&p.AISTEDSpatialField, &whole.AISTEDSpatialField),
+               std::make_pair(&p.DMPDRoughnessField, &whole.DMPDRoughnessField),
+               std::make_pair(&p.VertexError, &whole.VertexError) })
+        {
+          ASSERT_LE((mine->row(l) - all->row(w)).cwiseAbs().maxCoeff(), 1e-9) << "vertex " << w;
+        }
+      }
+    }
+  }
 }
