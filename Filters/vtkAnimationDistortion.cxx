@@ -8,8 +8,10 @@
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkIdList.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPointSet.h>
@@ -21,6 +23,15 @@
 
 vtkStandardNewMacro(vtkAnimationDistortion);
 
+namespace
+{
+/// A process's piece in a parallel run.
+struct SharedPiece : animgc::DistortionPiece
+{
+  std::vector<std::uint8_t> Shared; // points of ghost cells: another piece may own them too
+};
+}
+
 struct vtkAnimationDistortion::Internals
 {
   animgc::bridge::TimeStepSweep Sweep;
@@ -28,13 +39,20 @@ struct vtkAnimationDistortion::Internals
   std::optional<animgc::SequenceBuilder> Reconstructed;
   std::unique_ptr<animgc::DistortionReport> Report;
   std::vector<double> Times;
+  // A parallel run: the piece's vertices, and the first error met (agreed
+  // on after the sweep, which every process must finish).
+  vtkMultiProcessController* Controller = nullptr;
+  SharedPiece Piece;
+  std::string PieceError;
 
   void Reset()
   {
     Original.reset();
     Reconstructed.reset();
     Report.reset();
+    PieceError.clear();
   }
+  bool Parallel() const { return Controller != nullptr; }
 };
 
 namespace
@@ -65,6 +83,61 @@ vtkInformation* RequestedOutput(vtkInformationVector* outputVector)
     }
   }
   return outputVector->GetInformationObject(0);
+}
+
+/// A process's piece of the inputs: the original's global ids (the
+/// reconstruction's must be the same) and the points it may own.
+SharedPiece ParallelPiece(vtkPointSet* original, vtkPointSet* reconstructed)
+{
+  SharedPiece piece;
+  piece.GlobalIds = animgc::bridge::GlobalPointIds(original);
+  if (piece.GlobalIds.empty() && original->GetNumberOfPoints() > 0)
+  {
+    throw animgc::InputError(animgc::bridge::MissingGlobalIds);
+  }
+  const std::vector<std::int64_t> other = animgc::bridge::GlobalPointIds(reconstructed);
+  if (!other.empty() && other != piece.GlobalIds)
+  {
+    throw animgc::InputError("Original and Reconstructed are partitioned differently (their pieces' global point "
+                             "ids differ)");
+  }
+  // A point is this piece's if its own cells use it (VTK's ghost points are
+  // only the outer layers'); of those, the ones a ghost cell uses too are on
+  // the boundary, where the pieces decide (OwnOnce).
+  const std::vector<std::uint8_t> ghostCells = animgc::bridge::GhostCells(original);
+  piece.Owned.assign(piece.GlobalIds.size(), ghostCells.empty() ? 1 : 0);
+  piece.Shared.assign(piece.GlobalIds.size(), 0);
+  vtkNew<vtkIdList> cellPoints;
+  for (std::size_t c = 0; c < ghostCells.size(); ++c)
+  {
+    original->GetCellPoints(static_cast<vtkIdType>(c), cellPoints);
+    for (vtkIdType k = 0; k < cellPoints->GetNumberOfIds(); ++k)
+    {
+      (ghostCells[c] ? piece.Shared : piece.Owned)[static_cast<std::size_t>(cellPoints->GetId(k))] = 1;
+    }
+  }
+  return piece;
+}
+
+/// Every point of the whole mesh owned by exactly one process: the owned
+/// counts add up to the number of distinct global ids.
+void CheckOwnership(const animgc::DistortionPiece& piece, animgc::Communicator& comm)
+{
+  double counts[2] = { 0.0, -1.0 }; // owned points, largest global id
+  for (std::size_t i = 0; i < piece.Owned.size(); ++i)
+  {
+    counts[0] += piece.Owned[i] ? 1.0 : 0.0;
+    counts[1] = std::max(counts[1], static_cast<double>(piece.GlobalIds[i]));
+  }
+  comm.Sum(counts, 1);
+  comm.Maximum(counts + 1, 1);
+  if (counts[0] != counts[1] + 1.0)
+  {
+    throw animgc::InputError("the pieces own " + std::to_string(static_cast<long long>(counts[0])) +
+      " points of a mesh of " + std::to_string(static_cast<long long>(counts[1] + 1.0)) +
+      ": points on piece boundaries must be marked as ghosts on all but one piece (pieces with ghost cells, as "
+      "the AnimGC reader gives)");
+  }
 }
 
 template <typename Column>
@@ -129,6 +202,8 @@ int vtkAnimationDistortion::RequestInformation(
   }
   this->Internal->Times = original;
   this->Internal->Sweep.Reset(original);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  this->Internal->Controller = controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
   return 1;
 }
 
@@ -139,6 +214,16 @@ int vtkAnimationDistortion::RequestUpdateExtent(
   for (int port = 0; port < 2; ++port)
   {
     vtkInformation* inInfo = inputVector[port]->GetInformationObject(0);
+    if (in.Parallel())
+    {
+      // Owned vertices need their neighbourhoods: d rings for STED, two for
+      // DMPD's roughness (the curvature of the neighbours).
+      const int needed = std::max(2, this->TopologicalDistance);
+      const int asked = inInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS())
+        ? inInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS())
+        : 0;
+      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), std::max(asked, needed));
+    }
     if (!in.Report)
     {
       in.Sweep.RequestCurrent(inInfo);
@@ -156,13 +241,31 @@ bool vtkAnimationDistortion::Measure()
   Internals& in = *this->Internal;
   try
   {
+    std::optional<animgc::bridge::ControllerCommunicator> comm;
+    if (in.Parallel())
+    {
+      comm.emplace(in.Controller);
+      in.Piece.Comm = &*comm;
+      animgc::AgreeOnErrors(*comm, in.PieceError);
+    }
     const animgc::Sequence original = in.Original->Finish();
     const animgc::Sequence reconstructed = in.Reconstructed->Finish();
     in.Original.reset();
     in.Reconstructed.reset();
+    std::string error;
     if (!(original.Cells == reconstructed.Cells))
     {
-      throw animgc::InputError("Original and Reconstructed have different connectivity");
+      error = "Original and Reconstructed have different connectivity";
+    }
+    if (comm)
+    {
+      animgc::AgreeOnErrors(*comm, error);
+      in.Piece.Owned = animgc::OwnOnce(in.Piece.GlobalIds, in.Piece.Owned, in.Piece.Shared, *comm);
+      CheckOwnership(in.Piece, *comm);
+    }
+    else if (!error.empty())
+    {
+      throw animgc::InputError(error);
     }
     animgc::DistortionOptions o;
     o.TopologicalDistance = this->TopologicalDistance;
@@ -184,11 +287,15 @@ bool vtkAnimationDistortion::Measure()
     o.AngleWeight = this->AngleWeight;
     const animgc::MeshGraph graph = animgc::BuildMeshGraph(original.Cells, original.NumberOfPoints);
     in.Report = std::make_unique<animgc::DistortionReport>(animgc::ComputeDistortion(original.Trajectories,
-      reconstructed.Trajectories, graph, o, [this](double p) { this->UpdateProgress(0.5 + 0.5 * p); }));
+      reconstructed.Trajectories, graph, o, [this](double p) { this->UpdateProgress(0.5 + 0.5 * p); },
+      in.Parallel() ? &in.Piece : nullptr));
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro("Cannot measure the distortion: " << e.what());
+    if (!in.Parallel() || in.Controller->GetLocalProcessId() == 0)
+    {
+      vtkErrorMacro("Cannot measure the distortion: " << e.what());
+    }
     in.Reset();
     return false;
   }
@@ -232,13 +339,28 @@ int vtkAnimationDistortion::RequestData(
         in.Original.emplace(static_cast<std::int64_t>(steps));
         in.Reconstructed.emplace(static_cast<std::int64_t>(steps));
       }
-      animgc::bridge::AddGeometryFrame(*in.Original, original, in.Sweep.Time());
-      animgc::bridge::AddGeometryFrame(*in.Reconstructed, reconstructed, in.Sweep.Time());
+      if (in.Parallel() && in.Sweep.Index() == 0)
+      {
+        in.Piece = ParallelPiece(original, reconstructed);
+      }
+      if (in.PieceError.empty())
+      {
+        animgc::bridge::AddGeometryFrame(*in.Original, original, in.Sweep.Time());
+        animgc::bridge::AddGeometryFrame(*in.Reconstructed, reconstructed, in.Sweep.Time());
+      }
     }
     catch (const std::exception& e)
     {
-      vtkErrorMacro("Cannot measure the distortion: " << e.what());
-      return stop(false);
+      if (!in.Parallel())
+      {
+        vtkErrorMacro("Cannot measure the distortion: " << e.what());
+        return stop(false);
+      }
+      // Every process must visit every step; the error is agreed on in Measure.
+      if (in.PieceError.empty())
+      {
+        in.PieceError = e.what();
+      }
     }
     this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
     if (in.Sweep.Advance(request))
@@ -277,6 +399,8 @@ int vtkAnimationDistortion::RequestData(
   }
   vtkNew<vtkFieldData> field;
   field->ShallowCopy(original->GetFieldData());
+  // The tables once, on the first process: the others' would repeat its rows.
+  const bool tables = !in.Parallel() || in.Controller->GetLocalProcessId() == 0;
   vtkTable* metrics = vtkTable::GetData(outputVector, 1);
   metrics->Initialize();
   for (const auto& [name, value] : GlobalMetrics(r, this->ComputeAHD != 0))
@@ -285,12 +409,19 @@ int vtkAnimationDistortion::RequestData(
     a->SetName(name);
     a->InsertNextValue(value);
     field->AddArray(a);
-    metrics->AddColumn(a);
+    if (tables)
+    {
+      metrics->AddColumn(a);
+    }
   }
   output->SetFieldData(field);
 
   vtkTable* perFrame = vtkTable::GetData(outputVector, 2);
   perFrame->Initialize();
+  if (!tables)
+  {
+    return stop(true);
+  }
   std::vector<double> times = in.Times.empty() ? std::vector<double>{ 0.0 } : in.Times;
   AddColumn(perFrame, "Time", Eigen::Map<const Eigen::VectorXd>(times.data(), times.size()));
   AddColumn(perFrame, "RMS", r.FrameRMS);

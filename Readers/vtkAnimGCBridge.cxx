@@ -685,7 +685,7 @@ Bytes ControllerCommunicator::Scatter(const std::vector<Bytes>& parts)
 
 namespace
 {
-/// Integer ids of an attribute's GlobalIds, else of the first array named in names.
+/// An attribute's GlobalIds, else the first array named in names.
 vtkDataArray* IdArray(vtkDataSetAttributes* attributes, std::initializer_list<const char*> names)
 {
   if (vtkDataArray* ids = attributes->GetGlobalIds())
@@ -702,15 +702,52 @@ vtkDataArray* IdArray(vtkDataSetAttributes* attributes, std::initializer_list<co
   return nullptr;
 }
 
-std::vector<std::int64_t> IdValues(vtkDataArray* ids)
+std::vector<std::int64_t> IdValues(vtkDataArray* ids, std::string* name)
 {
   std::vector<std::int64_t> values(static_cast<std::size_t>(ids ? ids->GetNumberOfTuples() : 0));
   for (std::size_t i = 0; i < values.size(); ++i)
   {
     values[i] = static_cast<std::int64_t>(ids->GetComponent(static_cast<vtkIdType>(i), 0));
   }
+  if (name)
+  {
+    *name = ids && ids->GetName() ? ids->GetName() : "";
+  }
   return values;
 }
+
+std::vector<std::uint8_t> GhostFlags(vtkDataSetAttributes* attributes, unsigned char bit)
+{
+  std::vector<std::uint8_t> flags;
+  if (vtkUnsignedCharArray* ghost = attributes->GetGhostArray())
+  {
+    for (vtkIdType i = 0; i < ghost->GetNumberOfTuples(); ++i)
+    {
+      flags.push_back((ghost->GetValue(i) & bit) ? 1 : 0);
+    }
+  }
+  return flags;
+}
+}
+
+std::vector<std::int64_t> GlobalPointIds(vtkPointSet* data, std::string* name)
+{
+  return IdValues(IdArray(data->GetPointData(), { "vtkOriginalPointIds", "OriginalPointId" }), name);
+}
+
+std::vector<std::int64_t> GlobalCellIds(vtkPointSet* data, std::string* name)
+{
+  return IdValues(IdArray(data->GetCellData(), { "vtkOriginalCellIds", "OriginalCellId" }), name);
+}
+
+std::vector<std::uint8_t> GhostPoints(vtkPointSet* data)
+{
+  return GhostFlags(data->GetPointData(), vtkDataSetAttributes::DUPLICATEPOINT);
+}
+
+std::vector<std::uint8_t> GhostCells(vtkPointSet* data)
+{
+  return GhostFlags(data->GetCellData(), vtkDataSetAttributes::DUPLICATECELL);
 }
 
 PieceCollector::PieceCollector(std::int64_t numberOfFrames)
@@ -720,22 +757,13 @@ PieceCollector::PieceCollector(std::int64_t numberOfFrames)
 
 void PieceCollector::AddFrame(vtkPointSet* data, double time, ArrayExclusions excluded, std::vector<std::string>& skipped)
 {
-  vtkDataArray* pointIds = IdArray(data->GetPointData(), { "vtkOriginalPointIds", "OriginalPointId" });
-  vtkDataArray* cellIds = IdArray(data->GetCellData(), { "vtkOriginalCellIds", "OriginalCellId" });
-  if (!pointIds && data->GetNumberOfPoints() > 0)
+  std::string pointIdsName, cellIdsName;
+  std::vector<std::int64_t> points = GlobalPointIds(data, &pointIdsName);
+  std::vector<std::int64_t> cells = GlobalCellIds(data, &cellIdsName);
+  std::vector<std::uint8_t> ghosts = GhostCells(data);
+  if (points.empty() && data->GetNumberOfPoints() > 0)
   {
-    throw InputError("a parallel run needs each piece's global point ids: a GlobalIds point attribute, or an array "
-                     "vtkOriginalPointIds or OriginalPointId (apply Generate Global Ids to data without them)");
-  }
-  std::vector<std::int64_t> points = IdValues(pointIds);
-  std::vector<std::int64_t> cells = IdValues(cellIds);
-  std::vector<std::uint8_t> ghosts;
-  if (vtkUnsignedCharArray* ghost = data->GetCellData()->GetGhostArray())
-  {
-    for (vtkIdType c = 0; c < ghost->GetNumberOfTuples(); ++c)
-    {
-      ghosts.push_back((ghost->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0);
-    }
+    throw InputError(MissingGlobalIds);
   }
   if (Builder.FramesAdded() == 0)
   {
@@ -748,11 +776,11 @@ void PieceCollector::AddFrame(vtkPointSet* data, double time, ArrayExclusions ex
     throw InputError("the piece's points or cells change at time " + std::to_string(time) +
       " (AnimGC needs each process to hold the same points at every time step)");
   }
-  for (vtkDataArray* ids : { pointIds, cellIds })
+  for (auto [names, name] : { std::make_pair(&excluded.Point, pointIdsName), std::make_pair(&excluded.Cell, cellIdsName) })
   {
-    if (ids && ids->GetName())
+    if (!name.empty())
     {
-      (ids == pointIds ? excluded.Point : excluded.Cell).insert(ids->GetName());
+      names->insert(name);
     }
   }
   excluded.Point.insert(vtkDataSetAttributes::GhostArrayName());

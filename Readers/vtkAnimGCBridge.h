@@ -150,11 +150,25 @@ private:
   vtkMultiProcessController* Controller;
 };
 
+/// A piece's global point ids: the point GlobalIds attribute, else an
+/// array vtkOriginalPointIds (VTK's extraction filters) or OriginalPointId
+/// (the AnimGC reader's pieces); empty without. name receives the array's.
+ANIMGCIO_EXPORT std::vector<std::int64_t> GlobalPointIds(vtkPointSet* data, std::string* name = nullptr);
+/// The same for cells (GlobalIds, vtkOriginalCellIds, OriginalCellId).
+ANIMGCIO_EXPORT std::vector<std::int64_t> GlobalCellIds(vtkPointSet* data, std::string* name = nullptr);
+/// 1 for each point (cell) VTK's ghost array marks as another piece's, else
+/// 0; empty without a ghost array.
+ANIMGCIO_EXPORT std::vector<std::uint8_t> GhostPoints(vtkPointSet* data);
+ANIMGCIO_EXPORT std::vector<std::uint8_t> GhostCells(vtkPointSet* data);
+
+/// Why a parallel run refuses a piece without global point ids.
+constexpr const char* MissingGlobalIds =
+  "a parallel run needs each piece's global point ids: a GlobalIds point attribute, or an array "
+  "vtkOriginalPointIds or OriginalPointId (apply Generate Global Ids to data without them)";
+
 /// One process's piece of a distributed dataset, collected time step after
 /// time step for EncodeDistributed. The point ids in the whole dataset come
-/// from the point GlobalIds attribute, else from an array
-/// vtkOriginalPointIds (VTK's extraction filters) or OriginalPointId (the
-/// AnimGC reader's pieces); cell ids likewise (optional). Cells marked
+/// from GlobalPointIds, the cells' from GlobalCellIds (optional). Cells marked
 /// DUPLICATECELL in vtkGhostType are another piece's. The id and ghost
 /// arrays describe the partition and are not stored.
 class ANIMGCIO_EXPORT PieceCollector

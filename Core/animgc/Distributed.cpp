@@ -623,6 +623,39 @@ void AgreeOnErrors(Communicator& comm, const std::string& localError)
   throw InputError("a process failed");
 }
 
+std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, std::vector<std::uint8_t> owned,
+  const std::vector<std::uint8_t>& shared, Communicator& comm)
+{
+  std::vector<std::int64_t> candidates;
+  for (std::size_t i = 0; i < globalIds.size(); ++i)
+  {
+    if (owned[i] && shared[i])
+    {
+      candidates.push_back(globalIds[i]);
+    }
+  }
+  ByteWriter w;
+  WriteIds(w, candidates);
+  const std::vector<Bytes> all = comm.AllGather(w.Data);
+  std::vector<std::int64_t> lower; // owned by a process of lower rank
+  for (int r = 0; r < comm.Rank(); ++r)
+  {
+    ByteReader reader(all[static_cast<std::size_t>(r)].data(), all[static_cast<std::size_t>(r)].size(),
+      "the shared points of process " + std::to_string(r));
+    const std::vector<std::int64_t> theirs = ReadIds(reader);
+    lower.insert(lower.end(), theirs.begin(), theirs.end());
+  }
+  std::sort(lower.begin(), lower.end());
+  for (std::size_t i = 0; i < globalIds.size(); ++i)
+  {
+    if (owned[i] && shared[i] && std::binary_search(lower.begin(), lower.end(), globalIds[i]))
+    {
+      owned[i] = 0;
+    }
+  }
+  return owned;
+}
+
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
   const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
 {

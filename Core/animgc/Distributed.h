@@ -51,6 +51,13 @@ public:
 /// operation another has left.
 void AgreeOnErrors(Communicator& comm, const std::string& localError);
 
+/// Ownership of the points a process holds, each owned by one process: of
+/// the points it owns that may be owned elsewhere too (shared: on the
+/// boundary of its piece), it keeps those no process of lower rank owns.
+/// Collective; returns the new owned flags.
+std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, std::vector<std::uint8_t> owned,
+  const std::vector<std::uint8_t>& shared, Communicator& comm);
+
 /// One process's piece of an isomorphic sequence distributed by points.
 /// Points shared by pieces (on their boundaries) are stored by the first
 /// piece in rank order that holds them.

@@ -588,3 +588,48 @@ TEST(Distributed, DistortionOfPiecesWithGhostCellsIsTheWholeMeshs)
     }
   }
 }
+
+TEST(Distributed, SharedPointsAreOwnedByTheLowestRankThatOwnsThem)
+{
+  // Points 0..10; process r holds 3r .. 3r+4 and owns them all, the first
+  // two and last two shared with its neighbours.
+  std::vector<std::vector<std::uint8_t>> owned(3);
+  std::vector<std::vector<std::int64_t>> ids(3);
+  const std::vector<std::string> errors = RunProcesses(3,
+    [&](int r, Communicator& comm)
+    {
+      std::vector<std::int64_t>& mine = ids[static_cast<std::size_t>(r)];
+      std::vector<std::uint8_t> shared;
+      for (std::int64_t g = 3 * r; g < 3 * r + 5; ++g)
+      {
+        mine.push_back(g);
+        shared.push_back(g - 3 * r < 2 || g - 3 * r > 2 ? 1 : 0);
+      }
+      owned[static_cast<std::size_t>(r)] = OwnOnce(mine, std::vector<std::uint8_t>(mine.size(), 1), shared, comm);
+    });
+  for (const std::string& e : errors)
+  {
+    ASSERT_EQ(e, "");
+  }
+  std::vector<int> owners(11, 0), owner(11, -1);
+  for (int r = 0; r < 3; ++r)
+  {
+    for (std::size_t i = 0; i < ids[static_cast<std::size_t>(r)].size(); ++i)
+    {
+      if (owned[static_cast<std::size_t>(r)][i])
+      {
+        ++owners[static_cast<std::size_t>(ids[static_cast<std::size_t>(r)][i])];
+        owner[static_cast<std::size_t>(ids[static_cast<std::size_t>(r)][i])] = r;
+      }
+    }
+  }
+  for (int g = 0; g < 11; ++g)
+  {
+    EXPECT_EQ(owners[static_cast<std::size_t>(g)], 1) << "point " << g;
+  }
+  // Points 3 and 4 are on processes 0 and 1: process 0 keeps them.
+  EXPECT_EQ(owner[3], 0);
+  EXPECT_EQ(owner[4], 0);
+  EXPECT_EQ(owner[5], 1);
+  EXPECT_EQ(owner[10], 2);
+}
