@@ -9,11 +9,10 @@ process's; ParaView's per-update collectives left out), per-frame time, and
 the peak resident memory of the busiest process.
 """
 import argparse
-import json
 import os
-import shutil
-import subprocess
 import tempfile
+
+import parallel_runs
 
 from animgc_tools import collection
 from paraview import simple
@@ -45,7 +44,7 @@ for t in reader.TimestepValues:
 seconds = time.perf_counter() - start
 points = algorithm.GetOutputDataObject(0).GetNumberOfPoints()
 print("RESULT " + json.dumps({"rank": rank, "seconds": seconds, "frames": len(reader.TimestepValues),
-      "points": points, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+      "points": points, "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}), flush=True)
 '''
 
 
@@ -61,15 +60,11 @@ elif not args.agc:
 script = os.path.join(work, "play.py")
 with open(script, "w") as out:
     out.write(PLAY)
-env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
 print("| processes | points per process | all frames of %s (s) | per frame (ms) | peak memory per process (MB) |" %
       os.path.basename(agc))
 print("|---|---|---|---|---|")
 for processes in (1, 2):
-    done = subprocess.run([shutil.which("mpirun"), "--allow-run-as-root", "--oversubscribe", "-np", str(processes),
-                           args.launcher, "--sym", script, agc], capture_output=True, text=True, env=env, check=True)
-    results = [json.loads(line[7:]) for line in done.stdout.splitlines() if line.startswith("RESULT ")]
+    results = parallel_runs.run(args.launcher, processes, script, agc)
     slowest = max(r["seconds"] for r in results)
-    print("| %d | %s | %.3f | %.2f | %.0f |" % (processes, ", ".join(str(r["points"]) for r in sorted(
-        results, key=lambda r: r["rank"])), slowest, 1000 * slowest / results[0]["frames"],
+    print("| %d | %s | %.3f | %.2f | %.0f |" % (processes, ", ".join(str(r["points"]) for r in results), slowest, 1000 * slowest / results[0]["frames"],
         max(r["peak_mb"] for r in results)))

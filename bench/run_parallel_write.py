@@ -11,11 +11,11 @@ the steps included) on the slowest process, peak resident memory of each
 process, and the file size.
 """
 import argparse
-import json
 import os
 import shutil
-import subprocess
 import tempfile
+
+import parallel_runs
 
 from animgc_tools import collection, series
 from paraview import simple
@@ -42,7 +42,7 @@ start = time.perf_counter()
 writer.UpdatePipeline()
 seconds = time.perf_counter() - start
 print("RESULT " + json.dumps({"rank": rank, "seconds": seconds,
-      "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+      "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}), flush=True)
 '''
 
 work = tempfile.mkdtemp(prefix="animgc-parallel-write-")
@@ -54,28 +54,29 @@ if args.sheet:
 else:
     label = args.sequence
     source = simple.OpenDataFile(os.path.join(args.data, args.sequence, args.sequence + ".pvd"))
-    # Both inputs rewritten alike (zlib-compressed binary .vtp), so that
-    # neither run pays for another file format.
+    # Both inputs rewritten alike (zlib-compressed binary .vtp, geometry
+    # only), so that neither run pays for another file format or more arrays.
+    def bare(t):
+        frame = series.fetch(source, t)
+        for attributes in (frame.GetPointData(), frame.GetCellData(), frame.GetFieldData()):
+            attributes.Initialize()
+        return frame
+
     whole = collection.write_series(os.path.join(work, "whole"), args.sequence,
-                                    ((t, series.fetch(source, t)) for t in source.TimestepValues))
+                                    ((t, bare(t)) for t in source.TimestepValues))
     pieces = collection.write_pieces(os.path.join(work, "pieces"), args.sequence,
                                      ((t, series.fetch(source, t)) for t in source.TimestepValues))
 script = os.path.join(work, "write.py")
 with open(script, "w") as out:
     out.write(WRITE)
-env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
 print("| %s | input | write (s) | peak memory per process (MB) | file (bytes) |" % label)
 print("|---|---|---|---|---|")
 for processes, source in ((1, whole), (2, pieces)):
     agc = os.path.join(work, "out-%d.agc" % processes)
-    done = subprocess.run([shutil.which("mpirun"), "--allow-run-as-root", "--oversubscribe", "-np", str(processes),
-                           args.launcher, "--sym", script, source, agc], capture_output=True, text=True, env=env)
-    results = [json.loads(line[7:]) for line in done.stdout.splitlines() if line.startswith("RESULT ")]
-    if done.returncode != 0 or not os.path.exists(agc):
-        raise SystemExit("the %d-process run failed:\n%s%s" % (processes, done.stdout[-3000:], done.stderr[-3000:]))
+    results = parallel_runs.run(args.launcher, processes, script, source, agc)
     print("| %d process%s | %s | %.1f | %s | %d |" % (
         processes, "" if processes == 1 else "es", "whole steps" if processes == 1 else "2 pieces per step",
         max(r["seconds"] for r in results),
-        ", ".join("%.0f" % r["peak_mb"] for r in sorted(results, key=lambda r: r["rank"])), os.path.getsize(agc)))
+        ", ".join("%.0f" % r["peak_mb"] for r in results), os.path.getsize(agc)))
 if not args.keep:
     shutil.rmtree(work)
