@@ -10,6 +10,7 @@
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPointSet.h>
@@ -28,12 +29,32 @@ struct vtkAnimationCompression::Internals
   std::vector<std::string> Skipped;
   std::unique_ptr<animgc::CompressedFile> Decoded;
   std::vector<std::vector<std::int64_t>> PointFromFile; // per block; empty when it keeps the input's order
+  // A parallel run: this process's piece, the first error it met (agreed on
+  // after the sweep), and its points' rows of the decoded file.
+  vtkMultiProcessController* Controller = nullptr;
+  std::optional<animgc::bridge::PieceCollector> Piece;
+  std::string PieceError;
+  std::vector<std::int64_t> Rows;     // ascending
+  std::vector<std::size_t> Position;  // of each local point in Rows
+  animgc::CompressedSequence::GatheredPoints Gathered;
 
   void Reset()
   {
     Builder.reset();
     Decoded.reset();
     PointFromFile.clear();
+    Piece.reset();
+    PieceError.clear();
+  }
+  /// The piece's reconstruction of frame f of the decoded file, in the input's order.
+  void PiecePoints(std::int64_t f, double* xyz) const
+  {
+    std::vector<double> ascending(3 * Rows.size());
+    Decoded->Blocks.front().FramePoints(f, Gathered, ascending.data());
+    for (std::size_t i = 0; i < Position.size(); ++i)
+    {
+      std::copy_n(&ascending[3 * Position[i]], 3, xyz + 3 * i);
+    }
   }
 };
 
@@ -79,6 +100,8 @@ int vtkAnimationCompression::ExecuteInformation(
   // Called again whenever the input or a property changed: start over.
   this->Internal->Reset();
   this->Internal->Sweep.Reset(animgc::bridge::InputTimeSteps(inputVector[0]->GetInformationObject(0)));
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  this->Internal->Controller = controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
   return 1;
 }
 
@@ -140,6 +163,71 @@ bool vtkAnimationCompression::CompressCollected()
   return true;
 }
 
+bool vtkAnimationCompression::CompressPiece()
+{
+  Internals& in = *this->Internal;
+  const bool root = in.Controller->GetLocalProcessId() == 0;
+  animgc::bridge::ControllerCommunicator comm(in.Controller);
+  try
+  {
+    animgc::SequencePiece kept;
+    animgc::DistributedEncoding encoded = animgc::bridge::CompressPieces(*in.Piece, in.PieceError, this->Settings,
+      comm, [this](double p) { this->UpdateProgress(0.4 + 0.4 * p); }, &kept);
+    const animgc::Sequence* local = &kept.Local;
+    comm.Broadcast(encoded.File.File);
+    in.Decoded = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromBytes(encoded.File.File));
+    in.Rows = encoded.FileRows;
+    std::sort(in.Rows.begin(), in.Rows.end());
+    in.Position.resize(encoded.FileRows.size());
+    for (std::size_t i = 0; i < encoded.FileRows.size(); ++i)
+    {
+      in.Position[i] = static_cast<std::size_t>(
+        std::lower_bound(in.Rows.begin(), in.Rows.end(), encoded.FileRows[i]) - in.Rows.begin());
+    }
+    in.Gathered = in.Decoded->Blocks.front().Gather(in.Rows);
+    // The errors over the points this process stores, added over the processes.
+    Eigen::MatrixXd reconstructed(local->Trajectories.rows(), local->Trajectories.cols());
+    std::vector<double> xyz(3 * in.Position.size());
+    for (std::int64_t f = 0; f < encoded.NumberOfFrames; ++f)
+    {
+      in.PiecePoints(f, xyz.data());
+      for (Eigen::Index i = 0; i < reconstructed.rows(); ++i)
+      {
+        reconstructed.block<1, 3>(i, 3 * f) = Eigen::RowVector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      }
+    }
+    const animgc::ErrorSummary errors =
+      animgc::SummarizeErrors(local->Trajectories, reconstructed, encoded.Stored, comm);
+    this->SelectedEnergyThreshold = this->Settings->GetEnergyThreshold();
+    this->SelectedQuantizationBits = this->Settings->GetQuantizationBits();
+    this->CorrectedVertices = 0;
+    this->TargetMet = 1;
+    this->CompressedBytes = encoded.FileBytes;
+    this->BitsPerVertexFrame =
+      animgc::BitsPerVertexFrame(encoded.FileBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
+    this->GeometryBitsPerVertexFrame =
+      animgc::BitsPerVertexFrame(encoded.File.GeometryBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
+    this->CompressionRatio = 12.0 * static_cast<double>(in.Decoded->VertexFrames) / static_cast<double>(encoded.FileBytes);
+    this->KGError = errors.KGError;
+    this->KGErrorTemporalMean = errors.KGErrorTemporalMean;
+    this->MaxError = errors.MaxError;
+    this->RMSError = errors.RMS;
+    this->NumberOfComponentsUsed = static_cast<int>(encoded.File.Components);
+  }
+  catch (const std::exception& e)
+  {
+    if (root)
+    {
+      vtkErrorMacro("Cannot compress the input from " << in.Controller->GetNumberOfProcesses()
+                                                      << " processes: " << e.what());
+    }
+    in.Reset();
+    return false;
+  }
+  this->UpdateProgress(1.0);
+  return true;
+}
+
 int vtkAnimationCompression::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -177,20 +265,37 @@ int vtkAnimationCompression::RequestData(
       {
         in.Builder.emplace(static_cast<std::int64_t>(steps));
         in.Skipped.clear();
+        if (in.Controller)
+        {
+          in.Piece.emplace(static_cast<std::int64_t>(steps));
+          in.PieceError.clear();
+        }
       }
-      animgc::bridge::AddFrame(*in.Builder, input, in.Sweep.Time(), {}, in.Skipped);
+      if (!in.Controller)
+      {
+        animgc::bridge::AddFrame(*in.Builder, input, in.Sweep.Time(), {}, in.Skipped);
+      }
+      else if (in.PieceError.empty())
+      {
+        in.Piece->AddFrame(input, in.Sweep.Time(), {}, in.Skipped);
+      }
     }
     catch (const std::exception& e)
     {
-      vtkErrorMacro("Cannot compress the input: " << e.what());
-      return stop(false);
+      if (!in.Controller)
+      {
+        vtkErrorMacro("Cannot compress the input: " << e.what());
+        return stop(false);
+      }
+      // Every process must visit every step; the error is agreed on after.
+      in.PieceError = e.what();
     }
     this->UpdateProgress(0.4 * (in.Sweep.Index() + 1) / steps);
     if (in.Sweep.Advance(request))
     {
       return 1;
     }
-    if (!this->CompressCollected())
+    if (!(in.Controller ? this->CompressPiece() : this->CompressCollected()))
     {
       return stop(false);
     }
@@ -204,7 +309,9 @@ int vtkAnimationCompression::RequestData(
   const std::size_t frame = animgc::bridge::DataTimeIndex(data, in.Sweep.Times());
   const auto [blockIndex, local] = in.Decoded->Locate(static_cast<std::int64_t>(frame));
   const animgc::CompressedSequence& decoded = in.Decoded->Blocks[blockIndex];
-  if (input->GetNumberOfPoints() != decoded.Header.NumberOfPoints)
+  const std::int64_t expected =
+    in.Controller ? static_cast<std::int64_t>(in.Position.size()) : decoded.Header.NumberOfPoints;
+  if (input->GetNumberOfPoints() != expected)
   {
     vtkErrorMacro("The input changed its number of points after compression.");
     return stop(false);
@@ -213,11 +320,16 @@ int vtkAnimationCompression::RequestData(
   output->ShallowCopy(input);
   const vtkIdType n = input->GetNumberOfPoints();
   std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  if (n > 0)
+  if (n > 0 && in.Controller)
+  {
+    in.PiecePoints(local, xyz.data());
+  }
+  else if (n > 0)
   {
     decoded.FramePoints(local, xyz.data());
   }
-  const std::vector<std::int64_t>& pointFromFile = in.PointFromFile[blockIndex];
+  static const std::vector<std::int64_t> inputOrder;
+  const std::vector<std::int64_t>& pointFromFile = in.Controller ? inputOrder : in.PointFromFile[blockIndex];
   if (!pointFromFile.empty())
   {
     // The file holds the coder's order; the output keeps the input's.

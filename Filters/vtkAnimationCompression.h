@@ -101,6 +101,9 @@ private:
 
   /// Encodes, decodes and measures the collected sequence.
   bool CompressCollected();
+  /// CompressCollected of a parallel run: the pieces encoded together, the
+  /// file shared, each process reconstructing its own points.
+  bool CompressPiece();
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

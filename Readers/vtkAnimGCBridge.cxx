@@ -794,6 +794,41 @@ SequencePiece PieceCollector::Finish()
   return std::move(Piece);
 }
 
+DistributedEncoding CompressPieces(PieceCollector& collected, const std::string& collectionError,
+  vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress,
+  SequencePiece* finished)
+{
+  std::string error = collectionError;
+  SequencePiece piece;
+  if (error.empty() &&
+    (settings->GetTargetBitsPerVertexFrame() > 0 || settings->GetTargetKGError() > 0 ||
+      settings->GetMaxVertexError() > 0))
+  {
+    error = "a parallel run encodes at the given energy or components and bits; rate and error targets "
+            "(TargetBitsPerVertexFrame, TargetKGError, MaxVertexError) need a serial run";
+  }
+  if (error.empty())
+  {
+    try
+    {
+      piece = collected.Finish();
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+    }
+  }
+  AgreeOnErrors(comm, error);
+  const EncoderOptions options = OptionsOf(settings);
+  const RateSettings rate{ options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits, nullptr };
+  DistributedEncoding encoded = EncodeDistributed(piece, options, rate, !settings->GetPreservePointOrder(), comm, progress);
+  if (finished)
+  {
+    *finished = std::move(piece);
+  }
+  return encoded;
+}
+
 double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& blocks)
 {
   double vertexFrames = 0.0;

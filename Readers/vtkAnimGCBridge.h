@@ -185,6 +185,14 @@ private:
   SequencePiece Piece;
 };
 
+/// Collective: the pieces the processes collected (their collection errors,
+/// if any, agreed on first) encoded together with the settings' method and
+/// rate (EncodeDistributed; a parallel run takes no rate or error targets).
+/// finished, if given, receives this process's piece.
+ANIMGCIO_EXPORT DistributedEncoding CompressPieces(PieceCollector& collected, const std::string& collectionError,
+  vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress,
+  SequencePiece* finished = nullptr);
+
 /// Bits per vertex per frame of a file of bytes over these blocks.
 ANIMGCIO_EXPORT double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& blocks);
 

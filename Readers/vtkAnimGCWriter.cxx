@@ -252,27 +252,8 @@ bool vtkAnimGCWriter::WritePiece(
   animgc::bridge::ControllerCommunicator comm(controller);
   try
   {
-    std::string error = in.PieceError;
-    animgc::SequencePiece piece;
-    if (error.empty())
-    {
-      if (this->Settings->GetTargetBitsPerVertexFrame() > 0 || this->Settings->GetTargetKGError() > 0 ||
-        this->Settings->GetMaxVertexError() > 0)
-      {
-        error = "a parallel run encodes at the given energy or components and bits; rate and error targets "
-                "(TargetBitsPerVertexFrame, TargetKGError, MaxVertexError) need a serial run";
-      }
-      else
-      {
-        piece = in.Piece->Finish();
-      }
-    }
-    animgc::AgreeOnErrors(comm, error);
-    const animgc::EncoderOptions options = animgc::bridge::OptionsOf(this->Settings);
-    const animgc::RateSettings rate{ options.Pca.EnergyThreshold, options.Pca.Components,
-      options.Pca.QuantizationBits, nullptr };
-    const animgc::DistributedEncoding encoded = animgc::EncodeDistributed(piece, options, rate,
-      !this->Settings->GetPreservePointOrder(), comm, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); });
+    const animgc::DistributedEncoding encoded = animgc::bridge::CompressPieces(*in.Piece, in.PieceError,
+      this->Settings, comm, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); });
     std::string writeError;
     if (root)
     {
@@ -286,8 +267,8 @@ bool vtkAnimGCWriter::WritePiece(
       }
     }
     animgc::AgreeOnErrors(comm, writeError);
-    this->SelectedEnergyThreshold = options.Pca.EnergyThreshold;
-    this->SelectedQuantizationBits = options.Pca.QuantizationBits;
+    this->SelectedEnergyThreshold = this->Settings->GetEnergyThreshold();
+    this->SelectedQuantizationBits = this->Settings->GetQuantizationBits();
     this->CorrectedVertices = 0;
     this->TargetMet = 1;
     this->CompressedBytes = encoded.FileBytes;

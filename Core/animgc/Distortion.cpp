@@ -295,6 +295,7 @@ public:
   bool Vertex(Eigen::Index i) const { return VertexMask.empty() || VertexMask[static_cast<std::size_t>(i)]; }
   bool Edge(std::int64_t k) const { return EdgeMask.empty() || EdgeMask[static_cast<std::size_t>(k)]; }
   bool Parallel() const { return Comm != nullptr; }
+  const std::vector<std::uint8_t>& VertexFlags() const { return VertexMask; }
   void Sum(double* v, std::size_t n)
   {
     if (Comm)
@@ -411,36 +412,8 @@ double PooledBoundingBoxDiagonal(const Eigen::MatrixXd& b, Pool& pool)
 /// KG and the other summaries of Metrics over the counted vertices of all processes.
 ErrorSummary PooledErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed, Pool& pool)
 {
-  if (!pool.Parallel())
-  {
-    return SummarizeErrors(original, reconstructed);
-  }
-  const Eigen::Index nf = original.cols() / 3;
-  const Eigen::MatrixXd a = pool.CountedRows(original);
-  const Eigen::MatrixXd d = VertexDistances(a, pool.CountedRows(reconstructed));
-  Eigen::VectorXd centroids = a.colwise().sum().transpose();
-  pool.Sum(centroids);
-  centroids /= pool.Vertices;
-  Eigen::MatrixXd meanFrame = Eigen::MatrixXd::Zero(a.rows(), 3);
-  for (Eigen::Index f = 0; f < nf; ++f)
-  {
-    meanFrame += a.middleCols(3 * f, 3) / static_cast<double>(nf);
-  }
-  double sums[4] = { d.squaredNorm(), (a.rowwise() - centroids.transpose()).squaredNorm(), 0.0,
-    d.size() > 0 ? d.maxCoeff() : 0.0 };
-  for (Eigen::Index f = 0; f < nf; ++f)
-  {
-    sums[2] += (a.middleCols(3 * f, 3) - meanFrame).squaredNorm();
-  }
-  pool.Sum(sums, 3);
-  pool.Maximum(sums + 3, 1);
-  ErrorSummary s;
-  s.SquaredError = sums[0];
-  s.Spread = sums[1];
-  s.SpreadTemporalMean = sums[2];
-  s.MaxError = sums[3];
-  s.VertexFrames = pool.Vertices * static_cast<double>(nf);
-  return CombineErrors({ s });
+  return pool.Parallel() ? SummarizeErrors(original, reconstructed, pool.VertexFlags(), *pool.Comm)
+                         : SummarizeErrors(original, reconstructed);
 }
 
 /// PointSetDiameter of the counted rows of all processes (gathered: exact).

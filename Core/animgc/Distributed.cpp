@@ -623,6 +623,50 @@ void AgreeOnErrors(Communicator& comm, const std::string& localError)
   throw InputError("a process failed");
 }
 
+ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
+  const std::vector<std::uint8_t>& counted, Communicator& comm)
+{
+  std::vector<Eigen::Index> rows;
+  for (std::size_t i = 0; i < counted.size(); ++i)
+  {
+    if (counted[i])
+    {
+      rows.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), original.cols());
+  Eigen::MatrixXd b(a.rows(), a.cols());
+  GatherRows(original, rows, 0, a);
+  GatherRows(reconstructed, rows, 0, b);
+  const Eigen::Index nf = original.cols() / 3;
+  const Eigen::MatrixXd d = VertexDistances(a, b);
+  double count = static_cast<double>(a.rows());
+  comm.Sum(&count, 1);
+  Eigen::VectorXd centroids = a.colwise().sum().transpose();
+  comm.Sum(centroids.data(), static_cast<std::size_t>(centroids.size()));
+  centroids /= count;
+  Eigen::MatrixXd meanFrame = Eigen::MatrixXd::Zero(a.rows(), 3);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    meanFrame += a.middleCols(3 * f, 3) / static_cast<double>(nf);
+  }
+  double sums[4] = { d.squaredNorm(), (a.rowwise() - centroids.transpose()).squaredNorm(), 0.0,
+    d.size() > 0 ? d.maxCoeff() : 0.0 };
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    sums[2] += (a.middleCols(3 * f, 3) - meanFrame).squaredNorm();
+  }
+  comm.Sum(sums, 3);
+  comm.Maximum(sums + 3, 1);
+  ErrorSummary s;
+  s.SquaredError = sums[0];
+  s.Spread = sums[1];
+  s.SpreadTemporalMean = sums[2];
+  s.MaxError = sums[3];
+  s.VertexFrames = count * static_cast<double>(nf);
+  return CombineErrors({ s });
+}
+
 std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, std::vector<std::uint8_t> owned,
   const std::vector<std::uint8_t>& shared, Communicator& comm)
 {
@@ -713,7 +757,8 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
           const std::size_t g = static_cast<std::size_t>(pieces[r].Points[i]);
           const bool owned = assembly.PointOwner[g] == static_cast<int>(r) &&
             assembly.PointLocal[g] == static_cast<std::int64_t>(i);
-          w.I64(owned ? assembly.FileRow[g] : -1);
+          w.I64(assembly.FileRow[g]);
+          w.U8(owned ? 1 : 0);
         }
         rowsOfPieces.push_back(std::move(w.Data));
       }
@@ -724,9 +769,11 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
     const Bytes mine = comm.Scatter(rowsOfPieces);
     ByteReader r(mine.data(), mine.size(), "the file rows of this piece");
     result.FileRows.resize(piece.GlobalPoints.size());
-    for (std::int64_t& row : result.FileRows)
+    result.Stored.resize(piece.GlobalPoints.size());
+    for (std::size_t i = 0; i < result.FileRows.size(); ++i)
     {
-      row = r.I64();
+      result.FileRows[i] = r.I64();
+      result.Stored[i] = r.U8();
     }
   }
   // Every process agrees on the whole sequence's size (rank 0 checked the times).
@@ -743,9 +790,9 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   const Eigen::Index points = static_cast<Eigen::Index>(result.NumberOfPoints);
   const Eigen::Index cols = 3 * static_cast<Eigen::Index>(result.NumberOfFrames);
   std::vector<Eigen::Index> owned;
-  for (std::size_t i = 0; i < result.FileRows.size(); ++i)
+  for (std::size_t i = 0; i < result.Stored.size(); ++i)
   {
-    if (result.FileRows[i] >= 0)
+    if (result.Stored[i])
     {
       owned.push_back(static_cast<Eigen::Index>(i));
     }

@@ -6,6 +6,7 @@
 
 #include "animgc/Bytes.h"
 #include "animgc/Codec.h"
+#include "animgc/Metrics.h"
 
 #include <cstdint>
 #include <vector>
@@ -58,6 +59,12 @@ void AgreeOnErrors(Communicator& comm, const std::string& localError);
 std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, std::vector<std::uint8_t> owned,
   const std::vector<std::uint8_t>& shared, Communicator& comm);
 
+/// SummarizeErrors (KG, RMS, maximum) of the whole sequence, from each
+/// process's trajectory rows and the flags of the rows it counts.
+/// Collective.
+ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
+  const std::vector<std::uint8_t>& counted, Communicator& comm);
+
 /// One process's piece of an isomorphic sequence distributed by points.
 /// Points shared by pieces (on their boundaries) are stored by the first
 /// piece in rank order that holds them.
@@ -79,8 +86,10 @@ struct DistributedEncoding
   std::uint64_t FileBytes = 0;      // the file's size, on every process
   std::int64_t NumberOfPoints = 0;  // of the whole sequence
   std::int64_t NumberOfFrames = 0;
-  /// For each local point, its row in the file where this piece stores it, else -1.
+  /// For each local point, its row in the file, and whether this piece
+  /// stores it (the first piece in rank order that holds the point does).
   std::vector<std::int64_t> FileRows;
+  std::vector<std::uint8_t> Stored;
 };
 
 /// Collective: the file of the sequence the pieces make up, compressed with

@@ -317,11 +317,12 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         std::vector<int> stored(static_cast<std::size_t>(whole.NumberOfPoints), 0);
         for (const DistributedEncoding& d : parallel.PerRank)
         {
-          for (std::int64_t row : d.FileRows)
+          for (std::size_t i = 0; i < d.FileRows.size(); ++i)
           {
-            if (row >= 0)
+            ASSERT_GE(d.FileRows[i], 0);
+            if (d.Stored[i])
             {
-              ++stored[static_cast<std::size_t>(row)];
+              ++stored[static_cast<std::size_t>(d.FileRows[i])];
             }
           }
         }

@@ -95,6 +95,30 @@ def assert_same_grid(test, original, decoded, cells):
         test.assertEqual([cell.GetPointId(k) for k in range(cell.GetNumberOfPoints())], ids)
 
 
+def run_mpi(test, code, *args, processes=2):
+    """Runs code as a script of `processes` pvbatch processes (mpirun
+    animgc-pvbatch --sym) with args; asserts success and returns stdout and
+    stderr. Exits with the skip code without mpirun."""
+    import tempfile
+
+    mpirun = shutil.which("mpirun")
+    if not mpirun:
+        print("SKIPPED: no mpirun")
+        raise SystemExit(SKIP)
+    with tempfile.NamedTemporaryFile("w", suffix=".py", prefix="animgc-mpi-", delete=False) as out:
+        out.write(code)
+        script = out.name
+    pvbatch = os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc-pvbatch")
+    # This pvpython is an MPI singleton: its Open MPI variables would make
+    # the nested mpirun think it runs inside a job.
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
+    done = subprocess.run([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", str(processes), pvbatch, "--sym",
+                           script] + [str(a) for a in args], capture_output=True, text=True, timeout=600, env=env)
+    os.unlink(script)
+    test.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+    return done.stdout + done.stderr
+
+
 def write_collection(work, name, datasets, times, mode="binary"):
     """Writes datasets as a .pvd series (mode "binary" or "appended");
     returns the .pvd path."""

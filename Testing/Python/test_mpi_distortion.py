@@ -5,8 +5,6 @@ are the serial fields at its points, and pieces that share points without
 ghost marks are refused on every process."""
 import json
 import os
-import shutil
-import subprocess
 import unittest
 
 import numpy as np
@@ -50,26 +48,6 @@ np.savez("%s/piece-%d.npz" % (sys.argv[3], rank),
 
 
 class Distortion(unittest.TestCase):
-    def run_pvbatch(self, *args):
-        script = os.path.join(WORK, "measure.py")
-        with open(script, "w") as out:
-            out.write(MEASURE)
-        return self.run_script(script, *args)
-
-    def run_script(self, script, *args):
-        mpirun = shutil.which("mpirun")
-        if not mpirun:
-            print("SKIPPED: no mpirun")
-            raise SystemExit(animgc_test.SKIP)
-        pvbatch = os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc-pvbatch")
-        # This pvpython is an MPI singleton: its Open MPI variables would make
-        # the nested mpirun think it runs inside a job.
-        env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
-        done = subprocess.run([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2", pvbatch, "--sym", script]
-                              + [str(a) for a in args], capture_output=True, text=True, timeout=600, env=env)
-        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-        return done.stdout + done.stderr
-
     def test_two_processes_measure_what_one_does(self):
         cow = simple.OpenDataFile(animgc_test.shared_data("cow", "cow.pvd"))
         fine = os.path.join(WORK, "fine.agc")
@@ -87,7 +65,7 @@ class Distortion(unittest.TestCase):
         self.assertIn("STED", expected)
         self.assertGreater(expected["KGError"], 0.0)
 
-        log = self.run_pvbatch(fine, coarse, WORK, STEP)
+        log = animgc_test.run_mpi(self, MEASURE, fine, coarse, WORK, STEP)
         results = [json.loads(line[line.index("RESULT ") + 7:]) for line in log.splitlines() if "RESULT " in line]
         self.assertEqual(sorted(r["rank"] for r in results), [0, 1], log)
         for r in results:
@@ -113,13 +91,10 @@ class Distortion(unittest.TestCase):
         cow = simple.OpenDataFile(animgc_test.shared_data("cow", "cow.pvd"))
         times = cow.TimestepValues[:12]
         pieces = collection.write_pieces(WORK, "cow-pieces", ((t, series.fetch(cow, t)) for t in times))
-        script = os.path.join(WORK, "refused.py")
-        with open(script, "w") as out:
-            out.write("import sys\nfrom paraview import simple\n"
-                      "d = simple.AnimationDistortion(Original=simple.OpenDataFile(sys.argv[1]),"
-                      " Reconstructed=simple.OpenDataFile(sys.argv[1]))\n"
-                      "d.UpdatePipeline(%r)\nprint('DONE')\n" % times[0])
-        log = self.run_script(script, pieces)
+        log = animgc_test.run_mpi(self, "import sys\nfrom paraview import simple\n"
+                                  "d = simple.AnimationDistortion(Original=simple.OpenDataFile(sys.argv[1]),"
+                                  " Reconstructed=simple.OpenDataFile(sys.argv[1]))\n"
+                                  "d.UpdatePipeline(%r)\nprint('DONE')\n" % times[0], pieces)
         self.assertIn("points on piece boundaries must be marked as ghosts", log)
         self.assertEqual(log.count("DONE"), 2, log)
 

@@ -2,8 +2,6 @@
 of cow, and the pieces are the serial reconstruction, point for point
 (the writer there: test_mpi_writer)."""
 import os
-import shutil
-import subprocess
 import unittest
 
 import numpy as np
@@ -35,24 +33,11 @@ for step in (0, 100):
 
 class Pieces(unittest.TestCase):
     def test_two_processes_decode_the_serial_frames_piecewise(self):
-        mpirun = shutil.which("mpirun")
-        if not mpirun:
-            print("SKIPPED: no mpirun")
-            raise SystemExit(animgc_test.SKIP)
         cow = simple.OpenDataFile(animgc_test.shared_data("cow", "cow.pvd"))
         agc = os.path.join(WORK, "cow.agc")
         simple.SaveData(agc, proxy=cow)
         serial = simple.OpenDataFile(agc)
-        script = os.path.join(WORK, "piece.py")
-        with open(script, "w") as out:
-            out.write(PIECE)
-        pvbatch = os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc-pvbatch")
-        # This pvpython is an MPI singleton: its Open MPI variables would make
-        # the nested mpirun think it runs inside a job.
-        env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
-        done = subprocess.run([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2", pvbatch, "--sym", script,
-                               agc, WORK], capture_output=True, text=True, timeout=300, env=env)
-        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        animgc_test.run_mpi(self, PIECE, agc, WORK)
         for step in (0, 100):
             time = serial.TimestepValues[step]
             whole = series.fetch(serial, time)

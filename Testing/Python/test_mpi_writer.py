@@ -1,13 +1,14 @@
-"""The writer in a 2-process pvbatch on cow partitioned into two pieces
-(each time step a .pvtp of two .vtp files with vtkOriginalPointIds): one
-file, of the serial file's size, decoding to the serial frames up to float
-rounding, with the same KG error; unusable settings fail on every process
-without a file."""
+"""The writer and the compression filter in a 2-process pvbatch on cow
+partitioned into two pieces (each time step a .pvtp of two .vtp files with
+vtkOriginalPointIds): one file, of the serial file's size, decoding to the
+serial frames up to float rounding, with the same KG error; the filter's
+figures are the serial filter's and each process shows its points'
+reconstruction; unusable settings fail on every process without a file."""
 import os
 import re
-import shutil
-import subprocess
 import unittest
+
+import json
 
 import numpy as np
 import animgc_test
@@ -36,6 +37,29 @@ print("RANK %d BPVF %.17g" % (rank, writer.GetProperty("AchievedBitsPerVertexFra
 '''
 
 
+FILTER = r'''
+import json, sys
+import numpy as np
+from paraview import simple
+from paraview.modules.vtkRemotingCore import vtkProcessModule
+from vtkmodules.util import numpy_support
+rank = vtkProcessModule.GetProcessModule().GetPartitionId()
+reader = simple.OpenDataFile(sys.argv[1])
+compressed = simple.AnimationCompression(Input=reader, Method="PCA")
+compressed.UpdatePipeline(reader.TimestepValues[int(sys.argv[3])])
+data = compressed.GetClientSideObject().GetOutputDataObject(0)
+fields = data.GetFieldData()
+print("RESULT " + json.dumps({"rank": rank, "figures": {fields.GetArrayName(k): fields.GetArray(k).GetValue(0)
+      for k in range(fields.GetNumberOfArrays()) if fields.GetArray(k).GetNumberOfTuples() == 1}}), flush=True)
+np.savez("%s/filter-%d.npz" % (sys.argv[2], rank),
+         ids=numpy_support.vtk_to_numpy(data.GetPointData().GetArray("vtkOriginalPointIds")),
+         points=numpy_support.vtk_to_numpy(data.GetPoints().GetData()),
+         error=numpy_support.vtk_to_numpy(data.GetPointData().GetArray("ReconstructionError")))
+'''
+FIGURES = ("BitsPerVertexFrame", "GeometryBitsPerVertexFrame", "CompressedBytes", "CompressionRatio", "KGError",
+           "KGErrorTemporalMean", "MaxError", "RMSError", "NumberOfComponents")
+
+
 def frames(agc):
     reader = simple.OpenDataFile(agc)
     out = []
@@ -62,21 +86,7 @@ class Writer(unittest.TestCase):
             WORK, "cow-pieces", ((t, series.fetch(cls.cow, t)) for t in cls.cow.TimestepValues))
 
     def run_pvbatch(self, *args):
-        mpirun = shutil.which("mpirun")
-        if not mpirun:
-            print("SKIPPED: no mpirun")
-            raise SystemExit(animgc_test.SKIP)
-        script = os.path.join(WORK, "write.py")
-        with open(script, "w") as out:
-            out.write(WRITE)
-        pvbatch = os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc-pvbatch")
-        # This pvpython is an MPI singleton: its Open MPI variables would make
-        # the nested mpirun think it runs inside a job.
-        env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
-        done = subprocess.run([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2", pvbatch, "--sym", script]
-                              + list(args), capture_output=True, text=True, timeout=600, env=env)
-        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-        return done.stdout + done.stderr
+        return animgc_test.run_mpi(self, WRITE, *args)
 
     def test_two_processes_write_the_serial_file(self):
         cow, partitioned = self.cow, self.partitioned
@@ -109,6 +119,31 @@ class Writer(unittest.TestCase):
         self.assertLess(np.abs(parallel - serial).max(), 1e-6 * extent)
         self.assertAlmostEqual(kg_error(original, parallel), kg_error(original, serial), delta=1e-9)
         self.assertGreater(kg_error(original, serial), 0.0)
+
+    def test_two_processes_run_the_compression_filter_like_one(self):
+        step = 50
+        serial = simple.AnimationCompression(Input=self.cow, Method="PCA")
+        whole = series.fetch(serial, self.cow.TimestepValues[step])
+        fields = whole.GetFieldData()
+        expected = {name: fields.GetArray(name).GetValue(0) for name in FIGURES}
+        self.assertGreater(expected["KGError"], 0.0)
+        log = animgc_test.run_mpi(self, FILTER, self.partitioned, WORK, step)
+        results = [json.loads(m) for m in re.findall(r"RESULT (\{[^}]*\}\})", log)]
+        self.assertEqual(sorted(r["rank"] for r in results), [0, 1], log)
+        for r in results:
+            for name, value in expected.items():
+                self.assertAlmostEqual(r["figures"][name], value, delta=1e-9 * max(1.0, abs(value)), msg=name)
+        reference = numpy_support.vtk_to_numpy(whole.GetPoints().GetData())
+        reference_error = numpy_support.vtk_to_numpy(whole.GetPointData().GetArray("ReconstructionError"))
+        seen = np.zeros(len(reference), dtype=bool)
+        for rank in (0, 1):
+            piece = np.load(os.path.join(WORK, "filter-%d.npz" % rank))
+            self.assertLess(len(piece["ids"]), 0.7 * len(reference))
+            extent = np.ptp(reference, axis=0).max()
+            self.assertLess(np.abs(piece["points"] - reference[piece["ids"]]).max(), 1e-6 * extent)
+            np.testing.assert_allclose(piece["error"], reference_error[piece["ids"]], atol=1e-6 * extent)
+            seen[piece["ids"]] = True
+        self.assertTrue(seen.all())
 
     def test_unusable_runs_fail_on_every_process_without_a_file(self):
         partitioned = self.partitioned
