@@ -2,12 +2,15 @@
 
 #include "vtkAnimGCBridge.h"
 
+#include "animgc/Distributed.h"
+#include "animgc/Errors.h"
 #include "animgc/Segmentation.h"
 
 #include <vtkCellData.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
 #include <vtkObjectFactory.h>
@@ -27,11 +30,20 @@ struct vtkAnimationSegmentation::Internals
   animgc::bridge::TimeStepSweep Sweep;
   std::optional<animgc::Segmenter> Segmenter;
   std::optional<animgc::SegmentationResult> Result;
+  // A parallel run: the piece's segmenter and ids, and the first error met
+  // (agreed on after the sweep, which every process must finish).
+  vtkMultiProcessController* Controller = nullptr;
+  std::optional<animgc::PieceSegmenter> Piece;
+  std::vector<std::int64_t> GlobalIds;
+  std::vector<std::uint8_t> GhostCells;
+  std::string PieceError;
 
   void Reset()
   {
     Segmenter.reset();
     Result.reset();
+    Piece.reset();
+    PieceError.clear();
   }
 };
 
@@ -78,6 +90,8 @@ int vtkAnimationSegmentation::ExecuteInformation(
   // Called again whenever the input or a property changed: start over.
   this->Internal->Reset();
   this->Internal->Sweep.Reset(animgc::bridge::InputTimeSteps(inputVector[0]->GetInformationObject(0)));
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  this->Internal->Controller = controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
   return 1;
 }
 
@@ -113,6 +127,21 @@ int vtkAnimationSegmentation::RequestData(
     return ok ? 1 : 0;
   };
 
+  if (!in.Result && in.Controller)
+  {
+    if (!this->SegmentPiece(input, request))
+    {
+      return stop(false);
+    }
+    if (!in.Result)
+    {
+      return 1; // more steps to visit
+    }
+    if (in.Sweep.ContinueForRequestedTime(request, outInfo))
+    {
+      return 1;
+    }
+  }
   if (!in.Result)
   {
     const std::size_t steps = in.Sweep.NumberOfSteps();
@@ -155,7 +184,8 @@ int vtkAnimationSegmentation::RequestData(
   }
   const std::int32_t blockId = r.FrameBlock[frame];
   const animgc::SegmentedBlock& block = r.Blocks[static_cast<std::size_t>(blockId)];
-  if (input->GetNumberOfPoints() != block.NumberOfPoints || input->GetNumberOfCells() != block.NumberOfCells)
+  if (static_cast<std::size_t>(input->GetNumberOfPoints()) != block.PointObject.size() ||
+    static_cast<std::size_t>(input->GetNumberOfCells()) != block.CellObject.size())
   {
     vtkErrorMacro("The input changed after it was segmented; update again.");
     return stop(false);
@@ -192,6 +222,10 @@ int vtkAnimationSegmentation::RequestData(
 
   vtkTable* table = vtkTable::GetData(outputVector, 1);
   table->Initialize();
+  if (in.Controller && in.Controller->GetLocalProcessId() != 0)
+  {
+    return stop(true); // the table once, on the first process
+  }
   const vtkIdType blocks = static_cast<vtkIdType>(r.Blocks.size());
   const char* names[] = { "BlockId", "FirstTimeIndex", "LastTimeIndex", "NumberOfPoints", "NumberOfCells",
     "NumberOfObjects" };
@@ -210,6 +244,65 @@ int vtkAnimationSegmentation::RequestData(
     table->AddColumn(column);
   }
   return stop(true);
+}
+
+bool vtkAnimationSegmentation::SegmentPiece(vtkPointSet* input, vtkInformation* request)
+{
+  Internals& in = *this->Internal;
+  const std::size_t steps = in.Sweep.NumberOfSteps();
+  try
+  {
+    if (in.Sweep.Index() == 0)
+    {
+      in.PieceError.clear();
+      in.Piece.emplace(this->StaticTolerance);
+      in.GlobalIds = animgc::bridge::GlobalPointIds(input);
+      in.GhostCells = animgc::bridge::GhostCells(input);
+      if (in.GlobalIds.empty() && input->GetNumberOfPoints() > 0)
+      {
+        throw animgc::InputError(animgc::bridge::MissingGlobalIds);
+      }
+      if (this->MinimumObjectPoints > 0)
+      {
+        throw animgc::InputError("a parallel run keeps every connected component (MinimumObjectPoints 0)");
+      }
+    }
+    if (in.PieceError.empty())
+    {
+      const std::vector<double> xyz = animgc::bridge::PointCoordinates(input);
+      in.Piece->AddFrame(input->GetNumberOfPoints(), xyz.data(), animgc::bridge::ToTopology(input));
+    }
+  }
+  catch (const std::exception& e)
+  {
+    // Every process must visit every step; the error is agreed on after.
+    if (in.PieceError.empty())
+    {
+      in.PieceError = e.what();
+    }
+  }
+  this->UpdateProgress(static_cast<double>(in.Sweep.Index() + 1) / steps);
+  if (in.Sweep.Advance(request))
+  {
+    return true;
+  }
+  animgc::bridge::ControllerCommunicator comm(in.Controller);
+  try
+  {
+    animgc::AgreeOnErrors(comm, in.PieceError);
+    in.Result = in.Piece->Finish(in.GlobalIds, in.GhostCells, comm);
+    in.Piece.reset();
+  }
+  catch (const std::exception& e)
+  {
+    if (in.Controller->GetLocalProcessId() == 0)
+    {
+      vtkErrorMacro("Cannot segment the pieces of " << in.Controller->GetNumberOfProcesses()
+                                                    << " processes: " << e.what());
+    }
+    return false;
+  }
+  return true;
 }
 
 void vtkAnimationSegmentation::PrintSelf(ostream& os, vtkIndent indent)

@@ -19,6 +19,11 @@
  * field data BlockId. Output 1: a table with one row per block: BlockId,
  * FirstTimeIndex, LastTimeIndex, NumberOfPoints, NumberOfCells,
  * NumberOfObjects.
+ *
+ * In a parallel run each process segments its piece (global point ids
+ * needed): the objects are the whole mesh's connected components, merged
+ * across pieces and numbered as in a serial run; the connectivity must not
+ * change and MinimumObjectPoints must be 0. The table is on the first process.
  */
 #ifndef vtkAnimationSegmentation_h
 #define vtkAnimationSegmentation_h
@@ -28,6 +33,8 @@
 #include <vtkPointSetAlgorithm.h>
 
 #include <memory>
+
+class vtkPointSet;
 
 class ANIMGCFILTERS_EXPORT vtkAnimationSegmentation : public vtkPointSetAlgorithm
 {
@@ -63,6 +70,10 @@ protected:
 
   double StaticTolerance = 0.0;
   vtkIdType MinimumObjectPoints = 0;
+
+  /// RequestData of a parallel run until the segmentation is done: collects
+  /// the piece's frames, then segments the pieces together (PieceSegmenter).
+  bool SegmentPiece(vtkPointSet* input, vtkInformation* request);
 
 private:
   vtkAnimationSegmentation(const vtkAnimationSegmentation&) = delete;

@@ -6,7 +6,9 @@
 #include "animgc/PcaCodec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -665,6 +667,188 @@ ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::Matri
   s.MaxError = sums[3];
   s.VertexFrames = count * static_cast<double>(nf);
   return CombineErrors({ s });
+}
+
+PieceSegmenter::PieceSegmenter(double staticTolerance)
+  : Tolerance(staticTolerance)
+{
+  if (!(staticTolerance >= 0.0))
+  {
+    throw InputError("StaticTolerance must not be negative");
+  }
+}
+
+void PieceSegmenter::AddFrame(std::int64_t numberOfPoints, const double* xyz, const Topology& cells)
+{
+  if (Frames == 0)
+  {
+    cells.Validate(numberOfPoints);
+    Points = numberOfPoints;
+    Cells = cells;
+    First.assign(xyz, xyz + 3 * numberOfPoints);
+    MaxDeviation.assign(static_cast<std::size_t>(numberOfPoints), 0.0);
+  }
+  else if (numberOfPoints != Points || !(cells == Cells))
+  {
+    throw InputError("the piece's points or cells change at time step " + std::to_string(Frames) +
+      " (a parallel run segments isomorphic sequences only)");
+  }
+  for (std::int64_t p = 0; p < numberOfPoints; ++p)
+  {
+    const double* a = xyz + 3 * p;
+    const double* b = &First[static_cast<std::size_t>(3 * p)];
+    const double d = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    MaxDeviation[static_cast<std::size_t>(p)] = std::max(MaxDeviation[static_cast<std::size_t>(p)], d);
+  }
+  ++Frames;
+}
+
+SegmentationResult PieceSegmenter::Finish(
+  const std::vector<std::int64_t>& globalIds, const std::vector<std::uint8_t>& ghostCells, Communicator& comm)
+{
+  std::string error;
+  if (static_cast<std::int64_t>(globalIds.size()) != Points)
+  {
+    error = "the piece has " + std::to_string(Points) + " points but " + std::to_string(globalIds.size()) +
+      " global point ids";
+  }
+  AgreeOnErrors(comm, error);
+  // Local components, each keyed by its smallest global point id.
+  const std::vector<std::int32_t> local = ConnectedComponents(Points, Cells);
+  const std::int32_t count = local.empty() ? 0 : *std::max_element(local.begin(), local.end()) + 1;
+  std::vector<std::int64_t> keys(static_cast<std::size_t>(count), std::numeric_limits<std::int64_t>::max());
+  for (std::size_t p = 0; p < local.size(); ++p)
+  {
+    std::int64_t& key = keys[static_cast<std::size_t>(local[p])];
+    key = std::min(key, globalIds[p]);
+  }
+  // Rank 0 merges the components that share a point and numbers the objects.
+  ByteWriter mine;
+  mine.U64(local.size());
+  for (std::size_t p = 0; p < local.size(); ++p)
+  {
+    mine.I64(globalIds[p]);
+    mine.I64(keys[static_cast<std::size_t>(local[p])]);
+  }
+  const std::vector<Bytes> all = comm.Gather(mine.Data);
+  Bytes labels;
+  OnRoot(comm,
+    [&]
+    {
+      std::vector<std::pair<std::int64_t, std::int64_t>> pointKeys; // (global point, component key)
+      for (std::size_t r = 0; r < all.size(); ++r)
+      {
+        ByteReader reader(all[r].data(), all[r].size(), "the components of process " + std::to_string(r));
+        const std::size_t n = static_cast<std::size_t>(reader.Count(16));
+        for (std::size_t k = 0; k < n; ++k)
+        {
+          const std::int64_t g = reader.I64();
+          pointKeys.emplace_back(g, reader.I64());
+        }
+      }
+      std::vector<std::int64_t> distinct;
+      for (const auto& pk : pointKeys)
+      {
+        distinct.push_back(pk.second);
+      }
+      std::sort(distinct.begin(), distinct.end());
+      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+      auto indexOf = [&](std::int64_t key)
+      { return static_cast<std::size_t>(std::lower_bound(distinct.begin(), distinct.end(), key) - distinct.begin()); };
+      // Union-find whose root is the set's smallest key: the object's smallest point.
+      std::vector<std::size_t> parent(distinct.size());
+      std::iota(parent.begin(), parent.end(), std::size_t(0));
+      std::function<std::size_t(std::size_t)> root = [&](std::size_t k)
+      { return parent[k] == k ? k : parent[k] = root(parent[k]); };
+      std::sort(pointKeys.begin(), pointKeys.end());
+      for (std::size_t k = 1; k < pointKeys.size(); ++k)
+      {
+        if (pointKeys[k].first == pointKeys[k - 1].first)
+        {
+          const std::size_t a = root(indexOf(pointKeys[k].second)), b = root(indexOf(pointKeys[k - 1].second));
+          parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+      // Keys ascend, so the roots in key order number the objects by their smallest point.
+      std::vector<std::int64_t> objectOfRoot(distinct.size(), -1);
+      std::int64_t objects = 0;
+      ByteWriter w;
+      w.U64(distinct.size());
+      for (std::size_t k = 0; k < distinct.size(); ++k)
+      {
+        const std::size_t r = root(k);
+        if (objectOfRoot[r] < 0)
+        {
+          objectOfRoot[r] = objects++;
+        }
+        w.I64(distinct[k]);
+        w.I64(objectOfRoot[r]);
+      }
+      labels = std::move(w.Data);
+    });
+  comm.Broadcast(labels);
+  ByteReader reader(labels.data(), labels.size(), "the object numbering");
+  std::vector<std::pair<std::int64_t, std::int32_t>> objectOfKey(static_cast<std::size_t>(reader.Count(16)));
+  std::int32_t objects = 0;
+  for (auto& ko : objectOfKey)
+  {
+    ko.first = reader.I64();
+    ko.second = static_cast<std::int32_t>(reader.I64());
+    objects = std::max(objects, ko.second + 1);
+  }
+  std::vector<std::int32_t> objectOfComponent(static_cast<std::size_t>(count));
+  for (std::int32_t c = 0; c < count; ++c)
+  {
+    const auto it = std::lower_bound(objectOfKey.begin(), objectOfKey.end(),
+      std::make_pair(keys[static_cast<std::size_t>(c)], std::numeric_limits<std::int32_t>::min()));
+    objectOfComponent[static_cast<std::size_t>(c)] = it->second;
+  }
+
+  SegmentedBlock block;
+  block.FirstFrame = 0;
+  block.LastFrame = Frames - 1;
+  block.NumberOfComponents = objects;
+  for (std::int32_t label : local)
+  {
+    block.PointObject.push_back(objectOfComponent[static_cast<std::size_t>(label)]);
+  }
+  std::vector<double> deviation(static_cast<std::size_t>(objects), 0.0);
+  for (std::size_t p = 0; p < local.size(); ++p)
+  {
+    double& d = deviation[static_cast<std::size_t>(block.PointObject[p])];
+    d = std::max(d, MaxDeviation[p]);
+  }
+  comm.Maximum(deviation.data(), deviation.size());
+  for (std::int32_t o = 0; o < objects; ++o)
+  {
+    block.UniqueObject.push_back(o);
+    block.Static.push_back(deviation[static_cast<std::size_t>(o)] <= Tolerance);
+  }
+  double counts[2] = { -1.0, 0.0 }; // largest global id, owned cells
+  for (std::int64_t g : globalIds)
+  {
+    counts[0] = std::max(counts[0], static_cast<double>(g));
+  }
+  std::int64_t cellIndex = 0;
+  for (const CellList& list : Cells.Lists)
+  {
+    for (std::int64_t c = 0; c < list.NumberOfCells(); ++c, ++cellIndex)
+    {
+      const std::int64_t begin = list.Offsets[c];
+      block.CellObject.push_back(
+        begin == list.Offsets[c + 1] ? -1 : block.PointObject[static_cast<std::size_t>(list.Connectivity[begin])]);
+      counts[1] += ghostCells.empty() || ghostCells[static_cast<std::size_t>(cellIndex)] == 0 ? 1.0 : 0.0;
+    }
+  }
+  comm.Maximum(counts, 1);
+  comm.Sum(counts + 1, 1);
+  block.NumberOfPoints = static_cast<std::int64_t>(counts[0]) + 1;
+  block.NumberOfCells = static_cast<std::int64_t>(counts[1]);
+  SegmentationResult result;
+  result.Blocks.push_back(std::move(block));
+  result.FrameBlock.assign(static_cast<std::size_t>(Frames), 0);
+  result.NumberOfUniqueObjects = objects;
+  return result;
 }
 
 std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, std::vector<std::uint8_t> owned,

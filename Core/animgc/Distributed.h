@@ -7,6 +7,7 @@
 #include "animgc/Bytes.h"
 #include "animgc/Codec.h"
 #include "animgc/Metrics.h"
+#include "animgc/Segmentation.h"
 
 #include <cstdint>
 #include <vector>
@@ -64,6 +65,34 @@ std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, st
 /// Collective.
 ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
   const std::vector<std::uint8_t>& counted, Communicator& comm);
+
+/// The Segmenter of a parallel run, over a piece of an isomorphic
+/// sequence: its objects are the whole mesh's connected components, merged
+/// through the points the pieces share (same global id) and numbered by
+/// their smallest global point index, as a serial run numbers them; an
+/// object is static when no point of it on any piece moves farther than the
+/// tolerance. One block only (the connectivity may not change), no merging
+/// of small objects.
+class PieceSegmenter
+{
+public:
+  explicit PieceSegmenter(double staticTolerance);
+  /// Throws InputError when the piece's points or cells change.
+  void AddFrame(std::int64_t numberOfPoints, const double* xyz, const Topology& cells);
+  /// Collective. globalIds: of the piece's points; ghostCells: nonzero for
+  /// the cells another piece owns (not counted), or empty. The block's
+  /// point and cell labels are the piece's, its counts the whole mesh's.
+  SegmentationResult Finish(
+    const std::vector<std::int64_t>& globalIds, const std::vector<std::uint8_t>& ghostCells, Communicator& comm);
+
+private:
+  double Tolerance;
+  std::int64_t Frames = 0;
+  std::int64_t Points = 0;
+  Topology Cells;
+  std::vector<double> First;        // the first frame
+  std::vector<double> MaxDeviation; // of each point from it
+};
 
 /// One process's piece of an isomorphic sequence distributed by points.
 /// Points shared by pieces (on their boundaries) are stored by the first

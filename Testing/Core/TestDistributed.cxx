@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 
 using namespace animgc;
@@ -633,4 +634,95 @@ TEST(Distributed, SharedPointsAreOwnedByTheLowestRankThatOwnsThem)
   EXPECT_EQ(owner[4], 0);
   EXPECT_EQ(owner[5], 1);
   EXPECT_EQ(owner[10], 2);
+}
+
+TEST(Distributed, PiecesSegmentIntoTheWholeMeshsObjects)
+{
+  // Three grids side by side (three objects), the middle one still; the
+  // pieces cut through the grids, so objects span pieces.
+  const int nx = 6, ny = 5, grids = 3, frames = 4;
+  Topology whole;
+  whole.Kind = DatasetKind::PolyData;
+  whole.Lists.resize(4);
+  const Topology one = test::GridTriangles(nx, ny);
+  for (int g = 0; g < grids; ++g)
+  {
+    const CellList& from = one.Lists[2];
+    CellList& to = whole.Lists[2];
+    for (std::int64_t c = 0; c < from.NumberOfCells(); ++c)
+    {
+      for (std::int64_t k = from.Offsets[c]; k < from.Offsets[c + 1]; ++k)
+      {
+        to.Connectivity.push_back(from.Connectivity[k] + g * nx * ny);
+      }
+      to.Offsets.push_back(static_cast<std::int64_t>(to.Connectivity.size()));
+    }
+  }
+  const std::int64_t points = grids * nx * ny;
+  std::vector<std::vector<double>> xyz(frames, std::vector<double>(static_cast<std::size_t>(3 * points)));
+  for (int f = 0; f < frames; ++f)
+  {
+    for (std::int64_t p = 0; p < points; ++p)
+    {
+      const int g = static_cast<int>(p / (nx * ny));
+      xyz[f][3 * p] = static_cast<double>(p % nx) + 10.0 * g;
+      xyz[f][3 * p + 1] = static_cast<double>((p / nx) % ny);
+      xyz[f][3 * p + 2] = g == 1 ? 0.0 : 0.1 * f * std::sin(static_cast<double>(p));
+    }
+  }
+  SegmentationOptions options;
+  options.StaticTolerance = 1e-9;
+  Segmenter serial(options);
+  for (int f = 0; f < frames; ++f)
+  {
+    serial.AddFrame(points, xyz[f].data(), whole);
+  }
+  const SegmentationResult expected = serial.Finish();
+  ASSERT_EQ(expected.Blocks.size(), 1u);
+  const SegmentedBlock& all = expected.Blocks.front();
+  ASSERT_EQ(all.NumberOfObjects(), grids);
+
+  const int pieces = 4;
+  std::vector<SegmentationResult> results(pieces);
+  std::vector<GhostedPiece> parts(pieces);
+  const std::vector<std::string> errors = RunProcesses(pieces,
+    [&](int r, Communicator& comm)
+    {
+      GhostedPiece& part = parts[static_cast<std::size_t>(r)];
+      part = GhostedPieceOf(whole, points, r, pieces, 0);
+      PieceSegmenter segmenter(options.StaticTolerance);
+      for (int f = 0; f < frames; ++f)
+      {
+        std::vector<double> mine;
+        for (std::int64_t g : part.Points)
+        {
+          mine.insert(mine.end(), &xyz[f][3 * g], &xyz[f][3 * g] + 3);
+        }
+        segmenter.AddFrame(static_cast<std::int64_t>(part.Points.size()), mine.data(), part.Cells);
+      }
+      results[static_cast<std::size_t>(r)] = segmenter.Finish(part.Points, {}, comm);
+    });
+  for (const std::string& e : errors)
+  {
+    ASSERT_EQ(e, "");
+  }
+  for (int r = 0; r < pieces; ++r)
+  {
+    const SegmentedBlock& mine = results[static_cast<std::size_t>(r)].Blocks.front();
+    const GhostedPiece& part = parts[static_cast<std::size_t>(r)];
+    EXPECT_EQ(mine.NumberOfPoints, all.NumberOfPoints);
+    EXPECT_EQ(mine.NumberOfCells, all.NumberOfCells);
+    EXPECT_EQ(mine.NumberOfObjects(), all.NumberOfObjects());
+    EXPECT_EQ(mine.Static, all.Static);
+    for (std::size_t i = 0; i < part.Points.size(); ++i)
+    {
+      ASSERT_EQ(mine.PointObject[i], all.PointObject[static_cast<std::size_t>(part.Points[i])]) << "point " << part.Points[i];
+    }
+  }
+  // A piece cuts some grid: the merge through shared points is exercised.
+  std::set<std::int32_t> inFirst(results[0].Blocks.front().PointObject.begin(), results[0].Blocks.front().PointObject.end());
+  std::set<std::int32_t> inSecond(results[1].Blocks.front().PointObject.begin(), results[1].Blocks.front().PointObject.end());
+  std::vector<std::int32_t> both;
+  std::set_intersection(inFirst.begin(), inFirst.end(), inSecond.begin(), inSecond.end(), std::back_inserter(both));
+  EXPECT_FALSE(both.empty());
 }
