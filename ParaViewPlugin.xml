@@ -468,6 +468,8 @@
         CompressionRatio, KGError, KGErrorTemporalMean, MaxError, RMSError
         and NumberOfComponents. The first update visits every time step;
         later times come from a cache until the input or a property changes.
+        With several processes, the pieces (with global point ids) are
+        compressed together with PCA and each process shows its own points.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -544,7 +546,10 @@
         MaxError, MSE, SNR, STED, STEDSpatial, STEDTemporal, AISTED,
         MEESpatial, MEETemporal, AISTEDWeight, DMPD, SWSPD, SPPD, APD);
         output 2 a table with one row per frame. Definitions:
-        docs/METRICS.md.
+        docs/METRICS.md. With several processes, the filter asks for ghost
+        cells, sums over the pieces (each point and edge counted once) and
+        gives every process the whole mesh's metrics and its own points'
+        fields; AHD is serial only.
       </Documentation>
       <InputProperty name="Original" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -739,7 +744,10 @@
         ObjectId, UniqueObjectId and StaticObject, cell array ObjectId and
         field data BlockId; output 1 is a table with one row per block
         (BlockId, FirstTimeIndex, LastTimeIndex, NumberOfPoints,
-        NumberOfCells, NumberOfObjects).
+        NumberOfCells, NumberOfObjects). With several processes, the objects
+        are merged across the pieces (by global point ids) and numbered as
+        in a serial run; the connectivity must then stay fixed and
+        MinimumObjectPoints be 0.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

@@ -839,36 +839,40 @@ double BitsPerVertexFrame(std::uint64_t bytes, const std::vector<Sequence>& bloc
   return vertexFrames > 0.0 ? 8.0 * static_cast<double>(bytes) / vertexFrames : 0.0;
 }
 
+namespace
+{
+/// The decoded positions xyz (3 per point) as the block's point type; point
+/// k goes to index position[k], or k without positions.
+vtkSmartPointer<vtkPoints> DecodedPoints(
+  const CompressedSequence& block, const std::vector<double>& xyz, const std::vector<std::size_t>* position = nullptr)
+{
+  const std::size_t n = xyz.size() / 3;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  points->SetNumberOfPoints(static_cast<vtkIdType>(n));
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    points->SetPoint(static_cast<vtkIdType>(position ? (*position)[k] : k), &xyz[3 * k]);
+  }
+  return points;
+}
+}
+
 vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f)
 {
-  const vtkIdType n = static_cast<vtkIdType>(block.Header.NumberOfPoints);
-  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  if (n > 0)
+  std::vector<double> xyz(static_cast<std::size_t>(3 * block.Header.NumberOfPoints));
+  if (!xyz.empty())
   {
     block.FramePoints(f, xyz.data());
   }
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  points->SetNumberOfPoints(n);
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    points->SetPoint(i, &xyz[3 * i]);
-  }
-  return points;
+  return DecodedPoints(block, xyz);
 }
 
 vtkSmartPointer<vtkPoints> LayerPoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)
 {
   std::vector<double> xyz(3 * points.size());
   block.Scalable->Points(points, f, xyz.data());
-  auto out = vtkSmartPointer<vtkPoints>::New();
-  out->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  out->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i)
-  {
-    out->SetPoint(static_cast<vtkIdType>(i), &xyz[3 * i]);
-  }
-  return out;
+  return DecodedPoints(block, xyz);
 }
 
 Piece ExtractPiece(vtkPointSet* topology, std::int64_t numberOfPoints, int piece, int pieces, int ghostLevels)
@@ -943,14 +947,7 @@ vtkSmartPointer<vtkPoints> PiecePoints(
 {
   std::vector<double> xyz(3 * piece.Ascending.size());
   block.FramePoints(f, gathered, xyz.data());
-  auto out = vtkSmartPointer<vtkPoints>::New();
-  out->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  out->SetNumberOfPoints(static_cast<vtkIdType>(piece.Ascending.size()));
-  for (std::size_t k = 0; k < piece.Position.size(); ++k)
-  {
-    out->SetPoint(static_cast<vtkIdType>(piece.Position[k]), &xyz[3 * k]);
-  }
-  return out;
+  return DecodedPoints(block, xyz, &piece.Position);
 }
 
 void TimeStepSweep::Reset(std::vector<double> times)

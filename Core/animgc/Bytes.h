@@ -141,4 +141,24 @@ private:
   std::uint64_t BaseOffset;
 };
 
+/// A list of indices: its length, then each as an int64.
+inline void WriteIds(ByteWriter& w, const std::vector<std::int64_t>& ids)
+{
+  w.U64(ids.size());
+  for (std::int64_t id : ids)
+  {
+    w.I64(id);
+  }
+}
+
+inline std::vector<std::int64_t> ReadIds(ByteReader& r)
+{
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(r.Count(8)));
+  for (std::int64_t& id : ids)
+  {
+    id = r.I64();
+  }
+  return ids;
+}
+
 } // namespace animgc

@@ -61,26 +61,6 @@ Bytes UnshuffleAndUnpredict(const Bytes& coded, const Bytes* previous, int eleme
   return values;
 }
 
-void WriteIds(ByteWriter& w, const std::vector<std::int64_t>& ids)
-{
-  w.U64(ids.size());
-  for (std::int64_t v : ids)
-  {
-    w.I64(v);
-  }
-}
-
-std::vector<std::int64_t> ReadIds(ByteReader& r)
-{
-  const std::uint64_t n = r.Count(8);
-  std::vector<std::int64_t> ids(static_cast<std::size_t>(n));
-  for (auto& v : ids)
-  {
-    v = r.I64();
-  }
-  return ids;
-}
-
 Bytes SerializeHeader(const FileHeader& h)
 {
   ByteWriter w;

@@ -119,25 +119,6 @@ ArrayTrack ReadArray(ByteReader& r)
   return track;
 }
 
-void WriteIds(ByteWriter& w, const std::vector<std::int64_t>& ids)
-{
-  w.U64(ids.size());
-  for (std::int64_t id : ids)
-  {
-    w.I64(id);
-  }
-}
-
-std::vector<std::int64_t> ReadIds(ByteReader& r)
-{
-  std::vector<std::int64_t> ids(static_cast<std::size_t>(r.Count(8)));
-  for (std::int64_t& id : ids)
-  {
-    id = r.I64();
-  }
-  return ids;
-}
-
 /// Values of the tuples keep of an array frame (a cell array's kept cells).
 ArrayValues SelectTuples(const ArrayValues& v, const ArrayInfo& info, const std::vector<std::int64_t>& keep)
 {
@@ -892,7 +873,8 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
     std::string error;
     if (options.Codec != Method::PCA)
     {
-      error = std::string("a parallel run compresses with PCA only, not ") + MethodName(options.Codec);
+      error = std::string("a parallel run compresses with PCA only, not ") + MethodName(options.Codec) +
+        " (set Method to PCA, or compress in a serial run)";
     }
     else if (rate.Corrections)
     {
