@@ -313,7 +313,7 @@
         temporary name and renamed, so a failed save never leaves a partial
         file. With several processes (pvbatch, pvserver), each keeps its
         piece of the points (identified by global point ids) and the
-        pieces are compressed together with PCA; the first process writes
+        pieces are compressed together (PCA, CPCA or S-CPCA); the first process writes
         the file.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
@@ -469,7 +469,8 @@
         and NumberOfComponents. The first update visits every time step;
         later times come from a cache until the input or a property changes.
         With several processes, the pieces (with global point ids) are
-        compressed together with PCA and each process shows its own points.
+        compressed together (PCA, CPCA or S-CPCA) and each process shows
+        its own points.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

@@ -10,8 +10,9 @@
  * losslessly unless excluded by name.
  *
  * In a parallel run (pvbatch or pvserver with several processes) each
- * process keeps its own piece; the pieces are encoded together with PCA
- * (their sums reduced across processes) and process 0 writes the one file.
+ * process keeps its own piece; the pieces are encoded together with PCA,
+ * CPCA or S-CPCA (their sums reduced across processes) and process 0
+ * writes the one file.
  */
 #ifndef vtkAnimGCWriter_h
 #define vtkAnimGCWriter_h

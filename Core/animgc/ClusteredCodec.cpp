@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <limits>
 #include <cstring>
@@ -58,14 +59,68 @@ void GatherCentred(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& me
   }
 }
 
-/// PCA of a cluster's centred rows; a cluster larger than the trajectory
-/// length is summed by blocks, never copied whole (large sequences).
-PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, Eigen::Index maxComponents)
+/// Members on all processes (a share's) or here.
+std::int64_t CountMembers(const std::vector<std::int64_t>& members, const RowShare* share)
 {
-  const Eigen::RowVectorXd mean = MeanOfRows(b, members);
+  double count = static_cast<double>(members.size());
+  if (share)
+  {
+    share->Comm->Sum(&count, 1);
+  }
+  return static_cast<std::int64_t>(count);
+}
+
+/// MeanOfRows over the members of all processes (rank 0's for all).
+Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const RowShare* share)
+{
+  if (!share)
+  {
+    return MeanOfRows(b, members);
+  }
+  Eigen::MatrixXd sum = Eigen::RowVectorXd::Zero(b.cols());
+  for (std::int64_t i : members)
+  {
+    sum += b.row(i);
+  }
+  SumOver(*share->Comm, sum);
+  sum /= static_cast<double>(CountMembers(members, share));
+  BroadcastMatrix(*share->Comm, sum);
+  return sum.row(0);
+}
+
+/// PCA of a cluster's centred rows; a cluster larger than the trajectory
+/// length is summed by blocks, never copied whole (large sequences). With
+/// a share: the members of all processes (their Gram matrices added, rank
+/// 0's decomposition for all; collective).
+PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members,
+  Eigen::Index maxComponents, const RowShare* share = nullptr)
+{
+  const Eigen::RowVectorXd mean = MeanOfMembers(b, members, share);
   const Eigen::Index n = static_cast<Eigen::Index>(members.size());
-  const Eigen::Index kept = std::min({ n, b.cols(), maxComponents });
+  const Eigen::Index kept = std::min({ static_cast<Eigen::Index>(CountMembers(members, share)), b.cols(), maxComponents });
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block) { GatherCentred(b, members, mean, first, block); };
+  if (share)
+  {
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(b.cols(), b.cols());
+    Eigen::MatrixXd block;
+    for (Eigen::Index first = 0; first < n; first += RowBlock)
+    {
+      block.resize(std::min(RowBlock, n - first), b.cols());
+      source(first, block);
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+    }
+    SumOver(*share->Comm, gram);
+    PrincipalTrajectories pca;
+    if (share->Comm->Rank() == 0)
+    {
+      pca = PrincipalTrajectoriesOfGram(gram, kept);
+    }
+    Eigen::MatrixXd eigenvalues = pca.Eigenvalues;
+    BroadcastMatrix(*share->Comm, eigenvalues);
+    BroadcastMatrix(*share->Comm, pca.Basis);
+    pca.Eigenvalues = eigenvalues.col(0);
+    return pca;
+  }
   if (n >= b.cols())
   {
     return PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept);
@@ -77,9 +132,8 @@ PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<st
 
 /// A quantization range stored as two float32: widened outward so every
 /// value stays inside after rounding to float.
-UniformQuantizer FloatRange(const double* values, Eigen::Index count, int bits)
+UniformQuantizer WidenedToFloat(UniformQuantizer q)
 {
-  UniformQuantizer q = UniformQuantizer::ForValues(values, static_cast<std::size_t>(count), bits);
   float lo = static_cast<float>(q.Minimum), hi = static_cast<float>(q.Maximum);
   if (lo > q.Minimum)
   {
@@ -111,9 +165,20 @@ double GetFloat(ByteReader& r)
 }
 
 /// Quantizes column j of m with bits[j] bits in place; returns the levels.
-std::vector<std::uint32_t> QuantizeColumn(Eigen::MatrixXd& m, Eigen::Index j, int bits, ByteWriter& ranges)
+/// The range is the column's, or with a share the column's over all processes.
+std::vector<std::uint32_t> QuantizeColumn(
+  Eigen::MatrixXd& m, Eigen::Index j, int bits, ByteWriter& ranges, const RowShare* share = nullptr)
 {
-  const UniformQuantizer q = FloatRange(m.col(j).data(), m.rows(), bits);
+  UniformQuantizer q = UniformQuantizer::ForValues(m.col(j).data(), static_cast<std::size_t>(m.rows()), bits);
+  if (share)
+  {
+    double range[2] = { m.rows() > 0 ? -q.Minimum : -std::numeric_limits<double>::infinity(),
+      m.rows() > 0 ? q.Maximum : -std::numeric_limits<double>::infinity() };
+    share->Comm->Maximum(range, 2);
+    q.Minimum = -range[0];
+    q.Maximum = range[1];
+  }
+  q = WidenedToFloat(q);
   PutFloat(ranges, q.Minimum);
   PutFloat(ranges, q.Maximum);
   std::vector<std::uint32_t> levels(static_cast<std::size_t>(m.rows()));
@@ -211,8 +276,14 @@ std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceB
   return bits;
 }
 
-ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress)
+ClusterModel AnalyzeClusters(
+  const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress, const RowShare* share)
 {
+  const Eigen::Index allRows = share ? static_cast<Eigen::Index>(share->TotalRows) : b.rows();
+  if (s.Method == Clusterer::Fixed && share)
+  {
+    throw InputError("the clusters of a parallel run are found, not given");
+  }
   if (s.Method == Clusterer::Fixed)
   {
     if (static_cast<Eigen::Index>(s.Labels.size()) != b.rows() || b.rows() == 0)
@@ -244,14 +315,15 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
   {
     throw InputError("NumberOfClusters must be within 1.." + std::to_string(MaxClusters));
   }
-  const int k = static_cast<int>(std::min<Eigen::Index>(s.Clusters, b.rows()));
+  const int k = static_cast<int>(std::min<Eigen::Index>(s.Clusters, allRows));
   ClusterModel model;
   std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive
-    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { Report(progress, 0.3 * p); })
-                                                                       : RandomCentres(b.rows(), k, s.RandomSeed);
+    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { Report(progress, 0.3 * p); }, share)
+    : RandomCentres(allRows, k, s.RandomSeed);
   Report(progress, 0.3);
   // Both start from the nearest-centre assignment around the seed trajectories.
-  const KMeansResult kmeans = KMeans(b, Rows(b, seeds), s.Method == Clusterer::Subtractive ? s.MaxIterations : 1);
+  const KMeansResult kmeans = KMeans(b, share ? WholeRows(b, *share, seeds) : Rows(b, seeds),
+    s.Method == Clusterer::Subtractive ? s.MaxIterations : 1, share);
   model.Labels = kmeans.Labels;
   model.Iterations = kmeans.Iterations;
   Report(progress, 0.5);
@@ -266,9 +338,9 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
     }
     for (auto& c : clusters)
     {
-      if (!c.Members.empty())
+      if (CountMembers(c.Members, share) > 0)
       {
-        c.Pca = AnalyzeRows(b, c.Members, maxComponents);
+        c.Pca = AnalyzeRows(b, c.Members, maxComponents, share);
       }
     }
     return clusters;
@@ -286,13 +358,13 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
       std::vector<Eigen::MatrixXd> bases;
       for (auto& c : clusters)
       {
-        if (c.Members.empty())
+        if (CountMembers(c.Members, share) == 0)
         {
           means.push_back(Eigen::RowVectorXd::Constant(b.cols(), std::numeric_limits<double>::infinity()));
           bases.push_back(Eigen::MatrixXd::Zero(b.cols(), 0));
           continue;
         }
-        means.push_back(MeanOfRows(b, c.Members));
+        means.push_back(MeanOfMembers(b, c.Members, share));
         const Eigen::Index count = std::min<Eigen::Index>(
           ComponentsForEnergy(c.Pca.Eigenvalues, 99.9), c.Pca.Basis.cols());
         bases.push_back(c.Pca.Basis.leftCols(count));
@@ -307,7 +379,14 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
         changed = changed || model.Labels[i] != static_cast<int>(best);
         model.Labels[i] = static_cast<int>(best);
       }
-      const double mean = total / static_cast<double>(b.rows());
+      if (share)
+      {
+        double sums[2] = { total, changed ? 1.0 : 0.0 };
+        share->Comm->Sum(sums, 2);
+        total = sums[0];
+        changed = sums[1] > 0.0;
+      }
+      const double mean = total / static_cast<double>(allRows);
       model.Iterations = iteration + 1;
       if (!changed || std::abs(previous - mean) <= s.Tolerance * std::max(mean, 1e-300))
       {
@@ -322,7 +401,45 @@ ClusterModel AnalyzeClusters(const Eigen::MatrixXd& b, const ClusteredSettings& 
   return model;
 }
 
-ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const ClusterModel& model, const ClusteredRate& rate)
+namespace
+{
+/// The values of the rows of all processes, in the order of the whole
+/// (their indices), on rank 0; elsewhere empty. Without a share: values.
+std::vector<std::uint32_t> InWholeOrder(
+  const std::vector<std::uint32_t>& values, const std::vector<std::int64_t>& rows, const RowShare* share)
+{
+  if (!share)
+  {
+    return values;
+  }
+  ByteWriter w;
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    w.I64(share->Rows[static_cast<std::size_t>(rows[i])]);
+    w.U32(values[i]);
+  }
+  std::vector<std::pair<std::int64_t, std::uint32_t>> all;
+  for (const Bytes& part : share->Comm->Gather(w.Data))
+  {
+    ByteReader r(part.data(), part.size(), "the levels of a process");
+    while (!r.AtEnd())
+    {
+      const std::int64_t row = r.I64();
+      all.emplace_back(row, r.U32());
+    }
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<std::uint32_t> ordered;
+  for (const auto& [row, value] : all)
+  {
+    ordered.push_back(value);
+  }
+  return ordered;
+}
+}
+
+ClusteredEncoding EncodeClusteredGeometry(
+  const Eigen::MatrixXd& b, const ClusterModel& model, const ClusteredRate& rate, const RowShare* share)
 {
   if (rate.QuantizationBits < MinimumBits || rate.QuantizationBits > 24)
   {
@@ -335,19 +452,22 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
   out.U8(static_cast<std::uint8_t>(rate.Allocation));
   // The cluster index vector, arithmetic coded (step xii).
   const int labelBits = std::max(1, static_cast<int>(std::ceil(std::log2(std::max(k, 2)))));
-  std::vector<std::uint32_t> labels(model.Labels.begin(), model.Labels.end());
+  std::vector<std::int64_t> everyRow(model.Labels.size());
+  std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+  const std::vector<std::uint32_t> labels =
+    InWholeOrder(std::vector<std::uint32_t>(model.Labels.begin(), model.Labels.end()), everyRow, share);
   out.Blob(EncodeSymbols(labels, labelBits));
 
   ClusteredEncoding result;
   for (const ClusterModel::Cluster& cluster : model.Clusters)
   {
-    if (cluster.Members.empty())
+    if (CountMembers(cluster.Members, share) == 0)
     {
       result.ComponentsPerCluster.push_back(0);
       continue;
     }
     // Mean trajectory, uniformly quantized with q_ref bits (step xi).
-    Eigen::MatrixXd mean = MeanOfRows(b, cluster.Members).transpose();
+    Eigen::MatrixXd mean = MeanOfMembers(b, cluster.Members, share).transpose();
     ByteWriter meanRanges;
     const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, rate.QuantizationBits, meanRanges);
     out.Raw(meanRanges.Data.data(), meanRanges.Data.size());
@@ -391,7 +511,8 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     std::vector<std::vector<std::uint32_t>> coefficientLevels;
     for (Eigen::Index j = 0; j < c; ++j)
     {
-      coefficientLevels.push_back(QuantizeColumn(coefficients, j, bits[j], ranges));
+      coefficientLevels.push_back(
+        InWholeOrder(QuantizeColumn(coefficients, j, bits[j], ranges, share), cluster.Members, share));
     }
     out.Raw(ranges.Data.data(), ranges.Data.size());
     WriteBlocks(basisLevels, bits, out);

@@ -60,8 +60,11 @@ struct ClusterModel
   int Iterations = 0;
 };
 
-ClusterModel AnalyzeClusters(
-  const Eigen::MatrixXd& trajectories, const ClusteredSettings& settings, const ProgressCallback& progress = {});
+/// With a share (a parallel run; collective, CPCA and S-CPCA only):
+/// trajectories are this process's rows, the labels and members its own,
+/// the spectra the whole sequence's clusters'.
+ClusterModel AnalyzeClusters(const Eigen::MatrixXd& trajectories, const ClusteredSettings& settings,
+  const ProgressCallback& progress = {}, const RowShare* share = nullptr);
 
 /// Fewest bits a quantized component (or the reference) may have.
 constexpr int MinimumBits = 2;
@@ -76,8 +79,11 @@ struct ClusteredEncoding
   std::vector<int> ComponentsPerCluster;
 };
 
-ClusteredEncoding EncodeClusteredGeometry(
-  const Eigen::MatrixXd& trajectories, const ClusterModel& model, const ClusteredRate& rate);
+/// With a share (collective): the model of AnalyzeClusters with the same
+/// share; the payload is rank 0's (the whole sequence's, rows in the order
+/// of the whole), the other processes' is not a payload.
+ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
+  const ClusteredRate& rate, const RowShare* share = nullptr);
 
 /// Decoded clustered geometry; plain PCA decodes to one cluster of all vertices.
 struct ClusteredGeometry

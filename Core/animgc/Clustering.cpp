@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 #include <map>
+#include <numeric>
+#include <optional>
 
 namespace animgc
 {
@@ -20,11 +22,15 @@ namespace
 struct ColumnScaling
 {
   explicit ColumnScaling(const Eigen::MatrixXd& b)
-    : Low(b.colwise().minCoeff())
-    , Scale(b.cols())
+    : ColumnScaling(b.colwise().minCoeff(), b.colwise().maxCoeff())
   {
-    const Eigen::RowVectorXd range = b.colwise().maxCoeff() - Low;
-    for (Eigen::Index c = 0; c < b.cols(); ++c)
+  }
+  ColumnScaling(const Eigen::RowVectorXd& low, const Eigen::RowVectorXd& high)
+    : Low(low)
+    , Scale(low.size())
+  {
+    const Eigen::RowVectorXd range = high - Low;
+    for (Eigen::Index c = 0; c < Low.size(); ++c)
     {
       Scale[c] = range[c] > 0.0 ? 1.0 / range[c] : 0.0;
     }
@@ -62,7 +68,14 @@ public:
   template <typename Visit>
   void Near(Eigen::Index i, double radius, Visit&& visit) const
   {
-    const std::array<long long, 3> centre = Cell(i);
+    NearPoint(Points.row(i), radius, visit);
+  }
+
+  /// The same around any point p.
+  template <typename Visit>
+  void NearPoint(const Eigen::RowVectorXd& p, double radius, Visit&& visit) const
+  {
+    const std::array<long long, 3> centre = CellOf(p);
     const long long reach = static_cast<long long>(std::ceil(radius / CellSize));
     const double radius2 = radius * radius;
     std::array<long long, 3> c{};
@@ -82,7 +95,7 @@ public:
           }
           for (Eigen::Index j : it->second)
           {
-            const double d2 = (Points.row(i) - Points.row(j)).squaredNorm();
+            const double d2 = (p - Points.row(j)).squaredNorm();
             if (d2 < radius2)
             {
               visit(j, d2);
@@ -94,12 +107,13 @@ public:
   }
 
 private:
-  std::array<long long, 3> Cell(Eigen::Index i) const
+  std::array<long long, 3> Cell(Eigen::Index i) const { return CellOf(Points.row(i)); }
+  std::array<long long, 3> CellOf(const Eigen::RowVectorXd& p) const
   {
     std::array<long long, 3> c{ 0, 0, 0 };
     for (int d = 0; d < Dimensions; ++d)
     {
-      c[d] = static_cast<long long>(std::floor(Points(i, d) / CellSize));
+      c[d] = static_cast<long long>(std::floor(p[d] / CellSize));
     }
     return c;
   }
@@ -126,19 +140,66 @@ std::vector<std::int64_t> SelectCentres(Eigen::VectorXd& potential, int clusters
 }
 
 std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
-  const SubtractiveOptions& o, const std::function<void(double)>& progress)
+  const SubtractiveOptions& o, const std::function<void(double)>& progress, const RowShare* share)
 {
+  Communicator* comm = share ? share->Comm : nullptr;
+  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
+  const Eigen::Index total = share ? static_cast<Eigen::Index>(share->TotalRows) : rows;
+  // The index in the whole matrix of local row i.
+  const auto whole = [&](Eigen::Index i) { return share ? share->Rows[static_cast<std::size_t>(i)] : std::int64_t(i); };
   // Reduced space: the leading principal coordinates of the normalized
   // trajectories; distances shrink by at most the discarded energy. The
   // normalized, centred matrix is made by blocks of rows, never whole.
-  const ColumnScaling scaling(trajectories);
-  const Eigen::RowVectorXd mean = scaling(trajectories.colwise().mean());
+  std::optional<ColumnScaling> scaling;
+  Eigen::RowVectorXd columnMean;
+  if (!comm)
+  {
+    scaling.emplace(trajectories);
+    columnMean = trajectories.colwise().mean();
+  }
+  else
+  {
+    Eigen::MatrixXd low = Eigen::RowVectorXd::Constant(cols, std::numeric_limits<double>::infinity());
+    Eigen::MatrixXd high = -low;
+    if (rows > 0)
+    {
+      low = trajectories.colwise().minCoeff();
+      high = trajectories.colwise().maxCoeff();
+    }
+    comm->Minimum(low.data(), static_cast<std::size_t>(cols));
+    comm->Maximum(high.data(), static_cast<std::size_t>(cols));
+    scaling.emplace(low.row(0), high.row(0));
+    Eigen::MatrixXd sum = trajectories.colwise().sum();
+    SumOver(*comm, sum);
+    columnMean = sum.row(0) / static_cast<double>(total);
+  }
+  const Eigen::RowVectorXd mean = (*scaling)(columnMean);
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block)
-  { block = scaling(trajectories.middleRows(first, block.rows())).rowwise() - mean; };
-  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
-  const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(rows, cols));
+  { block = (*scaling)(trajectories.middleRows(first, block.rows())).rowwise() - mean; };
+  const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(total, cols));
   PrincipalTrajectories pca;
-  if (rows >= cols)
+  if (comm)
+  {
+    // The processes' parts of B^T B added; rank 0's decomposition for all.
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
+    Eigen::MatrixXd block;
+    for (Eigen::Index first = 0; first < rows; first += RowBlock)
+    {
+      block.resize(std::min(RowBlock, rows - first), cols);
+      source(first, block);
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+    }
+    SumOver(*comm, gram);
+    if (comm->Rank() == 0)
+    {
+      pca = PrincipalTrajectoriesOfGram(gram, maxDims);
+    }
+    Eigen::MatrixXd eigenvalues = pca.Eigenvalues;
+    BroadcastMatrix(*comm, eigenvalues);
+    BroadcastMatrix(*comm, pca.Basis);
+    pca.Eigenvalues = eigenvalues.col(0);
+  }
+  else if (rows >= cols)
   {
     pca = PrincipalTrajectoriesByBlocks(rows, cols, source, maxDims);
   }
@@ -158,6 +219,8 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
     source(first, block);
     z.middleRows(first, block.rows()) = block * pca.Basis.leftCols(dims);
   }
+  // With a share: the chosen rows' reduced coordinates, on every process.
+  const auto wholeRows = [&](const std::vector<std::int64_t>& wanted) { return WholeRows(z, *share, wanted); };
 
   const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
   const double rb = o.RadiusBFactor * o.RadiusA;
@@ -166,11 +229,20 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   const double cutoffB = std::sqrt(o.Truncation * rb2);
   const Grid grid(z, cutoffA);
   Eigen::VectorXd potential = Eigen::VectorXd::Zero(z.rows());
-  if (z.rows() <= o.ExactPotentialLimit)
+  if (total <= o.ExactPotentialLimit)
   {
+    // Every point is a source: a process needs all of them.
+    Eigen::MatrixXd all;
+    if (comm)
+    {
+      std::vector<std::int64_t> everyRow(static_cast<std::size_t>(total));
+      std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+      all = wholeRows(everyRow);
+    }
+    const Grid sources(comm ? all : z, cutoffA);
     for (Eigen::Index i = 0; i < z.rows(); ++i)
     {
-      grid.Near(i, cutoffA, [&](Eigen::Index, double d2) { potential[i] += std::exp(-d2 / ra2); }); // eq. 2.9
+      sources.NearPoint(z.row(i), cutoffA, [&](Eigen::Index, double d2) { potential[i] += std::exp(-d2 / ra2); }); // eq. 2.9
     }
   }
   else
@@ -178,19 +250,26 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
     // Eq. 2.9 over evenly spaced sources, by blocks of rows:
     // |z_i - z_s|^2 = |z_i|^2 + |z_s|^2 - 2 z_i.z_s as one matrix product.
     const Eigen::Index sources = std::max<Eigen::Index>(1, o.PotentialSources);
-    const Eigen::Index stride = (z.rows() + sources - 1) / sources;
-    std::vector<Eigen::Index> picked;
-    for (Eigen::Index i = 0; i < z.rows(); i += stride)
+    const Eigen::Index stride = (total + sources - 1) / sources;
+    std::vector<std::int64_t> picked;
+    for (Eigen::Index i = 0; i < total; i += stride)
     {
       picked.push_back(i);
     }
     Eigen::MatrixXd source(static_cast<Eigen::Index>(picked.size()), z.cols());
-    for (std::size_t s = 0; s < picked.size(); ++s)
+    if (comm)
     {
-      source.row(static_cast<Eigen::Index>(s)) = z.row(picked[s]);
+      source = wholeRows(picked);
+    }
+    else
+    {
+      for (std::size_t s = 0; s < picked.size(); ++s)
+      {
+        source.row(static_cast<Eigen::Index>(s)) = z.row(picked[s]);
+      }
     }
     const Eigen::RowVectorXd sourceNorms = source.rowwise().squaredNorm().transpose();
-    const double weight = static_cast<double>(z.rows()) / static_cast<double>(picked.size());
+    const double weight = static_cast<double>(total) / static_cast<double>(picked.size());
     constexpr Eigen::Index BlockRows = 1024;
     for (Eigen::Index first = 0; first < z.rows(); first += BlockRows)
     {
@@ -205,12 +284,58 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
       }
     }
   }
-  return SelectCentres(potential, clusters,
-    [&](Eigen::Index centre, double peak)
+  const auto subtractAround = [&](const Eigen::RowVectorXd& centre, double peak)
+  { grid.NearPoint(centre, cutoffB, [&](Eigen::Index j, double d2) { potential[j] -= peak * std::exp(-d2 / rb2); }); };
+  if (!comm)
+  {
+    return SelectCentres(potential, clusters,
+      [&](Eigen::Index centre, double peak)
+      {
+        subtractAround(z.row(centre), peak);
+        potential[centre] = -std::numeric_limits<double>::infinity();
+      });
+  }
+  // The largest potential of all processes (ties: the first row, as
+  // serially), its point subtracted around on every process.
+  std::vector<std::int64_t> centres;
+  for (int k = 0; k < clusters && k < total; ++k)
+  {
+    double best[2] = { -std::numeric_limits<double>::infinity(), 0.0 }; // potential, -row
+    for (Eigen::Index i = 0; i < rows; ++i)
     {
-      grid.Near(centre, cutoffB, [&](Eigen::Index j, double d2) { potential[j] -= peak * std::exp(-d2 / rb2); });
-      potential[centre] = -std::numeric_limits<double>::infinity();
-    });
+      const double row = static_cast<double>(whole(i));
+      if (potential[i] > best[0] || (potential[i] == best[0] && -row > best[1]))
+      {
+        best[0] = potential[i];
+        best[1] = -row;
+      }
+    }
+    ByteWriter mine;
+    mine.F64(best[0]);
+    mine.F64(best[1]);
+    double chosen[2] = { -std::numeric_limits<double>::infinity(), 0.0 };
+    for (const Bytes& part : comm->AllGather(mine.Data))
+    {
+      ByteReader r(part.data(), part.size(), "a process's largest potential");
+      const double value = r.F64(), row = r.F64();
+      if (value > chosen[0] || (value == chosen[0] && row > chosen[1]))
+      {
+        chosen[0] = value;
+        chosen[1] = row;
+      }
+    }
+    const std::int64_t centre = static_cast<std::int64_t>(-chosen[1]);
+    centres.push_back(centre);
+    subtractAround(wholeRows({ centre }).row(0), chosen[0]);
+    for (Eigen::Index i = 0; i < rows; ++i)
+    {
+      if (whole(i) == centre)
+      {
+        potential[i] = -std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+  return centres;
 }
 
 std::vector<std::int64_t> SubtractiveCentresLiteral(
@@ -239,8 +364,9 @@ std::vector<std::int64_t> SubtractiveCentresLiteral(
     });
 }
 
-KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCentres, int maxIterations)
+KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCentres, int maxIterations, const RowShare* share)
 {
+  Communicator* comm = share ? share->Comm : nullptr;
   KMeansResult r;
   const Eigen::Index k = initialCentres.rows();
   r.Centres = initialCentres;
@@ -273,6 +399,13 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
         changed = true;
       }
     }
+    if (comm)
+    {
+      double flags[2] = { objective, changed ? 1.0 : 0.0 };
+      comm->Sum(flags, 2);
+      objective = flags[0];
+      changed = flags[1] > 0.0;
+    }
     r.Objective.push_back(objective);
     if (!changed)
     {
@@ -285,6 +418,13 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
     {
       sums.row(r.Labels[i]) += b.row(i);
       ++counts[r.Labels[i]];
+    }
+    if (comm)
+    {
+      SumOver(*comm, sums);
+      std::vector<double> all(counts.begin(), counts.end());
+      comm->Sum(all.data(), all.size());
+      std::copy(all.begin(), all.end(), counts.begin());
     }
     for (Eigen::Index j = 0; j < k; ++j)
     {

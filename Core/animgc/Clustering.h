@@ -4,6 +4,8 @@
 // reconstruction-error clustering (CPCA).
 #pragma once
 
+#include "animgc/Communicator.h"
+
 #include <Eigen/Core>
 
 #include <functional>
@@ -36,8 +38,12 @@ struct SubtractiveOptions
 /// (eq. 2.9-2.11) on min-max normalized trajectories, computed in a reduced
 /// PCA space with a grid neighbour search that truncates the Gaussians.
 /// progress, if given, receives values in [0, 1] while the potentials are summed.
+/// With a share (a parallel run; collective), trajectories are this
+/// process's rows and the centres are indices in the whole matrix, the same
+/// on every process.
 std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
-  const SubtractiveOptions& options = {}, const std::function<void(double)>& progress = {});
+  const SubtractiveOptions& options = {}, const std::function<void(double)>& progress = {},
+  const RowShare* share = nullptr);
 
 /// The literal O(N_v^2 * 3N_f) computation of eq. 2.9-2.11, for tests.
 std::vector<std::int64_t> SubtractiveCentresLiteral(
@@ -53,7 +59,10 @@ struct KMeansResult
 
 /// K-means (eq. 2.16-2.19) from the given centre rows, until no label changes
 /// (or maxIterations). An emptied cluster keeps its previous centre.
-KMeansResult KMeans(const Eigen::MatrixXd& trajectories, const Eigen::MatrixXd& initialCentres, int maxIterations = 200);
+/// With a share (collective): this process's rows, their labels; the
+/// centres and the objective are the whole matrix's.
+KMeansResult KMeans(const Eigen::MatrixXd& trajectories, const Eigen::MatrixXd& initialCentres, int maxIterations = 200,
+  const RowShare* share = nullptr);
 
 /// A deterministic pseudo-random choice of K distinct vertex indices.
 std::vector<std::int64_t> RandomCentres(std::int64_t numberOfPoints, int clusters, std::uint64_t seed);

@@ -744,18 +744,41 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   return result;
 }
 
+namespace
+{
+/// A single-block file of side data and one geometry chunk; figures holds
+/// the components and energy for the encoder information.
+EncodedFile AssembleFile(const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate,
+  Method codec, const char* geometryChunk, const Bytes& payload, EncodedFile figures)
+{
+  ContainerWriter container = StartFile(side, codec, bounds, rate, SideChunksOf(side));
+  container.Add(geometryChunk, payload);
+  figures.GeometryBytes = payload.size() + ChunkOverhead;
+  AddEncoderInfo(container, figures);
+  figures.File = container.Finish();
+  return figures;
+}
+}
+
 EncodedFile AssemblePcaFile(
   const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate, const PcaEncoding& geometry)
 {
-  ContainerWriter container = StartFile(side, Method::PCA, bounds, rate, SideChunksOf(side));
-  EncodedFile result;
-  container.Add(chunk::PcaGeometry, geometry.Payload);
-  result.GeometryBytes = geometry.Payload.size() + ChunkOverhead;
-  result.Components = geometry.Components;
-  result.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
-  AddEncoderInfo(container, result);
-  result.File = container.Finish();
-  return result;
+  EncodedFile figures;
+  figures.Components = geometry.Components;
+  figures.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
+  return AssembleFile(side, bounds, rate, Method::PCA, chunk::PcaGeometry, geometry.Payload, figures);
+}
+
+EncodedFile AssembleClusteredFile(const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate,
+  Method codec, const ClusteredEncoding& geometry)
+{
+  EncodedFile figures;
+  figures.ComponentsPerCluster = geometry.ComponentsPerCluster;
+  for (int c : geometry.ComponentsPerCluster)
+  {
+    figures.Components += c;
+  }
+  return AssembleFile(side, bounds, rate, codec, chunk::ClusteredGeometry, geometry.Payload, figures);
 }
 
 namespace

@@ -125,6 +125,9 @@ private:
 /// GPCA payload: the file a distributed encoding assembles.
 EncodedFile AssemblePcaFile(
   const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate, const PcaEncoding& geometry);
+/// The same for a CPCA or S-CPCA payload (chunk CPCA).
+EncodedFile AssembleClusteredFile(const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate,
+  Method codec, const ClusteredEncoding& geometry);
 
 struct ObjectGeometry;
 

@@ -24,18 +24,19 @@ Bytes DoublesToBytes(const double* values, std::size_t count)
   return b;
 }
 
-/// Folds every process's doubles into values with op.
+/// Folds every process's doubles into values with op, in rank order.
 template <typename Op>
 void Reduce(Communicator& comm, double* values, std::size_t count, Op op)
 {
   const std::vector<Bytes> all = comm.AllGather(DoublesToBytes(values, count));
+  std::memcpy(values, all.front().data(), count * sizeof(double));
   std::vector<double> other(count);
-  for (int r = 0; r < comm.Size(); ++r)
+  for (std::size_t r = 1; r < all.size(); ++r)
   {
-    std::memcpy(other.data(), all[static_cast<std::size_t>(r)].data(), count * sizeof(double));
+    std::memcpy(other.data(), all[r].data(), count * sizeof(double));
     for (std::size_t i = 0; i < count; ++i)
     {
-      values[i] = r == 0 ? other[i] : op(values[i], other[i]);
+      values[i] = op(values[i], other[i]);
     }
   }
 }
@@ -586,6 +587,60 @@ Bytes Communicator::Scatter(const std::vector<Bytes>& parts)
   return r.Blob();
 }
 
+void SumOver(Communicator& comm, Eigen::MatrixXd& m)
+{
+  comm.Sum(m.data(), static_cast<std::size_t>(m.size()));
+}
+
+void BroadcastMatrix(Communicator& comm, Eigen::MatrixXd& m)
+{
+  ByteWriter w;
+  if (comm.Rank() == 0)
+  {
+    w.I64(m.rows());
+    w.I64(m.cols());
+    w.Raw(m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
+  }
+  comm.Broadcast(w.Data);
+  ByteReader r(w.Data.data(), w.Data.size(), "a broadcast matrix");
+  const Eigen::Index rows = static_cast<Eigen::Index>(r.I64()), cols = static_cast<Eigen::Index>(r.I64());
+  m.resize(rows, cols);
+  std::memcpy(m.data(), r.Take(sizeof(double) * static_cast<std::size_t>(m.size())), sizeof(double) * m.size());
+}
+
+Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
+{
+  std::vector<std::pair<std::int64_t, std::int64_t>> positions; // (row, where it is wanted)
+  for (std::size_t k = 0; k < wanted.size(); ++k)
+  {
+    positions.emplace_back(wanted[k], static_cast<std::int64_t>(k));
+  }
+  std::sort(positions.begin(), positions.end());
+  ByteWriter w;
+  for (std::size_t i = 0; i < share.Rows.size(); ++i)
+  {
+    auto at = std::lower_bound(positions.begin(), positions.end(), std::make_pair(share.Rows[i], std::int64_t(-1)));
+    for (; at != positions.end() && at->first == share.Rows[i]; ++at)
+    {
+      w.I64(at->second);
+      w.Raw(local.row(static_cast<Eigen::Index>(i)).eval().data(), sizeof(double) * static_cast<std::size_t>(local.cols()));
+    }
+  }
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(wanted.size()), local.cols());
+  std::vector<double> row(static_cast<std::size_t>(local.cols()));
+  for (const Bytes& part : share.Comm->AllGather(w.Data))
+  {
+    ByteReader r(part.data(), part.size(), "the rows of a process");
+    while (!r.AtEnd())
+    {
+      const std::int64_t k = r.I64();
+      std::memcpy(row.data(), r.Take(sizeof(double) * row.size()), sizeof(double) * row.size());
+      rows.row(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), local.cols());
+    }
+  }
+  return rows;
+}
+
 void AgreeOnErrors(Communicator& comm, const std::string& localError)
 {
   double failed = localError.empty() ? 0.0 : 1.0;
@@ -865,16 +920,36 @@ std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, st
   return owned;
 }
 
+namespace
+{
+/// Rank 0's file size and geometry bytes, on every process.
+void ShareFigures(DistributedEncoding& result, Communicator& comm)
+{
+  Bytes figures;
+  if (comm.Rank() == 0)
+  {
+    ByteWriter w;
+    w.U64(result.File.File.size());
+    w.U64(result.File.GeometryBytes);
+    figures = std::move(w.Data);
+  }
+  comm.Broadcast(figures);
+  ByteReader r(figures.data(), figures.size(), "the file's figures");
+  result.FileBytes = r.U64();
+  result.File.GeometryBytes = r.U64();
+}
+}
+
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
   const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
 {
   const Sequence& local = piece.Local;
   {
     std::string error;
-    if (options.Codec != Method::PCA)
+    if (options.Codec != Method::PCA && options.Codec != Method::CPCA && options.Codec != Method::SCPCA)
     {
-      error = std::string("a parallel run compresses with PCA only, not ") + MethodName(options.Codec) +
-        " (set Method to PCA, or compress in a serial run)";
+      error = std::string("a parallel run compresses with PCA, CPCA or S-CPCA, not ") + MethodName(options.Codec) +
+        " (choose one of them, or compress in a serial run)";
     }
     else if (rate.Corrections)
     {
@@ -989,6 +1064,33 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   {
     bounds[2 * k] = lower[k];
     bounds[2 * k + 1] = upper[k];
+  }
+  if (options.Codec != Method::PCA)
+  {
+    // CPCA, S-CPCA: the clustering and the payload over the stored rows of all processes.
+    RowShare share{ &comm, {}, points };
+    Eigen::MatrixXd rows(ownedRows, cols);
+    for (Eigen::Index k = 0; k < ownedRows; ++k)
+    {
+      rows.row(k) = local.Trajectories.row(owned[static_cast<std::size_t>(k)]);
+      share.Rows.push_back(result.FileRows[static_cast<std::size_t>(owned[static_cast<std::size_t>(k)])]);
+    }
+    ClusteredSettings settings = options.Clustered;
+    settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
+    const ClusterModel model =
+      AnalyzeClusters(rows, settings, [&](double p) { Report(progress, 0.2 + 0.6 * p); }, &share);
+    const ClusteredRate clusteredRate{ rate.EnergyThreshold, rate.Components, rate.QuantizationBits, options.Allocation };
+    const ClusteredEncoding encoding = EncodeClusteredGeometry(rows, model, clusteredRate, &share);
+    OnRoot(comm, [&] { result.File = AssembleClusteredFile(assembly.Side, bounds, rate, options.Codec, encoding); });
+    ShareFigures(result, comm);
+    result.File.ComponentsPerCluster = encoding.ComponentsPerCluster;
+    result.File.Components = 0;
+    for (int c : encoding.ComponentsPerCluster)
+    {
+      result.File.Components += c;
+    }
+    Report(progress, 1.0);
+    return result;
   }
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::MatrixXd block;
@@ -1123,22 +1225,9 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       result.File = AssemblePcaFile(assembly.Side, bounds, rate, pca);
     });
 
-  // The figures, on every process.
-  Bytes figures;
-  if (comm.Rank() == 0)
-  {
-    ByteWriter w;
-    w.U64(result.File.File.size());
-    w.U64(result.File.GeometryBytes);
-    figures = std::move(w.Data);
-  }
-  comm.Broadcast(figures);
-  ByteReader r(figures.data(), figures.size(), "the file's figures");
-  const std::uint64_t fileBytes = r.U64();
-  result.File.GeometryBytes = r.U64();
+  ShareFigures(result, comm);
   result.File.Components = c;
   result.File.RetainedEnergyPercent = model.RetainedEnergyPercent;
-  result.FileBytes = fileBytes;
   Report(progress, 1.0);
   return result;
 }

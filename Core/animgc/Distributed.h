@@ -6,6 +6,7 @@
 
 #include "animgc/Bytes.h"
 #include "animgc/Codec.h"
+#include "animgc/Communicator.h"
 #include "animgc/Metrics.h"
 #include "animgc/Segmentation.h"
 
@@ -14,39 +15,6 @@
 
 namespace animgc
 {
-
-/// Collective operations of a parallel run: every process calls each one,
-/// in the same order. Rank 0 is the root. The VTK layer implements them with
-/// vtkMultiProcessController; every operation has a default made of
-/// AllGather, which is all a test double must provide.
-class Communicator
-{
-public:
-  virtual ~Communicator() = default;
-  virtual int Rank() const = 0;
-  virtual int Size() const = 0;
-  /// Every process's bytes, in rank order, on every process.
-  virtual std::vector<Bytes> AllGather(const Bytes& mine) = 0;
-  /// Element-wise sum, minimum and maximum over the processes, on every process.
-  virtual void Sum(double* values, std::size_t count);
-  virtual void Minimum(double* values, std::size_t count);
-  virtual void Maximum(double* values, std::size_t count);
-  /// Rank 0's bytes on every process.
-  virtual void Broadcast(Bytes& bytes);
-  /// Every process's bytes, in rank order, on rank 0; empty elsewhere.
-  virtual std::vector<Bytes> Gather(const Bytes& mine);
-  /// parts[r], given on rank 0 (ignored elsewhere), to process r.
-  virtual Bytes Scatter(const std::vector<Bytes>& parts);
-};
-
-/// The communicator of a run of one process.
-class SerialCommunicator final : public Communicator
-{
-public:
-  int Rank() const override { return 0; }
-  int Size() const override { return 1; }
-  std::vector<Bytes> AllGather(const Bytes& mine) override { return { mine }; }
-};
 
 /// Throws InputError on every process when any process reports an error
 /// (the first in rank order), so that no process waits in a collective

@@ -9,6 +9,22 @@ namespace animgc
 
 namespace
 {
+/// An eigenvector's sign is arbitrary and may follow rounding; fix it (the
+/// largest entry positive) so that Gram matrices summed in another order,
+/// as by a parallel run, give the same basis.
+void FixSigns(Eigen::MatrixXd& vectors)
+{
+  for (Eigen::Index j = 0; j < vectors.cols(); ++j)
+  {
+    Eigen::Index largest = 0;
+    vectors.col(j).cwiseAbs().maxCoeff(&largest);
+    if (vectors(largest, j) < 0.0)
+    {
+      vectors.col(j) = -vectors.col(j);
+    }
+  }
+}
+
 /// Eigen-decomposition of a Gram matrix whose lower triangle is filled.
 /// Eigen sorts ascending; the file format and energy selection want descending.
 void Decompose(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, PrincipalTrajectories& result,
@@ -18,18 +34,7 @@ void Decompose(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, Principa
   result.Eigenvalues = solver.eigenvalues().reverse().cwiseMax(0.0);
   const Eigen::Index c = std::min(maxComponents, gram.rows());
   vectors = solver.eigenvectors().rowwise().reverse().leftCols(c);
-  // An eigenvector's sign is arbitrary and may follow rounding; fix it (the
-  // largest entry positive) so that Gram matrices summed in another order,
-  // as by a parallel run, give the same basis.
-  for (Eigen::Index j = 0; j < c; ++j)
-  {
-    Eigen::Index largest = 0;
-    vectors.col(j).cwiseAbs().maxCoeff(&largest);
-    if (vectors(largest, j) < 0.0)
-    {
-      vectors.col(j) = -vectors.col(j);
-    }
-  }
+  FixSigns(vectors);
 }
 }
 
@@ -64,14 +69,9 @@ PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centre
   basis.conservativeResize(Eigen::NoChange, kept);
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(basis);
   Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(basis.rows(), kept);
-  // Keep the signs of the unorthogonalized vectors.
-  for (Eigen::Index j = 0; j < kept; ++j)
-  {
-    if (q.col(j).dot(basis.col(j)) < 0.0)
-    {
-      q.col(j) = -q.col(j);
-    }
-  }
+  // The sign convention of the B^T B path (largest entry positive), so that
+  // both paths, and a parallel run's summed Gram matrix, agree.
+  FixSigns(q);
   result.Basis = q;
   return result;
 }

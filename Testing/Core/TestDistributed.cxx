@@ -267,14 +267,15 @@ double Diagonal(const std::array<double, 6>& b)
 
 TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
 {
+  for (Method method : { Method::PCA, Method::SCPCA, Method::CPCA })
   for (bool reorder : { true, false })
   {
     for (int pieces : { 1, 2, 3 })
     {
       for (int components : { 0, 4 })
       {
-        SCOPED_TRACE(std::to_string(pieces) + " pieces, components " + std::to_string(components) +
-          (reorder ? ", coder order" : ", input order"));
+        SCOPED_TRACE(std::string(MethodName(method)) + ", " + std::to_string(pieces) + " pieces, components " +
+          std::to_string(components) + (reorder ? ", coder order" : ", input order"));
         const Sequence whole = WholeSequence();
         Sequence serialInput = whole;
         if (reorder)
@@ -282,6 +283,8 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
           ASSERT_TRUE(ReorderToCoderOrder(serialInput));
         }
         EncoderOptions options;
+        options.Codec = method;
+        options.Clustered.Clusters = 3;
         options.Pca.EnergyThreshold = 99.5;
         options.Pca.Components = components;
         options.Pca.QuantizationBits = 11;
@@ -312,7 +315,9 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
           EXPECT_EQ(b.Arrays[k].Constant, a.Arrays[k].Constant);
           EXPECT_TRUE(b.Arrays[k].Frames == a.Arrays[k].Frames) << a.Arrays[k].Info.Name;
         }
-        const double tolerance = 1e-9 * Diagonal(a.Header.Bounds);
+        // Clustered payloads store quantization ranges as float32: a range
+        // one float step apart moves every value by about 1e-8 here.
+        const double tolerance = (method == Method::PCA ? 1e-9 : 1e-7) * Diagonal(a.Header.Bounds);
         EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), tolerance);
         // Each point is stored by exactly one piece, at the row the serial file has it.
         std::vector<int> stored(static_cast<std::size_t>(whole.NumberOfPoints), 0);
@@ -364,7 +369,7 @@ TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
   const Outcome refused = EncodeInPieces(whole, 2, svd, rate, true);
   for (const std::string& e : refused.Errors)
   {
-    EXPECT_NE(e.find("PCA only"), std::string::npos) << e;
+    EXPECT_NE(e.find("PCA, CPCA or S-CPCA, not SVD"), std::string::npos) << e;
   }
 }
 

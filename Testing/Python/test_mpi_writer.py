@@ -3,7 +3,8 @@ partitioned into two pieces (each time step a .pvtp of two .vtp files with
 vtkOriginalPointIds): one file, of the serial file's size, decoding to the
 serial frames up to float rounding, with the same KG error; the filter's
 figures are the serial filter's and each process shows its points'
-reconstruction; unusable settings fail on every process without a file."""
+reconstruction; with PCA, S-CPCA and CPCA; unusable settings fail on every
+process without a file."""
 import os
 import re
 import unittest
@@ -89,12 +90,16 @@ class Writer(unittest.TestCase):
         return animgc_test.run_mpi(self, WRITE, *args)
 
     def test_two_processes_write_the_serial_file(self):
-        cow, partitioned = self.cow, self.partitioned
-        serial_agc = os.path.join(WORK, "serial.agc")
-        simple.SaveData(serial_agc, proxy=cow, Method="PCA")
+        for method in ("PCA", "S-CPCA", "CPCA"):
+            with self.subTest(method=method):
+                self.check_parallel_file(method)
 
-        parallel_agc = os.path.join(WORK, "parallel.agc")
-        log = self.run_pvbatch(partitioned, parallel_agc, "PCA")
+    def check_parallel_file(self, method):
+        cow, partitioned = self.cow, self.partitioned
+        serial_agc = os.path.join(WORK, "serial-%s.agc" % method)
+        simple.SaveData(serial_agc, proxy=cow, Method=method)
+        parallel_agc = os.path.join(WORK, "parallel-%s.agc" % method)
+        log = self.run_pvbatch(partitioned, parallel_agc, method)
         # Each process held one piece, not the whole mesh.
         held = [int(n) for n in re.findall(r"POINTS (\d+)", log)]
         self.assertEqual(len(held), 2, log)
@@ -148,8 +153,8 @@ class Writer(unittest.TestCase):
     def test_unusable_runs_fail_on_every_process_without_a_file(self):
         partitioned = self.partitioned
         refused = os.path.join(WORK, "refused.agc")
-        log = self.run_pvbatch(partitioned, refused, "S-CPCA")
-        self.assertIn("compresses with PCA only, not S-CPCA", log)
+        log = self.run_pvbatch(partitioned, refused, "SVD")
+        self.assertIn("compresses with PCA, CPCA or S-CPCA, not SVD", log)
         self.assertFalse(os.path.exists(refused))
         anonymous = os.path.join(WORK, "anonymous.agc")
         log = self.run_pvbatch(partitioned, anonymous, "PCA", "without-ids")
