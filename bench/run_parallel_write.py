@@ -1,5 +1,5 @@
 """Parallel compression (issue 9, writer side): a sequence written to .agc
-with PCA by 1 pvbatch process from the whole series, and by 2 processes
+(PCA by default, --method CPCA or S-CPCA) by 1 pvbatch process from the whole series, and by 2 processes
 from the series split into two pieces per step (each process reads and
 keeps only its piece; the sums are reduced, process 0 writes the file).
 
@@ -27,6 +27,7 @@ parser.add_argument("--sequence", default="dance")
 parser.add_argument("--launcher", default=os.path.join(HERE, "..", "build", "bin", "animgc-pvbatch"))
 parser.add_argument("--sheet", type=int, help="instead, a generated waving sheet of SHEET x SHEET points")
 parser.add_argument("--frames", type=int, default=20, help="frames of the generated sheet")
+parser.add_argument("--method", default="PCA", choices=["PCA", "CPCA", "S-CPCA"])
 parser.add_argument("--keep", action="store_true", help="keep the temporary directory")
 args = parser.parse_args()
 
@@ -37,7 +38,7 @@ from paraview.modules.vtkRemotingCore import vtkProcessModule
 rank = vtkProcessModule.GetProcessModule().GetPartitionId()
 reader = simple.OpenDataFile(sys.argv[1])
 writer = simple.CreateWriter(sys.argv[2], reader)
-writer.Method = "PCA"
+writer.Method = sys.argv[3]
 start = time.perf_counter()
 writer.UpdatePipeline()
 seconds = time.perf_counter() - start
@@ -69,11 +70,11 @@ else:
 script = os.path.join(work, "write.py")
 with open(script, "w") as out:
     out.write(WRITE)
-print("| %s | input | write (s) | peak memory per process (MB) | file (bytes) |" % label)
+print("| %s, %s | input | write (s) | peak memory per process (MB) | file (bytes) |" % (label, args.method))
 print("|---|---|---|---|---|")
 for processes, source in ((1, whole), (2, pieces)):
     agc = os.path.join(work, "out-%d.agc" % processes)
-    results = parallel_runs.run(args.launcher, processes, script, source, agc)
+    results = parallel_runs.run(args.launcher, processes, script, source, agc, args.method)
     print("| %d process%s | %s | %.1f | %s | %d |" % (
         processes, "" if processes == 1 else "es", "whole steps" if processes == 1 else "2 pieces per step",
         max(r["seconds"] for r in results),

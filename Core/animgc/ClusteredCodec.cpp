@@ -99,31 +99,9 @@ PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<st
   const Eigen::Index n = static_cast<Eigen::Index>(members.size());
   const Eigen::Index kept = std::min({ static_cast<Eigen::Index>(CountMembers(members, share)), b.cols(), maxComponents });
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block) { GatherCentred(b, members, mean, first, block); };
-  if (share)
+  if (share || n >= b.cols())
   {
-    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(b.cols(), b.cols());
-    Eigen::MatrixXd block;
-    for (Eigen::Index first = 0; first < n; first += RowBlock)
-    {
-      block.resize(std::min(RowBlock, n - first), b.cols());
-      source(first, block);
-      gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
-    }
-    SumOver(*share->Comm, gram);
-    PrincipalTrajectories pca;
-    if (share->Comm->Rank() == 0)
-    {
-      pca = PrincipalTrajectoriesOfGram(gram, kept);
-    }
-    Eigen::MatrixXd eigenvalues = pca.Eigenvalues;
-    BroadcastMatrix(*share->Comm, eigenvalues);
-    BroadcastMatrix(*share->Comm, pca.Basis);
-    pca.Eigenvalues = eigenvalues.col(0);
-    return pca;
-  }
-  if (n >= b.cols())
-  {
-    return PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept);
+    return PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept, share ? share->Comm : nullptr);
   }
   Eigen::MatrixXd centred(n, b.cols());
   source(0, centred);

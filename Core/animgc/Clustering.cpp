@@ -178,30 +178,9 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   { block = (*scaling)(trajectories.middleRows(first, block.rows())).rowwise() - mean; };
   const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(total, cols));
   PrincipalTrajectories pca;
-  if (comm)
+  if (comm || rows >= cols)
   {
-    // The processes' parts of B^T B added; rank 0's decomposition for all.
-    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
-    Eigen::MatrixXd block;
-    for (Eigen::Index first = 0; first < rows; first += RowBlock)
-    {
-      block.resize(std::min(RowBlock, rows - first), cols);
-      source(first, block);
-      gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
-    }
-    SumOver(*comm, gram);
-    if (comm->Rank() == 0)
-    {
-      pca = PrincipalTrajectoriesOfGram(gram, maxDims);
-    }
-    Eigen::MatrixXd eigenvalues = pca.Eigenvalues;
-    BroadcastMatrix(*comm, eigenvalues);
-    BroadcastMatrix(*comm, pca.Basis);
-    pca.Eigenvalues = eigenvalues.col(0);
-  }
-  else if (rows >= cols)
-  {
-    pca = PrincipalTrajectoriesByBlocks(rows, cols, source, maxDims);
+    pca = PrincipalTrajectoriesByBlocks(rows, cols, source, maxDims, comm);
   }
   else
   {

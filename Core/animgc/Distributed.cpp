@@ -1092,16 +1092,13 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
     Report(progress, 1.0);
     return result;
   }
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
-  Eigen::MatrixXd block;
-  for (Eigen::Index first = 0; first < ownedRows; first += RowBlock)
+  const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
   {
-    block.resize(std::min(RowBlock, ownedRows - first), cols);
     GatherRows(local.Trajectories, owned, first, block);
     block.rowwise() -= mean.transpose();
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
-  }
-  comm.Sum(gram.data(), static_cast<std::size_t>(gram.size()));
+  };
+  const PrincipalTrajectories spectrum =
+    PrincipalTrajectoriesByBlocks(ownedRows, cols, centredRows, std::min(points, cols), &comm);
   Report(progress, 0.5);
 
   // Rank 0 decomposes and quantizes the model; every process fits its points to it.
@@ -1114,7 +1111,7 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   OnRoot(comm,
     [&]
     {
-      model = EncodePcaModel(mean, PrincipalTrajectoriesOfGram(gram, std::min(points, cols)), settings);
+      model = EncodePcaModel(mean, spectrum, settings);
       ByteWriter w;
       w.I64(model.Components);
       w.F64(model.RetainedEnergyPercent);
@@ -1122,7 +1119,6 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       w.Raw(model.Basis.data(), sizeof(double) * static_cast<std::size_t>(model.Basis.size()));
       modelBytes = std::move(w.Data);
     });
-  gram.resize(0, 0);
   comm.Broadcast(modelBytes);
   if (comm.Rank() != 0)
   {
@@ -1142,6 +1138,7 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   ByteWriter mine;
   if (c > 0)
   {
+    Eigen::MatrixXd block;
     Eigen::MatrixXd coefficients(ownedRows, c);
     for (Eigen::Index first = 0; first < ownedRows; first += RowBlock)
     {

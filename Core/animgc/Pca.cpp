@@ -76,8 +76,8 @@ PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centre
   return result;
 }
 
-PrincipalTrajectories PrincipalTrajectoriesByBlocks(
-  Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source, Eigen::Index maxComponents)
+PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source,
+  Eigen::Index maxComponents, Communicator* comm)
 {
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::MatrixXd block;
@@ -87,7 +87,21 @@ PrincipalTrajectories PrincipalTrajectoriesByBlocks(
     source(first, block);
     gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
   }
-  return PrincipalTrajectoriesOfGram(gram, maxComponents);
+  if (!comm)
+  {
+    return PrincipalTrajectoriesOfGram(gram, maxComponents);
+  }
+  SumOver(*comm, gram);
+  PrincipalTrajectories pca;
+  if (comm->Rank() == 0)
+  {
+    pca = PrincipalTrajectoriesOfGram(gram, maxComponents);
+  }
+  Eigen::MatrixXd eigenvalues = pca.Eigenvalues;
+  BroadcastMatrix(*comm, eigenvalues);
+  BroadcastMatrix(*comm, pca.Basis);
+  pca.Eigenvalues = eigenvalues.col(0);
+  return pca;
 }
 
 PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, Eigen::Index maxComponents)

@@ -2,6 +2,8 @@
 // matrix B as in CPCA/S-CPCA): eigen-trajectories and their coefficients.
 #pragma once
 
+#include "animgc/Communicator.h"
+
 #include <Eigen/Core>
 
 #include <functional>
@@ -28,8 +30,10 @@ using RowBlockSource = std::function<void(Eigen::Index first, Eigen::MatrixXd& b
 /// ComputePrincipalTrajectories of a rows x cols centred matrix given by
 /// blocks of rows, for rows >= cols: B^T B is summed block by block, so no
 /// more than one block of the matrix exists at a time (large sequences).
-PrincipalTrajectories PrincipalTrajectoriesByBlocks(
-  Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source, Eigen::Index maxComponents);
+/// With a communicator (collective): the processes' rows together, their
+/// B^T B added, rank 0's decomposition on every process.
+PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source,
+  Eigen::Index maxComponents, Communicator* comm = nullptr);
 
 /// The same from B^T B of a centred matrix (its lower triangle is read),
 /// however it was summed (a parallel run adds the processes' parts).
