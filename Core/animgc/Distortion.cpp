@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -424,24 +425,19 @@ double PooledDiameter(const Points& p, Pool& pool)
   {
     return PointSetDiameter(mine);
   }
-  Bytes bytes(sizeof(double) * static_cast<std::size_t>(mine.size()));
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-    reinterpret_cast<double*>(bytes.data()), mine.rows(), 3) = mine;
-  std::vector<Eigen::RowVector3d> all;
-  for (const Bytes& part : pool.Comm->AllGather(bytes))
+  using RowMajorPoints = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const RowMajorPoints rows = mine;
+  ByteWriter w;
+  w.Raw(rows.data(), sizeof(double) * static_cast<std::size_t>(rows.size()));
+  std::vector<double> all; // copied out of the bytes, not read through them: no aliasing
+  for (const Bytes& part : pool.Comm->AllGather(w.Data))
   {
-    const double* v = reinterpret_cast<const double*>(part.data());
-    for (std::size_t k = 0; k + 2 < part.size() / sizeof(double); k += 3)
-    {
-      all.emplace_back(v[k], v[k + 1], v[k + 2]);
-    }
+    const std::size_t at = all.size();
+    all.resize(at + part.size() / sizeof(double));
+    std::memcpy(all.data() + at, part.data(), part.size());
   }
-  Eigen::MatrixXd points(static_cast<Eigen::Index>(all.size()), 3);
-  for (std::size_t k = 0; k < all.size(); ++k)
-  {
-    points.row(static_cast<Eigen::Index>(k)) = all[k];
-  }
-  return PointSetDiameter(points);
+  return PointSetDiameter(
+    Eigen::Map<const RowMajorPoints>(all.data(), static_cast<Eigen::Index>(all.size() / 3), 3));
 }
 }
 

@@ -1107,30 +1107,15 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   settings.Components = rate.Components;
   settings.QuantizationBits = rate.QuantizationBits;
   PcaModel model;
-  Bytes modelBytes;
-  OnRoot(comm,
-    [&]
-    {
-      model = EncodePcaModel(mean, spectrum, settings);
-      ByteWriter w;
-      w.I64(model.Components);
-      w.F64(model.RetainedEnergyPercent);
-      w.Raw(model.Mean.data(), sizeof(double) * static_cast<std::size_t>(model.Mean.size()));
-      w.Raw(model.Basis.data(), sizeof(double) * static_cast<std::size_t>(model.Basis.size()));
-      modelBytes = std::move(w.Data);
-    });
-  comm.Broadcast(modelBytes);
-  if (comm.Rank() != 0)
-  {
-    ByteReader r(modelBytes.data(), modelBytes.size(), "the PCA model");
-    model.Components = static_cast<Eigen::Index>(r.I64());
-    model.RetainedEnergyPercent = r.F64();
-    model.Mean.resize(cols);
-    std::memcpy(model.Mean.data(), r.Take(sizeof(double) * static_cast<std::size_t>(cols)), sizeof(double) * cols);
-    model.Basis.resize(cols, model.Components);
-    std::memcpy(model.Basis.data(), r.Take(sizeof(double) * static_cast<std::size_t>(model.Basis.size())),
-      sizeof(double) * static_cast<std::size_t>(model.Basis.size()));
-  }
+  OnRoot(comm, [&] { model = EncodePcaModel(mean, spectrum, settings); });
+  Eigen::MatrixXd quantizedMean = model.Mean;
+  Eigen::MatrixXd energy = Eigen::MatrixXd::Constant(1, 1, model.RetainedEnergyPercent);
+  BroadcastMatrix(comm, quantizedMean);
+  BroadcastMatrix(comm, model.Basis);
+  BroadcastMatrix(comm, energy);
+  model.Mean = quantizedMean.col(0);
+  model.Components = model.Basis.cols();
+  model.RetainedEnergyPercent = energy(0, 0);
   Report(progress, 0.7);
 
   const Eigen::Index c = model.Components;
