@@ -740,11 +740,6 @@ std::vector<std::int64_t> GlobalCellIds(vtkPointSet* data, std::string* name)
   return IdValues(IdArray(data->GetCellData(), { "vtkOriginalCellIds", "OriginalCellId" }), name);
 }
 
-std::vector<std::uint8_t> GhostPoints(vtkPointSet* data)
-{
-  return GhostFlags(data->GetPointData(), vtkDataSetAttributes::DUPLICATEPOINT);
-}
-
 std::vector<std::uint8_t> GhostCells(vtkPointSet* data)
 {
   return GhostFlags(data->GetCellData(), vtkDataSetAttributes::DUPLICATECELL);

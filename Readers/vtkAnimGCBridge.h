@@ -156,9 +156,8 @@ private:
 ANIMGCIO_EXPORT std::vector<std::int64_t> GlobalPointIds(vtkPointSet* data, std::string* name = nullptr);
 /// The same for cells (GlobalIds, vtkOriginalCellIds, OriginalCellId).
 ANIMGCIO_EXPORT std::vector<std::int64_t> GlobalCellIds(vtkPointSet* data, std::string* name = nullptr);
-/// 1 for each point (cell) VTK's ghost array marks as another piece's, else
-/// 0; empty without a ghost array.
-ANIMGCIO_EXPORT std::vector<std::uint8_t> GhostPoints(vtkPointSet* data);
+/// 1 for each cell VTK's ghost array marks as another piece's (DUPLICATECELL),
+/// else 0; empty without a ghost array.
 ANIMGCIO_EXPORT std::vector<std::uint8_t> GhostCells(vtkPointSet* data);
 
 /// Why a parallel run refuses a piece without global point ids.

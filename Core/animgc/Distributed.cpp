@@ -4,6 +4,7 @@
 #include "animgc/MeshConnectivity.h"
 #include "animgc/Pca.h"
 #include "animgc/PcaCodec.h"
+#include "animgc/SpatialLayers.h"
 
 #include <algorithm>
 #include <cmath>
@@ -120,31 +121,6 @@ ArrayTrack ReadArray(ByteReader& r)
   return track;
 }
 
-/// Values of the tuples keep of an array frame (a cell array's kept cells).
-ArrayValues SelectTuples(const ArrayValues& v, const ArrayInfo& info, const std::vector<std::int64_t>& keep)
-{
-  ArrayValues out;
-  out.Tuples = static_cast<std::int64_t>(keep.size());
-  const std::size_t components = static_cast<std::size_t>(info.Components);
-  if (info.Type == ScalarType::String)
-  {
-    for (std::int64_t t : keep)
-    {
-      const auto first = v.Strings.begin() + static_cast<std::ptrdiff_t>(t * info.Components);
-      out.Strings.insert(out.Strings.end(), first, first + info.Components);
-    }
-    return out;
-  }
-  const std::size_t tupleBytes = components * static_cast<std::size_t>(ScalarSize(info.Type));
-  out.Values.resize(keep.size() * tupleBytes);
-  for (std::size_t i = 0; i < keep.size(); ++i)
-  {
-    std::memcpy(out.Values.data() + i * tupleBytes, v.Values.data() + static_cast<std::size_t>(keep[i]) * tupleBytes,
-      tupleBytes);
-  }
-  return out;
-}
-
 Bytes SerializeSkeleton(const SequencePiece& piece)
 {
   const Sequence& s = piece.Local;
@@ -214,7 +190,7 @@ Bytes SerializeSkeleton(const SequencePiece& piece)
     ArrayTrack kept{ track.Info, track.Constant, {} };
     for (const ArrayValues& v : track.Frames)
     {
-      kept.Frames.push_back(SelectTuples(v, track.Info, keptCells));
+      kept.Frames.push_back(SelectTuples(track.Info, v, keptCells));
     }
     WriteArray(w, kept);
   }
