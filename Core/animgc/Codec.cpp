@@ -655,6 +655,27 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   stage(1.0);
 }
 
+namespace
+{
+/// The SVD layers, last in the file so that a cut keeps the lower ones.
+void AddSvdLayers(ContainerWriter& container, const SvdEncoding& layered, EncodedFile& figures)
+{
+  container.Add(chunk::SvdBase, layered.Base);
+  figures.GeometryBytes = layered.Base.size() + ChunkOverhead;
+  for (const std::vector<Bytes>* layers : { &layered.Spatial, &layered.Temporal, &layered.Quality })
+  {
+    const char* type = layers == &layered.Spatial ? chunk::SvdSpatial
+      : layers == &layered.Temporal              ? chunk::SvdTemporal
+                                                 : chunk::SvdQuality;
+    for (const Bytes& layer : *layers)
+    {
+      container.Add(type, layer);
+      figures.GeometryBytes += layer.size() + ChunkOverhead;
+    }
+  }
+}
+}
+
 EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
 {
   ContainerWriter container =
@@ -722,23 +743,7 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
   AddEncoderInfo(container, result);
   if (!layered.Base.empty())
   {
-    container.Add(chunk::SvdBase, layered.Base);
-    result.GeometryBytes = layered.Base.size() + ChunkOverhead;
-    for (const Bytes& layer : layered.Spatial)
-    {
-      container.Add(chunk::SvdSpatial, layer);
-      result.GeometryBytes += layer.size() + ChunkOverhead;
-    }
-    for (const Bytes& layer : layered.Temporal)
-    {
-      container.Add(chunk::SvdTemporal, layer);
-      result.GeometryBytes += layer.size() + ChunkOverhead;
-    }
-    for (const Bytes& layer : layered.Quality)
-    {
-      container.Add(chunk::SvdQuality, layer);
-      result.GeometryBytes += layer.size() + ChunkOverhead;
-    }
+    AddSvdLayers(container, layered, result);
   }
   result.File = container.Finish();
   return result;
@@ -779,6 +784,19 @@ EncodedFile AssembleClusteredFile(const Sequence& side, const std::array<double,
     figures.Components += c;
   }
   return AssembleFile(side, bounds, rate, codec, chunk::ClusteredGeometry, geometry.Payload, figures);
+}
+
+EncodedFile AssembleSvdFile(
+  const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate, const SvdEncoding& geometry)
+{
+  ContainerWriter container = StartFile(side, Method::SVD, bounds, rate, SideChunksOf(side));
+  EncodedFile figures;
+  figures.Components = geometry.Components;
+  figures.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
+  AddEncoderInfo(container, figures);
+  AddSvdLayers(container, geometry, figures);
+  figures.File = container.Finish();
+  return figures;
 }
 
 namespace

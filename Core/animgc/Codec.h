@@ -128,6 +128,9 @@ EncodedFile AssemblePcaFile(
 /// The same for a CPCA or S-CPCA payload (chunk CPCA).
 EncodedFile AssembleClusteredFile(const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate,
   Method codec, const ClusteredEncoding& geometry);
+/// SVD layers: the file of a distributed SVD encoding.
+EncodedFile AssembleSvdFile(
+  const Sequence& side, const std::array<double, 6>& bounds, const RateSettings& rate, const SvdEncoding& geometry);
 
 struct ObjectGeometry;
 

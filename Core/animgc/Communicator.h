@@ -59,5 +59,10 @@ void SumOver(Communicator& comm, Eigen::MatrixXd& m);
 void BroadcastMatrix(Communicator& comm, Eigen::MatrixXd& m);
 /// The rows wanted (indices in the whole matrix), in that order, on every process.
 Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted);
+/// The whole matrix (TotalRows rows, in order) on rank 0; no rows elsewhere.
+Eigen::MatrixXd RowsOnRoot(const Eigen::MatrixXd& local, const RowShare& share);
+/// Each process's rows (share.Rows, in that order) of the whole matrix rank 0
+/// gives; whole has the same columns on every process.
+Eigen::MatrixXd RowsFromRoot(const Eigen::MatrixXd& whole, const RowShare& share);
 
 } // namespace animgc

@@ -584,7 +584,10 @@ void BroadcastMatrix(Communicator& comm, Eigen::MatrixXd& m)
   std::memcpy(m.data(), r.Take(sizeof(double) * static_cast<std::size_t>(m.size())), sizeof(double) * m.size());
 }
 
-Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
+namespace
+{
+/// The local rows that are wanted, each with where it is wanted, for WantedRows.
+Bytes PackWantedRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
 {
   std::vector<std::pair<std::int64_t, std::int64_t>> positions; // (row, where it is wanted)
   for (std::size_t k = 0; k < wanted.size(); ++k)
@@ -602,19 +605,90 @@ Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, c
       w.Raw(local.row(static_cast<Eigen::Index>(i)).eval().data(), sizeof(double) * static_cast<std::size_t>(local.cols()));
     }
   }
-  Eigen::MatrixXd rows(static_cast<Eigen::Index>(wanted.size()), local.cols());
-  std::vector<double> row(static_cast<std::size_t>(local.cols()));
-  for (const Bytes& part : share.Comm->AllGather(w.Data))
+  return std::move(w.Data);
+}
+
+/// Rows (count of them, cols each) at the positions the parts name.
+Eigen::MatrixXd UnpackRows(const std::vector<Bytes>& parts, Eigen::Index count, Eigen::Index cols)
+{
+  Eigen::MatrixXd rows(count, cols);
+  std::vector<double> row(static_cast<std::size_t>(cols));
+  for (const Bytes& part : parts)
   {
     ByteReader r(part.data(), part.size(), "the rows of a process");
     while (!r.AtEnd())
     {
       const std::int64_t k = r.I64();
+      if (k < 0 || k >= count)
+      {
+        r.Fail("row " + std::to_string(k) + " is not wanted");
+      }
       std::memcpy(row.data(), r.Take(sizeof(double) * row.size()), sizeof(double) * row.size());
-      rows.row(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), local.cols());
+      rows.row(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), cols);
     }
   }
   return rows;
+}
+
+std::vector<std::int64_t> AllRows(std::int64_t count)
+{
+  std::vector<std::int64_t> rows(static_cast<std::size_t>(count));
+  std::iota(rows.begin(), rows.end(), std::int64_t(0));
+  return rows;
+}
+}
+
+Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
+{
+  return UnpackRows(share.Comm->AllGather(PackWantedRows(local, share, wanted)),
+    static_cast<Eigen::Index>(wanted.size()), local.cols());
+}
+
+Eigen::MatrixXd RowsOnRoot(const Eigen::MatrixXd& local, const RowShare& share)
+{
+  const std::vector<Bytes> parts = share.Comm->Gather(PackWantedRows(local, share, AllRows(share.TotalRows)));
+  return UnpackRows(parts, share.Comm->Rank() == 0 ? static_cast<Eigen::Index>(share.TotalRows) : 0, local.cols());
+}
+
+Eigen::MatrixXd RowsFromRoot(const Eigen::MatrixXd& whole, const RowShare& share)
+{
+  ByteWriter mine;
+  for (std::int64_t row : share.Rows)
+  {
+    mine.I64(row);
+  }
+  const std::size_t rowBytes = sizeof(double) * static_cast<std::size_t>(whole.cols());
+  const std::vector<Bytes> wanted = share.Comm->Gather(mine.Data);
+  std::vector<Bytes> parts;
+  for (std::size_t p = 0; p < wanted.size(); ++p)
+  {
+    ByteReader r(wanted[p].data(), wanted[p].size(), "the rows process " + std::to_string(p) + " wants");
+    ByteWriter w;
+    while (!r.AtEnd())
+    {
+      const std::int64_t row = r.I64();
+      if (row < 0 || row >= whole.rows())
+      {
+        r.Fail("row " + std::to_string(row) + " is not in the matrix");
+      }
+      w.Raw(whole.row(static_cast<Eigen::Index>(row)).eval().data(), rowBytes);
+    }
+    parts.push_back(std::move(w.Data));
+  }
+  const Bytes rows = share.Comm->Scatter(parts);
+  const Eigen::Index count = static_cast<Eigen::Index>(share.Rows.size());
+  if (rows.size() != rowBytes * static_cast<std::size_t>(count))
+  {
+    throw FormatError("rank 0 sent " + std::to_string(rows.size()) + " bytes for " + std::to_string(count) + " rows");
+  }
+  Eigen::MatrixXd local(count, whole.cols());
+  Eigen::RowVectorXd row(whole.cols());
+  for (Eigen::Index i = 0; i < count; ++i)
+  {
+    std::memcpy(row.data(), rows.data() + rowBytes * static_cast<std::size_t>(i), rowBytes);
+    local.row(i) = row;
+  }
+  return local;
 }
 
 void AgreeOnErrors(Communicator& comm, const std::string& localError)
@@ -922,10 +996,11 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   const Sequence& local = piece.Local;
   {
     std::string error;
-    if (options.Codec != Method::PCA && options.Codec != Method::CPCA && options.Codec != Method::SCPCA)
+    if (options.Codec != Method::PCA && options.Codec != Method::CPCA && options.Codec != Method::SCPCA &&
+      options.Codec != Method::SVD)
     {
-      error = std::string("a parallel run compresses with PCA, CPCA or S-CPCA, not ") + MethodName(options.Codec) +
-        " (choose one of them, or compress in a serial run)";
+      error = std::string("a parallel run compresses with PCA, CPCA, S-CPCA or SVD, not ") +
+        MethodName(options.Codec) + " (choose one of them, or compress in a serial run)";
     }
     else if (rate.Corrections)
     {
@@ -1043,7 +1118,7 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   }
   if (options.Codec != Method::PCA)
   {
-    // CPCA, S-CPCA: the clustering and the payload over the stored rows of all processes.
+    // The stored rows of all processes, in the file's row numbering.
     RowShare share{ &comm, {}, points };
     Eigen::MatrixXd rows(ownedRows, cols);
     for (Eigen::Index k = 0; k < ownedRows; ++k)
@@ -1051,6 +1126,23 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       rows.row(k) = local.Trajectories.row(owned[static_cast<std::size_t>(k)]);
       share.Rows.push_back(result.FileRows[static_cast<std::size_t>(owned[static_cast<std::size_t>(k)])]);
     }
+    if (options.Codec == Method::SVD)
+    {
+      // The spectrum over all rows; rank 0 decomposes the file's cells into spatial layers.
+      SvdModel model = AnalyzeSvd(rows, {}, options.Svd, &share);
+      OnRoot(comm,
+        [&] { model.Spatial = DecomposeSpatialLayers(assembly.Side.Cells, points, options.Svd.SpatialLayers); });
+      Report(progress, 0.5);
+      const ClusteredRate svdRate{ rate.EnergyThreshold, rate.Components, rate.QuantizationBits, options.Allocation };
+      const SvdEncoding encoding = EncodeSvdGeometry(rows, model, svdRate, &share);
+      OnRoot(comm, [&] { result.File = AssembleSvdFile(assembly.Side, bounds, rate, encoding); });
+      ShareFigures(result, comm);
+      result.File.Components = encoding.Components;
+      result.File.RetainedEnergyPercent = encoding.RetainedEnergyPercent;
+      Report(progress, 1.0);
+      return result;
+    }
+    // CPCA, S-CPCA: the clustering and the payload over them.
     ClusteredSettings settings = options.Clustered;
     settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
     const ClusterModel model =

@@ -156,15 +156,31 @@ struct ColumnQuantizers
   std::vector<double> Step, Centre;
 };
 
-ColumnQuantizers ForColumns(const Eigen::MatrixXd& m, const std::vector<int>& bits)
+/// With a share: each column's range over all processes' rows.
+ColumnQuantizers ForColumns(const Eigen::MatrixXd& m, const std::vector<int>& bits, const RowShare* share = nullptr)
 {
-  ColumnQuantizers q;
-  for (std::size_t j = 0; j < bits.size(); ++j)
+  const std::size_t n = bits.size();
+  std::vector<double> low(n, std::numeric_limits<double>::infinity());
+  std::vector<double> high(n, -std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < n && m.rows() > 0; ++j)
   {
-    const Eigen::Index c = static_cast<Eigen::Index>(j);
-    const double low = m.rows() > 0 ? m.col(c).minCoeff() : 0.0, high = m.rows() > 0 ? m.col(c).maxCoeff() : 0.0;
-    q.Step.push_back(static_cast<float>((high - low) / (std::ldexp(1.0, bits[j]) - 1.0)));
-    q.Centre.push_back(static_cast<float>(0.5 * (low + high)));
+    low[j] = m.col(static_cast<Eigen::Index>(j)).minCoeff();
+    high[j] = m.col(static_cast<Eigen::Index>(j)).maxCoeff();
+  }
+  if (share)
+  {
+    share->Comm->Minimum(low.data(), n);
+    share->Comm->Maximum(high.data(), n);
+  }
+  ColumnQuantizers q;
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    if (!(low[j] <= high[j]))
+    {
+      low[j] = high[j] = 0.0; // no rows
+    }
+    q.Step.push_back(static_cast<float>((high[j] - low[j]) / (std::ldexp(1.0, bits[j]) - 1.0)));
+    q.Centre.push_back(static_cast<float>(0.5 * (low[j] + high[j])));
   }
   return q;
 }
@@ -181,14 +197,22 @@ Eigen::MatrixXd Centres(const ColumnQuantizers& q, std::size_t rows)
 }
 
 /// sigma minimizing ||B - U diag(sigma) W^T||: (U^T U o W^T W) sigma = diag(U^T B W).
-Eigen::VectorXd FitSigma(const Eigen::MatrixXd& b, const Eigen::MatrixXd& u, const Eigen::MatrixXd& w)
+/// With a share, b and u are this process's rows and the sums are over all processes.
+Eigen::VectorXd FitSigma(const Eigen::MatrixXd& b, const Eigen::MatrixXd& u, const Eigen::MatrixXd& w, const RowShare* share)
 {
   if (u.cols() == 0)
   {
     return Eigen::VectorXd();
   }
-  const Eigen::MatrixXd normal = (u.transpose() * u).cwiseProduct(w.transpose() * w);
-  const Eigen::VectorXd rhs = (u.transpose() * b * w).diagonal();
+  Eigen::MatrixXd uu = u.transpose() * u;
+  Eigen::MatrixXd ub = u.transpose() * b;
+  if (share)
+  {
+    SumOver(*share->Comm, uu);
+    SumOver(*share->Comm, ub);
+  }
+  const Eigen::MatrixXd normal = uu.cwiseProduct(w.transpose() * w);
+  const Eigen::VectorXd rhs = (ub * w).diagonal();
   return normal.ldlt().solve(rhs).cwiseMax(0.0);
 }
 
@@ -271,7 +295,7 @@ std::vector<std::int64_t> FramesUpTo(std::int64_t numberOfFrames, int layers, in
   return frames;
 }
 
-SvdModel AnalyzeSvd(const Eigen::MatrixXd& b, const Topology& cells, const SvdLayerSettings& layers)
+SvdModel AnalyzeSvd(const Eigen::MatrixXd& b, const Topology& cells, const SvdLayerSettings& layers, const RowShare* share)
 {
   CheckLayers(layers.SpatialLayers, layers.TemporalLayers);
   if (layers.QualityLayers < 0 || layers.QualityLayers > MaxLayers)
@@ -279,14 +303,21 @@ SvdModel AnalyzeSvd(const Eigen::MatrixXd& b, const Topology& cells, const SvdLa
     throw InputError("QualityLayers must be within 0.." + std::to_string(MaxLayers));
   }
   SvdModel model;
-  model.Spectrum = ComputePrincipalTrajectories(b, std::min(b.rows(), b.cols()));
-  model.Spatial = DecomposeSpatialLayers(cells, b.rows(), layers.SpatialLayers);
   model.TemporalLayers = layers.TemporalLayers;
   model.QualityLayers = layers.QualityLayers;
+  if (!share)
+  {
+    model.Spectrum = ComputePrincipalTrajectories(b, std::min(b.rows(), b.cols()));
+    model.Spatial = DecomposeSpatialLayers(cells, b.rows(), layers.SpatialLayers);
+    return model;
+  }
+  const auto rows = [&b](Eigen::Index first, Eigen::MatrixXd& block) { block = b.middleRows(first, block.rows()); };
+  model.Spectrum = PrincipalTrajectoriesByBlocks(
+    b.rows(), b.cols(), rows, std::min<Eigen::Index>(share->TotalRows, b.cols()), share->Comm);
   return model;
 }
 
-SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, const ClusteredRate& rate)
+SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, const ClusteredRate& rate, const RowShare* share)
 {
   if (rate.QuantizationBits < MinimumBits || rate.QuantizationBits > 24)
   {
@@ -332,9 +363,18 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
   if (k > 0)
   {
     u = (b * w) * (w.transpose() * w).ldlt().solve(Eigen::MatrixXd::Identity(k, k));
+    Eigen::MatrixXd squaredNorms(1, k);
     for (Eigen::Index j = 0; j < k; ++j)
     {
-      const double norm = u.col(j).norm();
+      squaredNorms(0, j) = u.col(j).squaredNorm();
+    }
+    if (share)
+    {
+      SumOver(*share->Comm, squaredNorms);
+    }
+    for (Eigen::Index j = 0; j < k; ++j)
+    {
+      const double norm = std::sqrt(squaredNorms(0, j));
       if (norm > 0.0)
       {
         u.col(j) /= norm;
@@ -342,23 +382,38 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
     }
   }
   const Eigen::MatrixXd exactU = u;
-  const ColumnQuantizers quantizerU = ForColumns(u, bits);
+  const ColumnQuantizers quantizerU = ForColumns(u, bits, share);
   const std::vector<double>& stepU = quantizerU.Step;
+  // The spatial layers predict rows from their neighbours: a parallel run
+  // codes the whole U on rank 0 and gives each process its decoded rows.
+  Eigen::MatrixXd wholeU, wholeExactU;
+  if (share)
+  {
+    wholeU = RowsOnRoot(u, *share);
+    wholeExactU = wholeU;
+  }
+  Eigen::MatrixXd& codedU = share ? wholeU : u;
+  const Eigen::MatrixXd& codedExactU = share ? wholeExactU : exactU;
   ByteWriter baseU;
   {
     const std::vector<std::int64_t> rows = model.Spatial.PointsOf(1);
-    CodeRows(u, rows, Centres(quantizerU, rows.size()), stepU, bits, baseU);
+    CodeRows(codedU, rows, Centres(quantizerU, rows.size()), stepU, bits, baseU);
   }
   for (int l = 2; l <= spatialLayers; ++l)
   {
     ByteWriter layer;
     layer.U8(static_cast<std::uint8_t>(l));
     const std::vector<std::int64_t> rows = model.Spatial.PointsOf(l);
-    result.NonZeroSpatialResiduals.push_back(CodeRows(u, rows, SpatialPrediction(u, model.Spatial, rows), stepU, bits, layer));
+    result.NonZeroSpatialResiduals.push_back(
+      CodeRows(codedU, rows, SpatialPrediction(codedU, model.Spatial, rows), stepU, bits, layer));
     result.Spatial.push_back(std::move(layer.Data));
   }
+  if (share)
+  {
+    u = RowsFromRoot(wholeU, *share);
+  }
 
-  const Eigen::VectorXd sigma = FitSigma(b, u, w);
+  const Eigen::VectorXd sigma = FitSigma(b, u, w, share);
   const double sigmaMax = k > 0 ? sigma.maxCoeff() : 0.0;
   const int sb = SigmaBits(referenceBits);
   const double sigmaStep = sigmaMax / (std::ldexp(1.0, sb) - 1.0);
@@ -376,9 +431,14 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
   {
     ByteWriter layer;
     layer.U8(static_cast<std::uint8_t>(plane));
-    Refine(u, exactU, quantizerU.Step, plane, layer);
+    Refine(codedU, codedExactU, quantizerU.Step, plane, layer);
+    if (share)
+    {
+      ByteWriter sidesOfOwnRows; // rank 0 writes them all
+      Refine(u, exactU, quantizerU.Step, plane, sidesOfOwnRows);
+    }
     Refine(w, exactW, quantizerW.Step, plane, layer);
-    writeSigma(FitSigma(b, u, w), layer);
+    writeSigma(FitSigma(b, u, w, share), layer);
     result.Quality.push_back(std::move(layer.Data));
   }
 

@@ -45,7 +45,11 @@ struct SvdModel
   int QualityLayers = 0;
 };
 
-SvdModel AnalyzeSvd(const Eigen::MatrixXd& trajectories, const Topology& cells, const SvdLayerSettings& layers);
+/// With a share (a parallel run; collective): trajectories are this
+/// process's rows and the spectrum is all processes' rows'; cells are not
+/// read and Spatial is left to the caller (rank 0 decomposes the whole mesh).
+SvdModel AnalyzeSvd(const Eigen::MatrixXd& trajectories, const Topology& cells, const SvdLayerSettings& layers,
+  const RowShare* share = nullptr);
 
 struct SvdEncoding
 {
@@ -60,7 +64,10 @@ struct SvdEncoding
   std::vector<std::int64_t> NonZeroTemporalResiduals;
 };
 
-SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& trajectories, const SvdModel& model, const ClusteredRate& rate);
+/// With a share (collective): the model of AnalyzeSvd with the same share;
+/// the layers are rank 0's, the other processes' are not a file's.
+SvdEncoding EncodeSvdGeometry(
+  const Eigen::MatrixXd& trajectories, const SvdModel& model, const ClusteredRate& rate, const RowShare* share = nullptr);
 
 /// Decoded layers; rows of U and W of layers not (yet) decoded are zero.
 class ScalableGeometry

@@ -267,7 +267,7 @@ double Diagonal(const std::array<double, 6>& b)
 
 TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
 {
-  for (Method method : { Method::PCA, Method::SCPCA, Method::CPCA })
+  for (Method method : { Method::PCA, Method::SCPCA, Method::CPCA, Method::SVD })
   for (bool reorder : { true, false })
   {
     for (int pieces : { 1, 2, 3 })
@@ -288,6 +288,8 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         options.Pca.EnergyThreshold = 99.5;
         options.Pca.Components = components;
         options.Pca.QuantizationBits = 11;
+        options.Svd.SpatialLayers = 3;
+        options.Svd.QualityLayers = components > 0 ? 2 : 0;
         const RateSettings rate{ 99.5, components, 11, nullptr };
         const EncodedFile serial = EncodeSequence(serialInput, options);
         const Outcome parallel = EncodeInPieces(whole, pieces, options, rate, reorder);
@@ -315,8 +317,8 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
           EXPECT_EQ(b.Arrays[k].Constant, a.Arrays[k].Constant);
           EXPECT_TRUE(b.Arrays[k].Frames == a.Arrays[k].Frames) << a.Arrays[k].Info.Name;
         }
-        // Clustered payloads store quantization ranges as float32: a range
-        // one float step apart moves every value by about 1e-8 here.
+        // Clustered and SVD payloads store quantization ranges as float32: a
+        // range one float step apart moves every value by about 1e-8 here.
         const double tolerance = (method == Method::PCA ? 1e-9 : 1e-7) * Diagonal(a.Header.Bounds);
         EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), tolerance);
         // Each point is stored by exactly one piece, at the row the serial file has it.
@@ -364,56 +366,64 @@ TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
     EXPECT_NE(e.find("is in two pieces"), std::string::npos) << e;
   }
   // A method the parallel encoder does not run, refused on every process.
-  EncoderOptions svd;
-  svd.Codec = Method::SVD;
-  const Outcome refused = EncodeInPieces(whole, 2, svd, rate, true);
+  EncoderOptions objects;
+  objects.Codec = Method::MOPCA;
+  const Outcome refused = EncodeInPieces(whole, 2, objects, rate, true);
   for (const std::string& e : refused.Errors)
   {
-    EXPECT_NE(e.find("PCA, CPCA or S-CPCA, not SVD"), std::string::npos) << e;
+    EXPECT_NE(e.find("S-CPCA or SVD, not M-OPCA"), std::string::npos) << e;
   }
 }
 
 TEST(Distributed, AProcessWithoutPointsOrArraysTakesPart)
 {
-  const Sequence whole = WholeSequence();
-  Sequence serialInput = whole;
-  ASSERT_TRUE(ReorderToCoderOrder(serialInput));
-  EncoderOptions options;
-  const RateSettings rate{ options.Pca.EnergyThreshold, 0, options.Pca.QuantizationBits, nullptr };
-  const EncodedFile serial = EncodeSequence(serialInput, options);
-  std::vector<Bytes> files(3);
-  const std::vector<std::string> errors = RunProcesses(3,
-    [&](int r, Communicator& comm)
-    {
-      SequencePiece piece;
-      if (r == 0)
-      {
-        // The empty process is rank 0 here: the one that assembles the file.
-        SequenceBuilder builder(whole.NumberOfFrames(), true);
-        for (double t : whole.Times)
-        {
-          Topology none;
-          none.Lists.resize(4);
-          builder.AddFrame(t, nullptr, 0, ScalarType::Float, std::move(none), {});
-        }
-        piece.Local = builder.Finish();
-      }
-      else
-      {
-        piece = PieceOf(whole, r - 1, 2);
-      }
-      files[static_cast<std::size_t>(r)] = EncodeDistributed(piece, options, rate, true, comm).File.File;
-    });
-  for (const std::string& e : errors)
+  // SVD: rank 0, which has no rows, codes the whole U and hands rows back.
+  for (Method method : { Method::PCA, Method::SVD })
   {
-    ASSERT_EQ(e, "");
+    SCOPED_TRACE(MethodName(method));
+    const Sequence whole = WholeSequence();
+    Sequence serialInput = whole;
+    ASSERT_TRUE(ReorderToCoderOrder(serialInput));
+    EncoderOptions options;
+    options.Codec = method;
+    options.Svd.QualityLayers = 1;
+    const RateSettings rate{ options.Pca.EnergyThreshold, 0, options.Pca.QuantizationBits, nullptr };
+    const EncodedFile serial = EncodeSequence(serialInput, options);
+    std::vector<Bytes> files(3);
+    const std::vector<std::string> errors = RunProcesses(3,
+      [&](int r, Communicator& comm)
+      {
+        SequencePiece piece;
+        if (r == 0)
+        {
+          // The empty process is rank 0 here: the one that assembles the file.
+          SequenceBuilder builder(whole.NumberOfFrames(), true);
+          for (double t : whole.Times)
+          {
+            Topology none;
+            none.Lists.resize(4);
+            builder.AddFrame(t, nullptr, 0, ScalarType::Float, std::move(none), {});
+          }
+          piece.Local = builder.Finish();
+        }
+        else
+        {
+          piece = PieceOf(whole, r - 1, 2);
+        }
+        files[static_cast<std::size_t>(r)] = EncodeDistributed(piece, options, rate, true, comm).File.File;
+      });
+    for (const std::string& e : errors)
+    {
+      ASSERT_EQ(e, "");
+    }
+    EXPECT_TRUE(files[1].empty() && files[2].empty());
+    ASSERT_EQ(files[0].size(), serial.File.size());
+    const CompressedSequence a = CompressedSequence::FromBytes(serial.File);
+    const CompressedSequence b = CompressedSequence::FromBytes(files[0]);
+    EXPECT_TRUE(b.Cells == a.Cells);
+    const double tolerance = (method == Method::PCA ? 1e-9 : 1e-7) * Diagonal(a.Header.Bounds);
+    EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), tolerance);
   }
-  EXPECT_TRUE(files[1].empty() && files[2].empty());
-  ASSERT_EQ(files[0].size(), serial.File.size());
-  const CompressedSequence a = CompressedSequence::FromBytes(serial.File);
-  const CompressedSequence b = CompressedSequence::FromBytes(files[0]);
-  EXPECT_TRUE(b.Cells == a.Cells);
-  EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), 1e-9 * Diagonal(a.Header.Bounds));
 }
 
 namespace

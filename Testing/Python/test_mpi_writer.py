@@ -3,8 +3,8 @@ partitioned into two pieces (each time step a .pvtp of two .vtp files with
 vtkOriginalPointIds): one file, of the serial file's size, decoding to the
 serial frames up to float rounding, with the same KG error; the filter's
 figures are the serial filter's and each process shows its points'
-reconstruction; with PCA, S-CPCA and CPCA; unusable settings fail on every
-process without a file."""
+reconstruction; with PCA, S-CPCA, CPCA and SVD; unusable settings fail on
+every process without a file."""
 import os
 import re
 import unittest
@@ -46,7 +46,7 @@ from paraview.modules.vtkRemotingCore import vtkProcessModule
 from vtkmodules.util import numpy_support
 rank = vtkProcessModule.GetProcessModule().GetPartitionId()
 reader = simple.OpenDataFile(sys.argv[1])
-compressed = simple.AnimationCompression(Input=reader, Method="PCA")
+compressed = simple.AnimationCompression(Input=reader, Method=sys.argv[4])
 compressed.UpdatePipeline(reader.TimestepValues[int(sys.argv[3])])
 data = compressed.GetClientSideObject().GetOutputDataObject(0)
 fields = data.GetFieldData()
@@ -90,7 +90,7 @@ class Writer(unittest.TestCase):
         return animgc_test.run_mpi(self, WRITE, *args)
 
     def test_two_processes_write_the_serial_file(self):
-        for method in ("PCA", "S-CPCA", "CPCA"):
+        for method in ("PCA", "S-CPCA", "CPCA", "SVD"):
             with self.subTest(method=method):
                 self.check_parallel_file(method)
 
@@ -126,13 +126,18 @@ class Writer(unittest.TestCase):
         self.assertGreater(kg_error(original, serial), 0.0)
 
     def test_two_processes_run_the_compression_filter_like_one(self):
+        for method in ("PCA", "SVD"):
+            with self.subTest(method=method):
+                self.check_parallel_filter(method)
+
+    def check_parallel_filter(self, method):
         step = 50
-        serial = simple.AnimationCompression(Input=self.cow, Method="PCA")
+        serial = simple.AnimationCompression(Input=self.cow, Method=method)
         whole = series.fetch(serial, self.cow.TimestepValues[step])
         fields = whole.GetFieldData()
         expected = {name: fields.GetArray(name).GetValue(0) for name in FIGURES}
         self.assertGreater(expected["KGError"], 0.0)
-        log = animgc_test.run_mpi(self, FILTER, self.partitioned, WORK, step)
+        log = animgc_test.run_mpi(self, FILTER, self.partitioned, WORK, step, method)
         results = [json.loads(m) for m in re.findall(r"RESULT (\{[^}]*\}\})", log)]
         self.assertEqual(sorted(r["rank"] for r in results), [0, 1], log)
         for r in results:
@@ -153,8 +158,8 @@ class Writer(unittest.TestCase):
     def test_unusable_runs_fail_on_every_process_without_a_file(self):
         partitioned = self.partitioned
         refused = os.path.join(WORK, "refused.agc")
-        log = self.run_pvbatch(partitioned, refused, "SVD")
-        self.assertIn("compresses with PCA, CPCA or S-CPCA, not SVD", log)
+        log = self.run_pvbatch(partitioned, refused, "M-OPCA")
+        self.assertIn("compresses with PCA, CPCA, S-CPCA or SVD, not M-OPCA", log)
         self.assertFalse(os.path.exists(refused))
         anonymous = os.path.join(WORK, "anonymous.agc")
         log = self.run_pvbatch(partitioned, anonymous, "PCA", "without-ids")
