@@ -34,27 +34,16 @@ struct vtkAnimationCompression::Internals
   vtkMultiProcessController* Controller = nullptr;
   std::optional<animgc::bridge::PieceCollector> Piece;
   std::string PieceError;
-  std::vector<std::int64_t> Rows;     // ascending
-  std::vector<std::size_t> Position;  // of each local point in Rows
-  animgc::CompressedSequence::GatheredPoints Gathered;
+  std::optional<animgc::DecodedPiece> PieceDecoded;
 
   void Reset()
   {
     Builder.reset();
+    PieceDecoded.reset();
     Decoded.reset();
     PointFromFile.clear();
     Piece.reset();
     PieceError.clear();
-  }
-  /// The piece's reconstruction of frame f of the decoded file, in the input's order.
-  void PiecePoints(std::int64_t f, double* xyz) const
-  {
-    std::vector<double> ascending(3 * Rows.size());
-    Decoded->Blocks.front().FramePoints(f, Gathered, ascending.data());
-    for (std::size_t i = 0; i < Position.size(); ++i)
-    {
-      std::copy_n(&ascending[3 * Position[i]], 3, xyz + 3 * i);
-    }
   }
 };
 
@@ -176,32 +165,18 @@ bool vtkAnimationCompression::CompressPiece()
     const animgc::Sequence* local = &kept.Local;
     comm.Broadcast(encoded.File.File);
     in.Decoded = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromBytes(encoded.File.File));
-    in.Rows = encoded.FileRows;
-    std::sort(in.Rows.begin(), in.Rows.end());
-    in.Position.resize(encoded.FileRows.size());
-    for (std::size_t i = 0; i < encoded.FileRows.size(); ++i)
-    {
-      in.Position[i] = static_cast<std::size_t>(
-        std::lower_bound(in.Rows.begin(), in.Rows.end(), encoded.FileRows[i]) - in.Rows.begin());
-    }
-    in.Gathered = in.Decoded->Blocks.front().Gather(in.Rows);
+    in.PieceDecoded.emplace(in.Decoded->Blocks.front(), encoded.FileRows);
     // The errors over the points this process stores, added over the processes.
-    Eigen::MatrixXd reconstructed(local->Trajectories.rows(), local->Trajectories.cols());
-    std::vector<double> xyz(3 * in.Position.size());
-    for (std::int64_t f = 0; f < encoded.NumberOfFrames; ++f)
-    {
-      in.PiecePoints(f, xyz.data());
-      for (Eigen::Index i = 0; i < reconstructed.rows(); ++i)
-      {
-        reconstructed.block<1, 3>(i, 3 * f) = Eigen::RowVector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-      }
-    }
     const animgc::ErrorSummary errors =
-      animgc::SummarizeErrors(local->Trajectories, reconstructed, encoded.Stored, comm);
-    this->SelectedEnergyThreshold = this->Settings->GetEnergyThreshold();
-    this->SelectedQuantizationBits = this->Settings->GetQuantizationBits();
+      animgc::SummarizeErrors(local->Trajectories, in.PieceDecoded->Trajectories(), encoded.Stored, comm);
+    this->SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
+    this->SelectedQuantizationBits = encoded.Rate.QuantizationBits;
     this->CorrectedVertices = 0;
-    this->TargetMet = 1;
+    this->TargetMet = encoded.Rate.Met ? 1 : 0;
+    if (root && !encoded.Rate.Note.empty())
+    {
+      vtkWarningMacro("Rate control: " << encoded.Rate.Note);
+    }
     this->CompressedBytes = encoded.FileBytes;
     this->BitsPerVertexFrame =
       animgc::BitsPerVertexFrame(encoded.FileBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
@@ -310,7 +285,7 @@ int vtkAnimationCompression::RequestData(
   const auto [blockIndex, local] = in.Decoded->Locate(static_cast<std::int64_t>(frame));
   const animgc::CompressedSequence& decoded = in.Decoded->Blocks[blockIndex];
   const std::int64_t expected =
-    in.Controller ? static_cast<std::int64_t>(in.Position.size()) : decoded.Header.NumberOfPoints;
+    in.Controller ? static_cast<std::int64_t>(in.PieceDecoded->NumberOfPoints()) : decoded.Header.NumberOfPoints;
   if (input->GetNumberOfPoints() != expected)
   {
     vtkErrorMacro("The input changed its number of points after compression.");
@@ -322,7 +297,7 @@ int vtkAnimationCompression::RequestData(
   std::vector<double> xyz(static_cast<std::size_t>(3 * n));
   if (n > 0 && in.Controller)
   {
-    in.PiecePoints(local, xyz.data());
+    in.PieceDecoded->FramePoints(local, xyz.data());
   }
   else if (n > 0)
   {

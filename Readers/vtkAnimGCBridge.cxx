@@ -533,11 +533,16 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
       }
     }
   }
+  return EncodeBlocksToTarget(blocks, OptionsOf(p), TargetOf(p), progress);
+}
+
+RateTarget TargetOf(vtkAnimGCCompressionSettings* p)
+{
   RateTarget target;
   target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
   target.KGError = p->GetTargetKGError();
   target.MaxVertexError = p->GetMaxVertexError();
-  return EncodeBlocksToTarget(blocks, OptionsOf(p), target, progress);
+  return target;
 }
 
 EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
@@ -795,12 +800,9 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
 {
   std::string error = collectionError;
   SequencePiece piece;
-  if (error.empty() &&
-    (settings->GetTargetBitsPerVertexFrame() > 0 || settings->GetTargetKGError() > 0 ||
-      settings->GetMaxVertexError() > 0))
+  if (error.empty() && settings->GetMaxVertexError() > 0)
   {
-    error = "a parallel run encodes at the given energy or components and bits; rate and error targets "
-            "(TargetBitsPerVertexFrame, TargetKGError, MaxVertexError) need a serial run";
+    error = "a parallel run does not bound the error of single vertices: MaxVertexError needs a serial run";
   }
   if (error.empty())
   {
@@ -814,9 +816,8 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
     }
   }
   AgreeOnErrors(comm, error);
-  const EncoderOptions options = OptionsOf(settings);
-  const RateSettings rate{ options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits, nullptr };
-  DistributedEncoding encoded = EncodeDistributed(piece, options, rate, !settings->GetPreservePointOrder(), comm, progress);
+  DistributedEncoding encoded = EncodeDistributedToTarget(
+    piece, OptionsOf(settings), TargetOf(settings), !settings->GetPreservePointOrder(), comm, progress);
   if (finished)
   {
     *finished = std::move(piece);

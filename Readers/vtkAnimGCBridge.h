@@ -127,6 +127,8 @@ ANIMGCIO_EXPORT RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCom
 
 /// The encoder options the settings choose (method and rate settings).
 ANIMGCIO_EXPORT EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* settings);
+/// The rate and error targets the settings set.
+ANIMGCIO_EXPORT RateTarget TargetOf(vtkAnimGCCompressionSettings* settings);
 
 /// ParaView's processes as the Core's communicator.
 class ANIMGCIO_EXPORT ControllerCommunicator final : public Communicator
@@ -186,7 +188,7 @@ private:
 
 /// Collective: the pieces the processes collected (their collection errors,
 /// if any, agreed on first) encoded together with the settings' method and
-/// rate (EncodeDistributed; a parallel run takes no rate or error targets).
+/// rate or target (EncodeDistributedToTarget; MaxVertexError is refused).
 /// finished, if given, receives this process's piece.
 ANIMGCIO_EXPORT DistributedEncoding CompressPieces(PieceCollector& collected, const std::string& collectionError,
   vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress,

@@ -267,10 +267,14 @@ bool vtkAnimGCWriter::WritePiece(
       }
     }
     animgc::AgreeOnErrors(comm, writeError);
-    this->SelectedEnergyThreshold = this->Settings->GetEnergyThreshold();
-    this->SelectedQuantizationBits = this->Settings->GetQuantizationBits();
+    this->SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
+    this->SelectedQuantizationBits = encoded.Rate.QuantizationBits;
     this->CorrectedVertices = 0;
-    this->TargetMet = 1;
+    this->TargetMet = encoded.Rate.Met ? 1 : 0;
+    if (root && !encoded.Rate.Note.empty())
+    {
+      vtkWarningMacro("Rate control: " << encoded.Rate.Note);
+    }
     this->CompressedBytes = encoded.FileBytes;
     this->BitsPerVertexFrame =
       animgc::BitsPerVertexFrame(encoded.FileBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);

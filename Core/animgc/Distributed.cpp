@@ -990,9 +990,38 @@ void ShareFigures(DistributedEncoding& result, Communicator& comm)
 }
 }
 
-DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
-  const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
+/// What the rate does not change: the file's side data, each piece's rows,
+/// the reduced sums and the method's model.
+struct DistributedEncoder::Analysis
 {
+  Analysis(const SequencePiece& piece, const EncoderOptions& options, Communicator& comm)
+    : Piece(piece)
+    , Options(options)
+    , Comm(comm)
+  {
+  }
+  const SequencePiece& Piece;
+  EncoderOptions Options;
+  Communicator& Comm;
+  Assembly Files;                  // rank 0 only
+  DistributedEncoding Layout;      // the figures every encoding shares: rows, sizes
+  std::vector<Eigen::Index> Owned; // local points this piece stores
+  std::array<double, 6> Bounds{};
+  Eigen::VectorXd Mean;                // PCA
+  PrincipalTrajectories Spectrum;      // PCA
+  Eigen::MatrixXd Rows;                // CPCA, S-CPCA, SVD: the stored rows
+  RowShare Share;                      // their rows in the file
+  ClusterModel Clusters;               // CPCA, S-CPCA
+  SvdModel Svd;                        // SVD
+
+  DistributedEncoding EncodePca(const RateSettings& rate) const;
+};
+
+DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const EncoderOptions& options, bool reorder,
+  Communicator& comm, const ProgressCallback& progress)
+  : State(std::make_unique<Analysis>(piece, options, comm))
+{
+  Analysis& a = *State;
   const Sequence& local = piece.Local;
   {
     std::string error;
@@ -1001,10 +1030,6 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
     {
       error = std::string("a parallel run compresses with PCA, CPCA, S-CPCA or SVD, not ") +
         MethodName(options.Codec) + " (choose one of them, or compress in a serial run)";
-    }
-    else if (rate.Corrections)
-    {
-      error = "a parallel run does not bound the error of single vertices (MaxVertexError)";
     }
     else if (static_cast<std::int64_t>(piece.GlobalPoints.size()) != local.NumberOfPoints)
     {
@@ -1030,7 +1055,6 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
 
   // Rank 0 assembles the side data; each piece learns its points' file rows.
   const std::vector<Bytes> skeletons = comm.Gather(SerializeSkeleton(piece));
-  Assembly assembly;
   std::vector<Bytes> rowsOfPieces;
   OnRoot(comm,
     [&]
@@ -1040,32 +1064,32 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       {
         pieces.push_back(ParseSkeleton(skeletons[r], static_cast<int>(r)));
       }
-      assembly = Assemble(pieces, reorder);
+      a.Files = Assemble(pieces, reorder);
       for (std::size_t r = 0; r < pieces.size(); ++r)
       {
         ByteWriter w;
         for (std::size_t i = 0; i < pieces[r].Points.size(); ++i)
         {
           const std::size_t g = static_cast<std::size_t>(pieces[r].Points[i]);
-          const bool owned = assembly.PointOwner[g] == static_cast<int>(r) &&
-            assembly.PointLocal[g] == static_cast<std::int64_t>(i);
-          w.I64(assembly.FileRow[g]);
+          const bool owned = a.Files.PointOwner[g] == static_cast<int>(r) &&
+            a.Files.PointLocal[g] == static_cast<std::int64_t>(i);
+          w.I64(a.Files.FileRow[g]);
           w.U8(owned ? 1 : 0);
         }
         rowsOfPieces.push_back(std::move(w.Data));
       }
     });
   Report(progress, 0.2);
-  DistributedEncoding result;
+  DistributedEncoding& layout = a.Layout;
   {
     const Bytes mine = comm.Scatter(rowsOfPieces);
     ByteReader r(mine.data(), mine.size(), "the file rows of this piece");
-    result.FileRows.resize(piece.GlobalPoints.size());
-    result.Stored.resize(piece.GlobalPoints.size());
-    for (std::size_t i = 0; i < result.FileRows.size(); ++i)
+    layout.FileRows.resize(piece.GlobalPoints.size());
+    layout.Stored.resize(piece.GlobalPoints.size());
+    for (std::size_t i = 0; i < layout.FileRows.size(); ++i)
     {
-      result.FileRows[i] = r.I64();
-      result.Stored[i] = r.U8();
+      layout.FileRows[i] = r.I64();
+      layout.Stored[i] = r.U8();
     }
   }
   // Every process agrees on the whole sequence's size (rank 0 checked the times).
@@ -1073,30 +1097,29 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   if (comm.Rank() == 0)
   {
     ByteWriter w;
-    w.I64(assembly.Side.NumberOfPoints);
+    w.I64(a.Files.Side.NumberOfPoints);
     size = std::move(w.Data);
   }
   comm.Broadcast(size);
-  result.NumberOfPoints = ByteReader(size.data(), size.size(), "the sequence size").I64();
-  result.NumberOfFrames = local.NumberOfFrames();
-  const Eigen::Index points = static_cast<Eigen::Index>(result.NumberOfPoints);
-  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(result.NumberOfFrames);
-  std::vector<Eigen::Index> owned;
-  for (std::size_t i = 0; i < result.Stored.size(); ++i)
+  layout.NumberOfPoints = ByteReader(size.data(), size.size(), "the sequence size").I64();
+  layout.NumberOfFrames = local.NumberOfFrames();
+  const Eigen::Index points = static_cast<Eigen::Index>(layout.NumberOfPoints);
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(layout.NumberOfFrames);
+  for (std::size_t i = 0; i < layout.Stored.size(); ++i)
   {
-    if (result.Stored[i])
+    if (layout.Stored[i])
     {
-      owned.push_back(static_cast<Eigen::Index>(i));
+      a.Owned.push_back(static_cast<Eigen::Index>(i));
     }
   }
-  const Eigen::Index ownedRows = static_cast<Eigen::Index>(owned.size());
+  const Eigen::Index ownedRows = static_cast<Eigen::Index>(a.Owned.size());
 
-  // The reduced quantities: bounds, mean trajectory, Gram matrix around it.
+  // The reduced quantities: bounds, mean trajectory.
   double lower[3], upper[3];
   std::fill_n(lower, 3, std::numeric_limits<double>::infinity());
   std::fill_n(upper, 3, -std::numeric_limits<double>::infinity());
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(cols);
-  for (Eigen::Index i : owned)
+  a.Mean = Eigen::VectorXd::Zero(cols);
+  for (Eigen::Index i : a.Owned)
   {
     for (Eigen::Index c = 0; c < cols; ++c)
     {
@@ -1104,78 +1127,107 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       lower[c % 3] = std::min(lower[c % 3], v);
       upper[c % 3] = std::max(upper[c % 3], v);
     }
-    mean += local.Trajectories.row(i).transpose();
+    a.Mean += local.Trajectories.row(i).transpose();
   }
   comm.Minimum(lower, 3);
   comm.Maximum(upper, 3);
-  comm.Sum(mean.data(), static_cast<std::size_t>(cols));
-  mean /= static_cast<double>(points);
-  std::array<double, 6> bounds{};
+  comm.Sum(a.Mean.data(), static_cast<std::size_t>(cols));
+  a.Mean /= static_cast<double>(points);
   for (int k = 0; k < 3; ++k)
   {
-    bounds[2 * k] = lower[k];
-    bounds[2 * k + 1] = upper[k];
+    a.Bounds[2 * k] = lower[k];
+    a.Bounds[2 * k + 1] = upper[k];
   }
-  if (options.Codec != Method::PCA)
+  const auto analysed = [&](double p) { Report(progress, 0.2 + 0.8 * p); };
+  if (options.Codec == Method::PCA)
   {
-    // The stored rows of all processes, in the file's row numbering.
-    RowShare share{ &comm, {}, points };
-    Eigen::MatrixXd rows(ownedRows, cols);
-    for (Eigen::Index k = 0; k < ownedRows; ++k)
+    // The Gram matrix around the mean, summed block by block without a copy of the rows.
+    const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
     {
-      rows.row(k) = local.Trajectories.row(owned[static_cast<std::size_t>(k)]);
-      share.Rows.push_back(result.FileRows[static_cast<std::size_t>(owned[static_cast<std::size_t>(k)])]);
-    }
-    if (options.Codec == Method::SVD)
-    {
-      // The spectrum over all rows; rank 0 decomposes the file's cells into spatial layers.
-      SvdModel model = AnalyzeSvd(rows, {}, options.Svd, &share);
-      OnRoot(comm,
-        [&] { model.Spatial = DecomposeSpatialLayers(assembly.Side.Cells, points, options.Svd.SpatialLayers); });
-      Report(progress, 0.5);
-      const ClusteredRate svdRate{ rate.EnergyThreshold, rate.Components, rate.QuantizationBits, options.Allocation };
-      const SvdEncoding encoding = EncodeSvdGeometry(rows, model, svdRate, &share);
-      OnRoot(comm, [&] { result.File = AssembleSvdFile(assembly.Side, bounds, rate, encoding); });
-      ShareFigures(result, comm);
-      result.File.Components = encoding.Components;
-      result.File.RetainedEnergyPercent = encoding.RetainedEnergyPercent;
-      Report(progress, 1.0);
-      return result;
-    }
-    // CPCA, S-CPCA: the clustering and the payload over them.
-    ClusteredSettings settings = options.Clustered;
-    settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
-    const ClusterModel model =
-      AnalyzeClusters(rows, settings, [&](double p) { Report(progress, 0.2 + 0.6 * p); }, &share);
-    const ClusteredRate clusteredRate{ rate.EnergyThreshold, rate.Components, rate.QuantizationBits, options.Allocation };
-    const ClusteredEncoding encoding = EncodeClusteredGeometry(rows, model, clusteredRate, &share);
-    OnRoot(comm, [&] { result.File = AssembleClusteredFile(assembly.Side, bounds, rate, options.Codec, encoding); });
+      GatherRows(local.Trajectories, a.Owned, first, block);
+      block.rowwise() -= a.Mean.transpose();
+    };
+    a.Spectrum = PrincipalTrajectoriesByBlocks(ownedRows, cols, centredRows, std::min(points, cols), &comm);
+    analysed(1.0);
+    return;
+  }
+  // The stored rows of all processes, in the file's row numbering.
+  a.Share = RowShare{ &comm, {}, points };
+  a.Rows.resize(ownedRows, cols);
+  for (Eigen::Index k = 0; k < ownedRows; ++k)
+  {
+    a.Rows.row(k) = local.Trajectories.row(a.Owned[static_cast<std::size_t>(k)]);
+    a.Share.Rows.push_back(layout.FileRows[static_cast<std::size_t>(a.Owned[static_cast<std::size_t>(k)])]);
+  }
+  if (options.Codec == Method::SVD)
+  {
+    // The spectrum over all rows; rank 0 decomposes the file's cells into spatial layers.
+    a.Svd = AnalyzeSvd(a.Rows, {}, options.Svd, &a.Share);
+    OnRoot(comm,
+      [&] { a.Svd.Spatial = DecomposeSpatialLayers(a.Files.Side.Cells, points, options.Svd.SpatialLayers); });
+    analysed(1.0);
+    return;
+  }
+  ClusteredSettings settings = options.Clustered;
+  settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
+  a.Clusters = AnalyzeClusters(a.Rows, settings, analysed, &a.Share);
+}
+
+DistributedEncoder::~DistributedEncoder() = default;
+
+const DistributedEncoding& DistributedEncoder::Layout() const
+{
+  return State->Layout;
+}
+
+DistributedEncoding DistributedEncoder::Encode(const RateSettings& rate) const
+{
+  const Analysis& a = *State;
+  Communicator& comm = a.Comm;
+  AgreeOnErrors(comm, rate.Corrections ? "a parallel run does not bound the error of single vertices (MaxVertexError)" : "");
+  const ClusteredRate clusteredRate{ rate.EnergyThreshold, rate.Components, rate.QuantizationBits, a.Options.Allocation };
+  if (a.Options.Codec == Method::PCA)
+  {
+    return a.EncodePca(rate);
+  }
+  DistributedEncoding result = a.Layout;
+  if (a.Options.Codec == Method::SVD)
+  {
+    const SvdEncoding encoding = EncodeSvdGeometry(a.Rows, a.Svd, clusteredRate, &a.Share);
+    OnRoot(comm, [&] { result.File = AssembleSvdFile(a.Files.Side, a.Bounds, rate, encoding); });
     ShareFigures(result, comm);
-    result.File.ComponentsPerCluster = encoding.ComponentsPerCluster;
-    result.File.Components = 0;
-    for (int c : encoding.ComponentsPerCluster)
-    {
-      result.File.Components += c;
-    }
-    Report(progress, 1.0);
+    result.File.Components = encoding.Components;
+    result.File.RetainedEnergyPercent = encoding.RetainedEnergyPercent;
     return result;
   }
-  const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
+  const ClusteredEncoding encoding = EncodeClusteredGeometry(a.Rows, a.Clusters, clusteredRate, &a.Share);
+  OnRoot(comm, [&] { result.File = AssembleClusteredFile(a.Files.Side, a.Bounds, rate, a.Options.Codec, encoding); });
+  ShareFigures(result, comm);
+  result.File.ComponentsPerCluster = encoding.ComponentsPerCluster;
+  result.File.Components = 0;
+  for (int c : encoding.ComponentsPerCluster)
   {
-    GatherRows(local.Trajectories, owned, first, block);
-    block.rowwise() -= mean.transpose();
-  };
-  const PrincipalTrajectories spectrum =
-    PrincipalTrajectoriesByBlocks(ownedRows, cols, centredRows, std::min(points, cols), &comm);
-  Report(progress, 0.5);
+    result.File.Components += c;
+  }
+  return result;
+}
 
-  // Rank 0 decomposes and quantizes the model; every process fits its points to it.
+DistributedEncoding DistributedEncoder::Analysis::EncodePca(const RateSettings& rate) const
+{
+  Communicator& comm = Comm;
+  const Sequence& local = Piece.Local;
+  DistributedEncoding result = Layout;
+  const Eigen::Index points = static_cast<Eigen::Index>(Layout.NumberOfPoints);
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(Layout.NumberOfFrames);
+  const Eigen::Index ownedRows = static_cast<Eigen::Index>(Owned.size());
+
+  // Rank 0 quantizes the model; every process fits its points to it.
   PcaSettings settings;
   settings.EnergyThreshold = rate.EnergyThreshold;
   settings.Components = rate.Components;
   settings.QuantizationBits = rate.QuantizationBits;
   PcaModel model;
-  OnRoot(comm, [&] { model = EncodePcaModel(mean, spectrum, settings); });
+  OnRoot(comm, [&] { model = EncodePcaModel(Mean, Spectrum, settings); });
   Eigen::MatrixXd quantizedMean = model.Mean;
   Eigen::MatrixXd energy = Eigen::MatrixXd::Constant(1, 1, model.RetainedEnergyPercent);
   BroadcastMatrix(comm, quantizedMean);
@@ -1184,7 +1236,6 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   model.Mean = quantizedMean.col(0);
   model.Components = model.Basis.cols();
   model.RetainedEnergyPercent = energy(0, 0);
-  Report(progress, 0.7);
 
   const Eigen::Index c = model.Components;
   std::vector<UniformQuantizer> quantizers(static_cast<std::size_t>(c));
@@ -1196,7 +1247,7 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
     for (Eigen::Index first = 0; first < ownedRows; first += RowBlock)
     {
       block.resize(std::min(RowBlock, ownedRows - first), cols);
-      GatherRows(local.Trajectories, owned, first, block);
+      GatherRows(local.Trajectories, Owned, first, block);
       coefficients.middleRows(first, block.rows()) = FitPcaCoefficients(block, model);
     }
     std::vector<double> low(static_cast<std::size_t>(c), std::numeric_limits<double>::infinity());
@@ -1218,8 +1269,8 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       quantizers[j].Maximum = high[j];
     }
     const std::vector<std::uint32_t> levels = QuantizeColumns(coefficients, quantizers);
-    mine.U64(owned.size());
-    for (Eigen::Index i : owned)
+    mine.U64(Owned.size());
+    for (Eigen::Index i : Owned)
     {
       mine.I64(result.FileRows[static_cast<std::size_t>(i)]);
     }
@@ -1229,7 +1280,6 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
     }
   }
   const std::vector<Bytes> parts = comm.Gather(mine.Data);
-  Report(progress, 0.9);
 
   // Rank 0 codes all coefficients in file order and writes the file.
   OnRoot(comm,
@@ -1272,14 +1322,102 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
       pca.Payload = std::move(model.Prefix.Data);
       pca.Components = c;
       pca.RetainedEnergyPercent = model.RetainedEnergyPercent;
-      result.File = AssemblePcaFile(assembly.Side, bounds, rate, pca);
+      result.File = AssemblePcaFile(Files.Side, Bounds, rate, pca);
     });
 
   ShareFigures(result, comm);
   result.File.Components = c;
   result.File.RetainedEnergyPercent = model.RetainedEnergyPercent;
+  return result;
+}
+
+DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
+  const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
+{
+  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, 0.7 * p); });
+  DistributedEncoding result = encoder.Encode(rate);
+  result.Rate.EnergyThreshold = rate.EnergyThreshold;
+  result.Rate.QuantizationBits = rate.QuantizationBits;
   Report(progress, 1.0);
   return result;
+}
+
+DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const EncoderOptions& options,
+  const RateTarget& target, bool reorder, Communicator& comm, const ProgressCallback& progress)
+{
+  CheckTarget(target);
+  if (target.MaxVertexError > 0.0)
+  {
+    throw InputError("a parallel run does not bound the error of single vertices (MaxVertexError)");
+  }
+  if (!(target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0))
+  {
+    const RateSettings rate{ options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits, nullptr };
+    return EncodeDistributed(piece, options, rate, reorder, comm, progress);
+  }
+  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, 0.3 * p); });
+  const DistributedEncoding& layout = encoder.Layout();
+  const RateTrialFunction trial = [&](double energy, int bits)
+  {
+    DistributedEncoding encoded = encoder.Encode({ energy, 0, bits, nullptr });
+    comm.Broadcast(encoded.File.File);
+    const CompressedSequence decoded = CompressedSequence::FromBytes(encoded.File.File);
+    RateTrial t;
+    t.FileBytes = encoded.FileBytes;
+    t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, layout.NumberOfPoints, layout.NumberOfFrames);
+    // Rank 0's figure on every process, so that every search takes the same path.
+    const ErrorSummary errors = SummarizeErrors(
+      piece.Local.Trajectories, DecodedPiece(decoded, layout.FileRows).Trajectories(), layout.Stored, comm);
+    Eigen::MatrixXd kg = Eigen::MatrixXd::Constant(1, 1, errors.KGError);
+    BroadcastMatrix(comm, kg);
+    t.KGError = kg(0, 0);
+    return t;
+  };
+  const RateChoice choice = SearchRate(target, options.Pca.QuantizationBits, trial,
+    [&](double p) { Report(progress, 0.3 + 0.6 * p); });
+  DistributedEncoding result = encoder.Encode({ choice.EnergyThreshold, 0, choice.QuantizationBits, nullptr });
+  result.Rate = choice;
+  Report(progress, 1.0);
+  return result;
+}
+
+DecodedPiece::DecodedPiece(const CompressedSequence& block, const std::vector<std::int64_t>& fileRows)
+  : Block(&block)
+{
+  std::vector<std::int64_t> ascending = fileRows;
+  std::sort(ascending.begin(), ascending.end());
+  for (std::int64_t row : fileRows)
+  {
+    Position.push_back(
+      static_cast<std::size_t>(std::lower_bound(ascending.begin(), ascending.end(), row) - ascending.begin()));
+  }
+  Gathered = block.Gather(std::move(ascending));
+}
+
+void DecodedPiece::FramePoints(std::int64_t f, double* xyz) const
+{
+  std::vector<double> ascending(3 * Position.size());
+  Block->FramePoints(f, Gathered, ascending.data());
+  for (std::size_t i = 0; i < Position.size(); ++i)
+  {
+    std::copy_n(&ascending[3 * Position[i]], 3, xyz + 3 * i);
+  }
+}
+
+Eigen::MatrixXd DecodedPiece::Trajectories() const
+{
+  const std::int64_t frames = Block->NumberOfFrames();
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(Position.size()), 3 * static_cast<Eigen::Index>(frames));
+  std::vector<double> xyz(3 * Position.size());
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    FramePoints(f, xyz.data());
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      m.block<1, 3>(i, 3 * f) = Eigen::RowVector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    }
+  }
+  return m;
 }
 
 } // namespace animgc

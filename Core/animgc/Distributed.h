@@ -8,9 +8,11 @@
 #include "animgc/Codec.h"
 #include "animgc/Communicator.h"
 #include "animgc/Metrics.h"
+#include "animgc/RateControl.h"
 #include "animgc/Segmentation.h"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace animgc
@@ -87,15 +89,67 @@ struct DistributedEncoding
   /// stores it (the first piece in rank order that holds the point does).
   std::vector<std::int64_t> FileRows;
   std::vector<std::uint8_t> Stored;
+  /// The rate encoded at: chosen by EncodeDistributedToTarget, else the one given.
+  RateChoice Rate;
+};
+
+/// The parallel counterpart of SequenceEncoder: the constructor (collective)
+/// assembles the file's side data on rank 0 and analyses the sequence the
+/// pieces make up (the reduced spectrum, the clusters or the SVD spectrum and
+/// layers); Encode (collective) makes the file at a rate. piece must outlive
+/// the encoder. Throws InputError on every process when any piece is unusable.
+class DistributedEncoder
+{
+public:
+  DistributedEncoder(const SequencePiece& piece, const EncoderOptions& options, bool reorder, Communicator& comm,
+    const ProgressCallback& progress = {});
+  ~DistributedEncoder();
+  DistributedEncoder(const DistributedEncoder&) = delete;
+  DistributedEncoder& operator=(const DistributedEncoder&) = delete;
+
+  DistributedEncoding Encode(const RateSettings& rate) const;
+  /// What every encoding shares: the sizes and this piece's file rows.
+  const DistributedEncoding& Layout() const;
+
+private:
+  struct Analysis;
+  std::unique_ptr<Analysis> State;
 };
 
 /// Collective: the file of the sequence the pieces make up, compressed with
-/// PCA at the given rate. reorder: points and cells in the connectivity
+/// PCA, CPCA, S-CPCA or SVD at the given rate. reorder: points and cells in the connectivity
 /// coder's order (as ReorderToCoderOrder), else in global order. The file
 /// equals a serial encoding of the whole sequence but for the rounding of
 /// sums taken in another order. Throws InputError on every process when any
 /// piece is unusable.
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
   const RateSettings& rate, bool reorder, Communicator& comm, const ProgressCallback& progress = {});
+
+/// Collective: EncodeToTarget for the sequence the pieces make up, for a
+/// bpvf or KG target (else at the options' rate): the serial search
+/// (SearchRate), each trial's file broadcast and its KG error measured on
+/// every process's decoded points (DecodedPiece). MaxVertexError is refused.
+DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const EncoderOptions& options,
+  const RateTarget& target, bool reorder, Communicator& comm, const ProgressCallback& progress = {});
+
+/// The points of a piece decoded from a file every process holds: their
+/// rows gathered once, so that each frame is one product per cluster.
+class DecodedPiece
+{
+public:
+  /// fileRows: the row in the file of each of the piece's points
+  /// (DistributedEncoding::FileRows). block must outlive this.
+  DecodedPiece(const CompressedSequence& block, const std::vector<std::int64_t>& fileRows);
+  /// Positions (3 per point) of the piece's points at frame f, in the piece's order.
+  void FramePoints(std::int64_t f, double* xyz) const;
+  /// Their trajectory matrix (a row per point of the piece).
+  Eigen::MatrixXd Trajectories() const;
+  std::size_t NumberOfPoints() const { return Position.size(); }
+
+private:
+  const CompressedSequence* Block;
+  CompressedSequence::GatheredPoints Gathered;
+  std::vector<std::size_t> Position; // of each point among Gathered.Points
+};
 
 } // namespace animgc

@@ -25,22 +25,16 @@ double EnergyFor(double quality)
   return 100.0 * (1.0 - std::pow(10.0, -quality));
 }
 
-struct Trial
-{
-  std::uint64_t FileBytes = 0;
-  double Bpvf = 0.0;
-  double KG = 0.0;
-};
-
+/// Trials by quality and bits, each made once.
 class Evaluator
 {
 public:
-  Evaluator(const SequenceEncoder& encoder)
-    : Encoder(encoder)
+  explicit Evaluator(const RateTrialFunction& trial)
+    : Trial(trial)
   {
   }
 
-  const Trial& At(double quality, int bits)
+  const RateTrial& At(double quality, int bits)
   {
     const auto key = std::make_pair(bits, quality);
     auto it = Cache.find(key);
@@ -49,23 +43,13 @@ public:
       return it->second;
     }
     ++Count;
-    Trial t;
-    const EncodedFile file = Encoder.Encode({ EnergyFor(quality), 0, bits });
-    const Sequence& s = Encoder.Input();
-    // Measured on what a reader decodes, not on the encoder's bookkeeping.
-    const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
-    const ErrorSummary e = SummarizeErrors(s.Trajectories, decoded.Trajectories());
-    t.FileBytes = file.File.size();
-    t.Bpvf = BitsPerVertexFrame(t.FileBytes, s.NumberOfPoints, s.NumberOfFrames());
-    t.KG = e.KGError;
-    // Only the figures are kept: the chosen file is encoded again at the end.
-    return Cache.emplace(key, t).first->second;
+    return Cache.emplace(key, Trial(EnergyFor(quality), bits)).first->second;
   }
   int Count = 0;
 
 private:
-  const SequenceEncoder& Encoder;
-  std::map<std::pair<int, double>, Trial> Cache;
+  const RateTrialFunction& Trial;
+  std::map<std::pair<int, double>, RateTrial> Cache;
 };
 
 const std::vector<int>& CoarseBits()
@@ -75,23 +59,13 @@ const std::vector<int>& CoarseBits()
 }
 }
 
-RateOutcome EncodeToTarget(
-  const Sequence& sequence, const EncoderOptions& options, const RateTarget& target, const ProgressCallback& progress)
+RateChoice SearchRate(
+  const RateTarget& target, int initialBits, const RateTrialFunction& trial, const ProgressCallback& progress)
 {
-  if (target.BitsPerVertexFrame > 0.0 && target.KGError > 0.0)
-  {
-    throw InputError("set either TargetBitsPerVertexFrame or TargetKGError, not both");
-  }
-  if (target.BitsPerVertexFrame > 0.0 && target.MaxVertexError > 0.0)
-  {
-    throw InputError("TargetBitsPerVertexFrame cannot be combined with MaxVertexError: the corrections' size is not "
-                     "known in advance");
-  }
-  const SequenceEncoder encoder(sequence, options, [&](double p) { if (progress) progress(0.3 * p); });
-  Evaluator evaluate(encoder);
-  RateOutcome out;
+  Evaluator evaluate(trial);
+  RateChoice out;
   double bestQuality = 0.0;
-  int bestBits = options.Pca.QuantizationBits;
+  int bestBits = initialBits;
   bool found = false;
 
   // For one bit count, the quality that best meets the target, by bisection
@@ -101,40 +75,40 @@ RateOutcome EncodeToTarget(
     double lo = MinQuality, hi = MaxQuality;
     if (target.BitsPerVertexFrame > 0.0)
     {
-      if (evaluate.At(lo, bits).Bpvf > target.BitsPerVertexFrame)
+      if (evaluate.At(lo, bits).BitsPerVertexFrame > target.BitsPerVertexFrame)
       {
         return { false, lo };
       }
-      if (evaluate.At(hi, bits).Bpvf <= target.BitsPerVertexFrame)
+      if (evaluate.At(hi, bits).BitsPerVertexFrame <= target.BitsPerVertexFrame)
       {
         return { true, hi };
       }
       for (int step = 0; step < BisectionSteps; ++step)
       {
         const double mid = 0.5 * (lo + hi);
-        (evaluate.At(mid, bits).Bpvf <= target.BitsPerVertexFrame ? lo : hi) = mid;
+        (evaluate.At(mid, bits).BitsPerVertexFrame <= target.BitsPerVertexFrame ? lo : hi) = mid;
       }
       return { true, lo };
     }
-    if (evaluate.At(hi, bits).KG > target.KGError)
+    if (evaluate.At(hi, bits).KGError > target.KGError)
     {
       return { false, hi };
     }
-    if (evaluate.At(lo, bits).KG <= target.KGError)
+    if (evaluate.At(lo, bits).KGError <= target.KGError)
     {
       return { true, lo };
     }
     for (int step = 0; step < BisectionSteps; ++step)
     {
       const double mid = 0.5 * (lo + hi);
-      (evaluate.At(mid, bits).KG <= target.KGError ? hi : lo) = mid;
+      (evaluate.At(mid, bits).KGError <= target.KGError ? hi : lo) = mid;
     }
     return { true, hi };
   };
   // Better: smaller KG at a size target, smaller file at an error target.
-  auto better = [&](const Trial& a, const Trial& b)
+  auto better = [&](const RateTrial& a, const RateTrial& b)
   {
-    return target.BitsPerVertexFrame > 0.0 ? a.KG < b.KG : a.FileBytes < b.FileBytes;
+    return target.BitsPerVertexFrame > 0.0 ? a.KGError < b.KGError : a.FileBytes < b.FileBytes;
   };
   auto consider = [&](int bits)
   {
@@ -151,50 +125,87 @@ RateOutcome EncodeToTarget(
     }
   };
 
+  const auto& coarse = CoarseBits();
+  for (std::size_t k = 0; k < coarse.size(); ++k)
+  {
+    consider(coarse[k]);
+    if (progress)
+    {
+      progress(static_cast<double>(k + 1) / static_cast<double>(coarse.size()));
+    }
+  }
+  const int around = bestBits;
+  consider(around - 1);
+  consider(around + 1);
+  // At the highest quality with the most bits tried, a size target may
+  // still have room: more bits, up to 24.
+  for (int bits = CoarseBits().back() + 2; target.BitsPerVertexFrame > 0.0 && found && bits <= 24 &&
+       bestQuality >= MaxQuality && bestBits >= bits - 2;
+       bits += 2)
+  {
+    consider(bits);
+  }
+  if (!found)
+  {
+    // Nothing meets the target: report the closest file.
+    const bool size = target.BitsPerVertexFrame > 0.0;
+    bestBits = size ? CoarseBits().front() : CoarseBits().back();
+    bestQuality = size ? MinQuality : MaxQuality;
+    const RateTrial& closest = evaluate.At(bestQuality, bestBits);
+    out.Met = false;
+    out.Note = size ? "the smallest file has " + std::to_string(closest.BitsPerVertexFrame) +
+        " bpvf (connectivity and arrays included), above the target"
+                    : "the best file reaches KG " + std::to_string(closest.KGError) + " %, above the target";
+  }
+  const RateTrial& chosen = evaluate.At(bestQuality, bestBits);
+  if (target.BitsPerVertexFrame > 0.0 && out.Met && chosen.BitsPerVertexFrame < 0.97 * target.BitsPerVertexFrame)
+  {
+    out.Note = "the best file within the target has " + std::to_string(chosen.BitsPerVertexFrame) +
+      " bpvf: more than 3 % below it (the highest quality is reached)";
+  }
+  out.EnergyThreshold = EnergyFor(bestQuality);
+  out.QuantizationBits = bestBits;
+  out.Evaluations = evaluate.Count;
+  return out;
+}
+
+void CheckTarget(const RateTarget& target)
+{
+  if (target.BitsPerVertexFrame > 0.0 && target.KGError > 0.0)
+  {
+    throw InputError("set either TargetBitsPerVertexFrame or TargetKGError, not both");
+  }
+  if (target.BitsPerVertexFrame > 0.0 && target.MaxVertexError > 0.0)
+  {
+    throw InputError("TargetBitsPerVertexFrame cannot be combined with MaxVertexError: the corrections' size is not "
+                     "known in advance");
+  }
+}
+
+RateOutcome EncodeToTarget(
+  const Sequence& sequence, const EncoderOptions& options, const RateTarget& target, const ProgressCallback& progress)
+{
+  CheckTarget(target);
+  const SequenceEncoder encoder(sequence, options, [&](double p) { if (progress) progress(0.3 * p); });
+  RateOutcome out;
   // A size or error target searches the rate; otherwise the options' rate is used.
   const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
   if (searched)
   {
-    const auto& coarse = CoarseBits();
-    for (std::size_t k = 0; k < coarse.size(); ++k)
+    const RateTrialFunction trial = [&](double energy, int bits)
     {
-      consider(coarse[k]);
-      if (progress)
-      {
-        progress(0.3 + 0.5 * (k + 1) / coarse.size());
-      }
-    }
-    const int around = bestBits;
-    consider(around - 1);
-    consider(around + 1);
-    // At the highest quality with the most bits tried, a size target may
-    // still have room: more bits, up to 24.
-    for (int bits = CoarseBits().back() + 2; target.BitsPerVertexFrame > 0.0 && found && bits <= 24 &&
-         bestQuality >= MaxQuality && bestBits >= bits - 2;
-         bits += 2)
-    {
-      consider(bits);
-    }
-    if (!found)
-    {
-      // Nothing meets the target: report the closest file.
-      const bool size = target.BitsPerVertexFrame > 0.0;
-      bestBits = size ? CoarseBits().front() : CoarseBits().back();
-      bestQuality = size ? MinQuality : MaxQuality;
-      const Trial& closest = evaluate.At(bestQuality, bestBits);
-      out.Met = false;
-      out.Note = size ? "the smallest file has " + std::to_string(closest.Bpvf) + " bpvf (connectivity and arrays "
-                        "included), above the target"
-                      : "the best file reaches KG " + std::to_string(closest.KG) + " %, above the target";
-    }
-    const Trial& chosen = evaluate.At(bestQuality, bestBits);
-    if (target.BitsPerVertexFrame > 0.0 && out.Met && chosen.Bpvf < 0.97 * target.BitsPerVertexFrame)
-    {
-      out.Note = "the best file within the target has " + std::to_string(chosen.Bpvf) +
-        " bpvf: more than 3 % below it (the highest quality is reached)";
-    }
-    out.EnergyThreshold = EnergyFor(bestQuality);
-    out.QuantizationBits = bestBits;
+      const EncodedFile file = encoder.Encode({ energy, 0, bits });
+      // Measured on what a reader decodes, not on the encoder's bookkeeping;
+      // only the figures are kept: the chosen file is encoded again at the end.
+      const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
+      RateTrial t;
+      t.FileBytes = file.File.size();
+      t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, sequence.NumberOfPoints, sequence.NumberOfFrames());
+      t.KGError = SummarizeErrors(sequence.Trajectories, decoded.Trajectories()).KGError;
+      return t;
+    };
+    static_cast<RateChoice&>(out) = SearchRate(target, options.Pca.QuantizationBits, trial,
+      [&](double p) { if (progress) progress(0.3 + 0.5 * p); });
   }
   else
   {
@@ -216,7 +227,6 @@ RateOutcome EncodeToTarget(
   out.Errors = SummarizeErrors(sequence.Trajectories, final.Trajectories());
   const ErrorSummary& e = out.Errors;
   out.BitsPerVertexFrame = BitsPerVertexFrame(out.File.File.size(), sequence.NumberOfPoints, sequence.NumberOfFrames());
-  out.Evaluations = evaluate.Count;
   if (target.MaxVertexError > 0.0 && e.MaxError > target.MaxVertexError)
   {
     out.Met = false;

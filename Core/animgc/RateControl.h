@@ -5,6 +5,7 @@
 #include "animgc/Codec.h"
 #include "animgc/Metrics.h"
 
+#include <functional>
 #include <string>
 
 namespace animgc
@@ -18,17 +19,42 @@ struct RateTarget
   bool Active() const { return BitsPerVertexFrame > 0.0 || KGError > 0.0 || MaxVertexError > 0.0; }
 };
 
-struct RateOutcome
+/// The rate a search chose, and how the search went.
+struct RateChoice
 {
-  EncodedFile File;
   double EnergyThreshold = 0.0;
   int QuantizationBits = 0;
-  double BitsPerVertexFrame = 0.0;
-  ErrorSummary Errors; // of the decoded final file
   int Evaluations = 0;
   bool Met = true;
   std::string Note; // why a target was not met
 };
+
+struct RateOutcome : RateChoice
+{
+  EncodedFile File;
+  double BitsPerVertexFrame = 0.0;
+  ErrorSummary Errors; // of the decoded final file
+};
+
+/// One trial of the search: a file's size and its decoded KG error.
+struct RateTrial
+{
+  std::uint64_t FileBytes = 0;
+  double BitsPerVertexFrame = 0.0;
+  double KGError = 0.0;
+};
+using RateTrialFunction = std::function<RateTrial(double energyThreshold, int quantizationBits)>;
+
+/// The search of EncodeToTarget for a bpvf or a KG target, over energy
+/// thresholds and quantization bits (starting near initialBits), each file
+/// made and measured by trial. Deterministic: processes of a parallel run
+/// whose trials agree make the same trials and the same choice.
+RateChoice SearchRate(
+  const RateTarget& target, int initialBits, const RateTrialFunction& trial, const ProgressCallback& progress = {});
+
+/// Throws InputError for targets that cannot be combined: bpvf with KG, or
+/// bpvf with MaxVertexError.
+void CheckTarget(const RateTarget& target);
 
 /// Encodes sequence to meet target. Without a bpvf or KG target the
 /// options' own rate settings are used (and MaxVertexError applied to them).

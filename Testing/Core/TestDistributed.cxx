@@ -375,6 +375,74 @@ TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
   }
 }
 
+TEST(Distributed, ARateTargetChoosesTheSerialRate)
+{
+  // The search is the serial one, its trials measured over the pieces: the
+  // same trials, the same choice and the same file size as a serial run.
+  const Sequence whole = WholeSequence();
+  Sequence serialInput = whole;
+  ASSERT_TRUE(ReorderToCoderOrder(serialInput));
+  RateTarget byError, bySize;
+  byError.KGError = 0.5;
+  bySize.BitsPerVertexFrame = 20.0;
+  for (Method method : { Method::PCA, Method::SCPCA, Method::SVD })
+  {
+    for (const RateTarget* target : { &byError, &bySize })
+    {
+      SCOPED_TRACE(std::string(MethodName(method)) + (target == &byError ? ", KG target" : ", bpvf target"));
+      EncoderOptions options;
+      options.Codec = method;
+      options.Clustered.Clusters = 3;
+      options.Svd.SpatialLayers = 3;
+      const RateOutcome serial = EncodeToTarget(serialInput, options, *target);
+      ASSERT_GT(serial.Evaluations, 10);
+      ASSERT_TRUE(serial.Met) << serial.Note;
+      std::vector<DistributedEncoding> perRank(2);
+      const std::vector<std::string> errors = RunProcesses(2,
+        [&](int r, Communicator& comm)
+        {
+          const SequencePiece piece = PieceOf(whole, r, 2);
+          perRank[static_cast<std::size_t>(r)] = EncodeDistributedToTarget(piece, options, *target, true, comm);
+        });
+      for (const std::string& e : errors)
+      {
+        ASSERT_EQ(e, "");
+      }
+      for (const DistributedEncoding& d : perRank)
+      {
+        EXPECT_EQ(d.Rate.QuantizationBits, serial.QuantizationBits);
+        EXPECT_DOUBLE_EQ(d.Rate.EnergyThreshold, serial.EnergyThreshold);
+        EXPECT_EQ(d.Rate.Evaluations, serial.Evaluations);
+        EXPECT_EQ(d.Rate.Met, serial.Met);
+        EXPECT_EQ(d.FileBytes, serial.File.File.size());
+      }
+      // The chosen file meets the target as the serial one does.
+      const CompressedSequence decoded = CompressedSequence::FromBytes(perRank.front().File.File);
+      const double kg = SummarizeErrors(serialInput.Trajectories, decoded.Trajectories()).KGError;
+      EXPECT_NEAR(kg, serial.Errors.KGError, 1e-6 * serial.Errors.KGError);
+      if (target == &byError)
+      {
+        EXPECT_LE(kg, target->KGError);
+      }
+      else
+      {
+        EXPECT_LE(BitsPerVertexFrame(perRank.front().FileBytes, whole.NumberOfPoints, whole.NumberOfFrames()),
+          target->BitsPerVertexFrame);
+      }
+    }
+  }
+  // A bound on single vertices is refused on every process.
+  RateTarget bound;
+  bound.MaxVertexError = 0.01;
+  const std::vector<std::string> errors = RunProcesses(2,
+    [&](int r, Communicator& comm)
+    { EncodeDistributedToTarget(PieceOf(whole, r, 2), EncoderOptions{}, bound, true, comm); });
+  for (const std::string& e : errors)
+  {
+    EXPECT_NE(e.find("MaxVertexError"), std::string::npos) << e;
+  }
+}
+
 TEST(Distributed, AProcessWithoutPointsOrArraysTakesPart)
 {
   // SVD: rank 0, which has no rows, codes the whole U and hands rows back.

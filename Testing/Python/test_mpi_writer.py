@@ -24,17 +24,23 @@ import sys
 from paraview import simple
 from paraview.modules.vtkRemotingCore import vtkProcessModule
 rank = vtkProcessModule.GetProcessModule().GetPartitionId()
-source, out, method = sys.argv[1], sys.argv[2], sys.argv[3]
+source, out, method, extra = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
 reader = simple.OpenDataFile(source)
 reader.UpdatePipeline(reader.TimestepValues[0])
 print("RANK %d POINTS %d" % (rank, reader.GetClientSideObject().GetOutputDataObject(0).GetNumberOfPoints()))
-if len(sys.argv) > 4:
+if "without-ids" in extra:
     reader = simple.PassArrays(Input=reader, PointDataArrays=[], CellDataArrays=[])
 writer = simple.CreateWriter(out, reader)
 writer.Method = method
+for setting in extra:
+    if "=" in setting:
+        name, value = setting.split("=")
+        setattr(writer, name, float(value))
 writer.UpdatePipeline()
 writer.UpdatePropertyInformation()
 print("RANK %d BPVF %.17g" % (rank, writer.GetProperty("AchievedBitsPerVertexFrame").GetElement(0)))
+print("RANK %d RATE %.17g %d %d" % (rank, writer.GetProperty("SelectedEnergyThreshold").GetElement(0),
+      writer.GetProperty("SelectedQuantizationBits").GetElement(0), writer.GetProperty("TargetMet").GetElement(0)))
 '''
 
 
@@ -125,6 +131,37 @@ class Writer(unittest.TestCase):
         self.assertAlmostEqual(kg_error(original, parallel), kg_error(original, serial), delta=1e-9)
         self.assertGreater(kg_error(original, serial), 0.0)
 
+    def test_a_target_chooses_the_serial_rate_in_two_processes(self):
+        # The serial writer's search, with its trials measured over the two pieces.
+        for method, target in (("PCA", "TargetKGError=0.5"), ("S-CPCA", "TargetBitsPerVertexFrame=3")):
+            with self.subTest(method=method, target=target):
+                name, value = target.split("=")
+                serial_agc = os.path.join(WORK, "serial-target-%s.agc" % method)
+                writer = simple.CreateWriter(serial_agc, self.cow)
+                writer.Method = method
+                setattr(writer, name, float(value))
+                writer.UpdatePipeline()
+                writer.UpdatePropertyInformation()
+                expected = (writer.GetProperty("SelectedEnergyThreshold").GetElement(0),
+                            writer.GetProperty("SelectedQuantizationBits").GetElement(0))
+                self.assertEqual(writer.GetProperty("TargetMet").GetElement(0), 1)
+                parallel_agc = os.path.join(WORK, "parallel-target-%s.agc" % method)
+                log = self.run_pvbatch(self.partitioned, parallel_agc, method, target)
+                rates = re.findall(r"RATE ([0-9.eE+-]+) (\d+) (\d+)", log)
+                self.assertEqual(len(rates), 2, log)
+                for energy, bits, met in rates:
+                    self.assertAlmostEqual(float(energy), expected[0], places=12)
+                    self.assertEqual(int(bits), expected[1])
+                    self.assertEqual(int(met), 1)
+                self.assertEqual(os.path.getsize(parallel_agc), os.path.getsize(serial_agc))
+                bpvf = 8.0 * os.path.getsize(parallel_agc) / (2904 * len(self.cow.TimestepValues))
+                if name == "TargetBitsPerVertexFrame":
+                    self.assertLessEqual(bpvf, float(value))
+                else:
+                    original = np.array([numpy_support.vtk_to_numpy(series.fetch(self.cow, t).GetPoints().GetData())
+                                         for t in self.cow.TimestepValues]).astype(np.float64)
+                    self.assertLessEqual(kg_error(original, frames(parallel_agc)[0]), float(value))
+
     def test_two_processes_run_the_compression_filter_like_one(self):
         for method in ("PCA", "SVD"):
             with self.subTest(method=method):
@@ -165,6 +202,10 @@ class Writer(unittest.TestCase):
         log = self.run_pvbatch(partitioned, anonymous, "PCA", "without-ids")
         self.assertIn("needs each piece's global point ids", log)
         self.assertFalse(os.path.exists(anonymous))
+        bounded = os.path.join(WORK, "bounded.agc")
+        log = self.run_pvbatch(partitioned, bounded, "PCA", "MaxVertexError=0.01")
+        self.assertIn("MaxVertexError needs a serial run", log)
+        self.assertFalse(os.path.exists(bounded))
 
 
 if __name__ == "__main__":
