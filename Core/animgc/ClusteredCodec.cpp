@@ -258,18 +258,25 @@ ClusterModel AnalyzeClusters(
   const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress, const RowShare* share)
 {
   const Eigen::Index allRows = share ? static_cast<Eigen::Index>(share->TotalRows) : b.rows();
-  if (s.Method == Clusterer::Fixed && share)
-  {
-    throw InputError("the clusters of a parallel run are found, not given");
-  }
   if (s.Method == Clusterer::Fixed)
   {
-    if (static_cast<Eigen::Index>(s.Labels.size()) != b.rows() || b.rows() == 0)
+    if (static_cast<Eigen::Index>(s.Labels.size()) != b.rows() || allRows == 0)
     {
       throw InputError("the given clusters do not label every vertex");
     }
-    const int k = *std::max_element(s.Labels.begin(), s.Labels.end()) + 1;
-    if (*std::min_element(s.Labels.begin(), s.Labels.end()) < 0 || k > MaxClusters)
+    // The label range over all processes' rows: -smallest and largest.
+    double range[2] = { -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+    for (int label : s.Labels)
+    {
+      range[0] = std::max(range[0], -static_cast<double>(label));
+      range[1] = std::max(range[1], static_cast<double>(label));
+    }
+    if (share)
+    {
+      share->Comm->Maximum(range, 2);
+    }
+    const int k = static_cast<int>(range[1]) + 1;
+    if (range[0] > 0.0 || k > MaxClusters)
     {
       throw InputError("OPCA stores at most " + std::to_string(MaxClusters) + " objects per block, the input has " +
         std::to_string(k) + " (raise MinimumObjectPoints to merge small ones)");
@@ -283,7 +290,7 @@ ClusterModel AnalyzeClusters(
     }
     for (std::size_t c = 0; c < clusters.size(); ++c)
     {
-      clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols());
+      clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols(), share);
       Report(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
     }
     model.Clusters = std::move(clusters);

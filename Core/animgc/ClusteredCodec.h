@@ -60,9 +60,9 @@ struct ClusterModel
   int Iterations = 0;
 };
 
-/// With a share (a parallel run; collective, CPCA and S-CPCA only):
-/// trajectories are this process's rows, the labels and members its own,
-/// the spectra the whole sequence's clusters'.
+/// With a share (a parallel run; collective): trajectories are this
+/// process's rows, the labels (given or found) and members its own, the
+/// spectra the whole sequence's clusters'.
 ClusterModel AnalyzeClusters(const Eigen::MatrixXd& trajectories, const ClusteredSettings& settings,
   const ProgressCallback& progress = {}, const RowShare* share = nullptr);
 

@@ -1025,11 +1025,14 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   const Sequence& local = piece.Local;
   {
     std::string error;
-    if (options.Codec != Method::PCA && options.Codec != Method::CPCA && options.Codec != Method::SCPCA &&
-      options.Codec != Method::SVD)
+    if (options.Codec == Method::MOPCA || options.Codec == Method::GPCA)
     {
-      error = std::string("a parallel run compresses with PCA, CPCA, S-CPCA or SVD, not ") +
+      error = std::string("a parallel run compresses with PCA, CPCA, S-CPCA, OPCA or SVD, not ") +
         MethodName(options.Codec) + " (choose one of them, or compress in a serial run)";
+    }
+    else if (options.Codec == Method::OPCA && options.MinimumObjectPoints > 0)
+    {
+      error = "a parallel run keeps every connected component as an object: MinimumObjectPoints must be 0";
     }
     else if (static_cast<std::int64_t>(piece.GlobalPoints.size()) != local.NumberOfPoints)
     {
@@ -1170,6 +1173,25 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   }
   ClusteredSettings settings = options.Clustered;
   settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
+  if (options.Codec == Method::OPCA)
+  {
+    // The objects are the connected components of the file's cells, found on rank 0.
+    settings.Method = Clusterer::Fixed;
+    Eigen::MatrixXd objects(0, 1);
+    OnRoot(comm,
+      [&]
+      {
+        const std::vector<std::int32_t> components = ConnectedComponents(points, a.Files.Side.Cells);
+        objects = Eigen::Map<const Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>>(
+          components.data(), static_cast<Eigen::Index>(components.size()))
+                    .cast<double>();
+      });
+    const Eigen::MatrixXd mine = RowsFromRoot(objects, a.Share);
+    for (Eigen::Index i = 0; i < mine.rows(); ++i)
+    {
+      settings.Labels.push_back(static_cast<int>(mine(i, 0)));
+    }
+  }
   a.Clusters = AnalyzeClusters(a.Rows, settings, analysed, &a.Share);
 }
 

@@ -116,11 +116,27 @@ Bytes FloatBytes(const std::vector<float>& values)
 
 constexpr int GridX = 13, GridY = 11, Frames = 9;
 
-/// The waving grid with a per-frame point array, a constant cell array and a field array.
-Sequence WholeSequence()
+/// The waving grid with a per-frame point array, a constant cell array and
+/// a field array; with a cut column, its squares left out (two objects).
+Sequence WholeSequence(int cutColumn = -1)
 {
   const Eigen::MatrixXd b = test::WavingSheet(GridX, GridY, Frames);
-  const Topology cells = test::GridTriangles(GridX, GridY);
+  Topology cells = test::GridTriangles(GridX, GridY);
+  if (cutColumn >= 0)
+  {
+    CellList kept;
+    const CellList& all = cells.Lists[2];
+    for (std::int64_t c = 0; c < all.NumberOfCells(); ++c)
+    {
+      if ((c / 2) % (GridX - 1) != cutColumn)
+      {
+        kept.Connectivity.insert(kept.Connectivity.end(), all.Connectivity.begin() + all.Offsets[c],
+          all.Connectivity.begin() + all.Offsets[c + 1]);
+        kept.Offsets.push_back(static_cast<std::int64_t>(kept.Connectivity.size()));
+      }
+    }
+    cells.Lists[2] = kept;
+  }
   const std::int64_t n = b.rows();
   SequenceBuilder builder(Frames);
   for (int f = 0; f < Frames; ++f)
@@ -267,7 +283,7 @@ double Diagonal(const std::array<double, 6>& b)
 
 TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
 {
-  for (Method method : { Method::PCA, Method::SCPCA, Method::CPCA, Method::SVD })
+  for (Method method : { Method::PCA, Method::SCPCA, Method::CPCA, Method::SVD, Method::OPCA })
   for (bool reorder : { true, false })
   {
     for (int pieces : { 1, 2, 3 })
@@ -276,7 +292,8 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
       {
         SCOPED_TRACE(std::string(MethodName(method)) + ", " + std::to_string(pieces) + " pieces, components " +
           std::to_string(components) + (reorder ? ", coder order" : ", input order"));
-        const Sequence whole = WholeSequence();
+        // OPCA: a grid cut in two objects, numbered by their first point in the file.
+        const Sequence whole = WholeSequence(method == Method::OPCA ? GridX / 2 : -1);
         Sequence serialInput = whole;
         if (reorder)
         {
@@ -292,6 +309,10 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         options.Svd.QualityLayers = components > 0 ? 2 : 0;
         const RateSettings rate{ 99.5, components, 11, nullptr };
         const EncodedFile serial = EncodeSequence(serialInput, options);
+        if (method == Method::OPCA)
+        {
+          ASSERT_EQ(serial.ComponentsPerCluster.size(), 2u);
+        }
         const Outcome parallel = EncodeInPieces(whole, pieces, options, rate, reorder);
         for (const std::string& e : parallel.Errors)
         {
@@ -301,6 +322,7 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         {
           EXPECT_EQ(d.FileBytes, serial.File.size());
           EXPECT_EQ(d.File.Components, serial.Components);
+          EXPECT_EQ(d.File.ComponentsPerCluster, serial.ComponentsPerCluster);
           EXPECT_EQ(d.NumberOfPoints, whole.NumberOfPoints);
         }
         EXPECT_EQ(parallel.File.size(), serial.File.size());
@@ -371,7 +393,14 @@ TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
   const Outcome refused = EncodeInPieces(whole, 2, objects, rate, true);
   for (const std::string& e : refused.Errors)
   {
-    EXPECT_NE(e.find("S-CPCA or SVD, not M-OPCA"), std::string::npos) << e;
+    EXPECT_NE(e.find("OPCA or SVD, not M-OPCA"), std::string::npos) << e;
+  }
+  objects.Codec = Method::OPCA;
+  objects.MinimumObjectPoints = 10;
+  const Outcome merged = EncodeInPieces(whole, 2, objects, rate, true);
+  for (const std::string& e : merged.Errors)
+  {
+    EXPECT_NE(e.find("MinimumObjectPoints must be 0"), std::string::npos) << e;
   }
 }
 

@@ -3,8 +3,9 @@ partitioned into two pieces (each time step a .pvtp of two .vtp files with
 vtkOriginalPointIds): one file, of the serial file's size, decoding to the
 serial frames up to float rounding, with the same KG error; the filter's
 figures are the serial filter's and each process shows its points'
-reconstruction; with PCA, S-CPCA, CPCA and SVD; unusable settings fail on
-every process without a file."""
+reconstruction; with PCA, S-CPCA, CPCA, SVD and OPCA; a rate or error target
+chooses the serial rate; unusable settings fail on every process without a
+file."""
 import os
 import re
 import unittest
@@ -96,7 +97,7 @@ class Writer(unittest.TestCase):
         return animgc_test.run_mpi(self, WRITE, *args)
 
     def test_two_processes_write_the_serial_file(self):
-        for method in ("PCA", "S-CPCA", "CPCA", "SVD"):
+        for method in ("PCA", "S-CPCA", "CPCA", "SVD", "OPCA"):
             with self.subTest(method=method):
                 self.check_parallel_file(method)
 
@@ -196,7 +197,7 @@ class Writer(unittest.TestCase):
         partitioned = self.partitioned
         refused = os.path.join(WORK, "refused.agc")
         log = self.run_pvbatch(partitioned, refused, "M-OPCA")
-        self.assertIn("compresses with PCA, CPCA, S-CPCA or SVD, not M-OPCA", log)
+        self.assertIn("compresses with PCA, CPCA, S-CPCA, OPCA or SVD, not M-OPCA", log)
         self.assertFalse(os.path.exists(refused))
         anonymous = os.path.join(WORK, "anonymous.agc")
         log = self.run_pvbatch(partitioned, anonymous, "PCA", "without-ids")
