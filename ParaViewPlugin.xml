@@ -313,9 +313,8 @@
         temporary name and renamed, so a failed save never leaves a partial
         file. With several processes (pvbatch, pvserver), each keeps its
         piece of the points (identified by global point ids) and the
-        pieces are compressed together (PCA, CPCA, S-CPCA, OPCA or SVD,
-        with or without a rate or error target; not MaxVertexError); the
-        first process writes the file.
+        pieces are compressed together (PCA, CPCA, S-CPCA, OPCA or SVD, at
+        a rate or to a target); the first process writes the file.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -470,9 +469,8 @@
         and NumberOfComponents. The first update visits every time step;
         later times come from a cache until the input or a property changes.
         With several processes, the pieces (with global point ids) are
-        compressed together (PCA, CPCA, S-CPCA, OPCA or SVD, with or
-        without a rate or error target; not MaxVertexError) and each
-        process shows its own points.
+        compressed together (PCA, CPCA, S-CPCA, OPCA or SVD, at a rate or
+        to a target) and each process shows its own points.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

@@ -171,7 +171,7 @@ bool vtkAnimationCompression::CompressPiece()
       animgc::SummarizeErrors(local->Trajectories, in.PieceDecoded->Trajectories(), encoded.Stored, comm);
     this->SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
     this->SelectedQuantizationBits = encoded.Rate.QuantizationBits;
-    this->CorrectedVertices = 0;
+    this->CorrectedVertices = static_cast<vtkIdType>(encoded.File.CorrectedVertices);
     this->TargetMet = encoded.Rate.Met ? 1 : 0;
     if (root && !encoded.Rate.Note.empty())
     {

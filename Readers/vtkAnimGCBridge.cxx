@@ -800,10 +800,6 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
 {
   std::string error = collectionError;
   SequencePiece piece;
-  if (error.empty() && settings->GetMaxVertexError() > 0)
-  {
-    error = "a parallel run does not bound the error of single vertices: MaxVertexError needs a serial run";
-  }
   if (error.empty())
   {
     try

@@ -188,7 +188,7 @@ private:
 
 /// Collective: the pieces the processes collected (their collection errors,
 /// if any, agreed on first) encoded together with the settings' method and
-/// rate or target (EncodeDistributedToTarget; MaxVertexError is refused).
+/// rate or targets (EncodeDistributedToTarget).
 /// finished, if given, receives this process's piece.
 ANIMGCIO_EXPORT DistributedEncoding CompressPieces(PieceCollector& collected, const std::string& collectionError,
   vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress,

@@ -269,7 +269,7 @@ bool vtkAnimGCWriter::WritePiece(
     animgc::AgreeOnErrors(comm, writeError);
     this->SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
     this->SelectedQuantizationBits = encoded.Rate.QuantizationBits;
-    this->CorrectedVertices = 0;
+    this->CorrectedVertices = static_cast<vtkIdType>(encoded.File.CorrectedVertices);
     this->TargetMet = encoded.Rate.Met ? 1 : 0;
     if (root && !encoded.Rate.Note.empty())
     {

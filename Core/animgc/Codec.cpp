@@ -657,6 +657,18 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
 
 namespace
 {
+/// The chunk VCOR of a rate with corrections (MaxVertexError).
+void AddCorrections(ContainerWriter& container, const RateSettings& rate, EncodedFile& figures)
+{
+  if (rate.Corrections)
+  {
+    const Bytes corrections = rate.Corrections->Serialize();
+    container.Add(chunk::Corrections, corrections);
+    figures.CorrectionBytes = corrections.size() + ChunkOverhead;
+    figures.CorrectedVertices = rate.Corrections->Count();
+  }
+}
+
 /// The SVD layers, last in the file so that a cut keeps the lower ones.
 void AddSvdLayers(ContainerWriter& container, const SvdEncoding& layered, EncodedFile& figures)
 {
@@ -732,14 +744,7 @@ EncodedFile SequenceEncoder::Encode(const RateSettings& rate) const
     container.Add(geometryChunk, geometry);
     result.GeometryBytes = geometry.size() + ChunkOverhead;
   }
-  if (rate.Corrections)
-  {
-    const Bytes corrections = rate.Corrections->Serialize();
-    container.Add(chunk::Corrections, corrections);
-    result.CorrectionBytes = corrections.size() + ChunkOverhead;
-    result.CorrectedVertices = rate.Corrections->Count();
-  }
-
+  AddCorrections(container, rate, result);
   AddEncoderInfo(container, result);
   if (!layered.Base.empty())
   {
@@ -759,6 +764,7 @@ EncodedFile AssembleFile(const Sequence& side, const std::array<double, 6>& boun
   ContainerWriter container = StartFile(side, codec, bounds, rate, SideChunksOf(side));
   container.Add(geometryChunk, payload);
   figures.GeometryBytes = payload.size() + ChunkOverhead;
+  AddCorrections(container, rate, figures);
   AddEncoderInfo(container, figures);
   figures.File = container.Finish();
   return figures;
@@ -793,6 +799,7 @@ EncodedFile AssembleSvdFile(
   EncodedFile figures;
   figures.Components = geometry.Components;
   figures.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
+  AddCorrections(container, rate, figures);
   AddEncoderInfo(container, figures);
   AddSvdLayers(container, geometry, figures);
   figures.File = container.Finish();

@@ -5,6 +5,7 @@
 #include "animgc/Errors.h"
 #include "animgc/RangeCoder.h"
 
+#include <array>
 #include <cmath>
 
 namespace animgc
@@ -15,6 +16,78 @@ namespace
 double RoundTo(double v, bool toFloat)
 {
   return toFloat ? static_cast<double>(static_cast<float>(v)) : v;
+}
+
+/// Every process's corrections (vertices numbered in the whole file) merged
+/// on rank 0, each frame's vertices ascending; elsewhere none.
+VertexCorrections GatherCorrections(const VertexCorrections& mine, Communicator& comm)
+{
+  ByteWriter w;
+  for (std::size_t k = 0; k < mine.Vertices.size(); ++k)
+  {
+    w.I64(mine.Vertices[k]);
+    for (int c = 0; c < 3; ++c)
+    {
+      w.I64(mine.Levels[3 * k + static_cast<std::size_t>(c)]);
+    }
+  }
+  ByteWriter offsets;
+  for (std::int64_t offset : mine.FrameOffsets)
+  {
+    offsets.I64(offset);
+  }
+  w.Raw(offsets.Data.data(), offsets.Data.size());
+  const std::vector<Bytes> parts = comm.Gather(w.Data);
+  VertexCorrections whole;
+  whole.Step = mine.Step;
+  whole.FrameOffsets.assign(1, 0);
+  if (comm.Rank() != 0)
+  {
+    return whole;
+  }
+  const std::size_t frames = mine.FrameOffsets.size() - 1;
+  std::vector<std::vector<std::array<std::int64_t, 4>>> byFrame(frames);
+  for (const Bytes& part : parts)
+  {
+    const std::size_t offsetBytes = 8 * (frames + 1);
+    if (part.size() < offsetBytes || (part.size() - offsetBytes) % 32 != 0)
+    {
+      throw FormatError("a process sent corrections of a bad size");
+    }
+    ByteReader tail(part.data() + part.size() - offsetBytes, offsetBytes, "the corrections' frame offsets");
+    std::vector<std::int64_t> partOffsets(frames + 1);
+    for (std::int64_t& offset : partOffsets)
+    {
+      offset = tail.I64();
+    }
+    ByteReader r(part.data(), part.size() - offsetBytes, "the corrections of a process");
+    for (std::size_t f = 0; f < frames; ++f)
+    {
+      for (std::int64_t k = partOffsets[f]; k < partOffsets[f + 1]; ++k)
+      {
+        std::array<std::int64_t, 4> entry{};
+        for (std::int64_t& v : entry)
+        {
+          v = r.I64();
+        }
+        byFrame[f].push_back(entry);
+      }
+    }
+  }
+  for (auto& entries : byFrame)
+  {
+    std::sort(entries.begin(), entries.end());
+    for (const auto& e : entries)
+    {
+      whole.Vertices.push_back(e[0]);
+      for (int c = 1; c < 4; ++c)
+      {
+        whole.Levels.push_back(static_cast<std::int32_t>(e[static_cast<std::size_t>(c)]));
+      }
+    }
+    whole.FrameOffsets.push_back(static_cast<std::int64_t>(whole.Vertices.size()));
+  }
+  return whole;
 }
 }
 
@@ -52,14 +125,18 @@ void VertexCorrections::Apply(std::int64_t f, const std::vector<std::int64_t>& p
   }
 }
 
-VertexCorrections ComputeCorrections(
-  const Eigen::MatrixXd& original, const Eigen::MatrixXd& decoded, double bound, bool roundToFloat)
+VertexCorrections ComputeCorrections(const Eigen::MatrixXd& original, const Eigen::MatrixXd& decoded, double bound,
+  bool roundToFloat, const RowShare* share)
 {
   const Eigen::Index nv = original.rows();
   const Eigen::Index nf = original.cols() / 3;
   // Rounding the corrected value to float32 moves it by up to half an ulp per
   // coordinate; keep that margin out of the quantization's share of the bound.
-  const double largest = std::max(original.cwiseAbs().maxCoeff(), decoded.cwiseAbs().maxCoeff());
+  double largest = nv > 0 ? std::max(original.cwiseAbs().maxCoeff(), decoded.cwiseAbs().maxCoeff()) : 0.0;
+  if (share)
+  {
+    share->Comm->Maximum(&largest, 1);
+  }
   const double rounding = roundToFloat ? std::sqrt(3.0) * largest * std::ldexp(1.0, -23) : 0.0;
   if (!(bound > 2.0 * rounding))
   {
@@ -83,7 +160,7 @@ VertexCorrections ComputeCorrections(
       {
         continue;
       }
-      c.Vertices.push_back(i);
+      c.Vertices.push_back(share ? share->Rows[static_cast<std::size_t>(i)] : i);
       for (int k = 0; k < 3; ++k)
       {
         const double residual = original(i, 3 * f + k) - decoded(i, 3 * f + k);
@@ -92,7 +169,7 @@ VertexCorrections ComputeCorrections(
     }
     c.FrameOffsets.push_back(static_cast<std::int64_t>(c.Vertices.size()));
   }
-  return c;
+  return share ? GatherCorrections(c, *share->Comm) : c;
 }
 
 Bytes VertexCorrections::Serialize() const

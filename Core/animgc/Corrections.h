@@ -4,6 +4,7 @@
 #pragma once
 
 #include "animgc/Bytes.h"
+#include "animgc/Communicator.h"
 
 #include <Eigen/Core>
 
@@ -31,7 +32,9 @@ struct VertexCorrections
 /// Corrections for decoded so that every vertex is within bound of original
 /// after the output's rounding to float32 (roundToFloat) or not. Throws
 /// InputError when the bound is below what float32 coordinates can hold.
-VertexCorrections ComputeCorrections(
-  const Eigen::MatrixXd& original, const Eigen::MatrixXd& decoded, double bound, bool roundToFloat);
+/// With a share (collective): the rows are this process's, and rank 0
+/// receives the whole file's corrections (the other processes none).
+VertexCorrections ComputeCorrections(const Eigen::MatrixXd& original, const Eigen::MatrixXd& decoded, double bound,
+  bool roundToFloat, const RowShare* share = nullptr);
 
 } // namespace animgc

@@ -981,12 +981,16 @@ void ShareFigures(DistributedEncoding& result, Communicator& comm)
     ByteWriter w;
     w.U64(result.File.File.size());
     w.U64(result.File.GeometryBytes);
+    w.U64(result.File.CorrectionBytes);
+    w.I64(result.File.CorrectedVertices);
     figures = std::move(w.Data);
   }
   comm.Broadcast(figures);
   ByteReader r(figures.data(), figures.size(), "the file's figures");
   result.FileBytes = r.U64();
   result.File.GeometryBytes = r.U64();
+  result.File.CorrectionBytes = r.U64();
+  result.File.CorrectedVertices = r.I64();
 }
 }
 
@@ -1206,7 +1210,6 @@ DistributedEncoding DistributedEncoder::Encode(const RateSettings& rate) const
 {
   const Analysis& a = *State;
   Communicator& comm = a.Comm;
-  AgreeOnErrors(comm, rate.Corrections ? "a parallel run does not bound the error of single vertices (MaxVertexError)" : "");
   const ClusteredRate clusteredRate{ rate.EnergyThreshold, rate.Components, rate.QuantizationBits, a.Options.Allocation };
   if (a.Options.Codec == Method::PCA)
   {
@@ -1364,40 +1367,98 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
   return result;
 }
 
+namespace
+{
+/// An encoding's file on every process, decoded, and this piece's points' trajectories in it.
+struct PieceReconstruction
+{
+  CompressedSequence File;
+  Eigen::MatrixXd Trajectories;
+};
+
+PieceReconstruction ReconstructPiece(const DistributedEncoding& encoded, Communicator& comm)
+{
+  Bytes file = encoded.File.File;
+  comm.Broadcast(file);
+  PieceReconstruction r{ CompressedSequence::FromBytes(file), {} };
+  r.Trajectories = DecodedPiece(r.File, encoded.FileRows).Trajectories();
+  return r;
+}
+
+/// The rows of m of the points this piece stores.
+Eigen::MatrixXd StoredRows(const Eigen::MatrixXd& m, const std::vector<std::uint8_t>& stored)
+{
+  Eigen::MatrixXd rows(std::count(stored.begin(), stored.end(), 1), m.cols());
+  Eigen::Index k = 0;
+  for (std::size_t i = 0; i < stored.size(); ++i)
+  {
+    if (stored[i])
+    {
+      rows.row(k++) = m.row(static_cast<Eigen::Index>(i));
+    }
+  }
+  return rows;
+}
+}
+
 DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const EncoderOptions& options,
   const RateTarget& target, bool reorder, Communicator& comm, const ProgressCallback& progress)
 {
   CheckTarget(target);
-  if (target.MaxVertexError > 0.0)
-  {
-    throw InputError("a parallel run does not bound the error of single vertices (MaxVertexError)");
-  }
-  if (!(target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0))
-  {
-    const RateSettings rate{ options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits, nullptr };
-    return EncodeDistributed(piece, options, rate, reorder, comm, progress);
-  }
+  const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
   const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, 0.3 * p); });
   const DistributedEncoding& layout = encoder.Layout();
-  const RateTrialFunction trial = [&](double energy, int bits)
+  RateChoice choice;
+  if (searched)
   {
-    DistributedEncoding encoded = encoder.Encode({ energy, 0, bits, nullptr });
-    comm.Broadcast(encoded.File.File);
-    const CompressedSequence decoded = CompressedSequence::FromBytes(encoded.File.File);
-    RateTrial t;
-    t.FileBytes = encoded.FileBytes;
-    t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, layout.NumberOfPoints, layout.NumberOfFrames);
-    // Rank 0's figure on every process, so that every search takes the same path.
+    const RateTrialFunction trial = [&](double energy, int bits)
+    {
+      const DistributedEncoding encoded = encoder.Encode({ energy, 0, bits, nullptr });
+      const PieceReconstruction decoded = ReconstructPiece(encoded, comm);
+      RateTrial t;
+      t.FileBytes = encoded.FileBytes;
+      t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, layout.NumberOfPoints, layout.NumberOfFrames);
+      // Rank 0's figure on every process, so that every search takes the same path.
+      const ErrorSummary errors = SummarizeErrors(piece.Local.Trajectories, decoded.Trajectories, layout.Stored, comm);
+      Eigen::MatrixXd kg = Eigen::MatrixXd::Constant(1, 1, errors.KGError);
+      BroadcastMatrix(comm, kg);
+      t.KGError = kg(0, 0);
+      return t;
+    };
+    choice = SearchRate(target, options.Pca.QuantizationBits, trial, [&](double p) { Report(progress, 0.3 + 0.6 * p); });
+  }
+  else
+  {
+    choice.EnergyThreshold = options.Pca.EnergyThreshold;
+    choice.QuantizationBits = options.Pca.QuantizationBits;
+  }
+  RateSettings rate{ choice.EnergyThreshold, searched ? 0 : options.Pca.Components, choice.QuantizationBits, nullptr };
+  DistributedEncoding result = encoder.Encode(rate);
+  if (target.MaxVertexError > 0.0)
+  {
+    // Each process finds its stored points' corrections; rank 0 codes them all.
+    const PieceReconstruction decoded = ReconstructPiece(result, comm);
+    RowShare stored{ &comm, {}, layout.NumberOfPoints };
+    for (std::size_t i = 0; i < layout.Stored.size(); ++i)
+    {
+      if (layout.Stored[i])
+      {
+        stored.Rows.push_back(layout.FileRows[i]);
+      }
+    }
+    const VertexCorrections corrections = ComputeCorrections(StoredRows(piece.Local.Trajectories, layout.Stored),
+      StoredRows(decoded.Trajectories, layout.Stored), target.MaxVertexError,
+      decoded.File.Header.PointType == ScalarType::Float, &stored);
+    rate.Corrections = &corrections;
+    result = encoder.Encode(rate);
     const ErrorSummary errors = SummarizeErrors(
-      piece.Local.Trajectories, DecodedPiece(decoded, layout.FileRows).Trajectories(), layout.Stored, comm);
-    Eigen::MatrixXd kg = Eigen::MatrixXd::Constant(1, 1, errors.KGError);
-    BroadcastMatrix(comm, kg);
-    t.KGError = kg(0, 0);
-    return t;
-  };
-  const RateChoice choice = SearchRate(target, options.Pca.QuantizationBits, trial,
-    [&](double p) { Report(progress, 0.3 + 0.6 * p); });
-  DistributedEncoding result = encoder.Encode({ choice.EnergyThreshold, 0, choice.QuantizationBits, nullptr });
+      piece.Local.Trajectories, ReconstructPiece(result, comm).Trajectories, layout.Stored, comm);
+    if (errors.MaxError > target.MaxVertexError)
+    {
+      choice.Met = false;
+      choice.Note = "max vertex error " + std::to_string(errors.MaxError) + " above the bound";
+    }
+  }
   result.Rate = choice;
   Report(progress, 1.0);
   return result;

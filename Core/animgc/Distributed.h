@@ -107,6 +107,7 @@ public:
   DistributedEncoder(const DistributedEncoder&) = delete;
   DistributedEncoder& operator=(const DistributedEncoder&) = delete;
 
+  /// rate.Corrections is read on rank 0: the whole file's (ComputeCorrections with a share).
   DistributedEncoding Encode(const RateSettings& rate) const;
   /// What every encoding shares: the sizes and this piece's file rows.
   const DistributedEncoding& Layout() const;
@@ -128,7 +129,8 @@ DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderO
 /// Collective: EncodeToTarget for the sequence the pieces make up, for a
 /// bpvf or KG target (else at the options' rate): the serial search
 /// (SearchRate), each trial's file broadcast and its KG error measured on
-/// every process's decoded points (DecodedPiece). MaxVertexError is refused.
+/// every process's decoded points (DecodedPiece). MaxVertexError: each
+/// process corrects its stored points, rank 0 codes the corrections.
 DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const EncoderOptions& options,
   const RateTarget& target, bool reorder, Communicator& comm, const ProgressCallback& progress = {});
 

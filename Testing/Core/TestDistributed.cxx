@@ -460,15 +460,38 @@ TEST(Distributed, ARateTargetChoosesTheSerialRate)
       }
     }
   }
-  // A bound on single vertices is refused on every process.
+  // A bound on single vertices: each process corrects its own points, and
+  // the file is the serial one, with as many corrections, within the bound.
   RateTarget bound;
-  bound.MaxVertexError = 0.01;
-  const std::vector<std::string> errors = RunProcesses(2,
-    [&](int r, Communicator& comm)
-    { EncodeDistributedToTarget(PieceOf(whole, r, 2), EncoderOptions{}, bound, true, comm); });
-  for (const std::string& e : errors)
+  bound.MaxVertexError = 0.002;
+  for (Method method : { Method::PCA, Method::SVD })
   {
-    EXPECT_NE(e.find("MaxVertexError"), std::string::npos) << e;
+    SCOPED_TRACE(std::string(MethodName(method)) + ", MaxVertexError");
+    EncoderOptions options;
+    options.Codec = method;
+    options.Pca.EnergyThreshold = 99.0;
+    options.Pca.QuantizationBits = 8;
+    options.Svd.SpatialLayers = 3;
+    const RateOutcome serial = EncodeToTarget(serialInput, options, bound);
+    ASSERT_GT(serial.File.CorrectedVertices, 5);
+    ASSERT_TRUE(serial.Met) << serial.Note;
+    std::vector<DistributedEncoding> perRank(3);
+    const std::vector<std::string> errors = RunProcesses(3,
+      [&](int r, Communicator& comm)
+      { perRank[static_cast<std::size_t>(r)] = EncodeDistributedToTarget(PieceOf(whole, r, 3), options, bound, true, comm); });
+    for (const std::string& e : errors)
+    {
+      ASSERT_EQ(e, "");
+    }
+    for (const DistributedEncoding& d : perRank)
+    {
+      EXPECT_EQ(d.File.CorrectedVertices, serial.File.CorrectedVertices);
+      EXPECT_EQ(d.FileBytes, serial.File.File.size());
+      EXPECT_TRUE(d.Rate.Met) << d.Rate.Note;
+    }
+    const CompressedSequence decoded = CompressedSequence::FromBytes(perRank.front().File.File);
+    EXPECT_EQ(decoded.Corrections.Count(), serial.File.CorrectedVertices);
+    EXPECT_LE(SummarizeErrors(serialInput.Trajectories, decoded.Trajectories()).MaxError, bound.MaxVertexError);
   }
 }
 

@@ -4,8 +4,8 @@ vtkOriginalPointIds): one file, of the serial file's size, decoding to the
 serial frames up to float rounding, with the same KG error; the filter's
 figures are the serial filter's and each process shows its points'
 reconstruction; with PCA, S-CPCA, CPCA, SVD and OPCA; a rate or error target
-chooses the serial rate; unusable settings fail on every process without a
-file."""
+chooses the serial rate, a vertex error bound the serial corrections;
+unusable settings fail on every process without a file."""
 import os
 import re
 import unittest
@@ -42,6 +42,7 @@ writer.UpdatePropertyInformation()
 print("RANK %d BPVF %.17g" % (rank, writer.GetProperty("AchievedBitsPerVertexFrame").GetElement(0)))
 print("RANK %d RATE %.17g %d %d" % (rank, writer.GetProperty("SelectedEnergyThreshold").GetElement(0),
       writer.GetProperty("SelectedQuantizationBits").GetElement(0), writer.GetProperty("TargetMet").GetElement(0)))
+print("RANK %d CORRECTED %d" % (rank, writer.GetProperty("CorrectedVertices").GetElement(0)))
 '''
 
 
@@ -134,7 +135,8 @@ class Writer(unittest.TestCase):
 
     def test_a_target_chooses_the_serial_rate_in_two_processes(self):
         # The serial writer's search, with its trials measured over the two pieces.
-        for method, target in (("PCA", "TargetKGError=0.5"), ("S-CPCA", "TargetBitsPerVertexFrame=3")):
+        for method, target in (("PCA", "TargetKGError=0.5"), ("S-CPCA", "TargetBitsPerVertexFrame=3"),
+                               ("PCA", "MaxVertexError=0.02")):
             with self.subTest(method=method, target=target):
                 name, value = target.split("=")
                 serial_agc = os.path.join(WORK, "serial-target-%s.agc" % method)
@@ -154,14 +156,29 @@ class Writer(unittest.TestCase):
                     self.assertAlmostEqual(float(energy), expected[0], places=12)
                     self.assertEqual(int(bits), expected[1])
                     self.assertEqual(int(met), 1)
-                self.assertEqual(os.path.getsize(parallel_agc), os.path.getsize(serial_agc))
+                if name == "MaxVertexError":
+                    # A vertex within float rounding of the bound may be corrected in one run only.
+                    self.assertAlmostEqual(os.path.getsize(parallel_agc), os.path.getsize(serial_agc),
+                                           delta=1e-4 * os.path.getsize(serial_agc))
+                else:
+                    self.assertEqual(os.path.getsize(parallel_agc), os.path.getsize(serial_agc))
                 bpvf = 8.0 * os.path.getsize(parallel_agc) / (2904 * len(self.cow.TimestepValues))
                 if name == "TargetBitsPerVertexFrame":
                     self.assertLessEqual(bpvf, float(value))
+                    continue
+                original = np.array([numpy_support.vtk_to_numpy(series.fetch(self.cow, t).GetPoints().GetData())
+                                     for t in self.cow.TimestepValues]).astype(np.float64)
+                decoded = frames(parallel_agc)[0]
+                if name == "TargetKGError":
+                    self.assertLessEqual(kg_error(original, decoded), float(value))
                 else:
-                    original = np.array([numpy_support.vtk_to_numpy(series.fetch(self.cow, t).GetPoints().GetData())
-                                         for t in self.cow.TimestepValues]).astype(np.float64)
-                    self.assertLessEqual(kg_error(original, frames(parallel_agc)[0]), float(value))
+                    self.assertLessEqual(np.linalg.norm(decoded - original, axis=2).max(), float(value))
+                    corrected = [int(n) for n in re.findall(r"RANK \d CORRECTED (\d+)", log)]
+                    self.assertEqual(len(corrected), 2, log)
+                    self.assertEqual(corrected[0], corrected[1])
+                    serial_corrected = writer.GetProperty("CorrectedVertices").GetElement(0)
+                    self.assertGreater(serial_corrected, 1000)
+                    self.assertAlmostEqual(corrected[0], serial_corrected, delta=1e-4 * serial_corrected)
 
     def test_two_processes_run_the_compression_filter_like_one(self):
         for method in ("PCA", "SVD"):
@@ -204,8 +221,8 @@ class Writer(unittest.TestCase):
         self.assertIn("needs each piece's global point ids", log)
         self.assertFalse(os.path.exists(anonymous))
         bounded = os.path.join(WORK, "bounded.agc")
-        log = self.run_pvbatch(partitioned, bounded, "PCA", "MaxVertexError=0.01")
-        self.assertIn("MaxVertexError needs a serial run", log)
+        log = self.run_pvbatch(partitioned, bounded, "PCA", "MaxVertexError=1e-9")
+        self.assertIn("is below what float32 coordinates of this size can hold", log)
         self.assertFalse(os.path.exists(bounded))
 
 
