@@ -1406,7 +1406,9 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
 {
   CheckTarget(target);
   const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
-  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, 0.3 * p); });
+  // The analysis is most of a run at a given rate, a small part of a search.
+  const double analysis = searched ? 0.3 : 0.7;
+  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, analysis * p); });
   const DistributedEncoding& layout = encoder.Layout();
   RateChoice choice;
   if (searched)
