@@ -505,11 +505,19 @@ void OnRoot(Communicator& comm, Work work)
 }
 
 /// Rows rows of m, for the block of owned rows that starts at first.
+/// Column by column: m is column-major, so copying whole rows would stride
+/// through all of it for every row.
 void GatherRows(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& rows, Eigen::Index first, Eigen::MatrixXd& block)
 {
-  for (Eigen::Index i = 0; i < block.rows(); ++i)
+  const Eigen::Index* from = rows.data() + first;
+  for (Eigen::Index c = 0; c < block.cols(); ++c)
   {
-    block.row(i) = m.row(rows[static_cast<std::size_t>(first + i)]);
+    const double* column = m.col(c).data();
+    double* to = block.col(c).data();
+    for (Eigen::Index i = 0; i < block.rows(); ++i)
+    {
+      to[i] = column[from[i]];
+    }
   }
 }
 } // namespace
