@@ -32,31 +32,36 @@ void Report(const ProgressCallback& progress, double value)
 Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
 {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(members.size()), b.cols());
-  for (std::size_t k = 0; k < members.size(); ++k)
-  {
-    m.row(static_cast<Eigen::Index>(k)) = b.row(members[k]);
-  }
+  GatherRowsInto(b, members.data(), m);
   return m;
+}
+
+/// The members' rows of b summed, column by column (each column in member order).
+Eigen::RowVectorXd SumOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+{
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(b.cols());
+  for (Eigen::Index c = 0; c < b.cols(); ++c)
+  {
+    const double* column = b.col(c).data();
+    for (std::int64_t i : members)
+    {
+      sum[c] += column[i];
+    }
+  }
+  return sum;
 }
 
 Eigen::RowVectorXd MeanOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
 {
-  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(b.cols());
-  for (std::int64_t i : members)
-  {
-    sum += b.row(i);
-  }
-  return sum / static_cast<double>(members.size());
+  return SumOfRows(b, members) / static_cast<double>(members.size());
 }
 
 /// Members first .. first + block.rows() - 1 of b, minus mean, into block.
 void GatherCentred(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const Eigen::RowVectorXd& mean,
   Eigen::Index first, Eigen::MatrixXd& block)
 {
-  for (Eigen::Index k = 0; k < block.rows(); ++k)
-  {
-    block.row(k) = b.row(members[static_cast<std::size_t>(first + k)]) - mean;
-  }
+  GatherRowsInto(b, members.data() + first, block);
+  block.rowwise() -= mean;
 }
 
 /// Members on all processes (a share's) or here.
@@ -77,11 +82,7 @@ Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std
   {
     return MeanOfRows(b, members);
   }
-  Eigen::MatrixXd sum = Eigen::RowVectorXd::Zero(b.cols());
-  for (std::int64_t i : members)
-  {
-    sum += b.row(i);
-  }
+  Eigen::MatrixXd sum = SumOfRows(b, members);
   SumOver(*share->Comm, sum);
   sum /= static_cast<double>(CountMembers(members, share));
   BroadcastMatrix(*share->Comm, sum);
@@ -578,11 +579,7 @@ Eigen::MatrixXd ClusteredGeometry::Trajectories() const
     {
       continue;
     }
-    const Eigen::MatrixXd rows = Clusters[j].Trajectories();
-    for (std::size_t k = 0; k < Members[j].size(); ++k)
-    {
-      b.row(Members[j][k]) = rows.row(static_cast<Eigen::Index>(k));
-    }
+    ScatterRowsInto(Clusters[j].Trajectories(), Members[j].data(), b);
   }
   return b;
 }

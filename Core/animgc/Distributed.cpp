@@ -505,20 +505,9 @@ void OnRoot(Communicator& comm, Work work)
 }
 
 /// Rows rows of m, for the block of owned rows that starts at first.
-/// Column by column: m is column-major, so copying whole rows would stride
-/// through all of it for every row.
 void GatherRows(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& rows, Eigen::Index first, Eigen::MatrixXd& block)
 {
-  const Eigen::Index* from = rows.data() + first;
-  for (Eigen::Index c = 0; c < block.cols(); ++c)
-  {
-    const double* column = m.col(c).data();
-    double* to = block.col(c).data();
-    for (Eigen::Index i = 0; i < block.rows(); ++i)
-    {
-      to[i] = column[from[i]];
-    }
-  }
+  GatherRowsInto(m, rows.data() + first, block);
 }
 } // namespace
 
@@ -1396,15 +1385,16 @@ PieceReconstruction ReconstructPiece(const DistributedEncoding& encoded, Communi
 /// The rows of m of the points this piece stores.
 Eigen::MatrixXd StoredRows(const Eigen::MatrixXd& m, const std::vector<std::uint8_t>& stored)
 {
-  Eigen::MatrixXd rows(std::count(stored.begin(), stored.end(), 1), m.cols());
-  Eigen::Index k = 0;
+  std::vector<Eigen::Index> kept;
   for (std::size_t i = 0; i < stored.size(); ++i)
   {
     if (stored[i])
     {
-      rows.row(k++) = m.row(static_cast<Eigen::Index>(i));
+      kept.push_back(static_cast<Eigen::Index>(i));
     }
   }
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(kept.size()), m.cols());
+  GatherRowsInto(m, kept.data(), rows);
   return rows;
 }
 }

@@ -42,6 +42,38 @@ PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, E
 /// Rows per block for PrincipalTrajectoriesByBlocks and similar passes.
 constexpr Eigen::Index RowBlock = 4096;
 
+/// block's rows are the rows of m that rows[0 .. block.rows()) name. Copied
+/// column by column: m is column-major, so a row copy strides through all
+/// of it (a trajectory matrix is tens of megabytes).
+template <typename Index>
+void GatherRowsInto(const Eigen::MatrixXd& m, const Index* rows, Eigen::MatrixXd& block)
+{
+  for (Eigen::Index c = 0; c < block.cols(); ++c)
+  {
+    const double* from = m.col(c).data();
+    double* to = block.col(c).data();
+    for (Eigen::Index i = 0; i < block.rows(); ++i)
+    {
+      to[i] = from[rows[i]];
+    }
+  }
+}
+
+/// The reverse: block's rows to the rows of m that rows names, column by column.
+template <typename Index>
+void ScatterRowsInto(const Eigen::MatrixXd& block, const Index* rows, Eigen::MatrixXd& m)
+{
+  for (Eigen::Index c = 0; c < block.cols(); ++c)
+  {
+    const double* from = block.col(c).data();
+    double* to = m.col(c).data();
+    for (Eigen::Index i = 0; i < block.rows(); ++i)
+    {
+      to[rows[i]] = from[i];
+    }
+  }
+}
+
 /// Smallest c whose leading eigenvalues hold at least percent of the total
 /// energy (0 when the total is 0).
 Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent);
