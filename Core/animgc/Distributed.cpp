@@ -1158,10 +1158,10 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   // The stored rows of all processes, in the file's row numbering.
   a.Share = RowShare{ &comm, {}, points };
   a.Rows.resize(ownedRows, cols);
-  for (Eigen::Index k = 0; k < ownedRows; ++k)
+  GatherRowsInto(local.Trajectories, a.Owned.data(), a.Rows);
+  for (Eigen::Index i : a.Owned)
   {
-    a.Rows.row(k) = local.Trajectories.row(a.Owned[static_cast<std::size_t>(k)]);
-    a.Share.Rows.push_back(layout.FileRows[static_cast<std::size_t>(a.Owned[static_cast<std::size_t>(k)])]);
+    a.Share.Rows.push_back(layout.FileRows[static_cast<std::size_t>(i)]);
   }
   if (options.Codec == Method::SVD)
   {
