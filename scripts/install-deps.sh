@@ -15,7 +15,7 @@ packages=(
   libx11-dev libgl-dev libxt-dev
   libzstd-dev libgtest-dev libzfp-dev libdraco-dev libmeshoptimizer-dev
   python3-numpy python3-scipy python3-matplotlib python3-pytest
-  xvfb xauth
+  xvfb xauth x11-utils
   clang-14 libclang-rt-14-dev
   openmpi-bin
 )
