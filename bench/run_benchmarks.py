@@ -13,10 +13,10 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 import time
 
 import numpy as np
+from animgc import scratch_directory
 from animgc_tools import series
 from paraview import simple
 
@@ -33,7 +33,7 @@ args = parser.parse_args()
 bench_tool = os.path.join(args.build, "bin", "animgc_bench")
 
 rows = []
-work = tempfile.mkdtemp(prefix="animgc-bench-")
+work = scratch_directory("animgc-bench-")
 for name in SEQUENCES:
     pvd = os.path.join(args.data, name, name + ".pvd")
     if not os.path.exists(pvd):

@@ -7,9 +7,9 @@ Prints Markdown tables for docs/BENCHMARKS.md.
 import argparse
 import os
 import subprocess
-import tempfile
 import time
 
+from animgc import scratch_directory
 from animgc_tools import blocks, series
 from paraview import simple
 
@@ -19,7 +19,7 @@ parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "
 parser.add_argument("--frames-per-block", type=int, default=40)
 parser.add_argument("--tool", default=os.path.join(HERE, "..", "build", "bin", "animgc_bench"))
 args = parser.parse_args()
-work = tempfile.mkdtemp(prefix="animgc-blocks-")
+work = scratch_directory("animgc-blocks-")
 n = args.frames_per_block
 path, layouts = blocks.cow_dance(args.data, work, blocks.cow_dance_schedule((n, n, n, n)))
 reader = simple.PVDReader(FileName=path)

@@ -7,8 +7,8 @@ import argparse
 import json
 import os
 import subprocess
-import tempfile
 
+from animgc import scratch_directory
 from animgc_tools import series
 from paraview import simple
 
@@ -18,7 +18,7 @@ parser.add_argument("sequences", nargs="*", default=["cow", "chicken", "dance", 
 parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data"))
 parser.add_argument("--tool", default=os.path.join(HERE, "..", "build", "bin", "animgc_bench"))
 args = parser.parse_args()
-work = tempfile.mkdtemp(prefix="animgc-connectivity-")
+work = scratch_directory("animgc-connectivity-")
 columns = [("uint32_zstd_bytes", "uint32 + zstd"), ("general_bytes", "general delta coder"),
            ("edgebreaker_order_kept_bytes", "Edgebreaker, orders kept (default)"),
            ("edgebreaker_coder_order_bytes", "Edgebreaker, coder's order")]

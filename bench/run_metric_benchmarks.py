@@ -11,16 +11,16 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 import time
 
+from animgc import scratch_directory
 from animgc_tools import series
 from paraview import simple
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "..", "shared", "data")
 TOOL = os.path.join(HERE, "..", "build", "bin", "animgc_bench")
-work = tempfile.mkdtemp(prefix="animgc-metrics-")
+work = scratch_directory("animgc-metrics-")
 rows = []
 for name in sys.argv[1:] or ["dance", "chicken", "cow", "horse-gallop"]:
     pvd = os.path.join(DATA, name, name + ".pvd")

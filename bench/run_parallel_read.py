@@ -10,10 +10,10 @@ the peak resident memory of the busiest process.
 """
 import argparse
 import os
-import tempfile
 
 import parallel_runs
 
+from animgc import scratch_directory
 from animgc_tools import collection
 from paraview import simple
 
@@ -49,7 +49,7 @@ print("RESULT " + json.dumps({"rank": rank, "seconds": seconds, "frames": len(re
 
 
 
-work = tempfile.mkdtemp(prefix="animgc-parallel-")
+work = scratch_directory("animgc-parallel-")
 agc = args.agc or os.path.join(work, args.sequence + ".agc")
 if args.sheet:
     agc = os.path.join(work, "sheet.agc")

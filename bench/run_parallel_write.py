@@ -13,11 +13,11 @@ process, the file size and the rate (--target-kg: the one the search chose).
 """
 import argparse
 import os
-import shutil
 import tempfile
 
 import parallel_runs
 
+from animgc import scratch_directory
 from animgc_tools import collection, series
 from paraview import simple
 
@@ -53,7 +53,7 @@ print("RESULT " + json.dumps({"rank": rank, "seconds": seconds,
       "bits": writer.GetProperty("SelectedQuantizationBits").GetElement(0)}), flush=True)
 '''
 
-work = tempfile.mkdtemp(prefix="animgc-parallel-write-")
+work = (tempfile.mkdtemp if args.keep else scratch_directory)(prefix="animgc-parallel-write-")
 if args.sheet:
     label = "sheet %d x %d, %d frames" % (args.sheet, args.sheet, args.frames)
     whole = collection.write_series(os.path.join(work, "whole"), "sheet", collection.waving_sheet(args.sheet, args.frames))
@@ -90,5 +90,3 @@ for processes, source in ((1, whole), (2, pieces)):
         max(r["seconds"] for r in results),
         ", ".join("%.0f" % r["peak_mb"] for r in results), os.path.getsize(agc),
         results[0]["energy"], results[0]["bits"]))
-if not args.keep:
-    shutil.rmtree(work)

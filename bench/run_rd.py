@@ -10,8 +10,8 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 
+from animgc import scratch_directory
 from animgc_tools import series
 from paraview import simple
 
@@ -24,7 +24,7 @@ parser.add_argument("--tool", default=os.path.join(HERE, "..", "build", "bin", "
 parser.add_argument("--codecs", default="all", help="pca, scpca, cpca, peers (comma-separated) or all; "
                     "lines of the codecs run replace theirs in an existing result file")
 args = parser.parse_args()
-work = tempfile.mkdtemp(prefix="animgc-rd-")
+work = scratch_directory("animgc-rd-")
 for name in args.sequences:
     pvd = os.path.join(args.data, name, name + ".pvd")
     source = simple.PVDReader(FileName=pvd)

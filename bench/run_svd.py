@@ -9,9 +9,9 @@ import argparse
 import json
 import os
 import subprocess
-import tempfile
 import time
 
+from animgc import scratch_directory
 from animgc_tools import series
 from paraview import simple
 
@@ -43,7 +43,7 @@ def run(*command):
     return [json.loads(line) for line in out.splitlines()]
 
 
-work = tempfile.mkdtemp(prefix="animgc-svd-")
+work = scratch_directory("animgc-svd-")
 dumps = {}
 for name in THESIS_LAYERS:
     source = simple.PVDReader(FileName=os.path.join(args.data, name, name + ".pvd"))

@@ -5,15 +5,15 @@ compressed with PCA at the defaults, frame 100, coloured by VertexError (left)
 and by AISTEDSpatial (right), colour maps from 0 to the 99th percentile, from the Animation Distortion filter.
 """
 import os
-import tempfile
 
 import numpy as np
+from animgc import scratch_directory
 from paraview import servermanager, simple
 from vtkmodules.util import numpy_support
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 COW = os.path.join(HERE, "..", "..", "shared", "data", "cow", "cow.pvd")
-agc = os.path.join(tempfile.mkdtemp(), "cow.agc")
+agc = os.path.join(scratch_directory("animgc-pictures-"), "cow.agc")
 cow = simple.PVDReader(FileName=COW)
 simple.SaveData(agc, proxy=cow)
 distortion = simple.AnimationDistortion(Original=cow, Reconstructed=simple.OpenDataFile(agc))

@@ -7,17 +7,16 @@ OUTDIR defaults to docs/images. Writes, from the generated sample:
 """
 import os
 import sys
-import tempfile
 
 import animgc
-from animgc import views
+from animgc import scratch_directory, views
 from animgc_tools import sample
 from paraview import simple
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 out = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "images"))
 os.makedirs(out, exist_ok=True)
-work = tempfile.mkdtemp(prefix="animgc-tutorial-")
+work = scratch_directory("animgc-tutorial-")
 pvd = sample.write_sample(os.path.join(work, "sample"))
 source = simple.OpenDataFile(pvd)
 

@@ -20,7 +20,7 @@ import time
 from paraview import servermanager, simple
 
 __all__ = ["UserError", "load_plugin", "open_input", "compress", "decompress", "compare", "info", "rd_curve",
-           "METHODS", "ERROR_FIELD_PRESET"]
+           "scratch_directory", "METHODS", "ERROR_FIELD_PRESET"]
 
 METHODS = ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA", "G-PCA", "SVD")
 #: The colour map the tutorial and the CLI use for error fields.
@@ -131,12 +131,35 @@ def open_input(source):
     return proxy
 
 
+_scratch_directories = []
+
+
+def scratch_directory(prefix="animgc-"):
+    """A new temporary directory, removed with its files when the Python
+    process exits: the readers opened on its files may be used until then."""
+    import atexit
+    import tempfile
+
+    if not _scratch_directories:
+        atexit.register(remove_scratch_directories)
+    path = tempfile.mkdtemp(prefix=prefix)
+    _scratch_directories.append(path)
+    return path
+
+
+def remove_scratch_directories():
+    """Removes the directories scratch_directory made (for a process that
+    leaves through os._exit, which skips atexit)."""
+    import shutil
+
+    while _scratch_directories:
+        shutil.rmtree(_scratch_directories.pop(), ignore_errors=True)
+
+
 def _series_through_vtp(files):
     """Frames that ParaView's reader opens one at a time, as a .vtp series
     in a temporary directory (time values 0, 1, ... as for other series)."""
-    import tempfile
-
-    scratch = tempfile.mkdtemp(prefix="animgc-frames-")
+    scratch = scratch_directory("animgc-frames-")
     converted = []
     for index, path in enumerate(files):
         frame = simple.OpenDataFile(path)
@@ -317,11 +340,10 @@ def rd_curve(source, methods=("PCA", "S-CPCA"), rates=(0.5, 1.0, 2.0, 4.0), png=
     GeometryBitsPerVertexFrame and BitsPerVertexFrame, KGError, STED, ...);
     with png, also draws KG error against the achieved geometry rate (the
     part the methods differ in) with matplotlib.
-    The files go to workdir (a temporary directory by default)."""
-    import tempfile
-
+    The files go to workdir (by default a temporary directory, removed when
+    the process exits)."""
     proxy = open_input(source)
-    scratch = workdir or tempfile.mkdtemp(prefix="animgc-rd-")
+    scratch = workdir or scratch_directory("animgc-rd-")
     os.makedirs(scratch, exist_ok=True)
     rows = []
     total = len(methods) * len(rates)

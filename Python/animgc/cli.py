@@ -204,4 +204,6 @@ if __name__ == "__main__":
         code = 1 if e.code == 2 else (e.code or 0)
     OUT.flush()
     ERR.flush()
+    if "animgc" in sys.modules:
+        sys.modules["animgc"].remove_scratch_directories()
     os._exit(code)

@@ -7,6 +7,7 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 import unittest
 
 import animgc_test
@@ -18,7 +19,13 @@ SAMPLE = sample.write_sample(os.path.join(WORK, "sample"), frames=24, resolution
 
 
 def animgc(*args):
-    done = subprocess.run([CLI] + list(args), capture_output=True, text=True, timeout=600)
+    """Runs the CLI with a temporary directory of its own, which it must
+    leave empty (OBJ frames and rd files go through scratch directories)."""
+    scratch = tempfile.mkdtemp(dir=WORK, prefix="tmp-")
+    done = subprocess.run([CLI] + list(args), capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ, TMPDIR=scratch))
+    assert not os.listdir(scratch), ("left in the temporary directory", args, os.listdir(scratch))
+    os.rmdir(scratch)
     return done.returncode, done.stdout, done.stderr
 
 
