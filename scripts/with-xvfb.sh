@@ -63,6 +63,7 @@ start_server() {
       sleep 0.05
     done
     if [ -s "$ready" ]; then
+      command -v xdpyinfo > /dev/null || return 0  # x11-utils absent: trust -displayfd
       for _ in $(seq 1 50); do
         xdpyinfo -display ":$display" > /dev/null 2>&1 && return 0
         kill -0 "$server" 2>/dev/null || break
