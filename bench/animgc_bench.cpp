@@ -27,7 +27,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-
+#include <malloc.h>
 #include <string>
 
 namespace
@@ -54,6 +54,18 @@ double PeakMegabytes()
     status.ignore(1 << 20, '\n');
   }
   return 0.0;
+}
+
+/// Restarts VmHWM from the present resident size (Linux's clear_refs "5"),
+/// so that the decoder's peak is measured apart from the encoder's; the
+/// heap the encoder freed is handed back first (malloc_trim).
+bool ResetPeak()
+{
+  malloc_trim(0);
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+  clear.flush();
+  return static_cast<bool>(clear);
 }
 }
 
@@ -137,7 +149,11 @@ int Codec(int argc, char* argv[])
   auto start = std::chrono::steady_clock::now();
   const animgc::EncodedFile encoded = animgc::EncodeSequence(sequence, options);
   const double encodeSeconds = Seconds(start);
+  const double encodePeak = PeakMegabytes();
 
+  // The decoder's peak without the input: it is read again for the errors.
+  sequence.Trajectories = Eigen::MatrixXd();
+  const bool decodePeakMeasured = ResetPeak();
   start = std::chrono::steady_clock::now();
   const animgc::CompressedSequence decoded = animgc::CompressedSequence::FromBytes(encoded.File);
   std::vector<double> xyz(3 * nv);
@@ -148,13 +164,15 @@ int Codec(int argc, char* argv[])
     checksum += xyz[0];
   }
   const double decodeSeconds = Seconds(start);
-  const animgc::ErrorSummary errors = animgc::SummarizeErrors(sequence.Trajectories, decoded.Trajectories());
+  const double decodePeak = decodePeakMeasured ? PeakMegabytes() : -1.0;
+  const animgc::ErrorSummary errors =
+    animgc::SummarizeErrors(bench::ReadTrajectories(argv[2]), decoded.Trajectories());
 
   std::printf("{\"encode_seconds\": %.4f, \"decode_seconds\": %.4f, \"geometry_bytes\": %llu, "
               "\"components\": %d, \"kg_error\": %.6g, \"max_error\": %.6g, \"input_mb\": %.1f, "
-              "\"peak_mb\": %.1f, \"checksum\": %.6g}\n",
+              "\"encode_peak_mb\": %.1f, \"decode_peak_mb\": %.1f, \"checksum\": %.6g}\n",
     encodeSeconds, decodeSeconds, static_cast<unsigned long long>(encoded.GeometryBytes),
-    static_cast<int>(encoded.Components), errors.KGError, errors.MaxError, loaded, PeakMegabytes(), checksum);
+    static_cast<int>(encoded.Components), errors.KGError, errors.MaxError, loaded, encodePeak, decodePeak, checksum);
   return 0;
 }
 

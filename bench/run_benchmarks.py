@@ -66,12 +66,15 @@ for name in SEQUENCES:
     rows.append([name, nv, nf, 12 * nv * nf, series_size, size, "%.3f" % (8.0 * size / (nv * nf)),
                  "%.3f" % (8.0 * codec["geometry_bytes"] / (nv * nf)), codec["components"],
                  "%.4f" % series.kg_error(original, reconstructed), "%.4g" % distances.max(),
-                 "%.2f" % codec["encode_seconds"], "%.3f" % codec["decode_seconds"], "%.0f" % codec["peak_mb"],
+                 "%.2f" % codec["encode_seconds"], "%.3f" % codec["decode_seconds"],
+                 "%.0f (%.1fx)" % (codec["encode_peak_mb"], codec["encode_peak_mb"] * 2 ** 20 / (12 * nv * nf)),
+                 "%.0f" % codec["decode_peak_mb"],
                  "%.1f" % save_seconds, "%.1f" % playback_seconds])
     print("done", name, file=sys.stderr)
 
 header = ["sequence", "N_v", "N_f", "raw float32 B", ".vtp series B", ".agc B", "bpvf", "geometry bpvf",
-          "components", "KG %", "max vertex error", "encode s", "decode all frames s", "codec peak MiB",
+          "components", "KG %", "max vertex error", "encode s", "decode all frames s", "encode peak MiB (x raw)",
+          "decode peak MiB",
           "ParaView save s", "ParaView playback s"]
 print("%s, EnergyThreshold %g %%, QuantizationBits %d\n" % (args.method, args.energy, args.bits))
 print("| " + " | ".join(header) + " |")

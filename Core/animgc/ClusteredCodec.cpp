@@ -218,9 +218,10 @@ Eigen::MatrixXd ReconstructionErrors(const Eigen::MatrixXd& b, const std::vector
   const std::vector<Eigen::MatrixXd>& bases)
 {
   Eigen::MatrixXd e(b.rows(), static_cast<Eigen::Index>(means.size()));
-  for (Eigen::Index first = 0; first < b.rows(); first += RowBlock)
+  const Eigen::Index rowsPerBlock = RowsPerBlock(b.cols());
+  for (Eigen::Index first = 0; first < b.rows(); first += rowsPerBlock)
   {
-    const Eigen::Index rows = std::min(RowBlock, b.rows() - first);
+    const Eigen::Index rows = std::min(rowsPerBlock, b.rows() - first);
     for (std::size_t j = 0; j < means.size(); ++j)
     {
       const Eigen::MatrixXd centred = b.middleRows(first, rows).rowwise() - means[j];
@@ -488,9 +489,10 @@ ClusteredEncoding EncodeClusteredGeometry(
     const Eigen::Index n = static_cast<Eigen::Index>(cluster.Members.size());
     Eigen::MatrixXd coefficients(n, c);
     Eigen::MatrixXd block;
-    for (Eigen::Index first = 0; first < n; first += RowBlock)
+    const Eigen::Index rowsPerBlock = RowsPerBlock(b.cols());
+    for (Eigen::Index first = 0; first < n; first += rowsPerBlock)
     {
-      block.resize(std::min(RowBlock, n - first), b.cols());
+      block.resize(std::min(rowsPerBlock, n - first), b.cols());
       GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
       coefficients.middleRows(first, block.rows()) = gram.solve(basis.transpose() * block.transpose()).transpose();
     }

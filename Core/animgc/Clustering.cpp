@@ -38,7 +38,17 @@ struct ColumnScaling
 
   Eigen::MatrixXd operator()(const Eigen::MatrixXd& rows) const
   {
-    return ((rows.rowwise() - Low).array().rowwise() * Scale.array()).matrix();
+    Eigen::MatrixXd scaled;
+    Into(rows, scaled);
+    return scaled;
+  }
+
+  /// Scales rows (any expression, e.g. a block of the matrix) into out,
+  /// with no temporary copy of them.
+  template <typename Rows>
+  void Into(const Eigen::MatrixBase<Rows>& rows, Eigen::MatrixXd& out) const
+  {
+    out = ((rows.rowwise() - Low).array().rowwise() * Scale.array()).matrix();
   }
 
   Eigen::RowVectorXd Low, Scale;
@@ -175,7 +185,10 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   }
   const Eigen::RowVectorXd mean = (*scaling)(columnMean);
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block)
-  { block = (*scaling)(trajectories.middleRows(first, block.rows())).rowwise() - mean; };
+  {
+    scaling->Into(trajectories.middleRows(first, block.rows()), block);
+    block.rowwise() -= mean;
+  };
   const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(total, cols));
   PrincipalTrajectories pca;
   if (comm || rows >= cols)
@@ -192,9 +205,10 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   dims = std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
   Eigen::MatrixXd z(rows, dims);
   Eigen::MatrixXd block;
-  for (Eigen::Index first = 0; first < rows; first += RowBlock)
+  const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
+  for (Eigen::Index first = 0; first < rows; first += rowsPerBlock)
   {
-    block.resize(std::min(RowBlock, rows - first), cols);
+    block.resize(std::min(rowsPerBlock, rows - first), cols);
     source(first, block);
     z.middleRows(first, block.rows()) = block * pca.Basis.leftCols(dims);
   }

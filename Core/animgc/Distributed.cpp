@@ -1266,9 +1266,10 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const RateSettings& 
   {
     Eigen::MatrixXd block;
     Eigen::MatrixXd coefficients(ownedRows, c);
-    for (Eigen::Index first = 0; first < ownedRows; first += RowBlock)
+    const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
+    for (Eigen::Index first = 0; first < ownedRows; first += rowsPerBlock)
     {
-      block.resize(std::min(RowBlock, ownedRows - first), cols);
+      block.resize(std::min(rowsPerBlock, ownedRows - first), cols);
       GatherRows(local.Trajectories, Owned, first, block);
       coefficients.middleRows(first, block.rows()) = FitPcaCoefficients(block, model);
     }

@@ -81,9 +81,10 @@ PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::In
 {
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::MatrixXd block;
-  for (Eigen::Index first = 0; first < rows; first += RowBlock)
+  const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
+  for (Eigen::Index first = 0; first < rows; first += rowsPerBlock)
   {
-    block.resize(std::min(RowBlock, rows - first), cols);
+    block.resize(std::min(rowsPerBlock, rows - first), cols);
     source(first, block);
     gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
   }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <functional>
 
 namespace animgc
@@ -39,8 +40,15 @@ PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::In
 /// however it was summed (a parallel run adds the processes' parts).
 PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, Eigen::Index maxComponents);
 
-/// Rows per block for PrincipalTrajectoriesByBlocks and similar passes.
-constexpr Eigen::Index RowBlock = 4096;
+/// Rows per block for PrincipalTrajectoriesByBlocks and similar passes: a
+/// block of about 8 MiB of doubles whatever the number of frames, so that a
+/// pass over a sequence adds little beside its trajectory matrix (a block of
+/// 4096 rows of dance's 603 columns was 20 MB, more than half the matrix).
+inline Eigen::Index RowsPerBlock(Eigen::Index cols)
+{
+  constexpr Eigen::Index blockElements = Eigen::Index(1) << 20;
+  return std::max<Eigen::Index>(256, blockElements / std::max<Eigen::Index>(cols, 1));
+}
 
 /// block's rows are the rows of m that rows[0 .. block.rows()) name. Copied
 /// column by column: m is column-major, so a row copy strides through all

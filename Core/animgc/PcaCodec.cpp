@@ -116,8 +116,17 @@ Eigen::MatrixXd PcaGeometry::Trajectories() const
 
 PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories)
 {
-  const Eigen::MatrixXd centred = trajectories.rowwise() - trajectories.colwise().mean();
-  return ComputePrincipalTrajectories(centred, std::min(centred.rows(), centred.cols()));
+  const Eigen::RowVectorXd mean = trajectories.colwise().mean();
+  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
+  if (rows < cols)
+  {
+    const Eigen::MatrixXd centred = trajectories.rowwise() - mean;
+    return ComputePrincipalTrajectories(centred, rows);
+  }
+  // Centred block by block: no second copy of the trajectories.
+  const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
+  { block = trajectories.middleRows(first, block.rows()).rowwise() - mean; };
+  return PrincipalTrajectoriesByBlocks(rows, cols, centredRows, cols);
 }
 
 void CheckQuantizationBits(int bits)
@@ -160,9 +169,18 @@ Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const Pc
 {
   // Least squares for the dequantized (slightly non-orthogonal) basis,
   // around the dequantized mean.
-  const Eigen::MatrixXd centred = trajectories.rowwise() - model.Mean.transpose();
-  const Eigen::MatrixXd gram = model.Basis.transpose() * model.Basis;
-  return gram.ldlt().solve(model.Basis.transpose() * centred.transpose()).transpose();
+  // By blocks of rows: no centred copy of the whole trajectory matrix.
+  const Eigen::LDLT<Eigen::MatrixXd> gram(model.Basis.transpose() * model.Basis);
+  Eigen::MatrixXd coefficients(trajectories.rows(), model.Basis.cols());
+  Eigen::MatrixXd centred;
+  const Eigen::Index rowsPerBlock = RowsPerBlock(trajectories.cols());
+  for (Eigen::Index first = 0; first < trajectories.rows(); first += rowsPerBlock)
+  {
+    const Eigen::Index rows = std::min(rowsPerBlock, trajectories.rows() - first);
+    centred = trajectories.middleRows(first, rows).rowwise() - model.Mean.transpose();
+    coefficients.middleRows(first, rows) = gram.solve(model.Basis.transpose() * centred.transpose()).transpose();
+  }
+  return coefficients;
 }
 
 PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const PcaSettings& settings,
