@@ -256,6 +256,26 @@ std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceB
   return bits;
 }
 
+namespace
+{
+/// Drops the basis vectors that no rate of the settings selects (see
+/// ClusteredSettings::KeptEnergy): an energy threshold below 100 never
+/// needs more than ComponentsForEnergy of it.
+void DropUnselectable(PrincipalTrajectories& pca, const ClusteredSettings& s)
+{
+  if (s.KeptEnergy >= 100.0)
+  {
+    return;
+  }
+  const Eigen::Index kept = std::min<Eigen::Index>(pca.Basis.cols(),
+    std::max<Eigen::Index>(ComponentsForEnergy(pca.Eigenvalues, s.KeptEnergy), s.KeptComponents));
+  if (kept < pca.Basis.cols())
+  {
+    pca.Basis = pca.Basis.leftCols(kept).eval();
+  }
+}
+}
+
 ClusterModel AnalyzeClusters(
   const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress, const RowShare* share)
 {
@@ -293,6 +313,7 @@ ClusterModel AnalyzeClusters(
     for (std::size_t c = 0; c < clusters.size(); ++c)
     {
       clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols(), share);
+      DropUnselectable(clusters[c].Pca, s);
       Report(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
     }
     model.Clusters = std::move(clusters);
@@ -315,8 +336,9 @@ ClusterModel AnalyzeClusters(
   model.Iterations = kmeans.Iterations;
   Report(progress, 0.5);
 
-  // Iterations only need the leading components; the final analysis keeps all.
-  auto analyze = [&](const std::vector<int>& labels, Eigen::Index maxComponents)
+  // Iterations only need the leading components; the final analysis keeps
+  // all that the settings' rates can select.
+  auto analyze = [&](const std::vector<int>& labels, Eigen::Index maxComponents, bool final)
   {
     std::vector<ClusterModel::Cluster> clusters(static_cast<std::size_t>(k));
     for (std::size_t i = 0; i < labels.size(); ++i)
@@ -328,6 +350,10 @@ ClusterModel AnalyzeClusters(
       if (CountMembers(c.Members, share) > 0)
       {
         c.Pca = AnalyzeRows(b, c.Members, maxComponents, share);
+        if (final)
+        {
+          DropUnselectable(c.Pca, s);
+        }
       }
     }
     return clusters;
@@ -340,7 +366,7 @@ ClusterModel AnalyzeClusters(
     double previous = std::numeric_limits<double>::infinity();
     for (int iteration = 0; iteration < s.MaxIterations; ++iteration)
     {
-      std::vector<ClusterModel::Cluster> clusters = analyze(model.Labels, 64);
+      std::vector<ClusterModel::Cluster> clusters = analyze(model.Labels, 64, false);
       std::vector<Eigen::RowVectorXd> means;
       std::vector<Eigen::MatrixXd> bases;
       for (auto& c : clusters)
@@ -383,7 +409,7 @@ ClusterModel AnalyzeClusters(
       Report(progress, 0.5 + 0.4 * (iteration + 1) / s.MaxIterations);
     }
   }
-  model.Clusters = analyze(model.Labels, b.cols());
+  model.Clusters = analyze(model.Labels, b.cols(), true);
   Report(progress, 1.0);
   return model;
 }

@@ -37,6 +37,12 @@ struct ClusteredSettings
   int MaxIterations = 30;
   double Tolerance = 1e-3;         // CPCA: relative change of the mean reconstruction error
   std::vector<int> Labels;         // Fixed: the cluster of each vertex, 0 .. K-1 (K is then ignored)
+  // The rates the analysis will be encoded at, so that each cluster keeps
+  // only the basis vectors they can select: those that reach KeptEnergy
+  // percent, and at least KeptComponents. The default keeps them all (an
+  // analysis encoded at any rate, as in a rate sweep).
+  double KeptEnergy = 100.0;
+  int KeptComponents = 0;
 };
 
 struct ClusteredRate

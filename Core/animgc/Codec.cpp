@@ -601,7 +601,11 @@ double BitsPerVertexFrame(std::uint64_t bytes, std::int64_t numberOfPoints, std:
 
 EncodedFile EncodeSequence(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress)
 {
-  const SequenceEncoder encoder(sequence, options, progress);
+  // One rate: the clusters keep only the basis vectors it selects.
+  EncoderOptions analysed = options;
+  analysed.Clustered.KeptEnergy = options.Pca.EnergyThreshold;
+  analysed.Clustered.KeptComponents = options.Pca.Components;
+  const SequenceEncoder encoder(sequence, analysed, progress);
   return encoder.Encode({ options.Pca.EnergyThreshold, options.Pca.Components, options.Pca.QuantizationBits });
 }
 

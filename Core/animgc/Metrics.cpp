@@ -25,8 +25,6 @@ double Percent(double numerator, double denominator)
 }
 }
 
-namespace
-{
 double SquaredSpread(const Eigen::MatrixXd& original)
 {
   // A column of B is one coordinate of one frame; its mean over the rows is
@@ -35,6 +33,8 @@ double SquaredSpread(const Eigen::MatrixXd& original)
   return (original.rowwise() - frameCentroids).squaredNorm();
 }
 
+namespace
+{
 double SquaredSpreadTemporalMean(const Eigen::MatrixXd& original)
 {
   const Eigen::Index nv = original.rows();
@@ -85,6 +85,21 @@ ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::Matri
   s.VertexFrames = static_cast<double>(d.size());
   s.MaxError = d.size() > 0 ? d.maxCoeff() : 0.0;
   return CombineErrors({ s });
+}
+
+double KGErrorByFrames(const Eigen::MatrixXd& original, double spread,
+  const std::function<void(Eigen::Index, double*)>& frame)
+{
+  const Eigen::Index nf = original.cols() / 3;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> points(original.rows(), 3);
+  double squaredError = 0.0;
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    frame(f, points.data());
+    // Each distance rounded as VertexDistances rounds it, then squared.
+    squaredError += (original.middleCols(3 * f, 3) - points).rowwise().norm().squaredNorm();
+  }
+  return Percent(std::sqrt(squaredError), std::sqrt(spread));
 }
 
 ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <vector>
 
 namespace animgc
@@ -33,6 +34,18 @@ struct ErrorSummary
 };
 
 ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed);
+
+/// KGError of reconstructed frames given one at a time (frame(f, xyz) writes
+/// frame f as 3 N_v doubles, x y z per point), summed frame by frame as
+/// SummarizeErrors sums them, without a reconstructed trajectory matrix.
+/// spread: SummarizeErrors's Spread of original (SquaredSpread), which a
+/// caller measuring many reconstructions computes once.
+double KGErrorByFrames(const Eigen::MatrixXd& original, double spread,
+  const std::function<void(Eigen::Index, double*)>& frame);
+
+/// Squared distances of original's points to their frame's centroid, summed
+/// (KGError's squared denominator).
+double SquaredSpread(const Eigen::MatrixXd& original);
 
 /// The errors of a sequence made of blocks (each measured against its own
 /// centroids or mean frame): the sums add, the maximum is the largest.

@@ -186,22 +186,29 @@ RateOutcome EncodeToTarget(
   const Sequence& sequence, const EncoderOptions& options, const RateTarget& target, const ProgressCallback& progress)
 {
   CheckTarget(target);
-  const SequenceEncoder encoder(sequence, options, [&](double p) { if (progress) progress(0.3 * p); });
-  RateOutcome out;
   // A size or error target searches the rate; otherwise the options' rate is used.
   const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
+  // The clusters keep the basis vectors those rates can select, no more.
+  EncoderOptions analysed = options;
+  analysed.Clustered.KeptEnergy = searched ? EnergyFor(MaxQuality) : options.Pca.EnergyThreshold;
+  analysed.Clustered.KeptComponents = searched ? 0 : options.Pca.Components;
+  const SequenceEncoder encoder(sequence, analysed, [&](double p) { if (progress) progress(0.3 * p); });
+  RateOutcome out;
   if (searched)
   {
+    const double spread = SquaredSpread(sequence.Trajectories);
     const RateTrialFunction trial = [&](double energy, int bits)
     {
       const EncodedFile file = encoder.Encode({ energy, 0, bits });
-      // Measured on what a reader decodes, not on the encoder's bookkeeping;
-      // only the figures are kept: the chosen file is encoded again at the end.
+      // Measured on what a reader decodes, not on the encoder's bookkeeping,
+      // frame by frame (no second trajectory matrix); only the figures are
+      // kept: the chosen file is encoded again at the end.
       const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
       RateTrial t;
       t.FileBytes = file.File.size();
       t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, sequence.NumberOfPoints, sequence.NumberOfFrames());
-      t.KGError = SummarizeErrors(sequence.Trajectories, decoded.Trajectories()).KGError;
+      t.KGError = KGErrorByFrames(sequence.Trajectories, spread,
+        [&decoded](Eigen::Index f, double* xyz) { decoded.FramePoints(f, xyz); });
       return t;
     };
     static_cast<RateChoice&>(out) = SearchRate(target, options.Pca.QuantizationBits, trial,

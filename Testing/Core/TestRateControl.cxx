@@ -157,3 +157,48 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
   conflicting.KGError = 1.0;
   EXPECT_THROW(EncodeToTarget(s, EncoderOptions{}, conflicting), InputError);
 }
+
+TEST(RateControl, FrameByFrameKGErrorIsTheMatrixOne)
+{
+  // The search measures each trial frame by frame; the matrix form is the
+  // independent reference (SummarizeErrors on the decoded trajectories).
+  const Sequence s = Sheet(14, 12, 20);
+  for (Method m : { Method::PCA, Method::SCPCA, Method::CPCA })
+  {
+    EncoderOptions o;
+    o.Codec = m;
+    o.Clustered.Clusters = 3;
+    o.Pca.EnergyThreshold = 99.0;
+    const CompressedSequence d = CompressedSequence::FromBytes(EncodeSequence(s, o).File);
+    const double byMatrix = SummarizeErrors(s.Trajectories, d.Trajectories()).KGError;
+    const double byFrames = KGErrorByFrames(s.Trajectories, SquaredSpread(s.Trajectories),
+      [&d](Eigen::Index f, double* xyz) { d.FramePoints(f, xyz); });
+    EXPECT_GT(byMatrix, 0.01);
+    EXPECT_NEAR(byFrames, byMatrix, 1e-12 * byMatrix) << MethodName(m);
+  }
+}
+
+TEST(RateControl, ClustersKeepingOnlySelectableVectorsGiveTheSameFiles)
+{
+  // An analysis told its rate (KeptEnergy, KeptComponents) drops basis
+  // vectors; at that rate, and below it, the files must not change.
+  const Sequence s = Sheet(14, 12, 20);
+  for (Method m : { Method::SCPCA, Method::CPCA })
+  {
+    EncoderOptions all;
+    all.Codec = m;
+    all.Clustered.Clusters = 3;
+    EncoderOptions kept = all;
+    kept.Clustered.KeptEnergy = 99.9;
+    const SequenceEncoder full(s, all), truncated(s, kept);
+    for (double energy : { 90.0, 99.0, 99.9 })
+    {
+      EXPECT_EQ(full.Encode({ energy, 0, 12 }).File, truncated.Encode({ energy, 0, 12 }).File) << energy;
+    }
+    kept.Clustered.KeptComponents = 7;
+    const SequenceEncoder counted(s, kept);
+    EXPECT_EQ(full.Encode({ 0.0, 7, 12 }).File, counted.Encode({ 0.0, 7, 12 }).File);
+    // Above the kept energy the truncated analysis has fewer vectors to give.
+    EXPECT_LT(truncated.Encode({ 100.0, 0, 12 }).Components, full.Encode({ 100.0, 0, 12 }).Components);
+  }
+}
