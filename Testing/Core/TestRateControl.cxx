@@ -27,6 +27,15 @@ Sequence Sheet(int nx, int ny, int nf)
   return s;
 }
 
+/// The method with 3 clusters, which the 168-point sheet gives room for.
+EncoderOptions ThreeClusters(Method m)
+{
+  EncoderOptions o;
+  o.Codec = m;
+  o.Clustered.Clusters = 3;
+  return o;
+}
+
 double MaxDistance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b)
 {
   return VertexDistances(a, b).maxCoeff();
@@ -115,9 +124,7 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
   const Sequence s = Sheet(14, 12, 20);
   for (Method m : { Method::PCA, Method::SCPCA })
   {
-    EncoderOptions o;
-    o.Codec = m;
-    o.Clustered.Clusters = 3;
+    const EncoderOptions o = ThreeClusters(m);
     {
       RateTarget t;
       t.BitsPerVertexFrame = 4.0;
@@ -165,9 +172,7 @@ TEST(RateControl, FrameByFrameKGErrorIsTheMatrixOne)
   const Sequence s = Sheet(14, 12, 20);
   for (Method m : { Method::PCA, Method::SCPCA, Method::CPCA })
   {
-    EncoderOptions o;
-    o.Codec = m;
-    o.Clustered.Clusters = 3;
+    EncoderOptions o = ThreeClusters(m);
     o.Pca.EnergyThreshold = 99.0;
     const CompressedSequence d = CompressedSequence::FromBytes(EncodeSequence(s, o).File);
     const double byMatrix = SummarizeErrors(s.Trajectories, d.Trajectories()).KGError;
@@ -185,9 +190,7 @@ TEST(RateControl, ClustersKeepingOnlySelectableVectorsGiveTheSameFiles)
   const Sequence s = Sheet(14, 12, 20);
   for (Method m : { Method::SCPCA, Method::CPCA })
   {
-    EncoderOptions all;
-    all.Codec = m;
-    all.Clustered.Clusters = 3;
+    const EncoderOptions all = ThreeClusters(m);
     EncoderOptions kept = all;
     kept.Clustered.KeptEnergy = 99.9;
     const SequenceEncoder full(s, all), truncated(s, kept);
