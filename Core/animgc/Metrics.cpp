@@ -25,6 +25,8 @@ double Percent(double numerator, double denominator)
 }
 }
 
+namespace
+{
 double SquaredSpread(const Eigen::MatrixXd& original)
 {
   // A column of B is one coordinate of one frame; its mean over the rows is
@@ -33,8 +35,6 @@ double SquaredSpread(const Eigen::MatrixXd& original)
   return (original.rowwise() - frameCentroids).squaredNorm();
 }
 
-namespace
-{
 double SquaredSpreadTemporalMean(const Eigen::MatrixXd& original)
 {
   const Eigen::Index nv = original.rows();
@@ -87,19 +87,33 @@ ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::Matri
   return CombineErrors({ s });
 }
 
-double KGErrorByFrames(const Eigen::MatrixXd& original, double spread,
+ErrorSummary SpreadsOf(const Eigen::MatrixXd& original)
+{
+  ErrorSummary s;
+  s.Spread = SquaredSpread(original);
+  s.SpreadTemporalMean = SquaredSpreadTemporalMean(original);
+  s.VertexFrames = static_cast<double>(original.rows()) * static_cast<double>(original.cols() / 3);
+  return s;
+}
+
+ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const ErrorSummary& spreads,
   const std::function<void(Eigen::Index, double*)>& frame)
 {
+  ErrorSummary s = spreads;
   const Eigen::Index nf = original.cols() / 3;
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> points(original.rows(), 3);
-  double squaredError = 0.0;
   for (Eigen::Index f = 0; f < nf; ++f)
   {
     frame(f, points.data());
     // Each distance rounded as VertexDistances rounds it, then squared.
-    squaredError += (original.middleCols(3 * f, 3) - points).rowwise().norm().squaredNorm();
+    const Eigen::VectorXd d = (original.middleCols(3 * f, 3) - points).rowwise().norm();
+    s.SquaredError += d.squaredNorm();
+    if (d.size() > 0)
+    {
+      s.MaxError = std::max(s.MaxError, d.maxCoeff());
+    }
   }
-  return Percent(std::sqrt(squaredError), std::sqrt(spread));
+  return CombineErrors({ s });
 }
 
 ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)

@@ -35,17 +35,16 @@ struct ErrorSummary
 
 ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed);
 
-/// KGError of reconstructed frames given one at a time (frame(f, xyz) writes
-/// frame f as 3 N_v doubles, x y z per point), summed frame by frame as
-/// SummarizeErrors sums them, without a reconstructed trajectory matrix.
-/// spread: SummarizeErrors's Spread of original (SquaredSpread), which a
-/// caller measuring many reconstructions computes once.
-double KGErrorByFrames(const Eigen::MatrixXd& original, double spread,
-  const std::function<void(Eigen::Index, double*)>& frame);
+/// The sums of SummarizeErrors that depend on the original alone (Spread,
+/// SpreadTemporalMean, VertexFrames): a caller measuring many
+/// reconstructions of one sequence computes them once.
+ErrorSummary SpreadsOf(const Eigen::MatrixXd& original);
 
-/// Squared distances of original's points to their frame's centroid, summed
-/// (KGError's squared denominator).
-double SquaredSpread(const Eigen::MatrixXd& original);
+/// SummarizeErrors of reconstructed frames given one at a time (frame(f, xyz)
+/// writes frame f as 3 N_v doubles, x y z per point), without a
+/// reconstructed trajectory matrix. spreads: SpreadsOf(original).
+ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const ErrorSummary& spreads,
+  const std::function<void(Eigen::Index, double*)>& frame);
 
 /// The errors of a sequence made of blocks (each measured against its own
 /// centroids or mean frame): the sums add, the maximum is the largest.

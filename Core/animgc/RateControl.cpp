@@ -25,6 +25,12 @@ double EnergyFor(double quality)
   return 100.0 * (1.0 - std::pow(10.0, -quality));
 }
 
+/// A decoded file's frames for SummarizeErrorsByFrames: what a reader outputs.
+std::function<void(Eigen::Index, double*)> FramesOf(const CompressedSequence& decoded)
+{
+  return [&decoded](Eigen::Index f, double* xyz) { decoded.FramePoints(f, xyz); };
+}
+
 /// Trials by quality and bits, each made once.
 class Evaluator
 {
@@ -193,10 +199,10 @@ RateOutcome EncodeToTarget(
   analysed.Clustered.KeptEnergy = searched ? EnergyFor(MaxQuality) : options.Pca.EnergyThreshold;
   analysed.Clustered.KeptComponents = searched ? 0 : options.Pca.Components;
   const SequenceEncoder encoder(sequence, analysed, [&](double p) { if (progress) progress(0.3 * p); });
+  const ErrorSummary spreads = SpreadsOf(sequence.Trajectories);
   RateOutcome out;
   if (searched)
   {
-    const double spread = SquaredSpread(sequence.Trajectories);
     const RateTrialFunction trial = [&](double energy, int bits)
     {
       const EncodedFile file = encoder.Encode({ energy, 0, bits });
@@ -207,8 +213,7 @@ RateOutcome EncodeToTarget(
       RateTrial t;
       t.FileBytes = file.File.size();
       t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, sequence.NumberOfPoints, sequence.NumberOfFrames());
-      t.KGError = KGErrorByFrames(sequence.Trajectories, spread,
-        [&decoded](Eigen::Index f, double* xyz) { decoded.FramePoints(f, xyz); });
+      t.KGError = SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(decoded)).KGError;
       return t;
     };
     static_cast<RateChoice&>(out) = SearchRate(target, options.Pca.QuantizationBits, trial,
@@ -231,7 +236,7 @@ RateOutcome EncodeToTarget(
     out.File = encoder.Encode(rate);
   }
   const CompressedSequence final = CompressedSequence::FromBytes(out.File.File);
-  out.Errors = SummarizeErrors(sequence.Trajectories, final.Trajectories());
+  out.Errors = SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(final));
   const ErrorSummary& e = out.Errors;
   out.BitsPerVertexFrame = BitsPerVertexFrame(out.File.File.size(), sequence.NumberOfPoints, sequence.NumberOfFrames());
   if (target.MaxVertexError > 0.0 && e.MaxError > target.MaxVertexError)

@@ -165,21 +165,26 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
   EXPECT_THROW(EncodeToTarget(s, EncoderOptions{}, conflicting), InputError);
 }
 
-TEST(RateControl, FrameByFrameKGErrorIsTheMatrixOne)
+TEST(RateControl, FrameByFrameErrorsAreTheMatrixOnes)
 {
-  // The search measures each trial frame by frame; the matrix form is the
-  // independent reference (SummarizeErrors on the decoded trajectories).
+  // The search and the outcome measure frame by frame; the matrix form is
+  // the independent reference (SummarizeErrors on the decoded trajectories).
   const Sequence s = Sheet(14, 12, 20);
   for (Method m : { Method::PCA, Method::SCPCA, Method::CPCA })
   {
     EncoderOptions o = ThreeClusters(m);
     o.Pca.EnergyThreshold = 99.0;
     const CompressedSequence d = CompressedSequence::FromBytes(EncodeSequence(s, o).File);
-    const double byMatrix = SummarizeErrors(s.Trajectories, d.Trajectories()).KGError;
-    const double byFrames = KGErrorByFrames(s.Trajectories, SquaredSpread(s.Trajectories),
+    const ErrorSummary byMatrix = SummarizeErrors(s.Trajectories, d.Trajectories());
+    const ErrorSummary byFrames = SummarizeErrorsByFrames(s.Trajectories, SpreadsOf(s.Trajectories),
       [&d](Eigen::Index f, double* xyz) { d.FramePoints(f, xyz); });
-    EXPECT_GT(byMatrix, 0.01);
-    EXPECT_NEAR(byFrames, byMatrix, 1e-12 * byMatrix) << MethodName(m);
+    EXPECT_GT(byMatrix.KGError, 0.01);
+    EXPECT_NEAR(byFrames.KGError, byMatrix.KGError, 1e-12 * byMatrix.KGError) << MethodName(m);
+    EXPECT_NEAR(byFrames.KGErrorTemporalMean, byMatrix.KGErrorTemporalMean, 1e-12 * byMatrix.KGErrorTemporalMean);
+    EXPECT_NEAR(byFrames.RMS, byMatrix.RMS, 1e-12 * byMatrix.RMS);
+    EXPECT_EQ(byFrames.MaxError, byMatrix.MaxError);
+    EXPECT_EQ(byFrames.VertexFrames, byMatrix.VertexFrames);
+    EXPECT_EQ(byFrames.Spread, byMatrix.Spread);
   }
 }
 
