@@ -6,27 +6,34 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
 find_package(draco CONFIG REQUIRED)
 
 add_library(AnimGCCore STATIC
-  animgc/ClusteredCodec.cpp
-  animgc/Clustering.cpp
-  animgc/Codec.cpp
-  animgc/Corrections.cpp
-  animgc/Distributed.cpp
-  animgc/Container.cpp
-  animgc/Lossless.cpp
-  animgc/MeshConnectivity.cpp
-  animgc/ObjectCodec.cpp
-  animgc/Distortion.cpp
-  animgc/MeshGraph.cpp
-  animgc/Metrics.cpp
-  animgc/Pca.cpp
-  animgc/PcaCodec.cpp
-  animgc/Quantizer.cpp
-  animgc/RateControl.cpp
-  animgc/Segmentation.cpp
-  animgc/RangeCoder.cpp
+  animgc/Rate.cpp
   animgc/Sequence.cpp
-  animgc/SpatialLayers.cpp
-  animgc/SvdCodec.cpp)
+  animgc/analysis/Clustering.cpp
+  animgc/analysis/MeshGraph.cpp
+  animgc/analysis/Pca.cpp
+  animgc/analysis/Segmentation.cpp
+  animgc/coding/MeshConnectivity.cpp
+  animgc/coding/Quantizer.cpp
+  animgc/coding/RangeCoder.cpp
+  animgc/encoder/DistributedEncoder.cpp
+  animgc/encoder/RateControl.cpp
+  animgc/encoder/SequenceEncoder.cpp
+  animgc/encoder/TrackedObjectEncoder.cpp
+  animgc/format/Container.cpp
+  animgc/format/FileHeader.cpp
+  animgc/format/FileReader.cpp
+  animgc/format/FileWriter.cpp
+  animgc/format/Lossless.cpp
+  animgc/format/SideChunks.cpp
+  animgc/methods/ClusteredCodec.cpp
+  animgc/methods/Corrections.cpp
+  animgc/methods/PcaCodec.cpp
+  animgc/methods/SpatialLayers.cpp
+  animgc/methods/SvdCodec.cpp
+  animgc/metrics/Distortion.cpp
+  animgc/metrics/KGError.cpp
+  animgc/parallel/Communicator.cpp
+  animgc/parallel/PieceAssembly.cpp)
 add_library(AnimGC::Core ALIAS AnimGCCore)
 # Linked into the plugin's shared modules.
 set_target_properties(AnimGCCore PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,8 +3,10 @@
 #include "vtkAnimGCBridge.h"
 #include "vtkAnimGCCompressionSettings.h"
 
-#include "animgc/Codec.h"
-#include "animgc/Metrics.h"
+#include "animgc/Figures.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/metrics/KGError.h"
 
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>

@@ -2,7 +2,7 @@
 
 #include "vtkAnimGCBridge.h"
 
-#include "animgc/Distortion.h"
+#include "animgc/metrics/Distortion.h"
 #include "animgc/Errors.h"
 
 #include <vtkDoubleArray.h>

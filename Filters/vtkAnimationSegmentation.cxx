@@ -2,9 +2,9 @@
 
 #include "vtkAnimGCBridge.h"
 
-#include "animgc/Distributed.h"
+#include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/Errors.h"
-#include "animgc/Segmentation.h"
+#include "animgc/analysis/Segmentation.h"
 
 #include <vtkCellData.h>
 #include <vtkFieldData.h>

@@ -2,8 +2,10 @@
 
 #include "vtkAnimGCCompressionSettings.h"
 
+#include "animgc/format/FileReader.h"
+#include "animgc/Figures.h"
 #include "animgc/Errors.h"
-#include "animgc/MeshConnectivity.h"
+#include "animgc/coding/MeshConnectivity.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkAppendDataSets.h>
@@ -549,9 +551,9 @@ EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
 {
   EncoderOptions options;
   options.Codec = static_cast<Method>(p->GetMethod());
-  options.Pca.EnergyThreshold = p->GetEnergyThreshold();
-  options.Pca.Components = p->GetComponents();
-  options.Pca.QuantizationBits = p->GetQuantizationBits();
+  options.Rate.EnergyThreshold = p->GetEnergyThreshold();
+  options.Rate.Components = p->GetComponents();
+  options.Rate.QuantizationBits = p->GetQuantizationBits();
   options.Clustered.Clusters = p->GetNumberOfClusters();
   options.Clustered.RandomSeed = static_cast<std::uint64_t>(p->GetRandomSeed());
   options.Clustered.Subtractive.RadiusA = p->GetSubtractiveRadius();

@@ -5,9 +5,11 @@
 
 #include "AnimGCIOModule.h"
 
-#include "animgc/Codec.h"
-#include "animgc/Distributed.h"
-#include "animgc/RateControl.h"
+#include "animgc/Figures.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/encoder/DistributedEncoder.h"
+#include "animgc/encoder/RateControl.h"
 
 #include <vtkSmartPointer.h>
 

@@ -2,7 +2,8 @@
 
 #include "vtkAnimGCBridge.h"
 
-#include "animgc/Codec.h"
+#include "animgc/format/Container.h"
+#include "animgc/format/FileReader.h"
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>

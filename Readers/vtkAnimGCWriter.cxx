@@ -3,7 +3,9 @@
 #include "vtkAnimGCBridge.h"
 #include "vtkAnimGCCompressionSettings.h"
 
-#include "animgc/Codec.h"
+#include "animgc/format/Container.h"
+#include "animgc/Figures.h"
+#include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 
 #include <vtkErrorCode.h>

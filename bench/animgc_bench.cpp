@@ -13,12 +13,14 @@
 // TRIANGLES.i64: u64 count, then count x 3 int64 point indices.
 // The metrics mode compares the sequence with its PCA reconstruction
 // (99.9 %, 12 bits) and times STED + AISTED, DMPD, and the full set.
-#include "animgc/Codec.h"
-#include "animgc/Distortion.h"
-#include "animgc/Metrics.h"
-#include "animgc/Segmentation.h"
-#include "animgc/MeshConnectivity.h"
-#include "animgc/Lossless.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/format/SideChunks.h"
+#include "animgc/metrics/Distortion.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/analysis/Segmentation.h"
+#include "animgc/coding/MeshConnectivity.h"
+#include "animgc/format/Lossless.h"
 #include "BenchInput.h"
 
 #include <chrono>
@@ -84,7 +86,7 @@ animgc::Topology ReadTriangles(const char* path)
 int Metrics(const char* trajectoriesPath, const char* trianglesPath)
 {
   const Eigen::MatrixXd original = bench::ReadTrajectories(trajectoriesPath);
-  animgc::PcaSettings settings;
+  animgc::Rate settings;
   const animgc::PcaEncoding encoded = animgc::EncodePcaGeometry(original, settings);
   animgc::ByteReader reader(encoded.Payload.data(), encoded.Payload.size(), "bench");
   const Eigen::MatrixXd reconstructed =
@@ -130,8 +132,8 @@ int Codec(int argc, char* argv[])
     sequence.Times.push_back(static_cast<double>(f));
   }
   animgc::EncoderOptions options;
-  options.Pca.EnergyThreshold = std::stod(argv[3]);
-  options.Pca.QuantizationBits = std::stoi(argv[4]);
+  options.Rate.EnergyThreshold = std::stod(argv[3]);
+  options.Rate.QuantizationBits = std::stoi(argv[4]);
   if (argc > 5)
   {
     options.Codec = static_cast<animgc::Method>(std::stoi(argv[5]));
@@ -245,7 +247,7 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method)
   const double loaded = PeakMegabytes();
   animgc::EncoderOptions options;
   options.Codec = static_cast<animgc::Method>(method);
-  options.Pca.EnergyThreshold = 99.99;
+  options.Rate.EnergyThreshold = 99.99;
   int lastPercent = -1;
   const auto progress = [&lastPercent](double p)
   {

@@ -5,9 +5,10 @@
 // usage: rd_bench TRAJECTORIES.f64 TRIANGLES.i64 [CPCA_SEEDS]
 // Rates are geometry only (connectivity and side data excluded) for every
 // codec; Draco's connectivity cost is reported on its own line.
-#include "animgc/Codec.h"
-#include "animgc/Distortion.h"
-#include "animgc/Metrics.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/metrics/Distortion.h"
+#include "animgc/metrics/KGError.h"
 #include "BenchInput.h"
 
 #include <draco/compression/decode.h>

@@ -12,14 +12,15 @@
 //        svd_bench matrices TRAJECTORIES.f64 ENERGY BITS
 //          Table 3.1: SVD of the trajectory matrix B against the frame matrix
 //          A, both quantized uniformly with the same coder.
-#include "animgc/Codec.h"
-#include "animgc/Container.h"
-#include "animgc/Distortion.h"
-#include "animgc/Metrics.h"
-#include "animgc/Pca.h"
-#include "animgc/Quantizer.h"
-#include "animgc/RangeCoder.h"
-#include "animgc/RateControl.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/format/Container.h"
+#include "animgc/metrics/Distortion.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/analysis/Pca.h"
+#include "animgc/coding/Quantizer.h"
+#include "animgc/coding/RangeCoder.h"
+#include "animgc/encoder/RateControl.h"
 #include "BenchInput.h"
 
 #include <Eigen/Cholesky>
@@ -80,8 +81,8 @@ int Layers(int argc, char* argv[])
   animgc::EncoderOptions o;
   o.Codec = animgc::Method::SVD;
   const std::string rateArgument = argv[4];
-  o.Pca.EnergyThreshold = rateArgument.rfind("bpvf=", 0) == 0 ? 99.9 : std::stod(rateArgument);
-  o.Pca.QuantizationBits = std::stoi(argv[5]);
+  o.Rate.EnergyThreshold = rateArgument.rfind("bpvf=", 0) == 0 ? 99.9 : std::stod(rateArgument);
+  o.Rate.QuantizationBits = std::stoi(argv[5]);
   o.Svd.SpatialLayers = argc > 6 ? std::stoi(argv[6]) : 8;
   o.Svd.TemporalLayers = argc > 7 ? std::stoi(argv[7]) : 4;
   auto start = std::chrono::steady_clock::now();
@@ -188,8 +189,8 @@ int Quality(char* argv[])
   const animgc::Sequence s = ReadSequence(argv[2], argv[3]);
   animgc::EncoderOptions o;
   o.Codec = animgc::Method::SVD;
-  o.Pca.EnergyThreshold = std::stod(argv[4]);
-  o.Pca.QuantizationBits = std::stoi(argv[5]);
+  o.Rate.EnergyThreshold = std::stod(argv[4]);
+  o.Rate.QuantizationBits = std::stoi(argv[5]);
   o.Svd.QualityLayers = std::stoi(argv[6]);
   const animgc::EncodedFile e = animgc::EncodeSequence(s, o);
   std::vector<std::uint64_t> ends;

@@ -2,7 +2,7 @@
 // geometry and the other data arrays that travel with it.
 #pragma once
 
-#include "animgc/Bytes.h"
+#include "animgc/format/Bytes.h"
 
 #include <Eigen/Core>
 
@@ -141,6 +141,16 @@ Eigen::MatrixXd FrameMatrix(const Eigen::MatrixXd& trajectories);
 /// Inverse of FrameMatrix.
 Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames);
 
+/// The rule that cuts a sequence into isomorphic blocks (thesis Algorithm
+/// 4.1, compared exactly: Algorithm 4.1 compares N_v * N_t, counts and
+/// connectivity compared exactly also catch permuted or compensating
+/// changes): a frame continues the block when both are the same.
+inline bool ContinuesBlock(
+  std::int64_t blockPoints, const Topology& blockCells, std::int64_t numberOfPoints, const Topology& cells)
+{
+  return numberOfPoints == blockPoints && cells == blockCells;
+}
+
 /// Builds a Sequence frame by frame, checking that it is isomorphic and finite.
 class SequenceBuilder
 {
@@ -160,7 +170,7 @@ public:
   /// Whether a frame with these points and cells continues the sequence.
   bool Continues(std::int64_t numberOfPoints, const Topology& topology) const
   {
-    return Added == 0 || (numberOfPoints == Result.NumberOfPoints && topology == Result.Cells);
+    return Added == 0 || ContinuesBlock(Result.NumberOfPoints, Result.Cells, numberOfPoints, topology);
   }
 
 private:

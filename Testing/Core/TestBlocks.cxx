@@ -2,10 +2,11 @@
 // decoded with every block's connectivity, arrays and geometry.
 #include "TestSupport.h"
 
-#include "animgc/Codec.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
-#include "animgc/Metrics.h"
-#include "animgc/RateControl.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/encoder/RateControl.h"
 
 #include <gtest/gtest.h>
 
@@ -128,7 +129,7 @@ TEST(Blocks, FilesRoundTripEveryBlockAndCombineTheErrors)
     EncoderOptions options;
     options.Codec = method;
     options.Clustered.Clusters = 2;
-    options.Pca.EnergyThreshold = 99.99;
+    options.Rate.EnergyThreshold = 99.99;
     const RateOutcome r = EncodeBlocksToTarget(blocks, options, {});
     const CompressedFile file = CompressedFile::FromBytes(r.File.File);
     ASSERT_EQ(file.Blocks.size(), 4u);

@@ -1,9 +1,10 @@
 #include "TestSupport.h"
 
-#include "animgc/ClusteredCodec.h"
-#include "animgc/Clustering.h"
-#include "animgc/Codec.h"
-#include "animgc/Metrics.h"
+#include "animgc/methods/ClusteredCodec.h"
+#include "animgc/analysis/Clustering.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/metrics/KGError.h"
 
 #include <gtest/gtest.h>
 
@@ -127,20 +128,18 @@ TEST(ClusteredCodec, BlocksRoundTripAndExactRankClustersAreExact)
   ClusteredSettings settings;
   settings.Clusters = 2;
   const ClusterModel model = AnalyzeClusters(b, settings);
-  ClusteredRate rate;
+  Rate rate;
   rate.Components = 3;
   rate.QuantizationBits = 24;
-  rate.Allocation = BitAllocation::Uniform;
-  const ClusteredEncoding enc = EncodeClusteredGeometry(b, model, rate);
+  const ClusteredEncoding enc = EncodeClusteredGeometry(b, model, rate, BitAllocation::Uniform);
   EXPECT_EQ(enc.ComponentsPerCluster, (std::vector<int>{ 3, 3 }));
   ByteReader r(enc.Payload.data(), enc.Payload.size(), "test");
   const ClusteredGeometry g = DecodeClusteredGeometry(r, 80, 10);
   EXPECT_LT((g.Trajectories() - b).cwiseAbs().maxCoeff(), 1e-5 * b.cwiseAbs().maxCoeff());
   // Non-uniform bits: several blocks per cluster, still decodable, and the
   // frame-by-frame decode equals the whole-matrix one.
-  rate.Allocation = BitAllocation::NonUniform;
   rate.QuantizationBits = 14;
-  const ClusteredEncoding nonUniform = EncodeClusteredGeometry(b, model, rate);
+  const ClusteredEncoding nonUniform = EncodeClusteredGeometry(b, model, rate, BitAllocation::NonUniform);
   ByteReader r2(nonUniform.Payload.data(), nonUniform.Payload.size(), "test");
   const ClusteredGeometry g2 = DecodeClusteredGeometry(r2, 80, 10);
   std::vector<double> xyz(240);

@@ -1,6 +1,9 @@
 #include "TestSupport.h"
 
-#include "animgc/Codec.h"
+#include "animgc/format/Container.h"
+#include "animgc/Figures.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 
 #include <gtest/gtest.h>
@@ -276,8 +279,8 @@ TEST(Codec, GeometryRoundTripMatchesTheEncoderAndBitRateCountsTheWholeFile)
 {
   const Sequence s = RichSequence(DatasetKind::PolyData, 12);
   EncoderOptions options;
-  options.Pca.QuantizationBits = 14;
-  options.Pca.EnergyThreshold = 99.99;
+  options.Rate.QuantizationBits = 14;
+  options.Rate.EnergyThreshold = 99.99;
   const EncodedFile enc = EncodeSequence(s, options);
   const CompressedSequence d = CompressedSequence::FromBytes(enc.File);
   const Eigen::MatrixXd rec = d.Trajectories();

@@ -3,10 +3,13 @@
 // up to the rounding of sums taken in another order.
 #include "TestSupport.h"
 
-#include "animgc/Distortion.h"
-#include "animgc/Distributed.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/Figures.h"
+#include "animgc/metrics/Distortion.h"
+#include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/Errors.h"
-#include "animgc/MeshConnectivity.h"
+#include "animgc/analysis/Segmentation.h"
+#include "animgc/coding/MeshConnectivity.h"
 
 #include <gtest/gtest.h>
 
@@ -256,7 +259,7 @@ struct Outcome
   std::vector<DistributedEncoding> PerRank;
 };
 
-Outcome EncodeInPieces(const Sequence& whole, int pieces, const EncoderOptions& options, const RateSettings& rate,
+Outcome EncodeInPieces(const Sequence& whole, int pieces, const EncoderOptions& options, const Rate& rate,
   bool reorder, const std::function<void(int, SequencePiece&)>& spoil = {})
 {
   Outcome out;
@@ -302,12 +305,12 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         EncoderOptions options;
         options.Codec = method;
         options.Clustered.Clusters = 3;
-        options.Pca.EnergyThreshold = 99.5;
-        options.Pca.Components = components;
-        options.Pca.QuantizationBits = 11;
+        options.Rate.EnergyThreshold = 99.5;
+        options.Rate.Components = components;
+        options.Rate.QuantizationBits = 11;
         options.Svd.SpatialLayers = 3;
         options.Svd.QualityLayers = components > 0 ? 2 : 0;
-        const RateSettings rate{ 99.5, components, 11, nullptr };
+        const Rate rate{ 99.5, components, 11 };
         const EncodedFile serial = EncodeSequence(serialInput, options);
         if (method == Method::OPCA)
         {
@@ -366,7 +369,7 @@ TEST(Distributed, AnUnusablePieceFailsEveryProcessWithItsReason)
 {
   const Sequence whole = WholeSequence();
   EncoderOptions options;
-  const RateSettings rate{ 99.9, 0, 12, nullptr };
+  const Rate rate{ 99.9, 0, 12 };
   // A point that no piece holds: the last point's id is raised past the others.
   const Outcome missing = EncodeInPieces(whole, 2, options, rate, true,
     [](int r, SequencePiece& piece)
@@ -469,8 +472,8 @@ TEST(Distributed, ARateTargetChoosesTheSerialRate)
     SCOPED_TRACE(std::string(MethodName(method)) + ", MaxVertexError");
     EncoderOptions options;
     options.Codec = method;
-    options.Pca.EnergyThreshold = 99.0;
-    options.Pca.QuantizationBits = 8;
+    options.Rate.EnergyThreshold = 99.0;
+    options.Rate.QuantizationBits = 8;
     options.Svd.SpatialLayers = 3;
     const RateOutcome serial = EncodeToTarget(serialInput, options, bound);
     ASSERT_GT(serial.File.CorrectedVertices, 5);
@@ -507,7 +510,7 @@ TEST(Distributed, AProcessWithoutPointsOrArraysTakesPart)
     EncoderOptions options;
     options.Codec = method;
     options.Svd.QualityLayers = 1;
-    const RateSettings rate{ options.Pca.EnergyThreshold, 0, options.Pca.QuantizationBits, nullptr };
+    const Rate rate{ options.Rate.EnergyThreshold, 0, options.Rate.QuantizationBits };
     const EncodedFile serial = EncodeSequence(serialInput, options);
     std::vector<Bytes> files(3);
     const std::vector<std::string> errors = RunProcesses(3,

@@ -2,7 +2,7 @@
 // or is refused with a FormatError; and the seed files decode.
 #include "../Fuzz/ExerciseDecoder.h"
 
-#include "animgc/Container.h"
+#include "animgc/format/Container.h"
 
 #include <gtest/gtest.h>
 

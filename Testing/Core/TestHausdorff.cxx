@@ -1,4 +1,4 @@
-#include "animgc/Distortion.h"
+#include "animgc/metrics/Distortion.h"
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,10 @@
 // a correct file, never a crash (issue 7's input matrix, Core side).
 #include "TestSupport.h"
 
-#include "animgc/Codec.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
-#include "animgc/RateControl.h"
+#include "animgc/encoder/RateControl.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +16,7 @@ using namespace animgc;
 
 namespace
 {
-const Method AllMethods[] = { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA, Method::MOPCA, Method::GPCA,
+const Method AllMethods[] = { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA, Method::MOPCA, Method::GlobalPCA,
   Method::SVD };
 
 std::vector<Sequence> Build(int nx, int ny, int frames, double scale, Topology cells, const std::vector<double>& times = {})
@@ -28,8 +29,8 @@ double RelativeError(const std::vector<Sequence>& blocks, Method method)
 {
   EncoderOptions o;
   o.Codec = method;
-  o.Pca.EnergyThreshold = 99.999;
-  o.Pca.QuantizationBits = 14;
+  o.Rate.EnergyThreshold = 99.999;
+  o.Rate.QuantizationBits = 14;
   o.Svd = { 3, 2, 0 };
   const RateOutcome r = EncodeBlocksToTarget(blocks, o, {});
   const CompressedFile f = CompressedFile::FromBytes(r.File.File);

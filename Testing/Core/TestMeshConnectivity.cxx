@@ -1,9 +1,11 @@
 // Triangle lists through Draco's Edgebreaker with both orders kept.
 #include "TestSupport.h"
 
-#include "animgc/Codec.h"
+#include "animgc/format/Container.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
-#include "animgc/MeshConnectivity.h"
+#include "animgc/coding/MeshConnectivity.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 #include "TestSupport.h"
 
-#include "animgc/Metrics.h"
-#include "animgc/Pca.h"
-#include "animgc/PcaCodec.h"
-#include "animgc/Quantizer.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/analysis/Pca.h"
+#include "animgc/methods/PcaCodec.h"
+#include "animgc/coding/Quantizer.h"
 
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ TEST(PcaCodec, ExactRankSequenceIsReconstructedToFloatPrecision)
   {
     const int rank = 5;
     const Eigen::MatrixXd b = test::ExactRankTrajectories(nv, nf, rank, 11);
-    PcaSettings settings;
+    Rate settings;
     settings.Components = rank;
     settings.QuantizationBits = 24;
     const PcaEncoding enc = EncodePcaGeometry(b, settings);
@@ -89,7 +89,7 @@ TEST(PcaCodec, ErrorMatchesADirectProjectionWithinTheQuantizationBound)
   const int c = 6;
   for (int bits : { 8, 12, 16 })
   {
-    PcaSettings settings;
+    Rate settings;
     settings.Components = c;
     settings.QuantizationBits = bits;
     const PcaEncoding enc = EncodePcaGeometry(b, settings);
@@ -123,7 +123,7 @@ TEST(PcaCodec, SingleFrameAndStaticSequences)
 {
   // One frame: the PCA of the 3 coordinates reproduces the shape.
   const Eigen::MatrixXd one = test::WavingSheet(10, 10, 1);
-  PcaSettings settings;
+  Rate settings;
   settings.QuantizationBits = 16;
   const PcaEncoding enc = EncodePcaGeometry(one, settings);
   ByteReader r(enc.Payload.data(), enc.Payload.size(), "test");

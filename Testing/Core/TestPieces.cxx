@@ -2,8 +2,9 @@
 // every method and with vertex corrections (the reader's piece requests).
 #include "TestSupport.h"
 
-#include "animgc/Codec.h"
-#include "animgc/RateControl.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/encoder/RateControl.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@ using namespace animgc;
 
 TEST(Pieces, EveryMethodDecodesAnyAscendingSubsetLikeTheWholeFrame)
 {
-  const Method methods[] = { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA, Method::MOPCA, Method::GPCA,
+  const Method methods[] = { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA, Method::MOPCA, Method::GlobalPCA,
     Method::SVD };
   std::mt19937 rng(5);
   for (Method m : methods)
@@ -22,7 +23,7 @@ TEST(Pieces, EveryMethodDecodesAnyAscendingSubsetLikeTheWholeFrame)
       const std::vector<Sequence> blocks = test::WavingGridBlocks(9, 7, 6, 1.0, test::GridTriangles(9, 7));
       EncoderOptions o;
       o.Codec = m;
-      o.Pca.QuantizationBits = 8; // coarse, so that corrections are needed
+      o.Rate.QuantizationBits = 8; // coarse, so that corrections are needed
       o.Svd = { 3, 2, 0 };
       RateTarget target;
       target.MaxVertexError = bound;
@@ -50,7 +51,7 @@ TEST(Pieces, EveryMethodDecodesAnyAscendingSubsetLikeTheWholeFrame)
           }
         }
       }
-      if (bound > 0.0 && m != Method::MOPCA && m != Method::GPCA)
+      if (bound > 0.0 && m != Method::MOPCA && m != Method::GlobalPCA)
       {
         EXPECT_GT(s.Corrections.Count(), 0) << "the test should exercise corrections";
       }

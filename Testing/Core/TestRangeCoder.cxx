@@ -1,4 +1,4 @@
-#include "animgc/RangeCoder.h"
+#include "animgc/coding/RangeCoder.h"
 
 #include <gtest/gtest.h>
 

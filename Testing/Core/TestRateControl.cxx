@@ -1,9 +1,11 @@
 #include "TestSupport.h"
 
-#include "animgc/Corrections.h"
-#include "animgc/Metrics.h"
-#include "animgc/RangeCoder.h"
-#include "animgc/RateControl.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/Figures.h"
+#include "animgc/methods/Corrections.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/coding/RangeCoder.h"
+#include "animgc/encoder/RateControl.h"
 
 #include <gtest/gtest.h>
 
@@ -173,7 +175,7 @@ TEST(RateControl, FrameByFrameErrorsAreTheMatrixOnes)
   for (Method m : { Method::PCA, Method::SCPCA, Method::CPCA })
   {
     EncoderOptions o = ThreeClusters(m);
-    o.Pca.EnergyThreshold = 99.0;
+    o.Rate.EnergyThreshold = 99.0;
     const CompressedSequence d = CompressedSequence::FromBytes(EncodeSequence(s, o).File);
     const ErrorSummary byMatrix = SummarizeErrors(s.Trajectories, d.Trajectories());
     const ErrorSummary byFrames = SummarizeErrorsByFrames(s.Trajectories, SpreadsOf(s.Trajectories),

@@ -2,11 +2,13 @@
 // objects, motion and static parts.
 #include "TestSupport.h"
 
+#include "animgc/format/Container.h"
 #include "animgc/Errors.h"
-#include "animgc/Codec.h"
-#include "animgc/Metrics.h"
-#include "animgc/RateControl.h"
-#include "animgc/Segmentation.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/encoder/RateControl.h"
+#include "animgc/analysis/Segmentation.h"
 
 #include <gtest/gtest.h>
 
@@ -361,8 +363,8 @@ TEST(Segmentation, MergedObjectsAreCodedOnceAcrossBlocks)
   ASSERT_EQ(blocks.size(), 3u);
   EncoderOptions options;
   options.Codec = Method::MOPCA;
-  options.Pca.QuantizationBits = 16;
-  options.Pca.EnergyThreshold = 99.9999;
+  options.Rate.QuantizationBits = 16;
+  options.Rate.EnergyThreshold = 99.9999;
   const RateOutcome r = EncodeBlocksToTarget(blocks, options, {});
   const CompressedFile file = CompressedFile::FromBytes(r.File.File);
   ASSERT_EQ(file.Blocks.size(), 3u);
@@ -405,7 +407,7 @@ TEST(Segmentation, MergedObjectsAreCodedOnceAcrossBlocks)
   EXPECT_THROW(CompressedFile::FromBytes(rewritten.Finish()), FormatError);
 
   // G-PCA: one object of the largest block's point count, zero-padded.
-  options.Codec = Method::GPCA;
+  options.Codec = Method::GlobalPCA;
   const RateOutcome g = EncodeBlocksToTarget(blocks, options, {});
   const CompressedFile global = CompressedFile::FromBytes(g.File.File);
   ASSERT_EQ(global.Blocks[1].Objects->Objects.size(), 1u);

@@ -2,13 +2,14 @@
 // temporal layers, prediction, layered and truncated files.
 #include "TestSupport.h"
 
-#include "animgc/Codec.h"
-#include "animgc/Container.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/format/Container.h"
 #include "animgc/Errors.h"
-#include "animgc/Metrics.h"
-#include "animgc/RateControl.h"
-#include "animgc/SpatialLayers.h"
-#include "animgc/SvdCodec.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/encoder/RateControl.h"
+#include "animgc/methods/SpatialLayers.h"
+#include "animgc/methods/SvdCodec.h"
 
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
@@ -93,8 +94,8 @@ EncoderOptions SvdOptions(int spatial, int temporal, int bits, double energy)
   o.Codec = Method::SVD;
   o.Svd.SpatialLayers = spatial;
   o.Svd.TemporalLayers = temporal;
-  o.Pca.QuantizationBits = bits;
-  o.Pca.EnergyThreshold = energy;
+  o.Rate.QuantizationBits = bits;
+  o.Rate.EnergyThreshold = energy;
   return o;
 }
 
@@ -259,10 +260,10 @@ TEST(SvdCodec, LinearInputHasZeroPredictionResiduals)
   }
   const Eigen::MatrixXd b = u * w; // rank 1
   SvdModel model = AnalyzeSvd(b, cells, { 6, layers });
-  ClusteredRate rate;
+  Rate rate;
   rate.QuantizationBits = 12;
   rate.EnergyThreshold = 99.999;
-  const SvdEncoding e = EncodeSvdGeometry(b, model, rate);
+  const SvdEncoding e = EncodeSvdGeometry(b, model, rate, BitAllocation::NonUniform);
   ASSERT_EQ(e.Components, 1);
   ASSERT_EQ(e.NonZeroSpatialResiduals.size(), 5u);
   ASSERT_EQ(e.NonZeroTemporalResiduals.size(), 3u);
@@ -278,7 +279,7 @@ TEST(SvdCodec, LinearInputHasZeroPredictionResiduals)
   Eigen::MatrixXd noisy = b;
   noisy(5, 0) += 0.3;
   noisy(100, 3 * 3 + 1) += 0.3;
-  const SvdEncoding n = EncodeSvdGeometry(noisy, AnalyzeSvd(noisy, cells, { 6, layers }), rate);
+  const SvdEncoding n = EncodeSvdGeometry(noisy, AnalyzeSvd(noisy, cells, { 6, layers }), rate, BitAllocation::NonUniform);
   std::int64_t nonZero = 0;
   for (std::int64_t c : n.NonZeroSpatialResiduals)
   {

@@ -2,9 +2,9 @@
 // that replays the inputs it once crashed on (Testing/Fuzz/regressions).
 #pragma once
 
-#include "animgc/Codec.h"
+#include "animgc/format/FileReader.h"
 #include "animgc/Errors.h"
-#include "animgc/SpatialLayers.h"
+#include "animgc/methods/SpatialLayers.h"
 
 #include <cstdint>
 #include <vector>

@@ -5,9 +5,9 @@
 // usage: animgc_fuzz_seeds DIRECTORY
 #include "../Core/TestSupport.h"
 
-#include "animgc/Codec.h"
-#include "animgc/Container.h"
-#include "animgc/RateControl.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/format/Container.h"
+#include "animgc/encoder/RateControl.h"
 
 #include <cmath>
 #include <cstring>
@@ -103,14 +103,14 @@ int main(int argc, char* argv[])
         EncoderOptions options;
         options.Codec = method;
         options.Clustered.Clusters = 2;
-        options.Pca.QuantizationBits = 8;
+        options.Rate.QuantizationBits = 8;
         options.Svd = { 3, 2, 1 };
         const std::string name = std::string(MethodName(method)) + (kind == DatasetKind::PolyData ? "-poly" : "-grid");
         Write(dir, name, EncodeBlocksToTarget(builder.Finish(), options, {}).File.File);
       }
     }
     // Blocks: one object, then two, then one again.
-    for (Method method : { Method::PCA, Method::MOPCA, Method::GPCA, Method::SVD })
+    for (Method method : { Method::PCA, Method::MOPCA, Method::GlobalPCA, Method::SVD })
     {
       BlockSequenceBuilder builder(10);
       AddFrames(builder, 3, 0, 4, 4, false, DatasetKind::PolyData);
@@ -118,7 +118,7 @@ int main(int argc, char* argv[])
       AddFrames(builder, 4, 6, 4, 4, false, DatasetKind::PolyData);
       EncoderOptions options;
       options.Codec = method;
-      options.Pca.QuantizationBits = 8;
+      options.Rate.QuantizationBits = 8;
       options.Svd = { 2, 2, 0 };
       Write(dir, std::string("blocks-") + MethodName(method), EncodeBlocksToTarget(builder.Finish(), options, {}).File.File);
     }
@@ -126,7 +126,7 @@ int main(int argc, char* argv[])
     BlockSequenceBuilder builder(6);
     AddFrames(builder, 6, 0, 5, 4, false, DatasetKind::PolyData);
     EncoderOptions options;
-    options.Pca.QuantizationBits = 6;
+    options.Rate.QuantizationBits = 6;
     RateTarget bound;
     bound.MaxVertexError = 1e-3;
     Write(dir, "PCA-corrections", EncodeBlocksToTarget(builder.Finish(), options, bound).File.File);

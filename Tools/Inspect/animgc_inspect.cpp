@@ -1,9 +1,9 @@
 // animgc_inspect FILE.agc: what a file holds, as JSON on stdout, for the
 // `animgc info` command. Exit codes: 0 ok, 1 not a readable AnimGC file
 // (the message on stderr), 2 internal error.
-#include "animgc/Codec.h"
+#include "animgc/format/FileReader.h"
 #include "animgc/Errors.h"
-#include "animgc/SvdCodec.h"
+#include "animgc/methods/SvdCodec.h"
 
 #include <cstdio>
 #include <exception>
@@ -50,7 +50,7 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
   o << "{\"first_frame\": " << firstFrame << ", \"frames\": " << h.NumberOfFrames() << ", \"points\": "
     << h.NumberOfPoints << ", \"cells\": " << h.NumberOfCells << ", \"method\": " << Quoted(animgc::MethodName(h.Codec))
     << ", \"dataset\": " << Quoted(h.Kind == animgc::DatasetKind::PolyData ? "vtkPolyData" : "vtkUnstructuredGrid")
-    << ", \"quantization_bits\": " << h.QuantizationBits << ", \"energy_threshold\": " << h.EnergyThreshold
+    << ", \"quantization_bits\": " << h.Written.QuantizationBits << ", \"energy_threshold\": " << h.Written.EnergyThreshold
     << ", \"geometry_bytes\": " << b.GeometryBytes << ", \"components_per_cluster\": [";
   for (std::size_t c = 0; c < b.Geometry.Clusters.size(); ++c)
   {

@@ -1,0 +1,70 @@
+// Clustering of vertex trajectories for the clustered PCA codecs
+// (thesis sections 2.3-2.4): subtractive clustering for stable initial
+// centres, K-means on Euclidean distance (S-CPCA), and Sattler et al.'s
+// reconstruction-error clustering (CPCA).
+#pragma once
+
+#include "animgc/parallel/Communicator.h"
+
+#include <Eigen/Core>
+
+#include <functional>
+
+#include <cstdint>
+#include <vector>
+
+namespace animgc
+{
+
+struct SubtractiveOptions
+{
+  double RadiusA = 0.6325;         // r_a, in the unit hypercube of the normalized trajectories
+  double RadiusBFactor = 1.414;    // r_b = RadiusBFactor * r_a
+  /// Energy of the normalized trajectories kept by the reduced space in
+  /// which potentials are computed (percent); 100 keeps every dimension.
+  double ReducedEnergy = 99.99;
+  int MaxReducedDimensions = 64;
+  /// exp(-x) is treated as 0 beyond x = Truncation (e^-36 ~ 2e-16).
+  double Truncation = 36.0;
+  /// Above ExactPotentialLimit vertices, eq. 2.9's sum over all vertices
+  /// runs over PotentialSources evenly spaced ones, each standing for its
+  /// share (the Gaussian of radius r_a is wide in the unit cube: its
+  /// neighbourhoods hold most points, so the exact sum is quadratic).
+  Eigen::Index ExactPotentialLimit = 65536;
+  Eigen::Index PotentialSources = 8192;
+};
+
+/// Indices of K vertices chosen as initial centres by subtractive clustering
+/// (eq. 2.9-2.11) on min-max normalized trajectories, computed in a reduced
+/// PCA space with a grid neighbour search that truncates the Gaussians.
+/// progress, if given, receives values in [0, 1] while the potentials are summed.
+/// With a share (a parallel run; collective), trajectories are this
+/// process's rows and the centres are indices in the whole matrix, the same
+/// on every process.
+std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
+  const SubtractiveOptions& options = {}, const std::function<void(double)>& progress = {},
+  const RowShare* share = nullptr);
+
+/// The literal O(N_v^2 * 3N_f) computation of eq. 2.9-2.11, for tests.
+std::vector<std::int64_t> SubtractiveCentresLiteral(
+  const Eigen::MatrixXd& trajectories, int clusters, const SubtractiveOptions& options = {});
+
+struct KMeansResult
+{
+  std::vector<int> Labels;           // cluster of each vertex
+  Eigen::MatrixXd Centres;           // K x 3N_f
+  std::vector<double> Objective;     // sum of squared distances after each iteration
+  int Iterations = 0;
+};
+
+/// K-means (eq. 2.16-2.19) from the given centre rows, until no label changes
+/// (or maxIterations). An emptied cluster keeps its previous centre.
+/// With a share (collective): this process's rows, their labels; the
+/// centres and the objective are the whole matrix's.
+KMeansResult KMeans(const Eigen::MatrixXd& trajectories, const Eigen::MatrixXd& initialCentres, int maxIterations = 200,
+  const RowShare* share = nullptr);
+
+/// A deterministic pseudo-random choice of K distinct vertex indices.
+std::vector<std::int64_t> RandomCentres(std::int64_t numberOfPoints, int clusters, std::uint64_t seed);
+
+} // namespace animgc

@@ -1,0 +1,640 @@
+#include "animgc/coding/MeshConnectivity.h"
+
+#include "animgc/Errors.h"
+#include "animgc/coding/RangeCoder.h"
+
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <memory>
+#include <map>
+
+namespace animgc
+{
+namespace
+{
+
+using Triangle = std::array<std::int64_t, 3>;
+
+/// Draco's best-compression setting; its streams are deterministic.
+constexpr int DracoSpeed = 0;
+
+/// The bitstream version Draco 1.5 writes, the only one a file of ours holds.
+constexpr std::uint32_t DracoStreamMajor = 2;
+constexpr std::uint32_t DracoStreamMinor = 2;
+
+/// Draco's mesh of the triangles with one integer attribute per point as
+/// its "position": the point's original index (Draco predicts it from the
+/// neighbours, parallelogram, which is how the permutation gets cheap), or 0
+/// for every point when the decoder's order is to be kept.
+Bytes DracoEncode(const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints, bool withPointIndex)
+{
+  draco::Mesh mesh;
+  mesh.set_num_points(static_cast<draco::PointIndex::ValueType>(numberOfPoints));
+  draco::GeometryAttribute index;
+  index.Init(draco::GeometryAttribute::POSITION, nullptr, 1, draco::DT_INT32, false, 4, 0);
+  const int attribute = mesh.AddAttribute(index, true, static_cast<std::uint32_t>(numberOfPoints));
+  for (std::int64_t i = 0; i < numberOfPoints; ++i)
+  {
+    const std::int32_t value = withPointIndex ? static_cast<std::int32_t>(i) : 0;
+    mesh.attribute(attribute)->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)), &value);
+  }
+  for (std::size_t c = 0; c + 2 < connectivity.size(); c += 3)
+  {
+    mesh.AddFace({ draco::PointIndex(static_cast<std::uint32_t>(connectivity[c])),
+      draco::PointIndex(static_cast<std::uint32_t>(connectivity[c + 1])),
+      draco::PointIndex(static_cast<std::uint32_t>(connectivity[c + 2])) });
+  }
+  draco::Encoder encoder;
+  encoder.SetSpeedOptions(DracoSpeed, DracoSpeed);
+  encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  draco::EncoderBuffer buffer;
+  if (!encoder.EncodeMeshToBuffer(mesh, &buffer).ok())
+  {
+    return {};
+  }
+  return Bytes(buffer.data(), buffer.data() + buffer.size());
+}
+
+struct DracoTriangles
+{
+  std::vector<Triangle> Triangles;       // in Draco's point numbering and order
+  std::vector<std::int64_t> PointValues; // the integer attribute of each Draco point
+};
+
+/// Draco's decoder sizes its corner table from the face count in its own
+/// stream, before it reads a symbol. Every stream of ours is one Draco 1.5
+/// writes (bitstream 2.2, triangular mesh, Edgebreaker, no metadata), so its
+/// header and connectivity counts are read here first (the layout of
+/// MeshEdgebreakerDecoderImpl::DecodeConnectivity) and the face count must
+/// be the list's, and plausible for the stream's size.
+void CheckDracoCounts(const Bytes& stream, std::int64_t triangles, ByteReader& r)
+{
+  std::size_t at = 0;
+  const auto byte = [&]() -> std::uint32_t {
+    if (at >= stream.size())
+    {
+      r.Fail("the Draco stream ends inside its header");
+    }
+    return stream[at++];
+  };
+  const auto varint = [&]() {
+    std::uint64_t value = 0;
+    for (int shift = 0; shift < 35; shift += 7)
+    {
+      const std::uint32_t b = byte();
+      value |= static_cast<std::uint64_t>(b & 0x7F) << shift;
+      if ((b & 0x80) == 0)
+      {
+        return value;
+      }
+    }
+    r.Fail("a Draco count is longer than 5 bytes");
+  };
+  static const char magic[] = "DRACO";
+  for (int k = 0; k < 5; ++k)
+  {
+    if (byte() != static_cast<std::uint8_t>(magic[k]))
+    {
+      r.Fail("the triangle stream is not a Draco stream");
+    }
+  }
+  const std::uint32_t major = byte(), minor = byte(), geometry = byte(), method = byte();
+  const std::uint32_t flags = byte() | (byte() << 8);
+  const std::uint32_t traversal = byte();
+  if (major != DracoStreamMajor || minor != DracoStreamMinor || geometry != draco::TRIANGULAR_MESH ||
+    method != draco::MESH_EDGEBREAKER_ENCODING || flags != 0 ||
+    (traversal != draco::MESH_EDGEBREAKER_STANDARD_ENCODING && traversal != draco::MESH_EDGEBREAKER_VALENCE_ENCODING))
+  {
+    r.Fail("the Draco stream is not an Edgebreaker mesh of bitstream " + std::to_string(DracoStreamMajor) + "." +
+      std::to_string(DracoStreamMinor));
+  }
+  varint(); // encoded vertices: Draco checks them against 3 faces
+  const std::uint64_t faces = varint() & 0xFFFFFFFFu;
+  if (faces != static_cast<std::uint64_t>(triangles))
+  {
+    r.Fail("the Draco stream announces " + std::to_string(faces) + " triangles, the list " +
+      std::to_string(triangles));
+  }
+  if (faces / MaxDracoTrianglesPerByte > stream.size())
+  {
+    r.Fail("the Draco stream is too short for " + std::to_string(faces) + " triangles");
+  }
+}
+
+DracoTriangles DracoDecode(const Bytes& stream, std::int64_t numberOfPoints, std::int64_t triangles, ByteReader& r)
+{
+  CheckDracoCounts(stream, triangles, r);
+  draco::DecoderBuffer in;
+  in.Init(reinterpret_cast<const char*>(stream.data()), stream.size());
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&in);
+  if (!decoded.ok())
+  {
+    r.Fail(std::string("Draco cannot decode the triangles: ") + decoded.status().error_msg());
+  }
+  const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+  const draco::PointAttribute* index = mesh->GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  if (index == nullptr || index->num_components() != 1 || index->data_type() != draco::DT_INT32)
+  {
+    r.Fail("the Draco stream has no point-index attribute");
+  }
+  DracoTriangles out;
+  out.PointValues.resize(mesh->num_points());
+  for (std::uint32_t p = 0; p < mesh->num_points(); ++p)
+  {
+    std::int32_t value = -1;
+    index->GetMappedValue(draco::PointIndex(p), &value);
+    if (value < 0 || value >= numberOfPoints)
+    {
+      r.Fail("a Draco point index is out of range");
+    }
+    out.PointValues[p] = value;
+  }
+  out.Triangles.resize(mesh->num_faces());
+  for (std::uint32_t f = 0; f < mesh->num_faces(); ++f)
+  {
+    const draco::Mesh::Face& face = mesh->face(draco::FaceIndex(f));
+    for (int k = 0; k < 3; ++k)
+    {
+      if (face[k].value() >= mesh->num_points())
+      {
+        r.Fail("a Draco face refers to a missing point");
+      }
+      out.Triangles[f][k] = face[k].value();
+    }
+  }
+  return out;
+}
+
+/// The triangles of a stream with point indices, in original point numbers.
+std::vector<Triangle> DracoDecodeOriginal(
+  const Bytes& stream, std::int64_t numberOfPoints, std::int64_t triangles, ByteReader& r)
+{
+  DracoTriangles d = DracoDecode(stream, numberOfPoints, triangles, r);
+  for (Triangle& t : d.Triangles)
+  {
+    for (std::int64_t& p : t)
+    {
+      p = d.PointValues[static_cast<std::size_t>(p)];
+    }
+  }
+  return d.Triangles;
+}
+
+/// A triangle's corners rotated to start at its smallest index: equal for
+/// the same triangle whichever corner a coder lists first.
+Triangle Canonical(const Triangle& t)
+{
+  const int r = t[1] < t[0] && t[1] < t[2] ? 1 : (t[2] < t[0] && t[2] < t[1] ? 2 : 0);
+  return { t[r], t[(r + 1) % 3], t[(r + 2) % 3] };
+}
+
+/// Each point's triangles, rotated to start at it, in an order both sides
+/// rebuild from the triangle set alone; triangles leave as they are used.
+class Incidence
+{
+public:
+  /// Returns false if a point is in more than MaxTrianglesPerVertex triangles.
+  /// Memory follows the triangles, not the point count a file claims.
+  bool Build(const std::vector<Triangle>& triangles, std::int64_t)
+  {
+    Points.clear();
+    for (const Triangle& t : triangles)
+    {
+      Points.insert(Points.end(), t.begin(), t.end());
+    }
+    std::sort(Points.begin(), Points.end());
+    Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
+    Corners.assign(Points.size(), {});
+    Used.assign(triangles.size(), false);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        auto& list = Corners[static_cast<std::size_t>(Slot(triangles[t][k]))];
+        if (list.size() == MaxTrianglesPerVertex)
+        {
+          return false;
+        }
+        list.push_back({ triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3], static_cast<std::int64_t>(t) });
+      }
+    }
+    for (auto& list : Corners)
+    {
+      std::sort(list.begin(), list.end());
+    }
+    return true;
+  }
+
+  /// The unused triangles at point p, as (next, previous, triangle).
+  const std::vector<std::array<std::int64_t, 3>>& Candidates(std::int64_t p)
+  {
+    static const std::vector<std::array<std::int64_t, 3>> none;
+    const std::int64_t slot = Slot(p);
+    if (slot < 0)
+    {
+      return none;
+    }
+    auto& list = Corners[static_cast<std::size_t>(slot)];
+    list.erase(std::remove_if(list.begin(), list.end(),
+                 [this](const std::array<std::int64_t, 3>& c) { return Used[static_cast<std::size_t>(c[2])]; }),
+      list.end());
+    return list;
+  }
+
+  void Use(std::int64_t triangle) { Used[static_cast<std::size_t>(triangle)] = true; }
+
+private:
+  /// Index of p among the points of the triangles, or -1.
+  std::int64_t Slot(std::int64_t p) const
+  {
+    const auto it = std::lower_bound(Points.begin(), Points.end(), p);
+    return it != Points.end() && *it == p ? it - Points.begin() : -1;
+  }
+
+  std::vector<std::int64_t> Points; // the points of the triangles, ascending
+  std::vector<std::vector<std::array<std::int64_t, 3>>> Corners;
+  std::vector<bool> Used;
+};
+
+/// The models of the order stream: where each triangle's first point comes
+/// from (a corner of the previous triangle, or a delta), then which of that
+/// point's unused triangles it is.
+struct OrderModels
+{
+  SymbolModel FirstSource{ 2 }; // 0-2: corner of the previous triangle, 3: delta
+  IntegerModel FirstDelta;
+  IntegerModel Choice;
+};
+
+} // namespace
+
+std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints)
+{
+  if (connectivity.empty() || connectivity.size() % 3 != 0 || numberOfPoints < 3 ||
+    numberOfPoints > std::numeric_limits<std::int32_t>::max())
+  {
+    return std::nullopt;
+  }
+  const Bytes draco = DracoEncode(connectivity, numberOfPoints, true);
+  if (draco.empty())
+  {
+    return std::nullopt;
+  }
+  const std::int64_t count = static_cast<std::int64_t>(connectivity.size() / 3);
+  std::vector<Triangle> set;
+  try
+  {
+    ByteReader context(draco.data(), draco.size(), "Draco triangles");
+    set = DracoDecodeOriginal(draco, numberOfPoints, count, context);
+  }
+  catch (const FormatError&)
+  {
+    return std::nullopt;
+  }
+  Incidence incidence;
+  if (static_cast<std::int64_t>(set.size()) != count || !incidence.Build(set, numberOfPoints))
+  {
+    return std::nullopt;
+  }
+  RangeEncoder encoder;
+  OrderModels models;
+  std::int64_t previousFirst = 0;
+  for (std::int64_t t = 0; t < count; ++t)
+  {
+    const std::int64_t* corner = &connectivity[static_cast<std::size_t>(3 * t)];
+    std::uint32_t source = 3;
+    for (std::uint32_t k = 0; t > 0 && k < 3; ++k)
+    {
+      if (corner[static_cast<std::ptrdiff_t>(k) - 3] == corner[0])
+      {
+        source = k;
+        break;
+      }
+    }
+    models.FirstSource.Encode(encoder, source);
+    if (source == 3)
+    {
+      models.FirstDelta.Encode(encoder, ZigZag(static_cast<std::int32_t>(corner[0] - previousFirst)));
+    }
+    previousFirst = corner[0];
+    const auto& candidates = incidence.Candidates(corner[0]);
+    const auto match = std::find_if(candidates.begin(), candidates.end(),
+      [corner](const std::array<std::int64_t, 3>& c) { return c[0] == corner[1] && c[1] == corner[2]; });
+    if (match == candidates.end())
+    {
+      return std::nullopt; // Draco changed or dropped this triangle
+    }
+    if (candidates.size() > 1)
+    {
+      models.Choice.Encode(encoder, static_cast<std::uint32_t>(match - candidates.begin()));
+    }
+    incidence.Use((*match)[2]);
+  }
+  ByteWriter w;
+  w.Blob(draco);
+  w.Blob(encoder.Finish());
+  try
+  {
+    ByteReader check(w.Data.data(), w.Data.size(), "triangle list");
+    if (DecodeTriangles(check, numberOfPoints, count) != connectivity)
+    {
+      return std::nullopt;
+    }
+  }
+  catch (const FormatError&)
+  {
+    return std::nullopt;
+  }
+  return std::move(w.Data);
+}
+
+std::vector<std::int64_t> DecodeTriangles(ByteReader& r, std::int64_t numberOfPoints, std::int64_t triangles)
+{
+  const Bytes draco = r.Blob();
+  const std::uint64_t orderSize = r.Count(1);
+  const std::uint8_t* order = r.Take(orderSize);
+  const std::vector<Triangle> set = DracoDecodeOriginal(draco, numberOfPoints, triangles, r);
+  if (static_cast<std::int64_t>(set.size()) != triangles)
+  {
+    r.Fail("the Draco stream holds " + std::to_string(set.size()) + " triangles, the list " +
+      std::to_string(triangles));
+  }
+  Incidence incidence;
+  if (!incidence.Build(set, numberOfPoints))
+  {
+    r.Fail("a point is in more than " + std::to_string(MaxTrianglesPerVertex) + " triangles");
+  }
+  RangeDecoder decoder(order, orderSize, "triangle order");
+  OrderModels models;
+  std::vector<std::int64_t> connectivity;
+  connectivity.reserve(static_cast<std::size_t>(3 * triangles));
+  std::int64_t previousFirst = 0;
+  for (std::int64_t t = 0; t < triangles; ++t)
+  {
+    const std::uint32_t source = models.FirstSource.Decode(decoder);
+    std::int64_t first = 0;
+    if (source < 3)
+    {
+      if (t == 0)
+      {
+        r.Fail("the first triangle refers to a previous one");
+      }
+      first = connectivity[connectivity.size() - 3 + source];
+    }
+    else
+    {
+      first = previousFirst + UnZigZag(models.FirstDelta.Decode(decoder));
+      if (first < 0 || first >= numberOfPoints)
+      {
+        r.Fail("a triangle's first point is out of range");
+      }
+    }
+    previousFirst = first;
+    const auto& candidates = incidence.Candidates(first);
+    const std::uint32_t choice = candidates.size() > 1 ? models.Choice.Decode(decoder) : 0;
+    if (choice >= candidates.size())
+    {
+      r.Fail("triangle " + std::to_string(t) + " is not in the Draco stream");
+    }
+    const std::array<std::int64_t, 3> chosen = candidates[choice];
+    connectivity.insert(connectivity.end(), { first, chosen[0], chosen[1] });
+    incidence.Use(chosen[2]);
+  }
+  return connectivity;
+}
+
+/// VTK's VTK_TRIANGLE, the cell type code the file stores for unstructured grids.
+constexpr std::uint8_t TriangleCellType = 5;
+
+/// Polygons of polydata, or the cells of an unstructured grid, that are all triangles.
+bool IsTriangleList(const Topology& t, std::size_t l)
+{
+  const CellList& list = t.Lists[l];
+  if (list.NumberOfCells() == 0 || list.Connectivity.size() != 3 * static_cast<std::size_t>(list.NumberOfCells()))
+  {
+    return false;
+  }
+  for (std::size_t c = 1; c < list.Offsets.size(); ++c)
+  {
+    if (list.Offsets[c] - list.Offsets[c - 1] != 3)
+    {
+      return false;
+    }
+  }
+  if (t.Kind == DatasetKind::PolyData)
+  {
+    return l == 2;
+  }
+  return std::all_of(t.CellTypes.begin(), t.CellTypes.end(), [](std::uint8_t type) { return type == TriangleCellType; });
+}
+
+
+std::optional<CoderOrder> EncodeTrianglesInCoderOrder(
+  const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints)
+{
+  if (connectivity.empty() || connectivity.size() % 3 != 0 || numberOfPoints < 3 ||
+    numberOfPoints > std::numeric_limits<std::int32_t>::max())
+  {
+    return std::nullopt;
+  }
+  // The stream with point indices tells which original point each decoded
+  // one is; the stream without them is the one stored. Both traverse the
+  // same connectivity, which the comparison below confirms.
+  const Bytes indexed = DracoEncode(connectivity, numberOfPoints, true);
+  CoderOrder order;
+  order.Stream = DracoEncode(connectivity, numberOfPoints, false);
+  if (indexed.empty() || order.Stream.empty())
+  {
+    return std::nullopt;
+  }
+  const std::size_t count = connectivity.size() / 3;
+  DracoTriangles withIndex, stored;
+  try
+  {
+    ByteReader context(indexed.data(), indexed.size(), "Draco triangles");
+    withIndex = DracoDecode(indexed, numberOfPoints, static_cast<std::int64_t>(count), context);
+    stored = DracoDecode(order.Stream, numberOfPoints, static_cast<std::int64_t>(count), context);
+  }
+  catch (const FormatError&)
+  {
+    return std::nullopt;
+  }
+  if (withIndex.Triangles != stored.Triangles || withIndex.PointValues.size() != stored.PointValues.size() ||
+    withIndex.Triangles.size() != count)
+  {
+    return std::nullopt;
+  }
+  std::vector<bool> seen(static_cast<std::size_t>(numberOfPoints), false);
+  for (std::int64_t p : withIndex.PointValues)
+  {
+    if (seen[static_cast<std::size_t>(p)])
+    {
+      return std::nullopt; // a split point
+    }
+    seen[static_cast<std::size_t>(p)] = true;
+  }
+  order.PointFromCoder = withIndex.PointValues;
+  for (std::int64_t p = 0; p < numberOfPoints; ++p)
+  {
+    if (!seen[static_cast<std::size_t>(p)])
+    {
+      order.PointFromCoder.push_back(p);
+    }
+  }
+  // Match decoded triangles to the input's; a repeated triangle takes its
+  // copies in input order.
+  std::map<Triangle, std::vector<std::int64_t>> where;
+  for (std::size_t t = count; t-- > 0;)
+  {
+    where[Canonical({ connectivity[3 * t], connectivity[3 * t + 1], connectivity[3 * t + 2] })].push_back(
+      static_cast<std::int64_t>(t));
+  }
+  order.Connectivity.reserve(connectivity.size());
+  for (const Triangle& t : withIndex.Triangles)
+  {
+    const Triangle original = Canonical({ withIndex.PointValues[static_cast<std::size_t>(t[0])],
+      withIndex.PointValues[static_cast<std::size_t>(t[1])], withIndex.PointValues[static_cast<std::size_t>(t[2])] });
+    auto it = where.find(original);
+    if (it == where.end() || it->second.empty())
+    {
+      return std::nullopt;
+    }
+    order.TriangleFromCoder.push_back(it->second.back());
+    it->second.pop_back();
+    order.Connectivity.insert(order.Connectivity.end(), t.begin(), t.end());
+  }
+  return order;
+}
+
+std::vector<std::int64_t> DecodeTrianglesInCoderOrder(ByteReader& r, std::int64_t numberOfPoints, std::int64_t triangles)
+{
+  const Bytes stream = r.Blob();
+  const DracoTriangles d = DracoDecode(stream, numberOfPoints, triangles, r);
+  if (static_cast<std::int64_t>(d.Triangles.size()) != triangles)
+  {
+    r.Fail("the Draco stream holds " + std::to_string(d.Triangles.size()) + " triangles, the list " +
+      std::to_string(triangles));
+  }
+  std::vector<std::int64_t> connectivity;
+  connectivity.reserve(static_cast<std::size_t>(3 * triangles));
+  if (static_cast<std::int64_t>(d.PointValues.size()) > numberOfPoints)
+  {
+    r.Fail("the Draco stream has more points than the file");
+  }
+  for (const Triangle& t : d.Triangles)
+  {
+    connectivity.insert(connectivity.end(), t.begin(), t.end());
+  }
+  return connectivity;
+}
+
+namespace
+{
+
+/// Reorders the tuples of v: new tuple i is old tuple from[i].
+void PermuteTuples(ArrayValues& v, const ArrayInfo& info, const std::vector<std::int64_t>& from)
+{
+  if (v.Tuples != static_cast<std::int64_t>(from.size()))
+  {
+    throw InputError("array '" + info.Name + "' has " + std::to_string(v.Tuples) + " tuples, expected " +
+      std::to_string(from.size()));
+  }
+  if (info.Type == ScalarType::String)
+  {
+    const std::size_t width = static_cast<std::size_t>(info.Components);
+    std::vector<std::string> out(v.Strings.size());
+    for (std::size_t i = 0; i < from.size(); ++i)
+    {
+      std::copy_n(v.Strings.begin() + static_cast<std::ptrdiff_t>(from[i] * width), width,
+        out.begin() + static_cast<std::ptrdiff_t>(i * width));
+    }
+    v.Strings = std::move(out);
+    return;
+  }
+  const std::size_t width = static_cast<std::size_t>(info.Components) * ScalarSize(info.Type);
+  Bytes out(v.Values.size());
+  for (std::size_t i = 0; i < from.size(); ++i)
+  {
+    std::copy_n(v.Values.begin() + static_cast<std::ptrdiff_t>(from[i] * width), width,
+      out.begin() + static_cast<std::ptrdiff_t>(i * width));
+  }
+  v.Values = std::move(out);
+}
+
+} // namespace
+
+std::optional<std::vector<std::int64_t>> ReorderToCoderOrder(Sequence& s)
+{
+  std::size_t list = s.Cells.Lists.size();
+  for (std::size_t l = 0; l < s.Cells.Lists.size(); ++l)
+  {
+    if (IsTriangleList(s.Cells, l))
+    {
+      list = l;
+    }
+  }
+  if (list == s.Cells.Lists.size())
+  {
+    return std::nullopt;
+  }
+  std::optional<CoderOrder> order = EncodeTrianglesInCoderOrder(s.Cells.Lists[list].Connectivity, s.NumberOfPoints);
+  if (!order)
+  {
+    return std::nullopt;
+  }
+  const std::vector<std::int64_t>& pointFrom = order->PointFromCoder;
+  std::vector<std::int64_t> coderFromPoint(pointFrom.size());
+  for (std::size_t j = 0; j < pointFrom.size(); ++j)
+  {
+    coderFromPoint[static_cast<std::size_t>(pointFrom[j])] = static_cast<std::int64_t>(j);
+  }
+  // VTK numbers the cells of polydata verts, lines, polygons, strips.
+  std::vector<std::int64_t> cellFrom;
+  for (std::size_t l = 0; l < s.Cells.Lists.size(); ++l)
+  {
+    CellList& cells = s.Cells.Lists[l];
+    const std::int64_t first = static_cast<std::int64_t>(cellFrom.size());
+    for (std::int64_t c = 0; c < cells.NumberOfCells(); ++c)
+    {
+      cellFrom.push_back(first + (l == list ? order->TriangleFromCoder[static_cast<std::size_t>(c)] : c));
+    }
+    if (l == list)
+    {
+      cells.Connectivity = order->Connectivity;
+    }
+    else
+    {
+      for (std::int64_t& p : cells.Connectivity)
+      {
+        p = coderFromPoint[static_cast<std::size_t>(p)];
+      }
+    }
+  }
+  Eigen::MatrixXd trajectories(s.Trajectories.rows(), s.Trajectories.cols());
+  for (std::size_t j = 0; j < pointFrom.size(); ++j)
+  {
+    trajectories.row(static_cast<Eigen::Index>(j)) = s.Trajectories.row(static_cast<Eigen::Index>(pointFrom[j]));
+  }
+  s.Trajectories = std::move(trajectories);
+  for (ArrayTrack& track : s.Arrays)
+  {
+    if (track.Info.Where == Association::Field)
+    {
+      continue;
+    }
+    for (ArrayValues& v : track.Frames)
+    {
+      PermuteTuples(v, track.Info, track.Info.Where == Association::Point ? pointFrom : cellFrom);
+    }
+  }
+  s.TrianglesInCoderOrder = std::move(order->Stream);
+  return pointFrom;
+}
+
+} // namespace animgc

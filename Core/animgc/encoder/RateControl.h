@@ -1,0 +1,75 @@
+// Rate control: the file a user asks for by size or by error, for every
+// method, searched over the energy threshold and the quantization bits.
+#pragma once
+
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/metrics/KGError.h"
+
+#include <functional>
+#include <string>
+
+namespace animgc
+{
+
+struct RateTarget
+{
+  double BitsPerVertexFrame = 0.0; // > 0: the best file of at most this bpvf (whole file)
+  double KGError = 0.0;            // > 0: the smallest file of at most this KG error (percent)
+  double MaxVertexError = 0.0;     // > 0: no decoded vertex farther than this from its original
+  bool Active() const { return BitsPerVertexFrame > 0.0 || KGError > 0.0 || MaxVertexError > 0.0; }
+};
+
+/// The rate a search chose, and how the search went.
+struct RateChoice
+{
+  double EnergyThreshold = 0.0;
+  int QuantizationBits = 0;
+  int Evaluations = 0;
+  bool Met = true;
+  std::string Note; // why a target was not met
+};
+
+struct RateOutcome : RateChoice
+{
+  EncodedFile File;
+  double BitsPerVertexFrame = 0.0;
+  ErrorSummary Errors; // of the decoded final file
+};
+
+/// One trial of the search: a file's size and its decoded KG error.
+struct RateTrial
+{
+  std::uint64_t FileBytes = 0;
+  double BitsPerVertexFrame = 0.0;
+  double KGError = 0.0;
+};
+using RateTrialFunction = std::function<RateTrial(double energyThreshold, int quantizationBits)>;
+
+/// The search of EncodeToTarget for a bpvf or a KG target, over energy
+/// thresholds and quantization bits (starting near initialBits), each file
+/// made and measured by trial. Deterministic: processes of a parallel run
+/// whose trials agree make the same trials and the same choice.
+RateChoice SearchRate(
+  const RateTarget& target, int initialBits, const RateTrialFunction& trial, const ProgressCallback& progress = {});
+
+/// Throws InputError for targets that cannot be combined: bpvf with KG, or
+/// bpvf with MaxVertexError.
+void CheckTarget(const RateTarget& target);
+
+/// Encodes sequence to meet target. Without a bpvf or KG target the
+/// options' own rate settings are used (and MaxVertexError applied to them).
+/// A bpvf target together with MaxVertexError is refused (InputError): the
+/// corrections' size cannot be bounded in advance.
+RateOutcome EncodeToTarget(const Sequence& sequence, const EncoderOptions& options, const RateTarget& target,
+  const ProgressCallback& progress = {});
+
+/// EncodeToTarget for a block-isomorphic sequence: each block is encoded
+/// on its own with the same options and target (so each method becomes its
+/// segment-adaptive form, SA-PCA, SA-S-CPCA...) and the files are joined.
+/// The targets hold for the whole file because they hold for every block:
+/// bits and squared errors add, KG's denominators add. The reported energy
+/// and bits are those of the block with the most vertex-frames.
+RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+  const RateTarget& target, const ProgressCallback& progress = {});
+
+} // namespace animgc

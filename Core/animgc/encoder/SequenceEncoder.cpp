@@ -1,0 +1,155 @@
+#include "animgc/encoder/SequenceEncoder.h"
+
+#include "animgc/Errors.h"
+#include "animgc/analysis/Segmentation.h"
+#include "animgc/format/Container.h"
+#include "animgc/format/SideChunks.h"
+
+#include <string>
+
+namespace animgc
+{
+
+EncodedFile EncodeSequence(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress)
+{
+  const SequenceEncoder encoder(sequence, AnalysedForOneRate(options), progress);
+  return encoder.Encode(options.Rate);
+}
+
+EncoderOptions AnalysedForOneRate(const EncoderOptions& options)
+{
+  EncoderOptions analysed = options;
+  analysed.Clustered.KeptEnergy = options.Rate.EnergyThreshold;
+  analysed.Clustered.KeptComponents = options.Rate.Components;
+  return analysed;
+}
+
+ClusteredSettings ClusteringOf(const EncoderOptions& options, std::vector<int> objectLabels)
+{
+  ClusteredSettings settings = options.Clustered;
+  settings.Method = options.Codec == Method::SCPCA ? Clusterer::Subtractive : Clusterer::ReconstructionError;
+  if (options.Codec == Method::OPCA)
+  {
+    settings.Method = Clusterer::Fixed;
+    settings.Labels = std::move(objectLabels);
+  }
+  return settings;
+}
+
+BlockGeometry GeometryOf(const PcaEncoding& pca)
+{
+  BlockGeometry g;
+  g.Codec = Method::PCA;
+  g.Chunks.push_back({ chunk::PcaGeometry, &pca.Payload });
+  g.Components = pca.Components;
+  g.RetainedEnergyPercent = pca.RetainedEnergyPercent;
+  return g;
+}
+
+BlockGeometry GeometryOf(Method codec, const ClusteredEncoding& clustered)
+{
+  BlockGeometry g;
+  g.Codec = codec;
+  g.Chunks.push_back({ chunk::ClusteredGeometry, &clustered.Payload });
+  g.ComponentsPerCluster = clustered.ComponentsPerCluster;
+  for (int c : clustered.ComponentsPerCluster)
+  {
+    g.Components += c;
+  }
+  return g;
+}
+
+BlockGeometry GeometryOf(const SvdEncoding& layered)
+{
+  BlockGeometry g;
+  g.Codec = Method::SVD;
+  g.LastChunks.push_back({ chunk::SvdBase, &layered.Base });
+  for (const Bytes& layer : layered.Spatial)
+  {
+    g.LastChunks.push_back({ chunk::SvdSpatial, &layer });
+  }
+  for (const Bytes& layer : layered.Temporal)
+  {
+    g.LastChunks.push_back({ chunk::SvdTemporal, &layer });
+  }
+  for (const Bytes& layer : layered.Quality)
+  {
+    g.LastChunks.push_back({ chunk::SvdQuality, &layer });
+  }
+  g.Components = layered.Components;
+  g.RetainedEnergyPercent = layered.RetainedEnergyPercent;
+  return g;
+}
+
+SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress)
+  : Source(sequence)
+  , Settings(options)
+{
+  if (sequence.NumberOfPoints < 0 || sequence.NumberOfFrames() < 1)
+  {
+    throw InputError("the sequence is empty");
+  }
+  SideChunks = SideChunksOf(sequence);
+  if (progress)
+  {
+    progress(0.05);
+  }
+  const auto stage = [&progress](double p)
+  {
+    if (progress)
+    {
+      progress(0.05 + 0.95 * p);
+    }
+  };
+  if (UsesObjects(options.Codec) && !options.OmitGeometry)
+  {
+    throw InputError(std::string(MethodName(options.Codec)) + " codes a whole sequence of blocks (EncodeBlocksToTarget)");
+  }
+  if (sequence.NumberOfPoints == 0 || options.OmitGeometry)
+  {
+    // An empty block, or an M-OPCA block whose geometry is in OBJS.
+  }
+  else if (options.Codec == Method::PCA)
+  {
+    Spectrum = PcaSpectrum(sequence.Trajectories);
+  }
+  else if (options.Codec == Method::SVD)
+  {
+    Svd = AnalyzeSvd(sequence.Trajectories, sequence.Cells, options.Svd);
+  }
+  else
+  {
+    std::vector<int> objects;
+    if (options.Codec == Method::OPCA)
+    {
+      objects = ObjectLabels(sequence, options.MinimumObjectPoints);
+    }
+    Clusters = AnalyzeClusters(sequence.Trajectories, ClusteringOf(options, std::move(objects)), stage);
+  }
+  stage(1.0);
+}
+
+EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
+{
+  const std::array<double, 6> bounds = BoundsOf(Source.Trajectories);
+  if (Source.NumberOfPoints == 0 || Settings.OmitGeometry)
+  {
+    BlockGeometry none;
+    none.Codec = Settings.Codec;
+    return WriteBlockFile(Source, SideChunks, bounds, rate, none, corrections);
+  }
+  if (Settings.Codec == Method::PCA)
+  {
+    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum);
+    return WriteBlockFile(Source, SideChunks, bounds, rate, GeometryOf(pca), corrections);
+  }
+  if (Settings.Codec == Method::SVD)
+  {
+    const SvdEncoding layered = EncodeSvdGeometry(Source.Trajectories, Svd, rate, Settings.Allocation);
+    return WriteBlockFile(Source, SideChunks, bounds, rate, GeometryOf(layered), corrections);
+  }
+  const ClusteredEncoding clustered = EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation);
+  return WriteBlockFile(Source, SideChunks, bounds, rate, GeometryOf(Settings.Codec, clustered), corrections);
+}
+
+} // namespace animgc

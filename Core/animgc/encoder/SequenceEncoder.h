@@ -1,0 +1,75 @@
+// The encoder's front end: a Sequence to a single-block .agc file with the
+// chosen method. The method's analysis (PCA spectrum, clusters, SVD
+// spectrum and layers) runs once, then the file is made at any rate; the
+// dispatch from a method to its analysis and payload coder is here only,
+// for the serial and the distributed encoder alike.
+#pragma once
+
+#include "animgc/Progress.h"
+#include "animgc/Rate.h"
+#include "animgc/Sequence.h"
+#include "animgc/format/FileWriter.h"
+#include "animgc/methods/ClusteredCodec.h"
+#include "animgc/methods/PcaCodec.h"
+#include "animgc/methods/SvdCodec.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace animgc
+{
+
+class VertexCorrections;
+
+struct EncoderOptions
+{
+  Method Codec = Method::PCA;
+  animgc::Rate Rate; // every method's rate settings
+  ClusteredSettings Clustered;
+  BitAllocation Allocation = BitAllocation::NonUniform; // CPCA, S-CPCA, OPCA, SVD
+  std::int64_t MinimumObjectPoints = 0; // OPCA, M-OPCA: smaller objects join their nearest object
+  double StaticTolerance = 0.0;          // M-OPCA: objects that move less are stored once
+  bool OmitGeometry = false;             // M-OPCA's blocks: their geometry is in OBJS
+  SvdLayerSettings Svd;                  // SVD: spatial and temporal layers
+};
+
+/// The file of sequence at the options' own rate (the analysis keeps only
+/// what that rate selects).
+EncodedFile EncodeSequence(
+  const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
+
+/// The options of an analysis encoded at their own rate only: each cluster
+/// keeps just the basis vectors that rate can select.
+EncoderOptions AnalysedForOneRate(const EncoderOptions& options);
+
+/// Encodes one sequence at many rates: the side data is serialized and the
+/// sequence analysed once, in the constructor.
+class SequenceEncoder
+{
+public:
+  SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
+  /// corrections: the chunk VCOR (MaxVertexError), or none.
+  EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
+  const Sequence& Input() const { return Source; }
+  const EncoderOptions& Options() const { return Settings; }
+
+private:
+  const Sequence& Source;
+  EncoderOptions Settings;
+  std::vector<Bytes> SideChunks; // TOPO, then one ARAY per array
+  PrincipalTrajectories Spectrum; // PCA
+  ClusterModel Clusters;          // CPCA, S-CPCA, OPCA
+  SvdModel Svd;                   // SVD
+};
+
+/// The clustering of a clustered method (CPCA, S-CPCA; OPCA with the given
+/// object labels of the rows).
+ClusteredSettings ClusteringOf(const EncoderOptions& options, std::vector<int> objectLabels = {});
+
+/// A payload coder's output as the geometry of a block file. The
+/// encodings must outlive the BlockGeometry.
+BlockGeometry GeometryOf(const PcaEncoding& pca);
+BlockGeometry GeometryOf(Method codec, const ClusteredEncoding& clustered);
+BlockGeometry GeometryOf(const SvdEncoding& layered);
+
+} // namespace animgc

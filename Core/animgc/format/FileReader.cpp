@@ -1,0 +1,576 @@
+#include "animgc/format/FileReader.h"
+
+#include "animgc/Errors.h"
+#include "animgc/analysis/Segmentation.h"
+#include "animgc/format/Container.h"
+#include "animgc/format/SideChunks.h"
+#include "animgc/coding/RangeCoder.h"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+namespace animgc
+{
+
+namespace
+{
+/// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
+/// before end.
+CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated)
+{
+  CompressedSequence s;
+  s.Header = ParseHeader(chunks[begin].Reader());
+  s.Chunks.push_back({ chunks[begin].Type, chunks[begin].Offset, chunks[begin].Size });
+  bool haveTopology = false;
+  bool haveGeometry = false;
+  for (std::size_t i = begin + 1; i < end; ++i)
+  {
+    const Chunk& c = chunks[i];
+    s.Chunks.push_back({ c.Type, c.Offset, c.Size });
+    if (c.Type == chunk::Topology)
+    {
+      if (haveTopology)
+      {
+        throw FormatError("second TOPO chunk in a block at offset " + std::to_string(c.Offset));
+      }
+      s.Cells = ParseTopology(c.Reader(), s.Header);
+      haveTopology = true;
+    }
+    else if (c.Type == chunk::Array)
+    {
+      s.Arrays.push_back(ParseArray(c.Reader(), s.Header));
+    }
+    else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
+    {
+      const bool clustered = c.Type == chunk::ClusteredGeometry;
+      if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0 ||
+        UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
+      {
+        throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
+      }
+      ByteReader r = c.Reader();
+      s.Geometry = clustered
+        ? DecodeClusteredGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames())
+        : ClusteredGeometry::FromPca(DecodePcaGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames()));
+      s.GeometryBytes = c.Size + ChunkOverhead;
+      haveGeometry = true;
+    }
+    else if (c.Type == chunk::SvdBase)
+    {
+      if (s.Scalable || s.Header.Codec != Method::SVD || s.Header.NumberOfPoints == 0 || !haveTopology)
+      {
+        throw FormatError("unexpected SVDB chunk at offset " + std::to_string(c.Offset));
+      }
+      ByteReader r = c.Reader();
+      const int layers = r.U8();
+      // Every point's row of U is coded in the block's SVD chunks, at least
+      // 5 bits per symbol: the points must fit those bytes before the
+      // decomposition allocates per point.
+      std::uint64_t svdBytes = 0;
+      for (std::size_t k = i; k < end; ++k)
+      {
+        svdBytes += chunks[k].Size + ChunkOverhead;
+      }
+      if (static_cast<std::uint64_t>(s.Header.NumberOfPoints) / MaxSymbolsPerByte(5) > svdBytes + (1u << 10))
+      {
+        r.Fail(std::to_string(s.Header.NumberOfPoints) + " points cannot be coded in " + std::to_string(svdBytes) +
+          " bytes of SVD layers");
+      }
+      ByteReader base = c.Reader();
+      s.Scalable = std::make_shared<ScalableGeometry>(base,
+        DecomposeSpatialLayers(s.Cells, s.Header.NumberOfPoints, std::max(layers, 1)), s.Header.NumberOfFrames());
+      s.GeometryBytes += c.Size + ChunkOverhead;
+    }
+    else if ((c.Type == chunk::SvdSpatial || c.Type == chunk::SvdTemporal || c.Type == chunk::SvdQuality) && s.Scalable)
+    {
+      ByteReader r = c.Reader();
+      if (c.Type == chunk::SvdSpatial)
+      {
+        s.Scalable->AddSpatialLayer(r);
+      }
+      else if (c.Type == chunk::SvdTemporal)
+      {
+        s.Scalable->AddTemporalLayer(r);
+      }
+      else
+      {
+        s.Scalable->AddQualityLayer(r);
+      }
+      s.GeometryBytes += c.Size + ChunkOverhead;
+    }
+    else if (c.Type == chunk::Corrections)
+    {
+      ByteReader r = c.Reader();
+      s.Corrections = VertexCorrections::Parse(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames());
+    }
+    else if (c.Type == chunk::EncoderInfo)
+    {
+      ByteReader r = c.Reader();
+      s.EncoderVersion = r.String();
+    }
+    else if (c.Type == chunk::ObjectMap && UsesObjects(s.Header.Codec) && s.ObjectMap.empty())
+    {
+      s.ObjectMap.assign(c.Payload, c.Payload + c.Size);
+    }
+    else if (c.Type[0] >= 'A' && c.Type[0] <= 'Z')
+    {
+      throw FormatError("unexpected or unknown critical chunk " + c.Type + " at offset " + std::to_string(c.Offset) +
+        " (written by a newer AnimGC?)");
+    }
+  }
+  const std::string where = " in the block at offset " + std::to_string(chunks[begin].Offset);
+  if (UsesObjects(s.Header.Codec) && s.ObjectMap.empty())
+  {
+    throw FormatError("no OMAP chunk" + where);
+  }
+  if (!haveTopology)
+  {
+    throw FormatError("no TOPO chunk" + where);
+  }
+  if (s.Scalable)
+  {
+    if (s.Scalable->Complete())
+    {
+      s.Geometry = ClusteredGeometry::FromPca(s.Scalable->Full());
+    }
+    else if (!truncated)
+    {
+      throw FormatError("SVD layers missing" + where);
+    }
+    haveGeometry = true;
+  }
+  if (!haveGeometry && s.Header.NumberOfPoints > 0 && !UsesObjects(s.Header.Codec))
+  {
+    throw FormatError("no geometry chunk" + where);
+  }
+  return s;
+}
+
+ObjectGeometry ParseObjects(const Chunk& c, const CompressedFile& f)
+{
+  ByteReader r = c.Reader();
+  ObjectGeometry g;
+  const std::uint64_t count = r.Count(9);
+  for (std::uint64_t o = 0; o < count; ++o)
+  {
+    CodedObject object;
+    object.Static = r.U8() != 0;
+    const std::uint64_t blocks = r.Count(4);
+    for (std::uint64_t k = 0; k < blocks; ++k)
+    {
+      const std::uint32_t b = r.U32();
+      if (b >= f.Blocks.size() || (k > 0 && !(b > static_cast<std::uint32_t>(f.Locate(object.Frames.back()).first))))
+      {
+        r.Fail("object " + std::to_string(o) + " lists block " + std::to_string(b) + " out of order or range");
+      }
+      for (std::int64_t t = 0; t < f.Blocks[b].NumberOfFrames(); ++t)
+      {
+        object.Frames.push_back(f.FirstFrame[b] + t);
+      }
+    }
+    const Bytes nested = r.Blob();
+    try
+    {
+      object.Geometry = CompressedSequence::FromBytes(nested);
+    }
+    catch (const FormatError& e)
+    {
+      r.Fail("object " + std::to_string(o) + ": " + e.what());
+    }
+    const std::int64_t frames = object.Static ? 1 : static_cast<std::int64_t>(object.Frames.size());
+    if (UsesObjects(object.Geometry.Header.Codec) || object.Geometry.NumberOfFrames() != frames ||
+      object.Frames.empty())
+    {
+      r.Fail("object " + std::to_string(o) + " does not match its frames");
+    }
+    g.Objects.push_back(std::move(object));
+  }
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the objects");
+  }
+  return g;
+}
+
+/// Resolves a block's OMAP: each connected component's object and rows.
+void PlaceBlock(CompressedSequence& block, const std::shared_ptr<const ObjectGeometry>& objects)
+{
+  ByteReader r(block.ObjectMap.data(), block.ObjectMap.size(), "chunk OMAP of the block at frame " +
+    std::to_string(block.FirstFrame));
+  const std::uint8_t mode = r.U8();
+  if (mode == 1)
+  {
+    // G-PCA: point p is row p of the one object.
+    if (objects->Objects.size() != 1 || block.Header.NumberOfPoints > objects->Objects[0].Geometry.Header.NumberOfPoints ||
+      !r.AtEnd())
+    {
+      r.Fail("an identity placement needs one object with rows for every point");
+    }
+    block.PointObject.assign(static_cast<std::size_t>(block.Header.NumberOfPoints), 0);
+    block.PointRow.resize(static_cast<std::size_t>(block.Header.NumberOfPoints));
+    std::iota(block.PointRow.begin(), block.PointRow.end(), 0);
+    block.Objects = objects;
+    return;
+  }
+  if (mode != 0)
+  {
+    r.Fail("unknown placement mode " + std::to_string(mode));
+  }
+  const std::vector<std::int32_t> components = ConnectedComponents(block.Header.NumberOfPoints, block.Cells);
+  const std::uint64_t count = r.Count(12);
+  const std::int32_t expected = components.empty() ? 0 : *std::max_element(components.begin(), components.end()) + 1;
+  if (count != static_cast<std::uint64_t>(expected))
+  {
+    r.Fail("places " + std::to_string(count) + " components, the block has " + std::to_string(expected));
+  }
+  std::vector<ObjectPlacement> placement(count);
+  for (ObjectPlacement& p : placement)
+  {
+    p.Object = static_cast<std::int32_t>(r.U32());
+    const std::uint64_t firstRow = r.U64();
+    if (p.Object < 0 || static_cast<std::size_t>(p.Object) >= objects->Objects.size())
+    {
+      r.Fail("a component refers to a missing object");
+    }
+    if (firstRow >= static_cast<std::uint64_t>(objects->Objects[static_cast<std::size_t>(p.Object)].Geometry.Header.NumberOfPoints))
+    {
+      r.Fail("a component starts past its object's rows");
+    }
+    p.FirstRow = static_cast<std::int64_t>(firstRow);
+    const CodedObject& o = objects->Objects[static_cast<std::size_t>(p.Object)];
+    for (std::int64_t f : { block.FirstFrame, block.FirstFrame + block.NumberOfFrames() - 1 })
+    {
+      if (!std::binary_search(o.Frames.begin(), o.Frames.end(), f))
+      {
+        r.Fail("a component's object is not present in the block's frames");
+      }
+    }
+  }
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the placements");
+  }
+  block.PointObject.resize(components.size());
+  block.PointRow.resize(components.size());
+  std::vector<std::int64_t> next(placement.size());
+  for (std::size_t c = 0; c < placement.size(); ++c)
+  {
+    next[c] = placement[c].FirstRow;
+  }
+  for (std::size_t p = 0; p < components.size(); ++p)
+  {
+    const std::size_t c = static_cast<std::size_t>(components[p]);
+    block.PointObject[p] = placement[c].Object;
+    block.PointRow[p] = next[c]++;
+    if (block.PointRow[p] >= objects->Objects[static_cast<std::size_t>(placement[c].Object)].Geometry.Header.NumberOfPoints)
+    {
+      r.Fail("a component has more points than its object's rows");
+    }
+  }
+  block.Objects = objects;
+}
+}
+
+std::int64_t CodedObject::LocalFrame(std::int64_t f) const
+{
+  if (Static)
+  {
+    return 0;
+  }
+  return static_cast<std::int64_t>(std::lower_bound(Frames.begin(), Frames.end(), f) - Frames.begin());
+}
+
+CompressedFile CompressedFile::FromBytes(const Bytes& file)
+{
+  std::uint64_t truncatedAt = 0;
+  const std::vector<Chunk> chunks = ParseContainer(file, &truncatedAt);
+  if (chunks.empty() || chunks.front().Type != chunk::Header)
+  {
+    throw FormatError("the first chunk at offset " + std::to_string(FilePreambleSize) + " is not HEAD");
+  }
+  // Only an SVD file's enhancement layers may be missing: a cut anywhere
+  // else is an error, as without truncatedAt.
+  const std::string& lastType = chunks.back().Type;
+  if (truncatedAt > 0 && lastType != chunk::SvdBase && lastType != chunk::SvdSpatial && lastType != chunk::SvdTemporal &&
+    lastType != chunk::SvdQuality)
+  {
+    throw FormatError("truncated file: it ends at offset " + std::to_string(truncatedAt) + " before its end chunk");
+  }
+  CompressedFile f;
+  f.FileBytes = file.size();
+  // M-OPCA's objects come last, after every block.
+  const bool withObjects = chunks.back().Type == chunk::Objects;
+  const std::size_t blockChunks = chunks.size() - (withObjects ? 1 : 0);
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= blockChunks; ++i)
+  {
+    if (i < blockChunks && chunks[i].Type == chunk::Header)
+    {
+      throw FormatError("second HEAD chunk at offset " + std::to_string(chunks[i].Offset));
+    }
+    if (i < blockChunks && chunks[i].Type != chunk::Block)
+    {
+      continue;
+    }
+    CompressedSequence block = ParseBlock(chunks, begin, i, truncatedAt > 0 && i == blockChunks);
+    if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
+    {
+      throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
+    }
+    block.FirstFrame = f.NumberOfFrames();
+    if (!f.Blocks.empty())
+    {
+      const CompressedSequence& previous = f.Blocks.back();
+      if (block.Header.Kind != previous.Header.Kind || !(block.Header.Times.front() > f.Times.back()))
+      {
+        throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) +
+          " does not continue the previous one (dataset kind or time values)");
+      }
+    }
+    f.FirstFrame.push_back(f.NumberOfFrames());
+    f.Times.insert(f.Times.end(), block.Header.Times.begin(), block.Header.Times.end());
+    f.GeometryBytes += block.GeometryBytes;
+    f.VertexFrames += block.Header.NumberOfPoints * block.NumberOfFrames();
+    f.Chunks.insert(f.Chunks.end(), block.Chunks.begin(), block.Chunks.end());
+    block.FileBytes = file.size();
+    f.Blocks.push_back(std::move(block));
+    begin = i;
+  }
+  if (f.NumberOfFrames() > MaxFrames)
+  {
+    throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
+  }
+  if (truncatedAt > 0)
+  {
+    const ScalableGeometry& g = *f.Blocks.back().Scalable;
+    f.Truncation = "the file ends at offset " + std::to_string(truncatedAt) + ", before its end chunk: the last block holds spatial layers 1.." +
+      std::to_string(g.DecodedSpatialLayers()) + " of " + std::to_string(g.SpatialLayerCount()) + " and temporal layers 1.." +
+      std::to_string(g.DecodedTemporalLayers()) + " of " + std::to_string(g.TemporalLayerCount());
+    if (g.QualityLayerCount() > 0)
+    {
+      f.Truncation += ", refinement planes " + std::to_string(g.DecodedQualityLayers()) + " of " +
+        std::to_string(g.QualityLayerCount());
+    }
+  }
+  const bool mopca = UsesObjects(f.Blocks.front().Header.Codec);
+  if (mopca != withObjects)
+  {
+    throw FormatError(mopca ? "an M-OPCA or G-PCA file without its OBJS chunk" : "an OBJS chunk in a file that is neither M-OPCA nor G-PCA");
+  }
+  if (mopca)
+  {
+    const Chunk& objects = chunks.back();
+    f.Chunks.push_back({ objects.Type, objects.Offset, objects.Size });
+    f.GeometryBytes += objects.Size + ChunkOverhead;
+    const auto geometry = std::make_shared<const ObjectGeometry>(ParseObjects(objects, f));
+    for (CompressedSequence& block : f.Blocks)
+    {
+      PlaceBlock(block, geometry);
+      f.GeometryBytes += block.ObjectMap.size() + ChunkOverhead;
+    }
+  }
+  return f;
+}
+
+CompressedFile CompressedFile::FromFile(const std::string& path)
+{
+  return FromBytes(ReadWholeFile(path));
+}
+
+std::pair<std::size_t, std::int64_t> CompressedFile::Locate(std::int64_t f) const
+{
+  const auto next = std::upper_bound(FirstFrame.begin(), FirstFrame.end(), f);
+  const std::size_t block = static_cast<std::size_t>(next - FirstFrame.begin()) - 1;
+  return { block, f - FirstFrame[block] };
+}
+
+CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
+{
+  CompressedFile f = CompressedFile::FromBytes(file);
+  if (f.Blocks.size() != 1)
+  {
+    throw FormatError("the file holds a block-isomorphic sequence of " + std::to_string(f.Blocks.size()) +
+      " blocks; read it as a CompressedFile");
+  }
+  return std::move(f.Blocks.front());
+}
+
+
+void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
+{
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
+  if (Objects)
+  {
+    std::vector<std::int64_t> all(PointObject.size());
+    std::iota(all.begin(), all.end(), 0);
+    FramePoints(f, all, xyz);
+    return;
+  }
+  Geometry.FramePoints(f, xyz);
+  Corrections.Apply(f, xyz);
+  if (Header.PointType == ScalarType::Float)
+  {
+    for (std::int64_t i = 0; i < 3 * Header.NumberOfPoints; ++i)
+    {
+      xyz[i] = static_cast<float>(xyz[i]);
+    }
+  }
+}
+
+void CompressedSequence::FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const
+{
+  FramePoints(f, Gather(points), xyz);
+}
+
+CompressedSequence::GatheredPoints CompressedSequence::Gather(std::vector<std::int64_t> ascending) const
+{
+  GatheredPoints g;
+  if (!Objects && HasFullGeometry())
+  {
+    g.Geometry = Geometry.Restricted(ascending);
+  }
+  g.Points = std::move(ascending);
+  return g;
+}
+
+void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const
+{
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
+  const std::vector<std::int64_t>& points = gathered.Points;
+  if (Objects)
+  {
+    // Each object present decoded once, its rows scattered to the points.
+    std::map<std::int32_t, std::vector<double>> frames;
+    for (std::size_t k = 0; k < points.size(); ++k)
+    {
+      const std::size_t p = static_cast<std::size_t>(points[k]);
+      auto it = frames.find(PointObject[p]);
+      if (it == frames.end())
+      {
+        const CodedObject& o = Objects->Objects[static_cast<std::size_t>(PointObject[p])];
+        std::vector<double> rows(static_cast<std::size_t>(3 * o.Geometry.Header.NumberOfPoints));
+        o.Geometry.FramePoints(o.LocalFrame(FirstFrame + f), rows.data());
+        it = frames.emplace(PointObject[p], std::move(rows)).first;
+      }
+      std::copy_n(&it->second[static_cast<std::size_t>(3 * PointRow[p])], 3, xyz + 3 * k);
+    }
+    return;
+  }
+  gathered.Geometry.FramePoints(f, xyz);
+  Corrections.Apply(f, points, xyz);
+  if (Header.PointType == ScalarType::Float)
+  {
+    for (std::size_t i = 0; i < 3 * points.size(); ++i)
+    {
+      xyz[i] = static_cast<float>(xyz[i]);
+    }
+  }
+}
+
+Eigen::MatrixXd CompressedSequence::Trajectories() const
+{
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
+  if (Objects)
+  {
+    Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());
+    std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
+    for (std::int64_t f = 0; f < NumberOfFrames(); ++f)
+    {
+      FramePoints(f, xyz.data());
+      for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          b(i, 3 * f + k) = xyz[static_cast<std::size_t>(3 * i + k)];
+        }
+      }
+    }
+    return b;
+  }
+  Eigen::MatrixXd b = Geometry.Trajectories();
+  std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
+  for (std::int64_t f = 0; f + 1 < static_cast<std::int64_t>(Corrections.FrameOffsets.size()); ++f)
+  {
+    if (Corrections.FrameOffsets[f + 1] == Corrections.FrameOffsets[f])
+    {
+      continue;
+    }
+    for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        xyz[3 * i + k] = b(i, 3 * f + k);
+      }
+    }
+    Corrections.Apply(f, xyz.data());
+    for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        b(i, 3 * f + k) = xyz[3 * i + k];
+      }
+    }
+  }
+  if (Header.PointType == ScalarType::Float)
+  {
+    b = b.cast<float>().cast<double>();
+  }
+  return b;
+}
+
+CompressedSequence CompressedSequence::FromFile(const std::string& path)
+{
+  return FromBytes(ReadWholeFile(path));
+}
+
+DecodedPiece::DecodedPiece(const CompressedSequence& block, const std::vector<std::int64_t>& fileRows)
+  : Block(&block)
+{
+  std::vector<std::int64_t> ascending = fileRows;
+  std::sort(ascending.begin(), ascending.end());
+  for (std::int64_t row : fileRows)
+  {
+    Position.push_back(
+      static_cast<std::size_t>(std::lower_bound(ascending.begin(), ascending.end(), row) - ascending.begin()));
+  }
+  Gathered = block.Gather(std::move(ascending));
+}
+
+void DecodedPiece::FramePoints(std::int64_t f, double* xyz) const
+{
+  std::vector<double> ascending(3 * Position.size());
+  Block->FramePoints(f, Gathered, ascending.data());
+  for (std::size_t i = 0; i < Position.size(); ++i)
+  {
+    std::copy_n(&ascending[3 * Position[i]], 3, xyz + 3 * i);
+  }
+}
+
+Eigen::MatrixXd DecodedPiece::Trajectories() const
+{
+  const std::int64_t frames = Block->NumberOfFrames();
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(Position.size()), 3 * static_cast<Eigen::Index>(frames));
+  std::vector<double> xyz(3 * Position.size());
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    FramePoints(f, xyz.data());
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      m.block<1, 3>(i, 3 * f) = Eigen::RowVector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    }
+  }
+  return m;
+}
+
+
+} // namespace animgc

@@ -1,0 +1,154 @@
+// Reading .agc files: the chunks of each block parsed and checked, the
+// geometry payloads decoded by their methods' decoders, M-OPCA's objects
+// placed; frames reconstructed on demand. Every corruption is a FormatError
+// that names the chunk and its offset.
+#pragma once
+
+#include "animgc/Sequence.h"
+#include "animgc/format/FileHeader.h"
+#include "animgc/methods/ClusteredCodec.h"
+#include "animgc/methods/Corrections.h"
+#include "animgc/methods/SvdCodec.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace animgc
+{
+
+struct ChunkSummary
+{
+  std::string Type;
+  std::uint64_t Offset = 0;
+  std::uint64_t Size = 0; // payload bytes
+};
+
+struct ObjectGeometry;
+
+/// M-OPCA: where the points of one connected component of a block are.
+struct ObjectPlacement
+{
+  std::int32_t Object = 0;   // coded object (OBJS entry)
+  std::int64_t FirstRow = 0; // of the component's first point among the object's points
+};
+
+/// A decoded .agc file: everything but the per-frame geometry is expanded at
+/// load time; frames are reconstructed on demand from the decoded basis.
+class CompressedSequence
+{
+public:
+  /// Throws FormatError naming the chunk and offset on any corruption, and
+  /// for a file of several blocks (read those with CompressedFile).
+  static CompressedSequence FromBytes(const Bytes& file);
+  static CompressedSequence FromFile(const std::string& path);
+
+  FileHeader Header;
+  Topology Cells;
+  std::vector<ArrayTrack> Arrays;
+  ClusteredGeometry Geometry; // PCA decodes to a single cluster
+  VertexCorrections Corrections; // empty unless the file bounds the vertex error
+  std::vector<ChunkSummary> Chunks;
+  std::uint64_t FileBytes = 0;
+  std::uint64_t GeometryBytes = 0;
+  std::string EncoderVersion;
+  // M-OPCA: the block's points live in the file's coded objects.
+  std::shared_ptr<const ObjectGeometry> Objects;
+  std::vector<std::int32_t> PointObject; // coded object of each point
+  std::vector<std::int64_t> PointRow;    // its row in that object
+  std::int64_t FirstFrame = 0;           // the block's first frame in the file
+  Bytes ObjectMap;                       // the OMAP payload, resolved by CompressedFile
+  // SVD: the decoded layers. A truncated file may hold only the lower ones;
+  // then Geometry is empty and frames come from Scalable alone.
+  std::shared_ptr<ScalableGeometry> Scalable;
+  /// Whether full-resolution frames can be reconstructed (FramePoints, Trajectories).
+  bool HasFullGeometry() const { return !Scalable || Scalable->Complete(); }
+
+  std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
+  /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
+  /// type: exactly what a reader outputs.
+  void FramePoints(std::int64_t f, double* xyz) const;
+  /// The same for the given points only (ascending, in range; 3 values per
+  /// point): a piece of a distributed dataset decodes its own rows.
+  void FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const;
+  /// Some points with their rows of the geometry gathered once, for a piece
+  /// read frame after frame (FramePoints with it is one product per cluster).
+  struct GatheredPoints
+  {
+    std::vector<std::int64_t> Points; // ascending
+    ClusteredGeometry Geometry;       // of Points alone; unused for M-OPCA blocks
+  };
+  GatheredPoints Gather(std::vector<std::int64_t> ascending) const;
+  void FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const;
+  /// The trajectory matrix of all reconstructed frames, rounded likewise.
+  Eigen::MatrixXd Trajectories() const;
+  /// Values of array a at frame f.
+  const ArrayValues& ArrayAt(std::size_t a, std::int64_t f) const
+  {
+    const ArrayTrack& t = Arrays[a];
+    return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
+  }
+};
+
+/// M-OPCA's objects: each coded once over the frames it is present in.
+struct CodedObject
+{
+  bool Static = false;               // one frame stored for all
+  std::vector<std::int64_t> Frames;  // the file's frames it is present in, ascending
+  CompressedSequence Geometry;       // a single-block file of its points (one frame if static)
+  /// Frame of Geometry for file frame f (which must be one of Frames).
+  std::int64_t LocalFrame(std::int64_t f) const;
+};
+
+struct ObjectGeometry
+{
+  std::vector<CodedObject> Objects;
+};
+
+/// A decoded file of one or more isomorphic blocks (a block-isomorphic
+/// sequence: the block's HEAD is BLCK for every block after the first).
+struct CompressedFile
+{
+  /// Throws FormatError naming the chunk and offset on any corruption.
+  static CompressedFile FromBytes(const Bytes& file);
+  static CompressedFile FromFile(const std::string& path);
+
+  std::vector<CompressedSequence> Blocks;
+  std::vector<std::int64_t> FirstFrame; // of each block
+  std::vector<double> Times;            // of all frames
+  std::vector<ChunkSummary> Chunks;
+  std::uint64_t FileBytes = 0;
+  std::uint64_t GeometryBytes = 0;
+  std::int64_t VertexFrames = 0;        // sum over frames of their point count, for bpvf
+  /// Empty, or why the file holds fewer layers than it was written with
+  /// (an SVD file cut inside or after its enhancement layers).
+  std::string Truncation;
+
+  std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
+  /// The block of frame f and f's index within it.
+  std::pair<std::size_t, std::int64_t> Locate(std::int64_t f) const;
+};
+
+/// The points of a piece decoded from a file every process holds: their
+/// rows gathered once, so that each frame is one product per cluster.
+class DecodedPiece
+{
+public:
+  /// fileRows: the row in the file of each of the piece's points
+  /// (DistributedEncoding::FileRows). block must outlive this.
+  DecodedPiece(const CompressedSequence& block, const std::vector<std::int64_t>& fileRows);
+  /// Positions (3 per point) of the piece's points at frame f, in the piece's order.
+  void FramePoints(std::int64_t f, double* xyz) const;
+  /// Their trajectory matrix (a row per point of the piece).
+  Eigen::MatrixXd Trajectories() const;
+  std::size_t NumberOfPoints() const { return Position.size(); }
+
+private:
+  const CompressedSequence* Block;
+  CompressedSequence::GatheredPoints Gathered;
+  std::vector<std::size_t> Position; // of each point among Gathered.Points
+};
+
+} // namespace animgc

@@ -1,0 +1,106 @@
+#include "animgc/format/FileWriter.h"
+
+#include "animgc/format/Container.h"
+#include "animgc/methods/Corrections.h"
+
+namespace animgc
+{
+
+namespace
+{
+constexpr const char* EncoderName = "AnimGC 0.1.0";
+
+std::uint64_t AddChunks(ContainerWriter& container, const std::vector<GeometryChunk>& chunks)
+{
+  std::uint64_t bytes = 0;
+  for (const GeometryChunk& c : chunks)
+  {
+    container.Add(c.Type, *c.Payload);
+    bytes += c.Payload->size() + ChunkOverhead;
+  }
+  return bytes;
+}
+}
+
+EncodedFile WriteBlockFile(const Sequence& side, const std::vector<Bytes>& sideChunks,
+  const std::array<double, 6>& bounds, const Rate& rate, const BlockGeometry& geometry,
+  const VertexCorrections* corrections)
+{
+  FileHeader header;
+  header.Codec = geometry.Codec;
+  header.Kind = side.Cells.Kind;
+  header.PointType = side.PointType;
+  header.NumberOfPoints = side.NumberOfPoints;
+  header.NumberOfCells = side.Cells.NumberOfCells();
+  header.Times = side.Times;
+  header.Bounds = bounds;
+  header.Written = rate;
+  ContainerWriter container;
+  container.Add(chunk::Header, SerializeHeader(header));
+  container.Add(chunk::Topology, sideChunks.front());
+  for (std::size_t a = 1; a < sideChunks.size(); ++a)
+  {
+    container.Add(chunk::Array, sideChunks[a]);
+  }
+  EncodedFile result;
+  result.Components = geometry.Components;
+  result.ComponentsPerCluster = geometry.ComponentsPerCluster;
+  result.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
+  result.GeometryBytes = AddChunks(container, geometry.Chunks);
+  if (corrections)
+  {
+    const Bytes coded = corrections->Serialize();
+    container.Add(chunk::Corrections, coded);
+    result.CorrectionBytes = coded.size() + ChunkOverhead;
+    result.CorrectedVertices = corrections->Count();
+  }
+  ByteWriter info;
+  info.String(EncoderName);
+  info.U32(static_cast<std::uint32_t>(result.Components));
+  info.F64(result.RetainedEnergyPercent);
+  container.Add(chunk::EncoderInfo, info.Data);
+  result.GeometryBytes += AddChunks(container, geometry.LastChunks);
+  result.File = container.Finish();
+  return result;
+}
+
+namespace
+{
+/// The blocks' chunks in one container; maps: an OMAP after each block's
+/// TOPO (M-OPCA, G-PCA), or none.
+ContainerWriter JoinChunks(const std::vector<Bytes>& files, const std::vector<Bytes>* maps)
+{
+  ContainerWriter container;
+  for (std::size_t b = 0; b < files.size(); ++b)
+  {
+    for (const Chunk& c : ParseContainer(files[b]))
+    {
+      const bool header = c.Type == chunk::Header;
+      container.Add(header && b > 0 ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
+      if (maps && c.Type == chunk::Topology)
+      {
+        container.Add(chunk::ObjectMap, (*maps)[b]);
+      }
+    }
+  }
+  return container;
+}
+}
+
+Bytes JoinBlockFiles(const std::vector<Bytes>& files)
+{
+  if (files.size() == 1)
+  {
+    return files.front();
+  }
+  return JoinChunks(files, nullptr).Finish();
+}
+
+Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects)
+{
+  ContainerWriter container = JoinChunks(files, &maps);
+  container.Add(chunk::Objects, objects);
+  return container.Finish();
+}
+
+} // namespace animgc

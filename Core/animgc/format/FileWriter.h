@@ -1,0 +1,66 @@
+// Writing .agc files: a block's header and side chunks, its geometry chunks
+// as a method's coder made them, the vertex corrections and the encoder
+// information, in the order docs/FORMAT.md gives; blocks joined into one file.
+#pragma once
+
+#include "animgc/Rate.h"
+#include "animgc/Sequence.h"
+#include "animgc/format/FileHeader.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace animgc
+{
+
+class VertexCorrections;
+
+/// One chunk of a block's geometry; the payload outlives the writing.
+struct GeometryChunk
+{
+  const char* Type = nullptr;
+  const Bytes* Payload = nullptr;
+};
+
+/// A block's geometry as a method's coder produced it.
+struct BlockGeometry
+{
+  Method Codec = Method::PCA;
+  std::vector<GeometryChunk> Chunks;     // after the side chunks (GPCA or CPCA)
+  std::vector<GeometryChunk> LastChunks; // after the encoder information: the SVD layers, so that a cut keeps the lower ones
+  Eigen::Index Components = 0;           // in all clusters together
+  std::vector<int> ComponentsPerCluster; // CPCA, S-CPCA, OPCA
+  double RetainedEnergyPercent = 100.0;  // PCA, SVD
+};
+
+struct EncodedFile
+{
+  Bytes File;
+  std::uint64_t GeometryBytes = 0;   // the geometry chunks with their framing
+  std::uint64_t CorrectionBytes = 0; // the vertex-correction chunk, if any
+  std::int64_t CorrectedVertices = 0;
+  Eigen::Index Components = 0;                  // in all clusters together
+  std::vector<int> ComponentsPerCluster;         // CPCA and S-CPCA
+  double RetainedEnergyPercent = 100.0;          // PCA
+};
+
+/// A single-block file: HEAD, TOPO and the ARAY chunks (sideChunks: TOPO,
+/// then one ARAY per array, SideChunksOf), the geometry, VCOR when there are
+/// corrections, the encoder information, the last geometry chunks, AEND.
+/// side gives the header's kind, sizes and times (its trajectories are not read).
+EncodedFile WriteBlockFile(const Sequence& side, const std::vector<Bytes>& sideChunks,
+  const std::array<double, 6>& bounds, const Rate& rate, const BlockGeometry& geometry,
+  const VertexCorrections* corrections);
+
+/// One file of the blocks' single-block files, in time order (the HEAD of
+/// every block after the first becomes BLCK).
+Bytes JoinBlockFiles(const std::vector<Bytes>& files);
+
+/// M-OPCA and G-PCA: the blocks' files (without geometry) joined, each
+/// block's OMAP (maps[b]) after its TOPO, then the coded objects (OBJS).
+Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects);
+
+} // namespace animgc

@@ -1,0 +1,415 @@
+#include "animgc/format/SideChunks.h"
+
+#include "animgc/Errors.h"
+#include "animgc/coding/MeshConnectivity.h"
+#include "animgc/coding/RangeCoder.h"
+#include "animgc/format/Lossless.h"
+
+#include <optional>
+#include <string>
+
+namespace animgc
+{
+
+namespace
+{
+/// Prepares numeric array values for zstd: XOR with the previous frame's
+/// values (zero where nothing changed), then bytes grouped by significance
+/// (all first bytes, all second bytes, ...). Both steps are exact permutations
+/// or involutions, so the values come back bit-exactly.
+Bytes PredictAndShuffle(const Bytes& values, const Bytes* previous, int elementSize)
+{
+  const std::size_t n = values.size() / elementSize;
+  Bytes out(values.size());
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (int b = 0; b < elementSize; ++b)
+    {
+      std::uint8_t v = values[i * elementSize + b];
+      if (previous)
+      {
+        v ^= (*previous)[i * elementSize + b];
+      }
+      out[b * n + i] = v;
+    }
+  }
+  return out;
+}
+
+Bytes UnshuffleAndUnpredict(const Bytes& coded, const Bytes* previous, int elementSize)
+{
+  const std::size_t n = coded.size() / elementSize;
+  Bytes values(coded.size());
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (int b = 0; b < elementSize; ++b)
+    {
+      std::uint8_t v = coded[b * n + i];
+      if (previous)
+      {
+        v ^= (*previous)[i * elementSize + b];
+      }
+      values[i * elementSize + b] = v;
+    }
+  }
+  return values;
+}
+/// How a TOPO cell list is stored (part of the file format).
+enum class CellListCoding : std::uint8_t
+{
+  General = 0,            // EncodeCellList: any cells
+  Triangles = 1,          // EncodeTriangles: Draco's Edgebreaker, original orders kept
+  TrianglesCoderOrder = 2, // EncodeTrianglesInCoderOrder (PreservePointOrder off)
+};
+
+/// Cell lists coded as cell sizes and index deltas with adaptive integer
+/// models: a cell's first index relative to the previous cell's first, the
+/// others relative to their cell's first. Mesh files list neighbouring
+/// cells together, so the deltas are small.
+Bytes EncodeCellList(const CellList& list)
+{
+  RangeEncoder encoder;
+  IntegerModel sizes, firsts, others;
+  std::int64_t previousFirst = 0;
+  for (std::int64_t c = 0; c < list.NumberOfCells(); ++c)
+  {
+    const std::int64_t begin = list.Offsets[c], end = list.Offsets[c + 1];
+    sizes.Encode(encoder, static_cast<std::uint32_t>(end - begin));
+    if (end == begin)
+    {
+      continue;
+    }
+    const std::int64_t first = list.Connectivity[begin];
+    firsts.Encode(encoder, ZigZag(static_cast<std::int32_t>(first - previousFirst)));
+    for (std::int64_t k = begin + 1; k < end; ++k)
+    {
+      others.Encode(encoder, ZigZag(static_cast<std::int32_t>(list.Connectivity[k] - first)));
+    }
+    previousFirst = first;
+  }
+  return encoder.Finish();
+}
+
+CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t numberOfPoints)
+{
+  const std::uint64_t cells = r.Count(0);
+  const std::uint64_t indices = r.U64();
+  if (cells > static_cast<std::uint64_t>(cellsInHeader) || indices > static_cast<std::uint64_t>(MaxPoints) * 512)
+  {
+    r.Fail("implausible cell counts");
+  }
+  const std::uint8_t coding = r.U8();
+  if (coding == static_cast<std::uint8_t>(CellListCoding::Triangles) ||
+    coding == static_cast<std::uint8_t>(CellListCoding::TrianglesCoderOrder))
+  {
+    if (indices != 3 * cells)
+    {
+      r.Fail("a triangle list whose index count is not three per cell");
+    }
+    const std::int64_t triangles = static_cast<std::int64_t>(cells);
+    CellList list;
+    list.Connectivity = coding == static_cast<std::uint8_t>(CellListCoding::Triangles)
+      ? DecodeTriangles(r, numberOfPoints, triangles)
+      : DecodeTrianglesInCoderOrder(r, numberOfPoints, triangles);
+    list.Offsets.resize(cells + 1);
+    for (std::uint64_t c = 0; c <= cells; ++c)
+    {
+      list.Offsets[c] = static_cast<std::int64_t>(3 * c);
+    }
+    return list;
+  }
+  if (coding != static_cast<std::uint8_t>(CellListCoding::General))
+  {
+    r.Fail("unknown cell list coding " + std::to_string(coding));
+  }
+  const std::uint64_t size = r.Count(1);
+  const std::uint8_t* stream = r.Take(size);
+  RangeDecoder decoder(stream, size, "connectivity");
+  IntegerModel sizes, firsts, others;
+  CellList list;
+  std::int64_t previousFirst = 0;
+  for (std::uint64_t c = 0; c < cells; ++c)
+  {
+    const std::uint32_t n = sizes.Decode(decoder);
+    if (list.Connectivity.size() + n > indices)
+    {
+      r.Fail("cells hold more indices than announced");
+    }
+    if (n > 0)
+    {
+      const std::int64_t first = previousFirst + UnZigZag(firsts.Decode(decoder));
+      list.Connectivity.push_back(first);
+      for (std::uint32_t k = 1; k < n; ++k)
+      {
+        list.Connectivity.push_back(first + UnZigZag(others.Decode(decoder)));
+      }
+      previousFirst = first;
+    }
+    list.Offsets.push_back(static_cast<std::int64_t>(list.Connectivity.size()));
+  }
+  if (list.Connectivity.size() != indices)
+  {
+    r.Fail("cells hold fewer indices than announced");
+  }
+  return list; // indices are range-checked by Topology::Validate
+}
+
+/// Whether a coder-order stream (ReorderToCoderOrder) still decodes to the list.
+bool DecodesTo(const Bytes& trianglesInCoderOrder, const std::vector<std::int64_t>& connectivity, std::int64_t points)
+{
+  ByteWriter framed;
+  framed.Blob(trianglesInCoderOrder);
+  ByteReader r(framed.Data.data(), framed.Data.size(), "triangles in coder order");
+  try
+  {
+    return DecodeTrianglesInCoderOrder(r, points, static_cast<std::int64_t>(connectivity.size() / 3)) == connectivity;
+  }
+  catch (const FormatError&)
+  {
+    return false;
+  }
+}
+} // namespace
+
+Bytes SerializeTopology(const Topology& t, std::int64_t numberOfPoints, const Bytes& trianglesInCoderOrder)
+{
+  for (const CellList& list : t.Lists)
+  {
+    for (std::size_t c = 1; c < list.Offsets.size(); ++c)
+    {
+      if (list.Offsets[c] - list.Offsets[c - 1] > 0x7FFFFFFF)
+      {
+        throw InputError("a cell has more than 2^31 points");
+      }
+    }
+  }
+  ByteWriter w;
+  w.U8(static_cast<std::uint8_t>(t.Kind));
+  w.U32(static_cast<std::uint32_t>(t.Lists.size()));
+  for (std::size_t l = 0; l < t.Lists.size(); ++l)
+  {
+    const CellList& list = t.Lists[l];
+    w.U64(static_cast<std::uint64_t>(list.NumberOfCells()));
+    w.U64(list.Connectivity.size());
+    if (IsTriangleList(t, l) && !trianglesInCoderOrder.empty() &&
+      DecodesTo(trianglesInCoderOrder, list.Connectivity, numberOfPoints))
+    {
+      w.U8(static_cast<std::uint8_t>(CellListCoding::TrianglesCoderOrder));
+      w.Blob(trianglesInCoderOrder);
+      continue;
+    }
+    std::optional<Bytes> triangles;
+    if (IsTriangleList(t, l))
+    {
+      triangles = EncodeTriangles(list.Connectivity, numberOfPoints);
+    }
+    w.U8(static_cast<std::uint8_t>(triangles ? CellListCoding::Triangles : CellListCoding::General));
+    if (triangles)
+    {
+      w.Raw(triangles->data(), triangles->size());
+    }
+    else
+    {
+      w.Blob(EncodeCellList(list));
+    }
+  }
+  ByteWriter rest;
+  rest.U64(t.CellTypes.size());
+  rest.Raw(t.CellTypes.data(), t.CellTypes.size());
+  WriteIds(rest, t.Faces);
+  WriteIds(rest, t.FaceLocations);
+  const Bytes packed = CompressLossless(rest.Data);
+  w.Raw(packed.data(), packed.size());
+  return std::move(w.Data);
+}
+
+Topology ParseTopology(ByteReader r, const FileHeader& h)
+{
+  Topology t;
+  const std::uint8_t kind = r.U8();
+  if (kind != static_cast<std::uint8_t>(h.Kind))
+  {
+    r.Fail("connectivity kind differs from the header");
+  }
+  t.Kind = h.Kind;
+  const std::uint32_t lists = r.U32();
+  const std::uint32_t expectedLists = h.Kind == DatasetKind::PolyData ? 4 : 1;
+  if (lists != expectedLists)
+  {
+    r.Fail("expected " + std::to_string(expectedLists) + " cell lists, found " + std::to_string(lists));
+  }
+  for (std::uint32_t l = 0; l < lists; ++l)
+  {
+    t.Lists.push_back(DecodeCellList(r, h.NumberOfCells, h.NumberOfPoints));
+  }
+  const Bytes raw = DecompressLossless(r, MaxLosslessBytes, "cell types and faces");
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the connectivity");
+  }
+  ByteReader in(raw.data(), raw.size(), "chunk TOPO (cell types and faces)");
+  const std::uint64_t types = in.Count(1);
+  const std::uint8_t* p = in.Take(types);
+  t.CellTypes.assign(p, p + types);
+  t.Faces = ReadIds(in);
+  t.FaceLocations = ReadIds(in);
+  if (!in.AtEnd())
+  {
+    in.Fail("unexpected bytes after the connectivity");
+  }
+  try
+  {
+    t.Validate(h.NumberOfPoints);
+  }
+  catch (const InputError& e)
+  {
+    in.Fail(std::string("invalid connectivity: ") + e.what());
+  }
+  if (t.NumberOfCells() != h.NumberOfCells)
+  {
+    in.Fail("cell count differs from the header");
+  }
+  return t;
+}
+Bytes SerializeArray(const ArrayTrack& track)
+{
+  ByteWriter w;
+  const ArrayInfo& info = track.Info;
+  w.U8(static_cast<std::uint8_t>(info.Where));
+  w.String(info.Name);
+  w.U8(info.Role);
+  w.U8(static_cast<std::uint8_t>(info.Type));
+  w.U32(static_cast<std::uint32_t>(info.Components));
+  w.U32(static_cast<std::uint32_t>(info.ComponentNames.size()));
+  for (const auto& n : info.ComponentNames)
+  {
+    w.String(n);
+  }
+  w.U8(track.Constant ? 1 : 0);
+  w.U64(track.Frames.size());
+  const Bytes* previous = nullptr;
+  for (const ArrayValues& v : track.Frames)
+  {
+    w.I64(v.Tuples);
+    if (info.Type == ScalarType::String)
+    {
+      w.U64(v.Strings.size());
+      for (const auto& s : v.Strings)
+      {
+        w.String(s);
+      }
+    }
+    else
+    {
+      // Predict from the previous frame only when the layouts match.
+      const Bytes* reference = previous && previous->size() == v.Values.size() ? previous : nullptr;
+      w.Blob(PredictAndShuffle(v.Values, reference, ScalarSize(info.Type)));
+      previous = &v.Values;
+    }
+  }
+  return CompressLossless(w.Data);
+}
+
+ArrayTrack ParseArray(ByteReader r, const FileHeader& h)
+{
+  const Bytes raw = DecompressLossless(r, MaxLosslessBytes, "array");
+  ByteReader in(raw.data(), raw.size(), "chunk ARAY (decompressed)");
+  ArrayTrack track;
+  ArrayInfo& info = track.Info;
+  const std::uint8_t where = in.U8();
+  if (where > static_cast<std::uint8_t>(Association::Field))
+  {
+    in.Fail("unknown array association " + std::to_string(where));
+  }
+  info.Where = static_cast<Association>(where);
+  info.Name = in.String();
+  info.Role = in.U8();
+  const std::uint8_t type = in.U8();
+  if (!IsKnownScalarType(type))
+  {
+    in.Fail("array '" + info.Name + "' has unknown element type " + std::to_string(type));
+  }
+  info.Type = static_cast<ScalarType>(type);
+  const std::uint32_t components = in.U32();
+  if (components < 1 || components > 1u << 20)
+  {
+    in.Fail("array '" + info.Name + "' has " + std::to_string(components) + " components");
+  }
+  info.Components = static_cast<int>(components);
+  const std::uint32_t names = in.U32();
+  if (names != 0 && names != components)
+  {
+    in.Fail("array '" + info.Name + "' has a wrong number of component names");
+  }
+  for (std::uint32_t i = 0; i < names; ++i)
+  {
+    info.ComponentNames.push_back(in.String());
+  }
+  track.Constant = in.U8() != 0;
+  const std::uint64_t frames = in.Count(8);
+  const std::uint64_t expectedFrames = track.Constant ? 1 : static_cast<std::uint64_t>(h.NumberOfFrames());
+  if (frames != expectedFrames)
+  {
+    in.Fail("array '" + info.Name + "' has " + std::to_string(frames) + " frames, expected " +
+      std::to_string(expectedFrames));
+  }
+  const std::int64_t expectedTuples = info.Where == Association::Point ? h.NumberOfPoints
+    : info.Where == Association::Cell                                  ? h.NumberOfCells
+                                                                       : -1;
+  track.Frames.resize(static_cast<std::size_t>(frames));
+  const Bytes* previous = nullptr;
+  for (ArrayValues& v : track.Frames)
+  {
+    v.Tuples = in.I64();
+    if (v.Tuples < 0 || (expectedTuples >= 0 && v.Tuples != expectedTuples))
+    {
+      in.Fail("array '" + info.Name + "' has " + std::to_string(v.Tuples) + " tuples");
+    }
+    const std::uint64_t values = static_cast<std::uint64_t>(v.Tuples) * components;
+    if (info.Type == ScalarType::String)
+    {
+      const std::uint64_t n = in.Count(4);
+      if (n != values)
+      {
+        in.Fail("array '" + info.Name + "' has a wrong number of strings");
+      }
+      v.Strings.resize(static_cast<std::size_t>(n));
+      for (auto& s : v.Strings)
+      {
+        s = in.String();
+      }
+    }
+    else
+    {
+      const Bytes coded = in.Blob();
+      if (coded.size() != values * ScalarSize(info.Type))
+      {
+        in.Fail("array '" + info.Name + "' has a wrong number of bytes");
+      }
+      const Bytes* reference = previous && previous->size() == coded.size() ? previous : nullptr;
+      v.Values = UnshuffleAndUnpredict(coded, reference, ScalarSize(info.Type));
+      previous = &v.Values;
+    }
+  }
+  if (!in.AtEnd())
+  {
+    in.Fail("unexpected bytes after array '" + info.Name + "'");
+  }
+  return track;
+}
+/// TOPO, then one ARAY per array.
+std::vector<Bytes> SideChunksOf(const Sequence& s)
+{
+  std::vector<Bytes> chunks{ SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) };
+  for (const ArrayTrack& track : s.Arrays)
+  {
+    chunks.push_back(SerializeArray(track));
+  }
+  return chunks;
+}
+Bytes GeneralCellListStream(const CellList& list)
+{
+  return EncodeCellList(list);
+}
+
+} // namespace animgc

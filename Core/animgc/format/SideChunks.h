@@ -1,0 +1,32 @@
+// The lossless side chunks of a block (docs/FORMAT.md): TOPO, the cells of
+// every type (triangles through Draco's Edgebreaker, other lists as sizes and
+// index deltas), and one ARAY per point, cell or field array, each frame
+// predicted from the previous one, byte-shuffled and zstd-compressed.
+#pragma once
+
+#include "animgc/Sequence.h"
+#include "animgc/format/Bytes.h"
+#include "animgc/format/FileHeader.h"
+
+#include <vector>
+
+namespace animgc
+{
+
+/// TOPO, then one ARAY per array of the sequence.
+std::vector<Bytes> SideChunksOf(const Sequence& sequence);
+
+/// trianglesInCoderOrder: the Edgebreaker stream of the triangles in the
+/// coder's order (Sequence::TrianglesInCoderOrder), used when it decodes to
+/// the triangle list; may be empty.
+Bytes SerializeTopology(const Topology& cells, std::int64_t numberOfPoints, const Bytes& trianglesInCoderOrder);
+Topology ParseTopology(ByteReader r, const FileHeader& header);
+
+Bytes SerializeArray(const ArrayTrack& track);
+ArrayTrack ParseArray(ByteReader r, const FileHeader& header);
+
+/// The general cell-list coder's stream (cell sizes and index deltas), which
+/// TOPO uses for lists the triangle coder does not take; for benchmarks.
+Bytes GeneralCellListStream(const CellList& list);
+
+} // namespace animgc

@@ -1,0 +1,703 @@
+#include "animgc/methods/ClusteredCodec.h"
+
+#include "animgc/Errors.h"
+#include "animgc/coding/Quantizer.h"
+#include "animgc/coding/RangeCoder.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <numeric>
+#include <cmath>
+#include <limits>
+#include <cstring>
+#include <functional>
+#include <map>
+
+namespace animgc
+{
+
+namespace
+{
+constexpr int MaxClusters = 255;
+
+void Report(const ProgressCallback& progress, double value)
+{
+  if (progress)
+  {
+    progress(value);
+  }
+}
+
+Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+{
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(members.size()), b.cols());
+  GatherRowsInto(b, members.data(), m);
+  return m;
+}
+
+/// The members' rows of b summed, column by column (each column in member order).
+Eigen::RowVectorXd SumOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+{
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(b.cols());
+  for (Eigen::Index c = 0; c < b.cols(); ++c)
+  {
+    const double* column = b.col(c).data();
+    for (std::int64_t i : members)
+    {
+      sum[c] += column[i];
+    }
+  }
+  return sum;
+}
+
+Eigen::RowVectorXd MeanOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+{
+  return SumOfRows(b, members) / static_cast<double>(members.size());
+}
+
+/// Members first .. first + block.rows() - 1 of b, minus mean, into block.
+void GatherCentred(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const Eigen::RowVectorXd& mean,
+  Eigen::Index first, Eigen::MatrixXd& block)
+{
+  GatherRowsInto(b, members.data() + first, block);
+  block.rowwise() -= mean;
+}
+
+/// Members on all processes (a share's) or here.
+std::int64_t CountMembers(const std::vector<std::int64_t>& members, const RowShare* share)
+{
+  double count = static_cast<double>(members.size());
+  if (share)
+  {
+    share->Comm->Sum(&count, 1);
+  }
+  return static_cast<std::int64_t>(count);
+}
+
+/// MeanOfRows over the members of all processes (rank 0's for all).
+Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const RowShare* share)
+{
+  if (!share)
+  {
+    return MeanOfRows(b, members);
+  }
+  Eigen::MatrixXd sum = SumOfRows(b, members);
+  SumOver(*share->Comm, sum);
+  sum /= static_cast<double>(CountMembers(members, share));
+  BroadcastMatrix(*share->Comm, sum);
+  return sum.row(0);
+}
+
+/// PCA of a cluster's centred rows; a cluster larger than the trajectory
+/// length is summed by blocks, never copied whole (large sequences). With
+/// a share: the members of all processes (their Gram matrices added, rank
+/// 0's decomposition for all; collective).
+PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members,
+  Eigen::Index maxComponents, const RowShare* share = nullptr)
+{
+  const Eigen::RowVectorXd mean = MeanOfMembers(b, members, share);
+  const Eigen::Index n = static_cast<Eigen::Index>(members.size());
+  const Eigen::Index kept = std::min({ static_cast<Eigen::Index>(CountMembers(members, share)), b.cols(), maxComponents });
+  const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block) { GatherCentred(b, members, mean, first, block); };
+  if (share || n >= b.cols())
+  {
+    return PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept, share ? share->Comm : nullptr);
+  }
+  Eigen::MatrixXd centred(n, b.cols());
+  source(0, centred);
+  return ComputePrincipalTrajectories(centred, kept);
+}
+
+/// A quantization range stored as two float32: widened outward so every
+/// value stays inside after rounding to float.
+UniformQuantizer WidenedToFloat(UniformQuantizer q)
+{
+  float lo = static_cast<float>(q.Minimum), hi = static_cast<float>(q.Maximum);
+  if (lo > q.Minimum)
+  {
+    lo = std::nextafter(lo, -std::numeric_limits<float>::infinity());
+  }
+  if (hi < q.Maximum)
+  {
+    hi = std::nextafter(hi, std::numeric_limits<float>::infinity());
+  }
+  q.Minimum = lo;
+  q.Maximum = hi;
+  return q;
+}
+
+void PutFloat(ByteWriter& w, double v)
+{
+  const float f = static_cast<float>(v);
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  w.U32(bits);
+}
+
+double GetFloat(ByteReader& r)
+{
+  const std::uint32_t bits = r.U32();
+  float f;
+  std::memcpy(&f, &bits, 4);
+  return f;
+}
+
+/// Quantizes column j of m with bits[j] bits in place; returns the levels.
+/// The range is the column's, or with a share the column's over all processes.
+std::vector<std::uint32_t> QuantizeColumn(
+  Eigen::MatrixXd& m, Eigen::Index j, int bits, ByteWriter& ranges, const RowShare* share = nullptr)
+{
+  UniformQuantizer q = UniformQuantizer::ForValues(m.col(j).data(), static_cast<std::size_t>(m.rows()), bits);
+  if (share)
+  {
+    double range[2] = { m.rows() > 0 ? -q.Minimum : -std::numeric_limits<double>::infinity(),
+      m.rows() > 0 ? q.Maximum : -std::numeric_limits<double>::infinity() };
+    share->Comm->Maximum(range, 2);
+    q.Minimum = -range[0];
+    q.Maximum = range[1];
+  }
+  q = WidenedToFloat(q);
+  PutFloat(ranges, q.Minimum);
+  PutFloat(ranges, q.Maximum);
+  std::vector<std::uint32_t> levels(static_cast<std::size_t>(m.rows()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+  {
+    levels[i] = q.Quantize(m(i, j));
+    m(i, j) = q.Dequantize(levels[i]);
+  }
+  return levels;
+}
+
+/// Writes, for each distinct bit count (descending), one stream with the
+/// levels of all columns of that count: the block arithmetic coding.
+void WriteBlocks(const std::vector<std::vector<std::uint32_t>>& columns, const std::vector<int>& bits, ByteWriter& out)
+{
+  std::map<int, std::vector<std::uint32_t>, std::greater<int>> blocks;
+  for (std::size_t j = 0; j < columns.size(); ++j)
+  {
+    auto& block = blocks[bits[j]];
+    block.insert(block.end(), columns[j].begin(), columns[j].end());
+  }
+  for (const auto& [q, levels] : blocks)
+  {
+    out.Blob(EncodeSymbols(levels, q));
+  }
+}
+
+Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<int>& bits,
+  const std::vector<UniformQuantizer>& ranges, const char* what)
+{
+  Eigen::MatrixXd m(rows, static_cast<Eigen::Index>(bits.size()));
+  std::map<int, std::vector<Eigen::Index>, std::greater<int>> blocks;
+  for (std::size_t j = 0; j < bits.size(); ++j)
+  {
+    blocks[bits[j]].push_back(static_cast<Eigen::Index>(j));
+  }
+  for (const auto& [q, columns] : blocks)
+  {
+    const std::uint64_t size = in.Count(1);
+    const std::uint8_t* coded = in.Take(size);
+    const std::vector<std::uint32_t> levels =
+      DecodeSymbols(coded, size, static_cast<std::size_t>(rows) * columns.size(), q, what);
+    std::size_t k = 0;
+    for (Eigen::Index j : columns)
+    {
+      for (Eigen::Index i = 0; i < rows; ++i)
+      {
+        m(i, j) = ranges[j].Dequantize(levels[k++]);
+      }
+    }
+  }
+  return m;
+}
+
+/// Squared reconstruction error of every row of b in every cluster (eq. 2.8),
+/// by blocks of rows.
+Eigen::MatrixXd ReconstructionErrors(const Eigen::MatrixXd& b, const std::vector<Eigen::RowVectorXd>& means,
+  const std::vector<Eigen::MatrixXd>& bases)
+{
+  Eigen::MatrixXd e(b.rows(), static_cast<Eigen::Index>(means.size()));
+  const Eigen::Index rowsPerBlock = RowsPerBlock(b.cols());
+  for (Eigen::Index first = 0; first < b.rows(); first += rowsPerBlock)
+  {
+    const Eigen::Index rows = std::min(rowsPerBlock, b.rows() - first);
+    for (std::size_t j = 0; j < means.size(); ++j)
+    {
+      const Eigen::MatrixXd centred = b.middleRows(first, rows).rowwise() - means[j];
+      e.col(static_cast<Eigen::Index>(j)).segment(first, rows) =
+        centred.rowwise().squaredNorm() - (centred * bases[j]).rowwise().squaredNorm();
+    }
+  }
+  return e;
+}
+}
+
+std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceBits, BitAllocation allocation)
+{
+  std::vector<int> bits;
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i)
+  {
+    int q = referenceBits;
+    if (allocation == BitAllocation::NonUniform)
+    {
+      if (!(eigenvalues[i] > 0.0))
+      {
+        break;
+      }
+      q = referenceBits - static_cast<int>(std::ceil(0.5 * std::log2(eigenvalues[0] / eigenvalues[i]) - 1e-12));
+    }
+    if (q < MinimumQuantizationBits)
+    {
+      break;
+    }
+    bits.push_back(q);
+  }
+  return bits;
+}
+
+namespace
+{
+/// Drops the basis vectors that no rate of the settings selects (see
+/// ClusteredSettings::KeptEnergy): an energy threshold below 100 never
+/// needs more than ComponentsForEnergy of it.
+void DropUnselectable(PrincipalTrajectories& pca, const ClusteredSettings& s)
+{
+  if (s.KeptEnergy >= 100.0)
+  {
+    return;
+  }
+  const Eigen::Index kept = std::min<Eigen::Index>(pca.Basis.cols(),
+    std::max<Eigen::Index>(ComponentsForEnergy(pca.Eigenvalues, s.KeptEnergy), s.KeptComponents));
+  if (kept < pca.Basis.cols())
+  {
+    pca.Basis = pca.Basis.leftCols(kept).eval();
+  }
+}
+}
+
+ClusterModel AnalyzeClusters(
+  const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress, const RowShare* share)
+{
+  const Eigen::Index allRows = share ? static_cast<Eigen::Index>(share->TotalRows) : b.rows();
+  if (s.Method == Clusterer::Fixed)
+  {
+    if (static_cast<Eigen::Index>(s.Labels.size()) != b.rows() || allRows == 0)
+    {
+      throw InputError("the given clusters do not label every vertex");
+    }
+    // The label range over all processes' rows: -smallest and largest.
+    double range[2] = { -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+    for (int label : s.Labels)
+    {
+      range[0] = std::max(range[0], -static_cast<double>(label));
+      range[1] = std::max(range[1], static_cast<double>(label));
+    }
+    if (share)
+    {
+      share->Comm->Maximum(range, 2);
+    }
+    const int k = static_cast<int>(range[1]) + 1;
+    if (range[0] > 0.0 || k > MaxClusters)
+    {
+      throw InputError("OPCA stores at most " + std::to_string(MaxClusters) + " objects per block, the input has " +
+        std::to_string(k) + " (raise MinimumObjectPoints to merge small ones)");
+    }
+    ClusterModel model;
+    model.Labels = s.Labels;
+    std::vector<ClusterModel::Cluster> clusters(static_cast<std::size_t>(k));
+    for (std::size_t i = 0; i < s.Labels.size(); ++i)
+    {
+      clusters[static_cast<std::size_t>(s.Labels[i])].Members.push_back(static_cast<std::int64_t>(i));
+    }
+    for (std::size_t c = 0; c < clusters.size(); ++c)
+    {
+      clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols(), share);
+      DropUnselectable(clusters[c].Pca, s);
+      Report(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
+    }
+    model.Clusters = std::move(clusters);
+    return model;
+  }
+  if (s.Clusters < 1 || s.Clusters > MaxClusters)
+  {
+    throw InputError("NumberOfClusters must be within 1.." + std::to_string(MaxClusters));
+  }
+  const int k = static_cast<int>(std::min<Eigen::Index>(s.Clusters, allRows));
+  ClusterModel model;
+  std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive
+    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { Report(progress, 0.3 * p); }, share)
+    : RandomCentres(allRows, k, s.RandomSeed);
+  Report(progress, 0.3);
+  // Both start from the nearest-centre assignment around the seed trajectories.
+  const KMeansResult kmeans = KMeans(b, share ? WholeRows(b, *share, seeds) : Rows(b, seeds),
+    s.Method == Clusterer::Subtractive ? s.MaxIterations : 1, share);
+  model.Labels = kmeans.Labels;
+  model.Iterations = kmeans.Iterations;
+  Report(progress, 0.5);
+
+  // Iterations only need the leading components; the final analysis keeps
+  // all that the settings' rates can select.
+  auto analyze = [&](const std::vector<int>& labels, Eigen::Index maxComponents, bool final)
+  {
+    std::vector<ClusterModel::Cluster> clusters(static_cast<std::size_t>(k));
+    for (std::size_t i = 0; i < labels.size(); ++i)
+    {
+      clusters[labels[i]].Members.push_back(static_cast<std::int64_t>(i));
+    }
+    for (auto& c : clusters)
+    {
+      if (CountMembers(c.Members, share) > 0)
+      {
+        c.Pca = AnalyzeRows(b, c.Members, maxComponents, share);
+        if (final)
+        {
+          DropUnselectable(c.Pca, s);
+        }
+      }
+    }
+    return clusters;
+  };
+
+  if (s.Method == Clusterer::ReconstructionError)
+  {
+    // CPCA: alternate per-cluster PCA and assignment by reconstruction error
+    // until the mean error settles (thesis 2.3, steps 2-5).
+    double previous = std::numeric_limits<double>::infinity();
+    for (int iteration = 0; iteration < s.MaxIterations; ++iteration)
+    {
+      std::vector<ClusterModel::Cluster> clusters = analyze(model.Labels, 64, false);
+      std::vector<Eigen::RowVectorXd> means;
+      std::vector<Eigen::MatrixXd> bases;
+      for (auto& c : clusters)
+      {
+        if (CountMembers(c.Members, share) == 0)
+        {
+          means.push_back(Eigen::RowVectorXd::Constant(b.cols(), std::numeric_limits<double>::infinity()));
+          bases.push_back(Eigen::MatrixXd::Zero(b.cols(), 0));
+          continue;
+        }
+        means.push_back(MeanOfMembers(b, c.Members, share));
+        const Eigen::Index count = std::min<Eigen::Index>(
+          ComponentsForEnergy(c.Pca.Eigenvalues, 99.9), c.Pca.Basis.cols());
+        bases.push_back(c.Pca.Basis.leftCols(count));
+      }
+      const Eigen::MatrixXd errors = ReconstructionErrors(b, means, bases);
+      double total = 0.0;
+      bool changed = false;
+      for (Eigen::Index i = 0; i < b.rows(); ++i)
+      {
+        Eigen::Index best = 0;
+        total += errors.row(i).minCoeff(&best);
+        changed = changed || model.Labels[i] != static_cast<int>(best);
+        model.Labels[i] = static_cast<int>(best);
+      }
+      if (share)
+      {
+        double sums[2] = { total, changed ? 1.0 : 0.0 };
+        share->Comm->Sum(sums, 2);
+        total = sums[0];
+        changed = sums[1] > 0.0;
+      }
+      const double mean = total / static_cast<double>(allRows);
+      model.Iterations = iteration + 1;
+      if (!changed || std::abs(previous - mean) <= s.Tolerance * std::max(mean, 1e-300))
+      {
+        break;
+      }
+      previous = mean;
+      Report(progress, 0.5 + 0.4 * (iteration + 1) / s.MaxIterations);
+    }
+  }
+  model.Clusters = analyze(model.Labels, b.cols(), true);
+  Report(progress, 1.0);
+  return model;
+}
+
+namespace
+{
+/// The values of the rows of all processes, in the order of the whole
+/// (their indices), on rank 0; elsewhere empty. Without a share: values.
+std::vector<std::uint32_t> InWholeOrder(
+  const std::vector<std::uint32_t>& values, const std::vector<std::int64_t>& rows, const RowShare* share)
+{
+  if (!share)
+  {
+    return values;
+  }
+  ByteWriter w;
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    w.I64(share->Rows[static_cast<std::size_t>(rows[i])]);
+    w.U32(values[i]);
+  }
+  std::vector<std::pair<std::int64_t, std::uint32_t>> all;
+  for (const Bytes& part : share->Comm->Gather(w.Data))
+  {
+    ByteReader r(part.data(), part.size(), "the levels of a process");
+    while (!r.AtEnd())
+    {
+      const std::int64_t row = r.I64();
+      all.emplace_back(row, r.U32());
+    }
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<std::uint32_t> ordered;
+  for (const auto& [row, value] : all)
+  {
+    ordered.push_back(value);
+  }
+  return ordered;
+}
+}
+
+ClusteredEncoding EncodeClusteredGeometry(
+  const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate, BitAllocation allocation, const RowShare* share)
+{
+  rate.Validate("clustered PCA");
+  ByteWriter out;
+  const int k = static_cast<int>(model.Clusters.size());
+  out.U8(static_cast<std::uint8_t>(k));
+  out.U8(static_cast<std::uint8_t>(rate.QuantizationBits));
+  out.U8(static_cast<std::uint8_t>(allocation));
+  // The cluster index vector, arithmetic coded (step xii).
+  const int labelBits = std::max(1, static_cast<int>(std::ceil(std::log2(std::max(k, 2)))));
+  std::vector<std::int64_t> everyRow(model.Labels.size());
+  std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+  const std::vector<std::uint32_t> labels =
+    InWholeOrder(std::vector<std::uint32_t>(model.Labels.begin(), model.Labels.end()), everyRow, share);
+  out.Blob(EncodeSymbols(labels, labelBits));
+
+  ClusteredEncoding result;
+  for (const ClusterModel::Cluster& cluster : model.Clusters)
+  {
+    if (CountMembers(cluster.Members, share) == 0)
+    {
+      result.ComponentsPerCluster.push_back(0);
+      continue;
+    }
+    // Mean trajectory, uniformly quantized with q_ref bits (step xi).
+    Eigen::MatrixXd mean = MeanOfMembers(b, cluster.Members, share).transpose();
+    ByteWriter meanRanges;
+    const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, rate.QuantizationBits, meanRanges);
+    out.Raw(meanRanges.Data.data(), meanRanges.Data.size());
+    out.Blob(EncodeSymbols(meanLevels, rate.QuantizationBits));
+
+    // Components by energy (or fixed), then bits by eq. 2.15.
+    Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, cluster.Pca.Basis.cols())
+                                         : ComponentsForEnergy(cluster.Pca.Eigenvalues, rate.EnergyThreshold);
+    c = std::min<Eigen::Index>(c, cluster.Pca.Basis.cols());
+    std::vector<int> bits = AllocateBits(cluster.Pca.Eigenvalues.head(c), rate.QuantizationBits, allocation);
+    c = static_cast<Eigen::Index>(bits.size());
+    out.U32(static_cast<std::uint32_t>(c));
+    for (int q : bits)
+    {
+      out.U8(static_cast<std::uint8_t>(q));
+    }
+    result.ComponentsPerCluster.push_back(static_cast<int>(c));
+    if (c == 0)
+    {
+      continue;
+    }
+    Eigen::MatrixXd basis = cluster.Pca.Basis.leftCols(c);
+    ByteWriter ranges;
+    std::vector<std::vector<std::uint32_t>> basisLevels;
+    for (Eigen::Index j = 0; j < c; ++j)
+    {
+      basisLevels.push_back(QuantizeColumn(basis, j, bits[j], ranges));
+    }
+    // Closed loop, as for PCA: coefficients fit the dequantized basis (and
+    // the dequantized mean), by blocks of the cluster's rows.
+    const Eigen::LDLT<Eigen::MatrixXd> gram(basis.transpose() * basis);
+    const Eigen::Index n = static_cast<Eigen::Index>(cluster.Members.size());
+    Eigen::MatrixXd coefficients(n, c);
+    Eigen::MatrixXd block;
+    const Eigen::Index rowsPerBlock = RowsPerBlock(b.cols());
+    for (Eigen::Index first = 0; first < n; first += rowsPerBlock)
+    {
+      block.resize(std::min(rowsPerBlock, n - first), b.cols());
+      GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
+      coefficients.middleRows(first, block.rows()) = gram.solve(basis.transpose() * block.transpose()).transpose();
+    }
+    std::vector<std::vector<std::uint32_t>> coefficientLevels;
+    for (Eigen::Index j = 0; j < c; ++j)
+    {
+      coefficientLevels.push_back(
+        InWholeOrder(QuantizeColumn(coefficients, j, bits[j], ranges, share), cluster.Members, share));
+    }
+    out.Raw(ranges.Data.data(), ranges.Data.size());
+    WriteBlocks(basisLevels, bits, out);
+    WriteBlocks(coefficientLevels, bits, out);
+  }
+  result.Payload = std::move(out.Data);
+  return result;
+}
+
+ClusteredGeometry ClusteredGeometry::FromPca(PcaGeometry pca)
+{
+  ClusteredGeometry g;
+  g.NumberOfPoints = pca.NumberOfPoints();
+  g.NumberOfFrames = pca.NumberOfFrames();
+  g.Labels.assign(static_cast<std::size_t>(g.NumberOfPoints), 0);
+  g.Members.resize(1);
+  for (Eigen::Index i = 0; i < g.NumberOfPoints; ++i)
+  {
+    g.Members[0].push_back(i);
+  }
+  g.Clusters.push_back(std::move(pca));
+  return g;
+}
+
+void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz) const
+{
+  std::vector<double> local;
+  for (std::size_t j = 0; j < Clusters.size(); ++j)
+  {
+    if (Members[j].empty())
+    {
+      continue;
+    }
+    local.resize(3 * Members[j].size());
+    Clusters[j].FramePoints(f, local.data());
+    for (std::size_t k = 0; k < Members[j].size(); ++k)
+    {
+      std::copy_n(&local[3 * k], 3, xyz + 3 * Members[j][k]);
+    }
+  }
+}
+
+ClusteredGeometry ClusteredGeometry::Restricted(const std::vector<std::int64_t>& points) const
+{
+  ClusteredGeometry g;
+  g.NumberOfPoints = static_cast<Eigen::Index>(points.size());
+  g.NumberOfFrames = NumberOfFrames;
+  g.Members.resize(Clusters.size());
+  std::vector<std::vector<Eigen::Index>> rows(Clusters.size());
+  for (std::size_t k = 0; k < points.size(); ++k)
+  {
+    const std::size_t j = static_cast<std::size_t>(Labels[static_cast<std::size_t>(points[k])]);
+    g.Labels.push_back(static_cast<int>(j));
+    g.Members[j].push_back(static_cast<std::int64_t>(k));
+    rows[j].push_back(std::lower_bound(Members[j].begin(), Members[j].end(), points[k]) - Members[j].begin());
+  }
+  for (std::size_t j = 0; j < Clusters.size(); ++j)
+  {
+    PcaGeometry c;
+    c.Mean = Clusters[j].Mean;
+    c.Basis = Clusters[j].Basis;
+    c.Coefficients.resize(static_cast<Eigen::Index>(rows[j].size()), Clusters[j].Coefficients.cols());
+    for (std::size_t r = 0; r < rows[j].size(); ++r)
+    {
+      c.Coefficients.row(static_cast<Eigen::Index>(r)) = Clusters[j].Coefficients.row(rows[j][r]);
+    }
+    g.Clusters.push_back(std::move(c));
+  }
+  return g;
+}
+
+Eigen::MatrixXd ClusteredGeometry::Trajectories() const
+{
+  Eigen::MatrixXd b(NumberOfPoints, 3 * NumberOfFrames);
+  for (std::size_t j = 0; j < Clusters.size(); ++j)
+  {
+    if (Members[j].empty())
+    {
+      continue;
+    }
+    ScatterRowsInto(Clusters[j].Trajectories(), Members[j].data(), b);
+  }
+  return b;
+}
+
+int ClusteredGeometry::TotalComponents() const
+{
+  int total = 0;
+  for (const PcaGeometry& c : Clusters)
+  {
+    total += static_cast<int>(c.Basis.cols());
+  }
+  return total;
+}
+
+ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames)
+{
+  ClusteredGeometry g;
+  g.NumberOfPoints = numberOfPoints;
+  g.NumberOfFrames = numberOfFrames;
+  const int k = in.U8();
+  const int referenceBits = in.U8();
+  const int allocation = in.U8();
+  if (k < 1 || referenceBits < MinimumQuantizationBits || referenceBits > MaximumQuantizationBits || allocation > 1)
+  {
+    in.Fail("invalid clustered PCA parameters");
+  }
+  const int labelBits = std::max(1, static_cast<int>(std::ceil(std::log2(std::max(k, 2)))));
+  const std::uint64_t labelSize = in.Count(1);
+  const std::uint8_t* labelStream = in.Take(labelSize);
+  const std::vector<std::uint32_t> labels =
+    DecodeSymbols(labelStream, labelSize, static_cast<std::size_t>(numberOfPoints), labelBits, "cluster indices");
+  g.Members.resize(static_cast<std::size_t>(k));
+  for (std::size_t i = 0; i < labels.size(); ++i)
+  {
+    if (labels[i] >= static_cast<std::uint32_t>(k))
+    {
+      in.Fail("cluster index " + std::to_string(labels[i]) + " of vertex " + std::to_string(i) + " exceeds K");
+    }
+    g.Labels.push_back(static_cast<int>(labels[i]));
+    g.Members[labels[i]].push_back(static_cast<std::int64_t>(i));
+  }
+  for (int j = 0; j < k; ++j)
+  {
+    PcaGeometry c;
+    const Eigen::Index members = static_cast<Eigen::Index>(g.Members[j].size());
+    if (members == 0)
+    {
+      g.Clusters.push_back(c);
+      continue;
+    }
+    UniformQuantizer meanRange;
+    meanRange.Bits = referenceBits;
+    meanRange.Minimum = GetFloat(in);
+    meanRange.Maximum = GetFloat(in);
+    c.Mean = ReadBlocks(in, 3 * numberOfFrames, { referenceBits }, { meanRange }, "cluster mean").transpose();
+    const std::uint32_t components = in.U32();
+    if (components > std::min<Eigen::Index>(members, 3 * numberOfFrames))
+    {
+      in.Fail("cluster " + std::to_string(j) + " claims " + std::to_string(components) + " components");
+    }
+    std::vector<int> bits(components);
+    for (auto& q : bits)
+    {
+      q = in.U8();
+      if (q < MinimumQuantizationBits || q > referenceBits)
+      {
+        in.Fail("invalid component bits in cluster " + std::to_string(j));
+      }
+    }
+    std::vector<UniformQuantizer> basisRanges(components), coefficientRanges(components);
+    for (auto* ranges : { &basisRanges, &coefficientRanges })
+    {
+      for (std::uint32_t col = 0; col < components; ++col)
+      {
+        UniformQuantizer& q = (*ranges)[col];
+        q.Bits = bits[col];
+        q.Minimum = GetFloat(in);
+        q.Maximum = GetFloat(in);
+        if (!std::isfinite(q.Minimum) || !std::isfinite(q.Maximum) || q.Maximum < q.Minimum)
+        {
+          in.Fail("invalid quantization range in cluster " + std::to_string(j));
+        }
+      }
+    }
+    c.Basis = ReadBlocks(in, 3 * numberOfFrames, bits, basisRanges, "cluster eigen-trajectories");
+    c.Coefficients = ReadBlocks(in, members, bits, coefficientRanges, "cluster coefficients");
+    g.Clusters.push_back(std::move(c));
+  }
+  if (!in.AtEnd())
+  {
+    in.Fail("unexpected bytes after the clustered geometry");
+  }
+  return g;
+}
+
+} // namespace animgc

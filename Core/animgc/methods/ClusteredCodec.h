@@ -1,0 +1,103 @@
+// Clustered PCA geometry (chunk CPCA): CPCA (Sattler et al., thesis 2.3) and
+// S-CPCA (thesis 2.4) share this payload; they differ in how the clusters
+// are found. Non-uniform bits per component (eq. 2.13-2.15) and block
+// arithmetic coding of levels grouped by equal bits (section 2.4).
+#pragma once
+
+#include "animgc/analysis/Clustering.h"
+#include "animgc/analysis/Pca.h"
+#include "animgc/methods/PcaCodec.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace animgc
+{
+
+enum class Clusterer : std::uint8_t
+{
+  ReconstructionError = 0, // CPCA: random centres, assignment by eq. 2.8
+  Subtractive = 1,         // S-CPCA: subtractive centres, then K-means
+  Fixed = 2,               // OPCA: the clusters are given (the objects)
+};
+
+enum class BitAllocation : std::uint8_t
+{
+  Uniform = 0,
+  NonUniform = 1,
+};
+
+struct ClusteredSettings
+{
+  Clusterer Method = Clusterer::Subtractive;
+  int Clusters = 5;                // K
+  SubtractiveOptions Subtractive;  // S-CPCA
+  std::uint64_t RandomSeed = 1;    // CPCA
+  int MaxIterations = 30;
+  double Tolerance = 1e-3;         // CPCA: relative change of the mean reconstruction error
+  std::vector<int> Labels;         // Fixed: the cluster of each vertex, 0 .. K-1 (K is then ignored)
+  // The rates the analysis will be encoded at, so that each cluster keeps
+  // only the basis vectors they can select: those that reach KeptEnergy
+  // percent, and at least KeptComponents. The default keeps them all (an
+  // analysis encoded at any rate, as in a rate sweep).
+  double KeptEnergy = 100.0;
+  int KeptComponents = 0;
+};
+
+/// The rate-independent part of the encoder: clusters and their spectra.
+struct ClusterModel
+{
+  struct Cluster
+  {
+    std::vector<std::int64_t> Members;
+    PrincipalTrajectories Pca; // of the members' trajectories around their mean
+  };
+  std::vector<int> Labels;
+  std::vector<Cluster> Clusters;
+  int Iterations = 0;
+};
+
+/// With a share (a parallel run; collective): trajectories are this
+/// process's rows, the labels (given or found) and members its own, the
+/// spectra the whole sequence's clusters'.
+ClusterModel AnalyzeClusters(const Eigen::MatrixXd& trajectories, const ClusteredSettings& settings,
+  const ProgressCallback& progress = {}, const RowShare* share = nullptr);
+
+/// Bits per component by eq. 2.15 for descending eigenvalues; components
+/// that would get fewer than MinimumQuantizationBits are dropped (the result is shorter).
+std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceBits, BitAllocation allocation);
+
+struct ClusteredEncoding
+{
+  Bytes Payload;
+  std::vector<int> ComponentsPerCluster;
+};
+
+/// With a share (collective): the model of AnalyzeClusters with the same
+/// share; the payload is rank 0's (the whole sequence's, rows in the order
+/// of the whole), the other processes' is not a payload.
+ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
+  const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr);
+
+/// Decoded clustered geometry; plain PCA decodes to one cluster of all vertices.
+struct ClusteredGeometry
+{
+  std::vector<int> Labels;
+  std::vector<std::vector<std::int64_t>> Members;
+  std::vector<PcaGeometry> Clusters;
+  Eigen::Index NumberOfPoints = 0;
+  Eigen::Index NumberOfFrames = 0;
+
+  static ClusteredGeometry FromPca(PcaGeometry pca);
+  void FramePoints(Eigen::Index f, double* xyz) const;
+  /// The geometry of the given points (ascending) alone: their coefficient
+  /// rows gathered, so that a frame of them is one product per cluster.
+  ClusteredGeometry Restricted(const std::vector<std::int64_t>& points) const;
+  Eigen::MatrixXd Trajectories() const;
+  int TotalComponents() const;
+};
+
+ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames);
+
+} // namespace animgc

@@ -1,0 +1,238 @@
+#include "animgc/methods/PcaCodec.h"
+
+#include "animgc/Errors.h"
+#include "animgc/analysis/Pca.h"
+#include "animgc/coding/Quantizer.h"
+#include "animgc/coding/RangeCoder.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <vector>
+
+namespace animgc
+{
+
+namespace
+{
+void Report(const ProgressCallback& progress, double value)
+{
+  if (progress)
+  {
+    progress(value);
+  }
+}
+
+/// Quantizes each column of m with its own range, replaces m by the
+/// dequantized values, and appends the ranges and the coded levels.
+void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out)
+{
+  std::vector<UniformQuantizer> quantizers;
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+  {
+    quantizers.push_back(UniformQuantizer::ForValues(m.col(j).data(), m.rows(), bits));
+  }
+  WriteQuantizedColumns(quantizers, QuantizeColumns(m, quantizers), bits, out);
+}
+
+Eigen::MatrixXd DecodeColumns(ByteReader& in, Eigen::Index rows, Eigen::Index cols, int bits, const char* what)
+{
+  std::vector<UniformQuantizer> quantizers(static_cast<std::size_t>(cols));
+  for (auto& q : quantizers)
+  {
+    q.Bits = bits;
+    q.Minimum = in.F64();
+    q.Maximum = in.F64();
+    if (!std::isfinite(q.Minimum) || !std::isfinite(q.Maximum) || q.Maximum < q.Minimum)
+    {
+      in.Fail(std::string("invalid quantization range of the ") + what);
+    }
+  }
+  const std::uint64_t size = in.Count(1);
+  const std::uint8_t* coded = in.Take(size);
+  const std::vector<std::uint32_t> levels =
+    DecodeSymbols(coded, size, static_cast<std::size_t>(rows * cols), bits, std::string("the ") + what);
+  Eigen::MatrixXd m(rows, cols);
+  std::size_t k = 0;
+  for (Eigen::Index j = 0; j < cols; ++j)
+  {
+    for (Eigen::Index i = 0; i < rows; ++i)
+    {
+      m(i, j) = quantizers[j].Dequantize(levels[k++]);
+    }
+  }
+  return m;
+}
+}
+
+std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector<UniformQuantizer>& quantizers)
+{
+  std::vector<std::uint32_t> levels;
+  levels.reserve(static_cast<std::size_t>(m.size()));
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+  {
+    const UniformQuantizer& q = quantizers[static_cast<std::size_t>(j)];
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+    {
+      const std::uint32_t level = q.Quantize(m(i, j));
+      levels.push_back(level);
+      m(i, j) = q.Dequantize(level);
+    }
+  }
+  return levels;
+}
+
+void WriteQuantizedColumns(
+  const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels, int bits, ByteWriter& out)
+{
+  for (const UniformQuantizer& q : quantizers)
+  {
+    out.F64(q.Minimum);
+    out.F64(q.Maximum);
+  }
+  out.Blob(EncodeSymbols(levels, bits));
+}
+
+void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
+{
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> out(xyz, NumberOfPoints(), 3);
+  out.rowwise() = Mean.segment<3>(3 * f);
+  if (Basis.cols() > 0)
+  {
+    out.noalias() += Coefficients * Basis.middleRows(3 * f, 3).transpose();
+  }
+}
+
+Eigen::MatrixXd PcaGeometry::Trajectories() const
+{
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(NumberOfPoints(), Mean.size());
+  b.rowwise() = Mean;
+  if (Basis.cols() > 0)
+  {
+    b.noalias() += Coefficients * Basis.transpose();
+  }
+  return b;
+}
+
+PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories)
+{
+  const Eigen::RowVectorXd mean = trajectories.colwise().mean();
+  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
+  if (rows < cols)
+  {
+    const Eigen::MatrixXd centred = trajectories.rowwise() - mean;
+    return ComputePrincipalTrajectories(centred, rows);
+  }
+  // Centred block by block: no second copy of the trajectories.
+  const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
+  { block = trajectories.middleRows(first, block.rows()).rowwise() - mean; };
+  return PrincipalTrajectoriesByBlocks(rows, cols, centredRows, cols);
+}
+
+PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories& pca, const Rate& rate)
+{
+  rate.Validate("PCA");
+  const int bits = rate.QuantizationBits;
+  PcaModel model;
+  // Closed loop: each stage is computed from the already-quantized earlier
+  // stages, so quantization errors of the mean and basis are compensated.
+  Eigen::MatrixXd quantizedMean = mean;
+  model.Prefix.U8(static_cast<std::uint8_t>(bits));
+  EncodeColumns(quantizedMean, bits, model.Prefix);
+  model.Mean = quantizedMean.col(0);
+
+  Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, pca.Basis.cols())
+                                           : ComponentsForEnergy(pca.Eigenvalues, rate.EnergyThreshold);
+  c = std::min(c, static_cast<Eigen::Index>(pca.Basis.cols()));
+  const double total = pca.Eigenvalues.sum();
+  model.Components = c;
+  model.RetainedEnergyPercent = total > 0.0 ? 100.0 * pca.Eigenvalues.head(c).sum() / total : 100.0;
+
+  model.Basis = pca.Basis.leftCols(c);
+  model.Prefix.U32(static_cast<std::uint32_t>(c));
+  if (c > 0)
+  {
+    EncodeColumns(model.Basis, bits, model.Prefix);
+  }
+  return model;
+}
+
+Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model)
+{
+  // Least squares for the dequantized (slightly non-orthogonal) basis,
+  // around the dequantized mean.
+  // By blocks of rows: no centred copy of the whole trajectory matrix.
+  const Eigen::LDLT<Eigen::MatrixXd> gram(model.Basis.transpose() * model.Basis);
+  Eigen::MatrixXd coefficients(trajectories.rows(), model.Basis.cols());
+  Eigen::MatrixXd centred;
+  const Eigen::Index rowsPerBlock = RowsPerBlock(trajectories.cols());
+  for (Eigen::Index first = 0; first < trajectories.rows(); first += rowsPerBlock)
+  {
+    const Eigen::Index rows = std::min(rowsPerBlock, trajectories.rows() - first);
+    centred = trajectories.middleRows(first, rows).rowwise() - model.Mean.transpose();
+    coefficients.middleRows(first, rows) = gram.solve(model.Basis.transpose() * centred.transpose()).transpose();
+  }
+  return coefficients;
+}
+
+PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
+  const ProgressCallback& progress, const PrincipalTrajectories* spectrum)
+{
+  rate.Validate("PCA");
+  Report(progress, 0.1);
+  // The basis comes from the data around its exact mean; the coefficients
+  // are fitted to the data around the dequantized mean.
+  PrincipalTrajectories computed;
+  if (!spectrum)
+  {
+    computed = PcaSpectrum(trajectories);
+    spectrum = &computed;
+  }
+  Report(progress, 0.6);
+  PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, rate);
+  Report(progress, 0.75);
+  if (model.Components > 0)
+  {
+    Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
+    EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix);
+  }
+  Report(progress, 1.0);
+  PcaEncoding result;
+  result.Payload = std::move(model.Prefix.Data);
+  result.Components = model.Components;
+  result.RetainedEnergyPercent = model.RetainedEnergyPercent;
+  return result;
+}
+
+PcaGeometry DecodePcaGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames)
+{
+  const int bits = in.U8();
+  if (bits < 1 || bits > 24)
+  {
+    in.Fail("quantization bits " + std::to_string(bits) + " outside 1..24");
+  }
+  PcaGeometry g;
+  g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory").transpose();
+  const std::uint32_t c = in.U32();
+  if (c > std::min<Eigen::Index>(numberOfPoints, 3 * numberOfFrames))
+  {
+    in.Fail("component count " + std::to_string(c) + " exceeds the sequence's rank bound");
+  }
+  if (c > 0)
+  {
+    g.Basis = DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories");
+    g.Coefficients = DecodeColumns(in, numberOfPoints, c, bits, "coefficients");
+  }
+  else
+  {
+    g.Basis.resize(3 * numberOfFrames, 0);
+    g.Coefficients.resize(numberOfPoints, 0);
+  }
+  if (!in.AtEnd())
+  {
+    in.Fail("unexpected bytes after the geometry");
+  }
+  return g;
+}
+
+} // namespace animgc

@@ -1,0 +1,79 @@
+// The PCA geometry payload (chunk GPCA): quantized mean trajectory,
+// eigen-trajectories and coefficients, each entropy coded.
+#pragma once
+
+#include "animgc/Progress.h"
+#include "animgc/Rate.h"
+#include "animgc/format/Bytes.h"
+#include "animgc/analysis/Pca.h"
+#include "animgc/coding/Quantizer.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace animgc
+{
+
+/// What the decoder reconstructs from: B~ = 1 * Mean + Coefficients * Basis^T.
+struct PcaGeometry
+{
+  Eigen::RowVectorXd Mean;      // 1 x 3N_f
+  Eigen::MatrixXd Basis;        // 3N_f x c
+  Eigen::MatrixXd Coefficients; // N_v x c
+
+  Eigen::Index NumberOfPoints() const { return Coefficients.rows(); }
+  Eigen::Index NumberOfFrames() const { return Mean.size() / 3; }
+  /// Writes the N_v x 3 positions of frame f, row-major (x0 y0 z0 x1 ...).
+  void FramePoints(Eigen::Index f, double* xyz) const;
+  Eigen::MatrixXd Trajectories() const;
+};
+
+struct PcaEncoding
+{
+  Bytes Payload;
+  Eigen::Index Components = 0;
+  double RetainedEnergyPercent = 100.0;
+};
+
+/// The spectrum the PCA codec selects components from: every principal
+/// trajectory of B around its (unquantized) mean trajectory.
+PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories);
+
+/// trajectories: B, N_v x 3N_f. The progress callback gets values in [0, 1].
+/// spectrum: PcaSpectrum(trajectories) when already computed (rate control
+/// encodes many times); the file is the same either way.
+PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
+  const ProgressCallback& progress = {}, const PrincipalTrajectories* spectrum = nullptr);
+
+/// The part of a GPCA payload that does not depend on the points: the
+/// quantized mean and eigen-trajectories. Coefficients fitted to it
+/// (FitPcaCoefficients) and coded with WriteQuantizedColumns complete it.
+struct PcaModel
+{
+  ByteWriter Prefix;     // quantization bits, mean, component count, basis
+  Eigen::VectorXd Mean;  // dequantized, 3N_f
+  Eigen::MatrixXd Basis; // dequantized, 3N_f x c
+  Eigen::Index Components = 0;
+  double RetainedEnergyPercent = 100.0;
+};
+
+/// mean: the exact mean trajectory; spectrum: the principal trajectories around it.
+PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories& spectrum, const Rate& rate);
+
+/// Coefficients of some rows of B for the model's dequantized mean and basis.
+Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model);
+
+/// Levels of each column of m for its quantizer, column after column; m is
+/// replaced by the dequantized values.
+std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector<UniformQuantizer>& quantizers);
+
+/// Appends the columns' ranges and their levels (column-major), coded.
+void WriteQuantizedColumns(
+  const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels, int bits, ByteWriter& out);
+
+/// Decodes a GPCA payload for a sequence of the given size.
+PcaGeometry DecodePcaGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames);
+
+} // namespace animgc

@@ -1,0 +1,183 @@
+#include "animgc/metrics/KGError.h"
+
+#include "animgc/analysis/Pca.h"
+#include "animgc/parallel/Communicator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace animgc
+{
+
+namespace
+{
+/// 100 * numerator / denominator with the limits the formula intends:
+/// 0 when nothing differs, infinity when a non-zero error meets a zero spread.
+double Percent(double numerator, double denominator)
+{
+  if (numerator == 0.0)
+  {
+    return 0.0;
+  }
+  if (denominator == 0.0)
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  return 100.0 * numerator / denominator;
+}
+}
+
+namespace
+{
+double SquaredSpread(const Eigen::MatrixXd& original)
+{
+  // A column of B is one coordinate of one frame; its mean over the rows is
+  // that frame's centroid coordinate.
+  const Eigen::RowVectorXd frameCentroids = original.colwise().mean();
+  return (original.rowwise() - frameCentroids).squaredNorm();
+}
+
+double SquaredSpreadTemporalMean(const Eigen::MatrixXd& original)
+{
+  const Eigen::Index nv = original.rows();
+  const Eigen::Index nf = original.cols() / 3;
+  Eigen::MatrixXd meanFrame = Eigen::MatrixXd::Zero(nv, 3);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    meanFrame += original.middleCols(3 * f, 3);
+  }
+  meanFrame /= static_cast<double>(nf);
+  double spread2 = 0.0;
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    spread2 += (original.middleCols(3 * f, 3) - meanFrame).squaredNorm();
+  }
+  return spread2;
+}
+}
+
+double KGError(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+{
+  return Percent((original - reconstructed).norm(), std::sqrt(SquaredSpread(original)));
+}
+
+double KGErrorTemporalMean(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+{
+  return Percent((original - reconstructed).norm(), std::sqrt(SquaredSpreadTemporalMean(original)));
+}
+
+Eigen::MatrixXd VertexDistances(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+{
+  const Eigen::Index nf = original.cols() / 3;
+  Eigen::MatrixXd d(original.rows(), nf);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    d.col(f) = (original.middleCols(3 * f, 3) - reconstructed.middleCols(3 * f, 3)).rowwise().norm();
+  }
+  return d;
+}
+
+ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed)
+{
+  ErrorSummary s;
+  const Eigen::MatrixXd d = VertexDistances(original, reconstructed);
+  s.SquaredError = d.squaredNorm();
+  s.Spread = SquaredSpread(original);
+  s.SpreadTemporalMean = SquaredSpreadTemporalMean(original);
+  s.VertexFrames = static_cast<double>(d.size());
+  s.MaxError = d.size() > 0 ? d.maxCoeff() : 0.0;
+  return CombineErrors({ s });
+}
+
+ErrorSummary SpreadsOf(const Eigen::MatrixXd& original)
+{
+  ErrorSummary s;
+  s.Spread = SquaredSpread(original);
+  s.SpreadTemporalMean = SquaredSpreadTemporalMean(original);
+  s.VertexFrames = static_cast<double>(original.rows()) * static_cast<double>(original.cols() / 3);
+  return s;
+}
+
+ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const ErrorSummary& spreads,
+  const std::function<void(Eigen::Index, double*)>& frame)
+{
+  ErrorSummary s = spreads;
+  const Eigen::Index nf = original.cols() / 3;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> points(original.rows(), 3);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    frame(f, points.data());
+    // Each distance rounded as VertexDistances rounds it, then squared.
+    const Eigen::VectorXd d = (original.middleCols(3 * f, 3) - points).rowwise().norm();
+    s.SquaredError += d.squaredNorm();
+    if (d.size() > 0)
+    {
+      s.MaxError = std::max(s.MaxError, d.maxCoeff());
+    }
+  }
+  return CombineErrors({ s });
+}
+
+ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)
+{
+  ErrorSummary s;
+  for (const ErrorSummary& b : blocks)
+  {
+    s.SquaredError += b.SquaredError;
+    s.Spread += b.Spread;
+    s.SpreadTemporalMean += b.SpreadTemporalMean;
+    s.VertexFrames += b.VertexFrames;
+    s.MaxError = std::max(s.MaxError, b.MaxError);
+  }
+  s.KGError = Percent(std::sqrt(s.SquaredError), std::sqrt(s.Spread));
+  s.KGErrorTemporalMean = Percent(std::sqrt(s.SquaredError), std::sqrt(s.SpreadTemporalMean));
+  s.RMS = s.VertexFrames > 0 ? std::sqrt(s.SquaredError / s.VertexFrames) : 0.0;
+  return s;
+}
+
+ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
+  const std::vector<std::uint8_t>& counted, Communicator& comm)
+{
+  std::vector<Eigen::Index> rows;
+  for (std::size_t i = 0; i < counted.size(); ++i)
+  {
+    if (counted[i])
+    {
+      rows.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), original.cols());
+  Eigen::MatrixXd b(a.rows(), a.cols());
+  GatherRowsInto(original, rows.data(), a);
+  GatherRowsInto(reconstructed, rows.data(), b);
+  const Eigen::Index nf = original.cols() / 3;
+  const Eigen::MatrixXd d = VertexDistances(a, b);
+  double count = static_cast<double>(a.rows());
+  comm.Sum(&count, 1);
+  Eigen::VectorXd centroids = a.colwise().sum().transpose();
+  comm.Sum(centroids.data(), static_cast<std::size_t>(centroids.size()));
+  centroids /= count;
+  Eigen::MatrixXd meanFrame = Eigen::MatrixXd::Zero(a.rows(), 3);
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    meanFrame += a.middleCols(3 * f, 3) / static_cast<double>(nf);
+  }
+  double sums[4] = { d.squaredNorm(), (a.rowwise() - centroids.transpose()).squaredNorm(), 0.0,
+    d.size() > 0 ? d.maxCoeff() : 0.0 };
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    sums[2] += (a.middleCols(3 * f, 3) - meanFrame).squaredNorm();
+  }
+  comm.Sum(sums, 3);
+  comm.Maximum(sums + 3, 1);
+  ErrorSummary s;
+  s.SquaredError = sums[0];
+  s.Spread = sums[1];
+  s.SpreadTemporalMean = sums[2];
+  s.MaxError = sums[3];
+  s.VertexFrames = count * static_cast<double>(nf);
+  return CombineErrors({ s });
+}
+
+} // namespace animgc
