@@ -30,8 +30,13 @@ add_library(AnimGCCore STATIC
   animgc/methods/PcaCodec.cpp
   animgc/methods/SpatialLayers.cpp
   animgc/methods/SvdCodec.cpp
+  animgc/metrics/Aisted.cpp
   animgc/metrics/Distortion.cpp
+  animgc/metrics/Dmpd.cpp
+  animgc/metrics/Hausdorff.cpp
   animgc/metrics/KGError.cpp
+  animgc/metrics/Pooling.cpp
+  animgc/metrics/Sted.cpp
   animgc/parallel/Communicator.cpp
   animgc/parallel/PieceAssembly.cpp)
 add_library(AnimGC::Core ALIAS AnimGCCore)

@@ -4,6 +4,7 @@
 // nearest object.
 #pragma once
 
+#include "animgc/Progress.h"
 #include "animgc/encoder/RateControl.h"
 
 namespace animgc
