@@ -4,6 +4,7 @@ add_executable(AnimGCCoreTests
   Core/TestBlocks.cxx
   Core/TestClustering.cxx
   Core/TestContainer.cxx
+  Core/TestDistortion.cxx
   Core/TestHausdorff.cxx
   Core/TestMeshConnectivity.cxx
   Core/TestPca.cxx
@@ -17,7 +18,8 @@ add_executable(AnimGCCoreTests
   Core/TestDistributed.cxx)
 target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
 target_compile_definitions(AnimGCCoreTests PRIVATE
-  ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions")
+  ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions"
+  ANIMGC_DISTORTION_REFERENCE="${CMAKE_CURRENT_SOURCE_DIR}/Python/data/distortion_reference.tsv")
 
 # The fuzzer's seed corpus (scripts/fuzz.sh; the fuzzer itself is built with clang in Fuzz/).
 add_executable(animgc_fuzz_seeds Fuzz/MakeSeeds.cxx)

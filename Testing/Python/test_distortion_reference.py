@@ -106,6 +106,13 @@ class Reference(unittest.TestCase):
         self.check_against(d, expected, {"VertexError": fields["VertexError"], "AISTEDSpatial": fields["AISTEDSpatial"]},
                            (2,))
 
+    def test_core_reference_file_is_current(self):
+        # TestDistortion.cxx checks the Core against this file: it must be
+        # what the reference implementation gives now.
+        import make_distortion_reference
+        with open(make_distortion_reference.PATH) as committed:
+            self.assertEqual(committed.read(), make_distortion_reference.text())
+
     def test_identical_inputs_give_zero_everywhere(self):
         d = simple.AnimationDistortion(Original=self.original, Reconstructed=self.original)
         times = list(self.original.TimestepValues)
