@@ -404,6 +404,10 @@
         <SimpleDoubleInformationHelper />
         <Documentation>The last file's geometry chunks alone, in bits per vertex per frame.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="CompressionRatio" command="GetCompressionRatio" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>How many times smaller the last file is than the raw float32 coordinates (96 bits per vertex-frame).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="NumberOfComponentsUsed" command="GetNumberOfComponentsUsed" information_only="1">
         <SimpleIntInformationHelper />
         <Documentation>Principal components the last file keeps (summed over clusters and blocks).</Documentation>

@@ -1,6 +1,9 @@
 #include "vtkAnimationCompression.h"
 
-#include "vtkAnimGCBridge.h"
+#include "vtkAnimGCConversion.h"
+#include "vtkAnimGCEncoding.h"
+#include "vtkAnimGCParallel.h"
+#include "vtkAnimGCPipeline.h"
 #include "vtkAnimGCCompressionSettings.h"
 
 #include "animgc/Figures.h"
@@ -26,17 +29,19 @@ vtkStandardNewMacro(vtkAnimationCompression);
 
 struct vtkAnimationCompression::Internals
 {
-  animgc::bridge::TimeStepSweep Sweep;
+  animgc::bridge::TemporalCache Cache; // the sweep over the input's steps, the controller
   std::optional<animgc::BlockSequenceBuilder> Builder;
   std::vector<std::string> Skipped;
   std::unique_ptr<animgc::CompressedFile> Decoded;
   std::vector<std::vector<std::int64_t>> PointFromFile; // per block; empty when it keeps the input's order
   // A parallel run: this process's piece, the first error it met (agreed on
   // after the sweep), and its points' rows of the decoded file.
-  vtkMultiProcessController* Controller = nullptr;
   std::optional<animgc::bridge::PieceCollector> Piece;
   std::string PieceError;
   std::optional<animgc::DecodedPiece> PieceDecoded;
+  // Of the last file made, kept when the input changes.
+  animgc::FileFigures Figures;
+  animgc::ErrorSummary Errors;
 
   void Reset()
   {
@@ -58,6 +63,72 @@ vtkAnimationCompression::vtkAnimationCompression()
 vtkAnimationCompression::~vtkAnimationCompression()
 {
   this->Settings->Delete();
+}
+
+// The figures of the last file, as FiguresOf reported them.
+double vtkAnimationCompression::GetSelectedEnergyThreshold()
+{
+  return this->Internal->Figures.SelectedEnergyThreshold;
+}
+
+int vtkAnimationCompression::GetSelectedQuantizationBits()
+{
+  return this->Internal->Figures.SelectedQuantizationBits;
+}
+
+vtkIdType vtkAnimationCompression::GetCorrectedVertices()
+{
+  return static_cast<vtkIdType>(this->Internal->Figures.CorrectedVertices);
+}
+
+int vtkAnimationCompression::GetTargetMet()
+{
+  return this->Internal->Figures.TargetMet ? 1 : 0;
+}
+
+vtkTypeUInt64 vtkAnimationCompression::GetCompressedBytes()
+{
+  return this->Internal->Figures.CompressedBytes;
+}
+
+double vtkAnimationCompression::GetBitsPerVertexFrame()
+{
+  return this->Internal->Figures.BitsPerVertexFrame;
+}
+
+double vtkAnimationCompression::GetGeometryBitsPerVertexFrame()
+{
+  return this->Internal->Figures.GeometryBitsPerVertexFrame;
+}
+
+double vtkAnimationCompression::GetCompressionRatio()
+{
+  return this->Internal->Figures.CompressionRatio;
+}
+
+int vtkAnimationCompression::GetNumberOfComponentsUsed()
+{
+  return this->Internal->Figures.NumberOfComponents;
+}
+
+double vtkAnimationCompression::GetKGError()
+{
+  return this->Internal->Errors.KGError;
+}
+
+double vtkAnimationCompression::GetKGErrorTemporalMean()
+{
+  return this->Internal->Errors.KGErrorTemporalMean;
+}
+
+double vtkAnimationCompression::GetMaxError()
+{
+  return this->Internal->Errors.MaxError;
+}
+
+double vtkAnimationCompression::GetRMSError()
+{
+  return this->Internal->Errors.RMS;
 }
 
 void vtkAnimationCompression::SetSettings(vtkAnimGCCompressionSettings* settings)
@@ -90,9 +161,7 @@ int vtkAnimationCompression::ExecuteInformation(
 {
   // Called again whenever the input or a property changed: start over.
   this->Internal->Reset();
-  this->Internal->Sweep.Reset(animgc::bridge::InputTimeSteps(inputVector[0]->GetInformationObject(0)));
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  this->Internal->Controller = controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
+  this->Internal->Cache.Restart(inputVector);
   return 1;
 }
 
@@ -100,15 +169,7 @@ int vtkAnimationCompression::ComputeInputUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   const Internals& in = *this->Internal;
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (!in.Decoded)
-  {
-    in.Sweep.RequestCurrent(inInfo);
-  }
-  else
-  {
-    animgc::bridge::ForwardRequestedTime(outputVector->GetInformationObject(0), inInfo);
-  }
+  in.Cache.RequestUpdate(in.Decoded != nullptr, inputVector, outputVector);
   return 1;
 }
 
@@ -121,28 +182,14 @@ bool vtkAnimationCompression::CompressCollected()
     in.Builder.reset();
     const animgc::RateOutcome outcome = animgc::bridge::Compress(
       blocks, this->Settings, [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); }, in.PointFromFile);
-    const animgc::EncodedFile& encoded = outcome.File;
-    this->SelectedEnergyThreshold = outcome.EnergyThreshold;
-    this->SelectedQuantizationBits = outcome.QuantizationBits;
-    this->CorrectedVertices = static_cast<vtkIdType>(encoded.CorrectedVertices);
-    this->TargetMet = outcome.Met ? 1 : 0;
     if (!outcome.Note.empty())
     {
       vtkWarningMacro("Rate control: " << outcome.Note);
     }
-    // The figures below were measured on the decoded file (EncodeToTarget).
-    in.Decoded = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromBytes(encoded.File));
-    const animgc::ErrorSummary& errors = outcome.Errors;
-    this->CompressedBytes = encoded.File.size();
-    this->BitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.File.size(), blocks);
-    this->GeometryBitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.GeometryBytes, blocks);
-    // Raw float32 geometry over the whole file (thesis eq. 1.11).
-    this->CompressionRatio = 12.0 * static_cast<double>(in.Decoded->VertexFrames) / static_cast<double>(encoded.File.size());
-    this->KGError = errors.KGError;
-    this->KGErrorTemporalMean = errors.KGErrorTemporalMean;
-    this->MaxError = errors.MaxError;
-    this->RMSError = errors.RMS;
-    this->NumberOfComponentsUsed = static_cast<int>(encoded.Components);
+    // The figures were measured on the decoded file (EncodeToTarget).
+    in.Decoded = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromBytes(outcome.File.File));
+    in.Figures = animgc::FiguresOf(outcome);
+    in.Errors = outcome.Errors;
   }
   catch (const std::exception& e)
   {
@@ -157,8 +204,8 @@ bool vtkAnimationCompression::CompressCollected()
 bool vtkAnimationCompression::CompressPiece()
 {
   Internals& in = *this->Internal;
-  const bool root = in.Controller->GetLocalProcessId() == 0;
-  animgc::bridge::ControllerCommunicator comm(in.Controller);
+  const bool root = in.Cache.Controller->GetLocalProcessId() == 0;
+  animgc::bridge::ControllerCommunicator comm(in.Cache.Controller);
   try
   {
     animgc::SequencePiece kept;
@@ -171,31 +218,18 @@ bool vtkAnimationCompression::CompressPiece()
     // The errors over the points this process stores, added over the processes.
     const animgc::ErrorSummary errors =
       animgc::SummarizeErrors(local->Trajectories, in.PieceDecoded->Trajectories(), encoded.Stored, comm);
-    this->SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
-    this->SelectedQuantizationBits = encoded.Rate.QuantizationBits;
-    this->CorrectedVertices = static_cast<vtkIdType>(encoded.File.CorrectedVertices);
-    this->TargetMet = encoded.Rate.Met ? 1 : 0;
     if (root && !encoded.Rate.Note.empty())
     {
       vtkWarningMacro("Rate control: " << encoded.Rate.Note);
     }
-    this->CompressedBytes = encoded.FileBytes;
-    this->BitsPerVertexFrame =
-      animgc::BitsPerVertexFrame(encoded.FileBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
-    this->GeometryBitsPerVertexFrame =
-      animgc::BitsPerVertexFrame(encoded.File.GeometryBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
-    this->CompressionRatio = 12.0 * static_cast<double>(in.Decoded->VertexFrames) / static_cast<double>(encoded.FileBytes);
-    this->KGError = errors.KGError;
-    this->KGErrorTemporalMean = errors.KGErrorTemporalMean;
-    this->MaxError = errors.MaxError;
-    this->RMSError = errors.RMS;
-    this->NumberOfComponentsUsed = static_cast<int>(encoded.File.Components);
+    in.Figures = animgc::FiguresOf(encoded);
+    in.Errors = errors;
   }
   catch (const std::exception& e)
   {
     if (root)
     {
-      vtkErrorMacro("Cannot compress the input from " << in.Controller->GetNumberOfProcesses()
+      vtkErrorMacro("Cannot compress the input from " << in.Cache.Controller->GetNumberOfProcesses()
                                                       << " processes: " << e.what());
     }
     in.Reset();
@@ -212,10 +246,10 @@ int vtkAnimationCompression::RequestData(
   vtkDataObject* data = vtkDataObject::GetData(inputVector[0]);
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkPointSet* output = vtkPointSet::GetData(outInfo);
-  const std::size_t steps = in.Sweep.NumberOfSteps();
+  const std::size_t steps = in.Cache.Sweep.NumberOfSteps();
   auto stop = [&](bool ok)
   {
-    in.Sweep.Stop(request);
+    in.Cache.Sweep.Stop(request);
     if (!ok)
     {
       in.Reset();
@@ -238,28 +272,28 @@ int vtkAnimationCompression::RequestData(
   {
     try
     {
-      if (in.Sweep.Index() == 0)
+      if (in.Cache.Sweep.Index() == 0)
       {
         in.Builder.emplace(static_cast<std::int64_t>(steps));
         in.Skipped.clear();
-        if (in.Controller)
+        if (in.Cache.Controller)
         {
           in.Piece.emplace(static_cast<std::int64_t>(steps));
           in.PieceError.clear();
         }
       }
-      if (!in.Controller)
+      if (!in.Cache.Controller)
       {
-        animgc::bridge::AddFrame(*in.Builder, input, in.Sweep.Time(), {}, in.Skipped);
+        animgc::bridge::AddFrame(*in.Builder, input, in.Cache.Sweep.Time(), {}, in.Skipped);
       }
       else if (in.PieceError.empty())
       {
-        in.Piece->AddFrame(input, in.Sweep.Time(), {}, in.Skipped);
+        in.Piece->AddFrame(input, in.Cache.Sweep.Time(), {}, in.Skipped);
       }
     }
     catch (const std::exception& e)
     {
-      if (!in.Controller)
+      if (!in.Cache.Controller)
       {
         vtkErrorMacro("Cannot compress the input: " << e.what());
         return stop(false);
@@ -267,27 +301,27 @@ int vtkAnimationCompression::RequestData(
       // Every process must visit every step; the error is agreed on after.
       in.PieceError = e.what();
     }
-    this->UpdateProgress(0.4 * (in.Sweep.Index() + 1) / steps);
-    if (in.Sweep.Advance(request))
+    this->UpdateProgress(0.4 * (in.Cache.Sweep.Index() + 1) / steps);
+    if (in.Cache.Sweep.Advance(request))
     {
       return 1;
     }
-    if (!(in.Controller ? this->CompressPiece() : this->CompressCollected()))
+    if (!(in.Cache.Controller ? this->CompressPiece() : this->CompressCollected()))
     {
       return stop(false);
     }
     // The input now holds the last step; one more pass fetches the requested one.
-    if (in.Sweep.ContinueForRequestedTime(request, outInfo))
+    if (in.Cache.Sweep.ContinueForRequestedTime(request, outInfo))
     {
       return 1;
     }
   }
 
-  const std::size_t frame = animgc::bridge::DataTimeIndex(data, in.Sweep.Times());
+  const std::size_t frame = animgc::bridge::DataTimeIndex(data, in.Cache.Sweep.Times());
   const auto [blockIndex, local] = in.Decoded->Locate(static_cast<std::int64_t>(frame));
   const animgc::CompressedSequence& decoded = in.Decoded->Blocks[blockIndex];
   const std::int64_t expected =
-    in.Controller ? static_cast<std::int64_t>(in.PieceDecoded->NumberOfPoints()) : decoded.Header.NumberOfPoints;
+    in.Cache.Controller ? static_cast<std::int64_t>(in.PieceDecoded->NumberOfPoints()) : decoded.Header.NumberOfPoints;
   if (input->GetNumberOfPoints() != expected)
   {
     vtkErrorMacro("The input changed its number of points after compression.");
@@ -297,7 +331,7 @@ int vtkAnimationCompression::RequestData(
   output->ShallowCopy(input);
   const vtkIdType n = input->GetNumberOfPoints();
   std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  if (n > 0 && in.Controller)
+  if (n > 0 && in.Cache.Controller)
   {
     in.PieceDecoded->FramePoints(local, xyz.data());
   }
@@ -306,7 +340,7 @@ int vtkAnimationCompression::RequestData(
     decoded.FramePoints(local, xyz.data());
   }
   static const std::vector<std::int64_t> inputOrder;
-  const std::vector<std::int64_t>& pointFromFile = in.Controller ? inputOrder : in.PointFromFile[blockIndex];
+  const std::vector<std::int64_t>& pointFromFile = in.Cache.Controller ? inputOrder : in.PointFromFile[blockIndex];
   if (!pointFromFile.empty())
   {
     // The file holds the coder's order; the output keeps the input's.
@@ -344,19 +378,19 @@ int vtkAnimationCompression::RequestData(
     a->InsertNextValue(value);
     field->AddArray(a);
   };
-  addValue("BitsPerVertexFrame", this->BitsPerVertexFrame);
-  addValue("GeometryBitsPerVertexFrame", this->GeometryBitsPerVertexFrame);
-  addValue("CompressedBytes", static_cast<double>(this->CompressedBytes));
-  addValue("CompressionRatio", this->CompressionRatio);
-  addValue("KGError", this->KGError);
-  addValue("KGErrorTemporalMean", this->KGErrorTemporalMean);
-  addValue("MaxError", this->MaxError);
-  addValue("RMSError", this->RMSError);
-  addValue("NumberOfComponents", this->NumberOfComponentsUsed);
-  addValue("SelectedEnergyThreshold", this->SelectedEnergyThreshold);
-  addValue("SelectedQuantizationBits", this->SelectedQuantizationBits);
-  addValue("CorrectedVertices", static_cast<double>(this->CorrectedVertices));
-  addValue("TargetMet", this->TargetMet);
+  addValue("BitsPerVertexFrame", this->GetBitsPerVertexFrame());
+  addValue("GeometryBitsPerVertexFrame", this->GetGeometryBitsPerVertexFrame());
+  addValue("CompressedBytes", static_cast<double>(this->GetCompressedBytes()));
+  addValue("CompressionRatio", this->GetCompressionRatio());
+  addValue("KGError", this->GetKGError());
+  addValue("KGErrorTemporalMean", this->GetKGErrorTemporalMean());
+  addValue("MaxError", this->GetMaxError());
+  addValue("RMSError", this->GetRMSError());
+  addValue("NumberOfComponents", this->GetNumberOfComponentsUsed());
+  addValue("SelectedEnergyThreshold", this->GetSelectedEnergyThreshold());
+  addValue("SelectedQuantizationBits", this->GetSelectedQuantizationBits());
+  addValue("CorrectedVertices", static_cast<double>(this->GetCorrectedVertices()));
+  addValue("TargetMet", this->GetTargetMet());
   output->SetFieldData(field);
   return stop(true);
 }

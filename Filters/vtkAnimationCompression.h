@@ -50,23 +50,23 @@ public:
 
   ///@{
   /// What rate control chose and achieved in the last compression.
-  vtkGetMacro(SelectedEnergyThreshold, double);
-  vtkGetMacro(SelectedQuantizationBits, int);
-  vtkGetMacro(CorrectedVertices, vtkIdType);
-  vtkGetMacro(TargetMet, int);
+  double GetSelectedEnergyThreshold();
+  int GetSelectedQuantizationBits();
+  vtkIdType GetCorrectedVertices();
+  int GetTargetMet();
   ///@}
 
   ///@{
   /// Figures of the last compression (valid after an update).
-  vtkGetMacro(CompressedBytes, vtkTypeUInt64);
-  vtkGetMacro(BitsPerVertexFrame, double);
-  vtkGetMacro(GeometryBitsPerVertexFrame, double);
-  vtkGetMacro(CompressionRatio, double);
-  vtkGetMacro(KGError, double);
-  vtkGetMacro(KGErrorTemporalMean, double);
-  vtkGetMacro(MaxError, double);
-  vtkGetMacro(RMSError, double);
-  vtkGetMacro(NumberOfComponentsUsed, int);
+  vtkTypeUInt64 GetCompressedBytes();
+  double GetBitsPerVertexFrame();
+  double GetGeometryBitsPerVertexFrame();
+  double GetCompressionRatio();
+  double GetKGError();
+  double GetKGErrorTemporalMean();
+  double GetMaxError();
+  double GetRMSError();
+  int GetNumberOfComponentsUsed();
   ///@}
 
 protected:
@@ -80,20 +80,6 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   vtkAnimGCCompressionSettings* Settings = nullptr;
-  double SelectedEnergyThreshold = 0.0;
-  int SelectedQuantizationBits = 0;
-  vtkIdType CorrectedVertices = 0;
-  int TargetMet = 1;
-
-  vtkTypeUInt64 CompressedBytes = 0;
-  double BitsPerVertexFrame = 0.0;
-  double GeometryBitsPerVertexFrame = 0.0;
-  double CompressionRatio = 0.0;
-  double KGError = 0.0;
-  double KGErrorTemporalMean = 0.0;
-  double MaxError = 0.0;
-  double RMSError = 0.0;
-  int NumberOfComponentsUsed = 0;
 
 private:
   vtkAnimationCompression(const vtkAnimationCompression&) = delete;

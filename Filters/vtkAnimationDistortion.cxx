@@ -1,6 +1,8 @@
 #include "vtkAnimationDistortion.h"
 
-#include "vtkAnimGCBridge.h"
+#include "vtkAnimGCConversion.h"
+#include "vtkAnimGCParallel.h"
+#include "vtkAnimGCPipeline.h"
 
 #include "animgc/metrics/Distortion.h"
 #include "animgc/Errors.h"

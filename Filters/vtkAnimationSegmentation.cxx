@@ -1,6 +1,8 @@
 #include "vtkAnimationSegmentation.h"
 
-#include "vtkAnimGCBridge.h"
+#include "vtkAnimGCConversion.h"
+#include "vtkAnimGCParallel.h"
+#include "vtkAnimGCPipeline.h"
 
 #include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/Errors.h"
@@ -27,12 +29,11 @@ vtkStandardNewMacro(vtkAnimationSegmentation);
 
 struct vtkAnimationSegmentation::Internals
 {
-  animgc::bridge::TimeStepSweep Sweep;
+  animgc::bridge::TemporalCache Cache; // the sweep over the input's steps, the controller
   std::optional<animgc::Segmenter> Segmenter;
   std::optional<animgc::SegmentationResult> Result;
   // A parallel run: the piece's segmenter and ids, and the first error met
   // (agreed on after the sweep, which every process must finish).
-  vtkMultiProcessController* Controller = nullptr;
   std::optional<animgc::PieceSegmenter> Piece;
   std::vector<std::int64_t> GlobalIds;
   std::vector<std::uint8_t> GhostCells;
@@ -89,9 +90,7 @@ int vtkAnimationSegmentation::ExecuteInformation(
 {
   // Called again whenever the input or a property changed: start over.
   this->Internal->Reset();
-  this->Internal->Sweep.Reset(animgc::bridge::InputTimeSteps(inputVector[0]->GetInformationObject(0)));
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  this->Internal->Controller = controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
+  this->Internal->Cache.Restart(inputVector);
   return 1;
 }
 
@@ -99,15 +98,7 @@ int vtkAnimationSegmentation::ComputeInputUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   const Internals& in = *this->Internal;
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  if (!in.Result)
-  {
-    in.Sweep.RequestCurrent(inInfo);
-  }
-  else
-  {
-    animgc::bridge::ForwardRequestedTime(outputVector->GetInformationObject(0), inInfo);
-  }
+  in.Cache.RequestUpdate(in.Result.has_value(), inputVector, outputVector);
   return 1;
 }
 
@@ -119,7 +110,7 @@ int vtkAnimationSegmentation::RequestData(
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   auto stop = [&](bool ok)
   {
-    in.Sweep.Stop(request);
+    in.Cache.Sweep.Stop(request);
     if (!ok)
     {
       in.Reset();
@@ -127,7 +118,7 @@ int vtkAnimationSegmentation::RequestData(
     return ok ? 1 : 0;
   };
 
-  if (!in.Result && in.Controller)
+  if (!in.Result && in.Cache.Controller)
   {
     if (!this->SegmentPiece(input, request))
     {
@@ -137,17 +128,17 @@ int vtkAnimationSegmentation::RequestData(
     {
       return 1; // more steps to visit
     }
-    if (in.Sweep.ContinueForRequestedTime(request, outInfo))
+    if (in.Cache.Sweep.ContinueForRequestedTime(request, outInfo))
     {
       return 1;
     }
   }
   if (!in.Result)
   {
-    const std::size_t steps = in.Sweep.NumberOfSteps();
+    const std::size_t steps = in.Cache.Sweep.NumberOfSteps();
     try
     {
-      if (in.Sweep.Index() == 0)
+      if (in.Cache.Sweep.Index() == 0)
       {
         animgc::SegmentationOptions options;
         options.StaticTolerance = this->StaticTolerance;
@@ -156,8 +147,8 @@ int vtkAnimationSegmentation::RequestData(
       }
       const std::vector<double> xyz = animgc::bridge::PointCoordinates(input);
       in.Segmenter->AddFrame(input->GetNumberOfPoints(), xyz.data(), animgc::bridge::ToTopology(input));
-      this->UpdateProgress(static_cast<double>(in.Sweep.Index() + 1) / steps);
-      if (in.Sweep.Advance(request))
+      this->UpdateProgress(static_cast<double>(in.Cache.Sweep.Index() + 1) / steps);
+      if (in.Cache.Sweep.Advance(request))
       {
         return 1;
       }
@@ -166,17 +157,17 @@ int vtkAnimationSegmentation::RequestData(
     }
     catch (const std::exception& e)
     {
-      vtkErrorMacro("Cannot segment time step " << in.Sweep.Index() << ": " << e.what());
+      vtkErrorMacro("Cannot segment time step " << in.Cache.Sweep.Index() << ": " << e.what());
       return stop(false);
     }
-    if (in.Sweep.ContinueForRequestedTime(request, outInfo))
+    if (in.Cache.Sweep.ContinueForRequestedTime(request, outInfo))
     {
       return 1;
     }
   }
 
   const animgc::SegmentationResult& r = *in.Result;
-  const std::size_t frame = animgc::bridge::DataTimeIndex(input, in.Sweep.Times());
+  const std::size_t frame = animgc::bridge::DataTimeIndex(input, in.Cache.Sweep.Times());
   if (frame >= r.FrameBlock.size())
   {
     vtkErrorMacro("Time step " << frame << " was not segmented.");
@@ -222,7 +213,7 @@ int vtkAnimationSegmentation::RequestData(
 
   vtkTable* table = vtkTable::GetData(outputVector, 1);
   table->Initialize();
-  if (in.Controller && in.Controller->GetLocalProcessId() != 0)
+  if (in.Cache.Controller && in.Cache.Controller->GetLocalProcessId() != 0)
   {
     return stop(true); // the table once, on the first process
   }
@@ -249,10 +240,10 @@ int vtkAnimationSegmentation::RequestData(
 bool vtkAnimationSegmentation::SegmentPiece(vtkPointSet* input, vtkInformation* request)
 {
   Internals& in = *this->Internal;
-  const std::size_t steps = in.Sweep.NumberOfSteps();
+  const std::size_t steps = in.Cache.Sweep.NumberOfSteps();
   try
   {
-    if (in.Sweep.Index() == 0)
+    if (in.Cache.Sweep.Index() == 0)
     {
       in.PieceError.clear();
       in.Piece.emplace(this->StaticTolerance);
@@ -281,12 +272,12 @@ bool vtkAnimationSegmentation::SegmentPiece(vtkPointSet* input, vtkInformation* 
       in.PieceError = e.what();
     }
   }
-  this->UpdateProgress(static_cast<double>(in.Sweep.Index() + 1) / steps);
-  if (in.Sweep.Advance(request))
+  this->UpdateProgress(static_cast<double>(in.Cache.Sweep.Index() + 1) / steps);
+  if (in.Cache.Sweep.Advance(request))
   {
     return true;
   }
-  animgc::bridge::ControllerCommunicator comm(in.Controller);
+  animgc::bridge::ControllerCommunicator comm(in.Cache.Controller);
   try
   {
     animgc::AgreeOnErrors(comm, in.PieceError);
@@ -295,9 +286,9 @@ bool vtkAnimationSegmentation::SegmentPiece(vtkPointSet* input, vtkInformation* 
   }
   catch (const std::exception& e)
   {
-    if (in.Controller->GetLocalProcessId() == 0)
+    if (in.Cache.Controller->GetLocalProcessId() == 0)
     {
-      vtkErrorMacro("Cannot segment the pieces of " << in.Controller->GetNumberOfProcesses()
+      vtkErrorMacro("Cannot segment the pieces of " << in.Cache.Controller->GetNumberOfProcesses()
                                                     << " processes: " << e.what());
     }
     return false;

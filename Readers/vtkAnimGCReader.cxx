@@ -1,6 +1,8 @@
 #include "vtkAnimGCReader.h"
 
-#include "vtkAnimGCBridge.h"
+#include "vtkAnimGCConversion.h"
+#include "vtkAnimGCParallel.h"
+#include "vtkAnimGCPipeline.h"
 
 #include "animgc/format/Container.h"
 #include "animgc/format/FileReader.h"

@@ -1,6 +1,9 @@
 #include "vtkAnimGCWriter.h"
 
-#include "vtkAnimGCBridge.h"
+#include "vtkAnimGCConversion.h"
+#include "vtkAnimGCEncoding.h"
+#include "vtkAnimGCParallel.h"
+#include "vtkAnimGCPipeline.h"
 #include "vtkAnimGCCompressionSettings.h"
 
 #include "animgc/format/Container.h"
@@ -33,6 +36,7 @@ struct vtkAnimGCWriter::Internals
   std::string PieceError;
   std::vector<std::string> Skipped;
   std::vector<std::string> Dropped; // arrays not on every block of a composite input
+  animgc::FileFigures Figures;      // of the last file written
 };
 
 vtkAnimGCWriter::vtkAnimGCWriter()
@@ -45,6 +49,52 @@ vtkAnimGCWriter::~vtkAnimGCWriter()
 {
   this->SetFileName(nullptr);
   this->Settings->Delete();
+}
+
+// The figures of the last file, as FiguresOf reported them.
+double vtkAnimGCWriter::GetSelectedEnergyThreshold()
+{
+  return this->Internal->Figures.SelectedEnergyThreshold;
+}
+
+int vtkAnimGCWriter::GetSelectedQuantizationBits()
+{
+  return this->Internal->Figures.SelectedQuantizationBits;
+}
+
+vtkIdType vtkAnimGCWriter::GetCorrectedVertices()
+{
+  return static_cast<vtkIdType>(this->Internal->Figures.CorrectedVertices);
+}
+
+int vtkAnimGCWriter::GetTargetMet()
+{
+  return this->Internal->Figures.TargetMet ? 1 : 0;
+}
+
+vtkTypeUInt64 vtkAnimGCWriter::GetCompressedBytes()
+{
+  return this->Internal->Figures.CompressedBytes;
+}
+
+double vtkAnimGCWriter::GetBitsPerVertexFrame()
+{
+  return this->Internal->Figures.BitsPerVertexFrame;
+}
+
+double vtkAnimGCWriter::GetGeometryBitsPerVertexFrame()
+{
+  return this->Internal->Figures.GeometryBitsPerVertexFrame;
+}
+
+double vtkAnimGCWriter::GetCompressionRatio()
+{
+  return this->Internal->Figures.CompressionRatio;
+}
+
+int vtkAnimGCWriter::GetNumberOfComponentsUsed()
+{
+  return this->Internal->Figures.NumberOfComponents;
 }
 
 void vtkAnimGCWriter::SetSettings(vtkAnimGCCompressionSettings* settings)
@@ -193,20 +243,12 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     std::vector<std::vector<std::int64_t>> pointFromFile;
     const animgc::RateOutcome outcome = animgc::bridge::Compress(
       blocks, this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
-    const animgc::EncodedFile& encoded = outcome.File;
-    this->SelectedEnergyThreshold = outcome.EnergyThreshold;
-    this->SelectedQuantizationBits = outcome.QuantizationBits;
-    this->CorrectedVertices = static_cast<vtkIdType>(encoded.CorrectedVertices);
-    this->TargetMet = outcome.Met ? 1 : 0;
+    animgc::WriteFileAtomically(this->FileName, outcome.File.File);
+    this->Internal->Figures = animgc::FiguresOf(outcome);
     if (!outcome.Note.empty())
     {
       vtkWarningMacro("Rate control: " << outcome.Note);
     }
-    animgc::WriteFileAtomically(this->FileName, encoded.File);
-    this->CompressedBytes = encoded.File.size();
-    this->BitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.File.size(), blocks);
-    this->GeometryBitsPerVertexFrame = animgc::bridge::BitsPerVertexFrame(encoded.GeometryBytes, blocks);
-    this->NumberOfComponentsUsed = static_cast<int>(encoded.Components);
   }
   catch (const std::exception& e)
   {
@@ -269,20 +311,11 @@ bool vtkAnimGCWriter::WritePiece(
       }
     }
     animgc::AgreeOnErrors(comm, writeError);
-    this->SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
-    this->SelectedQuantizationBits = encoded.Rate.QuantizationBits;
-    this->CorrectedVertices = static_cast<vtkIdType>(encoded.File.CorrectedVertices);
-    this->TargetMet = encoded.Rate.Met ? 1 : 0;
+    this->Internal->Figures = animgc::FiguresOf(encoded);
     if (root && !encoded.Rate.Note.empty())
     {
       vtkWarningMacro("Rate control: " << encoded.Rate.Note);
     }
-    this->CompressedBytes = encoded.FileBytes;
-    this->BitsPerVertexFrame =
-      animgc::BitsPerVertexFrame(encoded.FileBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
-    this->GeometryBitsPerVertexFrame =
-      animgc::BitsPerVertexFrame(encoded.File.GeometryBytes, encoded.NumberOfPoints, encoded.NumberOfFrames);
-    this->NumberOfComponentsUsed = static_cast<int>(encoded.File.Components);
   }
   catch (const std::exception& e)
   {

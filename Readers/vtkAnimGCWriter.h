@@ -11,8 +11,8 @@
  *
  * In a parallel run (pvbatch or pvserver with several processes) each
  * process keeps its own piece; the pieces are encoded together with PCA,
- * CPCA or S-CPCA (their sums reduced across processes) and process 0
- * writes the one file.
+ * CPCA, S-CPCA, OPCA or SVD (their sums reduced across processes; M-OPCA
+ * and G-PCA are refused) and process 0 writes the one file.
  */
 #ifndef vtkAnimGCWriter_h
 #define vtkAnimGCWriter_h
@@ -47,10 +47,10 @@ public:
 
   ///@{
   /// What rate control chose and achieved in the last compression.
-  vtkGetMacro(SelectedEnergyThreshold, double);
-  vtkGetMacro(SelectedQuantizationBits, int);
-  vtkGetMacro(CorrectedVertices, vtkIdType);
-  vtkGetMacro(TargetMet, int);
+  double GetSelectedEnergyThreshold();
+  int GetSelectedQuantizationBits();
+  vtkIdType GetCorrectedVertices();
+  int GetTargetMet();
   ///@}
 
   ///@{
@@ -65,10 +65,11 @@ public:
 
   ///@{
   /// Figures of the last file written.
-  vtkGetMacro(CompressedBytes, vtkTypeUInt64);
-  vtkGetMacro(BitsPerVertexFrame, double);
-  vtkGetMacro(GeometryBitsPerVertexFrame, double);
-  vtkGetMacro(NumberOfComponentsUsed, int);
+  vtkTypeUInt64 GetCompressedBytes();
+  double GetBitsPerVertexFrame();
+  double GetGeometryBitsPerVertexFrame();
+  double GetCompressionRatio();
+  int GetNumberOfComponentsUsed();
   ///@}
 
 protected:
@@ -88,15 +89,6 @@ protected:
 
   char* FileName = nullptr;
   vtkAnimGCCompressionSettings* Settings = nullptr;
-  double SelectedEnergyThreshold = 0.0;
-  int SelectedQuantizationBits = 0;
-  vtkIdType CorrectedVertices = 0;
-  int TargetMet = 1;
-
-  vtkTypeUInt64 CompressedBytes = 0;
-  double BitsPerVertexFrame = 0.0;
-  double GeometryBitsPerVertexFrame = 0.0;
-  int NumberOfComponentsUsed = 0;
 
 private:
   vtkAnimGCWriter(const vtkAnimGCWriter&) = delete;

@@ -141,6 +141,17 @@ Eigen::MatrixXd FrameMatrix(const Eigen::MatrixXd& trajectories);
 /// Inverse of FrameMatrix.
 Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames);
 
+/// The vertex-frames of a block-isomorphic sequence: sum of N_v N_f over its blocks.
+inline std::int64_t VertexFrames(const std::vector<Sequence>& blocks)
+{
+  std::int64_t total = 0;
+  for (const Sequence& b : blocks)
+  {
+    total += b.NumberOfPoints * b.NumberOfFrames();
+  }
+  return total;
+}
+
 /// The rule that cuts a sequence into isomorphic blocks (thesis Algorithm
 /// 4.1, compared exactly: Algorithm 4.1 compares N_v * N_t, counts and
 /// connectivity compared exactly also catch permuted or compensating

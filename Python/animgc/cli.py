@@ -101,7 +101,8 @@ def parser():
     c.add_argument("input", metavar="IN")
     c.add_argument("output", metavar="OUT.agc")
     c.add_argument("--method", default="S-CPCA", help="PCA, CPCA, S-CPCA (default), OPCA, M-OPCA, G-PCA or SVD")
-    target = c.add_mutually_exclusive_group()
+    # Which targets combine (KG with a max error does) is the writer's to say.
+    target = c.add_argument_group("rate control")
     target.add_argument("--target-bpvf", type=float, help="bits per vertex per frame of the whole file to stay within")
     target.add_argument("--target-kg", type=float, help="KG error (%%) not to exceed")
     target.add_argument("--max-error", type=float, help="largest vertex error allowed, in the data's units")

@@ -1,7 +1,7 @@
 # VTK-level tests: the plugin's classes driven by plain VTK pipelines.
 add_executable(TestAnimGCPipeline TestAnimGCPipeline.cxx)
 target_link_libraries(TestAnimGCPipeline PRIVATE
-  AnimGC::IO AnimGC::Filters
+  AnimGC::Bridge AnimGC::IO AnimGC::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
 foreach (case IN ITEMS WriterReaderRoundTrip FilterMatchesFile UnstructuredGridRoundTrip
                        ChangingTopologyMakesBlocks NonFiniteIsAnError CorruptFilesAreErrors SingleStep)

@@ -18,13 +18,16 @@ if (XVFB)
     COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh"
             "${launcher}" "${CMAKE_CURRENT_SOURCE_DIR}/check_demo.py" "${PROJECT_SOURCE_DIR}/scripts/demo.py"
             "${CMAKE_CURRENT_BINARY_DIR}/demo")
-  set_tests_properties(Demo.runs PROPERTIES TIMEOUT 600
+  # One Xvfb at a time: two servers started together can pick the same
+  # display and break each other's connections (Tutorial.pictures lost its
+  # X connection while Demo.runs started its server, under ctest -j2).
+  set_tests_properties(Demo.runs PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb
     ENVIRONMENT "ANIMGC_LAUNCHER=${launcher}")
   # The tutorial's screenshots are made by a script that keeps working.
   add_test(NAME Tutorial.pictures
     COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh"
             "${launcher}" "${CMAKE_CURRENT_SOURCE_DIR}/check_tutorial.py" "${PROJECT_SOURCE_DIR}/docs/make_tutorial.py"
             "${CMAKE_CURRENT_BINARY_DIR}/tutorial")
-  set_tests_properties(Tutorial.pictures PROPERTIES TIMEOUT 600
+  set_tests_properties(Tutorial.pictures PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb
     ENVIRONMENT "ANIMGC_LAUNCHER=${launcher}")
 endif ()

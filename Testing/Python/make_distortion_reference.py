@@ -22,12 +22,13 @@ FIELD_FRAME = 4  # the frame whose per-vertex fields are recorded
 FIELDS = ("STEDSpatial", "STEDTemporal", "AISTEDSpatial", "DMPDRoughness", "DMPDSpeed", "DMPDAngle")
 
 
-def triangles():
+def triangles(nx=NX, ny=NY):
+    """A grid of nx x ny vertices, two triangles per square."""
     tris = []
-    for j in range(NY - 1):
-        for i in range(NX - 1):
-            a = j * NX + i
-            tris += [(a, a + 1, a + NX + 1), (a, a + NX + 1, a + NX)]
+    for j in range(ny - 1):
+        for i in range(nx - 1):
+            a = j * nx + i
+            tris += [(a, a + 1, a + nx + 1), (a, a + nx + 1, a + nx)]
     return tris
 
 

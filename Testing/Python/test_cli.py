@@ -122,7 +122,7 @@ class CommandLine(unittest.TestCase):
         cases = [
             (("compress", os.path.join(WORK, "missing.pvd"), agc), "no such file"),
             (("compress", SAMPLE, agc, "--method", "FOO"), "unknown method 'FOO'"),
-            (("compress", SAMPLE, agc, "--target-bpvf", "2", "--target-kg", "1"), "not allowed with"),
+            (("compress", SAMPLE, agc, "--target-bpvf", "2", "--target-kg", "1"), "TargetBitsPerVertexFrame or TargetKGError, not both"),
             (("compress", SAMPLE, os.path.join(WORK, "out.vtp")), "must be a .agc file"),
             (("compress", SAMPLE), "required"),
             (("frobnicate",), "invalid choice"),

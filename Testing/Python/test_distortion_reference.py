@@ -6,6 +6,7 @@ import unittest
 
 import numpy as np
 import animgc_test
+import make_distortion_reference
 import reference_metrics
 from animgc_tools import series
 from paraview import simple
@@ -15,16 +16,7 @@ WORK = animgc_test.workdir()
 NX, NY, NF = 7, 6, 9
 
 
-def grid_triangles(nx, ny):
-    tris = []
-    for j in range(ny - 1):
-        for i in range(nx - 1):
-            a = j * nx + i
-            tris += [(a, a + 1, a + nx + 1), (a, a + nx + 1, a + nx)]
-    return tris
-
-
-TRIANGLES = grid_triangles(NX, NY)
+TRIANGLES = make_distortion_reference.triangles(NX, NY)
 
 
 def waving(nf=NF):
@@ -109,7 +101,6 @@ class Reference(unittest.TestCase):
     def test_core_reference_file_is_current(self):
         # TestDistortion.cxx checks the Core against this file: it must be
         # what the reference implementation gives now.
-        import make_distortion_reference
         with open(make_distortion_reference.PATH) as committed:
             self.assertEqual(committed.read(), make_distortion_reference.text())
 

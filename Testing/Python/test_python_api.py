@@ -38,8 +38,15 @@ class PythonApi(unittest.TestCase):
         figures = animgc.compress(self.source, os.path.join(WORK, "bpvf.agc"), method="PCA", target_bpvf=11.5)
         self.assertTrue(figures["TargetMet"])
         self.assertLessEqual(figures["BitsPerVertexFrame"], 11.5)
-        with self.assertRaisesRegex(animgc.UserError, "one rate-control target"):
+        # The writer decides which targets combine: not a size with an error...
+        with self.assertRaisesRegex(animgc.UserError, "TargetBitsPerVertexFrame or TargetKGError, not both"):
             animgc.compress(self.source, os.path.join(WORK, "x.agc"), target_bpvf=1, target_kg=1)
+        # ...but a KG target with a bound on every vertex.
+        bounded = animgc.compress(self.source, os.path.join(WORK, "kg-max.agc"), method="PCA", target_kg=1.0,
+                                  max_error=0.01)
+        self.assertTrue(bounded["TargetMet"])
+        self.assertLessEqual(bounded["KGError"], 1.0)
+        self.assertLessEqual(bounded["MaxError"], 0.01)
         with self.assertRaisesRegex(animgc.UserError, "no such file"):
             animgc.compare(os.path.join(WORK, "missing.pvd"), self.source)
 

@@ -637,4 +637,17 @@ std::optional<std::vector<std::int64_t>> ReorderToCoderOrder(Sequence& s)
   return pointFrom;
 }
 
+std::vector<std::vector<std::int64_t>> ReorderBlocksToCoderOrder(std::vector<Sequence>& blocks)
+{
+  std::vector<std::vector<std::int64_t>> pointFromFile(blocks.size());
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    if (auto order = ReorderToCoderOrder(blocks[b]))
+    {
+      pointFromFile[b] = std::move(*order);
+    }
+  }
+  return pointFromFile;
+}
+
 } // namespace animgc

@@ -62,6 +62,11 @@ std::vector<std::int64_t> DecodeTrianglesInCoderOrder(ByteReader& r, std::int64_
 /// when s has no triangle list the coder takes.
 std::optional<std::vector<std::int64_t>> ReorderToCoderOrder(Sequence& s);
 
+/// ReorderToCoderOrder for each block (a file written without
+/// PreservePointOrder): per block, the original index of each point the
+/// file stores, or an empty list where the block keeps its order.
+std::vector<std::vector<std::int64_t>> ReorderBlocksToCoderOrder(std::vector<Sequence>& blocks);
+
 /// Polygons of polydata, or the cells of an unstructured grid, that are all triangles.
 bool IsTriangleList(const Topology& t, std::size_t list);
 

@@ -487,4 +487,17 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
   return result;
 }
 
+FileFigures FiguresOf(const DistributedEncoding& encoded)
+{
+  FileFigures f =
+    SizeFigures(encoded.FileBytes, encoded.File.GeometryBytes, encoded.NumberOfPoints * encoded.NumberOfFrames);
+  f.NumberOfComponents = static_cast<int>(encoded.File.Components);
+  f.SelectedEnergyThreshold = encoded.Rate.EnergyThreshold;
+  f.SelectedQuantizationBits = encoded.Rate.QuantizationBits;
+  f.CorrectedVertices = encoded.File.CorrectedVertices;
+  f.TargetMet = encoded.Rate.Met;
+  f.Note = encoded.Rate.Note;
+  return f;
+}
+
 } // namespace animgc

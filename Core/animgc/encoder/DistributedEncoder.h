@@ -65,6 +65,9 @@ private:
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
   const Rate& rate, bool reorder, Communicator& comm, const ProgressCallback& progress = {});
 
+/// The figures of an encoding's file, on every process.
+FileFigures FiguresOf(const DistributedEncoding& encoded);
+
 /// Collective: EncodeToTarget for the sequence the pieces make up, for a
 /// bpvf or KG target (else at the options' rate): the serial search
 /// (SearchRate), each trial's file broadcast and its KG error measured on

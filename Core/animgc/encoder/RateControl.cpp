@@ -242,7 +242,7 @@ RateOutcome EncodeToTarget(
   const CompressedSequence final = CompressedSequence::FromBytes(out.File.File);
   out.Errors = SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(final));
   const ErrorSummary& e = out.Errors;
-  out.BitsPerVertexFrame = BitsPerVertexFrame(out.File.File.size(), sequence.NumberOfPoints, sequence.NumberOfFrames());
+  out.VertexFrames = sequence.NumberOfPoints * sequence.NumberOfFrames();
   if (target.MaxVertexError > 0.0 && e.MaxError > target.MaxVertexError)
   {
     out.Met = false;
@@ -274,11 +274,7 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
   {
     throw InputError("the sequence has no block");
   }
-  double vertexFrames = 0.0;
-  for (const Sequence& b : blocks)
-  {
-    vertexFrames += static_cast<double>(b.NumberOfPoints) * static_cast<double>(b.NumberOfFrames());
-  }
+  const double vertexFrames = static_cast<double>(VertexFrames(blocks));
   RateOutcome total;
   std::vector<Bytes> files;
   std::vector<ErrorSummary> errors;
@@ -306,21 +302,38 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
     }
     total.File.GeometryBytes += r.File.GeometryBytes;
     total.File.CorrectionBytes += r.File.CorrectionBytes;
-    total.File.CorrectedVertices += r.File.CorrectedVertices;
-    total.File.Components += r.File.Components;
-    total.Evaluations += r.Evaluations;
-    total.Met = total.Met && r.Met;
-    if (!r.Note.empty())
-    {
-      total.Note += (total.Note.empty() ? "" : "; ") + ("block " + std::to_string(i) + ": " + r.Note);
-    }
+    AddPartOutcome(total, r, "block " + std::to_string(i));
     errors.push_back(r.Errors);
     files.push_back(std::move(r.File.File));
   }
   total.File.File = JoinBlockFiles(files);
   total.Errors = CombineErrors(errors);
-  total.BitsPerVertexFrame = vertexFrames > 0.0 ? 8.0 * static_cast<double>(total.File.File.size()) / vertexFrames : 0.0;
+  total.VertexFrames = VertexFrames(blocks);
   return total;
+}
+
+void AddPartOutcome(RateOutcome& total, const RateOutcome& part, const std::string& label)
+{
+  total.File.Components += part.File.Components;
+  total.File.CorrectedVertices += part.File.CorrectedVertices;
+  total.Evaluations += part.Evaluations;
+  total.Met = total.Met && part.Met;
+  if (!part.Note.empty())
+  {
+    total.Note += (total.Note.empty() ? "" : "; ") + (label + ": " + part.Note);
+  }
+}
+
+FileFigures FiguresOf(const RateOutcome& outcome)
+{
+  FileFigures f = SizeFigures(outcome.File.File.size(), outcome.File.GeometryBytes, outcome.VertexFrames);
+  f.NumberOfComponents = static_cast<int>(outcome.File.Components);
+  f.SelectedEnergyThreshold = outcome.EnergyThreshold;
+  f.SelectedQuantizationBits = outcome.QuantizationBits;
+  f.CorrectedVertices = outcome.File.CorrectedVertices;
+  f.TargetMet = outcome.Met;
+  f.Note = outcome.Note;
+  return f;
 }
 
 } // namespace animgc

@@ -2,6 +2,7 @@
 // method, searched over the energy threshold and the quantization bits.
 #pragma once
 
+#include "animgc/Figures.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/metrics/KGError.h"
 
@@ -32,9 +33,17 @@ struct RateChoice
 struct RateOutcome : RateChoice
 {
   EncodedFile File;
-  double BitsPerVertexFrame = 0.0;
+  std::int64_t VertexFrames = 0; // of the sequence the file holds
   ErrorSummary Errors; // of the decoded final file
 };
+
+/// Adds the outcome of a part of a file (a block's, an object's) to the
+/// whole file's: components, corrected vertices, evaluations, whether the
+/// target was met, and the part's note under its label.
+void AddPartOutcome(RateOutcome& total, const RateOutcome& part, const std::string& label);
+
+/// The figures of an outcome's file.
+FileFigures FiguresOf(const RateOutcome& outcome);
 
 /// One trial of the search: a file's size and its decoded KG error.
 struct RateTrial

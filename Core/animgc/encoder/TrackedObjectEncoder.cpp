@@ -61,15 +61,13 @@ void Measure(RateOutcome& total, const std::vector<Sequence>& blocks, const Rate
 {
   const CompressedFile decoded = CompressedFile::FromBytes(total.File.File);
   std::vector<ErrorSummary> errors;
-  double vertexFrames = 0.0;
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
     errors.push_back(SummarizeErrors(blocks[b].Trajectories, decoded.Blocks[b].Trajectories()));
-    vertexFrames += static_cast<double>(blocks[b].NumberOfPoints) * static_cast<double>(blocks[b].NumberOfFrames());
   }
   total.Errors = CombineErrors(errors);
   total.File.GeometryBytes = decoded.GeometryBytes;
-  total.BitsPerVertexFrame = vertexFrames > 0.0 ? 8.0 * static_cast<double>(total.File.File.size()) / vertexFrames : 0.0;
+  total.VertexFrames = VertexFrames(blocks);
   if (target.KGError > 0.0 && total.Errors.KGError > target.KGError)
   {
     total.Met = false;
@@ -88,14 +86,7 @@ void AddObject(ByteWriter& objects, RateOutcome& total, double& largest, const R
     objects.U32(static_cast<std::uint32_t>(b));
   }
   objects.Blob(r.File.File);
-  total.File.Components += r.File.Components;
-  total.File.CorrectedVertices += r.File.CorrectedVertices;
-  total.Evaluations += r.Evaluations;
-  total.Met = total.Met && r.Met;
-  if (!r.Note.empty())
-  {
-    total.Note += (total.Note.empty() ? "" : "; ") + ("object " + std::to_string(index) + ": " + r.Note);
-  }
+  AddPartOutcome(total, r, "object " + std::to_string(index));
   if (share > largest)
   {
     largest = share;

@@ -1,3 +1,4 @@
+// M-OPCA and G-PCA, the encoders of whole block-isomorphic sequences.
 // M-OPCA (thesis section 4.5.1): the objects of a block-isomorphic sequence
 // tracked across its blocks, each coded once over all the frames it is in,
 // static objects stored as one frame, small objects merged with their

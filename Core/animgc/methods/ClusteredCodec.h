@@ -1,6 +1,6 @@
-// Clustered PCA geometry (chunk CPCA): CPCA (Sattler et al., thesis 2.3) and
-// S-CPCA (thesis 2.4) share this payload; they differ in how the clusters
-// are found. Non-uniform bits per component (eq. 2.13-2.15) and block
+// Clustered PCA geometry (chunk CPCA): CPCA (Sattler et al., thesis 2.3),
+// S-CPCA (thesis 2.4) and OPCA (thesis 4.4, the objects as fixed clusters)
+// share this payload; they differ in how the clusters are found. Non-uniform bits per component (eq. 2.13-2.15) and block
 // arithmetic coding of levels grouped by equal bits (section 2.4).
 #pragma once
 

@@ -6,11 +6,11 @@
 #ifndef vtkAnimGCCompressionSettings_h
 #define vtkAnimGCCompressionSettings_h
 
-#include "AnimGCIOModule.h"
+#include "AnimGCBridgeModule.h"
 
 #include <vtkObject.h>
 
-class ANIMGCIO_EXPORT vtkAnimGCCompressionSettings : public vtkObject
+class ANIMGCBRIDGE_EXPORT vtkAnimGCCompressionSettings : public vtkObject
 {
 public:
   static vtkAnimGCCompressionSettings* New();
@@ -49,8 +49,9 @@ public:
   ///@}
 
   ///@{
-  /// Bits of the quantizer (the strongest component's, with non-uniform allocation).
-  vtkSetClampMacro(QuantizationBits, int, 2, 24);
+  /// Bits of the quantizer (the strongest component's, with non-uniform
+  /// allocation), clamped to the Core's range (animgc/Rate.h).
+  virtual void SetQuantizationBits(int bits);
   vtkGetMacro(QuantizationBits, int);
   ///@}
 

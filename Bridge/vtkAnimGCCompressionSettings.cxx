@@ -1,8 +1,22 @@
 #include "vtkAnimGCCompressionSettings.h"
 
+#include "animgc/Rate.h"
+
 #include <vtkObjectFactory.h>
 
+#include <algorithm>
+
 vtkStandardNewMacro(vtkAnimGCCompressionSettings);
+
+void vtkAnimGCCompressionSettings::SetQuantizationBits(int bits)
+{
+  bits = std::clamp(bits, animgc::MinimumQuantizationBits, animgc::MaximumQuantizationBits);
+  if (bits != this->QuantizationBits)
+  {
+    this->QuantizationBits = bits;
+    this->Modified();
+  }
+}
 
 void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
 {

@@ -1,0 +1,484 @@
+#include "vtkAnimGCConversion.h"
+
+#include "animgc/Errors.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkAppendDataSets.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDataObjectTree.h>
+#include <vtkDataObjectTreeIterator.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkInformation.h>
+#include <vtkIntArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <set>
+#include <tuple>
+
+namespace animgc
+{
+namespace bridge
+{
+
+namespace
+{
+bool ToScalarType(int vtkType, ScalarType& type)
+{
+  switch (vtkType)
+  {
+    case VTK_CHAR: type = ScalarType::Char; return true;
+    case VTK_SIGNED_CHAR: type = ScalarType::SignedChar; return true;
+    case VTK_UNSIGNED_CHAR: type = ScalarType::UnsignedChar; return true;
+    case VTK_SHORT: type = ScalarType::Short; return true;
+    case VTK_UNSIGNED_SHORT: type = ScalarType::UnsignedShort; return true;
+    case VTK_INT: type = ScalarType::Int; return true;
+    case VTK_UNSIGNED_INT: type = ScalarType::UnsignedInt; return true;
+    case VTK_LONG: type = ScalarType::Long; return true;
+    case VTK_UNSIGNED_LONG: type = ScalarType::UnsignedLong; return true;
+    case VTK_LONG_LONG: type = ScalarType::LongLong; return true;
+    case VTK_UNSIGNED_LONG_LONG: type = ScalarType::UnsignedLongLong; return true;
+    case VTK_FLOAT: type = ScalarType::Float; return true;
+    case VTK_DOUBLE: type = ScalarType::Double; return true;
+    case VTK_ID_TYPE: type = ScalarType::IdType; return true;
+    case VTK_STRING: type = ScalarType::String; return true;
+    default: return false;
+  }
+}
+
+int ToVTKType(ScalarType type)
+{
+  switch (type)
+  {
+    case ScalarType::Char: return VTK_CHAR;
+    case ScalarType::SignedChar: return VTK_SIGNED_CHAR;
+    case ScalarType::UnsignedChar: return VTK_UNSIGNED_CHAR;
+    case ScalarType::Short: return VTK_SHORT;
+    case ScalarType::UnsignedShort: return VTK_UNSIGNED_SHORT;
+    case ScalarType::Int: return VTK_INT;
+    case ScalarType::UnsignedInt: return VTK_UNSIGNED_INT;
+    case ScalarType::Long: return VTK_LONG;
+    case ScalarType::UnsignedLong: return VTK_UNSIGNED_LONG;
+    case ScalarType::LongLong: return VTK_LONG_LONG;
+    case ScalarType::UnsignedLongLong: return VTK_UNSIGNED_LONG_LONG;
+    case ScalarType::Float: return VTK_FLOAT;
+    case ScalarType::Double: return VTK_DOUBLE;
+    case ScalarType::IdType: return VTK_ID_TYPE;
+    case ScalarType::String: return VTK_STRING;
+  }
+  return VTK_VOID;
+}
+
+std::vector<std::int64_t> ToIds(vtkDataArray* array)
+{
+  std::vector<std::int64_t> ids;
+  if (!array)
+  {
+    return ids;
+  }
+  const vtkIdType n = array->GetNumberOfValues();
+  ids.resize(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    ids[i] = static_cast<std::int64_t>(array->GetComponent(i / array->GetNumberOfComponents(),
+      static_cast<int>(i % array->GetNumberOfComponents())));
+  }
+  return ids;
+}
+
+CellList ToCellList(vtkCellArray* cells)
+{
+  CellList list;
+  if (cells)
+  {
+    list.Offsets = ToIds(cells->GetOffsetsArray());
+    list.Connectivity = ToIds(cells->GetConnectivityArray());
+    if (list.Offsets.empty())
+    {
+      list.Offsets.push_back(0);
+    }
+  }
+  return list;
+}
+
+vtkSmartPointer<vtkCellArray> ToVTKCells(const CellList& list)
+{
+  auto offsets = vtkSmartPointer<vtkTypeInt64Array>::New();
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(list.Offsets.size()));
+  std::copy(list.Offsets.begin(), list.Offsets.end(), offsets->GetPointer(0));
+  auto connectivity = vtkSmartPointer<vtkTypeInt64Array>::New();
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(list.Connectivity.size()));
+  std::copy(list.Connectivity.begin(), list.Connectivity.end(), connectivity->GetPointer(0));
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->SetData(offsets, connectivity);
+  return cells;
+}
+
+vtkSmartPointer<vtkIdTypeArray> ToIdTypeArray(const std::vector<std::int64_t>& ids)
+{
+  auto array = vtkSmartPointer<vtkIdTypeArray>::New();
+  array->SetNumberOfValues(static_cast<vtkIdType>(ids.size()));
+  std::copy(ids.begin(), ids.end(), array->GetPointer(0));
+  return array;
+}
+
+std::uint8_t RoleOf(vtkDataSetAttributes* attributes, vtkAbstractArray* array)
+{
+  if (!attributes)
+  {
+    return ArrayInfo::NoRole;
+  }
+  for (int role = 0; role < vtkDataSetAttributes::NUM_ATTRIBUTES; ++role)
+  {
+    if (attributes->GetAbstractAttribute(role) == array)
+    {
+      return static_cast<std::uint8_t>(role);
+    }
+  }
+  return ArrayInfo::NoRole;
+}
+
+void CollectArrays(vtkFieldData* data, Association where, const std::set<std::string>& excluded,
+  std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays, std::vector<std::string>& skipped)
+{
+  if (!data)
+  {
+    return;
+  }
+  auto* attributes = vtkDataSetAttributes::SafeDownCast(data);
+  for (int a = 0; a < data->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = data->GetAbstractArray(a);
+    const std::string name = array->GetName() ? array->GetName() : "";
+    if (excluded.count(name))
+    {
+      continue;
+    }
+    ArrayInfo info;
+    info.Name = name;
+    info.Where = where;
+    info.Components = array->GetNumberOfComponents();
+    info.Role = RoleOf(attributes, array);
+    if (!ToScalarType(array->GetDataType(), info.Type) ||
+      (info.Type != ScalarType::String && !vtkDataArray::SafeDownCast(array)))
+    {
+      skipped.push_back(name + " (" + array->GetClassName() + ")");
+      continue;
+    }
+    if (array->HasAComponentName())
+    {
+      for (int c = 0; c < info.Components; ++c)
+      {
+        const char* n = array->GetComponentName(c);
+        info.ComponentNames.emplace_back(n ? n : "");
+      }
+    }
+    ArrayValues values;
+    values.Tuples = array->GetNumberOfTuples();
+    const vtkIdType count = array->GetNumberOfValues();
+    if (auto* strings = vtkStringArray::SafeDownCast(array))
+    {
+      values.Strings.reserve(static_cast<std::size_t>(count));
+      for (vtkIdType i = 0; i < count; ++i)
+      {
+        values.Strings.push_back(strings->GetValue(i));
+      }
+    }
+    else
+    {
+      const std::size_t bytes = static_cast<std::size_t>(count) * ScalarSize(info.Type);
+      values.Values.resize(bytes);
+      if (bytes > 0)
+      {
+        // GetVoidPointer gives the array-of-structures layout for any storage.
+        std::memcpy(values.Values.data(), array->GetVoidPointer(0), bytes);
+      }
+    }
+    arrays.emplace_back(std::move(info), std::move(values));
+  }
+}
+}
+
+Topology ToTopology(vtkPointSet* data)
+{
+  Topology t;
+  if (auto* poly = vtkPolyData::SafeDownCast(data))
+  {
+    t.Kind = DatasetKind::PolyData;
+    t.Lists = { ToCellList(poly->GetVerts()), ToCellList(poly->GetLines()), ToCellList(poly->GetPolys()),
+      ToCellList(poly->GetStrips()) };
+  }
+  else if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+  {
+    t.Kind = DatasetKind::UnstructuredGrid;
+    t.Lists = { ToCellList(grid->GetCells()) };
+    if (vtkUnsignedCharArray* types = grid->GetCellTypesArray())
+    {
+      t.CellTypes.assign(types->GetPointer(0), types->GetPointer(0) + types->GetNumberOfValues());
+    }
+    t.Faces = ToIds(grid->GetFaces());
+    t.FaceLocations = ToIds(grid->GetFaceLocations());
+  }
+  else
+  {
+    throw InputError(std::string("AnimGC compresses vtkPolyData and vtkUnstructuredGrid, not ") +
+      (data ? data->GetClassName() : "an empty input"));
+  }
+  return t;
+}
+
+std::vector<double> PointCoordinates(vtkPointSet* data)
+{
+  const vtkIdType n = data->GetNumberOfPoints();
+  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+  if (vtkPoints* points = data->GetPoints())
+  {
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      points->GetPoint(i, &xyz[3 * i]);
+    }
+  }
+  return xyz;
+}
+
+namespace
+{
+template <typename Builder>
+void AddFrameWith(Builder& builder, vtkPointSet* data, double time, const ArrayExclusions* excluded,
+  std::vector<std::string>* skipped)
+{
+  Topology topology = ToTopology(data);
+  const vtkIdType n = data->GetNumberOfPoints();
+  const std::vector<double> xyz = PointCoordinates(data);
+  vtkPoints* points = data->GetPoints();
+  const ScalarType pointType = points && points->GetDataType() == VTK_DOUBLE ? ScalarType::Double : ScalarType::Float;
+  std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
+  if (excluded && skipped)
+  {
+    CollectArrays(data->GetPointData(), Association::Point, excluded->Point, arrays, *skipped);
+    CollectArrays(data->GetCellData(), Association::Cell, excluded->Cell, arrays, *skipped);
+    CollectArrays(data->GetFieldData(), Association::Field, excluded->Field, arrays, *skipped);
+  }
+  builder.AddFrame(time, xyz.data(), n, pointType, std::move(topology), std::move(arrays));
+}
+}
+
+void AddFrame(SequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions& excluded,
+  std::vector<std::string>& skipped)
+{
+  AddFrameWith(builder, data, time, &excluded, &skipped);
+}
+
+void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions& excluded,
+  std::vector<std::string>& skipped)
+{
+  AddFrameWith(builder, data, time, &excluded, &skipped);
+}
+
+void AddGeometryFrame(SequenceBuilder& builder, vtkPointSet* data, double time)
+{
+  AddFrameWith(builder, data, time, nullptr, nullptr);
+}
+
+vtkSmartPointer<vtkAbstractArray> ToVTKArray(const ArrayInfo& info, const ArrayValues& values)
+{
+  vtkSmartPointer<vtkAbstractArray> array;
+  array.TakeReference(vtkAbstractArray::CreateArray(ToVTKType(info.Type)));
+  array->SetName(info.Name.c_str());
+  array->SetNumberOfComponents(info.Components);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.Tuples));
+  for (std::size_t c = 0; c < info.ComponentNames.size(); ++c)
+  {
+    array->SetComponentName(static_cast<vtkIdType>(c), info.ComponentNames[c].c_str());
+  }
+  if (auto* strings = vtkStringArray::SafeDownCast(array))
+  {
+    for (std::size_t i = 0; i < values.Strings.size(); ++i)
+    {
+      strings->SetValue(static_cast<vtkIdType>(i), values.Strings[i]);
+    }
+  }
+  else if (!values.Values.empty())
+  {
+    std::memcpy(array->GetVoidPointer(0), values.Values.data(), values.Values.size());
+  }
+  return array;
+}
+
+void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role)
+{
+  if (role < vtkDataSetAttributes::NUM_ATTRIBUTES && vtkDataArray::SafeDownCast(array))
+  {
+    attributes->SetAttribute(array, role);
+  }
+  else
+  {
+    attributes->AddArray(array);
+  }
+}
+
+vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const CompressedSequence& sequence)
+{
+  return NewDataSetWithTopology(sequence.Cells);
+}
+
+vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const Topology& t)
+{
+  if (t.Kind == DatasetKind::PolyData)
+  {
+    auto poly = vtkSmartPointer<vtkPolyData>::New();
+    poly->SetVerts(ToVTKCells(t.Lists[0]));
+    poly->SetLines(ToVTKCells(t.Lists[1]));
+    poly->SetPolys(ToVTKCells(t.Lists[2]));
+    poly->SetStrips(ToVTKCells(t.Lists[3]));
+    return poly;
+  }
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  auto types = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  types->SetNumberOfValues(static_cast<vtkIdType>(t.CellTypes.size()));
+  std::copy(t.CellTypes.begin(), t.CellTypes.end(), types->GetPointer(0));
+  if (t.Faces.empty())
+  {
+    grid->SetCells(types, ToVTKCells(t.Lists[0]));
+  }
+  else
+  {
+    grid->SetCells(types, ToVTKCells(t.Lists[0]), ToIdTypeArray(t.FaceLocations), ToIdTypeArray(t.Faces));
+  }
+  return grid;
+}
+
+vtkSmartPointer<vtkPointSet> FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped)
+{
+  if (auto* mesh = vtkPointSet::SafeDownCast(input))
+  {
+    return mesh;
+  }
+  auto* tree = vtkDataObjectTree::SafeDownCast(input);
+  if (!tree)
+  {
+    throw InputError(std::string("AnimGC compresses vtkPolyData, vtkUnstructuredGrid and vtkMultiBlockDataSet, not ") +
+      (input ? input->GetClassName() : "an empty input"));
+  }
+  std::vector<vtkSmartPointer<vtkPointSet>> leaves;
+  vtkSmartPointer<vtkDataObjectTreeIterator> it;
+  it.TakeReference(tree->NewTreeIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    if (!vtkPolyData::SafeDownCast(leaf) && !vtkUnstructuredGrid::SafeDownCast(leaf))
+    {
+      throw InputError(std::string("a block of the composite input is a ") + leaf->GetClassName() +
+        "; AnimGC compresses vtkPolyData and vtkUnstructuredGrid blocks");
+    }
+    auto copy = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(leaf)->NewInstance());
+    copy->ShallowCopy(leaf);
+    const int index = static_cast<int>(leaves.size());
+    for (vtkDataSetAttributes* attributes : { static_cast<vtkDataSetAttributes*>(copy->GetPointData()),
+           static_cast<vtkDataSetAttributes*>(copy->GetCellData()) })
+    {
+      vtkNew<vtkIntArray> block;
+      block->SetName("BlockIndex");
+      block->SetNumberOfTuples(attributes == copy->GetPointData() ? copy->GetNumberOfPoints() : copy->GetNumberOfCells());
+      block->FillValue(index);
+      attributes->AddArray(block);
+    }
+    leaves.push_back(copy);
+  }
+  if (leaves.empty())
+  {
+    throw InputError("the composite input has no blocks");
+  }
+  const bool allPolyData = std::all_of(leaves.begin(), leaves.end(),
+    [](const vtkSmartPointer<vtkPointSet>& leaf) { return vtkPolyData::SafeDownCast(leaf) != nullptr; });
+  vtkNew<vtkAppendDataSets> append;
+  append->SetOutputDataSetType(allPolyData ? VTK_POLY_DATA : VTK_UNSTRUCTURED_GRID);
+  append->SetMergePoints(false);
+  for (const auto& leaf : leaves)
+  {
+    append->AddInputData(leaf);
+  }
+  append->Update();
+  vtkSmartPointer<vtkPointSet> flat = vtkPointSet::SafeDownCast(append->GetOutputDataObject(0));
+  // vtkAppendDataSets keeps only the arrays every leaf has: name the others.
+  std::set<std::string> names;
+  for (const auto& leaf : leaves)
+  {
+    for (vtkFieldData* data : { static_cast<vtkFieldData*>(leaf->GetPointData()),
+           static_cast<vtkFieldData*>(leaf->GetCellData()) })
+    {
+      for (int a = 0; a < data->GetNumberOfArrays(); ++a)
+      {
+        const char* name = data->GetArrayName(a);
+        vtkFieldData* kept = data == leaf->GetPointData() ? static_cast<vtkFieldData*>(flat->GetPointData())
+                                                          : static_cast<vtkFieldData*>(flat->GetCellData());
+        if (name && !kept->HasArray(name))
+        {
+          names.insert(name);
+        }
+      }
+    }
+  }
+  dropped.insert(dropped.end(), names.begin(), names.end());
+  flat->GetFieldData()->ShallowCopy(input->GetFieldData());
+  return flat;
+}
+
+void RequireMeshOrComposite(vtkInformation* portInfo)
+{
+  RequirePolyDataOrUnstructuredGrid(portInfo);
+  portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkMultiBlockDataSet");
+}
+
+void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)
+{
+  portInfo->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
+}
+
+vtkSmartPointer<vtkPoints> DecodedPoints(
+  const CompressedSequence& block, const std::vector<double>& xyz, const std::vector<std::size_t>* position)
+{
+  const std::size_t n = xyz.size() / 3;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  points->SetNumberOfPoints(static_cast<vtkIdType>(n));
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    points->SetPoint(static_cast<vtkIdType>(position ? (*position)[k] : k), &xyz[3 * k]);
+  }
+  return points;
+}
+
+vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f)
+{
+  std::vector<double> xyz(static_cast<std::size_t>(3 * block.Header.NumberOfPoints));
+  if (!xyz.empty())
+  {
+    block.FramePoints(f, xyz.data());
+  }
+  return DecodedPoints(block, xyz);
+}
+
+vtkSmartPointer<vtkPoints> LayerPoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)
+{
+  std::vector<double> xyz(3 * points.size());
+  block.Scalable->Points(points, f, xyz.data());
+  return DecodedPoints(block, xyz);
+}
+
+} // namespace bridge
+} // namespace animgc

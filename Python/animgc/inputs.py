@@ -1,0 +1,82 @@
+"""Opening what the user names: a proxy, a .pvd, a .agc, any file ParaView
+reads, or a numbered series of frames (a directory or a glob)."""
+import glob
+import os
+import re
+
+from paraview import simple
+
+from .errors import UserError
+from .plugin import load_plugin
+from .scratch import scratch_directory
+
+FRAME_EXTENSIONS = ("vtp", "vtu", "vtk", "obj", "ply")
+
+
+def numbered_frames(pattern):
+    """The files of a numbered series, in order: a directory, a glob or one file of it.
+
+    Raises UserError when the numbering has a gap (a missing frame would
+    shift every later time value) or mixes prefixes or extensions."""
+    if os.path.isdir(pattern):
+        names = [p for p in glob.glob(os.path.join(pattern, "*")) if p.rsplit(".", 1)[-1].lower() in FRAME_EXTENSIONS]
+    else:
+        names = glob.glob(pattern)
+    found = {}
+    for path in names:
+        m = re.match(r"^(.*?)(\d+)\.([A-Za-z]+)$", os.path.basename(path))
+        if m:
+            found.setdefault((m.group(1), m.group(3).lower()), []).append((int(m.group(2)), path))
+    if not found:
+        raise UserError("no numbered frames (name_0001.vtp, .vtu, .vtk, .obj, .ply) in '%s'" % pattern)
+    if len(found) > 1:
+        raise UserError("'%s' mixes several series: %s" % (
+            pattern, ", ".join(sorted("%s*.%s" % key for key in found))))
+    (prefix, extension), frames = next(iter(found.items()))
+    frames.sort()
+    numbers = [n for n, _ in frames]
+    if len(set(numbers)) != len(numbers):
+        raise UserError("frame numbers repeat in '%s'" % pattern)
+    for previous, following in zip(numbers, numbers[1:]):
+        if following != previous + 1:
+            raise UserError("frame %d is missing from '%s' (between %s and %s); use a .pvd for irregular times" % (
+                previous + 1, pattern, os.path.basename(frames[numbers.index(previous)][1]),
+                os.path.basename(frames[numbers.index(following)][1])))
+    return [path for _, path in frames]
+
+
+def open_input(source):
+    """A ParaView source for a proxy or a path (see the module's docstring)."""
+    load_plugin()
+    if not isinstance(source, (str, os.PathLike)):
+        return source
+    path = os.fspath(source)
+    if os.path.isdir(path) or any(c in path for c in "*?["):
+        files = numbered_frames(path)
+        try:
+            proxy = simple.OpenDataFile(files if len(files) > 1 else files[0])
+        except (AttributeError, RuntimeError):  # a reader without file-series support (OBJ)
+            proxy = _series_through_vtp(files)
+    elif not os.path.exists(path):
+        raise UserError("no such file: '%s'" % path)
+    else:
+        proxy = simple.OpenDataFile(path)
+    if proxy is None:
+        raise UserError("ParaView has no reader for '%s'" % path)
+    return proxy
+
+
+def _series_through_vtp(files):
+    """Frames that ParaView's reader opens one at a time, as a .vtp series
+    in a temporary directory (time values 0, 1, ... as for other series)."""
+    scratch = scratch_directory("animgc-frames-")
+    converted = []
+    for index, path in enumerate(files):
+        frame = simple.OpenDataFile(path)
+        if frame is None:
+            raise UserError("ParaView has no reader for '%s'" % path)
+        target = os.path.join(scratch, "frame_%06d.vtp" % index)
+        simple.SaveData(target, proxy=frame)
+        simple.Delete(frame)
+        converted.append(target)
+    return simple.OpenDataFile(converted if len(converted) > 1 else converted[0])
