@@ -45,4 +45,18 @@ ANIMGCBRIDGE_EXPORT DistributedEncoding CompressPieces(PieceCollector& collected
 } // namespace bridge
 } // namespace animgc
 
+/// The figure getters of a VTK class that keeps the last file's
+/// animgc::FileFigures in Internal->Figures (the writer, the compression
+/// filter): each property answered from that struct, not from a copy.
+#define ANIMGC_DEFINE_FIGURE_GETTERS(Class)                                                                   \
+  double Class::GetSelectedEnergyThreshold() { return this->Internal->Figures.SelectedEnergyThreshold; }   \
+  int Class::GetSelectedQuantizationBits() { return this->Internal->Figures.SelectedQuantizationBits; }    \
+  vtkIdType Class::GetCorrectedVertices() { return static_cast<vtkIdType>(this->Internal->Figures.CorrectedVertices); } \
+  int Class::GetTargetMet() { return this->Internal->Figures.TargetMet ? 1 : 0; }                          \
+  vtkTypeUInt64 Class::GetCompressedBytes() { return this->Internal->Figures.CompressedBytes; }             \
+  double Class::GetBitsPerVertexFrame() { return this->Internal->Figures.BitsPerVertexFrame; }             \
+  double Class::GetGeometryBitsPerVertexFrame() { return this->Internal->Figures.GeometryBitsPerVertexFrame; } \
+  double Class::GetCompressionRatio() { return this->Internal->Figures.CompressionRatio; }                 \
+  int Class::GetNumberOfComponentsUsed() { return this->Internal->Figures.NumberOfComponents; }
+
 #endif

@@ -65,51 +65,7 @@ vtkAnimationCompression::~vtkAnimationCompression()
   this->Settings->Delete();
 }
 
-// The figures of the last file, as FiguresOf reported them.
-double vtkAnimationCompression::GetSelectedEnergyThreshold()
-{
-  return this->Internal->Figures.SelectedEnergyThreshold;
-}
-
-int vtkAnimationCompression::GetSelectedQuantizationBits()
-{
-  return this->Internal->Figures.SelectedQuantizationBits;
-}
-
-vtkIdType vtkAnimationCompression::GetCorrectedVertices()
-{
-  return static_cast<vtkIdType>(this->Internal->Figures.CorrectedVertices);
-}
-
-int vtkAnimationCompression::GetTargetMet()
-{
-  return this->Internal->Figures.TargetMet ? 1 : 0;
-}
-
-vtkTypeUInt64 vtkAnimationCompression::GetCompressedBytes()
-{
-  return this->Internal->Figures.CompressedBytes;
-}
-
-double vtkAnimationCompression::GetBitsPerVertexFrame()
-{
-  return this->Internal->Figures.BitsPerVertexFrame;
-}
-
-double vtkAnimationCompression::GetGeometryBitsPerVertexFrame()
-{
-  return this->Internal->Figures.GeometryBitsPerVertexFrame;
-}
-
-double vtkAnimationCompression::GetCompressionRatio()
-{
-  return this->Internal->Figures.CompressionRatio;
-}
-
-int vtkAnimationCompression::GetNumberOfComponentsUsed()
-{
-  return this->Internal->Figures.NumberOfComponents;
-}
+ANIMGC_DEFINE_FIGURE_GETTERS(vtkAnimationCompression)
 
 double vtkAnimationCompression::GetKGError()
 {

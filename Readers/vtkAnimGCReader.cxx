@@ -4,6 +4,7 @@
 #include "vtkAnimGCParallel.h"
 #include "vtkAnimGCPipeline.h"
 
+#include "animgc/Figures.h"
 #include "animgc/format/Container.h"
 #include "animgc/format/FileReader.h"
 
@@ -427,22 +428,14 @@ int vtkAnimGCReader::GetNumberOfBlocks()
   return this->Load() ? static_cast<int>(this->Internal->File->Blocks.size()) : 0;
 }
 
-namespace
-{
-double FileBitsPerVertexFrame(std::uint64_t bytes, const animgc::CompressedFile& file)
-{
-  return file.VertexFrames > 0 ? 8.0 * static_cast<double>(bytes) / static_cast<double>(file.VertexFrames) : 0.0;
-}
-}
-
 double vtkAnimGCReader::GetBitsPerVertexFrame()
 {
-  return this->Load() ? FileBitsPerVertexFrame(this->Internal->File->FileBytes, *this->Internal->File) : 0.0;
+  return this->Load() ? animgc::BitsPerVertexFrame(this->Internal->File->FileBytes, this->Internal->File->VertexFrames) : 0.0;
 }
 
 double vtkAnimGCReader::GetGeometryBitsPerVertexFrame()
 {
-  return this->Load() ? FileBitsPerVertexFrame(this->Internal->File->GeometryBytes, *this->Internal->File) : 0.0;
+  return this->Load() ? animgc::BitsPerVertexFrame(this->Internal->File->GeometryBytes, this->Internal->File->VertexFrames) : 0.0;
 }
 
 vtkTypeUInt64 vtkAnimGCReader::GetFileSize()

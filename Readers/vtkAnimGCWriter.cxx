@@ -51,51 +51,7 @@ vtkAnimGCWriter::~vtkAnimGCWriter()
   this->Settings->Delete();
 }
 
-// The figures of the last file, as FiguresOf reported them.
-double vtkAnimGCWriter::GetSelectedEnergyThreshold()
-{
-  return this->Internal->Figures.SelectedEnergyThreshold;
-}
-
-int vtkAnimGCWriter::GetSelectedQuantizationBits()
-{
-  return this->Internal->Figures.SelectedQuantizationBits;
-}
-
-vtkIdType vtkAnimGCWriter::GetCorrectedVertices()
-{
-  return static_cast<vtkIdType>(this->Internal->Figures.CorrectedVertices);
-}
-
-int vtkAnimGCWriter::GetTargetMet()
-{
-  return this->Internal->Figures.TargetMet ? 1 : 0;
-}
-
-vtkTypeUInt64 vtkAnimGCWriter::GetCompressedBytes()
-{
-  return this->Internal->Figures.CompressedBytes;
-}
-
-double vtkAnimGCWriter::GetBitsPerVertexFrame()
-{
-  return this->Internal->Figures.BitsPerVertexFrame;
-}
-
-double vtkAnimGCWriter::GetGeometryBitsPerVertexFrame()
-{
-  return this->Internal->Figures.GeometryBitsPerVertexFrame;
-}
-
-double vtkAnimGCWriter::GetCompressionRatio()
-{
-  return this->Internal->Figures.CompressionRatio;
-}
-
-int vtkAnimGCWriter::GetNumberOfComponentsUsed()
-{
-  return this->Internal->Figures.NumberOfComponents;
-}
+ANIMGC_DEFINE_FIGURE_GETTERS(vtkAnimGCWriter)
 
 void vtkAnimGCWriter::SetSettings(vtkAnimGCCompressionSettings* settings)
 {

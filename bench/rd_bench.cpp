@@ -5,6 +5,7 @@
 // usage: rd_bench TRAJECTORIES.f64 TRIANGLES.i64 [CPCA_SEEDS]
 // Rates are geometry only (connectivity and side data excluded) for every
 // codec; Draco's connectivity cost is reported on its own line.
+#include "animgc/Figures.h"
 #include "animgc/format/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/metrics/Distortion.h"
@@ -50,7 +51,7 @@ void Emit(const Context& c, const std::string& codec, const std::string& setting
   std::printf("{\"codec\": \"%s\", \"setting\": \"%s\", \"geometry_bytes\": %llu, \"bpvf\": %.6g, \"kg\": %.6g, "
               "\"sted\": %.6g, \"max_error\": %.6g}\n",
     codec.c_str(), setting.c_str(), static_cast<unsigned long long>(bytes),
-    8.0 * static_cast<double>(bytes) / (static_cast<double>(c.Nv) * c.Nf), r.KGError, r.STED, r.MaxError);
+    animgc::BitsPerVertexFrame(bytes, static_cast<std::int64_t>(c.Nv), static_cast<std::int64_t>(c.Nf)), r.KGError, r.STED, r.MaxError);
   std::fflush(stdout);
 }
 

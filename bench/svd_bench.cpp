@@ -12,6 +12,7 @@
 //        svd_bench matrices TRAJECTORIES.f64 ENERGY BITS
 //          Table 3.1: SVD of the trajectory matrix B against the frame matrix
 //          A, both quantized uniformly with the same coder.
+#include "animgc/Figures.h"
 #include "animgc/format/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/format/Container.h"
@@ -128,7 +129,6 @@ int Layers(int argc, char* argv[])
       before += size;
     }
   }
-  const double vertexFrames = static_cast<double>(s.NumberOfPoints) * static_cast<double>(s.Times.size());
   animgc::DistortionOptions metrics;
   metrics.ComputeAISTED = false;
   metrics.ComputeDMPD = false;
@@ -170,7 +170,7 @@ int Layers(int argc, char* argv[])
         temporalBytes[static_cast<std::size_t>(tl - 1)];
       std::printf("{\"sl\": %d, \"tl\": %d, \"points\": %zu, \"frames\": %zu, \"bytes\": %llu, \"bpvf\": %.4f, "
                   "\"kg\": %.4f, \"sted\": %.5f}\n",
-        sl, tl, points.size(), frames.size(), static_cast<unsigned long long>(bytes), 8.0 * bytes / vertexFrames,
+        sl, tl, points.size(), frames.size(), static_cast<unsigned long long>(bytes), animgc::BitsPerVertexFrame(bytes, s.NumberOfPoints, s.NumberOfFrames()),
         r.KGError, r.STED);
     }
   }
@@ -202,7 +202,6 @@ int Quality(char* argv[])
     }
   }
   const std::size_t firstPlane = ends.size() - static_cast<std::size_t>(o.Svd.QualityLayers) - 1;
-  const double vertexFrames = static_cast<double>(s.NumberOfPoints) * static_cast<double>(s.Times.size());
   for (std::size_t i = firstPlane; i < ends.size(); ++i)
   {
     const animgc::CompressedFile f = animgc::CompressedFile::FromBytes(
@@ -210,7 +209,7 @@ int Quality(char* argv[])
     const Eigen::MatrixXd decoded = f.Blocks[0].Trajectories();
     std::printf("{\"planes\": %d, \"bytes\": %llu, \"bpvf\": %.4f, \"kg\": %.4f}\n",
       f.Blocks[0].Scalable->DecodedQualityLayers(), static_cast<unsigned long long>(ends[i]),
-      8.0 * static_cast<double>(ends[i]) / vertexFrames, animgc::KGError(s.Trajectories, decoded));
+      animgc::BitsPerVertexFrame(ends[i], s.NumberOfPoints, s.NumberOfFrames()), animgc::KGError(s.Trajectories, decoded));
   }
   return 0;
 }
@@ -268,7 +267,7 @@ int Matrices(char* argv[])
     std::printf("{\"matrix\": \"%s\", \"rows\": %d, \"cols\": %d, \"svd_seconds\": %.4f, \"cr\": %.3f, "
                 "\"components\": %d, \"bpvf\": %.4f, \"kg\": %.4f}\n",
       which, static_cast<int>(m.rows()), static_cast<int>(m.cols()), svdSeconds, raw / static_cast<double>(bytes),
-      components, 8.0 * static_cast<double>(bytes) / vertexFrames, animgc::KGError(s.Trajectories, b));
+      components, animgc::BitsPerVertexFrame(bytes, s.NumberOfPoints, s.NumberOfFrames()), animgc::KGError(s.Trajectories, b));
   }
   return 0;
 }

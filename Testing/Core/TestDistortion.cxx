@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 #include <string>
@@ -86,6 +87,15 @@ protected:
     options.ComputeAHD = true;
     Report = ComputeDistortion(original, reconstructed, BuildMeshGraph(test::GridTriangles(NX, NY), NX * NY), options);
   }
+  /// Each (name in the reference file, value computed here).
+  void ExpectGlobals(std::initializer_list<std::pair<const char*, double>> values)
+  {
+    for (const auto& [name, value] : values)
+    {
+      ASSERT_EQ(Reference.count(name), 1u) << name;
+      ExpectNear(value, Reference[name], name);
+    }
+  }
   void ExpectField(const std::string& name, const Eigen::MatrixXd& field)
   {
     for (int v = 0; v < NX * NY; ++v)
@@ -102,19 +112,14 @@ protected:
 
 TEST_F(DistortionReference, StedMatchesTheReference)
 {
-  ExpectNear(Report.STED, Reference["STED"], "STED");
-  ExpectNear(Report.STEDSpatial, Reference["STEDSpatial"], "STEDSpatial");
-  ExpectNear(Report.STEDTemporal, Reference["STEDTemporal"], "STEDTemporal");
+  ExpectGlobals({ { "STED", Report.STED }, { "STEDSpatial", Report.STEDSpatial }, { "STEDTemporal", Report.STEDTemporal } });
   ExpectField("STEDSpatial", Report.STEDSpatialField);
   ExpectField("STEDTemporal", Report.STEDTemporalField);
 }
 
 TEST_F(DistortionReference, DmpdMatchesTheReference)
 {
-  ExpectNear(Report.DMPD, Reference["DMPD"], "DMPD");
-  ExpectNear(Report.SWSPD, Reference["SWSPD"], "SWSPD");
-  ExpectNear(Report.SPPD, Reference["SPPD"], "SPPD");
-  ExpectNear(Report.APD, Reference["APD"], "APD");
+  ExpectGlobals({ { "DMPD", Report.DMPD }, { "SWSPD", Report.SWSPD }, { "SPPD", Report.SPPD }, { "APD", Report.APD } });
   ExpectField("DMPDRoughness", Report.DMPDRoughnessField);
   ExpectField("DMPDSpeed", Report.DMPDSpeedField);
   ExpectField("DMPDAngle", Report.DMPDAngleField);
@@ -122,16 +127,9 @@ TEST_F(DistortionReference, DmpdMatchesTheReference)
 
 TEST_F(DistortionReference, AistedKgAndHausdorffMatchTheReference)
 {
-  ExpectNear(Report.AISTED, Reference["AISTED"], "AISTED");
-  ExpectNear(Report.MEESpatial, Reference["MEESpatial"], "MEESpatial");
-  ExpectNear(Report.MEETemporal, Reference["MEETemporal"], "MEETemporal");
-  ExpectNear(Report.AistedWeight, Reference["AISTEDWeight"], "AISTEDWeight");
+  ExpectGlobals({ { "AISTED", Report.AISTED }, { "MEESpatial", Report.MEESpatial },
+    { "MEETemporal", Report.MEETemporal }, { "AISTEDWeight", Report.AistedWeight }, { "KGError", Report.KGError },
+    { "KGErrorTemporalMean", Report.KGErrorTemporalMean }, { "ARMS", Report.ARMS }, { "MSE", Report.MSE },
+    { "SNR", Report.SNR }, { "MaxError", Report.MaxError }, { "AHD", Report.AHD } });
   ExpectField("AISTEDSpatial", Report.AISTEDSpatialField);
-  ExpectNear(Report.KGError, Reference["KGError"], "KGError");
-  ExpectNear(Report.KGErrorTemporalMean, Reference["KGErrorTemporalMean"], "KGErrorTemporalMean");
-  ExpectNear(Report.ARMS, Reference["ARMS"], "ARMS");
-  ExpectNear(Report.MSE, Reference["MSE"], "MSE");
-  ExpectNear(Report.SNR, Reference["SNR"], "SNR");
-  ExpectNear(Report.MaxError, Reference["MaxError"], "MaxError");
-  ExpectNear(Report.AHD, Reference["AHD"], "AHD");
 }

@@ -1,6 +1,7 @@
 // animgc_inspect FILE.agc: what a file holds, as JSON on stdout, for the
 // `animgc info` command. Exit codes: 0 ok, 1 not a readable AnimGC file
 // (the message on stderr), 2 internal error.
+#include "animgc/Figures.h"
 #include "animgc/format/FileReader.h"
 #include "animgc/Errors.h"
 #include "animgc/methods/SvdCodec.h"
@@ -98,7 +99,7 @@ int main(int argc, char** argv)
     o << "{\"file\": " << Quoted(argv[1]) << ", \"file_bytes\": " << f.FileBytes << ", \"geometry_bytes\": "
       << f.GeometryBytes << ", \"frames\": " << f.NumberOfFrames() << ", \"vertex_frames\": " << f.VertexFrames
       << ", \"bits_per_vertex_frame\": "
-      << (f.VertexFrames > 0 ? 8.0 * static_cast<double>(f.FileBytes) / static_cast<double>(f.VertexFrames) : 0.0)
+      << animgc::BitsPerVertexFrame(f.FileBytes, f.VertexFrames)
       << ", \"encoder\": " << Quoted(f.Blocks.empty() ? "" : f.Blocks.front().EncoderVersion)
       << ", \"truncation\": " << Quoted(f.Truncation) << ", \"times\": [";
     for (std::size_t t = 0; t < f.Times.size(); ++t)
