@@ -1,6 +1,8 @@
 """Checks that two builds write the same .agc bytes: every method and the
 rate targets on the generated sample, the reference sequences and a
-block-isomorphic sequence (write_method_files.py), once with each build.
+block-isomorphic sequence (write_method_files.py), and the parallel
+writer's files of cow from 2 processes (write_parallel_files.py), once with
+each build.
 A restructuring that must not change the format runs it before it lands.
 
     python3 bench/run_file_identity.py --reference OLD_BUILD [--build build] [--quick]
@@ -14,13 +16,18 @@ import subprocess
 import sys
 import tempfile
 
+import parallel_runs
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def write_all(build, out, data, quick):
+def write_all(build, out, data, quick, pieces):
+    """The hashes of every file one build writes: serially, and from 2 processes (pieces)."""
     launcher = os.path.join(build, "bin", "animgc-pvpython")
     command = [launcher, "--no-mpi", os.path.join(HERE, "write_method_files.py"), out, data]
     subprocess.run(command + (["--quick"] if quick else []), check=True, stdout=subprocess.DEVNULL)
+    parallel_runs.run_script(os.path.join(build, "bin", "animgc-pvbatch"), 2,
+                             os.path.join(HERE, "write_parallel_files.py"), "write", pieces, out)
     return {name: hashlib.sha256(open(os.path.join(out, name), "rb").read()).hexdigest()
             for name in sorted(os.listdir(out)) if name.endswith(".agc")}
 
@@ -33,8 +40,12 @@ def main():
     parser.add_argument("--quick", action="store_true", help="cow and the generated sequences only")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="animgc-identity-") as work:
-        before = write_all(args.reference, os.path.join(work, "reference"), args.data, args.quick)
-        after = write_all(args.build, os.path.join(work, "build"), args.data, args.quick)
+        prepared = subprocess.run([os.path.join(args.build, "bin", "animgc-pvpython"), "--no-mpi",
+                                   os.path.join(HERE, "write_parallel_files.py"), "prepare",
+                                   os.path.join(work, "pieces"), args.data], check=True, capture_output=True, text=True)
+        pieces = prepared.stdout.strip().splitlines()[-1]
+        before = write_all(args.reference, os.path.join(work, "reference"), args.data, args.quick, pieces)
+        after = write_all(args.build, os.path.join(work, "build"), args.data, args.quick, pieces)
     differ = [n for n in before if before[n] != after.get(n)] + [n for n in after if n not in before]
     for name in sorted(set(before) | set(after)):
         print("%-34s %s" % (name, "differs" if name in differ else "identical"))

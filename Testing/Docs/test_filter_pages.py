@@ -39,5 +39,23 @@ class FilterPages(unittest.TestCase):
                     self.assertTrue(domains, where + " has no domain")
 
 
+class RangesMirrorTheCore(unittest.TestCase):
+    """The XML's domains for the rate settings are the GUI's copy of the
+    ranges the Core declares once (Core/animgc/Rate.h)."""
+
+    def test_quantization_bits_domain_is_the_core_range(self):
+        import re
+
+        with open(os.path.join(ROOT, "Core", "animgc", "Rate.h")) as header:
+            text = header.read()
+        core = [int(re.search(r"constexpr int %s = (\d+);" % name, text).group(1))
+                for name in ("MinimumQuantizationBits", "MaximumQuantizationBits")]
+        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+        domains = [p.find("IntRangeDomain") for p in root.iter("IntVectorProperty") if p.get("name") == "QuantizationBits"]
+        self.assertTrue(domains)
+        for domain in domains:
+            self.assertEqual([int(domain.get("min")), int(domain.get("max"))], core)
+
+
 if __name__ == "__main__":
     unittest.main()
