@@ -18,17 +18,6 @@ namespace animgc
 
 namespace
 {
-void Report(const ProgressCallback& progress, double value)
-{
-  if (progress)
-  {
-    progress(value);
-  }
-}
-} // namespace
-
-namespace
-{
 /// Rank 0's file size and geometry bytes, on every process.
 void ShareFigures(DistributedEncoding& result, Communicator& comm)
 {
@@ -77,7 +66,22 @@ struct DistributedEncoder::Analysis
   SvdModel Svd;                        // SVD
 
   DistributedEncoding EncodePca(const Rate& rate, const VertexCorrections* corrections) const;
+  /// The file of a block geometry (its payloads on rank 0), written on rank
+  /// 0; its figures on every process.
+  DistributedEncoding Write(const BlockGeometry& geometry, const Rate& rate, const VertexCorrections* corrections) const;
 };
+
+DistributedEncoding DistributedEncoder::Analysis::Write(
+  const BlockGeometry& geometry, const Rate& rate, const VertexCorrections* corrections) const
+{
+  DistributedEncoding result = Layout;
+  OnRoot(Comm, [&] { result.File = WriteBlockFile(Side, SideChunks, Bounds, rate, geometry, corrections); });
+  ShareFigures(result, Comm);
+  result.File.Components = geometry.Components;
+  result.File.ComponentsPerCluster = geometry.ComponentsPerCluster;
+  result.File.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
+  return result;
+}
 
 DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const EncoderOptions& options, bool reorder,
   Communicator& comm, const ProgressCallback& progress)
@@ -125,7 +129,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   {
     a.SideChunks = SideChunksOf(a.Side);
   }
-  Report(progress, 0.2);
+  ReportProgress(progress, 0.2);
   DistributedEncoding& layout = a.Layout;
   layout.FileRows = std::move(assembled.FileRows);
   layout.Stored = std::move(assembled.Stored);
@@ -166,7 +170,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
     a.Bounds[2 * k] = lower[k];
     a.Bounds[2 * k + 1] = upper[k];
   }
-  const auto analysed = [&](double p) { Report(progress, 0.2 + 0.8 * p); };
+  const auto analysed = [&](double p) { ReportProgress(progress, 0.2 + 0.8 * p); };
   if (options.Codec == Method::PCA)
   {
     // The Gram matrix around the mean, summed block by block without a copy of the rows.
@@ -228,44 +232,23 @@ const DistributedEncoding& DistributedEncoder::Layout() const
 DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const Analysis& a = *State;
-  Communicator& comm = a.Comm;
   if (a.Options.Codec == Method::PCA)
   {
     return a.EncodePca(rate, corrections);
   }
-  DistributedEncoding result = a.Layout;
   if (a.Options.Codec == Method::SVD)
   {
     const SvdEncoding encoding = EncodeSvdGeometry(a.Rows, a.Svd, rate, a.Options.Allocation, &a.Share);
-    OnRoot(comm,
-      [&] { result.File = WriteBlockFile(a.Side, a.SideChunks, a.Bounds, rate, GeometryOf(encoding), corrections); });
-    ShareFigures(result, comm);
-    result.File.Components = encoding.Components;
-    result.File.RetainedEnergyPercent = encoding.RetainedEnergyPercent;
-    return result;
+    return a.Write(GeometryOf(encoding), rate, corrections);
   }
   const ClusteredEncoding encoding = EncodeClusteredGeometry(a.Rows, a.Clusters, rate, a.Options.Allocation, &a.Share);
-  OnRoot(comm,
-    [&]
-    {
-      result.File =
-        WriteBlockFile(a.Side, a.SideChunks, a.Bounds, rate, GeometryOf(a.Options.Codec, encoding), corrections);
-    });
-  ShareFigures(result, comm);
-  result.File.ComponentsPerCluster = encoding.ComponentsPerCluster;
-  result.File.Components = 0;
-  for (int c : encoding.ComponentsPerCluster)
-  {
-    result.File.Components += c;
-  }
-  return result;
+  return a.Write(GeometryOf(a.Options.Codec, encoding), rate, corrections);
 }
 
 DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, const VertexCorrections* corrections) const
 {
   Communicator& comm = Comm;
   const Sequence& local = Piece.Local;
-  DistributedEncoding result = Layout;
   const Eigen::Index points = static_cast<Eigen::Index>(Layout.NumberOfPoints);
   const Eigen::Index cols = 3 * static_cast<Eigen::Index>(Layout.NumberOfFrames);
   const Eigen::Index ownedRows = static_cast<Eigen::Index>(Owned.size());
@@ -318,7 +301,7 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
     mine.U64(Owned.size());
     for (Eigen::Index i : Owned)
     {
-      mine.I64(result.FileRows[static_cast<std::size_t>(i)]);
+      mine.I64(Layout.FileRows[static_cast<std::size_t>(i)]);
     }
     for (std::uint32_t level : levels)
     {
@@ -327,7 +310,10 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
   }
   const std::vector<Bytes> parts = comm.Gather(mine.Data);
 
-  // Rank 0 codes all coefficients in file order and writes the file.
+  // Rank 0 codes all coefficients in file order, then writes the file.
+  PcaEncoding pca;
+  pca.Components = c;
+  pca.RetainedEnergyPercent = model.RetainedEnergyPercent;
   OnRoot(comm,
     [&]
     {
@@ -364,27 +350,19 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
         }
         WriteQuantizedColumns(quantizers, levels, rate.QuantizationBits, model.Prefix);
       }
-      PcaEncoding pca;
       pca.Payload = std::move(model.Prefix.Data);
-      pca.Components = c;
-      pca.RetainedEnergyPercent = model.RetainedEnergyPercent;
-      result.File = WriteBlockFile(Side, SideChunks, Bounds, rate, GeometryOf(pca), corrections);
     });
-
-  ShareFigures(result, comm);
-  result.File.Components = c;
-  result.File.RetainedEnergyPercent = model.RetainedEnergyPercent;
-  return result;
+  return Write(GeometryOf(pca), rate, corrections);
 }
 
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
   const Rate& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
 {
-  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, 0.7 * p); });
+  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { ReportProgress(progress, 0.7 * p); });
   DistributedEncoding result = encoder.Encode(rate);
   result.Rate.EnergyThreshold = rate.EnergyThreshold;
   result.Rate.QuantizationBits = rate.QuantizationBits;
-  Report(progress, 1.0);
+  ReportProgress(progress, 1.0);
   return result;
 }
 
@@ -430,7 +408,7 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
   const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
   // The analysis is most of a run at a given rate, a small part of a search.
   const double analysis = searched ? 0.3 : 0.7;
-  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { Report(progress, analysis * p); });
+  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { ReportProgress(progress, analysis * p); });
   const DistributedEncoding& layout = encoder.Layout();
   RateChoice choice;
   if (searched)
@@ -449,7 +427,7 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
       t.KGError = kg(0, 0);
       return t;
     };
-    choice = SearchRate(target, options.Rate.QuantizationBits, trial, [&](double p) { Report(progress, 0.3 + 0.6 * p); });
+    choice = SearchRate(target, options.Rate.QuantizationBits, trial, [&](double p) { ReportProgress(progress, 0.3 + 0.6 * p); });
   }
   else
   {
@@ -483,7 +461,7 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
     }
   }
   result.Rate = choice;
-  Report(progress, 1.0);
+  ReportProgress(progress, 1.0);
   return result;
 }
 

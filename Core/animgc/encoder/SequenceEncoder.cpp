@@ -90,6 +90,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
     throw InputError("the sequence is empty");
   }
   SideChunks = SideChunksOf(sequence);
+  Bounds = BoundsOf(sequence.Trajectories);
   if (progress)
   {
     progress(0.05);
@@ -131,25 +132,24 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
 
 EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
-  const std::array<double, 6> bounds = BoundsOf(Source.Trajectories);
   if (Source.NumberOfPoints == 0 || Settings.OmitGeometry)
   {
     BlockGeometry none;
     none.Codec = Settings.Codec;
-    return WriteBlockFile(Source, SideChunks, bounds, rate, none, corrections);
+    return WriteBlockFile(Source, SideChunks, Bounds, rate, none, corrections);
   }
   if (Settings.Codec == Method::PCA)
   {
     const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum);
-    return WriteBlockFile(Source, SideChunks, bounds, rate, GeometryOf(pca), corrections);
+    return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca), corrections);
   }
   if (Settings.Codec == Method::SVD)
   {
     const SvdEncoding layered = EncodeSvdGeometry(Source.Trajectories, Svd, rate, Settings.Allocation);
-    return WriteBlockFile(Source, SideChunks, bounds, rate, GeometryOf(layered), corrections);
+    return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
   }
   const ClusteredEncoding clustered = EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation);
-  return WriteBlockFile(Source, SideChunks, bounds, rate, GeometryOf(Settings.Codec, clustered), corrections);
+  return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered), corrections);
 }
 
 } // namespace animgc

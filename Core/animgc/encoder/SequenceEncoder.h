@@ -13,6 +13,7 @@
 #include "animgc/methods/PcaCodec.h"
 #include "animgc/methods/SvdCodec.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -57,6 +58,7 @@ private:
   const Sequence& Source;
   EncoderOptions Settings;
   std::vector<Bytes> SideChunks; // TOPO, then one ARAY per array
+  std::array<double, 6> Bounds{}; // of the geometry, for every file's header
   PrincipalTrajectories Spectrum; // PCA
   ClusterModel Clusters;          // CPCA, S-CPCA, OPCA
   SvdModel Svd;                   // SVD

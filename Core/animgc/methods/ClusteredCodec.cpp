@@ -21,14 +21,6 @@ namespace
 {
 constexpr int MaxClusters = 255;
 
-void Report(const ProgressCallback& progress, double value)
-{
-  if (progress)
-  {
-    progress(value);
-  }
-}
-
 Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
 {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(members.size()), b.cols());
@@ -314,7 +306,7 @@ ClusterModel AnalyzeClusters(
     {
       clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols(), share);
       DropUnselectable(clusters[c].Pca, s);
-      Report(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
+      ReportProgress(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
     }
     model.Clusters = std::move(clusters);
     return model;
@@ -326,15 +318,15 @@ ClusterModel AnalyzeClusters(
   const int k = static_cast<int>(std::min<Eigen::Index>(s.Clusters, allRows));
   ClusterModel model;
   std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive
-    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { Report(progress, 0.3 * p); }, share)
+    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { ReportProgress(progress, 0.3 * p); }, share)
     : RandomCentres(allRows, k, s.RandomSeed);
-  Report(progress, 0.3);
+  ReportProgress(progress, 0.3);
   // Both start from the nearest-centre assignment around the seed trajectories.
   const KMeansResult kmeans = KMeans(b, share ? WholeRows(b, *share, seeds) : Rows(b, seeds),
     s.Method == Clusterer::Subtractive ? s.MaxIterations : 1, share);
   model.Labels = kmeans.Labels;
   model.Iterations = kmeans.Iterations;
-  Report(progress, 0.5);
+  ReportProgress(progress, 0.5);
 
   // Iterations only need the leading components; the final analysis keeps
   // all that the settings' rates can select.
@@ -406,11 +398,11 @@ ClusterModel AnalyzeClusters(
         break;
       }
       previous = mean;
-      Report(progress, 0.5 + 0.4 * (iteration + 1) / s.MaxIterations);
+      ReportProgress(progress, 0.5 + 0.4 * (iteration + 1) / s.MaxIterations);
     }
   }
   model.Clusters = analyze(model.Labels, b.cols(), true);
-  Report(progress, 1.0);
+  ReportProgress(progress, 1.0);
   return model;
 }
 

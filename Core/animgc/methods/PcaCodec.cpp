@@ -15,14 +15,6 @@ namespace animgc
 
 namespace
 {
-void Report(const ProgressCallback& progress, double value)
-{
-  if (progress)
-  {
-    progress(value);
-  }
-}
-
 /// Quantizes each column of m with its own range, replaces m by the
 /// dequantized values, and appends the ranges and the coded levels.
 void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out)
@@ -179,7 +171,7 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   const ProgressCallback& progress, const PrincipalTrajectories* spectrum)
 {
   rate.Validate("PCA");
-  Report(progress, 0.1);
+  ReportProgress(progress, 0.1);
   // The basis comes from the data around its exact mean; the coefficients
   // are fitted to the data around the dequantized mean.
   PrincipalTrajectories computed;
@@ -188,15 +180,15 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
     computed = PcaSpectrum(trajectories);
     spectrum = &computed;
   }
-  Report(progress, 0.6);
+  ReportProgress(progress, 0.6);
   PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, rate);
-  Report(progress, 0.75);
+  ReportProgress(progress, 0.75);
   if (model.Components > 0)
   {
     Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
     EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix);
   }
-  Report(progress, 1.0);
+  ReportProgress(progress, 1.0);
   PcaEncoding result;
   result.Payload = std::move(model.Prefix.Data);
   result.Components = model.Components;
