@@ -4,7 +4,9 @@
 # before the display works. A display whose server starts but does not answer
 # is described on stderr and left for the next number. If the command still
 # cannot connect ("bad X server connection"), it is run once more on a fresh
-# server; any other failure is the command's own.
+# server (twice at most); any other failure is the command's own. The server
+# runs with -noreset: without it, Xvfb resets when its last client (the
+# readiness check) leaves, and a client may arrive during the reset.
 set -u
 if [ $# -eq 0 ]; then
   echo "usage: with-xvfb.sh COMMAND [ARGS...]" >&2
@@ -34,6 +36,13 @@ describe_display() {
   echo "with-xvfb.sh: X sockets: $(ls -A /tmp/.X11-unix 2>&1 | tr '\n' ' ')" \
     "| locks: $(ls /tmp/.X*-lock 2>/dev/null | tr '\n' ' ')" \
     "| listening: $(grep -o '@\?/tmp/.X11-unix/X[0-9]*' /proc/net/unix 2>/dev/null | sort -u | tr '\n' ' ')" >&2
+  if command -v xdpyinfo > /dev/null; then
+    if xdpyinfo -display ":$display" > /dev/null 2>&1; then
+      echo "with-xvfb.sh: xdpyinfo still connects to :$display" >&2
+    else
+      echo "with-xvfb.sh: xdpyinfo cannot connect to :$display either" >&2
+    fi
+  fi
 }
 
 # A display number no other server holds: no lock file, no socket file and
@@ -54,7 +63,7 @@ start_server() {
   for _ in $(seq 1 10); do
     candidate=$(free_display_from "$candidate")
     : > "$ready"
-    Xvfb ":$candidate" -displayfd 3 -screen 0 1600x1200x24 -nolisten tcp 3>"$ready" 2>"$log" &
+    Xvfb ":$candidate" -displayfd 3 -screen 0 1600x1200x24 -nolisten tcp -noreset 3>"$ready" 2>"$log" &
     server=$!
     display=$candidate
     for _ in $(seq 1 200); do
@@ -96,9 +105,12 @@ run_once() {
 
 run_once 0 "$@"
 status=$?
-if [ $status -ne 0 ] && grep -q "bad X server connection" "$output"; then
+for _ in 1 2; do
+  if [ $status -eq 0 ] || ! grep -q "bad X server connection" "$output"; then
+    break
+  fi
   echo "with-xvfb.sh: no connection to the X server; once more on a new one" >&2
   run_once $((display + 1)) "$@"
   status=$?
-fi
+done
 exit $status
