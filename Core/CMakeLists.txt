@@ -15,6 +15,7 @@ add_library(AnimGCCore STATIC
   animgc/coding/MeshConnectivity.cpp
   animgc/coding/Quantizer.cpp
   animgc/coding/RangeCoder.cpp
+  animgc/encoder/ArrayErrors.cpp
   animgc/encoder/DistributedEncoder.cpp
   animgc/encoder/RateControl.cpp
   animgc/encoder/SequenceEncoder.cpp
@@ -25,6 +26,7 @@ add_library(AnimGCCore STATIC
   animgc/format/FileWriter.cpp
   animgc/format/Lossless.cpp
   animgc/format/SideChunks.cpp
+  animgc/methods/ArrayCodec.cpp
   animgc/methods/ClusteredCodec.cpp
   animgc/methods/Corrections.cpp
   animgc/methods/PcaCodec.cpp

@@ -3,6 +3,7 @@ find_package(GTest REQUIRED)
 add_executable(AnimGCCoreTests
   Core/TestBlocks.cxx
   Core/TestClustering.cxx
+  Core/TestArrayCodec.cxx
   Core/TestContainer.cxx
   Core/TestDistortion.cxx
   Core/TestHausdorff.cxx

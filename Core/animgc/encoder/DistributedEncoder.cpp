@@ -54,7 +54,7 @@ struct DistributedEncoder::Analysis
   EncoderOptions Options;
   Communicator& Comm;
   Sequence Side;                   // rank 0 only: the file's side data
-  std::vector<Bytes> SideChunks;   // rank 0 only: its TOPO and ARAY chunks
+  std::vector<SideChunk> SideChunks;   // rank 0 only: its TOPO and array chunks
   DistributedEncoding Layout;      // the figures every encoding shares: rows, sizes
   std::vector<Eigen::Index> Owned; // local points this piece stores
   std::array<double, 6> Bounds{};
@@ -127,7 +127,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   a.Side = std::move(assembled.Side);
   if (comm.Rank() == 0)
   {
-    a.SideChunks = SideChunksOf(a.Side);
+    a.SideChunks = SideChunksOf(a.Side, ResolveArrayBounds({ &a.Side }, options.ArrayErrors));
   }
   ReportProgress(progress, 0.2);
   DistributedEncoding& layout = a.Layout;

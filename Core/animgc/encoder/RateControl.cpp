@@ -255,9 +255,11 @@ RateOutcome EncodeToTarget(
   return out;
 }
 
-RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& given,
   const RateTarget& target, const ProgressCallback& progress)
 {
+  EncoderOptions options = given;
+  options.Arrays = ResolveArrayBounds(blocks, given.ArrayErrors);
   if (options.Codec == Method::MOPCA)
   {
     return EncodeMergedObjects(blocks, options, target, progress);

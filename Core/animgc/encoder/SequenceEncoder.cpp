@@ -89,7 +89,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     throw InputError("the sequence is empty");
   }
-  SideChunks = SideChunksOf(sequence);
+  SideChunks = SideChunksOf(sequence, options.Arrays);
   Bounds = BoundsOf(sequence.Trajectories);
   if (progress)
   {

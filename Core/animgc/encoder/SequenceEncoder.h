@@ -8,6 +8,7 @@
 #include "animgc/Progress.h"
 #include "animgc/Rate.h"
 #include "animgc/Sequence.h"
+#include "animgc/encoder/ArrayErrors.h"
 #include "animgc/format/FileWriter.h"
 #include "animgc/methods/ClusteredCodec.h"
 #include "animgc/methods/PcaCodec.h"
@@ -32,6 +33,11 @@ struct EncoderOptions
   double StaticTolerance = 0.0;          // M-OPCA: objects that move less are stored once
   bool OmitGeometry = false;             // M-OPCA's blocks: their geometry is in OBJS
   SvdLayerSettings Svd;                  // SVD: spatial and temporal layers
+  ArrayErrorSettings ArrayErrors; // the user's bounds on the arrays' errors
+  /// The arrays coded under a bound, the others exactly: ArrayErrors
+  /// resolved over all blocks by EncodeBlocksToTarget and the distributed
+  /// encoder (ResolveArrayBounds); empty (all exact) when set by neither.
+  ArrayBounds Arrays;
 };
 
 /// The file of sequence at the options' own rate (the analysis keeps only
@@ -57,7 +63,7 @@ public:
 private:
   const Sequence& Source;
   EncoderOptions Settings;
-  std::vector<Bytes> SideChunks; // TOPO, then one ARAY per array
+  std::vector<SideChunk> SideChunks; // TOPO, then one ARAY or BARY per array
   std::array<double, 6> Bounds{}; // of the geometry, for every file's header
   PrincipalTrajectories Spectrum; // PCA
   ClusterModel Clusters;          // CPCA, S-CPCA, OPCA

@@ -28,6 +28,7 @@ constexpr const char* Header = "HEAD";
 constexpr const char* Block = "BLCK"; // the header of each further block
 constexpr const char* Topology = "TOPO";
 constexpr const char* Array = "ARAY";
+constexpr const char* BoundedArray = "BARY"; // an array coded under an error bound
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";
 constexpr const char* Corrections = "VCOR";

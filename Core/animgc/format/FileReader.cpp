@@ -40,6 +40,16 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     else if (c.Type == chunk::Array)
     {
       s.Arrays.push_back(ParseArray(c.Reader(), s.Header));
+      s.Bounded.push_back(nullptr);
+    }
+    else if (c.Type == chunk::BoundedArray)
+    {
+      auto bounded = std::make_shared<BoundedArray>(ParseBoundedArray(c.Reader(), s.Header));
+      ArrayTrack track;
+      track.Info = bounded->Info;
+      track.Constant = false;
+      s.Arrays.push_back(std::move(track));
+      s.Bounded.push_back(std::move(bounded));
     }
     else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
     {
@@ -396,6 +406,16 @@ CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
   return std::move(f.Blocks.front());
 }
 
+
+ArrayValues CompressedSequence::ArrayAt(std::size_t a, std::int64_t f) const
+{
+  if (Bounded[a])
+  {
+    return Bounded[a]->Frame(f);
+  }
+  const ArrayTrack& t = Arrays[a];
+  return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
+}
 
 void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 {

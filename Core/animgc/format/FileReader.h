@@ -6,6 +6,7 @@
 
 #include "animgc/Sequence.h"
 #include "animgc/format/FileHeader.h"
+#include "animgc/methods/ArrayCodec.h"
 #include "animgc/methods/ClusteredCodec.h"
 #include "animgc/methods/Corrections.h"
 #include "animgc/methods/SvdCodec.h"
@@ -47,7 +48,8 @@ public:
 
   FileHeader Header;
   Topology Cells;
-  std::vector<ArrayTrack> Arrays;
+  std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
+  std::vector<std::shared_ptr<const BoundedArray>> Bounded; // per array: its decoder, or null when exact
   ClusteredGeometry Geometry; // PCA decodes to a single cluster
   VertexCorrections Corrections; // empty unless the file bounds the vertex error
   std::vector<ChunkSummary> Chunks;
@@ -84,12 +86,10 @@ public:
   void FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const;
   /// The trajectory matrix of all reconstructed frames, rounded likewise.
   Eigen::MatrixXd Trajectories() const;
-  /// Values of array a at frame f.
-  const ArrayValues& ArrayAt(std::size_t a, std::int64_t f) const
-  {
-    const ArrayTrack& t = Arrays[a];
-    return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
-  }
+  /// Values of array a at frame f (decoded now for an array under a bound).
+  ArrayValues ArrayAt(std::size_t a, std::int64_t f) const;
+  /// The largest error of array a's values; 0 when they are exact.
+  double ArrayBound(std::size_t a) const { return Bounded[a] ? Bounded[a]->Bound : 0.0; }
 };
 
 /// M-OPCA's objects: each coded once over the frames it is present in.

@@ -3,6 +3,8 @@
 #include "animgc/format/Container.h"
 #include "animgc/methods/Corrections.h"
 
+#include <string>
+
 namespace animgc
 {
 
@@ -22,7 +24,7 @@ std::uint64_t AddChunks(ContainerWriter& container, const std::vector<GeometryCh
 }
 }
 
-EncodedFile WriteBlockFile(const Sequence& side, const std::vector<Bytes>& sideChunks,
+EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& sideChunks,
   const std::array<double, 6>& bounds, const Rate& rate, const BlockGeometry& geometry,
   const VertexCorrections* corrections)
 {
@@ -37,12 +39,15 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<Bytes>& sideC
   header.Written = rate;
   ContainerWriter container;
   container.Add(chunk::Header, SerializeHeader(header));
-  container.Add(chunk::Topology, sideChunks.front());
-  for (std::size_t a = 1; a < sideChunks.size(); ++a)
-  {
-    container.Add(chunk::Array, sideChunks[a]);
-  }
   EncodedFile result;
+  for (const SideChunk& c : sideChunks)
+  {
+    container.Add(c.Type, c.Payload);
+    if (c.Type == std::string(chunk::BoundedArray))
+    {
+      result.BoundedArrayBytes += c.Payload.size() + ChunkOverhead;
+    }
+  }
   result.Components = geometry.Components;
   result.ComponentsPerCluster = geometry.ComponentsPerCluster;
   result.RetainedEnergyPercent = geometry.RetainedEnergyPercent;

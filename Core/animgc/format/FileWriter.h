@@ -6,6 +6,7 @@
 #include "animgc/Rate.h"
 #include "animgc/Sequence.h"
 #include "animgc/format/FileHeader.h"
+#include "animgc/format/SideChunks.h"
 
 #include <Eigen/Core>
 
@@ -41,17 +42,18 @@ struct EncodedFile
   Bytes File;
   std::uint64_t GeometryBytes = 0;   // the geometry chunks with their framing
   std::uint64_t CorrectionBytes = 0; // the vertex-correction chunk, if any
+  std::uint64_t BoundedArrayBytes = 0; // the BARY chunks with their framing
   std::int64_t CorrectedVertices = 0;
   Eigen::Index Components = 0;                  // in all clusters together
   std::vector<int> ComponentsPerCluster;         // CPCA and S-CPCA
   double RetainedEnergyPercent = 100.0;          // PCA
 };
 
-/// A single-block file: HEAD, TOPO and the ARAY chunks (sideChunks: TOPO,
-/// then one ARAY per array, SideChunksOf), the geometry, VCOR when there are
+/// A single-block file: HEAD, TOPO and the array chunks (sideChunks: TOPO,
+/// then one ARAY or BARY per array, SideChunksOf), the geometry, VCOR when there are
 /// corrections, the encoder information, the last geometry chunks, AEND.
 /// side gives the header's kind, sizes and times (its trajectories are not read).
-EncodedFile WriteBlockFile(const Sequence& side, const std::vector<Bytes>& sideChunks,
+EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& sideChunks,
   const std::array<double, 6>& bounds, const Rate& rate, const BlockGeometry& geometry,
   const VertexCorrections* corrections);
 

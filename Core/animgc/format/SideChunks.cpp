@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/coding/RangeCoder.h"
+#include "animgc/format/Container.h"
 #include "animgc/format/Lossless.h"
 
 #include <optional>
@@ -271,10 +272,10 @@ Topology ParseTopology(ByteReader r, const FileHeader& h)
   }
   return t;
 }
-Bytes SerializeArray(const ArrayTrack& track)
+namespace
 {
-  ByteWriter w;
-  const ArrayInfo& info = track.Info;
+void WriteArrayInfo(ByteWriter& w, const ArrayInfo& info)
+{
   w.U8(static_cast<std::uint8_t>(info.Where));
   w.String(info.Name);
   w.U8(info.Role);
@@ -285,6 +286,54 @@ Bytes SerializeArray(const ArrayTrack& track)
   {
     w.String(n);
   }
+}
+
+ArrayInfo ReadArrayInfo(ByteReader& in)
+{
+  ArrayInfo info;
+  const std::uint8_t where = in.U8();
+  if (where > static_cast<std::uint8_t>(Association::Field))
+  {
+    in.Fail("unknown array association " + std::to_string(where));
+  }
+  info.Where = static_cast<Association>(where);
+  info.Name = in.String();
+  info.Role = in.U8();
+  const std::uint8_t type = in.U8();
+  if (!IsKnownScalarType(type))
+  {
+    in.Fail("array '" + info.Name + "' has unknown element type " + std::to_string(type));
+  }
+  info.Type = static_cast<ScalarType>(type);
+  const std::uint32_t components = in.U32();
+  if (components < 1 || components > 1u << 20)
+  {
+    in.Fail("array '" + info.Name + "' has " + std::to_string(components) + " components");
+  }
+  info.Components = static_cast<int>(components);
+  const std::uint32_t names = in.U32();
+  if (names != 0 && names != components)
+  {
+    in.Fail("array '" + info.Name + "' has a wrong number of component names");
+  }
+  for (std::uint32_t i = 0; i < names; ++i)
+  {
+    info.ComponentNames.push_back(in.String());
+  }
+  return info;
+}
+
+std::int64_t TuplesOf(const ArrayInfo& info, const FileHeader& h)
+{
+  return info.Where == Association::Point ? h.NumberOfPoints : info.Where == Association::Cell ? h.NumberOfCells : -1;
+}
+} // namespace
+
+Bytes SerializeArray(const ArrayTrack& track)
+{
+  ByteWriter w;
+  const ArrayInfo& info = track.Info;
+  WriteArrayInfo(w, info);
   w.U8(track.Constant ? 1 : 0);
   w.U64(track.Frames.size());
   const Bytes* previous = nullptr;
@@ -315,36 +364,9 @@ ArrayTrack ParseArray(ByteReader r, const FileHeader& h)
   const Bytes raw = DecompressLossless(r, MaxLosslessBytes, "array");
   ByteReader in(raw.data(), raw.size(), "chunk ARAY (decompressed)");
   ArrayTrack track;
-  ArrayInfo& info = track.Info;
-  const std::uint8_t where = in.U8();
-  if (where > static_cast<std::uint8_t>(Association::Field))
-  {
-    in.Fail("unknown array association " + std::to_string(where));
-  }
-  info.Where = static_cast<Association>(where);
-  info.Name = in.String();
-  info.Role = in.U8();
-  const std::uint8_t type = in.U8();
-  if (!IsKnownScalarType(type))
-  {
-    in.Fail("array '" + info.Name + "' has unknown element type " + std::to_string(type));
-  }
-  info.Type = static_cast<ScalarType>(type);
-  const std::uint32_t components = in.U32();
-  if (components < 1 || components > 1u << 20)
-  {
-    in.Fail("array '" + info.Name + "' has " + std::to_string(components) + " components");
-  }
-  info.Components = static_cast<int>(components);
-  const std::uint32_t names = in.U32();
-  if (names != 0 && names != components)
-  {
-    in.Fail("array '" + info.Name + "' has a wrong number of component names");
-  }
-  for (std::uint32_t i = 0; i < names; ++i)
-  {
-    info.ComponentNames.push_back(in.String());
-  }
+  track.Info = ReadArrayInfo(in);
+  const ArrayInfo& info = track.Info;
+  const std::uint64_t components = static_cast<std::uint64_t>(info.Components);
   track.Constant = in.U8() != 0;
   const std::uint64_t frames = in.Count(8);
   const std::uint64_t expectedFrames = track.Constant ? 1 : static_cast<std::uint64_t>(h.NumberOfFrames());
@@ -353,9 +375,7 @@ ArrayTrack ParseArray(ByteReader r, const FileHeader& h)
     in.Fail("array '" + info.Name + "' has " + std::to_string(frames) + " frames, expected " +
       std::to_string(expectedFrames));
   }
-  const std::int64_t expectedTuples = info.Where == Association::Point ? h.NumberOfPoints
-    : info.Where == Association::Cell                                  ? h.NumberOfCells
-                                                                       : -1;
+  const std::int64_t expectedTuples = TuplesOf(info, h);
   track.Frames.resize(static_cast<std::size_t>(frames));
   const Bytes* previous = nullptr;
   for (ArrayValues& v : track.Frames)
@@ -397,13 +417,45 @@ ArrayTrack ParseArray(ByteReader r, const FileHeader& h)
   }
   return track;
 }
-/// TOPO, then one ARAY per array.
-std::vector<Bytes> SideChunksOf(const Sequence& s)
+Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload)
 {
-  std::vector<Bytes> chunks{ SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) };
+  ByteWriter w;
+  WriteArrayInfo(w, info);
+  w.Raw(payload.data(), payload.size());
+  return std::move(w.Data);
+}
+
+BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& h)
+{
+  const ArrayInfo info = ReadArrayInfo(r);
+  if (info.Where == Association::Field)
+  {
+    r.Fail("bounded array '" + info.Name + "' is a field array");
+  }
+  BoundedArray array = BoundedArray::Parse(r, info, TuplesOf(info, h), h.NumberOfFrames());
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after bounded array '" + info.Name + "'");
+  }
+  return array;
+}
+
+std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds)
+{
+  std::vector<SideChunk> chunks{ { chunk::Topology,
+    SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) } };
   for (const ArrayTrack& track : s.Arrays)
   {
-    chunks.push_back(SerializeArray(track));
+    const auto bound = bounds.find({ track.Info.Where, track.Info.Name });
+    if (bound != bounds.end() && MayBeBounded(track))
+    {
+      if (const std::optional<Bytes> payload = EncodeBoundedArray(track, bound->second))
+      {
+        chunks.push_back({ chunk::BoundedArray, SerializeBoundedArray(track.Info, *payload) });
+        continue;
+      }
+    }
+    chunks.push_back({ chunk::Array, SerializeArray(track) });
   }
   return chunks;
 }

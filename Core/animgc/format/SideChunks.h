@@ -1,20 +1,30 @@
 // The lossless side chunks of a block (docs/FORMAT.md): TOPO, the cells of
 // every type (triangles through Draco's Edgebreaker, other lists as sizes and
-// index deltas), and one ARAY per point, cell or field array, each frame
-// predicted from the previous one, byte-shuffled and zstd-compressed.
+// index deltas), and one ARAY per point, cell or field array stored exactly,
+// each frame predicted from the previous one, byte-shuffled and
+// zstd-compressed, or one BARY per array coded under an error bound
+// (methods/ArrayCodec).
 #pragma once
 
 #include "animgc/Sequence.h"
 #include "animgc/format/Bytes.h"
 #include "animgc/format/FileHeader.h"
+#include "animgc/methods/ArrayCodec.h"
 
 #include <vector>
 
 namespace animgc
 {
 
-/// TOPO, then one ARAY per array of the sequence.
-std::vector<Bytes> SideChunksOf(const Sequence& sequence);
+struct SideChunk
+{
+  const char* Type = nullptr;
+  Bytes Payload;
+};
+
+/// TOPO, then one chunk per array of the sequence: BARY for the arrays
+/// bounds names that the bounded coder takes, ARAY for the others.
+std::vector<SideChunk> SideChunksOf(const Sequence& sequence, const ArrayBounds& bounds = {});
 
 /// trianglesInCoderOrder: the Edgebreaker stream of the triangles in the
 /// coder's order (Sequence::TrianglesInCoderOrder), used when it decodes to
@@ -24,6 +34,8 @@ Topology ParseTopology(ByteReader r, const FileHeader& header);
 
 Bytes SerializeArray(const ArrayTrack& track);
 ArrayTrack ParseArray(ByteReader r, const FileHeader& header);
+Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload);
+BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& header);
 
 /// The general cell-list coder's stream (cell sizes and index deltas), which
 /// TOPO uses for lists the triangle coder does not take; for benchmarks.

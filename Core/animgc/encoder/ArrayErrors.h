@@ -1,0 +1,39 @@
+// Which arrays are coded under an error bound, and how large it is: the
+// user's relative bound (a fraction of each array's value range over the
+// whole sequence), absolute bounds by name, and the arrays kept exact,
+// resolved over all the blocks of a sequence.
+#pragma once
+
+#include "animgc/Sequence.h"
+#include "animgc/methods/ArrayCodec.h"
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace animgc
+{
+
+struct ArrayErrorSettings
+{
+  /// Default relative bound: 1e-4 of the range keeps any array's colour
+  /// map and its contours indistinguishable and stays far above float32's
+  /// resolution (docs/DECISIONS.md). 0: every array exact.
+  static constexpr double DefaultRelative = 1e-4;
+  double Relative = DefaultRelative;
+  std::map<std::string, double> Absolute; // by array name; overrides Relative
+  std::set<std::string> Lossless;         // by array name: stored exactly
+  /// Throws InputError for a negative or non-finite bound.
+  void Validate() const;
+};
+
+/// The bound of every array of blocks that may be coded under one
+/// (MayBeBounded in some block): the absolute bound its name has, else
+/// Relative times the range of its finite values over all blocks. Arrays
+/// named Lossless, without finite values or of range 0 (with no absolute
+/// bound) are left out, so stored exactly.
+ArrayBounds ResolveArrayBounds(const std::vector<const Sequence*>& blocks, const ArrayErrorSettings& settings);
+ArrayBounds ResolveArrayBounds(const std::vector<Sequence>& blocks, const ArrayErrorSettings& settings);
+
+} // namespace animgc

@@ -1,0 +1,71 @@
+// Error-bounded coding of a time-varying point or cell array (chunk BARY):
+// the thesis's trajectory PCA (section 2.2) applied to the array's
+// trajectory matrix (a row per tuple, c values per frame), with the
+// residual quantized uniformly so that no decoded value is farther than the
+// bound from its original (docs/DECISIONS.md, "Arrays under an error bound").
+//
+//   value(i, f, c) = mean(f, c) + sum_j C(i, j) B(f c, j) + q(i, f, c) * step
+//
+// The mean, the basis B and the coefficients C are quantized and
+// range-coded (coefficients and residual levels as differences from the
+// previous tuple when that is cheaper: mesh files list neighbours
+// together). The residual levels of each frame are a stream of their own, so
+// that any frame decodes alone. Values the bound cannot hold (NaN, Inf, a
+// float32 rounding that would exceed it) are stored exactly.
+#pragma once
+
+#include "animgc/Sequence.h"
+#include "animgc/format/Bytes.h"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace animgc
+{
+
+/// The largest error allowed on each value of an array coded under a bound,
+/// by association and name; arrays it does not name are stored exactly.
+using ArrayBounds = std::map<std::pair<Association, std::string>, double>;
+
+/// Whether an array may be coded under an error bound at all: floating
+/// point, per point or per cell, changing in time, and not an id array.
+bool MayBeBounded(const ArrayTrack& track);
+
+/// The BARY payload of track with no value farther than bound (> 0) from
+/// its original, or nothing when the array is better stored losslessly (no
+/// finite value, a bound too fine for the values' range, or a payload no
+/// smaller than the raw values).
+std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound);
+
+/// A decoded BARY chunk; frames are reconstructed on demand.
+class BoundedArray
+{
+public:
+  /// tuples: the block's points or cells for the array's association.
+  /// Throws FormatError on any inconsistency.
+  /// info: the array's name, type and components, read before the payload.
+  static BoundedArray Parse(ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames);
+
+  ArrayInfo Info;
+  double Bound = 0.0;        // the largest error any value may have
+  int Components = 0;        // basis vectors of the trajectory PCA
+  bool PredictsResidual = false; // residual levels coded as differences along the tuples
+  /// The values of frame f, in the array's type. Throws FormatError when
+  /// the frame's stream is corrupt.
+  ArrayValues Frame(std::int64_t f) const;
+
+private:
+  std::int64_t Tuples = 0;
+  std::int64_t Frames = 0;
+  double Step = 0.0;
+  std::vector<double> Mean;         // per column (f * c + component)
+  std::vector<double> Basis;        // columns x Components, row-major
+  std::vector<double> Coefficients; // Tuples x Components, row-major
+  std::vector<Bytes> FrameStreams;        // residual levels, then the exact values' places and bytes
+  std::vector<std::uint32_t> FrameEscapes; // exact values per frame
+};
+
+} // namespace animgc

@@ -1,0 +1,322 @@
+// Arrays under an error bound (chunk BARY): every decoded value within its
+// bound of the original, checked value by value; NaN, Inf and the arrays the
+// coder cannot take stored exactly.
+#include "TestSupport.h"
+
+#include "animgc/Errors.h"
+#include "animgc/encoder/ArrayErrors.h"
+#include "animgc/encoder/RateControl.h"
+#include "animgc/format/Container.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/methods/ArrayCodec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+using namespace animgc;
+
+namespace
+{
+double Get(const ArrayValues& v, ScalarType type, std::size_t k)
+{
+  if (type == ScalarType::Float)
+  {
+    float x;
+    std::memcpy(&x, v.Values.data() + 4 * k, 4);
+    return x;
+  }
+  double x;
+  std::memcpy(&x, v.Values.data() + 8 * k, 8);
+  return x;
+}
+
+void Set(ArrayValues& v, ScalarType type, std::size_t k, double value)
+{
+  if (type == ScalarType::Float)
+  {
+    const float x = static_cast<float>(value);
+    std::memcpy(v.Values.data() + 4 * k, &x, 4);
+  }
+  else
+  {
+    std::memcpy(v.Values.data() + 8 * k, &value, 8);
+  }
+}
+
+/// A smooth field over tuples and frames with a little noise: low rank in
+/// time, as a simulation's fields are, but not exactly.
+ArrayTrack Field(const std::string& name, ScalarType type, std::int64_t tuples, int components, int frames,
+  double scale = 1.0, double offset = 0.0, unsigned seed = 1)
+{
+  ArrayTrack track;
+  track.Info.Name = name;
+  track.Info.Type = type;
+  track.Info.Components = components;
+  track.Info.Where = Association::Point;
+  track.Constant = false;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  for (int f = 0; f < frames; ++f)
+  {
+    ArrayValues v;
+    v.Tuples = tuples;
+    v.Values.resize(static_cast<std::size_t>(tuples * components * ScalarSize(type)));
+    for (std::int64_t i = 0; i < tuples; ++i)
+    {
+      for (int c = 0; c < components; ++c)
+      {
+        const double value = std::sin(0.05 * i + 0.2 * f + c) * std::cos(0.013 * i * (c + 1) - 0.1 * f) + noise(rng);
+        Set(v, type, static_cast<std::size_t>(i * components + c), offset + scale * value);
+      }
+    }
+    track.Frames.push_back(std::move(v));
+  }
+  return track;
+}
+
+/// Round trip of track through a BARY chunk; checks every value against the
+/// bound and returns the largest error and the payload's size.
+std::pair<double, std::size_t> RoundTrip(const ArrayTrack& track, double bound)
+{
+  const std::optional<Bytes> payload = EncodeBoundedArray(track, bound);
+  EXPECT_TRUE(payload.has_value()) << track.Info.Name;
+  if (!payload)
+  {
+    return { 0.0, 0 };
+  }
+  ByteReader r(payload->data(), payload->size(), "test");
+  const std::int64_t tuples = track.Frames.front().Tuples;
+  const BoundedArray decoded = BoundedArray::Parse(r, track.Info, tuples, static_cast<std::int64_t>(track.Frames.size()));
+  EXPECT_TRUE(r.AtEnd());
+  double largest = 0.0;
+  const std::size_t n = static_cast<std::size_t>(tuples * track.Info.Components);
+  for (std::size_t f = 0; f < track.Frames.size(); ++f)
+  {
+    const ArrayValues values = decoded.Frame(static_cast<std::int64_t>(f));
+    EXPECT_EQ(values.Values.size(), track.Frames[f].Values.size());
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double original = Get(track.Frames[f], track.Info.Type, k);
+      const double restored = Get(values, track.Info.Type, k);
+      if (!std::isfinite(original))
+      {
+        EXPECT_TRUE(std::isnan(original) ? std::isnan(restored) : restored == original) << "frame " << f << " value " << k;
+        continue;
+      }
+      const double error = std::abs(restored - original);
+      EXPECT_LE(error, bound) << track.Info.Name << " frame " << f << " value " << k;
+      largest = std::max(largest, error);
+    }
+  }
+  return { largest, payload->size() };
+}
+} // namespace
+
+TEST(ArrayCodec, EveryValueWithinTheBoundAndSmallerThanRaw)
+{
+  for (const ScalarType type : { ScalarType::Float, ScalarType::Double })
+  {
+    const ArrayTrack track = Field("Temperature", type, 800, 1, 40);
+    const std::size_t raw = 800 * 40 * static_cast<std::size_t>(ScalarSize(type));
+    for (const double relative : { 1e-2, 1e-3, 1e-4 })
+    {
+      const double bound = relative * 2.0; // the field spans about [-1, 1]
+      const auto [largest, bytes] = RoundTrip(track, bound);
+      EXPECT_GT(largest, 0.1 * bound) << "a lossy coder uses its bound";
+      EXPECT_LT(bytes, raw / 2) << "relative " << relative;
+    }
+  }
+}
+
+TEST(ArrayCodec, VectorsAndTensors)
+{
+  RoundTrip(Field("Velocity", ScalarType::Float, 500, 3, 30), 1e-3);
+  RoundTrip(Field("Stress", ScalarType::Double, 300, 9, 20, 1e5), 10.0);
+}
+
+TEST(ArrayCodec, FloatRoundingNeverExceedsTheBound)
+{
+  // Values near 300 with a range of 2e-3: float32's spacing there (3e-5) is
+  // close to the bound, so some values can only be kept exactly.
+  const ArrayTrack track = Field("Kelvin", ScalarType::Float, 400, 1, 30, 1e-3, 300.0);
+  RoundTrip(track, 2e-5);
+}
+
+TEST(ArrayCodec, NonFiniteValuesSurviveExactly)
+{
+  ArrayTrack track = Field("Pressure", ScalarType::Double, 300, 2, 12);
+  const double specials[] = { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  for (std::size_t f = 0; f < track.Frames.size(); ++f)
+  {
+    for (std::size_t k = f; k < 600; k += 37)
+    {
+      Set(track.Frames[f], ScalarType::Double, k, specials[k % 3]);
+    }
+  }
+  RoundTrip(track, 1e-3);
+}
+
+TEST(ArrayCodec, HugeDoublesWithinTheBound)
+{
+  const ArrayTrack track = Field("Huge", ScalarType::Double, 200, 1, 10, 1e300);
+  RoundTrip(track, 1e296);
+}
+
+TEST(ArrayCodec, WhatTheCoderDoesNotTake)
+{
+  ArrayTrack nan = Field("AllNaN", ScalarType::Float, 100, 1, 5);
+  for (ArrayValues& v : nan.Frames)
+  {
+    for (std::size_t k = 0; k < 100; ++k)
+    {
+      Set(v, ScalarType::Float, k, std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  EXPECT_FALSE(EncodeBoundedArray(nan, 1e-3).has_value());
+  const ArrayTrack tooLarge = Field("Overflow", ScalarType::Double, 100, 1, 5, 1.7e308);
+  EXPECT_FALSE(EncodeBoundedArray(tooLarge, 1.0).has_value()) << "a range beyond double";
+  EXPECT_FALSE(EncodeBoundedArray(Field("Fine", ScalarType::Float, 100, 1, 5), 1e-12).has_value())
+    << "a bound finer than the levels reach";
+  ArrayTrack ids = Field("GlobalIds", ScalarType::Double, 100, 1, 5);
+  EXPECT_FALSE(MayBeBounded(ids));
+  ArrayTrack field = Field("Energy", ScalarType::Double, 1, 1, 5);
+  field.Info.Where = Association::Field;
+  EXPECT_FALSE(MayBeBounded(field));
+}
+
+TEST(ArrayCodec, ResolvedBoundsFollowTheRangeOverAllBlocks)
+{
+  Sequence first, second;
+  first.Arrays.push_back(Field("T", ScalarType::Float, 50, 1, 4, 1.0, 0.0));
+  second.Arrays.push_back(Field("T", ScalarType::Float, 50, 1, 4, 1.0, 10.0)); // the range spans both blocks
+  ArrayTrack flat = Field("Flat", ScalarType::Float, 50, 1, 4, 0.0, 7.0);
+  first.Arrays.push_back(flat);
+  ArrayErrorSettings settings;
+  settings.Relative = 1e-3;
+  ArrayBounds bounds = ResolveArrayBounds(std::vector<const Sequence*>{ &first, &second }, settings);
+  double lowest = 1e300, highest = -1e300;
+  for (const Sequence* s : { &first, &second })
+  {
+    for (const ArrayValues& v : s->Arrays[0].Frames)
+    {
+      for (std::size_t k = 0; k < 50; ++k)
+      {
+        lowest = std::min(lowest, Get(v, ScalarType::Float, k));
+        highest = std::max(highest, Get(v, ScalarType::Float, k));
+      }
+    }
+  }
+  ASSERT_EQ(bounds.count({ Association::Point, "T" }), 1u);
+  EXPECT_DOUBLE_EQ((bounds[{ Association::Point, "T" }]), 1e-3 * (highest - lowest));
+  EXPECT_EQ(bounds.count({ Association::Point, "Flat" }), 0u) << "range 0: exact";
+  settings.Absolute["Flat"] = 0.5;
+  settings.Lossless.insert("T");
+  bounds = ResolveArrayBounds(std::vector<const Sequence*>{ &first, &second }, settings);
+  EXPECT_EQ(bounds.count({ Association::Point, "T" }), 0u);
+  EXPECT_EQ((bounds[{ Association::Point, "Flat" }]), 0.5);
+  settings.Absolute["Flat"] = -1.0;
+  EXPECT_THROW(ResolveArrayBounds(std::vector<const Sequence*>{ &first }, settings), InputError);
+}
+
+TEST(ArrayCodec, FileRoundTripKeepsExactArraysExact)
+{
+  const int nx = 12, ny = 10, frames = 16;
+  std::vector<Sequence> blocks = test::WavingGridBlocks(nx, ny, frames, 1.0, test::GridTriangles(nx, ny));
+  Sequence& s = blocks.front();
+  ArrayTrack temperature = Field("Temperature", ScalarType::Float, nx * ny, 1, frames);
+  ArrayTrack ids;
+  ids.Info.Name = "Label";
+  ids.Info.Type = ScalarType::Int;
+  ids.Constant = false;
+  ArrayTrack kept = Field("Kept", ScalarType::Double, nx * ny, 2, frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    ArrayValues v;
+    v.Tuples = nx * ny;
+    v.Values.resize(static_cast<std::size_t>(4 * nx * ny));
+    for (int i = 0; i < nx * ny; ++i)
+    {
+      const std::int32_t label = i * f;
+      std::memcpy(v.Values.data() + 4 * i, &label, 4);
+    }
+    ids.Frames.push_back(v);
+  }
+  s.Arrays = { temperature, ids, kept };
+  EncoderOptions options;
+  options.ArrayErrors.Relative = 1e-3;
+  options.ArrayErrors.Lossless = { "Kept" };
+  const RateOutcome outcome = EncodeBlocksToTarget(blocks, options, {});
+  const CompressedFile file = CompressedFile::FromBytes(outcome.File.File);
+  const CompressedSequence& d = file.Blocks.front();
+  ASSERT_EQ(d.Arrays.size(), 3u);
+  int bary = 0;
+  for (const ChunkSummary& c : file.Chunks)
+  {
+    bary += c.Type == chunk::BoundedArray;
+  }
+  EXPECT_EQ(bary, 1) << "only Temperature is coded under a bound";
+  EXPECT_GT(outcome.File.BoundedArrayBytes, 0u);
+  double lowest = 1e300, highest = -1e300;
+  for (const ArrayValues& v : temperature.Frames)
+  {
+    for (int k = 0; k < nx * ny; ++k)
+    {
+      lowest = std::min(lowest, Get(v, ScalarType::Float, static_cast<std::size_t>(k)));
+      highest = std::max(highest, Get(v, ScalarType::Float, static_cast<std::size_t>(k)));
+    }
+  }
+  const double bound = 1e-3 * (highest - lowest);
+  EXPECT_DOUBLE_EQ(d.ArrayBound(0), bound);
+  EXPECT_EQ(d.ArrayBound(1), 0.0);
+  for (int f = 0; f < frames; ++f)
+  {
+    const ArrayValues t = d.ArrayAt(0, f);
+    for (int k = 0; k < nx * ny; ++k)
+    {
+      EXPECT_LE(std::abs(Get(t, ScalarType::Float, static_cast<std::size_t>(k)) -
+                  Get(temperature.Frames[static_cast<std::size_t>(f)], ScalarType::Float, static_cast<std::size_t>(k))),
+        bound);
+    }
+    EXPECT_TRUE(d.ArrayAt(1, f) == ids.Frames[static_cast<std::size_t>(f)]);
+    EXPECT_TRUE(d.ArrayAt(2, f) == kept.Frames[static_cast<std::size_t>(f)]);
+  }
+}
+
+TEST(ArrayCodec, CorruptPayloadsAreFormatErrors)
+{
+  const ArrayTrack track = Field("Temperature", ScalarType::Float, 200, 1, 8);
+  const Bytes payload = *EncodeBoundedArray(track, 1e-3);
+  std::mt19937 rng(7);
+  int failures = 0;
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    Bytes bad = payload;
+    if (trial % 3 == 0)
+    {
+      bad.resize(rng() % bad.size());
+    }
+    else
+    {
+      bad[rng() % bad.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+    }
+    try
+    {
+      ByteReader r(bad.data(), bad.size(), "test");
+      const BoundedArray a = BoundedArray::Parse(r, track.Info, 200, 8);
+      for (std::int64_t f = 0; f < 8; ++f)
+      {
+        (void)a.Frame(f);
+      }
+    }
+    catch (const FormatError&)
+    {
+      ++failures;
+    }
+  }
+  EXPECT_GT(failures, 50); // and none of the others crashed (the sanitizer run checks their reads)
+}
