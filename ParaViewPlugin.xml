@@ -106,6 +106,44 @@
           TargetKGError, not with TargetBitsPerVertexFrame.
         </Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="ArrayErrorBound"
+                            command="SetArrayErrorBound"
+                            number_of_elements="1"
+                            default_values="0.0001">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Largest error of any value of a time-varying floating-point point or
+          cell array, as a fraction of that array's value range over the whole
+          sequence (0 = every array exact). The default 1e-4 is far below what
+          a colour map or a contour shows and well above float32's
+          resolution. Integer and id arrays, arrays constant in time, field
+          arrays and LosslessArrays are always exact; NaN and Inf stay exact.
+        </Documentation>
+      </DoubleVectorProperty>
+      <StringVectorProperty name="LosslessArrays"
+                            command="AddLosslessArray"
+                            clean_command="ClearLosslessArrays"
+                            repeat_command="1"
+                            number_of_elements_per_command="1"
+                            panel_visibility="advanced">
+        <Documentation>
+          Names of point or cell arrays stored exactly whatever
+          ArrayErrorBound says.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="ArrayAbsoluteErrors"
+                            command="AddArrayAbsoluteError"
+                            clean_command="ClearArrayAbsoluteErrors"
+                            repeat_command="1"
+                            number_of_elements_per_command="2"
+                            element_types="2 1"
+                            panel_visibility="advanced">
+        <Documentation>
+          Pairs of an array name and an absolute error bound (in the array's
+          units) that replace ArrayErrorBound for that array, e.g.
+          ['Temperature', '0.01'].
+        </Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="NumberOfClusters"
                          command="SetNumberOfClusters"
                          number_of_elements="1"
@@ -346,6 +384,9 @@
           <Property name="TargetBitsPerVertexFrame" />
           <Property name="TargetKGError" />
           <Property name="MaxVertexError" />
+          <Property name="ArrayErrorBound" />
+          <Property name="LosslessArrays" />
+          <Property name="ArrayAbsoluteErrors" />
           <Property name="NumberOfClusters" />
           <Property name="BitAllocation" />
           <Property name="RandomSeed" />
@@ -449,6 +490,11 @@
         <Property name="TargetKGError" />
         <Property name="MaxVertexError" />
       </PropertyGroup>
+      <PropertyGroup label="Arrays">
+        <Property name="ArrayErrorBound" />
+        <Property name="LosslessArrays" />
+        <Property name="ArrayAbsoluteErrors" />
+      </PropertyGroup>
       <Hints>
         <Property name="Input" show="0" />
         <Property name="FileName" show="0" />
@@ -498,6 +544,9 @@
           <Property name="TargetBitsPerVertexFrame" />
           <Property name="TargetKGError" />
           <Property name="MaxVertexError" />
+          <Property name="ArrayErrorBound" />
+          <Property name="LosslessArrays" />
+          <Property name="ArrayAbsoluteErrors" />
           <Property name="NumberOfClusters" />
           <Property name="BitAllocation" />
           <Property name="RandomSeed" />
@@ -530,6 +579,11 @@
         <Property name="TargetBitsPerVertexFrame" />
         <Property name="TargetKGError" />
         <Property name="MaxVertexError" />
+      </PropertyGroup>
+      <PropertyGroup label="Arrays">
+        <Property name="ArrayErrorBound" />
+        <Property name="LosslessArrays" />
+        <Property name="ArrayAbsoluteErrors" />
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="AnimGC" />

@@ -1,12 +1,53 @@
 #include "vtkAnimGCCompressionSettings.h"
 
 #include "animgc/Rate.h"
+#include "animgc/encoder/ArrayErrors.h"
 
 #include <vtkObjectFactory.h>
 
 #include <algorithm>
 
 vtkStandardNewMacro(vtkAnimGCCompressionSettings);
+
+vtkAnimGCCompressionSettings::vtkAnimGCCompressionSettings()
+  : ArrayErrorBound(animgc::ArrayErrorSettings::DefaultRelative)
+{
+}
+
+void vtkAnimGCCompressionSettings::AddLosslessArray(const char* name)
+{
+  if (name && this->LosslessArrays.insert(name).second)
+  {
+    this->Modified();
+  }
+}
+
+void vtkAnimGCCompressionSettings::ClearLosslessArrays()
+{
+  if (!this->LosslessArrays.empty())
+  {
+    this->LosslessArrays.clear();
+    this->Modified();
+  }
+}
+
+void vtkAnimGCCompressionSettings::AddArrayAbsoluteError(const char* name, double bound)
+{
+  if (name && *name)
+  {
+    this->ArrayAbsoluteErrors[name] = bound; // checked by the encoder, which names a bad one
+    this->Modified();
+  }
+}
+
+void vtkAnimGCCompressionSettings::ClearArrayAbsoluteErrors()
+{
+  if (!this->ArrayAbsoluteErrors.empty())
+  {
+    this->ArrayAbsoluteErrors.clear();
+    this->Modified();
+  }
+}
 
 void vtkAnimGCCompressionSettings::SetQuantizationBits(int bits)
 {
@@ -34,5 +75,8 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MaxVertexError: " << this->MaxVertexError << "\n"
      << indent << "SpatialLayers: " << this->SpatialLayers << "\n"
      << indent << "TemporalLayers: " << this->TemporalLayers << "\n"
-     << indent << "QualityLayers: " << this->QualityLayers << "\n";
+     << indent << "QualityLayers: " << this->QualityLayers << "\n"
+     << indent << "ArrayErrorBound: " << this->ArrayErrorBound << "\n"
+     << indent << "LosslessArrays: " << this->LosslessArrays.size() << "\n"
+     << indent << "ArrayAbsoluteErrors: " << this->ArrayAbsoluteErrors.size() << "\n";
 }

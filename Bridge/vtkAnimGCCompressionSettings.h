@@ -10,6 +10,10 @@
 
 #include <vtkObject.h>
 
+#include <map>
+#include <set>
+#include <string>
+
 class ANIMGCBRIDGE_EXPORT vtkAnimGCCompressionSettings : public vtkObject
 {
 public:
@@ -129,8 +133,26 @@ public:
   vtkGetMacro(QualityLayers, int);
   ///@}
 
+  ///@{
+  /// The point and cell arrays' errors: ArrayErrorBound is the largest error
+  /// of any value as a fraction of its array's range over the sequence (0:
+  /// every array exact); LosslessArrays are stored exactly; an absolute
+  /// bound given to an array by name replaces the relative one.
+  vtkSetClampMacro(ArrayErrorBound, double, 0.0, 1.0);
+  vtkGetMacro(ArrayErrorBound, double);
+  void AddLosslessArray(const char* name);
+  void ClearLosslessArrays();
+  void AddArrayAbsoluteError(const char* name, double bound);
+  void ClearArrayAbsoluteErrors();
+#ifndef __VTK_WRAP__
+  /// The names and bounds as the Core's encoder takes them.
+  const std::set<std::string>& GetLosslessArrays() const { return this->LosslessArrays; }
+  const std::map<std::string, double>& GetArrayAbsoluteErrors() const { return this->ArrayAbsoluteErrors; }
+#endif
+  ///@}
+
 protected:
-  vtkAnimGCCompressionSettings() = default;
+  vtkAnimGCCompressionSettings();
   ~vtkAnimGCCompressionSettings() override = default;
 
   int Method = SCPCA;
@@ -150,6 +172,9 @@ protected:
   int SpatialLayers = 8;
   int TemporalLayers = 4;
   int QualityLayers = 0;
+  double ArrayErrorBound;
+  std::set<std::string> LosslessArrays;
+  std::map<std::string, double> ArrayAbsoluteErrors;
 
 private:
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;

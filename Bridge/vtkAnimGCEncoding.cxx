@@ -42,6 +42,9 @@ EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
   options.Svd.SpatialLayers = p->GetSpatialLayers();
   options.Svd.TemporalLayers = p->GetTemporalLayers();
   options.Svd.QualityLayers = p->GetQualityLayers();
+  options.ArrayErrors.Relative = p->GetArrayErrorBound();
+  options.ArrayErrors.Lossless = p->GetLosslessArrays();
+  options.ArrayErrors.Absolute = p->GetArrayAbsoluteErrors();
   return options;
 }
 

@@ -43,6 +43,22 @@ def _properties(pairs):
     return settings
 
 
+def _array_errors(pairs):
+    """--array-error NAME=VALUE options as {name: bound}."""
+    import animgc
+
+    bounds = {}
+    for pair in pairs or []:
+        name, _, value = pair.partition("=")
+        try:
+            bounds[name] = float(value)
+        except ValueError:
+            raise animgc.UserError("--array-error wants NAME=VALUE with a number, not '%s'" % pair)
+        if not name or not bounds[name] > 0:
+            raise animgc.UserError("--array-error wants a name and a positive bound, not '%s'" % pair)
+    return bounds
+
+
 def _numbers(text, name):
     try:
         return [float(v) for v in text.split(",") if v.strip()]
@@ -73,14 +89,17 @@ def _print_info(d):
             i, b["first_frame"], b["first_frame"] + b["frames"] - 1, b["points"], b["cells"], b["dataset"], b["method"],
             b["quantization_bits"], b["energy_threshold"], b["components_per_cluster"])
         print(line)
+        for a in b["arrays"]:
+            coding = "within %.6g (%d basis vectors)" % (a["error_bound"], a["basis_vectors"]) \
+                if a["coding"] == "bounded" else "exact"
+            print("  %s array %s, %d components, %s, %s, %d bytes" % (
+                a["association"], a["name"], a["components"], "constant" if a["constant"] else "per frame", coding,
+                a["bytes"]))
         if "layers" in b:
             l = b["layers"]
             print("  layers: spatial %d/%d, temporal %d/%d, quality %d/%d (decoded/written)" % (
                 l["decoded_spatial"], l["spatial"], l["decoded_temporal"], l["temporal"], l["decoded_quality"],
                 l["quality"]))
-        for a in b["arrays"]:
-            print("  %s array %s, %d components, %s" % (a["association"], a["name"], a["components"],
-                                                      "constant" if a["constant"] else "per frame"))
     if d["objects"]:
         print("objects: %d coded (%d static)" % (d["objects"], d["static_objects"]))
     print("chunks:")
@@ -106,6 +125,14 @@ def parser():
     target.add_argument("--target-bpvf", type=float, help="bits per vertex per frame of the whole file to stay within")
     target.add_argument("--target-kg", type=float, help="KG error (%%) not to exceed")
     target.add_argument("--max-error", type=float, help="largest vertex error allowed, in the data's units")
+    arrays = c.add_argument_group("point and cell arrays")
+    arrays.add_argument("--array-error-bound", type=float, metavar="FRACTION",
+                        help="largest error of any array value as a fraction of its array's range "
+                             "(default 1e-4; 0 stores every array exactly)")
+    arrays.add_argument("--array-error", action="append", metavar="NAME=VALUE",
+                        help="an absolute error bound for one array, in its units (repeatable)")
+    arrays.add_argument("--lossless-array", action="append", metavar="NAME",
+                        help="an array to store exactly (repeatable)")
     c.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="another writer property, e.g. --set QuantizationBits=14 (repeatable)")
     c.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -139,7 +166,9 @@ def run(args):
     if args.command == "compress":
         figures = animgc.compress(args.input, args.output, method=args.method, target_bpvf=args.target_bpvf,
                                   target_kg=args.target_kg, max_error=args.max_error,
-                                  progress=_progress("compress"), **_properties(args.set))
+                                  progress=_progress("compress"), array_error_bound=args.array_error_bound,
+                                  array_errors=_array_errors(args.array_error), lossless_arrays=args.lossless_array,
+                                  **_properties(args.set))
         print(json.dumps(figures, indent=1)) if args.json else _print_figures(figures)
     elif args.command == "decompress":
         if not os.path.isfile(args.input) or not args.input.endswith(".agc"):

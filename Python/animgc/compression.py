@@ -14,6 +14,26 @@ from .plugin import ROOT
 METHODS = ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA", "G-PCA", "SVD")
 
 
+def _array_settings(array_error_bound, array_errors, lossless_arrays):
+    """The writer's array properties from the API's arguments: a relative
+    bound (0 = every array exact), {name: absolute bound}, names kept exact."""
+    settings = {}
+    if array_error_bound is not None:
+        if not array_error_bound >= 0:
+            raise UserError("the relative array error bound must be 0 or more")
+        settings["ArrayErrorBound"] = float(array_error_bound)
+    if array_errors:
+        pairs = []
+        for name, bound in sorted(array_errors.items()):
+            if not float(bound) > 0:
+                raise UserError("the error bound of array '%s' must be positive" % name)
+            pairs += [name, repr(float(bound))]
+        settings["ArrayAbsoluteErrors"] = pairs
+    if lossless_arrays:
+        settings["LosslessArrays"] = list(lossless_arrays)
+    return settings
+
+
 def _settings(method, target_bpvf, target_kg, max_error, properties):
     if method not in METHODS:
         raise UserError("unknown method '%s' (one of %s)" % (method, ", ".join(METHODS)))
@@ -40,7 +60,7 @@ def _watch_progress(proxy, progress):
 
 
 def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, max_error=None, progress=None,
-             **properties):
+             array_error_bound=None, array_errors=None, lossless_arrays=None, **properties):
     """Writes source to the .agc file output and returns the figures of that file.
 
     method: one of METHODS. Rate-control targets (the writer refuses the
@@ -48,7 +68,10 @@ def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, 
     (bits per vertex per frame of the whole file, connectivity and lossless
     arrays included, as the writer's TargetBitsPerVertexFrame), target_kg
     (KG error in %),
-    max_error (largest vertex error, in the data's units). Other writer
+    max_error (largest vertex error, in the data's units). The point and
+    cell arrays: array_error_bound (largest error of any value as a fraction
+    of its array's range, default 1e-4, 0 = exact), array_errors ({name:
+    absolute bound}) and lossless_arrays (names kept exact). Other writer
     properties pass as keywords (EnergyThreshold=99.9, QuantizationBits=12,
     NumberOfClusters=5, ...). progress, if given, is called with fractions.
 
@@ -59,6 +82,7 @@ def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, 
     file against the source (KGError, MaxError, ... as compare() gives them).
     """
     settings = _settings(method, target_bpvf, target_kg, max_error, properties)
+    settings.update(_array_settings(array_error_bound, array_errors, lossless_arrays))
     proxy = open_input(source)
     output = os.path.abspath(os.fspath(output))
     if not output.endswith(".agc"):

@@ -63,6 +63,8 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
     const animgc::ArrayInfo& info = b.Arrays[a].Info;
     o << (a ? ", " : "") << "{\"name\": " << Quoted(info.Name) << ", \"association\": \"" << AssociationName(info.Where)
       << "\", \"components\": " << info.Components << ", \"constant\": " << (b.Arrays[a].Constant ? "true" : "false")
+      << ", \"coding\": \"" << (b.Bounded[a] ? "bounded" : "exact") << "\", \"error_bound\": " << b.ArrayBound(a)
+      << ", \"basis_vectors\": " << (b.Bounded[a] ? b.Bounded[a]->Components : 0) << ", \"bytes\": " << b.ArrayBytes[a]
       << "}";
   }
   o << "]";

@@ -41,6 +41,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     {
       s.Arrays.push_back(ParseArray(c.Reader(), s.Header));
       s.Bounded.push_back(nullptr);
+      s.ArrayBytes.push_back(c.Size + ChunkOverhead);
     }
     else if (c.Type == chunk::BoundedArray)
     {
@@ -50,6 +51,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       track.Constant = false;
       s.Arrays.push_back(std::move(track));
       s.Bounded.push_back(std::move(bounded));
+      s.ArrayBytes.push_back(c.Size + ChunkOverhead);
     }
     else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
     {

@@ -50,6 +50,7 @@ public:
   Topology Cells;
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
   std::vector<std::shared_ptr<const BoundedArray>> Bounded; // per array: its decoder, or null when exact
+  std::vector<std::uint64_t> ArrayBytes;                    // per array: its chunk with the framing
   ClusteredGeometry Geometry; // PCA decodes to a single cluster
   VertexCorrections Corrections; // empty unless the file bounds the vertex error
   std::vector<ChunkSummary> Chunks;
