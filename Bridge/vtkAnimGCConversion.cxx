@@ -198,17 +198,34 @@ void CollectArrays(vtkFieldData* data, Association where, const std::set<std::st
     }
     else
     {
-      const std::size_t bytes = static_cast<std::size_t>(count) * ScalarSize(info.Type);
-      values.Values.resize(bytes);
-      if (bytes > 0)
-      {
-        // GetVoidPointer gives the array-of-structures layout for any storage.
-        std::memcpy(values.Values.data(), array->GetVoidPointer(0), bytes);
-      }
+      values = ValuesOf(info, vtkDataArray::SafeDownCast(array));
     }
     arrays.emplace_back(std::move(info), std::move(values));
   }
 }
+}
+
+std::vector<std::pair<ArrayInfo, ArrayValues>> PointAndCellArrays(vtkPointSet* data)
+{
+  std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
+  std::vector<std::string> skipped;
+  CollectArrays(data->GetPointData(), Association::Point, {}, arrays, skipped);
+  CollectArrays(data->GetCellData(), Association::Cell, {}, arrays, skipped);
+  return arrays;
+}
+
+ArrayValues ValuesOf(const ArrayInfo& info, vtkDataArray* array)
+{
+  ArrayValues values;
+  values.Tuples = array->GetNumberOfTuples();
+  const std::size_t bytes = static_cast<std::size_t>(array->GetNumberOfValues()) * ScalarSize(info.Type);
+  values.Values.resize(bytes);
+  if (bytes > 0)
+  {
+    // GetVoidPointer gives the array-of-structures layout for any storage.
+    std::memcpy(values.Values.data(), array->GetVoidPointer(0), bytes);
+  }
+  return values;
 }
 
 Topology ToTopology(vtkPointSet* data)

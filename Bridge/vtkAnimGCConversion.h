@@ -17,9 +17,11 @@
 #include <vector>
 
 class vtkAbstractArray;
+class vtkDataArray;
 class vtkDataObject;
 class vtkDataSetAttributes;
 class vtkInformation;
+class vtkDataArray;
 class vtkPointSet;
 class vtkPoints;
 
@@ -51,6 +53,12 @@ ANIMGCBRIDGE_EXPORT void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* da
 
 /// Adds data's points and cells as the next frame of builder, without arrays.
 ANIMGCBRIDGE_EXPORT void AddGeometryFrame(SequenceBuilder& builder, vtkPointSet* data, double time);
+
+/// The point and cell arrays of data that a file can store.
+ANIMGCBRIDGE_EXPORT std::vector<std::pair<ArrayInfo, ArrayValues>> PointAndCellArrays(vtkPointSet* data);
+
+/// The values of a numeric VTK array whose layout info describes.
+ANIMGCBRIDGE_EXPORT ArrayValues ValuesOf(const ArrayInfo& info, vtkDataArray* array);
 
 /// A VTK array holding values with the layout in info.
 ANIMGCBRIDGE_EXPORT vtkSmartPointer<vtkAbstractArray> ToVTKArray(const ArrayInfo& info, const ArrayValues& values);

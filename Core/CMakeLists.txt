@@ -33,6 +33,7 @@ add_library(AnimGCCore STATIC
   animgc/methods/SpatialLayers.cpp
   animgc/methods/SvdCodec.cpp
   animgc/metrics/Aisted.cpp
+  animgc/metrics/ArrayErrors.cpp
   animgc/metrics/Distortion.cpp
   animgc/metrics/Dmpd.cpp
   animgc/metrics/Hausdorff.cpp

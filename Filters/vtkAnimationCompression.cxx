@@ -9,9 +9,11 @@
 #include "animgc/Figures.h"
 #include "animgc/format/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/metrics/ArrayErrors.h"
 #include "animgc/metrics/KGError.h"
 
 #include <vtkDoubleArray.h>
+#include <vtkCellData.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -324,6 +326,10 @@ int vtkAnimationCompression::RequestData(
   }
   output->SetPoints(points);
   output->GetPointData()->AddArray(error);
+  if (!in.Cache.Controller)
+  {
+    this->AddDecodedArrays(decoded, local, pointFromFile, input, output);
+  }
 
   vtkNew<vtkFieldData> field;
   field->ShallowCopy(input->GetFieldData());
@@ -349,6 +355,50 @@ int vtkAnimationCompression::RequestData(
   addValue("TargetMet", this->GetTargetMet());
   output->SetFieldData(field);
   return stop(true);
+}
+
+void vtkAnimationCompression::AddDecodedArrays(const animgc::CompressedSequence& decoded, std::int64_t frame,
+  const std::vector<std::int64_t>& pointFromFile, vtkPointSet* input, vtkPointSet* output)
+{
+  for (std::size_t a = 0; a < decoded.Arrays.size(); ++a)
+  {
+    if (!decoded.Bounded[a])
+    {
+      continue; // stored exactly: the input's array is the decoded one
+    }
+    const animgc::ArrayInfo& info = decoded.Arrays[a].Info;
+    const bool perPoint = info.Where == animgc::Association::Point;
+    vtkDataSetAttributes* attributes =
+      perPoint ? static_cast<vtkDataSetAttributes*>(output->GetPointData()) : output->GetCellData();
+    vtkDataSetAttributes* originals =
+      perPoint ? static_cast<vtkDataSetAttributes*>(input->GetPointData()) : input->GetCellData();
+    if (!pointFromFile.empty() && !perPoint)
+    {
+      // The file's cells are in the coder's order, which the filter does not keep.
+      vtkWarningMacro("Cell array '" << info.Name << "' shows its input values: with PreservePointOrder off the "
+                                     << "file's cells are in the coder's order.");
+      continue;
+    }
+    animgc::ArrayValues values = decoded.ArrayAt(a, frame);
+    if (perPoint && !pointFromFile.empty())
+    {
+      values = animgc::ScatterTuples(info.Components, info.Type, values, pointFromFile);
+    }
+    vtkDataArray* original = originals->GetArray(info.Name.c_str());
+    if (!original || original->GetDataType() != animgc::bridge::ToVTKArray(info, {})->GetDataType())
+    {
+      continue;
+    }
+    vtkSmartPointer<vtkAbstractArray> restored = animgc::bridge::ToVTKArray(info, values);
+    const std::vector<double> errors =
+      animgc::TupleErrors(info, animgc::bridge::ValuesOf(info, original), values);
+    vtkNew<vtkDoubleArray> error;
+    error->SetName((info.Name + "Error").c_str());
+    error->SetNumberOfTuples(static_cast<vtkIdType>(errors.size()));
+    std::copy(errors.begin(), errors.end(), error->GetPointer(0));
+    attributes->AddArray(restored); // replaces the input's array of that name, keeping its attribute role
+    attributes->AddArray(error);
+  }
 }
 
 void vtkAnimationCompression::PrintSelf(ostream& os, vtkIndent indent)

@@ -19,7 +19,10 @@
  * GeometryBitsPerVertexFrame, CompressedBytes, CompressionRatio, KGError,
  * KGErrorTemporalMean, MaxError, RMSError, NumberOfComponents and, for rate
  * control, SelectedEnergyThreshold, SelectedQuantizationBits,
- * CorrectedVertices and TargetMet.
+ * CorrectedVertices and TargetMet. Each point or cell array coded under an
+ * error bound (ArrayErrorBound) shows its decoded values, beside an array
+ * <Name>Error: per tuple, the largest absolute error of its components
+ * (serial runs; a parallel run shows the input's arrays).
  */
 #ifndef vtkAnimationCompression_h
 #define vtkAnimationCompression_h
@@ -28,7 +31,14 @@
 
 #include <vtkPointSetAlgorithm.h>
 
+#include <cstdint>
 #include <memory>
+#include <vector>
+
+namespace animgc
+{
+class CompressedSequence;
+}
 
 class vtkAnimGCCompressionSettings;
 
@@ -90,6 +100,10 @@ private:
   /// CompressCollected of a parallel run: the pieces encoded together, the
   /// file shared, each process reconstructing its own points.
   bool CompressPiece();
+  /// The arrays decoded under a bound, in place of the input's, each with
+  /// <Name>Error (per tuple, the largest absolute error of its components).
+  void AddDecodedArrays(const animgc::CompressedSequence& decoded, std::int64_t frame,
+    const std::vector<std::int64_t>& pointFromFile, vtkPointSet* input, vtkPointSet* output);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -4,9 +4,11 @@
 #include "vtkAnimGCParallel.h"
 #include "vtkAnimGCPipeline.h"
 
+#include "animgc/metrics/ArrayErrors.h"
 #include "animgc/metrics/Distortion.h"
 #include "animgc/Errors.h"
 
+#include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
@@ -20,8 +22,10 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkTable.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
 
 vtkStandardNewMacro(vtkAnimationDistortion);
 
@@ -40,6 +44,7 @@ struct vtkAnimationDistortion::Internals
   std::optional<animgc::SequenceBuilder> Original;
   std::optional<animgc::SequenceBuilder> Reconstructed;
   std::unique_ptr<animgc::DistortionReport> Report;
+  std::optional<animgc::ArrayComparison> Arrays; // serial runs: the arrays both inputs carry
   std::vector<double> Times;
   // A parallel run: the piece's vertices, and the first error met (agreed
   // on after the sweep, which every process must finish).
@@ -52,6 +57,7 @@ struct vtkAnimationDistortion::Internals
     Original.reset();
     Reconstructed.reset();
     Report.reset();
+    Arrays.reset();
     PieceError.clear();
   }
   bool Parallel() const { return Controller != nullptr; }
@@ -72,6 +78,13 @@ std::vector<std::pair<const char*, double>> GlobalMetrics(const animgc::Distorti
     metrics.emplace_back("AHD", r.AHD);
   }
   return metrics;
+}
+
+/// An array's figures by name (<Name>MaxError, ...), in the order of the tables.
+std::vector<std::pair<std::string, double>> ArrayMetrics(const std::string& array, const animgc::ArrayErrorSummary& s)
+{
+  return { { array + "MaxError", s.MaxAbsolute }, { array + "MaxRelativeError", s.MaxRelative },
+    { array + "RMS", s.RMS }, { array + "PSNR", s.PSNR } };
 }
 
 vtkInformation* RequestedOutput(vtkInformationVector* outputVector)
@@ -340,6 +353,10 @@ int vtkAnimationDistortion::RequestData(
       {
         in.Original.emplace(static_cast<std::int64_t>(steps));
         in.Reconstructed.emplace(static_cast<std::int64_t>(steps));
+        if (!in.Parallel())
+        {
+          in.Arrays.emplace();
+        }
       }
       if (in.Parallel() && in.Sweep.Index() == 0)
       {
@@ -349,6 +366,11 @@ int vtkAnimationDistortion::RequestData(
       {
         animgc::bridge::AddGeometryFrame(*in.Original, original, in.Sweep.Time());
         animgc::bridge::AddGeometryFrame(*in.Reconstructed, reconstructed, in.Sweep.Time());
+        if (in.Arrays)
+        {
+          in.Arrays->AddFrame(
+            animgc::bridge::PointAndCellArrays(original), animgc::bridge::PointAndCellArrays(reconstructed));
+        }
       }
     }
     catch (const std::exception& e)
@@ -399,16 +421,41 @@ int vtkAnimationDistortion::RequestData(
     }
     output->GetPointData()->AddArray(a);
   }
+  const std::vector<const animgc::ArrayComparison::Compared*> arrays =
+    in.Arrays ? in.Arrays->Results() : std::vector<const animgc::ArrayComparison::Compared*>{};
+  for (const animgc::ArrayComparison::Compared* compared : arrays)
+  {
+    const std::vector<double>& errors = compared->TupleErrorsPerFrame[f];
+    vtkNew<vtkDoubleArray> a;
+    a->SetName((compared->Info.Name + "Error").c_str());
+    a->SetNumberOfTuples(static_cast<vtkIdType>(errors.size()));
+    std::copy(errors.begin(), errors.end(), a->GetPointer(0));
+    (compared->Info.Where == animgc::Association::Point ? static_cast<vtkDataSetAttributes*>(output->GetPointData())
+                                                        : output->GetCellData())
+      ->AddArray(a);
+  }
   vtkNew<vtkFieldData> field;
   field->ShallowCopy(original->GetFieldData());
   // The tables once, on the first process: the others' would repeat its rows.
   const bool tables = !in.Parallel() || in.Controller->GetLocalProcessId() == 0;
   vtkTable* metrics = vtkTable::GetData(outputVector, 1);
   metrics->Initialize();
+  std::vector<std::pair<std::string, double>> global;
   for (const auto& [name, value] : GlobalMetrics(r, this->ComputeAHD != 0))
   {
+    global.emplace_back(name, value);
+  }
+  for (const animgc::ArrayComparison::Compared* compared : arrays)
+  {
+    for (const auto& [name, value] : ArrayMetrics(compared->Info.Name, compared->Whole.Summary()))
+    {
+      global.emplace_back(name, value);
+    }
+  }
+  for (const auto& [name, value] : global)
+  {
     vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
+    a->SetName(name.c_str());
     a->InsertNextValue(value);
     field->AddArray(a);
     if (tables)
@@ -437,6 +484,23 @@ int vtkAnimationDistortion::RequestData(
   if (this->ComputeAHD)
   {
     AddColumn(perFrame, "HausdorffDistance", r.FrameHausdorff);
+  }
+  for (const animgc::ArrayComparison::Compared* compared : arrays)
+  {
+    std::vector<std::vector<std::pair<std::string, double>>> rows;
+    for (std::size_t frame = 0; frame < compared->Frames.size(); ++frame)
+    {
+      rows.push_back(ArrayMetrics(compared->Info.Name, compared->FrameSummary(frame)));
+    }
+    for (std::size_t column = 0; !rows.empty() && column < rows.front().size(); ++column)
+    {
+      Eigen::VectorXd values(static_cast<Eigen::Index>(rows.size()));
+      for (std::size_t frame = 0; frame < rows.size(); ++frame)
+      {
+        values[static_cast<Eigen::Index>(frame)] = rows[frame][column].second;
+      }
+      AddColumn(perFrame, rows.front()[column].first.c_str(), values);
+    }
   }
   return stop(true);
 }

@@ -14,6 +14,13 @@
  * DMPDRoughness, DMPDSpeed and DMPDAngle, and the global metrics as field
  * data. Output 1: a one-row vtkTable of the global metrics. Output 2: a
  * vtkTable with one row per frame.
+ *
+ * Every numeric point or cell array both inputs carry in every frame is
+ * compared too (serial runs): the array <Name>Error (per tuple, the largest
+ * absolute error of its components) on output 0, and <Name>MaxError,
+ * <Name>MaxRelativeError (to the original's range over the sequence),
+ * <Name>RMS and <Name>PSNR over the sequence (output 1) and per frame
+ * (output 2).
  */
 #ifndef vtkAnimationDistortion_h
 #define vtkAnimationDistortion_h

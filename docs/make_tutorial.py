@@ -47,7 +47,7 @@ for cell, layer in ((1, 3), (2, 0)):
 simple.SaveScreenshot(os.path.join(out, "tutorial-svd-layers.png"), lod, ImageResolution=[1000, 500])
 
 # 3. A rate-distortion plot from the Python API.
-animgc.rd_curve(source, methods=["PCA", "S-CPCA"], rates=[10.5, 11, 12, 14], png=os.path.join(out, "tutorial-rd.png"),
+animgc.rd_curve(source, methods=["PCA", "S-CPCA"], rates=[2.5, 3, 4, 5], png=os.path.join(out, "tutorial-rd.png"),
                 workdir=os.path.join(work, "rd"))
 for name in ("tutorial-side-by-side.png", "tutorial-svd-layers.png", "tutorial-rd.png"):
     print(os.path.join(out, name))

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 namespace animgc
@@ -35,6 +36,79 @@ int ScalarSize(ScalarType type)
       return 0;
   }
   return 0;
+}
+
+namespace
+{
+template <typename T>
+double Read(const Bytes& values, std::size_t k)
+{
+  T v;
+  std::memcpy(&v, values.data() + k * sizeof(T), sizeof(T));
+  return static_cast<double>(v);
+}
+}
+
+double NumericValue(ScalarType type, const Bytes& values, std::size_t k)
+{
+  switch (type)
+  {
+    case ScalarType::Char:
+    case ScalarType::SignedChar:
+      return Read<std::int8_t>(values, k);
+    case ScalarType::UnsignedChar:
+      return Read<std::uint8_t>(values, k);
+    case ScalarType::Short:
+      return Read<std::int16_t>(values, k);
+    case ScalarType::UnsignedShort:
+      return Read<std::uint16_t>(values, k);
+    case ScalarType::Int:
+      return Read<std::int32_t>(values, k);
+    case ScalarType::UnsignedInt:
+      return Read<std::uint32_t>(values, k);
+    case ScalarType::Float:
+      return Read<float>(values, k);
+    case ScalarType::Long:
+    case ScalarType::LongLong:
+    case ScalarType::IdType:
+      return Read<std::int64_t>(values, k);
+    case ScalarType::UnsignedLong:
+    case ScalarType::UnsignedLongLong:
+      return Read<std::uint64_t>(values, k);
+    case ScalarType::Double:
+      return Read<double>(values, k);
+    case ScalarType::String:
+      break;
+  }
+  return 0.0;
+}
+
+void SetFloatingValue(ScalarType type, Bytes& values, std::size_t k, double value)
+{
+  if (type == ScalarType::Float)
+  {
+    const float v = static_cast<float>(value);
+    std::memcpy(values.data() + 4 * k, &v, 4);
+  }
+  else
+  {
+    std::memcpy(values.data() + 8 * k, &value, 8);
+  }
+}
+
+ArrayValues ScatterTuples(int components, ScalarType type, const ArrayValues& values,
+  const std::vector<std::int64_t>& destination)
+{
+  const std::size_t tupleBytes = static_cast<std::size_t>(components * ScalarSize(type));
+  ArrayValues out;
+  out.Tuples = values.Tuples;
+  out.Values.resize(values.Values.size());
+  for (std::size_t j = 0; j < destination.size(); ++j)
+  {
+    std::memcpy(out.Values.data() + static_cast<std::size_t>(destination[j]) * tupleBytes,
+      values.Values.data() + j * tupleBytes, tupleBytes);
+  }
+  return out;
 }
 
 bool IsKnownScalarType(std::uint8_t code)

@@ -37,6 +37,10 @@ enum class ScalarType : std::uint8_t
 /// Bytes per element; 0 for String and for unknown codes.
 int ScalarSize(ScalarType type);
 bool IsKnownScalarType(std::uint8_t code);
+/// Element k of numeric values of the given type, as a double.
+double NumericValue(ScalarType type, const Bytes& values, std::size_t k);
+/// Stores value as element k of float or double values (rounded to float for Float).
+void SetFloatingValue(ScalarType type, Bytes& values, std::size_t k, double value);
 
 enum class Association : std::uint8_t
 {
@@ -74,6 +78,11 @@ struct ArrayInfo
       ComponentNames == o.ComponentNames && Role == o.Role;
   }
 };
+
+/// The tuples of numeric values put in another order: tuple j of values
+/// becomes tuple destination[j] (a permutation of the tuples).
+ArrayValues ScatterTuples(int components, ScalarType type, const ArrayValues& values,
+  const std::vector<std::int64_t>& destination);
 
 /// An array over all frames: stored once when it never changes.
 struct ArrayTrack

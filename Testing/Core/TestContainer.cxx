@@ -117,6 +117,14 @@ void ExpectSameSideData(const Sequence& s, const CompressedSequence& d)
 }
 }
 
+/// Options that store every array exactly (ArrayErrorBound 0).
+static EncoderOptions ExactArrays()
+{
+  EncoderOptions options;
+  options.ArrayErrors.Relative = 0.0;
+  return options;
+}
+
 TEST(Container, SideDataRoundTripsBitExactly)
 {
   for (DatasetKind kind : { DatasetKind::PolyData, DatasetKind::UnstructuredGrid })
@@ -125,7 +133,7 @@ TEST(Container, SideDataRoundTripsBitExactly)
     // Even arrays are constant over time; odd point arrays are not.
     EXPECT_TRUE(s.Arrays[0].Constant);
     EXPECT_FALSE(s.Arrays[2].Constant);
-    const EncodedFile enc = EncodeSequence(s, EncoderOptions{});
+    const EncodedFile enc = EncodeSequence(s, ExactArrays());
     const CompressedSequence d = CompressedSequence::FromBytes(enc.File);
     ExpectSameSideData(s, d);
     EXPECT_EQ(d.FileBytes, enc.File.size());
@@ -168,7 +176,7 @@ TEST(Container, RandomByteFlipsAreDetectedAndNameTheChunk)
 TEST(Container, UnknownAncillaryChunksAreSkippedCriticalOnesRefused)
 {
   const Sequence s = RichSequence(DatasetKind::PolyData, 2);
-  const EncodedFile enc = EncodeSequence(s, EncoderOptions{});
+  const EncodedFile enc = EncodeSequence(s, ExactArrays());
   // Rebuild the file with an extra chunk before the end chunk.
   const std::vector<Chunk> chunks = ParseContainer(enc.File);
   for (const char* extra : { "zzzz", "ZZZZ" })

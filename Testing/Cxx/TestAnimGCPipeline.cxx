@@ -258,6 +258,25 @@ bool SameValues(vtkDataArray* a, vtkDataArray* b)
   return true;
 }
 
+/// The largest |a - b| over all values of two arrays of the same layout (infinity otherwise).
+double LargestDifference(vtkDataArray* a, vtkDataArray* b)
+{
+  if (!a || !b || a->GetDataType() != b->GetDataType() || a->GetNumberOfValues() != b->GetNumberOfValues() ||
+    a->GetNumberOfComponents() != b->GetNumberOfComponents())
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  double largest = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+    {
+      largest = std::max(largest, std::abs(a->GetComponent(i, c) - b->GetComponent(i, c)));
+    }
+  }
+  return largest;
+}
+
 double MaxPointDistance(vtkPointSet* a, vtkPointSet* b)
 {
   double worst = 0.0;
@@ -301,6 +320,17 @@ void RoundTrip(vtkWavingGridSource* source, const std::string& dir, double toler
   CHECK(times == TimeSteps(source), "time steps differ");
   CHECK(reader->GetNumberOfTimeSteps() == source->Frames, "frame count");
   CHECK(reader->GetFileSize() == std::filesystem::file_size(file), "file size");
+  // Height, a per-frame float array, is coded under the default bound: 1e-4
+  // of its range over the sequence.
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (double t : times)
+  {
+    double range[2];
+    OutputAt(source, t)->GetPointData()->GetArray("Height")->GetRange(range, 0);
+    lowest = std::min(lowest, range[0]);
+    highest = std::max(highest, range[1]);
+  }
+  const double heightBound = 1e-4 * (highest - lowest);
   for (double t : times)
   {
     vtkSmartPointer<vtkPointSet> original = OutputAt(source, t);
@@ -308,7 +338,8 @@ void RoundTrip(vtkWavingGridSource* source, const std::string& dir, double toler
     CHECK(std::string(decoded->GetClassName()) == original->GetClassName(), "data type");
     CHECK(decoded->GetNumberOfPoints() == original->GetNumberOfPoints(), "points at " << t);
     CHECK(Connectivity(decoded) == Connectivity(original), "connectivity at " << t);
-    CHECK(SameValues(decoded->GetPointData()->GetArray("Height"), original->GetPointData()->GetArray("Height")),
+    CHECK(LargestDifference(decoded->GetPointData()->GetArray("Height"), original->GetPointData()->GetArray("Height")) <=
+        heightBound,
       "Height at " << t);
     CHECK(decoded->GetPointData()->GetScalars() == decoded->GetPointData()->GetArray("Height"),
       "active scalars kept");
@@ -383,8 +414,21 @@ int main(int argc, char* argv[])
         worst = std::max(worst, std::abs(error->GetTuple1(i) - std::sqrt(vtkMath::Distance2BetweenPoints(p, q))));
       }
       CHECK(worst < 1e-6, "ReconstructionError is not the distance to the original at " << t);
-      CHECK(SameValues(out->GetPointData()->GetArray("Height"), original->GetPointData()->GetArray("Height")),
-        "input arrays pass through");
+      // A bounded array shows its decoded values, the file's, and its error.
+      vtkDataArray* height = out->GetPointData()->GetArray("Height");
+      CHECK(SameValues(height, fromFile->GetPointData()->GetArray("Height")), "Height is the file's at " << t);
+      CHECK(out->GetPointData()->GetScalars() == height, "Height stays the active scalars");
+      vtkDataArray* heightError = out->GetPointData()->GetArray("HeightError");
+      CHECK(heightError != nullptr, "HeightError missing");
+      double worstHeight = 0.0;
+      for (vtkIdType i = 0; heightError && i < out->GetNumberOfPoints(); ++i)
+      {
+        const double e = std::abs(height->GetTuple1(i) - original->GetPointData()->GetArray("Height")->GetTuple1(i));
+        worstHeight = std::max(worstHeight, std::abs(heightError->GetTuple1(i) - e));
+      }
+      CHECK(worstHeight == 0.0, "HeightError is |decoded - original| at " << t);
+      CHECK(SameValues(out->GetCellData()->GetArray("Label"), original->GetCellData()->GetArray("Label")),
+        "exact arrays pass through");
       vtkDataArray* bytes = out->GetFieldData()->GetArray("CompressedBytes");
       CHECK(bytes && bytes->GetTuple1(0) == static_cast<double>(std::filesystem::file_size(file)),
         "CompressedBytes equals the file size");

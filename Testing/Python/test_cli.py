@@ -33,8 +33,8 @@ class CommandLine(unittest.TestCase):
     def test_compress_info_decompress_compare_on_the_sample(self):
         agc = os.path.join(WORK, "sample.agc")
         # The whole file's rate: the per-frame Temperature array, stored
-        # losslessly, alone takes about 9 of the 12 bits.
-        rc, out, err = animgc("compress", SAMPLE, agc, "--target-bpvf", "12", "--json")
+        # exactly here, alone takes about 9 of the 12 bits.
+        rc, out, err = animgc("compress", SAMPLE, agc, "--target-bpvf", "12", "--array-error-bound", "0", "--json")
         self.assertEqual(rc, 0, err)
         figures = json.loads(out)
         self.assertIn("compress 100 %", err)  # progress on stderr
@@ -76,6 +76,28 @@ class CommandLine(unittest.TestCase):
         rc, out, err = animgc("compare", SAMPLE, SAMPLE, "--json")
         self.assertEqual(rc, 0, err)
         self.assertEqual(json.loads(out)["KGError"], 0.0)
+
+    def test_array_flags(self):
+        agc = os.path.join(WORK, "arrays.agc")
+        rc, out, err = animgc("compress", SAMPLE, agc, "--array-error", "Temperature=0.05", "--json")
+        self.assertEqual(rc, 0, err)
+        rc, out, err = animgc("info", agc, "--json")
+        arrays = {a["name"]: a for a in json.loads(out)["blocks"][0]["arrays"]}
+        self.assertEqual((arrays["Temperature"]["coding"], arrays["Temperature"]["error_bound"]), ("bounded", 0.05))
+        self.assertEqual(arrays["Label"]["coding"], "exact")  # an integer array
+        rc, text, err = animgc("info", agc)
+        self.assertIn("Temperature, 1 components, per frame, within 0.05", text)
+        rc, out, err = animgc("compress", SAMPLE, agc, "--lossless-array", "Temperature", "--json")
+        self.assertEqual(rc, 0, err)
+        rc, out, err = animgc("info", agc, "--json")
+        self.assertEqual({a["name"]: a["coding"] for a in json.loads(out)["blocks"][0]["arrays"]}["Temperature"], "exact")
+        for bad, message in ((["--array-error", "Temperature=abc"], "--array-error wants NAME=VALUE with a number"),
+                             (["--array-error", "Temperature=0"], "a name and a positive bound"),
+                             (["--array-error-bound", "-1"], "must be 0 or more")):
+            rc, out, err = animgc("compress", SAMPLE, os.path.join(WORK, "bad.agc"), *bad)
+            self.assertEqual(rc, 1, (bad, err))
+            self.assertIn(message, err)
+            self.assertFalse(os.path.exists(os.path.join(WORK, "bad.agc")))
 
     def test_numbered_frames_and_a_gap(self):
         frames = os.path.join(WORK, "frames")

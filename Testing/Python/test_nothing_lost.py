@@ -1,8 +1,9 @@
 """Nothing lost: an unstructured grid carrying point, cell and field arrays
 of every VTK numeric type (with components and component names), string
 arrays and changing and constant values, through SaveData and
-OpenDataFile. Every array comes back with its type, components, names and
-exact bits; the connectivity and the time values too."""
+OpenDataFile with ArrayErrorBound 0. Every array comes back with its type,
+components, names and exact bits; the connectivity and the time values too.
+(Float arrays under the default bound: test_array_bounds.)"""
 import os
 import unittest
 
@@ -78,7 +79,7 @@ class NothingLost(unittest.TestCase):
         pvd = animgc_test.write_collection(WORK, "rich", [frame(f) for f in range(len(TIMES))], TIMES)
         source = simple.OpenDataFile(pvd)
         agc = os.path.join(WORK, "rich.agc")
-        simple.SaveData(agc, proxy=source, Method="PCA")
+        simple.SaveData(agc, proxy=source, Method="PCA", ArrayErrorBound=0)  # exact; bounds: test_array_bounds
         decoded = simple.OpenDataFile(agc)
         self.assertEqual(list(decoded.TimestepValues), TIMES)
         for t in TIMES:

@@ -35,9 +35,9 @@ class PythonApi(unittest.TestCase):
         self.assertAlmostEqual(figures["KGError"], series.kg_error(original, decoded), delta=1e-6)
 
     def test_rate_targets_and_arguments(self):
-        figures = animgc.compress(self.source, os.path.join(WORK, "bpvf.agc"), method="PCA", target_bpvf=11.5)
+        figures = animgc.compress(self.source, os.path.join(WORK, "bpvf.agc"), method="PCA", target_bpvf=4.5)
         self.assertTrue(figures["TargetMet"])
-        self.assertLessEqual(figures["BitsPerVertexFrame"], 11.5)
+        self.assertLessEqual(figures["BitsPerVertexFrame"], 4.5)
         # The writer decides which targets combine: not a size with an error...
         with self.assertRaisesRegex(animgc.UserError, "TargetBitsPerVertexFrame or TargetKGError, not both"):
             animgc.compress(self.source, os.path.join(WORK, "x.agc"), target_bpvf=1, target_kg=1)
@@ -52,7 +52,7 @@ class PythonApi(unittest.TestCase):
 
     def test_rd_curve_table_and_plot(self):
         png = os.path.join(WORK, "rd.png")
-        rows = animgc.rd_curve(self.source, methods=["PCA"], rates=[10.5, 11.5], png=png,
+        rows = animgc.rd_curve(self.source, methods=["PCA"], rates=[3, 4.5], png=png,
                                workdir=os.path.join(WORK, "rd"))
         self.assertEqual(len(rows), 2)
         self.assertLess(rows[1]["KGError"], rows[0]["KGError"])

@@ -36,7 +36,12 @@ class SampleRoundTrip(unittest.TestCase):
         self.assertEqual(len(self.times), 12)
         self.assertEqual(list(self.decoded.TimestepValues), self.times)
 
-    def test_every_array_and_the_connectivity_survive_bit_exactly(self):
+    def test_every_array_and_the_connectivity_come_back(self):
+        # The per-frame float array Temperature is coded under the default
+        # bound, 1e-4 of its range over the sequence; every other array is exact.
+        temperature = [numpy_support.vtk_to_numpy(series.fetch(self.original, t).GetPointData().GetArray("Temperature"))
+                       for t in self.times]
+        bound = 1e-4 * (np.max(temperature) - np.min(temperature))
         for t in (self.times[0], self.times[5], self.times[-1]):
             a = series.fetch(self.original, t)
             b = series.fetch(self.decoded, t)
@@ -46,7 +51,14 @@ class SampleRoundTrip(unittest.TestCase):
             expected, got = animgc_test.dataset_arrays(a), animgc_test.dataset_arrays(b)
             self.assertEqual(sorted(expected), sorted(got))
             for key in expected:
-                self.assertEqual(expected[key], got[key], key)
+                if key == ("point", "Temperature"):
+                    self.assertEqual(expected[key][:3], got[key][:3], key)
+                    error = np.abs(np.frombuffer(got[key][3], np.float32).astype(np.float64) -
+                                   np.frombuffer(expected[key][3], np.float32))
+                    self.assertLessEqual(error.max(), bound)
+                    self.assertGreater(error.max(), 0.0)
+                else:
+                    self.assertEqual(expected[key], got[key], key)
             self.assertEqual(b.GetPointData().GetScalars().GetName(), a.GetPointData().GetScalars().GetName())
             self.assertEqual(b.GetPoints().GetDataType(), a.GetPoints().GetDataType())
 

@@ -53,7 +53,7 @@ class UnstructuredRoundTrip(unittest.TestCase):
                                            mode="appended")
         source = simple.OpenDataFile(pvd)
         agc = os.path.join(WORK, "grid.agc")
-        simple.SaveData(agc, proxy=source, QuantizationBits=16)
+        simple.SaveData(agc, proxy=source, QuantizationBits=16, ArrayErrorBound=0)  # arrays exact
         decoded = simple.OpenDataFile(agc)
         self.assertEqual(list(decoded.TimestepValues), [0, 2, 4, 6, 8, 10])
         for t in (0, 6, 10):

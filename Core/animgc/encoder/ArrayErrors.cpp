@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace animgc
@@ -43,23 +42,12 @@ ArrayBounds ResolveArrayBounds(const std::vector<const Sequence*>& blocks, const
         continue;
       }
       Range& range = ranges[{ track.Info.Where, track.Info.Name }];
-      const bool single = track.Info.Type == ScalarType::Float;
       for (const ArrayValues& v : track.Frames)
       {
-        const std::size_t n = v.Values.size() / (single ? 4 : 8);
+        const std::size_t n = v.Values.size() / static_cast<std::size_t>(ScalarSize(track.Info.Type));
         for (std::size_t k = 0; k < n; ++k)
         {
-          double x;
-          if (single)
-          {
-            float f;
-            std::memcpy(&f, v.Values.data() + 4 * k, 4);
-            x = f;
-          }
-          else
-          {
-            std::memcpy(&x, v.Values.data() + 8 * k, 8);
-          }
+          const double x = NumericValue(track.Info.Type, v.Values, k);
           if (std::isfinite(x))
           {
             range.Lowest = std::min(range.Lowest, x);

@@ -127,7 +127,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   a.Side = std::move(assembled.Side);
   if (comm.Rank() == 0)
   {
-    a.SideChunks = SideChunksOf(a.Side, ResolveArrayBounds({ &a.Side }, options.ArrayErrors));
+    a.SideChunks = SideChunksOf(a.Side, ArrayBoundsOf(a.Side, options));
   }
   ReportProgress(progress, 0.2);
   DistributedEncoding& layout = a.Layout;

@@ -16,6 +16,11 @@ EncodedFile EncodeSequence(const Sequence& sequence, const EncoderOptions& optio
   return encoder.Encode(options.Rate);
 }
 
+ArrayBounds ArrayBoundsOf(const Sequence& sequence, const EncoderOptions& options)
+{
+  return options.Arrays ? *options.Arrays : ResolveArrayBounds({ &sequence }, options.ArrayErrors);
+}
+
 EncoderOptions AnalysedForOneRate(const EncoderOptions& options)
 {
   EncoderOptions analysed = options;
@@ -89,7 +94,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     throw InputError("the sequence is empty");
   }
-  SideChunks = SideChunksOf(sequence, options.Arrays);
+  SideChunks = SideChunksOf(sequence, ArrayBoundsOf(sequence, options));
   Bounds = BoundsOf(sequence.Trajectories);
   if (progress)
   {

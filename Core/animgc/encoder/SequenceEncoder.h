@@ -15,6 +15,7 @@
 #include "animgc/methods/SvdCodec.h"
 
 #include <array>
+#include <optional>
 #include <cstdint>
 #include <vector>
 
@@ -35,15 +36,19 @@ struct EncoderOptions
   SvdLayerSettings Svd;                  // SVD: spatial and temporal layers
   ArrayErrorSettings ArrayErrors; // the user's bounds on the arrays' errors
   /// The arrays coded under a bound, the others exactly: ArrayErrors
-  /// resolved over all blocks by EncodeBlocksToTarget and the distributed
-  /// encoder (ResolveArrayBounds); empty (all exact) when set by neither.
-  ArrayBounds Arrays;
+  /// resolved over all the blocks of a sequence (EncodeBlocksToTarget sets
+  /// it); unset, the encoder resolves ArrayErrors over its own sequence.
+  std::optional<ArrayBounds> Arrays;
 };
 
 /// The file of sequence at the options' own rate (the analysis keeps only
 /// what that rate selects).
 EncodedFile EncodeSequence(
   const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
+
+/// The array bounds of a file of sequence: options.Arrays, or ArrayErrors
+/// resolved over sequence alone.
+ArrayBounds ArrayBoundsOf(const Sequence& sequence, const EncoderOptions& options);
 
 /// The options of an analysis encoded at their own rate only: each cluster
 /// keeps just the basis vectors that rate can select.

@@ -43,15 +43,7 @@ bool IsIdName(const std::string& name)
 
 double ValueAt(const ArrayValues& v, ScalarType type, std::size_t k)
 {
-  if (type == ScalarType::Float)
-  {
-    float x;
-    std::memcpy(&x, v.Values.data() + 4 * k, 4);
-    return x;
-  }
-  double x;
-  std::memcpy(&x, v.Values.data() + 8 * k, 8);
-  return x;
+  return NumericValue(type, v.Values, k);
 }
 
 /// value in the array's type, as the reader outputs it.
@@ -62,15 +54,7 @@ double Rounded(double value, ScalarType type)
 
 void Store(ArrayValues& v, ScalarType type, std::size_t k, double value)
 {
-  if (type == ScalarType::Float)
-  {
-    const float x = static_cast<float>(value);
-    std::memcpy(v.Values.data() + 4 * k, &x, 4);
-  }
-  else
-  {
-    std::memcpy(v.Values.data() + 8 * k, &value, 8);
-  }
+  SetFloatingValue(type, v.Values, k, value);
 }
 
 std::uint32_t Signed(std::int64_t v)

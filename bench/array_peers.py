@@ -1,0 +1,76 @@
+"""The peers of the array benchmark on a simulation's arrays (an .npz of
+[frames, tuples, components] float32 arrays, as bench/run_arrays.py writes
+it): SZ3 (hdf5plugin, absolute bound = relative bound x the array's range,
+the layouts [tuples, components, frames], [frames, tuples, components] and
+[components, tuples, frames], the best one kept), ZFP fixed accuracy
+(zfpy, tolerance = the same bound) and zstd -19 of the raw values.
+Run with the venv's python (bench/setup_peers.sh):
+    python bench/array_peers.py IN.npz BOUND [BOUND ...]  > peers.json
+"""
+import io
+import json
+import sys
+import time
+
+import h5py
+import hdf5plugin
+import numpy as np
+import zfpy
+import zstandard
+
+LAYOUTS = {"tuples,components,frames": (1, 2, 0), "frames,tuples,components": (0, 1, 2),
+           "components,tuples,frames": (2, 1, 0)}
+
+
+def sz3(values, bound):
+    best = None
+    for layout, axes in LAYOUTS.items():
+        x = np.ascontiguousarray(values.transpose(axes))
+        started = time.perf_counter()
+        buffer = io.BytesIO()
+        with h5py.File(buffer, "w") as f:
+            f.create_dataset("a", data=x, chunks=x.shape, **hdf5plugin.SZ3(absolute=bound))
+        seconds = time.perf_counter() - started
+        with h5py.File(buffer, "r") as f:
+            size = f["a"].id.get_storage_size()
+            started = time.perf_counter()
+            y = f["a"][()]
+            decode = time.perf_counter() - started
+        error = float(np.abs(y.astype(np.float64) - x).max())
+        if best is None or size < best["bytes"]:
+            best = dict(bytes=int(size), max_error=error, layout=layout, seconds=seconds, decode_seconds=decode)
+    return best
+
+
+def zfp(values, bound):
+    x = np.ascontiguousarray(values.transpose(1, 2, 0))
+    started = time.perf_counter()
+    packed = zfpy.compress_numpy(x, tolerance=bound)
+    seconds = time.perf_counter() - started
+    y = zfpy.decompress_numpy(packed)
+    return dict(bytes=len(packed), max_error=float(np.abs(y.astype(np.float64) - x).max()), seconds=seconds)
+
+
+def zstd(values):
+    started = time.perf_counter()
+    packed = zstandard.ZstdCompressor(level=19).compress(np.ascontiguousarray(values).tobytes())
+    return dict(bytes=len(packed), max_error=0.0, seconds=time.perf_counter() - started)
+
+
+def main():
+    data = np.load(sys.argv[1])
+    bounds = [float(b) for b in sys.argv[2:]]
+    result = {"arrays": {}, "zstd": {}}
+    for name in data.files:
+        values = data[name]
+        finite = values[np.isfinite(values)]
+        spread = float(finite.max() - finite.min())
+        result["arrays"][name] = dict(range=spread, raw_bytes=int(values.nbytes), shape=list(values.shape))
+        result["zstd"][name] = zstd(values)
+        for bound in bounds:
+            entry = result.setdefault(repr(bound), {})
+            entry[name] = dict(sz3=sz3(values, bound * spread), zfp=zfp(values, bound * spread))
+    json.dump(result, sys.stdout, indent=1)
+
+
+main()
