@@ -14,6 +14,16 @@ vtkAnimGCCompressionSettings::vtkAnimGCCompressionSettings()
 {
 }
 
+void vtkAnimGCCompressionSettings::SetArrayErrorBound(double fraction)
+{
+  fraction = std::clamp(fraction, 0.0, animgc::ArrayErrorSettings::MaximumRelative);
+  if (fraction != this->ArrayErrorBound)
+  {
+    this->ArrayErrorBound = fraction;
+    this->Modified();
+  }
+}
+
 void vtkAnimGCCompressionSettings::AddLosslessArray(const char* name)
 {
   if (name && this->LosslessArrays.insert(name).second)

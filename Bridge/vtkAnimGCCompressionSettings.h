@@ -138,7 +138,8 @@ public:
   /// of any value as a fraction of its array's range over the sequence (0:
   /// every array exact); LosslessArrays are stored exactly; an absolute
   /// bound given to an array by name replaces the relative one.
-  vtkSetClampMacro(ArrayErrorBound, double, 0.0, 1.0);
+  /// Clamped to 0..animgc::ArrayErrorSettings::MaximumRelative.
+  virtual void SetArrayErrorBound(double fraction);
   vtkGetMacro(ArrayErrorBound, double);
   void AddLosslessArray(const char* name);
   void ClearLosslessArrays();

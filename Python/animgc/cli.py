@@ -89,6 +89,8 @@ def _print_info(d):
             i, b["first_frame"], b["first_frame"] + b["frames"] - 1, b["points"], b["cells"], b["dataset"], b["method"],
             b["quantization_bits"], b["energy_threshold"], b["components_per_cluster"])
         print(line)
+        if b.get("point_reference"):
+            print("  points: a reference stored once plus the array %s (no geometry coded)" % b["point_reference"])
         for a in b["arrays"]:
             coding = "within %.6g (%d basis vectors)" % (a["error_bound"], a["basis_vectors"]) \
                 if a["coding"] == "bounded" else "exact"

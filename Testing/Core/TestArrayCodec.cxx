@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -319,4 +320,93 @@ TEST(ArrayCodec, CorruptPayloadsAreFormatErrors)
     }
   }
   EXPECT_GT(failures, 50); // and none of the others crashed (the sanitizer run checks their reads)
+}
+
+namespace
+{
+/// A grid waving over frames whose point array Displacement is the points
+/// minus their first-frame positions, both rounded to float as a solver's
+/// file has them; Velocity is a 3-component array that is not.
+std::vector<Sequence> SolverOutput(int nx, int ny, int frames, double perturbation = 0.0)
+{
+  BlockSequenceBuilder builder(frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    std::vector<double> xyz(static_cast<std::size_t>(3 * nx * ny));
+    ArrayValues displacement, velocity;
+    displacement.Tuples = velocity.Tuples = nx * ny;
+    displacement.Values.resize(static_cast<std::size_t>(12 * nx * ny));
+    velocity.Values.resize(displacement.Values.size());
+    for (int i = 0; i < nx * ny; ++i)
+    {
+      const double x = i % nx, y = i / nx;
+      const double u[3] = { 0.01 * std::sin(0.3 * f + y), 0.02 * std::sin(0.2 * f) * x / nx,
+        0.05 * std::sin(0.4 * f + 0.5 * x) * std::cos(0.3 * y) };
+      const double rest[3] = { x, y, 0.0 };
+      for (int c = 0; c < 3; ++c)
+      {
+        const float stored = static_cast<float>(u[c]);
+        // perturbation: a point that moves without its displacement.
+        const double moved = c == 2 && i == 7 && f == 3 ? perturbation : 0.0;
+        xyz[static_cast<std::size_t>(3 * i + c)] = static_cast<float>(rest[c] + stored + moved);
+        SetFloatingValue(ScalarType::Float, displacement.Values, static_cast<std::size_t>(3 * i + c), stored);
+        SetFloatingValue(ScalarType::Float, velocity.Values, static_cast<std::size_t>(3 * i + c), std::cos(0.3 * f + c + x));
+      }
+    }
+    std::vector<std::pair<ArrayInfo, ArrayValues>> arrays;
+    arrays.emplace_back(ArrayInfo{ "Velocity", Association::Point, ScalarType::Float, 3, {} }, velocity);
+    arrays.emplace_back(ArrayInfo{ "Displacement", Association::Point, ScalarType::Float, 3, {} }, displacement);
+    builder.AddFrame(0.1 * f, xyz.data(), nx * ny, ScalarType::Float, test::GridTriangles(nx, ny), std::move(arrays));
+  }
+  return builder.Finish();
+}
+} // namespace
+
+TEST(ArrayCodec, ADisplacementIsNotStoredTwice)
+{
+  const int nx = 14, ny = 9, frames = 20;
+  const std::vector<Sequence> blocks = SolverOutput(nx, ny, frames);
+  const Sequence& s = blocks.front();
+  const RateOutcome outcome = EncodeBlocksToTarget(blocks, EncoderOptions{}, {});
+  const CompressedFile file = CompressedFile::FromBytes(outcome.File.File);
+  std::vector<std::string> types;
+  for (const ChunkSummary& c : file.Chunks)
+  {
+    types.push_back(c.Type);
+  }
+  EXPECT_EQ(std::count(types.begin(), types.end(), std::string(chunk::PointReference)), 1);
+  EXPECT_EQ(std::count(types.begin(), types.end(), std::string(chunk::ClusteredGeometry)), 0) << "no geometry coded";
+  const CompressedSequence& d = file.Blocks.front();
+  ASSERT_TRUE(d.Reference);
+  EXPECT_EQ(d.Reference->Array, "Displacement");
+  const double bound = d.ArrayBound(d.ReferenceArray);
+  ASSERT_GT(bound, 0.0);
+  std::vector<double> xyz(static_cast<std::size_t>(3 * nx * ny));
+  for (int f = 0; f < frames; ++f)
+  {
+    d.FramePoints(f, xyz.data());
+    const ArrayValues u = d.ArrayAt(d.ReferenceArray, f);
+    for (int i = 0; i < nx * ny; ++i)
+    {
+      const double rest[3] = { double(i % nx), double(i / nx), 0.0 };
+      for (int c = 0; c < 3; ++c)
+      {
+        const std::size_t k = static_cast<std::size_t>(3 * i + c);
+        const double decodedU = NumericValue(ScalarType::Float, u.Values, k);
+        // The decoded points and the decoded array agree to float precision...
+        EXPECT_LE(std::abs(xyz[k] - decodedU - rest[c]), 4e-7 * std::max(1.0, std::abs(rest[c]))) << f << " " << k;
+        // ...and the points are within the displacement's bound of the original.
+        EXPECT_LE(std::abs(xyz[k] - s.Trajectories(i, 3 * f + c)), bound + 4e-7 * std::max(1.0, std::abs(rest[c])));
+      }
+    }
+  }
+  EXPECT_LT(outcome.Errors.KGError, 0.01);
+
+  // Off, or not a displacement: the points are coded as geometry.
+  EncoderOptions off;
+  off.PointsFromDisplacement = false;
+  const CompressedFile coded = CompressedFile::FromBytes(EncodeBlocksToTarget(blocks, off, {}).File.File);
+  EXPECT_FALSE(coded.Blocks.front().Reference);
+  const std::vector<Sequence> moved = SolverOutput(nx, ny, frames, 1e-3);
+  EXPECT_FALSE(FindPointReference(moved.front(), ResolveArrayBounds(moved, ArrayErrorSettings{})).has_value());
 }

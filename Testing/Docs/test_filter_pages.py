@@ -56,6 +56,21 @@ class RangesMirrorTheCore(unittest.TestCase):
         for domain in domains:
             self.assertEqual([int(domain.get("min")), int(domain.get("max"))], core)
 
+    def test_array_error_bound_domain_and_default_are_the_core_ones(self):
+        import re
+
+        with open(os.path.join(ROOT, "Core", "animgc", "encoder", "ArrayErrors.h")) as header:
+            text = header.read()
+        default, maximum = [float(re.search(r"static constexpr double %s = ([0-9.e-]+);" % name, text).group(1))
+                            for name in ("DefaultRelative", "MaximumRelative")]
+        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+        properties = [p for p in root.iter("DoubleVectorProperty") if p.get("name") == "ArrayErrorBound"]
+        self.assertTrue(properties)
+        for p in properties:
+            self.assertEqual(float(p.get("default_values")), default)
+            domain = p.find("DoubleRangeDomain")
+            self.assertEqual([float(domain.get("min")), float(domain.get("max"))], [0.0, maximum])
+
 
 if __name__ == "__main__":
     unittest.main()

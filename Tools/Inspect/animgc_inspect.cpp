@@ -67,7 +67,7 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
       << ", \"basis_vectors\": " << (b.Bounded[a] ? b.Bounded[a]->Components : 0) << ", \"bytes\": " << b.ArrayBytes[a]
       << "}";
   }
-  o << "]";
+  o << "], \"point_reference\": " << (b.Reference ? Quoted(b.Reference->Array) : std::string("null"));
   if (b.Scalable)
   {
     const animgc::ScalableGeometry& s = *b.Scalable;

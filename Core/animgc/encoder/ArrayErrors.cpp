@@ -11,9 +11,10 @@ namespace animgc
 
 void ArrayErrorSettings::Validate() const
 {
-  if (!(Relative >= 0.0) || !std::isfinite(Relative))
+  if (!(Relative >= 0.0 && Relative <= MaximumRelative))
   {
-    throw InputError("the relative array error bound must be 0 or more, not " + std::to_string(Relative));
+    throw InputError("the relative array error bound must be between 0 and " + std::to_string(MaximumRelative) +
+      ", not " + std::to_string(Relative));
   }
   for (const auto& [name, bound] : Absolute)
   {

@@ -21,10 +21,12 @@ struct ArrayErrorSettings
   /// map and its contours indistinguishable and stays far above float32's
   /// resolution (docs/DECISIONS.md). 0: every array exact.
   static constexpr double DefaultRelative = 1e-4;
+  static constexpr double MaximumRelative = 1.0; // the whole range: coarser says nothing more
   double Relative = DefaultRelative;
   std::map<std::string, double> Absolute; // by array name; overrides Relative
   std::set<std::string> Lossless;         // by array name: stored exactly
-  /// Throws InputError for a negative or non-finite bound.
+  /// Throws InputError for a relative bound outside 0..MaximumRelative or
+  /// an absolute one that is not a positive number.
   void Validate() const;
 };
 

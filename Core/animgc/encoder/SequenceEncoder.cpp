@@ -94,7 +94,18 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     throw InputError("the sequence is empty");
   }
-  SideChunks = SideChunksOf(sequence, ArrayBoundsOf(sequence, options));
+  const ArrayBounds arrays = ArrayBoundsOf(sequence, options);
+  SideChunks = SideChunksOf(sequence, arrays);
+  const bool mayDerive = options.PointsFromDisplacement && !options.OmitGeometry && !UsesObjects(options.Codec) &&
+    options.Codec != Method::SVD;
+  if (mayDerive)
+  {
+    if (const std::optional<PointReference> reference = FindPointReference(sequence, arrays))
+    {
+      SideChunks.push_back({ chunk::PointReference, SerializePointReference(*reference, sequence.PointType) });
+      FromArray = true;
+    }
+  }
   Bounds = BoundsOf(sequence.Trajectories);
   if (progress)
   {
@@ -111,9 +122,10 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     throw InputError(std::string(MethodName(options.Codec)) + " codes a whole sequence of blocks (EncodeBlocksToTarget)");
   }
-  if (sequence.NumberOfPoints == 0 || options.OmitGeometry)
+  if (sequence.NumberOfPoints == 0 || options.OmitGeometry || FromArray)
   {
-    // An empty block, or an M-OPCA block whose geometry is in OBJS.
+    // An empty block, an M-OPCA block whose geometry is in OBJS, or points
+    // that are a reference plus a displacement array.
   }
   else if (options.Codec == Method::PCA)
   {
@@ -137,7 +149,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
 
 EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
-  if (Source.NumberOfPoints == 0 || Settings.OmitGeometry)
+  if (Source.NumberOfPoints == 0 || Settings.OmitGeometry || FromArray)
   {
     BlockGeometry none;
     none.Codec = Settings.Codec;

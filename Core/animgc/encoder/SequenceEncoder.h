@@ -39,6 +39,11 @@ struct EncoderOptions
   /// resolved over all the blocks of a sequence (EncodeBlocksToTarget sets
   /// it); unset, the encoder resolves ArrayErrors over its own sequence.
   std::optional<ArrayBounds> Arrays;
+  /// PCA, CPCA, S-CPCA, OPCA: when a bounded point array is the points minus
+  /// a reference constant in time (a solver's displacement), store the
+  /// reference once and no geometry: the points decode as the reference plus
+  /// the decoded array (FindPointReference).
+  bool PointsFromDisplacement = true;
 };
 
 /// The file of sequence at the options' own rate (the analysis keeps only
@@ -63,6 +68,8 @@ public:
   /// corrections: the chunk VCOR (MaxVertexError), or none.
   EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
   const Sequence& Input() const { return Source; }
+  /// Whether the points are a reference plus a displacement array (PREF).
+  bool PointsFromArray() const { return FromArray; }
   const EncoderOptions& Options() const { return Settings; }
 
 private:
@@ -73,6 +80,7 @@ private:
   PrincipalTrajectories Spectrum; // PCA
   ClusterModel Clusters;          // CPCA, S-CPCA, OPCA
   SvdModel Svd;                   // SVD
+  bool FromArray = false;         // the side chunks hold a PREF: no geometry is coded
 };
 
 /// The clustering of a clustered method (CPCA, S-CPCA; OPCA with the given

@@ -29,6 +29,7 @@ constexpr const char* Block = "BLCK"; // the header of each further block
 constexpr const char* Topology = "TOPO";
 constexpr const char* Array = "ARAY";
 constexpr const char* BoundedArray = "BARY"; // an array coded under an error bound
+constexpr const char* PointReference = "PREF"; // the points are this reference plus a displacement array
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";
 constexpr const char* Corrections = "VCOR";

@@ -43,6 +43,15 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       s.Bounded.push_back(nullptr);
       s.ArrayBytes.push_back(c.Size + ChunkOverhead);
     }
+    else if (c.Type == chunk::PointReference)
+    {
+      if (s.Reference || s.Header.NumberOfPoints == 0 || UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
+      {
+        throw FormatError("unexpected PREF chunk at offset " + std::to_string(c.Offset));
+      }
+      s.Reference = std::make_shared<PointReference>(ParsePointReference(c.Reader(), s.Header));
+      s.GeometryBytes += c.Size + ChunkOverhead;
+    }
     else if (c.Type == chunk::BoundedArray)
     {
       auto bounded = std::make_shared<BoundedArray>(ParseBoundedArray(c.Reader(), s.Header));
@@ -150,6 +159,19 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     {
       throw FormatError("SVD layers missing" + where);
     }
+    haveGeometry = true;
+  }
+  if (s.Reference)
+  {
+    const auto named = std::find_if(s.Arrays.begin(), s.Arrays.end(), [&](const ArrayTrack& t) {
+      return t.Info.Where == Association::Point && t.Info.Name == s.Reference->Array && t.Info.Components == 3 &&
+        (t.Info.Type == ScalarType::Float || t.Info.Type == ScalarType::Double) && !t.Constant;
+    });
+    if (haveGeometry || named == s.Arrays.end())
+    {
+      throw FormatError("the point reference's displacement array '" + s.Reference->Array + "' is missing" + where);
+    }
+    s.ReferenceArray = static_cast<std::size_t>(named - s.Arrays.begin());
     haveGeometry = true;
   }
   if (!haveGeometry && s.Header.NumberOfPoints > 0 && !UsesObjects(s.Header.Codec))
@@ -432,7 +454,19 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
     FramePoints(f, all, xyz);
     return;
   }
-  Geometry.FramePoints(f, xyz);
+  if (Reference)
+  {
+    const ArrayValues displacement = ArrayAt(ReferenceArray, f);
+    const ScalarType type = Arrays[ReferenceArray].Info.Type;
+    for (std::size_t k = 0; k < Reference->Points.size(); ++k)
+    {
+      xyz[k] = Reference->Points[k] + NumericValue(type, displacement.Values, k);
+    }
+  }
+  else
+  {
+    Geometry.FramePoints(f, xyz);
+  }
   Corrections.Apply(f, xyz);
   if (Header.PointType == ScalarType::Float)
   {
@@ -451,7 +485,7 @@ void CompressedSequence::FramePoints(std::int64_t f, const std::vector<std::int6
 CompressedSequence::GatheredPoints CompressedSequence::Gather(std::vector<std::int64_t> ascending) const
 {
   GatheredPoints g;
-  if (!Objects && HasFullGeometry())
+  if (!Objects && !Reference && HasFullGeometry())
   {
     g.Geometry = Geometry.Restricted(ascending);
   }
@@ -485,7 +519,23 @@ void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathe
     }
     return;
   }
-  gathered.Geometry.FramePoints(f, xyz);
+  if (Reference)
+  {
+    const ArrayValues displacement = ArrayAt(ReferenceArray, f);
+    const ScalarType type = Arrays[ReferenceArray].Info.Type;
+    for (std::size_t k = 0; k < points.size(); ++k)
+    {
+      for (std::size_t c = 0; c < 3; ++c)
+      {
+        const std::size_t at = 3 * static_cast<std::size_t>(points[k]) + c;
+        xyz[3 * k + c] = Reference->Points[at] + NumericValue(type, displacement.Values, at);
+      }
+    }
+  }
+  else
+  {
+    gathered.Geometry.FramePoints(f, xyz);
+  }
   Corrections.Apply(f, points, xyz);
   if (Header.PointType == ScalarType::Float)
   {
@@ -502,7 +552,7 @@ Eigen::MatrixXd CompressedSequence::Trajectories() const
   {
     throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
   }
-  if (Objects)
+  if (Objects || Reference)
   {
     Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());
     std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));

@@ -51,6 +51,10 @@ public:
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
   std::vector<std::shared_ptr<const BoundedArray>> Bounded; // per array: its decoder, or null when exact
   std::vector<std::uint64_t> ArrayBytes;                    // per array: its chunk with the framing
+  /// PREF: the points are this reference plus array ReferenceArray's values
+  /// (a displacement), and the block has no geometry chunk.
+  std::shared_ptr<const PointReference> Reference;
+  std::size_t ReferenceArray = 0;
   ClusteredGeometry Geometry; // PCA decodes to a single cluster
   VertexCorrections Corrections; // empty unless the file bounds the vertex error
   std::vector<ChunkSummary> Chunks;

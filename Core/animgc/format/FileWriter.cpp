@@ -47,11 +47,15 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& s
     {
       result.BoundedArrayBytes += c.Payload.size() + ChunkOverhead;
     }
+    else if (c.Type == std::string(chunk::PointReference))
+    {
+      result.GeometryBytes += c.Payload.size() + ChunkOverhead; // the points' own part; the rest is the array's
+    }
   }
   result.Components = geometry.Components;
   result.ComponentsPerCluster = geometry.ComponentsPerCluster;
   result.RetainedEnergyPercent = geometry.RetainedEnergyPercent;
-  result.GeometryBytes = AddChunks(container, geometry.Chunks);
+  result.GeometryBytes += AddChunks(container, geometry.Chunks);
   if (corrections)
   {
     const Bytes coded = corrections->Serialize();

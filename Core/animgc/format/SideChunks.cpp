@@ -440,6 +440,45 @@ BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& h)
   return array;
 }
 
+Bytes SerializePointReference(const PointReference& reference, ScalarType pointType)
+{
+  ByteWriter w;
+  w.String(reference.Array);
+  w.U64(reference.Points.size() / 3);
+  Bytes values(reference.Points.size() * static_cast<std::size_t>(ScalarSize(pointType)));
+  for (std::size_t k = 0; k < reference.Points.size(); ++k)
+  {
+    SetFloatingValue(pointType, values, k, reference.Points[k]);
+  }
+  const Bytes packed = CompressLossless(PredictAndShuffle(values, nullptr, ScalarSize(pointType)));
+  w.Raw(packed.data(), packed.size());
+  return std::move(w.Data);
+}
+
+PointReference ParsePointReference(ByteReader r, const FileHeader& h)
+{
+  PointReference reference;
+  reference.Array = r.String();
+  const std::uint64_t points = r.U64();
+  const int size = ScalarSize(h.PointType);
+  if (points != static_cast<std::uint64_t>(h.NumberOfPoints) || size == 0)
+  {
+    r.Fail("the point reference does not have the block's points");
+  }
+  const Bytes shuffled = DecompressLossless(r, 3 * points * static_cast<std::uint64_t>(size), "point reference");
+  if (shuffled.size() != 3 * points * static_cast<std::uint64_t>(size) || !r.AtEnd())
+  {
+    r.Fail("the point reference does not hold 3 values per point");
+  }
+  const Bytes values = UnshuffleAndUnpredict(shuffled, nullptr, size);
+  reference.Points.resize(static_cast<std::size_t>(3 * points));
+  for (std::size_t k = 0; k < reference.Points.size(); ++k)
+  {
+    reference.Points[k] = NumericValue(h.PointType, values, k);
+  }
+  return reference;
+}
+
 std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds)
 {
   std::vector<SideChunk> chunks{ { chunk::Topology,

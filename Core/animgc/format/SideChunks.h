@@ -35,6 +35,10 @@ Topology ParseTopology(ByteReader r, const FileHeader& header);
 Bytes SerializeArray(const ArrayTrack& track);
 ArrayTrack ParseArray(ByteReader r, const FileHeader& header);
 Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload);
+/// PREF: the array's name and the reference points in the point type, zstd-compressed.
+Bytes SerializePointReference(const PointReference& reference, ScalarType pointType);
+/// Throws FormatError unless it holds 3 values per point of the header.
+PointReference ParsePointReference(ByteReader r, const FileHeader& header);
 BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& header);
 
 /// The general cell-list coder's stream (cell sizes and index deltas), which

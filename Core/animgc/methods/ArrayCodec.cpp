@@ -486,6 +486,64 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
   return std::move(w.Data);
 }
 
+std::optional<PointReference> FindPointReference(const Sequence& sequence, const ArrayBounds& bounds)
+{
+  const std::int64_t n = sequence.NumberOfPoints;
+  const Eigen::MatrixXd& b = sequence.Trajectories;
+  if (n == 0 || b.rows() != n)
+  {
+    return std::nullopt;
+  }
+  // Points and array are each rounded once to their type when stored.
+  const double unit = sequence.PointType == ScalarType::Float ? std::ldexp(1.0, -22) : std::ldexp(1.0, -50);
+  for (const ArrayTrack& track : sequence.Arrays)
+  {
+    const ArrayInfo& info = track.Info;
+    if (info.Where != Association::Point || info.Components != 3 || !MayBeBounded(track) ||
+      !bounds.count({ info.Where, info.Name }) || track.Frames.size() != static_cast<std::size_t>(sequence.NumberOfFrames()))
+    {
+      continue;
+    }
+    const double largest = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+    PointReference reference;
+    reference.Array = info.Name;
+    reference.Points.resize(static_cast<std::size_t>(3 * n));
+    bool constant = true;
+    for (std::size_t f = 0; constant && f < track.Frames.size(); ++f)
+    {
+      const ArrayValues& v = track.Frames[f];
+      if (v.Tuples != n)
+      {
+        constant = false;
+        break;
+      }
+      for (std::int64_t i = 0; constant && i < n; ++i)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          const double a = ValueAt(v, info.Type, static_cast<std::size_t>(3 * i + c));
+          const double difference = b(i, 3 * static_cast<Eigen::Index>(f) + c) - a;
+          double& r = reference.Points[static_cast<std::size_t>(3 * i + c)];
+          if (f == 0)
+          {
+            r = difference;
+          }
+          if (!std::isfinite(difference) || std::abs(difference - r) > unit * std::max(largest, std::abs(a)))
+          {
+            constant = false;
+            break;
+          }
+        }
+      }
+    }
+    if (constant)
+    {
+      return reference;
+    }
+  }
+  return std::nullopt;
+}
+
 BoundedArray BoundedArray::Parse(ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames)
 {
   BoundedArray a;
@@ -498,7 +556,7 @@ BoundedArray BoundedArray::Parse(ByteReader& r, const ArrayInfo& info, std::int6
   {
     r.Fail("bounded array '" + info.Name + "' is not of a floating-point type");
   }
-  if (tuples <= 0 || frames <= 0 || static_cast<std::uint64_t>(tuples) * static_cast<std::uint64_t>(cols) > MaxValues)
+  if (tuples <= 0 || frames <= 0 || static_cast<std::uint64_t>(cols) > MaxValues / static_cast<std::uint64_t>(tuples))
   {
     r.Fail("bounded array '" + info.Name + "' has an implausible size");
   }
@@ -524,8 +582,6 @@ BoundedArray BoundedArray::Parse(ByteReader& r, const ArrayInfo& info, std::int6
   }
   a.Components = static_cast<int>(k);
   a.PredictsResidual = r.U8() != 0;
-  a.Basis.resize(static_cast<std::size_t>(cols) * k);
-  a.Coefficients.resize(static_cast<std::size_t>(tuples) * k);
   for (std::uint32_t j = 0; j < k; ++j)
   {
     const double basisStep = r.F64();
@@ -537,6 +593,12 @@ BoundedArray BoundedArray::Parse(ByteReader& r, const ArrayInfo& info, std::int6
     const bool differences = r.U8() != 0;
     const auto basisLevels = DecodeLevels(r, static_cast<std::size_t>(cols), true, "array basis");
     const auto coefficientLevels = DecodeLevels(r, static_cast<std::size_t>(tuples), differences, "array coefficients");
+    if (j == 0)
+    {
+      // The streams just decoded hold the counts: the sizes are plausible.
+      a.Basis.resize(static_cast<std::size_t>(cols) * k);
+      a.Coefficients.resize(static_cast<std::size_t>(tuples) * k);
+    }
     for (std::int64_t col = 0; col < cols; ++col)
     {
       a.Basis[static_cast<std::size_t>(col) * k + j] = static_cast<double>(basisLevels[static_cast<std::size_t>(col)]) * basisStep;
@@ -557,6 +619,10 @@ BoundedArray BoundedArray::Parse(ByteReader& r, const ArrayInfo& info, std::int6
     if (escapes > static_cast<std::uint64_t>(tuples) * c || stream.size() < escapes * elementSize)
     {
       r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(f) + " has too many exact values");
+    }
+    if (static_cast<std::uint64_t>(tuples) * c > (stream.size() - escapes * elementSize) * MaxSymbolsPerByte(1) + 64)
+    {
+      r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(f) + " cannot hold its values");
     }
     a.FrameEscapes[static_cast<std::size_t>(f)] = escapes;
     a.FrameStreams[static_cast<std::size_t>(f)] = std::move(stream);

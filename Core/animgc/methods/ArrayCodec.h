@@ -40,6 +40,21 @@ bool MayBeBounded(const ArrayTrack& track);
 /// smaller than the raw values).
 std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound);
 
+/// A displacement array: the points are this reference, constant in time,
+/// plus the array (chunk PREF). The file then stores the reference once
+/// and the array under its bound, and no geometry of its own.
+struct PointReference
+{
+  std::string Array;                // the point array the points add to the reference
+  std::vector<double> Points;       // 3 per point
+};
+
+/// Array a of sequence is a displacement when it is a bounded (bounds names
+/// it) float or double point array of 3 components and the points minus it
+/// are the same in every frame, to the rounding of the stored values. Returns
+/// the first such array's reference (the difference in the first frame).
+std::optional<PointReference> FindPointReference(const Sequence& sequence, const ArrayBounds& bounds);
+
 /// A decoded BARY chunk; frames are reconstructed on demand.
 class BoundedArray
 {
