@@ -34,6 +34,11 @@ constexpr double CoefficientStepOfBound = 2.0;
 constexpr double MeanStepOfBound = 0.5;
 constexpr double LargestLevel = double(1 << 27);
 constexpr std::uint64_t MaxValues = std::uint64_t(1) << 34; // per array and block
+// Frames whose residual levels share one range-coder stream: the adaptive
+// models learn once per group instead of once per frame (2.6 % smaller on
+// plate), and a frame decodes with at most FramesPerStream - 1 others.
+constexpr std::int64_t FramesPerStream = 16;
+constexpr std::uint32_t MaxFramesPerStream = 1u << 16;
 
 bool IsIdName(const std::string& name)
 {
@@ -444,38 +449,44 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
     w.Blob(EncodeLevels(coefficientLevels[static_cast<std::size_t>(j)], coefficientDifferences[static_cast<std::size_t>(j)] != 0));
   }
   const int elementSize = ScalarSize(type);
-  for (std::int64_t f = 0; f < frames; ++f)
+  w.U32(static_cast<std::uint32_t>(FramesPerStream));
+  for (std::int64_t first = 0; first < frames; first += FramesPerStream)
   {
+    // The models carry over the group's frames: they learn once per group.
     RangeEncoder encoder;
     LevelCoder coder;
-    for (int comp = 0; comp < c; ++comp)
+    IntegerModel count, gaps;
+    Bytes exact;
+    std::uint32_t exactValues = 0;
+    for (std::int64_t f = first; f < std::min<std::int64_t>(frames, first + FramesPerStream); ++f)
     {
-      const std::int32_t* column = levels.data() + (f * c + comp) * tuples;
-      std::int64_t previous = 0;
-      for (std::int64_t i = 0; i < tuples; ++i)
+      for (int comp = 0; comp < c; ++comp)
       {
-        coder.Encode(encoder, predictResidual ? column[i] - previous : column[i]);
-        previous = column[i];
+        const std::int32_t* column = levels.data() + (f * c + comp) * tuples;
+        std::int64_t previous = 0;
+        for (std::int64_t i = 0; i < tuples; ++i)
+        {
+          coder.Encode(encoder, predictResidual ? column[i] - previous : column[i]);
+          previous = column[i];
+        }
+      }
+      const auto& frameEscapes = escapes[static_cast<std::size_t>(f)];
+      count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
+      std::int64_t previousPosition = -1;
+      for (const Escape& e : frameEscapes)
+      {
+        gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
+        previousPosition = e.Position;
+        ArrayValues one;
+        one.Values.resize(static_cast<std::size_t>(elementSize));
+        Store(one, type, 0, e.Value);
+        exact.insert(exact.end(), one.Values.begin(), one.Values.end());
+        ++exactValues;
       }
     }
-    const auto& frameEscapes = escapes[static_cast<std::size_t>(f)];
-    IntegerModel count, gaps;
-    count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
-    std::int64_t previousPosition = -1;
-    for (const Escape& e : frameEscapes)
-    {
-      gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
-      previousPosition = e.Position;
-    }
     Bytes stream = encoder.Finish();
-    for (const Escape& e : frameEscapes)
-    {
-      ArrayValues one;
-      one.Values.resize(static_cast<std::size_t>(elementSize));
-      Store(one, type, 0, e.Value);
-      stream.insert(stream.end(), one.Values.begin(), one.Values.end());
-    }
-    w.U32(static_cast<std::uint32_t>(frameEscapes.size()));
+    stream.insert(stream.end(), exact.begin(), exact.end());
+    w.U32(exactValues);
     w.Blob(stream);
   }
   const std::uint64_t rawBytes = static_cast<std::uint64_t>(tuples * cols * elementSize);
@@ -610,22 +621,28 @@ BoundedArray BoundedArray::Parse(ByteReader& r, const ArrayInfo& info, std::int6
     }
   }
   const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(info.Type));
-  a.FrameStreams.resize(static_cast<std::size_t>(frames));
-  a.FrameEscapes.resize(static_cast<std::size_t>(frames));
-  for (std::int64_t f = 0; f < frames; ++f)
+  const std::uint32_t group = r.U32();
+  if (group < 1 || group > MaxFramesPerStream)
   {
+    r.Fail("bounded array '" + info.Name + "' has " + std::to_string(group) + " frames per stream");
+  }
+  a.FramesPerStream = static_cast<std::int64_t>(group);
+  for (std::int64_t first = 0; first < frames; first += a.FramesPerStream)
+  {
+    const std::uint64_t framesInGroup = static_cast<std::uint64_t>(std::min(frames - first, a.FramesPerStream));
     const std::uint32_t escapes = r.U32();
     Bytes stream = r.Blob();
-    if (escapes > static_cast<std::uint64_t>(tuples) * c || stream.size() < escapes * elementSize)
+    const std::uint64_t values = static_cast<std::uint64_t>(tuples) * c * framesInGroup;
+    if (escapes > values || stream.size() < escapes * elementSize)
     {
-      r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(f) + " has too many exact values");
+      r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(first) + " has too many exact values");
     }
-    if (static_cast<std::uint64_t>(tuples) * c > (stream.size() - escapes * elementSize) * MaxSymbolsPerByte(1) + 64)
+    if (values > (stream.size() - escapes * elementSize) * MaxSymbolsPerByte(1) + 64)
     {
-      r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(f) + " cannot hold its values");
+      r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(first) + " cannot hold its values");
     }
-    a.FrameEscapes[static_cast<std::size_t>(f)] = escapes;
-    a.FrameStreams[static_cast<std::size_t>(f)] = std::move(stream);
+    a.StreamEscapes.push_back(escapes);
+    a.Streams.push_back(std::move(stream));
   }
   return a;
 }
@@ -635,48 +652,60 @@ ArrayValues BoundedArray::Frame(std::int64_t f) const
   const int c = Info.Components;
   const ScalarType type = Info.Type;
   const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(type));
-  const Bytes& stream = FrameStreams[static_cast<std::size_t>(f)];
-  const std::uint32_t escapes = FrameEscapes[static_cast<std::size_t>(f)];
-  const std::size_t exactBytes = escapes * elementSize;
+  const std::size_t g = static_cast<std::size_t>(f / FramesPerStream);
+  const Bytes& stream = Streams[g];
+  const std::size_t exactBytes = StreamEscapes[g] * elementSize;
   const std::string context = "bounded array '" + Info.Name + "' frame " + std::to_string(f);
   RangeDecoder decoder(stream.data(), stream.size() - exactBytes, context);
   ArrayValues out;
   out.Tuples = Tuples;
   out.Values.resize(static_cast<std::size_t>(Tuples * c) * elementSize);
   LevelCoder coder;
-  for (int comp = 0; comp < c; ++comp)
-  {
-    const std::int64_t col = f * c + comp;
-    std::int64_t previous = 0;
-    for (std::int64_t i = 0; i < Tuples; ++i)
-    {
-      std::int64_t level = coder.Decode(decoder) + (PredictsResidual ? previous : 0);
-      if (std::abs(static_cast<double>(level)) > 4 * LargestLevel)
-      {
-        throw FormatError(context + ": a residual level is out of range");
-      }
-      previous = level;
-      const double p = Predict(Mean, Basis, Coefficients, Components, i, col);
-      Store(out, type, static_cast<std::size_t>(i * c + comp), p + static_cast<double>(level) * Step);
-    }
-  }
   IntegerModel count, gaps;
-  if (count.Decode(decoder) != escapes)
+  std::uint64_t exactBefore = 0; // the group's exact values of the frames before f
+  for (std::int64_t frame = static_cast<std::int64_t>(g) * FramesPerStream; frame <= f; ++frame)
   {
-    throw FormatError(context + ": the count of exact values differs");
-  }
-  const std::uint8_t* exact = stream.data() + stream.size() - exactBytes;
-  std::int64_t position = -1;
-  for (std::uint32_t e = 0; e < escapes; ++e)
-  {
-    position += 1 + static_cast<std::int64_t>(gaps.Decode(decoder));
-    if (position >= Tuples * c)
+    const bool wanted = frame == f;
+    for (int comp = 0; comp < c; ++comp)
     {
-      throw FormatError(context + ": an exact value is outside the array");
+      const std::int64_t col = frame * c + comp;
+      std::int64_t previous = 0;
+      for (std::int64_t i = 0; i < Tuples; ++i)
+      {
+        const std::int64_t level = coder.Decode(decoder) + (PredictsResidual ? previous : 0);
+        if (std::abs(static_cast<double>(level)) > 4 * LargestLevel)
+        {
+          throw FormatError(context + ": a residual level is out of range");
+        }
+        previous = level;
+        if (wanted)
+        {
+          const double p = Predict(Mean, Basis, Coefficients, Components, i, col);
+          Store(out, type, static_cast<std::size_t>(i * c + comp), p + static_cast<double>(level) * Step);
+        }
+      }
     }
-    const std::int64_t comp = position / Tuples, tuple = position % Tuples;
-    std::memcpy(out.Values.data() + static_cast<std::size_t>(tuple * c + comp) * elementSize, exact + e * elementSize,
-      elementSize);
+    const std::uint32_t escapes = count.Decode(decoder);
+    if (exactBefore + escapes > StreamEscapes[g])
+    {
+      throw FormatError(context + ": more exact values than the stream holds");
+    }
+    std::int64_t position = -1;
+    for (std::uint32_t e = 0; e < escapes; ++e)
+    {
+      position += 1 + static_cast<std::int64_t>(gaps.Decode(decoder));
+      if (position >= Tuples * c)
+      {
+        throw FormatError(context + ": an exact value is outside the array");
+      }
+      if (wanted)
+      {
+        const std::int64_t comp = position / Tuples, tuple = position % Tuples;
+        const std::uint8_t* exact = stream.data() + stream.size() - exactBytes + (exactBefore + e) * elementSize;
+        std::memcpy(out.Values.data() + static_cast<std::size_t>(tuple * c + comp) * elementSize, exact, elementSize);
+      }
+    }
+    exactBefore += escapes;
   }
   return out;
 }

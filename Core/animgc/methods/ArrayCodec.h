@@ -9,9 +9,10 @@
 // The mean, the basis B and the coefficients C are quantized and
 // range-coded (coefficients and residual levels as differences from the
 // previous tuple when that is cheaper: mesh files list neighbours
-// together). The residual levels of each frame are a stream of their own, so
-// that any frame decodes alone. Values the bound cannot hold (NaN, Inf, a
-// float32 rounding that would exceed it) are stored exactly.
+// together). The residual levels of each group of 16 frames are a stream
+// of their own, so that any frame decodes with at most 15 others. Values
+// the bound cannot hold (NaN, Inf, a float32 rounding that would exceed it)
+// are stored exactly.
 #pragma once
 
 #include "animgc/Sequence.h"
@@ -79,8 +80,9 @@ private:
   std::vector<double> Mean;         // per column (f * c + component)
   std::vector<double> Basis;        // columns x Components, row-major
   std::vector<double> Coefficients; // Tuples x Components, row-major
-  std::vector<Bytes> FrameStreams;        // residual levels, then the exact values' places and bytes
-  std::vector<std::uint32_t> FrameEscapes; // exact values per frame
+  std::int64_t FramesPerStream = 1;
+  std::vector<Bytes> Streams;               // per group of frames: residual levels and exact values' places, then their bytes
+  std::vector<std::uint32_t> StreamEscapes; // exact values per group
 };
 
 } // namespace animgc
