@@ -402,6 +402,14 @@ TEST(ArrayCodec, ADisplacementIsNotStoredTwice)
   }
   EXPECT_LT(outcome.Errors.KGError, 0.01);
 
+  // With a bound on every vertex finer than the displacement's: corrections on top.
+  RateTarget fine;
+  fine.MaxVertexError = 0.7 * bound;
+  const RateOutcome corrected = EncodeBlocksToTarget(blocks, EncoderOptions{}, fine);
+  EXPECT_TRUE(corrected.Met) << corrected.Note;
+  EXPECT_LE(corrected.Errors.MaxError, fine.MaxVertexError);
+  EXPECT_GT(corrected.File.CorrectedVertices, 0);
+
   // Off, or not a displacement: the points are coded as geometry.
   EncoderOptions off;
   off.PointsFromDisplacement = false;

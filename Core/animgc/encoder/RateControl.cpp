@@ -235,7 +235,7 @@ RateOutcome EncodeToTarget(
   if (target.MaxVertexError > 0.0)
   {
     const CompressedSequence decoded = CompressedSequence::FromBytes(out.File.File);
-    const VertexCorrections corrections = ComputeCorrections(sequence.Trajectories, decoded.Geometry.Trajectories(),
+    const VertexCorrections corrections = ComputeCorrections(sequence.Trajectories, decoded.UncorrectedTrajectories(),
       target.MaxVertexError, sequence.PointType == ScalarType::Float);
     out.File = encoder.Encode(rate, &corrections);
   }

@@ -456,12 +456,7 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
   }
   if (Reference)
   {
-    const ArrayValues displacement = ArrayAt(ReferenceArray, f);
-    const ScalarType type = Arrays[ReferenceArray].Info.Type;
-    for (std::size_t k = 0; k < Reference->Points.size(); ++k)
-    {
-      xyz[k] = Reference->Points[k] + NumericValue(type, displacement.Values, k);
-    }
+    ReferencePoints(f, nullptr, xyz);
   }
   else
   {
@@ -521,16 +516,7 @@ void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathe
   }
   if (Reference)
   {
-    const ArrayValues displacement = ArrayAt(ReferenceArray, f);
-    const ScalarType type = Arrays[ReferenceArray].Info.Type;
-    for (std::size_t k = 0; k < points.size(); ++k)
-    {
-      for (std::size_t c = 0; c < 3; ++c)
-      {
-        const std::size_t at = 3 * static_cast<std::size_t>(points[k]) + c;
-        xyz[3 * k + c] = Reference->Points[at] + NumericValue(type, displacement.Values, at);
-      }
-    }
+    ReferencePoints(f, &points, xyz);
   }
   else
   {
@@ -544,6 +530,43 @@ void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathe
       xyz[i] = static_cast<float>(xyz[i]);
     }
   }
+}
+
+void CompressedSequence::ReferencePoints(std::int64_t f, const std::vector<std::int64_t>* points, double* xyz) const
+{
+  const ArrayValues displacement = ArrayAt(ReferenceArray, f);
+  const ScalarType type = Arrays[ReferenceArray].Info.Type;
+  const std::size_t n = points ? points->size() : static_cast<std::size_t>(Header.NumberOfPoints);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const std::size_t point = points ? static_cast<std::size_t>((*points)[k]) : k;
+    for (std::size_t c = 0; c < 3; ++c)
+    {
+      xyz[3 * k + c] = Reference->Points[3 * point + c] + NumericValue(type, displacement.Values, 3 * point + c);
+    }
+  }
+}
+
+Eigen::MatrixXd CompressedSequence::UncorrectedTrajectories() const
+{
+  if (!Reference)
+  {
+    return Geometry.Trajectories();
+  }
+  Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());
+  std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
+  for (std::int64_t f = 0; f < NumberOfFrames(); ++f)
+  {
+    ReferencePoints(f, nullptr, xyz.data());
+    for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        b(i, 3 * f + k) = xyz[static_cast<std::size_t>(3 * i + k)];
+      }
+    }
+  }
+  return b;
 }
 
 Eigen::MatrixXd CompressedSequence::Trajectories() const

@@ -55,6 +55,9 @@ public:
   /// (a displacement), and the block has no geometry chunk.
   std::shared_ptr<const PointReference> Reference;
   std::size_t ReferenceArray = 0;
+  /// Reference + displacement of frame f for the given points (all when
+  /// points is null), 3 per point, before corrections and rounding.
+  void ReferencePoints(std::int64_t f, const std::vector<std::int64_t>* points, double* xyz) const;
   ClusteredGeometry Geometry; // PCA decodes to a single cluster
   VertexCorrections Corrections; // empty unless the file bounds the vertex error
   std::vector<ChunkSummary> Chunks;
@@ -91,6 +94,9 @@ public:
   void FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const;
   /// The trajectory matrix of all reconstructed frames, rounded likewise.
   Eigen::MatrixXd Trajectories() const;
+  /// The decoded geometry before the vertex corrections and the rounding to
+  /// the point type (what ComputeCorrections corrects); not for M-OPCA blocks.
+  Eigen::MatrixXd UncorrectedTrajectories() const;
   /// Values of array a at frame f (decoded now for an array under a bound).
   ArrayValues ArrayAt(std::size_t a, std::int64_t f) const;
   /// The largest error of array a's values; 0 when they are exact.
