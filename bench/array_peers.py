@@ -3,7 +3,9 @@
 it): SZ3 (hdf5plugin, absolute bound = relative bound x the array's range,
 the layouts [tuples, components, frames], [frames, tuples, components] and
 [components, tuples, frames], the best one kept), ZFP fixed accuracy
-(zfpy, tolerance = the same bound) and zstd -19 of the raw values.
+(zfpy, tolerance = the same bound, [tuples, components, frames], or
+[tuples x components, frames] when a dimension exceeds zfpy's 2^16) and
+zstd -19 of the raw values.
 Run with the venv's python (bench/setup_peers.sh):
     python bench/array_peers.py IN.npz BOUND [BOUND ...]  > peers.json
 """
@@ -44,6 +46,8 @@ def sz3(values, bound):
 
 def zfp(values, bound):
     x = np.ascontiguousarray(values.transpose(1, 2, 0))
+    if max(x.shape) >= 1 << 16:  # zfpy's header holds 16 bits per dimension of a 3-D array
+        x = x.reshape(-1, x.shape[2])
     started = time.perf_counter()
     packed = zfpy.compress_numpy(x, tolerance=bound)
     seconds = time.perf_counter() - started

@@ -3,7 +3,8 @@ run with a finer mesh (MESH below, about 10^5 points), converted to a .pvd
 of .vtu frames by ../shared/tools/npz2pvd.py into build/bench-data/plate-large/.
 
 Run:  python3 bench/make_large_plate.py [FRAMES]   (needs bench/setup_peers.sh's venv
-and build/bin/animgc-pvpython; FRAMES defaults to the tool's 150)
+and build/bin/animgc-pvpython; FRAMES defaults to 50: the solve takes about 15
+minutes and 12 GB here, npz2pvd's LZMA about 30 s per frame of this size)
 """
 import os
 import subprocess
@@ -27,8 +28,8 @@ def main():
     if ORIGINAL_MESH not in source:
         sys.exit("make_plate.py no longer has the mesh line this script refines")
     source = source.replace(ORIGINAL_MESH, MESH)
-    if len(sys.argv) > 1:
-        source = source.replace("nsteps = 0.04, 0.25, 0.5, 150", "nsteps = 0.04, 0.25, 0.5, %d" % int(sys.argv[1]), 1)
+    frames = int(sys.argv[1]) if len(sys.argv) > 1 else 50
+    source = source.replace("nsteps = 0.04, 0.25, 0.5, 150", "nsteps = 0.04, 0.25, 0.5, %d" % frames, 1)
     # The tool run as it is, with the finer mesh: its own code, not a copy in this repository.
     subprocess.run([python, "-c", source, npz], check=True)
     subprocess.run([os.path.join(ROOT, "build", "bin", "animgc-pvpython"), os.path.join(TOOLS, "npz2pvd.py"), npz, out,

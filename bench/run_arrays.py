@@ -54,8 +54,11 @@ def run(pvd, bounds, peers_python, work):
     originals = frames_of(source, times)
     npz = os.path.join(work, name + ".npz")
     np.savez(npz, **originals)
-    peers = json.loads(subprocess.run([peers_python, os.path.join(HERE, "array_peers.py"), npz] + [repr(b) for b in bounds],
-                                      check=True, capture_output=True, text=True).stdout)
+    done = subprocess.run([peers_python, os.path.join(HERE, "array_peers.py"), npz] + [repr(b) for b in bounds],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit("bench/array_peers.py failed:\n" + done.stderr)
+    peers = json.loads(done.stdout)
     series = sum(os.path.getsize(p) for p in glob.glob(os.path.join(os.path.dirname(pvd), "*.vtu")))
     result = dict(name=name, frames=len(times), series_bytes=series, peers=peers, animgc={})
     for bound in bounds:

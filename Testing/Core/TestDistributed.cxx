@@ -341,6 +341,11 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
           EXPECT_TRUE(b.Arrays[k].Info.SameLayout(a.Arrays[k].Info));
           EXPECT_EQ(b.Arrays[k].Constant, a.Arrays[k].Constant);
           EXPECT_TRUE(b.Arrays[k].Frames == a.Arrays[k].Frames) << a.Arrays[k].Info.Name;
+          EXPECT_EQ(b.ArrayBound(k), a.ArrayBound(k)) << a.Arrays[k].Info.Name;
+          for (std::int64_t f = 0; f < a.NumberOfFrames(); ++f)
+          {
+            EXPECT_TRUE(b.ArrayAt(k, f) == a.ArrayAt(k, f)) << a.Arrays[k].Info.Name << " frame " << f;
+          }
         }
         // Clustered and SVD payloads store quantization ranges as float32: a
         // range one float step apart moves every value by about 1e-8 here.
