@@ -20,6 +20,7 @@ import numpy as np
 import zfpy
 import zstandard
 
+CELLS = "cells:"  # npz entries of the connectivity, not arrays to compress lossy
 LAYOUTS = {"tuples,components,frames": (1, 2, 0), "frames,tuples,components": (0, 1, 2),
            "components,tuples,frames": (2, 1, 0)}
 
@@ -63,9 +64,18 @@ def zstd(values):
 
 def main():
     data = np.load(sys.argv[1])
+    if sys.argv[2:] == ["--connectivity-only"]:
+        cells = [data[k] for k in data.files if k.startswith(CELLS)]
+        json.dump({"connectivity_zstd": zstd(np.concatenate([c.astype(np.int32).ravel() for c in cells]))["bytes"]
+                   if cells else 0}, sys.stdout)
+        return
     bounds = [float(b) for b in sys.argv[2:]]
     result = {"arrays": {}, "zstd": {}}
-    for name in data.files:
+    # The connectivity a user stores beside the compressed fields (zstd -19
+    # of the offsets and indices as int32, and the cell types).
+    cells = [data[k] for k in data.files if k.startswith(CELLS)]
+    result["connectivity_zstd"] = zstd(np.concatenate([c.astype(np.int32).ravel() for c in cells]))["bytes"] if cells else 0
+    for name in (k for k in data.files if not k.startswith(CELLS)):
         values = data[name]
         finite = values[np.isfinite(values)]
         spread = float(finite.max() - finite.min())

@@ -47,18 +47,33 @@ def frames_of(proxy, times):
     return {name: np.array(v) for name, v in out.items()}
 
 
-def run(pvd, bounds, peers_python, work):
+def run(pvd, bounds, peers_python, work, reuse_peers=False):
     name = os.path.splitext(os.path.basename(pvd))[0]
     source = simple.OpenDataFile(pvd)
     times = list(source.TimestepValues)
     originals = frames_of(source, times)
     npz = os.path.join(work, name + ".npz")
-    np.savez(npz, **originals)
-    done = subprocess.run([peers_python, os.path.join(HERE, "array_peers.py"), npz] + [repr(b) for b in bounds],
+    source.UpdatePipeline(times[0])
+    first = servermanager.Fetch(source)
+    cells = {}
+    if first.IsA("vtkUnstructuredGrid"):
+        cells = {"cells:offsets": numpy_support.vtk_to_numpy(first.GetCells().GetOffsetsArray()),
+                 "cells:connectivity": numpy_support.vtk_to_numpy(first.GetCells().GetConnectivityArray()),
+                 "cells:types": numpy_support.vtk_to_numpy(first.GetCellTypesArray())}
+    np.savez(npz, **originals, **cells)
+    previous = os.path.join(HERE, "results", "arrays-%s.json" % name)
+    peers = None
+    if reuse_peers and os.path.exists(previous):
+        peers = json.load(open(previous))["peers"]
+        if "connectivity_zstd" not in peers:
+            peers["connectivity_zstd"] = json.loads(subprocess.run(
+                [peers_python, os.path.join(HERE, "array_peers.py"), npz, "--connectivity-only"], check=True,
+                capture_output=True, text=True).stdout)["connectivity_zstd"]
+    done = None if peers else subprocess.run([peers_python, os.path.join(HERE, "array_peers.py"), npz] + [repr(b) for b in bounds],
                           capture_output=True, text=True)
-    if done.returncode != 0:
+    if done is not None and done.returncode != 0:
         sys.exit("bench/array_peers.py failed:\n" + done.stderr)
-    peers = json.loads(done.stdout)
+    peers = peers or json.loads(done.stdout)
     series = sum(os.path.getsize(p) for p in glob.glob(os.path.join(os.path.dirname(pvd), "*.vtu")))
     result = dict(name=name, frames=len(times), series_bytes=series, peers=peers, animgc={})
     for bound in bounds:
@@ -77,7 +92,7 @@ def run(pvd, bounds, peers_python, work):
         simple.Delete(decoded)
         info = animgc.info(agc)
         chunks = {a["name"]: a["bytes"] for a in info["blocks"][0]["arrays"]}
-        chunks["points"] = info["geometry_bytes"] + sum(c["bytes"] + 12 for c in info["chunks"] if c["type"] == "VCOR")
+        chunks["points"] = info["geometry_bytes"] + sum(c["bytes"] + 16 for c in info["chunks"] if c["type"] == "VCOR")
         result["animgc"][repr(bound)] = dict(bytes=os.path.getsize(agc), seconds=seconds, decode_seconds=decode_seconds,
                                              max_error=measured, chunk_bytes=chunks)
         print("%s %g: %d bytes in %.1f s" % (name, bound, os.path.getsize(agc), seconds), file=sys.stderr)
@@ -89,9 +104,13 @@ def report(r):
     arrays = r["peers"]["arrays"]
     raw = sum(a["raw_bytes"] for a in arrays.values())
     print("\n%s: %d frames, raw float32 %d bytes, .vtu series %d bytes" % (r["name"], r["frames"], raw, r["series_bytes"]))
-    print("\n| bound | AnimGC .agc | SZ3 | ZFP | zstd -19 | SZ3 / AnimGC | series / AnimGC | worst error / bound: AnimGC, SZ3 "
-          "| encode s: AnimGC (read + write), SZ3 |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    connectivity = r["peers"].get("connectivity_zstd", 0)
+    print("\nThe peers' files: the points and arrays as they code them, plus the connectivity with zstd -19 (%d bytes); "
+          "AnimGC's: the whole .agc. Arrays alone: AnimGC's BARY chunks and point reference against the peers' arrays "
+          "and points.\n" % connectivity)
+    print("| bound | AnimGC .agc | SZ3 + connectivity | ZFP + connectivity | zstd -19 | SZ3 / AnimGC | arrays alone: SZ3 / AnimGC "
+          "| series / AnimGC | worst error / bound: AnimGC, SZ3 | encode s: AnimGC (read + write), SZ3 |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     zstd = sum(v["bytes"] for v in r["peers"]["zstd"].values())
     for bound, ours in r["animgc"].items():
         peer = r["peers"][bound]
@@ -99,8 +118,10 @@ def report(r):
         zfp = sum(p["zfp"]["bytes"] for p in peer.values())
         worst = max(ours["max_error"][k] / (float(bound) * arrays[k]["range"]) for k in arrays)
         worst_sz3 = max(peer[k]["sz3"]["max_error"] / (float(bound) * arrays[k]["range"]) for k in arrays)
-        print("| %s | %d | %d | %d | %d | **%.2fx** | %.1fx | %.3f, %.3f | %.1f, %.1f |" % (
-            bound, ours["bytes"], sz3, zfp, zstd, sz3 / ours["bytes"], r["series_bytes"] / ours["bytes"], worst, worst_sz3,
+        arrays_alone = sum(ours["chunk_bytes"].get(k, 0) for k in arrays)
+        print("| %s | %d | %d | %d | %d | **%.2fx** | %.2fx | %.1fx | %.3f, %.3f | %.1f, %.1f |" % (
+            bound, ours["bytes"], sz3 + connectivity, zfp + connectivity, zstd + connectivity,
+            (sz3 + connectivity) / ours["bytes"], sz3 / arrays_alone, r["series_bytes"] / ours["bytes"], worst, worst_sz3,
             ours["seconds"], sum(p["sz3"]["seconds"] for p in peer.values())))
     print("\nPer array (bytes; AnimGC's chunk, the points' being the geometry and its corrections):\n")
     print("| bound | array | AnimGC | SZ3 (layout) | ZFP | AnimGC error / bound |")
@@ -117,6 +138,8 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("inputs", nargs="*")
     parser.add_argument("--bounds", default="1e-2,1e-3,1e-4")
+    parser.add_argument("--reuse-peers", action="store_true",
+                        help="take the peers' figures from the last bench/results/arrays-<name>.json (they depend only on the data)")
     args = parser.parse_args()
     inputs = args.inputs or [p for p in (os.path.join(ROOT, "..", "shared", "data", "plate", "plate.pvd"),
                                          os.path.join(ROOT, "build", "bench-data", "plate-large", "plate-large.pvd"))
@@ -125,7 +148,7 @@ def main():
                                   text=True).stdout.strip()
     work = scratch_directory("animgc-arrays-")
     for pvd in inputs:
-        r = run(os.path.abspath(pvd), [float(b) for b in args.bounds.split(",")], peers_python, work)
+        r = run(os.path.abspath(pvd), [float(b) for b in args.bounds.split(",")], peers_python, work, args.reuse_peers)
         with open(os.path.join(HERE, "results", "arrays-%s.json" % r["name"]), "w") as out:
             json.dump(r, out, indent=1)
         report(r)

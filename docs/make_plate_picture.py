@@ -25,7 +25,7 @@ for t in plate.TimestepValues:  # the bound is 1e-4 of the range over all frames
     low, high = min(low, a), max(high, b)
 bound = 1e-4 * (high - low)
 layout = simple.CreateLayout("plate")
-for k, (array, title) in enumerate((("Temperature", "Temperature (decoded)"),
+for k, (array, title) in enumerate((("Temperature", "Temperature, decoded"),
                                     ("TemperatureError", "TemperatureError (bound %.2g)" % bound))):
     view = simple.CreateView("RenderView")
     simple.AssignViewToLayout(view=view, layout=layout, hint=k)
@@ -43,10 +43,13 @@ for k, (array, title) in enumerate((("Temperature", "Temperature (decoded)"),
     bar = simple.GetScalarBar(lut, view)
     bar.Title = title
     bar.ComponentTitle = ""
+    bar.Orientation = "Horizontal"
+    bar.WindowLocation = "Lower Center"
     view.CameraPosition = [2.0, -4.0, 3.0]
     view.CameraFocalPoint = [2.0, 1.0, 0.0]
     view.CameraViewUp = [0, 0, 1]
     view.ResetCamera()
+    view.GetActiveCamera().Dolly(1.2)
 os.makedirs(os.path.dirname(out), exist_ok=True)
 simple.SaveScreenshot(out, layout, ImageResolution=[1400, 520])
 print(out)
