@@ -75,8 +75,10 @@ void ArrayComparison::AddFrame(const Arrays& original, const Arrays& decoded)
 {
   auto numeric = [](const ArrayInfo& info) { return info.Type != ScalarType::String && info.Where != Association::Field; };
   std::vector<bool> seen(Entries.size(), false);
-  for (const auto& [info, values] : original)
+  for (const auto& pair : original)
   {
+    const ArrayInfo& info = pair.first; // named, not bound: C++17 lambdas cannot capture bindings
+    const ArrayValues& values = pair.second;
     if (!numeric(info))
     {
       continue;
