@@ -33,6 +33,29 @@ namespace animgc
 namespace bridge
 {
 
+int ToVTKType(ScalarType type)
+{
+  switch (type)
+  {
+    case ScalarType::Char: return VTK_CHAR;
+    case ScalarType::SignedChar: return VTK_SIGNED_CHAR;
+    case ScalarType::UnsignedChar: return VTK_UNSIGNED_CHAR;
+    case ScalarType::Short: return VTK_SHORT;
+    case ScalarType::UnsignedShort: return VTK_UNSIGNED_SHORT;
+    case ScalarType::Int: return VTK_INT;
+    case ScalarType::UnsignedInt: return VTK_UNSIGNED_INT;
+    case ScalarType::Long: return VTK_LONG;
+    case ScalarType::UnsignedLong: return VTK_UNSIGNED_LONG;
+    case ScalarType::LongLong: return VTK_LONG_LONG;
+    case ScalarType::UnsignedLongLong: return VTK_UNSIGNED_LONG_LONG;
+    case ScalarType::Float: return VTK_FLOAT;
+    case ScalarType::Double: return VTK_DOUBLE;
+    case ScalarType::IdType: return VTK_ID_TYPE;
+    case ScalarType::String: return VTK_STRING;
+  }
+  return VTK_VOID;
+}
+
 namespace
 {
 bool ToScalarType(int vtkType, ScalarType& type)
@@ -58,28 +81,6 @@ bool ToScalarType(int vtkType, ScalarType& type)
   }
 }
 
-int ToVTKType(ScalarType type)
-{
-  switch (type)
-  {
-    case ScalarType::Char: return VTK_CHAR;
-    case ScalarType::SignedChar: return VTK_SIGNED_CHAR;
-    case ScalarType::UnsignedChar: return VTK_UNSIGNED_CHAR;
-    case ScalarType::Short: return VTK_SHORT;
-    case ScalarType::UnsignedShort: return VTK_UNSIGNED_SHORT;
-    case ScalarType::Int: return VTK_INT;
-    case ScalarType::UnsignedInt: return VTK_UNSIGNED_INT;
-    case ScalarType::Long: return VTK_LONG;
-    case ScalarType::UnsignedLong: return VTK_UNSIGNED_LONG;
-    case ScalarType::LongLong: return VTK_LONG_LONG;
-    case ScalarType::UnsignedLongLong: return VTK_UNSIGNED_LONG_LONG;
-    case ScalarType::Float: return VTK_FLOAT;
-    case ScalarType::Double: return VTK_DOUBLE;
-    case ScalarType::IdType: return VTK_ID_TYPE;
-    case ScalarType::String: return VTK_STRING;
-  }
-  return VTK_VOID;
-}
 
 std::vector<std::int64_t> ToIds(vtkDataArray* array)
 {

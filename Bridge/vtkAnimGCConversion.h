@@ -54,6 +54,9 @@ ANIMGCBRIDGE_EXPORT void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* da
 /// Adds data's points and cells as the next frame of builder, without arrays.
 ANIMGCBRIDGE_EXPORT void AddGeometryFrame(SequenceBuilder& builder, vtkPointSet* data, double time);
 
+/// The VTK data type of a stored element type.
+ANIMGCBRIDGE_EXPORT int ToVTKType(ScalarType type);
+
 /// The point and cell arrays of data that a file can store.
 ANIMGCBRIDGE_EXPORT std::vector<std::pair<ArrayInfo, ArrayValues>> PointAndCellArrays(vtkPointSet* data);
 

@@ -385,7 +385,7 @@ void vtkAnimationCompression::AddDecodedArrays(const animgc::CompressedSequence&
       values = animgc::ScatterTuples(info.Components, info.Type, values, pointFromFile);
     }
     vtkDataArray* original = originals->GetArray(info.Name.c_str());
-    if (!original || original->GetDataType() != animgc::bridge::ToVTKArray(info, {})->GetDataType())
+    if (!original || original->GetDataType() != animgc::bridge::ToVTKType(info.Type))
     {
       continue;
     }

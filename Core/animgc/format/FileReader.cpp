@@ -15,6 +15,27 @@ namespace animgc
 
 namespace
 {
+/// The trajectory matrix of points x frames from a function that writes a
+/// frame's positions (3 per point).
+template <typename Frame>
+Eigen::MatrixXd FramesAsTrajectories(std::int64_t points, std::int64_t frames, const Frame& frame)
+{
+  Eigen::MatrixXd b(points, 3 * frames);
+  std::vector<double> xyz(static_cast<std::size_t>(3 * points));
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    frame(f, xyz.data());
+    for (std::int64_t i = 0; i < points; ++i)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        b(i, 3 * f + k) = xyz[static_cast<std::size_t>(3 * i + k)];
+      }
+    }
+  }
+  return b;
+}
+
 /// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
 /// before end.
 CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated)
@@ -553,20 +574,8 @@ Eigen::MatrixXd CompressedSequence::UncorrectedTrajectories() const
   {
     return Geometry.Trajectories();
   }
-  Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());
-  std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
-  for (std::int64_t f = 0; f < NumberOfFrames(); ++f)
-  {
-    ReferencePoints(f, nullptr, xyz.data());
-    for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
-    {
-      for (int k = 0; k < 3; ++k)
-      {
-        b(i, 3 * f + k) = xyz[static_cast<std::size_t>(3 * i + k)];
-      }
-    }
-  }
-  return b;
+  return FramesAsTrajectories(Header.NumberOfPoints, NumberOfFrames(),
+    [this](std::int64_t f, double* xyz) { ReferencePoints(f, nullptr, xyz); });
 }
 
 Eigen::MatrixXd CompressedSequence::Trajectories() const
@@ -577,20 +586,8 @@ Eigen::MatrixXd CompressedSequence::Trajectories() const
   }
   if (Objects || Reference)
   {
-    Eigen::MatrixXd b(Header.NumberOfPoints, 3 * NumberOfFrames());
-    std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
-    for (std::int64_t f = 0; f < NumberOfFrames(); ++f)
-    {
-      FramePoints(f, xyz.data());
-      for (std::int64_t i = 0; i < Header.NumberOfPoints; ++i)
-      {
-        for (int k = 0; k < 3; ++k)
-        {
-          b(i, 3 * f + k) = xyz[static_cast<std::size_t>(3 * i + k)];
-        }
-      }
-    }
-    return b;
+    return FramesAsTrajectories(Header.NumberOfPoints, NumberOfFrames(),
+      [this](std::int64_t f, double* xyz) { FramePoints(f, xyz); });
   }
   Eigen::MatrixXd b = Geometry.Trajectories();
   std::vector<double> xyz(static_cast<std::size_t>(3 * Header.NumberOfPoints));
@@ -653,18 +650,8 @@ void DecodedPiece::FramePoints(std::int64_t f, double* xyz) const
 
 Eigen::MatrixXd DecodedPiece::Trajectories() const
 {
-  const std::int64_t frames = Block->NumberOfFrames();
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(Position.size()), 3 * static_cast<Eigen::Index>(frames));
-  std::vector<double> xyz(3 * Position.size());
-  for (std::int64_t f = 0; f < frames; ++f)
-  {
-    FramePoints(f, xyz.data());
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
-    {
-      m.block<1, 3>(i, 3 * f) = Eigen::RowVector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-    }
-  }
-  return m;
+  return FramesAsTrajectories(static_cast<std::int64_t>(Position.size()), Block->NumberOfFrames(),
+    [this](std::int64_t f, double* xyz) { FramePoints(f, xyz); });
 }
 
 

@@ -46,20 +46,10 @@ bool IsIdName(const std::string& name)
     name.rfind("vtkOriginal", 0) == 0 || name == "vtkGhostType" || name == "vtkValidPointMask";
 }
 
-double ValueAt(const ArrayValues& v, ScalarType type, std::size_t k)
-{
-  return NumericValue(type, v.Values, k);
-}
-
 /// value in the array's type, as the reader outputs it.
 double Rounded(double value, ScalarType type)
 {
   return type == ScalarType::Float ? static_cast<double>(static_cast<float>(value)) : value;
-}
-
-void Store(ArrayValues& v, ScalarType type, std::size_t k, double value)
-{
-  SetFloatingValue(type, v.Values, k, value);
 }
 
 std::uint32_t Signed(std::int64_t v)
@@ -106,19 +96,22 @@ private:
   std::array<std::int64_t, 34> Lengths{};
 };
 
-/// Cost of a column of levels as they are and as differences from the
-/// previous entry: {as is, differences}.
+/// Cost of columns x n levels coded in one stream, as they are and as
+/// differences from the previous entry of their column: {as is, differences}.
 template <typename Levels>
-std::array<double, 2> ColumnCosts(std::int64_t n, const Levels& level)
+std::array<double, 2> ColumnCosts(std::int64_t columns, std::int64_t n, const Levels& level)
 {
   LevelCost plain, differences;
-  std::int64_t previous = 0;
-  for (std::int64_t i = 0; i < n; ++i)
+  for (std::int64_t col = 0; col < columns; ++col)
   {
-    const std::int64_t l = level(i);
-    plain.Add(l);
-    differences.Add(l - previous);
-    previous = l;
+    std::int64_t previous = 0;
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const std::int64_t l = level(col, i);
+      plain.Add(l);
+      differences.Add(l - previous);
+      previous = l;
+    }
   }
   return { plain.Bits(), differences.Bits() };
 }
@@ -247,7 +240,8 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       std::int64_t count = 0;
       for (std::int64_t i = 0; i < tuples; ++i)
       {
-        const double v = ValueAt(track.Frames[static_cast<std::size_t>(f)], type, static_cast<std::size_t>(i * c + k));
+        const double v =
+          NumericValue(type, track.Frames[static_cast<std::size_t>(f)].Values, static_cast<std::size_t>(i * c + k));
         if (std::isfinite(v))
         {
           x(i, col) = v;
@@ -312,20 +306,9 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       if (candidate)
       {
         double bits = sideBits;
-        LevelCost plain, differences;
-        for (Eigen::Index col = 0; col < cols; ++col)
-        {
-          const double* r = residual.col(col).data();
-          std::int64_t previous = 0;
-          for (Eigen::Index i = 0; i < tuples; ++i)
-          {
-            const std::int64_t l = std::llround(std::clamp(r[i] / step, -LargestLevel, LargestLevel));
-            plain.Add(l);
-            differences.Add(l - previous);
-            previous = l;
-          }
-        }
-        bits += std::min(plain.Bits(), differences.Bits());
+        const auto costs = ColumnCosts(cols, tuples, [&](std::int64_t col, std::int64_t i)
+          { return std::llround(std::clamp(residual(i, col) / step, -LargestLevel, LargestLevel)); });
+        bits += std::min(costs[0], costs[1]);
         if (bits < best)
         {
           best = bits;
@@ -339,7 +322,7 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       const double largest = projected.col(j).cwiseAbs().maxCoeff();
       const double coefficientStep = std::max(CoefficientStepOfBound * bound, largest / LargestLevel);
       const auto costs = ColumnCosts(
-        tuples, [&](std::int64_t i) { return std::llround(projected(i, j) / coefficientStep); });
+        1, tuples, [&](std::int64_t, std::int64_t i) { return std::llround(projected(i, j) / coefficientStep); });
       // The basis vector's levels, differences in time: about log2 of their spread.
       const double basisLevels = largest / (BasisStepOfBound * bound);
       sideBits += std::min(costs[0], costs[1]) + static_cast<double>(cols) * std::max(1.0, std::log2(1.0 + basisLevels) - 2.0);
@@ -384,7 +367,8 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
         levels[static_cast<std::size_t>(i)] = std::llround(fitted(i, j) / s);
         coefficientValues[static_cast<std::size_t>(i * k + j)] = static_cast<double>(levels[static_cast<std::size_t>(i)]) * s;
       }
-      const auto costs = ColumnCosts(tuples, [&](std::int64_t i) { return levels[static_cast<std::size_t>(i)]; });
+      const auto costs =
+        ColumnCosts(1, tuples, [&](std::int64_t, std::int64_t i) { return levels[static_cast<std::size_t>(i)]; });
       coefficientDifferences[static_cast<std::size_t>(j)] = costs[1] < costs[0] ? 1 : 0;
     }
   }
@@ -402,7 +386,7 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       const std::int64_t col = f * c + comp;
       for (std::int64_t i = 0; i < tuples; ++i)
       {
-        const double v = ValueAt(values, type, static_cast<std::size_t>(i * c + comp));
+        const double v = NumericValue(type, values.Values, static_cast<std::size_t>(i * c + comp));
         const double p = Predict(meanValues, basisValues, coefficientValues, k, i, col);
         double level = std::isfinite(v) ? std::round((v - p) / step) : 0.0;
         const bool held = std::isfinite(v) && std::abs(level) <= LargestLevel &&
@@ -416,19 +400,9 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       }
     }
   }
-  LevelCost plain, differences;
-  for (std::int64_t col = 0; col < cols; ++col)
-  {
-    std::int64_t previous = 0;
-    for (std::int64_t i = 0; i < tuples; ++i)
-    {
-      const std::int64_t l = levels[static_cast<std::size_t>(col * tuples + i)];
-      plain.Add(l);
-      differences.Add(l - previous);
-      previous = l;
-    }
-  }
-  const bool predictResidual = differences.Bits() < plain.Bits();
+  const auto residualCosts = ColumnCosts(
+    cols, tuples, [&](std::int64_t col, std::int64_t i) { return levels[static_cast<std::size_t>(col * tuples + i)]; });
+  const bool predictResidual = residualCosts[1] < residualCosts[0];
 
   ByteWriter w;
   w.F64(bound);
@@ -477,11 +451,8 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       {
         gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
         previousPosition = e.Position;
-        ArrayValues one;
-        one.Values.resize(static_cast<std::size_t>(elementSize));
-        Store(one, type, 0, e.Value);
-        exact.insert(exact.end(), one.Values.begin(), one.Values.end());
-        ++exactValues;
+        exact.resize(exact.size() + static_cast<std::size_t>(elementSize));
+        SetFloatingValue(type, exact, exactValues++, e.Value);
       }
     }
     Bytes stream = encoder.Finish();
@@ -532,7 +503,7 @@ std::optional<PointReference> FindPointReference(const Sequence& sequence, const
       {
         for (int c = 0; c < 3; ++c)
         {
-          const double a = ValueAt(v, info.Type, static_cast<std::size_t>(3 * i + c));
+          const double a = NumericValue(info.Type, v.Values, static_cast<std::size_t>(3 * i + c));
           const double difference = b(i, 3 * static_cast<Eigen::Index>(f) + c) - a;
           double& r = reference.Points[static_cast<std::size_t>(3 * i + c)];
           if (f == 0)
@@ -681,7 +652,7 @@ ArrayValues BoundedArray::Frame(std::int64_t f) const
         if (wanted)
         {
           const double p = Predict(Mean, Basis, Coefficients, Components, i, col);
-          Store(out, type, static_cast<std::size_t>(i * c + comp), p + static_cast<double>(level) * Step);
+          SetFloatingValue(type, out.Values, static_cast<std::size_t>(i * c + comp), p + static_cast<double>(level) * Step);
         }
       }
     }
