@@ -25,7 +25,9 @@ LAYOUTS = {"tuples,components,frames": (1, 2, 0), "frames,tuples,components": (0
            "components,tuples,frames": (2, 1, 0)}
 
 
-def sz3(values, bound):
+def sz3(values, bound, keep_decoded=False):
+    """SZ3's smallest stream over the layouts; with keep_decoded, also its
+    decoded values in the input's [frames, tuples, components] order."""
     best = None
     for layout, axes in LAYOUTS.items():
         x = np.ascontiguousarray(values.transpose(axes))
@@ -42,6 +44,8 @@ def sz3(values, bound):
         error = float(np.abs(y.astype(np.float64) - x).max())
         if best is None or size < best["bytes"]:
             best = dict(bytes=int(size), max_error=error, layout=layout, seconds=seconds, decode_seconds=decode)
+            if keep_decoded:
+                best["decoded"] = y.transpose(np.argsort(axes))
     return best
 
 
@@ -87,4 +91,5 @@ def main():
     json.dump(result, sys.stdout, indent=1)
 
 
-main()
+if __name__ == "__main__":
+    main()

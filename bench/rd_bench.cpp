@@ -2,7 +2,9 @@
 // could pick instead, on one sequence dumped by run_rd.py. One JSON line per
 // point: {"codec", "setting", "geometry_bytes", "bpvf", "kg", "sted", ...}.
 //
-// usage: rd_bench TRAJECTORIES.f64 TRIANGLES.i64 [CPCA_SEEDS]
+// usage: rd_bench TRAJECTORIES.f64 TRIANGLES.i64 [CPCA_SEEDS] [CODECS]
+//        rd_bench TRAJECTORIES.f64 TRIANGLES.i64 --decoded DECODED.f64 CODEC,SETTING BYTES
+// (the second measures a peer decoded by another program, e.g. SZ3's)
 // Rates are geometry only (connectivity and side data excluded) for every
 // codec; Draco's connectivity cost is reported on its own line.
 #include "animgc/Figures.h"
@@ -254,6 +256,44 @@ void MeshOptimizer(const Context& c)
   }
 }
 
+/// What any user can write: every coordinate quantized with one step over
+/// the sequence's bounding box (2^q levels across its largest side), each
+/// frame's levels minus the previous frame's, int32, zstd level 19.
+void QuantizeDeltaZstd(const Context& c)
+{
+  const Eigen::RowVectorXd lo = c.Original.colwise().minCoeff();
+  const Eigen::RowVectorXd hi = c.Original.colwise().maxCoeff();
+  double minimum[3], side = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    minimum[k] = lo(Eigen::seqN(k, c.Nf, 3)).minCoeff();
+    side = std::max(side, hi(Eigen::seqN(k, c.Nf, 3)).maxCoeff() - minimum[k]);
+  }
+  for (int q : { 6, 7, 8, 9, 10, 11, 12, 13, 14, 16 })
+  {
+    const double step = side > 0 ? side / std::ldexp(1.0, q) : 1.0;
+    std::vector<std::int32_t> deltas(static_cast<std::size_t>(3 * c.Nv * c.Nf));
+    std::vector<std::int32_t> previous(static_cast<std::size_t>(3 * c.Nv), 0);
+    Matrix decoded(c.Nv, 3 * c.Nf);
+    for (std::int64_t f = 0; f < c.Nf; ++f)
+    {
+      for (std::int64_t i = 0; i < c.Nv; ++i)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          const auto level = static_cast<std::int32_t>(std::lround((c.Original(i, 3 * f + k) - minimum[k]) / step));
+          deltas[static_cast<std::size_t>(3 * (f * c.Nv + i) + k)] = level - previous[3 * i + k];
+          previous[3 * i + k] = level;
+          decoded(i, 3 * f + k) = minimum[k] + level * step;
+        }
+      }
+    }
+    std::vector<unsigned char> packed(ZSTD_compressBound(4 * deltas.size()));
+    const std::size_t size = ZSTD_compress(packed.data(), packed.size(), deltas.data(), 4 * deltas.size(), 19);
+    Emit(c, "quant+delta+zstd", "q=" + std::to_string(q), size, decoded);
+  }
+}
+
 /// Lossless float32, frame after frame, zstd level 19 (plain and byte-shuffled).
 void LosslessZstd(const Context& c)
 {
@@ -289,9 +329,11 @@ void LosslessZstd(const Context& c)
 
 int main(int argc, char* argv[])
 {
-  if (argc < 3)
+  const bool measure = argc == 7 && std::string(argv[3]) == "--decoded";
+  if (argc < 3 || (argc > 3 && std::string(argv[3]) == "--decoded" && !measure))
   {
-    std::cerr << "usage: rd_bench TRAJECTORIES.f64 TRIANGLES.i64 [CPCA_SEEDS] [CODECS]\n";
+    std::cerr << "usage: rd_bench TRAJECTORIES.f64 TRIANGLES.i64 [CPCA_SEEDS] [CODECS]\n"
+                 "       rd_bench TRAJECTORIES.f64 TRIANGLES.i64 --decoded DECODED.f64 CODEC,SETTING BYTES\n";
     return 1;
   }
   Context c;
@@ -306,6 +348,20 @@ int main(int argc, char* argv[])
     c.Cells.Lists[2].Offsets.push_back(3 * static_cast<std::int64_t>(t + 1));
   }
   c.Graph = animgc::BuildMeshGraph(c.Cells, c.Nv);
+  if (measure)
+  {
+    // A peer decoded elsewhere (bench/rd_peers.py): the same distortion figures.
+    const Matrix decoded = bench::ReadTrajectories(argv[4]);
+    const std::string label = argv[5];
+    const std::size_t comma = label.find(',');
+    if (decoded.rows() != c.Nv || decoded.cols() != c.Original.cols() || comma == std::string::npos)
+    {
+      std::cerr << "rd_bench: the decoded trajectories or the label CODEC,SETTING do not match\n";
+      return 1;
+    }
+    Emit(c, label.substr(0, comma), label.substr(comma + 1), std::stoull(argv[6]), decoded);
+    return 0;
+  }
   const int seeds = argc > 3 ? std::stoi(argv[3]) : 5;
   const std::string codecs = argc > 4 ? argv[4] : "all";
   // CODECS: "all" or a comma-separated list of pca, scpca, svd, cpca, peers.
@@ -336,6 +392,7 @@ int main(int argc, char* argv[])
     Zfp(c);
     Draco(c);
     MeshOptimizer(c);
+    QuantizeDeltaZstd(c);
     LosslessZstd(c);
   }
   return 0;

@@ -24,7 +24,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 IMAGES = os.path.join(HERE, "..", "docs", "images")
 OURS = ["S-CPCA non-uniform", "S-CPCA uniform", "CPCA", "PCA", "SVD"]
-PEERS = ["ZFP", "Draco", "meshoptimizer+zstd"]
+PEERS = ["SZ3", "quant+delta+zstd", "ZFP", "Draco", "meshoptimizer+zstd"]
+# Issue 18: fewer geometry bits than the best peer by this factor (5x elsewhere).
+TARGET_RATIO = {"horse-gallop": 3.0}
 TARGETS = [2.0, 0.5, 0.1]
 THESIS = {"cow": "S-CPCA (thesis Table 2.5): KG 0.1740 at 2.09 bpvf, 0.0737 at 3.33, 0.0294 at 5.07; "
                  "CPCA (Sattler et al.): 1.47 at 2, 0.5 at 3.8",
@@ -133,6 +135,7 @@ for path in sorted(glob.glob(os.path.join(HERE, "results", "rd-*.jsonl"))):
             report.append("| %s (lossless) | %s |" % (codec, " | ".join([fmt(by_codec[codec][0]["bpvf"])] * 3)))
     report.append("")
     ours = needed["S-CPCA non-uniform"]
+    goal = TARGET_RATIO.get(name, 5.0)
     lines = []
     for k, t in enumerate(TARGETS):
         peers = [abs(needed[p][k]) for p in PEERS if needed[p][k] is not None]
@@ -141,9 +144,10 @@ for path in sorted(glob.glob(os.path.join(HERE, "results", "rd-*.jsonl"))):
             lines.append("KG %g %%: not measured on both sides" % t)
             continue
         ratio = min(peers) / abs(ours[k])
-        lines.append("KG %g %%: best peer / S-CPCA = %s%.1fx (%s)" % (
-            t, "at most " if bounded else "", ratio, "met" if ratio >= 5 else "NOT met"))
-    report.append("Target *S-CPCA needs at least 5x fewer bits than the best peer*: " + "; ".join(lines) + ".\n")
+        best = min((p for p in PEERS if needed[p][k] is not None), key=lambda p: abs(needed[p][k]))
+        lines.append("KG %g %%: best peer (%s) / S-CPCA = %s%.1fx (%s)" % (
+            t, best, "at most " if bounded else "", ratio, "met" if ratio >= goal else "NOT met"))
+    report.append("Target *S-CPCA needs at least %gx fewer bits than the best peer*: " % goal + "; ".join(lines) + ".\n")
     # S-CPCA against PCA and CPCA at each S-CPCA front point.
     scpca = front(by_codec["S-CPCA non-uniform"])
     beats = {}

@@ -1,5 +1,6 @@
-"""Rate-distortion benchmark: AnimGC's methods against ZFP, Draco,
-meshoptimizer and lossless zstd on the reference sequences.
+"""Rate-distortion benchmark: AnimGC's methods against SZ3, ZFP, Draco,
+meshoptimizer, quantize + temporal delta + zstd and lossless zstd on the
+reference sequences (SZ3 from the venv of bench/setup_peers.sh).
 
 Run:  build/bin/animgc-pvpython bench/run_rd.py [--seeds 5] [sequence ...]
 Writes bench/results/rd-<sequence>.jsonl (one line per rate point, from
@@ -21,10 +22,15 @@ parser.add_argument("sequences", nargs="*", default=["cow", "chicken", "dance", 
 parser.add_argument("--seeds", type=int, default=5, help="CPCA random seeds")
 parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data"))
 parser.add_argument("--tool", default=os.path.join(HERE, "..", "build", "bin", "rd_bench"))
-parser.add_argument("--codecs", default="all", help="pca, scpca, cpca, peers (comma-separated) or all; "
+parser.add_argument("--codecs", default="all", help="pca, scpca, svd, cpca, peers, sz3 (comma-separated) or all; "
                     "lines of the codecs run replace theirs in an existing result file")
 args = parser.parse_args()
+wanted = set(args.codecs.split(","))
 work = scratch_directory("animgc-rd-")
+peers_python = None
+if args.codecs == "all" or "sz3" in wanted:
+    peers_python = subprocess.run(["bash", os.path.join(HERE, "setup_peers.sh")], check=True, capture_output=True,
+                                  text=True).stdout.strip()
 for name in args.sequences:
     pvd = os.path.join(args.data, name, name + ".pvd")
     source = simple.PVDReader(FileName=pvd)
@@ -35,6 +41,14 @@ for name in args.sequences:
     result = os.path.join(HERE, "results", "rd-%s.jsonl" % name)
     fresh = subprocess.run([args.tool, raw, tri, str(args.seeds), args.codecs], check=True, capture_output=True,
                            text=True).stdout.splitlines()
+    if peers_python:
+        for line in subprocess.run([peers_python, os.path.join(HERE, "rd_peers.py"), raw], check=True,
+                                   capture_output=True, text=True).stdout.splitlines():
+            point = json.loads(line)
+            fresh += subprocess.run([args.tool, raw, tri, "--decoded", point["decoded"], "SZ3," + point["setting"],
+                                     str(point["bytes"])], check=True, capture_output=True,
+                                    text=True).stdout.splitlines()
+            os.remove(point["decoded"])
     kept = []
     if args.codecs != "all" and os.path.exists(result):
         replaced = {json.loads(line)["codec"] for line in fresh}

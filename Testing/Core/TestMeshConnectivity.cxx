@@ -3,6 +3,7 @@
 
 #include "animgc/format/Container.h"
 #include "animgc/format/FileReader.h"
+#include "animgc/format/SideChunks.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
@@ -193,6 +194,108 @@ TEST(MeshConnectivity, FileConnectivityShrinksAndRoundTrips)
   EXPECT_EQ(back.Cells, s.Cells);
   // 2262 triangles: a general delta coder needs well over a byte each.
   EXPECT_LT(TopologyBytes(file.File), 2262u / 2);
+}
+
+namespace
+{
+/// The tetrahedra of an n^3 hexahedral grid, six per hexahedron, listed
+/// either hexahedron by hexahedron or in rows (every hexahedron's first
+/// tetrahedron, then every second one, ..., as mesh generators that
+/// subdivide a structured grid list them).
+Topology GridTetrahedra(int n, bool inRows)
+{
+  const auto point = [n](int i, int j, int k) { return static_cast<std::int64_t>(i + (n + 1) * (j + (n + 1) * k)); };
+  // The six tetrahedra around the diagonal from corner 0 to corner 6.
+  const int split[6][4] = { { 0, 1, 2, 6 }, { 0, 2, 3, 6 }, { 0, 3, 7, 6 }, { 0, 7, 4, 6 }, { 0, 4, 5, 6 }, { 0, 5, 1, 6 } };
+  Topology t;
+  t.Kind = DatasetKind::UnstructuredGrid;
+  t.Lists.resize(1);
+  CellList& list = t.Lists[0];
+  const auto add = [&](int i, int j, int k, int tet) {
+    const std::int64_t corners[8] = { point(i, j, k), point(i + 1, j, k), point(i + 1, j + 1, k), point(i, j + 1, k),
+      point(i, j, k + 1), point(i + 1, j, k + 1), point(i + 1, j + 1, k + 1), point(i, j + 1, k + 1) };
+    for (int c : split[tet])
+    {
+      list.Connectivity.push_back(corners[c]);
+    }
+    list.Offsets.push_back(static_cast<std::int64_t>(list.Connectivity.size()));
+    t.CellTypes.push_back(10);
+  };
+  for (int outer = 0; outer < (inRows ? 6 : n * n * n); ++outer)
+  {
+    for (int inner = 0; inner < (inRows ? n * n * n : 6); ++inner)
+    {
+      const int hex = inRows ? inner : outer, tet = inRows ? outer : inner;
+      add(hex % n, hex / n % n, hex / (n * n), tet);
+    }
+  }
+  return t;
+}
+
+/// TOPO of t alone, its first list's coding byte, and the parsed topology.
+struct CodedTopology
+{
+  Bytes Chunk;
+  std::uint8_t Coding = 0;
+  Topology Decoded;
+};
+
+CodedTopology CodeTopology(const Topology& t, std::int64_t points)
+{
+  CodedTopology coded;
+  coded.Chunk = SerializeTopology(t, points, {});
+  // kind (u8), lists (u32), then the first list's cells and indices (u64 each).
+  coded.Coding = coded.Chunk.at(1 + 4 + 8 + 8);
+  FileHeader header;
+  header.Kind = t.Kind;
+  header.NumberOfPoints = points;
+  header.NumberOfCells = t.NumberOfCells();
+  coded.Decoded = ParseTopology(ByteReader(coded.Chunk.data(), coded.Chunk.size(), "TOPO"), header);
+  return coded;
+}
+} // namespace
+
+TEST(MeshConnectivity, CellsListedInRowsAreCodedByThePreviousCellsShape)
+{
+  const int n = 12;
+  const std::int64_t points = (n + 1) * (n + 1) * (n + 1);
+  const std::int64_t cells = 6 * n * n * n;
+  // In rows, each tetrahedron is its predecessor shifted by one point except
+  // where a row of the grid ends: the patterned coding (3) is chosen and
+  // spends far less than the general coding's byte or more per tetrahedron.
+  const Topology rows = GridTetrahedra(n, true);
+  const CodedTopology inRows = CodeTopology(rows, points);
+  EXPECT_EQ(inRows.Decoded, rows);
+  EXPECT_EQ(inRows.Coding, 3);
+  EXPECT_LT(inRows.Chunk.size(), static_cast<std::size_t>(cells / 8));
+  // Hexahedron by hexahedron, neighbours differ in shape; with random
+  // corners, a predecessor's shape only adds noise: the general coding (0)
+  // is kept there, and both round trip.
+  const Topology byHex = GridTetrahedra(n, false);
+  const CodedTopology perHex = CodeTopology(byHex, points);
+  EXPECT_EQ(perHex.Decoded, byHex);
+  EXPECT_GT(perHex.Chunk.size(), inRows.Chunk.size() * 4);
+  Topology scattered = rows;
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<std::int64_t> anyPoint(0, points - 1);
+  for (std::int64_t& index : scattered.Lists[0].Connectivity)
+  {
+    index = anyPoint(rng);
+  }
+  const CodedTopology random = CodeTopology(scattered, points);
+  EXPECT_EQ(random.Decoded, scattered);
+  EXPECT_EQ(random.Coding, 0);
+  // Cells of mixed sizes predict only from a predecessor of their own size.
+  Topology mixed = rows;
+  mixed.Lists[0].Connectivity.insert(mixed.Lists[0].Connectivity.begin() + 8, { 0, 1, 2, 3, 4, 5, 6, 7 });
+  mixed.Lists[0].Offsets.insert(mixed.Lists[0].Offsets.begin() + 3, 16);
+  for (std::size_t c = 4; c < mixed.Lists[0].Offsets.size(); ++c)
+  {
+    mixed.Lists[0].Offsets[c] += 8;
+  }
+  mixed.CellTypes.insert(mixed.CellTypes.begin() + 2, 12);
+  const CodedTopology mixedCoded = CodeTopology(mixed, points);
+  EXPECT_EQ(mixedCoded.Decoded, mixed);
 }
 
 TEST(MeshConnectivity, CoderOrderRenumbersEverythingConsistently)

@@ -6,8 +6,11 @@
 #include "animgc/format/Container.h"
 #include "animgc/format/Lossless.h"
 
+#include <algorithm>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace animgc
 {
@@ -61,17 +64,28 @@ enum class CellListCoding : std::uint8_t
   General = 0,            // EncodeCellList: any cells
   Triangles = 1,          // EncodeTriangles: Draco's Edgebreaker, original orders kept
   TrianglesCoderOrder = 2, // EncodeTrianglesInCoderOrder (PreservePointOrder off)
+  GeneralPatterned = 3,   // EncodeCellList with each cell's shape predicted from the previous cell's
 };
+
+/// Positions in a cell with a model of their own (later ones share the last):
+/// a tetrahedron's or hexahedron's corners differ in their typical offsets.
+constexpr std::size_t CornerModels = 8;
 
 /// Cell lists coded as cell sizes and index deltas with adaptive integer
 /// models: a cell's first index relative to the previous cell's first, the
 /// others relative to their cell's first. Mesh files list neighbouring
-/// cells together, so the deltas are small.
-Bytes EncodeCellList(const CellList& list)
+/// cells together, so the deltas are small. Patterned (coding 3), a cell's
+/// other indices are predicted by its first plus the previous cell's
+/// offsets from its own first when both cells have the same size: a mesh
+/// cut from a structured grid lists its cells in rows of equal shape, where
+/// the prediction is exact; each corner position has its own model.
+/// Returns nothing when a patterned residual does not fit 32 bits.
+std::optional<Bytes> EncodeCellList(const CellList& list, bool patterned)
 {
   RangeEncoder encoder;
-  IntegerModel sizes, firsts, others;
-  std::int64_t previousFirst = 0;
+  IntegerModel sizes, firsts;
+  std::vector<IntegerModel> others(patterned ? CornerModels : 1);
+  std::int64_t previousFirst = 0, previousBegin = 0, previousSize = 0;
   for (std::int64_t c = 0; c < list.NumberOfCells(); ++c)
   {
     const std::int64_t begin = list.Offsets[c], end = list.Offsets[c + 1];
@@ -82,13 +96,43 @@ Bytes EncodeCellList(const CellList& list)
     }
     const std::int64_t first = list.Connectivity[begin];
     firsts.Encode(encoder, ZigZag(static_cast<std::int32_t>(first - previousFirst)));
+    const bool predicted = patterned && end - begin == previousSize;
     for (std::int64_t k = begin + 1; k < end; ++k)
     {
-      others.Encode(encoder, ZigZag(static_cast<std::int32_t>(list.Connectivity[k] - first)));
+      const std::int64_t offset = list.Connectivity[k] - first;
+      const std::int64_t prediction = predicted ? list.Connectivity[previousBegin + (k - begin)] - previousFirst : 0;
+      const std::int64_t residual = offset - prediction;
+      if (residual > std::numeric_limits<std::int32_t>::max() || residual < std::numeric_limits<std::int32_t>::min())
+      {
+        return std::nullopt;
+      }
+      IntegerModel& model = others[std::min<std::size_t>(static_cast<std::size_t>(k - begin - 1), others.size() - 1)];
+      model.Encode(encoder, ZigZag(static_cast<std::int32_t>(residual)));
     }
     previousFirst = first;
+    previousBegin = begin;
+    previousSize = end - begin;
   }
   return encoder.Finish();
+}
+
+struct GeneralCellList
+{
+  CellListCoding Coding;
+  Bytes Stream;
+};
+
+/// The patterned coding wins on meshes listed in rows and loses a little on
+/// others: the smaller stream is kept.
+GeneralCellList EncodeGeneralCellList(const CellList& list)
+{
+  Bytes general = *EncodeCellList(list, false);
+  std::optional<Bytes> patterned = EncodeCellList(list, true);
+  if (patterned && patterned->size() < general.size())
+  {
+    return { CellListCoding::GeneralPatterned, std::move(*patterned) };
+  }
+  return { CellListCoding::General, std::move(general) };
 }
 
 CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t numberOfPoints)
@@ -119,16 +163,18 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     }
     return list;
   }
-  if (coding != static_cast<std::uint8_t>(CellListCoding::General))
+  const bool patterned = coding == static_cast<std::uint8_t>(CellListCoding::GeneralPatterned);
+  if (coding != static_cast<std::uint8_t>(CellListCoding::General) && !patterned)
   {
     r.Fail("unknown cell list coding " + std::to_string(coding));
   }
   const std::uint64_t size = r.Count(1);
   const std::uint8_t* stream = r.Take(size);
   RangeDecoder decoder(stream, size, "connectivity");
-  IntegerModel sizes, firsts, others;
+  IntegerModel sizes, firsts;
+  std::vector<IntegerModel> others(patterned ? CornerModels : 1);
   CellList list;
-  std::int64_t previousFirst = 0;
+  std::int64_t previousFirst = 0, previousBegin = 0, previousSize = 0;
   for (std::uint64_t c = 0; c < cells; ++c)
   {
     const std::uint32_t n = sizes.Decode(decoder);
@@ -138,13 +184,19 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     }
     if (n > 0)
     {
+      const std::int64_t begin = static_cast<std::int64_t>(list.Connectivity.size());
       const std::int64_t first = previousFirst + UnZigZag(firsts.Decode(decoder));
       list.Connectivity.push_back(first);
+      const bool predicted = patterned && static_cast<std::int64_t>(n) == previousSize;
       for (std::uint32_t k = 1; k < n; ++k)
       {
-        list.Connectivity.push_back(first + UnZigZag(others.Decode(decoder)));
+        const std::int64_t prediction = predicted ? list.Connectivity[previousBegin + k] - previousFirst : 0;
+        IntegerModel& model = others[std::min<std::size_t>(k - 1, others.size() - 1)];
+        list.Connectivity.push_back(first + prediction + UnZigZag(model.Decode(decoder)));
       }
       previousFirst = first;
+      previousBegin = begin;
+      previousSize = n;
     }
     list.Offsets.push_back(static_cast<std::int64_t>(list.Connectivity.size()));
   }
@@ -204,15 +256,15 @@ Bytes SerializeTopology(const Topology& t, std::int64_t numberOfPoints, const By
     {
       triangles = EncodeTriangles(list.Connectivity, numberOfPoints);
     }
-    w.U8(static_cast<std::uint8_t>(triangles ? CellListCoding::Triangles : CellListCoding::General));
     if (triangles)
     {
+      w.U8(static_cast<std::uint8_t>(CellListCoding::Triangles));
       w.Raw(triangles->data(), triangles->size());
+      continue;
     }
-    else
-    {
-      w.Blob(EncodeCellList(list));
-    }
+    const GeneralCellList general = EncodeGeneralCellList(list);
+    w.U8(static_cast<std::uint8_t>(general.Coding));
+    w.Blob(general.Stream);
   }
   ByteWriter rest;
   rest.U64(t.CellTypes.size());
@@ -504,7 +556,7 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
 }
 Bytes GeneralCellListStream(const CellList& list)
 {
-  return EncodeCellList(list);
+  return EncodeGeneralCellList(list).Stream;
 }
 
 } // namespace animgc

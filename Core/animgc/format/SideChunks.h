@@ -41,8 +41,9 @@ Bytes SerializePointReference(const PointReference& reference, ScalarType pointT
 PointReference ParsePointReference(ByteReader r, const FileHeader& header);
 BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& header);
 
-/// The general cell-list coder's stream (cell sizes and index deltas), which
-/// TOPO uses for lists the triangle coder does not take; for benchmarks.
+/// The general cell-list coder's stream (cell sizes and index deltas, the
+/// smaller of coding 0 and 3), which TOPO uses for lists the triangle coder
+/// does not take; for benchmarks.
 Bytes GeneralCellListStream(const CellList& list);
 
 } // namespace animgc
