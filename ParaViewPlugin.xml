@@ -168,6 +168,24 @@
           components left with fewer than 2.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="CoefficientPrediction"
+                         command="SetCoefficientPrediction"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="Parallelogram" />
+        </EnumerationDomain>
+        <Documentation>
+          PCA, CPCA, S-CPCA and OPCA: how the quantized PCA coefficients are
+          coded. Parallelogram (the default, Coddyac) codes each point's
+          coefficients as the difference from the mean of the
+          parallelograms its neighbours already coded close, in a traversal
+          of the triangles; the decoded geometry is the same as with None,
+          the file smaller. None codes the quantization levels themselves.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="RandomSeed"
                          command="SetRandomSeed"
                          number_of_elements="1"
@@ -389,6 +407,8 @@
           <Property name="ArrayAbsoluteErrors" />
           <Property name="NumberOfClusters" />
           <Property name="BitAllocation" />
+        <Property name="CoefficientPrediction" />
+          <Property name="CoefficientPrediction" />
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
           <Property name="PreservePointOrder" />
@@ -476,6 +496,7 @@
         <Property name="QuantizationBits" />
         <Property name="NumberOfClusters" />
         <Property name="BitAllocation" />
+        <Property name="CoefficientPrediction" />
         <Property name="RandomSeed" />
         <Property name="SubtractiveRadius" />
         <Property name="PreservePointOrder" />
@@ -549,6 +570,8 @@
           <Property name="ArrayAbsoluteErrors" />
           <Property name="NumberOfClusters" />
           <Property name="BitAllocation" />
+        <Property name="CoefficientPrediction" />
+          <Property name="CoefficientPrediction" />
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
           <Property name="PreservePointOrder" />
@@ -566,6 +589,7 @@
         <Property name="QuantizationBits" />
         <Property name="NumberOfClusters" />
         <Property name="BitAllocation" />
+        <Property name="CoefficientPrediction" />
         <Property name="RandomSeed" />
         <Property name="SubtractiveRadius" />
         <Property name="PreservePointOrder" />

@@ -2,6 +2,7 @@
 
 #include "animgc/Rate.h"
 #include "animgc/encoder/ArrayErrors.h"
+#include "animgc/encoder/SequenceEncoder.h"
 
 #include <vtkObjectFactory.h>
 
@@ -10,7 +11,8 @@
 vtkStandardNewMacro(vtkAnimGCCompressionSettings);
 
 vtkAnimGCCompressionSettings::vtkAnimGCCompressionSettings()
-  : ArrayErrorBound(animgc::ArrayErrorSettings::DefaultRelative)
+  : CoefficientPrediction(static_cast<int>(animgc::EncoderOptions{}.Prediction))
+  , ArrayErrorBound(animgc::ArrayErrorSettings::DefaultRelative)
 {
 }
 
@@ -78,6 +80,7 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "QuantizationBits: " << this->QuantizationBits << "\n"
      << indent << "NumberOfClusters: " << this->NumberOfClusters << "\n"
      << indent << "BitAllocation: " << this->BitAllocation << "\n"
+     << indent << "CoefficientPrediction: " << this->CoefficientPrediction << "\n"
      << indent << "RandomSeed: " << this->RandomSeed << "\n"
      << indent << "SubtractiveRadius: " << this->SubtractiveRadius << "\n"
      << indent << "TargetBitsPerVertexFrame: " << this->TargetBitsPerVertexFrame << "\n"

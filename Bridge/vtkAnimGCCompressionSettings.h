@@ -72,6 +72,13 @@ public:
   ///@}
 
   ///@{
+  /// How the PCA coefficients are coded: 0 none, 1 parallelogram prediction
+  /// along the mesh (animgc::CoefficientPrediction). PCA, CPCA, S-CPCA, OPCA.
+  vtkSetClampMacro(CoefficientPrediction, int, 0, 1);
+  vtkGetMacro(CoefficientPrediction, int);
+  ///@}
+
+  ///@{
   /// Seed of CPCA's random initial centres.
   vtkSetClampMacro(RandomSeed, int, 0, VTK_INT_MAX);
   vtkGetMacro(RandomSeed, int);
@@ -162,6 +169,7 @@ protected:
   int QuantizationBits = 12;
   int NumberOfClusters = 5;
   int BitAllocation = 1;
+  int CoefficientPrediction;
   int RandomSeed = 1;
   double SubtractiveRadius = 0.6325;
   double TargetBitsPerVertexFrame = 0.0;

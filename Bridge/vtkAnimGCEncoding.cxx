@@ -37,6 +37,7 @@ EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
   options.Clustered.RandomSeed = static_cast<std::uint64_t>(p->GetRandomSeed());
   options.Clustered.Subtractive.RadiusA = p->GetSubtractiveRadius();
   options.Allocation = p->GetBitAllocation() ? BitAllocation::NonUniform : BitAllocation::Uniform;
+  options.Prediction = static_cast<CoefficientPrediction>(p->GetCoefficientPrediction());
   options.MinimumObjectPoints = static_cast<std::int64_t>(p->GetMinimumObjectPoints());
   options.StaticTolerance = p->GetStaticTolerance();
   options.Svd.SpatialLayers = p->GetSpatialLayers();

@@ -27,6 +27,7 @@ add_library(AnimGCCore STATIC
   animgc/format/Lossless.cpp
   animgc/format/SideChunks.cpp
   animgc/methods/ArrayCodec.cpp
+  animgc/methods/CoefficientPrediction.cpp
   animgc/methods/ClusteredCodec.cpp
   animgc/methods/Corrections.cpp
   animgc/methods/PcaCodec.cpp

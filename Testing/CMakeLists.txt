@@ -9,6 +9,7 @@ add_executable(AnimGCCoreTests
   Core/TestHausdorff.cxx
   Core/TestMeshConnectivity.cxx
   Core/TestPca.cxx
+  Core/TestPrediction.cxx
   Core/TestRangeCoder.cxx
   Core/TestRateControl.cxx
   Core/TestSegmentation.cxx

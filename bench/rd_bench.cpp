@@ -58,7 +58,7 @@ void Emit(const Context& c, const std::string& codec, const std::string& setting
 }
 
 void AnimGC(const Context& c, animgc::Method method, animgc::BitAllocation allocation, const std::string& name,
-  std::uint64_t seed)
+  std::uint64_t seed, animgc::CoefficientPrediction prediction = animgc::EncoderOptions{}.Prediction)
 {
   animgc::Sequence s;
   s.NumberOfPoints = c.Nv;
@@ -72,6 +72,7 @@ void AnimGC(const Context& c, animgc::Method method, animgc::BitAllocation alloc
   options.Codec = method;
   options.Allocation = allocation;
   options.Clustered.RandomSeed = seed;
+  options.Prediction = prediction;
   const animgc::SequenceEncoder encoder(s, options);
   for (int bits : { 10, 11, 12, 13, 14, 15, 16 })
   {
@@ -364,7 +365,7 @@ int main(int argc, char* argv[])
   }
   const int seeds = argc > 3 ? std::stoi(argv[3]) : 5;
   const std::string codecs = argc > 4 ? argv[4] : "all";
-  // CODECS: "all" or a comma-separated list of pca, scpca, svd, cpca, peers.
+  // CODECS: "all" or a comma-separated list of pca, scpca, noprediction, svd, cpca, peers.
   auto wanted = [&](const std::string& name)
   { return codecs == "all" || ("," + codecs + ",").find("," + name + ",") != std::string::npos; };
   if (wanted("pca"))
@@ -375,6 +376,13 @@ int main(int argc, char* argv[])
   {
     AnimGC(c, animgc::Method::SCPCA, animgc::BitAllocation::NonUniform, "S-CPCA non-uniform", 0);
     AnimGC(c, animgc::Method::SCPCA, animgc::BitAllocation::Uniform, "S-CPCA uniform", 0);
+  }
+  if (wanted("noprediction"))
+  {
+    AnimGC(c, animgc::Method::SCPCA, animgc::BitAllocation::NonUniform, "S-CPCA without prediction", 0,
+      animgc::CoefficientPrediction::None);
+    AnimGC(c, animgc::Method::CPCA, animgc::BitAllocation::NonUniform, "CPCA without prediction", 1,
+      animgc::CoefficientPrediction::None);
   }
   if (wanted("svd"))
   {

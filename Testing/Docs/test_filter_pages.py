@@ -71,6 +71,23 @@ class RangesMirrorTheCore(unittest.TestCase):
             domain = p.find("DoubleRangeDomain")
             self.assertEqual([float(domain.get("min")), float(domain.get("max"))], [0.0, maximum])
 
+    def test_coefficient_prediction_default_and_entries_are_the_cores(self):
+        import re
+
+        with open(os.path.join(ROOT, "Core", "animgc", "methods", "CoefficientPrediction.h")) as header:
+            values = {name: int(value) for name, value in
+                      re.findall(r"^  (\w+) = (\d+),", header.read(), re.M)}
+        with open(os.path.join(ROOT, "Core", "animgc", "encoder", "SequenceEncoder.h")) as header:
+            default = re.search(r"CoefficientPrediction Prediction = CoefficientPrediction::(\w+);",
+                                header.read()).group(1)
+        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+        properties = [p for p in root.iter("IntVectorProperty") if p.get("name") == "CoefficientPrediction"]
+        self.assertTrue(properties)
+        for p in properties:
+            self.assertEqual(int(p.get("default_values")), values[default])
+            entries = {e.get("text"): int(e.get("value")) for e in p.find("EnumerationDomain")}
+            self.assertEqual(entries, values)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -8,6 +8,12 @@
 namespace animgc
 {
 
+/// The largest level of a quantizer of the given bits.
+inline std::uint32_t MaxLevelOf(int bits)
+{
+  return (std::uint32_t(1) << bits) - 1;
+}
+
 struct UniformQuantizer
 {
   double Minimum = 0.0;
@@ -16,7 +22,7 @@ struct UniformQuantizer
 
   static UniformQuantizer ForValues(const double* values, std::size_t count, int bits);
 
-  std::uint32_t MaxLevel() const { return (std::uint32_t(1) << Bits) - 1; }
+  std::uint32_t MaxLevel() const { return MaxLevelOf(Bits); }
   double Step() const { return MaxLevel() > 0 ? (Maximum - Minimum) / MaxLevel() : 0.0; }
   /// Largest reconstruction error of a value inside the range: half a step.
   double ErrorBound() const { return 0.5 * Step(); }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 namespace animgc
 {
@@ -64,6 +65,9 @@ struct DistributedEncoder::Analysis
   RowShare Share;                      // their rows in the file
   ClusterModel Clusters;               // CPCA, S-CPCA
   SvdModel Svd;                        // SVD
+  BlockPrediction Prediction;          // PRED
+  std::optional<PredictionMesh> Mesh;  // rank 0 only, with a coefficient prediction
+  GeometryPrediction PredictionOf() const { return { Mesh ? &*Mesh : nullptr, Prediction.Temporal }; }
 
   DistributedEncoding EncodePca(const Rate& rate, const VertexCorrections* corrections) const;
   /// The file of a block geometry (its payloads on rank 0), written on rank
@@ -171,6 +175,11 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
     a.Bounds[2 * k + 1] = upper[k];
   }
   const auto analysed = [&](double p) { ReportProgress(progress, 0.2 + 0.8 * p); };
+  a.Prediction = PredictionFor(options.Codec, points, options);
+  if (a.Prediction.Coefficients)
+  {
+    OnRoot(comm, [&] { a.Mesh.emplace(a.Side.Cells, points); });
+  }
   if (options.Codec == Method::PCA)
   {
     // The Gram matrix around the mean, summed block by block without a copy of the rows.
@@ -241,8 +250,9 @@ DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCor
     const SvdEncoding encoding = EncodeSvdGeometry(a.Rows, a.Svd, rate, a.Options.Allocation, &a.Share);
     return a.Write(GeometryOf(encoding), rate, corrections);
   }
-  const ClusteredEncoding encoding = EncodeClusteredGeometry(a.Rows, a.Clusters, rate, a.Options.Allocation, &a.Share);
-  return a.Write(GeometryOf(a.Options.Codec, encoding), rate, corrections);
+  const ClusteredEncoding encoding = EncodeClusteredGeometry(
+    a.Rows, a.Clusters, rate, a.Options.Allocation, &a.Share, a.PredictionOf());
+  return a.Write(GeometryOf(a.Options.Codec, encoding, a.Prediction), rate, corrections);
 }
 
 DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, const VertexCorrections* corrections) const
@@ -255,7 +265,7 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
 
   // Rank 0 quantizes the model; every process fits its points to it.
   PcaModel model;
-  OnRoot(comm, [&] { model = EncodePcaModel(Mean, Spectrum, rate); });
+  OnRoot(comm, [&] { model = EncodePcaModel(Mean, Spectrum, rate, Prediction.Temporal); });
   Eigen::MatrixXd quantizedMean = model.Mean;
   Eigen::MatrixXd energy = Eigen::MatrixXd::Constant(1, 1, model.RetainedEnergyPercent);
   BroadcastMatrix(comm, quantizedMean);
@@ -348,11 +358,17 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
         {
           throw InputError("some points of the sequence have no coefficients");
         }
-        WriteQuantizedColumns(quantizers, levels, rate.QuantizationBits, model.Prefix);
+        std::optional<PredictionPlan::Cluster> plan;
+        if (Mesh)
+        {
+          plan = WholeMeshPlan(*Mesh);
+        }
+        WriteQuantizedColumns(
+          quantizers, levels, rate.QuantizationBits, model.Prefix, LevelCoding{ plan ? &*plan : nullptr, false });
       }
       pca.Payload = std::move(model.Prefix.Data);
     });
-  return Write(GeometryOf(pca), rate, corrections);
+  return Write(GeometryOf(pca, Prediction), rate, corrections);
 }
 
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,

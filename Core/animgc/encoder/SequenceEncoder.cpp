@@ -41,20 +41,51 @@ ClusteredSettings ClusteringOf(const EncoderOptions& options, std::vector<int> o
   return settings;
 }
 
-BlockGeometry GeometryOf(const PcaEncoding& pca)
+BlockPrediction PredictionFor(Method codec, std::int64_t numberOfPoints, const EncoderOptions& options)
+{
+  BlockPrediction p;
+  if (numberOfPoints == 0 ||
+    !(codec == Method::PCA || codec == Method::CPCA || codec == Method::SCPCA || codec == Method::OPCA))
+  {
+    return p;
+  }
+  p.Coefficients = options.Prediction != CoefficientPrediction::None;
+  p.Temporal = options.TemporalPrediction;
+  if (p.Coefficients || p.Temporal)
+  {
+    p.Payload = SerializePrediction(options.Prediction, p.Temporal);
+  }
+  return p;
+}
+
+namespace
+{
+/// PRED before the geometry payload when the block predicts.
+void AddPredictionChunk(BlockGeometry& g, const BlockPrediction& prediction)
+{
+  if (!prediction.Payload.empty())
+  {
+    g.Chunks.push_back({ chunk::Prediction, &prediction.Payload });
+  }
+}
+}
+
+BlockGeometry GeometryOf(const PcaEncoding& pca, const BlockPrediction& prediction)
 {
   BlockGeometry g;
   g.Codec = Method::PCA;
+  AddPredictionChunk(g, prediction);
   g.Chunks.push_back({ chunk::PcaGeometry, &pca.Payload });
   g.Components = pca.Components;
   g.RetainedEnergyPercent = pca.RetainedEnergyPercent;
   return g;
 }
 
-BlockGeometry GeometryOf(Method codec, const ClusteredEncoding& clustered)
+BlockGeometry GeometryOf(Method codec, const ClusteredEncoding& clustered, const BlockPrediction& prediction)
 {
   BlockGeometry g;
   g.Codec = codec;
+  AddPredictionChunk(g, prediction);
   g.Chunks.push_back({ chunk::ClusteredGeometry, &clustered.Payload });
   g.ComponentsPerCluster = clustered.ComponentsPerCluster;
   for (int c : clustered.ComponentsPerCluster)
@@ -144,6 +175,14 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
     }
     Clusters = AnalyzeClusters(sequence.Trajectories, ClusteringOf(options, std::move(objects)), stage);
   }
+  if (!options.OmitGeometry && !FromArray)
+  {
+    Prediction = PredictionFor(options.Codec, sequence.NumberOfPoints, options);
+  }
+  if (Prediction.Coefficients)
+  {
+    Mesh.emplace(sequence.Cells, sequence.NumberOfPoints);
+  }
   stage(1.0);
 }
 
@@ -157,16 +196,18 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
   }
   if (Settings.Codec == Method::PCA)
   {
-    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum);
-    return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca), corrections);
+    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum, PredictionOf());
+    return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca, Prediction), corrections);
   }
   if (Settings.Codec == Method::SVD)
   {
     const SvdEncoding layered = EncodeSvdGeometry(Source.Trajectories, Svd, rate, Settings.Allocation);
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
   }
-  const ClusteredEncoding clustered = EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation);
-  return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered), corrections);
+  const ClusteredEncoding clustered =
+    EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, PredictionOf());
+  return WriteBlockFile(
+    Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered, Prediction), corrections);
 }
 
 } // namespace animgc

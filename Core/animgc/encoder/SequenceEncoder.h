@@ -44,6 +44,11 @@ struct EncoderOptions
   /// reference once and no geometry: the points decode as the reference plus
   /// the decoded array (FindPointReference).
   bool PointsFromDisplacement = true;
+  /// PCA, CPCA, S-CPCA, OPCA: how the coefficient levels are coded, and
+  /// whether the mean and eigen-trajectory levels are predicted in time
+  /// (the decoded geometry is the same either way; CoefficientPrediction.h).
+  CoefficientPrediction Prediction = CoefficientPrediction::Parallelogram;
+  bool TemporalPrediction = true;
 };
 
 /// The file of sequence at the options' own rate (the analysis keeps only
@@ -59,6 +64,16 @@ ArrayBounds ArrayBoundsOf(const Sequence& sequence, const EncoderOptions& option
 /// keeps just the basis vectors that rate can select.
 EncoderOptions AnalysedForOneRate(const EncoderOptions& options);
 
+/// A block's prediction as the options give it: PRED's payload (empty
+/// without a prediction) and whether it needs the mesh or predicts in time.
+struct BlockPrediction
+{
+  Bytes Payload;
+  bool Coefficients = false;
+  bool Temporal = false;
+};
+BlockPrediction PredictionFor(Method codec, std::int64_t numberOfPoints, const EncoderOptions& options);
+
 /// Encodes one sequence at many rates: the side data is serialized and the
 /// sequence analysed once, in the constructor.
 class SequenceEncoder
@@ -73,6 +88,7 @@ public:
   const EncoderOptions& Options() const { return Settings; }
 
 private:
+  GeometryPrediction PredictionOf() const { return { Mesh ? &*Mesh : nullptr, Prediction.Temporal }; }
   const Sequence& Source;
   EncoderOptions Settings;
   std::vector<SideChunk> SideChunks; // TOPO, then one ARAY or BARY per array
@@ -81,6 +97,8 @@ private:
   ClusterModel Clusters;          // CPCA, S-CPCA, OPCA
   SvdModel Svd;                   // SVD
   bool FromArray = false;         // the side chunks hold a PREF: no geometry is coded
+  std::optional<PredictionMesh> Mesh; // with a coefficient prediction
+  BlockPrediction Prediction;
 };
 
 /// The clustering of a clustered method (CPCA, S-CPCA; OPCA with the given
@@ -89,8 +107,9 @@ ClusteredSettings ClusteringOf(const EncoderOptions& options, std::vector<int> o
 
 /// A payload coder's output as the geometry of a block file. The
 /// encodings must outlive the BlockGeometry.
-BlockGeometry GeometryOf(const PcaEncoding& pca);
-BlockGeometry GeometryOf(Method codec, const ClusteredEncoding& clustered);
+/// prediction: the block's, whose PRED chunk precedes the payload.
+BlockGeometry GeometryOf(const PcaEncoding& pca, const BlockPrediction& prediction);
+BlockGeometry GeometryOf(Method codec, const ClusteredEncoding& clustered, const BlockPrediction& prediction);
 BlockGeometry GeometryOf(const SvdEncoding& layered);
 
 } // namespace animgc

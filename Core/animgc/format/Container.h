@@ -32,6 +32,7 @@ constexpr const char* BoundedArray = "BARY"; // an array coded under an error bo
 constexpr const char* PointReference = "PREF"; // the points are this reference plus a displacement array
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";
+constexpr const char* Prediction = "PRED"; // the geometry chunk's coefficients are residuals of the mesh prediction
 constexpr const char* Corrections = "VCOR";
 constexpr const char* ObjectMap = "OMAP"; // M-OPCA: a block's components in the coded objects
 constexpr const char* Objects = "OBJS";   // M-OPCA: the coded objects, once, last

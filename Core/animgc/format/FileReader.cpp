@@ -4,11 +4,13 @@
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/format/Container.h"
 #include "animgc/format/SideChunks.h"
+#include "animgc/methods/CoefficientPrediction.h"
 #include "animgc/coding/RangeCoder.h"
 
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <optional>
 
 namespace animgc
 {
@@ -45,6 +47,8 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   s.Chunks.push_back({ chunks[begin].Type, chunks[begin].Offset, chunks[begin].Size });
   bool haveTopology = false;
   bool haveGeometry = false;
+  std::optional<PredictionMesh> mesh;
+  std::optional<GeometryPrediction> prediction;
   for (std::size_t i = begin + 1; i < end; ++i)
   {
     const Chunk& c = chunks[i];
@@ -83,6 +87,21 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       s.Bounded.push_back(std::move(bounded));
       s.ArrayBytes.push_back(c.Size + ChunkOverhead);
     }
+    else if (c.Type == chunk::Prediction)
+    {
+      if (prediction || haveGeometry || !haveTopology || s.Header.NumberOfPoints == 0 ||
+        UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
+      {
+        throw FormatError("unexpected PRED chunk at offset " + std::to_string(c.Offset));
+      }
+      const auto [coefficients, inTime] = ParsePrediction(c.Reader());
+      if (coefficients == CoefficientPrediction::Parallelogram)
+      {
+        mesh.emplace(s.Cells, s.Header.NumberOfPoints);
+      }
+      prediction = GeometryPrediction{ mesh ? &*mesh : nullptr, inTime };
+      s.GeometryBytes += c.Size + ChunkOverhead;
+    }
     else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
     {
       const bool clustered = c.Type == chunk::ClusteredGeometry;
@@ -92,10 +111,11 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
         throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
       }
       ByteReader r = c.Reader();
+      const GeometryPrediction predicted = prediction.value_or(GeometryPrediction{});
       s.Geometry = clustered
-        ? DecodeClusteredGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames())
-        : ClusteredGeometry::FromPca(DecodePcaGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames()));
-      s.GeometryBytes = c.Size + ChunkOverhead;
+        ? DecodeClusteredGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames(), predicted)
+        : ClusteredGeometry::FromPca(DecodePcaGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames(), predicted));
+      s.GeometryBytes += c.Size + ChunkOverhead;
       haveGeometry = true;
     }
     else if (c.Type == chunk::SvdBase)

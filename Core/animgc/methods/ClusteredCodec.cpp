@@ -13,6 +13,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 
 namespace animgc
 {
@@ -162,23 +163,24 @@ std::vector<std::uint32_t> QuantizeColumn(
 }
 
 /// Writes, for each distinct bit count (descending), one stream with the
-/// levels of all columns of that count: the block arithmetic coding.
-void WriteBlocks(const std::vector<std::vector<std::uint32_t>>& columns, const std::vector<int>& bits, ByteWriter& out)
+/// levels of all columns of that count: the block arithmetic coding, the
+/// levels coded as the coding says.
+void WriteBlocks(const std::vector<std::vector<std::uint32_t>>& columns, const std::vector<int>& bits, ByteWriter& out,
+  const LevelCoding& coding)
 {
-  std::map<int, std::vector<std::uint32_t>, std::greater<int>> blocks;
+  std::map<int, std::vector<const std::vector<std::uint32_t>*>, std::greater<int>> blocks;
   for (std::size_t j = 0; j < columns.size(); ++j)
   {
-    auto& block = blocks[bits[j]];
-    block.insert(block.end(), columns[j].begin(), columns[j].end());
+    blocks[bits[j]].push_back(&columns[j]);
   }
-  for (const auto& [q, levels] : blocks)
+  for (const auto& [q, block] : blocks)
   {
-    out.Blob(EncodeSymbols(levels, q));
+    out.Blob(EncodeLevelColumns(block, q, coding));
   }
 }
 
 Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<int>& bits,
-  const std::vector<UniformQuantizer>& ranges, const char* what)
+  const std::vector<UniformQuantizer>& ranges, const char* what, const LevelCoding& coding)
 {
   Eigen::MatrixXd m(rows, static_cast<Eigen::Index>(bits.size()));
   std::map<int, std::vector<Eigen::Index>, std::greater<int>> blocks;
@@ -190,14 +192,13 @@ Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<
   {
     const std::uint64_t size = in.Count(1);
     const std::uint8_t* coded = in.Take(size);
-    const std::vector<std::uint32_t> levels =
-      DecodeSymbols(coded, size, static_cast<std::size_t>(rows) * columns.size(), q, what);
-    std::size_t k = 0;
-    for (Eigen::Index j : columns)
+    const std::vector<std::vector<std::uint32_t>> levels =
+      DecodeLevelColumns(coded, size, columns.size(), static_cast<std::size_t>(rows), q, coding, what);
+    for (std::size_t k = 0; k < columns.size(); ++k)
     {
       for (Eigen::Index i = 0; i < rows; ++i)
       {
-        m(i, j) = ranges[j].Dequantize(levels[k++]);
+        m(i, columns[k]) = ranges[columns[k]].Dequantize(levels[k][static_cast<std::size_t>(i)]);
       }
     }
   }
@@ -443,8 +444,8 @@ std::vector<std::uint32_t> InWholeOrder(
 }
 }
 
-ClusteredEncoding EncodeClusteredGeometry(
-  const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate, BitAllocation allocation, const RowShare* share)
+ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate,
+  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction)
 {
   rate.Validate("clustered PCA");
   ByteWriter out;
@@ -459,10 +460,18 @@ ClusteredEncoding EncodeClusteredGeometry(
   const std::vector<std::uint32_t> labels =
     InWholeOrder(std::vector<std::uint32_t>(model.Labels.begin(), model.Labels.end()), everyRow, share);
   out.Blob(EncodeSymbols(labels, labelBits));
+  // The payload's levels are in whole order on rank 0 only: it predicts.
+  std::optional<PredictionPlan> plan;
+  if (prediction.Mesh && (!share || share->Comm->Rank() == 0))
+  {
+    plan.emplace(*prediction.Mesh, std::vector<int>(labels.begin(), labels.end()), k);
+  }
+  const LevelCoding inTime{ nullptr, prediction.InTime };
 
   ClusteredEncoding result;
-  for (const ClusterModel::Cluster& cluster : model.Clusters)
+  for (std::size_t j = 0; j < model.Clusters.size(); ++j)
   {
+    const ClusterModel::Cluster& cluster = model.Clusters[j];
     if (CountMembers(cluster.Members, share) == 0)
     {
       result.ComponentsPerCluster.push_back(0);
@@ -473,7 +482,7 @@ ClusteredEncoding EncodeClusteredGeometry(
     ByteWriter meanRanges;
     const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, rate.QuantizationBits, meanRanges);
     out.Raw(meanRanges.Data.data(), meanRanges.Data.size());
-    out.Blob(EncodeSymbols(meanLevels, rate.QuantizationBits));
+    out.Blob(EncodeLevelColumns({ &meanLevels }, rate.QuantizationBits, inTime));
 
     // Components by energy (or fixed), then bits by eq. 2.15.
     Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, cluster.Pca.Basis.cols())
@@ -518,8 +527,8 @@ ClusteredEncoding EncodeClusteredGeometry(
         InWholeOrder(QuantizeColumn(coefficients, j, bits[j], ranges, share), cluster.Members, share));
     }
     out.Raw(ranges.Data.data(), ranges.Data.size());
-    WriteBlocks(basisLevels, bits, out);
-    WriteBlocks(coefficientLevels, bits, out);
+    WriteBlocks(basisLevels, bits, out, inTime);
+    WriteBlocks(coefficientLevels, bits, out, LevelCoding{ plan ? &plan->Clusters[j] : nullptr, false });
   }
   result.Payload = std::move(out.Data);
   return result;
@@ -611,7 +620,8 @@ int ClusteredGeometry::TotalComponents() const
   return total;
 }
 
-ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames)
+ClusteredGeometry DecodeClusteredGeometry(
+  ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
 {
   ClusteredGeometry g;
   g.NumberOfPoints = numberOfPoints;
@@ -638,6 +648,12 @@ ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfP
     g.Labels.push_back(static_cast<int>(labels[i]));
     g.Members[labels[i]].push_back(static_cast<std::int64_t>(i));
   }
+  std::optional<PredictionPlan> plan;
+  if (prediction.Mesh)
+  {
+    plan.emplace(*prediction.Mesh, g.Labels, k);
+  }
+  const LevelCoding inTime{ nullptr, prediction.InTime };
   for (int j = 0; j < k; ++j)
   {
     PcaGeometry c;
@@ -651,7 +667,7 @@ ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfP
     meanRange.Bits = referenceBits;
     meanRange.Minimum = GetFloat(in);
     meanRange.Maximum = GetFloat(in);
-    c.Mean = ReadBlocks(in, 3 * numberOfFrames, { referenceBits }, { meanRange }, "cluster mean").transpose();
+    c.Mean = ReadBlocks(in, 3 * numberOfFrames, { referenceBits }, { meanRange }, "cluster mean", inTime).transpose();
     const std::uint32_t components = in.U32();
     if (components > std::min<Eigen::Index>(members, 3 * numberOfFrames))
     {
@@ -681,8 +697,9 @@ ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfP
         }
       }
     }
-    c.Basis = ReadBlocks(in, 3 * numberOfFrames, bits, basisRanges, "cluster eigen-trajectories");
-    c.Coefficients = ReadBlocks(in, members, bits, coefficientRanges, "cluster coefficients");
+    c.Basis = ReadBlocks(in, 3 * numberOfFrames, bits, basisRanges, "cluster eigen-trajectories", inTime);
+    c.Coefficients = ReadBlocks(in, members, bits, coefficientRanges, "cluster coefficients",
+      LevelCoding{ plan ? &plan->Clusters[j] : nullptr, false });
     g.Clusters.push_back(std::move(c));
   }
   if (!in.AtEnd())

@@ -6,6 +6,7 @@
 
 #include "animgc/analysis/Clustering.h"
 #include "animgc/analysis/Pca.h"
+#include "animgc/methods/CoefficientPrediction.h"
 #include "animgc/methods/PcaCodec.h"
 
 #include <Eigen/Core>
@@ -76,9 +77,11 @@ struct ClusteredEncoding
 
 /// With a share (collective): the model of AnalyzeClusters with the same
 /// share; the payload is rank 0's (the whole sequence's, rows in the order
-/// of the whole), the other processes' is not a payload.
+/// of the whole), the other processes' is not a payload. With a prediction
+/// (its mesh the whole connectivity's, needed on rank 0 only), the levels
+/// are residuals of it (the file then holds PRED).
 ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
-  const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr);
+  const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {});
 
 /// Decoded clustered geometry; plain PCA decodes to one cluster of all vertices.
 struct ClusteredGeometry
@@ -98,6 +101,8 @@ struct ClusteredGeometry
   int TotalComponents() const;
 };
 
-ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames);
+/// prediction: what the block's PRED says.
+ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction = {});
 
 } // namespace animgc

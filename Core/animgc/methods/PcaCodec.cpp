@@ -8,6 +8,8 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace animgc
@@ -17,17 +19,18 @@ namespace
 {
 /// Quantizes each column of m with its own range, replaces m by the
 /// dequantized values, and appends the ranges and the coded levels.
-void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out)
+void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out, const LevelCoding& coding)
 {
   std::vector<UniformQuantizer> quantizers;
   for (Eigen::Index j = 0; j < m.cols(); ++j)
   {
     quantizers.push_back(UniformQuantizer::ForValues(m.col(j).data(), m.rows(), bits));
   }
-  WriteQuantizedColumns(quantizers, QuantizeColumns(m, quantizers), bits, out);
+  WriteQuantizedColumns(quantizers, QuantizeColumns(m, quantizers), bits, out, coding);
 }
 
-Eigen::MatrixXd DecodeColumns(ByteReader& in, Eigen::Index rows, Eigen::Index cols, int bits, const char* what)
+Eigen::MatrixXd DecodeColumns(
+  ByteReader& in, Eigen::Index rows, Eigen::Index cols, int bits, const char* what, const LevelCoding& coding)
 {
   std::vector<UniformQuantizer> quantizers(static_cast<std::size_t>(cols));
   for (auto& q : quantizers)
@@ -42,15 +45,14 @@ Eigen::MatrixXd DecodeColumns(ByteReader& in, Eigen::Index rows, Eigen::Index co
   }
   const std::uint64_t size = in.Count(1);
   const std::uint8_t* coded = in.Take(size);
-  const std::vector<std::uint32_t> levels =
-    DecodeSymbols(coded, size, static_cast<std::size_t>(rows * cols), bits, std::string("the ") + what);
+  const std::vector<std::vector<std::uint32_t>> levels = DecodeLevelColumns(coded, size,
+    static_cast<std::size_t>(cols), static_cast<std::size_t>(rows), bits, coding, std::string("the ") + what);
   Eigen::MatrixXd m(rows, cols);
-  std::size_t k = 0;
   for (Eigen::Index j = 0; j < cols; ++j)
   {
     for (Eigen::Index i = 0; i < rows; ++i)
     {
-      m(i, j) = quantizers[j].Dequantize(levels[k++]);
+      m(i, j) = quantizers[j].Dequantize(levels[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)]);
     }
   }
   return m;
@@ -74,15 +76,27 @@ std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector
   return levels;
 }
 
-void WriteQuantizedColumns(
-  const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels, int bits, ByteWriter& out)
+void WriteQuantizedColumns(const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels,
+  int bits, ByteWriter& out, const LevelCoding& coding)
 {
   for (const UniformQuantizer& q : quantizers)
   {
     out.F64(q.Minimum);
     out.F64(q.Maximum);
   }
-  out.Blob(EncodeSymbols(levels, bits));
+  const std::size_t rows = quantizers.empty() ? 0 : levels.size() / quantizers.size();
+  std::vector<std::vector<std::uint32_t>> columns;
+  for (std::size_t j = 0; j < quantizers.size(); ++j)
+  {
+    columns.emplace_back(levels.begin() + static_cast<std::ptrdiff_t>(j * rows),
+      levels.begin() + static_cast<std::ptrdiff_t>((j + 1) * rows));
+  }
+  std::vector<const std::vector<std::uint32_t>*> pointers;
+  for (const auto& column : columns)
+  {
+    pointers.push_back(&column);
+  }
+  out.Blob(EncodeLevelColumns(pointers, bits, coding));
 }
 
 void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
@@ -121,8 +135,10 @@ PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories)
   return PrincipalTrajectoriesByBlocks(rows, cols, centredRows, cols);
 }
 
-PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories& pca, const Rate& rate)
+PcaModel EncodePcaModel(
+  const Eigen::VectorXd& mean, const PrincipalTrajectories& pca, const Rate& rate, bool predictInTime)
 {
+  const LevelCoding inTime{ nullptr, predictInTime };
   rate.Validate("PCA");
   const int bits = rate.QuantizationBits;
   PcaModel model;
@@ -130,7 +146,7 @@ PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories
   // stages, so quantization errors of the mean and basis are compensated.
   Eigen::MatrixXd quantizedMean = mean;
   model.Prefix.U8(static_cast<std::uint8_t>(bits));
-  EncodeColumns(quantizedMean, bits, model.Prefix);
+  EncodeColumns(quantizedMean, bits, model.Prefix, inTime);
   model.Mean = quantizedMean.col(0);
 
   Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, pca.Basis.cols())
@@ -144,7 +160,7 @@ PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories
   model.Prefix.U32(static_cast<std::uint32_t>(c));
   if (c > 0)
   {
-    EncodeColumns(model.Basis, bits, model.Prefix);
+    EncodeColumns(model.Basis, bits, model.Prefix, inTime);
   }
   return model;
 }
@@ -168,7 +184,7 @@ Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const Pc
 }
 
 PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
-  const ProgressCallback& progress, const PrincipalTrajectories* spectrum)
+  const ProgressCallback& progress, const PrincipalTrajectories* spectrum, const GeometryPrediction& prediction)
 {
   rate.Validate("PCA");
   ReportProgress(progress, 0.1);
@@ -181,12 +197,17 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
     spectrum = &computed;
   }
   ReportProgress(progress, 0.6);
-  PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, rate);
+  PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, rate, prediction.InTime);
   ReportProgress(progress, 0.75);
   if (model.Components > 0)
   {
     Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
-    EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix);
+    std::optional<PredictionPlan::Cluster> plan;
+    if (prediction.Mesh)
+    {
+      plan = WholeMeshPlan(*prediction.Mesh);
+    }
+    EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix, LevelCoding{ plan ? &*plan : nullptr, false });
   }
   ReportProgress(progress, 1.0);
   PcaEncoding result;
@@ -196,15 +217,17 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   return result;
 }
 
-PcaGeometry DecodePcaGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames)
+PcaGeometry DecodePcaGeometry(
+  ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
 {
+  const LevelCoding inTime{ nullptr, prediction.InTime };
   const int bits = in.U8();
   if (bits < 1 || bits > 24)
   {
     in.Fail("quantization bits " + std::to_string(bits) + " outside 1..24");
   }
   PcaGeometry g;
-  g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory").transpose();
+  g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory", inTime).transpose();
   const std::uint32_t c = in.U32();
   if (c > std::min<Eigen::Index>(numberOfPoints, 3 * numberOfFrames))
   {
@@ -212,8 +235,14 @@ PcaGeometry DecodePcaGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen
   }
   if (c > 0)
   {
-    g.Basis = DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories");
-    g.Coefficients = DecodeColumns(in, numberOfPoints, c, bits, "coefficients");
+    g.Basis = DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories", inTime);
+    std::optional<PredictionPlan::Cluster> plan;
+    if (prediction.Mesh)
+    {
+      plan = WholeMeshPlan(*prediction.Mesh);
+    }
+    g.Coefficients =
+      DecodeColumns(in, numberOfPoints, c, bits, "coefficients", LevelCoding{ plan ? &*plan : nullptr, false });
   }
   else
   {

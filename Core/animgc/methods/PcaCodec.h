@@ -7,6 +7,7 @@
 #include "animgc/format/Bytes.h"
 #include "animgc/analysis/Pca.h"
 #include "animgc/coding/Quantizer.h"
+#include "animgc/methods/CoefficientPrediction.h"
 
 #include <Eigen/Core>
 
@@ -43,9 +44,11 @@ PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories);
 
 /// trajectories: B, N_v x 3N_f. The progress callback gets values in [0, 1].
 /// spectrum: PcaSpectrum(trajectories) when already computed (rate control
-/// encodes many times); the file is the same either way.
+/// encodes many times); the file is the same either way. With a
+/// prediction, the levels are residuals of it (the file holds PRED).
 PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
-  const ProgressCallback& progress = {}, const PrincipalTrajectories* spectrum = nullptr);
+  const ProgressCallback& progress = {}, const PrincipalTrajectories* spectrum = nullptr,
+  const GeometryPrediction& prediction = {});
 
 /// The part of a GPCA payload that does not depend on the points: the
 /// quantized mean and eigen-trajectories. Coefficients fitted to it
@@ -59,8 +62,10 @@ struct PcaModel
   double RetainedEnergyPercent = 100.0;
 };
 
-/// mean: the exact mean trajectory; spectrum: the principal trajectories around it.
-PcaModel EncodePcaModel(const Eigen::VectorXd& mean, const PrincipalTrajectories& spectrum, const Rate& rate);
+/// mean: the exact mean trajectory; spectrum: the principal trajectories
+/// around it; predictInTime: PRED's temporal prediction of their levels.
+PcaModel EncodePcaModel(
+  const Eigen::VectorXd& mean, const PrincipalTrajectories& spectrum, const Rate& rate, bool predictInTime);
 
 /// Coefficients of some rows of B for the model's dequantized mean and basis.
 Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model);
@@ -69,11 +74,14 @@ Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const Pc
 /// replaced by the dequantized values.
 std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector<UniformQuantizer>& quantizers);
 
-/// Appends the columns' ranges and their levels (column-major), coded.
-void WriteQuantizedColumns(
-  const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels, int bits, ByteWriter& out);
+/// Appends the columns' ranges and their levels (column-major), coded as
+/// the coding says.
+void WriteQuantizedColumns(const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels,
+  int bits, ByteWriter& out, const LevelCoding& coding);
 
-/// Decodes a GPCA payload for a sequence of the given size.
-PcaGeometry DecodePcaGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames);
+/// Decodes a GPCA payload for a sequence of the given size; prediction:
+/// what the block's PRED says.
+PcaGeometry DecodePcaGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction = {});
 
 } // namespace animgc

@@ -1,0 +1,412 @@
+#include "animgc/methods/CoefficientPrediction.h"
+
+#include "animgc/Errors.h"
+#include "animgc/coding/Quantizer.h"
+#include "animgc/coding/RangeCoder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace animgc
+{
+
+const char* CoefficientPredictionName(CoefficientPrediction p)
+{
+  return p == CoefficientPrediction::Parallelogram ? "Parallelogram" : "None";
+}
+
+namespace
+{
+/// CSR of items grouped by key: offsets (keys + 1 entries) and the items.
+template <typename ForEachPair>
+void BuildIndex(std::size_t keys, ForEachPair forEachPair, std::vector<std::int64_t>& offsets,
+  std::vector<std::int64_t>& items)
+{
+  offsets.assign(keys + 1, 0);
+  forEachPair([&](std::int64_t key, std::int64_t) { ++offsets[static_cast<std::size_t>(key) + 1]; });
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  items.resize(static_cast<std::size_t>(offsets.back()));
+  std::vector<std::int64_t> next(offsets.begin(), offsets.end() - 1);
+  forEachPair([&](std::int64_t key, std::int64_t item)
+    { items[static_cast<std::size_t>(next[static_cast<std::size_t>(key)]++)] = item; });
+}
+
+/// floor(a / b) for b > 0.
+std::int64_t FloorDivide(std::int64_t a, std::int64_t b)
+{
+  const std::int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/// The level the plan predicts at position k from the levels already known.
+std::int64_t Predict(const PredictionPlan::Cluster& plan, std::size_t k, const std::vector<std::uint32_t>& levels,
+  std::uint32_t maxLevel)
+{
+  const std::int64_t begin = plan.TermOffsets[k], end = plan.TermOffsets[k + 1];
+  if (begin == end)
+  {
+    return 0;
+  }
+  std::int64_t sum = 0;
+  for (std::int64_t t = begin; t < end; ++t)
+  {
+    const auto& [a, b, c] = plan.Terms[static_cast<std::size_t>(t)];
+    sum += static_cast<std::int64_t>(levels[static_cast<std::size_t>(a)]) + levels[static_cast<std::size_t>(b)] -
+      levels[static_cast<std::size_t>(c)];
+  }
+  // The mean, rounded half up, within the column's levels.
+  const std::int64_t n = end - begin;
+  return std::clamp<std::int64_t>(FloorDivide(2 * sum + n, 2 * n), 0, maxLevel);
+}
+/// The temporal prediction of level i of a trajectory column (3 values per frame).
+std::int64_t PredictInTime(const std::vector<std::uint32_t>& levels, std::size_t i, int order, std::uint32_t maxLevel)
+{
+  if (order == 0 || i < 3)
+  {
+    return 0;
+  }
+  const std::int64_t previous = levels[i - 3];
+  if (order == 1 || i < 6)
+  {
+    return previous;
+  }
+  return std::clamp<std::int64_t>(2 * previous - levels[i - 6], 0, maxLevel);
+}
+
+constexpr int TemporalOrders = 3;
+
+/// Estimated bits of a residual: its bit length, as IntegerModel codes it.
+double ResidualCost(std::int64_t residual)
+{
+  return std::log2(1.0 + 2.0 * static_cast<double>(residual < 0 ? -residual : residual));
+}
+} // namespace
+
+PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoints)
+  : Graph(BuildMeshGraph(cells, numberOfPoints))
+{
+  const std::size_t points = static_cast<std::size_t>(numberOfPoints);
+  const auto& triangles = Graph.Triangles;
+  BuildIndex(points,
+    [&](auto&& add)
+    {
+      for (std::size_t t = 0; t < triangles.size(); ++t)
+      {
+        for (std::int64_t v : triangles[t])
+        {
+          add(v, static_cast<std::int64_t>(t));
+        }
+      }
+    },
+    PointTriangleOffsets, PointTriangles);
+  BuildIndex(Graph.Edges.size(),
+    [&](auto&& add)
+    {
+      for (std::size_t t = 0; t < triangles.size(); ++t)
+      {
+        for (std::int64_t e : Graph.TriangleEdges[t])
+        {
+          add(e, static_cast<std::int64_t>(t));
+        }
+      }
+    },
+    EdgeTriangleOffsets, EdgeTriangles);
+
+  // Breadth first over the points: a point's triangle corners, then its
+  // other neighbours (edges of cells without triangles), so that a point's
+  // coded neighbours usually close parallelograms around it.
+  Position.assign(points, -1);
+  Traversal.reserve(points);
+  const auto reach = [&](std::int64_t v)
+  {
+    if (Position[static_cast<std::size_t>(v)] < 0)
+    {
+      Position[static_cast<std::size_t>(v)] = static_cast<std::int64_t>(Traversal.size());
+      Traversal.push_back(v);
+    }
+  };
+  std::size_t head = 0;
+  for (std::int64_t seed = 0; seed < numberOfPoints; ++seed)
+  {
+    reach(seed);
+    while (head < Traversal.size())
+    {
+      const std::int64_t p = Traversal[head++];
+      for (std::int64_t k = PointTriangleOffsets[p]; k < PointTriangleOffsets[p + 1]; ++k)
+      {
+        for (std::int64_t v : triangles[static_cast<std::size_t>(PointTriangles[static_cast<std::size_t>(k)])])
+        {
+          reach(v);
+        }
+      }
+      for (std::int64_t k = Graph.IncidentOffsets[p]; k < Graph.IncidentOffsets[p + 1]; ++k)
+      {
+        const auto& edge = Graph.Edges[static_cast<std::size_t>(Graph.IncidentEdges[static_cast<std::size_t>(k)])];
+        reach(edge[0] == p ? edge[1] : edge[0]);
+      }
+    }
+  }
+}
+
+PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int>& labels, int clusters)
+{
+  const std::size_t points = static_cast<std::size_t>(mesh.NumberOfPoints());
+  if (labels.size() != points)
+  {
+    throw InputError("the prediction's labels are not one per point");
+  }
+  // Each point's row among its cluster's members (ascending indices).
+  std::vector<std::int64_t> row(points);
+  std::vector<std::int64_t> count(static_cast<std::size_t>(clusters), 0);
+  for (std::size_t p = 0; p < points; ++p)
+  {
+    row[p] = count[static_cast<std::size_t>(labels[p])]++;
+  }
+  Clusters.resize(static_cast<std::size_t>(clusters));
+  for (Cluster& c : Clusters)
+  {
+    c.TermOffsets.push_back(0);
+  }
+  const auto& triangles = mesh.Graph.Triangles;
+  for (std::int64_t v : mesh.Traversal)
+  {
+    const int label = labels[static_cast<std::size_t>(v)];
+    const std::int64_t position = mesh.Position[static_cast<std::size_t>(v)];
+    const auto coded = [&](std::int64_t u)
+    { return labels[static_cast<std::size_t>(u)] == label && mesh.Position[static_cast<std::size_t>(u)] < position; };
+    Cluster& plan = Clusters[static_cast<std::size_t>(label)];
+    const std::size_t first = plan.Terms.size();
+    const auto term = [&](std::int64_t a, std::int64_t b, std::int64_t c)
+    {
+      plan.Terms.push_back(
+        { row[static_cast<std::size_t>(a)], row[static_cast<std::size_t>(b)], row[static_cast<std::size_t>(c)] });
+    };
+    const std::int64_t* own = mesh.PointTriangles.data() + mesh.PointTriangleOffsets[v];
+    const std::int64_t* ownEnd = mesh.PointTriangles.data() + mesh.PointTriangleOffsets[v + 1];
+    for (const std::int64_t* t = own; t != ownEnd; ++t)
+    {
+      const auto& tri = triangles[static_cast<std::size_t>(*t)];
+      const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+      const std::int64_t a = tri[(corner + 1) % 3], b = tri[(corner + 2) % 3];
+      if (!coded(a) || !coded(b))
+      {
+        continue;
+      }
+      // The triangles across the edge (a, b) opposite to v.
+      const std::int64_t edge = mesh.Graph.TriangleEdges[static_cast<std::size_t>(*t)][corner];
+      for (std::int64_t k = mesh.EdgeTriangleOffsets[edge]; k < mesh.EdgeTriangleOffsets[edge + 1]; ++k)
+      {
+        for (std::int64_t c : triangles[static_cast<std::size_t>(mesh.EdgeTriangles[static_cast<std::size_t>(k)])])
+        {
+          if (c != a && c != b && c != v && coded(c))
+          {
+            term(a, b, c);
+          }
+        }
+      }
+    }
+    if (plan.Terms.size() == first)
+    {
+      for (const std::int64_t* t = own; t != ownEnd; ++t)
+      {
+        for (std::int64_t u : triangles[static_cast<std::size_t>(*t)])
+        {
+          if (u != v && coded(u))
+          {
+            term(u, u, u);
+          }
+        }
+      }
+    }
+    if (plan.Terms.size() == first)
+    {
+      for (std::int64_t k = mesh.Graph.IncidentOffsets[v]; k < mesh.Graph.IncidentOffsets[v + 1]; ++k)
+      {
+        const auto& edge = mesh.Graph.Edges[static_cast<std::size_t>(mesh.Graph.IncidentEdges[static_cast<std::size_t>(k)])];
+        const std::int64_t u = edge[0] == v ? edge[1] : edge[0];
+        if (coded(u))
+        {
+          term(u, u, u);
+        }
+      }
+    }
+    if (plan.Terms.size() == first && !plan.Order.empty())
+    {
+      const std::int64_t previous = plan.Order.back();
+      plan.Terms.push_back({ previous, previous, previous });
+    }
+    plan.Order.push_back(row[static_cast<std::size_t>(v)]);
+    plan.TermOffsets.push_back(static_cast<std::int64_t>(plan.Terms.size()));
+  }
+}
+
+PredictionPlan::Cluster WholeMeshPlan(const PredictionMesh& mesh)
+{
+  return std::move(
+    PredictionPlan(mesh, std::vector<int>(static_cast<std::size_t>(mesh.NumberOfPoints()), 0), 1).Clusters[0]);
+}
+
+Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>& columns,
+  const PredictionPlan::Cluster& plan, std::uint32_t maxLevel)
+{
+  RangeEncoder encoder;
+  IntegerModel residuals;
+  for (const std::vector<std::uint32_t>* levels : columns)
+  {
+    for (std::size_t k = 0; k < plan.Order.size(); ++k)
+    {
+      const std::int64_t level = (*levels)[static_cast<std::size_t>(plan.Order[k])];
+      residuals.Encode(encoder, ZigZag(static_cast<std::int32_t>(level - Predict(plan, k, *levels, maxLevel))));
+    }
+  }
+  return encoder.Finish();
+}
+
+std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t* data, std::size_t size,
+  std::size_t columns, std::uint32_t maxLevel, const PredictionPlan::Cluster& plan, const char* what)
+{
+  const std::size_t rows = plan.Order.size();
+  if (columns > 0 && rows > 0 && rows * columns / MaxSymbolsPerByte(1) > size + 1)
+  {
+    throw FormatError(std::string(what) + ": " + std::to_string(rows * columns) + " levels cannot be coded in " +
+      std::to_string(size) + " bytes");
+  }
+  RangeDecoder decoder(data, size, what);
+  IntegerModel residuals;
+  std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
+  for (std::vector<std::uint32_t>& column : levels)
+  {
+    for (std::size_t k = 0; k < rows; ++k)
+    {
+      const std::int64_t level = Predict(plan, k, column, maxLevel) + UnZigZag(residuals.Decode(decoder));
+      if (level < 0 || level > maxLevel)
+      {
+        throw FormatError(std::string(what) + ": a level outside 0.." + std::to_string(maxLevel));
+      }
+      column[static_cast<std::size_t>(plan.Order[k])] = static_cast<std::uint32_t>(level);
+    }
+  }
+  return levels;
+}
+
+Bytes EncodeTrajectoryLevels(const std::vector<const std::vector<std::uint32_t>*>& columns, std::uint32_t maxLevel)
+{
+  RangeEncoder encoder;
+  IntegerModel orders, residuals;
+  for (const std::vector<std::uint32_t>* levels : columns)
+  {
+    int best = 0;
+    double bestCost = 0.0;
+    for (int order = 0; order < TemporalOrders; ++order)
+    {
+      double cost = 0.0;
+      for (std::size_t i = 0; i < levels->size(); ++i)
+      {
+        cost += ResidualCost((*levels)[i] - PredictInTime(*levels, i, order, maxLevel));
+      }
+      if (order == 0 || cost < bestCost)
+      {
+        best = order;
+        bestCost = cost;
+      }
+    }
+    orders.Encode(encoder, static_cast<std::uint32_t>(best));
+    for (std::size_t i = 0; i < levels->size(); ++i)
+    {
+      const std::int64_t residual = (*levels)[i] - PredictInTime(*levels, i, best, maxLevel);
+      residuals.Encode(encoder, ZigZag(static_cast<std::int32_t>(residual)));
+    }
+  }
+  return encoder.Finish();
+}
+
+std::vector<std::vector<std::uint32_t>> DecodeTrajectoryLevels(const std::uint8_t* data, std::size_t size,
+  std::size_t columns, std::size_t rows, std::uint32_t maxLevel, const char* what)
+{
+  if (columns > 0 && rows > 0 && rows * columns / MaxSymbolsPerByte(1) > size + 1)
+  {
+    throw FormatError(std::string(what) + ": " + std::to_string(rows * columns) + " levels cannot be coded in " +
+      std::to_string(size) + " bytes");
+  }
+  RangeDecoder decoder(data, size, what);
+  IntegerModel orders, residuals;
+  std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
+  for (std::vector<std::uint32_t>& column : levels)
+  {
+    const std::uint32_t order = orders.Decode(decoder);
+    if (order >= TemporalOrders)
+    {
+      throw FormatError(std::string(what) + ": unknown temporal prediction order " + std::to_string(order));
+    }
+    for (std::size_t i = 0; i < rows; ++i)
+    {
+      const std::int64_t level =
+        PredictInTime(column, i, static_cast<int>(order), maxLevel) + UnZigZag(residuals.Decode(decoder));
+      if (level < 0 || level > maxLevel)
+      {
+        throw FormatError(std::string(what) + ": a level outside 0.." + std::to_string(maxLevel));
+      }
+      column[i] = static_cast<std::uint32_t>(level);
+    }
+  }
+  return levels;
+}
+
+Bytes SerializePrediction(CoefficientPrediction coefficients, bool inTime)
+{
+  return { static_cast<std::uint8_t>(coefficients), static_cast<std::uint8_t>(inTime ? 1 : 0) };
+}
+
+std::pair<CoefficientPrediction, bool> ParsePrediction(ByteReader r)
+{
+  const std::uint8_t coefficients = r.U8();
+  const std::uint8_t inTime = r.U8();
+  if (coefficients > static_cast<std::uint8_t>(CoefficientPrediction::Parallelogram) || inTime > 1 || !r.AtEnd())
+  {
+    r.Fail("unknown prediction " + std::to_string(coefficients) + ", " + std::to_string(inTime));
+  }
+  return { static_cast<CoefficientPrediction>(coefficients), inTime == 1 };
+}
+
+Bytes EncodeLevelColumns(const std::vector<const std::vector<std::uint32_t>*>& columns, int bits, const LevelCoding& coding)
+{
+  if (coding.Mesh)
+  {
+    return EncodePredictedLevels(columns, *coding.Mesh, MaxLevelOf(bits));
+  }
+  if (coding.InTime)
+  {
+    return EncodeTrajectoryLevels(columns, MaxLevelOf(bits));
+  }
+  std::vector<std::uint32_t> levels;
+  for (const std::vector<std::uint32_t>* column : columns)
+  {
+    levels.insert(levels.end(), column->begin(), column->end());
+  }
+  return EncodeSymbols(levels, bits);
+}
+
+std::vector<std::vector<std::uint32_t>> DecodeLevelColumns(const std::uint8_t* data, std::size_t size,
+  std::size_t columns, std::size_t rows, int bits, const LevelCoding& coding, const std::string& what)
+{
+  if (coding.Mesh)
+  {
+    return DecodePredictedLevels(data, size, columns, MaxLevelOf(bits), *coding.Mesh, what.c_str());
+  }
+  if (coding.InTime)
+  {
+    return DecodeTrajectoryLevels(data, size, columns, rows, MaxLevelOf(bits), what.c_str());
+  }
+  const std::vector<std::uint32_t> levels = DecodeSymbols(data, size, rows * columns, bits, what);
+  std::vector<std::vector<std::uint32_t>> out;
+  for (std::size_t j = 0; j < columns; ++j)
+  {
+    out.emplace_back(levels.begin() + static_cast<std::ptrdiff_t>(j * rows),
+      levels.begin() + static_cast<std::ptrdiff_t>((j + 1) * rows));
+  }
+  return out;
+}
+
+} // namespace animgc

@@ -1,0 +1,198 @@
+// The coefficient prediction along the mesh and the temporal prediction of
+// the trajectories (PRED): exact where their closed forms say so, lossless
+// for the decoded geometry, and safe on corrupt streams.
+#include "TestSupport.h"
+
+#include "animgc/Errors.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/methods/CoefficientPrediction.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace animgc;
+
+namespace
+{
+std::vector<const std::vector<std::uint32_t>*> Pointers(const std::vector<std::vector<std::uint32_t>>& columns)
+{
+  std::vector<const std::vector<std::uint32_t>*> pointers;
+  for (const auto& c : columns)
+  {
+    pointers.push_back(&c);
+  }
+  return pointers;
+}
+} // namespace
+
+TEST(Prediction, ParallelogramsPredictALinearFieldExactly)
+{
+  // On a grid, a + b - c of a field linear in the grid's coordinates is the
+  // field itself: only the traversal's first points cost anything.
+  const int nx = 60, ny = 50;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(mesh);
+  ASSERT_EQ(plan.Order.size(), static_cast<std::size_t>(nx * ny));
+  std::vector<std::vector<std::uint32_t>> linear(2, std::vector<std::uint32_t>(nx * ny));
+  std::vector<std::vector<std::uint32_t>> random(2, std::vector<std::uint32_t>(nx * ny));
+  std::mt19937 rng(3);
+  for (int i = 0; i < nx * ny; ++i)
+  {
+    linear[0][i] = static_cast<std::uint32_t>(7 * (i % nx) + 3 * (i / nx) + 100);
+    linear[1][i] = static_cast<std::uint32_t>(1000 - 2 * (i % nx) + 5 * (i / nx));
+    random[0][i] = rng() % 4096;
+    random[1][i] = rng() % 4096;
+  }
+  const Bytes exact = EncodeLevelColumns(Pointers(linear), 12, LevelCoding{ &plan, false });
+  const Bytes noisy = EncodeLevelColumns(Pointers(random), 12, LevelCoding{ &plan, false });
+  // 6000 zero residuals: well under a bit each; random levels: near 12 bits.
+  EXPECT_LT(exact.size(), 6000u / 8 / 4);
+  EXPECT_GT(noisy.size(), 6000u * 11 / 8);
+  for (const auto& [columns, stream] : { std::pair{ &linear, &exact }, std::pair{ &random, &noisy } })
+  {
+    EXPECT_EQ(DecodeLevelColumns(stream->data(), stream->size(), 2, nx * ny, 12, LevelCoding{ &plan, false }, "test"),
+      *columns);
+  }
+}
+
+TEST(Prediction, ClustersPredictFromTheirOwnMembersOnly)
+{
+  // Two clusters interleaved in stripes: a member's levels index its own
+  // cluster's rows, and a cluster's plan never names a row beyond them.
+  const int nx = 30, ny = 20;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
+  std::vector<int> labels(nx * ny);
+  for (int i = 0; i < nx * ny; ++i)
+  {
+    labels[i] = (i % nx) / 5 % 2;
+  }
+  const PredictionPlan plan(mesh, labels, 2);
+  for (int k = 0; k < 2; ++k)
+  {
+    const auto& c = plan.Clusters[k];
+    const std::int64_t members = std::count(labels.begin(), labels.end(), k);
+    ASSERT_EQ(static_cast<std::int64_t>(c.Order.size()), members);
+    for (const auto& term : c.Terms)
+    {
+      for (std::int64_t row : term)
+      {
+        EXPECT_GE(row, 0);
+        EXPECT_LT(row, members);
+      }
+    }
+    // Every member but the first predicts from something.
+    for (std::size_t p = 1; p < c.Order.size(); ++p)
+    {
+      EXPECT_LT(c.TermOffsets[p], c.TermOffsets[p + 1]);
+    }
+    // Levels linear in the position within the stripe pattern round trip.
+    std::vector<std::uint32_t> levels(static_cast<std::size_t>(members));
+    for (std::size_t r = 0; r < levels.size(); ++r)
+    {
+      levels[r] = static_cast<std::uint32_t>((r * 37) % 1024);
+    }
+    const Bytes coded = EncodeLevelColumns({ &levels }, 10, LevelCoding{ &c, false });
+    EXPECT_EQ(DecodeLevelColumns(coded.data(), coded.size(), 1, levels.size(), 10, LevelCoding{ &c, false }, "test")[0],
+      levels);
+  }
+}
+
+TEST(Prediction, TimeExtrapolationPredictsLinearMotionExactly)
+{
+  // A trajectory column moving linearly in time costs almost nothing with
+  // the second order; a random one round trips.
+  const std::size_t frames = 400;
+  std::vector<std::vector<std::uint32_t>> linear(1, std::vector<std::uint32_t>(3 * frames));
+  std::vector<std::vector<std::uint32_t>> random(1, std::vector<std::uint32_t>(3 * frames));
+  std::mt19937 rng(5);
+  for (std::size_t f = 0; f < frames; ++f)
+  {
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      linear[0][3 * f + k] = static_cast<std::uint32_t>(50 + (k + 1) * 9 * f);
+      random[0][3 * f + k] = rng() % 65536;
+    }
+  }
+  const LevelCoding inTime{ nullptr, true };
+  const Bytes exact = EncodeLevelColumns(Pointers(linear), 16, inTime);
+  const Bytes plain = EncodeLevelColumns(Pointers(linear), 16, LevelCoding{});
+  EXPECT_LT(exact.size() * 20, plain.size());
+  for (const auto& columns : { linear, random })
+  {
+    const Bytes coded = EncodeLevelColumns(Pointers(columns), 16, inTime);
+    EXPECT_EQ(DecodeLevelColumns(coded.data(), coded.size(), 1, 3 * frames, 16, inTime, "test"), columns);
+  }
+}
+
+TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
+{
+  // Prediction changes how levels are coded, not which: every method that
+  // predicts decodes to the same trajectories as without it.
+  const int nx = 24, ny = 18, frames = 30;
+  Sequence s;
+  s.Cells = test::GridTriangles(nx, ny);
+  s.NumberOfPoints = nx * ny;
+  s.Trajectories = test::WavingSheet(nx, ny, frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    s.Times.push_back(f);
+  }
+  for (Method method : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA })
+  {
+    EncoderOptions plain;
+    plain.Codec = method;
+    plain.Rate = { 99.99, 0, 14 };
+    plain.Prediction = CoefficientPrediction::None;
+    plain.TemporalPrediction = false;
+    EncoderOptions predicted = plain;
+    predicted.Prediction = CoefficientPrediction::Parallelogram;
+    predicted.TemporalPrediction = true;
+    const EncodedFile a = EncodeSequence(s, plain);
+    const EncodedFile b = EncodeSequence(s, predicted);
+    const CompressedSequence da = CompressedSequence::FromBytes(a.File);
+    const CompressedSequence db = CompressedSequence::FromBytes(b.File);
+    EXPECT_EQ(da.Trajectories(), db.Trajectories()) << MethodName(method);
+    EXPECT_LT(b.GeometryBytes, a.GeometryBytes) << MethodName(method);
+    const bool hasPrediction = std::any_of(
+      db.Chunks.begin(), db.Chunks.end(), [](const ChunkSummary& c) { return c.Type == "PRED"; });
+    EXPECT_TRUE(hasPrediction) << MethodName(method);
+  }
+}
+
+TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
+{
+  const int nx = 20, ny = 20;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(mesh);
+  std::vector<std::uint32_t> levels(nx * ny);
+  for (std::size_t i = 0; i < levels.size(); ++i)
+  {
+    levels[i] = static_cast<std::uint32_t>((i * 13) % 256);
+  }
+  std::mt19937 rng(11);
+  for (const LevelCoding& coding : { LevelCoding{ &plan, false }, LevelCoding{ nullptr, true } })
+  {
+    const Bytes coded = EncodeLevelColumns({ &levels }, 8, coding);
+    for (int trial = 0; trial < 200; ++trial)
+    {
+      Bytes broken = coded;
+      broken[rng() % broken.size()] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+      broken.resize(broken.size() - rng() % (broken.size() / 2 + 1));
+      try
+      {
+        const auto out = DecodeLevelColumns(broken.data(), broken.size(), 1, levels.size(), 8, coding, "broken");
+        for (std::uint32_t v : out[0])
+        {
+          EXPECT_LE(v, 255u);
+        }
+      }
+      catch (const FormatError&)
+      {
+      }
+    }
+    // Far more levels than the stream could hold are refused before decoding.
+    EXPECT_THROW(DecodeLevelColumns(coded.data(), 1, 100000, levels.size(), 8, coding, "short"), FormatError);
+  }
+}
