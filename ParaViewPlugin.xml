@@ -407,7 +407,6 @@
           <Property name="ArrayAbsoluteErrors" />
           <Property name="NumberOfClusters" />
           <Property name="BitAllocation" />
-        <Property name="CoefficientPrediction" />
           <Property name="CoefficientPrediction" />
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />
@@ -570,7 +569,6 @@
           <Property name="ArrayAbsoluteErrors" />
           <Property name="NumberOfClusters" />
           <Property name="BitAllocation" />
-        <Property name="CoefficientPrediction" />
           <Property name="CoefficientPrediction" />
           <Property name="RandomSeed" />
           <Property name="SubtractiveRadius" />

@@ -24,6 +24,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 IMAGES = os.path.join(HERE, "..", "docs", "images")
 OURS = ["S-CPCA non-uniform", "S-CPCA uniform", "CPCA", "PCA", "SVD"]
+# The same coders without PRED (issue 18), for the prediction's gain.
+UNPREDICTED = ["S-CPCA without prediction", "CPCA without prediction"]
 PEERS = ["SZ3", "quant+delta+zstd", "ZFP", "Draco", "meshoptimizer+zstd"]
 # Issue 18: fewer geometry bits than the best peer by this factor (5x elsewhere).
 TARGET_RATIO = {"horse-gallop": 3.0}
@@ -90,7 +92,7 @@ for path in sorted(glob.glob(os.path.join(HERE, "results", "rd-*.jsonl"))):
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
     for ax, metric, label in ((axes[0], "kg", "KG error (%)"), (axes[1], "sted", "STED")):
-        for codec in OURS[:2] + ["PCA", "SVD"] + PEERS:
+        for codec in OURS[:2] + ["PCA", "SVD"] + UNPREDICTED[:1] + PEERS:
             pts = front(by_codec.get(codec, []), metric)
             if pts:
                 ax.plot([p["bpvf"] for p in pts], [p[metric] for p in pts], marker="o", ms=3,
@@ -119,7 +121,7 @@ for path in sorted(glob.glob(os.path.join(HERE, "results", "rd-*.jsonl"))):
     report.append("| codec | KG 2 % | KG 0.5 % | KG 0.1 % |")
     report.append("|---|---|---|---|")
     needed = {}
-    for codec in OURS + PEERS:
+    for codec in OURS + [c for c in UNPREDICTED if c in by_codec] + PEERS:
         if codec == "CPCA":
             values = [[rate_at(v, t) for t in TARGETS] for v in cpca_by_seed.values()]
             cells = []

@@ -16,6 +16,25 @@ using namespace animgc;
 
 namespace
 {
+/// The grid of GridTriangles as quadrilaterals (their diagonals are no mesh edges).
+Topology GridQuads(int nx, int ny)
+{
+  Topology t;
+  t.Kind = DatasetKind::PolyData;
+  t.Lists.resize(4);
+  CellList& polys = t.Lists[2];
+  for (int j = 0; j + 1 < ny; ++j)
+  {
+    for (int i = 0; i + 1 < nx; ++i)
+    {
+      const std::int64_t a = j * nx + i;
+      polys.Connectivity.insert(polys.Connectivity.end(), { a, a + 1, a + nx + 1, a + nx });
+      polys.Offsets.push_back(polys.Offsets.back() + 4);
+    }
+  }
+  return t;
+}
+
 std::vector<const std::vector<std::uint32_t>*> Pointers(const std::vector<std::vector<std::uint32_t>>& columns)
 {
   std::vector<const std::vector<std::uint32_t>*> pointers;
@@ -132,15 +151,16 @@ TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
   // predicts decodes to the same trajectories as without it.
   const int nx = 24, ny = 18, frames = 30;
   Sequence s;
-  s.Cells = test::GridTriangles(nx, ny);
   s.NumberOfPoints = nx * ny;
   s.Trajectories = test::WavingSheet(nx, ny, frames);
   for (int f = 0; f < frames; ++f)
   {
     s.Times.push_back(f);
   }
+  for (const Topology& cells : { test::GridTriangles(nx, ny), GridQuads(nx, ny) })
   for (Method method : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA })
   {
+    s.Cells = cells;
     EncoderOptions plain;
     plain.Codec = method;
     plain.Rate = { 99.99, 0, 14 };

@@ -101,18 +101,16 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
       }
     },
     PointTriangleOffsets, PointTriangles);
-  BuildIndex(Graph.Edges.size(),
-    [&](auto&& add)
+  // Every triangle by each of its edges (a quad's diagonal is no edge of
+  // the graph, so the graph's edge indices cannot key this).
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
     {
-      for (std::size_t t = 0; t < triangles.size(); ++t)
-      {
-        for (std::int64_t e : Graph.TriangleEdges[t])
-        {
-          add(e, static_cast<std::int64_t>(t));
-        }
-      }
-    },
-    EdgeTriangleOffsets, EdgeTriangles);
+      EdgeTriangles.emplace_back(EdgeKey(triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3]), static_cast<std::int64_t>(t));
+    }
+  }
+  std::sort(EdgeTriangles.begin(), EdgeTriangles.end());
 
   // Breadth first over the points: a point's triangle corners, then its
   // other neighbours (edges of cells without triangles), so that a point's
@@ -195,10 +193,11 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
         continue;
       }
       // The triangles across the edge (a, b) opposite to v.
-      const std::int64_t edge = mesh.Graph.TriangleEdges[static_cast<std::size_t>(*t)][corner];
-      for (std::int64_t k = mesh.EdgeTriangleOffsets[edge]; k < mesh.EdgeTriangleOffsets[edge + 1]; ++k)
+      const std::uint64_t edge = mesh.EdgeKey(a, b);
+      auto across = std::lower_bound(mesh.EdgeTriangles.begin(), mesh.EdgeTriangles.end(), std::pair(edge, std::int64_t(0)));
+      for (; across != mesh.EdgeTriangles.end() && across->first == edge; ++across)
       {
-        for (std::int64_t c : triangles[static_cast<std::size_t>(mesh.EdgeTriangles[static_cast<std::size_t>(k)])])
+        for (std::int64_t c : triangles[static_cast<std::size_t>(across->second)])
         {
           if (c != a && c != b && c != v && coded(c))
           {

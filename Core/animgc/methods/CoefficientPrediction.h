@@ -11,6 +11,7 @@
 #include "animgc/analysis/MeshGraph.h"
 #include "animgc/format/Bytes.h"
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <utility>
@@ -46,7 +47,12 @@ private:
   std::vector<std::int64_t> Traversal;      // points in coding order
   std::vector<std::int64_t> Position;       // Position[Traversal[k]] = k
   std::vector<std::int64_t> PointTriangleOffsets, PointTriangles; // CSR
-  std::vector<std::int64_t> EdgeTriangleOffsets, EdgeTriangles;   // CSR over Graph.Edges
+  std::vector<std::pair<std::uint64_t, std::int64_t>> EdgeTriangles; // (EdgeKey, triangle), sorted
+  std::uint64_t EdgeKey(std::int64_t a, std::int64_t b) const
+  {
+    return static_cast<std::uint64_t>(std::min(a, b)) * static_cast<std::uint64_t>(Graph.NumberOfPoints) +
+      static_cast<std::uint64_t>(std::max(a, b));
+  }
 };
 
 /// The prediction of each member of each cluster (plain PCA: one cluster
