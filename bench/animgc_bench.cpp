@@ -115,6 +115,38 @@ int Metrics(const char* trajectoriesPath, const char* trianglesPath)
   return 0;
 }
 
+/// Opening an .agc file (parsing, decoding the levels) and decoding every
+/// frame: seconds and MB/s of float32 output, best of three runs.
+int Decode(const char* path)
+{
+  std::ifstream in(path, std::ios::binary);
+  const animgc::Bytes file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  double open = 1e300, frames = 1e300;
+  std::int64_t nv = 0, nf = 0;
+  double checksum = 0.0;
+  for (int run = 0; run < 3; ++run)
+  {
+    auto start = std::chrono::steady_clock::now();
+    const animgc::CompressedSequence decoded = animgc::CompressedSequence::FromBytes(file);
+    open = std::min(open, Seconds(start));
+    nv = decoded.Header.NumberOfPoints;
+    nf = decoded.Header.NumberOfFrames();
+    std::vector<double> xyz(static_cast<std::size_t>(3 * nv));
+    start = std::chrono::steady_clock::now();
+    for (std::int64_t f = 0; f < nf; ++f)
+    {
+      decoded.FramePoints(f, xyz.data());
+      checksum += xyz[0];
+    }
+    frames = std::min(frames, Seconds(start));
+  }
+  const double megabytes = 12.0 * static_cast<double>(nv * nf) / 1e6;
+  std::printf("{\"open_seconds\": %.4f, \"frames_seconds\": %.4f, \"frames_mb_per_s\": %.1f, "
+              "\"open_and_frames_mb_per_s\": %.1f, \"checksum\": %.6g}\n",
+    open, frames, megabytes / frames, megabytes / (open + frames), checksum);
+  return 0;
+}
+
 int Codec(int argc, char* argv[])
 {
   if (argc < 5 || argc > 8)
@@ -344,6 +376,10 @@ int main(int argc, char* argv[])
 {
   try
   {
+    if (argc == 3 && std::string(argv[1]) == "decode")
+    {
+      return Decode(argv[2]);
+    }
     if (argc >= 2 && std::string(argv[1]) == "codec")
     {
       return Codec(argc, argv);

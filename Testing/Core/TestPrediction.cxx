@@ -216,3 +216,22 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
     EXPECT_THROW(DecodeLevelColumns(coded.data(), 1, 100000, levels.size(), 8, coding, "short"), FormatError);
   }
 }
+
+TEST(Prediction, PointCloudsFallBackToNoCoefficientPrediction)
+{
+  // Without cells a point has no neighbours: the coefficients are coded as
+  // without prediction, so the file is the same whichever is asked for.
+  Sequence s;
+  s.Cells.Lists.resize(4);
+  s.NumberOfPoints = 300;
+  s.Trajectories = test::ExactRankTrajectories(300, 20, 4, 9);
+  for (int f = 0; f < 20; ++f)
+  {
+    s.Times.push_back(f);
+  }
+  EncoderOptions parallelogram;
+  parallelogram.Codec = Method::SCPCA;
+  EncoderOptions none = parallelogram;
+  none.Prediction = CoefficientPrediction::None;
+  EXPECT_EQ(EncodeSequence(s, parallelogram).File, EncodeSequence(s, none).File);
+}

@@ -175,7 +175,11 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
     a.Bounds[2 * k + 1] = upper[k];
   }
   const auto analysed = [&](double p) { ReportProgress(progress, 0.2 + 0.8 * p); };
-  a.Prediction = PredictionFor(options.Codec, points, options);
+  // The whole cells are rank 0's: it decides, and every process learns it.
+  double joined = 0.0;
+  OnRoot(comm, [&] { joined = AnyCellJoinsPoints(a.Side.Cells) ? 1.0 : 0.0; });
+  comm.Maximum(&joined, 1);
+  a.Prediction = PredictionFor(options.Codec, joined > 0.0, points, options);
   if (a.Prediction.Coefficients)
   {
     OnRoot(comm, [&] { a.Mesh.emplace(a.Side.Cells, points); });

@@ -41,7 +41,22 @@ ClusteredSettings ClusteringOf(const EncoderOptions& options, std::vector<int> o
   return settings;
 }
 
-BlockPrediction PredictionFor(Method codec, std::int64_t numberOfPoints, const EncoderOptions& options)
+bool AnyCellJoinsPoints(const Topology& cells)
+{
+  for (const CellList& list : cells.Lists)
+  {
+    for (std::size_t c = 1; c < list.Offsets.size(); ++c)
+    {
+      if (list.Offsets[c] - list.Offsets[c - 1] >= 2)
+      {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+BlockPrediction PredictionFor(Method codec, bool pointsHaveNeighbours, std::int64_t numberOfPoints, const EncoderOptions& options)
 {
   BlockPrediction p;
   if (numberOfPoints == 0 ||
@@ -49,11 +64,12 @@ BlockPrediction PredictionFor(Method codec, std::int64_t numberOfPoints, const E
   {
     return p;
   }
-  p.Coefficients = options.Prediction != CoefficientPrediction::None;
+  p.Coefficients = options.Prediction != CoefficientPrediction::None && pointsHaveNeighbours;
+  const CoefficientPrediction coefficients = p.Coefficients ? options.Prediction : CoefficientPrediction::None;
   p.Temporal = options.TemporalPrediction;
   if (p.Coefficients || p.Temporal)
   {
-    p.Payload = SerializePrediction(options.Prediction, p.Temporal);
+    p.Payload = SerializePrediction(coefficients, p.Temporal);
   }
   return p;
 }
@@ -177,7 +193,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   if (!options.OmitGeometry && !FromArray)
   {
-    Prediction = PredictionFor(options.Codec, sequence.NumberOfPoints, options);
+    Prediction = PredictionFor(options.Codec, AnyCellJoinsPoints(sequence.Cells), sequence.NumberOfPoints, options);
   }
   if (Prediction.Coefficients)
   {

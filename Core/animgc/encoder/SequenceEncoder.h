@@ -66,13 +66,17 @@ EncoderOptions AnalysedForOneRate(const EncoderOptions& options);
 
 /// A block's prediction as the options give it: PRED's payload (empty
 /// without a prediction) and whether it needs the mesh or predicts in time.
+/// Points without neighbours (a point cloud) predict nothing along the mesh.
 struct BlockPrediction
 {
   Bytes Payload;
   bool Coefficients = false;
   bool Temporal = false;
 };
-BlockPrediction PredictionFor(Method codec, std::int64_t numberOfPoints, const EncoderOptions& options);
+BlockPrediction PredictionFor(
+  Method codec, bool pointsHaveNeighbours, std::int64_t numberOfPoints, const EncoderOptions& options);
+/// Whether some cell has two points or more.
+bool AnyCellJoinsPoints(const Topology& cells);
 
 /// Encodes one sequence at many rates: the side data is serialized and the
 /// sequence analysed once, in the constructor.
