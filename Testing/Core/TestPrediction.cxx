@@ -16,25 +16,6 @@ using namespace animgc;
 
 namespace
 {
-/// The grid of GridTriangles as quadrilaterals (their diagonals are no mesh edges).
-Topology GridQuads(int nx, int ny)
-{
-  Topology t;
-  t.Kind = DatasetKind::PolyData;
-  t.Lists.resize(4);
-  CellList& polys = t.Lists[2];
-  for (int j = 0; j + 1 < ny; ++j)
-  {
-    for (int i = 0; i + 1 < nx; ++i)
-    {
-      const std::int64_t a = j * nx + i;
-      polys.Connectivity.insert(polys.Connectivity.end(), { a, a + 1, a + nx + 1, a + nx });
-      polys.Offsets.push_back(polys.Offsets.back() + 4);
-    }
-  }
-  return t;
-}
-
 std::vector<const std::vector<std::uint32_t>*> Pointers(const std::vector<std::vector<std::uint32_t>>& columns)
 {
   std::vector<const std::vector<std::uint32_t>*> pointers;
@@ -52,7 +33,7 @@ TEST(Prediction, ParallelogramsPredictALinearFieldExactly)
   // field itself: only the traversal's first points cost anything.
   const int nx = 60, ny = 50;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(mesh);
+  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
   ASSERT_EQ(plan.Order.size(), static_cast<std::size_t>(nx * ny));
   std::vector<std::vector<std::uint32_t>> linear(2, std::vector<std::uint32_t>(nx * ny));
   std::vector<std::vector<std::uint32_t>> random(2, std::vector<std::uint32_t>(nx * ny));
@@ -157,7 +138,7 @@ TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
   {
     s.Times.push_back(f);
   }
-  for (const Topology& cells : { test::GridTriangles(nx, ny), GridQuads(nx, ny) })
+  for (const Topology& cells : { test::GridTriangles(nx, ny), test::GridPolygons(nx, ny, true) })
   for (Method method : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA })
   {
     s.Cells = cells;
@@ -185,7 +166,7 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
 {
   const int nx = 20, ny = 20;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(mesh);
+  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
   std::vector<std::uint32_t> levels(nx * ny);
   for (std::size_t i = 0; i < levels.size(); ++i)
   {

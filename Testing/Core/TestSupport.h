@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -33,27 +34,42 @@ inline std::vector<Sequence> WavingGridBlocks(int nx, int ny, int frames, double
   return builder.Finish();
 }
 
-/// A grid of nx x ny vertices in two triangles per square.
-inline Topology GridTriangles(int nx, int ny)
+/// A grid of nx x ny vertices, each square two triangles or one
+/// quadrilateral (whose diagonal is then no mesh edge).
+inline Topology GridPolygons(int nx, int ny, bool quads)
 {
   Topology t;
   t.Kind = DatasetKind::PolyData;
   t.Lists.resize(4);
   CellList& polys = t.Lists[2];
+  const auto add = [&polys](std::initializer_list<std::int64_t> cell)
+  {
+    polys.Connectivity.insert(polys.Connectivity.end(), cell);
+    polys.Offsets.push_back(polys.Offsets.back() + static_cast<std::int64_t>(cell.size()));
+  };
   for (int j = 0; j + 1 < ny; ++j)
   {
     for (int i = 0; i + 1 < nx; ++i)
     {
       const std::int64_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
-      for (std::int64_t v : { a, b, d, a, d, c })
+      if (quads)
       {
-        polys.Connectivity.push_back(v);
+        add({ a, b, d, c });
       }
-      polys.Offsets.push_back(polys.Offsets.back() + 3);
-      polys.Offsets.push_back(polys.Offsets.back() + 3);
+      else
+      {
+        add({ a, b, d });
+        add({ a, d, c });
+      }
     }
   }
   return t;
+}
+
+/// A grid of nx x ny vertices in two triangles per square.
+inline Topology GridTriangles(int nx, int ny)
+{
+  return GridPolygons(nx, ny, false);
 }
 
 /// B = mean + sum_k coefficient_k(i) * basis_k(t): exactly rank k after centring.

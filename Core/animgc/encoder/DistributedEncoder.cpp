@@ -362,11 +362,7 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
         {
           throw InputError("some points of the sequence have no coefficients");
         }
-        std::optional<PredictionPlan::Cluster> plan;
-        if (Mesh)
-        {
-          plan = WholeMeshPlan(*Mesh);
-        }
+        const std::optional<PredictionPlan::Cluster> plan = WholeMeshPlan(Mesh ? &*Mesh : nullptr);
         WriteQuantizedColumns(
           quantizers, levels, rate.QuantizationBits, model.Prefix, LevelCoding{ plan ? &*plan : nullptr, false });
       }

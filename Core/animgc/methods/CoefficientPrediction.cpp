@@ -12,27 +12,8 @@
 namespace animgc
 {
 
-const char* CoefficientPredictionName(CoefficientPrediction p)
-{
-  return p == CoefficientPrediction::Parallelogram ? "Parallelogram" : "None";
-}
-
 namespace
 {
-/// CSR of items grouped by key: offsets (keys + 1 entries) and the items.
-template <typename ForEachPair>
-void BuildIndex(std::size_t keys, ForEachPair forEachPair, std::vector<std::int64_t>& offsets,
-  std::vector<std::int64_t>& items)
-{
-  offsets.assign(keys + 1, 0);
-  forEachPair([&](std::int64_t key, std::int64_t) { ++offsets[static_cast<std::size_t>(key) + 1]; });
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  items.resize(static_cast<std::size_t>(offsets.back()));
-  std::vector<std::int64_t> next(offsets.begin(), offsets.end() - 1);
-  forEachPair([&](std::int64_t key, std::int64_t item)
-    { items[static_cast<std::size_t>(next[static_cast<std::size_t>(key)]++)] = item; });
-}
-
 /// floor(a / b) for b > 0.
 std::int64_t FloorDivide(std::int64_t a, std::int64_t b)
 {
@@ -89,18 +70,25 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
 {
   const std::size_t points = static_cast<std::size_t>(numberOfPoints);
   const auto& triangles = Graph.Triangles;
-  BuildIndex(points,
-    [&](auto&& add)
+  // Each point's triangles (CSR).
+  PointTriangleOffsets.assign(points + 1, 0);
+  for (const auto& tri : triangles)
+  {
+    for (std::int64_t v : tri)
     {
-      for (std::size_t t = 0; t < triangles.size(); ++t)
-      {
-        for (std::int64_t v : triangles[t])
-        {
-          add(v, static_cast<std::int64_t>(t));
-        }
-      }
-    },
-    PointTriangleOffsets, PointTriangles);
+      ++PointTriangleOffsets[static_cast<std::size_t>(v) + 1];
+    }
+  }
+  std::partial_sum(PointTriangleOffsets.begin(), PointTriangleOffsets.end(), PointTriangleOffsets.begin());
+  PointTriangles.resize(static_cast<std::size_t>(PointTriangleOffsets.back()));
+  std::vector<std::int64_t> next(PointTriangleOffsets.begin(), PointTriangleOffsets.end() - 1);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    for (std::int64_t v : triangles[t])
+    {
+      PointTriangles[static_cast<std::size_t>(next[static_cast<std::size_t>(v)]++)] = static_cast<std::int64_t>(t);
+    }
+  }
   // Every triangle by each of its edges (a quad's diagonal is no edge of
   // the graph, so the graph's edge indices cannot key this).
   for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -241,10 +229,36 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
   }
 }
 
-PredictionPlan::Cluster WholeMeshPlan(const PredictionMesh& mesh)
+std::optional<PredictionPlan::Cluster> WholeMeshPlan(const PredictionMesh* mesh)
 {
+  if (!mesh)
+  {
+    return std::nullopt;
+  }
   return std::move(
-    PredictionPlan(mesh, std::vector<int>(static_cast<std::size_t>(mesh.NumberOfPoints()), 0), 1).Clusters[0]);
+    PredictionPlan(*mesh, std::vector<int>(static_cast<std::size_t>(mesh->NumberOfPoints()), 0), 1).Clusters[0]);
+}
+
+namespace
+{
+/// Refuses more levels than a stream of size bytes can hold, before allocating.
+void CheckLevelCount(std::size_t rows, std::size_t columns, std::size_t size, const char* what)
+{
+  if (columns > 0 && rows > 0 && rows * columns / MaxSymbolsPerByte(1) > size + 1)
+  {
+    throw FormatError(std::string(what) + ": " + std::to_string(rows * columns) + " levels cannot be coded in " +
+      std::to_string(size) + " bytes");
+  }
+}
+
+/// A decoded prediction plus residual, which a corrupt stream can put outside the levels.
+std::uint32_t CheckedLevel(std::int64_t level, std::uint32_t maxLevel, const char* what)
+{
+  if (level < 0 || level > maxLevel)
+  {
+    throw FormatError(std::string(what) + ": a level outside 0.." + std::to_string(maxLevel));
+  }
+  return static_cast<std::uint32_t>(level);
 }
 
 Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>& columns,
@@ -267,11 +281,7 @@ std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t
   std::size_t columns, std::uint32_t maxLevel, const PredictionPlan::Cluster& plan, const char* what)
 {
   const std::size_t rows = plan.Order.size();
-  if (columns > 0 && rows > 0 && rows * columns / MaxSymbolsPerByte(1) > size + 1)
-  {
-    throw FormatError(std::string(what) + ": " + std::to_string(rows * columns) + " levels cannot be coded in " +
-      std::to_string(size) + " bytes");
-  }
+  CheckLevelCount(rows, columns, size, what);
   RangeDecoder decoder(data, size, what);
   IntegerModel residuals;
   std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
@@ -279,12 +289,8 @@ std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t
   {
     for (std::size_t k = 0; k < rows; ++k)
     {
-      const std::int64_t level = Predict(plan, k, column, maxLevel) + UnZigZag(residuals.Decode(decoder));
-      if (level < 0 || level > maxLevel)
-      {
-        throw FormatError(std::string(what) + ": a level outside 0.." + std::to_string(maxLevel));
-      }
-      column[static_cast<std::size_t>(plan.Order[k])] = static_cast<std::uint32_t>(level);
+      column[static_cast<std::size_t>(plan.Order[k])] =
+        CheckedLevel(Predict(plan, k, column, maxLevel) + UnZigZag(residuals.Decode(decoder)), maxLevel, what);
     }
   }
   return levels;
@@ -324,11 +330,7 @@ Bytes EncodeTrajectoryLevels(const std::vector<const std::vector<std::uint32_t>*
 std::vector<std::vector<std::uint32_t>> DecodeTrajectoryLevels(const std::uint8_t* data, std::size_t size,
   std::size_t columns, std::size_t rows, std::uint32_t maxLevel, const char* what)
 {
-  if (columns > 0 && rows > 0 && rows * columns / MaxSymbolsPerByte(1) > size + 1)
-  {
-    throw FormatError(std::string(what) + ": " + std::to_string(rows * columns) + " levels cannot be coded in " +
-      std::to_string(size) + " bytes");
-  }
+  CheckLevelCount(rows, columns, size, what);
   RangeDecoder decoder(data, size, what);
   IntegerModel orders, residuals;
   std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
@@ -341,17 +343,13 @@ std::vector<std::vector<std::uint32_t>> DecodeTrajectoryLevels(const std::uint8_
     }
     for (std::size_t i = 0; i < rows; ++i)
     {
-      const std::int64_t level =
-        PredictInTime(column, i, static_cast<int>(order), maxLevel) + UnZigZag(residuals.Decode(decoder));
-      if (level < 0 || level > maxLevel)
-      {
-        throw FormatError(std::string(what) + ": a level outside 0.." + std::to_string(maxLevel));
-      }
-      column[i] = static_cast<std::uint32_t>(level);
+      column[i] = CheckedLevel(
+        PredictInTime(column, i, static_cast<int>(order), maxLevel) + UnZigZag(residuals.Decode(decoder)), maxLevel, what);
     }
   }
   return levels;
 }
+} // namespace
 
 Bytes SerializePrediction(CoefficientPrediction coefficients, bool inTime)
 {

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <cstdint>
@@ -24,11 +25,9 @@ namespace animgc
 /// How the coefficient levels are coded (part of the file format: PRED's byte).
 enum class CoefficientPrediction : std::uint8_t
 {
-  None = 0,          // the levels themselves (no PRED chunk)
+  None = 0,          // the levels themselves
   Parallelogram = 1, // residuals from the mean of every parallelogram the coded neighbours close
 };
-
-const char* CoefficientPredictionName(CoefficientPrediction p);
 
 /// The connectivity side of the prediction, computed once per block: the
 /// points in the order of a breadth-first traversal of the triangles
@@ -39,7 +38,6 @@ class PredictionMesh
 public:
   PredictionMesh(const Topology& cells, std::int64_t numberOfPoints);
   std::int64_t NumberOfPoints() const { return Graph.NumberOfPoints; }
-  const std::vector<std::int64_t>& Order() const { return Traversal; }
 
 private:
   friend struct PredictionPlan;
@@ -74,39 +72,14 @@ struct PredictionPlan
   PredictionPlan(const PredictionMesh& mesh, const std::vector<int>& labels, int clusters);
 };
 
-/// The plan of plain PCA: one cluster of every point.
-PredictionPlan::Cluster WholeMeshPlan(const PredictionMesh& mesh);
-
-/// One range-coded stream of the residuals of several columns of one
-/// cluster with levels 0..maxLevel, column after column, each in the plan's
-/// order; a column holds the levels by member row.
-Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>& columns,
-  const PredictionPlan::Cluster& plan, std::uint32_t maxLevel);
-
-/// Inverse of EncodePredictedLevels: the columns' levels by member row;
-/// levels above maxLevel (a corrupt stream) are format errors.
-std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t* data, std::size_t size,
-  std::size_t columns, std::uint32_t maxLevel, const PredictionPlan::Cluster& plan, const char* what);
-
-/// Trajectory columns (a mean trajectory or eigen-trajectory: x, y, z per
-/// frame) coded with a temporal prediction of each level from the same
-/// coordinate's earlier frames (COBRA, Váša & Skala 2009, thesis ref.
-/// [52]): per column, the encoder picks the order (0: none, 1: the
-/// previous frame, 2: linear extrapolation from the two previous) with the
-/// fewest estimated bits. One stream, column after column, each its order
-/// and then its residuals.
-Bytes EncodeTrajectoryLevels(const std::vector<const std::vector<std::uint32_t>*>& columns, std::uint32_t maxLevel);
-
-/// Inverse of EncodeTrajectoryLevels for columns of rows levels each.
-std::vector<std::vector<std::uint32_t>> DecodeTrajectoryLevels(const std::uint8_t* data, std::size_t size,
-  std::size_t columns, std::size_t rows, std::uint32_t maxLevel, const char* what);
+/// The plan of plain PCA, one cluster of every point; nothing without a mesh.
+std::optional<PredictionPlan::Cluster> WholeMeshPlan(const PredictionMesh* mesh);
 
 /// What a block's PRED chunk says, with the mesh the decoder builds for it.
 struct GeometryPrediction
 {
   const PredictionMesh* Mesh = nullptr; // coefficients along the mesh (Parallelogram)
   bool InTime = false;                  // means and eigen-trajectories in time
-  bool Any() const { return Mesh || InTime; }
 };
 
 /// PRED's payload: u8 CoefficientPrediction, u8 1 with the temporal prediction, else 0.
@@ -115,7 +88,11 @@ Bytes SerializePrediction(CoefficientPrediction coefficients, bool inTime);
 std::pair<CoefficientPrediction, bool> ParsePrediction(ByteReader r);
 
 /// How a group of level columns of one bit count is coded: with a mesh
-/// plan (coefficients), in time (trajectories), or as plain symbols.
+/// plan (coefficients: residuals in the plan's order), in time
+/// (trajectories, x, y, z per frame: per column the order 0, 1 or 2 with
+/// the fewest estimated bits, then the residuals from the same coordinate's
+/// earlier frames; COBRA, Váša & Skala 2009, thesis ref. [52]), or as
+/// plain symbols.
 struct LevelCoding
 {
   const PredictionPlan::Cluster* Mesh = nullptr;

@@ -202,11 +202,7 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   if (model.Components > 0)
   {
     Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
-    std::optional<PredictionPlan::Cluster> plan;
-    if (prediction.Mesh)
-    {
-      plan = WholeMeshPlan(*prediction.Mesh);
-    }
+    const std::optional<PredictionPlan::Cluster> plan = WholeMeshPlan(prediction.Mesh);
     EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix, LevelCoding{ plan ? &*plan : nullptr, false });
   }
   ReportProgress(progress, 1.0);
@@ -236,11 +232,7 @@ PcaGeometry DecodePcaGeometry(
   if (c > 0)
   {
     g.Basis = DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories", inTime);
-    std::optional<PredictionPlan::Cluster> plan;
-    if (prediction.Mesh)
-    {
-      plan = WholeMeshPlan(*prediction.Mesh);
-    }
+    const std::optional<PredictionPlan::Cluster> plan = WholeMeshPlan(prediction.Mesh);
     g.Coefficients =
       DecodeColumns(in, numberOfPoints, c, bits, "coefficients", LevelCoding{ plan ? &*plan : nullptr, false });
   }
