@@ -16,6 +16,16 @@ vtkAnimGCCompressionSettings::vtkAnimGCCompressionSettings()
 {
 }
 
+void vtkAnimGCCompressionSettings::SetCoefficientPrediction(int prediction)
+{
+  prediction = std::clamp(prediction, 0, static_cast<int>(animgc::LastCoefficientPrediction));
+  if (prediction != this->CoefficientPrediction)
+  {
+    this->CoefficientPrediction = prediction;
+    this->Modified();
+  }
+}
+
 void vtkAnimGCCompressionSettings::SetArrayErrorBound(double fraction)
 {
   fraction = std::clamp(fraction, 0.0, animgc::ArrayErrorSettings::MaximumRelative);

@@ -72,9 +72,10 @@ public:
   ///@}
 
   ///@{
-  /// How the PCA coefficients are coded: 0 none, 1 parallelogram prediction
-  /// along the mesh (animgc::CoefficientPrediction). PCA, CPCA, S-CPCA, OPCA.
-  vtkSetClampMacro(CoefficientPrediction, int, 0, 1);
+  /// How the PCA coefficients are coded: 0 none, 1 parallelogram, 2
+  /// least-squares prediction along the mesh (animgc::CoefficientPrediction).
+  /// PCA, CPCA, S-CPCA, OPCA.
+  virtual void SetCoefficientPrediction(int prediction);
   vtkGetMacro(CoefficientPrediction, int);
   ///@}
 

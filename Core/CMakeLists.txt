@@ -49,3 +49,7 @@ set_target_properties(AnimGCCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(AnimGCCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD draco::draco)
 target_compile_options(AnimGCCore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+# The least-squares prediction must round alike in the encoder and every
+# decoder: IEEE double operations in the source's order, no fused multiply-add.
+set_source_files_properties(animgc/methods/CoefficientPrediction.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")

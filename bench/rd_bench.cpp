@@ -365,7 +365,7 @@ int main(int argc, char* argv[])
   }
   const int seeds = argc > 3 ? std::stoi(argv[3]) : 5;
   const std::string codecs = argc > 4 ? argv[4] : "all";
-  // CODECS: "all" or a comma-separated list of pca, scpca, noprediction, svd, cpca, peers.
+  // CODECS: "all" or a comma-separated list of pca, scpca, noprediction, parallelogram, svd, cpca, peers.
   auto wanted = [&](const std::string& name)
   { return codecs == "all" || ("," + codecs + ",").find("," + name + ",") != std::string::npos; };
   if (wanted("pca"))
@@ -383,6 +383,11 @@ int main(int argc, char* argv[])
       animgc::CoefficientPrediction::None);
     AnimGC(c, animgc::Method::CPCA, animgc::BitAllocation::NonUniform, "CPCA without prediction", 1,
       animgc::CoefficientPrediction::None);
+  }
+  if (wanted("parallelogram"))
+  {
+    AnimGC(c, animgc::Method::SCPCA, animgc::BitAllocation::NonUniform, "S-CPCA parallelogram prediction", 0,
+      animgc::CoefficientPrediction::Parallelogram);
   }
   if (wanted("svd"))
   {

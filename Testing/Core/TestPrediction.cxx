@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
 
 using namespace animgc;
@@ -55,6 +56,72 @@ TEST(Prediction, ParallelogramsPredictALinearFieldExactly)
     EXPECT_EQ(DecodeLevelColumns(stream->data(), stream->size(), 2, nx * ny, 12, LevelCoding{ &plan, false }, "test"),
       *columns);
   }
+}
+
+TEST(Prediction, LeastSquaresLearnsTheWeightsOfAnAffineMotion)
+{
+  // Points that move affinely (a rigid part) have trajectories, hence PCA
+  // coefficients, that are linear in their rest positions: every column is
+  // a + p . u for a position p of an irregular surface. a + b - c misses by
+  // the parallelogram's defect, different at every point; affine weights of
+  // four neighbours in general position reproduce 1 and p at once, so the
+  // weights that fit the first columns predict the later ones up to the
+  // levels' rounding (the least-squares predictor's premise). The first
+  // column, with nothing to fit, is predicted by the parallelograms' mean.
+  const int nx = 40, ny = 30, columns = 12;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
+  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3), height(0.0, 2.0), direction(-400.0, 400.0);
+  std::vector<std::array<double, 3>> rest(nx * ny);
+  for (int i = 0; i < nx * ny; ++i)
+  {
+    rest[i] = { i % nx + jitter(rng), i / nx + jitter(rng), height(rng) };
+  }
+  std::vector<std::vector<std::uint32_t>> affine(columns, std::vector<std::uint32_t>(nx * ny));
+  for (auto& column : affine)
+  {
+    const double u[3] = { direction(rng), direction(rng), direction(rng) };
+    for (int i = 0; i < nx * ny; ++i)
+    {
+      column[i] = static_cast<std::uint32_t>(std::lround(30000 + u[0] * rest[i][0] + u[1] * rest[i][1] + u[2] * rest[i][2]));
+    }
+  }
+  const auto code = [&](bool leastSquares, std::size_t count)
+  {
+    CoefficientCoding coding(&plan, leastSquares);
+    const std::vector<std::vector<std::uint32_t>> head(affine.begin(), affine.begin() + count);
+    return EncodeLevelColumns(Pointers(head), 16, coding.Coding());
+  };
+  EXPECT_EQ(code(true, 1), code(false, 1));
+  const std::size_t parallelogram = code(false, columns).size(), leastSquares = code(true, columns).size();
+  EXPECT_LT(2 * leastSquares, parallelogram) << leastSquares << " against " << parallelogram;
+}
+
+TEST(Prediction, LeastSquaresFitIsKeptAcrossStreams)
+{
+  // A cluster's columns of several bit counts are several streams: the
+  // decoder's fit, updated as it decodes them in order, predicts as the
+  // encoder's did, on smooth and on random levels.
+  const int nx = 25, ny = 20;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
+  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  std::mt19937 rng(13);
+  std::vector<std::vector<std::uint32_t>> first(3, std::vector<std::uint32_t>(nx * ny)), second = first;
+  for (int i = 0; i < nx * ny; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      first[j][i] = static_cast<std::uint32_t>((3000 + (j + 1) * (i % nx) * (i / nx)) % 4000);
+      second[j][i] = rng() % 1024;
+    }
+  }
+  CoefficientCoding encoding(&plan, true);
+  const Bytes a = EncodeLevelColumns(Pointers(first), 12, encoding.Coding());
+  const Bytes b = EncodeLevelColumns(Pointers(second), 10, encoding.Coding());
+  CoefficientCoding decoding(&plan, true);
+  EXPECT_EQ(DecodeLevelColumns(a.data(), a.size(), 3, nx * ny, 12, decoding.Coding(), "test"), first);
+  EXPECT_EQ(DecodeLevelColumns(b.data(), b.size(), 3, nx * ny, 10, decoding.Coding(), "test"), second);
 }
 
 TEST(Prediction, ClustersPredictFromTheirOwnMembersOnly)
@@ -140,6 +207,7 @@ TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
   }
   for (const Topology& cells : { test::GridTriangles(nx, ny), test::GridPolygons(nx, ny, true) })
   for (Method method : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA })
+  for (CoefficientPrediction prediction : { CoefficientPrediction::Parallelogram, CoefficientPrediction::LeastSquares })
   {
     s.Cells = cells;
     EncoderOptions plain;
@@ -148,7 +216,7 @@ TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
     plain.Prediction = CoefficientPrediction::None;
     plain.TemporalPrediction = false;
     EncoderOptions predicted = plain;
-    predicted.Prediction = CoefficientPrediction::Parallelogram;
+    predicted.Prediction = prediction;
     predicted.TemporalPrediction = true;
     const EncodedFile a = EncodeSequence(s, plain);
     const EncodedFile b = EncodeSequence(s, predicted);
@@ -173,9 +241,17 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
     levels[i] = static_cast<std::uint32_t>((i * 13) % 256);
   }
   std::mt19937 rng(11);
-  for (const LevelCoding& coding : { LevelCoding{ &plan, false }, LevelCoding{ nullptr, true } })
+  for (int kind = 0; kind < 3; ++kind)
   {
-    const Bytes coded = EncodeLevelColumns({ &levels }, 8, coding);
+    // The least-squares fit learns while it decodes: a fresh one per stream.
+    const auto coding = [&]
+    {
+      return std::make_unique<CoefficientCoding>(kind == 2 ? &plan : nullptr, true);
+    };
+    const auto levelCoding = [&](CoefficientCoding& fit)
+    { return kind == 0 ? LevelCoding{ &plan, false } : kind == 1 ? LevelCoding{ nullptr, true } : fit.Coding(); };
+    const auto encoding = coding();
+    const Bytes coded = EncodeLevelColumns({ &levels, &levels }, 8, levelCoding(*encoding));
     for (int trial = 0; trial < 200; ++trial)
     {
       Bytes broken = coded;
@@ -183,7 +259,9 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
       broken.resize(broken.size() - rng() % (broken.size() / 2 + 1));
       try
       {
-        const auto out = DecodeLevelColumns(broken.data(), broken.size(), 1, levels.size(), 8, coding, "broken");
+        const auto decoding = coding();
+        const auto out =
+          DecodeLevelColumns(broken.data(), broken.size(), 2, levels.size(), 8, levelCoding(*decoding), "broken");
         for (std::uint32_t v : out[0])
         {
           EXPECT_LE(v, 255u);
@@ -194,7 +272,9 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
       }
     }
     // Far more levels than the stream could hold are refused before decoding.
-    EXPECT_THROW(DecodeLevelColumns(coded.data(), 1, 100000, levels.size(), 8, coding, "short"), FormatError);
+    const auto decoding = coding();
+    EXPECT_THROW(
+      DecodeLevelColumns(coded.data(), 1, 100000, levels.size(), 8, levelCoding(*decoding), "short"), FormatError);
   }
 }
 
@@ -210,9 +290,13 @@ TEST(Prediction, PointCloudsFallBackToNoCoefficientPrediction)
   {
     s.Times.push_back(f);
   }
-  EncoderOptions parallelogram;
-  parallelogram.Codec = Method::SCPCA;
-  EncoderOptions none = parallelogram;
-  none.Prediction = CoefficientPrediction::None;
-  EXPECT_EQ(EncodeSequence(s, parallelogram).File, EncodeSequence(s, none).File);
+  for (CoefficientPrediction prediction : { CoefficientPrediction::Parallelogram, CoefficientPrediction::LeastSquares })
+  {
+    EncoderOptions predicted;
+    predicted.Codec = Method::SCPCA;
+    predicted.Prediction = prediction;
+    EncoderOptions none = predicted;
+    none.Prediction = CoefficientPrediction::None;
+    EXPECT_EQ(EncodeSequence(s, predicted).File, EncodeSequence(s, none).File);
+  }
 }

@@ -67,7 +67,6 @@ struct DistributedEncoder::Analysis
   SvdModel Svd;                        // SVD
   BlockPrediction Prediction;          // PRED
   std::optional<PredictionMesh> Mesh;  // rank 0 only, with a coefficient prediction
-  GeometryPrediction PredictionOf() const { return { Mesh ? &*Mesh : nullptr, Prediction.Temporal }; }
 
   DistributedEncoding EncodePca(const Rate& rate, const VertexCorrections* corrections) const;
   /// The file of a block geometry (its payloads on rank 0), written on rank
@@ -180,7 +179,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   OnRoot(comm, [&] { joined = AnyCellJoinsPoints(a.Side.Cells) ? 1.0 : 0.0; });
   comm.Maximum(&joined, 1);
   a.Prediction = PredictionFor(options.Codec, joined > 0.0, points, options);
-  if (a.Prediction.Coefficients)
+  if (a.Prediction.NeedsMesh())
   {
     OnRoot(comm, [&] { a.Mesh.emplace(a.Side.Cells, points); });
   }
@@ -255,7 +254,7 @@ DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCor
     return a.Write(GeometryOf(encoding), rate, corrections);
   }
   const ClusteredEncoding encoding = EncodeClusteredGeometry(
-    a.Rows, a.Clusters, rate, a.Options.Allocation, &a.Share, a.PredictionOf());
+    a.Rows, a.Clusters, rate, a.Options.Allocation, &a.Share, a.Prediction.With(a.Mesh));
   return a.Write(GeometryOf(a.Options.Codec, encoding, a.Prediction), rate, corrections);
 }
 
@@ -362,9 +361,8 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
         {
           throw InputError("some points of the sequence have no coefficients");
         }
-        const std::optional<PredictionPlan::Cluster> plan = WholeMeshPlan(Mesh ? &*Mesh : nullptr);
-        WriteQuantizedColumns(
-          quantizers, levels, rate.QuantizationBits, model.Prefix, LevelCoding{ plan ? &*plan : nullptr, false });
+        CoefficientCoding coding(Prediction.With(Mesh));
+        WriteQuantizedColumns(quantizers, levels, rate.QuantizationBits, model.Prefix, coding.Coding());
       }
       pca.Payload = std::move(model.Prefix.Data);
     });

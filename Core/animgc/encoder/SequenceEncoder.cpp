@@ -64,12 +64,11 @@ BlockPrediction PredictionFor(Method codec, bool pointsHaveNeighbours, std::int6
   {
     return p;
   }
-  p.Coefficients = options.Prediction != CoefficientPrediction::None && pointsHaveNeighbours;
-  const CoefficientPrediction coefficients = p.Coefficients ? options.Prediction : CoefficientPrediction::None;
+  p.Coefficients = pointsHaveNeighbours ? options.Prediction : CoefficientPrediction::None;
   p.Temporal = options.TemporalPrediction;
-  if (p.Coefficients || p.Temporal)
+  if (p.NeedsMesh() || p.Temporal)
   {
-    p.Payload = SerializePrediction(coefficients, p.Temporal);
+    p.Payload = SerializePrediction(p.Coefficients, p.Temporal);
   }
   return p;
 }
@@ -195,7 +194,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     Prediction = PredictionFor(options.Codec, AnyCellJoinsPoints(sequence.Cells), sequence.NumberOfPoints, options);
   }
-  if (Prediction.Coefficients)
+  if (Prediction.NeedsMesh())
   {
     Mesh.emplace(sequence.Cells, sequence.NumberOfPoints);
   }
@@ -212,7 +211,7 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
   }
   if (Settings.Codec == Method::PCA)
   {
-    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum, PredictionOf());
+    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh));
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca, Prediction), corrections);
   }
   if (Settings.Codec == Method::SVD)
@@ -221,7 +220,7 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
   }
   const ClusteredEncoding clustered =
-    EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, PredictionOf());
+    EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh));
   return WriteBlockFile(
     Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered, Prediction), corrections);
 }

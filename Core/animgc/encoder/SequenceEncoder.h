@@ -47,7 +47,7 @@ struct EncoderOptions
   /// PCA, CPCA, S-CPCA, OPCA: how the coefficient levels are coded, and
   /// whether the mean and eigen-trajectory levels are predicted in time
   /// (the decoded geometry is the same either way; CoefficientPrediction.h).
-  CoefficientPrediction Prediction = CoefficientPrediction::Parallelogram;
+  CoefficientPrediction Prediction = CoefficientPrediction::LeastSquares;
   bool TemporalPrediction = true;
 };
 
@@ -70,8 +70,14 @@ EncoderOptions AnalysedForOneRate(const EncoderOptions& options);
 struct BlockPrediction
 {
   Bytes Payload;
-  bool Coefficients = false;
+  CoefficientPrediction Coefficients = CoefficientPrediction::None;
   bool Temporal = false;
+  bool NeedsMesh() const { return Coefficients != CoefficientPrediction::None; }
+  /// What the payload coders predict, with the mesh built when NeedsMesh().
+  GeometryPrediction With(const std::optional<PredictionMesh>& mesh) const
+  {
+    return { mesh ? &*mesh : nullptr, Coefficients == CoefficientPrediction::LeastSquares, Temporal };
+  }
 };
 BlockPrediction PredictionFor(
   Method codec, bool pointsHaveNeighbours, std::int64_t numberOfPoints, const EncoderOptions& options);
@@ -92,7 +98,6 @@ public:
   const EncoderOptions& Options() const { return Settings; }
 
 private:
-  GeometryPrediction PredictionOf() const { return { Mesh ? &*Mesh : nullptr, Prediction.Temporal }; }
   const Sequence& Source;
   EncoderOptions Settings;
   std::vector<SideChunk> SideChunks; // TOPO, then one ARAY or BARY per array

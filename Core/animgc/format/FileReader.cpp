@@ -95,11 +95,11 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
         throw FormatError("unexpected PRED chunk at offset " + std::to_string(c.Offset));
       }
       const auto [coefficients, inTime] = ParsePrediction(c.Reader());
-      if (coefficients == CoefficientPrediction::Parallelogram)
+      if (coefficients != CoefficientPrediction::None)
       {
         mesh.emplace(s.Cells, s.Header.NumberOfPoints);
       }
-      prediction = GeometryPrediction{ mesh ? &*mesh : nullptr, inTime };
+      prediction = GeometryPrediction{ mesh ? &*mesh : nullptr, coefficients == CoefficientPrediction::LeastSquares, inTime };
       s.GeometryBytes += c.Size + ChunkOverhead;
     }
     else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)

@@ -528,7 +528,8 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     }
     out.Raw(ranges.Data.data(), ranges.Data.size());
     WriteBlocks(basisLevels, bits, out, inTime);
-    WriteBlocks(coefficientLevels, bits, out, LevelCoding{ plan ? &plan->Clusters[j] : nullptr, false });
+    CoefficientCoding coding(plan ? &plan->Clusters[j] : nullptr, prediction.LeastSquares);
+    WriteBlocks(coefficientLevels, bits, out, coding.Coding());
   }
   result.Payload = std::move(out.Data);
   return result;
@@ -698,8 +699,8 @@ ClusteredGeometry DecodeClusteredGeometry(
       }
     }
     c.Basis = ReadBlocks(in, 3 * numberOfFrames, bits, basisRanges, "cluster eigen-trajectories", inTime);
-    c.Coefficients = ReadBlocks(in, members, bits, coefficientRanges, "cluster coefficients",
-      LevelCoding{ plan ? &plan->Clusters[j] : nullptr, false });
+    CoefficientCoding coding(plan ? &plan->Clusters[j] : nullptr, prediction.LeastSquares);
+    c.Coefficients = ReadBlocks(in, members, bits, coefficientRanges, "cluster coefficients", coding.Coding());
     g.Clusters.push_back(std::move(c));
   }
   if (!in.AtEnd())

@@ -41,6 +41,72 @@ std::int64_t Predict(const PredictionPlan::Cluster& plan, std::size_t k, const s
   const std::int64_t n = end - begin;
   return std::clamp<std::int64_t>(FloorDivide(2 * sum + n, 2 * n), 0, maxLevel);
 }
+/// The points that predict position k (at most MaxStencil): those of its
+/// parallelograms (whole terms, in the plan's order), then its other coded
+/// neighbours; prior: the weights of the parallelograms' mean (sum 1).
+constexpr int MaxStencil = 6;
+int StencilOf(const PredictionPlan::Cluster& plan, std::size_t k, std::array<std::int64_t, MaxStencil>& rows,
+  std::array<double, MaxStencil>& prior)
+{
+  int count = 0;
+  int terms = 0;
+  std::array<int, MaxStencil> uses{};
+  for (std::int64_t t = plan.TermOffsets[k]; t < plan.TermOffsets[k + 1]; ++t)
+  {
+    const auto& term = plan.Terms[static_cast<std::size_t>(t)];
+    std::array<std::int64_t, MaxStencil> extended = rows;
+    std::array<int, MaxStencil> extendedUses = uses;
+    int extendedCount = count;
+    bool fits = true;
+    for (int corner = 0; corner < 3 && fits; ++corner)
+    {
+      const int sign = corner == 2 ? -1 : 1;
+      int i = 0;
+      while (i < extendedCount && extended[static_cast<std::size_t>(i)] != term[static_cast<std::size_t>(corner)])
+      {
+        ++i;
+      }
+      if (i == extendedCount)
+      {
+        if (extendedCount == MaxStencil)
+        {
+          fits = false;
+          break;
+        }
+        extended[static_cast<std::size_t>(extendedCount++)] = term[static_cast<std::size_t>(corner)];
+      }
+      extendedUses[static_cast<std::size_t>(i)] += sign;
+    }
+    if (!fits)
+    {
+      break;
+    }
+    rows = extended;
+    uses = extendedUses;
+    count = extendedCount;
+    ++terms;
+  }
+  for (int i = 0; i < count; ++i)
+  {
+    prior[static_cast<std::size_t>(i)] = static_cast<double>(uses[static_cast<std::size_t>(i)]) / terms;
+  }
+  // Then the other coded neighbours, with no weight in the prior.
+  for (std::int64_t n = plan.NeighbourOffsets[k]; n < plan.NeighbourOffsets[k + 1] && count < MaxStencil; ++n)
+  {
+    const std::int64_t r = plan.Neighbours[static_cast<std::size_t>(n)];
+    if (std::find(rows.begin(), rows.begin() + count, r) == rows.begin() + count)
+    {
+      rows[static_cast<std::size_t>(count)] = r;
+      prior[static_cast<std::size_t>(count++)] = 0.0;
+    }
+  }
+  return count;
+}
+
+/// The ridge weight, relative to the mean diagonal of the normal equations
+/// (measured on cow: 1e-5 .. 1e-3 within 0.3 %, 3e-2 1.5 % larger files).
+constexpr double RidgeFraction = 1e-4;
+
 /// The temporal prediction of level i of a trajectory column (3 values per frame).
 std::int64_t PredictInTime(const std::vector<std::uint32_t>& levels, std::size_t i, int order, std::uint32_t maxLevel)
 {
@@ -154,6 +220,7 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
   for (Cluster& c : Clusters)
   {
     c.TermOffsets.push_back(0);
+    c.NeighbourOffsets.push_back(0);
   }
   const auto& triangles = mesh.Graph.Triangles;
   for (std::int64_t v : mesh.Traversal)
@@ -224,9 +291,150 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
       const std::int64_t previous = plan.Order.back();
       plan.Terms.push_back({ previous, previous, previous });
     }
+    for (std::int64_t k = mesh.Graph.IncidentOffsets[v]; k < mesh.Graph.IncidentOffsets[v + 1]; ++k)
+    {
+      const auto& edge = mesh.Graph.Edges[static_cast<std::size_t>(mesh.Graph.IncidentEdges[static_cast<std::size_t>(k)])];
+      const std::int64_t u = edge[0] == v ? edge[1] : edge[0];
+      if (coded(u))
+      {
+        plan.Neighbours.push_back(row[static_cast<std::size_t>(u)]);
+      }
+    }
     plan.Order.push_back(row[static_cast<std::size_t>(v)]);
     plan.TermOffsets.push_back(static_cast<std::int64_t>(plan.Terms.size()));
+    plan.NeighbourOffsets.push_back(static_cast<std::int64_t>(plan.Neighbours.size()));
   }
+}
+
+NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
+  : Plan(plan)
+{
+  std::array<std::int64_t, MaxStencil> rows{};
+  std::array<double, MaxStencil> prior{};
+  SumOffsets.push_back(0);
+  for (std::size_t k = 0; k < plan.Order.size(); ++k)
+  {
+    const std::int64_t m = std::max(0, StencilOf(plan, k, rows, prior) - 1);
+    SumOffsets.push_back(SumOffsets.back() + m * (m + 1) / 2 + m);
+  }
+  Sums.assign(static_cast<std::size_t>(SumOffsets.back()), 0.0);
+}
+
+std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const
+{
+  std::array<std::int64_t, MaxStencil> rows{};
+  std::array<double, MaxStencil> prior{};
+  const int count = StencilOf(Plan, k, rows, prior);
+  const int m = count - 1;
+  if (Columns == 0 || m < 1)
+  {
+    return animgc::Predict(Plan, k, levels, maxLevel);
+  }
+  // (G + mu I) w = h + mu prior, by Gaussian elimination in a fixed order.
+  const double* sums = Sums.data() + SumOffsets[k];
+  double a[MaxStencil - 1][MaxStencil] = {};
+  double trace = 0.0;
+  for (int i = 0, u = 0; i < m; ++i)
+  {
+    for (int j = i; j < m; ++j, ++u)
+    {
+      a[i][j] = sums[u];
+      a[j][i] = sums[u];
+    }
+    trace += a[i][i];
+  }
+  const double mu = RidgeFraction * trace / m + 1e-9;
+  for (int i = 0; i < m; ++i)
+  {
+    a[i][i] += mu;
+    a[i][m] = sums[m * (m + 1) / 2 + i] + mu * prior[static_cast<std::size_t>(i + 1)];
+  }
+  for (int p = 0; p < m; ++p)
+  {
+    for (int i = p + 1; i < m; ++i)
+    {
+      const double f = a[i][p] / a[p][p];
+      for (int j = p; j <= m; ++j)
+      {
+        a[i][j] -= f * a[p][j];
+      }
+    }
+  }
+  const double base = levels[static_cast<std::size_t>(rows[0])];
+  double prediction = base;
+  double w[MaxStencil - 1] = {};
+  for (int i = m - 1; i >= 0; --i)
+  {
+    double r = a[i][m];
+    for (int j = i + 1; j < m; ++j)
+    {
+      r -= a[i][j] * w[j];
+    }
+    w[i] = r / a[i][i];
+  }
+  for (int i = 0; i < m; ++i)
+  {
+    prediction += w[i] * (static_cast<double>(levels[static_cast<std::size_t>(rows[static_cast<std::size_t>(i + 1)])]) - base);
+  }
+  if (!(std::abs(prediction) < 4.0 * static_cast<double>(maxLevel) + 4.0))
+  {
+    return animgc::Predict(Plan, k, levels, maxLevel);
+  }
+  return std::clamp<std::int64_t>(std::llround(prediction), 0, maxLevel);
+}
+
+void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& levels)
+{
+  std::array<std::int64_t, MaxStencil> rows{};
+  std::array<double, MaxStencil> prior{};
+  const int m = StencilOf(Plan, k, rows, prior) - 1;
+  if (m < 1)
+  {
+    return;
+  }
+  const double base = levels[static_cast<std::size_t>(rows[0])];
+  double x[MaxStencil - 1];
+  for (int i = 0; i < m; ++i)
+  {
+    x[i] = static_cast<double>(levels[static_cast<std::size_t>(rows[static_cast<std::size_t>(i + 1)])]) - base;
+  }
+  const double target = static_cast<double>(levels[static_cast<std::size_t>(Plan.Order[k])]) - base;
+  double* sums = Sums.data() + SumOffsets[k];
+  for (int i = 0, u = 0; i < m; ++i)
+  {
+    for (int j = i; j < m; ++j, ++u)
+    {
+      sums[u] += x[i] * x[j];
+    }
+  }
+  for (int i = 0; i < m; ++i)
+  {
+    sums[m * (m + 1) / 2 + i] += x[i] * target;
+  }
+}
+
+CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares)
+  : Plan(plan)
+{
+  if (plan && leastSquares)
+  {
+    Fit.emplace(*plan);
+  }
+}
+
+CoefficientCoding::CoefficientCoding(const GeometryPrediction& prediction)
+  : WholeMesh(WholeMeshPlan(prediction.Mesh))
+  , Plan(WholeMesh ? &*WholeMesh : nullptr)
+{
+  if (Plan && prediction.LeastSquares)
+  {
+    Fit.emplace(*Plan);
+  }
+}
+
+LevelCoding CoefficientCoding::Coding()
+{
+  return LevelCoding{ Plan, false, Fit ? &*Fit : nullptr };
 }
 
 std::optional<PredictionPlan::Cluster> WholeMeshPlan(const PredictionMesh* mesh)
@@ -261,8 +469,15 @@ std::uint32_t CheckedLevel(std::int64_t level, std::uint32_t maxLevel, const cha
   return static_cast<std::uint32_t>(level);
 }
 
+/// The prediction at position k: the parallelograms' mean, or the fit's.
+std::int64_t PredictAt(const PredictionPlan::Cluster& plan, const NeighbourhoodFit* fit, std::size_t k,
+  const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel)
+{
+  return fit ? fit->Predict(k, levels, maxLevel) : Predict(plan, k, levels, maxLevel);
+}
+
 Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>& columns,
-  const PredictionPlan::Cluster& plan, std::uint32_t maxLevel)
+  const PredictionPlan::Cluster& plan, NeighbourhoodFit* fit, std::uint32_t maxLevel)
 {
   RangeEncoder encoder;
   IntegerModel residuals;
@@ -271,14 +486,23 @@ Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>
     for (std::size_t k = 0; k < plan.Order.size(); ++k)
     {
       const std::int64_t level = (*levels)[static_cast<std::size_t>(plan.Order[k])];
-      residuals.Encode(encoder, ZigZag(static_cast<std::int32_t>(level - Predict(plan, k, *levels, maxLevel))));
+      residuals.Encode(encoder, ZigZag(static_cast<std::int32_t>(level - PredictAt(plan, fit, k, *levels, maxLevel))));
+    }
+    if (fit)
+    {
+      for (std::size_t k = 0; k < plan.Order.size(); ++k)
+      {
+        fit->Learn(k, *levels);
+      }
+      fit->ColumnDone();
     }
   }
   return encoder.Finish();
 }
 
 std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t* data, std::size_t size,
-  std::size_t columns, std::uint32_t maxLevel, const PredictionPlan::Cluster& plan, const char* what)
+  std::size_t columns, std::uint32_t maxLevel, const PredictionPlan::Cluster& plan, NeighbourhoodFit* fit,
+  const char* what)
 {
   const std::size_t rows = plan.Order.size();
   CheckLevelCount(rows, columns, size, what);
@@ -289,8 +513,16 @@ std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t
   {
     for (std::size_t k = 0; k < rows; ++k)
     {
-      column[static_cast<std::size_t>(plan.Order[k])] =
-        CheckedLevel(Predict(plan, k, column, maxLevel) + UnZigZag(residuals.Decode(decoder)), maxLevel, what);
+      column[static_cast<std::size_t>(plan.Order[k])] = CheckedLevel(
+        PredictAt(plan, fit, k, column, maxLevel) + UnZigZag(residuals.Decode(decoder)), maxLevel, what);
+    }
+    if (fit)
+    {
+      for (std::size_t k = 0; k < rows; ++k)
+      {
+        fit->Learn(k, column);
+      }
+      fit->ColumnDone();
     }
   }
   return levels;
@@ -360,7 +592,7 @@ std::pair<CoefficientPrediction, bool> ParsePrediction(ByteReader r)
 {
   const std::uint8_t coefficients = r.U8();
   const std::uint8_t inTime = r.U8();
-  if (coefficients > static_cast<std::uint8_t>(CoefficientPrediction::Parallelogram) || inTime > 1 || !r.AtEnd())
+  if (coefficients > static_cast<std::uint8_t>(LastCoefficientPrediction) || inTime > 1 || !r.AtEnd())
   {
     r.Fail("unknown prediction " + std::to_string(coefficients) + ", " + std::to_string(inTime));
   }
@@ -371,7 +603,7 @@ Bytes EncodeLevelColumns(const std::vector<const std::vector<std::uint32_t>*>& c
 {
   if (coding.Mesh)
   {
-    return EncodePredictedLevels(columns, *coding.Mesh, MaxLevelOf(bits));
+    return EncodePredictedLevels(columns, *coding.Mesh, coding.Fit, MaxLevelOf(bits));
   }
   if (coding.InTime)
   {
@@ -390,7 +622,7 @@ std::vector<std::vector<std::uint32_t>> DecodeLevelColumns(const std::uint8_t* d
 {
   if (coding.Mesh)
   {
-    return DecodePredictedLevels(data, size, columns, MaxLevelOf(bits), *coding.Mesh, what.c_str());
+    return DecodePredictedLevels(data, size, columns, MaxLevelOf(bits), *coding.Mesh, coding.Fit, what.c_str());
   }
   if (coding.InTime)
   {

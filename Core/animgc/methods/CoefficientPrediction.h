@@ -27,7 +27,9 @@ enum class CoefficientPrediction : std::uint8_t
 {
   None = 0,          // the levels themselves
   Parallelogram = 1, // residuals from the mean of every parallelogram the coded neighbours close
+  LeastSquares = 2,  // residuals from the neighbours' weights fitted to the columns coded before
 };
+constexpr CoefficientPrediction LastCoefficientPrediction = CoefficientPrediction::LeastSquares;
 
 /// The connectivity side of the prediction, computed once per block: the
 /// points in the order of a breadth-first traversal of the triangles
@@ -65,11 +67,42 @@ struct PredictionPlan
     std::vector<std::int64_t> Order;       // member rows (ascending members' indices) in coding order
     std::vector<std::int64_t> TermOffsets; // per position in Order, CSR into Terms
     std::vector<std::array<std::int64_t, 3>> Terms; // member rows (a, b, c): a + b - c
+    std::vector<std::int64_t> NeighbourOffsets;     // per position in Order, CSR into Neighbours
+    std::vector<std::int64_t> Neighbours;           // member rows of its mesh neighbours coded before it
   };
   std::vector<Cluster> Clusters;
 
   /// labels: each point's cluster (0 .. clusters - 1), all points.
   PredictionPlan(const PredictionMesh& mesh, const std::vector<int>& labels, int clusters);
+};
+
+/// The least-squares neighbourhood predictor (LeastSquares; after Vasa &
+/// Skala's geometry-driven predictors, thesis section 2.1): a point's level
+/// is an affine combination of the levels of up to six coded neighbours
+/// (its parallelograms' points first), with the weights that fit the
+/// columns of its cluster coded before (ridge regularized towards the
+/// parallelograms' mean, which also predicts the first column). A point whose trajectory is an affine combination of its
+/// neighbours' (a rigid or affine part) has the same weights in every column.
+/// The fit's sums are updated after every level; they are integers' products
+/// summed in a fixed order and solved by a fixed elimination, in IEEE double
+/// without contraction (the file is compiled with -ffp-contract=off), so the
+/// encoder and any decoder predict alike.
+class NeighbourhoodFit
+{
+public:
+  explicit NeighbourhoodFit(const PredictionPlan::Cluster& plan);
+  /// The prediction at position k of the plan from the levels already known.
+  std::int64_t Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const;
+  /// Adds the column's now known level at position k to the fit's sums.
+  void Learn(std::size_t k, const std::vector<std::uint32_t>& levels);
+  /// Called after each whole column.
+  void ColumnDone() { ++Columns; }
+
+private:
+  const PredictionPlan::Cluster& Plan;
+  std::vector<std::int64_t> SumOffsets; // per position, CSR into Sums: m (m + 1) / 2 + m for m weights
+  std::vector<double> Sums;             // the normal equations' upper triangle, then the right-hand side
+  std::int64_t Columns = 0;
 };
 
 /// The plan of plain PCA, one cluster of every point; nothing without a mesh.
@@ -78,7 +111,8 @@ std::optional<PredictionPlan::Cluster> WholeMeshPlan(const PredictionMesh* mesh)
 /// What a block's PRED chunk says, with the mesh the decoder builds for it.
 struct GeometryPrediction
 {
-  const PredictionMesh* Mesh = nullptr; // coefficients along the mesh (Parallelogram)
+  const PredictionMesh* Mesh = nullptr; // coefficients along the mesh (Parallelogram, LeastSquares)
+  bool LeastSquares = false;            // with the least-squares neighbourhood fit
   bool InTime = false;                  // means and eigen-trajectories in time
 };
 
@@ -97,6 +131,25 @@ struct LevelCoding
 {
   const PredictionPlan::Cluster* Mesh = nullptr;
   bool InTime = false;
+  NeighbourhoodFit* Fit = nullptr; // with a mesh plan (LeastSquares): kept over all of a cluster's coefficient streams
+};
+
+/// The coding of one cluster's coefficient columns: its plan, and the
+/// least-squares fit over all its streams (coded in column order).
+class CoefficientCoding
+{
+public:
+  CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares);
+  /// Plain PCA's: one cluster of every point, as the block's PRED says.
+  explicit CoefficientCoding(const GeometryPrediction& prediction);
+  CoefficientCoding(const CoefficientCoding&) = delete;
+  CoefficientCoding& operator=(const CoefficientCoding&) = delete;
+  LevelCoding Coding();
+
+private:
+  std::optional<PredictionPlan::Cluster> WholeMesh;
+  const PredictionPlan::Cluster* Plan;
+  std::optional<NeighbourhoodFit> Fit;
 };
 
 /// One stream of the columns' levels (each of bits bits), column after column.

@@ -202,8 +202,8 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   if (model.Components > 0)
   {
     Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
-    const std::optional<PredictionPlan::Cluster> plan = WholeMeshPlan(prediction.Mesh);
-    EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix, LevelCoding{ plan ? &*plan : nullptr, false });
+    CoefficientCoding coding(prediction);
+    EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix, coding.Coding());
   }
   ReportProgress(progress, 1.0);
   PcaEncoding result;
@@ -232,9 +232,8 @@ PcaGeometry DecodePcaGeometry(
   if (c > 0)
   {
     g.Basis = DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories", inTime);
-    const std::optional<PredictionPlan::Cluster> plan = WholeMeshPlan(prediction.Mesh);
-    g.Coefficients =
-      DecodeColumns(in, numberOfPoints, c, bits, "coefficients", LevelCoding{ plan ? &*plan : nullptr, false });
+    CoefficientCoding coding(prediction);
+    g.Coefficients = DecodeColumns(in, numberOfPoints, c, bits, "coefficients", coding.Coding());
   }
   else
   {
