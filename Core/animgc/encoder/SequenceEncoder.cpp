@@ -196,7 +196,16 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   if (Prediction.NeedsMesh())
   {
+    // The plan depends on the mesh and the clusters only: once for every rate.
     Mesh.emplace(sequence.Cells, sequence.NumberOfPoints);
+    if (options.Codec == Method::PCA)
+    {
+      Plan.emplace(*Mesh, std::vector<int>(static_cast<std::size_t>(sequence.NumberOfPoints), 0), 1);
+    }
+    else
+    {
+      Plan.emplace(*Mesh, Clusters.Labels, static_cast<int>(Clusters.Clusters.size()));
+    }
   }
   stage(1.0);
 }
@@ -211,7 +220,7 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
   }
   if (Settings.Codec == Method::PCA)
   {
-    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh));
+    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh, Plan));
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca, Prediction), corrections);
   }
   if (Settings.Codec == Method::SVD)
@@ -220,7 +229,7 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
   }
   const ClusteredEncoding clustered =
-    EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh));
+    EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan));
   return WriteBlockFile(
     Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered, Prediction), corrections);
 }

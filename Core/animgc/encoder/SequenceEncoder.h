@@ -73,10 +73,13 @@ struct BlockPrediction
   CoefficientPrediction Coefficients = CoefficientPrediction::None;
   bool Temporal = false;
   bool NeedsMesh() const { return Coefficients != CoefficientPrediction::None; }
-  /// What the payload coders predict, with the mesh built when NeedsMesh().
-  GeometryPrediction With(const std::optional<PredictionMesh>& mesh) const
+  /// What the payload coders predict, with the mesh built when NeedsMesh()
+  /// and, when built with the analysis, its plan for the clusters.
+  GeometryPrediction With(
+    const std::optional<PredictionMesh>& mesh, const std::optional<PredictionPlan>& plan = std::nullopt) const
   {
-    return { mesh ? &*mesh : nullptr, Coefficients == CoefficientPrediction::LeastSquares, Temporal };
+    return { mesh ? &*mesh : nullptr, Coefficients == CoefficientPrediction::LeastSquares, Temporal,
+      plan ? &*plan : nullptr };
   }
 };
 BlockPrediction PredictionFor(
@@ -107,6 +110,7 @@ private:
   SvdModel Svd;                   // SVD
   bool FromArray = false;         // the side chunks hold a PREF: no geometry is coded
   std::optional<PredictionMesh> Mesh; // with a coefficient prediction
+  std::optional<PredictionPlan> Plan; // Mesh's plan for the analysis's clusters (PCA: one)
   BlockPrediction Prediction;
 };
 

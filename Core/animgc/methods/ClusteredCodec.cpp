@@ -461,10 +461,11 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     InWholeOrder(std::vector<std::uint32_t>(model.Labels.begin(), model.Labels.end()), everyRow, share);
   out.Blob(EncodeSymbols(labels, labelBits));
   // The payload's levels are in whole order on rank 0 only: it predicts.
-  std::optional<PredictionPlan> plan;
-  if (prediction.Mesh && (!share || share->Comm->Rank() == 0))
+  std::optional<PredictionPlan> built;
+  const PredictionPlan* plan = prediction.Plan;
+  if (!plan && prediction.Mesh && (!share || share->Comm->Rank() == 0))
   {
-    plan.emplace(*prediction.Mesh, std::vector<int>(labels.begin(), labels.end()), k);
+    plan = &built.emplace(*prediction.Mesh, std::vector<int>(labels.begin(), labels.end()), k);
   }
   const LevelCoding inTime{ nullptr, prediction.InTime };
 

@@ -423,8 +423,8 @@ CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool l
 }
 
 CoefficientCoding::CoefficientCoding(const GeometryPrediction& prediction)
-  : WholeMesh(WholeMeshPlan(prediction.Mesh))
-  , Plan(WholeMesh ? &*WholeMesh : nullptr)
+  : WholeMesh(prediction.Plan ? std::nullopt : WholeMeshPlan(prediction.Mesh))
+  , Plan(prediction.Plan ? &prediction.Plan->Clusters.at(0) : WholeMesh ? &*WholeMesh : nullptr)
 {
   if (Plan && prediction.LeastSquares)
   {

@@ -1,5 +1,5 @@
 // Prediction of the PCA coefficients along the mesh (Coddyac, Váša & Skala
-// 2007, thesis section 2.1 ref. [51]; chunk PRED, docs/FORMAT.md): the
+// 2007, thesis section 2.1 ref. [34]; chunk PRED, docs/FORMAT.md): the
 // quantization levels of a coefficient column are coded as residuals from
 // a prediction by the point's neighbours already coded, in the order of a
 // traversal of the triangles. Each column has one uniform quantizer, so a
@@ -76,17 +76,18 @@ struct PredictionPlan
   PredictionPlan(const PredictionMesh& mesh, const std::vector<int>& labels, int clusters);
 };
 
-/// The least-squares neighbourhood predictor (LeastSquares; after Vasa &
-/// Skala's geometry-driven predictors, thesis section 2.1): a point's level
-/// is an affine combination of the levels of up to six coded neighbours
-/// (its parallelograms' points first), with the weights that fit the
-/// columns of its cluster coded before (ridge regularized towards the
-/// parallelograms' mean, which also predicts the first column). A point whose trajectory is an affine combination of its
-/// neighbours' (a rigid or affine part) has the same weights in every column.
-/// The fit's sums are updated after every level; they are integers' products
-/// summed in a fixed order and solved by a fixed elimination, in IEEE double
-/// without contraction (the file is compiled with -ffp-contract=off), so the
-/// encoder and any decoder predict alike.
+/// The least-squares neighbourhood predictor (LeastSquares; after Váša &
+/// Skala's geometry-driven predictors, thesis section 2.1 ref. [51]): a
+/// point's level is an affine combination of the levels of up to six coded
+/// neighbours (its parallelograms' points first), with the weights that fit
+/// the columns of its cluster coded before (ridge regularized towards the
+/// parallelograms' mean, which also predicts the first column). A point
+/// whose trajectory is an affine combination of its neighbours' (a rigid or
+/// affine part) has the same weights in every column. The fit's sums are
+/// updated after every column; they are integers' products summed in a
+/// fixed order and solved by a fixed elimination, in IEEE double without
+/// contraction (the file is compiled with -ffp-contract=off), so the
+/// encoder and any decoder predict alike (docs/FORMAT.md, PRED).
 class NeighbourhoodFit
 {
 public:
@@ -114,6 +115,7 @@ struct GeometryPrediction
   const PredictionMesh* Mesh = nullptr; // coefficients along the mesh (Parallelogram, LeastSquares)
   bool LeastSquares = false;            // with the least-squares neighbourhood fit
   bool InTime = false;                  // means and eigen-trajectories in time
+  const PredictionPlan* Plan = nullptr; // Mesh's plan for the clusters, when the encoder's analysis built it
 };
 
 /// PRED's payload: u8 CoefficientPrediction, u8 1 with the temporal prediction, else 0.
@@ -125,7 +127,7 @@ std::pair<CoefficientPrediction, bool> ParsePrediction(ByteReader r);
 /// plan (coefficients: residuals in the plan's order), in time
 /// (trajectories, x, y, z per frame: per column the order 0, 1 or 2 with
 /// the fewest estimated bits, then the residuals from the same coordinate's
-/// earlier frames; COBRA, Váša & Skala 2009, thesis ref. [52]), or as
+/// earlier frames; COBRA, Váša & Skala 2009, thesis ref. [9]), or as
 /// plain symbols.
 struct LevelCoding
 {
