@@ -311,10 +311,15 @@ NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
 {
   std::array<std::int64_t, MaxStencil> rows{};
   std::array<double, MaxStencil> prior{};
+  StencilOffsets.push_back(0);
   SumOffsets.push_back(0);
   for (std::size_t k = 0; k < plan.Order.size(); ++k)
   {
-    const std::int64_t m = std::max(0, StencilOf(plan, k, rows, prior) - 1);
+    const int count = StencilOf(plan, k, rows, prior);
+    StencilRows.insert(StencilRows.end(), rows.begin(), rows.begin() + count);
+    StencilPrior.insert(StencilPrior.end(), prior.begin(), prior.begin() + count);
+    StencilOffsets.push_back(static_cast<std::int64_t>(StencilRows.size()));
+    const std::int64_t m = std::max(0, count - 1);
     SumOffsets.push_back(SumOffsets.back() + m * (m + 1) / 2 + m);
   }
   Sums.assign(static_cast<std::size_t>(SumOffsets.back()), 0.0);
@@ -322,10 +327,9 @@ NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
 
 std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const
 {
-  std::array<std::int64_t, MaxStencil> rows{};
-  std::array<double, MaxStencil> prior{};
-  const int count = StencilOf(Plan, k, rows, prior);
-  const int m = count - 1;
+  const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
+  const double* prior = StencilPrior.data() + StencilOffsets[k];
+  const int m = static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1;
   if (Columns == 0 || m < 1)
   {
     return animgc::Predict(Plan, k, levels, maxLevel);
@@ -347,7 +351,7 @@ std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uin
   for (int i = 0; i < m; ++i)
   {
     a[i][i] += mu;
-    a[i][m] = sums[m * (m + 1) / 2 + i] + mu * prior[static_cast<std::size_t>(i + 1)];
+    a[i][m] = sums[m * (m + 1) / 2 + i] + mu * prior[i + 1];
   }
   for (int p = 0; p < m; ++p)
   {
@@ -374,7 +378,7 @@ std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uin
   }
   for (int i = 0; i < m; ++i)
   {
-    prediction += w[i] * (static_cast<double>(levels[static_cast<std::size_t>(rows[static_cast<std::size_t>(i + 1)])]) - base);
+    prediction += w[i] * (static_cast<double>(levels[static_cast<std::size_t>(rows[i + 1])]) - base);
   }
   if (!(std::abs(prediction) < 4.0 * static_cast<double>(maxLevel) + 4.0))
   {
@@ -385,9 +389,8 @@ std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uin
 
 void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& levels)
 {
-  std::array<std::int64_t, MaxStencil> rows{};
-  std::array<double, MaxStencil> prior{};
-  const int m = StencilOf(Plan, k, rows, prior) - 1;
+  const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
+  const int m = static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1;
   if (m < 1)
   {
     return;
@@ -396,7 +399,7 @@ void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& le
   double x[MaxStencil - 1];
   for (int i = 0; i < m; ++i)
   {
-    x[i] = static_cast<double>(levels[static_cast<std::size_t>(rows[static_cast<std::size_t>(i + 1)])]) - base;
+    x[i] = static_cast<double>(levels[static_cast<std::size_t>(rows[i + 1])]) - base;
   }
   const double target = static_cast<double>(levels[static_cast<std::size_t>(Plan.Order[k])]) - base;
   double* sums = Sums.data() + SumOffsets[k];

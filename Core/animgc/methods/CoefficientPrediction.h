@@ -101,6 +101,9 @@ public:
 
 private:
   const PredictionPlan::Cluster& Plan;
+  std::vector<std::int64_t> StencilOffsets; // per position, CSR into StencilRows and StencilPrior
+  std::vector<std::int64_t> StencilRows;    // s_0 .. s_m
+  std::vector<double> StencilPrior;         // their weights in the parallelograms' mean
   std::vector<std::int64_t> SumOffsets; // per position, CSR into Sums: m (m + 1) / 2 + m for m weights
   std::vector<double> Sums;             // the normal equations' upper triangle, then the right-hand side
   std::int64_t Columns = 0;
