@@ -24,8 +24,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 IMAGES = os.path.join(HERE, "..", "docs", "images")
 OURS = ["S-CPCA non-uniform", "S-CPCA uniform", "CPCA", "PCA", "SVD"]
-# The same coders without PRED (issue 18), for the prediction's gain.
-UNPREDICTED = ["S-CPCA without prediction", "CPCA without prediction"]
+# The same coders without PRED (issue 18), for the prediction's gain, and
+# S-CPCA with the parallelogram instead of the default least-squares prediction.
+UNPREDICTED = ["S-CPCA without prediction", "CPCA without prediction", "S-CPCA parallelogram prediction"]
 PEERS = ["SZ3", "quant+delta+zstd", "ZFP", "Draco", "meshoptimizer+zstd"]
 # Issue 18: fewer geometry bits than the best peer by this factor (5x elsewhere).
 TARGET_RATIO = {"horse-gallop": 3.0}
