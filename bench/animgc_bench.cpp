@@ -5,8 +5,8 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
-//        animgc_bench large POINTS FRAMES METHOD (a generated waving sheet,
-//        float32, compressed and decoded with progress; peak memory against raw)
+//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] (a generated waving sheet,
+//        float32, compressed (into FILE.agc if given) and decoded with progress; peak memory against raw)
 //        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
 //        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
@@ -245,7 +245,7 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 /// A generated sheet of about POINTS points waving over FRAMES frames
 /// (float32 input), compressed and decoded by the Core with progress on
 /// stderr; peak memory against the raw float32 size.
-int Large(std::int64_t targetPoints, std::int64_t frames, int method)
+int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output)
 {
   const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
   animgc::Sequence s;
@@ -294,6 +294,12 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method)
   const animgc::EncodedFile encoded = animgc::EncodeSequence(s, options, progress);
   const double encodeSeconds = Seconds(start);
   const double encodePeak = PeakMegabytes();
+  if (output)
+  {
+    // To compare the files of two builds.
+    std::ofstream(output, std::ios::binary)
+      .write(reinterpret_cast<const char*>(encoded.File.data()), static_cast<std::streamsize>(encoded.File.size()));
+  }
   start = std::chrono::steady_clock::now();
   const animgc::CompressedSequence decoded = animgc::CompressedSequence::FromBytes(encoded.File);
   std::vector<double> xyz(static_cast<std::size_t>(3 * s.NumberOfPoints));
@@ -384,9 +390,9 @@ int main(int argc, char* argv[])
     {
       return Codec(argc, argv);
     }
-    if (argc == 5 && std::string(argv[1]) == "large")
+    if ((argc == 5 || argc == 6) && std::string(argv[1]) == "large")
     {
-      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]));
+      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), argc == 6 ? argv[5] : nullptr);
     }
     if (argc == 4 && std::string(argv[1]) == "segmentation")
     {
@@ -410,6 +416,6 @@ int main(int argc, char* argv[])
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
-               "       animgc_bench large POINTS FRAMES METHOD\n";
+               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc]\n";
   return 1;
 }

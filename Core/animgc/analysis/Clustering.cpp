@@ -270,7 +270,16 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
       Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, rows) * source.transpose();
       d2.rowwise() += sourceNorms;
       d2.colwise() += z.middleRows(first, rows).rowwise().squaredNorm();
-      potential.segment(first, rows) = weight * (-d2.cwiseMax(0.0) / ra2).array().exp().rowwise().sum().matrix();
+      // The exponentials in one linear (vectorized) pass, then summed source
+      // by source: a row-wise sum of the expression would call exp one
+      // element at a time.
+      d2 = (-d2.cwiseMax(0.0) / ra2).array().exp().matrix();
+      Eigen::VectorXd sum = d2.col(0);
+      for (Eigen::Index s = 1; s < d2.cols(); ++s)
+      {
+        sum += d2.col(s);
+      }
+      potential.segment(first, rows) = weight * sum;
       if (progress && (first / BlockRows) % 64 == 0)
       {
         progress(static_cast<double>(first + rows) / static_cast<double>(z.rows()));
