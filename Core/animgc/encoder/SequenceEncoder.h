@@ -22,7 +22,7 @@
 namespace animgc
 {
 
-class VertexCorrections;
+struct VertexCorrections;
 
 struct EncoderOptions
 {

@@ -17,7 +17,7 @@
 namespace animgc
 {
 
-class VertexCorrections;
+struct VertexCorrections;
 
 /// One chunk of a block's geometry; the payload outlives the writing.
 struct GeometryChunk
