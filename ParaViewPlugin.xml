@@ -260,6 +260,17 @@
           0 (default): none.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Threads"
+                         command="SetThreads"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="256" />
+        <Documentation>
+          Threads the encoder's analysis and coding run on. 0 (default): one
+          per core. The file is the same bytes whatever the number.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
                          number_of_elements="1"
@@ -420,6 +431,8 @@
           <Property name="SpatialLayers" />
           <Property name="TemporalLayers" />
           <Property name="QualityLayers" />
+        <Property name="Threads" />
+          <Property name="Threads" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -508,6 +521,7 @@
         <Property name="SpatialLayers" />
         <Property name="TemporalLayers" />
         <Property name="QualityLayers" />
+        <Property name="Threads" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -582,6 +596,8 @@
           <Property name="SpatialLayers" />
           <Property name="TemporalLayers" />
           <Property name="QualityLayers" />
+        <Property name="Threads" />
+          <Property name="Threads" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -600,6 +616,7 @@
         <Property name="SpatialLayers" />
         <Property name="TemporalLayers" />
         <Property name="QualityLayers" />
+        <Property name="Threads" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

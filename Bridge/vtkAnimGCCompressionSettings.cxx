@@ -3,6 +3,7 @@
 #include "animgc/Rate.h"
 #include "animgc/encoder/ArrayErrors.h"
 #include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/parallel/Threads.h"
 
 #include <vtkObjectFactory.h>
 
@@ -22,6 +23,16 @@ void vtkAnimGCCompressionSettings::SetCoefficientPrediction(int prediction)
   if (prediction != this->CoefficientPrediction)
   {
     this->CoefficientPrediction = prediction;
+    this->Modified();
+  }
+}
+
+void vtkAnimGCCompressionSettings::SetThreads(int threads)
+{
+  threads = std::clamp(threads, 0, animgc::MaximumThreads);
+  if (threads != this->Threads)
+  {
+    this->Threads = threads;
     this->Modified();
   }
 }
@@ -98,6 +109,7 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MaxVertexError: " << this->MaxVertexError << "\n"
      << indent << "SpatialLayers: " << this->SpatialLayers << "\n"
      << indent << "TemporalLayers: " << this->TemporalLayers << "\n"
+     << indent << "Threads: " << this->Threads << "\n"
      << indent << "QualityLayers: " << this->QualityLayers << "\n"
      << indent << "ArrayErrorBound: " << this->ArrayErrorBound << "\n"
      << indent << "LosslessArrays: " << this->LosslessArrays.size() << "\n"

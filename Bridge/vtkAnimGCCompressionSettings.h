@@ -142,6 +142,13 @@ public:
   ///@}
 
   ///@{
+  /// Threads of the encoder (0: one per core), clamped to
+  /// 0..animgc::MaximumThreads; the file does not depend on it.
+  virtual void SetThreads(int threads);
+  vtkGetMacro(Threads, int);
+  ///@}
+
+  ///@{
   /// The point and cell arrays' errors: ArrayErrorBound is the largest error
   /// of any value as a fraction of its array's range over the sequence (0:
   /// every array exact); LosslessArrays are stored exactly; an absolute
@@ -177,6 +184,7 @@ protected:
   double TargetKGError = 0.0;
   double MaxVertexError = 0.0;
   int PreservePointOrder = 1;
+  int Threads = 0;
   vtkIdType MinimumObjectPoints = 0;
   double StaticTolerance = 0.0;
   int SpatialLayers = 8;

@@ -46,6 +46,7 @@ EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
   options.ArrayErrors.Relative = p->GetArrayErrorBound();
   options.ArrayErrors.Lossless = p->GetLosslessArrays();
   options.ArrayErrors.Absolute = p->GetArrayAbsoluteErrors();
+  options.Threads = p->GetThreads();
   return options;
 }
 

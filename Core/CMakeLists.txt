@@ -4,6 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
 # Edgebreaker triangle connectivity (libdraco-dev).
 find_package(draco CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(AnimGCCore STATIC
   animgc/Rate.cpp
@@ -42,12 +43,13 @@ add_library(AnimGCCore STATIC
   animgc/metrics/Pooling.cpp
   animgc/metrics/Sted.cpp
   animgc/parallel/Communicator.cpp
-  animgc/parallel/PieceAssembly.cpp)
+  animgc/parallel/PieceAssembly.cpp
+  animgc/parallel/Threads.cpp)
 add_library(AnimGC::Core ALIAS AnimGCCore)
 # Linked into the plugin's shared modules.
 set_target_properties(AnimGCCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(AnimGCCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD draco::draco)
+target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD draco::draco Threads::Threads)
 target_compile_options(AnimGCCore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 # The least-squares prediction must round alike in the encoder and every
 # decoder: IEEE double operations in the source's order, no fused multiply-add.

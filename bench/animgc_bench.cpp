@@ -5,8 +5,9 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
-//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] (a generated waving sheet,
-//        float32, compressed (into FILE.agc if given) and decoded with progress; peak memory against raw)
+//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] (a generated waving
+//        sheet, float32, compressed (into FILE.agc if given) with N threads (default: every
+//        core) and decoded with progress; peak memory against raw)
 //        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
 //        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
@@ -21,6 +22,7 @@
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/format/Lossless.h"
+#include "animgc/parallel/Threads.h"
 #include "BenchInput.h"
 
 #include <chrono>
@@ -245,7 +247,7 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 /// A generated sheet of about POINTS points waving over FRAMES frames
 /// (float32 input), compressed and decoded by the Core with progress on
 /// stderr; peak memory against the raw float32 size.
-int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output)
+int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads)
 {
   const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
   animgc::Sequence s;
@@ -280,6 +282,7 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   animgc::EncoderOptions options;
   options.Codec = static_cast<animgc::Method>(method);
   options.Rate.EnergyThreshold = 99.99;
+  options.Threads = threads;
   int lastPercent = -1;
   const auto progress = [&lastPercent](double p)
   {
@@ -302,11 +305,17 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   }
   start = std::chrono::steady_clock::now();
   const animgc::CompressedSequence decoded = animgc::CompressedSequence::FromBytes(encoded.File);
+  const double openSeconds = Seconds(start);
   std::vector<double> xyz(static_cast<std::size_t>(3 * s.NumberOfPoints));
+  std::vector<float> xyz32(xyz.size());
   double error = 0.0;
+  double framesSeconds = 0.0;
   for (std::int64_t f = 0; f < frames; ++f)
   {
+    start = std::chrono::steady_clock::now();
     decoded.FramePoints(f, xyz.data());
+    std::copy(xyz.begin(), xyz.end(), xyz32.begin()); // the float32 points a reader outputs
+    framesSeconds += Seconds(start);
     for (std::int64_t v = 0; v < s.NumberOfPoints; v += 97)
     {
       for (int c = 0; c < 3; ++c)
@@ -315,14 +324,15 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
       }
     }
   }
-  const double decodeSeconds = Seconds(start);
-  std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"raw_float32_mb\": %.1f, "
-              "\"input_float64_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.1f, "
-              "\"decode_all_frames_seconds\": %.1f, \"max_error_sampled\": %.3g, \"peak_mb_after_input\": %.1f, "
+  std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"threads\": %d, \"raw_float32_mb\": %.1f, "
+              "\"input_float64_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.2f, "
+              "\"encode_mb_per_s\": %.1f, \"open_seconds\": %.3f, \"decode_frames_seconds\": %.3f, "
+              "\"decode_frames_mb_per_s\": %.0f, \"max_error_sampled\": %.3g, \"peak_mb_after_input\": %.1f, "
               "\"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, \"peak_over_raw\": %.2f}\n",
     static_cast<long long>(s.NumberOfPoints), static_cast<long long>(frames), animgc::MethodName(options.Codec),
-    rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(), static_cast<int>(encoded.Components), encodeSeconds,
-    decodeSeconds, error, loaded, encodePeak, PeakMegabytes(), PeakMegabytes() / rawMegabytes);
+    animgc::ResolveThreads(threads), rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(),
+    static_cast<int>(encoded.Components), encodeSeconds, rawMegabytes / encodeSeconds, openSeconds, framesSeconds,
+    rawMegabytes / framesSeconds, error, loaded, encodePeak, PeakMegabytes(), PeakMegabytes() / rawMegabytes);
   return 0;
 }
 
@@ -390,9 +400,22 @@ int main(int argc, char* argv[])
     {
       return Codec(argc, argv);
     }
-    if ((argc == 5 || argc == 6) && std::string(argv[1]) == "large")
+    if (argc >= 5 && std::string(argv[1]) == "large")
     {
-      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), argc == 6 ? argv[5] : nullptr);
+      const char* output = nullptr;
+      int threads = 0;
+      for (int a = 5; a < argc; ++a)
+      {
+        if (std::string(argv[a]) == "--threads" && a + 1 < argc)
+        {
+          threads = std::stoi(argv[++a]);
+        }
+        else
+        {
+          output = argv[a];
+        }
+      }
+      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads);
     }
     if (argc == 4 && std::string(argv[1]) == "segmentation")
     {
@@ -416,6 +439,6 @@ int main(int argc, char* argv[])
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
-               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc]\n";
+               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N]\n";
   return 1;
 }

@@ -135,6 +135,8 @@ def parser():
                         help="an absolute error bound for one array, in its units (repeatable)")
     arrays.add_argument("--lossless-array", action="append", metavar="NAME",
                         help="an array to store exactly (repeatable)")
+    c.add_argument("--threads", type=int, metavar="N",
+                   help="threads of the encoder (default 0: one per core); the file does not depend on it")
     c.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="another writer property, e.g. --set QuantizationBits=14 (repeatable)")
     c.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -166,11 +168,14 @@ def run(args):
     import animgc
 
     if args.command == "compress":
+        properties = _properties(args.set)
+        if args.threads is not None:
+            properties["Threads"] = args.threads
         figures = animgc.compress(args.input, args.output, method=args.method, target_bpvf=args.target_bpvf,
                                   target_kg=args.target_kg, max_error=args.max_error,
                                   progress=_progress("compress"), array_error_bound=args.array_error_bound,
                                   array_errors=_array_errors(args.array_error), lossless_arrays=args.lossless_array,
-                                  **_properties(args.set))
+                                  **properties)
         print(json.dumps(figures, indent=1)) if args.json else _print_figures(figures)
     elif args.command == "decompress":
         if not os.path.isfile(args.input) or not args.input.endswith(".agc"):

@@ -88,6 +88,21 @@ class RangesMirrorTheCore(unittest.TestCase):
             entries = {e.get("text"): int(e.get("value")) for e in p.find("EnumerationDomain")}
             self.assertEqual(entries, values)
 
+    def test_threads_domain_and_default_are_the_cores(self):
+        import re
+
+        with open(os.path.join(ROOT, "Core", "animgc", "parallel", "Threads.h")) as header:
+            maximum = int(re.search(r"constexpr int MaximumThreads = (\d+);", header.read()).group(1))
+        with open(os.path.join(ROOT, "Core", "animgc", "encoder", "SequenceEncoder.h")) as header:
+            default = int(re.search(r"int Threads = (\d+);", header.read()).group(1))
+        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+        properties = [p for p in root.iter("IntVectorProperty") if p.get("name") == "Threads"]
+        self.assertTrue(properties)
+        for p in properties:
+            self.assertEqual(int(p.get("default_values")), default)
+            domain = p.find("IntRangeDomain")
+            self.assertEqual([int(domain.get("min")), int(domain.get("max"))], [0, maximum])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,6 +1,7 @@
 #include "animgc/analysis/Clustering.h"
 
 #include "animgc/analysis/Pca.h"
+#include "animgc/parallel/Threads.h"
 
 #include <algorithm>
 #include <array>
@@ -17,6 +18,10 @@ namespace animgc
 
 namespace
 {
+/// K-means assigns rows by pieces of this many (a piece's distances to the
+/// centres are one small matrix product).
+constexpr Eigen::Index KMeansRowsPerPiece = 4096;
+
 /// Each column scaled to [0, 1] (constant columns become 0), as the
 /// subtractive clustering's hypercube normalization asks: x = (b - Low) * Scale.
 struct ColumnScaling
@@ -149,6 +154,59 @@ std::vector<std::int64_t> SelectCentres(Eigen::VectorXd& potential, int clusters
 }
 }
 
+namespace
+{
+/// Subtractive clustering (eq. 2.9-2.11) on the given rows alone, every
+/// row a source and a candidate, in their PCA space (reduced as options
+/// say); returns indices into rows. scaling maps them into the unit cube.
+std::vector<std::int64_t> CentresOfSample(const Eigen::MatrixXd& rows, const ColumnScaling& scaling, int clusters,
+  const SubtractiveOptions& o, const std::function<void(double)>& progress)
+{
+  Eigen::MatrixXd x = scaling(rows);
+  x.rowwise() -= x.colwise().mean();
+  const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(x.rows(), x.cols()));
+  const PrincipalTrajectories pca = ComputePrincipalTrajectories(x, maxDims);
+  Eigen::Index dims = o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
+  dims = std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
+  const Eigen::MatrixXd z = x * pca.Basis.leftCols(dims);
+  const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
+  const double rb = o.RadiusBFactor * o.RadiusA;
+  const double rb2 = 0.25 * rb * rb;
+  // |z_i - z_s|^2 = |z_i|^2 + |z_s|^2 - 2 z_i.z_s as matrix products, by blocks of rows.
+  const Eigen::VectorXd norms = z.rowwise().squaredNorm();
+  const auto squaredDistances = [&](Eigen::Index first, Eigen::Index count)
+  {
+    Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, count) * z.transpose();
+    d2.rowwise() += norms.transpose();
+    d2.colwise() += norms.segment(first, count);
+    return d2.cwiseMax(0.0).eval();
+  };
+  Eigen::VectorXd potential(z.rows());
+  ForEachRange(z.rows(), 512,
+    [&](Eigen::Index first, Eigen::Index count)
+    {
+      // The exponentials in one linear (vectorized) pass, then summed source
+      // by source: a row-wise sum of the expression would call exp one
+      // element at a time.
+      const Eigen::MatrixXd e = (-squaredDistances(first, count) / ra2).array().exp().matrix(); // eq. 2.9
+      Eigen::VectorXd sum = e.col(0);
+      for (Eigen::Index s = 1; s < e.cols(); ++s)
+      {
+        sum += e.col(s);
+      }
+      potential.segment(first, count) = sum;
+    },
+    progress);
+  return SelectCentres(potential, clusters,
+    [&](Eigen::Index centre, double peak)
+    {
+      const Eigen::VectorXd d2 = squaredDistances(centre, 1).row(0).transpose();
+      potential -= (peak * (-d2 / rb2).array().exp()).matrix(); // eq. 2.11
+      potential[centre] = -std::numeric_limits<double>::infinity();
+    });
+}
+}
+
 std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
   const SubtractiveOptions& o, const std::function<void(double)>& progress, const RowShare* share)
 {
@@ -179,6 +237,37 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
     comm->Minimum(low.data(), static_cast<std::size_t>(cols));
     comm->Maximum(high.data(), static_cast<std::size_t>(cols));
     scaling.emplace(low.row(0), high.row(0));
+  }
+  if (total > o.ExactPotentialLimit)
+  {
+    // Eq. 2.9-2.11 on evenly spaced vertices alone, each both a source and a
+    // candidate centre: a cost that does not grow with the sequence (the
+    // same rows, and so the same centres, on every process).
+    const Eigen::Index stride = (total + o.PotentialSources - 1) / std::max<Eigen::Index>(1, o.PotentialSources);
+    std::vector<std::int64_t> picked;
+    for (Eigen::Index i = 0; i < total; i += stride)
+    {
+      picked.push_back(i);
+    }
+    Eigen::MatrixXd sample;
+    if (comm)
+    {
+      sample = WholeRows(trajectories, *share, picked);
+    }
+    else
+    {
+      sample.resize(static_cast<Eigen::Index>(picked.size()), cols);
+      GatherRowsInto(trajectories, picked.data(), sample);
+    }
+    std::vector<std::int64_t> centres = CentresOfSample(sample, *scaling, clusters, o, progress);
+    for (std::int64_t& c : centres)
+    {
+      c = picked[static_cast<std::size_t>(c)];
+    }
+    return centres;
+  }
+  if (comm)
+  {
     Eigen::MatrixXd sum = trajectories.colwise().sum();
     SumOver(*comm, sum);
     columnMean = sum.row(0) / static_cast<double>(total);
@@ -222,70 +311,24 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   const double cutoffB = std::sqrt(o.Truncation * rb2);
   const Grid grid(z, cutoffA);
   Eigen::VectorXd potential = Eigen::VectorXd::Zero(z.rows());
-  if (total <= o.ExactPotentialLimit)
+  // Every point is a source: a process needs all of them.
+  Eigen::MatrixXd all;
+  if (comm)
   {
-    // Every point is a source: a process needs all of them.
-    Eigen::MatrixXd all;
-    if (comm)
-    {
-      std::vector<std::int64_t> everyRow(static_cast<std::size_t>(total));
-      std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
-      all = wholeRows(everyRow);
-    }
-    const Grid sources(comm ? all : z, cutoffA);
-    for (Eigen::Index i = 0; i < z.rows(); ++i)
-    {
-      sources.NearPoint(z.row(i), cutoffA, [&](Eigen::Index, double d2) { potential[i] += std::exp(-d2 / ra2); }); // eq. 2.9
-    }
+    std::vector<std::int64_t> everyRow(static_cast<std::size_t>(total));
+    std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+    all = wholeRows(everyRow);
   }
-  else
-  {
-    // Eq. 2.9 over evenly spaced sources, by blocks of rows:
-    // |z_i - z_s|^2 = |z_i|^2 + |z_s|^2 - 2 z_i.z_s as one matrix product.
-    const Eigen::Index sources = std::max<Eigen::Index>(1, o.PotentialSources);
-    const Eigen::Index stride = (total + sources - 1) / sources;
-    std::vector<std::int64_t> picked;
-    for (Eigen::Index i = 0; i < total; i += stride)
+  const Grid sources(comm ? all : z, cutoffA);
+  ForEachRange(z.rows(), 256,
+    [&](Eigen::Index first, Eigen::Index count)
     {
-      picked.push_back(i);
-    }
-    Eigen::MatrixXd source(static_cast<Eigen::Index>(picked.size()), z.cols());
-    if (comm)
-    {
-      source = wholeRows(picked);
-    }
-    else
-    {
-      for (std::size_t s = 0; s < picked.size(); ++s)
+      for (Eigen::Index i = first; i < first + count; ++i)
       {
-        source.row(static_cast<Eigen::Index>(s)) = z.row(picked[s]);
+        sources.NearPoint(z.row(i), cutoffA, [&](Eigen::Index, double d2) { potential[i] += std::exp(-d2 / ra2); }); // eq. 2.9
       }
-    }
-    const Eigen::RowVectorXd sourceNorms = source.rowwise().squaredNorm().transpose();
-    const double weight = static_cast<double>(total) / static_cast<double>(picked.size());
-    constexpr Eigen::Index BlockRows = 1024;
-    for (Eigen::Index first = 0; first < z.rows(); first += BlockRows)
-    {
-      const Eigen::Index rows = std::min(BlockRows, z.rows() - first);
-      Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, rows) * source.transpose();
-      d2.rowwise() += sourceNorms;
-      d2.colwise() += z.middleRows(first, rows).rowwise().squaredNorm();
-      // The exponentials in one linear (vectorized) pass, then summed source
-      // by source: a row-wise sum of the expression would call exp one
-      // element at a time.
-      d2 = (-d2.cwiseMax(0.0) / ra2).array().exp().matrix();
-      Eigen::VectorXd sum = d2.col(0);
-      for (Eigen::Index s = 1; s < d2.cols(); ++s)
-      {
-        sum += d2.col(s);
-      }
-      potential.segment(first, rows) = weight * sum;
-      if (progress && (first / BlockRows) % 64 == 0)
-      {
-        progress(static_cast<double>(first + rows) / static_cast<double>(z.rows()));
-      }
-    }
-  }
+    },
+    progress);
   const auto subtractAround = [&](const Eigen::RowVectorXd& centre, double peak)
   { grid.NearPoint(centre, cutoffB, [&](Eigen::Index j, double d2) { potential[j] -= peak * std::exp(-d2 / rb2); }); };
   if (!comm)
@@ -374,32 +417,41 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
   r.Centres = initialCentres;
   r.Labels.assign(static_cast<std::size_t>(b.rows()), -1);
   const Eigen::VectorXd rowNorms = b.rowwise().squaredNorm();
+  std::vector<double> distances(static_cast<std::size_t>(b.rows()));
+  std::vector<char> moved(static_cast<std::size_t>(b.rows()));
   for (r.Iterations = 0; r.Iterations < maxIterations; ++r.Iterations)
   {
-    // |t - c|^2 = |t|^2 - 2 t.c + |c|^2, for all pairs at once (eq. 2.16).
-    const Eigen::MatrixXd cross = b * r.Centres.transpose();
+    // |t - c|^2 = |t|^2 - 2 t.c + |c|^2, for all pairs of a block of rows at once (eq. 2.16).
     const Eigen::VectorXd centreNorms = r.Centres.rowwise().squaredNorm();
-    bool changed = false;
-    double objective = 0.0;
-    for (Eigen::Index i = 0; i < b.rows(); ++i)
-    {
-      int best = 0;
-      double bestDistance = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < k; ++j)
+    ForEachRange(b.rows(), KMeansRowsPerPiece,
+      [&](Eigen::Index first, Eigen::Index count)
       {
-        const double d = rowNorms[i] - 2.0 * cross(i, j) + centreNorms[j];
-        if (d < bestDistance)
+        const Eigen::MatrixXd cross = b.middleRows(first, count) * r.Centres.transpose();
+        for (Eigen::Index i = first; i < first + count; ++i)
         {
-          bestDistance = d;
-          best = static_cast<int>(j);
+          int best = 0;
+          double bestDistance = std::numeric_limits<double>::infinity();
+          for (Eigen::Index j = 0; j < k; ++j)
+          {
+            const double d = rowNorms[i] - 2.0 * cross(i - first, j) + centreNorms[j];
+            if (d < bestDistance)
+            {
+              bestDistance = d;
+              best = static_cast<int>(j);
+            }
+          }
+          distances[static_cast<std::size_t>(i)] = std::max(bestDistance, 0.0);
+          moved[static_cast<std::size_t>(i)] = r.Labels[i] != best;
+          r.Labels[i] = best; // eq. 2.17
         }
-      }
-      objective += std::max(bestDistance, 0.0);
-      if (r.Labels[i] != best)
-      {
-        r.Labels[i] = best; // eq. 2.17
-        changed = true;
-      }
+      });
+    // Summed in row order whatever the threads.
+    double objective = 0.0;
+    bool changed = false;
+    for (std::size_t i = 0; i < distances.size(); ++i)
+    {
+      objective += distances[i];
+      changed = changed || moved[i];
     }
     if (comm)
     {
@@ -413,14 +465,25 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
     {
       break;
     }
-    // eq. 2.19: centres become the means of their clusters.
+    // eq. 2.19: centres become the means of their clusters, each column
+    // summed down the rows (the matrix is column-major).
     Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, b.cols());
     std::vector<std::int64_t> counts(static_cast<std::size_t>(k), 0);
     for (Eigen::Index i = 0; i < b.rows(); ++i)
     {
-      sums.row(r.Labels[i]) += b.row(i);
       ++counts[r.Labels[i]];
     }
+    ForEachRange(b.cols(), 8,
+      [&](Eigen::Index first, Eigen::Index count)
+      {
+        for (Eigen::Index c = first; c < first + count; ++c)
+        {
+          for (Eigen::Index i = 0; i < b.rows(); ++i)
+          {
+            sums(r.Labels[i], c) += b(i, c);
+          }
+        }
+      });
     if (comm)
     {
       SumOver(*comm, sums);

@@ -26,11 +26,12 @@ struct SubtractiveOptions
   int MaxReducedDimensions = 64;
   /// exp(-x) is treated as 0 beyond x = Truncation (e^-36 ~ 2e-16).
   double Truncation = 36.0;
-  /// Above ExactPotentialLimit vertices, eq. 2.9's sum over all vertices
-  /// runs over PotentialSources evenly spaced ones, each standing for its
-  /// share (the Gaussian of radius r_a is wide in the unit cube: its
-  /// neighbourhoods hold most points, so the exact sum is quadratic).
-  Eigen::Index ExactPotentialLimit = 65536;
+  /// Above ExactPotentialLimit vertices, eq. 2.9-2.11 run on
+  /// PotentialSources evenly spaced vertices alone, each a source and a
+  /// candidate centre (the Gaussian of radius r_a is wide in the unit cube:
+  /// its neighbourhoods hold most points, so the exact sum is quadratic).
+  /// The limit is above every reference sequence (horse-gallop: 8431).
+  Eigen::Index ExactPotentialLimit = 16384;
   Eigen::Index PotentialSources = 8192;
 };
 

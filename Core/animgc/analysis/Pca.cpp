@@ -1,5 +1,7 @@
 #include "animgc/analysis/Pca.h"
 
+#include "animgc/parallel/Threads.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -23,6 +25,23 @@ void FixSigns(Eigen::MatrixXd& vectors)
       vectors.col(j) = -vectors.col(j);
     }
   }
+}
+
+/// The lower triangle of gram += block^T block, by panels of columns
+/// computed in parallel. The panels do not depend on the thread count, so
+/// neither do the sums' rounding and the basis.
+void AddLowerGram(const Eigen::MatrixXd& block, Eigen::MatrixXd& gram)
+{
+  constexpr Eigen::Index PanelColumns = 32;
+  const Eigen::Index cols = block.cols();
+  ForEachRange(cols, PanelColumns,
+    [&](Eigen::Index first, Eigen::Index width)
+    {
+      const Eigen::Index below = cols - first;
+      const Eigen::MatrixXd panel = block.rightCols(below).transpose() * block.middleCols(first, width);
+      gram.block(first, first, width, width).triangularView<Eigen::Lower>() += panel.topRows(width);
+      gram.block(first + width, first, below - width, width) += panel.bottomRows(below - width);
+    });
 }
 
 /// Eigen-decomposition of a Gram matrix whose lower triangle is filled.
@@ -86,7 +105,7 @@ PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::In
   {
     block.resize(std::min(rowsPerBlock, rows - first), cols);
     source(first, block);
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+    AddLowerGram(block, gram);
   }
   if (!comm)
   {

@@ -9,6 +9,7 @@
 #include "animgc/methods/PcaCodec.h"
 #include "animgc/methods/SpatialLayers.h"
 #include "animgc/metrics/KGError.h"
+#include "animgc/parallel/Threads.h"
 
 #include <algorithm>
 #include <limits>
@@ -90,6 +91,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   Communicator& comm, const ProgressCallback& progress)
   : State(std::make_unique<Analysis>(piece, options, comm))
 {
+  const ScopedThreads threads(options.Threads);
   Analysis& a = *State;
   const Sequence& local = piece.Local;
   {
@@ -244,6 +246,7 @@ const DistributedEncoding& DistributedEncoder::Layout() const
 DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const Analysis& a = *State;
+  const ScopedThreads threads(a.Options.Threads);
   if (a.Options.Codec == Method::PCA)
   {
     return a.EncodePca(rate, corrections);

@@ -4,6 +4,7 @@
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/format/Container.h"
 #include "animgc/format/SideChunks.h"
+#include "animgc/parallel/Threads.h"
 
 #include <string>
 
@@ -136,6 +137,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   : Source(sequence)
   , Settings(options)
 {
+  const ScopedThreads threads(options.Threads);
   if (sequence.NumberOfPoints < 0 || sequence.NumberOfFrames() < 1)
   {
     throw InputError("the sequence is empty");
@@ -212,6 +214,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
 
 EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
+  const ScopedThreads threads(Settings.Threads);
   if (Source.NumberOfPoints == 0 || Settings.OmitGeometry || FromArray)
   {
     BlockGeometry none;

@@ -49,6 +49,9 @@ struct EncoderOptions
   /// (the decoded geometry is the same either way; CoefficientPrediction.h).
   CoefficientPrediction Prediction = CoefficientPrediction::LeastSquares;
   bool TemporalPrediction = true;
+  /// Threads for the analysis and the coding (0: every core); the file is
+  /// the same bytes whatever the count (parallel/Threads.h).
+  int Threads = 0;
 };
 
 /// The file of sequence at the options' own rate (the analysis keeps only

@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/coding/Quantizer.h"
 #include "animgc/coding/RangeCoder.h"
+#include "animgc/parallel/Threads.h"
 
 #include <Eigen/Cholesky>
 
@@ -211,17 +212,16 @@ Eigen::MatrixXd ReconstructionErrors(const Eigen::MatrixXd& b, const std::vector
   const std::vector<Eigen::MatrixXd>& bases)
 {
   Eigen::MatrixXd e(b.rows(), static_cast<Eigen::Index>(means.size()));
-  const Eigen::Index rowsPerBlock = RowsPerBlock(b.cols());
-  for (Eigen::Index first = 0; first < b.rows(); first += rowsPerBlock)
-  {
-    const Eigen::Index rows = std::min(rowsPerBlock, b.rows() - first);
-    for (std::size_t j = 0; j < means.size(); ++j)
+  ForEachRange(b.rows(), RowsPerBlock(b.cols()),
+    [&](Eigen::Index first, Eigen::Index rows)
     {
-      const Eigen::MatrixXd centred = b.middleRows(first, rows).rowwise() - means[j];
-      e.col(static_cast<Eigen::Index>(j)).segment(first, rows) =
-        centred.rowwise().squaredNorm() - (centred * bases[j]).rowwise().squaredNorm();
-    }
-  }
+      for (std::size_t j = 0; j < means.size(); ++j)
+      {
+        const Eigen::MatrixXd centred = b.middleRows(first, rows).rowwise() - means[j];
+        e.col(static_cast<Eigen::Index>(j)).segment(first, rows) =
+          centred.rowwise().squaredNorm() - (centred * bases[j]).rowwise().squaredNorm();
+      }
+    });
   return e;
 }
 }
@@ -513,14 +513,13 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     const Eigen::LDLT<Eigen::MatrixXd> gram(basis.transpose() * basis);
     const Eigen::Index n = static_cast<Eigen::Index>(cluster.Members.size());
     Eigen::MatrixXd coefficients(n, c);
-    Eigen::MatrixXd block;
-    const Eigen::Index rowsPerBlock = RowsPerBlock(b.cols());
-    for (Eigen::Index first = 0; first < n; first += rowsPerBlock)
-    {
-      block.resize(std::min(rowsPerBlock, n - first), b.cols());
-      GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
-      coefficients.middleRows(first, block.rows()) = gram.solve(basis.transpose() * block.transpose()).transpose();
-    }
+    ForEachRange(n, RowsPerBlock(b.cols()),
+      [&](Eigen::Index first, Eigen::Index rows)
+      {
+        Eigen::MatrixXd block(rows, b.cols());
+        GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
+        coefficients.middleRows(first, rows) = gram.solve(basis.transpose() * block.transpose()).transpose();
+      });
     std::vector<std::vector<std::uint32_t>> coefficientLevels;
     for (Eigen::Index j = 0; j < c; ++j)
     {
@@ -553,18 +552,11 @@ ClusteredGeometry ClusteredGeometry::FromPca(PcaGeometry pca)
 
 void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz) const
 {
-  std::vector<double> local;
   for (std::size_t j = 0; j < Clusters.size(); ++j)
   {
-    if (Members[j].empty())
+    if (!Members[j].empty())
     {
-      continue;
-    }
-    local.resize(3 * Members[j].size());
-    Clusters[j].FramePoints(f, local.data());
-    for (std::size_t k = 0; k < Members[j].size(); ++k)
-    {
-      std::copy_n(&local[3 * k], 3, xyz + 3 * Members[j][k]);
+      Clusters[j].FramePoints(f, xyz, Members[j].data());
     }
   }
 }

@@ -4,6 +4,7 @@
 #include "animgc/analysis/Pca.h"
 #include "animgc/coding/Quantizer.h"
 #include "animgc/coding/RangeCoder.h"
+#include "animgc/parallel/Threads.h"
 
 #include <Eigen/Cholesky>
 
@@ -101,11 +102,43 @@ void WriteQuantizedColumns(const std::vector<UniformQuantizer>& quantizers, cons
 
 void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
 {
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> out(xyz, NumberOfPoints(), 3);
-  out.rowwise() = Mean.segment<3>(3 * f);
-  if (Basis.cols() > 0)
+  FramePoints(f, xyz, nullptr);
+}
+
+void PcaGeometry::FramePoints(Eigen::Index f, double* xyz, const std::int64_t* destination) const
+{
+  // Points by blocks, components outermost: each step reads a column
+  // segment of the coefficients and updates the block's x, y, z, a loop
+  // the compiler vectorizes over the points (a general matrix product
+  // would pack the N_v x c coefficients again for every frame).
+  constexpr Eigen::Index BlockPoints = 256;
+  const Eigen::Index n = NumberOfPoints(), c = Basis.cols();
+  const double mx = Mean[3 * f], my = Mean[3 * f + 1], mz = Mean[3 * f + 2];
+  alignas(64) double x[BlockPoints], y[BlockPoints], z[BlockPoints];
+  for (Eigen::Index first = 0; first < n; first += BlockPoints)
   {
-    out.noalias() += Coefficients * Basis.middleRows(3 * f, 3).transpose();
+    const Eigen::Index count = std::min(BlockPoints, n - first);
+    std::fill_n(x, count, 0.0);
+    std::fill_n(y, count, 0.0);
+    std::fill_n(z, count, 0.0);
+    for (Eigen::Index k = 0; k < c; ++k)
+    {
+      const double* column = Coefficients.col(k).data() + first;
+      const double bx = Basis(3 * f, k), by = Basis(3 * f + 1, k), bz = Basis(3 * f + 2, k);
+      for (Eigen::Index v = 0; v < count; ++v)
+      {
+        x[v] += column[v] * bx;
+        y[v] += column[v] * by;
+        z[v] += column[v] * bz;
+      }
+    }
+    for (Eigen::Index v = 0; v < count; ++v)
+    {
+      double* out = xyz + 3 * (destination ? destination[first + v] : first + v);
+      out[0] = mx + x[v];
+      out[1] = my + y[v];
+      out[2] = mz + z[v];
+    }
   }
 }
 
@@ -172,14 +205,12 @@ Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const Pc
   // By blocks of rows: no centred copy of the whole trajectory matrix.
   const Eigen::LDLT<Eigen::MatrixXd> gram(model.Basis.transpose() * model.Basis);
   Eigen::MatrixXd coefficients(trajectories.rows(), model.Basis.cols());
-  Eigen::MatrixXd centred;
-  const Eigen::Index rowsPerBlock = RowsPerBlock(trajectories.cols());
-  for (Eigen::Index first = 0; first < trajectories.rows(); first += rowsPerBlock)
-  {
-    const Eigen::Index rows = std::min(rowsPerBlock, trajectories.rows() - first);
-    centred = trajectories.middleRows(first, rows).rowwise() - model.Mean.transpose();
-    coefficients.middleRows(first, rows) = gram.solve(model.Basis.transpose() * centred.transpose()).transpose();
-  }
+  ForEachRange(trajectories.rows(), RowsPerBlock(trajectories.cols()),
+    [&](Eigen::Index first, Eigen::Index rows)
+    {
+      const Eigen::MatrixXd centred = trajectories.middleRows(first, rows).rowwise() - model.Mean.transpose();
+      coefficients.middleRows(first, rows) = gram.solve(model.Basis.transpose() * centred.transpose()).transpose();
+    });
   return coefficients;
 }
 

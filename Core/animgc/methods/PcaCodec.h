@@ -28,6 +28,8 @@ struct PcaGeometry
   Eigen::Index NumberOfFrames() const { return Mean.size() / 3; }
   /// Writes the N_v x 3 positions of frame f, row-major (x0 y0 z0 x1 ...).
   void FramePoints(Eigen::Index f, double* xyz) const;
+  /// The same with point v's position at xyz + 3 * destination[v].
+  void FramePoints(Eigen::Index f, double* xyz, const std::int64_t* destination) const;
   Eigen::MatrixXd Trajectories() const;
 };
 

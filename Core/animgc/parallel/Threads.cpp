@@ -1,0 +1,117 @@
+#include "animgc/parallel/Threads.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace animgc
+{
+
+namespace
+{
+thread_local int ThreadsOfThisThread = 1;
+}
+
+int ResolveThreads(int requested)
+{
+  if (requested <= 0)
+  {
+    requested = static_cast<int>(std::thread::hardware_concurrency());
+  }
+  return std::clamp(requested, 1, MaximumThreads);
+}
+
+ScopedThreads::ScopedThreads(int requested)
+  : Previous(ThreadsOfThisThread)
+{
+  ThreadsOfThisThread = ResolveThreads(requested);
+}
+
+ScopedThreads::~ScopedThreads()
+{
+  ThreadsOfThisThread = Previous;
+}
+
+int CurrentThreads()
+{
+  return ThreadsOfThisThread;
+}
+
+void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& work,
+  const std::function<void(double)>& progress)
+{
+  const int threads = static_cast<int>(std::min<std::int64_t>(ThreadsOfThisThread, pieces));
+  if (threads <= 1)
+  {
+    for (std::int64_t p = 0; p < pieces; ++p)
+    {
+      work(p);
+      if (progress)
+      {
+        progress(static_cast<double>(p + 1) / static_cast<double>(pieces));
+      }
+    }
+    return;
+  }
+  std::atomic<std::int64_t> next{ 0 }, done{ 0 };
+  std::exception_ptr failure;
+  std::mutex failureLock;
+  const auto run = [&](bool caller)
+  {
+    const ScopedThreads serialInside(1);
+    for (std::int64_t p = next++; p < pieces; p = next++)
+    {
+      try
+      {
+        work(p);
+      }
+      catch (...)
+      {
+        const std::lock_guard<std::mutex> lock(failureLock);
+        if (!failure)
+        {
+          failure = std::current_exception();
+        }
+      }
+      const std::int64_t finished = ++done;
+      if (caller && progress)
+      {
+        progress(static_cast<double>(finished) / static_cast<double>(pieces));
+      }
+    }
+  };
+  std::vector<std::thread> helpers;
+  helpers.reserve(static_cast<std::size_t>(threads - 1));
+  for (int t = 1; t < threads; ++t)
+  {
+    helpers.emplace_back(run, false);
+  }
+  run(true);
+  for (std::thread& helper : helpers)
+  {
+    helper.join();
+  }
+  if (failure)
+  {
+    std::rethrow_exception(failure);
+  }
+}
+
+void ForEachRange(std::int64_t count, std::int64_t pieceSize,
+  const std::function<void(std::int64_t first, std::int64_t size)>& work, const std::function<void(double)>& progress)
+{
+  pieceSize = std::max<std::int64_t>(1, pieceSize);
+  const std::int64_t pieces = (count + pieceSize - 1) / pieceSize;
+  ForEachPiece(pieces,
+    [&](std::int64_t p)
+    {
+      const std::int64_t first = p * pieceSize;
+      work(first, std::min(pieceSize, count - first));
+    },
+    progress);
+}
+
+} // namespace animgc

@@ -1,0 +1,113 @@
+#include "TestSupport.h"
+
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/format/FileReader.h"
+#include "animgc/metrics/KGError.h"
+#include "animgc/parallel/Threads.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <vector>
+
+using namespace animgc;
+
+TEST(Threads, EveryPieceRunsOnceAndSerialInside)
+{
+  for (int threads : { 1, 2, 5 })
+  {
+    const ScopedThreads scope(threads);
+    EXPECT_EQ(CurrentThreads(), threads);
+    std::vector<std::atomic<int>> visits(1000);
+    std::atomic<int> nestedThreads{ 0 };
+    ForEachPiece(static_cast<std::int64_t>(visits.size()),
+      [&](std::int64_t p)
+      {
+        ++visits[static_cast<std::size_t>(p)];
+        nestedThreads += CurrentThreads();
+      });
+    for (const std::atomic<int>& v : visits)
+    {
+      ASSERT_EQ(v.load(), 1);
+    }
+    EXPECT_EQ(nestedThreads.load(), 1000) << "pieces run with one thread inside";
+  }
+  EXPECT_EQ(CurrentThreads(), 1) << "the scope restores the outer count";
+  EXPECT_GE(ResolveThreads(0), 1);
+  EXPECT_EQ(ResolveThreads(100000), MaximumThreads);
+}
+
+TEST(Threads, RangesCoverTheCountAndProgressEndsAtOne)
+{
+  const ScopedThreads scope(3);
+  std::vector<int> covered(1001, 0);
+  double last = 0.0;
+  ForEachRange(
+    1001, 64,
+    [&](std::int64_t first, std::int64_t size)
+    {
+      for (std::int64_t i = first; i < first + size; ++i)
+      {
+        ++covered[static_cast<std::size_t>(i)];
+      }
+    },
+    [&](double p)
+    {
+      EXPECT_GE(p, last);
+      last = p;
+    });
+  for (int c : covered)
+  {
+    ASSERT_EQ(c, 1);
+  }
+  EXPECT_DOUBLE_EQ(last, 1.0);
+}
+
+TEST(Threads, AFailingPieceIsRethrownAfterTheOthersFinish)
+{
+  const ScopedThreads scope(4);
+  std::atomic<int> finished{ 0 };
+  EXPECT_THROW(ForEachPiece(64,
+                 [&](std::int64_t p)
+                 {
+                   if (p == 17)
+                   {
+                     throw std::runtime_error("piece 17");
+                   }
+                   ++finished;
+                 }),
+    std::runtime_error);
+  EXPECT_EQ(finished.load(), 63);
+}
+
+TEST(Threads, TheFileIsTheSameBytesWhateverTheThreads)
+{
+  // Enough rows for several pieces of every threaded pass (coefficient
+  // fits, K-means, reconstruction errors), columns for two Gram panels, and
+  // the sampled subtractive clustering.
+  Sequence s;
+  const int nx = 150, ny = 150, frames = 20;
+  s.NumberOfPoints = nx * ny;
+  s.Trajectories = test::WavingSheet(nx, ny, frames);
+  s.Cells = test::GridTriangles(nx, ny);
+  for (int f = 0; f < frames; ++f)
+  {
+    s.Times.push_back(f);
+  }
+  for (Method m : { Method::PCA, Method::CPCA, Method::SCPCA, Method::SVD })
+  {
+    EncoderOptions o;
+    o.Codec = m;
+    o.Rate.EnergyThreshold = 99.99;
+    o.Clustered.Subtractive.ExactPotentialLimit = 1000;
+    o.Clustered.Subtractive.PotentialSources = 2000;
+    o.Clustered.MaxIterations = 4; // CPCA's rounds: a few are enough here
+    o.Threads = 1;
+    const Bytes serial = EncodeSequence(s, o).File;
+    o.Threads = 3;
+    const Bytes threaded = EncodeSequence(s, o).File;
+    EXPECT_EQ(serial, threaded) << MethodName(m);
+    EXPECT_LT(KGError(s.Trajectories, CompressedSequence::FromBytes(serial).Trajectories()), 2.0) << MethodName(m);
+  }
+}
