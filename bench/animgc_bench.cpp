@@ -5,9 +5,10 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
-//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] (a generated waving
-//        sheet, float32, compressed (into FILE.agc if given) with N threads (default: every
-//        core) and decoded with progress; peak memory against raw)
+//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32]
+//        (a generated waving sheet, float32, compressed (into FILE.agc if given) with N threads
+//        (default: every core) and decoded with progress; peak memory against raw; --dump
+//        writes the points for the peers: u64 N_v, u64 N_f, float32 [N_f][N_v][3])
 //        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
 //        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
@@ -247,7 +248,7 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 /// A generated sheet of about POINTS points waving over FRAMES frames
 /// (float32 input), compressed and decoded by the Core with progress on
 /// stderr; peak memory against the raw float32 size.
-int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads)
+int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads, const char* dump)
 {
   const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
   animgc::Sequence s;
@@ -275,6 +276,24 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
       s.Trajectories(v, 3 * f) = static_cast<float>(x + 0.02 * std::sin(6 * y + t));
       s.Trajectories(v, 3 * f + 1) = static_cast<float>(y);
       s.Trajectories(v, 3 * f + 2) = static_cast<float>(0.1 * std::sin(8 * x - 3 * t) * std::cos(5 * y + t) + 0.05 * x * y * std::sin(2 * t));
+    }
+  }
+  if (dump)
+  {
+    std::ofstream out(dump, std::ios::binary);
+    const std::uint64_t header[2] = { static_cast<std::uint64_t>(s.NumberOfPoints), static_cast<std::uint64_t>(frames) };
+    out.write(reinterpret_cast<const char*>(header), sizeof(header));
+    std::vector<float> frame(static_cast<std::size_t>(3 * s.NumberOfPoints));
+    for (std::int64_t f = 0; f < frames; ++f)
+    {
+      for (std::int64_t v = 0; v < s.NumberOfPoints; ++v)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          frame[static_cast<std::size_t>(3 * v + c)] = static_cast<float>(s.Trajectories(v, 3 * f + c));
+        }
+      }
+      out.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size() * sizeof(float)));
     }
   }
   const double rawMegabytes = 12.0 * static_cast<double>(s.NumberOfPoints) * static_cast<double>(frames) / (1024.0 * 1024.0);
@@ -316,7 +335,7 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
     decoded.FramePoints(f, xyz.data());
     std::copy(xyz.begin(), xyz.end(), xyz32.begin()); // the float32 points a reader outputs
     framesSeconds += Seconds(start);
-    for (std::int64_t v = 0; v < s.NumberOfPoints; v += 97)
+    for (std::int64_t v = 0; v < s.NumberOfPoints; ++v)
     {
       for (int c = 0; c < 3; ++c)
       {
@@ -327,7 +346,7 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"threads\": %d, \"raw_float32_mb\": %.1f, "
               "\"input_float64_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.2f, "
               "\"encode_mb_per_s\": %.1f, \"open_seconds\": %.3f, \"decode_frames_seconds\": %.3f, "
-              "\"decode_frames_mb_per_s\": %.0f, \"max_error_sampled\": %.3g, \"peak_mb_after_input\": %.1f, "
+              "\"decode_frames_mb_per_s\": %.0f, \"max_error\": %.4g, \"peak_mb_after_input\": %.1f, "
               "\"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, \"peak_over_raw\": %.2f}\n",
     static_cast<long long>(s.NumberOfPoints), static_cast<long long>(frames), animgc::MethodName(options.Codec),
     animgc::ResolveThreads(threads), rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(),
@@ -403,6 +422,7 @@ int main(int argc, char* argv[])
     if (argc >= 5 && std::string(argv[1]) == "large")
     {
       const char* output = nullptr;
+      const char* dump = nullptr;
       int threads = 0;
       for (int a = 5; a < argc; ++a)
       {
@@ -410,12 +430,16 @@ int main(int argc, char* argv[])
         {
           threads = std::stoi(argv[++a]);
         }
+        else if (std::string(argv[a]) == "--dump" && a + 1 < argc)
+        {
+          dump = argv[++a];
+        }
         else
         {
           output = argv[a];
         }
       }
-      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads);
+      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump);
     }
     if (argc == 4 && std::string(argv[1]) == "segmentation")
     {
@@ -439,6 +463,6 @@ int main(int argc, char* argv[])
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
-               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N]\n";
+               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32]\n";
   return 1;
 }

@@ -310,6 +310,12 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         options.Rate.QuantizationBits = 11;
         options.Svd.SpatialLayers = 3;
         options.Svd.QualityLayers = components > 0 ? 2 : 0;
+        if (components > 0)
+        {
+          // S-CPCA's sampled subtractive clustering: the same sample on every process.
+          options.Clustered.Subtractive.ExactPotentialLimit = 64;
+          options.Clustered.Subtractive.PotentialSources = 40;
+        }
         const Rate rate{ 99.5, components, 11 };
         const EncodedFile serial = EncodeSequence(serialInput, options);
         if (method == Method::OPCA)
