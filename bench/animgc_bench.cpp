@@ -5,10 +5,11 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
-//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32]
+//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG]
 //        (a generated waving sheet, float32, compressed (into FILE.agc if given) with N threads
 //        (default: every core) and decoded with progress; peak memory against raw; --dump
-//        writes the points for the peers: u64 N_v, u64 N_f, float32 [N_f][N_v][3])
+//        writes the points for the peers: u64 N_v, u64 N_f, float32 [N_f][N_v][3]; --target-kg
+//        searches the rate for a KG error, percent)
 //        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
 //        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
@@ -16,6 +17,7 @@
 // The metrics mode compares the sequence with its PCA reconstruction
 // (99.9 %, 12 bits) and times STED + AISTED, DMPD, and the full set.
 #include "animgc/format/FileReader.h"
+#include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/format/SideChunks.h"
 #include "animgc/metrics/Distortion.h"
@@ -248,7 +250,8 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 /// A generated sheet of about POINTS points waving over FRAMES frames
 /// (float32 input), compressed and decoded by the Core with progress on
 /// stderr; peak memory against the raw float32 size.
-int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads, const char* dump)
+int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads, const char* dump,
+  double targetKG)
 {
   const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
   animgc::Sequence s;
@@ -313,7 +316,20 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
     }
   };
   auto start = std::chrono::steady_clock::now();
-  const animgc::EncodedFile encoded = animgc::EncodeSequence(s, options, progress);
+  int evaluations = 0;
+  animgc::EncodedFile encoded;
+  if (targetKG > 0.0)
+  {
+    animgc::RateTarget target;
+    target.KGError = targetKG;
+    const animgc::RateOutcome outcome = animgc::EncodeToTarget(s, options, target, progress);
+    encoded = outcome.File;
+    evaluations = outcome.Evaluations;
+  }
+  else
+  {
+    encoded = animgc::EncodeSequence(s, options, progress);
+  }
   const double encodeSeconds = Seconds(start);
   const double encodePeak = PeakMegabytes();
   if (output)
@@ -343,13 +359,14 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
       }
     }
   }
-  std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"threads\": %d, \"raw_float32_mb\": %.1f, "
+  std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"threads\": %d, \"target_kg\": %g, "
+              "\"evaluations\": %d, \"raw_float32_mb\": %.1f, "
               "\"input_float64_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.2f, "
               "\"encode_mb_per_s\": %.1f, \"open_seconds\": %.3f, \"decode_frames_seconds\": %.3f, "
               "\"decode_frames_mb_per_s\": %.0f, \"max_error\": %.4g, \"peak_mb_after_input\": %.1f, "
               "\"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, \"peak_over_raw\": %.2f}\n",
     static_cast<long long>(s.NumberOfPoints), static_cast<long long>(frames), animgc::MethodName(options.Codec),
-    animgc::ResolveThreads(threads), rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(),
+    animgc::ResolveThreads(threads), targetKG, evaluations, rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(),
     static_cast<int>(encoded.Components), encodeSeconds, rawMegabytes / encodeSeconds, openSeconds, framesSeconds,
     rawMegabytes / framesSeconds, error, loaded, encodePeak, PeakMegabytes(), PeakMegabytes() / rawMegabytes);
   return 0;
@@ -424,8 +441,14 @@ int main(int argc, char* argv[])
       const char* output = nullptr;
       const char* dump = nullptr;
       int threads = 0;
+      double targetKG = 0.0;
       for (int a = 5; a < argc; ++a)
       {
+        if (std::string(argv[a]) == "--target-kg" && a + 1 < argc)
+        {
+          targetKG = std::stod(argv[++a]);
+          continue;
+        }
         if (std::string(argv[a]) == "--threads" && a + 1 < argc)
         {
           threads = std::stoi(argv[++a]);
@@ -439,7 +462,7 @@ int main(int argc, char* argv[])
           output = argv[a];
         }
       }
-      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump);
+      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump, targetKG);
     }
     if (argc == 4 && std::string(argv[1]) == "segmentation")
     {
@@ -463,6 +486,6 @@ int main(int argc, char* argv[])
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
-               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32]\n";
+               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG]\n";
   return 1;
 }

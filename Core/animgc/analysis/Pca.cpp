@@ -131,6 +131,13 @@ PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, E
   return result;
 }
 
+Eigen::Index ComponentsAtRate(const PrincipalTrajectories& pca, const Rate& rate)
+{
+  const Eigen::Index c = rate.Components > 0 ? static_cast<Eigen::Index>(rate.Components)
+                                             : ComponentsForEnergy(pca.Eigenvalues, rate.EnergyThreshold);
+  return std::min<Eigen::Index>(c, pca.Basis.cols());
+}
+
 Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent)
 {
   const double total = eigenvalues.sum();

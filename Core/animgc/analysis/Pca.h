@@ -2,6 +2,7 @@
 // matrix B as in CPCA/S-CPCA): eigen-trajectories and their coefficients.
 #pragma once
 
+#include "animgc/Rate.h"
 #include "animgc/parallel/Communicator.h"
 
 #include <Eigen/Core>
@@ -85,5 +86,9 @@ void ScatterRowsInto(const Eigen::MatrixXd& block, const Index* rows, Eigen::Mat
 /// Smallest c whose leading eigenvalues hold at least percent of the total
 /// energy (0 when the total is 0).
 Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent);
+
+/// The components a rate keeps of a spectrum: its fixed count, or those
+/// that hold its energy threshold; never more than the basis has.
+Eigen::Index ComponentsAtRate(const PrincipalTrajectories& pca, const Rate& rate);
 
 } // namespace animgc

@@ -243,6 +243,11 @@ const DistributedEncoding& DistributedEncoder::Layout() const
   return State->Layout;
 }
 
+std::vector<std::int64_t> DistributedEncoder::ComponentsAt(const Rate& rate) const
+{
+  return animgc::ComponentsAt(State->Options.Codec, State->Spectrum, State->Clusters, rate);
+}
+
 DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const Analysis& a = *State;
@@ -444,7 +449,9 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
       t.KGError = kg(0, 0);
       return t;
     };
-    choice = SearchRate(target, options.Rate.QuantizationBits, trial, [&](double p) { ReportProgress(progress, 0.3 + 0.6 * p); });
+    choice = SearchRate(
+      target, options.Rate.QuantizationBits, trial, [&](double p) { ReportProgress(progress, 0.3 + 0.6 * p); },
+      [&encoder](double energy) { return encoder.ComponentsAt({ energy, 0, MinimumQuantizationBits }); });
   }
   else
   {

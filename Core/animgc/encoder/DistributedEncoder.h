@@ -50,6 +50,8 @@ public:
   DistributedEncoding Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
   /// What every encoding shares: the sizes and this piece's file rows.
   const DistributedEncoding& Layout() const;
+  /// SequenceEncoder::ComponentsAt's figure, the same on every process.
+  std::vector<std::int64_t> ComponentsAt(const Rate& rate) const;
 
 private:
   struct Analysis;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace animgc
 {
@@ -33,31 +34,40 @@ std::function<void(Eigen::Index, double*)> FramesOf(const CompressedSequence& de
   return [&decoded](Eigen::Index f, double* xyz) { decoded.FramePoints(f, xyz); };
 }
 
-/// Trials by quality and bits, each made once.
+/// Trials by bits and quality, each made once; with keep, qualities that
+/// keep the same components share a trial.
 class Evaluator
 {
 public:
-  explicit Evaluator(const RateTrialFunction& trial)
+  Evaluator(const RateTrialFunction& trial, const std::function<std::vector<std::int64_t>(double)>& keep)
     : Trial(trial)
+    , Keep(keep)
   {
   }
 
   const RateTrial& At(double quality, int bits)
   {
-    const auto key = std::make_pair(bits, quality);
+    const double energy = EnergyFor(quality);
+    std::vector<std::int64_t> kept;
+    if (Keep)
+    {
+      kept = Keep(energy);
+    }
+    auto key = kept.empty() ? std::make_tuple(bits, quality, kept) : std::make_tuple(bits, 0.0, kept);
     auto it = Cache.find(key);
     if (it != Cache.end())
     {
       return it->second;
     }
     ++Count;
-    return Cache.emplace(key, Trial(EnergyFor(quality), bits)).first->second;
+    return Cache.emplace(std::move(key), Trial(energy, bits)).first->second;
   }
   int Count = 0;
 
 private:
   const RateTrialFunction& Trial;
-  std::map<std::pair<int, double>, RateTrial> Cache;
+  const std::function<std::vector<std::int64_t>(double)>& Keep;
+  std::map<std::tuple<int, double, std::vector<std::int64_t>>, RateTrial> Cache;
 };
 
 const std::vector<int>& CoarseBits()
@@ -67,10 +77,10 @@ const std::vector<int>& CoarseBits()
 }
 }
 
-RateChoice SearchRate(
-  const RateTarget& target, int initialBits, const RateTrialFunction& trial, const ProgressCallback& progress)
+RateChoice SearchRate(const RateTarget& target, int initialBits, const RateTrialFunction& trial,
+  const ProgressCallback& progress, const std::function<std::vector<std::int64_t>(double energy)>& keep)
 {
-  Evaluator evaluate(trial);
+  Evaluator evaluate(trial, keep);
   RateChoice out;
   double bestQuality = 0.0;
   int bestBits = initialBits;
@@ -221,8 +231,9 @@ RateOutcome EncodeToTarget(
       t.KGError = SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(decoded)).KGError;
       return t;
     };
-    static_cast<RateChoice&>(out) = SearchRate(target, options.Rate.QuantizationBits, trial,
-      [&](double p) { if (progress) progress(0.3 + 0.5 * p); });
+    static_cast<RateChoice&>(out) = SearchRate(
+      target, options.Rate.QuantizationBits, trial, [&](double p) { if (progress) progress(0.3 + 0.5 * p); },
+      [&encoder](double energy) { return encoder.ComponentsAt({ energy, 0, MinimumQuantizationBits }); });
   }
   else
   {

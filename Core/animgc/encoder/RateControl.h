@@ -58,8 +58,11 @@ using RateTrialFunction = std::function<RateTrial(double energyThreshold, int qu
 /// thresholds and quantization bits (starting near initialBits), each file
 /// made and measured by trial. Deterministic: processes of a parallel run
 /// whose trials agree make the same trials and the same choice.
-RateChoice SearchRate(
-  const RateTarget& target, int initialBits, const RateTrialFunction& trial, const ProgressCallback& progress = {});
+/// keep (SequenceEncoder::ComponentsAt), if given, says which energy
+/// thresholds give the same geometry at the same bits: their trials are
+/// made once (the same choice, fewer files).
+RateChoice SearchRate(const RateTarget& target, int initialBits, const RateTrialFunction& trial,
+  const ProgressCallback& progress = {}, const std::function<std::vector<std::int64_t>(double energy)>& keep = {});
 
 /// Throws InputError for targets that cannot be combined: bpvf with KG, or
 /// bpvf with MaxVertexError.

@@ -212,6 +212,33 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   stage(1.0);
 }
 
+std::vector<std::int64_t> ComponentsAt(
+  Method codec, const PrincipalTrajectories& spectrum, const ClusterModel& clusters, const Rate& rate)
+{
+  std::vector<std::int64_t> kept;
+  if (codec == Method::PCA)
+  {
+    kept.push_back(ComponentsAtRate(spectrum, rate));
+  }
+  else if (codec != Method::SVD)
+  {
+    for (const ClusterModel::Cluster& cluster : clusters.Clusters)
+    {
+      kept.push_back(ComponentsAtRate(cluster.Pca, rate));
+    }
+  }
+  return kept;
+}
+
+std::vector<std::int64_t> SequenceEncoder::ComponentsAt(const Rate& rate) const
+{
+  if (Source.NumberOfPoints == 0 || Settings.OmitGeometry || FromArray)
+  {
+    return {};
+  }
+  return animgc::ComponentsAt(Settings.Codec, Spectrum, Clusters, rate);
+}
+
 EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const ScopedThreads threads(Settings.Threads);

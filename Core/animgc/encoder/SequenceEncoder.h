@@ -98,6 +98,10 @@ public:
   SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
   /// corrections: the chunk VCOR (MaxVertexError), or none.
   EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
+  /// The components a rate keeps, per cluster (PCA: one): two rates that
+  /// keep the same ones at the same bits make the same geometry. Empty
+  /// where that is not known (SVD, no geometry coded).
+  std::vector<std::int64_t> ComponentsAt(const Rate& rate) const;
   const Sequence& Input() const { return Source; }
   /// Whether the points are a reference plus a displacement array (PREF).
   bool PointsFromArray() const { return FromArray; }
@@ -116,6 +120,11 @@ private:
   std::optional<PredictionPlan> Plan; // Mesh's plan for the analysis's clusters (PCA: one)
   BlockPrediction Prediction;
 };
+
+/// The components a rate keeps of a method's analysis, per cluster (PCA:
+/// one; SVD: none known), for SearchRate's keep.
+std::vector<std::int64_t> ComponentsAt(
+  Method codec, const PrincipalTrajectories& spectrum, const ClusterModel& clusters, const Rate& rate);
 
 /// The clustering of a clustered method (CPCA, S-CPCA; OPCA with the given
 /// object labels of the rows).

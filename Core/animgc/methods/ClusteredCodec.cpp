@@ -486,9 +486,7 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     out.Blob(EncodeLevelColumns({ &meanLevels }, rate.QuantizationBits, inTime));
 
     // Components by energy (or fixed), then bits by eq. 2.15.
-    Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, cluster.Pca.Basis.cols())
-                                         : ComponentsForEnergy(cluster.Pca.Eigenvalues, rate.EnergyThreshold);
-    c = std::min<Eigen::Index>(c, cluster.Pca.Basis.cols());
+    Eigen::Index c = ComponentsAtRate(cluster.Pca, rate);
     std::vector<int> bits = AllocateBits(cluster.Pca.Eigenvalues.head(c), rate.QuantizationBits, allocation);
     c = static_cast<Eigen::Index>(bits.size());
     out.U32(static_cast<std::uint32_t>(c));

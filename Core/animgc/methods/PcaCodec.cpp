@@ -182,9 +182,7 @@ PcaModel EncodePcaModel(
   EncodeColumns(quantizedMean, bits, model.Prefix, inTime);
   model.Mean = quantizedMean.col(0);
 
-  Eigen::Index c = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, pca.Basis.cols())
-                                           : ComponentsForEnergy(pca.Eigenvalues, rate.EnergyThreshold);
-  c = std::min(c, static_cast<Eigen::Index>(pca.Basis.cols()));
+  const Eigen::Index c = ComponentsAtRate(pca, rate);
   const double total = pca.Eigenvalues.sum();
   model.Components = c;
   model.RetainedEnergyPercent = total > 0.0 ? 100.0 * pca.Eigenvalues.head(c).sum() / total : 100.0;
