@@ -99,6 +99,17 @@ class CommandLine(unittest.TestCase):
             self.assertIn(message, err)
             self.assertFalse(os.path.exists(os.path.join(WORK, "bad.agc")))
 
+    def test_threads_give_the_same_file(self):
+        files = []
+        for threads in ("1", "3"):
+            agc = os.path.join(WORK, "threads-%s.agc" % threads)
+            rc, out, err = animgc("compress", SAMPLE, agc, "--threads", threads, "--json")
+            self.assertEqual(rc, 0, err)
+            files.append(open(agc, "rb").read())
+        self.assertEqual(files[0], files[1])
+        rc, out, err = animgc("compress", SAMPLE, os.path.join(WORK, "bad.agc"), "--threads", "many")
+        self.assertEqual(rc, 1, err)
+
     def test_numbered_frames_and_a_gap(self):
         frames = os.path.join(WORK, "frames")
         os.makedirs(frames)

@@ -83,24 +83,27 @@ Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std
   return sum.row(0);
 }
 
-/// PCA of a cluster's centred rows; a cluster larger than the trajectory
-/// length is summed by blocks, never copied whole (large sequences). With
-/// a share: the members of all processes (their Gram matrices added, rank
-/// 0's decomposition for all; collective).
-PrincipalTrajectories AnalyzeRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members,
-  Eigen::Index maxComponents, const RowShare* share = nullptr)
+/// A cluster's mean and the PCA of its centred rows; a cluster larger than
+/// the trajectory length is summed by blocks, never copied whole (large
+/// sequences). With a share: the members of all processes (their Gram
+/// matrices added, rank 0's decomposition for all; collective).
+void AnalyzeCluster(const Eigen::MatrixXd& b, ClusterModel::Cluster& cluster, Eigen::Index maxComponents,
+  const RowShare* share = nullptr)
 {
-  const Eigen::RowVectorXd mean = MeanOfMembers(b, members, share);
+  const std::vector<std::int64_t>& members = cluster.Members;
+  cluster.Mean = MeanOfMembers(b, members, share);
+  const Eigen::RowVectorXd& mean = cluster.Mean;
   const Eigen::Index n = static_cast<Eigen::Index>(members.size());
   const Eigen::Index kept = std::min({ static_cast<Eigen::Index>(CountMembers(members, share)), b.cols(), maxComponents });
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block) { GatherCentred(b, members, mean, first, block); };
   if (share || n >= b.cols())
   {
-    return PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept, share ? share->Comm : nullptr);
+    cluster.Pca = PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept, share ? share->Comm : nullptr);
+    return;
   }
   Eigen::MatrixXd centred(n, b.cols());
   source(0, centred);
-  return ComputePrincipalTrajectories(centred, kept);
+  cluster.Pca = ComputePrincipalTrajectories(centred, kept);
 }
 
 /// A quantization range stored as two float32: widened outward so every
@@ -305,7 +308,7 @@ ClusterModel AnalyzeClusters(
     }
     for (std::size_t c = 0; c < clusters.size(); ++c)
     {
-      clusters[c].Pca = AnalyzeRows(b, clusters[c].Members, b.cols(), share);
+      AnalyzeCluster(b, clusters[c], b.cols(), share);
       DropUnselectable(clusters[c].Pca, s);
       ReportProgress(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
     }
@@ -342,7 +345,7 @@ ClusterModel AnalyzeClusters(
     {
       if (CountMembers(c.Members, share) > 0)
       {
-        c.Pca = AnalyzeRows(b, c.Members, maxComponents, share);
+        AnalyzeCluster(b, c, maxComponents, share);
         if (final)
         {
           DropUnselectable(c.Pca, s);
@@ -370,7 +373,7 @@ ClusterModel AnalyzeClusters(
           bases.push_back(Eigen::MatrixXd::Zero(b.cols(), 0));
           continue;
         }
-        means.push_back(MeanOfMembers(b, c.Members, share));
+        means.push_back(c.Mean);
         const Eigen::Index count = std::min<Eigen::Index>(
           ComponentsForEnergy(c.Pca.Eigenvalues, 99.9), c.Pca.Basis.cols());
         bases.push_back(c.Pca.Basis.leftCols(count));
@@ -479,7 +482,7 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
       continue;
     }
     // Mean trajectory, uniformly quantized with q_ref bits (step xi).
-    Eigen::MatrixXd mean = MeanOfMembers(b, cluster.Members, share).transpose();
+    Eigen::MatrixXd mean = cluster.Mean.transpose();
     ByteWriter meanRanges;
     const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, rate.QuantizationBits, meanRanges);
     out.Raw(meanRanges.Data.data(), meanRanges.Data.size());

@@ -52,6 +52,7 @@ struct ClusterModel
   struct Cluster
   {
     std::vector<std::int64_t> Members;
+    Eigen::RowVectorXd Mean;   // the members' mean trajectory (of all processes' members)
     PrincipalTrajectories Pca; // of the members' trajectories around their mean
   };
   std::vector<int> Labels;
