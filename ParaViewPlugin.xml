@@ -268,7 +268,8 @@
         <IntRangeDomain name="range" min="0" max="256" />
         <Documentation>
           Threads the encoder's analysis and coding run on. 0 (default): one
-          per core. The file is the same bytes whatever the number.
+          per core (in a parallel run, the cores shared out among the
+          processes). The file is the same bytes whatever the number.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"

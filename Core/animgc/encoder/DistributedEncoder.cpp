@@ -42,6 +42,16 @@ void ShareFigures(DistributedEncoding& result, Communicator& comm)
 }
 }
 
+namespace
+{
+/// Threads per process: the setting, or by default the cores shared out
+/// among the processes (a run of one process per core takes one each).
+int ThreadsPerProcess(const EncoderOptions& options, const Communicator& comm)
+{
+  return options.Threads > 0 ? options.Threads : std::max(1, ResolveThreads(0) / std::max(1, comm.Size()));
+}
+}
+
 /// What the rate does not change: the file's side data, each piece's rows,
 /// the reduced sums and the method's model.
 struct DistributedEncoder::Analysis
@@ -91,7 +101,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   Communicator& comm, const ProgressCallback& progress)
   : State(std::make_unique<Analysis>(piece, options, comm))
 {
-  const ScopedThreads threads(options.Threads);
+  const ScopedThreads threads(ThreadsPerProcess(options, comm));
   Analysis& a = *State;
   const Sequence& local = piece.Local;
   {
@@ -251,7 +261,7 @@ std::vector<std::int64_t> DistributedEncoder::ComponentsAt(const Rate& rate) con
 DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const Analysis& a = *State;
-  const ScopedThreads threads(a.Options.Threads);
+  const ScopedThreads threads(ThreadsPerProcess(a.Options, a.Comm));
   if (a.Options.Codec == Method::PCA)
   {
     return a.EncodePca(rate, corrections);
