@@ -432,7 +432,6 @@
           <Property name="SpatialLayers" />
           <Property name="TemporalLayers" />
           <Property name="QualityLayers" />
-        <Property name="Threads" />
           <Property name="Threads" />
         </ExposedProperties>
       </SubProxy>
@@ -597,7 +596,6 @@
           <Property name="SpatialLayers" />
           <Property name="TemporalLayers" />
           <Property name="QualityLayers" />
-        <Property name="Threads" />
           <Property name="Threads" />
         </ExposedProperties>
       </SubProxy>

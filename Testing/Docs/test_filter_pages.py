@@ -39,6 +39,14 @@ class FilterPages(unittest.TestCase):
                     self.assertTrue(domains, where + " has no domain")
 
 
+class NamesAppearOnce(unittest.TestCase):
+    def test_no_property_is_exposed_or_grouped_twice(self):
+        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+        for listing in list(root.iter("ExposedProperties")) + list(root.iter("PropertyGroup")):
+            names = [p.get("name") for p in listing.iter("Property")]
+            self.assertEqual(sorted(names), sorted(set(names)), "a name twice in %s" % listing.tag)
+
+
 class RangesMirrorTheCore(unittest.TestCase):
     """The XML's domains for the rate settings are the GUI's copy of the
     ranges the Core declares once (Core/animgc/Rate.h)."""
