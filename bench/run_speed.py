@@ -26,7 +26,7 @@ RESULTS = os.path.join(HERE, "results", "speed.jsonl")
 IMAGE = os.path.join(HERE, "..", "docs", "images", "speed-scaling.png")
 SCPCA = 3
 POINTS = [10**4, 3 * 10**4, 10**5, 3 * 10**5, 10**6]  # at 100 frames
-FRAMES = [100, 200, 400, 800, 1600]  # at 10^4 points
+FRAMES = [100, 200, 400, 800]  # at 10^4 points (1600: see BENCHMARKS, the clusters' spectra)
 PEER_POINTS = {10**5, 10**6}
 
 
@@ -74,7 +74,7 @@ def measure(build, quick):
 
 def report(runs):
     cores = max(r["threads"] for r in runs)
-    print("S-CPCA, K = 5, 99.99 % energy, 12 bits, default prediction; the generated waving sheet "
+    print("S-CPCA, K = 5, 99.99 %% energy, 12 bits, default prediction; the generated waving sheet "
           "(`animgc_bench large`); MB/s of float32 input; %d cores.\n" % cores)
     for series, label in (("points", "points (100 frames)"), ("frames", "frames (10^4 points)")):
         print("| %s | encode s, 1 thread | encode s, %d threads | speed-up | MB/s | open s | frames MB/s | "
