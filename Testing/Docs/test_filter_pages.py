@@ -39,6 +39,19 @@ class FilterPages(unittest.TestCase):
                     self.assertTrue(domains, where + " has no domain")
 
 
+def core_value(path, pattern):
+    """The first group of pattern in the Core header at Core/animgc/<path>."""
+    import re
+
+    with open(os.path.join(ROOT, "Core", "animgc", *path)) as header:
+        return re.search(pattern, header.read()).group(1)
+
+
+def xml_properties(tag, name):
+    root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
+    return [p for p in root.iter(tag) if p.get("name") == name]
+
+
 class NamesAppearOnce(unittest.TestCase):
     def test_no_property_is_exposed_or_grouped_twice(self):
         root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
@@ -65,14 +78,10 @@ class RangesMirrorTheCore(unittest.TestCase):
             self.assertEqual([int(domain.get("min")), int(domain.get("max"))], core)
 
     def test_array_error_bound_domain_and_default_are_the_core_ones(self):
-        import re
-
-        with open(os.path.join(ROOT, "Core", "animgc", "encoder", "ArrayErrors.h")) as header:
-            text = header.read()
-        default, maximum = [float(re.search(r"static constexpr double %s = ([0-9.e-]+);" % name, text).group(1))
+        default, maximum = [float(core_value(("encoder", "ArrayErrors.h"),
+                                             r"static constexpr double %s = ([0-9.e-]+);" % name))
                             for name in ("DefaultRelative", "MaximumRelative")]
-        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
-        properties = [p for p in root.iter("DoubleVectorProperty") if p.get("name") == "ArrayErrorBound"]
+        properties = xml_properties("DoubleVectorProperty", "ArrayErrorBound")
         self.assertTrue(properties)
         for p in properties:
             self.assertEqual(float(p.get("default_values")), default)
@@ -97,20 +106,14 @@ class RangesMirrorTheCore(unittest.TestCase):
             self.assertEqual(entries, values)
 
     def test_threads_domain_and_default_are_the_cores(self):
-        import re
-
-        with open(os.path.join(ROOT, "Core", "animgc", "parallel", "Threads.h")) as header:
-            maximum = int(re.search(r"constexpr int MaximumThreads = (\d+);", header.read()).group(1))
-        with open(os.path.join(ROOT, "Core", "animgc", "encoder", "SequenceEncoder.h")) as header:
-            default = int(re.search(r"int Threads = (\d+);", header.read()).group(1))
-        root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
-        properties = [p for p in root.iter("IntVectorProperty") if p.get("name") == "Threads"]
+        maximum = int(core_value(("parallel", "Threads.h"), r"constexpr int MaximumThreads = (\d+);"))
+        default = int(core_value(("encoder", "SequenceEncoder.h"), r"int Threads = (\d+);"))
+        properties = xml_properties("IntVectorProperty", "Threads")
         self.assertTrue(properties)
         for p in properties:
             self.assertEqual(int(p.get("default_values")), default)
             domain = p.find("IntRangeDomain")
             self.assertEqual([int(domain.get("min")), int(domain.get("max"))], [0, maximum])
-
 
 if __name__ == "__main__":
     unittest.main()
