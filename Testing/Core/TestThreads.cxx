@@ -41,27 +41,31 @@ TEST(Threads, EveryPieceRunsOnceAndSerialInside)
 TEST(Threads, RangesCoverTheCountAndProgressEndsAtOne)
 {
   const ScopedThreads scope(3);
-  std::vector<int> covered(1001, 0);
-  double last = 0.0;
-  ForEachRange(
-    1001, 64,
-    [&](std::int64_t first, std::int64_t size)
-    {
-      for (std::int64_t i = first; i < first + size; ++i)
-      {
-        ++covered[static_cast<std::size_t>(i)];
-      }
-    },
-    [&](double p)
-    {
-      EXPECT_GE(p, last);
-      last = p;
-    });
-  for (int c : covered)
+  // Repeated: whether the calling thread runs the last piece is a race.
+  for (int repeat = 0; repeat < 200; ++repeat)
   {
-    ASSERT_EQ(c, 1);
+    std::vector<int> covered(1001, 0);
+    double last = 0.0;
+    ForEachRange(
+      1001, 64,
+      [&](std::int64_t first, std::int64_t size)
+      {
+        for (std::int64_t i = first; i < first + size; ++i)
+        {
+          ++covered[static_cast<std::size_t>(i)];
+        }
+      },
+      [&](double p)
+      {
+        EXPECT_GE(p, last);
+        last = p;
+      });
+    for (int c : covered)
+    {
+      ASSERT_EQ(c, 1);
+    }
+    ASSERT_DOUBLE_EQ(last, 1.0);
   }
-  EXPECT_DOUBLE_EQ(last, 1.0);
 }
 
 TEST(Threads, AFailingPieceIsRethrownAfterTheOthersFinish)

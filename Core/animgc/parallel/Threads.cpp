@@ -57,6 +57,7 @@ void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& 
     return;
   }
   std::atomic<std::int64_t> next{ 0 }, done{ 0 };
+  std::int64_t reported = 0; // by the calling thread
   std::exception_ptr failure;
   std::mutex failureLock;
   const auto run = [&](bool caller)
@@ -79,6 +80,7 @@ void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& 
       const std::int64_t finished = ++done;
       if (caller && progress)
       {
+        reported = finished;
         progress(static_cast<double>(finished) / static_cast<double>(pieces));
       }
     }
@@ -93,6 +95,10 @@ void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& 
   for (std::thread& helper : helpers)
   {
     helper.join();
+  }
+  if (progress && reported < pieces)
+  {
+    progress(1.0); // the helpers finished the last pieces
   }
   if (failure)
   {
