@@ -156,6 +156,15 @@ std::vector<std::int64_t> SelectCentres(Eigen::VectorXd& potential, int clusters
 
 namespace
 {
+/// The reduced space's dimensions: those holding ReducedEnergy of the
+/// normalized trajectories' energy, at least one.
+Eigen::Index ReducedDimensions(const PrincipalTrajectories& pca, const SubtractiveOptions& o)
+{
+  const Eigen::Index dims =
+    o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
+  return std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
+}
+
 /// Subtractive clustering (eq. 2.9-2.11) on the given rows alone, every
 /// row a source and a candidate, in their PCA space (reduced as options
 /// say); returns indices into rows. scaling maps them into the unit cube.
@@ -166,8 +175,7 @@ std::vector<std::int64_t> CentresOfSample(const Eigen::MatrixXd& rows, const Col
   x.rowwise() -= x.colwise().mean();
   const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(x.rows(), x.cols()));
   const PrincipalTrajectories pca = ComputePrincipalTrajectories(x, maxDims);
-  Eigen::Index dims = o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
-  dims = std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
+  const Eigen::Index dims = ReducedDimensions(pca, o);
   const Eigen::MatrixXd z = x * pca.Basis.leftCols(dims);
   const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
   const double rb = o.RadiusBFactor * o.RadiusA;
@@ -223,7 +231,6 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   if (!comm)
   {
     scaling.emplace(trajectories);
-    columnMean = trajectories.colwise().mean();
   }
   else
   {
@@ -266,7 +273,12 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
     }
     return centres;
   }
-  if (comm)
+  // The exact path's centring; the sampled one centres its sample.
+  if (!comm)
+  {
+    columnMean = trajectories.colwise().mean();
+  }
+  else
   {
     Eigen::MatrixXd sum = trajectories.colwise().sum();
     SumOver(*comm, sum);
@@ -290,8 +302,7 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
     source(0, centred);
     pca = ComputePrincipalTrajectories(centred, maxDims);
   }
-  Eigen::Index dims = o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
-  dims = std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
+  const Eigen::Index dims = ReducedDimensions(pca, o);
   Eigen::MatrixXd z(rows, dims);
   Eigen::MatrixXd block;
   const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
