@@ -5,6 +5,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
 # Edgebreaker triangle connectivity (libdraco-dev).
 find_package(draco CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# Lanczos for the leading eigenpairs of large Gram matrices (libspectra-dev, header-only).
+find_package(spectra CONFIG REQUIRED)
 
 add_library(AnimGCCore STATIC
   animgc/Rate.cpp
@@ -49,7 +51,7 @@ add_library(AnimGC::Core ALIAS AnimGCCore)
 # Linked into the plugin's shared modules.
 set_target_properties(AnimGCCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(AnimGCCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD draco::draco Threads::Threads)
+target_link_libraries(AnimGCCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ZSTD draco::draco Spectra::Spectra Threads::Threads)
 target_compile_options(AnimGCCore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 # The least-squares prediction must round alike in the encoder and every
 # decoder: IEEE double operations in the source's order, no fused multiply-add.

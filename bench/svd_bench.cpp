@@ -220,7 +220,7 @@ int Quality(char* argv[])
 std::pair<std::uint64_t, Eigen::MatrixXd> UniformSvd(const Eigen::MatrixXd& m, double energy, int bits, int& components)
 {
   const animgc::PrincipalTrajectories p = animgc::ComputePrincipalTrajectories(m, std::min(m.rows(), m.cols()));
-  const Eigen::Index k = animgc::ComponentsForEnergy(p.Eigenvalues, energy);
+  const Eigen::Index k = animgc::ComponentsForEnergy(p, energy);
   components = static_cast<int>(k);
   std::uint64_t bytes = 4 * static_cast<std::uint64_t>(k);
   const auto quantize = [&](Eigen::MatrixXd& factor)

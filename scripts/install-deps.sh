@@ -13,7 +13,7 @@ packages=(
   libglew-dev libgl2ps-dev libfreetype-dev libtheora-dev libexpat1-dev
   liblz4-dev liblzma-dev zlib1g-dev libboost-dev libgdal-dev
   libx11-dev libgl-dev libxt-dev
-  libzstd-dev libgtest-dev libzfp-dev libdraco-dev libmeshoptimizer-dev
+  libzstd-dev libgtest-dev libzfp-dev libdraco-dev libmeshoptimizer-dev libspectra-dev
   python3-numpy python3-scipy python3-matplotlib python3-pytest
   xvfb xauth x11-utils
   clang-14 libclang-rt-14-dev

@@ -48,6 +48,58 @@ TEST(Pca, EigenvaluesMatchAnIndependentSvdOnBothSides)
   }
 }
 
+namespace
+{
+/// A Gram matrix Q diag(values) Q^T with a random orthogonal Q: its
+/// eigenpairs are known without an eigensolver.
+Eigen::MatrixXd GramOfSpectrum(const Eigen::VectorXd& values, Eigen::MatrixXd& q)
+{
+  const Eigen::Index n = values.size();
+  std::srand(7);
+  const Eigen::MatrixXd random = Eigen::MatrixXd::Random(n, n);
+  q = Eigen::HouseholderQR<Eigen::MatrixXd>(random).householderQ();
+  return q * values.asDiagonal() * q.transpose();
+}
+}
+
+TEST(Pca, LargeGramMatricesAreDecomposedForTheNeededLeadingPairsOnly)
+{
+  const Eigen::Index n = PartialSpectrumRows;
+  Eigen::VectorXd values(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    // 99 % of the energy in 21 components: the first 16 Lanczos pairs are too few.
+    values[i] = i < 40 ? std::pow(0.8, static_cast<double>(i)) : 1e-9 * static_cast<double>(n - i);
+  }
+  Eigen::MatrixXd q;
+  const Eigen::MatrixXd gram = GramOfSpectrum(values, q);
+  const double total = values.sum();
+
+  const PrincipalTrajectories partial = PrincipalTrajectoriesOfGram(gram, n, SpectrumNeed{ 99.0, 0 });
+  const Eigen::Index resolved = partial.Eigenvalues.size();
+  ASSERT_GE(resolved, ComponentsForEnergy(values, 99.0));
+  ASSERT_LT(resolved, n / 4);
+  EXPECT_EQ(partial.Basis.cols(), resolved);
+  for (Eigen::Index j = 0; j < resolved; ++j)
+  {
+    EXPECT_NEAR(partial.Eigenvalues[j], values[j], 1e-10) << j;
+    EXPECT_NEAR(std::abs(partial.Basis.col(j).dot(q.col(j))), 1.0, 1e-6) << j;
+  }
+  EXPECT_NEAR(TotalEnergy(partial), total, 1e-10 * total);
+  EXPECT_NEAR(partial.UnresolvedEnergy, values.tail(n - resolved).sum(), 1e-10 * total);
+  for (double percent : { 50.0, 90.0, 99.0 })
+  {
+    EXPECT_EQ(ComponentsForEnergy(partial, percent), ComponentsForEnergy(values, percent)) << percent;
+  }
+  // A fixed component count beyond the energy's is resolved too.
+  EXPECT_GE(PrincipalTrajectoriesOfGram(gram, n, SpectrumNeed{ 99.0, 100 }).Eigenvalues.size(), 100);
+  // 100 % needs every eigenvalue: the full decomposition.
+  const PrincipalTrajectories full = PrincipalTrajectoriesOfGram(gram, 8, SpectrumNeed{});
+  EXPECT_EQ(full.Eigenvalues.size(), n);
+  EXPECT_EQ(full.UnresolvedEnergy, 0.0);
+  EXPECT_EQ(full.Basis.cols(), 8);
+}
+
 TEST(Pca, ComponentsForEnergyIsTheSmallestSufficientCount)
 {
   Eigen::VectorXd ev(4);
@@ -57,6 +109,9 @@ TEST(Pca, ComponentsForEnergyIsTheSmallestSufficientCount)
   EXPECT_EQ(ComponentsForEnergy(ev, 80.1), 3);
   EXPECT_EQ(ComponentsForEnergy(ev, 100.0), 4);
   EXPECT_EQ(ComponentsForEnergy(Eigen::VectorXd::Zero(3), 99.0), 0);
+  // A partial spectrum: the leading two and the energy of the others (20).
+  EXPECT_EQ(ComponentsForEnergy(ev.head(2), 80.0, 20.0), 2);
+  EXPECT_EQ(ComponentsForEnergy(ev.head(2), 90.0, 20.0), 2); // not reached: all it has
 }
 
 TEST(PcaCodec, ExactRankSequenceIsReconstructedToFloatPrecision)

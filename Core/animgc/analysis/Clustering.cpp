@@ -156,12 +156,18 @@ std::vector<std::int64_t> SelectCentres(Eigen::VectorXd& potential, int clusters
 
 namespace
 {
+/// The part of the normalized trajectories' spectrum the reduced space uses.
+SpectrumNeed ReducedSpectrum(const SubtractiveOptions& o)
+{
+  return SpectrumNeed{ o.ReducedEnergy, 0 };
+}
+
 /// The reduced space's dimensions: those holding ReducedEnergy of the
 /// normalized trajectories' energy, at least one.
 Eigen::Index ReducedDimensions(const PrincipalTrajectories& pca, const SubtractiveOptions& o)
 {
   const Eigen::Index dims =
-    o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca.Eigenvalues, o.ReducedEnergy);
+    o.ReducedEnergy >= 100.0 ? pca.Basis.cols() : ComponentsForEnergy(pca, o.ReducedEnergy);
   return std::max<Eigen::Index>(1, std::min<Eigen::Index>(dims, pca.Basis.cols()));
 }
 
@@ -174,7 +180,7 @@ std::vector<std::int64_t> CentresOfSample(const Eigen::MatrixXd& rows, const Col
   Eigen::MatrixXd x = scaling(rows);
   x.rowwise() -= x.colwise().mean();
   const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(x.rows(), x.cols()));
-  const PrincipalTrajectories pca = ComputePrincipalTrajectories(x, maxDims);
+  const PrincipalTrajectories pca = ComputePrincipalTrajectories(x, maxDims, ReducedSpectrum(o));
   const Eigen::Index dims = ReducedDimensions(pca, o);
   const Eigen::MatrixXd z = x * pca.Basis.leftCols(dims);
   const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
@@ -294,13 +300,13 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   PrincipalTrajectories pca;
   if (comm || rows >= cols)
   {
-    pca = PrincipalTrajectoriesByBlocks(rows, cols, source, maxDims, comm);
+    pca = PrincipalTrajectoriesByBlocks(rows, cols, source, maxDims, comm, ReducedSpectrum(o));
   }
   else
   {
     Eigen::MatrixXd centred(rows, cols);
     source(0, centred);
-    pca = ComputePrincipalTrajectories(centred, maxDims);
+    pca = ComputePrincipalTrajectories(centred, maxDims, ReducedSpectrum(o));
   }
   const Eigen::Index dims = ReducedDimensions(pca, o);
   Eigen::MatrixXd z(rows, dims);

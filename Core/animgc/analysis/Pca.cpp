@@ -3,6 +3,8 @@
 #include "animgc/parallel/Threads.h"
 
 #include <Eigen/Eigenvalues>
+#include <Spectra/MatOp/DenseSymMatProd.h>
+#include <Spectra/SymEigsSolver.h>
 
 #include <algorithm>
 
@@ -44,20 +46,69 @@ void AddLowerGram(const Eigen::MatrixXd& block, Eigen::MatrixXd& gram)
     });
 }
 
-/// Eigen-decomposition of a Gram matrix whose lower triangle is filled.
-/// Eigen sorts ascending; the file format and energy selection want descending.
-void Decompose(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, PrincipalTrajectories& result,
-  Eigen::MatrixXd& vectors)
+/// The leading eigenpairs of a Gram matrix (lower triangle) by Lanczos,
+/// as many as need asks, doubled from 16 until they hold its energy or
+/// reach maxComponents (no caller selects more). False when they would be
+/// a quarter of the rows or more (the full decomposition is then no
+/// slower) or Lanczos did not converge.
+bool DecomposeLeading(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, const SpectrumNeed& need,
+  PrincipalTrajectories& result, Eigen::MatrixXd& vectors)
 {
+  const Eigen::Index n = gram.rows();
+  const double trace = gram.diagonal().sum();
+  if (!(trace > 0.0))
+  {
+    return false;
+  }
+  Spectra::DenseSymMatProd<double, Eigen::Lower> product(gram);
+  for (Eigen::Index wanted = std::min(maxComponents, std::max<Eigen::Index>(16, need.Components));
+       wanted > 0 && 4 * wanted < n; wanted = std::min(2 * wanted, maxComponents))
+  {
+    Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double, Eigen::Lower>> solver(
+      product, wanted, std::min(n, 2 * wanted + 1));
+    solver.init(); // a fixed start vector: the same basis every run
+    solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-10);
+    if (solver.info() != Spectra::CompInfo::Successful)
+    {
+      return false;
+    }
+    const Eigen::VectorXd values = solver.eigenvalues().cwiseMax(0.0);
+    const double unresolved = std::max(0.0, trace - values.sum());
+    const double target = need.Energy / 100.0 * (values.sum() + unresolved) * (1.0 - 1e-12);
+    if (values.sum() >= target || wanted == maxComponents)
+    {
+      result.Eigenvalues = values;
+      result.UnresolvedEnergy = unresolved;
+      vectors = solver.eigenvectors();
+      FixSigns(vectors);
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Eigen-decomposition of a Gram matrix whose lower triangle is filled:
+/// in full, or its leading part where need allows (SpectrumNeed).
+/// Eigen sorts ascending; the file format and energy selection want descending.
+void Decompose(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, const SpectrumNeed& need,
+  PrincipalTrajectories& result, Eigen::MatrixXd& vectors)
+{
+  if (need.Energy < 100.0 && gram.rows() >= PartialSpectrumRows &&
+    DecomposeLeading(gram, maxComponents, need, result, vectors))
+  {
+    return;
+  }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   result.Eigenvalues = solver.eigenvalues().reverse().cwiseMax(0.0);
+  result.UnresolvedEnergy = 0.0;
   const Eigen::Index c = std::min(maxComponents, gram.rows());
   vectors = solver.eigenvectors().rowwise().reverse().leftCols(c);
   FixSigns(vectors);
 }
 }
 
-PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centred, Eigen::Index maxComponents)
+PrincipalTrajectories ComputePrincipalTrajectories(
+  const Eigen::MatrixXd& centred, Eigen::Index maxComponents, const SpectrumNeed& need)
 {
   const Eigen::Index rows = centred.rows();
   const Eigen::Index cols = centred.cols();
@@ -65,13 +116,13 @@ PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centre
   {
     return PrincipalTrajectoriesByBlocks(
       rows, cols, [&centred](Eigen::Index first, Eigen::MatrixXd& block) { block = centred.middleRows(first, block.rows()); },
-      maxComponents);
+      maxComponents, nullptr, need);
   }
   PrincipalTrajectories result;
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(rows, rows);
   gram.selfadjointView<Eigen::Lower>().rankUpdate(centred);
   Eigen::MatrixXd vectors;
-  Decompose(gram, maxComponents, result, vectors);
+  Decompose(gram, maxComponents, need, result, vectors);
   const Eigen::Index c = vectors.cols();
   // u = B^T v / sigma maps the vertex-side eigenvectors to trajectory space;
   // re-orthonormalize to remove the rounding that division amplifies.
@@ -96,7 +147,7 @@ PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centre
 }
 
 PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source,
-  Eigen::Index maxComponents, Communicator* comm)
+  Eigen::Index maxComponents, Communicator* comm, const SpectrumNeed& need)
 {
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::MatrixXd block;
@@ -109,38 +160,42 @@ PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::In
   }
   if (!comm)
   {
-    return PrincipalTrajectoriesOfGram(gram, maxComponents);
+    return PrincipalTrajectoriesOfGram(gram, maxComponents, need);
   }
   SumOver(*comm, gram);
   PrincipalTrajectories pca;
   if (comm->Rank() == 0)
   {
-    pca = PrincipalTrajectoriesOfGram(gram, maxComponents);
+    pca = PrincipalTrajectoriesOfGram(gram, maxComponents, need);
   }
-  Eigen::MatrixXd eigenvalues = pca.Eigenvalues;
-  BroadcastMatrix(*comm, eigenvalues);
+  // The eigenvalues and, last, the unresolved energy.
+  Eigen::MatrixXd values(pca.Eigenvalues.size() + 1, 1);
+  values << pca.Eigenvalues, pca.UnresolvedEnergy;
+  BroadcastMatrix(*comm, values);
   BroadcastMatrix(*comm, pca.Basis);
-  pca.Eigenvalues = eigenvalues.col(0);
+  pca.Eigenvalues = values.col(0).head(values.rows() - 1);
+  pca.UnresolvedEnergy = values(values.rows() - 1, 0);
   return pca;
 }
 
-PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, Eigen::Index maxComponents)
+PrincipalTrajectories PrincipalTrajectoriesOfGram(
+  const Eigen::MatrixXd& gram, Eigen::Index maxComponents, const SpectrumNeed& need)
 {
   PrincipalTrajectories result;
-  Decompose(gram, maxComponents, result, result.Basis);
+  Decompose(gram, maxComponents, need, result, result.Basis);
   return result;
 }
 
 Eigen::Index ComponentsAtRate(const PrincipalTrajectories& pca, const Rate& rate)
 {
   const Eigen::Index c = rate.Components > 0 ? static_cast<Eigen::Index>(rate.Components)
-                                             : ComponentsForEnergy(pca.Eigenvalues, rate.EnergyThreshold);
+                                             : ComponentsForEnergy(pca, rate.EnergyThreshold);
   return std::min<Eigen::Index>(c, pca.Basis.cols());
 }
 
-Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent)
+Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent, double unresolved)
 {
-  const double total = eigenvalues.sum();
+  const double total = eigenvalues.sum() + unresolved;
   if (!(total > 0.0))
   {
     return 0;

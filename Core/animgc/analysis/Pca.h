@@ -15,16 +15,37 @@ namespace animgc
 
 struct PrincipalTrajectories
 {
-  /// All eigenvalues of the centred data's covariance, descending.
+  /// The eigenvalues of the centred data's covariance, descending: all of
+  /// them, or the leading ones of a partial spectrum (see SpectrumNeed).
   Eigen::VectorXd Eigenvalues;
+  /// The sum of the eigenvalues a partial spectrum left out (0 when
+  /// Eigenvalues is complete): energy fractions stay exact either way.
+  double UnresolvedEnergy = 0.0;
   /// Leading eigen-trajectories as orthonormal columns, 3N_f x c.
   Eigen::MatrixXd Basis;
 };
 
+/// The leading part of a spectrum its user can select: the components that
+/// hold Energy percent of the total, and at least Components of them. Below
+/// 100 %, a Gram matrix of PartialSpectrumRows or more rows is decomposed
+/// for those leading eigenpairs alone (Lanczos, Spectra), not in full: a
+/// full decomposition is cubic in the rows, which grow with the frames.
+struct SpectrumNeed
+{
+  double Energy = 100.0;
+  Eigen::Index Components = 0;
+};
+
+/// Below this size the full decomposition is fast (0.1 s at 1,000 rows) and
+/// keeps the reference sequences' files as they were; at 2,000 rows it takes
+/// 15 s where 20 leading eigenpairs take 0.2 s.
+constexpr Eigen::Index PartialSpectrumRows = 1024;
+
 /// Leading eigen-trajectories of centred (N_v x 3N_f, columns of zero mean).
 /// Works on the smaller Gram matrix: B^T B (3N_f x 3N_f) when N_v >= 3N_f,
 /// otherwise B B^T (N_v x N_v), never a full SVD of both sides.
-PrincipalTrajectories ComputePrincipalTrajectories(const Eigen::MatrixXd& centred, Eigen::Index maxComponents);
+PrincipalTrajectories ComputePrincipalTrajectories(
+  const Eigen::MatrixXd& centred, Eigen::Index maxComponents, const SpectrumNeed& need = {});
 
 /// Fills block with rows first .. first + block.rows() - 1 of a centred matrix.
 using RowBlockSource = std::function<void(Eigen::Index first, Eigen::MatrixXd& block)>;
@@ -35,11 +56,12 @@ using RowBlockSource = std::function<void(Eigen::Index first, Eigen::MatrixXd& b
 /// With a communicator (collective): the processes' rows together, their
 /// B^T B added, rank 0's decomposition on every process.
 PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source,
-  Eigen::Index maxComponents, Communicator* comm = nullptr);
+  Eigen::Index maxComponents, Communicator* comm = nullptr, const SpectrumNeed& need = {});
 
 /// The same from B^T B of a centred matrix (its lower triangle is read),
 /// however it was summed (a parallel run adds the processes' parts).
-PrincipalTrajectories PrincipalTrajectoriesOfGram(const Eigen::MatrixXd& gram, Eigen::Index maxComponents);
+PrincipalTrajectories PrincipalTrajectoriesOfGram(
+  const Eigen::MatrixXd& gram, Eigen::Index maxComponents, const SpectrumNeed& need = {});
 
 /// Rows per block for PrincipalTrajectoriesByBlocks and similar passes: a
 /// block of about 8 MiB of doubles whatever the number of frames, so that a
@@ -84,8 +106,21 @@ void ScatterRowsInto(const Eigen::MatrixXd& block, const Index* rows, Eigen::Mat
 }
 
 /// Smallest c whose leading eigenvalues hold at least percent of the total
-/// energy (0 when the total is 0).
-Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent);
+/// energy, their sum plus unresolved (0 when the total is 0; all of them
+/// when they do not reach it).
+Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double percent, double unresolved = 0.0);
+
+/// The same for a spectrum, complete or partial.
+inline Eigen::Index ComponentsForEnergy(const PrincipalTrajectories& pca, double percent)
+{
+  return ComponentsForEnergy(pca.Eigenvalues, percent, pca.UnresolvedEnergy);
+}
+
+/// The variance a spectrum's data holds: the sum of all its eigenvalues.
+inline double TotalEnergy(const PrincipalTrajectories& pca)
+{
+  return pca.Eigenvalues.sum() + pca.UnresolvedEnergy;
+}
 
 /// The components a rate keeps of a spectrum: its fixed count, or those
 /// that hold its energy threshold; never more than the basis has.

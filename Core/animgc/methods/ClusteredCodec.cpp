@@ -22,6 +22,9 @@ namespace animgc
 namespace
 {
 constexpr int MaxClusters = 255;
+/// CPCA's iterations reconstruct each vertex from the components of its
+/// cluster that hold this much energy (thesis 2.3, step 3).
+constexpr double IterationEnergy = 99.9;
 
 Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
 {
@@ -86,9 +89,10 @@ Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std
 /// A cluster's mean and the PCA of its centred rows; a cluster larger than
 /// the trajectory length is summed by blocks, never copied whole (large
 /// sequences). With a share: the members of all processes (their Gram
-/// matrices added, rank 0's decomposition for all; collective).
+/// matrices added, rank 0's decomposition for all; collective). need:
+/// the leading part of the spectrum its rates can select.
 void AnalyzeCluster(const Eigen::MatrixXd& b, ClusterModel::Cluster& cluster, Eigen::Index maxComponents,
-  const RowShare* share = nullptr)
+  const SpectrumNeed& need, const RowShare* share = nullptr)
 {
   const std::vector<std::int64_t>& members = cluster.Members;
   cluster.Mean = MeanOfMembers(b, members, share);
@@ -98,12 +102,12 @@ void AnalyzeCluster(const Eigen::MatrixXd& b, ClusterModel::Cluster& cluster, Ei
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block) { GatherCentred(b, members, mean, first, block); };
   if (share || n >= b.cols())
   {
-    cluster.Pca = PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept, share ? share->Comm : nullptr);
+    cluster.Pca = PrincipalTrajectoriesByBlocks(n, b.cols(), source, kept, share ? share->Comm : nullptr, need);
     return;
   }
   Eigen::MatrixXd centred(n, b.cols());
   source(0, centred);
-  cluster.Pca = ComputePrincipalTrajectories(centred, kept);
+  cluster.Pca = ComputePrincipalTrajectories(centred, kept, need);
 }
 
 /// A quantization range stored as two float32: widened outward so every
@@ -254,6 +258,12 @@ std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceB
 
 namespace
 {
+/// The spectrum a cluster's rates can select (ClusteredSettings::KeptEnergy).
+SpectrumNeed SelectableSpectrum(const ClusteredSettings& s)
+{
+  return SpectrumNeed{ s.KeptEnergy, s.KeptComponents };
+}
+
 /// Drops the basis vectors that no rate of the settings selects (see
 /// ClusteredSettings::KeptEnergy): an energy threshold below 100 never
 /// needs more than ComponentsForEnergy of it.
@@ -264,7 +274,7 @@ void DropUnselectable(PrincipalTrajectories& pca, const ClusteredSettings& s)
     return;
   }
   const Eigen::Index kept = std::min<Eigen::Index>(pca.Basis.cols(),
-    std::max<Eigen::Index>(ComponentsForEnergy(pca.Eigenvalues, s.KeptEnergy), s.KeptComponents));
+    std::max<Eigen::Index>(ComponentsForEnergy(pca, s.KeptEnergy), s.KeptComponents));
   if (kept < pca.Basis.cols())
   {
     pca.Basis = pca.Basis.leftCols(kept).eval();
@@ -308,7 +318,7 @@ ClusterModel AnalyzeClusters(
     }
     for (std::size_t c = 0; c < clusters.size(); ++c)
     {
-      AnalyzeCluster(b, clusters[c], b.cols(), share);
+      AnalyzeCluster(b, clusters[c], b.cols(), SelectableSpectrum(s), share);
       DropUnselectable(clusters[c].Pca, s);
       ReportProgress(progress, static_cast<double>(c + 1) / static_cast<double>(clusters.size()));
     }
@@ -345,7 +355,7 @@ ClusterModel AnalyzeClusters(
     {
       if (CountMembers(c.Members, share) > 0)
       {
-        AnalyzeCluster(b, c, maxComponents, share);
+        AnalyzeCluster(b, c, maxComponents, final ? SelectableSpectrum(s) : SpectrumNeed{ IterationEnergy, 0 }, share);
         if (final)
         {
           DropUnselectable(c.Pca, s);
@@ -375,7 +385,7 @@ ClusterModel AnalyzeClusters(
         }
         means.push_back(c.Mean);
         const Eigen::Index count = std::min<Eigen::Index>(
-          ComponentsForEnergy(c.Pca.Eigenvalues, 99.9), c.Pca.Basis.cols());
+          ComponentsForEnergy(c.Pca, IterationEnergy), c.Pca.Basis.cols());
         bases.push_back(c.Pca.Basis.leftCols(count));
       }
       const Eigen::MatrixXd errors = ReconstructionErrors(b, means, bases);

@@ -183,7 +183,7 @@ PcaModel EncodePcaModel(
   model.Mean = quantizedMean.col(0);
 
   const Eigen::Index c = ComponentsAtRate(pca, rate);
-  const double total = pca.Eigenvalues.sum();
+  const double total = TotalEnergy(pca);
   model.Components = c;
   model.RetainedEnergyPercent = total > 0.0 ? 100.0 * pca.Eigenvalues.head(c).sum() / total : 100.0;
 
