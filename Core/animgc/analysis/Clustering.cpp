@@ -426,6 +426,66 @@ std::vector<std::int64_t> SubtractiveCentresLiteral(
     });
 }
 
+namespace
+{
+/// The products t.c of the rows first .. first + count of b with every
+/// centre, column by column of b (a vectorized axpy per centre): a matrix
+/// product would pack the block, a copy of b per pass, for k = 5 columns.
+Eigen::MatrixXd CentreProducts(const Eigen::MatrixXd& b, Eigen::Index first, Eigen::Index count,
+  const Eigen::MatrixXd& centres)
+{
+  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(count, centres.rows());
+  for (Eigen::Index c = 0; c < b.cols(); ++c)
+  {
+    const auto column = b.col(c).segment(first, count);
+    for (Eigen::Index j = 0; j < centres.rows(); ++j)
+    {
+      cross.col(j) += centres(j, c) * column;
+    }
+  }
+  return cross;
+}
+
+/// Columns summed together by AddRowsByLabel: independent chains of
+/// additions for the processor to overlap.
+constexpr Eigen::Index SumColumns = 8;
+
+/// sums(label of i, c) += b(i, c) for the columns first .. first + count
+/// (at most SumColumns), rows in order. The running sums of the current
+/// label stay in registers while the label repeats, as it does along a
+/// mesh: the same additions in the same order as one at a time.
+void AddRowsByLabel(const Eigen::MatrixXd& b, const std::vector<int>& labels, Eigen::Index first, Eigen::Index count,
+  Eigen::MatrixXd& sums)
+{
+  double running[SumColumns] = {};
+  int current = -1;
+  const auto flush = [&]()
+  {
+    for (Eigen::Index t = 0; t < count && current >= 0; ++t)
+    {
+      sums(current, first + t) = running[t];
+    }
+  };
+  for (Eigen::Index i = 0; i < b.rows(); ++i)
+  {
+    if (labels[static_cast<std::size_t>(i)] != current)
+    {
+      flush();
+      current = labels[static_cast<std::size_t>(i)];
+      for (Eigen::Index t = 0; t < count; ++t)
+      {
+        running[t] = sums(current, first + t);
+      }
+    }
+    for (Eigen::Index t = 0; t < count; ++t)
+    {
+      running[t] += b(i, first + t);
+    }
+  }
+  flush();
+}
+}
+
 KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCentres, int maxIterations, const RowShare* share)
 {
   Communicator* comm = share ? share->Comm : nullptr;
@@ -443,7 +503,7 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
     ForEachRange(b.rows(), KMeansRowsPerPiece,
       [&](Eigen::Index first, Eigen::Index count)
       {
-        const Eigen::MatrixXd cross = b.middleRows(first, count) * r.Centres.transpose();
+        const Eigen::MatrixXd cross = CentreProducts(b, first, count, r.Centres);
         for (Eigen::Index i = first; i < first + count; ++i)
         {
           int best = 0;
@@ -490,17 +550,8 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
     {
       ++counts[r.Labels[i]];
     }
-    ForEachRange(b.cols(), 8,
-      [&](Eigen::Index first, Eigen::Index count)
-      {
-        for (Eigen::Index c = first; c < first + count; ++c)
-        {
-          for (Eigen::Index i = 0; i < b.rows(); ++i)
-          {
-            sums(r.Labels[i], c) += b(i, c);
-          }
-        }
-      });
+    ForEachRange(b.cols(), SumColumns,
+      [&](Eigen::Index first, Eigen::Index count) { AddRowsByLabel(b, r.Labels, first, count, sums); });
     if (comm)
     {
       SumOver(*comm, sums);
