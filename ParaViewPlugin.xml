@@ -505,6 +505,22 @@
         <SimpleIntInformationHelper />
         <Documentation>1 when the last file met its rate-control target (or had none).</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="AchievedKGError" command="GetKGError" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The last file's KG error against its input, in percent, as the encoder measured it on the decoded file (the per-frame-centroid form; NaN after a parallel write).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AchievedKGErrorTemporalMean" command="GetKGErrorTemporalMean" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The same KG error with the thesis's mean frame over all frames (NaN after a parallel write).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AchievedMaxError" command="GetMaxError" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The last file's largest vertex distance from its input over all frames, in the data's units (NaN after a parallel write).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AchievedRMSError" command="GetRMSError" information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The root mean square of the last file's vertex distances over all vertices and frames (NaN after a parallel write).</Documentation>
+      </DoubleVectorProperty>
       <PropertyGroup label="Compression">
         <Property name="Method" />
         <Property name="EnergyThreshold" />

@@ -59,4 +59,13 @@ ANIMGCBRIDGE_EXPORT DistributedEncoding CompressPieces(PieceCollector& collected
   double Class::GetCompressionRatio() { return this->Internal->Figures.CompressionRatio; }                 \
   int Class::GetNumberOfComponentsUsed() { return this->Internal->Figures.NumberOfComponents; }
 
+/// The error getters of a VTK class that keeps the errors of its last file
+/// against its input, as the encoder measured them on the decoded file, in
+/// Internal->Errors (an animgc::ErrorSummary).
+#define ANIMGC_DEFINE_ERROR_GETTERS(Class)                                                                    \
+  double Class::GetKGError() { return this->Internal->Errors.KGError; }                                    \
+  double Class::GetKGErrorTemporalMean() { return this->Internal->Errors.KGErrorTemporalMean; }            \
+  double Class::GetMaxError() { return this->Internal->Errors.MaxError; }                                  \
+  double Class::GetRMSError() { return this->Internal->Errors.RMS; }
+
 #endif

@@ -68,26 +68,7 @@ vtkAnimationCompression::~vtkAnimationCompression()
 }
 
 ANIMGC_DEFINE_FIGURE_GETTERS(vtkAnimationCompression)
-
-double vtkAnimationCompression::GetKGError()
-{
-  return this->Internal->Errors.KGError;
-}
-
-double vtkAnimationCompression::GetKGErrorTemporalMean()
-{
-  return this->Internal->Errors.KGErrorTemporalMean;
-}
-
-double vtkAnimationCompression::GetMaxError()
-{
-  return this->Internal->Errors.MaxError;
-}
-
-double vtkAnimationCompression::GetRMSError()
-{
-  return this->Internal->Errors.RMS;
-}
+ANIMGC_DEFINE_ERROR_GETTERS(vtkAnimationCompression)
 
 void vtkAnimationCompression::SetSettings(vtkAnimGCCompressionSettings* settings)
 {

@@ -10,6 +10,7 @@
 #include "animgc/Figures.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
+#include "animgc/metrics/KGError.h"
 
 #include <vtkErrorCode.h>
 #include <vtkInformation.h>
@@ -20,6 +21,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 #include <set>
 
@@ -37,6 +39,7 @@ struct vtkAnimGCWriter::Internals
   std::vector<std::string> Skipped;
   std::vector<std::string> Dropped; // arrays not on every block of a composite input
   animgc::FileFigures Figures;      // of the last file written
+  animgc::ErrorSummary Errors;      // of the last file written against its input
 };
 
 vtkAnimGCWriter::vtkAnimGCWriter()
@@ -52,6 +55,7 @@ vtkAnimGCWriter::~vtkAnimGCWriter()
 }
 
 ANIMGC_DEFINE_FIGURE_GETTERS(vtkAnimGCWriter)
+ANIMGC_DEFINE_ERROR_GETTERS(vtkAnimGCWriter)
 
 void vtkAnimGCWriter::SetSettings(vtkAnimGCCompressionSettings* settings)
 {
@@ -201,6 +205,7 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
       blocks, this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
     animgc::WriteFileAtomically(this->FileName, outcome.File.File);
     this->Internal->Figures = animgc::FiguresOf(outcome);
+    this->Internal->Errors = outcome.Errors;
     if (!outcome.Note.empty())
     {
       vtkWarningMacro("Rate control: " << outcome.Note);
@@ -268,6 +273,9 @@ bool vtkAnimGCWriter::WritePiece(
     }
     animgc::AgreeOnErrors(comm, writeError);
     this->Internal->Figures = animgc::FiguresOf(encoded);
+    const double unmeasured = std::numeric_limits<double>::quiet_NaN();
+    this->Internal->Errors.KGError = this->Internal->Errors.KGErrorTemporalMean = unmeasured;
+    this->Internal->Errors.MaxError = this->Internal->Errors.RMS = unmeasured;
     if (root && !encoded.Rate.Note.empty())
     {
       vtkWarningMacro("Rate control: " << encoded.Rate.Note);

@@ -72,6 +72,16 @@ public:
   int GetNumberOfComponentsUsed();
   ///@}
 
+  ///@{
+  /// Errors of the last file written against its input, measured by the
+  /// encoder on the decoded file (KG in percent, the others in the data's
+  /// units); NaN after a parallel write, which does not decode its file.
+  double GetKGError();
+  double GetKGErrorTemporalMean();
+  double GetMaxError();
+  double GetRMSError();
+  ///@}
+
 protected:
   vtkAnimGCWriter();
   ~vtkAnimGCWriter() override;

@@ -137,6 +137,9 @@ def parser():
                         help="an array to store exactly (repeatable)")
     c.add_argument("--threads", type=int, metavar="N",
                    help="threads of the encoder (default 0: one per core); the file does not depend on it")
+    c.add_argument("--all-metrics", action="store_true",
+                   help="report every metric of compare (STED, AISTED, DMPD, ...), not only the errors the encoder "
+                        "measured (KG, max, RMS): reads both sequences again")
     c.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="another writer property, e.g. --set QuantizationBits=14 (repeatable)")
     c.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -175,7 +178,7 @@ def run(args):
                                   target_kg=args.target_kg, max_error=args.max_error,
                                   progress=_progress("compress"), array_error_bound=args.array_error_bound,
                                   array_errors=_array_errors(args.array_error), lossless_arrays=args.lossless_array,
-                                  **properties)
+                                  all_metrics=args.all_metrics, **properties)
         print(json.dumps(figures, indent=1)) if args.json else _print_figures(figures)
     elif args.command == "decompress":
         if not os.path.isfile(args.input) or not args.input.endswith(".agc"):

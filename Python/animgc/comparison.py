@@ -51,7 +51,7 @@ def rd_curve(source, methods=("PCA", "S-CPCA"), rates=(0.5, 1.0, 2.0, 4.0), png=
     for m, method in enumerate(methods):
         for r, rate in enumerate(rates):
             out = os.path.join(scratch, "%s-%g.agc" % (method, rate))
-            figures = compress(proxy, out, method=method, target_bpvf=rate, **properties)
+            figures = compress(proxy, out, method=method, target_bpvf=rate, all_metrics=True, **properties)
             figures["TargetBitsPerVertexFrame"] = rate
             rows.append(figures)
             if progress:

@@ -1,5 +1,7 @@
-"""Writing and reading .agc files: compress (the writer, then the file
-compared with its source), decompress (a .pvd series again) and info."""
+"""Writing and reading .agc files: compress (the writer and the errors it
+measured, or the file compared with its source), decompress (a .pvd series
+again) and info."""
+import math
 import os
 import re
 import time
@@ -12,6 +14,9 @@ from .inputs import open_input
 from .plugin import ROOT
 
 METHODS = ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA", "G-PCA", "SVD")
+# compare()'s names of the errors the writer measures, and the writer's.
+_WRITER_ERRORS = {"KGError": "AchievedKGError", "KGErrorTemporalMean": "AchievedKGErrorTemporalMean",
+                  "MaxError": "AchievedMaxError", "RMS": "AchievedRMSError"}
 
 
 def _array_settings(array_error_bound, array_errors, lossless_arrays):
@@ -60,7 +65,7 @@ def _watch_progress(proxy, progress):
 
 
 def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, max_error=None, progress=None,
-             array_error_bound=None, array_errors=None, lossless_arrays=None, **properties):
+             array_error_bound=None, array_errors=None, lossless_arrays=None, all_metrics=False, **properties):
     """Writes source to the .agc file output and returns the figures of that file.
 
     method: one of METHODS. Rate-control targets (the writer refuses the
@@ -79,7 +84,11 @@ def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, 
     BitsPerVertexFrame, GeometryBitsPerVertexFrame, NumberOfComponents,
     SelectedEnergyThreshold, SelectedQuantizationBits, CorrectedVertices,
     TargetMet, CompressionRatio against raw float32) and the errors of the
-    file against the source (KGError, MaxError, ... as compare() gives them).
+    file against the source: KGError, KGErrorTemporalMean, MaxError and RMS
+    as the encoder measured them on the decoded file (no second reading of
+    either sequence), or, with all_metrics (or after a parallel write),
+    every metric of compare() (STED, AISTED, DMPD, ...), which reads both
+    sequences whole again.
     """
     settings = _settings(method, target_bpvf, target_kg, max_error, properties)
     settings.update(_array_settings(array_error_bound, array_errors, lossless_arrays))
@@ -109,13 +118,17 @@ def compress(source, output, method="S-CPCA", target_bpvf=None, target_kg=None, 
             "TargetMet": bool(writer.GetPropertyValue("TargetMet")),
             "CompressionRatio": writer.GetPropertyValue("CompressionRatio"),
         }
+        measured = {key: writer.GetPropertyValue(name) for key, name in _WRITER_ERRORS.items()}
         simple.Delete(writer)
     fresh = os.path.exists(output) and os.path.getmtime(output) >= started - 1 and os.path.getsize(output) == written
     if errors.messages or written == 0 or not fresh:
         raise UserError(errors.first() or "the file '%s' was not written" % output)
-    decoded = simple.OpenDataFile(output)
-    figures.update(compare(proxy, decoded))
-    simple.Delete(decoded)
+    if all_metrics or any(math.isnan(value) for value in measured.values()):
+        decoded = simple.OpenDataFile(output)
+        figures.update(compare(proxy, decoded))
+        simple.Delete(decoded)
+    else:
+        figures.update(measured)
     return figures
 
 

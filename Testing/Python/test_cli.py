@@ -70,9 +70,19 @@ class CommandLine(unittest.TestCase):
         rc, out, err = animgc("compare", SAMPLE, pvd, "--json")
         self.assertEqual(rc, 0, err)
         metrics = json.loads(out)
-        # The restored series holds the reader's output, so its error is the file's.
-        self.assertAlmostEqual(metrics["KGError"], figures["KGError"], delta=1e-9 * max(1.0, figures["KGError"]))
+        # The restored series holds the reader's output, so its error is the
+        # file's; compress reports what the encoder measured on its own
+        # decode (before the reader rounds to float32: 1e-6 apart at most).
+        self.assertNotIn("STED", figures)
+        for key in ("KGError", "KGErrorTemporalMean", "MaxError", "RMS"):
+            self.assertAlmostEqual(metrics[key], figures[key], delta=1e-6 * figures[key], msg=key)
         self.assertGreater(metrics["KGError"], 0.0)
+        rc, out, err = animgc("compress", SAMPLE, agc, "--target-bpvf", "12", "--array-error-bound", "0", "--json",
+                              "--all-metrics")
+        self.assertEqual(rc, 0, err)
+        everything = json.loads(out)
+        self.assertEqual(everything["STED"], metrics["STED"])
+        self.assertEqual(everything["KGError"], metrics["KGError"])
         rc, out, err = animgc("compare", SAMPLE, SAMPLE, "--json")
         self.assertEqual(rc, 0, err)
         self.assertEqual(json.loads(out)["KGError"], 0.0)
