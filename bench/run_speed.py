@@ -26,7 +26,7 @@ RESULTS = os.path.join(HERE, "results", "speed.jsonl")
 IMAGE = os.path.join(HERE, "..", "docs", "images", "speed-scaling.png")
 SCPCA = 3
 POINTS = [10**4, 3 * 10**4, 10**5, 3 * 10**5, 10**6]  # at 100 frames
-FRAMES = [100, 200, 400, 800]  # at 10^4 points (1600: see BENCHMARKS, the clusters' spectra)
+FRAMES = [100, 200, 400, 800, 1600]  # at 10^4 points
 PEER_POINTS = {10**5, 10**6}
 
 

@@ -429,18 +429,29 @@ std::vector<std::int64_t> SubtractiveCentresLiteral(
 namespace
 {
 /// The products t.c of the rows first .. first + count of b with every
-/// centre, column by column of b (a vectorized axpy per centre): a matrix
-/// product would pack the block, a copy of b per pass, for k = 5 columns.
+/// centre, column by column of b (vectorized axpys, four columns of b per
+/// pass over a product, added in column order): a matrix product would
+/// pack the block, a copy of b per pass, for k = 5 columns.
 Eigen::MatrixXd CentreProducts(const Eigen::MatrixXd& b, Eigen::Index first, Eigen::Index count,
   const Eigen::MatrixXd& centres)
 {
   Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(count, centres.rows());
-  for (Eigen::Index c = 0; c < b.cols(); ++c)
+  const auto column = [&](Eigen::Index c) { return b.col(c).segment(first, count); };
+  Eigen::Index c = 0;
+  for (; c + 4 <= b.cols(); c += 4)
   {
-    const auto column = b.col(c).segment(first, count);
     for (Eigen::Index j = 0; j < centres.rows(); ++j)
     {
-      cross.col(j) += centres(j, c) * column;
+      cross.col(j) = (((cross.col(j) + centres(j, c) * column(c)) + centres(j, c + 1) * column(c + 1)) +
+                       centres(j, c + 2) * column(c + 2)) +
+        centres(j, c + 3) * column(c + 3);
+    }
+  }
+  for (; c < b.cols(); ++c)
+  {
+    for (Eigen::Index j = 0; j < centres.rows(); ++j)
+    {
+      cross.col(j) += centres(j, c) * column(c);
     }
   }
   return cross;
