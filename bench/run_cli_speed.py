@@ -4,7 +4,9 @@ beside SZ3 and ZFP on the same float32 points at the error the file has
 (issue 19). The .pvd series are made by bench/make_sheet_pvd.py into
 build/bench-data/sheet-POINTS/ when absent.
 
-    /usr/bin/python3 bench/run_cli_speed.py [--points 100000,1000000] [--frames 100] [--build build]
+    /usr/bin/python3 bench/run_cli_speed.py [--sizes 15830x222,100000x100,1000000x100] [--build build]
+
+(15,830 x 222 is the size of the issue's "jump" sequence.)
 
 Prints a Markdown table; one JSON line per run on stderr. The peak
 resident size is the compress command's (its pvpython included); the
@@ -47,16 +49,16 @@ def sheet(build, points, frames):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--points", default="100000,1000000")
-    parser.add_argument("--frames", type=int, default=100)
+    parser.add_argument("--sizes", default="15830x222,100000x100,1000000x100", help="POINTSxFRAMES, comma-separated")
     parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     args = parser.parse_args()
     peers_python = subprocess.run(["bash", os.path.join(HERE, "setup_peers.sh")], check=True, capture_output=True,
                                   text=True).stdout.strip().splitlines()[-1]
     pvpython = os.path.join(args.build, "bin", "animgc-pvpython")
     rows = []
-    for points in (int(p) for p in args.points.split(",")):
-        folder = sheet(args.build, points, args.frames)
+    for size in args.sizes.split(","):
+        points, frames = (int(v) for v in size.split("x"))
+        folder = sheet(args.build, points, frames)
         pvd, agc = os.path.join(folder, "sheet.pvd"), os.path.join(folder, "sheet.agc")
         baseline_script = os.path.join(folder, "baseline.py")
         with open(baseline_script, "w") as f:
