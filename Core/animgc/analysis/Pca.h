@@ -36,9 +36,9 @@ struct SpectrumNeed
   Eigen::Index Components = 0;
 };
 
-/// Below this size the full decomposition is fast (0.1 s at 1,000 rows) and
-/// keeps the reference sequences' files as they were; at 2,000 rows it takes
-/// 15 s where 20 leading eigenpairs take 0.2 s.
+/// Below this size the full decomposition takes under a second (0.7 s at
+/// 1,000 rows) and keeps the reference sequences' files as they were; at
+/// 2,000 rows it takes 15 s where 20 leading eigenpairs take 0.2 s.
 constexpr Eigen::Index PartialSpectrumRows = 1024;
 
 /// Leading eigen-trajectories of centred (N_v x 3N_f, columns of zero mean).
