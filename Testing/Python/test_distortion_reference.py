@@ -99,10 +99,25 @@ class Reference(unittest.TestCase):
                            (2,))
 
     def test_core_reference_file_is_current(self):
-        # TestDistortion.cxx checks the Core against this file: it must be
-        # what the reference implementation gives now.
+        # TestDistortion.cxx checks the Core against this file (to 1e-9): it
+        # must be what the reference implementation gives now, the same
+        # names and the same values to 1e-12. Not to the last bit: libm's
+        # pow and exp take FMA paths on some processors, a unit in the last
+        # place apart (DMPD and SPPD differ so between two machines here).
         with open(make_distortion_reference.PATH) as committed:
-            self.assertEqual(committed.read(), make_distortion_reference.text())
+            old = committed.read().splitlines()
+        new = make_distortion_reference.text().splitlines()
+        self.assertEqual(len(old), len(new))
+        for was, now in zip(old, new):
+            was_fields, now_fields = was.split("\t"), now.split("\t")
+            self.assertEqual(len(was_fields), len(now_fields), now)
+            for a, b in zip(was_fields, now_fields):
+                try:
+                    x, y = float(a), float(b)
+                except ValueError:
+                    self.assertEqual(a, b)
+                    continue
+                self.assertTrue(math.isclose(x, y, rel_tol=1e-12, abs_tol=1e-300), (was, now))
 
     def test_identical_inputs_give_zero_everywhere(self):
         d = simple.AnimationDistortion(Original=self.original, Reconstructed=self.original)
