@@ -177,7 +177,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   else if (options.Codec == Method::PCA)
   {
-    Spectrum = PcaSpectrum(sequence.Trajectories);
+    Spectrum = PcaSpectrum(sequence.Trajectories, SelectableSpectrum(options.Clustered));
   }
   else if (options.Codec == Method::SVD)
   {

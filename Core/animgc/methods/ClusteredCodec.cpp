@@ -258,12 +258,6 @@ std::vector<int> AllocateBits(const Eigen::VectorXd& eigenvalues, int referenceB
 
 namespace
 {
-/// The spectrum a cluster's rates can select (ClusteredSettings::KeptEnergy).
-SpectrumNeed SelectableSpectrum(const ClusteredSettings& s)
-{
-  return SpectrumNeed{ s.KeptEnergy, s.KeptComponents };
-}
-
 /// Drops the basis vectors that no rate of the settings selects (see
 /// ClusteredSettings::KeptEnergy): an energy threshold below 100 never
 /// needs more than ComponentsForEnergy of it.

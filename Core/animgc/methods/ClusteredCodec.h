@@ -46,6 +46,13 @@ struct ClusteredSettings
   int KeptComponents = 0;
 };
 
+/// The part of a spectrum those rates can select (KeptEnergy, KeptComponents):
+/// what the clusters' spectra, and PCA's of the whole sequence, resolve.
+inline SpectrumNeed SelectableSpectrum(const ClusteredSettings& s)
+{
+  return SpectrumNeed{ s.KeptEnergy, s.KeptComponents };
+}
+
 /// The rate-independent part of the encoder: clusters and their spectra.
 struct ClusterModel
 {

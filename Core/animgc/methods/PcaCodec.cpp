@@ -153,19 +153,19 @@ Eigen::MatrixXd PcaGeometry::Trajectories() const
   return b;
 }
 
-PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories)
+PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories, const SpectrumNeed& need)
 {
   const Eigen::RowVectorXd mean = trajectories.colwise().mean();
   const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
   if (rows < cols)
   {
     const Eigen::MatrixXd centred = trajectories.rowwise() - mean;
-    return ComputePrincipalTrajectories(centred, rows);
+    return ComputePrincipalTrajectories(centred, rows, need);
   }
   // Centred block by block: no second copy of the trajectories.
   const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
   { block = trajectories.middleRows(first, block.rows()).rowwise() - mean; };
-  return PrincipalTrajectoriesByBlocks(rows, cols, centredRows, cols);
+  return PrincipalTrajectoriesByBlocks(rows, cols, centredRows, cols, nullptr, need);
 }
 
 PcaModel EncodePcaModel(

@@ -40,9 +40,10 @@ struct PcaEncoding
   double RetainedEnergyPercent = 100.0;
 };
 
-/// The spectrum the PCA codec selects components from: every principal
-/// trajectory of B around its (unquantized) mean trajectory.
-PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories);
+/// The spectrum the PCA codec selects components from: the principal
+/// trajectories of B around its (unquantized) mean trajectory, all of them
+/// or the leading ones need asks for (SpectrumNeed).
+PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories, const SpectrumNeed& need = {});
 
 /// trajectories: B, N_v x 3N_f. The progress callback gets values in [0, 1].
 /// spectrum: PcaSpectrum(trajectories) when already computed (rate control

@@ -325,14 +325,14 @@ SvdEncoding EncodeSvdGeometry(const Eigen::MatrixXd& b, const SvdModel& model, c
   const std::int64_t frames = b.cols() / 3;
   const Eigen::VectorXd& energy = model.Spectrum.Eigenvalues;
   Eigen::Index k = rate.Components > 0 ? std::min<Eigen::Index>(rate.Components, model.Spectrum.Basis.cols())
-                                       : ComponentsForEnergy(energy, rate.EnergyThreshold);
+                                       : ComponentsForEnergy(model.Spectrum, rate.EnergyThreshold);
   k = std::min<Eigen::Index>(k, model.Spectrum.Basis.cols());
   const std::vector<int> bits = AllocateBits(energy.head(k), referenceBits, allocation);
   k = static_cast<Eigen::Index>(bits.size());
 
   SvdEncoding result;
   result.Components = k;
-  const double total = energy.sum();
+  const double total = TotalEnergy(model.Spectrum);
   result.RetainedEnergyPercent = total > 0.0 ? 100.0 * energy.head(k).sum() / total : 100.0;
 
   // Temporal vectors first (closed loop), then the spatial ones fitted to
