@@ -13,6 +13,14 @@ namespace animgc
 
 namespace
 {
+/// The energy the leading eigenvalues must reach to hold percent of total
+/// (a relative 1e-12 below it, so that rounding in the sums does not add a
+/// component): the one rule of ComponentsForEnergy and partial spectra.
+double EnergyTarget(double total, double percent)
+{
+  return std::clamp(percent, 0.0, 100.0) / 100.0 * total * (1.0 - 1e-12);
+}
+
 /// An eigenvector's sign is arbitrary and may follow rounding; fix it (the
 /// largest entry positive) so that Gram matrices summed in another order,
 /// as by a parallel run, give the same basis.
@@ -73,9 +81,9 @@ bool DecomposeLeading(const Eigen::MatrixXd& gram, Eigen::Index maxComponents, c
       return false;
     }
     const Eigen::VectorXd values = solver.eigenvalues().cwiseMax(0.0);
-    const double unresolved = std::max(0.0, trace - values.sum());
-    const double target = need.Energy / 100.0 * (values.sum() + unresolved) * (1.0 - 1e-12);
-    if (values.sum() >= target || wanted == maxComponents)
+    const double resolved = values.sum();
+    const double unresolved = std::max(0.0, trace - resolved);
+    if (resolved >= EnergyTarget(resolved + unresolved, need.Energy) || wanted == maxComponents)
     {
       result.Eigenvalues = values;
       result.UnresolvedEnergy = unresolved;
@@ -200,12 +208,12 @@ Eigen::Index ComponentsForEnergy(const Eigen::VectorXd& eigenvalues, double perc
   {
     return 0;
   }
-  const double target = std::clamp(percent, 0.0, 100.0) / 100.0 * total;
+  const double target = EnergyTarget(total, percent);
   double cumulative = 0.0;
   for (Eigen::Index c = 0; c < eigenvalues.size(); ++c)
   {
     cumulative += eigenvalues[c];
-    if (cumulative >= target * (1.0 - 1e-12))
+    if (cumulative >= target)
     {
       return c + 1;
     }
