@@ -5,6 +5,7 @@ are the serial fields at its points, and pieces that share points without
 ghost marks are refused on every process."""
 import json
 import os
+import re
 import unittest
 
 import numpy as np
@@ -66,7 +67,11 @@ class Distortion(unittest.TestCase):
         self.assertGreater(expected["KGError"], 0.0)
 
         log = animgc_test.run_mpi(self, MEASURE, fine, coarse, WORK, STEP)
-        results = [json.loads(line[line.index("RESULT ") + 7:]) for line in log.splitlines() if "RESULT " in line]
+        # The processes share one output: a line may hold both RESULTs (the
+        # second printed before the first's newline), so each is decoded
+        # where it starts, not line by line.
+        decoder = json.JSONDecoder()
+        results = [decoder.raw_decode(log, found.end())[0] for found in re.finditer("RESULT ", log)]
         self.assertEqual(sorted(r["rank"] for r in results), [0, 1], log)
         for r in results:
             for name, value in expected.items():
