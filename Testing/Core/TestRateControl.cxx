@@ -6,9 +6,12 @@
 #include "animgc/metrics/KGError.h"
 #include "animgc/coding/RangeCoder.h"
 #include "animgc/encoder/RateControl.h"
+#include "animgc/parallel/Threads.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <random>
 
 using namespace animgc;
@@ -210,5 +213,117 @@ TEST(RateControl, ClustersKeepingOnlySelectableVectorsGiveTheSameFiles)
     EXPECT_EQ(full.Encode({ 0.0, 7, 12 }).File, counted.Encode({ 0.0, 7, 12 }).File);
     // Above the kept energy the truncated analysis has fewer vectors to give.
     EXPECT_LT(truncated.Encode({ 100.0, 0, 12 }).Components, full.Encode({ 100.0, 0, 12 }).Components);
+  }
+}
+
+TEST(RateControl, TheEncodersDecodedGeometryIsWhatTheReaderDecodes)
+{
+  // The search measures its trials on the geometry the encoder says a
+  // reader decodes; the reader's own decoding is the reference, compared
+  // value for value.
+  Sequence s = Sheet(14, 12, 20);
+  const std::int64_t coordinates = 3 * s.NumberOfPoints;
+  for (ScalarType type : { ScalarType::Double, ScalarType::Float })
+  {
+    s.PointType = type;
+    if (type == ScalarType::Float)
+    {
+      s.Trajectories = s.Trajectories.cast<float>().cast<double>();
+    }
+    for (Method m : { Method::PCA, Method::CPCA, Method::SCPCA })
+    {
+      for (CoefficientPrediction p : { CoefficientPrediction::None, CoefficientPrediction::LeastSquares })
+      {
+        EncoderOptions o = ThreeClusters(m);
+        o.Prediction = p;
+        const SequenceEncoder encoder(s, o);
+        // 20 %: some clusters keep no component, their points decode to the mean.
+        for (const Rate rate : { Rate{ 20.0, 0, 8 }, Rate{ 99.0, 0, 12 }, Rate{ 0.0, 5, 16 } })
+        {
+          SCOPED_TRACE(std::string(MethodName(m)) + " energy " + std::to_string(rate.EnergyThreshold) + " bits " +
+            std::to_string(rate.QuantizationBits));
+          std::optional<ClusteredGeometry> geometry;
+          const EncodedFile file = encoder.Encode(rate, nullptr, &geometry);
+          ASSERT_TRUE(geometry.has_value());
+          const CompressedSequence reader = CompressedSequence::FromBytes(file.File);
+          std::vector<double> ours(static_cast<std::size_t>(coordinates));
+          std::vector<double> theirs(ours.size());
+          for (Eigen::Index f = 0; f < s.NumberOfFrames(); ++f)
+          {
+            geometry->FramePoints(f, ours.data());
+            RoundToPointType(type, ours.data(), coordinates);
+            reader.FramePoints(f, theirs.data());
+            ASSERT_EQ(ours, theirs) << "frame " << f;
+          }
+        }
+      }
+    }
+  }
+  // SVD's layers are not one geometry: nothing is given.
+  EncoderOptions svd;
+  svd.Codec = Method::SVD;
+  std::optional<ClusteredGeometry> none = ClusteredGeometry{};
+  SequenceEncoder(s, svd).Encode(svd.Rate, nullptr, &none);
+  EXPECT_FALSE(none.has_value());
+}
+
+TEST(RateControl, TheReportedErrorsAndRateAreThoseOfTheChosenFile)
+{
+  // The final file is the chosen trial's, kept from the search: its errors
+  // must be the decoded file's and its header's threshold the reported one.
+  const Sequence s = Sheet(14, 12, 20);
+  for (Method m : { Method::PCA, Method::SCPCA })
+  {
+    RateTarget byError, bySize;
+    byError.KGError = 0.5;
+    bySize.BitsPerVertexFrame = 4.0;
+    for (const RateTarget* t : { &byError, &bySize })
+    {
+      const RateOutcome r = EncodeToTarget(s, ThreeClusters(m), *t);
+      ASSERT_TRUE(r.Met) << r.Note;
+      const CompressedSequence d = CompressedSequence::FromBytes(r.File.File);
+      const ErrorSummary decoded = SummarizeErrors(s.Trajectories, d.Trajectories());
+      EXPECT_NEAR(r.Errors.KGError, decoded.KGError, 1e-12 * decoded.KGError) << MethodName(m);
+      EXPECT_EQ(r.Errors.MaxError, decoded.MaxError);
+      EXPECT_EQ(d.Header.Written.EnergyThreshold, r.EnergyThreshold);
+      EXPECT_EQ(d.Header.Written.QuantizationBits, r.QuantizationBits);
+    }
+  }
+}
+
+TEST(RateControl, BitCountsSearchedSideBySideMakeTheSameTrialsAndChoice)
+{
+  // A closed-form trial: KG falls and the size grows with the energy and
+  // the bits. The serial search is the reference.
+  const RateTrialFunction trial = [](double energy, int bits)
+  {
+    RateTrial t;
+    const double residual = 100.0 - energy;
+    t.KGError = 0.05 * residual + 100.0 * std::pow(2.0, -bits);
+    t.FileBytes = static_cast<std::uint64_t>(1000.0 * bits * (1.0 + std::log10(100.0 / std::max(residual, 1e-9))));
+    t.BitsPerVertexFrame = static_cast<double>(t.FileBytes) / 1000.0;
+    return t;
+  };
+  const ScopedThreads threads(2);
+  RateTarget byError, bySize;
+  byError.KGError = 0.1;
+  bySize.BitsPerVertexFrame = 60.0;
+  for (const RateTarget* t : { &byError, &bySize })
+  {
+    const RateChoice serial = SearchRate(*t, 12, trial, {}, {}, false);
+    const RateChoice concurrent = SearchRate(*t, 12, trial, {}, {}, true);
+    ASSERT_TRUE(serial.Met) << serial.Note;
+    EXPECT_EQ(concurrent.EnergyThreshold, serial.EnergyThreshold);
+    EXPECT_EQ(concurrent.QuantizationBits, serial.QuantizationBits);
+    EXPECT_EQ(concurrent.Evaluations, serial.Evaluations);
+    const RateTrial chosen = trial(serial.EnergyThreshold, serial.QuantizationBits);
+    if (t == &byError)
+    {
+      EXPECT_LE(chosen.KGError, t->KGError);
+    }
+    else
+    {
+      EXPECT_LE(chosen.BitsPerVertexFrame, t->BitsPerVertexFrame);
+    }
   }
 }

@@ -5,10 +5,13 @@
 #include "animgc/format/FileReader.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/encoder/TrackedObjectEncoder.h"
+#include "animgc/parallel/Threads.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <tuple>
 
 namespace animgc
@@ -34,18 +37,54 @@ std::function<void(Eigen::Index, double*)> FramesOf(const CompressedSequence& de
   return [&decoded](Eigen::Index f, double* xyz) { decoded.FramePoints(f, xyz); };
 }
 
-/// Trials by bits and quality, each made once; with keep, qualities that
-/// keep the same components share a trial.
-class Evaluator
+/// The errors of what a reader outputs for a file without corrections:
+/// from the geometry the encoder gave for it (the same values, without
+/// entropy decoding or a second mesh and prediction), else from the
+/// decoded file.
+ErrorSummary ErrorsOfFile(const Sequence& sequence, const ErrorSummary& spreads, const EncodedFile& file,
+  const std::optional<ClusteredGeometry>& geometry)
+{
+  if (geometry)
+  {
+    return SummarizeErrorsByFrames(sequence.Trajectories, spreads,
+      [&](Eigen::Index f, double* xyz)
+      {
+        geometry->FramePoints(f, xyz);
+        RoundToPointType(sequence.PointType, xyz, 3 * sequence.NumberOfPoints);
+      });
+  }
+  const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
+  return SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(decoded));
+}
+
+using KeepFunction = std::function<std::vector<std::int64_t>(double)>;
+
+/// The trials of one bit count, each made once; with keep, the qualities
+/// that keep the same components share one trial, made at the energy of
+/// the first of them.
+class BitsEvaluator
 {
 public:
-  Evaluator(const RateTrialFunction& trial, const std::function<std::vector<std::int64_t>(double)>& keep)
-    : Trial(trial)
+  BitsEvaluator(int bits, const RateTrialFunction& trial, const KeepFunction& keep)
+    : Bits(bits)
+    , Trial(trial)
     , Keep(keep)
   {
   }
 
-  const RateTrial& At(double quality, int bits)
+  const RateTrial& At(double quality) { return Find(quality).Trial; }
+  /// The energy threshold the trial of quality was made at.
+  double EnergyOf(double quality) { return Find(quality).Energy; }
+  int Count = 0;
+
+private:
+  struct Made
+  {
+    double Energy = 0.0;
+    RateTrial Trial;
+  };
+
+  const Made& Find(double quality)
   {
     const double energy = EnergyFor(quality);
     std::vector<std::int64_t> kept;
@@ -53,21 +92,20 @@ public:
     {
       kept = Keep(energy);
     }
-    auto key = kept.empty() ? std::make_tuple(bits, quality, kept) : std::make_tuple(bits, 0.0, kept);
+    auto key = kept.empty() ? std::make_pair(quality, kept) : std::make_pair(0.0, kept);
     auto it = Cache.find(key);
     if (it != Cache.end())
     {
       return it->second;
     }
     ++Count;
-    return Cache.emplace(std::move(key), Trial(energy, bits)).first->second;
+    return Cache.emplace(std::move(key), Made{ energy, Trial(energy, Bits) }).first->second;
   }
-  int Count = 0;
 
-private:
+  int Bits;
   const RateTrialFunction& Trial;
-  const std::function<std::vector<std::int64_t>(double)>& Keep;
-  std::map<std::tuple<int, double, std::vector<std::int64_t>>, RateTrial> Cache;
+  const KeepFunction& Keep;
+  std::map<std::pair<double, std::vector<std::int64_t>>, Made> Cache;
 };
 
 const std::vector<int>& CoarseBits()
@@ -78,112 +116,135 @@ const std::vector<int>& CoarseBits()
 }
 
 RateChoice SearchRate(const RateTarget& target, int initialBits, const RateTrialFunction& trial,
-  const ProgressCallback& progress, const std::function<std::vector<std::int64_t>(double energy)>& keep)
+  const ProgressCallback& progress, const KeepFunction& keep, bool concurrent)
 {
-  Evaluator evaluate(trial, keep);
+  std::map<int, BitsEvaluator> evaluators; // node-based: the pieces' references stay valid
+  const auto evaluatorOf = [&](int bits) -> BitsEvaluator&
+  { return evaluators.try_emplace(bits, bits, trial, keep).first->second; };
+  const bool size = target.BitsPerVertexFrame > 0.0;
   RateChoice out;
   double bestQuality = 0.0;
   int bestBits = initialBits;
   bool found = false;
 
   // For one bit count, the quality that best meets the target, by bisection
-  // (bpvf grows and KG falls with the quality).
-  auto search = [&](int bits) -> std::pair<bool, double>
+  // (bpvf grows and KG falls with the quality). The end that must meet for
+  // any quality to (the lowest for a size, the highest for an error) is
+  // tried first; the other end only when every quality the bisection
+  // tried met, the one case where it can be the answer.
+  auto search = [&](BitsEvaluator& evaluate) -> std::pair<bool, double>
   {
-    double lo = MinQuality, hi = MaxQuality;
-    if (target.BitsPerVertexFrame > 0.0)
+    const auto meets = [&](double quality)
     {
-      if (evaluate.At(lo, bits).BitsPerVertexFrame > target.BitsPerVertexFrame)
-      {
-        return { false, lo };
-      }
-      if (evaluate.At(hi, bits).BitsPerVertexFrame <= target.BitsPerVertexFrame)
-      {
-        return { true, hi };
-      }
-      for (int step = 0; step < BisectionSteps; ++step)
-      {
-        const double mid = 0.5 * (lo + hi);
-        (evaluate.At(mid, bits).BitsPerVertexFrame <= target.BitsPerVertexFrame ? lo : hi) = mid;
-      }
-      return { true, lo };
-    }
-    if (evaluate.At(hi, bits).KGError > target.KGError)
+      const RateTrial& t = evaluate.At(quality);
+      return size ? t.BitsPerVertexFrame <= target.BitsPerVertexFrame : t.KGError <= target.KGError;
+    };
+    double good = size ? MinQuality : MaxQuality, bad = size ? MaxQuality : MinQuality;
+    const double far = bad;
+    if (!meets(good))
     {
-      return { false, hi };
+      return { false, good };
     }
-    if (evaluate.At(lo, bits).KGError <= target.KGError)
-    {
-      return { true, lo };
-    }
+    bool allMet = true;
     for (int step = 0; step < BisectionSteps; ++step)
     {
-      const double mid = 0.5 * (lo + hi);
-      (evaluate.At(mid, bits).KGError <= target.KGError ? hi : lo) = mid;
+      const double mid = 0.5 * (good + bad);
+      if (meets(mid))
+      {
+        good = mid;
+      }
+      else
+      {
+        bad = mid;
+        allMet = false;
+      }
     }
-    return { true, hi };
+    if (allMet && meets(far))
+    {
+      return { true, far };
+    }
+    return { true, good };
   };
   // Better: smaller KG at a size target, smaller file at an error target.
   auto better = [&](const RateTrial& a, const RateTrial& b)
+  { return size ? a.KGError < b.KGError : a.FileBytes < b.FileBytes; };
+  // Searches the bit counts (side by side when concurrent: each search's
+  // trials depend on its bits alone), then weighs them in the given order.
+  auto consider = [&](const std::vector<int>& batch, const ProgressCallback& done)
   {
-    return target.BitsPerVertexFrame > 0.0 ? a.KGError < b.KGError : a.FileBytes < b.FileBytes;
-  };
-  auto consider = [&](int bits)
-  {
-    if (bits < 2 || bits > 24)
+    std::vector<int> valid;
+    for (int bits : batch)
     {
-      return;
+      if (bits >= 2 && bits <= 24)
+      {
+        valid.push_back(bits);
+        evaluatorOf(bits);
+      }
     }
-    const auto [ok, quality] = search(bits);
-    if (ok && (!found || better(evaluate.At(quality, bits), evaluate.At(bestQuality, bestBits))))
+    std::vector<std::pair<bool, double>> results(valid.size());
+    const auto work = [&](std::int64_t k) { results[k] = search(evaluators.at(valid[k])); };
+    if (concurrent)
     {
-      found = true;
-      bestQuality = quality;
-      bestBits = bits;
+      ForEachPiece(static_cast<std::int64_t>(valid.size()), work, done);
+    }
+    else
+    {
+      for (std::size_t k = 0; k < valid.size(); ++k)
+      {
+        work(static_cast<std::int64_t>(k));
+        if (done)
+        {
+          done(static_cast<double>(k + 1) / static_cast<double>(valid.size()));
+        }
+      }
+    }
+    for (std::size_t k = 0; k < valid.size(); ++k)
+    {
+      const auto [ok, quality] = results[k];
+      if (ok &&
+        (!found || better(evaluators.at(valid[k]).At(quality), evaluators.at(bestBits).At(bestQuality))))
+      {
+        found = true;
+        bestQuality = quality;
+        bestBits = valid[k];
+      }
     }
   };
 
-  const auto& coarse = CoarseBits();
-  for (std::size_t k = 0; k < coarse.size(); ++k)
-  {
-    consider(coarse[k]);
-    if (progress)
-    {
-      progress(static_cast<double>(k + 1) / static_cast<double>(coarse.size()));
-    }
-  }
+  consider(CoarseBits(), progress);
   const int around = bestBits;
-  consider(around - 1);
-  consider(around + 1);
+  consider({ around - 1, around + 1 }, {});
   // At the highest quality with the most bits tried, a size target may
   // still have room: more bits, up to 24.
-  for (int bits = CoarseBits().back() + 2; target.BitsPerVertexFrame > 0.0 && found && bits <= 24 &&
-       bestQuality >= MaxQuality && bestBits >= bits - 2;
-       bits += 2)
+  for (int bits = CoarseBits().back() + 2;
+       size && found && bits <= 24 && bestQuality >= MaxQuality && bestBits >= bits - 2; bits += 2)
   {
-    consider(bits);
+    consider({ bits }, {});
   }
   if (!found)
   {
     // Nothing meets the target: report the closest file.
-    const bool size = target.BitsPerVertexFrame > 0.0;
     bestBits = size ? CoarseBits().front() : CoarseBits().back();
     bestQuality = size ? MinQuality : MaxQuality;
-    const RateTrial& closest = evaluate.At(bestQuality, bestBits);
+    const RateTrial& closest = evaluatorOf(bestBits).At(bestQuality);
     out.Met = false;
     out.Note = size ? "the smallest file has " + std::to_string(closest.BitsPerVertexFrame) +
         " bpvf (connectivity and arrays included), above the target"
                     : "the best file reaches KG " + std::to_string(closest.KGError) + " %, above the target";
   }
-  const RateTrial& chosen = evaluate.At(bestQuality, bestBits);
-  if (target.BitsPerVertexFrame > 0.0 && out.Met && chosen.BitsPerVertexFrame < 0.97 * target.BitsPerVertexFrame)
+  BitsEvaluator& chosenBits = evaluatorOf(bestBits);
+  const RateTrial& chosen = chosenBits.At(bestQuality);
+  if (size && out.Met && chosen.BitsPerVertexFrame < 0.97 * target.BitsPerVertexFrame)
   {
     out.Note = "the best file within the target has " + std::to_string(chosen.BitsPerVertexFrame) +
       " bpvf: more than 3 % below it (the highest quality is reached)";
   }
-  out.EnergyThreshold = EnergyFor(bestQuality);
+  out.EnergyThreshold = chosenBits.EnergyOf(bestQuality);
   out.QuantizationBits = bestBits;
-  out.Evaluations = evaluate.Count;
+  for (const auto& [bits, evaluator] : evaluators)
+  {
+    out.Evaluations += evaluator.Count;
+  }
   return out;
 }
 
@@ -216,24 +277,32 @@ RateOutcome EncodeToTarget(
   const SequenceEncoder encoder(sequence, analysed, [&](double p) { if (progress) progress(0.3 * p); });
   const ErrorSummary spreads = SpreadsOf(sequence.Trajectories);
   RateOutcome out;
+  // Each trial's file and its errors, by rate: the chosen one is the final
+  // file (without corrections).
+  std::map<std::pair<double, int>, std::pair<EncodedFile, ErrorSummary>> trials;
+  std::mutex trialsLock;
   if (searched)
   {
     const RateTrialFunction trial = [&](double energy, int bits)
     {
-      const EncodedFile file = encoder.Encode({ energy, 0, bits });
-      // Measured on what a reader decodes, not on the encoder's bookkeeping,
-      // frame by frame (no second trajectory matrix); only the figures are
-      // kept: the chosen file is encoded again at the end.
-      const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
+      std::optional<ClusteredGeometry> geometry;
+      EncodedFile file = encoder.Encode({ energy, 0, bits }, nullptr, &geometry);
+      // Measured on what a reader outputs, frame by frame (no second
+      // trajectory matrix).
+      const ErrorSummary errors = ErrorsOfFile(sequence, spreads, file, geometry);
       RateTrial t;
       t.FileBytes = file.File.size();
       t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, sequence.NumberOfPoints, sequence.NumberOfFrames());
-      t.KGError = SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(decoded)).KGError;
+      t.KGError = errors.KGError;
+      const std::lock_guard<std::mutex> lock(trialsLock);
+      trials.emplace(std::make_pair(energy, bits), std::make_pair(std::move(file), errors));
       return t;
     };
+    // The bit counts are searched side by side on the options' threads.
+    const ScopedThreads threads(options.Threads);
     static_cast<RateChoice&>(out) = SearchRate(
       target, options.Rate.QuantizationBits, trial, [&](double p) { if (progress) progress(0.3 + 0.5 * p); },
-      [&encoder](double energy) { return encoder.ComponentsAt({ energy, 0, MinimumQuantizationBits }); });
+      [&encoder](double energy) { return encoder.ComponentsAt({ energy, 0, MinimumQuantizationBits }); }, true);
   }
   else
   {
@@ -242,16 +311,30 @@ RateOutcome EncodeToTarget(
   }
 
   const Rate rate{ out.EnergyThreshold, searched ? 0 : options.Rate.Components, out.QuantizationBits };
-  out.File = encoder.Encode(rate);
+  const auto made = trials.find({ rate.EnergyThreshold, rate.QuantizationBits });
+  if (made != trials.end())
+  {
+    out.File = std::move(made->second.first);
+    out.Errors = made->second.second;
+  }
+  else
+  {
+    std::optional<ClusteredGeometry> geometry;
+    out.File = encoder.Encode(rate, nullptr, &geometry);
+    if (!(target.MaxVertexError > 0.0))
+    {
+      out.Errors = ErrorsOfFile(sequence, spreads, out.File, geometry);
+    }
+  }
+  trials.clear();
   if (target.MaxVertexError > 0.0)
   {
     const CompressedSequence decoded = CompressedSequence::FromBytes(out.File.File);
     const VertexCorrections corrections = ComputeCorrections(sequence.Trajectories, decoded.UncorrectedTrajectories(),
       target.MaxVertexError, sequence.PointType == ScalarType::Float);
     out.File = encoder.Encode(rate, &corrections);
+    out.Errors = ErrorsOfFile(sequence, spreads, out.File, std::nullopt);
   }
-  const CompressedSequence final = CompressedSequence::FromBytes(out.File.File);
-  out.Errors = SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(final));
   const ErrorSummary& e = out.Errors;
   out.VertexFrames = sequence.NumberOfPoints * sequence.NumberOfFrames();
   if (target.MaxVertexError > 0.0 && e.MaxError > target.MaxVertexError)

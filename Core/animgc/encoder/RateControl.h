@@ -60,9 +60,14 @@ using RateTrialFunction = std::function<RateTrial(double energyThreshold, int qu
 /// whose trials agree make the same trials and the same choice.
 /// keep (SequenceEncoder::ComponentsAt), if given, says which energy
 /// thresholds give the same geometry at the same bits: their trials are
-/// made once (the same choice, fewer files).
+/// made once (the same choice, fewer files), and the choice's
+/// EnergyThreshold is the one its trial was made at. concurrent: the bit
+/// counts are searched side by side on CurrentThreads() (trial is then
+/// called from several threads at once); the trials and the choice are the
+/// same either way.
 RateChoice SearchRate(const RateTarget& target, int initialBits, const RateTrialFunction& trial,
-  const ProgressCallback& progress = {}, const std::function<std::vector<std::int64_t>(double energy)>& keep = {});
+  const ProgressCallback& progress = {}, const std::function<std::vector<std::int64_t>(double energy)>& keep = {},
+  bool concurrent = false);
 
 /// Throws InputError for targets that cannot be combined: bpvf with KG, or
 /// bpvf with MaxVertexError.

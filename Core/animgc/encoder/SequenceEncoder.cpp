@@ -239,9 +239,14 @@ std::vector<std::int64_t> SequenceEncoder::ComponentsAt(const Rate& rate) const
   return animgc::ComponentsAt(Settings.Codec, Spectrum, Clusters, rate);
 }
 
-EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
+EncodedFile SequenceEncoder::Encode(
+  const Rate& rate, const VertexCorrections* corrections, std::optional<ClusteredGeometry>* decoded) const
 {
   const ScopedThreads threads(Settings.Threads);
+  if (decoded)
+  {
+    decoded->reset();
+  }
   if (Source.NumberOfPoints == 0 || Settings.OmitGeometry || FromArray)
   {
     BlockGeometry none;
@@ -250,7 +255,13 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
   }
   if (Settings.Codec == Method::PCA)
   {
-    const PcaEncoding pca = EncodePcaGeometry(Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh, Plan));
+    PcaGeometry geometry;
+    const PcaEncoding pca = EncodePcaGeometry(
+      Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh, Plan), decoded ? &geometry : nullptr);
+    if (decoded)
+    {
+      decoded->emplace(ClusteredGeometry::FromPca(std::move(geometry)));
+    }
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca, Prediction), corrections);
   }
   if (Settings.Codec == Method::SVD)
@@ -258,8 +269,13 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
     const SvdEncoding layered = EncodeSvdGeometry(Source.Trajectories, Svd, rate, Settings.Allocation);
     return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
   }
-  const ClusteredEncoding clustered =
-    EncodeClusteredGeometry(Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan));
+  ClusteredGeometry geometry;
+  const ClusteredEncoding clustered = EncodeClusteredGeometry(Source.Trajectories, Clusters, rate,
+    Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), decoded ? &geometry : nullptr);
+  if (decoded)
+  {
+    decoded->emplace(std::move(geometry));
+  }
   return WriteBlockFile(
     Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered, Prediction), corrections);
 }

@@ -96,8 +96,12 @@ class SequenceEncoder
 {
 public:
   SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
-  /// corrections: the chunk VCOR (MaxVertexError), or none.
-  EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
+  /// corrections: the chunk VCOR (MaxVertexError), or none. decoded, if
+  /// given, is set to the geometry a reader decodes from the file when the
+  /// method's payload says it directly (PCA, CPCA, S-CPCA, OPCA), before
+  /// corrections and rounding to the point type; otherwise it is reset.
+  EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr,
+    std::optional<ClusteredGeometry>* decoded = nullptr) const;
   /// The components a rate keeps, per cluster (PCA: one): two rates that
   /// keep the same ones at the same bits make the same geometry. Empty
   /// where that is not known (SVD, no geometry coded).

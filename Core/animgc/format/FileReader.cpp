@@ -504,9 +504,14 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
     Geometry.FramePoints(f, xyz);
   }
   Corrections.Apply(f, xyz);
-  if (Header.PointType == ScalarType::Float)
+  RoundToPointType(Header.PointType, xyz, 3 * Header.NumberOfPoints);
+}
+
+void RoundToPointType(ScalarType type, double* xyz, std::int64_t count)
+{
+  if (type == ScalarType::Float)
   {
-    for (std::int64_t i = 0; i < 3 * Header.NumberOfPoints; ++i)
+    for (std::int64_t i = 0; i < count; ++i)
     {
       xyz[i] = static_cast<float>(xyz[i]);
     }
@@ -564,13 +569,7 @@ void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathe
     gathered.Geometry.FramePoints(f, xyz);
   }
   Corrections.Apply(f, points, xyz);
-  if (Header.PointType == ScalarType::Float)
-  {
-    for (std::size_t i = 0; i < 3 * points.size(); ++i)
-    {
-      xyz[i] = static_cast<float>(xyz[i]);
-    }
-  }
+  RoundToPointType(Header.PointType, xyz, static_cast<std::int64_t>(3 * points.size()));
 }
 
 void CompressedSequence::ReferencePoints(std::int64_t f, const std::vector<std::int64_t>* points, double* xyz) const

@@ -103,6 +103,10 @@ public:
   double ArrayBound(std::size_t a) const { return Bounded[a] ? Bounded[a]->Bound : 0.0; }
 };
 
+/// Rounds count decoded coordinates to the stored point type (float32
+/// files output float values), as CompressedSequence::FramePoints does.
+void RoundToPointType(ScalarType type, double* xyz, std::int64_t count);
+
 /// M-OPCA's objects: each coded once over the frames it is present in.
 struct CodedObject
 {

@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 
 namespace animgc
 {
@@ -452,9 +453,13 @@ std::vector<std::uint32_t> InWholeOrder(
 }
 
 ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate,
-  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction)
+  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction, ClusteredGeometry* decoded)
 {
   rate.Validate("clustered PCA");
+  if (decoded && share)
+  {
+    throw std::logic_error("a share's rows are not the decoded file's");
+  }
   ByteWriter out;
   const int k = static_cast<int>(model.Clusters.size());
   out.U8(static_cast<std::uint8_t>(k));
@@ -477,6 +482,18 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
   const LevelCoding inTime{ nullptr, prediction.InTime };
 
   ClusteredEncoding result;
+  if (decoded)
+  {
+    decoded->NumberOfPoints = b.rows();
+    decoded->NumberOfFrames = b.cols() / 3;
+    decoded->Labels = model.Labels;
+    decoded->Members.clear();
+    decoded->Clusters.assign(model.Clusters.size(), PcaGeometry{});
+    for (const ClusterModel::Cluster& cluster : model.Clusters)
+    {
+      decoded->Members.push_back(cluster.Members);
+    }
+  }
   for (std::size_t j = 0; j < model.Clusters.size(); ++j)
   {
     const ClusterModel::Cluster& cluster = model.Clusters[j];
@@ -502,6 +519,14 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
       out.U8(static_cast<std::uint8_t>(q));
     }
     result.ComponentsPerCluster.push_back(static_cast<int>(c));
+    if (decoded)
+    {
+      // QuantizeColumn left each matrix dequantized, as DecodeClusteredGeometry reads it.
+      PcaGeometry& g = decoded->Clusters[j];
+      g.Mean = mean.col(0).transpose();
+      g.Basis.resize(b.cols(), 0);
+      g.Coefficients.resize(static_cast<Eigen::Index>(cluster.Members.size()), 0);
+    }
     if (c == 0)
     {
       continue;
@@ -535,6 +560,11 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     WriteBlocks(basisLevels, bits, out, inTime);
     CoefficientCoding coding(plan ? &plan->Clusters[j] : nullptr, prediction.LeastSquares);
     WriteBlocks(coefficientLevels, bits, out, coding.Coding());
+    if (decoded)
+    {
+      decoded->Clusters[j].Basis = std::move(basis);
+      decoded->Clusters[j].Coefficients = std::move(coefficients);
+    }
   }
   result.Payload = std::move(out.Data);
   return result;

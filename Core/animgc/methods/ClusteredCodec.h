@@ -83,14 +83,6 @@ struct ClusteredEncoding
   std::vector<int> ComponentsPerCluster;
 };
 
-/// With a share (collective): the model of AnalyzeClusters with the same
-/// share; the payload is rank 0's (the whole sequence's, rows in the order
-/// of the whole), the other processes' is not a payload. With a prediction
-/// (its mesh the whole connectivity's, needed on rank 0 only), the levels
-/// are residuals of it (the file then holds PRED).
-ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
-  const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {});
-
 /// Decoded clustered geometry; plain PCA decodes to one cluster of all vertices.
 struct ClusteredGeometry
 {
@@ -108,6 +100,17 @@ struct ClusteredGeometry
   Eigen::MatrixXd Trajectories() const;
   int TotalComponents() const;
 };
+
+/// With a share (collective): the model of AnalyzeClusters with the same
+/// share; the payload is rank 0's (the whole sequence's, rows in the order
+/// of the whole), the other processes' is not a payload. With a prediction
+/// (its mesh the whole connectivity's, needed on rank 0 only), the levels
+/// are residuals of it (the file then holds PRED). decoded, if given
+/// (without a share), is set to the geometry a reader decodes from the
+/// payload: the dequantized means, bases and coefficients, value for value.
+ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
+  const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {},
+  ClusteredGeometry* decoded = nullptr);
 
 /// prediction: what the block's PRED says.
 ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,

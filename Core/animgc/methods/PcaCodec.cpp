@@ -213,7 +213,8 @@ Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const Pc
 }
 
 PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
-  const ProgressCallback& progress, const PrincipalTrajectories* spectrum, const GeometryPrediction& prediction)
+  const ProgressCallback& progress, const PrincipalTrajectories* spectrum, const GeometryPrediction& prediction,
+  PcaGeometry* decoded)
 {
   rate.Validate("PCA");
   ReportProgress(progress, 0.1);
@@ -228,11 +229,19 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   ReportProgress(progress, 0.6);
   PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, rate, prediction.InTime);
   ReportProgress(progress, 0.75);
+  Eigen::MatrixXd coefficients(trajectories.rows(), 0);
   if (model.Components > 0)
   {
-    Eigen::MatrixXd coefficients = FitPcaCoefficients(trajectories, model);
+    coefficients = FitPcaCoefficients(trajectories, model);
     CoefficientCoding coding(prediction);
     EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix, coding.Coding());
+  }
+  if (decoded)
+  {
+    // EncodeColumns left every matrix dequantized, as DecodePcaGeometry reads it.
+    decoded->Mean = model.Mean.transpose();
+    decoded->Basis = model.Basis;
+    decoded->Coefficients = std::move(coefficients);
   }
   ReportProgress(progress, 1.0);
   PcaEncoding result;

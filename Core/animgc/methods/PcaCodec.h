@@ -49,9 +49,11 @@ PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories, const Spe
 /// spectrum: PcaSpectrum(trajectories) when already computed (rate control
 /// encodes many times); the file is the same either way. With a
 /// prediction, the levels are residuals of it (the file holds PRED).
+/// decoded, if given, is set to the geometry a reader decodes from the
+/// payload: the dequantized mean, basis and coefficients, value for value.
 PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
   const ProgressCallback& progress = {}, const PrincipalTrajectories* spectrum = nullptr,
-  const GeometryPrediction& prediction = {});
+  const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
 
 /// The part of a GPCA payload that does not depend on the points: the
 /// quantized mean and eigen-trajectories. Coefficients fitted to it

@@ -13,6 +13,7 @@ namespace animgc
 namespace
 {
 thread_local int ThreadsOfThisThread = 1;
+thread_local bool InsidePiece = false; // a ScopedThreads there keeps the count at 1
 }
 
 int ResolveThreads(int requested)
@@ -27,7 +28,7 @@ int ResolveThreads(int requested)
 ScopedThreads::ScopedThreads(int requested)
   : Previous(ThreadsOfThisThread)
 {
-  ThreadsOfThisThread = ResolveThreads(requested);
+  ThreadsOfThisThread = InsidePiece ? 1 : ResolveThreads(requested);
 }
 
 ScopedThreads::~ScopedThreads()
@@ -63,6 +64,8 @@ void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& 
   const auto run = [&](bool caller)
   {
     const ScopedThreads serialInside(1);
+    const bool outerPiece = InsidePiece;
+    InsidePiece = true;
     for (std::int64_t p = next++; p < pieces; p = next++)
     {
       try
@@ -84,6 +87,7 @@ void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& 
         progress(static_cast<double>(finished) / static_cast<double>(pieces));
       }
     }
+    InsidePiece = outerPiece;
   };
   std::vector<std::thread> helpers;
   helpers.reserve(static_cast<std::size_t>(threads - 1));
