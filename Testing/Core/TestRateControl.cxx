@@ -13,6 +13,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <set>
 
 using namespace animgc;
 
@@ -216,11 +217,11 @@ TEST(RateControl, ClustersKeepingOnlySelectableVectorsGiveTheSameFiles)
   }
 }
 
-TEST(RateControl, TheEncodersDecodedGeometryIsWhatTheReaderDecodes)
+TEST(RateControl, TheMeasuredGeometryIsWhatTheReaderDecodes)
 {
-  // The search measures its trials on the geometry the encoder says a
-  // reader decodes; the reader's own decoding is the reference, compared
-  // value for value.
+  // The search measures its trials on the clusters' geometry the encoder
+  // holds; the reader's own decoding is the reference, compared value for
+  // value (a measure that records each cluster's points where they go).
   Sequence s = Sheet(14, 12, 20);
   const std::int64_t coordinates = 3 * s.NumberOfPoints;
   for (ScalarType type : { ScalarType::Double, ScalarType::Float })
@@ -242,29 +243,84 @@ TEST(RateControl, TheEncodersDecodedGeometryIsWhatTheReaderDecodes)
         {
           SCOPED_TRACE(std::string(MethodName(m)) + " energy " + std::to_string(rate.EnergyThreshold) + " bits " +
             std::to_string(rate.QuantizationBits));
-          std::optional<ClusteredGeometry> geometry;
-          const EncodedFile file = encoder.Encode(rate, nullptr, &geometry);
-          ASSERT_TRUE(geometry.has_value());
-          const CompressedSequence reader = CompressedSequence::FromBytes(file.File);
-          std::vector<double> ours(static_cast<std::size_t>(coordinates));
-          std::vector<double> theirs(ours.size());
+          std::vector<std::vector<double>> ours(static_cast<std::size_t>(s.NumberOfFrames()),
+            std::vector<double>(static_cast<std::size_t>(coordinates), std::nan("")));
+          ClusterTrials recorder(
+            [&](const PcaGeometry& g, const std::vector<std::int64_t>& members)
+            {
+              std::vector<double> points(3 * members.size());
+              for (Eigen::Index f = 0; f < s.NumberOfFrames(); ++f)
+              {
+                g.FramePoints(f, points.data());
+                RoundToPointType(type, points.data(), static_cast<std::int64_t>(points.size()));
+                for (std::size_t i = 0; i < members.size(); ++i)
+                {
+                  std::copy_n(points.data() + 3 * i, 3, ours[static_cast<std::size_t>(f)].data() + 3 * members[i]);
+                }
+              }
+              return ErrorSummary{};
+            });
+          const SequenceEncoder::Measured measured = encoder.EncodeMeasured(rate, recorder);
+          ASSERT_TRUE(measured.Errors.has_value());
+          EXPECT_EQ(measured.File.File, encoder.Encode(rate).File);
+          const CompressedSequence reader = CompressedSequence::FromBytes(measured.File.File);
+          std::vector<double> theirs(static_cast<std::size_t>(coordinates));
           for (Eigen::Index f = 0; f < s.NumberOfFrames(); ++f)
           {
-            geometry->FramePoints(f, ours.data());
-            RoundToPointType(type, ours.data(), coordinates);
             reader.FramePoints(f, theirs.data());
-            ASSERT_EQ(ours, theirs) << "frame " << f;
+            ASSERT_EQ(ours[static_cast<std::size_t>(f)], theirs) << "frame " << f;
           }
         }
       }
     }
   }
-  // SVD's layers are not one geometry: nothing is given.
+  // SVD's layers are not one geometry: nothing is measured.
   EncoderOptions svd;
   svd.Codec = Method::SVD;
-  std::optional<ClusteredGeometry> none = ClusteredGeometry{};
-  SequenceEncoder(s, svd).Encode(svd.Rate, nullptr, &none);
-  EXPECT_FALSE(none.has_value());
+  ClusterTrials none([](const PcaGeometry&, const std::vector<std::int64_t>&) { return ErrorSummary{}; });
+  EXPECT_FALSE(SequenceEncoder(s, svd).EncodeMeasured(svd.Rate, none).Errors.has_value());
+}
+
+TEST(RateControl, ClustersReusedFromEarlierTrialsGiveTheSameFileAndErrors)
+{
+  // Trials sharing a ClusterTrials copy the clusters coded before at the
+  // same bits; an encoder with a fresh one, and the decoded file, are the
+  // references.
+  const Sequence s = Sheet(14, 12, 20);
+  const ErrorSummary spreads = SpreadsOf(s.Trajectories);
+  int measured = 0;
+  const ClusterTrials::Measure measure = [&](const PcaGeometry& g, const std::vector<std::int64_t>& members)
+  {
+    ++measured;
+    return RowErrorsByFrames(s.Trajectories, members,
+      [&](Eigen::Index f, double* xyz)
+      {
+        g.FramePoints(f, xyz);
+        RoundToPointType(s.PointType, xyz, 3 * g.NumberOfPoints());
+      });
+  };
+  const SequenceEncoder encoder(s, ThreeClusters(Method::SCPCA));
+  ClusterTrials shared(measure);
+  std::set<double> visited;
+  for (double energy : { 90.0, 99.0, 99.99, 99.0, 90.0 })
+  {
+    const int before = measured;
+    const SequenceEncoder::Measured reused = encoder.EncodeMeasured({ energy, 0, 12 }, shared);
+    // An energy's second visit codes and measures nothing again; the first
+    // codes at least one cluster.
+    EXPECT_EQ(measured == before, !visited.insert(energy).second) << energy;
+    ClusterTrials fresh(measure);
+    const SequenceEncoder::Measured alone = encoder.EncodeMeasured({ energy, 0, 12 }, fresh);
+    EXPECT_EQ(reused.File.File, alone.File.File) << energy;
+    ASSERT_TRUE(reused.Errors && alone.Errors);
+    EXPECT_EQ(reused.Errors->SquaredError, alone.Errors->SquaredError);
+    EXPECT_EQ(reused.Errors->MaxError, alone.Errors->MaxError);
+    const CompressedSequence d = CompressedSequence::FromBytes(reused.File.File);
+    const ErrorSummary decoded = SummarizeErrors(s.Trajectories, d.Trajectories());
+    const ErrorSummary total = CombineErrors({ spreads, *reused.Errors });
+    EXPECT_NEAR(total.KGError, decoded.KGError, 1e-12 * decoded.KGError) << energy;
+    EXPECT_EQ(total.MaxError, decoded.MaxError);
+  }
 }
 
 TEST(RateControl, TheReportedErrorsAndRateAreThoseOfTheChosenFile)

@@ -37,24 +37,39 @@ std::function<void(Eigen::Index, double*)> FramesOf(const CompressedSequence& de
   return [&decoded](Eigen::Index f, double* xyz) { decoded.FramePoints(f, xyz); };
 }
 
-/// The errors of what a reader outputs for a file without corrections:
-/// from the geometry the encoder gave for it (the same values, without
-/// entropy decoding or a second mesh and prediction), else from the
-/// decoded file.
-ErrorSummary ErrorsOfFile(const Sequence& sequence, const ErrorSummary& spreads, const EncodedFile& file,
-  const std::optional<ClusteredGeometry>& geometry)
+/// The errors of what a reader outputs for a file, decoded.
+ErrorSummary ErrorsOfFile(const Sequence& sequence, const ErrorSummary& spreads, const EncodedFile& file)
 {
-  if (geometry)
-  {
-    return SummarizeErrorsByFrames(sequence.Trajectories, spreads,
-      [&](Eigen::Index f, double* xyz)
-      {
-        geometry->FramePoints(f, xyz);
-        RoundToPointType(sequence.PointType, xyz, 3 * sequence.NumberOfPoints);
-      });
-  }
   const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
   return SummarizeErrorsByFrames(sequence.Trajectories, spreads, FramesOf(decoded));
+}
+
+/// A cluster's errors as a reader outputs its points (rounded to the point
+/// type), against its members' rows of the sequence.
+ClusterTrials::Measure OnPointType(const Sequence& sequence)
+{
+  return [&sequence](const PcaGeometry& decoded, const std::vector<std::int64_t>& members)
+  {
+    return RowErrorsByFrames(sequence.Trajectories, members,
+      [&](Eigen::Index f, double* xyz)
+      {
+        decoded.FramePoints(f, xyz);
+        RoundToPointType(sequence.PointType, xyz, 3 * decoded.NumberOfPoints());
+      });
+  };
+}
+
+/// A file without corrections and the errors of what a reader outputs:
+/// measured on the encoder's geometry where it has it (the reader's values,
+/// without entropy decoding or a second mesh and prediction; the clusters
+/// of earlier trials reused), else on the decoded file.
+std::pair<EncodedFile, ErrorSummary> MeasuredFile(
+  const SequenceEncoder& encoder, const Rate& rate, const ErrorSummary& spreads, ClusterTrials& trials)
+{
+  SequenceEncoder::Measured m = encoder.EncodeMeasured(rate, trials);
+  const ErrorSummary errors =
+    m.Errors ? CombineErrors({ spreads, *m.Errors }) : ErrorsOfFile(encoder.Input(), spreads, m.File);
+  return { std::move(m.File), errors };
 }
 
 using KeepFunction = std::function<std::vector<std::int64_t>(double)>;
@@ -281,15 +296,12 @@ RateOutcome EncodeToTarget(
   // file (without corrections).
   std::map<std::pair<double, int>, std::pair<EncodedFile, ErrorSummary>> trials;
   std::mutex trialsLock;
+  ClusterTrials clusterTrials(OnPointType(sequence));
   if (searched)
   {
     const RateTrialFunction trial = [&](double energy, int bits)
     {
-      std::optional<ClusteredGeometry> geometry;
-      EncodedFile file = encoder.Encode({ energy, 0, bits }, nullptr, &geometry);
-      // Measured on what a reader outputs, frame by frame (no second
-      // trajectory matrix).
-      const ErrorSummary errors = ErrorsOfFile(sequence, spreads, file, geometry);
+      auto [file, errors] = MeasuredFile(encoder, { energy, 0, bits }, spreads, clusterTrials);
       RateTrial t;
       t.FileBytes = file.File.size();
       t.BitsPerVertexFrame = BitsPerVertexFrame(t.FileBytes, sequence.NumberOfPoints, sequence.NumberOfFrames());
@@ -317,14 +329,13 @@ RateOutcome EncodeToTarget(
     out.File = std::move(made->second.first);
     out.Errors = made->second.second;
   }
+  else if (target.MaxVertexError > 0.0)
+  {
+    out.File = encoder.Encode(rate); // measured below, with its corrections
+  }
   else
   {
-    std::optional<ClusteredGeometry> geometry;
-    out.File = encoder.Encode(rate, nullptr, &geometry);
-    if (!(target.MaxVertexError > 0.0))
-    {
-      out.Errors = ErrorsOfFile(sequence, spreads, out.File, geometry);
-    }
+    std::tie(out.File, out.Errors) = MeasuredFile(encoder, rate, spreads, clusterTrials);
   }
   trials.clear();
   if (target.MaxVertexError > 0.0)
@@ -333,7 +344,7 @@ RateOutcome EncodeToTarget(
     const VertexCorrections corrections = ComputeCorrections(sequence.Trajectories, decoded.UncorrectedTrajectories(),
       target.MaxVertexError, sequence.PointType == ScalarType::Float);
     out.File = encoder.Encode(rate, &corrections);
-    out.Errors = ErrorsOfFile(sequence, spreads, out.File, std::nullopt);
+    out.Errors = ErrorsOfFile(sequence, spreads, out.File);
   }
   const ErrorSummary& e = out.Errors;
   out.VertexFrames = sequence.NumberOfPoints * sequence.NumberOfFrames();

@@ -6,6 +6,7 @@
 #include "animgc/format/SideChunks.h"
 #include "animgc/parallel/Threads.h"
 
+#include <numeric>
 #include <string>
 
 namespace animgc
@@ -239,45 +240,57 @@ std::vector<std::int64_t> SequenceEncoder::ComponentsAt(const Rate& rate) const
   return animgc::ComponentsAt(Settings.Codec, Spectrum, Clusters, rate);
 }
 
-EncodedFile SequenceEncoder::Encode(
-  const Rate& rate, const VertexCorrections* corrections, std::optional<ClusteredGeometry>* decoded) const
+EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
+{
+  return Encoded(rate, corrections, nullptr).File;
+}
+
+SequenceEncoder::Measured SequenceEncoder::EncodeMeasured(const Rate& rate, ClusterTrials& trials) const
+{
+  return Encoded(rate, nullptr, &trials);
+}
+
+SequenceEncoder::Measured SequenceEncoder::Encoded(
+  const Rate& rate, const VertexCorrections* corrections, ClusterTrials* trials) const
 {
   const ScopedThreads threads(Settings.Threads);
-  if (decoded)
-  {
-    decoded->reset();
-  }
+  Measured out;
   if (Source.NumberOfPoints == 0 || Settings.OmitGeometry || FromArray)
   {
     BlockGeometry none;
     none.Codec = Settings.Codec;
-    return WriteBlockFile(Source, SideChunks, Bounds, rate, none, corrections);
+    out.File = WriteBlockFile(Source, SideChunks, Bounds, rate, none, corrections);
+    return out;
   }
   if (Settings.Codec == Method::PCA)
   {
     PcaGeometry geometry;
     const PcaEncoding pca = EncodePcaGeometry(
-      Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh, Plan), decoded ? &geometry : nullptr);
-    if (decoded)
+      Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh, Plan), trials ? &geometry : nullptr);
+    if (trials)
     {
-      decoded->emplace(ClusteredGeometry::FromPca(std::move(geometry)));
+      std::vector<std::int64_t> everyRow(static_cast<std::size_t>(Source.NumberOfPoints));
+      std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+      out.Errors = trials->MeasureOf(geometry, everyRow);
     }
-    return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca, Prediction), corrections);
+    out.File = WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(pca, Prediction), corrections);
+    return out;
   }
   if (Settings.Codec == Method::SVD)
   {
     const SvdEncoding layered = EncodeSvdGeometry(Source.Trajectories, Svd, rate, Settings.Allocation);
-    return WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
+    out.File = WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
+    return out;
   }
-  ClusteredGeometry geometry;
-  const ClusteredEncoding clustered = EncodeClusteredGeometry(Source.Trajectories, Clusters, rate,
-    Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), decoded ? &geometry : nullptr);
-  if (decoded)
+  const ClusteredEncoding clustered = EncodeClusteredGeometry(
+    Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), nullptr, trials);
+  if (trials)
   {
-    decoded->emplace(std::move(geometry));
+    out.Errors = clustered.Errors;
   }
-  return WriteBlockFile(
+  out.File = WriteBlockFile(
     Source, SideChunks, Bounds, rate, GeometryOf(Settings.Codec, clustered, Prediction), corrections);
+  return out;
 }
 
 } // namespace animgc

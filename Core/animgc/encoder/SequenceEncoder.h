@@ -96,12 +96,20 @@ class SequenceEncoder
 {
 public:
   SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
-  /// corrections: the chunk VCOR (MaxVertexError), or none. decoded, if
-  /// given, is set to the geometry a reader decodes from the file when the
-  /// method's payload says it directly (PCA, CPCA, S-CPCA, OPCA), before
-  /// corrections and rounding to the point type; otherwise it is reset.
-  EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr,
-    std::optional<ClusteredGeometry>* decoded = nullptr) const;
+  /// corrections: the chunk VCOR (MaxVertexError), or none.
+  EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
+  struct Measured
+  {
+    EncodedFile File;
+    /// SquaredError and MaxError of what a reader outputs (the caller adds
+    /// the spreads), when the method's payload says its geometry directly
+    /// (PCA, CPCA, S-CPCA, OPCA): measured with trials' Measure on the
+    /// geometry the encoder holds, cluster by cluster, a cluster coded at
+    /// the same bits by an earlier call reused. Otherwise none.
+    std::optional<ErrorSummary> Errors;
+  };
+  /// Encode without corrections, measured.
+  Measured EncodeMeasured(const Rate& rate, ClusterTrials& trials) const;
   /// The components a rate keeps, per cluster (PCA: one): two rates that
   /// keep the same ones at the same bits make the same geometry. Empty
   /// where that is not known (SVD, no geometry coded).
@@ -112,6 +120,7 @@ public:
   const EncoderOptions& Options() const { return Settings; }
 
 private:
+  Measured Encoded(const Rate& rate, const VertexCorrections* corrections, ClusterTrials* trials) const;
   const Sequence& Source;
   EncoderOptions Settings;
   std::vector<SideChunk> SideChunks; // TOPO, then one ARAY or BARY per array

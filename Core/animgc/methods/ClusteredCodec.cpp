@@ -450,15 +450,87 @@ std::vector<std::uint32_t> InWholeOrder(
   }
   return ordered;
 }
+
+/// One cluster's part of the payload (steps xi-xiii: its mean with q_ref
+/// bits, its bits per component, their ranges and block-coded levels);
+/// decoded, if given, is set to what a reader decodes from it.
+void EncodeCluster(const Eigen::MatrixXd& b, const ClusterModel::Cluster& cluster, int referenceBits,
+  const std::vector<int>& bits, const RowShare* share, const PredictionPlan::Cluster* plan, bool leastSquares,
+  const LevelCoding& inTime, ByteWriter& out, PcaGeometry* decoded)
+{
+  // Mean trajectory, uniformly quantized with q_ref bits (step xi).
+  Eigen::MatrixXd mean = cluster.Mean.transpose();
+  ByteWriter meanRanges;
+  const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, referenceBits, meanRanges);
+  out.Raw(meanRanges.Data.data(), meanRanges.Data.size());
+  out.Blob(EncodeLevelColumns({ &meanLevels }, referenceBits, inTime));
+
+  const Eigen::Index c = static_cast<Eigen::Index>(bits.size());
+  out.U32(static_cast<std::uint32_t>(c));
+  for (int q : bits)
+  {
+    out.U8(static_cast<std::uint8_t>(q));
+  }
+  if (decoded)
+  {
+    // QuantizeColumn left each matrix dequantized, as DecodeClusteredGeometry reads it.
+    decoded->Mean = mean.col(0).transpose();
+    decoded->Basis.resize(b.cols(), 0);
+    decoded->Coefficients.resize(static_cast<Eigen::Index>(cluster.Members.size()), 0);
+  }
+  if (c == 0)
+  {
+    return;
+  }
+  Eigen::MatrixXd basis = cluster.Pca.Basis.leftCols(c);
+  ByteWriter ranges;
+  std::vector<std::vector<std::uint32_t>> basisLevels;
+  for (Eigen::Index k = 0; k < c; ++k)
+  {
+    basisLevels.push_back(QuantizeColumn(basis, k, bits[k], ranges));
+  }
+  // Closed loop, as for PCA: coefficients fit the dequantized basis (and
+  // the dequantized mean), by blocks of the cluster's rows.
+  const Eigen::LDLT<Eigen::MatrixXd> gram(basis.transpose() * basis);
+  const Eigen::Index n = static_cast<Eigen::Index>(cluster.Members.size());
+  Eigen::MatrixXd coefficients(n, c);
+  ForEachRange(n, RowsPerBlock(b.cols()),
+    [&](Eigen::Index first, Eigen::Index rows)
+    {
+      Eigen::MatrixXd block(rows, b.cols());
+      GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
+      coefficients.middleRows(first, rows) = gram.solve(basis.transpose() * block.transpose()).transpose();
+    });
+  std::vector<std::vector<std::uint32_t>> coefficientLevels;
+  for (Eigen::Index k = 0; k < c; ++k)
+  {
+    coefficientLevels.push_back(
+      InWholeOrder(QuantizeColumn(coefficients, k, bits[k], ranges, share), cluster.Members, share));
+  }
+  out.Raw(ranges.Data.data(), ranges.Data.size());
+  WriteBlocks(basisLevels, bits, out, inTime);
+  CoefficientCoding coding(plan, leastSquares);
+  WriteBlocks(coefficientLevels, bits, out, coding.Coding());
+  if (decoded)
+  {
+    decoded->Basis = std::move(basis);
+    decoded->Coefficients = std::move(coefficients);
+  }
+}
 }
 
 ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate,
-  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction, ClusteredGeometry* decoded)
+  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction, ClusteredGeometry* decoded,
+  ClusterTrials* trials)
 {
   rate.Validate("clustered PCA");
-  if (decoded && share)
+  if ((decoded || trials) && share)
   {
     throw std::logic_error("a share's rows are not the decoded file's");
+  }
+  if (decoded && trials)
+  {
+    throw std::logic_error("a reused cluster has no decoded geometry");
   }
   ByteWriter out;
   const int k = static_cast<int>(model.Clusters.size());
@@ -482,6 +554,7 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
   const LevelCoding inTime{ nullptr, prediction.InTime };
 
   ClusteredEncoding result;
+  std::vector<ErrorSummary> clusterErrors;
   if (decoded)
   {
     decoded->NumberOfPoints = b.rows();
@@ -502,72 +575,53 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
       result.ComponentsPerCluster.push_back(0);
       continue;
     }
-    // Mean trajectory, uniformly quantized with q_ref bits (step xi).
-    Eigen::MatrixXd mean = cluster.Mean.transpose();
-    ByteWriter meanRanges;
-    const std::vector<std::uint32_t> meanLevels = QuantizeColumn(mean, 0, rate.QuantizationBits, meanRanges);
-    out.Raw(meanRanges.Data.data(), meanRanges.Data.size());
-    out.Blob(EncodeLevelColumns({ &meanLevels }, rate.QuantizationBits, inTime));
-
     // Components by energy (or fixed), then bits by eq. 2.15.
-    Eigen::Index c = ComponentsAtRate(cluster.Pca, rate);
-    std::vector<int> bits = AllocateBits(cluster.Pca.Eigenvalues.head(c), rate.QuantizationBits, allocation);
-    c = static_cast<Eigen::Index>(bits.size());
-    out.U32(static_cast<std::uint32_t>(c));
-    for (int q : bits)
+    const std::vector<int> bits = AllocateBits(
+      cluster.Pca.Eigenvalues.head(ComponentsAtRate(cluster.Pca, rate)), rate.QuantizationBits, allocation);
+    result.ComponentsPerCluster.push_back(static_cast<int>(bits.size()));
+    const ClusterTrials::Coded* made = trials ? trials->Find(j, rate.QuantizationBits, bits) : nullptr;
+    if (made)
     {
-      out.U8(static_cast<std::uint8_t>(q));
-    }
-    result.ComponentsPerCluster.push_back(static_cast<int>(c));
-    if (decoded)
-    {
-      // QuantizeColumn left each matrix dequantized, as DecodeClusteredGeometry reads it.
-      PcaGeometry& g = decoded->Clusters[j];
-      g.Mean = mean.col(0).transpose();
-      g.Basis.resize(b.cols(), 0);
-      g.Coefficients.resize(static_cast<Eigen::Index>(cluster.Members.size()), 0);
-    }
-    if (c == 0)
-    {
+      out.Raw(made->Payload.data(), made->Payload.size());
+      clusterErrors.push_back(made->Errors);
       continue;
     }
-    Eigen::MatrixXd basis = cluster.Pca.Basis.leftCols(c);
-    ByteWriter ranges;
-    std::vector<std::vector<std::uint32_t>> basisLevels;
-    for (Eigen::Index j = 0; j < c; ++j)
+    ByteWriter part;
+    PcaGeometry geometry;
+    EncodeCluster(b, cluster, rate.QuantizationBits, bits, share, plan ? &plan->Clusters[j] : nullptr,
+      prediction.LeastSquares, inTime, part, decoded || trials ? &geometry : nullptr);
+    out.Raw(part.Data.data(), part.Data.size());
+    if (trials)
     {
-      basisLevels.push_back(QuantizeColumn(basis, j, bits[j], ranges));
+      clusterErrors.push_back(
+        trials->Add(j, rate.QuantizationBits, bits, std::move(part.Data), geometry, cluster.Members));
     }
-    // Closed loop, as for PCA: coefficients fit the dequantized basis (and
-    // the dequantized mean), by blocks of the cluster's rows.
-    const Eigen::LDLT<Eigen::MatrixXd> gram(basis.transpose() * basis);
-    const Eigen::Index n = static_cast<Eigen::Index>(cluster.Members.size());
-    Eigen::MatrixXd coefficients(n, c);
-    ForEachRange(n, RowsPerBlock(b.cols()),
-      [&](Eigen::Index first, Eigen::Index rows)
-      {
-        Eigen::MatrixXd block(rows, b.cols());
-        GatherCentred(b, cluster.Members, mean.col(0).transpose(), first, block);
-        coefficients.middleRows(first, rows) = gram.solve(basis.transpose() * block.transpose()).transpose();
-      });
-    std::vector<std::vector<std::uint32_t>> coefficientLevels;
-    for (Eigen::Index j = 0; j < c; ++j)
-    {
-      coefficientLevels.push_back(
-        InWholeOrder(QuantizeColumn(coefficients, j, bits[j], ranges, share), cluster.Members, share));
-    }
-    out.Raw(ranges.Data.data(), ranges.Data.size());
-    WriteBlocks(basisLevels, bits, out, inTime);
-    CoefficientCoding coding(plan ? &plan->Clusters[j] : nullptr, prediction.LeastSquares);
-    WriteBlocks(coefficientLevels, bits, out, coding.Coding());
     if (decoded)
     {
-      decoded->Clusters[j].Basis = std::move(basis);
-      decoded->Clusters[j].Coefficients = std::move(coefficients);
+      decoded->Clusters[j] = std::move(geometry);
     }
   }
+  result.Errors = CombineErrors(clusterErrors);
   result.Payload = std::move(out.Data);
   return result;
+}
+
+const ClusterTrials::Coded* ClusterTrials::Find(
+  std::size_t cluster, int referenceBits, const std::vector<int>& bits) const
+{
+  const std::lock_guard<std::mutex> lock(Lock);
+  const auto it = Made.find(Key{ cluster, referenceBits, bits });
+  return it == Made.end() ? nullptr : &it->second;
+}
+
+ErrorSummary ClusterTrials::Add(std::size_t cluster, int referenceBits, const std::vector<int>& bits, Bytes payload,
+  const PcaGeometry& decoded, const std::vector<std::int64_t>& members)
+{
+  Coded coded{ std::move(payload), MeasureCluster(decoded, members) };
+  const ErrorSummary errors = coded.Errors;
+  const std::lock_guard<std::mutex> lock(Lock);
+  Made.emplace(Key{ cluster, referenceBits, bits }, std::move(coded));
+  return errors;
 }
 
 ClusteredGeometry ClusteredGeometry::FromPca(PcaGeometry pca)

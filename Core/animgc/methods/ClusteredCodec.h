@@ -8,9 +8,14 @@
 #include "animgc/analysis/Pca.h"
 #include "animgc/methods/CoefficientPrediction.h"
 #include "animgc/methods/PcaCodec.h"
+#include "animgc/metrics/KGError.h"
 
 #include <Eigen/Core>
 
+#include <functional>
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <vector>
 
 namespace animgc
@@ -81,6 +86,9 @@ struct ClusteredEncoding
 {
   Bytes Payload;
   std::vector<int> ComponentsPerCluster;
+  /// With ClusterTrials: the clusters' errors, added in cluster order
+  /// (SquaredError and MaxError; the spreads are the caller's).
+  ErrorSummary Errors;
 };
 
 /// Decoded clustered geometry; plain PCA decodes to one cluster of all vertices.
@@ -101,6 +109,46 @@ struct ClusteredGeometry
   int TotalComponents() const;
 };
 
+/// The clusters a rate search coded, kept for its later trials. A
+/// cluster's part of the payload, and so its decoded geometry, depends on
+/// the rate's reference bits and the cluster's bits per component alone:
+/// a trial that gives it the same ones copies its bytes and errors instead
+/// of fitting, coding and measuring it again (a bisection's late steps
+/// change the components of a few clusters). For one trajectory matrix,
+/// model, allocation and prediction; it may be used from several threads.
+class ClusterTrials
+{
+public:
+  /// The errors of a cluster's decoded geometry, whose rows are the given
+  /// members of the sequence (SquaredError and MaxError are read).
+  using Measure =
+    std::function<ErrorSummary(const PcaGeometry& decoded, const std::vector<std::int64_t>& members)>;
+  struct Coded
+  {
+    Bytes Payload;
+    ErrorSummary Errors;
+  };
+  explicit ClusterTrials(Measure measure)
+    : MeasureCluster(std::move(measure))
+  {
+  }
+  /// What an earlier trial coded for the cluster at these bits, or null.
+  const Coded* Find(std::size_t cluster, int referenceBits, const std::vector<int>& bits) const;
+  ErrorSummary MeasureOf(const PcaGeometry& decoded, const std::vector<std::int64_t>& members) const
+  {
+    return MeasureCluster(decoded, members);
+  }
+  /// Measures a cluster just coded and keeps it; its errors.
+  ErrorSummary Add(std::size_t cluster, int referenceBits, const std::vector<int>& bits, Bytes payload,
+    const PcaGeometry& decoded, const std::vector<std::int64_t>& members);
+
+private:
+  using Key = std::tuple<std::size_t, int, std::vector<int>>;
+  Measure MeasureCluster;
+  mutable std::mutex Lock;
+  std::map<Key, Coded> Made; // node-based: a found entry stays valid while others are added
+};
+
 /// With a share (collective): the model of AnalyzeClusters with the same
 /// share; the payload is rank 0's (the whole sequence's, rows in the order
 /// of the whole), the other processes' is not a payload. With a prediction
@@ -108,9 +156,11 @@ struct ClusteredGeometry
 /// are residuals of it (the file then holds PRED). decoded, if given
 /// (without a share), is set to the geometry a reader decodes from the
 /// payload: the dequantized means, bases and coefficients, value for value.
+/// trials, if given (without a share or decoded), reuses and keeps the
+/// clusters of the calls before and measures each cluster (Errors).
 ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
   const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {},
-  ClusteredGeometry* decoded = nullptr);
+  ClusteredGeometry* decoded = nullptr, ClusterTrials* trials = nullptr);
 
 /// prediction: what the block's PRED says.
 ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,

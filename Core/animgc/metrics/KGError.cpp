@@ -2,6 +2,7 @@
 
 #include "animgc/analysis/Pca.h"
 #include "animgc/parallel/Communicator.h"
+#include "animgc/parallel/Threads.h"
 
 #include <algorithm>
 #include <cmath>
@@ -117,6 +118,44 @@ ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const Erro
     }
   }
   return CombineErrors({ s });
+}
+
+ErrorSummary RowErrorsByFrames(const Eigen::MatrixXd& original, const std::vector<std::int64_t>& rows,
+  const std::function<void(Eigen::Index, double*)>& frame)
+{
+  constexpr std::int64_t FramesPerPiece = 4;
+  const Eigen::Index nf = original.cols() / 3;
+  const Eigen::Index n = static_cast<Eigen::Index>(rows.size());
+  std::vector<double> squared(static_cast<std::size_t>(nf)), largest(static_cast<std::size_t>(nf));
+  ForEachRange(nf, FramesPerPiece,
+    [&](std::int64_t first, std::int64_t count)
+    {
+      Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> points(n, 3);
+      Eigen::Matrix<double, Eigen::Dynamic, 3> originals(n, 3);
+      for (Eigen::Index f = first; f < first + count; ++f)
+      {
+        frame(f, points.data());
+        for (int k = 0; k < 3; ++k)
+        {
+          const double* column = original.col(3 * f + k).data();
+          for (Eigen::Index i = 0; i < n; ++i)
+          {
+            originals(i, k) = column[rows[static_cast<std::size_t>(i)]];
+          }
+        }
+        // Each distance as SummarizeErrorsByFrames rounds it.
+        const Eigen::VectorXd d = (originals - points).rowwise().norm();
+        squared[static_cast<std::size_t>(f)] = d.squaredNorm();
+        largest[static_cast<std::size_t>(f)] = n > 0 ? d.maxCoeff() : 0.0;
+      }
+    });
+  ErrorSummary s;
+  for (Eigen::Index f = 0; f < nf; ++f)
+  {
+    s.SquaredError += squared[static_cast<std::size_t>(f)];
+    s.MaxError = std::max(s.MaxError, largest[static_cast<std::size_t>(f)]);
+  }
+  return s;
 }
 
 ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)

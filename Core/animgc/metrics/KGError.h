@@ -49,6 +49,14 @@ ErrorSummary SpreadsOf(const Eigen::MatrixXd& original);
 ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const ErrorSummary& spreads,
   const std::function<void(Eigen::Index, double*)>& frame);
 
+/// SummarizeErrorsByFrames's SquaredError and MaxError over some rows of
+/// original alone: frame(f, xyz) writes those rows' points in the order of
+/// rows (it is called from the current threads). Each frame is summed
+/// alone, the frames' sums added in frame order: the same figures on any
+/// number of threads.
+ErrorSummary RowErrorsByFrames(const Eigen::MatrixXd& original, const std::vector<std::int64_t>& rows,
+  const std::function<void(Eigen::Index, double*)>& frame);
+
 /// The errors of a sequence made of blocks (each measured against its own
 /// centroids or mean frame): the sums add, the maximum is the largest.
 ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks);
