@@ -36,10 +36,11 @@ struct SpectrumNeed
   Eigen::Index Components = 0;
 };
 
-/// Below this size the full decomposition takes under a second (0.7 s at
-/// 1,000 rows) and keeps the reference sequences' files as they were; at
-/// 2,000 rows it takes 15 s where 20 leading eigenpairs take 0.2 s.
-constexpr Eigen::Index PartialSpectrumRows = 1024;
+/// Below this size the full decomposition is a small part of an encode;
+/// above it, it dominates: at 666 rows (222 frames, 15,625 points) the full
+/// decompositions were half of S-CPCA's 3.3 s encode (1.7 s with Lanczos);
+/// at 2,000 rows one takes 15 s where 20 leading eigenpairs take 0.2 s.
+constexpr Eigen::Index PartialSpectrumRows = 512;
 
 /// Leading eigen-trajectories of centred (N_v x 3N_f, columns of zero mean).
 /// Works on the smaller Gram matrix: B^T B (3N_f x 3N_f) when N_v >= 3N_f,
