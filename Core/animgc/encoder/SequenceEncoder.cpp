@@ -283,7 +283,7 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
     return out;
   }
   const ClusteredEncoding clustered = EncodeClusteredGeometry(
-    Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), nullptr, trials);
+    Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), trials);
   if (trials)
   {
     out.Errors = clustered.Errors;

@@ -520,17 +520,12 @@ void EncodeCluster(const Eigen::MatrixXd& b, const ClusterModel::Cluster& cluste
 }
 
 ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate,
-  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction, ClusteredGeometry* decoded,
-  ClusterTrials* trials)
+  BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction, ClusterTrials* trials)
 {
   rate.Validate("clustered PCA");
-  if ((decoded || trials) && share)
+  if (trials && share)
   {
     throw std::logic_error("a share's rows are not the decoded file's");
-  }
-  if (decoded && trials)
-  {
-    throw std::logic_error("a reused cluster has no decoded geometry");
   }
   ByteWriter out;
   const int k = static_cast<int>(model.Clusters.size());
@@ -555,18 +550,6 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
 
   ClusteredEncoding result;
   std::vector<ErrorSummary> clusterErrors;
-  if (decoded)
-  {
-    decoded->NumberOfPoints = b.rows();
-    decoded->NumberOfFrames = b.cols() / 3;
-    decoded->Labels = model.Labels;
-    decoded->Members.clear();
-    decoded->Clusters.assign(model.Clusters.size(), PcaGeometry{});
-    for (const ClusterModel::Cluster& cluster : model.Clusters)
-    {
-      decoded->Members.push_back(cluster.Members);
-    }
-  }
   for (std::size_t j = 0; j < model.Clusters.size(); ++j)
   {
     const ClusterModel::Cluster& cluster = model.Clusters[j];
@@ -589,16 +572,12 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
     ByteWriter part;
     PcaGeometry geometry;
     EncodeCluster(b, cluster, rate.QuantizationBits, bits, share, plan ? &plan->Clusters[j] : nullptr,
-      prediction.LeastSquares, inTime, part, decoded || trials ? &geometry : nullptr);
+      prediction.LeastSquares, inTime, part, trials ? &geometry : nullptr);
     out.Raw(part.Data.data(), part.Data.size());
     if (trials)
     {
       clusterErrors.push_back(
         trials->Add(j, rate.QuantizationBits, bits, std::move(part.Data), geometry, cluster.Members));
-    }
-    if (decoded)
-    {
-      decoded->Clusters[j] = std::move(geometry);
     }
   }
   result.Errors = CombineErrors(clusterErrors);

@@ -153,14 +153,13 @@ private:
 /// share; the payload is rank 0's (the whole sequence's, rows in the order
 /// of the whole), the other processes' is not a payload. With a prediction
 /// (its mesh the whole connectivity's, needed on rank 0 only), the levels
-/// are residuals of it (the file then holds PRED). decoded, if given
-/// (without a share), is set to the geometry a reader decodes from the
-/// payload: the dequantized means, bases and coefficients, value for value.
-/// trials, if given (without a share or decoded), reuses and keeps the
-/// clusters of the calls before and measures each cluster (Errors).
+/// are residuals of it (the file then holds PRED). trials, if given
+/// (without a share), reuses and keeps the clusters of the calls before
+/// and measures each cluster on the geometry a reader decodes from its
+/// part of the payload (Errors).
 ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
   const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {},
-  ClusteredGeometry* decoded = nullptr, ClusterTrials* trials = nullptr);
+  ClusterTrials* trials = nullptr);
 
 /// prediction: what the block's PRED says.
 ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,

@@ -37,8 +37,9 @@ int CurrentThreads();
 /// CurrentThreads() threads; returns when all are done. The first exception
 /// thrown by a piece is rethrown here (the other pieces still finish).
 /// work must only write what its piece owns. Inside work, CurrentThreads()
-/// is 1, even under a ScopedThreads there: nested loops run serially. progress, if given, is called on the
-/// calling thread only (a GUI's progress bar), with the share of pieces done.
+/// is 1, even under a ScopedThreads there: nested loops run serially.
+/// progress, if given, is called on the calling thread only (a GUI's
+/// progress bar), with the share of pieces done.
 void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& work,
   const std::function<void(double)>& progress = {});
 
