@@ -222,6 +222,9 @@ def main(argv=None):
     if not args.verbose:
         quiet()
     try:
+        import animgc_start
+
+        animgc_start.index_proxy_documentation()  # before paraview.simple is imported
         import animgc
 
         run(args)

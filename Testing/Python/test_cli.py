@@ -214,5 +214,26 @@ class CommandLine(unittest.TestCase):
         self.assertGreater(os.path.getsize(png), 10000)
 
 
+class StartWithDocumentationIndex(unittest.TestCase):
+    """The command line's faster start (Python/animgc_start.py) documents
+    simple's functions from an index: the same text as ParaView's scan."""
+
+    def test_every_proxy_documented_as_paraview_does(self):
+        import animgc_start
+        from paraview import servermanager, simple  # simple: the connection
+
+        namespaces = servermanager.ActiveConnection.ProxiesNS
+        checked = 0
+        for namespace in (namespaces.filters, namespaces.sources, namespaces.writers, namespaces.animation):
+            for name in sorted(dir(namespace)):
+                self.assertEqual(animgc_start.documentation_from_index(namespace, name),
+                                 animgc_start.ORIGINAL_DOCUMENTATION(namespace, name), name)
+                checked += 1
+            with self.assertRaises(RuntimeError):  # an unknown name fails as in ParaView
+                animgc_start.documentation_from_index(namespace, "NoSuchProxyAnywhere")
+        self.assertIn("Compresses every time step", animgc_start.documentation_from_index(namespaces.filters, "AnimationCompression"))
+        self.assertGreater(checked, 300)
+
+
 if __name__ == "__main__":
     animgc_test.main()
