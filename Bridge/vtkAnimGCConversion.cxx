@@ -4,9 +4,11 @@
 
 #include <vtkAlgorithm.h>
 #include <vtkAppendDataSets.h>
+#include <vtkArrayDispatch.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkDataArrayRange.h>
 #include <vtkDataObjectTree.h>
 #include <vtkDataObjectTreeIterator.h>
 #include <vtkDataSetAttributes.h>
@@ -82,19 +84,30 @@ bool ToScalarType(int vtkType, ScalarType& type)
 }
 
 
+// Copies the values of an array into a vector, converted: one typed loop
+// for the array types VTK's readers make (cell arrays are 32- or 64-bit
+// integers, points float or double), the virtual per-value access for others.
+template <typename Value, typename TypeList>
+void CopyValues(vtkDataArray* array, Value* out)
+{
+  const auto copy = [out](auto* typed)
+  {
+    const auto values = vtk::DataArrayValueRange(typed);
+    std::transform(values.begin(), values.end(), out, [](auto v) { return static_cast<Value>(v); });
+  };
+  if (!vtkArrayDispatch::DispatchByValueType<TypeList>::Execute(array, copy))
+  {
+    copy(array);
+  }
+}
+
 std::vector<std::int64_t> ToIds(vtkDataArray* array)
 {
   std::vector<std::int64_t> ids;
-  if (!array)
+  if (array)
   {
-    return ids;
-  }
-  const vtkIdType n = array->GetNumberOfValues();
-  ids.resize(static_cast<std::size_t>(n));
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    ids[i] = static_cast<std::int64_t>(array->GetComponent(i / array->GetNumberOfComponents(),
-      static_cast<int>(i % array->GetNumberOfComponents())));
+    ids.resize(static_cast<std::size_t>(array->GetNumberOfValues()));
+    CopyValues<std::int64_t, vtkArrayDispatch::Integrals>(array, ids.data());
   }
   return ids;
 }
@@ -261,7 +274,12 @@ std::vector<double> PointCoordinates(vtkPointSet* data)
 {
   const vtkIdType n = data->GetNumberOfPoints();
   std::vector<double> xyz(static_cast<std::size_t>(3 * n));
-  if (vtkPoints* points = data->GetPoints())
+  vtkPoints* points = data->GetPoints();
+  if (points && points->GetData() && points->GetData()->GetNumberOfValues() == 3 * n)
+  {
+    CopyValues<double, vtkArrayDispatch::Reals>(points->GetData(), xyz.data());
+  }
+  else if (points)
   {
     for (vtkIdType i = 0; i < n; ++i)
     {
