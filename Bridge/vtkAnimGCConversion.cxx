@@ -112,6 +112,31 @@ std::vector<std::int64_t> ToIds(vtkDataArray* array)
   return ids;
 }
 
+/// Whether ToIds(array) == ids.
+bool SameIds(vtkDataArray* array, const std::vector<std::int64_t>& ids)
+{
+  if ((array ? array->GetNumberOfValues() : 0) != static_cast<vtkIdType>(ids.size()))
+  {
+    return false;
+  }
+  if (ids.empty())
+  {
+    return true;
+  }
+  bool same = false;
+  const auto compare = [&](auto* typed)
+  {
+    const auto values = vtk::DataArrayValueRange(typed);
+    same = std::equal(values.begin(), values.end(), ids.begin(),
+      [](auto v, std::int64_t id) { return static_cast<std::int64_t>(v) == id; });
+  };
+  if (!vtkArrayDispatch::DispatchByValueType<vtkArrayDispatch::Integrals>::Execute(array, compare))
+  {
+    compare(array);
+  }
+  return same;
+}
+
 CellList ToCellList(vtkCellArray* cells)
 {
   CellList list;
@@ -125,6 +150,16 @@ CellList ToCellList(vtkCellArray* cells)
     }
   }
   return list;
+}
+
+/// Whether ToCellList(cells) == list.
+bool SameCellList(vtkCellArray* cells, const CellList& list)
+{
+  vtkDataArray* offsets = cells ? cells->GetOffsetsArray() : nullptr;
+  const bool sameOffsets = !offsets || offsets->GetNumberOfValues() == 0
+    ? list.Offsets == std::vector<std::int64_t>{ 0 }
+    : SameIds(offsets, list.Offsets);
+  return sameOffsets && SameIds(cells ? cells->GetConnectivityArray() : nullptr, list.Connectivity);
 }
 
 vtkSmartPointer<vtkCellArray> ToVTKCells(const CellList& list)
@@ -270,6 +305,29 @@ Topology ToTopology(vtkPointSet* data)
   return t;
 }
 
+bool SameCells(vtkPointSet* data, const Topology& cells)
+{
+  if (auto* poly = vtkPolyData::SafeDownCast(data))
+  {
+    return cells.Kind == DatasetKind::PolyData && cells.Lists.size() == 4 && cells.CellTypes.empty() &&
+      cells.Faces.empty() && cells.FaceLocations.empty() && SameCellList(poly->GetVerts(), cells.Lists[0]) &&
+      SameCellList(poly->GetLines(), cells.Lists[1]) && SameCellList(poly->GetPolys(), cells.Lists[2]) &&
+      SameCellList(poly->GetStrips(), cells.Lists[3]);
+  }
+  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+  {
+    vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+    const bool sameTypes = types
+      ? static_cast<vtkIdType>(cells.CellTypes.size()) == types->GetNumberOfValues() &&
+        std::equal(cells.CellTypes.begin(), cells.CellTypes.end(), types->GetPointer(0))
+      : cells.CellTypes.empty();
+    return cells.Kind == DatasetKind::UnstructuredGrid && cells.Lists.size() == 1 && sameTypes &&
+      SameCellList(grid->GetCells(), cells.Lists[0]) && SameIds(grid->GetFaces(), cells.Faces) &&
+      SameIds(grid->GetFaceLocations(), cells.FaceLocations);
+  }
+  return false;
+}
+
 std::vector<double> PointCoordinates(vtkPointSet* data)
 {
   const vtkIdType n = data->GetNumberOfPoints();
@@ -295,8 +353,10 @@ template <typename Builder>
 void AddFrameWith(Builder& builder, vtkPointSet* data, double time, const ArrayExclusions* excluded,
   std::vector<std::string>* skipped)
 {
-  Topology topology = ToTopology(data);
   const vtkIdType n = data->GetNumberOfPoints();
+  const Topology* previous = builder.CurrentCells();
+  const bool sameCells = previous && n == builder.CurrentPoints() && SameCells(data, *previous);
+  Topology topology = sameCells ? Topology() : ToTopology(data);
   const std::vector<double> xyz = PointCoordinates(data);
   vtkPoints* points = data->GetPoints();
   const ScalarType pointType = points && points->GetDataType() == VTK_DOUBLE ? ScalarType::Double : ScalarType::Float;
@@ -307,7 +367,14 @@ void AddFrameWith(Builder& builder, vtkPointSet* data, double time, const ArrayE
     CollectArrays(data->GetCellData(), Association::Cell, excluded->Cell, arrays, *skipped);
     CollectArrays(data->GetFieldData(), Association::Field, excluded->Field, arrays, *skipped);
   }
-  builder.AddFrame(time, xyz.data(), n, pointType, std::move(topology), std::move(arrays));
+  if (sameCells)
+  {
+    builder.AddFrameOnSameCells(time, xyz.data(), n, pointType, std::move(arrays));
+  }
+  else
+  {
+    builder.AddFrame(time, xyz.data(), n, pointType, std::move(topology), std::move(arrays));
+  }
 }
 }
 

@@ -41,6 +41,10 @@ struct ArrayExclusions
 /// Cells of a vtkPolyData or vtkUnstructuredGrid; throws InputError otherwise.
 ANIMGCBRIDGE_EXPORT Topology ToTopology(vtkPointSet* data);
 
+/// Whether ToTopology(data) == cells, compared in place without a copy
+/// (false for data ToTopology refuses).
+ANIMGCBRIDGE_EXPORT bool SameCells(vtkPointSet* data, const Topology& cells);
+
 /// The points of data as 3 * N doubles.
 ANIMGCBRIDGE_EXPORT std::vector<double> PointCoordinates(vtkPointSet* data);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 namespace animgc
@@ -202,6 +203,22 @@ SequenceBuilder::SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints
 void SequenceBuilder::AddFrame(double time, const double* points, std::int64_t numberOfPoints,
   ScalarType pointType, Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
 {
+  Add(time, points, numberOfPoints, pointType, &topology, std::move(arrays));
+}
+
+void SequenceBuilder::AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints,
+  ScalarType pointType, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+{
+  if (Added == 0)
+  {
+    throw std::logic_error("AddFrameOnSameCells before the first frame");
+  }
+  Add(time, points, numberOfPoints, pointType, nullptr, std::move(arrays));
+}
+
+void SequenceBuilder::Add(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
+  Topology* topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+{
   const std::int64_t f = Added;
   const std::string step = "time step " + std::to_string(f) + " (t = " + std::to_string(time) + ")";
   if (f >= Expected)
@@ -222,10 +239,10 @@ void SequenceBuilder::AddFrame(double time, const double* points, std::int64_t n
     {
       throw InputError("the first time step has no points");
     }
-    topology.Validate(numberOfPoints);
+    topology->Validate(numberOfPoints);
     Result.NumberOfPoints = numberOfPoints;
     Result.PointType = pointType;
-    Result.Cells = std::move(topology);
+    Result.Cells = std::move(*topology);
     Result.Trajectories.resize(numberOfPoints, 3 * Expected);
   }
   else
@@ -235,7 +252,7 @@ void SequenceBuilder::AddFrame(double time, const double* points, std::int64_t n
       throw InputError("the number of points changes at " + step + ": " + std::to_string(Result.NumberOfPoints) +
         " before, " + std::to_string(numberOfPoints) + " now");
     }
-    if (!(topology == Result.Cells))
+    if (topology && !(*topology == Result.Cells))
     {
       throw InputError("the connectivity changes at " + step);
     }
@@ -312,8 +329,25 @@ BlockSequenceBuilder::BlockSequenceBuilder(std::int64_t numberOfFrames)
   }
 }
 
-void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int64_t numberOfPoints,
-  ScalarType pointType, Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+namespace
+{
+/// Runs add, a block builder's step; its errors count from the block's
+/// start, so they get the sequence's step appended.
+template <typename Add>
+void NamingSequenceStep(std::int64_t step, const Add& add)
+{
+  try
+  {
+    add();
+  }
+  catch (const InputError& e)
+  {
+    throw InputError(std::string(e.what()) + " (time step " + std::to_string(step) + " of the sequence)");
+  }
+}
+}
+
+void BlockSequenceBuilder::CheckNext(double time) const
 {
   if (Added >= Expected)
   {
@@ -324,6 +358,26 @@ void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int6
     throw InputError("time values must increase: time step " + std::to_string(Added) + " (t = " +
       std::to_string(time) + ") follows t = " + std::to_string(LastTime));
   }
+}
+
+void BlockSequenceBuilder::AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints,
+  ScalarType pointType, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+{
+  CheckNext(time);
+  if (!Current || numberOfPoints != Current->CurrentPoints())
+  {
+    throw std::logic_error("AddFrameOnSameCells for a frame that does not continue the block");
+  }
+  NamingSequenceStep(Added,
+    [&]() { Current->AddFrameOnSameCells(time, points, numberOfPoints, pointType, std::move(arrays)); });
+  LastTime = time;
+  ++Added;
+}
+
+void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int64_t numberOfPoints,
+  ScalarType pointType, Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+{
+  CheckNext(time);
   if (Current && !Current->Continues(numberOfPoints, topology))
   {
     Blocks.push_back(Current->FinishEarly());
@@ -333,15 +387,8 @@ void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int6
   {
     Current = std::make_unique<SequenceBuilder>(Expected - Added, true);
   }
-  try
-  {
-    Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays));
-  }
-  catch (const InputError& e)
-  {
-    // The block builder counts from the block's start; name the sequence's step.
-    throw InputError(std::string(e.what()) + " (time step " + std::to_string(Added) + " of the sequence)");
-  }
+  NamingSequenceStep(Added,
+    [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays)); });
   LastTime = time;
   ++Added;
 }

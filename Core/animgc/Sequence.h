@@ -182,6 +182,14 @@ public:
   /// excluded are skipped by the caller, not here.
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
     Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+  /// AddFrame for a frame whose cells the caller found equal to
+  /// CurrentCells() (a reader gives each frame fresh cell arrays; comparing
+  /// them in place saves a copy of the connectivity per frame).
+  void AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
+    std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+  /// The cells of the frames added so far; nullptr before the first frame.
+  const Topology* CurrentCells() const { return Added > 0 ? &Result.Cells : nullptr; }
+  std::int64_t CurrentPoints() const { return Result.NumberOfPoints; }
   std::int64_t FramesAdded() const { return Added; }
   /// Finishes the sequence; throws InputError if frames are missing.
   Sequence Finish();
@@ -194,6 +202,9 @@ public:
   }
 
 private:
+  /// topology: nullptr when the caller vouched for the current cells.
+  void Add(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
+    Topology* topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
   Sequence Result;
   std::int64_t Expected;
   std::int64_t Added = 0;
@@ -209,12 +220,21 @@ public:
   explicit BlockSequenceBuilder(std::int64_t numberOfFrames);
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
     Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+  /// As SequenceBuilder's: a frame that continues the current block, with
+  /// its cells and as many points (std::logic_error otherwise).
+  void AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
+    std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+  /// The current block's cells; nullptr before the first frame.
+  const Topology* CurrentCells() const { return Current ? Current->CurrentCells() : nullptr; }
+  std::int64_t CurrentPoints() const { return Current ? Current->CurrentPoints() : 0; }
   std::int64_t FramesAdded() const { return Added; }
   /// The blocks in time order; throws InputError if frames are missing or
   /// no frame has points.
   std::vector<Sequence> Finish();
 
 private:
+  /// Throws InputError when the frame is one too many or its time does not increase.
+  void CheckNext(double time) const;
   std::vector<Sequence> Blocks;
   std::unique_ptr<SequenceBuilder> Current;
   std::int64_t Expected;

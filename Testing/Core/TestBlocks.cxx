@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <stdexcept>
 
 using namespace animgc;
 
@@ -118,6 +119,54 @@ TEST(Blocks, BuilderCutsWhereThePointsOrTheConnectivityChange)
   }
   EXPECT_EQ(blocks[2].Times.front(), 2.5);
   EXPECT_FALSE(blocks[2].Cells == blocks[3].Cells);
+}
+
+TEST(Blocks, FramesOnTheSameCellsBuildTheSameBlocks)
+{
+  // A caller that found a frame's cells equal to CurrentCells() passes none.
+  const std::vector<Frame> frames = Frames();
+  BlockSequenceBuilder builder(static_cast<std::int64_t>(frames.size()));
+  EXPECT_EQ(builder.CurrentCells(), nullptr);
+  EXPECT_THROW(builder.AddFrameOnSameCells(0.0, frames[0].Xyz.data(), frames[0].Points, ScalarType::Double,
+                 PointIds(frames[0].Points)),
+    std::logic_error);
+  int vouched = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f)
+  {
+    const double time = 0.5 * static_cast<double>(f);
+    const Topology* current = builder.CurrentCells();
+    if (current && *current == frames[f].Cells && builder.CurrentPoints() == frames[f].Points)
+    {
+      builder.AddFrameOnSameCells(time, frames[f].Xyz.data(), frames[f].Points, ScalarType::Double,
+        PointIds(frames[f].Points));
+      ++vouched;
+      continue;
+    }
+    if (current && f == 8)
+    {
+      // Another number of points cannot continue the block.
+      EXPECT_THROW(builder.AddFrameOnSameCells(time, frames[f].Xyz.data(), frames[f].Points - 1, ScalarType::Double,
+                     PointIds(frames[f].Points - 1)),
+        std::logic_error);
+    }
+    Topology cells = frames[f].Cells;
+    builder.AddFrame(time, frames[f].Xyz.data(), frames[f].Points, ScalarType::Double, std::move(cells),
+      PointIds(frames[f].Points));
+  }
+  EXPECT_EQ(vouched, 5); // frames 1-3 and 6-7
+  const std::vector<Sequence> blocks = builder.Finish(), expected = Build(frames);
+  ASSERT_EQ(blocks.size(), expected.size());
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+  {
+    EXPECT_EQ(blocks[b].Times, expected[b].Times) << "block " << b;
+    EXPECT_TRUE(blocks[b].Cells == expected[b].Cells) << "block " << b;
+    EXPECT_EQ(blocks[b].Trajectories, expected[b].Trajectories) << "block " << b;
+    ASSERT_EQ(blocks[b].Arrays.size(), expected[b].Arrays.size());
+    for (std::size_t a = 0; a < blocks[b].Arrays.size(); ++a)
+    {
+      EXPECT_TRUE(blocks[b].Arrays[a].Frames == expected[b].Arrays[a].Frames) << "block " << b;
+    }
+  }
 }
 
 TEST(Blocks, FilesRoundTripEveryBlockAndCombineTheErrors)

@@ -1,9 +1,9 @@
 # VTK-level tests: the plugin's classes driven by plain VTK pipelines.
 add_executable(TestAnimGCPipeline TestAnimGCPipeline.cxx)
 target_link_libraries(TestAnimGCPipeline PRIVATE
-  AnimGC::Bridge AnimGC::IO AnimGC::Filters
+  AnimGC::Bridge AnimGC::IO AnimGC::Filters AnimGC::Core
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
 foreach (case IN ITEMS WriterReaderRoundTrip FilterMatchesFile UnstructuredGridRoundTrip
-                       ChangingTopologyMakesBlocks NonFiniteIsAnError CorruptFilesAreErrors SingleStep)
+                       ChangingTopologyMakesBlocks SameCellsAgreesWithConversion NonFiniteIsAnError CorruptFilesAreErrors SingleStep)
   add_test(NAME VTK.${case} COMMAND TestAnimGCPipeline ${case} "${CMAKE_CURRENT_BINARY_DIR}/${case}")
 endforeach ()

@@ -1,6 +1,7 @@
 // VTK-level tests of the reader, the writer and the compression filter,
 // fed by a small temporal source defined here.
 #include "vtkAnimGCCompressionSettings.h"
+#include "vtkAnimGCConversion.h"
 #include "vtkAnimGCReader.h"
 #include "vtkAnimGCWriter.h"
 #include "vtkAnimationCompression.h"
@@ -22,6 +23,8 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkDataObjectAlgorithm.h>
@@ -457,6 +460,78 @@ int main(int argc, char* argv[])
       CHECK(out->GetNumberOfPoints() == (t < 1.5 ? 48 : 54), "filter points at " << t);
       CHECK(MaxPointDistance(out, OutputAt(source, t)) < 3e-2, "filter geometry at " << t);
     }
+  }
+  else if (test == "SameCellsAgreesWithConversion")
+  {
+    // SameCells(data, cells) must say what ToTopology(data) == cells says.
+    using animgc::bridge::SameCells;
+    using animgc::bridge::ToTopology;
+    int compared = 0;
+    const auto agree = [&](vtkPointSet* data, vtkPointSet* other, bool expected, const char* what)
+    {
+      const animgc::Topology cells = ToTopology(other);
+      CHECK((ToTopology(data) == cells) == expected, what << ": the conversion's own answer");
+      CHECK(SameCells(data, cells) == expected, what);
+      ++compared;
+    };
+    for (bool poly : { true, false })
+    {
+      source->AsPolyData = poly;
+      source->Modified();
+      vtkSmartPointer<vtkPointSet> frame = OutputAt(source, 0.0);
+      vtkSmartPointer<vtkPointSet> later = OutputAt(source, 2.5);
+      agree(later, frame, true, "fresh arrays, same cells");
+      vtkCellArray* cells = poly ? vtkPolyData::SafeDownCast(later)->GetPolys()
+                                 : vtkUnstructuredGrid::SafeDownCast(later)->GetCells();
+      // The same ids stored in the other integer width.
+      vtkNew<vtkTypeInt32Array> narrowOffsets, narrowIds;
+      narrowOffsets->DeepCopy(cells->GetOffsetsArray());
+      narrowIds->DeepCopy(cells->GetConnectivityArray());
+      vtkNew<vtkCellArray> narrow;
+      narrow->SetData(narrowOffsets, narrowIds);
+      vtkSmartPointer<vtkPointSet> copy;
+      copy.TakeReference(later->NewInstance());
+      copy->DeepCopy(later);
+      if (poly)
+      {
+        vtkPolyData::SafeDownCast(copy)->SetPolys(narrow);
+      }
+      else
+      {
+        vtkUnstructuredGrid::SafeDownCast(copy)->SetCells(
+          vtkUnstructuredGrid::SafeDownCast(later)->GetCellTypesArray(), narrow);
+      }
+      agree(copy, frame, true, "32-bit ids");
+      narrowIds->SetValue(4, narrowIds->GetValue(4) == 0 ? 1 : 0);
+      narrowIds->Modified();
+      agree(copy, frame, false, "one id changed");
+      copy->DeepCopy(later);
+      if (poly)
+      {
+        vtkIdType triangle[3] = { 0, 1, 2 };
+        vtkPolyData::SafeDownCast(copy)->GetPolys()->InsertNextCell(3, triangle);
+        agree(copy, frame, false, "one cell more");
+        copy->DeepCopy(later);
+        vtkNew<vtkCellArray> vertex;
+        vtkIdType first = 0;
+        vertex->InsertNextCell(1, &first);
+        vtkPolyData::SafeDownCast(copy)->SetVerts(vertex);
+        agree(copy, frame, false, "a vertex cell more");
+      }
+      else
+      {
+        vtkUnsignedCharArray* types = vtkUnstructuredGrid::SafeDownCast(copy)->GetCellTypesArray();
+        types->SetValue(0, types->GetValue(0) == VTK_TETRA ? VTK_QUAD : VTK_TETRA);
+        agree(copy, frame, false, "one cell type changed");
+      }
+    }
+    source->AsPolyData = true;
+    source->Modified();
+    vtkSmartPointer<vtkPointSet> poly = OutputAt(source, 0.0);
+    source->AsPolyData = false;
+    source->Modified();
+    agree(OutputAt(source, 0.0), poly, false, "a grid against a polydata");
+    CHECK(compared == 10, compared << " comparisons");
   }
   else if (test == "NonFiniteIsAnError")
   {
