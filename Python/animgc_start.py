@@ -45,9 +45,16 @@ def documentation_from_index(namespace, name):
     return doc.GetCharacterData() if doc and doc.GetCharacterData() else ""
 
 
-ORIGINAL_DOCUMENTATION = servermanager.ProxyNamespace.getDocumentation
+# None on a ParaView whose ProxyNamespace differs: then nothing is replaced.
+ORIGINAL_DOCUMENTATION = getattr(servermanager, "ProxyNamespace", None) and \
+    getattr(servermanager.ProxyNamespace, "_getPyName", None) and \
+    getattr(servermanager.ProxyNamespace, "getDocumentation", None)
 
 
 def index_proxy_documentation():
-    """Makes ProxyNamespace.getDocumentation use the index (idempotent)."""
+    """Makes ProxyNamespace.getDocumentation use the index (idempotent);
+    returns whether it does."""
+    if ORIGINAL_DOCUMENTATION is None:
+        return False
     servermanager.ProxyNamespace.getDocumentation = documentation_from_index
+    return True

@@ -222,6 +222,7 @@ class StartWithDocumentationIndex(unittest.TestCase):
         import animgc_start
         from paraview import servermanager, simple  # simple: the connection
 
+        self.assertIsNotNone(animgc_start.ORIGINAL_DOCUMENTATION, "ParaView's ProxyNamespace changed")
         namespaces = servermanager.ActiveConnection.ProxiesNS
         checked = 0
         for namespace in (namespaces.filters, namespaces.sources, namespaces.writers, namespaces.animation):
