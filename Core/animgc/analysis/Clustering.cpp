@@ -193,16 +193,18 @@ std::vector<std::int64_t> CentresOfSample(const Eigen::MatrixXd& rows, const Col
     Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, count) * z.transpose();
     d2.rowwise() += norms.transpose();
     d2.colwise() += norms.segment(first, count);
-    return d2.cwiseMax(0.0).eval();
+    d2 = d2.cwiseMax(0.0); // in place: a block is 512 x 8,192 doubles
+    return d2;
   };
   Eigen::VectorXd potential(z.rows());
   ForEachRange(z.rows(), 512,
     [&](Eigen::Index first, Eigen::Index count)
     {
-      // The exponentials in one linear (vectorized) pass, then summed source
-      // by source: a row-wise sum of the expression would call exp one
-      // element at a time.
-      const Eigen::MatrixXd e = (-squaredDistances(first, count) / ra2).array().exp().matrix(); // eq. 2.9
+      // The exponentials in one linear (vectorized) pass, in place, then
+      // summed source by source: a row-wise sum of the expression would
+      // call exp one element at a time.
+      Eigen::MatrixXd e = squaredDistances(first, count);
+      e = (-e / ra2).array().exp().matrix(); // eq. 2.9
       Eigen::VectorXd sum = e.col(0);
       for (Eigen::Index s = 1; s < e.cols(); ++s)
       {

@@ -616,12 +616,17 @@ std::optional<std::vector<std::int64_t>> ReorderToCoderOrder(Sequence& s)
       }
     }
   }
-  Eigen::MatrixXd trajectories(s.Trajectories.rows(), s.Trajectories.cols());
-  for (std::size_t j = 0; j < pointFrom.size(); ++j)
+  // In place, a column at a time: a second matrix would double the
+  // encoder's largest allocation at the moment the sequence is complete.
+  Eigen::VectorXd column(s.Trajectories.rows());
+  for (Eigen::Index c = 0; c < s.Trajectories.cols(); ++c)
   {
-    trajectories.row(static_cast<Eigen::Index>(j)) = s.Trajectories.row(static_cast<Eigen::Index>(pointFrom[j]));
+    for (std::size_t j = 0; j < pointFrom.size(); ++j)
+    {
+      column[static_cast<Eigen::Index>(j)] = s.Trajectories(static_cast<Eigen::Index>(pointFrom[j]), c);
+    }
+    s.Trajectories.col(c) = column;
   }
-  s.Trajectories = std::move(trajectories);
   for (ArrayTrack& track : s.Arrays)
   {
     if (track.Info.Where == Association::Field)
