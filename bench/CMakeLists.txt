@@ -25,3 +25,20 @@ endif ()
 # The scalable SVD codec's layer tables and the B-against-A comparison (bench/run_svd.py).
 add_executable(svd_bench svd_bench.cpp)
 target_link_libraries(svd_bench PRIVATE AnimGC::Core)
+
+# Eigen's products against a CBLAS (OpenBLAS when installed: libopenblas-dev)
+# on the encoder's shapes (docs/BENCHMARKS.md, "Matrix products"); the Core
+# itself uses Eigen alone.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_executable(gemm_bench gemm_bench.cpp)
+target_link_libraries(gemm_bench PRIVATE Eigen3::Eigen)
+find_library(OPENBLAS_LIBRARY openblas)
+if (OPENBLAS_LIBRARY)
+  target_compile_definitions(gemm_bench PRIVATE ANIMGC_GEMM_CBLAS)
+  target_link_libraries(gemm_bench PRIVATE ${OPENBLAS_LIBRARY})
+endif ()
+# The same with Eigen's AVX2/FMA kernels (runs on CPUs with AVX2 only; the
+# Core is built for the x86-64 baseline, SSE2).
+add_executable(gemm_bench_avx2 gemm_bench.cpp)
+target_link_libraries(gemm_bench_avx2 PRIVATE Eigen3::Eigen)
+target_compile_options(gemm_bench_avx2 PRIVATE -mavx2 -mfma)
