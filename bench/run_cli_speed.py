@@ -8,7 +8,8 @@ build/bench-data/sheet-POINTS/ when absent.
 
 (15,830 x 222 is the size of the issue's "jump" sequence.)
 
-Prints a Markdown table; one JSON line per run on stderr. The peak
+Prints Markdown tables (the command against the peers, then its time
+split by bench/cli_phases.py); one JSON line per run on stderr. The peak
 resident size is the compress command's (its pvpython included); the
 baseline is a pvpython that opened the .pvd's first frame and stopped.
 """
@@ -69,10 +70,14 @@ def main():
         peers = subprocess.run([peers_python, os.path.join(HERE, "speed_peers.py"), os.path.join(folder, "sheet.f32"),
                                 repr(figures["MaxError"])], check=True, capture_output=True, text=True, cwd=HERE)
         p = json.loads(peers.stdout.strip().splitlines()[-1])
+        phases = subprocess.run([pvpython, "--no-mpi", os.path.join(HERE, "cli_phases.py"), pvd,
+                                 os.path.join(folder, "phases.agc")], check=True, capture_output=True, text=True)
+        split = json.loads(phases.stdout.strip().splitlines()[-1])
         row = dict(points=p["points"], frames=p["frames"], raw_mb=p["raw_float32_mb"], cli_seconds=seconds,
                    cli_peak_mb=peak_mb, baseline_mb=baseline_mb, agc_bytes=figures["CompressedBytes"],
                    max_error=figures["MaxError"], kg=figures["KGError"], **{k: p[k] for k in (
-                       "sz3_seconds", "sz3_bytes", "sz3_max_error", "zfp_seconds", "zfp_bytes")})
+                       "sz3_seconds", "sz3_bytes", "sz3_max_error", "zfp_seconds", "zfp_bytes")},
+                   **{"phase_" + k: v for k, v in split.items() if k != "compressed_bytes"})
         print(json.dumps(row), file=sys.stderr)
         rows.append(row)
     print("| points x frames | raw MiB | `animgc compress` s | SZ3 s | CLI / SZ3 | ZFP s | CLI peak MiB | "
@@ -83,6 +88,16 @@ def main():
             r["points"], r["frames"], r["raw_mb"], r["cli_seconds"], r["sz3_seconds"],
             r["cli_seconds"] / r["sz3_seconds"], r["zfp_seconds"], r["cli_peak_mb"], r["baseline_mb"],
             (r["cli_peak_mb"] - r["baseline_mb"]) / r["raw_mb"], r["agc_bytes"], r["sz3_bytes"], r["max_error"]))
+    print()
+    print("Inside one pvpython (bench/cli_phases.py, a second compress), seconds:")
+    print()
+    print("| points x frames | `import paraview.simple` | open | collect the frames | a loop of reader updates alone (after) | "
+          "encode and write |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        print("| %d x %d | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
+            r["points"], r["frames"], r["phase_import_simple"], r["phase_open"], r["phase_collect"],
+            r["phase_read_only"], r["phase_encode_write"]))
 
 
 if __name__ == "__main__":
