@@ -80,25 +80,29 @@ def main():
                    **{"phase_" + k: v for k, v in split.items() if k != "compressed_bytes"})
         print(json.dumps(row), file=sys.stderr)
         rows.append(row)
-    print("| points x frames | raw MiB | `animgc compress` s | SZ3 s | CLI / SZ3 | ZFP s | CLI peak MiB | "
-          "pvpython baseline MiB | (peak - baseline) / raw | AnimGC bytes | SZ3 bytes | max error |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for r in rows:
-        print("| %d x %d | %.0f | %.1f | %.2f | %.1fx | %.2f | %.0f | %.0f | %.2f | %d | %d | %.3g |" % (
-            r["points"], r["frames"], r["raw_mb"], r["cli_seconds"], r["sz3_seconds"],
-            r["cli_seconds"] / r["sz3_seconds"], r["zfp_seconds"], r["cli_peak_mb"], r["baseline_mb"],
-            (r["cli_peak_mb"] - r["baseline_mb"]) / r["raw_mb"], r["agc_bytes"], r["sz3_bytes"], r["max_error"]))
+    print_table(["points x frames", "raw MiB", "`animgc compress` s", "SZ3 s", "CLI / SZ3", "ZFP s", "CLI peak MiB",
+                 "pvpython baseline MiB", "(peak - baseline) / raw", "AnimGC bytes", "SZ3 bytes", "max error"],
+                [("%d x %d | %.0f | %.1f | %.2f | %.1fx | %.2f | %.0f | %.0f | %.2f | %d | %d | %.3g" % (
+                    r["points"], r["frames"], r["raw_mb"], r["cli_seconds"], r["sz3_seconds"],
+                    r["cli_seconds"] / r["sz3_seconds"], r["zfp_seconds"], r["cli_peak_mb"], r["baseline_mb"],
+                    (r["cli_peak_mb"] - r["baseline_mb"]) / r["raw_mb"], r["agc_bytes"], r["sz3_bytes"],
+                    r["max_error"])) for r in rows])
     print()
     print("Inside one pvpython (bench/cli_phases.py, a second compress), seconds:")
     print()
-    print("| points x frames | `import paraview.simple` | open | collect the frames | a loop of reader updates alone (after) | "
-          "encode and write |")
-    print("|---|---|---|---|---|---|")
-    for r in rows:
-        print("| %d x %d | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
-            r["points"], r["frames"], r["phase_import_simple"], r["phase_open"], r["phase_collect"],
-            r["phase_read_only"], r["phase_encode_write"]))
+    print_table(["points x frames", "`import paraview.simple`", "open", "collect the frames",
+                 "a loop of reader updates alone (after)", "encode and write"],
+                [("%d x %d | %.2f | %.2f | %.2f | %.2f | %.2f" % (
+                    r["points"], r["frames"], r["phase_import_simple"], r["phase_open"], r["phase_collect"],
+                    r["phase_read_only"], r["phase_encode_write"])) for r in rows])
 
+
+def print_table(header, lines):
+    """A Markdown table: header names, then one 'a | b | c' line per row."""
+    print("| " + " | ".join(header) + " |")
+    print("|" + "---|" * len(header))
+    for line in lines:
+        print("| " + line + " |")
 
 if __name__ == "__main__":
     main()
