@@ -73,6 +73,9 @@ def main():
         phases = subprocess.run([pvpython, "--no-mpi", os.path.join(HERE, "cli_phases.py"), pvd,
                                  os.path.join(folder, "phases.agc")], check=True, capture_output=True, text=True)
         split = json.loads(phases.stdout.strip().splitlines()[-1])
+        if split["compressed_bytes"] != figures["CompressedBytes"]:
+            sys.exit("cli_phases.py wrote %d bytes, the timed command %d: not the same encode" % (
+                split["compressed_bytes"], figures["CompressedBytes"]))
         row = dict(points=p["points"], frames=p["frames"], raw_mb=p["raw_float32_mb"], cli_seconds=seconds,
                    cli_peak_mb=peak_mb, baseline_mb=baseline_mb, agc_bytes=figures["CompressedBytes"],
                    max_error=figures["MaxError"], kg=figures["KGError"], **{k: p[k] for k in (
