@@ -213,7 +213,9 @@ int vtkAnimationCompression::RequestData(
     {
       if (in.Cache.Sweep.Index() == 0)
       {
-        in.Builder.emplace(static_cast<std::int64_t>(steps));
+        // Float32 points held as float32 when the method reads them so.
+        in.Builder.emplace(static_cast<std::int64_t>(steps),
+          animgc::ReadsSinglePrecision(animgc::bridge::OptionsOf(this->Settings).Codec));
         in.Skipped.clear();
         if (in.Cache.Controller)
         {

@@ -301,8 +301,8 @@ bool vtkAnimationDistortion::Measure()
     o.SpeedWeight = this->SpeedWeight;
     o.AngleWeight = this->AngleWeight;
     const animgc::MeshGraph graph = animgc::BuildMeshGraph(original.Cells, original.NumberOfPoints);
-    in.Report = std::make_unique<animgc::DistortionReport>(animgc::ComputeDistortion(original.Trajectories,
-      reconstructed.Trajectories, graph, o, [this](double p) { this->UpdateProgress(0.5 + 0.5 * p); },
+    in.Report = std::make_unique<animgc::DistortionReport>(animgc::ComputeDistortion(original.Trajectories.Double(),
+      reconstructed.Trajectories.Double(), graph, o, [this](double p) { this->UpdateProgress(0.5 + 0.5 * p); },
       in.Parallel() ? &in.Piece : nullptr));
   }
   catch (const std::exception& e)
@@ -351,8 +351,9 @@ int vtkAnimationDistortion::RequestData(
       }
       if (in.Sweep.Index() == 0)
       {
-        in.Original.emplace(static_cast<std::int64_t>(steps));
-        in.Reconstructed.emplace(static_cast<std::int64_t>(steps));
+        // The metrics read B in double.
+        in.Original.emplace(static_cast<std::int64_t>(steps), false, false);
+        in.Reconstructed.emplace(static_cast<std::int64_t>(steps), false, false);
         if (!in.Parallel())
         {
           in.Arrays.emplace();

@@ -177,7 +177,9 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   {
     if (in.Sweep.Index() == 0)
     {
-      in.Builder.emplace(static_cast<std::int64_t>(steps));
+      // Float32 points held as float32 when the method reads them so.
+      in.Builder.emplace(static_cast<std::int64_t>(steps),
+        animgc::ReadsSinglePrecision(animgc::bridge::OptionsOf(this->Settings).Codec));
       in.Skipped.clear();
       in.Dropped.clear();
     }

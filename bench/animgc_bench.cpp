@@ -268,7 +268,8 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
       s.Cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(s.Cells.Lists[2].Connectivity.size()));
     }
   }
-  s.Trajectories.resize(s.NumberOfPoints, 3 * frames);
+  // Held as a writer holds float32 points (TrajectoryMatrix).
+  s.Trajectories.Resize(s.NumberOfPoints, 3 * frames, animgc::ReadsSinglePrecision(static_cast<animgc::Method>(method)));
   for (std::int64_t f = 0; f < frames; ++f)
   {
     s.Times.push_back(static_cast<double>(f));
@@ -276,9 +277,10 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
     for (std::int64_t v = 0; v < s.NumberOfPoints; ++v)
     {
       const double x = static_cast<double>(v % side) / side, y = static_cast<double>(v / side) / side;
-      s.Trajectories(v, 3 * f) = static_cast<float>(x + 0.02 * std::sin(6 * y + t));
-      s.Trajectories(v, 3 * f + 1) = static_cast<float>(y);
-      s.Trajectories(v, 3 * f + 2) = static_cast<float>(0.1 * std::sin(8 * x - 3 * t) * std::cos(5 * y + t) + 0.05 * x * y * std::sin(2 * t));
+      s.Trajectories.Set(v, 3 * f, static_cast<float>(x + 0.02 * std::sin(6 * y + t)));
+      s.Trajectories.Set(v, 3 * f + 1, static_cast<float>(y));
+      s.Trajectories.Set(v, 3 * f + 2,
+        static_cast<float>(0.1 * std::sin(8 * x - 3 * t) * std::cos(5 * y + t) + 0.05 * x * y * std::sin(2 * t)));
     }
   }
   if (dump)
@@ -361,12 +363,13 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   }
   std::printf("{\"points\": %lld, \"frames\": %lld, \"method\": \"%s\", \"threads\": %d, \"target_kg\": %g, "
               "\"evaluations\": %d, \"raw_float32_mb\": %.1f, "
-              "\"input_float64_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.2f, "
+              "\"input_mb\": %.1f, \"file_bytes\": %zu, \"components\": %d, \"encode_seconds\": %.2f, "
               "\"encode_mb_per_s\": %.1f, \"open_seconds\": %.3f, \"decode_frames_seconds\": %.3f, "
               "\"decode_frames_mb_per_s\": %.0f, \"max_error\": %.4g, \"peak_mb_after_input\": %.1f, "
               "\"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, \"peak_over_raw\": %.2f}\n",
     static_cast<long long>(s.NumberOfPoints), static_cast<long long>(frames), animgc::MethodName(options.Codec),
-    animgc::ResolveThreads(threads), targetKG, evaluations, rawMegabytes, 2.0 * rawMegabytes, encoded.File.size(),
+    animgc::ResolveThreads(threads), targetKG, evaluations, rawMegabytes,
+    (s.Trajectories.SinglePrecision() ? 1.0 : 2.0) * rawMegabytes, encoded.File.size(),
     static_cast<int>(encoded.Components), encodeSeconds, rawMegabytes / encodeSeconds, openSeconds, framesSeconds,
     rawMegabytes / framesSeconds, error, loaded, encodePeak, PeakMegabytes(), PeakMegabytes() / rawMegabytes);
   return 0;

@@ -209,7 +209,7 @@ int Quality(char* argv[])
     const Eigen::MatrixXd decoded = f.Blocks[0].Trajectories();
     std::printf("{\"planes\": %d, \"bytes\": %llu, \"bpvf\": %.4f, \"kg\": %.4f}\n",
       f.Blocks[0].Scalable->DecodedQualityLayers(), static_cast<unsigned long long>(ends[i]),
-      animgc::BitsPerVertexFrame(ends[i], s.NumberOfPoints, s.NumberOfFrames()), animgc::KGError(s.Trajectories, decoded));
+      animgc::BitsPerVertexFrame(ends[i], s.NumberOfPoints, s.NumberOfFrames()), animgc::KGError(s.Trajectories.Double(), decoded));
   }
   return 0;
 }
@@ -254,20 +254,20 @@ int Matrices(char* argv[])
   for (const char* which : { "B", "A" })
   {
     const bool frameMatrix = which[0] == 'A';
-    const Eigen::MatrixXd m = frameMatrix ? animgc::FrameMatrix(s.Trajectories) : s.Trajectories;
+    const Eigen::MatrixXd m = frameMatrix ? animgc::FrameMatrix(s.Trajectories.Double()) : s.Trajectories.Double();
     int components = 0;
     const auto start = std::chrono::steady_clock::now();
     const animgc::PrincipalTrajectories spectrum = animgc::ComputePrincipalTrajectories(m, std::min(m.rows(), m.cols()));
     const double svdSeconds = Seconds(start);
     (void)spectrum;
     const auto [bytes, reconstruction] = UniformSvd(m, energy, bits, components);
-    const Eigen::MatrixXd b = frameMatrix ? animgc::TrajectoryMatrix(reconstruction) : reconstruction;
+    const Eigen::MatrixXd b = frameMatrix ? animgc::TrajectoriesOfFrames(reconstruction) : reconstruction;
     // CR against 12 bits per coordinate, as in the thesis.
     const double raw = 12.0 * 3.0 * vertexFrames / 8.0;
     std::printf("{\"matrix\": \"%s\", \"rows\": %d, \"cols\": %d, \"svd_seconds\": %.4f, \"cr\": %.3f, "
                 "\"components\": %d, \"bpvf\": %.4f, \"kg\": %.4f}\n",
       which, static_cast<int>(m.rows()), static_cast<int>(m.cols()), svdSeconds, raw / static_cast<double>(bytes),
-      components, animgc::BitsPerVertexFrame(bytes, s.NumberOfPoints, s.NumberOfFrames()), animgc::KGError(s.Trajectories, b));
+      components, animgc::BitsPerVertexFrame(bytes, s.NumberOfPoints, s.NumberOfFrames()), animgc::KGError(s.Trajectories.Double(), b));
   }
   return 0;
 }

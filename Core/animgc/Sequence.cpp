@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -174,7 +175,7 @@ Eigen::MatrixXd FrameMatrix(const Eigen::MatrixXd& trajectories)
   return frames;
 }
 
-Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames)
+Eigen::MatrixXd TrajectoriesOfFrames(const Eigen::MatrixXd& frames)
 {
   const Eigen::Index nv = frames.rows() / 3;
   const Eigen::Index nf = frames.cols();
@@ -189,9 +190,10 @@ Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames)
   return trajectories;
 }
 
-SequenceBuilder::SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints)
+SequenceBuilder::SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints, bool singleWhenFloat)
   : Expected(numberOfFrames)
   , AllowNoPoints(allowNoPoints)
+  , SingleWhenFloat(singleWhenFloat)
 {
   if (numberOfFrames < 1)
   {
@@ -243,7 +245,7 @@ void SequenceBuilder::Add(double time, const double* points, std::int64_t number
     Result.NumberOfPoints = numberOfPoints;
     Result.PointType = pointType;
     Result.Cells = std::move(*topology);
-    Result.Trajectories.resize(numberOfPoints, 3 * Expected);
+    Result.Trajectories.Resize(numberOfPoints, 3 * Expected, SingleWhenFloat && pointType == ScalarType::Float);
   }
   else
   {
@@ -257,18 +259,25 @@ void SequenceBuilder::Add(double time, const double* points, std::int64_t number
       throw InputError("the connectivity changes at " + step);
     }
   }
-  for (std::int64_t i = 0; i < numberOfPoints; ++i)
-  {
-    for (int k = 0; k < 3; ++k)
+  Result.Trajectories.Visit(
+    [&](auto& b)
     {
-      const double v = points[3 * i + k];
-      if (!std::isfinite(v))
+      using Scalar = typename std::decay_t<decltype(b)>::Scalar;
+      for (std::int64_t i = 0; i < numberOfPoints; ++i)
       {
-        throw InputError("non-finite coordinate at " + step + ", point " + std::to_string(i));
+        for (int k = 0; k < 3; ++k)
+        {
+          const double v = points[3 * i + k];
+          const Scalar stored = static_cast<Scalar>(v);
+          if (!std::isfinite(stored))
+          {
+            throw InputError((std::isfinite(v) ? "a coordinate outside float's range at " : "non-finite coordinate at ") +
+              step + ", point " + std::to_string(i));
+          }
+          b(i, 3 * f + k) = stored;
+        }
       }
-      Result.Trajectories(i, 3 * f + k) = v;
-    }
-  }
+    });
 
   // Arrays: the set present in the first frame is the set of the sequence.
   if (f == 0)
@@ -315,13 +324,14 @@ void SequenceBuilder::Add(double time, const double* points, std::int64_t number
 
 Sequence SequenceBuilder::FinishEarly()
 {
-  Result.Trajectories.conservativeResize(Eigen::NoChange, 3 * Added);
+  Result.Trajectories.KeepColumns(3 * Added);
   Expected = Added;
   return Finish();
 }
 
-BlockSequenceBuilder::BlockSequenceBuilder(std::int64_t numberOfFrames)
+BlockSequenceBuilder::BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat)
   : Expected(numberOfFrames)
+  , SingleWhenFloat(singleWhenFloat)
 {
   if (numberOfFrames < 1)
   {
@@ -385,7 +395,7 @@ void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int6
   }
   if (!Current)
   {
-    Current = std::make_unique<SequenceBuilder>(Expected - Added, true);
+    Current = std::make_unique<SequenceBuilder>(Expected - Added, true, SingleWhenFloat);
   }
   NamingSequenceStep(Added,
     [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays)); });

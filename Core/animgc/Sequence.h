@@ -2,6 +2,7 @@
 // geometry and the other data arrays that travel with it.
 #pragma once
 
+#include "animgc/TrajectoryMatrix.h"
 #include "animgc/format/Bytes.h"
 
 #include <Eigen/Core>
@@ -137,7 +138,7 @@ struct Sequence
   std::vector<ArrayTrack> Arrays;
   /// Trajectory matrix B (thesis eq. 1.7-1.8): row i is vertex i,
   /// columns 3f..3f+2 its x, y, z in frame f.
-  Eigen::MatrixXd Trajectories;
+  TrajectoryMatrix Trajectories;
   /// Set by ReorderToCoderOrder: a coded stream that decodes to the triangle
   /// list exactly, stored instead of coding it again.
   Bytes TrianglesInCoderOrder;
@@ -148,7 +149,7 @@ struct Sequence
 /// Frame matrix A (eq. 1.5-1.6), 3N_v x N_f, from the trajectory matrix B.
 Eigen::MatrixXd FrameMatrix(const Eigen::MatrixXd& trajectories);
 /// Inverse of FrameMatrix.
-Eigen::MatrixXd TrajectoryMatrix(const Eigen::MatrixXd& frames);
+Eigen::MatrixXd TrajectoriesOfFrames(const Eigen::MatrixXd& frames);
 
 /// The vertex-frames of a block-isomorphic sequence: sum of N_v N_f over its blocks.
 inline std::int64_t VertexFrames(const std::vector<Sequence>& blocks)
@@ -176,8 +177,10 @@ class SequenceBuilder
 {
 public:
   /// allowNoPoints: frames without points are accepted (a block of a
-  /// block-isomorphic sequence may be empty).
-  explicit SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints = false);
+  /// block-isomorphic sequence may be empty). singleWhenFloat: float32
+  /// points are held as float32 (TrajectoryMatrix); false holds doubles,
+  /// for a consumer that reads B only in double (ReadsSinglePrecision).
+  explicit SequenceBuilder(std::int64_t numberOfFrames, bool allowNoPoints = false, bool singleWhenFloat = true);
   /// points: 3 * numberOfPoints coordinates. Arrays whose name appears in
   /// excluded are skipped by the caller, not here.
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
@@ -209,6 +212,7 @@ private:
   std::int64_t Expected;
   std::int64_t Added = 0;
   bool AllowNoPoints = false;
+  bool SingleWhenFloat = true;
 };
 
 /// Builds a block-isomorphic sequence frame by frame: a new block, an
@@ -217,7 +221,8 @@ private:
 class BlockSequenceBuilder
 {
 public:
-  explicit BlockSequenceBuilder(std::int64_t numberOfFrames);
+  /// singleWhenFloat: as SequenceBuilder's, for every block.
+  explicit BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat = true);
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
     Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
   /// As SequenceBuilder's: a frame that continues the current block, with
@@ -240,6 +245,7 @@ private:
   std::int64_t Expected;
   std::int64_t Added = 0;
   double LastTime = 0.0;
+  bool SingleWhenFloat = true;
 };
 
 } // namespace animgc

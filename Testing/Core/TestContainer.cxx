@@ -294,7 +294,7 @@ TEST(Codec, GeometryRoundTripMatchesTheEncoderAndBitRateCountsTheWholeFile)
   const Eigen::MatrixXd rec = d.Trajectories();
   ASSERT_EQ(rec.rows(), s.Trajectories.rows());
   ASSERT_EQ(rec.cols(), s.Trajectories.cols());
-  EXPECT_LT((rec - s.Trajectories).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LT((rec - s.Trajectories.ToDouble()).cwiseAbs().maxCoeff(), 0.01);
   std::vector<double> xyz(3 * s.NumberOfPoints);
   d.FramePoints(5, xyz.data());
   for (std::int64_t i = 0; i < s.NumberOfPoints; ++i)

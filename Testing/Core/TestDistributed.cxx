@@ -461,7 +461,7 @@ TEST(Distributed, ARateTargetChoosesTheSerialRate)
       }
       // The chosen file meets the target as the serial one does.
       const CompressedSequence decoded = CompressedSequence::FromBytes(perRank.front().File.File);
-      const double kg = SummarizeErrors(serialInput.Trajectories, decoded.Trajectories()).KGError;
+      const double kg = SummarizeErrors(serialInput.Trajectories.ToDouble(), decoded.Trajectories()).KGError;
       EXPECT_NEAR(kg, serial.Errors.KGError, 1e-6 * serial.Errors.KGError);
       if (target == &byError)
       {
@@ -505,7 +505,7 @@ TEST(Distributed, ARateTargetChoosesTheSerialRate)
     }
     const CompressedSequence decoded = CompressedSequence::FromBytes(perRank.front().File.File);
     EXPECT_EQ(decoded.Corrections.Count(), serial.File.CorrectedVertices);
-    EXPECT_LE(SummarizeErrors(serialInput.Trajectories, decoded.Trajectories()).MaxError, bound.MaxVertexError);
+    EXPECT_LE(SummarizeErrors(serialInput.Trajectories.ToDouble(), decoded.Trajectories()).MaxError, bound.MaxVertexError);
   }
 }
 

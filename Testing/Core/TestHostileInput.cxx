@@ -39,8 +39,8 @@ double RelativeError(const std::vector<Sequence>& blocks, Method method)
   {
     const Eigen::MatrixXd decoded = f.Blocks[b].Trajectories();
     EXPECT_TRUE(decoded.allFinite());
-    error = std::max(error, (decoded - blocks[b].Trajectories).cwiseAbs().maxCoeff());
-    extent = std::max(extent, blocks[b].Trajectories.cwiseAbs().maxCoeff());
+    error = std::max(error, (decoded - blocks[b].Trajectories.ToDouble()).cwiseAbs().maxCoeff());
+    extent = std::max(extent, blocks[b].Trajectories.ToDouble().cwiseAbs().maxCoeff());
   }
   return extent > 0.0 ? error / extent : error;
 }

@@ -343,7 +343,7 @@ TEST(MeshConnectivity, CoderOrderRenumbersEverythingConsistently)
   for (std::int64_t j = 0; j < points; ++j)
   {
     EXPECT_EQ(value(s.Arrays[0], j), (*from)[static_cast<std::size_t>(j)]);
-    EXPECT_EQ(s.Trajectories.row(j), original.Trajectories.row((*from)[static_cast<std::size_t>(j)]));
+    EXPECT_EQ(s.Trajectories.ToDouble().row(j), original.Trajectories.ToDouble().row((*from)[static_cast<std::size_t>(j)]));
   }
   // The line keeps its cell index 0 and its points, renumbered.
   EXPECT_EQ(value(s.Arrays[1], 0), 0);

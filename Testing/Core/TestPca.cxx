@@ -27,7 +27,7 @@ TEST(Matrices, FrameAndTrajectoryLayoutsFollowTheThesis)
       }
     }
   }
-  EXPECT_EQ(TrajectoryMatrix(a), b);
+  EXPECT_EQ(TrajectoriesOfFrames(a), b);
 }
 
 TEST(Pca, EigenvaluesMatchAnIndependentSvdOnBothSides)

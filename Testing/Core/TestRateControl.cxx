@@ -145,7 +145,7 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
       t.KGError = 0.5;
       const RateOutcome r = EncodeToTarget(s, o, t);
       const CompressedSequence d = CompressedSequence::FromBytes(r.File.File);
-      EXPECT_LE(KGError(s.Trajectories, d.Trajectories()), 0.5);
+      EXPECT_LE(KGError(s.Trajectories.ToDouble(), d.Trajectories()), 0.5);
       // A looser target gives a smaller file.
       t.KGError = 2.0;
       EXPECT_LT(EncodeToTarget(s, o, t).File.File.size(), r.File.File.size());
@@ -156,7 +156,7 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
       t.MaxVertexError = 2e-3;
       const RateOutcome r = EncodeToTarget(s, o, t);
       const CompressedSequence d = CompressedSequence::FromBytes(r.File.File);
-      EXPECT_LE(MaxDistance(s.Trajectories, d.Trajectories()), 2e-3);
+      EXPECT_LE(MaxDistance(s.Trajectories.ToDouble(), d.Trajectories()), 2e-3);
       EXPECT_GT(r.File.CorrectedVertices, 0);
     }
   }
@@ -181,7 +181,7 @@ TEST(RateControl, FrameByFrameErrorsAreTheMatrixOnes)
     EncoderOptions o = ThreeClusters(m);
     o.Rate.EnergyThreshold = 99.0;
     const CompressedSequence d = CompressedSequence::FromBytes(EncodeSequence(s, o).File);
-    const ErrorSummary byMatrix = SummarizeErrors(s.Trajectories, d.Trajectories());
+    const ErrorSummary byMatrix = SummarizeErrors(s.Trajectories.ToDouble(), d.Trajectories());
     const ErrorSummary byFrames = SummarizeErrorsByFrames(s.Trajectories, SpreadsOf(s.Trajectories),
       [&d](Eigen::Index f, double* xyz) { d.FramePoints(f, xyz); });
     EXPECT_GT(byMatrix.KGError, 0.01);
@@ -229,7 +229,8 @@ TEST(RateControl, TheMeasuredGeometryIsWhatTheReaderDecodes)
     s.PointType = type;
     if (type == ScalarType::Float)
     {
-      s.Trajectories = s.Trajectories.cast<float>().cast<double>();
+      // Held as a writer holds float32 points.
+      s.Trajectories = Eigen::MatrixXf(s.Trajectories.ToDouble().cast<float>());
     }
     for (Method m : { Method::PCA, Method::CPCA, Method::SCPCA })
     {
@@ -316,7 +317,7 @@ TEST(RateControl, ClustersReusedFromEarlierTrialsGiveTheSameFileAndErrors)
     EXPECT_EQ(reused.Errors->SquaredError, alone.Errors->SquaredError);
     EXPECT_EQ(reused.Errors->MaxError, alone.Errors->MaxError);
     const CompressedSequence d = CompressedSequence::FromBytes(reused.File.File);
-    const ErrorSummary decoded = SummarizeErrors(s.Trajectories, d.Trajectories());
+    const ErrorSummary decoded = SummarizeErrors(s.Trajectories.ToDouble(), d.Trajectories());
     const ErrorSummary total = CombineErrors({ spreads, *reused.Errors });
     EXPECT_NEAR(total.KGError, decoded.KGError, 1e-12 * decoded.KGError) << energy;
     EXPECT_EQ(total.MaxError, decoded.MaxError);
@@ -338,7 +339,7 @@ TEST(RateControl, TheReportedErrorsAndRateAreThoseOfTheChosenFile)
       const RateOutcome r = EncodeToTarget(s, ThreeClusters(m), *t);
       ASSERT_TRUE(r.Met) << r.Note;
       const CompressedSequence d = CompressedSequence::FromBytes(r.File.File);
-      const ErrorSummary decoded = SummarizeErrors(s.Trajectories, d.Trajectories());
+      const ErrorSummary decoded = SummarizeErrors(s.Trajectories.ToDouble(), d.Trajectories());
       EXPECT_NEAR(r.Errors.KGError, decoded.KGError, 1e-12 * decoded.KGError) << MethodName(m);
       EXPECT_EQ(r.Errors.MaxError, decoded.MaxError);
       EXPECT_EQ(d.Header.Written.EnergyThreshold, r.EnergyThreshold);

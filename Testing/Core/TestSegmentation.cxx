@@ -290,7 +290,7 @@ TEST(Segmentation, OpcaCodesEachObjectAsACluster)
   scene.Build(points, xyz, s.Cells);
   s.NumberOfPoints = points;
   const std::int64_t frames = 6;
-  s.Trajectories.resize(points, 3 * frames);
+  Eigen::MatrixXd trajectories(points, 3 * frames);
   for (std::int64_t f = 0; f < frames; ++f)
   {
     s.Times.push_back(static_cast<double>(f));
@@ -298,18 +298,19 @@ TEST(Segmentation, OpcaCodesEachObjectAsACluster)
     {
       const bool first = i < 20;
       const double wave = first ? std::sin(0.7 * f + 0.3 * xyz[3 * i]) : 0.2 * f * xyz[3 * i + 1];
-      s.Trajectories(i, 3 * f) = xyz[3 * i] + (first ? 0.0 : 0.1 * f);
-      s.Trajectories(i, 3 * f + 1) = xyz[3 * i + 1];
-      s.Trajectories(i, 3 * f + 2) = wave;
+      trajectories(i, 3 * f) = xyz[3 * i] + (first ? 0.0 : 0.1 * f);
+      trajectories(i, 3 * f + 1) = xyz[3 * i + 1];
+      trajectories(i, 3 * f + 2) = wave;
     }
   }
+  s.Trajectories = std::move(trajectories);
   EncoderOptions opca;
   opca.Codec = Method::OPCA;
   const CompressedSequence decoded = CompressedSequence::FromBytes(EncodeSequence(s, opca).File);
   EXPECT_EQ(decoded.Header.Codec, Method::OPCA);
   const std::vector<std::int32_t> components = ConnectedComponents(points, s.Cells);
   EXPECT_EQ(decoded.Geometry.Labels, std::vector<int>(components.begin(), components.end()));
-  EXPECT_LT(KGError(s.Trajectories, decoded.Trajectories()), 1.0);
+  EXPECT_LT(KGError(s.Trajectories.Double(), decoded.Trajectories()), 1.0);
 
   // One object: OPCA's geometry is CPCA's with a single cluster.
   Sequence one = s;

@@ -112,6 +112,6 @@ TEST(Threads, TheFileIsTheSameBytesWhateverTheThreads)
     o.Threads = 3;
     const Bytes threaded = EncodeSequence(s, o).File;
     EXPECT_EQ(serial, threaded) << MethodName(m);
-    EXPECT_LT(KGError(s.Trajectories, CompressedSequence::FromBytes(serial).Trajectories()), 2.0) << MethodName(m);
+    EXPECT_LT(KGError(s.Trajectories.ToDouble(), CompressedSequence::FromBytes(serial).Trajectories()), 2.0) << MethodName(m);
   }
 }

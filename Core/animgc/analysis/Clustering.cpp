@@ -1,5 +1,6 @@
 #include "animgc/analysis/Clustering.h"
 
+#include "animgc/TrajectoryMatrix.h"
 #include "animgc/analysis/Pca.h"
 #include "animgc/parallel/Threads.h"
 
@@ -26,8 +27,9 @@ constexpr Eigen::Index KMeansRowsPerPiece = 4096;
 /// subtractive clustering's hypercube normalization asks: x = (b - Low) * Scale.
 struct ColumnScaling
 {
-  explicit ColumnScaling(const Eigen::MatrixXd& b)
-    : ColumnScaling(b.colwise().minCoeff(), b.colwise().maxCoeff())
+  template <typename Stored>
+  explicit ColumnScaling(const Stored& b)
+    : ColumnScaling(b.colwise().minCoeff().template cast<double>(), b.colwise().maxCoeff().template cast<double>())
   {
   }
   ColumnScaling(const Eigen::RowVectorXd& low, const Eigen::RowVectorXd& high)
@@ -48,12 +50,12 @@ struct ColumnScaling
     return scaled;
   }
 
-  /// Scales rows (any expression, e.g. a block of the matrix) into out,
-  /// with no temporary copy of them.
+  /// Scales rows (any expression, e.g. a block of the matrix, of doubles
+  /// or floats) into out, with no temporary copy of them.
   template <typename Rows>
   void Into(const Eigen::MatrixBase<Rows>& rows, Eigen::MatrixXd& out) const
   {
-    out = ((rows.rowwise() - Low).array().rowwise() * Scale.array()).matrix();
+    out = ((rows.template cast<double>().rowwise() - Low).array().rowwise() * Scale.array()).matrix();
   }
 
   Eigen::RowVectorXd Low, Scale;
@@ -223,7 +225,8 @@ std::vector<std::int64_t> CentresOfSample(const Eigen::MatrixXd& rows, const Col
 }
 }
 
-std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
+template <typename Stored>
+std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clusters,
   const SubtractiveOptions& o, const std::function<void(double)>& progress, const RowShare* share)
 {
   Communicator* comm = share ? share->Comm : nullptr;
@@ -246,8 +249,8 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
     Eigen::MatrixXd high = -low;
     if (rows > 0)
     {
-      low = trajectories.colwise().minCoeff();
-      high = trajectories.colwise().maxCoeff();
+      low = trajectories.colwise().minCoeff().template cast<double>();
+      high = trajectories.colwise().maxCoeff().template cast<double>();
     }
     comm->Minimum(low.data(), static_cast<std::size_t>(cols));
     comm->Maximum(high.data(), static_cast<std::size_t>(cols));
@@ -284,11 +287,11 @@ std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories
   // The exact path's centring; the sampled one centres its sample.
   if (!comm)
   {
-    columnMean = trajectories.colwise().mean();
+    columnMean = ColumnMeans(trajectories);
   }
   else
   {
-    Eigen::MatrixXd sum = trajectories.colwise().sum();
+    Eigen::MatrixXd sum = trajectories.template cast<double>().colwise().sum();
     SumOver(*comm, sum);
     columnMean = sum.row(0) / static_cast<double>(total);
   }
@@ -434,11 +437,12 @@ namespace
 /// centre, column by column of b (vectorized axpys, four columns of b per
 /// pass over a product, added in column order): a matrix product would
 /// pack the block, a copy of b per pass, for k = 5 columns.
-Eigen::MatrixXd CentreProducts(const Eigen::MatrixXd& b, Eigen::Index first, Eigen::Index count,
+template <typename Stored>
+Eigen::MatrixXd CentreProducts(const Stored& b, Eigen::Index first, Eigen::Index count,
   const Eigen::MatrixXd& centres)
 {
   Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(count, centres.rows());
-  const auto column = [&](Eigen::Index c) { return b.col(c).segment(first, count); };
+  const auto column = [&](Eigen::Index c) { return b.col(c).segment(first, count).template cast<double>(); };
   Eigen::Index c = 0;
   for (; c + 4 <= b.cols(); c += 4)
   {
@@ -467,7 +471,8 @@ constexpr Eigen::Index SumColumns = 8;
 /// (at most SumColumns), rows in order. The running sums of the current
 /// label stay in registers while the label repeats, as it does along a
 /// mesh: the same additions in the same order as one at a time.
-void AddRowsByLabel(const Eigen::MatrixXd& b, const std::vector<int>& labels, Eigen::Index first, Eigen::Index count,
+template <typename Stored>
+void AddRowsByLabel(const Stored& b, const std::vector<int>& labels, Eigen::Index first, Eigen::Index count,
   Eigen::MatrixXd& sums)
 {
   double running[SumColumns] = {};
@@ -499,14 +504,15 @@ void AddRowsByLabel(const Eigen::MatrixXd& b, const std::vector<int>& labels, Ei
 }
 }
 
-KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCentres, int maxIterations, const RowShare* share)
+template <typename Stored>
+KMeansResult KMeans(const Stored& b, const Eigen::MatrixXd& initialCentres, int maxIterations, const RowShare* share)
 {
   Communicator* comm = share ? share->Comm : nullptr;
   KMeansResult r;
   const Eigen::Index k = initialCentres.rows();
   r.Centres = initialCentres;
   r.Labels.assign(static_cast<std::size_t>(b.rows()), -1);
-  const Eigen::VectorXd rowNorms = b.rowwise().squaredNorm();
+  const Eigen::VectorXd rowNorms = b.template cast<double>().rowwise().squaredNorm();
   std::vector<double> distances(static_cast<std::size_t>(b.rows()));
   std::vector<char> moved(static_cast<std::size_t>(b.rows()));
   for (r.Iterations = 0; r.Iterations < maxIterations; ++r.Iterations)
@@ -582,6 +588,13 @@ KMeansResult KMeans(const Eigen::MatrixXd& b, const Eigen::MatrixXd& initialCent
   }
   return r;
 }
+
+template std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd&, int, const SubtractiveOptions&,
+  const std::function<void(double)>&, const RowShare*);
+template std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXf&, int, const SubtractiveOptions&,
+  const std::function<void(double)>&, const RowShare*);
+template KMeansResult KMeans(const Eigen::MatrixXd&, const Eigen::MatrixXd&, int, const RowShare*);
+template KMeansResult KMeans(const Eigen::MatrixXf&, const Eigen::MatrixXd&, int, const RowShare*);
 
 std::vector<std::int64_t> RandomCentres(std::int64_t numberOfPoints, int clusters, std::uint64_t seed)
 {

@@ -42,7 +42,9 @@ struct SubtractiveOptions
 /// With a share (a parallel run; collective), trajectories are this
 /// process's rows and the centres are indices in the whole matrix, the same
 /// on every process.
-std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd& trajectories, int clusters,
+/// Stored: Eigen::MatrixXd or Eigen::MatrixXf (a float32 trajectory matrix, read as doubles).
+template <typename Stored>
+std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clusters,
   const SubtractiveOptions& options = {}, const std::function<void(double)>& progress = {},
   const RowShare* share = nullptr);
 
@@ -62,7 +64,9 @@ struct KMeansResult
 /// (or maxIterations). An emptied cluster keeps its previous centre.
 /// With a share (collective): this process's rows, their labels; the
 /// centres and the objective are the whole matrix's.
-KMeansResult KMeans(const Eigen::MatrixXd& trajectories, const Eigen::MatrixXd& initialCentres, int maxIterations = 200,
+/// Stored: as SubtractiveCentres's.
+template <typename Stored>
+KMeansResult KMeans(const Stored& trajectories, const Eigen::MatrixXd& initialCentres, int maxIterations = 200,
   const RowShare* share = nullptr);
 
 /// A deterministic pseudo-random choice of K distinct vertex indices.

@@ -312,14 +312,18 @@ MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints)
   g.NumberOfPoints = numberOfPoints;
   std::sort(c.Pairs.begin(), c.Pairs.end());
   c.Pairs.erase(std::unique(c.Pairs.begin(), c.Pairs.end()), c.Pairs.end());
+  c.Pairs.shrink_to_fit(); // it held every cell's edges, each shared edge twice
   g.Edges = std::move(c.Pairs);
-  for (const auto& t : c.Triangles)
+  // In place: the mesh graph of a large mesh is a good part of an encoder's memory.
+  g.Triangles = std::move(c.Triangles);
+  g.Triangles.erase(std::remove_if(g.Triangles.begin(), g.Triangles.end(),
+                      [](const std::array<std::int64_t, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[2] == t[0]; }),
+    g.Triangles.end());
+  g.Triangles.shrink_to_fit();
+  g.TriangleEdges.reserve(g.Triangles.size());
+  for (const auto& t : g.Triangles)
   {
-    if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
-    {
-      g.Triangles.push_back(t);
-      g.TriangleEdges.push_back({ g.FindEdge(t[1], t[2]), g.FindEdge(t[2], t[0]), g.FindEdge(t[0], t[1]) });
-    }
+    g.TriangleEdges.push_back({ g.FindEdge(t[1], t[2]), g.FindEdge(t[2], t[0]), g.FindEdge(t[0], t[1]) });
   }
   g.IncidentOffsets.assign(static_cast<std::size_t>(numberOfPoints) + 1, 0);
   for (const auto& e : g.Edges)

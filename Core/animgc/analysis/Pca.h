@@ -76,13 +76,14 @@ inline Eigen::Index RowsPerBlock(Eigen::Index cols)
 
 /// block's rows are the rows of m that rows[0 .. block.rows()) name. Copied
 /// column by column: m is column-major, so a row copy strides through all
-/// of it (a trajectory matrix is tens of megabytes).
-template <typename Index>
-void GatherRowsInto(const Eigen::MatrixXd& m, const Index* rows, Eigen::MatrixXd& block)
+/// of it (a trajectory matrix is tens of megabytes). m may be float32 (a
+/// TrajectoryMatrix's): its values are widened.
+template <typename Matrix, typename Index>
+void GatherRowsInto(const Matrix& m, const Index* rows, Eigen::MatrixXd& block)
 {
   for (Eigen::Index c = 0; c < block.cols(); ++c)
   {
-    const double* from = m.col(c).data();
+    const auto* from = m.col(c).data();
     double* to = block.col(c).data();
     for (Eigen::Index i = 0; i < block.rows(); ++i)
     {

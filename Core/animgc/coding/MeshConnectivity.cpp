@@ -8,6 +8,7 @@
 #include <draco/mesh/mesh.h>
 
 #include <algorithm>
+#include <type_traits>
 #include <array>
 #include <limits>
 #include <memory>
@@ -210,6 +211,7 @@ public:
     }
     std::sort(Points.begin(), Points.end());
     Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
+    Points.shrink_to_fit(); // it held every corner
     Corners.assign(Points.size(), {});
     Used.assign(triangles.size(), false);
     for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -272,21 +274,12 @@ struct OrderModels
   IntegerModel Choice;
 };
 
-} // namespace
-
-std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints)
+/// The order stream of EncodeTriangles: which of Draco's triangles comes
+/// next, as DecodeTriangles reads it. Its triangle set and incidence are
+/// freed before the caller decodes the result to check it.
+std::optional<Bytes> EncodeOrder(
+  const std::vector<std::int64_t>& connectivity, const Bytes& draco, std::int64_t numberOfPoints, std::int64_t count)
 {
-  if (connectivity.empty() || connectivity.size() % 3 != 0 || numberOfPoints < 3 ||
-    numberOfPoints > std::numeric_limits<std::int32_t>::max())
-  {
-    return std::nullopt;
-  }
-  const Bytes draco = DracoEncode(connectivity, numberOfPoints, true);
-  if (draco.empty())
-  {
-    return std::nullopt;
-  }
-  const std::int64_t count = static_cast<std::int64_t>(connectivity.size() / 3);
   std::vector<Triangle> set;
   try
   {
@@ -302,6 +295,7 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
   {
     return std::nullopt;
   }
+  set = {};
   RangeEncoder encoder;
   OrderModels models;
   std::int64_t previousFirst = 0;
@@ -336,9 +330,32 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
     }
     incidence.Use((*match)[2]);
   }
+  return encoder.Finish();
+}
+
+} // namespace
+
+std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints)
+{
+  if (connectivity.empty() || connectivity.size() % 3 != 0 || numberOfPoints < 3 ||
+    numberOfPoints > std::numeric_limits<std::int32_t>::max())
+  {
+    return std::nullopt;
+  }
+  const Bytes draco = DracoEncode(connectivity, numberOfPoints, true);
+  if (draco.empty())
+  {
+    return std::nullopt;
+  }
+  const std::int64_t count = static_cast<std::int64_t>(connectivity.size() / 3);
+  const std::optional<Bytes> order = EncodeOrder(connectivity, draco, numberOfPoints, count);
+  if (!order)
+  {
+    return std::nullopt;
+  }
   ByteWriter w;
   w.Blob(draco);
-  w.Blob(encoder.Finish());
+  w.Blob(*order);
   try
   {
     ByteReader check(w.Data.data(), w.Data.size(), "triangle list");
@@ -353,6 +370,7 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
   }
   return std::move(w.Data);
 }
+
 
 std::vector<std::int64_t> DecodeTriangles(ByteReader& r, std::int64_t numberOfPoints, std::int64_t triangles)
 {
@@ -618,15 +636,19 @@ std::optional<std::vector<std::int64_t>> ReorderToCoderOrder(Sequence& s)
   }
   // In place, a column at a time: a second matrix would double the
   // encoder's largest allocation at the moment the sequence is complete.
-  Eigen::VectorXd column(s.Trajectories.rows());
-  for (Eigen::Index c = 0; c < s.Trajectories.cols(); ++c)
-  {
-    for (std::size_t j = 0; j < pointFrom.size(); ++j)
+  s.Trajectories.Visit(
+    [&](auto& b)
     {
-      column[static_cast<Eigen::Index>(j)] = s.Trajectories(static_cast<Eigen::Index>(pointFrom[j]), c);
-    }
-    s.Trajectories.col(c) = column;
-  }
+      Eigen::Matrix<typename std::decay_t<decltype(b)>::Scalar, Eigen::Dynamic, 1> column(b.rows());
+      for (Eigen::Index c = 0; c < b.cols(); ++c)
+      {
+        for (std::size_t j = 0; j < pointFrom.size(); ++j)
+        {
+          column[static_cast<Eigen::Index>(j)] = b(static_cast<Eigen::Index>(pointFrom[j]), c);
+        }
+        b.col(c) = column;
+      }
+    });
   for (ArrayTrack& track : s.Arrays)
   {
     if (track.Info.Where == Association::Field)

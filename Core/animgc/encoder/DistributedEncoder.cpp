@@ -12,6 +12,7 @@
 #include "animgc/parallel/Threads.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <limits>
 #include <optional>
 
@@ -174,7 +175,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
       lower[c % 3] = std::min(lower[c % 3], v);
       upper[c % 3] = std::max(upper[c % 3], v);
     }
-    a.Mean += local.Trajectories.row(i).transpose();
+    local.Trajectories.Visit([&](const auto& b) { a.Mean += b.row(i).transpose().template cast<double>(); });
   }
   comm.Minimum(lower, 3);
   comm.Maximum(upper, 3);
@@ -200,7 +201,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
     // The Gram matrix around the mean, summed block by block without a copy of the rows.
     const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
     {
-      GatherRowsInto(local.Trajectories, a.Owned.data() + first, block);
+      local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, a.Owned.data() + first, block); });
       block.rowwise() -= a.Mean.transpose();
     };
     a.Spectrum = PrincipalTrajectoriesByBlocks(ownedRows, cols, centredRows, std::min(points, cols), &comm);
@@ -210,7 +211,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   // The stored rows of all processes, in the file's row numbering.
   a.Share = RowShare{ &comm, {}, points };
   a.Rows.resize(ownedRows, cols);
-  GatherRowsInto(local.Trajectories, a.Owned.data(), a.Rows);
+  local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, a.Owned.data(), a.Rows); });
   for (Eigen::Index i : a.Owned)
   {
     a.Share.Rows.push_back(layout.FileRows[static_cast<std::size_t>(i)]);
@@ -307,7 +308,7 @@ DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, co
     for (Eigen::Index first = 0; first < ownedRows; first += rowsPerBlock)
     {
       block.resize(std::min(rowsPerBlock, ownedRows - first), cols);
-      GatherRowsInto(local.Trajectories, Owned.data() + first, block);
+      local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, Owned.data() + first, block); });
       coefficients.middleRows(first, block.rows()) = FitPcaCoefficients(block, model);
     }
     std::vector<double> low(static_cast<std::size_t>(c), std::numeric_limits<double>::infinity());
@@ -416,8 +417,9 @@ PieceReconstruction ReconstructPiece(const DistributedEncoding& encoded, Communi
   return r;
 }
 
-/// The rows of m of the points this piece stores.
-Eigen::MatrixXd StoredRows(const Eigen::MatrixXd& m, const std::vector<std::uint8_t>& stored)
+/// The rows of m (a TrajectoryMatrix or a matrix of doubles) of the points this piece stores.
+template <typename Matrix>
+Eigen::MatrixXd StoredRows(const Matrix& m, const std::vector<std::uint8_t>& stored)
 {
   std::vector<Eigen::Index> kept;
   for (std::size_t i = 0; i < stored.size(); ++i)
@@ -428,7 +430,14 @@ Eigen::MatrixXd StoredRows(const Eigen::MatrixXd& m, const std::vector<std::uint
     }
   }
   Eigen::MatrixXd rows(static_cast<Eigen::Index>(kept.size()), m.cols());
-  GatherRowsInto(m, kept.data(), rows);
+  if constexpr (std::is_same_v<Matrix, TrajectoryMatrix>)
+  {
+    m.Visit([&](const auto& b) { GatherRowsInto(b, kept.data(), rows); });
+  }
+  else
+  {
+    GatherRowsInto(m, kept.data(), rows);
+  }
   return rows;
 }
 }

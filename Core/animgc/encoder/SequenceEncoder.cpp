@@ -178,11 +178,12 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   else if (options.Codec == Method::PCA)
   {
-    Spectrum = PcaSpectrum(sequence.Trajectories, SelectableSpectrum(options.Clustered));
+    Spectrum = sequence.Trajectories.Visit(
+      [&](const auto& b) { return PcaSpectrum(b, SelectableSpectrum(options.Clustered)); });
   }
   else if (options.Codec == Method::SVD)
   {
-    Svd = AnalyzeSvd(sequence.Trajectories, sequence.Cells, options.Svd);
+    Svd = AnalyzeSvd(sequence.Trajectories.AsDouble(WidenedForSvd), sequence.Cells, options.Svd);
   }
   else
   {
@@ -191,7 +192,8 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
     {
       objects = ObjectLabels(sequence, options.MinimumObjectPoints);
     }
-    Clusters = AnalyzeClusters(sequence.Trajectories, ClusteringOf(options, std::move(objects)), stage);
+    const ClusteredSettings clustering = ClusteringOf(options, std::move(objects));
+    Clusters = sequence.Trajectories.Visit([&](const auto& b) { return AnalyzeClusters(b, clustering, stage); });
   }
   if (!options.OmitGeometry && !FromArray)
   {
@@ -265,8 +267,9 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
   if (Settings.Codec == Method::PCA)
   {
     PcaGeometry geometry;
-    const PcaEncoding pca = EncodePcaGeometry(
-      Source.Trajectories, rate, {}, &Spectrum, Prediction.With(Mesh, Plan), trials ? &geometry : nullptr);
+    const PcaEncoding pca = Source.Trajectories.Visit(
+      [&](const auto& b)
+      { return EncodePcaGeometry(b, rate, {}, &Spectrum, Prediction.With(Mesh, Plan), trials ? &geometry : nullptr); });
     if (trials)
     {
       std::vector<std::int64_t> everyRow(static_cast<std::size_t>(Source.NumberOfPoints));
@@ -278,12 +281,17 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
   }
   if (Settings.Codec == Method::SVD)
   {
-    const SvdEncoding layered = EncodeSvdGeometry(Source.Trajectories, Svd, rate, Settings.Allocation);
+    const Eigen::MatrixXd& b = Source.Trajectories.SinglePrecision() ? WidenedForSvd : Source.Trajectories.Double();
+    const SvdEncoding layered = EncodeSvdGeometry(b, Svd, rate, Settings.Allocation);
     out.File = WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
     return out;
   }
-  const ClusteredEncoding clustered = EncodeClusteredGeometry(
-    Source.Trajectories, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), trials);
+  const ClusteredEncoding clustered = Source.Trajectories.Visit(
+    [&](const auto& b)
+    {
+      return EncodeClusteredGeometry(
+        b, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), trials);
+    });
   if (trials)
   {
     out.Errors = clustered.Errors;

@@ -128,6 +128,7 @@ private:
   PrincipalTrajectories Spectrum; // PCA
   ClusterModel Clusters;          // CPCA, S-CPCA, OPCA
   SvdModel Svd;                   // SVD
+  Eigen::MatrixXd WidenedForSvd;  // SVD of a float32 B: its values as doubles (SVD reads B in double)
   bool FromArray = false;         // the side chunks hold a PREF: no geometry is coded
   std::optional<PredictionMesh> Mesh; // with a coefficient prediction
   std::optional<PredictionPlan> Plan; // Mesh's plan for the analysis's clusters (PCA: one)

@@ -63,7 +63,8 @@ void Measure(RateOutcome& total, const std::vector<Sequence>& blocks, const Rate
   std::vector<ErrorSummary> errors;
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
-    errors.push_back(SummarizeErrors(blocks[b].Trajectories, decoded.Blocks[b].Trajectories()));
+    Eigen::MatrixXd widened;
+    errors.push_back(SummarizeErrors(blocks[b].Trajectories.AsDouble(widened), decoded.Blocks[b].Trajectories()));
   }
   total.Errors = CombineErrors(errors);
   total.File.GeometryBytes = decoded.GeometryBytes;
@@ -231,7 +232,7 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
     {
       frames = 1;
     }
-    object.Trajectories.resize(object.NumberOfPoints, 3 * frames);
+    Eigen::MatrixXd trajectories(object.NumberOfPoints, 3 * frames);
     std::int64_t column = 0;
     for (std::size_t k = 0; k < lead.Blocks.size() && column < frames; ++k)
     {
@@ -246,12 +247,16 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
           const std::vector<std::int64_t>& points = componentPoints[lead.Blocks[k]][static_cast<std::size_t>(c)];
           for (std::size_t r = 0; r < points.size(); ++r)
           {
-            object.Trajectories.block(firstRow[static_cast<std::size_t>(u)] + static_cast<std::int64_t>(r), 3 * column,
-              1, 3) = block.Trajectories.block(points[r], 3 * f, 1, 3);
+            for (int k = 0; k < 3; ++k)
+            {
+              trajectories(firstRow[static_cast<std::size_t>(u)] + static_cast<std::int64_t>(r), 3 * column + k) =
+                block.Trajectories(points[r], 3 * f + k);
+            }
           }
         }
       }
     }
+    object.Trajectories = std::move(trajectories);
     const RateOutcome r = EncodeToTarget(object, objectOptions, target, [&](double p)
       { if (progress) progress(0.9 * (static_cast<double>(o) + p) / static_cast<double>(parts.size())); });
     AddObject(objects, total, largest, r, lead.Static, lead.Blocks,
@@ -301,13 +306,15 @@ RateOutcome EncodePaddedGlobal(const std::vector<Sequence>& blocks, const Encode
     padded.Times.insert(padded.Times.end(), blocks[b].Times.begin(), blocks[b].Times.end());
     all.push_back(b);
   }
-  padded.Trajectories = Eigen::MatrixXd::Zero(padded.NumberOfPoints, 3 * frames);
+  Eigen::MatrixXd trajectories = Eigen::MatrixXd::Zero(padded.NumberOfPoints, 3 * frames);
   std::int64_t column = 0;
   for (const Sequence& block : blocks)
   {
-    padded.Trajectories.block(0, column, block.NumberOfPoints, block.Trajectories.cols()) = block.Trajectories;
+    block.Trajectories.Visit([&](const auto& b)
+      { trajectories.block(0, column, block.NumberOfPoints, b.cols()) = b.template cast<double>(); });
     column += block.Trajectories.cols();
   }
+  padded.Trajectories = std::move(trajectories);
   EncoderOptions objectOptions = options;
   objectOptions.Codec = Method::PCA;
   objectOptions.OmitGeometry = false;

@@ -100,7 +100,11 @@ FileHeader ParseHeader(ByteReader r)
   }
   return h;
 }
-std::array<double, 6> BoundsOf(const Eigen::MatrixXd& trajectories)
+
+namespace
+{
+template <typename Stored>
+std::array<double, 6> BoundsOfMatrix(const Stored& trajectories)
 {
   std::array<double, 6> b{};
   if (trajectories.size() == 0)
@@ -113,14 +117,21 @@ std::array<double, 6> BoundsOf(const Eigen::MatrixXd& trajectories)
     double hi = -lo;
     for (Eigen::Index c = k; c < trajectories.cols(); c += 3)
     {
-      lo = std::min(lo, trajectories.col(c).minCoeff());
-      hi = std::max(hi, trajectories.col(c).maxCoeff());
+      lo = std::min(lo, static_cast<double>(trajectories.col(c).minCoeff()));
+      hi = std::max(hi, static_cast<double>(trajectories.col(c).maxCoeff()));
     }
     b[2 * k] = lo;
     b[2 * k + 1] = hi;
   }
   return b;
 }
+}
+
+std::array<double, 6> BoundsOf(const TrajectoryMatrix& stored)
+{
+  return stored.Visit([](const auto& trajectories) { return BoundsOfMatrix(trajectories); });
+}
+
 const char* MethodName(Method method)
 {
   switch (method)

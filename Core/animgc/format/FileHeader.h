@@ -36,6 +36,14 @@ inline bool UsesObjects(Method m)
   return m == Method::MOPCA || m == Method::GlobalPCA;
 }
 
+/// Methods whose encoder reads a float32 trajectory matrix as it is held
+/// (TrajectoryMatrix); the others read B in double, so a writer collects
+/// their sequences as doubles rather than widening a float32 B later.
+inline bool ReadsSinglePrecision(Method m)
+{
+  return m != Method::SVD && !UsesObjects(m);
+}
+
 /// Sanity limits checked before anything is allocated from header values.
 constexpr std::int64_t MaxPoints = std::int64_t(1) << 31;
 constexpr std::int64_t MaxFrames = std::int64_t(1) << 24;
@@ -61,6 +69,6 @@ Bytes SerializeHeader(const FileHeader& header);
 FileHeader ParseHeader(ByteReader r);
 
 /// Bounds over all frames of a trajectory matrix (zero for no points).
-std::array<double, 6> BoundsOf(const Eigen::MatrixXd& trajectories);
+std::array<double, 6> BoundsOf(const TrajectoryMatrix& trajectories);
 
 } // namespace animgc

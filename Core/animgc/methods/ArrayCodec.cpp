@@ -471,7 +471,7 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
 std::optional<PointReference> FindPointReference(const Sequence& sequence, const ArrayBounds& bounds)
 {
   const std::int64_t n = sequence.NumberOfPoints;
-  const Eigen::MatrixXd& b = sequence.Trajectories;
+  const TrajectoryMatrix& b = sequence.Trajectories;
   if (n == 0 || b.rows() != n)
   {
     return std::nullopt;
@@ -486,7 +486,8 @@ std::optional<PointReference> FindPointReference(const Sequence& sequence, const
     {
       continue;
     }
-    const double largest = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+    const double largest =
+      std::max(b.Visit([](const auto& m) { return static_cast<double>(m.cwiseAbs().maxCoeff()); }), 1e-300);
     PointReference reference;
     reference.Array = info.Name;
     reference.Points.resize(static_cast<std::size_t>(3 * n));

@@ -27,7 +27,8 @@ constexpr int MaxClusters = 255;
 /// cluster that hold this much energy (thesis 2.3, step 3).
 constexpr double IterationEnergy = 99.9;
 
-Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+template <typename Stored>
+Eigen::MatrixXd Rows(const Stored& b, const std::vector<std::int64_t>& members)
 {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(members.size()), b.cols());
   GatherRowsInto(b, members.data(), m);
@@ -35,12 +36,13 @@ Eigen::MatrixXd Rows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& 
 }
 
 /// The members' rows of b summed, column by column (each column in member order).
-Eigen::RowVectorXd SumOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+template <typename Stored>
+Eigen::RowVectorXd SumOfRows(const Stored& b, const std::vector<std::int64_t>& members)
 {
   Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(b.cols());
   for (Eigen::Index c = 0; c < b.cols(); ++c)
   {
-    const double* column = b.col(c).data();
+    const auto* column = b.col(c).data();
     for (std::int64_t i : members)
     {
       sum[c] += column[i];
@@ -49,13 +51,15 @@ Eigen::RowVectorXd SumOfRows(const Eigen::MatrixXd& b, const std::vector<std::in
   return sum;
 }
 
-Eigen::RowVectorXd MeanOfRows(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members)
+template <typename Stored>
+Eigen::RowVectorXd MeanOfRows(const Stored& b, const std::vector<std::int64_t>& members)
 {
   return SumOfRows(b, members) / static_cast<double>(members.size());
 }
 
 /// Members first .. first + block.rows() - 1 of b, minus mean, into block.
-void GatherCentred(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const Eigen::RowVectorXd& mean,
+template <typename Stored>
+void GatherCentred(const Stored& b, const std::vector<std::int64_t>& members, const Eigen::RowVectorXd& mean,
   Eigen::Index first, Eigen::MatrixXd& block)
 {
   GatherRowsInto(b, members.data() + first, block);
@@ -74,7 +78,8 @@ std::int64_t CountMembers(const std::vector<std::int64_t>& members, const RowSha
 }
 
 /// MeanOfRows over the members of all processes (rank 0's for all).
-Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std::int64_t>& members, const RowShare* share)
+template <typename Stored>
+Eigen::RowVectorXd MeanOfMembers(const Stored& b, const std::vector<std::int64_t>& members, const RowShare* share)
 {
   if (!share)
   {
@@ -92,7 +97,8 @@ Eigen::RowVectorXd MeanOfMembers(const Eigen::MatrixXd& b, const std::vector<std
 /// sequences). With a share: the members of all processes (their Gram
 /// matrices added, rank 0's decomposition for all; collective). need:
 /// the leading part of the spectrum its rates can select.
-void AnalyzeCluster(const Eigen::MatrixXd& b, ClusterModel::Cluster& cluster, Eigen::Index maxComponents,
+template <typename Stored>
+void AnalyzeCluster(const Stored& b, ClusterModel::Cluster& cluster, Eigen::Index maxComponents,
   const SpectrumNeed& need, const RowShare* share = nullptr)
 {
   const std::vector<std::int64_t>& members = cluster.Members;
@@ -216,7 +222,8 @@ Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<
 
 /// Squared reconstruction error of every row of b in every cluster (eq. 2.8),
 /// by blocks of rows.
-Eigen::MatrixXd ReconstructionErrors(const Eigen::MatrixXd& b, const std::vector<Eigen::RowVectorXd>& means,
+template <typename Stored>
+Eigen::MatrixXd ReconstructionErrors(const Stored& b, const std::vector<Eigen::RowVectorXd>& means,
   const std::vector<Eigen::MatrixXd>& bases)
 {
   Eigen::MatrixXd e(b.rows(), static_cast<Eigen::Index>(means.size()));
@@ -225,7 +232,7 @@ Eigen::MatrixXd ReconstructionErrors(const Eigen::MatrixXd& b, const std::vector
     {
       for (std::size_t j = 0; j < means.size(); ++j)
       {
-        const Eigen::MatrixXd centred = b.middleRows(first, rows).rowwise() - means[j];
+        const Eigen::MatrixXd centred = b.middleRows(first, rows).template cast<double>().rowwise() - means[j];
         e.col(static_cast<Eigen::Index>(j)).segment(first, rows) =
           centred.rowwise().squaredNorm() - (centred * bases[j]).rowwise().squaredNorm();
       }
@@ -277,8 +284,9 @@ void DropUnselectable(PrincipalTrajectories& pca, const ClusteredSettings& s)
 }
 }
 
+template <typename Stored>
 ClusterModel AnalyzeClusters(
-  const Eigen::MatrixXd& b, const ClusteredSettings& s, const ProgressCallback& progress, const RowShare* share)
+  const Stored& b, const ClusteredSettings& s, const ProgressCallback& progress, const RowShare* share)
 {
   const Eigen::Index allRows = share ? static_cast<Eigen::Index>(share->TotalRows) : b.rows();
   if (s.Method == Clusterer::Fixed)
@@ -454,7 +462,8 @@ std::vector<std::uint32_t> InWholeOrder(
 /// One cluster's part of the payload (steps xi-xiii: its mean with q_ref
 /// bits, its bits per component, their ranges and block-coded levels);
 /// decoded, if given, is set to what a reader decodes from it.
-void EncodeCluster(const Eigen::MatrixXd& b, const ClusterModel::Cluster& cluster, int referenceBits,
+template <typename Stored>
+void EncodeCluster(const Stored& b, const ClusterModel::Cluster& cluster, int referenceBits,
   const std::vector<int>& bits, const RowShare* share, const PredictionPlan::Cluster* plan, bool leastSquares,
   const LevelCoding& inTime, ByteWriter& out, PcaGeometry* decoded)
 {
@@ -519,7 +528,8 @@ void EncodeCluster(const Eigen::MatrixXd& b, const ClusterModel::Cluster& cluste
 }
 }
 
-ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const ClusterModel& model, const Rate& rate,
+template <typename Stored>
+ClusteredEncoding EncodeClusteredGeometry(const Stored& b, const ClusterModel& model, const Rate& rate,
   BitAllocation allocation, const RowShare* share, const GeometryPrediction& prediction, ClusterTrials* trials)
 {
   rate.Validate("clustered PCA");
@@ -584,6 +594,15 @@ ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& b, const Cluste
   result.Payload = std::move(out.Data);
   return result;
 }
+
+template ClusterModel AnalyzeClusters(
+  const Eigen::MatrixXd&, const ClusteredSettings&, const ProgressCallback&, const RowShare*);
+template ClusterModel AnalyzeClusters(
+  const Eigen::MatrixXf&, const ClusteredSettings&, const ProgressCallback&, const RowShare*);
+template ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd&, const ClusterModel&, const Rate&,
+  BitAllocation, const RowShare*, const GeometryPrediction&, ClusterTrials*);
+template ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXf&, const ClusterModel&, const Rate&,
+  BitAllocation, const RowShare*, const GeometryPrediction&, ClusterTrials*);
 
 const ClusterTrials::Coded* ClusterTrials::Find(
   std::size_t cluster, int referenceBits, const std::vector<int>& bits) const

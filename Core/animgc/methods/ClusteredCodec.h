@@ -75,7 +75,9 @@ struct ClusterModel
 /// With a share (a parallel run; collective): trajectories are this
 /// process's rows, the labels (given or found) and members its own, the
 /// spectra the whole sequence's clusters'.
-ClusterModel AnalyzeClusters(const Eigen::MatrixXd& trajectories, const ClusteredSettings& settings,
+/// Stored: Eigen::MatrixXd or Eigen::MatrixXf (a float32 trajectory matrix, read as doubles).
+template <typename Stored>
+ClusterModel AnalyzeClusters(const Stored& trajectories, const ClusteredSettings& settings,
   const ProgressCallback& progress = {}, const RowShare* share = nullptr);
 
 /// Bits per component by eq. 2.15 for descending eigenvalues; components
@@ -157,7 +159,9 @@ private:
 /// (without a share), reuses and keeps the clusters of the calls before
 /// and measures each cluster on the geometry a reader decodes from its
 /// part of the payload (Errors).
-ClusteredEncoding EncodeClusteredGeometry(const Eigen::MatrixXd& trajectories, const ClusterModel& model,
+/// Stored: as AnalyzeClusters's.
+template <typename Stored>
+ClusteredEncoding EncodeClusteredGeometry(const Stored& trajectories, const ClusterModel& model,
   const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {},
   ClusterTrials* trials = nullptr);
 

@@ -155,16 +155,8 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
       PointTriangles[static_cast<std::size_t>(next[static_cast<std::size_t>(v)]++)] = static_cast<std::int64_t>(t);
     }
   }
-  // Every triangle by each of its edges (a quad's diagonal is no edge of
-  // the graph, so the graph's edge indices cannot key this).
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      EdgeTriangles.emplace_back(EdgeKey(triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3]), static_cast<std::int64_t>(t));
-    }
-  }
-  std::sort(EdgeTriangles.begin(), EdgeTriangles.end());
+  // The prediction never reads them: a tenth of the mesh's memory.
+  Graph.TriangleEdges = {};
 
   // Breadth first over the points: a point's triangle corners, then its
   // other neighbours (edges of cells without triangles), so that a point's
@@ -217,8 +209,12 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     row[p] = count[static_cast<std::size_t>(labels[p])]++;
   }
   Clusters.resize(static_cast<std::size_t>(clusters));
-  for (Cluster& c : Clusters)
+  for (std::size_t j = 0; j < Clusters.size(); ++j)
   {
+    Cluster& c = Clusters[j];
+    c.Order.reserve(static_cast<std::size_t>(count[j]));
+    c.TermOffsets.reserve(static_cast<std::size_t>(count[j]) + 1);
+    c.NeighbourOffsets.reserve(static_cast<std::size_t>(count[j]) + 1);
     c.TermOffsets.push_back(0);
     c.NeighbourOffsets.push_back(0);
   }
@@ -247,12 +243,17 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
       {
         continue;
       }
-      // The triangles across the edge (a, b) opposite to v.
-      const std::uint64_t edge = mesh.EdgeKey(a, b);
-      auto across = std::lower_bound(mesh.EdgeTriangles.begin(), mesh.EdgeTriangles.end(), std::pair(edge, std::int64_t(0)));
-      for (; across != mesh.EdgeTriangles.end() && across->first == edge; ++across)
+      // The triangles across the edge (a, b) opposite to v: a's triangles
+      // that have b, in triangle order (a quad's diagonal is no edge of the
+      // graph, so the graph's edges cannot say).
+      for (std::int64_t k = mesh.PointTriangleOffsets[a]; k < mesh.PointTriangleOffsets[a + 1]; ++k)
       {
-        for (std::int64_t c : triangles[static_cast<std::size_t>(across->second)])
+        const auto& across = triangles[static_cast<std::size_t>(mesh.PointTriangles[static_cast<std::size_t>(k)])];
+        if (across[0] != b && across[1] != b && across[2] != b)
+        {
+          continue;
+        }
+        for (std::int64_t c : across)
         {
           if (c != a && c != b && c != v && coded(c))
           {
@@ -303,6 +304,12 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     plan.Order.push_back(row[static_cast<std::size_t>(v)]);
     plan.TermOffsets.push_back(static_cast<std::int64_t>(plan.Terms.size()));
     plan.NeighbourOffsets.push_back(static_cast<std::int64_t>(plan.Neighbours.size()));
+  }
+  for (Cluster& c : Clusters)
+  {
+    // Their growth left up to twice the room: the plan lives through the encode.
+    c.Terms.shrink_to_fit();
+    c.Neighbours.shrink_to_fit();
   }
 }
 

@@ -46,13 +46,7 @@ private:
   MeshGraph Graph;
   std::vector<std::int64_t> Traversal;      // points in coding order
   std::vector<std::int64_t> Position;       // Position[Traversal[k]] = k
-  std::vector<std::int64_t> PointTriangleOffsets, PointTriangles; // CSR
-  std::vector<std::pair<std::uint64_t, std::int64_t>> EdgeTriangles; // (EdgeKey, triangle), sorted
-  std::uint64_t EdgeKey(std::int64_t a, std::int64_t b) const
-  {
-    return static_cast<std::uint64_t>(std::min(a, b)) * static_cast<std::uint64_t>(Graph.NumberOfPoints) +
-      static_cast<std::uint64_t>(std::max(a, b));
-  }
+  std::vector<std::int64_t> PointTriangleOffsets, PointTriangles; // CSR, each point's in triangle order
 };
 
 /// The prediction of each member of each cluster (plain PCA: one cluster

@@ -125,14 +125,18 @@ void VertexCorrections::Apply(std::int64_t f, const std::vector<std::int64_t>& p
   }
 }
 
-VertexCorrections ComputeCorrections(const Eigen::MatrixXd& original, const Eigen::MatrixXd& decoded, double bound,
+namespace
+{
+template <typename Stored>
+VertexCorrections CorrectionsOf(const Stored& original, const Eigen::MatrixXd& decoded, double bound,
   bool roundToFloat, const RowShare* share)
 {
   const Eigen::Index nv = original.rows();
   const Eigen::Index nf = original.cols() / 3;
   // Rounding the corrected value to float32 moves it by up to half an ulp per
   // coordinate; keep that margin out of the quantization's share of the bound.
-  double largest = nv > 0 ? std::max(original.cwiseAbs().maxCoeff(), decoded.cwiseAbs().maxCoeff()) : 0.0;
+  double largest =
+    nv > 0 ? std::max(static_cast<double>(original.cwiseAbs().maxCoeff()), decoded.cwiseAbs().maxCoeff()) : 0.0;
   if (share)
   {
     share->Comm->Maximum(&largest, 1);
@@ -170,6 +174,13 @@ VertexCorrections ComputeCorrections(const Eigen::MatrixXd& original, const Eige
     c.FrameOffsets.push_back(static_cast<std::int64_t>(c.Vertices.size()));
   }
   return share ? GatherCorrections(c, *share->Comm) : c;
+}
+}
+
+VertexCorrections ComputeCorrections(const TrajectoryMatrix& original, const Eigen::MatrixXd& decoded, double bound,
+  bool roundToFloat, const RowShare* share)
+{
+  return original.Visit([&](const auto& b) { return CorrectionsOf(b, decoded, bound, roundToFloat, share); });
 }
 
 Bytes VertexCorrections::Serialize() const

@@ -3,6 +3,7 @@
 // bound gets its residual, uniformly quantized, added back.
 #pragma once
 
+#include "animgc/TrajectoryMatrix.h"
 #include "animgc/format/Bytes.h"
 #include "animgc/parallel/Communicator.h"
 
@@ -34,7 +35,7 @@ struct VertexCorrections
 /// InputError when the bound is below what float32 coordinates can hold.
 /// With a share (collective): the rows are this process's, and rank 0
 /// receives the whole file's corrections (the other processes none).
-VertexCorrections ComputeCorrections(const Eigen::MatrixXd& original, const Eigen::MatrixXd& decoded, double bound,
+VertexCorrections ComputeCorrections(const TrajectoryMatrix& original, const Eigen::MatrixXd& decoded, double bound,
   bool roundToFloat, const RowShare* share = nullptr);
 
 } // namespace animgc

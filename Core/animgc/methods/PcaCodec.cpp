@@ -153,9 +153,11 @@ Eigen::MatrixXd PcaGeometry::Trajectories() const
   return b;
 }
 
-PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories, const SpectrumNeed& need)
+template <typename Stored>
+PrincipalTrajectories PcaSpectrum(const Stored& stored, const SpectrumNeed& need)
 {
-  const Eigen::RowVectorXd mean = trajectories.colwise().mean();
+  decltype(auto) trajectories = stored.template cast<double>();
+  const Eigen::RowVectorXd mean = ColumnMeans(stored);
   const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
   if (rows < cols)
   {
@@ -196,8 +198,10 @@ PcaModel EncodePcaModel(
   return model;
 }
 
-Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model)
+template <typename Stored>
+Eigen::MatrixXd FitPcaCoefficients(const Stored& stored, const PcaModel& model)
 {
+  decltype(auto) trajectories = stored.template cast<double>();
   // Least squares for the dequantized (slightly non-orthogonal) basis,
   // around the dequantized mean.
   // By blocks of rows: no centred copy of the whole trajectory matrix.
@@ -212,10 +216,12 @@ Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const Pc
   return coefficients;
 }
 
-PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
+template <typename Stored>
+PcaEncoding EncodePcaGeometry(const Stored& stored, const Rate& rate,
   const ProgressCallback& progress, const PrincipalTrajectories* spectrum, const GeometryPrediction& prediction,
   PcaGeometry* decoded)
 {
+  decltype(auto) trajectories = stored.template cast<double>();
   rate.Validate("PCA");
   ReportProgress(progress, 0.1);
   // The basis comes from the data around its exact mean; the coefficients
@@ -223,16 +229,16 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   PrincipalTrajectories computed;
   if (!spectrum)
   {
-    computed = PcaSpectrum(trajectories);
+    computed = PcaSpectrum(stored);
     spectrum = &computed;
   }
   ReportProgress(progress, 0.6);
-  PcaModel model = EncodePcaModel(trajectories.colwise().mean().transpose(), *spectrum, rate, prediction.InTime);
+  PcaModel model = EncodePcaModel(ColumnMeans(stored).transpose(), *spectrum, rate, prediction.InTime);
   ReportProgress(progress, 0.75);
   Eigen::MatrixXd coefficients(trajectories.rows(), 0);
   if (model.Components > 0)
   {
-    coefficients = FitPcaCoefficients(trajectories, model);
+    coefficients = FitPcaCoefficients(stored, model);
     CoefficientCoding coding(prediction);
     EncodeColumns(coefficients, rate.QuantizationBits, model.Prefix, coding.Coding());
   }
@@ -250,6 +256,15 @@ PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& r
   result.RetainedEnergyPercent = model.RetainedEnergyPercent;
   return result;
 }
+
+template PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd&, const SpectrumNeed&);
+template PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXf&, const SpectrumNeed&);
+template Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd&, const PcaModel&);
+template Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXf&, const PcaModel&);
+template PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd&, const Rate&, const ProgressCallback&,
+  const PrincipalTrajectories*, const GeometryPrediction&, PcaGeometry*);
+template PcaEncoding EncodePcaGeometry(const Eigen::MatrixXf&, const Rate&, const ProgressCallback&,
+  const PrincipalTrajectories*, const GeometryPrediction&, PcaGeometry*);
 
 PcaGeometry DecodePcaGeometry(
   ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)

@@ -43,7 +43,9 @@ struct PcaEncoding
 /// The spectrum the PCA codec selects components from: the principal
 /// trajectories of B around its (unquantized) mean trajectory, all of them
 /// or the leading ones need asks for (SpectrumNeed).
-PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories, const SpectrumNeed& need = {});
+/// Stored: Eigen::MatrixXd or Eigen::MatrixXf (a float32 trajectory matrix, read as doubles).
+template <typename Stored>
+PrincipalTrajectories PcaSpectrum(const Stored& trajectories, const SpectrumNeed& need = {});
 
 /// trajectories: B, N_v x 3N_f. The progress callback gets values in [0, 1].
 /// spectrum: PcaSpectrum(trajectories) when already computed (rate control
@@ -51,7 +53,8 @@ PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd& trajectories, const Spe
 /// prediction, the levels are residuals of it (the file holds PRED).
 /// decoded, if given, is set to the geometry a reader decodes from the
 /// payload: the dequantized mean, basis and coefficients, value for value.
-PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd& trajectories, const Rate& rate,
+template <typename Stored>
+PcaEncoding EncodePcaGeometry(const Stored& trajectories, const Rate& rate,
   const ProgressCallback& progress = {}, const PrincipalTrajectories* spectrum = nullptr,
   const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
 
@@ -73,7 +76,8 @@ PcaModel EncodePcaModel(
   const Eigen::VectorXd& mean, const PrincipalTrajectories& spectrum, const Rate& rate, bool predictInTime);
 
 /// Coefficients of some rows of B for the model's dequantized mean and basis.
-Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd& trajectories, const PcaModel& model);
+template <typename Stored>
+Eigen::MatrixXd FitPcaCoefficients(const Stored& trajectories, const PcaModel& model);
 
 /// Levels of each column of m for its quantizer, column after column; m is
 /// replaced by the dequantized values.

@@ -31,16 +31,21 @@ double Percent(double numerator, double denominator)
 
 namespace
 {
-double SquaredSpread(const Eigen::MatrixXd& original)
+// Stored: a trajectory matrix of doubles or floats, read as doubles.
+template <typename Stored>
+double SquaredSpread(const Stored& stored)
 {
+  decltype(auto) original = stored.template cast<double>();
   // A column of B is one coordinate of one frame; its mean over the rows is
   // that frame's centroid coordinate.
-  const Eigen::RowVectorXd frameCentroids = original.colwise().mean();
+  const Eigen::RowVectorXd frameCentroids = ColumnMeans(stored);
   return (original.rowwise() - frameCentroids).squaredNorm();
 }
 
-double SquaredSpreadTemporalMean(const Eigen::MatrixXd& original)
+template <typename Stored>
+double SquaredSpreadTemporalMean(const Stored& stored)
 {
+  decltype(auto) original = stored.template cast<double>();
   const Eigen::Index nv = original.rows();
   const Eigen::Index nf = original.cols() / 3;
   Eigen::MatrixXd meanFrame = Eigen::MatrixXd::Zero(nv, 3);
@@ -91,18 +96,13 @@ ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::Matri
   return CombineErrors({ s });
 }
 
-ErrorSummary SpreadsOf(const Eigen::MatrixXd& original)
+namespace
 {
-  ErrorSummary s;
-  s.Spread = SquaredSpread(original);
-  s.SpreadTemporalMean = SquaredSpreadTemporalMean(original);
-  s.VertexFrames = static_cast<double>(original.rows()) * static_cast<double>(original.cols() / 3);
-  return s;
-}
-
-ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const ErrorSummary& spreads,
+template <typename Stored>
+ErrorSummary ErrorsByFrames(const Stored& stored, const ErrorSummary& spreads,
   const std::function<void(Eigen::Index, double*)>& frame)
 {
+  decltype(auto) original = stored.template cast<double>();
   ErrorSummary s = spreads;
   const Eigen::Index nf = original.cols() / 3;
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> points(original.rows(), 3);
@@ -120,7 +120,8 @@ ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const Erro
   return CombineErrors({ s });
 }
 
-ErrorSummary RowErrorsByFrames(const Eigen::MatrixXd& original, const std::vector<std::int64_t>& rows,
+template <typename Stored>
+ErrorSummary RowErrors(const Stored& original, const std::vector<std::int64_t>& rows,
   const std::function<void(Eigen::Index, double*)>& frame)
 {
   constexpr std::int64_t FramesPerPiece = 4;
@@ -137,7 +138,7 @@ ErrorSummary RowErrorsByFrames(const Eigen::MatrixXd& original, const std::vecto
         frame(f, points.data());
         for (int k = 0; k < 3; ++k)
         {
-          const double* column = original.col(3 * f + k).data();
+          const auto* column = original.col(3 * f + k).data();
           for (Eigen::Index i = 0; i < n; ++i)
           {
             originals(i, k) = column[rows[static_cast<std::size_t>(i)]];
@@ -158,6 +159,33 @@ ErrorSummary RowErrorsByFrames(const Eigen::MatrixXd& original, const std::vecto
   return s;
 }
 
+}
+
+ErrorSummary SpreadsOf(const TrajectoryMatrix& original)
+{
+  ErrorSummary s;
+  original.Visit(
+    [&](const auto& b)
+    {
+      s.Spread = SquaredSpread(b);
+      s.SpreadTemporalMean = SquaredSpreadTemporalMean(b);
+    });
+  s.VertexFrames = static_cast<double>(original.rows()) * static_cast<double>(original.cols() / 3);
+  return s;
+}
+
+ErrorSummary SummarizeErrorsByFrames(const TrajectoryMatrix& trajectories, const ErrorSummary& spreads,
+  const std::function<void(Eigen::Index, double*)>& frame)
+{
+  return trajectories.Visit([&](const auto& stored) { return ErrorsByFrames(stored, spreads, frame); });
+}
+
+ErrorSummary RowErrorsByFrames(const TrajectoryMatrix& trajectories, const std::vector<std::int64_t>& rows,
+  const std::function<void(Eigen::Index, double*)>& frame)
+{
+  return trajectories.Visit([&](const auto& stored) { return RowErrors(stored, rows, frame); });
+}
+
 ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)
 {
   ErrorSummary s;
@@ -175,7 +203,7 @@ ErrorSummary CombineErrors(const std::vector<ErrorSummary>& blocks)
   return s;
 }
 
-ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
+ErrorSummary SummarizeErrors(const TrajectoryMatrix& original, const Eigen::MatrixXd& reconstructed,
   const std::vector<std::uint8_t>& counted, Communicator& comm)
 {
   std::vector<Eigen::Index> rows;
@@ -188,7 +216,7 @@ ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::Matri
   }
   Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), original.cols());
   Eigen::MatrixXd b(a.rows(), a.cols());
-  GatherRowsInto(original, rows.data(), a);
+  original.Visit([&](const auto& m) { GatherRowsInto(m, rows.data(), a); });
   GatherRowsInto(reconstructed, rows.data(), b);
   const Eigen::Index nf = original.cols() / 3;
   const Eigen::MatrixXd d = VertexDistances(a, b);

@@ -4,6 +4,8 @@
 // blocks, and over the processes of a parallel run. See docs/METRICS.md.
 #pragma once
 
+#include "animgc/TrajectoryMatrix.h"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -41,12 +43,12 @@ ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::Matri
 /// The sums of SummarizeErrors that depend on the original alone (Spread,
 /// SpreadTemporalMean, VertexFrames): a caller measuring many
 /// reconstructions of one sequence computes them once.
-ErrorSummary SpreadsOf(const Eigen::MatrixXd& original);
+ErrorSummary SpreadsOf(const TrajectoryMatrix& original);
 
 /// SummarizeErrors of reconstructed frames given one at a time (frame(f, xyz)
 /// writes frame f as 3 N_v doubles, x y z per point), without a
 /// reconstructed trajectory matrix. spreads: SpreadsOf(original).
-ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const ErrorSummary& spreads,
+ErrorSummary SummarizeErrorsByFrames(const TrajectoryMatrix& original, const ErrorSummary& spreads,
   const std::function<void(Eigen::Index, double*)>& frame);
 
 /// SummarizeErrorsByFrames's SquaredError and MaxError over some rows of
@@ -54,7 +56,7 @@ ErrorSummary SummarizeErrorsByFrames(const Eigen::MatrixXd& original, const Erro
 /// rows (it is called from the current threads). Each frame is summed
 /// alone, the frames' sums added in frame order: the same figures on any
 /// number of threads.
-ErrorSummary RowErrorsByFrames(const Eigen::MatrixXd& original, const std::vector<std::int64_t>& rows,
+ErrorSummary RowErrorsByFrames(const TrajectoryMatrix& original, const std::vector<std::int64_t>& rows,
   const std::function<void(Eigen::Index, double*)>& frame);
 
 /// The errors of a sequence made of blocks (each measured against its own
@@ -66,7 +68,7 @@ class Communicator;
 /// SummarizeErrors (KG, RMS, maximum) of the whole sequence, from each
 /// process's trajectory rows and the flags of the rows it counts.
 /// Collective.
-ErrorSummary SummarizeErrors(const Eigen::MatrixXd& original, const Eigen::MatrixXd& reconstructed,
+ErrorSummary SummarizeErrors(const TrajectoryMatrix& original, const Eigen::MatrixXd& reconstructed,
   const std::vector<std::uint8_t>& counted, Communicator& comm);
 
 } // namespace animgc

@@ -109,7 +109,8 @@ void BroadcastMatrix(Communicator& comm, Eigen::MatrixXd& m)
 namespace
 {
 /// The local rows that are wanted, each with where it is wanted, for WantedRows.
-Bytes PackWantedRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
+template <typename Stored>
+Bytes PackWantedRows(const Stored& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
 {
   std::vector<std::pair<std::int64_t, std::int64_t>> positions; // (row, where it is wanted)
   for (std::size_t k = 0; k < wanted.size(); ++k)
@@ -124,7 +125,8 @@ Bytes PackWantedRows(const Eigen::MatrixXd& local, const RowShare& share, const 
     for (; at != positions.end() && at->first == share.Rows[i]; ++at)
     {
       w.I64(at->second);
-      w.Raw(local.row(static_cast<Eigen::Index>(i)).eval().data(), sizeof(double) * static_cast<std::size_t>(local.cols()));
+      const Eigen::RowVectorXd row = local.row(static_cast<Eigen::Index>(i)).template cast<double>();
+      w.Raw(row.data(), sizeof(double) * static_cast<std::size_t>(local.cols()));
     }
   }
   return std::move(w.Data);
@@ -160,11 +162,14 @@ std::vector<std::int64_t> AllRows(std::int64_t count)
 }
 }
 
-Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
+template <typename Stored>
+Eigen::MatrixXd WholeRows(const Stored& local, const RowShare& share, const std::vector<std::int64_t>& wanted)
 {
   return UnpackRows(share.Comm->AllGather(PackWantedRows(local, share, wanted)),
     static_cast<Eigen::Index>(wanted.size()), local.cols());
 }
+template Eigen::MatrixXd WholeRows(const Eigen::MatrixXd&, const RowShare&, const std::vector<std::int64_t>&);
+template Eigen::MatrixXd WholeRows(const Eigen::MatrixXf&, const RowShare&, const std::vector<std::int64_t>&);
 
 Eigen::MatrixXd RowsOnRoot(const Eigen::MatrixXd& local, const RowShare& share)
 {

@@ -63,7 +63,8 @@ void SumOver(Communicator& comm, Eigen::MatrixXd& m);
 /// Rank 0's m on every process.
 void BroadcastMatrix(Communicator& comm, Eigen::MatrixXd& m);
 /// The rows wanted (indices in the whole matrix), in that order, on every process.
-Eigen::MatrixXd WholeRows(const Eigen::MatrixXd& local, const RowShare& share, const std::vector<std::int64_t>& wanted);
+template <typename Stored> // Eigen::MatrixXd or MatrixXf (a float32 trajectory matrix's rows, widened)
+Eigen::MatrixXd WholeRows(const Stored& local, const RowShare& share, const std::vector<std::int64_t>& wanted);
 /// The whole matrix (TotalRows rows, in order) on rank 0; no rows elsewhere.
 Eigen::MatrixXd RowsOnRoot(const Eigen::MatrixXd& local, const RowShare& share);
 /// Each process's rows (share.Rows, in that order) of the whole matrix rank 0

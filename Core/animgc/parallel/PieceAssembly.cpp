@@ -428,7 +428,7 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     side.Arrays.push_back(std::move(track));
   }
 
-  side.Trajectories.resize(points, 0);
+  side.Trajectories = Eigen::MatrixXd(points, 0);
   result.FileRow.resize(static_cast<std::size_t>(points));
   std::iota(result.FileRow.begin(), result.FileRow.end(), std::int64_t(0));
   if (reorder)
