@@ -18,7 +18,8 @@ add_executable(AnimGCCoreTests
   Core/TestHostileInput.cxx
   Core/TestPieces.cxx
   Core/TestDistributed.cxx
-  Core/TestThreads.cxx)
+  Core/TestThreads.cxx
+  Core/TestTrajectoryMatrix.cxx)
 target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
 target_compile_definitions(AnimGCCoreTests PRIVATE
   ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions"
