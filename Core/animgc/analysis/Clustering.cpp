@@ -13,6 +13,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <utility>
 
 namespace animgc
 {
@@ -176,15 +177,19 @@ Eigen::Index ReducedDimensions(const PrincipalTrajectories& pca, const Subtracti
 /// Subtractive clustering (eq. 2.9-2.11) on the given rows alone, every
 /// row a source and a candidate, in their PCA space (reduced as options
 /// say); returns indices into rows. scaling maps them into the unit cube.
-std::vector<std::int64_t> CentresOfSample(const Eigen::MatrixXd& rows, const ColumnScaling& scaling, int clusters,
+/// The rows are scaled in place and freed once projected: the potentials'
+/// blocks come after, at the clustering's peak.
+std::vector<std::int64_t> CentresOfSample(Eigen::MatrixXd rows, const ColumnScaling& scaling, int clusters,
   const SubtractiveOptions& o, const std::function<void(double)>& progress)
 {
-  Eigen::MatrixXd x = scaling(rows);
+  Eigen::MatrixXd& x = rows;
+  scaling.Into(x, x); // coefficient-wise: in place is safe
   x.rowwise() -= x.colwise().mean();
   const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(x.rows(), x.cols()));
   const PrincipalTrajectories pca = ComputePrincipalTrajectories(x, maxDims, ReducedSpectrum(o));
   const Eigen::Index dims = ReducedDimensions(pca, o);
   const Eigen::MatrixXd z = x * pca.Basis.leftCols(dims);
+  x.resize(0, 0);
   const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
   const double rb = o.RadiusBFactor * o.RadiusA;
   const double rb2 = 0.25 * rb * rb;
@@ -277,7 +282,7 @@ std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clu
       sample.resize(static_cast<Eigen::Index>(picked.size()), cols);
       GatherRowsInto(trajectories, picked.data(), sample);
     }
-    std::vector<std::int64_t> centres = CentresOfSample(sample, *scaling, clusters, o, progress);
+    std::vector<std::int64_t> centres = CentresOfSample(std::move(sample), *scaling, clusters, o, progress);
     for (std::int64_t& c : centres)
     {
       c = picked[static_cast<std::size_t>(c)];
