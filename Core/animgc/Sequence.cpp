@@ -3,11 +3,12 @@
 #include "animgc/Errors.h"
 
 #include <algorithm>
-#include <type_traits>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace animgc
 {
@@ -268,13 +269,15 @@ void SequenceBuilder::Add(double time, const double* points, std::int64_t number
         for (int k = 0; k < 3; ++k)
         {
           const double v = points[3 * i + k];
-          const Scalar stored = static_cast<Scalar>(v);
-          if (!std::isfinite(stored))
+          if (!std::isfinite(v))
           {
-            throw InputError((std::isfinite(v) ? "a coordinate outside float's range at " : "non-finite coordinate at ") +
-              step + ", point " + std::to_string(i));
+            throw InputError("non-finite coordinate at " + step + ", point " + std::to_string(i));
           }
-          b(i, 3 * f + k) = stored;
+          if (std::is_same_v<Scalar, float> && std::abs(v) > std::numeric_limits<float>::max())
+          {
+            throw InputError("a coordinate outside float's range at " + step + ", point " + std::to_string(i));
+          }
+          b(i, 3 * f + k) = static_cast<Scalar>(v);
         }
       }
     });

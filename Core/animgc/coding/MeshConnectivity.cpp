@@ -8,11 +8,11 @@
 #include <draco/mesh/mesh.h>
 
 #include <algorithm>
-#include <type_traits>
 #include <array>
 #include <limits>
 #include <memory>
 #include <map>
+#include <type_traits>
 
 namespace animgc
 {

@@ -12,9 +12,9 @@
 #include "animgc/parallel/Threads.h"
 
 #include <algorithm>
-#include <type_traits>
 #include <limits>
 #include <optional>
+#include <type_traits>
 
 namespace animgc
 {
