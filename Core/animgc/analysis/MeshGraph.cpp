@@ -262,7 +262,7 @@ void MeshGraph::NeighbourhoodEdges(
   }
 }
 
-MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints)
+MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints, bool withTriangleEdges)
 {
   Collector c;
   if (topology.Kind == DatasetKind::PolyData)
@@ -320,10 +320,13 @@ MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints)
                       [](const std::array<std::int64_t, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[2] == t[0]; }),
     g.Triangles.end());
   g.Triangles.shrink_to_fit();
-  g.TriangleEdges.reserve(g.Triangles.size());
-  for (const auto& t : g.Triangles)
+  if (withTriangleEdges)
   {
-    g.TriangleEdges.push_back({ g.FindEdge(t[1], t[2]), g.FindEdge(t[2], t[0]), g.FindEdge(t[0], t[1]) });
+    g.TriangleEdges.reserve(g.Triangles.size());
+    for (const auto& t : g.Triangles)
+    {
+      g.TriangleEdges.push_back({ g.FindEdge(t[1], t[2]), g.FindEdge(t[2], t[0]), g.FindEdge(t[0], t[1]) });
+    }
   }
   g.IncidentOffsets.assign(static_cast<std::size_t>(numberOfPoints) + 1, 0);
   for (const auto& e : g.Edges)

@@ -18,7 +18,7 @@ struct MeshGraph
   /// Triangles of the 2D cells (polygons fanned, quads split, strips unrolled).
   std::vector<std::array<std::int64_t, 3>> Triangles;
   /// For each triangle, the indices in Edges of its edges (b,c), (c,a), (a,b):
-  /// the edge opposite to each corner.
+  /// the edge opposite to each corner. Empty when built without them.
   std::vector<std::array<std::int64_t, 3>> TriangleEdges;
   /// Edges incident to each vertex (CSR: IncidentOffsets has N_v + 1 entries).
   std::vector<std::int64_t> IncidentOffsets;
@@ -34,7 +34,9 @@ struct MeshGraph
 
 /// Edges come from every cell type: linear cells by their edge tables,
 /// quadratic cells split at their mid-edge nodes, polyhedra by their faces,
-/// unknown types as a closed polygon through their points.
-MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints);
+/// unknown types as a closed polygon through their points. Without
+/// withTriangleEdges, TriangleEdges stays empty: only DMPD reads them, and
+/// they are a tenth of a large mesh's graph.
+MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints, bool withTriangleEdges = true);
 
 } // namespace animgc

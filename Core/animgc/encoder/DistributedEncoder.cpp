@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <limits>
 #include <optional>
-#include <type_traits>
 
 namespace animgc
 {
@@ -417,7 +416,7 @@ PieceReconstruction ReconstructPiece(const DistributedEncoding& encoded, Communi
   return r;
 }
 
-/// The rows of m (a TrajectoryMatrix or a matrix of doubles) of the points this piece stores.
+/// The rows of m of the points this piece stores.
 template <typename Matrix>
 Eigen::MatrixXd StoredRows(const Matrix& m, const std::vector<std::uint8_t>& stored)
 {
@@ -430,14 +429,7 @@ Eigen::MatrixXd StoredRows(const Matrix& m, const std::vector<std::uint8_t>& sto
     }
   }
   Eigen::MatrixXd rows(static_cast<Eigen::Index>(kept.size()), m.cols());
-  if constexpr (std::is_same_v<Matrix, TrajectoryMatrix>)
-  {
-    m.Visit([&](const auto& b) { GatherRowsInto(b, kept.data(), rows); });
-  }
-  else
-  {
-    GatherRowsInto(m, kept.data(), rows);
-  }
+  GatherRowsInto(m, kept.data(), rows);
   return rows;
 }
 }
@@ -491,7 +483,8 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
         stored.Rows.push_back(layout.FileRows[i]);
       }
     }
-    const VertexCorrections corrections = ComputeCorrections(StoredRows(piece.Local.Trajectories, layout.Stored),
+    const VertexCorrections corrections = ComputeCorrections(
+      piece.Local.Trajectories.Visit([&](const auto& b) { return StoredRows(b, layout.Stored); }),
       StoredRows(decoded.Trajectories, layout.Stored), target.MaxVertexError,
       decoded.File.Header.PointType == ScalarType::Float, &stored);
     result = encoder.Encode(rate, &corrections);

@@ -183,7 +183,8 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   else if (options.Codec == Method::SVD)
   {
-    Svd = AnalyzeSvd(sequence.Trajectories.AsDouble(WidenedForSvd), sequence.Cells, options.Svd);
+    SvdInput = &sequence.Trajectories.AsDouble(WidenedForSvd);
+    Svd = AnalyzeSvd(*SvdInput, sequence.Cells, options.Svd);
   }
   else
   {
@@ -281,8 +282,7 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
   }
   if (Settings.Codec == Method::SVD)
   {
-    const Eigen::MatrixXd& b = Source.Trajectories.SinglePrecision() ? WidenedForSvd : Source.Trajectories.Double();
-    const SvdEncoding layered = EncodeSvdGeometry(b, Svd, rate, Settings.Allocation);
+    const SvdEncoding layered = EncodeSvdGeometry(*SvdInput, Svd, rate, Settings.Allocation);
     out.File = WriteBlockFile(Source, SideChunks, Bounds, rate, GeometryOf(layered), corrections);
     return out;
   }

@@ -96,6 +96,9 @@ class SequenceEncoder
 {
 public:
   SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress = {});
+  // SvdInput may point into this object.
+  SequenceEncoder(const SequenceEncoder&) = delete;
+  SequenceEncoder& operator=(const SequenceEncoder&) = delete;
   /// corrections: the chunk VCOR (MaxVertexError), or none.
   EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
   struct Measured
@@ -129,6 +132,7 @@ private:
   ClusterModel Clusters;          // CPCA, S-CPCA, OPCA
   SvdModel Svd;                   // SVD
   Eigen::MatrixXd WidenedForSvd;  // SVD of a float32 B: its values as doubles (SVD reads B in double)
+  const Eigen::MatrixXd* SvdInput = nullptr; // SVD: B's doubles, or WidenedForSvd
   bool FromArray = false;         // the side chunks hold a PREF: no geometry is coded
   std::optional<PredictionMesh> Mesh; // with a coefficient prediction
   std::optional<PredictionPlan> Plan; // Mesh's plan for the analysis's clusters (PCA: one)

@@ -245,14 +245,15 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
           const Unique& part = uniques[static_cast<std::size_t>(u)];
           const std::int32_t c = part.Component[k];
           const std::vector<std::int64_t>& points = componentPoints[lead.Blocks[k]][static_cast<std::size_t>(c)];
-          for (std::size_t r = 0; r < points.size(); ++r)
-          {
-            for (int k = 0; k < 3; ++k)
+          block.Trajectories.Visit(
+            [&](const auto& b)
             {
-              trajectories(firstRow[static_cast<std::size_t>(u)] + static_cast<std::int64_t>(r), 3 * column + k) =
-                block.Trajectories(points[r], 3 * f + k);
-            }
-          }
+              for (std::size_t r = 0; r < points.size(); ++r)
+              {
+                trajectories.block(firstRow[static_cast<std::size_t>(u)] + static_cast<std::int64_t>(r), 3 * column, 1, 3) =
+                  b.block(points[r], 3 * f, 1, 3).template cast<double>();
+              }
+            });
         }
       }
     }

@@ -132,7 +132,8 @@ double ResidualCost(std::int64_t residual)
 } // namespace
 
 PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoints)
-  : Graph(BuildMeshGraph(cells, numberOfPoints))
+  // The prediction never reads the triangles' edges.
+  : Graph(BuildMeshGraph(cells, numberOfPoints, /*withTriangleEdges=*/false))
 {
   const std::size_t points = static_cast<std::size_t>(numberOfPoints);
   const auto& triangles = Graph.Triangles;
@@ -155,8 +156,6 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
       PointTriangles[static_cast<std::size_t>(next[static_cast<std::size_t>(v)]++)] = static_cast<std::int64_t>(t);
     }
   }
-  // The prediction never reads them: a tenth of the mesh's memory.
-  Graph.TriangleEdges = {};
 
   // Breadth first over the points: a point's triangle corners, then its
   // other neighbours (edges of cells without triangles), so that a point's
