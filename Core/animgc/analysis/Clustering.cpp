@@ -200,11 +200,13 @@ std::vector<std::int64_t> CentresOfSample(Eigen::MatrixXd rows, const ColumnScal
     Eigen::MatrixXd d2 = -2.0 * z.middleRows(first, count) * z.transpose();
     d2.rowwise() += norms.transpose();
     d2.colwise() += norms.segment(first, count);
-    d2 = d2.cwiseMax(0.0); // in place: a block is 512 x 8,192 doubles
+    d2 = d2.cwiseMax(0.0); // in place: a block is up to 128 x 8,192 doubles
     return d2;
   };
   Eigen::VectorXd potential(z.rows());
-  ForEachRange(z.rows(), 512,
+  // 8 MB of potentials per thread; a row's values do not depend on its block.
+  constexpr Eigen::Index potentialRows = 128;
+  ForEachRange(z.rows(), potentialRows,
     [&](Eigen::Index first, Eigen::Index count)
     {
       // The exponentials in one linear (vectorized) pass, in place, then

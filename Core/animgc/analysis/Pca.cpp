@@ -40,7 +40,7 @@ void FixSigns(Eigen::MatrixXd& vectors)
 /// The lower triangle of gram += block^T block, by panels of columns
 /// computed in parallel. The panels do not depend on the thread count, so
 /// neither do the sums' rounding and the basis.
-void AddLowerGram(const Eigen::MatrixXd& block, Eigen::MatrixXd& gram)
+void AddLowerGram(const Eigen::Ref<const Eigen::MatrixXd>& block, Eigen::MatrixXd& gram)
 {
   constexpr Eigen::Index PanelColumns = 32;
   const Eigen::Index cols = block.cols();
@@ -52,6 +52,20 @@ void AddLowerGram(const Eigen::MatrixXd& block, Eigen::MatrixXd& gram)
       gram.block(first, first, width, width).triangularView<Eigen::Lower>() += panel.topRows(width);
       gram.block(first + width, first, below - width, width) += panel.bottomRows(below - width);
     });
+}
+
+/// The lower triangle of the Gram matrix of rows [0, rows), summed by
+/// blocks of RowsPerBlock(cols) rows: blockOf(first, count) gives each.
+template <typename BlockOf>
+Eigen::MatrixXd LowerGramByBlocks(Eigen::Index rows, Eigen::Index cols, BlockOf&& blockOf)
+{
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
+  const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
+  for (Eigen::Index first = 0; first < rows; first += rowsPerBlock)
+  {
+    AddLowerGram(blockOf(first, std::min(rowsPerBlock, rows - first)), gram);
+  }
+  return gram;
 }
 
 /// The leading eigenpairs of a Gram matrix (lower triangle) by Lanczos,
@@ -122,9 +136,11 @@ PrincipalTrajectories ComputePrincipalTrajectories(
   const Eigen::Index cols = centred.cols();
   if (rows >= cols)
   {
-    return PrincipalTrajectoriesByBlocks(
-      rows, cols, [&centred](Eigen::Index first, Eigen::MatrixXd& block) { block = centred.middleRows(first, block.rows()); },
-      maxComponents, nullptr, need);
+    // The rows read in place (a product packs its operands: the same sums
+    // as PrincipalTrajectoriesByBlocks's copied blocks, without their 8 MB).
+    return PrincipalTrajectoriesOfGram(
+      LowerGramByBlocks(rows, cols, [&centred](Eigen::Index first, Eigen::Index count) { return centred.middleRows(first, count); }),
+      maxComponents, need);
   }
   PrincipalTrajectories result;
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(rows, rows);
@@ -157,15 +173,14 @@ PrincipalTrajectories ComputePrincipalTrajectories(
 PrincipalTrajectories PrincipalTrajectoriesByBlocks(Eigen::Index rows, Eigen::Index cols, const RowBlockSource& source,
   Eigen::Index maxComponents, Communicator* comm, const SpectrumNeed& need)
 {
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::MatrixXd block;
-  const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
-  for (Eigen::Index first = 0; first < rows; first += rowsPerBlock)
-  {
-    block.resize(std::min(rowsPerBlock, rows - first), cols);
-    source(first, block);
-    AddLowerGram(block, gram);
-  }
+  Eigen::MatrixXd gram = LowerGramByBlocks(rows, cols,
+    [&](Eigen::Index first, Eigen::Index count) -> const Eigen::MatrixXd&
+    {
+      block.resize(count, cols);
+      source(first, block);
+      return block;
+    });
   if (!comm)
   {
     return PrincipalTrajectoriesOfGram(gram, maxComponents, need);

@@ -11,7 +11,6 @@
 #include <array>
 #include <limits>
 #include <memory>
-#include <map>
 #include <type_traits>
 
 namespace animgc
@@ -506,25 +505,34 @@ std::optional<CoderOrder> EncodeTrianglesInCoderOrder(
     }
   }
   // Match decoded triangles to the input's; a repeated triangle takes its
-  // copies in input order.
-  std::map<Triangle, std::vector<std::int64_t>> where;
-  for (std::size_t t = count; t-- > 0;)
+  // copies in input order. Sorted pairs, not a map: a map's node per
+  // triangle is tens of megabytes of small allocations on a large mesh.
+  std::vector<std::pair<Triangle, std::int64_t>> where(count);
+  for (std::size_t t = 0; t < count; ++t)
   {
-    where[Canonical({ connectivity[3 * t], connectivity[3 * t + 1], connectivity[3 * t + 2] })].push_back(
-      static_cast<std::int64_t>(t));
+    where[t] = { Canonical({ connectivity[3 * t], connectivity[3 * t + 1], connectivity[3 * t + 2] }),
+      static_cast<std::int64_t>(t) };
   }
+  std::sort(where.begin(), where.end());
+  std::vector<std::uint32_t> copiesTaken(count, 0); // at the first entry of each triangle
   order.Connectivity.reserve(connectivity.size());
   for (const Triangle& t : withIndex.Triangles)
   {
     const Triangle original = Canonical({ withIndex.PointValues[static_cast<std::size_t>(t[0])],
       withIndex.PointValues[static_cast<std::size_t>(t[1])], withIndex.PointValues[static_cast<std::size_t>(t[2])] });
-    auto it = where.find(original);
-    if (it == where.end() || it->second.empty())
+    const std::size_t first = static_cast<std::size_t>(
+      std::lower_bound(where.begin(), where.end(), std::make_pair(original, std::int64_t(-1))) - where.begin());
+    if (first == count)
     {
       return std::nullopt;
     }
-    order.TriangleFromCoder.push_back(it->second.back());
-    it->second.pop_back();
+    const std::size_t copy = first + copiesTaken[first];
+    if (copy >= count || where[copy].first != original)
+    {
+      return std::nullopt;
+    }
+    ++copiesTaken[first];
+    order.TriangleFromCoder.push_back(where[copy].second);
     order.Connectivity.insert(order.Connectivity.end(), t.begin(), t.end());
   }
   return order;
