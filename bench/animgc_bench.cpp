@@ -5,11 +5,12 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
-//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG]
+//        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG] [--peak-trace]
 //        (a generated waving sheet, float32, compressed (into FILE.agc if given) with N threads
 //        (default: every core) and decoded with progress; peak memory against raw; --dump
 //        writes the points for the peers: u64 N_v, u64 N_f, float32 [N_f][N_v][3]; --target-kg
-//        searches the rate for a KG error, percent)
+//        searches the rate for a KG error, percent; --peak-trace prints the peak resident MiB
+//        whenever it grew since the last progress report, to find the encoder's stage at its peak)
 //        animgc_bench segmentation POINTS FRAMES (a generated sequence: grids
 //        of 1024 points, one more every 100 frames, POINTS in the last block)
 // TRAJECTORIES.f64: u64 N_v, u64 N_f, then B (N_v x 3N_f) as float64, row-major.
@@ -250,7 +251,7 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 /// A generated sheet of about POINTS points waving over FRAMES frames
 /// (float32 input), compressed and decoded by the Core with progress on
 /// stderr; peak memory against the raw float32 size.
-int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads, const char* dump,
+int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads, const char* dump, bool peakTrace,
   double targetKG)
 {
   const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
@@ -308,8 +309,14 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   options.Rate.EnergyThreshold = 99.99;
   options.Threads = threads;
   int lastPercent = -1;
-  const auto progress = [&lastPercent](double p)
+  double lastPeak = 0.0;
+  const auto progress = [&lastPercent, &lastPeak, peakTrace](double p)
   {
+    if (peakTrace && PeakMegabytes() > lastPeak)
+    {
+      lastPeak = PeakMegabytes();
+      std::cerr << "peak " << lastPeak << " MiB at progress " << p << "\n";
+    }
     const int percent = static_cast<int>(100.0 * p);
     if (percent / 10 != lastPercent / 10)
     {
@@ -445,8 +452,14 @@ int main(int argc, char* argv[])
       const char* dump = nullptr;
       int threads = 0;
       double targetKG = 0.0;
+      bool peakTrace = false;
       for (int a = 5; a < argc; ++a)
       {
+        if (std::string(argv[a]) == "--peak-trace")
+        {
+          peakTrace = true;
+          continue;
+        }
         if (std::string(argv[a]) == "--target-kg" && a + 1 < argc)
         {
           targetKG = std::stod(argv[++a]);
@@ -465,7 +478,7 @@ int main(int argc, char* argv[])
           output = argv[a];
         }
       }
-      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump, targetKG);
+      return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump, peakTrace, targetKG);
     }
     if (argc == 4 && std::string(argv[1]) == "segmentation")
     {

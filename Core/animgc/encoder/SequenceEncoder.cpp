@@ -202,15 +202,17 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   if (Prediction.NeedsMesh())
   {
-    // The plan depends on the mesh and the clusters only: once for every rate.
-    Mesh.emplace(sequence.Cells, sequence.NumberOfPoints);
+    // The plan depends on the mesh and the clusters only: once for every
+    // rate. The coders read the plan alone, so the mesh (a tenth or more of
+    // a large sequence's memory) is freed here.
+    const PredictionMesh mesh(sequence.Cells, sequence.NumberOfPoints);
     if (options.Codec == Method::PCA)
     {
-      Plan.emplace(*Mesh, std::vector<int>(static_cast<std::size_t>(sequence.NumberOfPoints), 0), 1);
+      Plan.emplace(mesh, std::vector<int>(static_cast<std::size_t>(sequence.NumberOfPoints), 0), 1);
     }
     else
     {
-      Plan.emplace(*Mesh, Clusters.Labels, static_cast<int>(Clusters.Clusters.size()));
+      Plan.emplace(mesh, Clusters.Labels, static_cast<int>(Clusters.Clusters.size()));
     }
   }
   stage(1.0);
@@ -270,7 +272,7 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
     PcaGeometry geometry;
     const PcaEncoding pca = Source.Trajectories.Visit(
       [&](const auto& b)
-      { return EncodePcaGeometry(b, rate, {}, &Spectrum, Prediction.With(Mesh, Plan), trials ? &geometry : nullptr); });
+      { return EncodePcaGeometry(b, rate, {}, &Spectrum, Prediction.With(std::nullopt, Plan), trials ? &geometry : nullptr); });
     if (trials)
     {
       std::vector<std::int64_t> everyRow(static_cast<std::size_t>(Source.NumberOfPoints));
@@ -290,7 +292,7 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
     [&](const auto& b)
     {
       return EncodeClusteredGeometry(
-        b, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(Mesh, Plan), trials);
+        b, Clusters, rate, Settings.Allocation, nullptr, Prediction.With(std::nullopt, Plan), trials);
     });
   if (trials)
   {

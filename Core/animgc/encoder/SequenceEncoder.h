@@ -134,8 +134,7 @@ private:
   Eigen::MatrixXd WidenedForSvd;  // SVD of a float32 B: its values as doubles (SVD reads B in double)
   const Eigen::MatrixXd* SvdInput = nullptr; // SVD: B's doubles, or WidenedForSvd
   bool FromArray = false;         // the side chunks hold a PREF: no geometry is coded
-  std::optional<PredictionMesh> Mesh; // with a coefficient prediction
-  std::optional<PredictionPlan> Plan; // Mesh's plan for the analysis's clusters (PCA: one)
+  std::optional<PredictionPlan> Plan; // with a coefficient prediction: the mesh's plan for the analysis's clusters (PCA: one)
   BlockPrediction Prediction;
 };
 
