@@ -11,6 +11,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <type_traits>
 
 namespace animgc
@@ -196,9 +197,24 @@ Triangle Canonical(const Triangle& t)
 
 /// Each point's triangles, rotated to start at it, in an order both sides
 /// rebuild from the triangle set alone; triangles leave as they are used.
+/// The lists are one array (CSR), not a vector per point: a large mesh's
+/// hundreds of thousands of small blocks stayed resident after they were
+/// freed.
 class Incidence
 {
 public:
+  using Corner = std::array<std::int64_t, 3>; // (next, previous, triangle)
+  /// A point's unused triangles.
+  struct Range
+  {
+    const Corner* First;
+    const Corner* Last;
+    const Corner* begin() const { return First; }
+    const Corner* end() const { return Last; }
+    std::size_t size() const { return static_cast<std::size_t>(Last - First); }
+    const Corner& operator[](std::size_t i) const { return First[i]; }
+  };
+
   /// Returns false if a point is in more than MaxTrianglesPerVertex triangles.
   /// Memory follows the triangles, not the point count a file claims.
   bool Build(const std::vector<Triangle>& triangles, std::int64_t)
@@ -211,41 +227,50 @@ public:
     std::sort(Points.begin(), Points.end());
     Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
     Points.shrink_to_fit(); // it held every corner
-    Corners.assign(Points.size(), {});
-    Used.assign(triangles.size(), false);
+    Offsets.assign(Points.size() + 1, 0);
+    for (const Triangle& t : triangles)
+    {
+      for (std::int64_t p : t)
+      {
+        if (++Offsets[static_cast<std::size_t>(Slot(p)) + 1] > static_cast<std::int64_t>(MaxTrianglesPerVertex))
+        {
+          return false;
+        }
+      }
+    }
+    std::partial_sum(Offsets.begin(), Offsets.end(), Offsets.begin());
+    Corners.resize(static_cast<std::size_t>(Offsets.back()));
+    Ends.assign(Offsets.begin(), Offsets.end() - 1);
     for (std::size_t t = 0; t < triangles.size(); ++t)
     {
       for (int k = 0; k < 3; ++k)
       {
-        auto& list = Corners[static_cast<std::size_t>(Slot(triangles[t][k]))];
-        if (list.size() == MaxTrianglesPerVertex)
-        {
-          return false;
-        }
-        list.push_back({ triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3], static_cast<std::int64_t>(t) });
+        Corners[static_cast<std::size_t>(Ends[static_cast<std::size_t>(Slot(triangles[t][k]))]++)] = {
+          triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3], static_cast<std::int64_t>(t) };
       }
     }
-    for (auto& list : Corners)
+    for (std::size_t slot = 0; slot < Points.size(); ++slot)
     {
-      std::sort(list.begin(), list.end());
+      std::sort(Corners.begin() + Offsets[slot], Corners.begin() + Ends[slot]);
     }
+    Used.assign(triangles.size(), false);
     return true;
   }
 
   /// The unused triangles at point p, as (next, previous, triangle).
-  const std::vector<std::array<std::int64_t, 3>>& Candidates(std::int64_t p)
+  Range Candidates(std::int64_t p)
   {
-    static const std::vector<std::array<std::int64_t, 3>> none;
     const std::int64_t slot = Slot(p);
     if (slot < 0)
     {
-      return none;
+      return { nullptr, nullptr };
     }
-    auto& list = Corners[static_cast<std::size_t>(slot)];
-    list.erase(std::remove_if(list.begin(), list.end(),
-                 [this](const std::array<std::int64_t, 3>& c) { return Used[static_cast<std::size_t>(c[2])]; }),
-      list.end());
-    return list;
+    Corner* first = Corners.data() + Offsets[static_cast<std::size_t>(slot)];
+    std::int64_t& end = Ends[static_cast<std::size_t>(slot)];
+    end = Offsets[static_cast<std::size_t>(slot)] +
+      (std::remove_if(first, Corners.data() + end, [this](const Corner& c) { return Used[static_cast<std::size_t>(c[2])]; }) -
+        first);
+    return { first, Corners.data() + end };
   }
 
   void Use(std::int64_t triangle) { Used[static_cast<std::size_t>(triangle)] = true; }
@@ -258,8 +283,10 @@ private:
     return it != Points.end() && *it == p ? it - Points.begin() : -1;
   }
 
-  std::vector<std::int64_t> Points; // the points of the triangles, ascending
-  std::vector<std::vector<std::array<std::int64_t, 3>>> Corners;
+  std::vector<std::int64_t> Points;  // the points of the triangles, ascending
+  std::vector<std::int64_t> Offsets; // per point, CSR into Corners
+  std::vector<std::int64_t> Ends;    // per point, the end of its unused corners
+  std::vector<Corner> Corners;
   std::vector<bool> Used;
 };
 
@@ -316,7 +343,7 @@ std::optional<Bytes> EncodeOrder(
       models.FirstDelta.Encode(encoder, ZigZag(static_cast<std::int32_t>(corner[0] - previousFirst)));
     }
     previousFirst = corner[0];
-    const auto& candidates = incidence.Candidates(corner[0]);
+    const Incidence::Range candidates = incidence.Candidates(corner[0]);
     const auto match = std::find_if(candidates.begin(), candidates.end(),
       [corner](const std::array<std::int64_t, 3>& c) { return c[0] == corner[1] && c[1] == corner[2]; });
     if (match == candidates.end())
@@ -413,7 +440,7 @@ std::vector<std::int64_t> DecodeTriangles(ByteReader& r, std::int64_t numberOfPo
       }
     }
     previousFirst = first;
-    const auto& candidates = incidence.Candidates(first);
+    const Incidence::Range candidates = incidence.Candidates(first);
     const std::uint32_t choice = candidates.size() > 1 ? models.Choice.Decode(decoder) : 0;
     if (choice >= candidates.size())
     {

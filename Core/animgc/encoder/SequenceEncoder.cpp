@@ -156,6 +156,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
     }
   }
   Bounds = BoundsOf(sequence.Trajectories);
+  ReleaseFreedMemory(); // the connectivity coder's tables
   if (progress)
   {
     progress(0.05);
@@ -200,6 +201,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     Prediction = PredictionFor(options.Codec, AnyCellJoinsPoints(sequence.Cells), sequence.NumberOfPoints, options);
   }
+  ReleaseFreedMemory(); // the analysis's
   if (Prediction.NeedsMesh())
   {
     // The plan depends on the mesh and the clusters only: once for every
@@ -215,6 +217,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
       Plan.emplace(mesh, Clusters.Labels, static_cast<int>(Clusters.Clusters.size()));
     }
   }
+  ReleaseFreedMemory(); // the mesh's, before the coders' (other threads') blocks
   stage(1.0);
 }
 

@@ -7,6 +7,10 @@
 #include <thread>
 #include <vector>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace animgc
 {
 
@@ -122,6 +126,13 @@ void ForEachRange(std::int64_t count, std::int64_t pieceSize,
       work(first, std::min(pieceSize, count - first));
     },
     progress);
+}
+
+void ReleaseFreedMemory()
+{
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 } // namespace animgc

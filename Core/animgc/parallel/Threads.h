@@ -49,4 +49,11 @@ void ForEachRange(std::int64_t count, std::int64_t pieceSize,
   const std::function<void(std::int64_t first, std::int64_t size)>& work,
   const std::function<void(double)>& progress = {});
 
+/// Hands the free pages of every heap arena back to the system (glibc's
+/// malloc_trim; nothing on other C libraries). Each thread's arena, and the
+/// main heap below its top, keep what was freed resident, so the peaks of
+/// the encoder's stages would add up in its resident size: it calls this
+/// between them.
+void ReleaseFreedMemory();
+
 } // namespace animgc
