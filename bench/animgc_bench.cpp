@@ -312,10 +312,14 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   double lastPeak = 0.0;
   const auto progress = [&lastPercent, &lastPeak, peakTrace](double p)
   {
-    if (peakTrace && PeakMegabytes() > lastPeak)
+    if (peakTrace)
     {
-      lastPeak = PeakMegabytes();
-      std::cerr << "peak " << lastPeak << " MiB at progress " << p << "\n";
+      const double peak = PeakMegabytes();
+      if (peak > lastPeak)
+      {
+        lastPeak = peak;
+        std::cerr << "peak " << peak << " MiB at progress " << p << "\n";
+      }
     }
     const int percent = static_cast<int>(100.0 * p);
     if (percent / 10 != lastPercent / 10)

@@ -134,6 +134,16 @@ BlockGeometry GeometryOf(const SvdEncoding& layered)
   return g;
 }
 
+namespace
+{
+/// The prediction plan of the given clusters over the sequence's mesh; the
+/// mesh itself lives only while the plan is made.
+PredictionPlan PlanOverMesh(const Sequence& sequence, const std::vector<int>& labels, int clusters)
+{
+  return PredictionPlan(PredictionMesh(sequence.Cells, sequence.NumberOfPoints), labels, clusters);
+}
+}
+
 SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress)
   : Source(sequence)
   , Settings(options)
@@ -206,18 +216,12 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     // The plan depends on the mesh and the clusters only: once for every
     // rate. The coders read the plan alone, so the mesh (a tenth or more of
-    // a large sequence's memory) is freed here.
-    const PredictionMesh mesh(sequence.Cells, sequence.NumberOfPoints);
-    if (options.Codec == Method::PCA)
-    {
-      Plan.emplace(mesh, std::vector<int>(static_cast<std::size_t>(sequence.NumberOfPoints), 0), 1);
-    }
-    else
-    {
-      Plan.emplace(mesh, Clusters.Labels, static_cast<int>(Clusters.Clusters.size()));
-    }
+    // a large sequence's memory) is freed once it is made.
+    Plan.emplace(options.Codec == Method::PCA
+        ? PlanOverMesh(sequence, std::vector<int>(static_cast<std::size_t>(sequence.NumberOfPoints), 0), 1)
+        : PlanOverMesh(sequence, Clusters.Labels, static_cast<int>(Clusters.Clusters.size())));
+    ReleaseFreedMemory(); // the mesh's, before the coders' (other threads') blocks
   }
-  ReleaseFreedMemory(); // the mesh's, before the coders' (other threads') blocks
   stage(1.0);
 }
 
