@@ -1,7 +1,7 @@
 #include "vtkAnimGCCompressionSettings.h"
 
 #include "animgc/Rate.h"
-#include "animgc/encoder/ArrayErrors.h"
+#include "animgc/methods/ArrayBounds.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/parallel/Threads.h"
 

@@ -7,7 +7,7 @@
 #include "AnimGCBridgeModule.h"
 
 #include "animgc/Sequence.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 
 #include <vtkSmartPointer.h>
 

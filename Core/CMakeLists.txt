@@ -18,24 +18,30 @@ add_library(AnimGCCore STATIC
   animgc/coding/MeshConnectivity.cpp
   animgc/coding/Quantizer.cpp
   animgc/coding/RangeCoder.cpp
-  animgc/encoder/ArrayErrors.cpp
   animgc/encoder/DistributedEncoder.cpp
   animgc/encoder/RateControl.cpp
   animgc/encoder/SequenceEncoder.cpp
   animgc/encoder/TrackedObjectEncoder.cpp
+  animgc/file/FileReader.cpp
+  animgc/file/FileWriter.cpp
+  animgc/file/SideChunks.cpp
   animgc/format/Container.cpp
   animgc/format/FileHeader.cpp
-  animgc/format/FileReader.cpp
-  animgc/format/FileWriter.cpp
   animgc/format/Lossless.cpp
-  animgc/format/SideChunks.cpp
+  animgc/methods/ArrayBounds.cpp
   animgc/methods/ArrayCodec.cpp
-  animgc/methods/CoefficientPrediction.cpp
   animgc/methods/ClusteredCodec.cpp
+  animgc/methods/ClusteredMethod.cpp
+  animgc/methods/CoefficientPrediction.cpp
   animgc/methods/Corrections.cpp
+  animgc/methods/GeometryMethod.cpp
+  animgc/methods/MethodTable.cpp
+  animgc/methods/ObjectMethods.cpp
   animgc/methods/PcaCodec.cpp
+  animgc/methods/PcaMethod.cpp
   animgc/methods/SpatialLayers.cpp
   animgc/methods/SvdCodec.cpp
+  animgc/methods/SvdMethod.cpp
   animgc/metrics/Aisted.cpp
   animgc/metrics/ArrayErrors.cpp
   animgc/metrics/Distortion.cpp

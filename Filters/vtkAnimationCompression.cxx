@@ -7,7 +7,7 @@
 #include "vtkAnimGCCompressionSettings.h"
 
 #include "animgc/Figures.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/metrics/ArrayErrors.h"
 #include "animgc/metrics/KGError.h"

@@ -6,7 +6,7 @@
 
 #include "animgc/Figures.h"
 #include "animgc/format/Container.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>

@@ -33,6 +33,9 @@ gtest_discover_tests(AnimGCCoreTests TEST_PREFIX "Core." DISCOVERY_TIMEOUT 60)
 # The TTK rule: Core stays free of VTK.
 add_test(NAME AnimGC.CoreHasNoVTK
   COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/Core -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreHasNoVTK.cmake)
+# Its folders are layers: no include from a lower one into a higher one.
+add_test(NAME AnimGC.CoreLayersByDirection
+  COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/Core -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreLayers.cmake)
 
 # The per-proxy documentation page is generated from the XML and stays current.
 find_package(Python3 COMPONENTS Interpreter)

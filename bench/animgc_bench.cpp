@@ -17,10 +17,10 @@
 // TRIANGLES.i64: u64 count, then count x 3 int64 point indices.
 // The metrics mode compares the sequence with its PCA reconstruction
 // (99.9 %, 12 bits) and times STED + AISTED, DMPD, and the full set.
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
-#include "animgc/format/SideChunks.h"
+#include "animgc/file/SideChunks.h"
 #include "animgc/metrics/Distortion.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/analysis/Segmentation.h"

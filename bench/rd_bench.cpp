@@ -8,7 +8,7 @@
 // Rates are geometry only (connectivity and side data excluded) for every
 // codec; Draco's connectivity cost is reported on its own line.
 #include "animgc/Figures.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/metrics/Distortion.h"
 #include "animgc/metrics/KGError.h"

@@ -13,7 +13,7 @@
 //          Table 3.1: SVD of the trajectory matrix B against the frame matrix
 //          A, both quantized uniformly with the same coder.
 #include "animgc/Figures.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/format/Container.h"
 #include "animgc/metrics/Distortion.h"

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "animgc/TrajectoryMatrix.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <Eigen/Core>
 
@@ -85,6 +85,10 @@ struct ArrayInfo
 ArrayValues ScatterTuples(int components, ScalarType type, const ArrayValues& values,
   const std::vector<std::int64_t>& destination);
 
+/// The tuples of values at the given indices, in that order (an array
+/// over points restricted to some of its points).
+ArrayValues SelectTuples(const ArrayInfo& info, const ArrayValues& values, const std::vector<std::int64_t>& tuples);
+
 /// An array over all frames: stored once when it never changes.
 struct ArrayTrack
 {
@@ -127,6 +131,9 @@ struct Topology
   /// Throws InputError if a point index is outside [0, numberOfPoints) or offsets are inconsistent.
   void Validate(std::int64_t numberOfPoints) const;
 };
+
+/// Whether some cell has two points or more (the points have neighbours).
+bool AnyCellJoinsPoints(const Topology& cells);
 
 /// A whole isomorphic sequence.
 struct Sequence

@@ -4,10 +4,10 @@
 #include "TestSupport.h"
 
 #include "animgc/Errors.h"
-#include "animgc/encoder/ArrayErrors.h"
+#include "animgc/methods/ArrayBounds.h"
 #include "animgc/encoder/RateControl.h"
 #include "animgc/format/Container.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/methods/ArrayCodec.h"
 
 #include <gtest/gtest.h>

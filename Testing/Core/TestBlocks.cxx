@@ -2,7 +2,7 @@
 // decoded with every block's connectivity, arrays and geometry.
 #include "TestSupport.h"
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 #include "animgc/metrics/KGError.h"

@@ -2,7 +2,7 @@
 
 #include "animgc/methods/ClusteredCodec.h"
 #include "animgc/analysis/Clustering.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/metrics/KGError.h"
 

@@ -2,7 +2,7 @@
 
 #include "animgc/format/Container.h"
 #include "animgc/Figures.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 

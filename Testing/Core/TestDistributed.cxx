@@ -3,7 +3,7 @@
 // up to the rounding of sums taken in another order.
 #include "TestSupport.h"
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/Figures.h"
 #include "animgc/metrics/Distortion.h"
 #include "animgc/encoder/DistributedEncoder.h"

@@ -2,7 +2,7 @@
 // a correct file, never a crash (issue 7's input matrix, Core side).
 #include "TestSupport.h"
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 #include "animgc/encoder/RateControl.h"

@@ -2,8 +2,8 @@
 #include "TestSupport.h"
 
 #include "animgc/format/Container.h"
-#include "animgc/format/FileReader.h"
-#include "animgc/format/SideChunks.h"
+#include "animgc/file/FileReader.h"
+#include "animgc/file/SideChunks.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"

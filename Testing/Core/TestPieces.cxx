@@ -2,7 +2,7 @@
 // every method and with vertex corrections (the reader's piece requests).
 #include "TestSupport.h"
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/encoder/RateControl.h"
 

@@ -5,7 +5,7 @@
 
 #include "animgc/Errors.h"
 #include "animgc/encoder/SequenceEncoder.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/methods/CoefficientPrediction.h"
 
 #include <gtest/gtest.h>

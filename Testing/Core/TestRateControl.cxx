@@ -1,6 +1,6 @@
 #include "TestSupport.h"
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/Figures.h"
 #include "animgc/methods/Corrections.h"
 #include "animgc/metrics/KGError.h"

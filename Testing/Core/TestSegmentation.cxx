@@ -4,7 +4,7 @@
 
 #include "animgc/format/Container.h"
 #include "animgc/Errors.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/encoder/RateControl.h"

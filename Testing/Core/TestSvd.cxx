@@ -2,7 +2,7 @@
 // temporal layers, prediction, layered and truncated files.
 #include "TestSupport.h"
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/format/Container.h"
 #include "animgc/Errors.h"

@@ -1,7 +1,7 @@
 #include "TestSupport.h"
 
 #include "animgc/encoder/SequenceEncoder.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/parallel/Threads.h"
 

@@ -2,7 +2,7 @@
 // that replays the inputs it once crashed on (Testing/Fuzz/regressions).
 #pragma once
 
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/Errors.h"
 #include "animgc/methods/SpatialLayers.h"
 

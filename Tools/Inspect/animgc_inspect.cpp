@@ -2,7 +2,7 @@
 // `animgc info` command. Exit codes: 0 ok, 1 not a readable AnimGC file
 // (the message on stderr), 2 internal error.
 #include "animgc/Figures.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/Errors.h"
 #include "animgc/methods/SvdCodec.h"
 

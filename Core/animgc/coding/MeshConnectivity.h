@@ -2,7 +2,7 @@
 // point order and triangle order (docs/FORMAT.md, "Triangle lists").
 #pragma once
 
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 #include "animgc/Sequence.h"
 
 #include <cstdint>

@@ -6,7 +6,7 @@
 // frequency tables.
 #pragma once
 
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <cstdint>
 #include <vector>

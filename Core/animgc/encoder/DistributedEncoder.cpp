@@ -4,10 +4,8 @@
 #include "animgc/Figures.h"
 #include "animgc/analysis/Pca.h"
 #include "animgc/analysis/Segmentation.h"
-#include "animgc/format/FileReader.h"
-#include "animgc/format/SideChunks.h"
-#include "animgc/methods/PcaCodec.h"
-#include "animgc/methods/SpatialLayers.h"
+#include "animgc/file/FileReader.h"
+#include "animgc/file/SideChunks.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/parallel/Threads.h"
 
@@ -53,7 +51,7 @@ int ThreadsPerProcess(const EncoderOptions& options, const Communicator& comm)
 }
 
 /// What the rate does not change: the file's side data, each piece's rows,
-/// the reduced sums and the method's model.
+/// the reduced sums and the method's analysis.
 struct DistributedEncoder::Analysis
 {
   Analysis(const SequencePiece& piece, const EncoderOptions& options, Communicator& comm)
@@ -70,19 +68,16 @@ struct DistributedEncoder::Analysis
   DistributedEncoding Layout;      // the figures every encoding shares: rows, sizes
   std::vector<Eigen::Index> Owned; // local points this piece stores
   std::array<double, 6> Bounds{};
-  Eigen::VectorXd Mean;                // PCA
-  PrincipalTrajectories Spectrum;      // PCA
-  Eigen::MatrixXd Rows;                // CPCA, S-CPCA, SVD: the stored rows
-  RowShare Share;                      // their rows in the file
-  ClusterModel Clusters;               // CPCA, S-CPCA
-  SvdModel Svd;                        // SVD
+  Eigen::VectorXd Mean;                // the file's mean trajectory
   BlockPrediction Prediction;          // PRED
   std::optional<PredictionMesh> Mesh;  // rank 0 only, with a coefficient prediction
+  std::unique_ptr<BlockAnalysis> Geometry; // the method's analysis; reads the members above
 
-  DistributedEncoding EncodePca(const Rate& rate, const VertexCorrections* corrections) const;
   /// The file of a block geometry (its payloads on rank 0), written on rank
   /// 0; its figures on every process.
   DistributedEncoding Write(const BlockGeometry& geometry, const Rate& rate, const VertexCorrections* corrections) const;
+  /// The bounds and the mean trajectory over every piece's stored points.
+  void ReduceBoundsAndMean();
 };
 
 DistributedEncoding DistributedEncoder::Analysis::Write(
@@ -97,6 +92,68 @@ DistributedEncoding DistributedEncoder::Analysis::Write(
   return result;
 }
 
+void DistributedEncoder::Analysis::ReduceBoundsAndMean()
+{
+  const Sequence& local = Piece.Local;
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(Layout.NumberOfFrames);
+  double lower[3], upper[3];
+  std::fill_n(lower, 3, std::numeric_limits<double>::infinity());
+  std::fill_n(upper, 3, -std::numeric_limits<double>::infinity());
+  Mean = Eigen::VectorXd::Zero(cols);
+  for (Eigen::Index i : Owned)
+  {
+    for (Eigen::Index c = 0; c < cols; ++c)
+    {
+      const double v = local.Trajectories(i, c);
+      lower[c % 3] = std::min(lower[c % 3], v);
+      upper[c % 3] = std::max(upper[c % 3], v);
+    }
+    local.Trajectories.Visit([&](const auto& b) { Mean += b.row(i).transpose().template cast<double>(); });
+  }
+  Comm.Minimum(lower, 3);
+  Comm.Maximum(upper, 3);
+  Comm.Sum(Mean.data(), static_cast<std::size_t>(cols));
+  Mean /= static_cast<double>(Layout.NumberOfPoints);
+  for (int k = 0; k < 3; ++k)
+  {
+    Bounds[2 * k] = lower[k];
+    Bounds[2 * k + 1] = upper[k];
+  }
+}
+
+namespace
+{
+/// Why the piece cannot be encoded with the options ("" when it can).
+std::string PieceProblem(const SequencePiece& piece, const EncoderOptions& options)
+{
+  const Sequence& local = piece.Local;
+  const std::string refused = MethodOf(options.Codec).RefusesPieces(options);
+  if (!refused.empty())
+  {
+    return refused;
+  }
+  if (static_cast<std::int64_t>(piece.GlobalPoints.size()) != local.NumberOfPoints)
+  {
+    return "the piece has " + std::to_string(local.NumberOfPoints) + " points but " +
+      std::to_string(piece.GlobalPoints.size()) + " global point ids";
+  }
+  if ((!piece.GhostCells.empty() && static_cast<std::int64_t>(piece.GhostCells.size()) != local.Cells.NumberOfCells()) ||
+    (!piece.GlobalCells.empty() && static_cast<std::int64_t>(piece.GlobalCells.size()) != local.Cells.NumberOfCells()))
+  {
+    return "the piece's ghost or global cell ids do not match its cells";
+  }
+  if (!local.Cells.Faces.empty())
+  {
+    return "a parallel run cannot store polyhedra";
+  }
+  if (local.NumberOfFrames() < 1)
+  {
+    return "the piece has no frames";
+  }
+  return "";
+}
+}
+
 DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const EncoderOptions& options, bool reorder,
   Communicator& comm, const ProgressCallback& progress)
   : State(std::make_unique<Analysis>(piece, options, comm))
@@ -105,35 +162,7 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   Analysis& a = *State;
   const Sequence& local = piece.Local;
   {
-    std::string error;
-    if (options.Codec == Method::MOPCA || options.Codec == Method::GlobalPCA)
-    {
-      error = std::string("a parallel run compresses with PCA, CPCA, S-CPCA, OPCA or SVD, not ") +
-        MethodName(options.Codec) + " (choose one of them, or compress in a serial run)";
-    }
-    else if (options.Codec == Method::OPCA && options.MinimumObjectPoints > 0)
-    {
-      error = "a parallel run keeps every connected component as an object: MinimumObjectPoints must be 0";
-    }
-    else if (static_cast<std::int64_t>(piece.GlobalPoints.size()) != local.NumberOfPoints)
-    {
-      error = "the piece has " + std::to_string(local.NumberOfPoints) + " points but " +
-        std::to_string(piece.GlobalPoints.size()) + " global point ids";
-    }
-    else if ((!piece.GhostCells.empty() &&
-               static_cast<std::int64_t>(piece.GhostCells.size()) != local.Cells.NumberOfCells()) ||
-      (!piece.GlobalCells.empty() && static_cast<std::int64_t>(piece.GlobalCells.size()) != local.Cells.NumberOfCells()))
-    {
-      error = "the piece's ghost or global cell ids do not match its cells";
-    }
-    else if (!local.Cells.Faces.empty())
-    {
-      error = "a parallel run cannot store polyhedra";
-    }
-    else if (local.NumberOfFrames() < 1)
-    {
-      error = "the piece has no frames";
-    }
+    std::string error = PieceProblem(piece, options);
     AgreeOnErrors(comm, error);
   }
 
@@ -150,8 +179,6 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   layout.Stored = std::move(assembled.Stored);
   layout.NumberOfPoints = assembled.NumberOfPoints;
   layout.NumberOfFrames = local.NumberOfFrames();
-  const Eigen::Index points = static_cast<Eigen::Index>(layout.NumberOfPoints);
-  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(layout.NumberOfFrames);
   for (std::size_t i = 0; i < layout.Stored.size(); ++i)
   {
     if (layout.Stored[i])
@@ -159,91 +186,19 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
       a.Owned.push_back(static_cast<Eigen::Index>(i));
     }
   }
-  const Eigen::Index ownedRows = static_cast<Eigen::Index>(a.Owned.size());
-
-  // The reduced quantities: bounds, mean trajectory.
-  double lower[3], upper[3];
-  std::fill_n(lower, 3, std::numeric_limits<double>::infinity());
-  std::fill_n(upper, 3, -std::numeric_limits<double>::infinity());
-  a.Mean = Eigen::VectorXd::Zero(cols);
-  for (Eigen::Index i : a.Owned)
-  {
-    for (Eigen::Index c = 0; c < cols; ++c)
-    {
-      const double v = local.Trajectories(i, c);
-      lower[c % 3] = std::min(lower[c % 3], v);
-      upper[c % 3] = std::max(upper[c % 3], v);
-    }
-    local.Trajectories.Visit([&](const auto& b) { a.Mean += b.row(i).transpose().template cast<double>(); });
-  }
-  comm.Minimum(lower, 3);
-  comm.Maximum(upper, 3);
-  comm.Sum(a.Mean.data(), static_cast<std::size_t>(cols));
-  a.Mean /= static_cast<double>(points);
-  for (int k = 0; k < 3; ++k)
-  {
-    a.Bounds[2 * k] = lower[k];
-    a.Bounds[2 * k + 1] = upper[k];
-  }
-  const auto analysed = [&](double p) { ReportProgress(progress, 0.2 + 0.8 * p); };
+  a.ReduceBoundsAndMean();
   // The whole cells are rank 0's: it decides, and every process learns it.
   double joined = 0.0;
   OnRoot(comm, [&] { joined = AnyCellJoinsPoints(a.Side.Cells) ? 1.0 : 0.0; });
   comm.Maximum(&joined, 1);
-  a.Prediction = PredictionFor(options.Codec, joined > 0.0, points, options);
+  a.Prediction = PredictionFor(options.Codec, joined > 0.0, layout.NumberOfPoints, options);
   if (a.Prediction.NeedsMesh())
   {
-    OnRoot(comm, [&] { a.Mesh.emplace(a.Side.Cells, points); });
+    OnRoot(comm, [&] { a.Mesh.emplace(a.Side.Cells, layout.NumberOfPoints); });
   }
-  if (options.Codec == Method::PCA)
-  {
-    // The Gram matrix around the mean, summed block by block without a copy of the rows.
-    const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
-    {
-      local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, a.Owned.data() + first, block); });
-      block.rowwise() -= a.Mean.transpose();
-    };
-    a.Spectrum = PrincipalTrajectoriesByBlocks(ownedRows, cols, centredRows, std::min(points, cols), &comm);
-    analysed(1.0);
-    return;
-  }
-  // The stored rows of all processes, in the file's row numbering.
-  a.Share = RowShare{ &comm, {}, points };
-  a.Rows.resize(ownedRows, cols);
-  local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, a.Owned.data(), a.Rows); });
-  for (Eigen::Index i : a.Owned)
-  {
-    a.Share.Rows.push_back(layout.FileRows[static_cast<std::size_t>(i)]);
-  }
-  if (options.Codec == Method::SVD)
-  {
-    // The spectrum over all rows; rank 0 decomposes the file's cells into spatial layers.
-    a.Svd = AnalyzeSvd(a.Rows, {}, options.Svd, &a.Share);
-    OnRoot(comm,
-      [&] { a.Svd.Spatial = DecomposeSpatialLayers(a.Side.Cells, points, options.Svd.SpatialLayers); });
-    analysed(1.0);
-    return;
-  }
-  std::vector<int> objectLabels;
-  if (options.Codec == Method::OPCA)
-  {
-    // The objects are the connected components of the file's cells, found on rank 0.
-    Eigen::MatrixXd objects(0, 1);
-    OnRoot(comm,
-      [&]
-      {
-        const std::vector<std::int32_t> components = ConnectedComponents(points, a.Side.Cells);
-        objects = Eigen::Map<const Eigen::Matrix<std::int32_t, Eigen::Dynamic, 1>>(
-          components.data(), static_cast<Eigen::Index>(components.size()))
-                    .cast<double>();
-      });
-    const Eigen::MatrixXd mine = RowsFromRoot(objects, a.Share);
-    for (Eigen::Index i = 0; i < mine.rows(); ++i)
-    {
-      objectLabels.push_back(static_cast<int>(mine(i, 0)));
-    }
-  }
-  a.Clusters = AnalyzeClusters(a.Rows, ClusteringOf(options, std::move(objectLabels)), analysed, &a.Share);
+  const PieceInput input{ local, a.Side, comm, a.Options, a.Owned, layout.FileRows, layout.NumberOfPoints,
+    layout.NumberOfFrames, a.Mean, [&progress](double p) { ReportProgress(progress, 0.2 + 0.8 * p); } };
+  a.Geometry = MethodOf(options.Codec).AnalysePieces(input);
 }
 
 DistributedEncoder::~DistributedEncoder() = default;
@@ -255,136 +210,15 @@ const DistributedEncoding& DistributedEncoder::Layout() const
 
 std::vector<std::int64_t> DistributedEncoder::ComponentsAt(const Rate& rate) const
 {
-  return animgc::ComponentsAt(State->Options.Codec, State->Spectrum, State->Clusters, rate);
+  return State->Geometry->ComponentsAt(rate);
 }
 
 DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const Analysis& a = *State;
   const ScopedThreads threads(ThreadsPerProcess(a.Options, a.Comm));
-  if (a.Options.Codec == Method::PCA)
-  {
-    return a.EncodePca(rate, corrections);
-  }
-  if (a.Options.Codec == Method::SVD)
-  {
-    const SvdEncoding encoding = EncodeSvdGeometry(a.Rows, a.Svd, rate, a.Options.Allocation, &a.Share);
-    return a.Write(GeometryOf(encoding), rate, corrections);
-  }
-  const ClusteredEncoding encoding = EncodeClusteredGeometry(
-    a.Rows, a.Clusters, rate, a.Options.Allocation, &a.Share, a.Prediction.With(a.Mesh));
-  return a.Write(GeometryOf(a.Options.Codec, encoding, a.Prediction), rate, corrections);
-}
-
-DistributedEncoding DistributedEncoder::Analysis::EncodePca(const Rate& rate, const VertexCorrections* corrections) const
-{
-  Communicator& comm = Comm;
-  const Sequence& local = Piece.Local;
-  const Eigen::Index points = static_cast<Eigen::Index>(Layout.NumberOfPoints);
-  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(Layout.NumberOfFrames);
-  const Eigen::Index ownedRows = static_cast<Eigen::Index>(Owned.size());
-
-  // Rank 0 quantizes the model; every process fits its points to it.
-  PcaModel model;
-  OnRoot(comm, [&] { model = EncodePcaModel(Mean, Spectrum, rate, Prediction.Temporal); });
-  Eigen::MatrixXd quantizedMean = model.Mean;
-  Eigen::MatrixXd energy = Eigen::MatrixXd::Constant(1, 1, model.RetainedEnergyPercent);
-  BroadcastMatrix(comm, quantizedMean);
-  BroadcastMatrix(comm, model.Basis);
-  BroadcastMatrix(comm, energy);
-  model.Mean = quantizedMean.col(0);
-  model.Components = model.Basis.cols();
-  model.RetainedEnergyPercent = energy(0, 0);
-
-  const Eigen::Index c = model.Components;
-  std::vector<UniformQuantizer> quantizers(static_cast<std::size_t>(c));
-  ByteWriter mine;
-  if (c > 0)
-  {
-    Eigen::MatrixXd block;
-    Eigen::MatrixXd coefficients(ownedRows, c);
-    const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
-    for (Eigen::Index first = 0; first < ownedRows; first += rowsPerBlock)
-    {
-      block.resize(std::min(rowsPerBlock, ownedRows - first), cols);
-      local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, Owned.data() + first, block); });
-      coefficients.middleRows(first, block.rows()) = FitPcaCoefficients(block, model);
-    }
-    std::vector<double> low(static_cast<std::size_t>(c), std::numeric_limits<double>::infinity());
-    std::vector<double> high(static_cast<std::size_t>(c), -std::numeric_limits<double>::infinity());
-    if (ownedRows > 0)
-    {
-      for (Eigen::Index j = 0; j < c; ++j)
-      {
-        low[static_cast<std::size_t>(j)] = coefficients.col(j).minCoeff();
-        high[static_cast<std::size_t>(j)] = coefficients.col(j).maxCoeff();
-      }
-    }
-    comm.Minimum(low.data(), low.size());
-    comm.Maximum(high.data(), high.size());
-    for (std::size_t j = 0; j < quantizers.size(); ++j)
-    {
-      quantizers[j].Bits = rate.QuantizationBits;
-      quantizers[j].Minimum = low[j];
-      quantizers[j].Maximum = high[j];
-    }
-    const std::vector<std::uint32_t> levels = QuantizeColumns(coefficients, quantizers);
-    mine.U64(Owned.size());
-    for (Eigen::Index i : Owned)
-    {
-      mine.I64(Layout.FileRows[static_cast<std::size_t>(i)]);
-    }
-    for (std::uint32_t level : levels)
-    {
-      mine.U32(level);
-    }
-  }
-  const std::vector<Bytes> parts = comm.Gather(mine.Data);
-
-  // Rank 0 codes all coefficients in file order, then writes the file.
-  PcaEncoding pca;
-  pca.Components = c;
-  pca.RetainedEnergyPercent = model.RetainedEnergyPercent;
-  OnRoot(comm,
-    [&]
-    {
-      if (c > 0)
-      {
-        std::vector<std::uint32_t> levels(static_cast<std::size_t>(points * c));
-        std::vector<bool> filled(static_cast<std::size_t>(points), false);
-        for (std::size_t p = 0; p < parts.size(); ++p)
-        {
-          ByteReader r(parts[p].data(), parts[p].size(), "the coefficients of process " + std::to_string(p));
-          const std::size_t n = static_cast<std::size_t>(r.Count(8));
-          std::vector<std::int64_t> rows(n);
-          for (std::int64_t& row : rows)
-          {
-            row = r.I64();
-            if (row < 0 || row >= points || filled[static_cast<std::size_t>(row)])
-            {
-              throw InputError("process " + std::to_string(p) + " sent coefficients for row " + std::to_string(row) +
-                ", which is not its own");
-            }
-            filled[static_cast<std::size_t>(row)] = true;
-          }
-          for (Eigen::Index j = 0; j < c; ++j)
-          {
-            for (std::size_t i = 0; i < n; ++i)
-            {
-              levels[static_cast<std::size_t>(j * points + rows[i])] = r.U32();
-            }
-          }
-        }
-        if (std::find(filled.begin(), filled.end(), false) != filled.end())
-        {
-          throw InputError("some points of the sequence have no coefficients");
-        }
-        CoefficientCoding coding(Prediction.With(Mesh));
-        WriteQuantizedColumns(quantizers, levels, rate.QuantizationBits, model.Prefix, coding.Coding());
-      }
-      pca.Payload = std::move(model.Prefix.Data);
-    });
-  return Write(GeometryOf(pca, Prediction), rate, corrections);
+  BlockAnalysis::Coded coded = a.Geometry->Encode(rate, a.Prediction.With(a.Mesh), nullptr);
+  return a.Write(WithPrediction(std::move(coded.Geometry), a.Prediction), rate, corrections);
 }
 
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,

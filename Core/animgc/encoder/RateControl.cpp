@@ -2,7 +2,7 @@
 
 #include "animgc/Errors.h"
 #include "animgc/Figures.h"
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/encoder/TrackedObjectEncoder.h"
 #include "animgc/parallel/Threads.h"

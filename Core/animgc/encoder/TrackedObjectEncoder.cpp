@@ -3,8 +3,8 @@
 #include "animgc/Errors.h"
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/format/Container.h"
-#include "animgc/format/FileReader.h"
-#include "animgc/format/FileWriter.h"
+#include "animgc/file/FileReader.h"
+#include "animgc/file/FileWriter.h"
 
 #include <algorithm>
 #include <limits>

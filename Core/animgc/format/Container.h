@@ -2,7 +2,7 @@
 // of (type, length, payload, CRC-32).
 #pragma once
 
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <array>
 #include <string>

@@ -30,11 +30,11 @@ Bytes SerializeHeader(const FileHeader& h)
   return std::move(w.Data);
 }
 
-FileHeader ParseHeader(ByteReader r)
+FileHeader ParseHeader(ByteReader r, bool (*isMethod)(Method))
 {
   FileHeader h;
   const std::uint8_t method = r.U8();
-  if (method < static_cast<std::uint8_t>(Method::PCA) || method > static_cast<std::uint8_t>(Method::SVD))
+  if (!isMethod(static_cast<Method>(method)))
   {
     r.Fail("unknown geometry method " + std::to_string(method));
   }
@@ -130,28 +130,6 @@ std::array<double, 6> BoundsOfMatrix(const Stored& trajectories)
 std::array<double, 6> BoundsOf(const TrajectoryMatrix& stored)
 {
   return stored.Visit([](const auto& trajectories) { return BoundsOfMatrix(trajectories); });
-}
-
-const char* MethodName(Method method)
-{
-  switch (method)
-  {
-    case Method::PCA:
-      return "PCA";
-    case Method::CPCA:
-      return "CPCA";
-    case Method::SCPCA:
-      return "S-CPCA";
-    case Method::OPCA:
-      return "OPCA";
-    case Method::MOPCA:
-      return "M-OPCA";
-    case Method::GlobalPCA:
-      return "G-PCA";
-    case Method::SVD:
-      return "SVD";
-  }
-  return "unknown";
 }
 
 } // namespace animgc

@@ -5,7 +5,7 @@
 
 #include "animgc/Rate.h"
 #include "animgc/Sequence.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <Eigen/Core>
 
@@ -16,7 +16,8 @@
 namespace animgc
 {
 
-/// Geometry methods. The numbering is part of the file format.
+/// Geometry methods. The numbering is part of the file format; each is a
+/// class of methods/ (GeometryMethod.h), which says its name and traits.
 enum class Method : std::uint8_t
 {
   PCA = 1,   // chunk GPCA ("geometry, PCA")
@@ -27,22 +28,6 @@ enum class Method : std::uint8_t
   GlobalPCA = 6, // G-PCA: one PCA over zero-padded blocks (the same chunks, one object)
   SVD = 7,   // scalable SVD of B (chunks SVDB, SVDS per spatial and SVDT per temporal layer, last)
 };
-
-const char* MethodName(Method method);
-
-/// Methods whose geometry spans blocks (chunks OMAP and OBJS).
-inline bool UsesObjects(Method m)
-{
-  return m == Method::MOPCA || m == Method::GlobalPCA;
-}
-
-/// Methods whose encoder reads a float32 trajectory matrix as it is held
-/// (TrajectoryMatrix); the others read B in double, so a writer collects
-/// their sequences as doubles rather than widening a float32 B later.
-inline bool ReadsSinglePrecision(Method m)
-{
-  return m != Method::SVD && !UsesObjects(m);
-}
 
 /// Sanity limits checked before anything is allocated from header values.
 constexpr std::int64_t MaxPoints = std::int64_t(1) << 31;
@@ -65,8 +50,9 @@ struct FileHeader
 };
 
 Bytes SerializeHeader(const FileHeader& header);
-/// Throws FormatError naming what is wrong.
-FileHeader ParseHeader(ByteReader r);
+/// Throws FormatError naming what is wrong; isMethod says which method
+/// numbers there are (the registered methods, IsRegisteredMethod).
+FileHeader ParseHeader(ByteReader r, bool (*isMethod)(Method));
 
 /// Bounds over all frames of a trajectory matrix (zero for no points).
 std::array<double, 6> BoundsOf(const TrajectoryMatrix& trajectories);

@@ -1,7 +1,7 @@
 // Lossless compression (zstd) of serialized side data: connectivity and arrays.
 #pragma once
 
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <string>
 

@@ -16,7 +16,7 @@
 #pragma once
 
 #include "animgc/Sequence.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <cstdint>
 #include <map>

@@ -9,7 +9,7 @@
 
 #include "animgc/Sequence.h"
 #include "animgc/analysis/MeshGraph.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <algorithm>
 #include <array>

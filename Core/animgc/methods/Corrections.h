@@ -4,7 +4,7 @@
 #pragma once
 
 #include "animgc/TrajectoryMatrix.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 #include "animgc/parallel/Communicator.h"
 
 #include <Eigen/Core>

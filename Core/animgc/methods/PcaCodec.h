@@ -4,7 +4,7 @@
 
 #include "animgc/Progress.h"
 #include "animgc/Rate.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 #include "animgc/analysis/Pca.h"
 #include "animgc/coding/Quantizer.h"
 #include "animgc/methods/CoefficientPrediction.h"

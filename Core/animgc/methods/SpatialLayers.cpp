@@ -457,30 +457,6 @@ Topology LayerTopology(const Topology& cells, const SpatialLayers& layers, int l
   return out;
 }
 
-ArrayValues SelectTuples(const ArrayInfo& info, const ArrayValues& values, const std::vector<std::int64_t>& tuples)
-{
-  ArrayValues out;
-  out.Tuples = static_cast<std::int64_t>(tuples.size());
-  const std::size_t components = static_cast<std::size_t>(info.Components);
-  if (info.Type == ScalarType::String)
-  {
-    for (std::int64_t t : tuples)
-    {
-      const auto first = values.Strings.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(t) * components);
-      out.Strings.insert(out.Strings.end(), first, first + static_cast<std::ptrdiff_t>(components));
-    }
-    return out;
-  }
-  const std::size_t tupleBytes = components * static_cast<std::size_t>(ScalarSize(info.Type));
-  out.Values.reserve(tuples.size() * tupleBytes);
-  for (std::int64_t t : tuples)
-  {
-    const auto first = values.Values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(t) * tupleBytes);
-    out.Values.insert(out.Values.end(), first, first + static_cast<std::ptrdiff_t>(tupleBytes));
-  }
-  return out;
-}
-
 namespace
 {
 template <typename Predicate>

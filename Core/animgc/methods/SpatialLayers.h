@@ -51,7 +51,4 @@ std::vector<Triangle> TriangleCells(const Topology& cells, std::int64_t numberOf
 /// layer's triangles.
 Topology LayerTopology(const Topology& cells, const SpatialLayers& layers, int l, const std::vector<std::int64_t>& points);
 
-/// The tuples of values at the given indices (an array over points restricted to a layer's points).
-ArrayValues SelectTuples(const ArrayInfo& info, const ArrayValues& values, const std::vector<std::int64_t>& tuples);
-
 } // namespace animgc

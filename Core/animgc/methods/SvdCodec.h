@@ -9,7 +9,7 @@
 // scalability): a prefix gives a coarser quality at full resolution.
 #pragma once
 
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 #include "animgc/methods/ClusteredCodec.h"
 #include "animgc/analysis/Pca.h"
 #include "animgc/methods/SpatialLayers.h"

@@ -4,7 +4,7 @@
 // parallel steps themselves live beside their serial algorithms.
 #pragma once
 
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 
 #include <Eigen/Core>
 

@@ -3,7 +3,6 @@
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/format/FileHeader.h"
-#include "animgc/methods/SpatialLayers.h"
 
 #include <algorithm>
 #include <cstring>

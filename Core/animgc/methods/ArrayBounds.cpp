@@ -1,4 +1,4 @@
-#include "animgc/encoder/ArrayErrors.h"
+#include "animgc/methods/ArrayBounds.h"
 
 #include "animgc/Errors.h"
 

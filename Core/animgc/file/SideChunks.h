@@ -7,7 +7,7 @@
 #pragma once
 
 #include "animgc/Sequence.h"
-#include "animgc/format/Bytes.h"
+#include "animgc/Bytes.h"
 #include "animgc/format/FileHeader.h"
 #include "animgc/methods/ArrayCodec.h"
 

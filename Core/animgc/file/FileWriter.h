@@ -6,7 +6,8 @@
 #include "animgc/Rate.h"
 #include "animgc/Sequence.h"
 #include "animgc/format/FileHeader.h"
-#include "animgc/format/SideChunks.h"
+#include "animgc/file/SideChunks.h"
+#include "animgc/methods/GeometryMethod.h"
 
 #include <Eigen/Core>
 
@@ -18,24 +19,6 @@ namespace animgc
 {
 
 struct VertexCorrections;
-
-/// One chunk of a block's geometry; the payload outlives the writing.
-struct GeometryChunk
-{
-  const char* Type = nullptr;
-  const Bytes* Payload = nullptr;
-};
-
-/// A block's geometry as a method's coder produced it.
-struct BlockGeometry
-{
-  Method Codec = Method::PCA;
-  std::vector<GeometryChunk> Chunks;     // after the side chunks (GPCA or CPCA)
-  std::vector<GeometryChunk> LastChunks; // after the encoder information: the SVD layers, so that a cut keeps the lower ones
-  Eigen::Index Components = 0;           // in all clusters together
-  std::vector<int> ComponentsPerCluster; // CPCA, S-CPCA, OPCA
-  double RetainedEnergyPercent = 100.0;  // PCA, SVD
-};
 
 struct EncodedFile
 {

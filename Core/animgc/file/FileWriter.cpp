@@ -1,4 +1,4 @@
-#include "animgc/format/FileWriter.h"
+#include "animgc/file/FileWriter.h"
 
 #include "animgc/format/Container.h"
 #include "animgc/methods/Corrections.h"
@@ -17,8 +17,8 @@ std::uint64_t AddChunks(ContainerWriter& container, const std::vector<GeometryCh
   std::uint64_t bytes = 0;
   for (const GeometryChunk& c : chunks)
   {
-    container.Add(c.Type, *c.Payload);
-    bytes += c.Payload->size() + ChunkOverhead;
+    container.Add(c.Type, c.Payload);
+    bytes += c.Payload.size() + ChunkOverhead;
   }
   return bytes;
 }

@@ -1,11 +1,10 @@
-#include "animgc/format/FileReader.h"
+#include "animgc/file/FileReader.h"
 
 #include "animgc/Errors.h"
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/format/Container.h"
-#include "animgc/format/SideChunks.h"
-#include "animgc/methods/CoefficientPrediction.h"
-#include "animgc/coding/RangeCoder.h"
+#include "animgc/file/SideChunks.h"
+#include "animgc/methods/GeometryMethod.h"
 
 #include <algorithm>
 #include <map>
@@ -38,128 +37,92 @@ Eigen::MatrixXd FramesAsTrajectories(std::int64_t points, std::int64_t frames, c
   return b;
 }
 
+/// Whether type is a chunk of some method's geometry.
+bool IsGeometryChunk(const std::string& type)
+{
+  for (const GeometryMethod* m : Methods())
+  {
+    const std::vector<std::string> types = m->ChunkTypes();
+    if (std::find(types.begin(), types.end(), type) != types.end())
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The side chunks of a block (TOPO, ARAY, BARY, PREF) into s; false for
+/// another chunk. The caller refuses a second TOPO.
+bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequence& s)
+{
+  if (c.Type == chunk::Topology)
+  {
+    s.Cells = ParseTopology(c.Reader(), s.Header);
+  }
+  else if (c.Type == chunk::Array)
+  {
+    s.Arrays.push_back(ParseArray(c.Reader(), s.Header));
+    s.Bounded.push_back(nullptr);
+    s.ArrayBytes.push_back(c.Size + ChunkOverhead);
+  }
+  else if (c.Type == chunk::PointReference)
+  {
+    if (s.Reference || s.Header.NumberOfPoints == 0 || !method.PredictsCoefficients)
+    {
+      throw FormatError("unexpected PREF chunk at offset " + std::to_string(c.Offset));
+    }
+    s.Reference = std::make_shared<PointReference>(ParsePointReference(c.Reader(), s.Header));
+    s.GeometryBytes += c.Size + ChunkOverhead;
+  }
+  else if (c.Type == chunk::BoundedArray)
+  {
+    auto bounded = std::make_shared<BoundedArray>(ParseBoundedArray(c.Reader(), s.Header));
+    ArrayTrack track;
+    track.Info = bounded->Info;
+    track.Constant = false;
+    s.Arrays.push_back(std::move(track));
+    s.Bounded.push_back(std::move(bounded));
+    s.ArrayBytes.push_back(c.Size + ChunkOverhead);
+  }
+  else
+  {
+    return false;
+  }
+  return true;
+}
+
 /// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
 /// before end.
 CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated)
 {
   CompressedSequence s;
-  s.Header = ParseHeader(chunks[begin].Reader());
+  s.Header = ParseHeader(chunks[begin].Reader(), IsRegisteredMethod);
   s.Chunks.push_back({ chunks[begin].Type, chunks[begin].Offset, chunks[begin].Size });
+  const GeometryMethod& method = MethodOf(s.Header.Codec);
+  const MethodTraits traits = method.Traits();
+  const std::unique_ptr<BlockDecoder> decoder = method.Decoder();
+  DecodedGeometry decoded;
+  // The block's bytes from each chunk on, framing included.
+  std::vector<std::uint64_t> bytesToEnd(end - begin + 1, 0);
+  for (std::size_t i = end; i-- > begin;)
+  {
+    bytesToEnd[i - begin] = bytesToEnd[i - begin + 1] + chunks[i].Size + ChunkOverhead;
+  }
   bool haveTopology = false;
-  bool haveGeometry = false;
-  std::optional<PredictionMesh> mesh;
-  std::optional<GeometryPrediction> prediction;
   for (std::size_t i = begin + 1; i < end; ++i)
   {
     const Chunk& c = chunks[i];
     s.Chunks.push_back({ c.Type, c.Offset, c.Size });
-    if (c.Type == chunk::Topology)
+    if (c.Type == chunk::Topology && haveTopology)
     {
-      if (haveTopology)
-      {
-        throw FormatError("second TOPO chunk in a block at offset " + std::to_string(c.Offset));
-      }
-      s.Cells = ParseTopology(c.Reader(), s.Header);
-      haveTopology = true;
+      throw FormatError("second TOPO chunk in a block at offset " + std::to_string(c.Offset));
     }
-    else if (c.Type == chunk::Array)
+    if (ReadSideChunk(c, traits, s))
     {
-      s.Arrays.push_back(ParseArray(c.Reader(), s.Header));
-      s.Bounded.push_back(nullptr);
-      s.ArrayBytes.push_back(c.Size + ChunkOverhead);
+      haveTopology = haveTopology || c.Type == chunk::Topology;
     }
-    else if (c.Type == chunk::PointReference)
+    else if (decoder->Read(c, bytesToEnd[i - begin], s.Header, haveTopology ? &s.Cells : nullptr, decoded))
     {
-      if (s.Reference || s.Header.NumberOfPoints == 0 || UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
-      {
-        throw FormatError("unexpected PREF chunk at offset " + std::to_string(c.Offset));
-      }
-      s.Reference = std::make_shared<PointReference>(ParsePointReference(c.Reader(), s.Header));
-      s.GeometryBytes += c.Size + ChunkOverhead;
-    }
-    else if (c.Type == chunk::BoundedArray)
-    {
-      auto bounded = std::make_shared<BoundedArray>(ParseBoundedArray(c.Reader(), s.Header));
-      ArrayTrack track;
-      track.Info = bounded->Info;
-      track.Constant = false;
-      s.Arrays.push_back(std::move(track));
-      s.Bounded.push_back(std::move(bounded));
-      s.ArrayBytes.push_back(c.Size + ChunkOverhead);
-    }
-    else if (c.Type == chunk::Prediction)
-    {
-      if (prediction || haveGeometry || !haveTopology || s.Header.NumberOfPoints == 0 ||
-        UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
-      {
-        throw FormatError("unexpected PRED chunk at offset " + std::to_string(c.Offset));
-      }
-      const auto [coefficients, inTime] = ParsePrediction(c.Reader());
-      if (coefficients != CoefficientPrediction::None)
-      {
-        mesh.emplace(s.Cells, s.Header.NumberOfPoints);
-      }
-      prediction = GeometryPrediction{ mesh ? &*mesh : nullptr, coefficients == CoefficientPrediction::LeastSquares, inTime };
-      s.GeometryBytes += c.Size + ChunkOverhead;
-    }
-    else if (c.Type == chunk::PcaGeometry || c.Type == chunk::ClusteredGeometry)
-    {
-      const bool clustered = c.Type == chunk::ClusteredGeometry;
-      if (haveGeometry || clustered != (s.Header.Codec != Method::PCA) || s.Header.NumberOfPoints == 0 ||
-        UsesObjects(s.Header.Codec) || s.Header.Codec == Method::SVD)
-      {
-        throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
-      }
-      ByteReader r = c.Reader();
-      const GeometryPrediction predicted = prediction.value_or(GeometryPrediction{});
-      s.Geometry = clustered
-        ? DecodeClusteredGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames(), predicted)
-        : ClusteredGeometry::FromPca(DecodePcaGeometry(r, s.Header.NumberOfPoints, s.Header.NumberOfFrames(), predicted));
-      s.GeometryBytes += c.Size + ChunkOverhead;
-      haveGeometry = true;
-    }
-    else if (c.Type == chunk::SvdBase)
-    {
-      if (s.Scalable || s.Header.Codec != Method::SVD || s.Header.NumberOfPoints == 0 || !haveTopology)
-      {
-        throw FormatError("unexpected SVDB chunk at offset " + std::to_string(c.Offset));
-      }
-      ByteReader r = c.Reader();
-      const int layers = r.U8();
-      // Every point's row of U is coded in the block's SVD chunks, at least
-      // 5 bits per symbol: the points must fit those bytes before the
-      // decomposition allocates per point.
-      std::uint64_t svdBytes = 0;
-      for (std::size_t k = i; k < end; ++k)
-      {
-        svdBytes += chunks[k].Size + ChunkOverhead;
-      }
-      if (static_cast<std::uint64_t>(s.Header.NumberOfPoints) / MaxSymbolsPerByte(5) > svdBytes + (1u << 10))
-      {
-        r.Fail(std::to_string(s.Header.NumberOfPoints) + " points cannot be coded in " + std::to_string(svdBytes) +
-          " bytes of SVD layers");
-      }
-      ByteReader base = c.Reader();
-      s.Scalable = std::make_shared<ScalableGeometry>(base,
-        DecomposeSpatialLayers(s.Cells, s.Header.NumberOfPoints, std::max(layers, 1)), s.Header.NumberOfFrames());
-      s.GeometryBytes += c.Size + ChunkOverhead;
-    }
-    else if ((c.Type == chunk::SvdSpatial || c.Type == chunk::SvdTemporal || c.Type == chunk::SvdQuality) && s.Scalable)
-    {
-      ByteReader r = c.Reader();
-      if (c.Type == chunk::SvdSpatial)
-      {
-        s.Scalable->AddSpatialLayer(r);
-      }
-      else if (c.Type == chunk::SvdTemporal)
-      {
-        s.Scalable->AddTemporalLayer(r);
-      }
-      else
-      {
-        s.Scalable->AddQualityLayer(r);
-      }
-      s.GeometryBytes += c.Size + ChunkOverhead;
     }
     else if (c.Type == chunk::Corrections)
     {
@@ -171,9 +134,13 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       ByteReader r = c.Reader();
       s.EncoderVersion = r.String();
     }
-    else if (c.Type == chunk::ObjectMap && UsesObjects(s.Header.Codec) && s.ObjectMap.empty())
+    else if (c.Type == chunk::ObjectMap && traits.SpansBlocks && s.ObjectMap.empty())
     {
       s.ObjectMap.assign(c.Payload, c.Payload + c.Size);
+    }
+    else if (IsGeometryChunk(c.Type))
+    {
+      throw FormatError("unexpected " + c.Type + " chunk at offset " + std::to_string(c.Offset));
     }
     else if (c.Type[0] >= 'A' && c.Type[0] <= 'Z')
     {
@@ -182,7 +149,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     }
   }
   const std::string where = " in the block at offset " + std::to_string(chunks[begin].Offset);
-  if (UsesObjects(s.Header.Codec) && s.ObjectMap.empty())
+  if (traits.SpansBlocks && s.ObjectMap.empty())
   {
     throw FormatError("no OMAP chunk" + where);
   }
@@ -190,18 +157,11 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   {
     throw FormatError("no TOPO chunk" + where);
   }
-  if (s.Scalable)
-  {
-    if (s.Scalable->Complete())
-    {
-      s.Geometry = ClusteredGeometry::FromPca(s.Scalable->Full());
-    }
-    else if (!truncated)
-    {
-      throw FormatError("SVD layers missing" + where);
-    }
-    haveGeometry = true;
-  }
+  decoder->Finish(truncated, where, decoded);
+  s.Geometry = std::move(decoded.Geometry);
+  s.Scalable = std::move(decoded.Scalable);
+  s.GeometryBytes += decoded.Bytes;
+  bool haveGeometry = decoded.Present;
   if (s.Reference)
   {
     const auto named = std::find_if(s.Arrays.begin(), s.Arrays.end(), [&](const ArrayTrack& t) {
@@ -215,7 +175,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     s.ReferenceArray = static_cast<std::size_t>(named - s.Arrays.begin());
     haveGeometry = true;
   }
-  if (!haveGeometry && s.Header.NumberOfPoints > 0 && !UsesObjects(s.Header.Codec))
+  if (!haveGeometry && s.Header.NumberOfPoints > 0 && !traits.SpansBlocks)
   {
     throw FormatError("no geometry chunk" + where);
   }

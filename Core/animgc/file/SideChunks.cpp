@@ -1,4 +1,4 @@
-#include "animgc/format/SideChunks.h"
+#include "animgc/file/SideChunks.h"
 
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"

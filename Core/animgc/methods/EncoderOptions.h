@@ -1,0 +1,82 @@
+// What a user sets for an encode, read by every method's analysis and
+// coder (GeometryMethod.h), and the prediction a block's coefficients get.
+#pragma once
+
+#include "animgc/Bytes.h"
+#include "animgc/Rate.h"
+#include "animgc/Sequence.h"
+#include "animgc/format/FileHeader.h"
+#include "animgc/methods/ArrayBounds.h"
+#include "animgc/methods/ClusteredCodec.h"
+#include "animgc/methods/CoefficientPrediction.h"
+#include "animgc/methods/SvdCodec.h"
+
+#include <cstdint>
+#include <optional>
+
+namespace animgc
+{
+
+struct EncoderOptions
+{
+  Method Codec = Method::PCA;
+  animgc::Rate Rate; // every method's rate settings
+  ClusteredSettings Clustered;
+  BitAllocation Allocation = BitAllocation::NonUniform; // CPCA, S-CPCA, OPCA, SVD
+  std::int64_t MinimumObjectPoints = 0; // OPCA, M-OPCA: smaller objects join their nearest object
+  double StaticTolerance = 0.0;          // M-OPCA: objects that move less are stored once
+  bool OmitGeometry = false;             // M-OPCA's blocks: their geometry is in OBJS
+  SvdLayerSettings Svd;                  // SVD: spatial and temporal layers
+  ArrayErrorSettings ArrayErrors; // the user's bounds on the arrays' errors
+  /// The arrays coded under a bound, the others exactly: ArrayErrors
+  /// resolved over all the blocks of a sequence (EncodeBlocksToTarget sets
+  /// it); unset, the encoder resolves ArrayErrors over its own sequence.
+  std::optional<ArrayBounds> Arrays;
+  /// PCA, CPCA, S-CPCA, OPCA: when a bounded point array is the points minus
+  /// a reference constant in time (a solver's displacement), store the
+  /// reference once and no geometry: the points decode as the reference plus
+  /// the decoded array (FindPointReference).
+  bool PointsFromDisplacement = true;
+  /// PCA, CPCA, S-CPCA, OPCA: how the coefficient levels are coded, and
+  /// whether the mean and eigen-trajectory levels are predicted in time
+  /// (the decoded geometry is the same either way; CoefficientPrediction.h).
+  CoefficientPrediction Prediction = CoefficientPrediction::LeastSquares;
+  bool TemporalPrediction = true;
+  /// Threads for the analysis and the coding (0: every core); the file is
+  /// the same bytes whatever the count (parallel/Threads.h).
+  int Threads = 0;
+};
+
+/// The options of an analysis encoded at their own rate only: each cluster
+/// keeps just the basis vectors that rate can select.
+inline EncoderOptions AnalysedForOneRate(const EncoderOptions& options)
+{
+  EncoderOptions analysed = options;
+  analysed.Clustered.KeptEnergy = options.Rate.EnergyThreshold;
+  analysed.Clustered.KeptComponents = options.Rate.Components;
+  return analysed;
+}
+
+/// A block's prediction as the options give it: PRED's payload (empty
+/// without a prediction) and whether it needs the mesh or predicts in time.
+/// Points without neighbours (a point cloud) predict nothing along the mesh.
+struct BlockPrediction
+{
+  Bytes Payload;
+  CoefficientPrediction Coefficients = CoefficientPrediction::None;
+  bool Temporal = false;
+  bool NeedsMesh() const { return Coefficients != CoefficientPrediction::None; }
+  /// What the payload coders predict, with the mesh built when NeedsMesh()
+  /// and, when built with the analysis, its plan for the clusters.
+  GeometryPrediction With(
+    const std::optional<PredictionMesh>& mesh, const std::optional<PredictionPlan>& plan = std::nullopt) const
+  {
+    return { mesh ? &*mesh : nullptr, Coefficients == CoefficientPrediction::LeastSquares, Temporal,
+      plan ? &*plan : nullptr };
+  }
+};
+/// None for a method whose geometry is no PCA coefficients (GeometryMethod.h).
+BlockPrediction PredictionFor(
+  Method codec, bool pointsHaveNeighbours, std::int64_t numberOfPoints, const EncoderOptions& options);
+
+} // namespace animgc

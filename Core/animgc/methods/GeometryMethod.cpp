@@ -1,0 +1,204 @@
+#include "animgc/methods/GeometryMethod.h"
+
+#include "animgc/Errors.h"
+#include "animgc/methods/MethodTable.h"
+
+#include <algorithm>
+
+namespace animgc
+{
+
+namespace
+{
+std::vector<std::unique_ptr<GeometryMethod>>& Registry()
+{
+  static std::vector<std::unique_ptr<GeometryMethod>> methods = BuiltInMethods();
+  return methods;
+}
+}
+
+std::vector<int> BlockAnalysis::PointClusters(int& clusters) const
+{
+  clusters = 0;
+  return {};
+}
+
+void BlockDecoder::Finish(bool, const std::string&, DecodedGeometry&) {}
+
+std::string GeometryMethod::RefusesPieces(const EncoderOptions&) const
+{
+  std::vector<const char*> parallel;
+  for (const GeometryMethod* m : Methods())
+  {
+    if (m->Traits().RunsInPieces)
+    {
+      parallel.push_back(m->Name());
+    }
+  }
+  std::string list;
+  for (std::size_t i = 0; i < parallel.size(); ++i)
+  {
+    list += (i == 0 ? "" : (i + 1 == parallel.size() ? " or " : ", ")) + std::string(parallel[i]);
+  }
+  return Traits().RunsInPieces
+    ? std::string()
+    : "a parallel run compresses with " + list + ", not " + Name() + " (choose one of them, or compress in a serial run)";
+}
+
+std::unique_ptr<BlockAnalysis> GeometryMethod::AnalysePieces(const PieceInput&) const
+{
+  throw InputError(RefusesPieces({}));
+}
+
+std::vector<const GeometryMethod*> Methods()
+{
+  std::vector<const GeometryMethod*> methods;
+  for (const auto& m : Registry())
+  {
+    methods.push_back(m.get());
+  }
+  std::sort(methods.begin(), methods.end(),
+    [](const GeometryMethod* a, const GeometryMethod* b) { return a->Id() < b->Id(); });
+  return methods;
+}
+
+const GeometryMethod* FindMethod(Method id)
+{
+  for (const auto& m : Registry())
+  {
+    if (m->Id() == id)
+    {
+      return m.get();
+    }
+  }
+  return nullptr;
+}
+
+const GeometryMethod& MethodOf(Method id)
+{
+  if (const GeometryMethod* m = FindMethod(id))
+  {
+    return *m;
+  }
+  throw InputError("unknown geometry method " + std::to_string(static_cast<int>(id)));
+}
+
+void RegisterMethod(std::unique_ptr<GeometryMethod> method)
+{
+  for (const auto& m : Registry())
+  {
+    if (m->Id() == method->Id() || std::string(m->Name()) == method->Name())
+    {
+      throw InputError(std::string("a geometry method with the number or name of ") + method->Name() + " exists");
+    }
+  }
+  Registry().push_back(std::move(method));
+}
+
+bool IsRegisteredMethod(Method id)
+{
+  return FindMethod(id) != nullptr;
+}
+
+const char* MethodName(Method method)
+{
+  const GeometryMethod* m = FindMethod(method);
+  return m ? m->Name() : "unknown";
+}
+
+bool UsesObjects(Method m)
+{
+  return MethodOf(m).Traits().SpansBlocks;
+}
+
+bool ReadsSinglePrecision(Method m)
+{
+  return MethodOf(m).Traits().ReadsSinglePrecision;
+}
+
+BlockPrediction PredictionFor(
+  Method codec, bool pointsHaveNeighbours, std::int64_t numberOfPoints, const EncoderOptions& options)
+{
+  BlockPrediction p;
+  if (numberOfPoints == 0 || !MethodOf(codec).Traits().PredictsCoefficients)
+  {
+    return p;
+  }
+  p.Coefficients = pointsHaveNeighbours ? options.Prediction : CoefficientPrediction::None;
+  p.Temporal = options.TemporalPrediction;
+  if (p.NeedsMesh() || p.Temporal)
+  {
+    p.Payload = SerializePrediction(p.Coefficients, p.Temporal);
+  }
+  return p;
+}
+
+namespace
+{
+class CoefficientBlockDecoder final : public BlockDecoder
+{
+public:
+  CoefficientBlockDecoder(const char* geometryChunk, CoefficientDecode decode)
+    : GeometryChunk(geometryChunk)
+    , Decode(decode)
+  {
+  }
+  bool Read(const Chunk& c, std::uint64_t, const FileHeader& header, const Topology* cells, DecodedGeometry& out) override
+  {
+    if (c.Type == chunk::Prediction)
+    {
+      if (Prediction || out.Present || !cells || header.NumberOfPoints == 0)
+      {
+        throw FormatError("unexpected PRED chunk at offset " + std::to_string(c.Offset));
+      }
+      const auto [coefficients, inTime] = ParsePrediction(c.Reader());
+      if (coefficients != CoefficientPrediction::None)
+      {
+        Mesh.emplace(*cells, header.NumberOfPoints);
+      }
+      Prediction = GeometryPrediction{ Mesh ? &*Mesh : nullptr, coefficients == CoefficientPrediction::LeastSquares, inTime };
+      out.Bytes += c.Size + ChunkOverhead;
+      return true;
+    }
+    if (c.Type != GeometryChunk)
+    {
+      return false;
+    }
+    if (out.Present || header.NumberOfPoints == 0)
+    {
+      throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
+    }
+    ByteReader r = c.Reader();
+    out.Geometry = Decode(r, header.NumberOfPoints, header.NumberOfFrames(), Prediction.value_or(GeometryPrediction{}));
+    out.Bytes += c.Size + ChunkOverhead;
+    out.Present = true;
+    return true;
+  }
+
+private:
+  const char* GeometryChunk;
+  CoefficientDecode Decode;
+  std::optional<PredictionMesh> Mesh;
+  std::optional<GeometryPrediction> Prediction;
+};
+}
+
+std::unique_ptr<BlockDecoder> CoefficientDecoder(const char* geometryChunk, CoefficientDecode decode)
+{
+  return std::make_unique<CoefficientBlockDecoder>(geometryChunk, decode);
+}
+
+OwnedRows GatherOwnedRows(const PieceInput& input)
+{
+  OwnedRows out;
+  out.Share = RowShare{ &input.Comm, {}, input.NumberOfPoints };
+  out.Rows.resize(static_cast<Eigen::Index>(input.Owned.size()), 3 * input.NumberOfFrames);
+  input.Local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, input.Owned.data(), out.Rows); });
+  for (Eigen::Index i : input.Owned)
+  {
+    out.Share.Rows.push_back(input.FileRows[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+} // namespace animgc

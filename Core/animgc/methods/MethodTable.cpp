@@ -1,0 +1,25 @@
+#include "animgc/methods/MethodTable.h"
+
+namespace animgc
+{
+
+// Each defined in its method's file.
+std::unique_ptr<GeometryMethod> MakePcaMethod();
+std::unique_ptr<GeometryMethod> MakeClusteredMethod(Method id);
+std::unique_ptr<GeometryMethod> MakeObjectMethod(Method id);
+std::unique_ptr<GeometryMethod> MakeSvdMethod();
+
+std::vector<std::unique_ptr<GeometryMethod>> BuiltInMethods()
+{
+  std::vector<std::unique_ptr<GeometryMethod>> methods;
+  methods.push_back(MakePcaMethod());                     // PcaMethod.cpp
+  methods.push_back(MakeClusteredMethod(Method::CPCA));   // ClusteredMethod.cpp
+  methods.push_back(MakeClusteredMethod(Method::SCPCA));  // ClusteredMethod.cpp
+  methods.push_back(MakeClusteredMethod(Method::OPCA));   // ClusteredMethod.cpp
+  methods.push_back(MakeObjectMethod(Method::MOPCA));     // ObjectMethods.cpp
+  methods.push_back(MakeObjectMethod(Method::GlobalPCA)); // ObjectMethods.cpp
+  methods.push_back(MakeSvdMethod());                     // SvdMethod.cpp
+  return methods;
+}
+
+} // namespace animgc

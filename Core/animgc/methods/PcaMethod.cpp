@@ -1,0 +1,262 @@
+// PCA (thesis 2.2) as a geometry method: chunk GPCA.
+#include "animgc/methods/GeometryMethod.h"
+
+#include "animgc/Errors.h"
+#include "animgc/analysis/Pca.h"
+#include "animgc/methods/PcaCodec.h"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace animgc
+{
+
+namespace
+{
+BlockGeometry PcaBlockGeometry(PcaEncoding pca)
+{
+  BlockGeometry g;
+  g.Codec = Method::PCA;
+  g.Chunks.push_back({ chunk::PcaGeometry, std::move(pca.Payload) });
+  g.Components = pca.Components;
+  g.RetainedEnergyPercent = pca.RetainedEnergyPercent;
+  return g;
+}
+
+class PcaSpectrumAnalysis : public BlockAnalysis
+{
+public:
+  std::vector<std::int64_t> ComponentsAt(const Rate& rate) const override { return { ComponentsAtRate(Spectrum, rate) }; }
+  std::vector<int> PointClusters(int& clusters) const override
+  {
+    clusters = 1;
+    return std::vector<int>(static_cast<std::size_t>(NumberOfPoints), 0);
+  }
+
+protected:
+  PrincipalTrajectories Spectrum;
+  std::int64_t NumberOfPoints = 0;
+};
+
+class SerialPca final : public PcaSpectrumAnalysis
+{
+public:
+  SerialPca(const Sequence& sequence, const EncoderOptions& options)
+    : Source(sequence)
+  {
+    NumberOfPoints = sequence.NumberOfPoints;
+    Spectrum = sequence.Trajectories.Visit(
+      [&](const auto& b) { return PcaSpectrum(b, SelectableSpectrum(options.Clustered)); });
+  }
+  Coded Encode(const Rate& rate, const GeometryPrediction& prediction, ClusterTrials* trials) const override
+  {
+    Coded out;
+    PcaGeometry geometry;
+    PcaEncoding pca = Source.Trajectories.Visit([&](const auto& b)
+      { return EncodePcaGeometry(b, rate, {}, &Spectrum, prediction, trials ? &geometry : nullptr); });
+    if (trials)
+    {
+      std::vector<std::int64_t> everyRow(static_cast<std::size_t>(Source.NumberOfPoints));
+      std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+      out.Errors = trials->MeasureOf(geometry, everyRow);
+    }
+    out.Geometry = PcaBlockGeometry(std::move(pca));
+    return out;
+  }
+
+private:
+  const Sequence& Source;
+};
+
+/// The spectrum reduced over the pieces; rank 0 quantizes the model, every
+/// process fits its points to it, rank 0 codes all coefficients in file order.
+class PiecesPca final : public PcaSpectrumAnalysis
+{
+public:
+  explicit PiecesPca(const PieceInput& input)
+    : Input(input)
+  {
+    NumberOfPoints = input.NumberOfPoints;
+    const Eigen::Index cols = 3 * static_cast<Eigen::Index>(input.NumberOfFrames);
+    // The Gram matrix around the mean, summed block by block without a copy of the rows.
+    const auto centredRows = [&](Eigen::Index first, Eigen::MatrixXd& block)
+    {
+      input.Local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, input.Owned.data() + first, block); });
+      block.rowwise() -= input.Mean.transpose();
+    };
+    Spectrum = PrincipalTrajectoriesByBlocks(static_cast<Eigen::Index>(input.Owned.size()), cols, centredRows,
+      std::min(static_cast<Eigen::Index>(NumberOfPoints), cols), &input.Comm);
+    ReportProgress(input.Progress, 1.0);
+    Input.Progress = nullptr; // the caller's, for the analysis alone
+  }
+  Coded Encode(const Rate& rate, const GeometryPrediction& prediction, ClusterTrials*) const override;
+
+private:
+  /// This process's levels with the file rows of its points, for rank 0.
+  Bytes LocalLevels(const PcaModel& model, const Rate& rate, std::vector<UniformQuantizer>& quantizers) const;
+  /// Rank 0: every process's levels in file order.
+  std::vector<std::uint32_t> LevelsInFileOrder(const std::vector<Bytes>& parts, Eigen::Index c) const;
+  PieceInput Input;
+};
+
+Bytes PiecesPca::LocalLevels(const PcaModel& model, const Rate& rate, std::vector<UniformQuantizer>& quantizers) const
+{
+  Communicator& comm = Input.Comm;
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(Input.NumberOfFrames);
+  const Eigen::Index ownedRows = static_cast<Eigen::Index>(Input.Owned.size());
+  const Eigen::Index c = model.Components;
+  ByteWriter mine;
+  Eigen::MatrixXd block;
+  Eigen::MatrixXd coefficients(ownedRows, c);
+  const Eigen::Index rowsPerBlock = RowsPerBlock(cols);
+  for (Eigen::Index first = 0; first < ownedRows; first += rowsPerBlock)
+  {
+    block.resize(std::min(rowsPerBlock, ownedRows - first), cols);
+    Input.Local.Trajectories.Visit([&](const auto& b) { GatherRowsInto(b, Input.Owned.data() + first, block); });
+    coefficients.middleRows(first, block.rows()) = FitPcaCoefficients(block, model);
+  }
+  std::vector<double> low(static_cast<std::size_t>(c), std::numeric_limits<double>::infinity());
+  std::vector<double> high(static_cast<std::size_t>(c), -std::numeric_limits<double>::infinity());
+  if (ownedRows > 0)
+  {
+    for (Eigen::Index j = 0; j < c; ++j)
+    {
+      low[static_cast<std::size_t>(j)] = coefficients.col(j).minCoeff();
+      high[static_cast<std::size_t>(j)] = coefficients.col(j).maxCoeff();
+    }
+  }
+  comm.Minimum(low.data(), low.size());
+  comm.Maximum(high.data(), high.size());
+  for (std::size_t j = 0; j < quantizers.size(); ++j)
+  {
+    quantizers[j].Bits = rate.QuantizationBits;
+    quantizers[j].Minimum = low[j];
+    quantizers[j].Maximum = high[j];
+  }
+  const std::vector<std::uint32_t> levels = QuantizeColumns(coefficients, quantizers);
+  mine.U64(Input.Owned.size());
+  for (Eigen::Index i : Input.Owned)
+  {
+    mine.I64(Input.FileRows[static_cast<std::size_t>(i)]);
+  }
+  for (std::uint32_t level : levels)
+  {
+    mine.U32(level);
+  }
+  return std::move(mine.Data);
+}
+
+std::vector<std::uint32_t> PiecesPca::LevelsInFileOrder(const std::vector<Bytes>& parts, Eigen::Index c) const
+{
+  const std::int64_t points = NumberOfPoints;
+  std::vector<std::uint32_t> levels(static_cast<std::size_t>(points * c));
+  std::vector<bool> filled(static_cast<std::size_t>(points), false);
+  for (std::size_t p = 0; p < parts.size(); ++p)
+  {
+    ByteReader r(parts[p].data(), parts[p].size(), "the coefficients of process " + std::to_string(p));
+    const std::size_t n = static_cast<std::size_t>(r.Count(8));
+    std::vector<std::int64_t> rows(n);
+    for (std::int64_t& row : rows)
+    {
+      row = r.I64();
+      if (row < 0 || row >= points || filled[static_cast<std::size_t>(row)])
+      {
+        throw InputError("process " + std::to_string(p) + " sent coefficients for row " + std::to_string(row) +
+          ", which is not its own");
+      }
+      filled[static_cast<std::size_t>(row)] = true;
+    }
+    for (Eigen::Index j = 0; j < c; ++j)
+    {
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        levels[static_cast<std::size_t>(j * points + rows[i])] = r.U32();
+      }
+    }
+  }
+  if (std::find(filled.begin(), filled.end(), false) != filled.end())
+  {
+    throw InputError("some points of the sequence have no coefficients");
+  }
+  return levels;
+}
+
+BlockAnalysis::Coded PiecesPca::Encode(const Rate& rate, const GeometryPrediction& prediction, ClusterTrials*) const
+{
+  Communicator& comm = Input.Comm;
+  PcaModel model;
+  OnRoot(comm, [&] { model = EncodePcaModel(Input.Mean, Spectrum, rate, prediction.InTime); });
+  Eigen::MatrixXd quantizedMean = model.Mean;
+  Eigen::MatrixXd energy = Eigen::MatrixXd::Constant(1, 1, model.RetainedEnergyPercent);
+  BroadcastMatrix(comm, quantizedMean);
+  BroadcastMatrix(comm, model.Basis);
+  BroadcastMatrix(comm, energy);
+  model.Mean = quantizedMean.col(0);
+  model.Components = model.Basis.cols();
+  model.RetainedEnergyPercent = energy(0, 0);
+
+  const Eigen::Index c = model.Components;
+  std::vector<UniformQuantizer> quantizers(static_cast<std::size_t>(c));
+  const std::vector<Bytes> parts = comm.Gather(c > 0 ? LocalLevels(model, rate, quantizers) : Bytes{});
+  PcaEncoding pca;
+  pca.Components = c;
+  pca.RetainedEnergyPercent = model.RetainedEnergyPercent;
+  OnRoot(comm,
+    [&]
+    {
+      if (c > 0)
+      {
+        CoefficientCoding coding(prediction);
+        WriteQuantizedColumns(
+          quantizers, LevelsInFileOrder(parts, c), rate.QuantizationBits, model.Prefix, coding.Coding());
+      }
+      pca.Payload = std::move(model.Prefix.Data);
+    });
+  Coded out;
+  out.Geometry = PcaBlockGeometry(std::move(pca));
+  return out;
+}
+
+ClusteredGeometry DecodePcaBlock(
+  ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
+{
+  return ClusteredGeometry::FromPca(DecodePcaGeometry(reader, numberOfPoints, numberOfFrames, prediction));
+}
+
+class PcaMethod final : public GeometryMethod
+{
+public:
+  Method Id() const override { return Method::PCA; }
+  const char* Name() const override { return "PCA"; }
+  MethodTraits Traits() const override
+  {
+    MethodTraits t;
+    t.PredictsCoefficients = true;
+    t.ReadsSinglePrecision = true;
+    t.RunsInPieces = true;
+    return t;
+  }
+  std::vector<std::string> ChunkTypes() const override { return { chunk::Prediction, chunk::PcaGeometry }; }
+  std::unique_ptr<BlockAnalysis> Analyse(
+    const Sequence& sequence, const EncoderOptions& options, const ProgressCallback&) const override
+  {
+    return std::make_unique<SerialPca>(sequence, options);
+  }
+  std::unique_ptr<BlockAnalysis> AnalysePieces(const PieceInput& input) const override
+  {
+    return std::make_unique<PiecesPca>(input);
+  }
+  std::unique_ptr<BlockDecoder> Decoder() const override
+  {
+    return CoefficientDecoder(chunk::PcaGeometry, DecodePcaBlock);
+  }
+};
+}
+
+std::unique_ptr<GeometryMethod> MakePcaMethod()
+{
+  return std::make_unique<PcaMethod>();
+}
+
+} // namespace animgc
