@@ -8,6 +8,7 @@ add_executable(AnimGCCoreTests
   Core/TestDistortion.cxx
   Core/TestHausdorff.cxx
   Core/TestMeshConnectivity.cxx
+  Core/TestMethods.cxx
   Core/TestPca.cxx
   Core/TestPrediction.cxx
   Core/TestRangeCoder.cxx
@@ -22,6 +23,7 @@ add_executable(AnimGCCoreTests
   Core/TestTrajectoryMatrix.cxx)
 target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
 target_compile_definitions(AnimGCCoreTests PRIVATE
+  ANIMGC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions"
   ANIMGC_DISTORTION_REFERENCE="${CMAKE_CURRENT_SOURCE_DIR}/Python/data/distortion_reference.tsv")
 

@@ -9,6 +9,7 @@
 #include "animgc/methods/ArrayCodec.h"
 #include "animgc/methods/ClusteredCodec.h"
 #include "animgc/methods/Corrections.h"
+#include "animgc/methods/GeometryMethod.h"
 #include "animgc/methods/SvdCodec.h"
 
 #include <cstdint>
