@@ -2,19 +2,63 @@
 
 #include "animgc/Rate.h"
 #include "animgc/methods/ArrayBounds.h"
+#include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/parallel/Threads.h"
 
 #include <vtkObjectFactory.h>
 
 #include <algorithm>
+#include <type_traits>
 
 vtkStandardNewMacro(vtkAnimGCCompressionSettings);
 
-vtkAnimGCCompressionSettings::vtkAnimGCCompressionSettings()
-  : CoefficientPrediction(static_cast<int>(animgc::EncoderOptions{}.Prediction))
-  , ArrayErrorBound(animgc::ArrayErrorSettings::DefaultRelative)
+template <typename Visit>
+void vtkAnimGCCompressionSettings::ForEachOption(Visit&& visit, animgc::EncoderOptions& o, animgc::RateTarget& t)
 {
+  visit(this->Method, o.Codec);
+  visit(this->EnergyThreshold, o.Rate.EnergyThreshold);
+  visit(this->Components, o.Rate.Components);
+  visit(this->QuantizationBits, o.Rate.QuantizationBits);
+  visit(this->NumberOfClusters, o.Clustered.Clusters);
+  visit(this->BitAllocation, o.Allocation);
+  visit(this->CoefficientPrediction, o.Prediction);
+  visit(this->RandomSeed, o.Clustered.RandomSeed);
+  visit(this->SubtractiveRadius, o.Clustered.Subtractive.RadiusA);
+  visit(this->MinimumObjectPoints, o.MinimumObjectPoints);
+  visit(this->StaticTolerance, o.StaticTolerance);
+  visit(this->SpatialLayers, o.Svd.SpatialLayers);
+  visit(this->TemporalLayers, o.Svd.TemporalLayers);
+  visit(this->QualityLayers, o.Svd.QualityLayers);
+  visit(this->ArrayErrorBound, o.ArrayErrors.Relative);
+  visit(this->Threads, o.Threads);
+  visit(this->TargetBitsPerVertexFrame, t.BitsPerVertexFrame);
+  visit(this->TargetKGError, t.KGError);
+  visit(this->MaxVertexError, t.MaxVertexError);
+}
+
+vtkAnimGCCompressionSettings::vtkAnimGCCompressionSettings()
+{
+  // The defaults are the Core's.
+  animgc::EncoderOptions options = animgc::UserOptions();
+  animgc::RateTarget target;
+  this->ForEachOption([](auto& mine, const auto& core) { mine = static_cast<std::decay_t<decltype(mine)>>(core); },
+    options, target);
+}
+
+animgc::EncoderOptions vtkAnimGCCompressionSettings::Options(animgc::RateTarget* target)
+{
+  animgc::EncoderOptions options;
+  animgc::RateTarget rateTarget;
+  this->ForEachOption([](const auto& mine, auto& core) { core = static_cast<std::decay_t<decltype(core)>>(mine); },
+    options, rateTarget);
+  options.ArrayErrors.Lossless = this->LosslessArrays;
+  options.ArrayErrors.Absolute = this->ArrayAbsoluteErrors;
+  if (target)
+  {
+    *target = rateTarget;
+  }
+  return options;
 }
 
 void vtkAnimGCCompressionSettings::SetCoefficientPrediction(int prediction)

@@ -14,6 +14,14 @@
 #include <set>
 #include <string>
 
+#ifndef __VTK_WRAP__
+namespace animgc
+{
+struct EncoderOptions;
+struct RateTarget;
+}
+#endif
+
 class ANIMGCBRIDGE_EXPORT vtkAnimGCCompressionSettings : public vtkObject
 {
 public:
@@ -161,6 +169,9 @@ public:
   void AddArrayAbsoluteError(const char* name, double bound);
   void ClearArrayAbsoluteErrors();
 #ifndef __VTK_WRAP__
+  /// The encoder's options and (when target is given) the rate target
+  /// these settings make.
+  animgc::EncoderOptions Options(animgc::RateTarget* target = nullptr);
   /// The names and bounds as the Core's encoder takes them.
   const std::set<std::string>& GetLosslessArrays() const { return this->LosslessArrays; }
   const std::map<std::string, double>& GetArrayAbsoluteErrors() const { return this->ArrayAbsoluteErrors; }
@@ -171,30 +182,36 @@ protected:
   vtkAnimGCCompressionSettings();
   ~vtkAnimGCCompressionSettings() override = default;
 
-  int Method = SCPCA;
-  double EnergyThreshold = 99.9;
-  int Components = 0;
-  int QuantizationBits = 12;
-  int NumberOfClusters = 5;
-  int BitAllocation = 1;
+  // Set from animgc::UserOptions() and animgc::RateTarget{} in the constructor.
+  int Method;
+  double EnergyThreshold;
+  int Components;
+  int QuantizationBits;
+  int NumberOfClusters;
+  int BitAllocation;
   int CoefficientPrediction;
-  int RandomSeed = 1;
-  double SubtractiveRadius = 0.6325;
-  double TargetBitsPerVertexFrame = 0.0;
-  double TargetKGError = 0.0;
-  double MaxVertexError = 0.0;
-  int PreservePointOrder = 1;
-  int Threads = 0;
-  vtkIdType MinimumObjectPoints = 0;
-  double StaticTolerance = 0.0;
-  int SpatialLayers = 8;
-  int TemporalLayers = 4;
-  int QualityLayers = 0;
+  int RandomSeed;
+  double SubtractiveRadius;
+  double TargetBitsPerVertexFrame;
+  double TargetKGError;
+  double MaxVertexError;
+  int PreservePointOrder = 1; // the writer's and the filter's (vtkAnimGCEncoding's Compress)
+  int Threads;
+  vtkIdType MinimumObjectPoints;
+  double StaticTolerance;
+  int SpatialLayers;
+  int TemporalLayers;
+  int QualityLayers;
   double ArrayErrorBound;
   std::set<std::string> LosslessArrays;
   std::map<std::string, double> ArrayAbsoluteErrors;
 
 private:
+#ifndef __VTK_WRAP__
+  /// visit(member, field) for each property and its field of the Core's options or target.
+  template <typename Visit>
+  void ForEachOption(Visit&& visit, animgc::EncoderOptions& o, animgc::RateTarget& t);
+#endif
   vtkAnimGCCompressionSettings(const vtkAnimGCCompressionSettings&) = delete;
   void operator=(const vtkAnimGCCompressionSettings&) = delete;
 };

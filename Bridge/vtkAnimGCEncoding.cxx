@@ -20,34 +20,13 @@ RateOutcome Compress(std::vector<Sequence>& blocks, vtkAnimGCCompressionSettings
 RateTarget TargetOf(vtkAnimGCCompressionSettings* p)
 {
   RateTarget target;
-  target.BitsPerVertexFrame = p->GetTargetBitsPerVertexFrame();
-  target.KGError = p->GetTargetKGError();
-  target.MaxVertexError = p->GetMaxVertexError();
+  p->Options(&target);
   return target;
 }
 
 EncoderOptions OptionsOf(vtkAnimGCCompressionSettings* p)
 {
-  EncoderOptions options;
-  options.Codec = static_cast<Method>(p->GetMethod());
-  options.Rate.EnergyThreshold = p->GetEnergyThreshold();
-  options.Rate.Components = p->GetComponents();
-  options.Rate.QuantizationBits = p->GetQuantizationBits();
-  options.Clustered.Clusters = p->GetNumberOfClusters();
-  options.Clustered.RandomSeed = static_cast<std::uint64_t>(p->GetRandomSeed());
-  options.Clustered.Subtractive.RadiusA = p->GetSubtractiveRadius();
-  options.Allocation = p->GetBitAllocation() ? BitAllocation::NonUniform : BitAllocation::Uniform;
-  options.Prediction = static_cast<CoefficientPrediction>(p->GetCoefficientPrediction());
-  options.MinimumObjectPoints = static_cast<std::int64_t>(p->GetMinimumObjectPoints());
-  options.StaticTolerance = p->GetStaticTolerance();
-  options.Svd.SpatialLayers = p->GetSpatialLayers();
-  options.Svd.TemporalLayers = p->GetTemporalLayers();
-  options.Svd.QualityLayers = p->GetQualityLayers();
-  options.ArrayErrors.Relative = p->GetArrayErrorBound();
-  options.ArrayErrors.Lossless = p->GetLosslessArrays();
-  options.ArrayErrors.Absolute = p->GetArrayAbsoluteErrors();
-  options.Threads = p->GetThreads();
-  return options;
+  return p->Options();
 }
 
 DistributedEncoding CompressPieces(PieceCollector& collected, const std::string& collectionError,
@@ -75,6 +54,64 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
     *finished = std::move(piece);
   }
   return encoded;
+}
+
+void FrameCollector::Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel)
+{
+  this->Reset();
+  if (parallel)
+  {
+    Piece.emplace(steps);
+  }
+  else
+  {
+    Builder.emplace(steps, ReadsSinglePrecision(OptionsOf(settings).Codec));
+  }
+}
+
+void FrameCollector::Add(vtkPointSet* data, double time, const ArrayExclusions& excluded)
+{
+  if (Piece)
+  {
+    if (Error.empty())
+    {
+      Piece->AddFrame(data, time, excluded, Skipped);
+    }
+  }
+  else
+  {
+    AddFrame(*Builder, data, time, excluded, Skipped);
+  }
+}
+
+void FrameCollector::KeepError(const std::string& error)
+{
+  if (Error.empty())
+  {
+    Error = error;
+  }
+}
+
+RateOutcome FrameCollector::Compress(vtkAnimGCCompressionSettings* settings, const ProgressCallback& progress,
+  std::vector<std::vector<std::int64_t>>& pointFromFile)
+{
+  std::vector<Sequence> blocks = Builder->Finish();
+  Builder.reset();
+  return bridge::Compress(blocks, settings, progress, pointFromFile);
+}
+
+DistributedEncoding FrameCollector::CompressPieces(
+  vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress, SequencePiece* finished)
+{
+  return bridge::CompressPieces(*Piece, Error, settings, comm, progress, finished);
+}
+
+void FrameCollector::Reset()
+{
+  Builder.reset();
+  Piece.reset();
+  Error.clear();
+  Skipped.clear();
 }
 
 } // namespace bridge

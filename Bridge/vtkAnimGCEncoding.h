@@ -11,6 +11,7 @@
 #include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/encoder/RateControl.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,36 @@ ANIMGCBRIDGE_EXPORT RateTarget TargetOf(vtkAnimGCCompressionSettings* settings);
 ANIMGCBRIDGE_EXPORT DistributedEncoding CompressPieces(PieceCollector& collected, const std::string& collectionError,
   vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress,
   SequencePiece* finished = nullptr);
+
+/// The frames a time sweep collects for the encoder, as the writer and the
+/// compression filter do: a serial run's blocks, or a parallel run's piece
+/// whose first error waits for the end of the sweep (every process must
+/// visit every step, or the others would wait for it in a collective).
+class ANIMGCBRIDGE_EXPORT FrameCollector
+{
+public:
+  /// At the sweep's first step: float32 points held as float32 when the
+  /// settings' method reads them so.
+  void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel);
+  bool Parallel() const { return Piece.has_value(); }
+  /// Adds the next frame (a parallel run after an error: nothing); throws what is wrong with it.
+  void Add(vtkPointSet* data, double time, const ArrayExclusions& excluded);
+  /// A parallel run keeps its first error until the sweep's end.
+  void KeepError(const std::string& error);
+  /// Serial: the blocks collected, encoded (Compress); the frames are freed first.
+  RateOutcome Compress(vtkAnimGCCompressionSettings* settings, const ProgressCallback& progress,
+    std::vector<std::vector<std::int64_t>>& pointFromFile);
+  /// Parallel, collective: the pieces encoded (CompressPieces), the kept error agreed on first.
+  DistributedEncoding CompressPieces(vtkAnimGCCompressionSettings* settings, Communicator& comm,
+    const ProgressCallback& progress, SequencePiece* finished = nullptr);
+  void Reset();
+  std::vector<std::string> Skipped; // arrays that cannot be stored (AddFrame's)
+
+private:
+  std::optional<BlockSequenceBuilder> Builder;
+  std::optional<PieceCollector> Piece;
+  std::string Error;
+};
 
 } // namespace bridge
 } // namespace animgc

@@ -29,6 +29,7 @@ add_library(AnimGCCore STATIC
   animgc/format/FileHeader.cpp
   animgc/format/Lossless.cpp
   animgc/methods/ArrayBounds.cpp
+  animgc/methods/ArrayCoder.cpp
   animgc/methods/ArrayCodec.cpp
   animgc/methods/ClusteredCodec.cpp
   animgc/methods/ClusteredMethod.cpp

@@ -32,14 +32,10 @@ vtkStandardNewMacro(vtkAnimationCompression);
 struct vtkAnimationCompression::Internals
 {
   animgc::bridge::TemporalCache Cache; // the sweep over the input's steps, the controller
-  std::optional<animgc::BlockSequenceBuilder> Builder;
-  std::vector<std::string> Skipped;
+  animgc::bridge::FrameCollector Frames; // serial: the blocks; parallel: this process's piece
   std::unique_ptr<animgc::CompressedFile> Decoded;
   std::vector<std::vector<std::int64_t>> PointFromFile; // per block; empty when it keeps the input's order
-  // A parallel run: this process's piece, the first error it met (agreed on
-  // after the sweep), and its points' rows of the decoded file.
-  std::optional<animgc::bridge::PieceCollector> Piece;
-  std::string PieceError;
+  // A parallel run: its points' rows of the decoded file.
   std::optional<animgc::DecodedPiece> PieceDecoded;
   // Of the last file made, kept when the input changes.
   animgc::FileFigures Figures;
@@ -47,12 +43,10 @@ struct vtkAnimationCompression::Internals
 
   void Reset()
   {
-    Builder.reset();
+    Frames.Reset();
     PieceDecoded.reset();
     Decoded.reset();
     PointFromFile.clear();
-    Piece.reset();
-    PieceError.clear();
   }
 };
 
@@ -117,10 +111,8 @@ bool vtkAnimationCompression::CompressCollected()
   Internals& in = *this->Internal;
   try
   {
-    std::vector<animgc::Sequence> blocks = in.Builder->Finish();
-    in.Builder.reset();
-    const animgc::RateOutcome outcome = animgc::bridge::Compress(
-      blocks, this->Settings, [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); }, in.PointFromFile);
+    const animgc::RateOutcome outcome = in.Frames.Compress(
+      this->Settings, [this](double p) { this->UpdateProgress(0.4 + 0.5 * p); }, in.PointFromFile);
     if (!outcome.Note.empty())
     {
       vtkWarningMacro("Rate control: " << outcome.Note);
@@ -148,8 +140,8 @@ bool vtkAnimationCompression::CompressPiece()
   try
   {
     animgc::SequencePiece kept;
-    animgc::DistributedEncoding encoded = animgc::bridge::CompressPieces(*in.Piece, in.PieceError, this->Settings,
-      comm, [this](double p) { this->UpdateProgress(0.4 + 0.4 * p); }, &kept);
+    animgc::DistributedEncoding encoded = in.Frames.CompressPieces(
+      this->Settings, comm, [this](double p) { this->UpdateProgress(0.4 + 0.4 * p); }, &kept);
     const animgc::Sequence* local = &kept.Local;
     comm.Broadcast(encoded.File.File);
     in.Decoded = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromBytes(encoded.File.File));
@@ -213,24 +205,9 @@ int vtkAnimationCompression::RequestData(
     {
       if (in.Cache.Sweep.Index() == 0)
       {
-        // Float32 points held as float32 when the method reads them so.
-        in.Builder.emplace(static_cast<std::int64_t>(steps),
-          animgc::ReadsSinglePrecision(animgc::bridge::OptionsOf(this->Settings).Codec));
-        in.Skipped.clear();
-        if (in.Cache.Controller)
-        {
-          in.Piece.emplace(static_cast<std::int64_t>(steps));
-          in.PieceError.clear();
-        }
+        in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, in.Cache.Controller != nullptr);
       }
-      if (!in.Cache.Controller)
-      {
-        animgc::bridge::AddFrame(*in.Builder, input, in.Cache.Sweep.Time(), {}, in.Skipped);
-      }
-      else if (in.PieceError.empty())
-      {
-        in.Piece->AddFrame(input, in.Cache.Sweep.Time(), {}, in.Skipped);
-      }
+      in.Frames.Add(input, in.Cache.Sweep.Time(), {});
     }
     catch (const std::exception& e)
     {
@@ -240,7 +217,7 @@ int vtkAnimationCompression::RequestData(
         return stop(false);
       }
       // Every process must visit every step; the error is agreed on after.
-      in.PieceError = e.what();
+      in.Frames.KeepError(e.what());
     }
     this->UpdateProgress(0.4 * (in.Cache.Sweep.Index() + 1) / steps);
     if (in.Cache.Sweep.Advance(request))
@@ -284,14 +261,15 @@ int vtkAnimationCompression::RequestData(
   const std::vector<std::int64_t>& pointFromFile = in.Cache.Controller ? inputOrder : in.PointFromFile[blockIndex];
   if (!pointFromFile.empty())
   {
-    // The file holds the coder's order; the output keeps the input's.
-    std::vector<double> stored = std::move(xyz);
-    xyz.resize(stored.size());
-    for (std::size_t j = 0; j < pointFromFile.size(); ++j)
-    {
-      std::copy_n(&stored[3 * j], 3, &xyz[3 * static_cast<std::size_t>(pointFromFile[j])]);
-    }
+    xyz = animgc::ScatterPoints(xyz, pointFromFile); // the file holds the coder's order; the output keeps the input's
   }
+  std::vector<double> original(xyz.size());
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    input->GetPoint(i, &original[3 * static_cast<std::size_t>(i)]);
+  }
+  using FramePoints = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+  const Eigen::MatrixXd distances = animgc::VertexDistances(FramePoints(original.data(), n, 3), FramePoints(xyz.data(), n, 3));
   vtkNew<vtkPoints> points;
   points->SetDataType(input->GetPoints() ? input->GetPoints()->GetDataType() : VTK_FLOAT);
   points->SetNumberOfPoints(n);
@@ -300,12 +278,8 @@ int vtkAnimationCompression::RequestData(
   error->SetNumberOfTuples(n);
   for (vtkIdType i = 0; i < n; ++i)
   {
-    double original[3];
-    input->GetPoint(i, original);
-    const double* rec = &xyz[3 * i];
-    points->SetPoint(i, rec);
-    const double dx = rec[0] - original[0], dy = rec[1] - original[1], dz = rec[2] - original[2];
-    error->SetValue(i, std::sqrt(dx * dx + dy * dy + dz * dz));
+    points->SetPoint(i, &xyz[3 * static_cast<std::size_t>(i)]);
+    error->SetValue(i, distances(i, 0));
   }
   output->SetPoints(points);
   output->GetPointData()->AddArray(error);

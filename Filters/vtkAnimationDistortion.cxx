@@ -65,28 +65,6 @@ struct vtkAnimationDistortion::Internals
 
 namespace
 {
-/// The global metrics by name, in the order of the outputs.
-std::vector<std::pair<const char*, double>> GlobalMetrics(const animgc::DistortionReport& r, bool withAHD)
-{
-  std::vector<std::pair<const char*, double>> metrics{ { "KGError", r.KGError }, { "KGErrorTemporalMean", r.KGErrorTemporalMean }, { "ARMS", r.ARMS },
-    { "RMS", r.RMS }, { "MaxError", r.MaxError }, { "MSE", r.MSE }, { "SNR", r.SNR }, { "STED", r.STED },
-    { "STEDSpatial", r.STEDSpatial }, { "STEDTemporal", r.STEDTemporal }, { "AISTED", r.AISTED },
-    { "MEESpatial", r.MEESpatial }, { "MEETemporal", r.MEETemporal }, { "AISTEDWeight", r.AistedWeight },
-    { "DMPD", r.DMPD }, { "SWSPD", r.SWSPD }, { "SPPD", r.SPPD }, { "APD", r.APD } };
-  if (withAHD)
-  {
-    metrics.emplace_back("AHD", r.AHD);
-  }
-  return metrics;
-}
-
-/// An array's figures by name (<Name>MaxError, ...), in the order of the tables.
-std::vector<std::pair<std::string, double>> ArrayMetrics(const std::string& array, const animgc::ArrayErrorSummary& s)
-{
-  return { { array + "MaxError", s.MaxAbsolute }, { array + "MaxRelativeError", s.MaxRelative },
-    { array + "RMS", s.RMS }, { array + "PSNR", s.PSNR } };
-}
-
 vtkInformation* RequestedOutput(vtkInformationVector* outputVector)
 {
   for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
@@ -134,27 +112,6 @@ SharedPiece ParallelPiece(vtkPointSet* original, vtkPointSet* reconstructed)
   return piece;
 }
 
-/// Every point of the whole mesh owned by exactly one process: the owned
-/// counts add up to the number of distinct global ids.
-void CheckOwnership(const animgc::DistortionPiece& piece, animgc::Communicator& comm)
-{
-  double counts[2] = { 0.0, -1.0 }; // owned points, largest global id
-  for (std::size_t i = 0; i < piece.Owned.size(); ++i)
-  {
-    counts[0] += piece.Owned[i] ? 1.0 : 0.0;
-    counts[1] = std::max(counts[1], static_cast<double>(piece.GlobalIds[i]));
-  }
-  comm.Sum(counts, 1);
-  comm.Maximum(counts + 1, 1);
-  if (counts[0] != counts[1] + 1.0)
-  {
-    throw animgc::InputError("the pieces own " + std::to_string(static_cast<long long>(counts[0])) +
-      " points of a mesh of " + std::to_string(static_cast<long long>(counts[1] + 1.0)) +
-      ": points on piece boundaries must be marked as ghosts on all but one piece (pieces with ghost cells, as "
-      "the AnimGC reader gives)");
-  }
-}
-
 template <typename Column>
 void AddColumn(vtkTable* table, const char* name, const Column& values)
 {
@@ -167,6 +124,122 @@ void AddColumn(vtkTable* table, const char* name, const Column& values)
   }
   table->AddColumn(a);
 }
+
+using ComparedArrays = std::vector<const animgc::ArrayComparison::Compared*>;
+
+/// Frame f of the per-vertex metric fields and of the arrays' errors.
+void AddErrorFields(vtkPointSet* output, const animgc::DistortionReport& r, const ComparedArrays& arrays, std::size_t f)
+{
+  for (const auto& [name, matrix] : animgc::VertexFields(r))
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(matrix->rows());
+    for (Eigen::Index i = 0; i < matrix->rows(); ++i)
+    {
+      a->SetValue(i, (*matrix)(i, static_cast<Eigen::Index>(f)));
+    }
+    output->GetPointData()->AddArray(a);
+  }
+  for (const animgc::ArrayComparison::Compared* compared : arrays)
+  {
+    const std::vector<double>& errors = compared->TupleErrorsPerFrame[f];
+    vtkNew<vtkDoubleArray> a;
+    a->SetName((compared->Info.Name + "Error").c_str());
+    a->SetNumberOfTuples(static_cast<vtkIdType>(errors.size()));
+    std::copy(errors.begin(), errors.end(), a->GetPointer(0));
+    (compared->Info.Where == animgc::Association::Point ? static_cast<vtkDataSetAttributes*>(output->GetPointData())
+                                                        : output->GetCellData())
+      ->AddArray(a);
+  }
+}
+
+/// The global figures as the output's field data (after the original's)
+/// and, when metrics is given, as its columns (metrics is empty).
+void AddGlobalFigures(vtkPointSet* output, vtkTable* metrics, vtkPointSet* original,
+  const animgc::DistortionReport& r, bool withAHD, const ComparedArrays& arrays)
+{
+  vtkNew<vtkFieldData> field;
+  field->ShallowCopy(original->GetFieldData());
+  std::vector<animgc::NamedFigure> global = animgc::GlobalFigures(r, withAHD);
+  for (const animgc::ArrayComparison::Compared* compared : arrays)
+  {
+    for (animgc::NamedFigure& figure : animgc::ArrayFigures(compared->Info.Name, compared->Whole.Summary()))
+    {
+      global.push_back(std::move(figure));
+    }
+  }
+  for (const animgc::NamedFigure& figure : global)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(figure.Name.c_str());
+    a->InsertNextValue(figure.Value);
+    field->AddArray(a);
+    if (metrics)
+    {
+      metrics->AddColumn(a);
+    }
+  }
+  output->SetFieldData(field);
+}
+
+/// The PerFrame table: Time, the per-frame metrics, the arrays' figures per frame.
+void AddFrameColumns(vtkTable* perFrame, const std::vector<double>& frameTimes, const animgc::DistortionReport& r,
+  bool withAHD, const ComparedArrays& arrays)
+{
+  const std::vector<double> times = frameTimes.empty() ? std::vector<double>{ 0.0 } : frameTimes;
+  AddColumn(perFrame, "Time", Eigen::Map<const Eigen::VectorXd>(times.data(), times.size()));
+  for (const auto& [name, column] : animgc::FrameColumns(r, withAHD))
+  {
+    AddColumn(perFrame, name, *column);
+  }
+  for (const animgc::ArrayComparison::Compared* compared : arrays)
+  {
+    std::vector<std::vector<animgc::NamedFigure>> rows;
+    for (std::size_t frame = 0; frame < compared->Frames.size(); ++frame)
+    {
+      rows.push_back(animgc::ArrayFigures(compared->Info.Name, compared->FrameSummary(frame)));
+    }
+    for (std::size_t column = 0; !rows.empty() && column < rows.front().size(); ++column)
+    {
+      Eigen::VectorXd values(static_cast<Eigen::Index>(rows.size()));
+      for (std::size_t frame = 0; frame < rows.size(); ++frame)
+      {
+        values[static_cast<Eigen::Index>(frame)] = rows[frame][column].Value;
+      }
+      AddColumn(perFrame, rows.front()[column].Name.c_str(), values);
+    }
+  }
+}
+}
+
+template <typename Visit>
+void vtkAnimationDistortion::ForEachOption(Visit&& visit, animgc::DistortionOptions& o)
+{
+  visit(this->TopologicalDistance, o.TopologicalDistance);
+  visit(this->TemporalWindow, o.TemporalWindow);
+  visit(this->TemporalEdgeOffset, o.TemporalEdgeOffset);
+  visit(this->TemporalWeight, o.TemporalWeight);
+  visit(this->AISTEDWeight, o.AistedWeight);
+  visit(this->RoughnessConstant, o.RoughnessConstant);
+  visit(this->SpeedConstant, o.SpeedConstant);
+  visit(this->AngleConstant, o.AngleConstant);
+  visit(this->SpeedThreshold1, o.SpeedThreshold1);
+  visit(this->SpeedThreshold2, o.SpeedThreshold2);
+  visit(this->SlowSpeedWeight, o.SlowSpeedWeight);
+  visit(this->FastSpeedWeight, o.FastSpeedWeight);
+  visit(this->FramePoolingExponent, o.FramePoolingExponent);
+  visit(this->RoughnessWeight, o.RoughnessWeight);
+  visit(this->SpeedWeight, o.SpeedWeight);
+  visit(this->AngleWeight, o.AngleWeight);
+}
+
+animgc::DistortionOptions vtkAnimationDistortion::Options()
+{
+  animgc::DistortionOptions o;
+  this->ForEachOption([](const auto& mine, auto& core) { core = mine; }, o);
+  o.ComputeAHD = this->ComputeAHD != 0;
+  return o;
 }
 
 vtkAnimationDistortion::vtkAnimationDistortion()
@@ -174,6 +247,10 @@ vtkAnimationDistortion::vtkAnimationDistortion()
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(3);
+  // The defaults are the Core's.
+  animgc::DistortionOptions defaults;
+  this->ForEachOption([](auto& mine, const auto& core) { mine = core; }, defaults);
+  this->ComputeAHD = defaults.ComputeAHD ? 1 : 0;
 }
 
 vtkAnimationDistortion::~vtkAnimationDistortion() = default;
@@ -276,30 +353,13 @@ bool vtkAnimationDistortion::Measure()
     {
       animgc::AgreeOnErrors(*comm, error);
       in.Piece.Owned = animgc::OwnOnce(in.Piece.GlobalIds, in.Piece.Owned, in.Piece.Shared, *comm);
-      CheckOwnership(in.Piece, *comm);
+      animgc::CheckOwnedOnce(in.Piece.GlobalIds, in.Piece.Owned, *comm);
     }
     else if (!error.empty())
     {
       throw animgc::InputError(error);
     }
-    animgc::DistortionOptions o;
-    o.TopologicalDistance = this->TopologicalDistance;
-    o.TemporalWindow = this->TemporalWindow;
-    o.TemporalEdgeOffset = this->TemporalEdgeOffset;
-    o.TemporalWeight = this->TemporalWeight;
-    o.AistedWeight = this->AISTEDWeight;
-    o.ComputeAHD = this->ComputeAHD != 0;
-    o.RoughnessConstant = this->RoughnessConstant;
-    o.SpeedConstant = this->SpeedConstant;
-    o.AngleConstant = this->AngleConstant;
-    o.SpeedThreshold1 = this->SpeedThreshold1;
-    o.SpeedThreshold2 = this->SpeedThreshold2;
-    o.SlowSpeedWeight = this->SlowSpeedWeight;
-    o.FastSpeedWeight = this->FastSpeedWeight;
-    o.FramePoolingExponent = this->FramePoolingExponent;
-    o.RoughnessWeight = this->RoughnessWeight;
-    o.SpeedWeight = this->SpeedWeight;
-    o.AngleWeight = this->AngleWeight;
+    const animgc::DistortionOptions o = this->Options();
     const animgc::MeshGraph graph = animgc::BuildMeshGraph(original.Cells, original.NumberOfPoints);
     in.Report = std::make_unique<animgc::DistortionReport>(animgc::ComputeDistortion(original.Trajectories.Double(),
       reconstructed.Trajectories.Double(), graph, o, [this](double p) { this->UpdateProgress(0.5 + 0.5 * p); },
@@ -402,106 +462,22 @@ int vtkAnimationDistortion::RequestData(
     }
   }
 
-  const animgc::DistortionReport& r = *in.Report;
   const std::size_t f = animgc::bridge::DataTimeIndex(original, in.Times);
   vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
   output->ShallowCopy(original);
-  const std::pair<const char*, const Eigen::MatrixXd*> fields[] = { { "VertexError", &r.VertexError },
-    { "STEDSpatial", &r.STEDSpatialField }, { "STEDTemporal", &r.STEDTemporalField },
-    { "AISTEDSpatial", &r.AISTEDSpatialField }, { "AISTEDTemporal", &r.AISTEDTemporalField },
-    { "DMPDRoughness", &r.DMPDRoughnessField }, { "DMPDSpeed", &r.DMPDSpeedField },
-    { "DMPDAngle", &r.DMPDAngleField } };
-  for (const auto& [name, matrix] : fields)
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->SetNumberOfTuples(matrix->rows());
-    for (Eigen::Index i = 0; i < matrix->rows(); ++i)
-    {
-      a->SetValue(i, (*matrix)(i, static_cast<Eigen::Index>(f)));
-    }
-    output->GetPointData()->AddArray(a);
-  }
   const std::vector<const animgc::ArrayComparison::Compared*> arrays =
     in.Arrays ? in.Arrays->Results() : std::vector<const animgc::ArrayComparison::Compared*>{};
-  for (const animgc::ArrayComparison::Compared* compared : arrays)
-  {
-    const std::vector<double>& errors = compared->TupleErrorsPerFrame[f];
-    vtkNew<vtkDoubleArray> a;
-    a->SetName((compared->Info.Name + "Error").c_str());
-    a->SetNumberOfTuples(static_cast<vtkIdType>(errors.size()));
-    std::copy(errors.begin(), errors.end(), a->GetPointer(0));
-    (compared->Info.Where == animgc::Association::Point ? static_cast<vtkDataSetAttributes*>(output->GetPointData())
-                                                        : output->GetCellData())
-      ->AddArray(a);
-  }
-  vtkNew<vtkFieldData> field;
-  field->ShallowCopy(original->GetFieldData());
+  AddErrorFields(output, *in.Report, arrays, f);
   // The tables once, on the first process: the others' would repeat its rows.
   const bool tables = !in.Parallel() || in.Controller->GetLocalProcessId() == 0;
   vtkTable* metrics = vtkTable::GetData(outputVector, 1);
   metrics->Initialize();
-  std::vector<std::pair<std::string, double>> global;
-  for (const auto& [name, value] : GlobalMetrics(r, this->ComputeAHD != 0))
-  {
-    global.emplace_back(name, value);
-  }
-  for (const animgc::ArrayComparison::Compared* compared : arrays)
-  {
-    for (const auto& [name, value] : ArrayMetrics(compared->Info.Name, compared->Whole.Summary()))
-    {
-      global.emplace_back(name, value);
-    }
-  }
-  for (const auto& [name, value] : global)
-  {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name.c_str());
-    a->InsertNextValue(value);
-    field->AddArray(a);
-    if (tables)
-    {
-      metrics->AddColumn(a);
-    }
-  }
-  output->SetFieldData(field);
-
+  AddGlobalFigures(output, tables ? metrics : nullptr, original, *in.Report, this->ComputeAHD != 0, arrays);
   vtkTable* perFrame = vtkTable::GetData(outputVector, 2);
   perFrame->Initialize();
-  if (!tables)
+  if (tables)
   {
-    return stop(true);
-  }
-  std::vector<double> times = in.Times.empty() ? std::vector<double>{ 0.0 } : in.Times;
-  AddColumn(perFrame, "Time", Eigen::Map<const Eigen::VectorXd>(times.data(), times.size()));
-  AddColumn(perFrame, "RMS", r.FrameRMS);
-  AddColumn(perFrame, "STEDSpatial", r.FrameSTEDSpatial);
-  AddColumn(perFrame, "STEDTemporal", r.FrameSTEDTemporal);
-  AddColumn(perFrame, "SpatialEdgeError", r.FrameSpatialEdgeError);
-  AddColumn(perFrame, "TemporalEdgeError", r.FrameTemporalEdgeError);
-  AddColumn(perFrame, "DMPDRoughness", r.FrameRoughness);
-  AddColumn(perFrame, "DMPDSpeed", r.FrameSpeed);
-  AddColumn(perFrame, "DMPDAngle", r.FrameAngle);
-  if (this->ComputeAHD)
-  {
-    AddColumn(perFrame, "HausdorffDistance", r.FrameHausdorff);
-  }
-  for (const animgc::ArrayComparison::Compared* compared : arrays)
-  {
-    std::vector<std::vector<std::pair<std::string, double>>> rows;
-    for (std::size_t frame = 0; frame < compared->Frames.size(); ++frame)
-    {
-      rows.push_back(ArrayMetrics(compared->Info.Name, compared->FrameSummary(frame)));
-    }
-    for (std::size_t column = 0; !rows.empty() && column < rows.front().size(); ++column)
-    {
-      Eigen::VectorXd values(static_cast<Eigen::Index>(rows.size()));
-      for (std::size_t frame = 0; frame < rows.size(); ++frame)
-      {
-        values[static_cast<Eigen::Index>(frame)] = rows[frame][column].second;
-      }
-      AddColumn(perFrame, rows.front()[column].first.c_str(), values);
-    }
+    AddFrameColumns(perFrame, in.Times, *in.Report, this->ComputeAHD != 0, arrays);
   }
   return stop(true);
 }

@@ -31,6 +31,13 @@
 
 #include <memory>
 
+#ifndef __VTK_WRAP__
+namespace animgc
+{
+struct DistortionOptions;
+}
+#endif
+
 class ANIMGCFILTERS_EXPORT vtkAnimationDistortion : public vtkDataObjectAlgorithm
 {
 public:
@@ -102,29 +109,36 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int TopologicalDistance = 1;
-  int TemporalWindow = 5;
-  double TemporalEdgeOffset = 3e-4;
-  double TemporalWeight = 9.144e-5;
-  double AISTEDWeight = -1.0;
-  vtkTypeBool ComputeAHD = 0;
-  double RoughnessConstant = 0.002;
-  double SpeedConstant = 0.002;
-  double AngleConstant = 3.14159265358979323846 / 32.0;
-  double SpeedThreshold1 = 0.01;
-  double SpeedThreshold2 = 0.05;
-  double SlowSpeedWeight = 1.0;
-  double FastSpeedWeight = 0.3;
-  double FramePoolingExponent = 10.0;
-  double RoughnessWeight = 0.4;
-  double SpeedWeight = 0.5;
-  double AngleWeight = 0.1;
+  // Set from animgc::DistortionOptions{} in the constructor.
+  int TopologicalDistance;
+  int TemporalWindow;
+  double TemporalEdgeOffset;
+  double TemporalWeight;
+  double AISTEDWeight;
+  vtkTypeBool ComputeAHD;
+  double RoughnessConstant;
+  double SpeedConstant;
+  double AngleConstant;
+  double SpeedThreshold1;
+  double SpeedThreshold2;
+  double SlowSpeedWeight;
+  double FastSpeedWeight;
+  double FramePoolingExponent;
+  double RoughnessWeight;
+  double SpeedWeight;
+  double AngleWeight;
 
 private:
   vtkAnimationDistortion(const vtkAnimationDistortion&) = delete;
   void operator=(const vtkAnimationDistortion&) = delete;
 
   bool Measure();
+#ifndef __VTK_WRAP__
+  /// visit(member, field) for each property and its animgc::DistortionOptions field.
+  template <typename Visit>
+  void ForEachOption(Visit&& visit, animgc::DistortionOptions& o);
+  animgc::DistortionOptions Options();
+#endif
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

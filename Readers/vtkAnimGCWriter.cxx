@@ -31,12 +31,7 @@ struct vtkAnimGCWriter::Internals
 {
   animgc::bridge::ArrayExclusions Excluded;
   animgc::bridge::TimeStepSweep Sweep;
-  std::optional<animgc::BlockSequenceBuilder> Builder;
-  // A parallel run: this process's piece, and the first error it met (kept
-  // until all processes have visited every step, then agreed on).
-  std::optional<animgc::bridge::PieceCollector> Piece;
-  std::string PieceError;
-  std::vector<std::string> Skipped;
+  animgc::bridge::FrameCollector Frames; // serial: the blocks; parallel: this process's piece
   std::vector<std::string> Dropped; // arrays not on every block of a composite input
   animgc::FileFigures Figures;      // of the last file written
   animgc::ErrorSummary Errors;      // of the last file written against its input
@@ -133,7 +128,7 @@ vtkTypeBool vtkAnimGCWriter::ProcessRequest(
 int vtkAnimGCWriter::RequestInformation(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
   this->Internal->Sweep.Reset(animgc::bridge::InputTimeSteps(inputVector[0]->GetInformationObject(0)));
-  this->Internal->Builder.reset();
+  this->Internal->Frames.Reset();
   return 1;
 }
 
@@ -158,8 +153,7 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   {
     this->SetErrorCode(ok ? vtkErrorCode::NoError : vtkErrorCode::UserError);
     in.Sweep.Stop(request);
-    in.Builder.reset();
-    in.Piece.reset();
+    in.Frames.Reset();
     return ok ? 1 : 0;
   };
   if (!this->FileName || !*this->FileName)
@@ -168,46 +162,53 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     return stop(false);
   }
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (controller && controller->GetNumberOfProcesses() > 1)
-  {
-    return this->WritePiece(request, inputVector, controller) ? 1 : stop(false);
-  }
+  const bool parallel = controller && controller->GetNumberOfProcesses() > 1;
   const std::size_t steps = in.Sweep.NumberOfSteps();
+  if (in.Sweep.Index() == 0)
+  {
+    in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, parallel);
+    in.Dropped.clear();
+  }
   try
   {
-    if (in.Sweep.Index() == 0)
-    {
-      // Float32 points held as float32 when the method reads them so.
-      in.Builder.emplace(static_cast<std::int64_t>(steps),
-        animgc::ReadsSinglePrecision(animgc::bridge::OptionsOf(this->Settings).Codec));
-      in.Skipped.clear();
-      in.Dropped.clear();
-    }
     const vtkSmartPointer<vtkPointSet> input =
       animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped);
-    animgc::bridge::AddFrame(*in.Builder, input, in.Sweep.Time(), in.Excluded, in.Skipped);
+    in.Frames.Add(input, in.Sweep.Time(), in.Excluded);
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro("Cannot compress '" << this->FileName << "': " << e.what());
-    return stop(false);
+    if (!parallel)
+    {
+      vtkErrorMacro("Cannot compress '" << this->FileName << "': " << e.what());
+      return stop(false);
+    }
+    in.Frames.KeepError(e.what());
   }
   this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
   if (in.Sweep.Advance(request))
   {
     return 1;
   }
+  const bool written = parallel ? this->WritePieces(controller) : this->WriteCollected();
+  if (written)
+  {
+    this->UpdateProgress(1.0);
+  }
+  return stop(written);
+}
 
+bool vtkAnimGCWriter::WriteCollected()
+{
+  Internals& in = *this->Internal;
   this->WarnAboutLeftOutArrays();
   try
   {
-    std::vector<animgc::Sequence> blocks = in.Builder->Finish();
     std::vector<std::vector<std::int64_t>> pointFromFile;
-    const animgc::RateOutcome outcome = animgc::bridge::Compress(
-      blocks, this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
+    const animgc::RateOutcome outcome = in.Frames.Compress(
+      this->Settings, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); }, pointFromFile);
     animgc::WriteFileAtomically(this->FileName, outcome.File.File);
-    this->Internal->Figures = animgc::FiguresOf(outcome);
-    this->Internal->Errors = outcome.Errors;
+    in.Figures = animgc::FiguresOf(outcome);
+    in.Errors = outcome.Errors;
     if (!outcome.Note.empty())
     {
       vtkWarningMacro("Rate control: " << outcome.Note);
@@ -216,51 +217,20 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   catch (const std::exception& e)
   {
     vtkErrorMacro("Cannot write '" << this->FileName << "': " << e.what());
-    return stop(false);
+    return false;
   }
-  this->UpdateProgress(1.0);
-  return stop(true);
+  return true;
 }
 
-bool vtkAnimGCWriter::WritePiece(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkMultiProcessController* controller)
+bool vtkAnimGCWriter::WritePieces(vtkMultiProcessController* controller)
 {
   Internals& in = *this->Internal;
-  const std::size_t steps = in.Sweep.NumberOfSteps();
-  if (in.Sweep.Index() == 0)
-  {
-    in.Piece.emplace(static_cast<std::int64_t>(steps));
-    in.PieceError.clear();
-    in.Skipped.clear();
-    in.Dropped.clear();
-  }
-  // Errors wait for the end of the sweep: every process must visit every
-  // step, or the others would wait for it in a collective operation.
-  if (in.PieceError.empty())
-  {
-    try
-    {
-      const vtkSmartPointer<vtkPointSet> input =
-        animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped);
-      in.Piece->AddFrame(input, in.Sweep.Time(), in.Excluded, in.Skipped);
-    }
-    catch (const std::exception& e)
-    {
-      in.PieceError = e.what();
-    }
-  }
-  this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
-  if (in.Sweep.Advance(request))
-  {
-    return true;
-  }
-
   const bool root = controller->GetLocalProcessId() == 0;
   animgc::bridge::ControllerCommunicator comm(controller);
   try
   {
-    const animgc::DistributedEncoding encoded = animgc::bridge::CompressPieces(*in.Piece, in.PieceError,
-      this->Settings, comm, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); });
+    const animgc::DistributedEncoding encoded =
+      in.Frames.CompressPieces(this->Settings, comm, [this](double p) { this->UpdateProgress(0.5 + 0.45 * p); });
     std::string writeError;
     if (root)
     {
@@ -274,10 +244,10 @@ bool vtkAnimGCWriter::WritePiece(
       }
     }
     animgc::AgreeOnErrors(comm, writeError);
-    this->Internal->Figures = animgc::FiguresOf(encoded);
+    in.Figures = animgc::FiguresOf(encoded);
     const double unmeasured = std::numeric_limits<double>::quiet_NaN();
-    this->Internal->Errors.KGError = this->Internal->Errors.KGErrorTemporalMean = unmeasured;
-    this->Internal->Errors.MaxError = this->Internal->Errors.RMS = unmeasured;
+    in.Errors.KGError = in.Errors.KGErrorTemporalMean = unmeasured;
+    in.Errors.MaxError = in.Errors.RMS = unmeasured;
     if (root && !encoded.Rate.Note.empty())
     {
       vtkWarningMacro("Rate control: " << encoded.Rate.Note);
@@ -296,36 +266,30 @@ bool vtkAnimGCWriter::WritePiece(
   {
     this->WarnAboutLeftOutArrays();
   }
-  this->UpdateProgress(1.0);
-  this->SetErrorCode(vtkErrorCode::NoError);
-  in.Sweep.Stop(request);
-  in.Piece.reset();
   return true;
 }
 
 void vtkAnimGCWriter::WarnAboutLeftOutArrays()
 {
+  const auto listed = [](const std::vector<std::string>& names)
+  {
+    std::string list;
+    for (const std::string& name : std::set<std::string>(names.begin(), names.end()))
+    {
+      list += (list.empty() ? "" : ", ") + name;
+    }
+    return list;
+  };
   Internals& in = *this->Internal;
   if (!in.Dropped.empty())
   {
-    const std::set<std::string> unique(in.Dropped.begin(), in.Dropped.end());
-    std::string names;
-    for (const std::string& name : unique)
-    {
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    vtkWarningMacro("Arrays not present on every block of the composite input were left out of '" << this->FileName
-                                                                                                 << "': " << names);
+    vtkWarningMacro("Arrays not present on every block of the composite input were left out of '"
+      << this->FileName << "': " << listed(in.Dropped));
   }
-  if (!in.Skipped.empty())
+  if (!in.Frames.Skipped.empty())
   {
-    const std::set<std::string> unique(in.Skipped.begin(), in.Skipped.end());
-    std::string names;
-    for (const std::string& name : unique)
-    {
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    vtkWarningMacro("Arrays of a type AnimGC cannot store were left out of '" << this->FileName << "': " << names);
+    vtkWarningMacro(
+      "Arrays of a type AnimGC cannot store were left out of '" << this->FileName << "': " << listed(in.Frames.Skipped));
   }
 }
 

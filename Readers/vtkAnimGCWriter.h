@@ -94,7 +94,10 @@ protected:
   void WriteData() override {}
   /// RequestData of a parallel run: collects this process's piece and,
   /// after the last step, encodes the pieces together (EncodeDistributed).
-  bool WritePiece(vtkInformation* request, vtkInformationVector** inputVector, vtkMultiProcessController* controller);
+  /// After the sweep: the collected frames encoded and written (serial), or
+  /// the processes' pieces (collective).
+  bool WriteCollected();
+  bool WritePieces(vtkMultiProcessController* controller);
   void WarnAboutLeftOutArrays();
 
   char* FileName = nullptr;

@@ -99,18 +99,35 @@ void SetFloatingValue(ScalarType type, Bytes& values, std::size_t k, double valu
   }
 }
 
+namespace
+{
+/// Block j of source (blockBytes each) to block destination[j] of target.
+void ScatterBlocks(const void* source, void* target, std::size_t blockBytes, const std::vector<std::int64_t>& destination)
+{
+  const auto* from = static_cast<const std::uint8_t*>(source);
+  auto* to = static_cast<std::uint8_t*>(target);
+  for (std::size_t j = 0; j < destination.size(); ++j)
+  {
+    std::memcpy(to + static_cast<std::size_t>(destination[j]) * blockBytes, from + j * blockBytes, blockBytes);
+  }
+}
+}
+
 ArrayValues ScatterTuples(int components, ScalarType type, const ArrayValues& values,
   const std::vector<std::int64_t>& destination)
 {
-  const std::size_t tupleBytes = static_cast<std::size_t>(components * ScalarSize(type));
   ArrayValues out;
   out.Tuples = values.Tuples;
   out.Values.resize(values.Values.size());
-  for (std::size_t j = 0; j < destination.size(); ++j)
-  {
-    std::memcpy(out.Values.data() + static_cast<std::size_t>(destination[j]) * tupleBytes,
-      values.Values.data() + j * tupleBytes, tupleBytes);
-  }
+  ScatterBlocks(values.Values.data(), out.Values.data(), static_cast<std::size_t>(components * ScalarSize(type)),
+    destination);
+  return out;
+}
+
+std::vector<double> ScatterPoints(const std::vector<double>& xyz, const std::vector<std::int64_t>& destination)
+{
+  std::vector<double> out(xyz.size());
+  ScatterBlocks(xyz.data(), out.data(), 3 * sizeof(double), destination);
   return out;
 }
 

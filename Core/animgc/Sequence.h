@@ -84,6 +84,8 @@ struct ArrayInfo
 /// becomes tuple destination[j] (a permutation of the tuples).
 ArrayValues ScatterTuples(int components, ScalarType type, const ArrayValues& values,
   const std::vector<std::int64_t>& destination);
+/// Points (3 values each) in another order, likewise: point j of xyz becomes point destination[j].
+std::vector<double> ScatterPoints(const std::vector<double>& xyz, const std::vector<std::int64_t>& destination);
 
 /// The tuples of values at the given indices, in that order (an array
 /// over points restricted to some of its points).

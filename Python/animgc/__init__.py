@@ -12,8 +12,9 @@ AnimGC plugin when ParaView has not already (build/bin/animgc-pvpython loads
 it by itself). Figures are those the plugin's filters report: the writer's
 for sizes and rates, the Animation Distortion filter's for errors.
 """
-from .comparison import compare, plot_rd, rd_curve
+from .comparison import compare
 from .compression import METHODS, compress, decompress, info
+from .curves import plot_rd, rd_curve
 from .errors import UserError
 from .inputs import numbered_frames, open_input
 from .plugin import load_plugin

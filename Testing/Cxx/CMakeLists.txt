@@ -7,3 +7,9 @@ foreach (case IN ITEMS WriterReaderRoundTrip FilterMatchesFile UnstructuredGridR
                        ChangingTopologyMakesBlocks SameCellsAgreesWithConversion NonFiniteIsAnError CorruptFilesAreErrors SingleStep)
   add_test(NAME VTK.${case} COMMAND TestAnimGCPipeline ${case} "${CMAKE_CURRENT_BINARY_DIR}/${case}")
 endforeach ()
+
+# The XML's defaults and ranges against the VTK classes and the Core's.
+add_executable(TestDefaultsMirrorCore TestDefaultsMirrorCore.cxx)
+target_link_libraries(TestDefaultsMirrorCore PRIVATE
+  AnimGC::Bridge AnimGC::Filters AnimGC::Core VTK::CommonCore VTK::IOXMLParser)
+add_test(NAME VTK.DefaultsMirrorCore COMMAND TestDefaultsMirrorCore "${PROJECT_SOURCE_DIR}/ParaViewPlugin.xml")

@@ -1,5 +1,7 @@
 // VTK-level tests of the reader, the writer and the compression filter,
 // fed by a small temporal source defined here.
+#include "Check.h"
+
 #include "vtkAnimGCCompressionSettings.h"
 #include "vtkAnimGCConversion.h"
 #include "vtkAnimGCReader.h"
@@ -42,16 +44,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(condition, message)                                                                  \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(condition))                                                                              \
-    {                                                                                              \
-      std::cerr << __LINE__ << ": check failed: " #condition " -- " << message << "\n";           \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 /// Records the text of error events of the objects it watches.
 class ErrorRecorder : public vtkCommand

@@ -16,16 +16,25 @@ class PluginLoads(unittest.TestCase):
             self.assertIsNotNone(pxm.GetPrototypeProxy(group, name), name)
         self.assertIn("AnimationCompression", globals())
 
-    def test_writer_defaults_are_documented_values(self):
+    def test_filter_shows_the_settings_defaults(self):
+        """The filter exposes the settings sub-proxy with the XML's defaults
+        (which VTK.DefaultsMirrorCore ties to the Core's)."""
+        import xml.etree.ElementTree as ET
         from paraview import simple
+        xml = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "ParaViewPlugin.xml")
+        settings = next(p for p in ET.parse(xml).iter("Proxy") if p.get("name") == "CompressionSettings")
         proxy = simple.AnimationCompression(Input=simple.Sphere())
-        self.assertEqual(proxy.EnergyThreshold, 99.9)
-        self.assertEqual(proxy.Components, 0)
-        self.assertEqual(proxy.QuantizationBits, 12)
-        self.assertEqual(proxy.Method, "S-CPCA")
-        self.assertEqual(proxy.NumberOfClusters, 5)
-        self.assertEqual(proxy.BitAllocation, "Non-uniform")
-
+        checked = 0
+        for prop in settings:
+            default = prop.get("default_values")
+            if prop.tag not in ("IntVectorProperty", "DoubleVectorProperty") or default is None:
+                continue
+            entries = {e.get("value"): e.get("text") for e in prop.iter("Entry")}
+            expected = entries[default] if entries else float(default)
+            shown = getattr(proxy, prop.get("name"))
+            self.assertEqual(shown, expected, prop.get("name"))
+            checked += 1
+        self.assertGreater(checked, 15)
 
 if __name__ == "__main__":
     animgc_test.main()

@@ -64,7 +64,7 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
     o << (a ? ", " : "") << "{\"name\": " << Quoted(info.Name) << ", \"association\": \"" << AssociationName(info.Where)
       << "\", \"components\": " << info.Components << ", \"constant\": " << (b.Arrays[a].Constant ? "true" : "false")
       << ", \"coding\": \"" << (b.Bounded[a] ? "bounded" : "exact") << "\", \"error_bound\": " << b.ArrayBound(a)
-      << ", \"basis_vectors\": " << (b.Bounded[a] ? b.Bounded[a]->Components : 0) << ", \"bytes\": " << b.ArrayBytes[a]
+      << ", \"basis_vectors\": " << (b.Bounded[a] ? b.Bounded[a]->BasisVectors() : 0) << ", \"bytes\": " << b.ArrayBytes[a]
       << "}";
   }
   o << "], \"point_reference\": " << (b.Reference ? Quoted(b.Reference->Array) : std::string("null"));

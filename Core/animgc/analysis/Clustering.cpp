@@ -232,66 +232,69 @@ std::vector<std::int64_t> CentresOfSample(Eigen::MatrixXd rows, const ColumnScal
 }
 }
 
-template <typename Stored>
-std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clusters,
-  const SubtractiveOptions& o, const std::function<void(double)>& progress, const RowShare* share)
+namespace
 {
-  Communicator* comm = share ? share->Comm : nullptr;
-  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
-  const Eigen::Index total = share ? static_cast<Eigen::Index>(share->TotalRows) : rows;
-  // The index in the whole matrix of local row i.
-  const auto whole = [&](Eigen::Index i) { return share ? share->Rows[static_cast<std::size_t>(i)] : std::int64_t(i); };
-  // Reduced space: the leading principal coordinates of the normalized
-  // trajectories; distances shrink by at most the discarded energy. The
-  // normalized, centred matrix is made by blocks of rows, never whole.
-  std::optional<ColumnScaling> scaling;
-  Eigen::RowVectorXd columnMean;
+/// The columns' scaling to the unit hypercube, over every process's rows.
+template <typename Stored>
+ColumnScaling ScalingOf(const Stored& trajectories, Communicator* comm)
+{
   if (!comm)
   {
-    scaling.emplace(trajectories);
+    return ColumnScaling(trajectories);
+  }
+  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
+  Eigen::MatrixXd low = Eigen::RowVectorXd::Constant(cols, std::numeric_limits<double>::infinity());
+  Eigen::MatrixXd high = -low;
+  if (rows > 0)
+  {
+    low = trajectories.colwise().minCoeff().template cast<double>();
+    high = trajectories.colwise().maxCoeff().template cast<double>();
+  }
+  comm->Minimum(low.data(), static_cast<std::size_t>(cols));
+  comm->Maximum(high.data(), static_cast<std::size_t>(cols));
+  return ColumnScaling(low.row(0), high.row(0));
+}
+
+/// Eq. 2.9-2.11 on evenly spaced vertices alone, each both a source and a
+/// candidate centre: a cost that does not grow with the sequence (the same
+/// rows, and so the same centres, on every process).
+template <typename Stored>
+std::vector<std::int64_t> SampledCentres(const Stored& trajectories, Eigen::Index total, const ColumnScaling& scaling,
+  int clusters, const SubtractiveOptions& o, const std::function<void(double)>& progress, const RowShare* share)
+{
+  const Eigen::Index stride = (total + o.PotentialSources - 1) / std::max<Eigen::Index>(1, o.PotentialSources);
+  std::vector<std::int64_t> picked;
+  for (Eigen::Index i = 0; i < total; i += stride)
+  {
+    picked.push_back(i);
+  }
+  Eigen::MatrixXd sample;
+  if (share)
+  {
+    sample = WholeRows(trajectories, *share, picked);
   }
   else
   {
-    Eigen::MatrixXd low = Eigen::RowVectorXd::Constant(cols, std::numeric_limits<double>::infinity());
-    Eigen::MatrixXd high = -low;
-    if (rows > 0)
-    {
-      low = trajectories.colwise().minCoeff().template cast<double>();
-      high = trajectories.colwise().maxCoeff().template cast<double>();
-    }
-    comm->Minimum(low.data(), static_cast<std::size_t>(cols));
-    comm->Maximum(high.data(), static_cast<std::size_t>(cols));
-    scaling.emplace(low.row(0), high.row(0));
+    sample.resize(static_cast<Eigen::Index>(picked.size()), trajectories.cols());
+    GatherRowsInto(trajectories, picked.data(), sample);
   }
-  if (total > o.ExactPotentialLimit)
+  std::vector<std::int64_t> centres = CentresOfSample(std::move(sample), scaling, clusters, o, progress);
+  for (std::int64_t& c : centres)
   {
-    // Eq. 2.9-2.11 on evenly spaced vertices alone, each both a source and a
-    // candidate centre: a cost that does not grow with the sequence (the
-    // same rows, and so the same centres, on every process).
-    const Eigen::Index stride = (total + o.PotentialSources - 1) / std::max<Eigen::Index>(1, o.PotentialSources);
-    std::vector<std::int64_t> picked;
-    for (Eigen::Index i = 0; i < total; i += stride)
-    {
-      picked.push_back(i);
-    }
-    Eigen::MatrixXd sample;
-    if (comm)
-    {
-      sample = WholeRows(trajectories, *share, picked);
-    }
-    else
-    {
-      sample.resize(static_cast<Eigen::Index>(picked.size()), cols);
-      GatherRowsInto(trajectories, picked.data(), sample);
-    }
-    std::vector<std::int64_t> centres = CentresOfSample(std::move(sample), *scaling, clusters, o, progress);
-    for (std::int64_t& c : centres)
-    {
-      c = picked[static_cast<std::size_t>(c)];
-    }
-    return centres;
+    c = picked[static_cast<std::size_t>(c)];
   }
-  // The exact path's centring; the sampled one centres its sample.
+  return centres;
+}
+
+/// The reduced space: the leading principal coordinates of the normalized,
+/// centred trajectories (made by blocks of rows, never whole); distances
+/// shrink by at most the discarded energy.
+template <typename Stored>
+Eigen::MatrixXd ReducedCoordinates(const Stored& trajectories, const ColumnScaling& scaling, Eigen::Index total,
+  const SubtractiveOptions& o, Communicator* comm)
+{
+  const Eigen::Index rows = trajectories.rows(), cols = trajectories.cols();
+  Eigen::RowVectorXd columnMean;
   if (!comm)
   {
     columnMean = ColumnMeans(trajectories);
@@ -302,10 +305,10 @@ std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clu
     SumOver(*comm, sum);
     columnMean = sum.row(0) / static_cast<double>(total);
   }
-  const Eigen::RowVectorXd mean = (*scaling)(columnMean);
+  const Eigen::RowVectorXd mean = scaling(columnMean);
   const auto source = [&](Eigen::Index first, Eigen::MatrixXd& block)
   {
-    scaling->Into(trajectories.middleRows(first, block.rows()), block);
+    scaling.Into(trajectories.middleRows(first, block.rows()), block);
     block.rowwise() -= mean;
   };
   const Eigen::Index maxDims = std::min<Eigen::Index>(o.MaxReducedDimensions, std::min(total, cols));
@@ -330,8 +333,71 @@ std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clu
     source(first, block);
     z.middleRows(first, block.rows()) = block * pca.Basis.leftCols(dims);
   }
-  // With a share: the chosen rows' reduced coordinates, on every process.
-  const auto wholeRows = [&](const std::vector<std::int64_t>& wanted) { return WholeRows(z, *share, wanted); };
+  return z;
+}
+
+/// A parallel run's centres: each the largest potential of all processes
+/// (ties: the first row, as serially), subtracted around on every process.
+std::vector<std::int64_t> CollectiveCentres(Eigen::VectorXd& potential, Eigen::Index total, int clusters,
+  const RowShare& share, const std::function<void(const Eigen::RowVectorXd&, double)>& subtractAround,
+  const Eigen::MatrixXd& z)
+{
+  Communicator& comm = *share.Comm;
+  const Eigen::Index rows = potential.size();
+  std::vector<std::int64_t> centres;
+  for (int k = 0; k < clusters && k < total; ++k)
+  {
+    double best[2] = { -std::numeric_limits<double>::infinity(), 0.0 }; // potential, -row
+    for (Eigen::Index i = 0; i < rows; ++i)
+    {
+      const double row = static_cast<double>(share.Rows[static_cast<std::size_t>(i)]);
+      if (potential[i] > best[0] || (potential[i] == best[0] && -row > best[1]))
+      {
+        best[0] = potential[i];
+        best[1] = -row;
+      }
+    }
+    ByteWriter mine;
+    mine.F64(best[0]);
+    mine.F64(best[1]);
+    double chosen[2] = { -std::numeric_limits<double>::infinity(), 0.0 };
+    for (const Bytes& part : comm.AllGather(mine.Data))
+    {
+      ByteReader r(part.data(), part.size(), "a process's largest potential");
+      const double value = r.F64(), row = r.F64();
+      if (value > chosen[0] || (value == chosen[0] && row > chosen[1]))
+      {
+        chosen[0] = value;
+        chosen[1] = row;
+      }
+    }
+    const std::int64_t centre = static_cast<std::int64_t>(-chosen[1]);
+    centres.push_back(centre);
+    subtractAround(WholeRows(z, share, { centre }).row(0), chosen[0]);
+    for (Eigen::Index i = 0; i < rows; ++i)
+    {
+      if (share.Rows[static_cast<std::size_t>(i)] == centre)
+      {
+        potential[i] = -std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+  return centres;
+}
+}
+
+template <typename Stored>
+std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clusters,
+  const SubtractiveOptions& o, const std::function<void(double)>& progress, const RowShare* share)
+{
+  Communicator* comm = share ? share->Comm : nullptr;
+  const Eigen::Index total = share ? static_cast<Eigen::Index>(share->TotalRows) : trajectories.rows();
+  const ColumnScaling scaling = ScalingOf(trajectories, comm);
+  if (total > o.ExactPotentialLimit)
+  {
+    return SampledCentres(trajectories, total, scaling, clusters, o, progress, share);
+  }
+  const Eigen::MatrixXd z = ReducedCoordinates(trajectories, scaling, total, o, comm);
 
   const double ra2 = 0.25 * o.RadiusA * o.RadiusA; // (r_a / 2)^2
   const double rb = o.RadiusBFactor * o.RadiusA;
@@ -346,7 +412,7 @@ std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clu
   {
     std::vector<std::int64_t> everyRow(static_cast<std::size_t>(total));
     std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
-    all = wholeRows(everyRow);
+    all = WholeRows(z, *share, everyRow);
   }
   const Grid sources(comm ? all : z, cutoffA);
   ForEachRange(z.rows(), 256,
@@ -369,47 +435,7 @@ std::vector<std::int64_t> SubtractiveCentres(const Stored& trajectories, int clu
         potential[centre] = -std::numeric_limits<double>::infinity();
       });
   }
-  // The largest potential of all processes (ties: the first row, as
-  // serially), its point subtracted around on every process.
-  std::vector<std::int64_t> centres;
-  for (int k = 0; k < clusters && k < total; ++k)
-  {
-    double best[2] = { -std::numeric_limits<double>::infinity(), 0.0 }; // potential, -row
-    for (Eigen::Index i = 0; i < rows; ++i)
-    {
-      const double row = static_cast<double>(whole(i));
-      if (potential[i] > best[0] || (potential[i] == best[0] && -row > best[1]))
-      {
-        best[0] = potential[i];
-        best[1] = -row;
-      }
-    }
-    ByteWriter mine;
-    mine.F64(best[0]);
-    mine.F64(best[1]);
-    double chosen[2] = { -std::numeric_limits<double>::infinity(), 0.0 };
-    for (const Bytes& part : comm->AllGather(mine.Data))
-    {
-      ByteReader r(part.data(), part.size(), "a process's largest potential");
-      const double value = r.F64(), row = r.F64();
-      if (value > chosen[0] || (value == chosen[0] && row > chosen[1]))
-      {
-        chosen[0] = value;
-        chosen[1] = row;
-      }
-    }
-    const std::int64_t centre = static_cast<std::int64_t>(-chosen[1]);
-    centres.push_back(centre);
-    subtractAround(wholeRows({ centre }).row(0), chosen[0]);
-    for (Eigen::Index i = 0; i < rows; ++i)
-    {
-      if (whole(i) == centre)
-      {
-        potential[i] = -std::numeric_limits<double>::infinity();
-      }
-    }
-  }
-  return centres;
+  return CollectiveCentres(potential, total, clusters, *share, subtractAround, z);
 }
 
 std::vector<std::int64_t> SubtractiveCentresLiteral(

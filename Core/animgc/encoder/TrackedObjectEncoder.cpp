@@ -98,11 +98,19 @@ void AddObject(ByteWriter& objects, RateOutcome& total, double& largest, const R
 
 } // namespace
 
-RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const EncoderOptions& options,
-  const RateTarget& target, const ProgressCallback& progress)
+namespace
 {
-  // Objects and their identities across blocks (the blocks were cut by the
-  // same rule as the segmentation's, so they are its blocks).
+/// The objects of the blocks and their identities across them (the blocks
+/// were cut by the same rule as the segmentation's, so they are its blocks).
+struct TrackedObjects
+{
+  SegmentationResult Segmentation;
+  std::vector<Unique> Uniques;
+  std::vector<std::vector<std::vector<std::int64_t>>> ComponentPoints; // per block and component
+};
+
+TrackedObjects TrackObjects(const std::vector<Sequence>& blocks, const EncoderOptions& options)
+{
   SegmentationOptions segmentationOptions;
   segmentationOptions.StaticTolerance = options.StaticTolerance;
   Segmenter segmenter(segmentationOptions);
@@ -113,13 +121,17 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
       segmenter.AddFrame(block.NumberOfPoints, Frame(block, f).data(), block.Cells);
     }
   }
-  const SegmentationResult segmentation = segmenter.Finish();
+  TrackedObjects tracked;
+  tracked.Segmentation = segmenter.Finish();
+  const SegmentationResult& segmentation = tracked.Segmentation;
   if (segmentation.Blocks.size() != blocks.size())
   {
     throw InputError("the blocks given to M-OPCA are not the sequence's isomorphic blocks");
   }
-  std::vector<Unique> uniques(static_cast<std::size_t>(segmentation.NumberOfUniqueObjects));
-  std::vector<std::vector<std::vector<std::int64_t>>> componentPoints(blocks.size());
+  std::vector<Unique>& uniques = tracked.Uniques;
+  uniques.resize(static_cast<std::size_t>(segmentation.NumberOfUniqueObjects));
+  auto& componentPoints = tracked.ComponentPoints;
+  componentPoints.resize(blocks.size());
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
     const SegmentedBlock& s = segmentation.Blocks[b];
@@ -149,12 +161,19 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
     }
   }
 
-  // Coded objects: the unique objects; a small one joins the nearest large
-  // one present in the same blocks (then their rows share one PCA), and
-  // small ones without such a partner are coded together.
-  std::vector<std::int32_t> codedOf(uniques.size(), -1);
+  return tracked;
+}
+
+/// The coded objects: the unique objects; a small one joins the nearest
+/// large one present in the same blocks (then their rows share one PCA),
+/// and small ones without such a partner are coded together. codedOf:
+/// each unique object's coded object; returns each coded object's parts.
+std::vector<std::vector<std::int32_t>> CodedObjects(
+  const std::vector<Unique>& uniques, std::int64_t minimumObjectPoints, std::vector<std::int32_t>& codedOf)
+{
+  codedOf.assign(uniques.size(), -1);
   std::vector<std::vector<std::int32_t>> parts;
-  const auto small = [&](const Unique& u) { return u.Points < options.MinimumObjectPoints; };
+  const auto small = [&](const Unique& u) { return u.Points < minimumObjectPoints; };
   for (std::size_t u = 0; u < uniques.size(); ++u)
   {
     if (!small(uniques[u]))
@@ -201,72 +220,69 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
     parts[static_cast<std::size_t>(codedOf[u])].push_back(static_cast<std::int32_t>(u));
   }
 
-  // Each coded object as a sequence of its own: its parts' points in order,
-  // over the frames of its blocks (static: the first frame only).
-  EncoderOptions objectOptions = options;
-  objectOptions.Codec = Method::PCA;
-  objectOptions.OmitGeometry = false;
-  std::vector<std::int64_t> firstRow(uniques.size(), 0);
-  ByteWriter objects;
-  objects.U64(parts.size());
-  RateOutcome total;
-  double largest = -1.0;
-  for (std::size_t o = 0; o < parts.size(); ++o)
+  return parts;
+}
+
+/// A coded object as a sequence of its own: its parts' points in order,
+/// over the frames of its blocks (static: the first frame only); firstRow
+/// receives each part's first row.
+Sequence ObjectSequence(const std::vector<std::int32_t>& members, const TrackedObjects& tracked,
+  const std::vector<Sequence>& blocks, std::vector<std::int64_t>& firstRow)
+{
+  const Unique& lead = tracked.Uniques[static_cast<std::size_t>(members.front())];
+  Sequence object;
+  object.PointType = blocks.front().PointType;
+  object.Cells.Kind = DatasetKind::PolyData;
+  object.Cells.Lists.resize(4);
+  for (std::int32_t u : members)
   {
-    const Unique& lead = uniques[static_cast<std::size_t>(parts[o].front())];
-    Sequence object;
-    object.PointType = blocks.front().PointType;
-    object.Cells.Kind = DatasetKind::PolyData;
-    object.Cells.Lists.resize(4);
-    for (std::int32_t u : parts[o])
+    firstRow[static_cast<std::size_t>(u)] = object.NumberOfPoints;
+    object.NumberOfPoints += tracked.Uniques[static_cast<std::size_t>(u)].Points;
+  }
+  std::int64_t frames = 0;
+  for (std::size_t b : lead.Blocks)
+  {
+    frames += blocks[b].NumberOfFrames();
+  }
+  if (lead.Static)
+  {
+    frames = 1;
+  }
+  Eigen::MatrixXd trajectories(object.NumberOfPoints, 3 * frames);
+  std::int64_t column = 0;
+  for (std::size_t k = 0; k < lead.Blocks.size() && column < frames; ++k)
+  {
+    const Sequence& block = blocks[lead.Blocks[k]];
+    for (std::int64_t f = 0; f < block.NumberOfFrames() && column < frames; ++f, ++column)
     {
-      firstRow[static_cast<std::size_t>(u)] = object.NumberOfPoints;
-      object.NumberOfPoints += uniques[static_cast<std::size_t>(u)].Points;
-    }
-    std::int64_t frames = 0;
-    for (std::size_t b : lead.Blocks)
-    {
-      frames += blocks[b].NumberOfFrames();
-    }
-    if (lead.Static)
-    {
-      frames = 1;
-    }
-    Eigen::MatrixXd trajectories(object.NumberOfPoints, 3 * frames);
-    std::int64_t column = 0;
-    for (std::size_t k = 0; k < lead.Blocks.size() && column < frames; ++k)
-    {
-      const Sequence& block = blocks[lead.Blocks[k]];
-      for (std::int64_t f = 0; f < block.NumberOfFrames() && column < frames; ++f, ++column)
+      object.Times.push_back(block.Times[static_cast<std::size_t>(f)]);
+      for (std::int32_t u : members)
       {
-        object.Times.push_back(block.Times[static_cast<std::size_t>(f)]);
-        for (std::int32_t u : parts[o])
-        {
-          const Unique& part = uniques[static_cast<std::size_t>(u)];
-          const std::int32_t c = part.Component[k];
-          const std::vector<std::int64_t>& points = componentPoints[lead.Blocks[k]][static_cast<std::size_t>(c)];
-          block.Trajectories.Visit(
-            [&](const auto& b)
+        const Unique& part = tracked.Uniques[static_cast<std::size_t>(u)];
+        const std::int32_t c = part.Component[k];
+        const std::vector<std::int64_t>& points = tracked.ComponentPoints[lead.Blocks[k]][static_cast<std::size_t>(c)];
+        block.Trajectories.Visit(
+          [&](const auto& b)
+          {
+            for (std::size_t r = 0; r < points.size(); ++r)
             {
-              for (std::size_t r = 0; r < points.size(); ++r)
-              {
-                trajectories.block(firstRow[static_cast<std::size_t>(u)] + static_cast<std::int64_t>(r), 3 * column, 1, 3) =
-                  b.block(points[r], 3 * f, 1, 3).template cast<double>();
-              }
-            });
-        }
+              trajectories.block(firstRow[static_cast<std::size_t>(u)] + static_cast<std::int64_t>(r), 3 * column, 1, 3) =
+                b.block(points[r], 3 * f, 1, 3).template cast<double>();
+            }
+          });
       }
     }
-    object.Trajectories = std::move(trajectories);
-    const RateOutcome r = EncodeToTarget(object, objectOptions, target, [&](double p)
-      { if (progress) progress(0.9 * (static_cast<double>(o) + p) / static_cast<double>(parts.size())); });
-    AddObject(objects, total, largest, r, lead.Static, lead.Blocks,
-      static_cast<double>(object.NumberOfPoints) * static_cast<double>(frames), o);
   }
+  object.Trajectories = std::move(trajectories);
+  return object;
+}
 
-  // The blocks: connectivity and arrays, and where their components are.
+/// Each block's OMAP: where its components are among the coded objects' rows.
+std::vector<Bytes> ObjectMaps(const SegmentationResult& segmentation, const std::vector<std::int32_t>& codedOf,
+  const std::vector<std::int64_t>& firstRow)
+{
   std::vector<Bytes> maps;
-  for (std::size_t b = 0; b < blocks.size(); ++b)
+  for (std::size_t b = 0; b < segmentation.Blocks.size(); ++b)
   {
     const SegmentedBlock& s = segmentation.Blocks[b];
     ByteWriter map;
@@ -280,6 +296,41 @@ RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const Encod
     }
     maps.push_back(std::move(map.Data));
   }
+  return maps;
+}
+
+} // namespace
+
+RateOutcome EncodeMergedObjects(const std::vector<Sequence>& blocks, const EncoderOptions& options,
+  const RateTarget& target, const ProgressCallback& progress)
+{
+  const TrackedObjects tracked = TrackObjects(blocks, options);
+  const std::vector<Unique>& uniques = tracked.Uniques;
+  std::vector<std::int32_t> codedOf;
+  const std::vector<std::vector<std::int32_t>> parts = CodedObjects(uniques, options.MinimumObjectPoints, codedOf);
+
+  // Each coded object as a sequence of its own: its parts' points in order,
+  // over the frames of its blocks (static: the first frame only).
+  EncoderOptions objectOptions = options;
+  objectOptions.Codec = Method::PCA;
+  objectOptions.OmitGeometry = false;
+  std::vector<std::int64_t> firstRow(uniques.size(), 0);
+  ByteWriter objects;
+  objects.U64(parts.size());
+  RateOutcome total;
+  double largest = -1.0;
+  for (std::size_t o = 0; o < parts.size(); ++o)
+  {
+    const Unique& lead = uniques[static_cast<std::size_t>(parts[o].front())];
+    const Sequence object = ObjectSequence(parts[o], tracked, blocks, firstRow);
+    const std::int64_t frames = object.NumberOfFrames();
+    const RateOutcome r = EncodeToTarget(object, objectOptions, target, [&](double p)
+      { if (progress) progress(0.9 * (static_cast<double>(o) + p) / static_cast<double>(parts.size())); });
+    AddObject(objects, total, largest, r, lead.Static, lead.Blocks,
+      static_cast<double>(object.NumberOfPoints) * static_cast<double>(frames), o);
+  }
+
+  const std::vector<Bytes> maps = ObjectMaps(tracked.Segmentation, codedOf, firstRow);
   total.File.File = AssembleFile(blocks, options, maps, objects.Data);
   Measure(total, blocks, target);
   if (progress)

@@ -51,7 +51,7 @@ bool IsGeometryChunk(const std::string& type)
   return false;
 }
 
-/// The side chunks of a block (TOPO, ARAY, BARY, PREF) into s; false for
+/// The side chunks of a block (TOPO, ARAY, PREF, the array coders' BARY) into s; false for
 /// another chunk. The caller refuses a second TOPO.
 bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequence& s)
 {
@@ -74,9 +74,9 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     s.Reference = std::make_shared<PointReference>(ParsePointReference(c.Reader(), s.Header));
     s.GeometryBytes += c.Size + ChunkOverhead;
   }
-  else if (c.Type == chunk::BoundedArray)
+  else if (const ArrayCoder* coder = ArrayCoderOfChunk(c.Type))
   {
-    auto bounded = std::make_shared<BoundedArray>(ParseBoundedArray(c.Reader(), s.Header));
+    std::shared_ptr<const DecodedArray> bounded = ParseBoundedArray(c.Reader(), *coder, s.Header);
     ArrayTrack track;
     track.Info = bounded->Info;
     track.Constant = false;

@@ -50,7 +50,7 @@ public:
   FileHeader Header;
   Topology Cells;
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
-  std::vector<std::shared_ptr<const BoundedArray>> Bounded; // per array: its decoder, or null when exact
+  std::vector<std::shared_ptr<const DecodedArray>> Bounded; // per array: its decoder, or null when exact
   std::vector<std::uint64_t> ArrayBytes;                    // per array: its chunk with the framing
   /// PREF: the points are this reference plus array ReferenceArray's values
   /// (a displacement), and the block has no geometry chunk.

@@ -477,14 +477,14 @@ Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload)
   return std::move(w.Data);
 }
 
-BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& h)
+std::shared_ptr<const DecodedArray> ParseBoundedArray(ByteReader r, const ArrayCoder& coder, const FileHeader& h)
 {
   const ArrayInfo info = ReadArrayInfo(r);
   if (info.Where == Association::Field)
   {
     r.Fail("bounded array '" + info.Name + "' is a field array");
   }
-  BoundedArray array = BoundedArray::Parse(r, info, TuplesOf(info, h), h.NumberOfFrames());
+  std::shared_ptr<const DecodedArray> array = coder.Decode(r, info, TuplesOf(info, h), h.NumberOfFrames());
   if (!r.AtEnd())
   {
     r.Fail("unexpected bytes after bounded array '" + info.Name + "'");
@@ -544,9 +544,21 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
     const auto bound = bounds.find({ track.Info.Where, track.Info.Name });
     if (bound != bounds.end() && MayBeBounded(track))
     {
-      if (const std::optional<Bytes> payload = EncodeBoundedArray(track, bound->second))
+      // The smallest payload of the coders that code it.
+      std::optional<Bytes> smallest;
+      const ArrayCoder* chosen = nullptr;
+      for (const ArrayCoder* coder : ArrayCoders())
       {
-        chunks.push_back({ chunk::BoundedArray, SerializeBoundedArray(track.Info, *payload) });
+        std::optional<Bytes> payload = coder->Encode(track, bound->second);
+        if (payload && (!smallest || payload->size() < smallest->size()))
+        {
+          smallest = std::move(payload);
+          chosen = coder;
+        }
+      }
+      if (chosen)
+      {
+        chunks.push_back({ chosen->ChunkType(), SerializeBoundedArray(track.Info, *smallest) });
         continue;
       }
     }

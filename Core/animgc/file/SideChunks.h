@@ -39,7 +39,8 @@ Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload);
 Bytes SerializePointReference(const PointReference& reference, ScalarType pointType);
 /// Throws FormatError unless it holds 3 values per point of the header.
 PointReference ParsePointReference(ByteReader r, const FileHeader& header);
-BoundedArray ParseBoundedArray(ByteReader r, const FileHeader& header);
+/// A bounded array's chunk (BARY, or another coder's), decoded by the coder that owns its type.
+std::shared_ptr<const DecodedArray> ParseBoundedArray(ByteReader r, const ArrayCoder& coder, const FileHeader& header);
 
 /// The general cell-list coder's stream (cell sizes and index deltas, the
 /// smaller of coding 0 and 3), which TOPO uses for lists the triangle coder

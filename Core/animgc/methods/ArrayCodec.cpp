@@ -3,6 +3,7 @@
 #include "animgc/analysis/Pca.h"
 #include "animgc/Errors.h"
 #include "animgc/coding/RangeCoder.h"
+#include "animgc/format/Container.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -208,6 +209,289 @@ bool MayBeBounded(const ArrayTrack& track)
     info.Role != pedigreeIds && !IsIdName(info.Name) && !track.Frames.empty();
 }
 
+namespace
+{
+/// An array's trajectory matrix, a column per (frame, component); non-finite
+/// values are stored exactly and replaced by the column's finite mean for
+/// the analysis.
+struct ArrayTrajectories
+{
+  Eigen::MatrixXd X;
+  Eigen::VectorXd Mean;
+  double Lowest = std::numeric_limits<double>::infinity();
+  double Highest = -std::numeric_limits<double>::infinity();
+};
+
+ArrayTrajectories TrajectoriesOfArray(const ArrayTrack& track, std::int64_t tuples)
+{
+  const ScalarType type = track.Info.Type;
+  const std::int64_t frames = static_cast<std::int64_t>(track.Frames.size());
+  const int c = track.Info.Components;
+  const std::int64_t cols = frames * c;
+  ArrayTrajectories t;
+  Eigen::MatrixXd& x = t.X;
+  x.resize(tuples, cols);
+  std::vector<std::uint8_t> finite(static_cast<std::size_t>(tuples * cols), 1);
+  t.Mean = Eigen::VectorXd::Zero(cols);
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    for (int k = 0; k < c; ++k)
+    {
+      const std::int64_t col = f * c + k;
+      std::int64_t count = 0;
+      for (std::int64_t i = 0; i < tuples; ++i)
+      {
+        const double v =
+          NumericValue(type, track.Frames[static_cast<std::size_t>(f)].Values, static_cast<std::size_t>(i * c + k));
+        if (std::isfinite(v))
+        {
+          x(i, col) = v;
+          t.Mean(col) += v;
+          ++count;
+          t.Lowest = std::min(t.Lowest, v);
+          t.Highest = std::max(t.Highest, v);
+        }
+        else
+        {
+          finite[static_cast<std::size_t>(col * tuples + i)] = 0;
+        }
+      }
+      t.Mean(col) = count ? t.Mean(col) / static_cast<double>(count) : 0.0;
+      for (std::int64_t i = 0; i < tuples; ++i)
+      {
+        if (!finite[static_cast<std::size_t>(col * tuples + i)])
+        {
+          x(i, col) = t.Mean(col);
+        }
+      }
+    }
+  }
+  return t;
+}
+
+/// The quantized model the decoder rebuilds: the mean, k basis vectors and
+/// the coefficients fitted to them, as levels and as values.
+struct ArrayModel
+{
+  double MeanStep = 0.0;
+  std::vector<std::int64_t> MeanLevels;
+  std::vector<double> MeanValues;
+  int K = 0;
+  std::vector<double> BasisValues;       // cols x K, row-major
+  std::vector<double> BasisSteps, CoefficientSteps;
+  std::vector<std::int64_t> BasisLevels; // K columns of cols levels
+  std::vector<std::vector<std::int64_t>> CoefficientLevels;
+  std::vector<std::uint8_t> CoefficientDifferences;
+  std::vector<double> CoefficientValues; // tuples x K, row-major
+};
+
+/// The mean, quantized from the lowest value as the decoder has it, taken off x.
+void QuantizeMean(Eigen::MatrixXd& x, const Eigen::VectorXd& mean, double lowest, double bound, ArrayModel& m)
+{
+  const std::int64_t cols = x.cols();
+  m.MeanStep = MeanStepOfBound * bound;
+  m.MeanLevels.resize(static_cast<std::size_t>(cols));
+  m.MeanValues.resize(static_cast<std::size_t>(cols));
+  for (std::int64_t col = 0; col < cols; ++col)
+  {
+    m.MeanLevels[static_cast<std::size_t>(col)] = std::llround((mean(col) - lowest) / m.MeanStep);
+    m.MeanValues[static_cast<std::size_t>(col)] =
+      lowest + static_cast<double>(m.MeanLevels[static_cast<std::size_t>(col)]) * m.MeanStep;
+    x.col(col).array() -= m.MeanValues[static_cast<std::size_t>(col)];
+  }
+}
+
+/// The number of basis vectors with the smallest estimated payload, from
+/// the residuals of the exact projections of the centred x (their
+/// quantization adds little); basis receives the principal trajectories.
+int ChooseBasisVectors(Eigen::MatrixXd& x, double range, double bound, double step, Eigen::MatrixXd& basis)
+{
+  const std::int64_t cols = x.cols(), tuples = x.rows();
+  int k = 0;
+  const Eigen::Index largestK = std::min<Eigen::Index>({ MaxBasisVectors, cols, tuples - 1 });
+  if (cols > MaxPcaColumns || largestK <= 0)
+  {
+    return k;
+  }
+  // The spectrum of the values in units of their range: squares of values
+  // near 1e300 would overflow.
+  const double unit = range > 0.0 ? range : 1.0;
+  x /= unit;
+  basis = ComputePrincipalTrajectories(x, largestK).Basis;
+  x *= unit;
+  const Eigen::MatrixXd projected = x * basis;
+  Eigen::MatrixXd residual = x;
+  double best = std::numeric_limits<double>::infinity();
+  double sideBits = 0.0;
+  for (Eigen::Index j = 0; j <= basis.cols(); ++j)
+  {
+    const bool candidate = j <= 2 || j == basis.cols() || (j & (j - 1)) == 0 || j % 16 == 0 || (j < 64 && j % 4 == 0);
+    if (candidate)
+    {
+      double bits = sideBits;
+      const auto costs = ColumnCosts(cols, tuples, [&](std::int64_t col, std::int64_t i)
+        { return std::llround(std::clamp(residual(i, col) / step, -LargestLevel, LargestLevel)); });
+      bits += std::min(costs[0], costs[1]);
+      if (bits < best)
+      {
+        best = bits;
+        k = static_cast<int>(j);
+      }
+    }
+    if (j == basis.cols())
+    {
+      break;
+    }
+    const double largest = projected.col(j).cwiseAbs().maxCoeff();
+    const double coefficientStep = std::max(CoefficientStepOfBound * bound, largest / LargestLevel);
+    const auto costs = ColumnCosts(
+      1, tuples, [&](std::int64_t, std::int64_t i) { return std::llround(projected(i, j) / coefficientStep); });
+    // The basis vector's levels, differences in time: about log2 of their spread.
+    const double basisLevels = largest / (BasisStepOfBound * bound);
+    sideBits += std::min(costs[0], costs[1]) + static_cast<double>(cols) * std::max(1.0, std::log2(1.0 + basisLevels) - 2.0);
+    residual.noalias() -= projected.col(j) * basis.col(j).transpose();
+  }
+  return k;
+}
+
+/// The first m.K basis vectors quantized, and the coefficients fitted to them.
+void QuantizeBasis(const Eigen::MatrixXd& x, const Eigen::MatrixXd& basis, double bound, ArrayModel& m)
+{
+  const int k = m.K;
+  const std::int64_t cols = x.cols(), tuples = x.rows();
+  m.BasisValues.assign(static_cast<std::size_t>(cols * k), 0.0);
+  m.BasisSteps.assign(static_cast<std::size_t>(k), 0.0);
+  m.CoefficientSteps.assign(static_cast<std::size_t>(k), 0.0);
+  m.BasisLevels.assign(static_cast<std::size_t>(cols * k), 0);
+  m.CoefficientLevels.assign(static_cast<std::size_t>(k), {});
+  m.CoefficientDifferences.assign(static_cast<std::size_t>(k), 0);
+  m.CoefficientValues.assign(static_cast<std::size_t>(tuples * k), 0.0);
+  if (k == 0)
+  {
+    return;
+  }
+  Eigen::MatrixXd quantizedBasis(cols, k);
+  const Eigen::MatrixXd projected = x * basis.leftCols(k);
+  for (int j = 0; j < k; ++j)
+  {
+    const double largest = std::max(projected.col(j).cwiseAbs().maxCoeff(), bound);
+    m.BasisSteps[static_cast<std::size_t>(j)] = std::max(BasisStepOfBound * bound / largest, 1.0 / LargestLevel);
+    for (Eigen::Index col = 0; col < cols; ++col)
+    {
+      const std::int64_t l = std::llround(basis(col, j) / m.BasisSteps[static_cast<std::size_t>(j)]);
+      m.BasisLevels[static_cast<std::size_t>(j * cols + col)] = l;
+      quantizedBasis(col, j) = static_cast<double>(l) * m.BasisSteps[static_cast<std::size_t>(j)];
+      m.BasisValues[static_cast<std::size_t>(col * k + j)] = quantizedBasis(col, j);
+    }
+  }
+  const Eigen::MatrixXd gram = quantizedBasis.transpose() * quantizedBasis;
+  const Eigen::MatrixXd fitted = gram.ldlt().solve(quantizedBasis.transpose() * x.transpose()).transpose();
+  for (int j = 0; j < k; ++j)
+  {
+    const double largest = fitted.col(j).cwiseAbs().maxCoeff();
+    const double s = std::max(CoefficientStepOfBound * bound, largest / LargestLevel);
+    m.CoefficientSteps[static_cast<std::size_t>(j)] = s;
+    auto& levels = m.CoefficientLevels[static_cast<std::size_t>(j)];
+    levels.resize(static_cast<std::size_t>(tuples));
+    for (std::int64_t i = 0; i < tuples; ++i)
+    {
+      levels[static_cast<std::size_t>(i)] = std::llround(fitted(i, j) / s);
+      m.CoefficientValues[static_cast<std::size_t>(i * k + j)] = static_cast<double>(levels[static_cast<std::size_t>(i)]) * s;
+    }
+    const auto costs =
+      ColumnCosts(1, tuples, [&](std::int64_t, std::int64_t i) { return levels[static_cast<std::size_t>(i)]; });
+    m.CoefficientDifferences[static_cast<std::size_t>(j)] = costs[1] < costs[0] ? 1 : 0;
+  }
+}
+
+/// Residual levels, column by column (col * tuples + tuple), and per frame
+/// the values the bound cannot hold.
+struct ArrayResiduals
+{
+  std::vector<std::int32_t> Levels;
+  std::vector<std::vector<Escape>> Escapes;
+};
+
+ArrayResiduals ResidualsOfArray(
+  const ArrayTrack& track, std::int64_t tuples, const ArrayModel& m, double step, double bound)
+{
+  const ScalarType type = track.Info.Type;
+  const std::int64_t frames = static_cast<std::int64_t>(track.Frames.size());
+  const int c = track.Info.Components;
+  ArrayResiduals r;
+  r.Levels.resize(static_cast<std::size_t>(tuples * frames * c));
+  r.Escapes.resize(static_cast<std::size_t>(frames));
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    const ArrayValues& values = track.Frames[static_cast<std::size_t>(f)];
+    for (int comp = 0; comp < c; ++comp)
+    {
+      const std::int64_t col = f * c + comp;
+      for (std::int64_t i = 0; i < tuples; ++i)
+      {
+        const double v = NumericValue(type, values.Values, static_cast<std::size_t>(i * c + comp));
+        const double p = Predict(m.MeanValues, m.BasisValues, m.CoefficientValues, m.K, i, col);
+        double level = std::isfinite(v) ? std::round((v - p) / step) : 0.0;
+        const bool held = std::isfinite(v) && std::abs(level) <= LargestLevel &&
+          std::abs(Rounded(p + level * step, type) - v) <= bound;
+        if (!held)
+        {
+          level = 0.0;
+          r.Escapes[static_cast<std::size_t>(f)].push_back({ comp * tuples + i, v });
+        }
+        r.Levels[static_cast<std::size_t>(col * tuples + i)] = static_cast<std::int32_t>(level);
+      }
+    }
+  }
+  return r;
+}
+
+/// The residual streams, one per group of FramesPerStream frames: the
+/// levels, the exact values' places, then their bytes.
+void WriteResidualStreams(ByteWriter& w, const ArrayResiduals& r, ScalarType type, std::int64_t frames, int c,
+  std::int64_t tuples, bool predictResidual)
+{
+  const int elementSize = ScalarSize(type);
+  w.U32(static_cast<std::uint32_t>(FramesPerStream));
+  for (std::int64_t first = 0; first < frames; first += FramesPerStream)
+  {
+    // The models carry over the group's frames: they learn once per group.
+    RangeEncoder encoder;
+    LevelCoder coder;
+    IntegerModel count, gaps;
+    Bytes exact;
+    std::uint32_t exactValues = 0;
+    for (std::int64_t f = first; f < std::min<std::int64_t>(frames, first + FramesPerStream); ++f)
+    {
+      for (int comp = 0; comp < c; ++comp)
+      {
+        const std::int32_t* column = r.Levels.data() + (f * c + comp) * tuples;
+        std::int64_t previous = 0;
+        for (std::int64_t i = 0; i < tuples; ++i)
+        {
+          coder.Encode(encoder, predictResidual ? column[i] - previous : column[i]);
+          previous = column[i];
+        }
+      }
+      const auto& frameEscapes = r.Escapes[static_cast<std::size_t>(f)];
+      count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
+      std::int64_t previousPosition = -1;
+      for (const Escape& e : frameEscapes)
+      {
+        gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
+        previousPosition = e.Position;
+        exact.resize(exact.size() + static_cast<std::size_t>(elementSize));
+        SetFloatingValue(type, exact, exactValues++, e.Value);
+      }
+    }
+    Bytes stream = encoder.Finish();
+    stream.insert(stream.end(), exact.begin(), exact.end());
+    w.U32(exactValues);
+    w.Blob(stream);
+  }
+}
+} // namespace
+
 std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
 {
   const ScalarType type = track.Info.Type;
@@ -226,241 +510,45 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
       return std::nullopt;
     }
   }
-  // Trajectory matrix, a column per (frame, component); non-finite values are
-  // stored exactly and replaced by the column's finite mean for the analysis.
-  Eigen::MatrixXd x(tuples, cols);
-  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-  std::vector<std::uint8_t> finite(static_cast<std::size_t>(tuples * cols), 1);
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(cols);
-  for (std::int64_t f = 0; f < frames; ++f)
-  {
-    for (int k = 0; k < c; ++k)
-    {
-      const std::int64_t col = f * c + k;
-      std::int64_t count = 0;
-      for (std::int64_t i = 0; i < tuples; ++i)
-      {
-        const double v =
-          NumericValue(type, track.Frames[static_cast<std::size_t>(f)].Values, static_cast<std::size_t>(i * c + k));
-        if (std::isfinite(v))
-        {
-          x(i, col) = v;
-          mean(col) += v;
-          ++count;
-          lowest = std::min(lowest, v);
-          highest = std::max(highest, v);
-        }
-        else
-        {
-          finite[static_cast<std::size_t>(col * tuples + i)] = 0;
-        }
-      }
-      mean(col) = count ? mean(col) / static_cast<double>(count) : 0.0;
-      for (std::int64_t i = 0; i < tuples; ++i)
-      {
-        if (!finite[static_cast<std::size_t>(col * tuples + i)])
-        {
-          x(i, col) = mean(col);
-        }
-      }
-    }
-  }
-  const double range = highest - lowest;
-  if (!(lowest <= highest) || !std::isfinite(range) || range * FinestRelativeBound > bound)
+  ArrayTrajectories t = TrajectoriesOfArray(track, tuples);
+  const double range = t.Highest - t.Lowest;
+  if (!(t.Lowest <= t.Highest) || !std::isfinite(range) || range * FinestRelativeBound > bound)
   {
     return std::nullopt; // no finite value, or a bound the levels cannot reach
   }
   const double step = 2.0 * bound * StepShrink;
-
-  // The mean, quantized from the lowest value, as the decoder has it.
-  const double meanStep = MeanStepOfBound * bound;
-  std::vector<std::int64_t> meanLevels(static_cast<std::size_t>(cols));
-  std::vector<double> meanValues(static_cast<std::size_t>(cols));
-  for (std::int64_t col = 0; col < cols; ++col)
-  {
-    meanLevels[static_cast<std::size_t>(col)] = std::llround((mean(col) - lowest) / meanStep);
-    meanValues[static_cast<std::size_t>(col)] = lowest + static_cast<double>(meanLevels[static_cast<std::size_t>(col)]) * meanStep;
-    x.col(col).array() -= meanValues[static_cast<std::size_t>(col)];
-  }
-
-  // The number of basis vectors: the smallest estimated payload, from the
-  // residuals of the exact projections (their quantization adds little).
-  int k = 0;
+  ArrayModel model;
+  QuantizeMean(t.X, t.Mean, t.Lowest, bound, model);
   Eigen::MatrixXd basis;
-  const Eigen::Index largestK = std::min<Eigen::Index>({ MaxBasisVectors, cols, tuples - 1 });
-  if (cols <= MaxPcaColumns && largestK > 0)
-  {
-    // The spectrum of the values in units of their range: squares of values
-    // near 1e300 would overflow.
-    const double unit = range > 0.0 ? range : 1.0;
-    x /= unit;
-    basis = ComputePrincipalTrajectories(x, largestK).Basis;
-    x *= unit;
-    const Eigen::MatrixXd projected = x * basis;
-    Eigen::MatrixXd residual = x;
-    double best = std::numeric_limits<double>::infinity();
-    double sideBits = 0.0;
-    for (Eigen::Index j = 0; j <= basis.cols(); ++j)
-    {
-      const bool candidate = j <= 2 || j == basis.cols() || (j & (j - 1)) == 0 || j % 16 == 0 || (j < 64 && j % 4 == 0);
-      if (candidate)
-      {
-        double bits = sideBits;
-        const auto costs = ColumnCosts(cols, tuples, [&](std::int64_t col, std::int64_t i)
-          { return std::llround(std::clamp(residual(i, col) / step, -LargestLevel, LargestLevel)); });
-        bits += std::min(costs[0], costs[1]);
-        if (bits < best)
-        {
-          best = bits;
-          k = static_cast<int>(j);
-        }
-      }
-      if (j == basis.cols())
-      {
-        break;
-      }
-      const double largest = projected.col(j).cwiseAbs().maxCoeff();
-      const double coefficientStep = std::max(CoefficientStepOfBound * bound, largest / LargestLevel);
-      const auto costs = ColumnCosts(
-        1, tuples, [&](std::int64_t, std::int64_t i) { return std::llround(projected(i, j) / coefficientStep); });
-      // The basis vector's levels, differences in time: about log2 of their spread.
-      const double basisLevels = largest / (BasisStepOfBound * bound);
-      sideBits += std::min(costs[0], costs[1]) + static_cast<double>(cols) * std::max(1.0, std::log2(1.0 + basisLevels) - 2.0);
-      residual.noalias() -= projected.col(j) * basis.col(j).transpose();
-    }
-  }
-
-  // The quantized basis and the coefficients fitted to it.
-  std::vector<double> basisValues(static_cast<std::size_t>(cols * k));
-  std::vector<double> basisSteps(static_cast<std::size_t>(k)), coefficientSteps(static_cast<std::size_t>(k));
-  std::vector<std::int64_t> basisLevels(static_cast<std::size_t>(cols * k));
-  std::vector<std::vector<std::int64_t>> coefficientLevels(static_cast<std::size_t>(k));
-  std::vector<std::uint8_t> coefficientDifferences(static_cast<std::size_t>(k));
-  std::vector<double> coefficientValues(static_cast<std::size_t>(tuples * k));
-  if (k > 0)
-  {
-    Eigen::MatrixXd quantizedBasis(cols, k);
-    const Eigen::MatrixXd projected = x * basis.leftCols(k);
-    for (int j = 0; j < k; ++j)
-    {
-      const double largest = std::max(projected.col(j).cwiseAbs().maxCoeff(), bound);
-      basisSteps[static_cast<std::size_t>(j)] = std::max(BasisStepOfBound * bound / largest, 1.0 / LargestLevel);
-      for (Eigen::Index col = 0; col < cols; ++col)
-      {
-        const std::int64_t l = std::llround(basis(col, j) / basisSteps[static_cast<std::size_t>(j)]);
-        basisLevels[static_cast<std::size_t>(j * cols + col)] = l;
-        quantizedBasis(col, j) = static_cast<double>(l) * basisSteps[static_cast<std::size_t>(j)];
-        basisValues[static_cast<std::size_t>(col * k + j)] = quantizedBasis(col, j);
-      }
-    }
-    const Eigen::MatrixXd gram = quantizedBasis.transpose() * quantizedBasis;
-    const Eigen::MatrixXd fitted = gram.ldlt().solve(quantizedBasis.transpose() * x.transpose()).transpose();
-    for (int j = 0; j < k; ++j)
-    {
-      const double largest = fitted.col(j).cwiseAbs().maxCoeff();
-      const double s = std::max(CoefficientStepOfBound * bound, largest / LargestLevel);
-      coefficientSteps[static_cast<std::size_t>(j)] = s;
-      auto& levels = coefficientLevels[static_cast<std::size_t>(j)];
-      levels.resize(static_cast<std::size_t>(tuples));
-      for (std::int64_t i = 0; i < tuples; ++i)
-      {
-        levels[static_cast<std::size_t>(i)] = std::llround(fitted(i, j) / s);
-        coefficientValues[static_cast<std::size_t>(i * k + j)] = static_cast<double>(levels[static_cast<std::size_t>(i)]) * s;
-      }
-      const auto costs =
-        ColumnCosts(1, tuples, [&](std::int64_t, std::int64_t i) { return levels[static_cast<std::size_t>(i)]; });
-      coefficientDifferences[static_cast<std::size_t>(j)] = costs[1] < costs[0] ? 1 : 0;
-    }
-  }
-  x.resize(0, 0);
+  model.K = ChooseBasisVectors(t.X, range, bound, step, basis);
+  QuantizeBasis(t.X, basis, bound, model);
+  t.X.resize(0, 0);
   basis.resize(0, 0);
-
-  // Residual levels, column by column, and the values the bound cannot hold.
-  std::vector<std::int32_t> levels(static_cast<std::size_t>(tuples * cols));
-  std::vector<std::vector<Escape>> escapes(static_cast<std::size_t>(frames));
-  for (std::int64_t f = 0; f < frames; ++f)
-  {
-    const ArrayValues& values = track.Frames[static_cast<std::size_t>(f)];
-    for (int comp = 0; comp < c; ++comp)
-    {
-      const std::int64_t col = f * c + comp;
-      for (std::int64_t i = 0; i < tuples; ++i)
-      {
-        const double v = NumericValue(type, values.Values, static_cast<std::size_t>(i * c + comp));
-        const double p = Predict(meanValues, basisValues, coefficientValues, k, i, col);
-        double level = std::isfinite(v) ? std::round((v - p) / step) : 0.0;
-        const bool held = std::isfinite(v) && std::abs(level) <= LargestLevel &&
-          std::abs(Rounded(p + level * step, type) - v) <= bound;
-        if (!held)
-        {
-          level = 0.0;
-          escapes[static_cast<std::size_t>(f)].push_back({ comp * tuples + i, v });
-        }
-        levels[static_cast<std::size_t>(col * tuples + i)] = static_cast<std::int32_t>(level);
-      }
-    }
-  }
-  const auto residualCosts = ColumnCosts(
-    cols, tuples, [&](std::int64_t col, std::int64_t i) { return levels[static_cast<std::size_t>(col * tuples + i)]; });
+  const ArrayResiduals residuals = ResidualsOfArray(track, tuples, model, step, bound);
+  const auto residualCosts = ColumnCosts(cols, tuples,
+    [&](std::int64_t col, std::int64_t i) { return residuals.Levels[static_cast<std::size_t>(col * tuples + i)]; });
   const bool predictResidual = residualCosts[1] < residualCosts[0];
 
   ByteWriter w;
   w.F64(bound);
   w.F64(step);
-  w.F64(lowest);
-  w.F64(meanStep);
-  w.Blob(EncodeLevels(meanLevels, true));
-  w.U32(static_cast<std::uint32_t>(k));
+  w.F64(t.Lowest);
+  w.F64(model.MeanStep);
+  w.Blob(EncodeLevels(model.MeanLevels, true));
+  w.U32(static_cast<std::uint32_t>(model.K));
   w.U8(predictResidual ? 1 : 0);
-  for (int j = 0; j < k; ++j)
+  for (int j = 0; j < model.K; ++j)
   {
-    w.F64(basisSteps[static_cast<std::size_t>(j)]);
-    w.F64(coefficientSteps[static_cast<std::size_t>(j)]);
-    w.U8(coefficientDifferences[static_cast<std::size_t>(j)]);
-    const std::vector<std::int64_t> column(
-      basisLevels.begin() + j * cols, basisLevels.begin() + (j + 1) * cols);
+    w.F64(model.BasisSteps[static_cast<std::size_t>(j)]);
+    w.F64(model.CoefficientSteps[static_cast<std::size_t>(j)]);
+    w.U8(model.CoefficientDifferences[static_cast<std::size_t>(j)]);
+    const std::vector<std::int64_t> column(model.BasisLevels.begin() + j * cols, model.BasisLevels.begin() + (j + 1) * cols);
     w.Blob(EncodeLevels(column, true));
-    w.Blob(EncodeLevels(coefficientLevels[static_cast<std::size_t>(j)], coefficientDifferences[static_cast<std::size_t>(j)] != 0));
+    w.Blob(EncodeLevels(model.CoefficientLevels[static_cast<std::size_t>(j)],
+      model.CoefficientDifferences[static_cast<std::size_t>(j)] != 0));
   }
-  const int elementSize = ScalarSize(type);
-  w.U32(static_cast<std::uint32_t>(FramesPerStream));
-  for (std::int64_t first = 0; first < frames; first += FramesPerStream)
-  {
-    // The models carry over the group's frames: they learn once per group.
-    RangeEncoder encoder;
-    LevelCoder coder;
-    IntegerModel count, gaps;
-    Bytes exact;
-    std::uint32_t exactValues = 0;
-    for (std::int64_t f = first; f < std::min<std::int64_t>(frames, first + FramesPerStream); ++f)
-    {
-      for (int comp = 0; comp < c; ++comp)
-      {
-        const std::int32_t* column = levels.data() + (f * c + comp) * tuples;
-        std::int64_t previous = 0;
-        for (std::int64_t i = 0; i < tuples; ++i)
-        {
-          coder.Encode(encoder, predictResidual ? column[i] - previous : column[i]);
-          previous = column[i];
-        }
-      }
-      const auto& frameEscapes = escapes[static_cast<std::size_t>(f)];
-      count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
-      std::int64_t previousPosition = -1;
-      for (const Escape& e : frameEscapes)
-      {
-        gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
-        previousPosition = e.Position;
-        exact.resize(exact.size() + static_cast<std::size_t>(elementSize));
-        SetFloatingValue(type, exact, exactValues++, e.Value);
-      }
-    }
-    Bytes stream = encoder.Finish();
-    stream.insert(stream.end(), exact.begin(), exact.end());
-    w.U32(exactValues);
-    w.Blob(stream);
-  }
-  const std::uint64_t rawBytes = static_cast<std::uint64_t>(tuples * cols * elementSize);
+  WriteResidualStreams(w, residuals, type, frames, c, tuples, predictResidual);
+  const std::uint64_t rawBytes = static_cast<std::uint64_t>(tuples * cols * ScalarSize(type));
   if (w.Data.size() >= rawBytes)
   {
     return std::nullopt;
@@ -680,6 +768,35 @@ ArrayValues BoundedArray::Frame(std::int64_t f) const
     exactBefore += escapes;
   }
   return out;
+}
+
+} // namespace animgc
+
+namespace animgc
+{
+
+namespace
+{
+class TrajectoryArrayCoder final : public ArrayCoder
+{
+public:
+  const char* Name() const override { return "TrajectoryPCA"; }
+  const char* ChunkType() const override { return chunk::BoundedArray; }
+  std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const override
+  {
+    return EncodeBoundedArray(track, bound);
+  }
+  std::shared_ptr<const DecodedArray> Decode(
+    ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames) const override
+  {
+    return std::make_shared<BoundedArray>(BoundedArray::Parse(reader, info, tuples, frames));
+  }
+};
+}
+
+std::unique_ptr<ArrayCoder> MakeTrajectoryArrayCoder()
+{
+  return std::make_unique<TrajectoryArrayCoder>();
 }
 
 } // namespace animgc

@@ -17,6 +17,7 @@
 
 #include "animgc/Sequence.h"
 #include "animgc/Bytes.h"
+#include "animgc/methods/ArrayCoder.h"
 
 #include <cstdint>
 #include <map>
@@ -57,7 +58,10 @@ struct PointReference
 std::optional<PointReference> FindPointReference(const Sequence& sequence, const ArrayBounds& bounds);
 
 /// A decoded BARY chunk; frames are reconstructed on demand.
-class BoundedArray
+/// The trajectory coder as an ArrayCoder (chunk BARY): EncodeBoundedArray and BoundedArray::Parse.
+std::unique_ptr<ArrayCoder> MakeTrajectoryArrayCoder();
+
+class BoundedArray final : public DecodedArray
 {
 public:
   /// tuples: the block's points or cells for the array's association.
@@ -65,13 +69,10 @@ public:
   /// info: the array's name, type and components, read before the payload.
   static BoundedArray Parse(ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames);
 
-  ArrayInfo Info;
-  double Bound = 0.0;        // the largest error any value may have
   int Components = 0;        // basis vectors of the trajectory PCA
   bool PredictsResidual = false; // residual levels coded as differences along the tuples
-  /// The values of frame f, in the array's type. Throws FormatError when
-  /// the frame's stream is corrupt.
-  ArrayValues Frame(std::int64_t f) const;
+  ArrayValues Frame(std::int64_t f) const override;
+  int BasisVectors() const override { return Components; }
 
 private:
   std::int64_t Tuples = 0;

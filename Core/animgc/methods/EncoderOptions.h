@@ -47,6 +47,16 @@ struct EncoderOptions
   int Threads = 0;
 };
 
+/// The options a user starts from (the defaults of the plugin's settings,
+/// of Python's compress and of the CLI): the defaults above with the
+/// thesis's method, S-CPCA.
+inline EncoderOptions UserOptions()
+{
+  EncoderOptions options;
+  options.Codec = Method::SCPCA;
+  return options;
+}
+
 /// The options of an analysis encoded at their own rate only: each cluster
 /// keeps just the basis vectors that rate can select.
 inline EncoderOptions AnalysedForOneRate(const EncoderOptions& options)

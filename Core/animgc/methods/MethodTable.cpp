@@ -1,5 +1,7 @@
 #include "animgc/methods/MethodTable.h"
 
+#include "animgc/methods/ArrayCodec.h"
+
 namespace animgc
 {
 
@@ -20,6 +22,13 @@ std::vector<std::unique_ptr<GeometryMethod>> BuiltInMethods()
   methods.push_back(MakeObjectMethod(Method::GlobalPCA)); // ObjectMethods.cpp
   methods.push_back(MakeSvdMethod());                     // SvdMethod.cpp
   return methods;
+}
+
+std::vector<std::unique_ptr<ArrayCoder>> BuiltInArrayCoders()
+{
+  std::vector<std::unique_ptr<ArrayCoder>> coders;
+  coders.push_back(MakeTrajectoryArrayCoder()); // ArrayCodec.cpp
+  return coders;
 }
 
 } // namespace animgc

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "animgc/Sequence.h"
+#include "animgc/metrics/DistortionReport.h"
 
 #include <cstdint>
 #include <limits>
@@ -70,5 +71,12 @@ private:
   std::vector<bool> Dropped;
   std::size_t FramesAdded = 0;
 };
+
+/// An array's figures by name (<Name>MaxError, ...), in the order of the outputs.
+inline std::vector<NamedFigure> ArrayFigures(const std::string& array, const ArrayErrorSummary& s)
+{
+  return { { array + "MaxError", s.MaxAbsolute }, { array + "MaxRelativeError", s.MaxRelative },
+    { array + "RMS", s.RMS }, { array + "PSNR", s.PSNR } };
+}
 
 } // namespace animgc

@@ -5,6 +5,10 @@
 
 #include <Eigen/Core>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace animgc
 {
 
@@ -66,5 +70,53 @@ struct DistortionReport
   Eigen::MatrixXd DMPDSpeedField;         // delta s(i, f), eq. 5.33
   Eigen::MatrixXd DMPDAngleField;         // delta a(i, f), eq. 5.36
 };
+
+/// A figure by the name the outputs give it (a column of the Metrics
+/// table, a field-data array, a CLI line).
+struct NamedFigure
+{
+  std::string Name;
+  double Value = 0.0;
+};
+
+/// The report's global figures, in the order of the outputs (AHD when it was computed).
+inline std::vector<NamedFigure> GlobalFigures(const DistortionReport& r, bool withAHD)
+{
+  std::vector<NamedFigure> figures{ { "KGError", r.KGError }, { "KGErrorTemporalMean", r.KGErrorTemporalMean },
+    { "ARMS", r.ARMS }, { "RMS", r.RMS }, { "MaxError", r.MaxError }, { "MSE", r.MSE }, { "SNR", r.SNR },
+    { "STED", r.STED }, { "STEDSpatial", r.STEDSpatial }, { "STEDTemporal", r.STEDTemporal },
+    { "AISTED", r.AISTED }, { "MEESpatial", r.MEESpatial }, { "MEETemporal", r.MEETemporal },
+    { "AISTEDWeight", r.AistedWeight }, { "DMPD", r.DMPD }, { "SWSPD", r.SWSPD }, { "SPPD", r.SPPD },
+    { "APD", r.APD } };
+  if (withAHD)
+  {
+    figures.push_back({ "AHD", r.AHD });
+  }
+  return figures;
+}
+
+/// The report's per-frame columns (N_f values each), in the order of the
+/// PerFrame table after its Time column.
+inline std::vector<std::pair<const char*, const Eigen::VectorXd*>> FrameColumns(const DistortionReport& r, bool withAHD)
+{
+  std::vector<std::pair<const char*, const Eigen::VectorXd*>> columns{ { "RMS", &r.FrameRMS },
+    { "STEDSpatial", &r.FrameSTEDSpatial }, { "STEDTemporal", &r.FrameSTEDTemporal },
+    { "SpatialEdgeError", &r.FrameSpatialEdgeError }, { "TemporalEdgeError", &r.FrameTemporalEdgeError },
+    { "DMPDRoughness", &r.FrameRoughness }, { "DMPDSpeed", &r.FrameSpeed }, { "DMPDAngle", &r.FrameAngle } };
+  if (withAHD)
+  {
+    columns.emplace_back("HausdorffDistance", &r.FrameHausdorff);
+  }
+  return columns;
+}
+
+/// The report's per-vertex fields (N_v x N_f), by their point-array names.
+inline std::vector<std::pair<const char*, const Eigen::MatrixXd*>> VertexFields(const DistortionReport& r)
+{
+  return { { "VertexError", &r.VertexError }, { "STEDSpatial", &r.STEDSpatialField },
+    { "STEDTemporal", &r.STEDTemporalField }, { "AISTEDSpatial", &r.AISTEDSpatialField },
+    { "AISTEDTemporal", &r.AISTEDTemporalField }, { "DMPDRoughness", &r.DMPDRoughnessField },
+    { "DMPDSpeed", &r.DMPDSpeedField }, { "DMPDAngle", &r.DMPDAngleField } };
+}
 
 } // namespace animgc

@@ -271,4 +271,23 @@ std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, st
   return owned;
 }
 
+void CheckOwnedOnce(const std::vector<std::int64_t>& globalIds, const std::vector<std::uint8_t>& owned, Communicator& comm)
+{
+  double counts[2] = { 0.0, -1.0 }; // owned points, largest global id
+  for (std::size_t i = 0; i < owned.size(); ++i)
+  {
+    counts[0] += owned[i] ? 1.0 : 0.0;
+    counts[1] = std::max(counts[1], static_cast<double>(globalIds[i]));
+  }
+  comm.Sum(counts, 1);
+  comm.Maximum(counts + 1, 1);
+  if (counts[0] != counts[1] + 1.0)
+  {
+    throw InputError("the pieces own " + std::to_string(static_cast<long long>(counts[0])) + " points of a mesh of " +
+      std::to_string(static_cast<long long>(counts[1] + 1.0)) +
+      ": points on piece boundaries must be marked as ghosts on all but one piece (pieces with ghost cells, as "
+      "the AnimGC reader gives)");
+  }
+}
+
 } // namespace animgc

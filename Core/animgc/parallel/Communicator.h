@@ -106,5 +106,9 @@ void OnRoot(Communicator& comm, Work work)
 /// Collective; returns the new owned flags.
 std::vector<std::uint8_t> OwnOnce(const std::vector<std::int64_t>& globalIds, std::vector<std::uint8_t> owned,
   const std::vector<std::uint8_t>& shared, Communicator& comm);
+/// Throws InputError (on every process) unless every point of the whole
+/// mesh is owned by exactly one process: the owned counts add up to the
+/// number of distinct global ids, 0 .. largest. Collective.
+void CheckOwnedOnce(const std::vector<std::int64_t>& globalIds, const std::vector<std::uint8_t>& owned, Communicator& comm);
 
 } // namespace animgc

@@ -242,18 +242,11 @@ ArrayValues AssembleValues(const std::vector<Skeleton>& pieces, const ArrayInfo&
   return out;
 }
 
-Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
+/// The side data's points: their number, the point type and, for each
+/// global point, the first piece in rank order that holds it.
+void AssemblePoints(const std::vector<Skeleton>& pieces, const Skeleton& root, std::size_t rootRank, Assembly& result)
 {
-  Assembly result;
   Sequence& side = result.Side;
-  // Pieces without points (a process with no share of the data) may lack
-  // the arrays too; the first piece with points is the reference.
-  const auto reference = std::find_if(pieces.begin(), pieces.end(), [](const Skeleton& k) { return !k.Points.empty(); });
-  if (reference == pieces.end())
-  {
-    throw InputError("no piece has points");
-  }
-  const Skeleton& root = *reference;
   std::int64_t points = 0;
   for (const Skeleton& k : pieces)
   {
@@ -287,7 +280,7 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     }
     if (k.Kind != root.Kind || k.Lists.size() != root.Lists.size() || k.Arrays.size() != root.Arrays.size())
     {
-      throw InputError("the pieces of processes " + std::to_string(reference - pieces.begin()) + " and " +
+      throw InputError("the pieces of processes " + std::to_string(rootRank) + " and " +
         std::to_string(r) + " differ in dataset type or in their arrays");
     }
     for (std::size_t a = 0; a < k.Arrays.size(); ++a)
@@ -295,7 +288,7 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
       if (!k.Arrays[a].Info.SameLayout(root.Arrays[a].Info))
       {
         throw InputError("array '" + root.Arrays[a].Info.Name + "' differs between the pieces of processes " +
-          std::to_string(reference - pieces.begin()) + " and " + std::to_string(r));
+          std::to_string(rootRank) + " and " + std::to_string(r));
       }
     }
     side.PointType = anyPoints && side.PointType == ScalarType::Double ? side.PointType : k.PointType;
@@ -324,15 +317,23 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     }
   }
 
-  // Cells: in global cell order when every piece numbers its cells, else piece after piece.
-  struct CellSource
-  {
-    std::int64_t Global;
-    int Rank;
-    std::size_t List;
-    std::int64_t Index;     // in its list of that piece
-    std::int64_t KeptIndex; // among that piece's kept cells
-  };
+}
+
+/// Where a cell of the side data comes from.
+struct CellSource
+{
+  std::int64_t Global;
+  int Rank;
+  std::size_t List;
+  std::int64_t Index;     // in its list of that piece
+  std::int64_t KeptIndex; // among that piece's kept cells
+};
+
+/// The side data's cells: in global cell order when every piece numbers
+/// its cells, else piece after piece; their sources in that order.
+std::vector<CellSource> AssembleCells(const std::vector<Skeleton>& pieces, Sequence& side)
+{
+  const std::int64_t points = side.NumberOfPoints;
   std::vector<CellSource> cells;
   bool numbered = true;
   for (std::size_t r = 0; r < pieces.size(); ++r)
@@ -388,6 +389,15 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
   }
   side.Cells.Validate(points);
 
+  return cells;
+}
+
+/// The side data's point and cell arrays, each tuple from its source piece.
+void AssembleArrays(const std::vector<Skeleton>& pieces, const Skeleton& root, const std::vector<CellSource>& cells,
+  Assembly& result)
+{
+  Sequence& side = result.Side;
+  const std::int64_t points = side.NumberOfPoints;
   std::vector<std::pair<int, std::int64_t>> pointSource(static_cast<std::size_t>(points));
   for (std::size_t g = 0; g < pointSource.size(); ++g)
   {
@@ -427,6 +437,24 @@ Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
     side.Arrays.push_back(std::move(track));
   }
 
+}
+
+Assembly Assemble(const std::vector<Skeleton>& pieces, bool reorder)
+{
+  Assembly result;
+  Sequence& side = result.Side;
+  // Pieces without points (a process with no share of the data) may lack
+  // the arrays too; the first piece with points is the reference.
+  const auto reference = std::find_if(pieces.begin(), pieces.end(), [](const Skeleton& k) { return !k.Points.empty(); });
+  if (reference == pieces.end())
+  {
+    throw InputError("no piece has points");
+  }
+  const Skeleton& root = *reference;
+  AssemblePoints(pieces, root, static_cast<std::size_t>(reference - pieces.begin()), result);
+  const std::vector<CellSource> cells = AssembleCells(pieces, side);
+  AssembleArrays(pieces, root, cells, result);
+  const std::int64_t points = side.NumberOfPoints;
   side.Trajectories = Eigen::MatrixXd(points, 0);
   result.FileRow.resize(static_cast<std::size_t>(points));
   std::iota(result.FileRow.begin(), result.FileRow.end(), std::int64_t(0));
