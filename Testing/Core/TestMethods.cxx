@@ -8,11 +8,14 @@
 #include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/file/FileReader.h"
+#include "animgc/methods/ArrayCoder.h"
 #include "animgc/methods/GeometryMethod.h"
 #include "animgc/methods/MethodTable.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -228,4 +231,114 @@ TEST(Methods, AToyMethodIsReachedThroughOneRegistration)
   const CompressedFile whole = CompressedFile::FromBytes(outcome.File.File);
   ASSERT_EQ(whole.Blocks.size(), 1u);
   EXPECT_EQ(whole.Blocks.front().Trajectories(), sheet.Trajectories.ToDouble());
+}
+
+namespace
+{
+/// A toy array coder: an array whose every value is within the bound of 0
+/// codes as nothing (chunk TOYA, an empty payload) and decodes as zeros.
+constexpr const char* ToyArrayChunk = "TOYA";
+
+class Zeros final : public DecodedArray
+{
+public:
+  Zeros(const ArrayInfo& info, std::int64_t tuples)
+    : Tuples(tuples)
+  {
+    Info = info;
+  }
+  ArrayValues Frame(std::int64_t) const override
+  {
+    ArrayValues v;
+    v.Tuples = Tuples;
+    v.Values.assign(static_cast<std::size_t>(Tuples * Info.Components * ScalarSize(Info.Type)), 0);
+    return v;
+  }
+
+private:
+  std::int64_t Tuples;
+};
+
+class ToyArrayCoder final : public ArrayCoder
+{
+public:
+  const char* Name() const override { return "Zeros"; }
+  const char* ChunkType() const override { return ToyArrayChunk; }
+  std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const override
+  {
+    for (const ArrayValues& frame : track.Frames)
+    {
+      for (std::size_t k = 0; k < static_cast<std::size_t>(frame.Tuples * track.Info.Components); ++k)
+      {
+        if (!(std::abs(NumericValue(track.Info.Type, frame.Values, k)) <= bound))
+        {
+          return std::nullopt;
+        }
+      }
+    }
+    return Bytes{};
+  }
+  std::shared_ptr<const DecodedArray> Decode(ByteReader&, const ArrayInfo& info, std::int64_t tuples, std::int64_t) const override
+  {
+    return std::make_shared<Zeros>(info, tuples);
+  }
+};
+
+/// The sheet with a point array of small values (within 1e-3 of 0) that change in time.
+Sequence SheetWithSmallArray()
+{
+  Sequence s = DoubleSheet();
+  ArrayTrack track;
+  track.Info.Name = "Small";
+  track.Info.Type = ScalarType::Double;
+  track.Constant = false;
+  for (std::int64_t f = 0; f < s.NumberOfFrames(); ++f)
+  {
+    ArrayValues v;
+    v.Tuples = s.NumberOfPoints;
+    v.Values.resize(static_cast<std::size_t>(8 * s.NumberOfPoints));
+    for (std::int64_t i = 0; i < s.NumberOfPoints; ++i)
+    {
+      SetFloatingValue(ScalarType::Double, v.Values, static_cast<std::size_t>(i), 1e-3 * std::sin(0.7 * i + f));
+    }
+    track.Frames.push_back(std::move(v));
+  }
+  s.Arrays.push_back(std::move(track));
+  return s;
+}
+
+bool HasChunk(const CompressedSequence& decoded, const std::string& type)
+{
+  return std::any_of(decoded.Chunks.begin(), decoded.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; });
+}
+}
+
+TEST(ArrayCoders, AToyCoderIsChosenWhenSmallerThroughOneRegistration)
+{
+  const Sequence sheet = SheetWithSmallArray();
+  EncoderOptions options;
+  options.ArrayErrors.Absolute["Small"] = 2e-3;
+  const CompressedSequence before = CompressedSequence::FromBytes(EncodeSequence(sheet, options).File);
+  EXPECT_TRUE(HasChunk(before, chunk::BoundedArray));
+  EXPECT_FALSE(HasChunk(before, ToyArrayChunk));
+
+  RegisterArrayCoder(std::make_unique<ToyArrayCoder>()); // the one line a new coder needs
+  EXPECT_THROW(RegisterArrayCoder(std::make_unique<ToyArrayCoder>()), InputError); // its chunk is taken
+
+  const Bytes file = EncodeSequence(sheet, options).File;
+  const CompressedSequence after = CompressedSequence::FromBytes(file);
+  EXPECT_TRUE(HasChunk(after, ToyArrayChunk));
+  EXPECT_FALSE(HasChunk(after, chunk::BoundedArray));
+  EXPECT_LT(after.ArrayBytes[0], before.ArrayBytes[0]);
+  for (std::int64_t f = 0; f < sheet.NumberOfFrames(); ++f)
+  {
+    const ArrayValues decoded = after.ArrayAt(0, f);
+    const ArrayValues& original = sheet.Arrays[0].Frames[static_cast<std::size_t>(f)];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(sheet.NumberOfPoints); ++k)
+    {
+      EXPECT_LE(std::abs(NumericValue(ScalarType::Double, decoded.Values, k) -
+                  NumericValue(ScalarType::Double, original.Values, k)),
+        2e-3);
+    }
+  }
 }

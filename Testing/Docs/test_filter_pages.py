@@ -78,7 +78,7 @@ class RangesMirrorTheCore(unittest.TestCase):
             self.assertEqual([int(domain.get("min")), int(domain.get("max"))], core)
 
     def test_array_error_bound_domain_and_default_are_the_core_ones(self):
-        default, maximum = [float(core_value(("encoder", "ArrayErrors.h"),
+        default, maximum = [float(core_value(("methods", "ArrayBounds.h"),
                                              r"static constexpr double %s = ([0-9.e-]+);" % name))
                             for name in ("DefaultRelative", "MaximumRelative")]
         properties = xml_properties("DoubleVectorProperty", "ArrayErrorBound")
@@ -94,7 +94,7 @@ class RangesMirrorTheCore(unittest.TestCase):
         with open(os.path.join(ROOT, "Core", "animgc", "methods", "CoefficientPrediction.h")) as header:
             values = {name: int(value) for name, value in
                       re.findall(r"^  (\w+) = (\d+),", header.read(), re.M)}
-        with open(os.path.join(ROOT, "Core", "animgc", "encoder", "SequenceEncoder.h")) as header:
+        with open(os.path.join(ROOT, "Core", "animgc", "methods", "EncoderOptions.h")) as header:
             default = re.search(r"CoefficientPrediction Prediction = CoefficientPrediction::(\w+);",
                                 header.read()).group(1)
         root = ET.parse(os.path.join(ROOT, "ParaViewPlugin.xml")).getroot()
@@ -107,7 +107,7 @@ class RangesMirrorTheCore(unittest.TestCase):
 
     def test_threads_domain_and_default_are_the_cores(self):
         maximum = int(core_value(("parallel", "Threads.h"), r"constexpr int MaximumThreads = (\d+);"))
-        default = int(core_value(("encoder", "SequenceEncoder.h"), r"int Threads = (\d+);"))
+        default = int(core_value(("methods", "EncoderOptions.h"), r"int Threads = (\d+);"))
         properties = xml_properties("IntVectorProperty", "Threads")
         self.assertTrue(properties)
         for p in properties:
