@@ -7,7 +7,7 @@ build="${ANIMGC_SANITIZE_DIR:-$root/build-asan}"
 bash "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$build" -G Ninja -DBUILD_SHARED_LIBS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DANIMGC_SANITIZE=address,undefined
-cmake --build "$build" -j "$(nproc)" --target AnimGCCoreTests TestAnimGCPipeline
+cmake --build "$build" -j "$(nproc)" --target AnimGCCoreTests TestAnimGCPipeline TestDefaultsMirrorCore
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -R '^(Core|VTK)\.'

@@ -157,14 +157,7 @@ public:
   {
     return Number == Method::CPCA ? "CPCA" : Number == Method::SCPCA ? "S-CPCA" : "OPCA";
   }
-  MethodTraits Traits() const override
-  {
-    MethodTraits t;
-    t.PredictsCoefficients = true;
-    t.ReadsSinglePrecision = true;
-    t.RunsInPieces = true;
-    return t;
-  }
+  MethodTraits Traits() const override { return CoefficientMethodTraits(); }
   std::vector<std::string> ChunkTypes() const override { return { chunk::Prediction, chunk::ClusteredGeometry }; }
   std::unique_ptr<BlockAnalysis> Analyse(
     const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress) const override

@@ -142,6 +142,17 @@ struct MethodTraits
   bool RunsInPieces = false;
 };
 
+/// The traits of a method whose geometry is PCA coefficients per point
+/// (PCA, CPCA, S-CPCA, OPCA): predicted, float32-read, parallel.
+inline MethodTraits CoefficientMethodTraits()
+{
+  MethodTraits t;
+  t.PredictsCoefficients = true;
+  t.ReadsSinglePrecision = true;
+  t.RunsInPieces = true;
+  return t;
+}
+
 class GeometryMethod
 {
 public:

@@ -229,14 +229,7 @@ class PcaMethod final : public GeometryMethod
 public:
   Method Id() const override { return Method::PCA; }
   const char* Name() const override { return "PCA"; }
-  MethodTraits Traits() const override
-  {
-    MethodTraits t;
-    t.PredictsCoefficients = true;
-    t.ReadsSinglePrecision = true;
-    t.RunsInPieces = true;
-    return t;
-  }
+  MethodTraits Traits() const override { return CoefficientMethodTraits(); }
   std::vector<std::string> ChunkTypes() const override { return { chunk::Prediction, chunk::PcaGeometry }; }
   std::unique_ptr<BlockAnalysis> Analyse(
     const Sequence& sequence, const EncoderOptions& options, const ProgressCallback&) const override
