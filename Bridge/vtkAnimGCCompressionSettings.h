@@ -29,6 +29,8 @@ public:
   vtkTypeMacro(vtkAnimGCCompressionSettings, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /// The Core's methods (methods/MethodTable.cpp) by number, named without
+  /// the hyphen (Core.Methods.TheBridgeEnumHasTheCoreNumbers ties them).
   enum Methods
   {
     PCA = 1,

@@ -13,6 +13,7 @@ from .errors import UserError, VTKErrors
 from .inputs import open_input
 from .plugin import ROOT
 
+# The Core's methods by number (Core.Methods.PythonListsTheCoreMethodsInOrder ties them).
 METHODS = ("PCA", "CPCA", "S-CPCA", "OPCA", "M-OPCA", "G-PCA", "SVD")
 # compare()'s names of the errors the writer measures, and the writer's.
 _WRITER_ERRORS = {"KGError": "AchievedKGError", "KGErrorTemporalMean": "AchievedKGErrorTemporalMean",
