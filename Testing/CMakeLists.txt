@@ -14,6 +14,7 @@ add_executable(AnimGCCoreTests
   Core/TestRangeCoder.cxx
   Core/TestRateControl.cxx
   Core/TestSegmentation.cxx
+  Core/TestStaticPoints.cxx
   Core/TestSvd.cxx
   Core/TestFuzzRegressions.cxx
   Core/TestHostileInput.cxx

@@ -52,15 +52,21 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   const GeometryMethod& method = MethodOf(options.Codec);
   const ArrayBounds arrays = ArrayBoundsOf(sequence, options);
   SideChunks = SideChunksOf(sequence, arrays);
-  const bool mayDerive =
-    options.PointsFromDisplacement && !options.OmitGeometry && method.Traits().PredictsCoefficients;
-  if (mayDerive)
+  // Points that never move are stored once, exactly; points that are a
+  // reference plus a displacement array, as the reference (PREF).
+  std::optional<PointReference> reference;
+  if (!options.OmitGeometry && method.Traits().PredictsCoefficients)
   {
-    if (const std::optional<PointReference> reference = FindPointReference(sequence, arrays))
+    reference = StaticPoints(sequence);
+    if (!reference && options.PointsFromDisplacement)
     {
-      SideChunks.push_back({ chunk::PointReference, SerializePointReference(*reference, sequence.PointType) });
-      FromArray = true;
+      reference = FindPointReference(sequence, arrays);
     }
+  }
+  if (reference)
+  {
+    SideChunks.push_back({ chunk::PointReference, SerializePointReference(*reference, sequence.PointType) });
+    FromArray = true;
   }
   Bounds = BoundsOf(sequence.Trajectories);
   ReleaseFreedMemory(); // the connectivity coder's tables

@@ -162,7 +162,15 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   s.Scalable = std::move(decoded.Scalable);
   s.GeometryBytes += decoded.Bytes;
   bool haveGeometry = decoded.Present;
-  if (s.Reference)
+  if (s.Reference && s.Reference->Static())
+  {
+    if (haveGeometry)
+    {
+      throw FormatError("static points beside a geometry chunk" + where);
+    }
+    haveGeometry = true;
+  }
+  else if (s.Reference)
   {
     const auto named = std::find_if(s.Arrays.begin(), s.Arrays.end(), [&](const ArrayTrack& t) {
       return t.Info.Where == Association::Point && t.Info.Name == s.Reference->Array && t.Info.Components == 3 &&
@@ -534,9 +542,18 @@ void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathe
 
 void CompressedSequence::ReferencePoints(std::int64_t f, const std::vector<std::int64_t>* points, double* xyz) const
 {
+  const std::size_t n = points ? points->size() : static_cast<std::size_t>(Header.NumberOfPoints);
+  if (Reference->Static())
+  {
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const std::size_t point = points ? static_cast<std::size_t>((*points)[k]) : k;
+      std::copy_n(&Reference->Points[3 * point], 3, xyz + 3 * k);
+    }
+    return;
+  }
   const ArrayValues displacement = ArrayAt(ReferenceArray, f);
   const ScalarType type = Arrays[ReferenceArray].Info.Type;
-  const std::size_t n = points ? points->size() : static_cast<std::size_t>(Header.NumberOfPoints);
   for (std::size_t k = 0; k < n; ++k)
   {
     const std::size_t point = points ? static_cast<std::size_t>((*points)[k]) : k;

@@ -53,7 +53,8 @@ public:
   std::vector<std::shared_ptr<const DecodedArray>> Bounded; // per array: its decoder, or null when exact
   std::vector<std::uint64_t> ArrayBytes;                    // per array: its chunk with the framing
   /// PREF: the points are this reference plus array ReferenceArray's values
-  /// (a displacement), and the block has no geometry chunk.
+  /// (a displacement), or the reference alone in every frame when it names
+  /// no array (static points); the block has no geometry chunk.
   std::shared_ptr<const PointReference> Reference;
   std::size_t ReferenceArray = 0;
   /// Reference + displacement of frame f for the given points (all when

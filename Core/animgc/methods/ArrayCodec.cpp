@@ -556,6 +556,42 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
   return std::move(w.Data);
 }
 
+std::optional<PointReference> StaticPoints(const Sequence& sequence)
+{
+  const std::int64_t frames = sequence.NumberOfFrames();
+  const TrajectoryMatrix& b = sequence.Trajectories;
+  if (sequence.NumberOfPoints == 0 || frames < 2 || b.rows() != sequence.NumberOfPoints)
+  {
+    return std::nullopt;
+  }
+  const bool same = b.Visit([&](const auto& m)
+    {
+      for (Eigen::Index f = 1; f < frames; ++f)
+      {
+        // Bit for bit as held (a NaN never equals itself: such a mesh is not static).
+        if (!(m.middleCols(3 * f, 3).array() == m.leftCols(3).array()).all())
+        {
+          return false;
+        }
+      }
+      return true;
+    });
+  if (!same)
+  {
+    return std::nullopt;
+  }
+  PointReference reference;
+  reference.Points.resize(static_cast<std::size_t>(3 * sequence.NumberOfPoints));
+  for (Eigen::Index i = 0; i < sequence.NumberOfPoints; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      reference.Points[static_cast<std::size_t>(3 * i + c)] = b(i, c);
+    }
+  }
+  return reference;
+}
+
 std::optional<PointReference> FindPointReference(const Sequence& sequence, const ArrayBounds& bounds)
 {
   const std::int64_t n = sequence.NumberOfPoints;

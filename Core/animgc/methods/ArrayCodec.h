@@ -47,9 +47,15 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound);
 /// and the array under its bound, and no geometry of its own.
 struct PointReference
 {
-  std::string Array;                // the point array the points add to the reference
+  std::string Array;                // the point array the points add to the reference; empty: none (static points)
   std::vector<double> Points;       // 3 per point
+  bool Static() const { return Array.empty(); }
 };
+
+/// A static mesh's points: when every frame (two or more) holds the same
+/// points, bit for bit as held, the first frame's as a reference with no
+/// array. The file then stores them once, exactly, and no geometry.
+std::optional<PointReference> StaticPoints(const Sequence& sequence);
 
 /// Array a of sequence is a displacement when it is a bounded (bounds names
 /// it) float or double point array of 3 components and the points minus it

@@ -1,0 +1,101 @@
+// A static mesh (the same points in every frame, a solver's fixed mesh with
+// time-varying fields) is stored once, exactly: the points decode bit for
+// bit whatever the coefficient method, the geometry costs at most one
+// frame's raw coordinates, and the errors are zero, not infinite.
+#include "TestSupport.h"
+
+#include "animgc/encoder/RateControl.h"
+#include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/file/FileReader.h"
+#include "animgc/format/Container.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace animgc;
+
+namespace
+{
+/// The waving sheet's first frame in every frame, held as the builder holds it.
+Sequence StaticSheet(ScalarType type, int frames, bool moveOnePoint = false)
+{
+  const int nx = 9, ny = 7;
+  const Eigen::MatrixXd b = test::WavingSheet(nx, ny, 1);
+  BlockSequenceBuilder builder(frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    std::vector<double> xyz(static_cast<std::size_t>(3 * nx * ny));
+    for (int i = 0; i < nx * ny; ++i)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        xyz[static_cast<std::size_t>(3 * i + c)] =
+          type == ScalarType::Float ? static_cast<float>(b(i, c)) : b(i, c);
+      }
+    }
+    if (moveOnePoint && f == frames - 1)
+    {
+      xyz[4] += 1e-3;
+    }
+    builder.AddFrame(0.25 * f, xyz.data(), nx * ny, type, test::GridTriangles(nx, ny), {});
+  }
+  return builder.Finish().front();
+}
+
+bool HasChunk(const CompressedSequence& s, const char* type)
+{
+  return std::any_of(s.Chunks.begin(), s.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; });
+}
+}
+
+TEST(StaticPoints, AreStoredOnceAndDecodeBitForBit)
+{
+  for (ScalarType type : { ScalarType::Float, ScalarType::Double })
+  {
+    const Sequence sheet = StaticSheet(type, 12);
+    for (Method m : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA })
+    {
+      SCOPED_TRACE(std::string(MethodName(m)) + (type == ScalarType::Float ? " float" : " double"));
+      EncoderOptions options;
+      options.Codec = m;
+      options.Clustered.Clusters = 2;
+      const EncodedFile file = EncodeSequence(sheet, options);
+      const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
+      EXPECT_TRUE(HasChunk(decoded, chunk::PointReference));
+      EXPECT_FALSE(HasChunk(decoded, chunk::PcaGeometry) || HasChunk(decoded, chunk::ClusteredGeometry));
+      EXPECT_TRUE((decoded.Trajectories().array() == sheet.Trajectories.ToDouble().array()).all());
+      // At most one frame's raw coordinates and the chunk's framing and name.
+      const std::uint64_t oneFrame = static_cast<std::uint64_t>(3 * sheet.NumberOfPoints * ScalarSize(type));
+      EXPECT_LE(file.GeometryBytes, oneFrame + ChunkOverhead + 32);
+    }
+  }
+}
+
+TEST(StaticPoints, HaveZeroErrorsUnderATarget)
+{
+  const Sequence sheet = StaticSheet(ScalarType::Float, 10);
+  EncoderOptions options;
+  options.Codec = Method::SCPCA;
+  RateTarget target;
+  target.KGError = 0.05;
+  const RateOutcome outcome = EncodeBlocksToTarget({ sheet }, options, target);
+  EXPECT_TRUE(outcome.Met);
+  EXPECT_EQ(outcome.Errors.KGError, 0.0);
+  EXPECT_EQ(outcome.Errors.KGErrorTemporalMean, 0.0); // a static mesh's temporal spread is 0: 0, not inf
+  EXPECT_EQ(outcome.Errors.MaxError, 0.0);
+}
+
+TEST(StaticPoints, APointThatMovesOrASingleFrameIsCodedAsBefore)
+{
+  EncoderOptions options;
+  options.Codec = Method::PCA;
+  const CompressedSequence moving =
+    CompressedSequence::FromBytes(EncodeSequence(StaticSheet(ScalarType::Float, 12, true), options).File);
+  EXPECT_FALSE(HasChunk(moving, chunk::PointReference));
+  EXPECT_TRUE(HasChunk(moving, chunk::PcaGeometry));
+  const CompressedSequence single =
+    CompressedSequence::FromBytes(EncodeSequence(StaticSheet(ScalarType::Float, 1), options).File);
+  EXPECT_FALSE(HasChunk(single, chunk::PointReference));
+}
