@@ -53,7 +53,6 @@ public:
   /// At the sweep's first step: float32 points held as float32 when the
   /// settings' method reads them so.
   void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel);
-  bool Parallel() const { return Piece.has_value(); }
   /// Adds the next frame (a parallel run after an error: nothing); throws what is wrong with it.
   void Add(vtkPointSet* data, double time, const ArrayExclusions& excluded);
   /// A parallel run keeps its first error until the sweep's end.

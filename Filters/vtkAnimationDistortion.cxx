@@ -26,6 +26,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 vtkStandardNewMacro(vtkAnimationDistortion);
 
@@ -232,13 +233,13 @@ void vtkAnimationDistortion::ForEachOption(Visit&& visit, animgc::DistortionOpti
   visit(this->RoughnessWeight, o.RoughnessWeight);
   visit(this->SpeedWeight, o.SpeedWeight);
   visit(this->AngleWeight, o.AngleWeight);
+  visit(this->ComputeAHD, o.ComputeAHD);
 }
 
 animgc::DistortionOptions vtkAnimationDistortion::Options()
 {
   animgc::DistortionOptions o;
-  this->ForEachOption([](const auto& mine, auto& core) { core = mine; }, o);
-  o.ComputeAHD = this->ComputeAHD != 0;
+  this->ForEachOption([](const auto& mine, auto& core) { core = static_cast<std::decay_t<decltype(core)>>(mine); }, o);
   return o;
 }
 
@@ -249,8 +250,7 @@ vtkAnimationDistortion::vtkAnimationDistortion()
   this->SetNumberOfOutputPorts(3);
   // The defaults are the Core's.
   animgc::DistortionOptions defaults;
-  this->ForEachOption([](auto& mine, const auto& core) { mine = core; }, defaults);
-  this->ComputeAHD = defaults.ComputeAHD ? 1 : 0;
+  this->ForEachOption([](auto& mine, const auto& core) { mine = static_cast<std::decay_t<decltype(mine)>>(core); }, defaults);
 }
 
 vtkAnimationDistortion::~vtkAnimationDistortion() = default;

@@ -307,10 +307,6 @@ Sequence SheetWithSmallArray()
   return s;
 }
 
-bool HasChunk(const CompressedSequence& decoded, const std::string& type)
-{
-  return std::any_of(decoded.Chunks.begin(), decoded.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; });
-}
 }
 
 TEST(ArrayCoders, AToyCoderIsChosenWhenSmallerThroughOneRegistration)
@@ -319,16 +315,16 @@ TEST(ArrayCoders, AToyCoderIsChosenWhenSmallerThroughOneRegistration)
   EncoderOptions options;
   options.ArrayErrors.Absolute["Small"] = 2e-3;
   const CompressedSequence before = CompressedSequence::FromBytes(EncodeSequence(sheet, options).File);
-  EXPECT_TRUE(HasChunk(before, chunk::BoundedArray));
-  EXPECT_FALSE(HasChunk(before, ToyArrayChunk));
+  EXPECT_TRUE(test::HasChunk(before, chunk::BoundedArray));
+  EXPECT_FALSE(test::HasChunk(before, ToyArrayChunk));
 
   RegisterArrayCoder(std::make_unique<ToyArrayCoder>()); // the one line a new coder needs
   EXPECT_THROW(RegisterArrayCoder(std::make_unique<ToyArrayCoder>()), InputError); // its chunk is taken
 
   const Bytes file = EncodeSequence(sheet, options).File;
   const CompressedSequence after = CompressedSequence::FromBytes(file);
-  EXPECT_TRUE(HasChunk(after, ToyArrayChunk));
-  EXPECT_FALSE(HasChunk(after, chunk::BoundedArray));
+  EXPECT_TRUE(test::HasChunk(after, ToyArrayChunk));
+  EXPECT_FALSE(test::HasChunk(after, chunk::BoundedArray));
   EXPECT_LT(after.ArrayBytes[0], before.ArrayBytes[0]);
   for (std::int64_t f = 0; f < sheet.NumberOfFrames(); ++f)
   {

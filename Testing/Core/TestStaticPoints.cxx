@@ -43,11 +43,6 @@ Sequence StaticSheet(ScalarType type, int frames, bool moveOnePoint = false)
   }
   return builder.Finish().front();
 }
-
-bool HasChunk(const CompressedSequence& s, const char* type)
-{
-  return std::any_of(s.Chunks.begin(), s.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; });
-}
 }
 
 TEST(StaticPoints, AreStoredOnceAndDecodeBitForBit)
@@ -63,8 +58,8 @@ TEST(StaticPoints, AreStoredOnceAndDecodeBitForBit)
       options.Clustered.Clusters = 2;
       const EncodedFile file = EncodeSequence(sheet, options);
       const CompressedSequence decoded = CompressedSequence::FromBytes(file.File);
-      EXPECT_TRUE(HasChunk(decoded, chunk::PointReference));
-      EXPECT_FALSE(HasChunk(decoded, chunk::PcaGeometry) || HasChunk(decoded, chunk::ClusteredGeometry));
+      EXPECT_TRUE(test::HasChunk(decoded, chunk::PointReference));
+      EXPECT_FALSE(test::HasChunk(decoded, chunk::PcaGeometry) || test::HasChunk(decoded, chunk::ClusteredGeometry));
       EXPECT_TRUE((decoded.Trajectories().array() == sheet.Trajectories.ToDouble().array()).all());
       // At most one frame's raw coordinates and the chunk's framing and name.
       const std::uint64_t oneFrame = static_cast<std::uint64_t>(3 * sheet.NumberOfPoints * ScalarSize(type));
@@ -93,9 +88,9 @@ TEST(StaticPoints, APointThatMovesOrASingleFrameIsCodedAsBefore)
   options.Codec = Method::PCA;
   const CompressedSequence moving =
     CompressedSequence::FromBytes(EncodeSequence(StaticSheet(ScalarType::Float, 12, true), options).File);
-  EXPECT_FALSE(HasChunk(moving, chunk::PointReference));
-  EXPECT_TRUE(HasChunk(moving, chunk::PcaGeometry));
+  EXPECT_FALSE(test::HasChunk(moving, chunk::PointReference));
+  EXPECT_TRUE(test::HasChunk(moving, chunk::PcaGeometry));
   const CompressedSequence single =
     CompressedSequence::FromBytes(EncodeSequence(StaticSheet(ScalarType::Float, 1), options).File);
-  EXPECT_FALSE(HasChunk(single, chunk::PointReference));
+  EXPECT_FALSE(test::HasChunk(single, chunk::PointReference));
 }

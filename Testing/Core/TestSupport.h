@@ -2,16 +2,26 @@
 #pragma once
 
 #include "animgc/Sequence.h"
+#include "animgc/file/FileReader.h"
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <initializer_list>
 #include <random>
 #include <vector>
 
 namespace animgc::test
 {
+
+/// Whether a decoded block holds a chunk of the given type.
+inline bool HasChunk(const CompressedSequence& decoded, const std::string& type)
+{
+  return std::any_of(
+    decoded.Chunks.begin(), decoded.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; });
+}
 
 /// Frames of a waving grid (scaled), through the builder the VTK layer uses.
 inline std::vector<Sequence> WavingGridBlocks(int nx, int ny, int frames, double scale, Topology cells, const std::vector<double>& times = {})

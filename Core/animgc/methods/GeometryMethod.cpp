@@ -27,6 +27,10 @@ void BlockDecoder::Finish(bool, const std::string&, DecodedGeometry&) {}
 
 std::string GeometryMethod::RefusesPieces(const EncoderOptions&) const
 {
+  if (Traits().RunsInPieces)
+  {
+    return "";
+  }
   std::vector<const char*> parallel;
   for (const GeometryMethod* m : Methods())
   {
@@ -40,9 +44,7 @@ std::string GeometryMethod::RefusesPieces(const EncoderOptions&) const
   {
     list += (i == 0 ? "" : (i + 1 == parallel.size() ? " or " : ", ")) + std::string(parallel[i]);
   }
-  return Traits().RunsInPieces
-    ? std::string()
-    : "a parallel run compresses with " + list + ", not " + Name() + " (choose one of them, or compress in a serial run)";
+  return "a parallel run compresses with " + list + ", not " + Name() + " (choose one of them, or compress in a serial run)";
 }
 
 std::unique_ptr<BlockAnalysis> GeometryMethod::AnalysePieces(const PieceInput&) const
