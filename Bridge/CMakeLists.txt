@@ -6,7 +6,8 @@ set(helpers
   vtkAnimGCConversion
   vtkAnimGCEncoding
   vtkAnimGCParallel
-  vtkAnimGCPipeline)
+  vtkAnimGCPipeline
+  vtkAnimGCStructure)
 set(helper_sources)
 set(helper_headers)
 foreach (helper IN LISTS helpers)

@@ -1,21 +1,18 @@
 #include "vtkAnimGCConversion.h"
 
+#include "animgc/DataTree.h"
 #include "animgc/Errors.h"
 
 #include <vtkAlgorithm.h>
-#include <vtkAppendDataSets.h>
 #include <vtkArrayDispatch.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDataArrayRange.h>
-#include <vtkDataObjectTree.h>
-#include <vtkDataObjectTreeIterator.h>
 #include <vtkDataSetAttributes.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
-#include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -351,11 +348,12 @@ namespace
 {
 template <typename Builder>
 void AddFrameWith(Builder& builder, vtkPointSet* data, double time, const ArrayExclusions* excluded,
-  std::vector<std::string>* skipped)
+  std::vector<std::string>* skipped, std::shared_ptr<const TreeNode> structure = nullptr)
 {
   const vtkIdType n = data->GetNumberOfPoints();
   const Topology* previous = builder.CurrentCells();
-  const bool sameCells = previous && n == builder.CurrentPoints() && SameCells(data, *previous);
+  const bool sameCells = previous && n == builder.CurrentPoints() && builder.ContinuesStructure(structure.get()) &&
+    SameCells(data, *previous);
   Topology topology = sameCells ? Topology() : ToTopology(data);
   const std::vector<double> xyz = PointCoordinates(data);
   vtkPoints* points = data->GetPoints();
@@ -371,6 +369,10 @@ void AddFrameWith(Builder& builder, vtkPointSet* data, double time, const ArrayE
   {
     builder.AddFrameOnSameCells(time, xyz.data(), n, pointType, std::move(arrays));
   }
+  else if constexpr (std::is_same_v<Builder, BlockSequenceBuilder>)
+  {
+    builder.AddFrame(time, xyz.data(), n, pointType, std::move(topology), std::move(arrays), std::move(structure));
+  }
   else
   {
     builder.AddFrame(time, xyz.data(), n, pointType, std::move(topology), std::move(arrays));
@@ -385,9 +387,9 @@ void AddFrame(SequenceBuilder& builder, vtkPointSet* data, double time, const Ar
 }
 
 void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* data, double time, const ArrayExclusions& excluded,
-  std::vector<std::string>& skipped)
+  std::vector<std::string>& skipped, std::shared_ptr<const TreeNode> structure)
 {
-  AddFrameWith(builder, data, time, &excluded, &skipped);
+  AddFrameWith(builder, data, time, &excluded, &skipped, std::move(structure));
 }
 
 void AddGeometryFrame(SequenceBuilder& builder, vtkPointSet* data, double time)
@@ -463,86 +465,14 @@ vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const Topology& t)
   return grid;
 }
 
-vtkSmartPointer<vtkPointSet> FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped)
-{
-  if (auto* mesh = vtkPointSet::SafeDownCast(input))
-  {
-    return mesh;
-  }
-  auto* tree = vtkDataObjectTree::SafeDownCast(input);
-  if (!tree)
-  {
-    throw InputError(std::string("AnimGC compresses vtkPolyData, vtkUnstructuredGrid and vtkMultiBlockDataSet, not ") +
-      (input ? input->GetClassName() : "an empty input"));
-  }
-  std::vector<vtkSmartPointer<vtkPointSet>> leaves;
-  vtkSmartPointer<vtkDataObjectTreeIterator> it;
-  it.TakeReference(tree->NewTreeIterator());
-  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-  {
-    vtkDataObject* leaf = it->GetCurrentDataObject();
-    if (!vtkPolyData::SafeDownCast(leaf) && !vtkUnstructuredGrid::SafeDownCast(leaf))
-    {
-      throw InputError(std::string("a block of the composite input is a ") + leaf->GetClassName() +
-        "; AnimGC compresses vtkPolyData and vtkUnstructuredGrid blocks");
-    }
-    auto copy = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(leaf)->NewInstance());
-    copy->ShallowCopy(leaf);
-    const int index = static_cast<int>(leaves.size());
-    for (vtkDataSetAttributes* attributes : { static_cast<vtkDataSetAttributes*>(copy->GetPointData()),
-           static_cast<vtkDataSetAttributes*>(copy->GetCellData()) })
-    {
-      vtkNew<vtkIntArray> block;
-      block->SetName("BlockIndex");
-      block->SetNumberOfTuples(attributes == copy->GetPointData() ? copy->GetNumberOfPoints() : copy->GetNumberOfCells());
-      block->FillValue(index);
-      attributes->AddArray(block);
-    }
-    leaves.push_back(copy);
-  }
-  if (leaves.empty())
-  {
-    throw InputError("the composite input has no blocks");
-  }
-  const bool allPolyData = std::all_of(leaves.begin(), leaves.end(),
-    [](const vtkSmartPointer<vtkPointSet>& leaf) { return vtkPolyData::SafeDownCast(leaf) != nullptr; });
-  vtkNew<vtkAppendDataSets> append;
-  append->SetOutputDataSetType(allPolyData ? VTK_POLY_DATA : VTK_UNSTRUCTURED_GRID);
-  append->SetMergePoints(false);
-  for (const auto& leaf : leaves)
-  {
-    append->AddInputData(leaf);
-  }
-  append->Update();
-  vtkSmartPointer<vtkPointSet> flat = vtkPointSet::SafeDownCast(append->GetOutputDataObject(0));
-  // vtkAppendDataSets keeps only the arrays every leaf has: name the others.
-  std::set<std::string> names;
-  for (const auto& leaf : leaves)
-  {
-    for (vtkFieldData* data : { static_cast<vtkFieldData*>(leaf->GetPointData()),
-           static_cast<vtkFieldData*>(leaf->GetCellData()) })
-    {
-      for (int a = 0; a < data->GetNumberOfArrays(); ++a)
-      {
-        const char* name = data->GetArrayName(a);
-        vtkFieldData* kept = data == leaf->GetPointData() ? static_cast<vtkFieldData*>(flat->GetPointData())
-                                                          : static_cast<vtkFieldData*>(flat->GetCellData());
-        if (name && !kept->HasArray(name))
-        {
-          names.insert(name);
-        }
-      }
-    }
-  }
-  dropped.insert(dropped.end(), names.begin(), names.end());
-  flat->GetFieldData()->ShallowCopy(input->GetFieldData());
-  return flat;
-}
-
 void RequireMeshOrComposite(vtkInformation* portInfo)
 {
-  RequirePolyDataOrUnstructuredGrid(portInfo);
-  portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkMultiBlockDataSet");
+  // vtkPointSet covers vtkStructuredGrid; FlattenInput refuses, by name, what it cannot take.
+  portInfo->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  for (const char* type : { "vtkPointSet", "vtkImageData", "vtkRectilinearGrid", "vtkCompositeDataSet" })
+  {
+    portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), type);
+  }
 }
 
 void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)

@@ -12,6 +12,7 @@
 #include <vtkSmartPointer.h>
 
 #include <cstdint>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -52,8 +53,9 @@ ANIMGCBRIDGE_EXPORT std::vector<double> PointCoordinates(vtkPointSet* data);
 /// (bit arrays, variant arrays) are reported in skipped.
 ANIMGCBRIDGE_EXPORT void AddFrame(SequenceBuilder& builder, vtkPointSet* data, double time,
   const ArrayExclusions& excluded, std::vector<std::string>& skipped);
+/// structure: the dataset tree data was flattened from (null for a plain mesh).
 ANIMGCBRIDGE_EXPORT void AddFrame(BlockSequenceBuilder& builder, vtkPointSet* data, double time,
-  const ArrayExclusions& excluded, std::vector<std::string>& skipped);
+  const ArrayExclusions& excluded, std::vector<std::string>& skipped, std::shared_ptr<const TreeNode> structure = nullptr);
 
 /// Adds data's points and cells as the next frame of builder, without arrays.
 ANIMGCBRIDGE_EXPORT void AddGeometryFrame(SequenceBuilder& builder, vtkPointSet* data, double time);
@@ -88,15 +90,8 @@ ANIMGCBRIDGE_EXPORT vtkSmartPointer<vtkPoints> DecodedPoints(
 /// Attaches array as the given attribute role (ArrayInfo::Role) or plain array.
 ANIMGCBRIDGE_EXPORT void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std::uint8_t role);
 
-/// A composite input's leaves (vtkPolyData or vtkUnstructuredGrid, each an
-/// object) appended into one dataset, vtkPolyData when every leaf is one,
-/// with point and cell arrays BlockIndex (the leaf's number in traversal
-/// order); arrays not on every leaf are named in dropped. A vtkPointSet
-/// comes back as it is. Throws InputError for other leaves.
-ANIMGCBRIDGE_EXPORT vtkSmartPointer<vtkPointSet> FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped);
-
-/// Restricts an input port to vtkPolyData, vtkUnstructuredGrid and
-/// vtkMultiBlockDataSet (flattened with FlattenInput).
+/// Opens an input port to what FlattenInput (vtkAnimGCStructure.h) takes:
+/// point sets, image and rectilinear data, composite datasets.
 ANIMGCBRIDGE_EXPORT void RequireMeshOrComposite(vtkInformation* portInfo);
 
 /// Restricts an input port to vtkPolyData and vtkUnstructuredGrid.

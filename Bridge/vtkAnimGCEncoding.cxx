@@ -4,6 +4,8 @@
 
 #include "animgc/coding/MeshConnectivity.h"
 
+#include <vtkPointSet.h>
+
 namespace animgc
 {
 namespace bridge
@@ -69,18 +71,19 @@ void FrameCollector::Start(std::int64_t steps, vtkAnimGCCompressionSettings* set
   }
 }
 
-void FrameCollector::Add(vtkPointSet* data, double time, const ArrayExclusions& excluded)
+void FrameCollector::Add(const FlatInput& frame, double time, const ArrayExclusions& excluded)
 {
   if (Piece)
   {
+    StructureFlattened = StructureFlattened || frame.Structure;
     if (Error.empty())
     {
-      Piece->AddFrame(data, time, excluded, Skipped);
+      Piece->AddFrame(frame.Mesh, time, excluded, Skipped);
     }
   }
   else
   {
-    AddFrame(*Builder, data, time, excluded, Skipped);
+    AddFrame(*Builder, frame.Mesh, time, excluded, Skipped, frame.Structure);
   }
 }
 
@@ -112,6 +115,7 @@ void FrameCollector::Reset()
   Piece.reset();
   Error.clear();
   Skipped.clear();
+  StructureFlattened = false;
 }
 
 } // namespace bridge

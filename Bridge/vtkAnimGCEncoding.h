@@ -7,6 +7,7 @@
 #include "AnimGCBridgeModule.h"
 
 #include "vtkAnimGCParallel.h"
+#include "vtkAnimGCStructure.h"
 
 #include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/encoder/RateControl.h"
@@ -54,7 +55,7 @@ public:
   /// settings' method reads them so.
   void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel);
   /// Adds the next frame (a parallel run after an error: nothing); throws what is wrong with it.
-  void Add(vtkPointSet* data, double time, const ArrayExclusions& excluded);
+  void Add(const FlatInput& frame, double time, const ArrayExclusions& excluded);
   /// A parallel run keeps its first error until the sweep's end.
   void KeepError(const std::string& error);
   /// Serial: the blocks collected, encoded (Compress); the frames are freed first.
@@ -65,6 +66,7 @@ public:
     const ProgressCallback& progress, SequencePiece* finished = nullptr);
   void Reset();
   std::vector<std::string> Skipped; // arrays that cannot be stored (AddFrame's)
+  bool StructureFlattened = false;  // a parallel run kept a tree's leaves as one mesh
 
 private:
   std::optional<BlockSequenceBuilder> Builder;

@@ -35,8 +35,8 @@ bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInforma
   {
     return false;
   }
-  // A composite input gives what FlattenInput makes of it.
-  const char* type = input->GetClassName();
+  // A composite or structured input gives what FlattenInput makes of it.
+  const char* type = vtkPolyData::SafeDownCast(input) ? "vtkPolyData" : "vtkUnstructuredGrid";
   if (auto* tree = vtkDataObjectTree::SafeDownCast(input))
   {
     type = "vtkPolyData";
@@ -59,13 +59,9 @@ bool CreateDataSetAndTableOutputs(vtkInformationVector** inputVector, vtkInforma
     {
       created = vtkSmartPointer<vtkPolyData>::New();
     }
-    else if (std::string(type) == "vtkUnstructuredGrid")
-    {
-      created = vtkSmartPointer<vtkUnstructuredGrid>::New();
-    }
     else
     {
-      created.TakeReference(input->NewInstance());
+      created = vtkSmartPointer<vtkUnstructuredGrid>::New();
     }
     info->Set(vtkDataObject::DATA_OBJECT(), created);
   }

@@ -9,6 +9,7 @@ find_package(Threads REQUIRED)
 find_package(spectra CONFIG REQUIRED)
 
 add_library(AnimGCCore STATIC
+  animgc/DataTree.cpp
   animgc/Rate.cpp
   animgc/Sequence.cpp
   animgc/analysis/Clustering.cpp

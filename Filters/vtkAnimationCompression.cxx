@@ -1,6 +1,7 @@
 #include "vtkAnimationCompression.h"
 
 #include "vtkAnimGCConversion.h"
+#include "vtkAnimGCStructure.h"
 #include "vtkAnimGCEncoding.h"
 #include "vtkAnimGCParallel.h"
 #include "vtkAnimGCPipeline.h"
@@ -191,7 +192,7 @@ int vtkAnimationCompression::RequestData(
   try
   {
     std::vector<std::string> dropped; // absent from the appended output, where the user sees it
-    input = animgc::bridge::FlattenInput(data, dropped);
+    input = animgc::bridge::FlattenInput(data, dropped, true).Mesh;
   }
   catch (const std::exception& e)
   {
@@ -207,7 +208,7 @@ int vtkAnimationCompression::RequestData(
       {
         in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, in.Cache.Controller != nullptr);
       }
-      in.Frames.Add(input, in.Cache.Sweep.Time(), {});
+      in.Frames.Add({ input, nullptr }, in.Cache.Sweep.Time(), {});
     }
     catch (const std::exception& e)
     {

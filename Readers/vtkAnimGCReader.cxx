@@ -3,12 +3,14 @@
 #include "vtkAnimGCConversion.h"
 #include "vtkAnimGCParallel.h"
 #include "vtkAnimGCPipeline.h"
+#include "vtkAnimGCStructure.h"
 
 #include "animgc/Figures.h"
 #include "animgc/format/Container.h"
 #include "animgc/file/FileReader.h"
 
 #include <vtkCellData.h>
+#include <vtkDataObjectTypes.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
@@ -42,6 +44,8 @@ struct vtkAnimGCReader::Internals
   // Decoded once, per block: the connectivity and the arrays that never change.
   std::vector<vtkSmartPointer<vtkPointSet>> Topology;
   std::vector<std::vector<vtkSmartPointer<vtkAbstractArray>>> ConstantArrays;
+  // A block flattened from a tree: its leaves cut once (empty otherwise).
+  std::vector<animgc::bridge::LeafTemplates> Leaves;
   // A coarser spatial layer, built on demand per block: its points and cells.
   struct Layer
   {
@@ -112,6 +116,7 @@ bool vtkAnimGCReader::Load()
   in.File.reset();
   in.Topology.clear();
   in.ConstantArrays.clear();
+  in.Leaves.clear();
   in.Layers.clear();
   in.Pieces.clear();
   try
@@ -138,9 +143,26 @@ bool vtkAnimGCReader::Load()
   }
   in.Layers.resize(in.File->Blocks.size());
   in.Pieces.resize(in.File->Blocks.size());
+  try
+  {
+    for (const animgc::CompressedSequence& block : in.File->Blocks)
+    {
+      in.Topology.push_back(animgc::bridge::NewDataSetWithTopology(block));
+      in.Leaves.push_back(block.Structure ? animgc::bridge::CutLeaves(in.Topology.back(), *block.Structure)
+                                          : animgc::bridge::LeafTemplates{});
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Cannot read AnimGC file '" << this->FileName << "': " << e.what());
+    in.File.reset();
+    in.FailedName = this->FileName;
+    in.FailedTime = time;
+    in.FailedSize = size;
+    return false;
+  }
   for (const animgc::CompressedSequence& block : in.File->Blocks)
   {
-    in.Topology.push_back(animgc::bridge::NewDataSetWithTopology(block));
     in.ConstantArrays.emplace_back();
     for (const animgc::ArrayTrack& track : block.Arrays)
     {
@@ -154,7 +176,7 @@ bool vtkAnimGCReader::Load()
 
 int vtkAnimGCReader::FillOutputPortInformation(int, vtkInformation* info)
 {
-  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPointSet");
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataObject");
   return 1;
 }
 
@@ -166,12 +188,13 @@ int vtkAnimGCReader::RequestDataObject(vtkInformation*, vtkInformationVector**, 
   }
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkDataObject* output = outInfo->Get(vtkDataObject::DATA_OBJECT());
-  vtkPointSet* prototype = this->Internal->Topology.front();
-  if (!output || !output->IsA(prototype->GetClassName()))
+  const animgc::CompressedSequence& first = this->Internal->File->Blocks.front();
+  // A file flattened from a tree or a structured dataset reads as that type.
+  const char* type = first.Structure ? animgc::bridge::ClassOf(*first.Structure)
+                                     : this->Internal->Topology.front()->GetClassName();
+  if (!output || std::string(output->GetClassName()) != type)
   {
-    vtkSmartPointer<vtkPointSet> created;
-    created.TakeReference(prototype->NewInstance());
-    outInfo->Set(vtkDataObject::DATA_OBJECT(), created);
+    outInfo->Set(vtkDataObject::DATA_OBJECT(), vtkSmartPointer<vtkDataObject>::Take(vtkDataObjectTypes::NewDataObject(type)));
   }
   return 1;
 }
@@ -205,12 +228,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   }
   const animgc::CompressedFile& file = *this->Internal->File;
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  vtkPointSet* output = vtkPointSet::GetData(outInfo);
-  if (!output)
-  {
-    vtkErrorMacro("Output is not a vtkPointSet.");
-    return 0;
-  }
+  vtkDataObject* target = vtkDataObject::GetData(outInfo);
   Internals& in = *this->Internal;
   // The time steps published, as file frame indices.
   const std::vector<std::int64_t> frames = this->VisibleFrames();
@@ -227,8 +245,26 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   const std::size_t f = static_cast<std::size_t>(frames[visible]);
   const auto [blockIndex, local] = file.Locate(static_cast<std::int64_t>(f));
   const animgc::CompressedSequence& sequence = file.Blocks[blockIndex];
+  // A block of a tree is decoded whole (its leaves cut from the flat mesh),
+  // by the first process of a parallel run; the others give the tree's shape.
+  vtkSmartPointer<vtkPointSet> flat;
+  if (sequence.Structure)
+  {
+    flat.TakeReference(in.Topology[blockIndex]->NewInstance());
+  }
+  vtkPointSet* output = flat ? flat.Get() : vtkPointSet::SafeDownCast(target);
+  if (!output || (sequence.Structure && std::string(target->GetClassName()) != animgc::bridge::ClassOf(*sequence.Structure)))
+  {
+    vtkErrorMacro("The output is a " << (target ? target->GetClassName() : "null") << ", not the file's data type.");
+    return 0;
+  }
+  if (sequence.Structure && !sequence.HasFullGeometry())
+  {
+    vtkErrorMacro("The blocks of '" << this->FileName << "' need the full-resolution geometry, which the file lacks.");
+    return 0;
+  }
 
-  const int layer = this->ShownSpatialLayer(blockIndex);
+  const int layer = sequence.Structure ? 0 : this->ShownSpatialLayer(blockIndex);
   Internals::Layer& coarse = in.Layers[blockIndex];
   if (layer > 0 && coarse.Shown != layer)
   {
@@ -256,7 +292,16 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   }
   const animgc::bridge::Piece* part = nullptr;
   const animgc::CompressedSequence::GatheredPoints* partRows = nullptr;
-  if (pieces > 1 && layer == 0)
+  if (pieces > 1 && sequence.Structure)
+  {
+    if (piece > 0)
+    {
+      target->ShallowCopy(animgc::bridge::AssembleFrame(*sequence.Structure, in.Leaves[blockIndex], output, false));
+      target->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[visible]);
+      return 1;
+    }
+  }
+  else if (pieces > 1 && layer == 0)
   {
     Internals::PieceCache& cache = in.Pieces[blockIndex];
     if (cache.Piece != piece || cache.Pieces != pieces || cache.GhostLevels != ghostLevels)
@@ -344,7 +389,19 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
         break;
     }
   }
-  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[visible]);
+  if (sequence.Structure)
+  {
+    try
+    {
+      target->ShallowCopy(animgc::bridge::AssembleFrame(*sequence.Structure, in.Leaves[blockIndex], output));
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("Cannot reconstruct the blocks of frame " << f << " of '" << this->FileName << "': " << e.what());
+      return 0;
+    }
+  }
+  target->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), times[visible]);
   return 1;
 }
 

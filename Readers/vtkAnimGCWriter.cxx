@@ -171,9 +171,8 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   }
   try
   {
-    const vtkSmartPointer<vtkPointSet> input =
-      animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped);
-    in.Frames.Add(input, in.Sweep.Time(), in.Excluded);
+    in.Frames.Add(animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped), in.Sweep.Time(),
+      in.Excluded);
   }
   catch (const std::exception& e)
   {
@@ -266,6 +265,11 @@ bool vtkAnimGCWriter::WritePieces(vtkMultiProcessController* controller)
   {
     this->WarnAboutLeftOutArrays();
   }
+  if (root && in.Frames.StructureFlattened)
+  {
+    vtkWarningMacro("A parallel write keeps the blocks of a composite or structured input as one mesh: '"
+      << this->FileName << "' reads back as one vtkUnstructuredGrid or vtkPolyData (write from one process to keep the tree)");
+  }
   return true;
 }
 
@@ -283,7 +287,7 @@ void vtkAnimGCWriter::WarnAboutLeftOutArrays()
   Internals& in = *this->Internal;
   if (!in.Dropped.empty())
   {
-    vtkWarningMacro("Arrays not present on every block of the composite input were left out of '"
+    vtkWarningMacro("Arrays whose type differs between blocks of the composite input were left out of '"
       << this->FileName << "': " << listed(in.Dropped));
   }
   if (!in.Frames.Skipped.empty())

@@ -1,5 +1,7 @@
 #include "animgc/Sequence.h"
 
+#include "animgc/DataTree.h"
+
 #include "animgc/Errors.h"
 
 #include <algorithm>
@@ -381,6 +383,12 @@ void SequenceBuilder::Add(double time, const double* points, std::int64_t number
   ++Added;
 }
 
+bool SequenceBuilder::ContinuesStructure(const TreeNode* structure) const
+{
+  const TreeNode* current = Result.Structure.get();
+  return Added == 0 || current == structure || (current && structure && *current == *structure);
+}
+
 Sequence SequenceBuilder::FinishEarly()
 {
   Result.Trajectories.KeepColumns(3 * Added);
@@ -416,6 +424,21 @@ void NamingSequenceStep(std::int64_t step, const Add& add)
 }
 }
 
+void BlockSequenceBuilder::CheckSameType(const Sequence& previous, DatasetKind kind, const TreeNode* structure) const
+{
+  const auto typeOf = [](DatasetKind k, const TreeNode* tree) {
+    return tree ? "a dataset tree of kind " + std::to_string(static_cast<int>(tree->Kind))
+                : std::string(k == DatasetKind::PolyData ? "vtkPolyData" : "vtkUnstructuredGrid");
+  };
+  const TreeNode* before = previous.Structure.get();
+  if (previous.Cells.Kind != kind || !before != !structure || (before && before->Kind != structure->Kind))
+  {
+    throw InputError("the data type changes at time step " + std::to_string(Added) + ", from " +
+      typeOf(previous.Cells.Kind, before) + " to " + typeOf(kind, structure) +
+      "; a file holds one type (split the series, or make every step the same type)");
+  }
+}
+
 void BlockSequenceBuilder::CheckNext(double time) const
 {
   if (Added >= Expected)
@@ -444,17 +467,23 @@ void BlockSequenceBuilder::AddFrameOnSameCells(double time, const double* points
 }
 
 void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int64_t numberOfPoints,
-  ScalarType pointType, Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
+  ScalarType pointType, Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays,
+  std::shared_ptr<const TreeNode> structure)
 {
   CheckNext(time);
-  if (Current && !Current->Continues(numberOfPoints, topology))
+  if (Current && (!Current->Continues(numberOfPoints, topology) || !Current->ContinuesStructure(structure.get())))
   {
     Blocks.push_back(Current->FinishEarly());
     Current.reset();
   }
   if (!Current)
   {
+    if (!Blocks.empty())
+    {
+      CheckSameType(Blocks.back(), topology.Kind, structure.get());
+    }
     Current = std::make_unique<SequenceBuilder>(Expected - Added, true, SingleWhenFloat);
+    Current->SetStructure(std::move(structure));
   }
   NamingSequenceStep(Added,
     [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays)); });

@@ -15,6 +15,8 @@
 namespace animgc
 {
 
+struct TreeNode;
+
 /// Element types of stored arrays. The numbering is part of the file format.
 enum class ScalarType : std::uint8_t
 {
@@ -151,6 +153,9 @@ struct Sequence
   /// Set by ReorderToCoderOrder: a coded stream that decodes to the triangle
   /// list exactly, stored instead of coding it again.
   Bytes TrianglesInCoderOrder;
+  /// The composite or structured dataset the frames were flattened from
+  /// (DataTree.h); null for a plain mesh. The same in every frame of a block.
+  std::shared_ptr<const TreeNode> Structure;
 
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
 };
@@ -212,6 +217,10 @@ public:
   {
     return Added == 0 || ContinuesBlock(Result.NumberOfPoints, Result.Cells, numberOfPoints, topology);
   }
+  /// Sets the structure of the frames (before the first; null for a plain mesh).
+  void SetStructure(std::shared_ptr<const TreeNode> structure) { Result.Structure = std::move(structure); }
+  /// Whether frames of this structure continue the sequence.
+  bool ContinuesStructure(const TreeNode* structure) const;
 
 private:
   /// topology: nullptr when the caller vouched for the current cells.
@@ -232,12 +241,17 @@ class BlockSequenceBuilder
 public:
   /// singleWhenFloat: as SequenceBuilder's, for every block.
   explicit BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat = true);
+  /// structure: the frame's dataset tree (null for a plain mesh); a new
+  /// block also starts when it differs from the current block's.
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
-    Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+    Topology&& topology, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays,
+    std::shared_ptr<const TreeNode> structure = nullptr);
   /// As SequenceBuilder's: a frame that continues the current block, with
-  /// its cells and as many points (std::logic_error otherwise).
+  /// its cells, as many points and its structure (std::logic_error otherwise).
   void AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
     std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
+  /// Whether a frame of this structure continues the current block.
+  bool ContinuesStructure(const TreeNode* structure) const { return !Current || Current->ContinuesStructure(structure); }
   /// The current block's cells; nullptr before the first frame.
   const Topology* CurrentCells() const { return Current ? Current->CurrentCells() : nullptr; }
   std::int64_t CurrentPoints() const { return Current ? Current->CurrentPoints() : 0; }
@@ -249,6 +263,8 @@ public:
 private:
   /// Throws InputError when the frame is one too many or its time does not increase.
   void CheckNext(double time) const;
+  /// Throws InputError when a new block's data type is not the previous block's (the file has one).
+  void CheckSameType(const Sequence& previous, DatasetKind kind, const TreeNode* structure) const;
   std::vector<Sequence> Blocks;
   std::unique_ptr<SequenceBuilder> Current;
   std::int64_t Expected;

@@ -1,5 +1,7 @@
 #include "animgc/coding/MeshConnectivity.h"
 
+#include "animgc/DataTree.h"
+
 #include "animgc/Errors.h"
 #include "animgc/coding/RangeCoder.h"
 
@@ -704,6 +706,10 @@ std::vector<std::vector<std::int64_t>> ReorderBlocksToCoderOrder(std::vector<Seq
   std::vector<std::vector<std::int64_t>> pointFromFile(blocks.size());
   for (std::size_t b = 0; b < blocks.size(); ++b)
   {
+    if (blocks[b].Structure && NeedsPointOrder(*blocks[b].Structure))
+    {
+      continue;
+    }
     if (auto order = ReorderToCoderOrder(blocks[b]))
     {
       pointFromFile[b] = std::move(*order);

@@ -1,5 +1,6 @@
 #include "animgc/file/FileReader.h"
 
+#include "animgc/DataTree.h"
 #include "animgc/Errors.h"
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/format/Container.h"
@@ -58,6 +59,14 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
   if (c.Type == chunk::Topology)
   {
     s.Cells = ParseTopology(c.Reader(), s.Header);
+  }
+  else if (c.Type == chunk::Tree)
+  {
+    if (s.Structure)
+    {
+      throw FormatError("second TREE chunk in a block at offset " + std::to_string(c.Offset));
+    }
+    s.Structure = std::make_shared<const TreeNode>(ParseTree(c.Reader()));
   }
   else if (c.Type == chunk::Array)
   {
@@ -156,6 +165,10 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   if (!haveTopology)
   {
     throw FormatError("no TOPO chunk" + where);
+  }
+  if (s.Structure)
+  {
+    ValidateTree(*s.Structure, s.Header.NumberOfPoints, s.Header.NumberOfCells);
   }
   decoder->Finish(truncated, where, decoded);
   s.Geometry = std::move(decoded.Geometry);
@@ -365,7 +378,9 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
     if (!f.Blocks.empty())
     {
       const CompressedSequence& previous = f.Blocks.back();
-      if (block.Header.Kind != previous.Header.Kind || !(block.Header.Times.front() > f.Times.back()))
+      const bool sameRoot = !block.Structure == !previous.Structure &&
+        (!block.Structure || block.Structure->Kind == previous.Structure->Kind);
+      if (block.Header.Kind != previous.Header.Kind || !sameRoot || !(block.Header.Times.front() > f.Times.back()))
       {
         throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) +
           " does not continue the previous one (dataset kind or time values)");

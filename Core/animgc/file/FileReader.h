@@ -49,6 +49,8 @@ public:
 
   FileHeader Header;
   Topology Cells;
+  /// TREE: the dataset tree the mesh was flattened from (DataTree.h), or null.
+  std::shared_ptr<const TreeNode> Structure;
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
   std::vector<std::shared_ptr<const DecodedArray>> Bounded; // per array: its decoder, or null when exact
   std::vector<std::uint64_t> ArrayBytes;                    // per array: its chunk with the framing

@@ -1,5 +1,7 @@
 #include "animgc/file/SideChunks.h"
 
+#include "animgc/DataTree.h"
+
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/coding/RangeCoder.h"
@@ -539,6 +541,10 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
 {
   std::vector<SideChunk> chunks{ { chunk::Topology,
     SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) } };
+  if (s.Structure)
+  {
+    chunks.push_back({ chunk::Tree, SerializeTree(*s.Structure) });
+  }
   for (const ArrayTrack& track : s.Arrays)
   {
     const auto bound = bounds.find({ track.Info.Where, track.Info.Name });

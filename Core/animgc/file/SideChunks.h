@@ -22,7 +22,7 @@ struct SideChunk
   Bytes Payload;
 };
 
-/// TOPO, then one chunk per array of the sequence: BARY for the arrays
+/// TOPO, TREE when the sequence has a structure, then one chunk per array of the sequence: BARY for the arrays
 /// bounds names that the bounded coder takes, ARAY for the others.
 std::vector<SideChunk> SideChunksOf(const Sequence& sequence, const ArrayBounds& bounds = {});
 
