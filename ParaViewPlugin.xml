@@ -394,13 +394,18 @@
           <Group name="filters" />
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
-          <DataType value="vtkPolyData" />
-          <DataType value="vtkUnstructuredGrid" />
-          <DataType value="vtkMultiBlockDataSet" />
+          <DataType value="vtkPointSet" />
+          <DataType value="vtkImageData" />
+          <DataType value="vtkRectilinearGrid" />
+          <DataType value="vtkCompositeDataSet" />
         </DataTypeDomain>
         <Documentation>
-          The time series to compress: every time step is read. A multiblock
-          input is stored as one mesh of its blocks.
+          The time series to compress: every time step is read. Meshes
+          (vtkPolyData, vtkUnstructuredGrid), structured grids (image,
+          rectilinear, structured) and composite datasets of them (multiblock,
+          partitioned collection as Exodus and CGNS readers give, partitioned)
+          are read back as the same type, with the same blocks and block names.
+          Other types (AMR, hyper tree grids, tables) are refused by name.
         </Documentation>
       </InputProperty>
       <StringVectorProperty name="FileName"
@@ -582,11 +587,12 @@
           <Group name="filters" />
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
-          <DataType value="vtkPolyData" />
-          <DataType value="vtkUnstructuredGrid" />
-          <DataType value="vtkMultiBlockDataSet" />
+          <DataType value="vtkPointSet" />
+          <DataType value="vtkImageData" />
+          <DataType value="vtkRectilinearGrid" />
+          <DataType value="vtkCompositeDataSet" />
         </DataTypeDomain>
-        <Documentation>A time series of meshes with fixed connectivity.</Documentation>
+        <Documentation>A time series of meshes with fixed connectivity; a composite or structured input is compressed as one mesh of its blocks (point and cell array BlockIndex).</Documentation>
       </InputProperty>
       <SubProxy command="SetSettings">
         <Proxy name="Settings" proxygroup="animgc_settings" proxyname="CompressionSettings" />

@@ -80,14 +80,35 @@ void TimeStepSweep::Reset(std::vector<double> times)
 {
   StepTimes = std::move(times);
   Current = 0;
+  Detour = false;
+  RetriedStep = static_cast<std::size_t>(-1);
 }
 
 void TimeStepSweep::RequestCurrent(vtkInformation* inputInfo) const
 {
   if (!StepTimes.empty())
   {
-    inputInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), StepTimes[Current]);
+    const std::size_t step = !Detour ? Current : Current + 1 < StepTimes.size() ? Current + 1 : Current - 1;
+    inputInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP(), StepTimes[step]);
   }
+}
+
+bool TimeStepSweep::Retry(vtkInformation* request)
+{
+  if (StepTimes.size() < 2 || Retried())
+  {
+    return false;
+  }
+  RetriedStep = Current;
+  Detour = true;
+  request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
+  return true;
+}
+
+void TimeStepSweep::EndDetour(vtkInformation* request)
+{
+  Detour = false;
+  request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
 }
 
 bool TimeStepSweep::Advance(vtkInformation* request)
@@ -120,6 +141,8 @@ void TimeStepSweep::Stop(vtkInformation* request)
 {
   request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
   Current = 0;
+  Detour = false;
+  RetriedStep = static_cast<std::size_t>(-1);
 }
 
 void ForwardRequestedTime(vtkInformation* outputInfo, vtkInformation* inputInfo)

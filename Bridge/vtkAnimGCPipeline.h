@@ -50,10 +50,25 @@ public:
   bool ContinueForRequestedTime(vtkInformation* request, vtkInformation* outputInfo) const;
   /// Ends the loop: clears CONTINUE_EXECUTING and rewinds.
   void Stop(vtkInformation* request);
+  /// Asks for the current step again by way of a neighbouring one (with
+  /// CONTINUE_EXECUTING set): a file series reader re-executed on the same
+  /// file without reading its information again gives an empty output
+  /// (ParaView 5.11's over vtkAVSucdReader), and moving to another file
+  /// and back makes it read. False when the step was retried already or
+  /// there is no other step.
+  bool Retry(vtkInformation* request);
+  /// Whether this pass brings the neighbouring step of a retry (its data is not the sweep's).
+  bool OnDetour() const { return Detour; }
+  /// After the neighbouring step's pass: the current step once more (CONTINUE_EXECUTING set).
+  void EndDetour(vtkInformation* request);
+  /// Whether the current step is being visited a second time.
+  bool Retried() const { return RetriedStep == Current; }
 
 private:
   std::vector<double> StepTimes;
   std::size_t Current = 0;
+  bool Detour = false;
+  std::size_t RetriedStep = static_cast<std::size_t>(-1);
 };
 
 /// Sets UPDATE_TIME_STEP of an input to the time requested downstream, if any.

@@ -261,6 +261,32 @@ void PadMissingArrays(
   }
 }
 
+/// Each leaf's field arrays into the flat mesh's, under LeafFieldArrayName.
+void MoveLeafFieldData(
+  const std::vector<vtkSmartPointer<vtkDataSet>>& copies, const std::vector<TreeNode*>& nodes, vtkFieldData* flat)
+{
+  vtkNew<vtkFieldData> joined;
+  joined->ShallowCopy(flat);
+  for (std::size_t k = 0; k < copies.size(); ++k)
+  {
+    vtkFieldData* own = copies[k]->GetFieldData();
+    for (int a = 0; a < own->GetNumberOfArrays(); ++a)
+    {
+      vtkAbstractArray* array = own->GetAbstractArray(a);
+      if (!array || !array->GetName())
+      {
+        continue;
+      }
+      auto renamed = vtkSmartPointer<vtkAbstractArray>::Take(array->NewInstance());
+      renamed->DeepCopy(array);
+      renamed->SetName(LeafFieldArrayName(k, array->GetName()).c_str());
+      joined->AddArray(renamed);
+      nodes[k]->FieldArrays.push_back(array->GetName());
+    }
+  }
+  flat->ShallowCopy(joined);
+}
+
 void LabelBlocks(vtkDataSet* copy, int index)
 {
   for (vtkDataSetAttributes* attributes : { AttributesOf(copy, Association::Point), AttributesOf(copy, Association::Cell) })
@@ -525,6 +551,10 @@ FlatInput FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped, 
   {
     auto copy = vtkSmartPointer<vtkDataSet>::Take(leaf->NewInstance());
     copy->ShallowCopy(leaf);
+    // ShallowCopy shares the field data object: the copy's own, so that the input is never changed.
+    auto own = vtkSmartPointer<vtkFieldData>::New();
+    own->ShallowCopy(leaf->GetFieldData());
+    copy->SetFieldData(own);
     copies.push_back(copy);
   }
   if (labelBlocks)
@@ -573,7 +603,13 @@ FlatInput FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped, 
     }
     NameDropped(copies, flat, dropped);
   }
-  flat->GetFieldData()->ShallowCopy(input->GetFieldData());
+  auto fieldData = vtkSmartPointer<vtkFieldData>::New();
+  fieldData->ShallowCopy(input->GetFieldData());
+  if (!labelBlocks && IsComposite(tree->Kind))
+  {
+    MoveLeafFieldData(copies, nodes, fieldData);
+  }
+  flat->SetFieldData(fieldData);
   return { flat, labelBlocks ? nullptr : std::shared_ptr<const TreeNode>(tree) };
 }
 
@@ -654,6 +690,7 @@ vtkSmartPointer<vtkDataObject> AssembleFrame(
     const vtkSmartPointer<vtkDataSet>& cut = templates.Leaves[k];
     auto leaf = vtkSmartPointer<vtkDataSet>::Take(cut->NewInstance());
     leaf->ShallowCopy(cut);
+    leaf->SetFieldData(vtkSmartPointer<vtkFieldData>::New()); // ShallowCopy shares the template's
     const vtkIdType firstPoint = templates.FirstPoint[k], firstCell = templates.FirstCell[k];
     const vtkIdType points = nodes[k]->Points, cells = nodes[k]->Cells;
     if (withLeaves)
@@ -666,13 +703,53 @@ vtkSmartPointer<vtkDataObject> AssembleFrame(
       }
       SliceAttributes(flatFrame->GetPointData(), leaf->GetPointData(), firstPoint, points, Association::Point, nodes[k]->Absent);
       SliceAttributes(flatFrame->GetCellData(), leaf->GetCellData(), firstCell, cells, Association::Cell, nodes[k]->Absent);
+      for (const std::string& name : nodes[k]->FieldArrays)
+      {
+        if (vtkAbstractArray* stored = flatFrame->GetFieldData()->GetAbstractArray(LeafFieldArrayName(k, name).c_str()))
+        {
+          auto renamed = vtkSmartPointer<vtkAbstractArray>::Take(stored->NewInstance());
+          renamed->DeepCopy(stored);
+          renamed->SetName(name.c_str());
+          leaf->GetFieldData()->AddArray(renamed);
+        }
+      }
     }
     leaves.push_back(leaf);
   }
   std::size_t next = 0;
   vtkSmartPointer<vtkDataObject> tree = IsComposite(root.Kind) ? BuildTree(root, leaves, next, withLeaves)
                                                                : vtkSmartPointer<vtkDataObject>(leaves.front());
-  tree->GetFieldData()->ShallowCopy(flatFrame->GetFieldData());
+  // The root keeps the field arrays that are not a leaf's.
+  vtkNew<vtkFieldData> own;
+  for (int a = 0; a < flatFrame->GetFieldData()->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = flatFrame->GetFieldData()->GetAbstractArray(a);
+    const std::string name = array->GetName() ? array->GetName() : "";
+    bool leafs = false;
+    for (std::size_t k = 0; k < nodes.size() && !leafs; ++k)
+    {
+      for (const std::string& field : nodes[k]->FieldArrays)
+      {
+        leafs = leafs || name == LeafFieldArrayName(k, field);
+      }
+    }
+    if (!leafs)
+    {
+      own->AddArray(array);
+    }
+  }
+  if (IsComposite(root.Kind))
+  {
+    tree->GetFieldData()->ShallowCopy(own);
+  }
+  else
+  {
+    // A structured root is its only leaf: its own field arrays and the root's together.
+    for (int a = 0; a < own->GetNumberOfArrays(); ++a)
+    {
+      tree->GetFieldData()->AddArray(own->GetAbstractArray(a));
+    }
+  }
   return tree;
 }
 

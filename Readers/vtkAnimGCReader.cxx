@@ -349,6 +349,8 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     vtkErrorMacro("Cannot reconstruct frame " << f << " of '" << this->FileName << "': " << e.what());
     return 0;
   }
+  // ShallowCopy shares the cached topology's field data: this frame's field arrays get their own.
+  output->SetFieldData(vtkSmartPointer<vtkFieldData>::New());
 
   for (std::size_t a = 0; a < sequence.Arrays.size(); ++a)
   {

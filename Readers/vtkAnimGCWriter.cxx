@@ -33,6 +33,8 @@ struct vtkAnimGCWriter::Internals
   animgc::bridge::TimeStepSweep Sweep;
   animgc::bridge::FrameCollector Frames; // serial: the blocks; parallel: this process's piece
   std::vector<std::string> Dropped; // arrays not on every block of a composite input
+  std::vector<bool> EmptySteps;     // per step visited: the input had no point and no cell
+  std::vector<std::size_t> Reread;  // steps the input gave only when asked again
   animgc::FileFigures Figures;      // of the last file written
   animgc::ErrorSummary Errors;      // of the last file written against its input
 };
@@ -164,15 +166,33 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   const bool parallel = controller && controller->GetNumberOfProcesses() > 1;
   const std::size_t steps = in.Sweep.NumberOfSteps();
-  if (in.Sweep.Index() == 0)
+  if (in.Sweep.OnDetour())
+  {
+    in.Sweep.EndDetour(request); // the neighbouring step of a retry: not this sweep's frame
+    return 1;
+  }
+  if (in.Sweep.Index() == 0 && !in.Sweep.Retried())
   {
     in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, parallel);
     in.Dropped.clear();
+    in.EmptySteps.clear();
+    in.Reread.clear();
   }
   try
   {
-    in.Frames.Add(animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped), in.Sweep.Time(),
-      in.Excluded);
+    animgc::bridge::FlatInput frame = animgc::bridge::FlattenInput(vtkDataObject::GetData(inputVector[0]), in.Dropped);
+    const bool empty = frame.Mesh->GetNumberOfPoints() == 0 && frame.Mesh->GetNumberOfCells() == 0;
+    // Serial only: every process of a parallel run must visit the same steps.
+    if (empty && !parallel && in.Sweep.Retry(request))
+    {
+      return 1;
+    }
+    if (!empty && in.Sweep.Retried())
+    {
+      in.Reread.push_back(in.Sweep.Index());
+    }
+    in.EmptySteps.push_back(empty);
+    in.Frames.Add(frame, in.Sweep.Time(), in.Excluded);
   }
   catch (const std::exception& e)
   {
@@ -188,12 +208,42 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   {
     return 1;
   }
+  if (!parallel && !this->CheckNoStepLost())
+  {
+    return stop(false);
+  }
   const bool written = parallel ? this->WritePieces(controller) : this->WriteCollected();
   if (written)
   {
     this->UpdateProgress(1.0);
   }
   return stop(written);
+}
+
+bool vtkAnimGCWriter::CheckNoStepLost()
+{
+  Internals& in = *this->Internal;
+  const std::vector<bool>& empty = in.EmptySteps;
+  const auto first = std::find(empty.begin(), empty.end(), false);
+  const auto last = std::find(empty.rbegin(), empty.rend(), false).base();
+  const auto hole = std::find(first, last, true);
+  if (hole != last)
+  {
+    const std::size_t step = static_cast<std::size_t>(hole - empty.begin());
+    const std::vector<double>& times = in.Sweep.Times();
+    vtkErrorMacro("Cannot compress '" << this->FileName << "': time step " << step << " (t = "
+      << (times.empty() ? 0.0 : times[step]) << ") of the input has no points and no cells, twice asked, "
+      << "while steps before and after it have; the reader lost it (a file it cannot read?), and AnimGC "
+      << "does not write a file without it.");
+    return false;
+  }
+  if (!in.Reread.empty())
+  {
+    vtkWarningMacro("The input gave time step " << in.Reread.front() << (in.Reread.size() > 1 ? " (and others)" : "")
+      << " empty at first and its data when asked again (a file series reader that does not read the same file "
+      << "twice, as ParaView 5.11's AVS UCD series reader); '" << this->FileName << "' holds the data.");
+  }
+  return true;
 }
 
 bool vtkAnimGCWriter::WriteCollected()

@@ -97,6 +97,10 @@ protected:
   /// After the sweep: the collected frames encoded and written (serial), or
   /// the processes' pieces (collective).
   bool WriteCollected();
+  /// After a serial sweep: false, with an error, when a step the input gave
+  /// empty (asked twice) lies between steps with points; warns about the
+  /// steps that came only when asked again.
+  bool CheckNoStepLost();
   bool WritePieces(vtkMultiProcessController* controller);
   void WarnAboutLeftOutArrays();
 

@@ -55,6 +55,11 @@ void WriteNode(ByteWriter& w, const TreeNode& node)
     w.U8(static_cast<std::uint8_t>(a.Where));
     w.String(a.Name);
   }
+  w.U64(node.FieldArrays.size());
+  for (const std::string& name : node.FieldArrays)
+  {
+    w.String(name);
+  }
   if (!IsStructured(node.Kind))
   {
     return;
@@ -133,6 +138,11 @@ TreeNode ReadNode(ByteReader& r, int depth)
       r.Fail("an absent array's association is " + std::to_string(where));
     }
     node.Absent.push_back({ static_cast<Association>(where), r.String() });
+  }
+  const std::uint64_t fieldArrays = r.Count(4);
+  for (std::uint64_t a = 0; a < fieldArrays; ++a)
+  {
+    node.FieldArrays.push_back(r.String());
   }
   if (!IsStructured(node.Kind))
   {
@@ -251,9 +261,14 @@ bool HasExplicitPoints(TreeKind kind)
 bool TreeNode::operator==(const TreeNode& o) const
 {
   return Kind == o.Kind && Named == o.Named && Name == o.Name && Children == o.Children && Assembly == o.Assembly &&
-    Points == o.Points && Cells == o.Cells && Absent == o.Absent && Extent == o.Extent && Origin == o.Origin &&
+    Points == o.Points && Cells == o.Cells && Absent == o.Absent && FieldArrays == o.FieldArrays && Extent == o.Extent && Origin == o.Origin &&
     Spacing == o.Spacing && Direction == o.Direction && CoordinateType == o.CoordinateType &&
     Coordinates == o.Coordinates;
+}
+
+std::string LeafFieldArrayName(std::size_t leaf, const std::string& name)
+{
+  return "block " + std::to_string(leaf) + " field data: " + name;
 }
 
 std::array<std::int64_t, 3> ExtentDimensions(const std::array<std::int64_t, 6>& extent)

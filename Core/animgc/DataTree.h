@@ -55,6 +55,8 @@ struct TreeNode
   std::int64_t Points = 0;
   std::int64_t Cells = 0;
   std::vector<AbsentArray> Absent;
+  /// The leaf's own field arrays, stored among the flat mesh's under LeafFieldArrayName.
+  std::vector<std::string> FieldArrays;
   // Structured leaves.
   std::array<std::int64_t, 6> Extent{ 0, -1, 0, -1, 0, -1 };
   std::array<double, 3> Origin{ 0.0, 0.0, 0.0 };
@@ -66,6 +68,10 @@ struct TreeNode
   bool operator==(const TreeNode& o) const;
   bool operator!=(const TreeNode& o) const { return !(*this == o); }
 };
+
+/// The name under which leaf number leaf's field array name travels in the
+/// flat mesh's field data (the flat mesh has one field data, the tree one per leaf).
+std::string LeafFieldArrayName(std::size_t leaf, const std::string& name);
 
 /// Points along each axis of a structured extent (0 for an empty one).
 std::array<std::int64_t, 3> ExtentDimensions(const std::array<std::int64_t, 6>& extent);

@@ -4,7 +4,8 @@ target_link_libraries(TestAnimGCPipeline PRIVATE
   AnimGC::Bridge AnimGC::IO AnimGC::Filters AnimGC::Core
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
 foreach (case IN ITEMS WriterReaderRoundTrip FilterMatchesFile UnstructuredGridRoundTrip
-                       ChangingTopologyMakesBlocks SameCellsAgreesWithConversion NonFiniteIsAnError CorruptFilesAreErrors SingleStep)
+                       ChangingTopologyMakesBlocks SameCellsAgreesWithConversion NonFiniteIsAnError CorruptFilesAreErrors SingleStep
+                       EmptyStepIsAskedAgain LostStepIsAnError)
   add_test(NAME VTK.${case} COMMAND TestAnimGCPipeline ${case} "${CMAKE_CURRENT_BINARY_DIR}/${case}")
 endforeach ()
 

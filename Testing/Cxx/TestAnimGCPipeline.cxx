@@ -72,6 +72,12 @@ public:
   int ChangeSizeAtStep = -1;
   int NanAtStep = -1;
   bool AsPolyData = true;
+  // As ParaView 5.11's AVS UCD series reader: executed again on the step it
+  // gave last, without new information, it gives an empty output.
+  bool EmptyWhenRepeated = false;
+  int EmptyAtStep = -1;
+  int LastStep = -1;
+  int EmptyOutputs = 0;
 
 protected:
   vtkWavingGridSource() { this->SetNumberOfInputPorts(0); }
@@ -96,6 +102,7 @@ protected:
   }
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
   {
+    this->LastStep = -1;
     std::vector<double> times;
     for (int f = 0; f < this->Frames; ++f)
     {
@@ -114,6 +121,15 @@ protected:
       ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP())
       : 0.0;
     const int step = static_cast<int>(std::lround(t / 0.5));
+    const bool repeated = step == this->LastStep;
+    this->LastStep = step;
+    if ((this->EmptyWhenRepeated && repeated) || step == this->EmptyAtStep)
+    {
+      vtkDataObject::GetData(info)->Initialize();
+      vtkDataObject::GetData(info)->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), t);
+      ++this->EmptyOutputs;
+      return 1;
+    }
     const int nx = step >= this->ChangeSizeAtStep && this->ChangeSizeAtStep >= 0 ? 9 : 8;
     const int ny = 6;
     vtkNew<vtkPoints> points;
@@ -370,6 +386,41 @@ int main(int argc, char* argv[])
   {
     source->AsPolyData = false;
     RoundTrip(source, dir);
+  }
+  else if (test == "EmptyStepIsAskedAgain")
+  {
+    // The source gave step 0 once; asked for it again (another piece count)
+    // it is empty. The writer's sweep, asking for step 0 once more, must
+    // visit another step and come back, and write all of step 0.
+    source->EmptyWhenRepeated = true;
+    source->UpdateTimeStep(0.0);
+    source->UpdateTimeStep(0.0, 0, 2, 0);
+    CHECK(source->EmptyOutputs == 1, "the source repeats its bug");
+    const std::string file = dir + "/out.agc";
+    CHECK(WriteWith(source, file, nullptr), "write failed");
+    CHECK(source->EmptyOutputs == 2, "the writer met the empty step: " << source->EmptyOutputs);
+    vtkNew<vtkAnimGCReader> reader;
+    reader->SetFileName(file.c_str());
+    CHECK(reader->GetNumberOfTimeSteps() == source->Frames, "frame count");
+    source->EmptyWhenRepeated = false;
+    for (double t : TimeSteps(source))
+    {
+      CHECK(OutputAt(reader, t)->GetNumberOfPoints() == OutputAt(source, t)->GetNumberOfPoints(), "points at " << t);
+    }
+  }
+  else if (test == "LostStepIsAnError")
+  {
+    // An empty step between steps with points, however often asked: no file.
+    source->EmptyAtStep = 3;
+    vtkNew<ErrorRecorder> errors;
+    const std::string file = dir + "/out.agc";
+    CHECK(!WriteWith(source, file, errors), "a file without step 3 was written");
+    CHECK(!std::filesystem::exists(file), "the file exists");
+    CHECK(errors->Text.find("time step 3 (t = 1.5) of the input has no points and no cells") != std::string::npos,
+      errors->Text);
+    // Empty at the start (a run that begins without a mesh) is a frame of its own.
+    source->EmptyAtStep = 0;
+    CHECK(WriteWith(source, file, nullptr), "an empty first step is refused");
   }
   else if (test == "SingleStep")
   {

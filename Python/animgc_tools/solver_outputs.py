@@ -1,0 +1,318 @@
+"""Simulation outputs as solvers write them, for the real-input tests and benchmarks.
+
+The cases are small numpy runs on a tetrahedral box (a diffusion with a
+moving source, a deforming variant, a remeshed one, a P1-DG copy); the
+writers are the ones solvers use: meshio (XDMF time series as FEniCS writes
+them, AVS UCD series, Exodus II) and VTK's own (Exodus II, legacy .vtk
+series, .pvd of .vtu/.vtp/.vti/.vtr/.vts/.pvtu). Nothing here is committed
+output: every file is generated.
+
+meshio runs in its own venv (scripts/setup-writers.sh): run
+``python -m animgc_tools.solver_outputs KIND FOLDER`` there. The VTK writers
+run under pvpython (write_vtk_case).
+"""
+import os
+import sys
+
+import numpy as np
+
+
+def box_mesh(nx=9, ny=7, nz=4, size=(1.0, 0.75, 0.3)):
+    """Points (N x 3) and tetrahedra (M x 4) of a box, six per hexahedron."""
+    axes = [np.linspace(0.0, s, n) for s, n in zip(size, (nx, ny, nz))]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    index = np.arange(nx * ny * nz).reshape(nx, ny, nz)
+    tets = []
+    # The Kuhn split of each cube: six tetrahedra along its main diagonal.
+    paths = [(1, 2, 4), (1, 4, 2), (2, 1, 4), (2, 4, 1), (4, 1, 2), (4, 2, 1)]
+    for i in range(nx - 1):
+        for j in range(ny - 1):
+            for k in range(nz - 1):
+                def corner(bits):
+                    return index[i + (bits & 1), j + ((bits >> 1) & 1), k + ((bits >> 2) & 1)]
+                for path in paths:
+                    bits, tet = 0, [corner(0)]
+                    for step in path:
+                        bits |= step
+                        tet.append(corner(bits))
+                    tets.append(tet)
+    return grid, np.array(tets, dtype=np.int64)
+
+
+def heat_run(points, tets, steps, deforming=False):
+    """Per step: (time, points, point fields, cell fields) of a diffusing
+    temperature under a moving heat source; the points move when deforming."""
+    centres = points[tets].mean(axis=1)
+    material = (centres[:, 0] >= 0.5 * points[:, 0].max()).astype(np.int32)
+    frames = []
+    for s in range(steps):
+        t = 0.05 * (s + 1)
+        source = np.array([0.2 + 0.6 * s / max(steps - 1, 1), 0.4, 0.3])
+        r2 = ((points - source) ** 2).sum(axis=1)
+        temperature = 300.0 + 80.0 * np.exp(-r2 / (0.02 + 0.1 * t)) * (1.0 - np.exp(-4.0 * t))
+        displacement = np.zeros_like(points)
+        if deforming:
+            displacement[:, 2] = 0.04 * np.sin(np.pi * points[:, 0]) * np.sin(2.0 * np.pi * t)
+        velocity = np.zeros_like(points)
+        velocity[:, 2] = 0.04 * np.sin(np.pi * points[:, 0]) * 2.0 * np.pi * np.cos(2.0 * np.pi * t)
+        flux = np.abs(np.gradient(temperature)[tets].mean(axis=1)).astype(np.float32)
+        frames.append({
+            "time": t,
+            "points": points + displacement,
+            "point_data": {"Temperature": temperature, "Displacement": displacement, "Velocity": velocity},
+            "cell_data": {"Flux": flux, "MaterialId": material},
+        })
+    return frames
+
+
+def remeshed_run(steps):
+    """A mesh that changes every step (as AMR or remeshing gives): step s
+    has a box of 5 + s points along x, with a temperature point field and a
+    density cell field."""
+    frames = []
+    for s in range(steps):
+        points, tets = box_mesh(nx=5 + s, ny=4, nz=3)
+        t = 0.1 * (s + 1)
+        temperature = 300.0 + 50.0 * np.sin(3.0 * points[:, 0] + t)
+        density = (1.0 + 0.1 * points[tets].mean(axis=1)[:, 1] * t).astype(np.float64)
+        frames.append({"time": t, "points": points, "tets": tets,
+                       "point_data": {"Temperature": temperature}, "cell_data": {"Density": density}})
+    return frames
+
+
+def dg_copy(points, tets, frames):
+    """The P1-DG layout FEniCS writes: every cell's points apart (4 per
+    tetrahedron), the fields sampled at them."""
+    dg_points = points[tets].reshape(-1, 3)
+    dg_tets = np.arange(dg_points.shape[0], dtype=np.int64).reshape(-1, 4)
+    out = []
+    for frame in frames:
+        out.append({"time": frame["time"], "points": dg_points,
+                    "point_data": {"Temperature": frame["point_data"]["Temperature"][tets].reshape(-1)},
+                    "cell_data": {}})
+    return dg_points, dg_tets, out
+
+
+# ---- meshio writers (run in the writers' venv) ----------------------------
+
+def write_xdmf(folder, points, tets, frames, name="heat"):
+    """An XDMF time series (meshio.xdmf.TimeSeriesWriter, FEniCS's layout: one
+    mesh, then each step's fields) with its HDF5 heavy data."""
+    import meshio
+    path = os.path.abspath(os.path.join(folder, name + ".xdmf"))
+    # meshio 5.3 opens the .h5 beside the working directory, not beside the .xdmf.
+    here = os.getcwd()
+    os.chdir(os.path.dirname(path))
+    try:
+        with meshio.xdmf.TimeSeriesWriter(os.path.basename(path)) as writer:
+            writer.write_points_cells(points, [("tetra", tets)])
+            for frame in frames:
+                writer.write_data(frame["time"], point_data=frame["point_data"],
+                                  cell_data={k: [v] for k, v in frame["cell_data"].items()})
+    finally:
+        os.chdir(here)
+    return path
+
+
+def write_ucd_series(folder, frames, name="UCD"):
+    """One AVS UCD file per step, UCD_0000.inp ..., as AVSucdSeriesReader groups them."""
+    import meshio
+    paths = []
+    for s, frame in enumerate(frames):
+        path = os.path.join(folder, "%s_%04d.inp" % (name, s))
+        mesh = meshio.Mesh(frame["points"], [("tetra", frame["tets"])], point_data=frame["point_data"],
+                           cell_data={k: [v] for k, v in frame["cell_data"].items()})
+        meshio.write(path, mesh, file_format="avsucd")
+        paths.append(path)
+    return paths
+
+
+def write_meshio_exodus(folder, points, tets, frame, name="single"):
+    """One step of Exodus II through meshio (netCDF4): meshio writes one time step."""
+    import meshio
+    path = os.path.join(folder, name + ".e")
+    mesh = meshio.Mesh(points, [("tetra", tets)], point_data=frame["point_data"])
+    meshio.write(path, mesh, file_format="exodus")
+    return path
+
+
+def write_meshio_case(kind, folder):
+    os.makedirs(folder, exist_ok=True)
+    points, tets = box_mesh()
+    if kind == "xdmf":
+        return [write_xdmf(folder, points, tets, heat_run(points, tets, 12))]
+    if kind == "xdmf-dg":
+        dg_points, dg_tets, frames = dg_copy(points, tets, heat_run(points, tets, 5))
+        return [write_xdmf(folder, dg_points, dg_tets, frames, name="dg")]
+    if kind == "ucd":
+        return write_ucd_series(folder, remeshed_run(6))
+    if kind == "exodus":
+        return [write_meshio_exodus(folder, points, tets, heat_run(points, tets, 1)[0])]
+    raise SystemExit("unknown meshio case %r (xdmf, xdmf-dg, ucd, exodus)" % kind)
+
+
+# ---- VTK writers (run under pvpython) -------------------------------------
+
+def to_vtk_grid(points, tets, point_data, cell_data):
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkUnstructuredGrid, VTK_TETRA
+    grid = vtkUnstructuredGrid()
+    vtk_points = vtkPoints()
+    vtk_points.SetData(numpy_support.numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=1))
+    grid.SetPoints(vtk_points)
+    cells = vtkCellArray()
+    offsets = numpy_support.numpy_to_vtkIdTypeArray(np.arange(0, 4 * len(tets) + 1, 4, dtype=np.int64), deep=1)
+    connectivity = numpy_support.numpy_to_vtkIdTypeArray(np.ascontiguousarray(tets.reshape(-1), dtype=np.int64), deep=1)
+    cells.SetData(offsets, connectivity)
+    grid.SetCells(VTK_TETRA, cells)
+    for where, data in ((grid.GetPointData(), point_data), (grid.GetCellData(), cell_data)):
+        for name, values in data.items():
+            array = numpy_support.numpy_to_vtk(np.ascontiguousarray(values), deep=1)
+            array.SetName(name)
+            where.AddArray(array)
+    return grid
+
+
+def write_vtk_case(kind, folder):
+    """Writes a case with VTK's writers; returns the file a user opens."""
+    os.makedirs(folder, exist_ok=True)
+    points, tets = box_mesh()
+    if kind in ("exodus", "exodus-deforming"):
+        return write_exodus(folder, points, tets, heat_run(points, tets, 10, deforming=kind.endswith("deforming")))
+    if kind == "legacy":
+        return write_legacy_series(folder, points, tets, heat_run(points, tets, 8))
+    if kind in ("vti", "vtr", "vts"):
+        return write_structured_pvd(folder, kind)
+    raise SystemExit("unknown VTK case %r" % kind)
+
+
+def write_exodus(folder, points, tets, frames):
+    """Exodus II with two element blocks (by MaterialId) over the steps, by
+    vtkExodusIIWriter from a time-aware source of the frames."""
+    from vtkmodules.util.vtkAlgorithm import VTKPythonAlgorithmBase
+    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as sddp
+    from vtkmodules.vtkIOExodus import vtkExodusIIWriter
+    from vtkmodules.vtkCommonCore import vtkIntArray
+
+    material = frames[0]["cell_data"]["MaterialId"]
+    blocks = [np.flatnonzero(material == m) for m in (0, 1)]
+    times = [f["time"] for f in frames]
+
+    class Frames(VTKPythonAlgorithmBase):
+        def __init__(self):
+            VTKPythonAlgorithmBase.__init__(self, nInputPorts=0, nOutputPorts=1, outputType="vtkMultiBlockDataSet")
+
+        def RequestInformation(self, request, inInfo, outInfo):
+            info = outInfo.GetInformationObject(0)
+            info.Set(sddp.TIME_STEPS(), times, len(times))
+            info.Set(sddp.TIME_RANGE(), [times[0], times[-1]], 2)
+            return 1
+
+        def RequestData(self, request, inInfo, outInfo):
+            info = outInfo.GetInformationObject(0)
+            t = info.Get(sddp.UPDATE_TIME_STEP()) if info.Has(sddp.UPDATE_TIME_STEP()) else times[0]
+            frame = frames[int(np.argmin(np.abs(np.array(times) - t)))]
+            output = vtkMultiBlockDataSet.GetData(outInfo)
+            output.SetNumberOfBlocks(len(blocks))
+            for b, cells in enumerate(blocks):
+                used = np.unique(tets[cells])
+                local = np.full(len(points), -1, dtype=np.int64)
+                local[used] = np.arange(len(used))
+                grid = to_vtk_grid(frame["points"][used], local[tets[cells]],
+                                   {k: v[used] for k, v in frame["point_data"].items()},
+                                   {"Flux": frame["cell_data"]["Flux"][cells]})
+                # The writer numbers the nodes (each block's its own) and takes the block ids from ObjectId.
+                block_id = vtkIntArray()
+                block_id.SetName("ObjectId")
+                block_id.SetNumberOfTuples(len(cells))
+                block_id.Fill(b + 1)
+                grid.GetCellData().AddArray(block_id)
+                output.SetBlock(b, grid)
+            output.GetInformation().Set(output.DATA_TIME_STEP(), frame["time"])
+            return 1
+
+    source = Frames()
+    writer = vtkExodusIIWriter()
+    writer.SetInputConnection(source.GetOutputPort())
+    path = os.path.join(folder, "heat.e")
+    writer.SetFileName(path)
+    writer.WriteAllTimeStepsOn()
+    writer.Write()
+    return path
+
+
+def write_legacy_series(folder, points, tets, frames):
+    """A legacy-VTK file per step, heat_0.vtk ..., as a diffusion code writes them."""
+    from vtkmodules.vtkIOLegacy import vtkUnstructuredGridWriter
+    paths = []
+    for s, frame in enumerate(frames):
+        path = os.path.join(folder, "heat_%d.vtk" % s)
+        writer = vtkUnstructuredGridWriter()
+        writer.SetInputData(to_vtk_grid(frame["points"], tets, frame["point_data"], frame["cell_data"]))
+        writer.SetFileName(path)
+        writer.SetFileTypeToBinary()
+        writer.Write()
+        paths.append(path)
+    return paths[0]
+
+
+def write_structured_pvd(folder, kind, steps=6):
+    """A .pvd of image, rectilinear or structured grids with a travelling wave."""
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkImageData, vtkRectilinearGrid, vtkStructuredGrid
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter, vtkXMLRectilinearGridWriter, vtkXMLStructuredGridWriter
+    from animgc_tools import collection
+    dims = (12, 9, 5)
+    xs, ys, zs = (np.linspace(0.0, 1.0, dims[0]) ** 1.2, np.linspace(0.0, 0.7, dims[1]), np.linspace(0.0, 0.3, dims[2]))
+    grid_points = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), axis=-1).transpose(2, 1, 0, 3).reshape(-1, 3)
+    entries = []
+    for s in range(steps):
+        t = 0.1 * (s + 1)
+        if kind == "vti":
+            data = vtkImageData()
+            data.SetDimensions(*dims)
+            data.SetOrigin(0.5, -0.25, 0.0)
+            data.SetSpacing(0.1, 0.08, 0.075)
+            at = np.array([data.GetPoint(i) for i in range(data.GetNumberOfPoints())])
+            writer = vtkXMLImageDataWriter()
+        elif kind == "vtr":
+            data = vtkRectilinearGrid()
+            data.SetDimensions(*dims)
+            for setter, axis in ((data.SetXCoordinates, xs), (data.SetYCoordinates, ys), (data.SetZCoordinates, zs)):
+                setter(numpy_support.numpy_to_vtk(axis.astype(np.float32), deep=1))
+            at = grid_points
+            writer = vtkXMLRectilinearGridWriter()
+        else:
+            data = vtkStructuredGrid()
+            data.SetDimensions(*dims)
+            moved = grid_points.copy()
+            moved[:, 2] += 0.02 * np.sin(2.0 * np.pi * (moved[:, 0] - t))
+            vtk_points = vtkPoints()
+            vtk_points.SetData(numpy_support.numpy_to_vtk(moved, deep=1))
+            data.SetPoints(vtk_points)
+            at = moved
+            writer = vtkXMLStructuredGridWriter()
+        wave = np.sin(4.0 * at[:, 0] - 3.0 * t) * np.cos(3.0 * at[:, 1])
+        array = numpy_support.numpy_to_vtk(wave.astype(np.float32), deep=1)
+        array.SetName("Wave")
+        data.GetPointData().AddArray(array)
+        cells = numpy_support.numpy_to_vtk(np.arange(data.GetNumberOfCells(), dtype=np.int32), deep=1)
+        cells.SetName("CellNumber")
+        data.GetCellData().AddArray(cells)
+        name = "grid_%d.%s" % (s, kind)
+        writer.SetInputData(data)
+        writer.SetFileName(os.path.join(folder, name))
+        writer.SetDataModeToBinary()  # inline: Debian's expat misreads appended data (../shared/platform.md)
+        writer.Write()
+        entries.append((t, name))
+    return collection.write_pvd(os.path.join(folder, "grid.pvd"), entries)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        raise SystemExit("usage: python -m animgc_tools.solver_outputs KIND FOLDER")
+    for written in write_meshio_case(sys.argv[1], sys.argv[2]):
+        print(written)

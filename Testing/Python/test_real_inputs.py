@@ -1,0 +1,195 @@
+"""Simulation outputs from the writers solvers use, opened by ParaView's own
+readers as the GUI opens them, written to .agc and read back: the same data
+type and tree (block names, an assembly), every frame with the source's
+point and cell counts, lossless arrays bit-exact, every float value within
+its bound, static points bit-exact (issue 30)."""
+import os
+import subprocess
+import unittest
+
+import numpy as np
+import animgc_test
+from animgc_tools import solver_outputs, trees
+from paraview import simple
+
+WORK = animgc_test.workdir()
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ARRAY_BOUND = 1e-4  # the writer's default ArrayErrorBound, relative to each array's range
+
+
+def writers_python():
+    """The venv with meshio (scripts/setup-writers.sh), made on first use."""
+    done = subprocess.run(["bash", os.path.join(ROOT, "scripts", "setup-writers.sh")],
+                          capture_output=True, text=True, timeout=900)
+    if done.returncode != 0:
+        raise RuntimeError("setup-writers.sh failed: " + done.stderr[-2000:])
+    return done.stdout.strip().splitlines()[-1]
+
+
+def meshio_case(kind):
+    folder = os.path.join(WORK, "meshio-" + kind)
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "Python"))
+    env.pop("LD_PRELOAD", None)
+    done = subprocess.run([writers_python(), "-m", "animgc_tools.solver_outputs", kind, folder],
+                          capture_output=True, text=True, env=env, timeout=300)
+    if done.returncode != 0:
+        raise RuntimeError("the meshio writer failed: " + done.stderr[-2000:])
+    return done.stdout.split()
+
+
+def frames(proxy):
+    """Deep copies of the reader's output at each of its time steps."""
+    times = list(proxy.TimestepValues) if proxy.TimestepValues else [0.0]
+    out = []
+    for t in times:
+        proxy.UpdatePipeline(t)
+        data = proxy.GetClientSideObject().GetOutputDataObject(0)
+        copy = data.NewInstance()
+        copy.DeepCopy(data)
+        out.append(copy)
+    return times, out
+
+
+class RealInputs(unittest.TestCase):
+    def round_trip(self, source, name, static=False, **settings):
+        """Writes source to name.agc with SaveData and checks the decoded file
+        against it frame by frame and block by block. static: the source's
+        points are the same in every frame (two or more), and so must the
+        decoded ones be, bit for bit; otherwise they are within MaxVertexError,
+        set to 1e-3 of the first frame's extent."""
+        times, original = frames(source)
+        static = static and len(original) > 1
+        extent = max(np.ptp(trees.points(leaf), axis=0).max() for _, leaf in trees.leaves(original[0])
+                     if leaf is not None and not isinstance(leaf, str) and leaf.GetNumberOfPoints())
+        if not static:
+            settings.setdefault("MaxVertexError", 1e-3 * extent)
+        agc = os.path.join(WORK, name + ".agc")
+        simple.SaveData(agc, proxy=source, **settings)
+        decoded_proxy = simple.OpenDataFile(agc)
+        decoded_times, decoded = frames(decoded_proxy)
+        simple.Delete(decoded_proxy)
+        self.assertEqual(decoded_times, times if len(times) > 1 else decoded_times)
+        self.assertEqual(len(decoded), len(original))
+        # Each array's bound is relative to its range over the whole sequence.
+        ranges = {}
+        for frame in original:
+            for _, leaf in trees.leaves(frame):
+                if leaf is None or isinstance(leaf, str):
+                    continue
+                for key, values in trees.arrays(leaf).items():
+                    if values.dtype.kind == "f" and values.size:
+                        low, high = ranges.get(key, (np.inf, -np.inf))
+                        finite = values[np.isfinite(values)]
+                        if finite.size:
+                            ranges[key] = (min(low, finite.min()), max(high, finite.max()))
+        first_points = None
+        for f, (a, b) in enumerate(zip(original, decoded)):
+            self.assertEqual(b.GetClassName(), a.GetClassName(), "frame %d" % f)
+            leaves_a, leaves_b = trees.leaves(a), trees.leaves(b)
+            self.assertEqual([p for p, _ in leaves_b], [p for p, _ in leaves_a], "frame %d: the tree" % f)
+            for k, ((path, la), (_, lb)) in enumerate(zip(leaves_a, leaves_b)):
+                if la is None or isinstance(la, str):
+                    continue
+                where = "frame %d, block %d %s" % (f, k, path)
+                self.assertEqual(lb.GetNumberOfPoints(), la.GetNumberOfPoints(), where)
+                self.assertEqual(lb.GetNumberOfCells(), la.GetNumberOfCells(), where)
+                arrays_a, arrays_b = trees.arrays(la), trees.arrays(lb)
+                self.assertEqual(sorted(arrays_b), sorted(arrays_a), where)
+                for key, va in arrays_a.items():
+                    vb = arrays_b[key]
+                    self.assertEqual(vb.dtype, va.dtype, "%s %s" % (where, key))
+                    self.assertEqual(vb.shape, va.shape, "%s %s" % (where, key))
+                    if va.dtype.kind != "f" or key not in ranges:
+                        np.testing.assert_array_equal(vb, va, "%s %s" % (where, key))
+                        continue
+                    low, high = ranges[key]
+                    bound = ARRAY_BOUND * (high - low)
+                    error = np.abs(vb.astype(np.float64) - va.astype(np.float64))
+                    self.assertLessEqual(np.nanmax(error, initial=0.0), bound * (1 + 1e-6) + 1e-300, "%s %s" % (where, key))
+                pa, pb = trees.points(la), trees.points(lb)
+                if static:
+                    np.testing.assert_array_equal(pb, pa, where + ": static points")
+                else:
+                    bound = settings["MaxVertexError"]
+                    self.assertLessEqual(np.linalg.norm(pb - pa, axis=1).max(initial=0.0), bound * (1 + 1e-6), where)
+            if static:
+                current = [trees.points(leaf) for _, leaf in leaves_a if leaf is not None and not isinstance(leaf, str)]
+                if first_points is None:
+                    first_points = current
+                for p0, p in zip(first_points, current):
+                    np.testing.assert_array_equal(p, p0, "the source is not static")
+        return decoded
+
+    # ---- Exodus II -------------------------------------------------------
+
+    def test_exodus_vtk_writer_ioss_and_legacy_reader(self):
+        path = solver_outputs.write_vtk_case("exodus", os.path.join(WORK, "vtk-exodus"))
+        ioss = simple.OpenDataFile(path)
+        self.assertEqual(ioss.GetXMLName(), "IOSSReader")
+        decoded = self.round_trip(ioss, "exodus-ioss", static=True)
+        self.assertEqual(decoded[0].GetClassName(), "vtkPartitionedDataSetCollection")
+        names = [decoded[0].GetMetaData(i).Get(decoded[0].NAME()) for i in range(decoded[0].GetNumberOfPartitionedDataSets())]
+        self.assertEqual(names[:2], ["block_1", "block_2"])
+        self.assertIsNotNone(decoded[0].GetDataAssembly())
+        legacy = simple.ExodusIIReader(FileName=path)
+        decoded = self.round_trip(legacy, "exodus-legacy", static=True)
+        self.assertEqual(decoded[0].GetClassName(), "vtkMultiBlockDataSet")
+
+    def test_exodus_deforming(self):
+        path = solver_outputs.write_vtk_case("exodus-deforming", os.path.join(WORK, "vtk-exodus-deforming"))
+        self.round_trip(simple.OpenDataFile(path), "exodus-deforming")
+
+    def test_exodus_meshio(self):
+        (path,) = meshio_case("exodus")
+        self.round_trip(simple.OpenDataFile(path), "exodus-meshio", static=True)
+
+    # ---- XDMF (FEniCS's layout) -------------------------------------------
+
+    def test_xdmf_time_series(self):
+        (path,) = meshio_case("xdmf")
+        source = simple.OpenDataFile(path)
+        self.assertEqual(source.GetXMLName(), "Xdmf3ReaderS")
+        self.round_trip(source, "xdmf", static=True)
+
+    def test_xdmf_p1_dg(self):
+        (path,) = meshio_case("xdmf-dg")
+        self.round_trip(simple.OpenDataFile(path), "xdmf-dg", static=True)
+
+    # ---- series of one file per step --------------------------------------
+
+    def test_avs_ucd_series_keeps_its_first_frame(self):
+        paths = meshio_case("ucd")
+        source = simple.OpenDataFile(paths)
+        self.assertEqual(source.GetXMLName(), "AVSucdSeriesReader")
+        decoded = self.round_trip(source, "ucd")
+        self.assertGreater(decoded[0].GetNumberOfPoints(), 0)
+
+    def test_legacy_vtk_series(self):
+        first = solver_outputs.write_vtk_case("legacy", os.path.join(WORK, "vtk-legacy"))
+        folder = os.path.dirname(first)
+        series = sorted((p for p in os.listdir(folder) if p.endswith(".vtk")), key=lambda p: int(p[5:-4]))
+        self.round_trip(simple.OpenDataFile([os.path.join(folder, p) for p in series]), "legacy", static=True)
+
+    # ---- structured grids -------------------------------------------------
+
+    def test_image_rectilinear_structured(self):
+        for kind in ("vti", "vtr", "vts"):
+            with self.subTest(kind=kind):
+                path = solver_outputs.write_vtk_case(kind, os.path.join(WORK, "vtk-" + kind))
+                decoded = self.round_trip(simple.OpenDataFile(path), "grid-" + kind, static=kind != "vts")
+                self.assertEqual(decoded[0].GetExtent(), (0, 11, 0, 8, 0, 4))
+
+    # ---- files of other programs (../shared/data/real) ---------------------
+
+    def test_shared_real_files(self):
+        for parts, static in ((("ensight-blow2", "blow2_bin.case"), False),
+                              (("pvd-dual-sphere", "dualSphereAnimation.pvd"), False),
+                              (("exodus-small", "box-noglom.ex2"), True),
+                              (("exodus-small", "coarseGrid.e"), True)):
+            with self.subTest(file=parts[-1]):
+                path = animgc_test.shared_data("real", *parts)
+                self.round_trip(simple.OpenDataFile(path), parts[-1].split(".")[0], static=static)
+
+
+if __name__ == "__main__":
+    animgc_test.main()
