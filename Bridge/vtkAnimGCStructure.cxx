@@ -613,33 +613,6 @@ FlatInput FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped, 
   return { flat, labelBlocks ? nullptr : std::shared_ptr<const TreeNode>(tree) };
 }
 
-const char* ClassOf(const TreeNode& root)
-{
-  switch (root.Kind)
-  {
-    case TreeKind::MultiBlock:
-      return "vtkMultiBlockDataSet";
-    case TreeKind::PartitionedCollection:
-      return "vtkPartitionedDataSetCollection";
-    case TreeKind::Partitioned:
-      return "vtkPartitionedDataSet";
-    case TreeKind::MultiPiece:
-      return "vtkMultiPieceDataSet";
-    case TreeKind::PolyData:
-      return "vtkPolyData";
-    case TreeKind::ImageData:
-      return "vtkImageData";
-    case TreeKind::RectilinearGrid:
-      return "vtkRectilinearGrid";
-    case TreeKind::StructuredGrid:
-      return "vtkStructuredGrid";
-    case TreeKind::UnstructuredGrid:
-    case TreeKind::Empty:
-      break;
-  }
-  return "vtkUnstructuredGrid";
-}
-
 LeafTemplates CutLeaves(vtkPointSet* flatTopology, const TreeNode& root)
 {
   LeafTemplates templates;
@@ -653,7 +626,7 @@ LeafTemplates CutLeaves(vtkPointSet* flatTopology, const TreeNode& root)
     {
       templates.Leaves.push_back(StructuredTemplate(*leaf));
     }
-    else if (leaves.size() == 1 && std::string(ClassOf(*leaf)) == flatTopology->GetClassName())
+    else if (leaves.size() == 1 && std::string(ClassName(leaf->Kind)) == flatTopology->GetClassName())
     {
       auto whole = vtkSmartPointer<vtkDataSet>::Take(flatTopology->NewInstance());
       whole->ShallowCopy(flatTopology);

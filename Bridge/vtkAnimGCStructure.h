@@ -43,9 +43,6 @@ struct FlatInput
 /// Throws InputError naming the type for anything else (AMR, tables, ...).
 ANIMGCBRIDGE_EXPORT FlatInput FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped, bool labelBlocks = false);
 
-/// The VTK class a file of this structure is read as (its root's).
-ANIMGCBRIDGE_EXPORT const char* ClassOf(const TreeNode& root);
-
 /// The leaves of a block's tree with their cells and structured frames but
 /// no points or arrays, cut once from the block's flat topology.
 struct LeafTemplates

@@ -190,7 +190,7 @@ int vtkAnimGCReader::RequestDataObject(vtkInformation*, vtkInformationVector**, 
   vtkDataObject* output = outInfo->Get(vtkDataObject::DATA_OBJECT());
   const animgc::CompressedSequence& first = this->Internal->File->Blocks.front();
   // A file flattened from a tree or a structured dataset reads as that type.
-  const char* type = first.Structure ? animgc::bridge::ClassOf(*first.Structure)
+  const char* type = first.Structure ? animgc::ClassName(first.Structure->Kind)
                                      : this->Internal->Topology.front()->GetClassName();
   if (!output || std::string(output->GetClassName()) != type)
   {
@@ -253,7 +253,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     flat.TakeReference(in.Topology[blockIndex]->NewInstance());
   }
   vtkPointSet* output = flat ? flat.Get() : vtkPointSet::SafeDownCast(target);
-  if (!output || (sequence.Structure && std::string(target->GetClassName()) != animgc::bridge::ClassOf(*sequence.Structure)))
+  if (!output || (sequence.Structure && std::string(target->GetClassName()) != animgc::ClassName(sequence.Structure->Kind)))
   {
     vtkErrorMacro("The output is a " << (target ? target->GetClassName() : "null") << ", not the file's data type.");
     return 0;

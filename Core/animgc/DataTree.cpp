@@ -242,6 +242,34 @@ void ValidateNode(const TreeNode& node, const std::string& where)
 }
 } // namespace
 
+const char* ClassName(TreeKind kind)
+{
+  switch (kind)
+  {
+    case TreeKind::MultiBlock:
+      return "vtkMultiBlockDataSet";
+    case TreeKind::PartitionedCollection:
+      return "vtkPartitionedDataSetCollection";
+    case TreeKind::Partitioned:
+      return "vtkPartitionedDataSet";
+    case TreeKind::MultiPiece:
+      return "vtkMultiPieceDataSet";
+    case TreeKind::PolyData:
+      return "vtkPolyData";
+    case TreeKind::ImageData:
+      return "vtkImageData";
+    case TreeKind::RectilinearGrid:
+      return "vtkRectilinearGrid";
+    case TreeKind::StructuredGrid:
+      return "vtkStructuredGrid";
+    case TreeKind::UnstructuredGrid:
+      return "vtkUnstructuredGrid";
+    case TreeKind::Empty:
+      break;
+  }
+  return "none";
+}
+
 bool IsComposite(TreeKind kind)
 {
   return kind == TreeKind::MultiBlock || kind == TreeKind::PartitionedCollection || kind == TreeKind::Partitioned ||

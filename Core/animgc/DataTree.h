@@ -30,6 +30,8 @@ enum class TreeKind : std::uint8_t
   StructuredGrid = 10,       // extent; its points are the flat mesh's
 };
 
+/// The VTK class a node of this kind is read back as (the decoder's output type).
+const char* ClassName(TreeKind kind);
 bool IsComposite(TreeKind kind);
 bool IsStructured(TreeKind kind);
 /// Whether the leaf's points are stored in the flat mesh and used (not implied by the type).

@@ -427,8 +427,7 @@ void NamingSequenceStep(std::int64_t step, const Add& add)
 void BlockSequenceBuilder::CheckSameType(const Sequence& previous, DatasetKind kind, const TreeNode* structure) const
 {
   const auto typeOf = [](DatasetKind k, const TreeNode* tree) {
-    return tree ? "a dataset tree of kind " + std::to_string(static_cast<int>(tree->Kind))
-                : std::string(k == DatasetKind::PolyData ? "vtkPolyData" : "vtkUnstructuredGrid");
+    return std::string(tree ? ClassName(tree->Kind) : k == DatasetKind::PolyData ? "vtkPolyData" : "vtkUnstructuredGrid");
   };
   const TreeNode* before = previous.Structure.get();
   if (previous.Cells.Kind != kind || !before != !structure || (before && before->Kind != structure->Kind))

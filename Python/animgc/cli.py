@@ -78,6 +78,15 @@ def _print_figures(figures):
         print("%-28s %s" % (key, ("%.6g" % value) if isinstance(value, float) else value))
 
 
+def _print_tree(node, indent):
+    """A block's dataset tree: each node's type and name, each leaf's points and cells."""
+    name = " '%s'" % node["name"] if node["name"] is not None else ""
+    counts = " (%d points, %d cells)" % (node["points"], node["cells"]) if "points" in node else ""
+    print("%s%s%s%s" % (indent, node["type"], name, counts))
+    for child in node.get("children", []):
+        _print_tree(child, indent + "  ")
+
+
 def _print_info(d):
     print("%s: %d bytes, %d frames (t = %g .. %g), %.4f bits per vertex-frame (geometry %d bytes)" % (
         d["file"], d["file_bytes"], d["frames"], d["times"][0] if d["times"] else 0, d["times"][-1] if d["times"] else 0,
@@ -91,6 +100,10 @@ def _print_info(d):
         print(line)
         if b.get("point_reference"):
             print("  points: a reference stored once plus the array %s (no geometry coded)" % b["point_reference"])
+        elif b.get("point_reference") == "":
+            print("  points: the same in every frame, stored once exactly (no geometry coded)")
+        if b.get("tree"):
+            _print_tree(b["tree"], "  ")
         for a in b["arrays"]:
             coding = "within %.6g (%d basis vectors)" % (a["error_bound"], a["basis_vectors"]) \
                 if a["coding"] == "bounded" else "exact"

@@ -10,29 +10,35 @@ from .errors import UserError
 from .plugin import load_plugin
 from .scratch import scratch_directory
 
-FRAME_EXTENSIONS = ("vtp", "vtu", "vtk", "obj", "ply")
+# A frame's number is the last run of digits in its name: frame_0001.vtu,
+# UCD_12.inp, run.e-s.0003 (an Exodus restart series).
+NUMBERED = re.compile(r"^(.*?)(\d+)(\D*)$")
 
 
 def numbered_frames(pattern):
     """The files of a numbered series, in order: a directory, a glob or one file of it.
 
-    Raises UserError when the numbering has a gap (a missing frame would
-    shift every later time value) or mixes prefixes or extensions."""
+    Any extension ParaView reads is taken, as the GUI groups a folder's
+    files into a series. Raises UserError when the numbering has a gap (a
+    missing frame would shift every later time value) or the files form
+    several series."""
     if os.path.isdir(pattern):
-        names = [p for p in glob.glob(os.path.join(pattern, "*")) if p.rsplit(".", 1)[-1].lower() in FRAME_EXTENSIONS]
+        names = [p for p in glob.glob(os.path.join(pattern, "*")) if os.path.isfile(p)]
     else:
         names = glob.glob(pattern)
     found = {}
     for path in names:
-        m = re.match(r"^(.*?)(\d+)\.([A-Za-z]+)$", os.path.basename(path))
+        m = NUMBERED.match(os.path.basename(path))
         if m:
-            found.setdefault((m.group(1), m.group(3).lower()), []).append((int(m.group(2)), path))
-    if not found:
-        raise UserError("no numbered frames (name_0001.vtp, .vtu, .vtk, .obj, .ply) in '%s'" % pattern)
-    if len(found) > 1:
+            found.setdefault((m.group(1), m.group(3)), []).append((int(m.group(2)), path))
+    # A folder may hold a series beside files of one (heavy data, a .pvd): only series count.
+    series = {key: frames for key, frames in found.items() if len(frames) > 1} or found
+    if not series:
+        raise UserError("no numbered frames (name_0001.vtu, UCD_1.inp, run.e-s.0001, ...) in '%s'" % pattern)
+    if len(series) > 1:
         raise UserError("'%s' mixes several series: %s" % (
-            pattern, ", ".join(sorted("%s*.%s" % key for key in found))))
-    (prefix, extension), frames = next(iter(found.items()))
+            pattern, ", ".join(sorted("%s*%s" % key for key in series))))
+    (prefix, suffix), frames = next(iter(series.items()))
     frames.sort()
     numbers = [n for n, _ in frames]
     if len(set(numbers)) != len(numbers):

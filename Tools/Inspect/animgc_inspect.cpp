@@ -1,6 +1,7 @@
 // animgc_inspect FILE.agc: what a file holds, as JSON on stdout, for the
 // `animgc info` command. Exit codes: 0 ok, 1 not a readable AnimGC file
 // (the message on stderr), 2 internal error.
+#include "animgc/DataTree.h"
 #include "animgc/Figures.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/Errors.h"
@@ -45,6 +46,26 @@ const char* AssociationName(animgc::Association a)
   return a == animgc::Association::Point ? "point" : (a == animgc::Association::Cell ? "cell" : "field");
 }
 
+void Tree(std::ostream& o, const animgc::TreeNode& node)
+{
+  o << "{\"type\": " << Quoted(animgc::ClassName(node.Kind)) << ", \"name\": " << (node.Named ? Quoted(node.Name) : "null");
+  if (animgc::IsComposite(node.Kind))
+  {
+    o << ", \"children\": [";
+    for (std::size_t c = 0; c < node.Children.size(); ++c)
+    {
+      o << (c ? ", " : "");
+      Tree(o, node.Children[c]);
+    }
+    o << "]";
+  }
+  else if (node.Kind != animgc::TreeKind::Empty)
+  {
+    o << ", \"points\": " << node.Points << ", \"cells\": " << node.Cells;
+  }
+  o << "}";
+}
+
 void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t firstFrame)
 {
   const animgc::FileHeader& h = b.Header;
@@ -68,6 +89,15 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
       << "}";
   }
   o << "], \"point_reference\": " << (b.Reference ? Quoted(b.Reference->Array) : std::string("null"));
+  o << ", \"tree\": ";
+  if (b.Structure)
+  {
+    Tree(o, *b.Structure);
+  }
+  else
+  {
+    o << "null";
+  }
   if (b.Scalable)
   {
     const animgc::ScalableGeometry& s = *b.Scalable;
