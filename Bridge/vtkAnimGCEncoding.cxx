@@ -48,6 +48,13 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
       error = e.what();
     }
   }
+  // Pieces numbered from 0 are right only when one process holds every point.
+  double held[2] = { collected.HasPoints() ? 1.0 : 0.0, collected.ImpliedIds() ? 1.0 : 0.0 };
+  comm.Sum(held, 2);
+  if (error.empty() && held[1] > 0.0 && held[0] > 1.0)
+  {
+    error = MissingGlobalIds;
+  }
   AgreeOnErrors(comm, error);
   DistributedEncoding encoded = EncodeDistributedToTarget(
     piece, OptionsOf(settings), TargetOf(settings), !settings->GetPreservePointOrder(), comm, progress);

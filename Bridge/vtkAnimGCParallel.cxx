@@ -221,9 +221,12 @@ void PieceCollector::AddFrame(vtkPointSet* data, double time, ArrayExclusions ex
   std::vector<std::int64_t> points = GlobalPointIds(data, &pointIdsName);
   std::vector<std::int64_t> cells = GlobalCellIds(data, &cellIdsName);
   std::vector<std::uint8_t> ghosts = GhostCells(data);
+  Held = Held || data->GetNumberOfPoints() > 0;
   if (points.empty() && data->GetNumberOfPoints() > 0)
   {
-    throw InputError(MissingGlobalIds);
+    points.resize(static_cast<std::size_t>(data->GetNumberOfPoints()));
+    std::iota(points.begin(), points.end(), std::int64_t(0));
+    Implied = true;
   }
   if (Builder.FramesAdded() == 0)
   {

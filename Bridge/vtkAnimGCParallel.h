@@ -99,14 +99,21 @@ class ANIMGCBRIDGE_EXPORT PieceCollector
 {
 public:
   explicit PieceCollector(std::int64_t numberOfFrames);
-  /// Throws InputError for a piece without global point ids, or whose ids
-  /// or ghost cells change between time steps.
+  /// Throws InputError for a piece whose ids or ghost cells change between
+  /// time steps. A piece without global point ids is numbered from 0
+  /// (ImpliedIds): right only when it is the one piece with points.
   void AddFrame(vtkPointSet* data, double time, ArrayExclusions excluded, std::vector<std::string>& skipped);
   SequencePiece Finish();
+  /// Whether the piece had points and no global ids (a reader that is not
+  /// parallel gives all to the first process: its indices are the ids).
+  bool ImpliedIds() const { return Implied; }
+  bool HasPoints() const { return Held; }
 
 private:
   SequenceBuilder Builder;
   SequencePiece Piece;
+  bool Implied = false;
+  bool Held = false; // some frame had points
 };
 
 } // namespace bridge

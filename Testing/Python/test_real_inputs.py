@@ -3,6 +3,7 @@ readers as the GUI opens them, written to .agc and read back: the same data
 type and tree (block names, an assembly), every frame with the source's
 point and cell counts, lossless arrays bit-exact, every float value within
 its bound, static points bit-exact (issue 30)."""
+import json
 import os
 import subprocess
 import unittest
@@ -50,8 +51,27 @@ def frames(proxy):
     return times, out
 
 
+CLI = os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc")
+PVBATCH_WRITE = '''
+import sys
+from paraview import simple
+files = sys.argv[3:]
+simple.SaveData(sys.argv[1], proxy=simple.OpenDataFile(files if len(files) > 1 else files[0]),
+                MaxVertexError=float(sys.argv[2]))
+'''
+
+
+def cli(*args):
+    done = subprocess.run([CLI] + list(args), capture_output=True, text=True, timeout=600)
+    return done.returncode, done.stdout, done.stderr
+
+
 class RealInputs(unittest.TestCase):
-    def round_trip(self, source, name, static=False, **settings):
+    def check_file(self, source, agc, static=False, vertex_error=None):
+        """The checks of round_trip on a file written by someone else (the CLI, pvbatch)."""
+        return self.round_trip(source, None, static=static, written=agc, MaxVertexError=vertex_error)
+
+    def round_trip(self, source, name, static=False, written=None, **settings):
         """Writes source to name.agc with SaveData and checks the decoded file
         against it frame by frame and block by block. static: the source's
         points are the same in every frame (two or more), and so must the
@@ -61,10 +81,13 @@ class RealInputs(unittest.TestCase):
         static = static and len(original) > 1
         extent = max(np.ptp(trees.points(leaf), axis=0).max() for _, leaf in trees.leaves(original[0])
                      if leaf is not None and not isinstance(leaf, str) and leaf.GetNumberOfPoints())
-        if not static:
-            settings.setdefault("MaxVertexError", 1e-3 * extent)
-        agc = os.path.join(WORK, name + ".agc")
-        simple.SaveData(agc, proxy=source, **settings)
+        if not static and settings.get("MaxVertexError") is None:
+            settings["MaxVertexError"] = 1e-3 * extent
+        if written:
+            agc = written
+        else:
+            agc = os.path.join(WORK, name + ".agc")
+            simple.SaveData(agc, proxy=source, **settings)
         decoded_proxy = simple.OpenDataFile(agc)
         decoded_times, decoded = frames(decoded_proxy)
         simple.Delete(decoded_proxy)
@@ -178,6 +201,40 @@ class RealInputs(unittest.TestCase):
                 path = solver_outputs.write_vtk_case(kind, os.path.join(WORK, "vtk-" + kind))
                 decoded = self.round_trip(simple.OpenDataFile(path), "grid-" + kind, static=kind != "vts")
                 self.assertEqual(decoded[0].GetExtent(), (0, 11, 0, 8, 0, 4))
+
+    # ---- the command line and pvbatch --------------------------------------
+
+    def test_cli_takes_a_folder_of_any_series_and_shows_the_blocks(self):
+        paths = meshio_case("ucd")
+        folder = os.path.dirname(paths[0])
+        agc = os.path.join(WORK, "ucd-cli.agc")
+        rc, out, err = cli("compress", folder, agc, "--set", "MaxVertexError=0.001")
+        self.assertEqual(rc, 0, err)
+        self.check_file(simple.OpenDataFile(paths), agc, vertex_error=0.001)
+        exodus = solver_outputs.write_vtk_case("exodus", os.path.join(WORK, "cli-exodus"))
+        agc = os.path.join(WORK, "exodus-cli.agc")
+        rc, out, err = cli("compress", exodus, agc)
+        self.assertEqual(rc, 0, err)
+        self.check_file(simple.OpenDataFile(exodus), agc, static=True)
+        rc, out, err = cli("info", agc)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("vtkPartitionedDataSetCollection", out)
+        self.assertIn("vtkPartitionedDataSet 'block_1'", out)
+        self.assertIn("points: the same in every frame, stored once exactly", out)
+        rc, out, err = cli("info", agc, "--json")
+        tree = json.loads(out)["blocks"][0]["tree"]
+        self.assertEqual([c["name"] for c in tree["children"]][:2], ["block_1", "block_2"])
+
+    def test_pvbatch_two_processes(self):
+        # A reader that is not parallel gives every point to the first
+        # process: no global ids are needed then. (The parallel writer does
+        # not store static points exactly yet: within MaxVertexError here.)
+        first = solver_outputs.write_vtk_case("legacy", os.path.join(WORK, "mpi-legacy"))
+        folder = os.path.dirname(first)
+        files = [os.path.join(folder, "heat_%d.vtk" % k) for k in range(len(os.listdir(folder)))]
+        agc = os.path.join(WORK, "legacy-mpi.agc")
+        animgc_test.run_mpi(self, PVBATCH_WRITE, agc, 1e-4, *files)
+        self.check_file(simple.OpenDataFile(files), agc, vertex_error=1e-4)
 
     # ---- files of other programs (../shared/data/real) ---------------------
 
