@@ -15,6 +15,7 @@ add_executable(AnimGCCoreTests
   Core/TestRateControl.cxx
   Core/TestSegmentation.cxx
   Core/TestStaticPoints.cxx
+  Core/TestDataTree.cxx
   Core/TestSvd.cxx
   Core/TestFuzzRegressions.cxx
   Core/TestHostileInput.cxx

@@ -5,6 +5,7 @@
 // usage: animgc_fuzz_seeds DIRECTORY
 #include "../Core/TestSupport.h"
 
+#include "animgc/DataTree.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/format/Container.h"
 #include "animgc/encoder/RateControl.h"
@@ -130,6 +131,22 @@ int main(int argc, char* argv[])
     RateTarget bound;
     bound.MaxVertexError = 1e-3;
     Write(dir, "PCA-corrections", EncodeBlocksToTarget(builder.Finish(), options, bound).File.File);
+    // A dataset tree (TREE): a named leaf with an absent array and field data, an empty block.
+    BlockSequenceBuilder treeBuilder(5);
+    AddFrames(treeBuilder, 5, 0, 5, 4, false, DatasetKind::UnstructuredGrid);
+    std::vector<Sequence> blocks = treeBuilder.Finish();
+    TreeNode root, leaf;
+    root.Kind = TreeKind::MultiBlock;
+    leaf.Kind = TreeKind::UnstructuredGrid;
+    leaf.Named = true;
+    leaf.Name = "block_1";
+    leaf.Points = blocks[0].NumberOfPoints;
+    leaf.Cells = blocks[0].Cells.NumberOfCells();
+    leaf.Absent.push_back({ Association::Point, "Stress" });
+    leaf.FieldArrays.push_back("TimeValue");
+    root.Children = { leaf, TreeNode{} };
+    blocks[0].Structure = std::make_shared<const TreeNode>(root);
+    Write(dir, "tree", EncodeBlocksToTarget(blocks, EncoderOptions{}, {}).File.File);
   }
   catch (const std::exception& e)
   {
