@@ -680,10 +680,12 @@
           <Group name="filters" />
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
-          <DataType value="vtkPolyData" />
-          <DataType value="vtkUnstructuredGrid" />
+          <DataType value="vtkPointSet" />
+          <DataType value="vtkImageData" />
+          <DataType value="vtkRectilinearGrid" />
+          <DataType value="vtkCompositeDataSet" />
         </DataTypeDomain>
-        <Documentation>The reference time series.</Documentation>
+        <Documentation>The reference time series (a composite or structured one is measured as one mesh of its blocks).</Documentation>
       </InputProperty>
       <InputProperty name="Reconstructed" port_index="1" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -691,10 +693,12 @@
           <Group name="filters" />
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
-          <DataType value="vtkPolyData" />
-          <DataType value="vtkUnstructuredGrid" />
+          <DataType value="vtkPointSet" />
+          <DataType value="vtkImageData" />
+          <DataType value="vtkRectilinearGrid" />
+          <DataType value="vtkCompositeDataSet" />
         </DataTypeDomain>
-        <Documentation>The time series to judge, with the same points, cells and time steps.</Documentation>
+        <Documentation>The time series to judge, with the same points, cells and time steps (and the same blocks).</Documentation>
       </InputProperty>
       <IntVectorProperty name="TopologicalDistance"
                             command="SetTopologicalDistance"

@@ -3,6 +3,7 @@
 #include "vtkAnimGCConversion.h"
 #include "vtkAnimGCParallel.h"
 #include "vtkAnimGCPipeline.h"
+#include "vtkAnimGCStructure.h"
 
 #include "animgc/metrics/ArrayErrors.h"
 #include "animgc/metrics/Distortion.h"
@@ -257,7 +258,7 @@ vtkAnimationDistortion::~vtkAnimationDistortion() = default;
 
 int vtkAnimationDistortion::FillInputPortInformation(int, vtkInformation* info)
 {
-  animgc::bridge::RequirePolyDataOrUnstructuredGrid(info);
+  animgc::bridge::RequireMeshOrComposite(info);
   return 1;
 }
 
@@ -381,8 +382,6 @@ int vtkAnimationDistortion::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   Internals& in = *this->Internal;
-  vtkPointSet* original = vtkPointSet::GetData(inputVector[0]);
-  vtkPointSet* reconstructed = vtkPointSet::GetData(inputVector[1]);
   auto stop = [&](bool ok)
   {
     in.Sweep.Stop(request);
@@ -392,9 +391,24 @@ int vtkAnimationDistortion::RequestData(
     }
     return ok ? 1 : 0;
   };
-  if (!original || !reconstructed)
+  vtkDataObject* originalInput = vtkDataObject::GetData(inputVector[0]);
+  vtkDataObject* reconstructedInput = vtkDataObject::GetData(inputVector[1]);
+  if (!originalInput || !reconstructedInput)
   {
     vtkErrorMacro("Both Original and Reconstructed inputs are needed.");
+    return stop(false);
+  }
+  // A composite or structured input is measured as one mesh of its blocks (BlockIndex).
+  vtkSmartPointer<vtkPointSet> original, reconstructed;
+  try
+  {
+    std::vector<std::string> dropped;
+    original = animgc::bridge::FlattenInput(originalInput, dropped, true).Mesh;
+    reconstructed = animgc::bridge::FlattenInput(reconstructedInput, dropped, true).Mesh;
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Cannot measure the distortion: " << e.what());
     return stop(false);
   }
 
@@ -462,7 +476,7 @@ int vtkAnimationDistortion::RequestData(
     }
   }
 
-  const std::size_t f = animgc::bridge::DataTimeIndex(original, in.Times);
+  const std::size_t f = animgc::bridge::DataTimeIndex(originalInput, in.Times);
   vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
   output->ShallowCopy(original);
   const std::vector<const animgc::ArrayComparison::Compared*> arrays =

@@ -12,7 +12,7 @@ AnimGC plugin when ParaView has not already (build/bin/animgc-pvpython loads
 it by itself). Figures are those the plugin's filters report: the writer's
 for sizes and rates, the Animation Distortion filter's for errors.
 """
-from .comparison import compare
+from .comparison import blocks, compare
 from .compression import METHODS, compress, decompress, info
 from .curves import plot_rd, rd_curve
 from .errors import UserError
@@ -20,7 +20,7 @@ from .inputs import numbered_frames, open_input
 from .plugin import load_plugin
 from .scratch import remove_scratch_directories, scratch_directory
 
-__all__ = ["UserError", "load_plugin", "open_input", "numbered_frames", "compress", "decompress", "compare", "info",
+__all__ = ["UserError", "load_plugin", "open_input", "numbered_frames", "compress", "decompress", "compare", "blocks", "info",
            "rd_curve", "plot_rd", "scratch_directory", "remove_scratch_directories", "METHODS", "ERROR_FIELD_PRESET"]
 
 #: The colour map the tutorial and the CLI use for error fields.

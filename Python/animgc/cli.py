@@ -203,7 +203,13 @@ def run(args):
         print(json.dumps(d, indent=1)) if args.json else _print_info(d)
     elif args.command == "compare":
         metrics = animgc.compare(args.original, args.reconstructed)
-        print(json.dumps(metrics, indent=1)) if args.json else _print_figures(metrics)
+        compared = animgc.blocks(args.original)
+        if args.json:
+            print(json.dumps(dict(metrics, **({"Blocks": compared} if compared else {})), indent=1))
+        else:
+            if compared:
+                print("blocks (measured as one mesh): " + ", ".join(compared))
+            _print_figures(metrics)
     elif args.command == "rd":
         methods = [m.strip() for m in args.methods.split(",") if m.strip()]
         rows = animgc.rd_curve(args.input, methods=methods, rates=_numbers(args.rates, "--rates"), png=args.png,

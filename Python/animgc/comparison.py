@@ -25,3 +25,26 @@ def compare(original, reconstructed, **properties):
     if errors.messages or not metrics:
         raise UserError(errors.first() or "the two inputs cannot be compared")
     return metrics
+
+
+def blocks(source):
+    """The blocks of a composite input as ParaView's selectors name them
+    (/Root/block_1, ...: what Extract Block takes), with their point
+    counts at the first time step; an empty list for a single dataset."""
+    proxy = open_input(source)
+    times = list(proxy.TimestepValues) if proxy.TimestepValues else [0.0]
+    proxy.UpdatePipeline(times[0])
+    information = proxy.GetDataInformation().DataInformation
+    hierarchy = information.GetHierarchy()
+    if hierarchy is None or information.GetCompositeDataSetType() == -1:
+        return []
+    leaves = []
+
+    def walk(node, path):
+        children = hierarchy.GetChildNodes(node, False)
+        if not children:
+            leaves.append(path)
+        for child in children:
+            walk(child, path + "/" + hierarchy.GetNodeName(child))
+    walk(0, "/Root")
+    return leaves

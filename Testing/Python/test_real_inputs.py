@@ -224,6 +224,14 @@ class RealInputs(unittest.TestCase):
         rc, out, err = cli("info", agc, "--json")
         tree = json.loads(out)["blocks"][0]["tree"]
         self.assertEqual([c["name"] for c in tree["children"]][:2], ["block_1", "block_2"])
+        # compare measures the blocks as one mesh and names them; the fixed mesh is exact.
+        rc, out, err = cli("compare", exodus, agc, "--json")
+        self.assertEqual(rc, 0, err)
+        metrics = json.loads(out)
+        self.assertEqual(metrics["Blocks"], ["/Root/block_1", "/Root/block_2"])
+        self.assertEqual(metrics["MaxError"], 0.0)
+        self.assertGreater(metrics["TemperatureMaxRelativeError"], 0.0)  # lossy, and within the bound of its range
+        self.assertLessEqual(metrics["TemperatureMaxRelativeError"], ARRAY_BOUND * (1 + 1e-6))
 
     def test_pvbatch_two_processes(self):
         # A reader that is not parallel gives every point to the first
