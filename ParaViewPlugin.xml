@@ -303,6 +303,49 @@
   </ProxyGroup>
 
   <ProxyGroup name="sources">
+    <SourceProxy name="AnimGCSeriesReader"
+                 class="vtkAnimGCSeriesReader"
+                 label="AnimGC Series Reader">
+      <Documentation short_help="A time series of VTK XML files, read ahead on every core."
+                     long_help="A .pvd's files read ahead on every core, for a time sweep.">
+        Gives the file of the requested time step, as ParaView's PVD reader
+        does for a one-part collection, and reads the files after it at the
+        same time, one XML reader per thread, while a sweep (the AnimGC
+        writer's) moves forward; it holds at most two files per thread. The
+        animgc command line uses it for a .pvd of VTK XML files.
+      </Documentation>
+      <StringVectorProperty name="FileNames"
+                            command="AddFileName"
+                            clean_command="RemoveAllFileNames"
+                            repeat_command="1"
+                            number_of_elements_per_command="1"
+                            animateable="0"
+                            panel_visibility="never">
+        <FileListDomain name="files" />
+        <Documentation>The files, one per time step, in time order (.vtp, .vtu, .vti, .vtr, .vts, .pvtu, ...).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="TimeValues"
+                            command="AddTimeValue"
+                            clean_command="RemoveAllTimeValues"
+                            repeat_command="1"
+                            number_of_elements_per_command="1"
+                            panel_visibility="never">
+        <Documentation>The files' time values, strictly increasing; none: 0, 1, 2, ...</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TimestepValues"
+                            information_only="1">
+        <TimeStepsInformationHelper />
+        <Documentation>The time steps the reader publishes.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Threads"
+                         command="SetThreads"
+                         number_of_elements="1"
+                         default_values="0">
+        <IntRangeDomain name="range" min="0" max="256" />
+        <Documentation>Reading threads; 0 (default): one per core.</Documentation>
+      </IntVectorProperty>
+    </SourceProxy>
+
     <SourceProxy name="AnimGCReader"
                  class="vtkAnimGCReader"
                  label="AnimGC Reader">

@@ -1,5 +1,6 @@
 set(classes
   vtkAnimGCReader
+  vtkAnimGCSeriesReader
   vtkAnimGCWriter)
 
 vtk_module_add_module(AnimGC::IO

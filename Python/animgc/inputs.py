@@ -66,10 +66,38 @@ def open_input(source):
     elif not os.path.exists(path):
         raise UserError("no such file: '%s'" % path)
     else:
-        proxy = simple.OpenDataFile(path)
+        series = xml_series(path)
+        proxy = simple.AnimGCSeriesReader(FileNames=series[1], TimeValues=series[0]) if series \
+            else simple.OpenDataFile(path)
     if proxy is None:
         raise UserError("ParaView has no reader for '%s'" % path)
     return proxy
+
+
+XML_EXTENSIONS = (".vtp", ".vtu", ".vti", ".vtr", ".vts", ".pvtp", ".pvtu")
+
+
+def xml_series(path):
+    """(times, files) of a .pvd that ParaView's PVD reader gives as one
+    dataset per step (one part, one group, VTK XML files, times that
+    increase), which the AnimGC series reader reads ahead on every core;
+    None for any other file."""
+    import xml.etree.ElementTree as ET
+
+    if not path.lower().endswith(".pvd"):
+        return None
+    try:
+        entries = ET.parse(path).getroot().findall("./Collection/DataSet")
+        rows = sorted((float(e.get("timestep")), e.get("part", "0"), e.get("group", ""), e.get("file")) for e in entries)
+    except (ET.ParseError, OSError, TypeError, ValueError):
+        return None
+    if not rows or len({(part, group) for _, part, group, _ in rows}) != 1:
+        return None
+    times = [t for t, _, _, _ in rows]
+    files = [os.path.join(os.path.dirname(os.path.abspath(path)), f) for _, _, _, f in rows]
+    if any(b <= a for a, b in zip(times, times[1:])) or not all(f.lower().endswith(XML_EXTENSIONS) for f in files):
+        return None
+    return times, files
 
 
 def _series_through_vtp(files):

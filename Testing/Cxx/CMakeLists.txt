@@ -2,10 +2,10 @@
 add_executable(TestAnimGCPipeline TestAnimGCPipeline.cxx)
 target_link_libraries(TestAnimGCPipeline PRIVATE
   AnimGC::Bridge AnimGC::IO AnimGC::Filters AnimGC::Core
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML)
 foreach (case IN ITEMS WriterReaderRoundTrip FilterMatchesFile UnstructuredGridRoundTrip
                        ChangingTopologyMakesBlocks SameCellsAgreesWithConversion NonFiniteIsAnError CorruptFilesAreErrors SingleStep
-                       EmptyStepIsAskedAgain LostStepIsAnError)
+                       EmptyStepIsAskedAgain LostStepIsAnError SeriesReaderReadsAhead)
   add_test(NAME VTK.${case} COMMAND TestAnimGCPipeline ${case} "${CMAKE_CURRENT_BINARY_DIR}/${case}")
 endforeach ()
 

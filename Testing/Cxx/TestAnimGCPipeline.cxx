@@ -5,6 +5,7 @@
 #include "vtkAnimGCCompressionSettings.h"
 #include "vtkAnimGCConversion.h"
 #include "vtkAnimGCReader.h"
+#include "vtkAnimGCSeriesReader.h"
 #include "vtkAnimGCWriter.h"
 #include "vtkAnimationCompression.h"
 
@@ -29,6 +30,7 @@
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkDataObjectAlgorithm.h>
 
 #include <cmath>
@@ -421,6 +423,54 @@ int main(int argc, char* argv[])
     // Empty at the start (a run that begins without a mesh) is a frame of its own.
     source->EmptyAtStep = 0;
     CHECK(WriteWith(source, file, nullptr), "an empty first step is refused");
+  }
+  else if (test == "SeriesReaderReadsAhead")
+  {
+    // The source's frames as .vtp files, read back by the series reader on
+    // three threads: each step the source's, each file read once by a
+    // writer's forward sweep. (Python.test_cli: the same bytes as ParaView's PVD reader.)
+    vtkNew<vtkAnimGCSeriesReader> series;
+    series->SetThreads(3);
+    const std::vector<double> times = TimeSteps(source);
+    for (std::size_t k = 0; k < times.size(); ++k)
+    {
+      const std::string frame = dir + "/frame_" + std::to_string(k) + ".vtp";
+      vtkNew<vtkXMLPolyDataWriter> xml;
+      xml->SetInputData(OutputAt(source, times[k]));
+      xml->SetFileName(frame.c_str());
+      xml->SetDataModeToBinary();
+      CHECK(xml->Write() == 1, "cannot write " << frame);
+      series->AddFileName(frame.c_str());
+      series->AddTimeValue(times[k]);
+    }
+    CHECK(TimeSteps(series) == times, "time steps");
+    const std::string fromSeries = dir + "/series.agc";
+    CHECK(WriteWith(series, fromSeries, nullptr), "write failed");
+    CHECK(series->GetNumberOfFilesRead() == static_cast<vtkIdType>(times.size()),
+      "files read: " << series->GetNumberOfFilesRead());
+    vtkNew<vtkAnimGCReader> decoded;
+    decoded->SetFileName(fromSeries.c_str());
+    CHECK(decoded->GetNumberOfTimeSteps() == source->Frames, "frames of the series' file");
+    for (std::size_t k : { std::size_t(5), std::size_t(0), std::size_t(7) })
+    {
+      vtkSmartPointer<vtkPointSet> read = OutputAt(series, times[k]);
+      CHECK(MaxPointDistance(read, OutputAt(source, times[k])) == 0.0, "points at step " << k);
+      CHECK(SameValues(read->GetPointData()->GetArray("Height"), OutputAt(source, times[k])->GetPointData()->GetArray("Height")),
+        "Height at step " << k);
+    }
+    // A file that is not one: an error that names it, no crash.
+    {
+      std::ofstream(dir + "/frame_3.vtp") << "not xml";
+    }
+    vtkNew<vtkAnimGCSeriesReader> broken;
+    for (std::size_t k = 0; k < times.size(); ++k)
+    {
+      broken->AddFileName((dir + "/frame_" + std::to_string(k) + ".vtp").c_str());
+    }
+    vtkNew<ErrorRecorder> errors;
+    broken->AddObserver(vtkCommand::ErrorEvent, errors);
+    broken->UpdateTimeStep(3.0);
+    CHECK(errors->Text.find("Cannot read '" + dir + "/frame_3.vtp'") != std::string::npos, errors->Text);
   }
   else if (test == "SingleStep")
   {

@@ -120,6 +120,19 @@ class CommandLine(unittest.TestCase):
         rc, out, err = animgc("compress", SAMPLE, os.path.join(WORK, "bad.agc"), "--threads", "many")
         self.assertEqual(rc, 1, err)
 
+    def test_a_pvd_is_read_ahead_into_the_same_file(self):
+        # The CLI reads a .pvd of VTK XML files on every core (AnimGCSeriesReader):
+        # the file is the one ParaView's own PVD reader gives.
+        from paraview import simple
+
+        self.assertTrue(SAMPLE.endswith(".pvd"))
+        agc = os.path.join(WORK, "ahead.agc")
+        rc, out, err = animgc("compress", SAMPLE, agc)
+        self.assertEqual(rc, 0, err)
+        reference = os.path.join(WORK, "pvd-reader.agc")
+        simple.SaveData(reference, proxy=simple.PVDReader(FileName=SAMPLE))
+        self.assertEqual(open(agc, "rb").read(), open(reference, "rb").read())
+
     def test_numbered_frames_and_a_gap(self):
         frames = os.path.join(WORK, "frames")
         os.makedirs(frames)
