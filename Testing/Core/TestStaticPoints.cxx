@@ -94,3 +94,37 @@ TEST(StaticPoints, APointThatMovesOrASingleFrameIsCodedAsBefore)
     CompressedSequence::FromBytes(EncodeSequence(StaticSheet(ScalarType::Float, 1), options).File);
   EXPECT_FALSE(test::HasChunk(single, chunk::PointReference));
 }
+
+TEST(StaticPoints, PointsThatMoveWithinTheVertexBoundAreStatic)
+{
+  // One point moves by 1e-3 in the last frame: static under MaxVertexError
+  // 2e-3 (every decoded point within it, no corrections), an animation
+  // under 5e-4 or with a KG target beside it.
+  const Sequence sheet = StaticSheet(ScalarType::Float, 12, true);
+  EncoderOptions options;
+  options.Codec = Method::SCPCA;
+  RateTarget loose;
+  loose.MaxVertexError = 2e-3;
+  const RateOutcome outcome = EncodeBlocksToTarget({ sheet }, options, loose);
+  const CompressedSequence decoded = CompressedSequence::FromBytes(outcome.File.File);
+  EXPECT_TRUE(test::HasChunk(decoded, chunk::PointReference));
+  EXPECT_EQ(outcome.File.CorrectedVertices, 0);
+  const Eigen::MatrixXd b = sheet.Trajectories.ToDouble(), d = decoded.Trajectories();
+  double worst = 0.0;
+  for (Eigen::Index f = 0; f < sheet.NumberOfFrames(); ++f)
+  {
+    worst = std::max(worst, (d.middleCols(3 * f, 3) - b.middleCols(3 * f, 3)).rowwise().norm().maxCoeff());
+    EXPECT_TRUE((d.middleCols(3 * f, 3).array() == b.leftCols(3).array()).all()); // the first frame, exactly
+  }
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LE(worst, loose.MaxVertexError);
+  EXPECT_LE(outcome.Errors.MaxError, loose.MaxVertexError);
+  RateTarget tight;
+  tight.MaxVertexError = 5e-4;
+  EXPECT_FALSE(test::HasChunk(CompressedSequence::FromBytes(EncodeBlocksToTarget({ sheet }, options, tight).File.File),
+    chunk::PointReference));
+  RateTarget withKG = loose;
+  withKG.KGError = 0.01;
+  EXPECT_FALSE(test::HasChunk(CompressedSequence::FromBytes(EncodeBlocksToTarget({ sheet }, options, withKG).File.File),
+    chunk::PointReference));
+}

@@ -284,6 +284,8 @@ RateOutcome EncodeToTarget(
   const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
   // The clusters keep the basis vectors those rates can select, no more.
   EncoderOptions analysed = AnalysedForOneRate(options);
+  // Points that move less than the vertex bound are within it as their first frame.
+  analysed.StaticWithin = searched ? 0.0 : target.MaxVertexError;
   if (searched)
   {
     analysed.Clustered.KeptEnergy = EnergyFor(MaxQuality);

@@ -57,7 +57,7 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   std::optional<PointReference> reference;
   if (!options.OmitGeometry && method.Traits().PredictsCoefficients)
   {
-    reference = StaticPoints(sequence);
+    reference = StaticPoints(sequence, options.StaticWithin);
     if (!reference && options.PointsFromDisplacement)
     {
       reference = FindPointReference(sequence, arrays);

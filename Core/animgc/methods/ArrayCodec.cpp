@@ -556,7 +556,7 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
   return std::move(w.Data);
 }
 
-std::optional<PointReference> StaticPoints(const Sequence& sequence)
+std::optional<PointReference> StaticPoints(const Sequence& sequence, double within)
 {
   const std::int64_t frames = sequence.NumberOfFrames();
   const TrajectoryMatrix& b = sequence.Trajectories;
@@ -569,7 +569,18 @@ std::optional<PointReference> StaticPoints(const Sequence& sequence)
       for (Eigen::Index f = 1; f < frames; ++f)
       {
         // Bit for bit as held (a NaN never equals itself: such a mesh is not static).
-        if (!(m.middleCols(3 * f, 3).array() == m.leftCols(3).array()).all())
+        if (within > 0.0)
+        {
+          const auto moved = (m.middleCols(3 * f, 3).template cast<double>() - m.leftCols(3).template cast<double>())
+                               .rowwise()
+                               .norm()
+                               .array();
+          if (!(moved <= within).all())
+          {
+            return false;
+          }
+        }
+        else if (!(m.middleCols(3 * f, 3).array() == m.leftCols(3).array()).all())
         {
           return false;
         }

@@ -53,9 +53,10 @@ struct PointReference
 };
 
 /// A static mesh's points: when every frame (two or more) holds the same
-/// points, bit for bit as held, the first frame's as a reference with no
-/// array. The file then stores them once, exactly, and no geometry.
-std::optional<PointReference> StaticPoints(const Sequence& sequence);
+/// points, bit for bit as held (within: no point of any frame farther than
+/// this from its first-frame position), the first frame's as a reference
+/// with no array. The file then stores them once, exactly, and no geometry.
+std::optional<PointReference> StaticPoints(const Sequence& sequence, double within = 0.0);
 
 /// Array a of sequence is a displacement when it is a bounded (bounds names
 /// it) float or double point array of 3 components and the points minus it

@@ -37,6 +37,11 @@ struct EncoderOptions
   /// reference once and no geometry: the points decode as the reference plus
   /// the decoded array (FindPointReference).
   bool PointsFromDisplacement = true;
+  /// PCA, CPCA, S-CPCA, OPCA: points that never move farther than this
+  /// from their first frame are stored once, as that frame (0: only points
+  /// that never move at all). The rate control sets it to MaxVertexError
+  /// when that is the only target (StaticPoints).
+  double StaticWithin = 0.0;
   /// PCA, CPCA, S-CPCA, OPCA: how the coefficient levels are coded, and
   /// whether the mean and eigen-trajectory levels are predicted in time
   /// (the decoded geometry is the same either way; CoefficientPrediction.h).
