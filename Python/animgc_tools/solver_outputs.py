@@ -184,7 +184,74 @@ def write_vtk_case(kind, folder):
         return write_legacy_series(folder, points, tets, heat_run(points, tets, 8))
     if kind in ("vti", "vtr", "vts"):
         return write_structured_pvd(folder, kind)
+    if kind in ("vtu", "vtp", "pvtu"):
+        return write_xml_pvd(folder, kind, points, tets, heat_run(points, tets, 8, deforming=True))
+    if kind == "ensight":
+        return write_ensight(folder, points, tets, heat_run(points, tets, 6))
     raise SystemExit("unknown VTK case %r" % kind)
+
+
+def write_xml_pvd(folder, kind, points, tets, frames):
+    """A .pvd of .vtu files, of .vtp files (the box's surface), or of .pvtu
+    files of two pieces each, by VTK's XML writers."""
+    from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
+    from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter
+    from animgc_tools import collection
+    entries = []
+    for s, frame in enumerate(frames):
+        data = to_vtk_grid(frame["points"], tets, frame["point_data"], frame["cell_data"])
+        name = "heat_%d.%s" % (s, kind)
+        if kind == "vtp":
+            surface = vtkGeometryFilter()
+            surface.SetInputData(data)
+            surface.Update()
+            data = surface.GetOutput()
+            writer = vtkXMLPolyDataWriter()
+        elif kind == "pvtu":
+            writer = vtkXMLPUnstructuredGridWriter()
+            writer.SetNumberOfPieces(2)
+            writer.SetStartPiece(0)
+            writer.SetEndPiece(1)
+        else:
+            writer = vtkXMLUnstructuredGridWriter()
+        writer.SetInputData(data)
+        writer.SetFileName(os.path.join(folder, name))
+        writer.SetDataModeToBinary()
+        writer.Write()
+        entries.append((frame["time"], name))
+    return collection.write_pvd(os.path.join(folder, "heat.pvd"), entries)
+
+
+def write_ensight(folder, points, tets, frames):
+    """An EnSight Gold case (geometry and variables per step) by vtkEnSightWriter."""
+    from vtkmodules.vtkCommonCore import vtkIntArray
+    from vtkmodules.vtkIOParallel import vtkEnSightWriter
+    writer = vtkEnSightWriter()
+    writer.SetPath(folder)
+    writer.SetBaseName("heat")
+    for s, frame in enumerate(frames):
+        data = to_vtk_grid(frame["points"], tets, {"Temperature": frame["point_data"]["Temperature"]},
+                           {"Flux": frame["cell_data"]["Flux"].astype(np.float64)})
+        parts = vtkIntArray()
+        parts.SetName("BlockId")
+        parts.SetNumberOfTuples(data.GetNumberOfCells())
+        parts.Fill(1)
+        data.GetCellData().AddArray(parts)
+        writer.SetInputData(data)
+        writer.SetTimeStep(s)
+        writer.Write()
+    # The case file as WriteCaseFile lays it out (the mesh does not move: one
+    # geometry file), written here: VTK 9.1's WriteCaseFile leaves its file
+    # unflushed until the process exits.
+    path = os.path.join(folder, "heat.0.case")
+    with open(path, "w") as case:
+        case.write("FORMAT\ntype: ensight gold\n\nGEOMETRY\nmodel: heat.0.00000.geo\n\nVARIABLE\n"
+                   "scalar per node: 1 Temperature_n heat.0.*****_n.Temperature\n"
+                   "scalar per element: 1 Flux_c heat.0.*****_c.Flux\n\nTIME\ntime set: 1\n"
+                   "number of steps: %d\nfilename start number: 00000\nfilename increment: 00001\ntime values:\n%s\n"
+                   % (len(frames), " ".join("%.6f" % f["time"] for f in frames)))
+    return path
 
 
 def write_exodus(folder, points, tets, frames):

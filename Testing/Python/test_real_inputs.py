@@ -83,6 +83,7 @@ class RealInputs(unittest.TestCase):
                      if leaf is not None and not isinstance(leaf, str) and leaf.GetNumberOfPoints())
         if not static and settings.get("MaxVertexError") is None:
             settings["MaxVertexError"] = 1e-3 * extent
+        self.last_vertex_error = settings.get("MaxVertexError")
         if written:
             agc = written
         else:
@@ -192,6 +193,22 @@ class RealInputs(unittest.TestCase):
         folder = os.path.dirname(first)
         series = sorted((p for p in os.listdir(folder) if p.endswith(".vtk")), key=lambda p: int(p[5:-4]))
         self.round_trip(simple.OpenDataFile([os.path.join(folder, p) for p in series]), "legacy", static=True)
+
+    def test_pvd_of_vtu_vtp_pvtu_and_the_cli_reading_ahead(self):
+        for kind in ("vtu", "vtp", "pvtu"):
+            with self.subTest(kind=kind):
+                path = solver_outputs.write_vtk_case(kind, os.path.join(WORK, "vtk-" + kind))
+                self.round_trip(simple.OpenDataFile(path), "xml-" + kind)
+                # The CLI reads the series ahead (AnimGCSeriesReader): the same file.
+                agc = os.path.join(WORK, "xml-%s-cli.agc" % kind)
+                rc, out, err = cli("compress", path, agc, "--set", "MaxVertexError=%r" % self.last_vertex_error)
+                self.assertEqual(rc, 0, err)
+                self.assertEqual(open(agc, "rb").read(), open(os.path.join(WORK, "xml-%s.agc" % kind), "rb").read())
+
+    def test_ensight_gold(self):
+        path = solver_outputs.write_vtk_case("ensight", os.path.join(WORK, "vtk-ensight"))
+        decoded = self.round_trip(simple.OpenDataFile(path), "ensight", static=True)
+        self.assertEqual(decoded[0].GetClassName(), "vtkMultiBlockDataSet")
 
     # ---- structured grids -------------------------------------------------
 
