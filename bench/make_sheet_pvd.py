@@ -1,8 +1,9 @@
 """The generated waving sheet of `animgc_bench large` as a user would hand it
 to the command line: a .pvd of binary .vtp frames (float32 points, 32-bit
-ids, VTK's default zlib), and the same points as a speed_peers.py dump.
+ids, VTK's default zlib, or LZMA as ../shared/data's series), and the same
+points as a speed_peers.py dump.
 
-    build/bin/animgc-pvpython --no-mpi bench/make_sheet_pvd.py POINTS FRAMES OUT_DIR
+    build/bin/animgc-pvpython --no-mpi bench/make_sheet_pvd.py POINTS FRAMES OUT_DIR [lzma]
 
 Writes OUT_DIR/sheet.pvd, OUT_DIR/sheet_NNNN.vtp and OUT_DIR/sheet.f32.
 The formula is animgc_bench's (bench/animgc_bench.cpp, Large): the same
@@ -20,6 +21,7 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 def main():
     target, frames, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+    lzma = len(sys.argv) > 4 and sys.argv[4] == "lzma"
     side = int(np.sqrt(float(target)))
     os.makedirs(out, exist_ok=True)
     v = np.arange(side * side)
@@ -52,6 +54,8 @@ def main():
             writer.SetInputData(mesh)
             writer.SetDataModeToBinary()  # appended data trips Debian's expat (../shared/platform.md)
             writer.SetIdTypeToInt32()
+            if lzma:
+                writer.SetCompressorTypeToLZMA()
             name = "sheet_%04d.vtp" % f
             writer.SetFileName(os.path.join(out, name))
             writer.Write()
