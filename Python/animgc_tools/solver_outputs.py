@@ -3,9 +3,11 @@
 The cases are small numpy runs on a tetrahedral box (a diffusion with a
 moving source, a deforming variant, a remeshed one, a P1-DG copy); the
 writers are the ones solvers use: meshio (XDMF time series as FEniCS writes
-them, AVS UCD series, Exodus II) and VTK's own (Exodus II, legacy .vtk
-series, .pvd of .vtu/.vtp/.vti/.vtr/.vts/.pvtu). Nothing here is committed
-output: every file is generated.
+them, AVS UCD series) and VTK's own (Exodus II, legacy .vtk series, .pvd of
+.vtu/.vtp/.vti/.vtr/.vts/.pvtu, EnSight Gold). Nothing here is committed
+output: every file is generated. (meshio 5.3's Exodus II is left out:
+ParaView 5.11's IOSS and legacy Exodus readers read its nodal variables as
+garbage, different at every read, although netCDF4 reads them right.)
 
 meshio runs in its own venv (scripts/setup-writers.sh): run
 ``python -m animgc_tools.solver_outputs KIND FOLDER`` there. The VTK writers
@@ -127,15 +129,6 @@ def write_ucd_series(folder, frames, name="UCD"):
     return paths
 
 
-def write_meshio_exodus(folder, points, tets, frame, name="single"):
-    """One step of Exodus II through meshio (netCDF4): meshio writes one time step."""
-    import meshio
-    path = os.path.join(folder, name + ".e")
-    mesh = meshio.Mesh(points, [("tetra", tets)], point_data=frame["point_data"])
-    meshio.write(path, mesh, file_format="exodus")
-    return path
-
-
 def write_meshio_case(kind, folder):
     os.makedirs(folder, exist_ok=True)
     points, tets = box_mesh()
@@ -146,9 +139,7 @@ def write_meshio_case(kind, folder):
         return [write_xdmf(folder, dg_points, dg_tets, frames, name="dg")]
     if kind == "ucd":
         return write_ucd_series(folder, remeshed_run(6))
-    if kind == "exodus":
-        return [write_meshio_exodus(folder, points, tets, heat_run(points, tets, 1)[0])]
-    raise SystemExit("unknown meshio case %r (xdmf, xdmf-dg, ucd, exodus)" % kind)
+    raise SystemExit("unknown meshio case %r (xdmf, xdmf-dg, ucd)" % kind)
 
 
 # ---- VTK writers (run under pvpython) -------------------------------------

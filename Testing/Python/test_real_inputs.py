@@ -71,7 +71,7 @@ class RealInputs(unittest.TestCase):
         """The checks of round_trip on a file written by someone else (the CLI, pvbatch)."""
         return self.round_trip(source, None, static=static, written=agc, MaxVertexError=vertex_error)
 
-    def round_trip(self, source, name, static=False, written=None, **settings):
+    def round_trip(self, source, name, static=False, written=None, cli_input=None, **settings):
         """Writes source to name.agc with SaveData and checks the decoded file
         against it frame by frame and block by block. static: the source's
         points are the same in every frame (two or more), and so must the
@@ -83,12 +83,18 @@ class RealInputs(unittest.TestCase):
                      if leaf is not None and not isinstance(leaf, str) and leaf.GetNumberOfPoints())
         if not static and settings.get("MaxVertexError") is None:
             settings["MaxVertexError"] = 1e-3 * extent
-        self.last_vertex_error = settings.get("MaxVertexError")
         if written:
             agc = written
         else:
             agc = os.path.join(WORK, name + ".agc")
             simple.SaveData(agc, proxy=source, **settings)
+        if cli_input:
+            # The command line opens the input as the GUI does: the same file.
+            by_cli = os.path.join(WORK, name + "-cli.agc")
+            options = [a for k, v in settings.items() for a in ("--set", "%s=%r" % (k, v))]
+            rc, out, err = cli("compress", cli_input, by_cli, *options)
+            self.assertEqual(rc, 0, err)
+            self.assertEqual(open(by_cli, "rb").read(), open(agc, "rb").read(), name + ": the CLI's file differs")
         decoded_proxy = simple.OpenDataFile(agc)
         decoded_times, decoded = frames(decoded_proxy)
         simple.Delete(decoded_proxy)
@@ -150,7 +156,7 @@ class RealInputs(unittest.TestCase):
         path = solver_outputs.write_vtk_case("exodus", os.path.join(WORK, "vtk-exodus"))
         ioss = simple.OpenDataFile(path)
         self.assertEqual(ioss.GetXMLName(), "IOSSReader")
-        decoded = self.round_trip(ioss, "exodus-ioss", static=True)
+        decoded = self.round_trip(ioss, "exodus-ioss", static=True, cli_input=path)
         self.assertEqual(decoded[0].GetClassName(), "vtkPartitionedDataSetCollection")
         names = [decoded[0].GetMetaData(i).Get(decoded[0].NAME()) for i in range(decoded[0].GetNumberOfPartitionedDataSets())]
         self.assertEqual(names[:2], ["block_1", "block_2"])
@@ -161,11 +167,7 @@ class RealInputs(unittest.TestCase):
 
     def test_exodus_deforming(self):
         path = solver_outputs.write_vtk_case("exodus-deforming", os.path.join(WORK, "vtk-exodus-deforming"))
-        self.round_trip(simple.OpenDataFile(path), "exodus-deforming")
-
-    def test_exodus_meshio(self):
-        (path,) = meshio_case("exodus")
-        self.round_trip(simple.OpenDataFile(path), "exodus-meshio", static=True)
+        self.round_trip(simple.OpenDataFile(path), "exodus-deforming", cli_input=path)
 
     # ---- XDMF (FEniCS's layout) -------------------------------------------
 
@@ -173,11 +175,11 @@ class RealInputs(unittest.TestCase):
         (path,) = meshio_case("xdmf")
         source = simple.OpenDataFile(path)
         self.assertEqual(source.GetXMLName(), "Xdmf3ReaderS")
-        self.round_trip(source, "xdmf", static=True)
+        self.round_trip(source, "xdmf", static=True, cli_input=path)
 
     def test_xdmf_p1_dg(self):
         (path,) = meshio_case("xdmf-dg")
-        self.round_trip(simple.OpenDataFile(path), "xdmf-dg", static=True)
+        self.round_trip(simple.OpenDataFile(path), "xdmf-dg", static=True, cli_input=path)
 
     # ---- series of one file per step --------------------------------------
 
@@ -185,29 +187,26 @@ class RealInputs(unittest.TestCase):
         paths = meshio_case("ucd")
         source = simple.OpenDataFile(paths)
         self.assertEqual(source.GetXMLName(), "AVSucdSeriesReader")
-        decoded = self.round_trip(source, "ucd")
+        decoded = self.round_trip(source, "ucd", cli_input=os.path.dirname(paths[0]))
         self.assertGreater(decoded[0].GetNumberOfPoints(), 0)
 
     def test_legacy_vtk_series(self):
         first = solver_outputs.write_vtk_case("legacy", os.path.join(WORK, "vtk-legacy"))
         folder = os.path.dirname(first)
         series = sorted((p for p in os.listdir(folder) if p.endswith(".vtk")), key=lambda p: int(p[5:-4]))
-        self.round_trip(simple.OpenDataFile([os.path.join(folder, p) for p in series]), "legacy", static=True)
+        self.round_trip(simple.OpenDataFile([os.path.join(folder, p) for p in series]), "legacy", static=True,
+                        cli_input=folder)
 
     def test_pvd_of_vtu_vtp_pvtu_and_the_cli_reading_ahead(self):
         for kind in ("vtu", "vtp", "pvtu"):
             with self.subTest(kind=kind):
                 path = solver_outputs.write_vtk_case(kind, os.path.join(WORK, "vtk-" + kind))
-                self.round_trip(simple.OpenDataFile(path), "xml-" + kind)
                 # The CLI reads the series ahead (AnimGCSeriesReader): the same file.
-                agc = os.path.join(WORK, "xml-%s-cli.agc" % kind)
-                rc, out, err = cli("compress", path, agc, "--set", "MaxVertexError=%r" % self.last_vertex_error)
-                self.assertEqual(rc, 0, err)
-                self.assertEqual(open(agc, "rb").read(), open(os.path.join(WORK, "xml-%s.agc" % kind), "rb").read())
+                self.round_trip(simple.OpenDataFile(path), "xml-" + kind, cli_input=path)
 
     def test_ensight_gold(self):
         path = solver_outputs.write_vtk_case("ensight", os.path.join(WORK, "vtk-ensight"))
-        decoded = self.round_trip(simple.OpenDataFile(path), "ensight", static=True)
+        decoded = self.round_trip(simple.OpenDataFile(path), "ensight", static=True, cli_input=path)
         self.assertEqual(decoded[0].GetClassName(), "vtkMultiBlockDataSet")
 
     # ---- structured grids -------------------------------------------------
@@ -216,7 +215,7 @@ class RealInputs(unittest.TestCase):
         for kind in ("vti", "vtr", "vts"):
             with self.subTest(kind=kind):
                 path = solver_outputs.write_vtk_case(kind, os.path.join(WORK, "vtk-" + kind))
-                decoded = self.round_trip(simple.OpenDataFile(path), "grid-" + kind, static=kind != "vts")
+                decoded = self.round_trip(simple.OpenDataFile(path), "grid-" + kind, static=kind != "vts", cli_input=path)
                 self.assertEqual(decoded[0].GetExtent(), (0, 11, 0, 8, 0, 4))
 
     # ---- the command line and pvbatch --------------------------------------
@@ -270,7 +269,7 @@ class RealInputs(unittest.TestCase):
                               (("exodus-small", "coarseGrid.e"), True)):
             with self.subTest(file=parts[-1]):
                 path = animgc_test.shared_data("real", *parts)
-                self.round_trip(simple.OpenDataFile(path), parts[-1].split(".")[0], static=static)
+                self.round_trip(simple.OpenDataFile(path), parts[-1].split(".")[0], static=static, cli_input=path)
 
 
 if __name__ == "__main__":
