@@ -163,17 +163,11 @@ TreeNode Describe(vtkDataObject* o, std::vector<vtkDataSet*>& leaves)
   {
     Unsupported(o);
   }
-  if (IsComposite(node.Kind) && node.Kind != TreeKind::MultiBlock)
+  for (const TreeNode& child : node.Children)
   {
-    for (const TreeNode& child : node.Children)
+    if (!MayHold(node.Kind, child.Kind))
     {
-      const bool allowed = node.Kind == TreeKind::PartitionedCollection
-        ? child.Kind == TreeKind::Partitioned || child.Kind == TreeKind::Empty
-        : !IsComposite(child.Kind);
-      if (!allowed)
-      {
-        throw InputError(std::string("a ") + o->GetClassName() + " holds a nested composite block");
-      }
+      throw InputError(std::string("a ") + o->GetClassName() + " holds a " + ClassName(child.Kind));
     }
   }
   return node;

@@ -229,11 +229,7 @@ void ValidateNode(const TreeNode& node, const std::string& where)
   {
     const TreeNode& child = node.Children[c];
     const std::string at = where + "/" + std::to_string(c);
-    const bool allowed = node.Kind == TreeKind::MultiBlock ||
-      (node.Kind == TreeKind::PartitionedCollection &&
-        (child.Kind == TreeKind::Partitioned || child.Kind == TreeKind::Empty)) ||
-      ((node.Kind == TreeKind::Partitioned || node.Kind == TreeKind::MultiPiece) && !IsComposite(child.Kind));
-    if (!allowed)
+    if (!MayHold(node.Kind, child.Kind))
     {
       throw FormatError("the block " + at + " cannot be a child of its parent's kind");
     }
@@ -274,6 +270,22 @@ bool IsComposite(TreeKind kind)
 {
   return kind == TreeKind::MultiBlock || kind == TreeKind::PartitionedCollection || kind == TreeKind::Partitioned ||
     kind == TreeKind::MultiPiece;
+}
+
+bool MayHold(TreeKind parent, TreeKind child)
+{
+  switch (parent)
+  {
+    case TreeKind::MultiBlock:
+      return true;
+    case TreeKind::PartitionedCollection:
+      return child == TreeKind::Partitioned || child == TreeKind::Empty;
+    case TreeKind::Partitioned:
+    case TreeKind::MultiPiece:
+      return !IsComposite(child);
+    default:
+      return false;
+  }
 }
 
 bool IsStructured(TreeKind kind)

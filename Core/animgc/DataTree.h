@@ -33,6 +33,10 @@ enum class TreeKind : std::uint8_t
 /// The VTK class a node of this kind is read back as (the decoder's output type).
 const char* ClassName(TreeKind kind);
 bool IsComposite(TreeKind kind);
+/// Whether a node of kind parent may hold a child of kind child, as VTK's
+/// types allow: a multiblock anything, a partitioned collection
+/// partitioned datasets, a partitioned or multipiece dataset leaves.
+bool MayHold(TreeKind parent, TreeKind child);
 bool IsStructured(TreeKind kind);
 /// Whether the leaf's points are stored in the flat mesh and used (not implied by the type).
 bool HasExplicitPoints(TreeKind kind);
