@@ -121,9 +121,14 @@ constexpr int GridX = 13, GridY = 11, Frames = 9;
 
 /// The waving grid with a per-frame point array, a constant cell array and
 /// a field array; with a cut column, its squares left out (two objects).
-Sequence WholeSequence(int cutColumn = -1)
+/// still: every frame's points are the first frame's (a solver's fixed mesh).
+Sequence WholeSequence(int cutColumn = -1, bool still = false)
 {
-  const Eigen::MatrixXd b = test::WavingSheet(GridX, GridY, Frames);
+  Eigen::MatrixXd b = test::WavingSheet(GridX, GridY, Frames);
+  for (int f = 1; still && f < Frames; ++f)
+  {
+    b.middleCols(3 * f, 3) = b.leftCols(3);
+  }
   Topology cells = test::GridTriangles(GridX, GridY);
   if (cutColumn >= 0)
   {
@@ -372,6 +377,42 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         }
         EXPECT_EQ(std::count(stored.begin(), stored.end(), 1), whole.NumberOfPoints);
       }
+    }
+  }
+}
+
+TEST(Distributed, StaticPointsAreStoredOnceAsInASerialRun)
+{
+  // A fixed mesh in 1, 2 or 3 pieces: the serial file's bytes (the points
+  // once, exactly, in PREF; no geometry), also with a KG target.
+  const Sequence whole = WholeSequence(-1, true);
+  for (Method method : { Method::PCA, Method::SCPCA })
+  {
+    for (int pieces : { 1, 2, 3 })
+    {
+      SCOPED_TRACE(std::string(MethodName(method)) + ", " + std::to_string(pieces) + " pieces");
+      EncoderOptions options;
+      options.Codec = method;
+      options.Clustered.Clusters = 3;
+      const EncodedFile serial = EncodeSequence(whole, options);
+      const Outcome parallel = EncodeInPieces(whole, pieces, options, options.Rate, false);
+      for (const std::string& e : parallel.Errors)
+      {
+        ASSERT_EQ(e, "");
+      }
+      EXPECT_EQ(parallel.File, serial.File);
+      const CompressedSequence decoded = CompressedSequence::FromBytes(parallel.File);
+      ASSERT_TRUE(decoded.Reference && decoded.Reference->Static());
+      EXPECT_TRUE((decoded.Trajectories().array() == whole.Trajectories.ToDouble().array()).all());
+      RateTarget target;
+      target.KGError = 0.1;
+      std::vector<DistributedEncoding> targeted(static_cast<std::size_t>(pieces));
+      const std::vector<std::string> errors = RunProcesses(pieces, [&](int r, Communicator& comm) {
+        targeted[static_cast<std::size_t>(r)] =
+          EncodeDistributedToTarget(PieceOf(whole, r, pieces), options, target, false, comm);
+      });
+      ASSERT_EQ(errors.front(), "");
+      EXPECT_TRUE(CompressedSequence::FromBytes(targeted.front().File.File).Reference != nullptr);
     }
   }
 }

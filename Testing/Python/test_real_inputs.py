@@ -251,14 +251,20 @@ class RealInputs(unittest.TestCase):
 
     def test_pvbatch_two_processes(self):
         # A reader that is not parallel gives every point to the first
-        # process: no global ids are needed then. (The parallel writer does
-        # not store static points exactly yet: within MaxVertexError here.)
-        first = solver_outputs.write_vtk_case("legacy", os.path.join(WORK, "mpi-legacy"))
-        folder = os.path.dirname(first)
-        files = [os.path.join(folder, "heat_%d.vtk" % k) for k in range(len(os.listdir(folder)))]
-        agc = os.path.join(WORK, "legacy-mpi.agc")
-        animgc_test.run_mpi(self, PVBATCH_WRITE, agc, 1e-4, *files)
-        self.check_file(simple.OpenDataFile(files), agc, vertex_error=1e-4)
+        # process: no global ids are needed then. The fixed mesh is stored
+        # once, exactly, as in a serial run; a deforming one within MaxVertexError.
+        for kind, static in (("legacy", True), ("vtu", False)):
+            with self.subTest(kind=kind):
+                first = solver_outputs.write_vtk_case(kind, os.path.join(WORK, "mpi-" + kind))
+                if kind == "legacy":
+                    folder = os.path.dirname(first)
+                    files = [os.path.join(folder, "heat_%d.vtk" % k) for k in range(len(os.listdir(folder)))]
+                else:
+                    files = [first]
+                agc = os.path.join(WORK, kind + "-mpi.agc")
+                animgc_test.run_mpi(self, PVBATCH_WRITE, agc, 0 if static else 1e-4, *files)
+                self.check_file(simple.OpenDataFile(files if len(files) > 1 else files[0]), agc, static=static,
+                                vertex_error=None if static else 1e-4)
 
     # ---- files of other programs (../shared/data/real) ---------------------
 

@@ -71,13 +71,18 @@ struct DistributedEncoder::Analysis
   Eigen::VectorXd Mean;                // the file's mean trajectory
   BlockPrediction Prediction;          // PRED
   std::optional<PredictionMesh> Mesh;  // rank 0 only, with a coefficient prediction
-  std::unique_ptr<BlockAnalysis> Geometry; // the method's analysis; reads the members above
+  std::unique_ptr<BlockAnalysis> Geometry; // the method's analysis; reads the members above; none for static points
 
   /// The file of a block geometry (its payloads on rank 0), written on rank
   /// 0; its figures on every process.
   DistributedEncoding Write(const BlockGeometry& geometry, const Rate& rate, const VertexCorrections* corrections) const;
   /// The bounds and the mean trajectory over every piece's stored points.
   void ReduceBoundsAndMean();
+  /// Collective: when every piece's points stay where they are in every
+  /// frame (within StaticWithin), rank 0 adds the first frame of all points
+  /// as a static PREF, as a serial run does (StaticPoints), and no geometry
+  /// is coded.
+  bool StoreStaticPoints();
 };
 
 DistributedEncoding DistributedEncoder::Analysis::Write(
@@ -154,6 +159,45 @@ std::string PieceProblem(const SequencePiece& piece, const EncoderOptions& optio
 }
 }
 
+bool DistributedEncoder::Analysis::StoreStaticPoints()
+{
+  Analysis& a = *this;
+  Communicator& comm = Comm;
+  const Sequence& local = a.Piece.Local;
+  const bool coded = !a.Options.OmitGeometry && MethodOf(a.Options.Codec).Traits().PredictsCoefficients &&
+    a.Layout.NumberOfPoints > 0 && a.Layout.NumberOfFrames >= 2;
+  double moving = !coded || (local.NumberOfPoints > 0 && !StaticPoints(local, a.Options.StaticWithin)) ? 1.0 : 0.0;
+  comm.Maximum(&moving, 1);
+  if (moving > 0.0)
+  {
+    return false;
+  }
+  Eigen::MatrixXd first(static_cast<Eigen::Index>(a.Owned.size()), 3);
+  RowShare share{ &comm, {}, a.Layout.NumberOfPoints };
+  for (std::size_t k = 0; k < a.Owned.size(); ++k)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      first(static_cast<Eigen::Index>(k), c) = local.Trajectories(a.Owned[k], c);
+    }
+    share.Rows.push_back(a.Layout.FileRows[static_cast<std::size_t>(a.Owned[k])]);
+  }
+  const Eigen::MatrixXd whole = RowsOnRoot(first, share);
+  OnRoot(comm, [&] {
+    PointReference reference;
+    reference.Points.resize(static_cast<std::size_t>(3 * whole.rows()));
+    for (Eigen::Index i = 0; i < whole.rows(); ++i)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        reference.Points[static_cast<std::size_t>(3 * i + c)] = whole(i, c);
+      }
+    }
+    a.SideChunks.push_back({ chunk::PointReference, SerializePointReference(reference, a.Side.PointType) });
+  });
+  return true;
+}
+
 DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const EncoderOptions& options, bool reorder,
   Communicator& comm, const ProgressCallback& progress)
   : State(std::make_unique<Analysis>(piece, options, comm))
@@ -187,6 +231,11 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
     }
   }
   a.ReduceBoundsAndMean();
+  if (a.StoreStaticPoints())
+  {
+    ReportProgress(progress, 1.0);
+    return;
+  }
   // The whole cells are rank 0's: it decides, and every process learns it.
   double joined = 0.0;
   OnRoot(comm, [&] { joined = AnyCellJoinsPoints(a.Side.Cells) ? 1.0 : 0.0; });
@@ -210,13 +259,19 @@ const DistributedEncoding& DistributedEncoder::Layout() const
 
 std::vector<std::int64_t> DistributedEncoder::ComponentsAt(const Rate& rate) const
 {
-  return State->Geometry->ComponentsAt(rate);
+  return State->Geometry ? State->Geometry->ComponentsAt(rate) : std::vector<std::int64_t>{};
 }
 
 DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
   const Analysis& a = *State;
   const ScopedThreads threads(ThreadsPerProcess(a.Options, a.Comm));
+  if (!a.Geometry)
+  {
+    BlockGeometry none; // static points: the PREF among the side chunks
+    none.Codec = a.Options.Codec;
+    return a.Write(none, rate, corrections);
+  }
   BlockAnalysis::Coded coded = a.Geometry->Encode(rate, a.Prediction.With(a.Mesh), nullptr);
   return a.Write(WithPrediction(std::move(coded.Geometry), a.Prediction), rate, corrections);
 }
@@ -275,7 +330,9 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
   const bool searched = target.BitsPerVertexFrame > 0.0 || target.KGError > 0.0;
   // The analysis is most of a run at a given rate, a small part of a search.
   const double analysis = searched ? 0.3 : 0.7;
-  const DistributedEncoder encoder(piece, options, reorder, comm, [&](double p) { ReportProgress(progress, analysis * p); });
+  EncoderOptions analysed = options;
+  analysed.StaticWithin = searched ? 0.0 : target.MaxVertexError; // as EncodeToTarget
+  const DistributedEncoder encoder(piece, analysed, reorder, comm, [&](double p) { ReportProgress(progress, analysis * p); });
   const DistributedEncoding& layout = encoder.Layout();
   RateChoice choice;
   if (searched)
