@@ -386,7 +386,7 @@ TEST(Distributed, StaticPointsAreStoredOnceAsInASerialRun)
   // A fixed mesh in 1, 2 or 3 pieces: the serial file's bytes (the points
   // once, exactly, in PREF; no geometry), also with a KG target.
   const Sequence whole = WholeSequence(-1, true);
-  for (Method method : { Method::PCA, Method::SCPCA })
+  for (Method method : { Method::PCA, Method::SCPCA, Method::SVD })
   {
     for (int pieces : { 1, 2, 3 })
     {
@@ -394,6 +394,7 @@ TEST(Distributed, StaticPointsAreStoredOnceAsInASerialRun)
       EncoderOptions options;
       options.Codec = method;
       options.Clustered.Clusters = 3;
+      options.Svd.SpatialLayers = 3;
       const EncodedFile serial = EncodeSequence(whole, options);
       const Outcome parallel = EncodeInPieces(whole, pieces, options, options.Rate, false);
       for (const std::string& e : parallel.Errors)

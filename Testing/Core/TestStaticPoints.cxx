@@ -50,7 +50,7 @@ TEST(StaticPoints, AreStoredOnceAndDecodeBitForBit)
   for (ScalarType type : { ScalarType::Float, ScalarType::Double })
   {
     const Sequence sheet = StaticSheet(type, 12);
-    for (Method m : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA })
+    for (Method m : { Method::PCA, Method::CPCA, Method::SCPCA, Method::OPCA, Method::SVD })
     {
       SCOPED_TRACE(std::string(MethodName(m)) + (type == ScalarType::Float ? " float" : " double"));
       EncoderOptions options;

@@ -164,7 +164,7 @@ bool DistributedEncoder::Analysis::StoreStaticPoints()
   Analysis& a = *this;
   Communicator& comm = Comm;
   const Sequence& local = a.Piece.Local;
-  const bool coded = !a.Options.OmitGeometry && MethodOf(a.Options.Codec).Traits().PredictsCoefficients &&
+  const bool coded = !a.Options.OmitGeometry && StoresStaticPoints(a.Options.Codec) &&
     a.Layout.NumberOfPoints > 0 && a.Layout.NumberOfFrames >= 2;
   double moving = !coded || (local.NumberOfPoints > 0 && !StaticPoints(local, a.Options.StaticWithin)) ? 1.0 : 0.0;
   comm.Maximum(&moving, 1);

@@ -55,13 +55,13 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   // Points that never move are stored once, exactly; points that are a
   // reference plus a displacement array, as the reference (PREF).
   std::optional<PointReference> reference;
-  if (!options.OmitGeometry && method.Traits().PredictsCoefficients)
+  if (!options.OmitGeometry && StoresStaticPoints(options.Codec))
   {
     reference = StaticPoints(sequence, options.StaticWithin);
-    if (!reference && options.PointsFromDisplacement)
-    {
-      reference = FindPointReference(sequence, arrays);
-    }
+  }
+  if (!reference && !options.OmitGeometry && method.Traits().PredictsCoefficients && options.PointsFromDisplacement)
+  {
+    reference = FindPointReference(sequence, arrays);
   }
   if (reference)
   {

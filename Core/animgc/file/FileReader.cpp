@@ -76,11 +76,16 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
   }
   else if (c.Type == chunk::PointReference)
   {
-    if (s.Reference || s.Header.NumberOfPoints == 0 || !method.PredictsCoefficients)
+    if (s.Reference || s.Header.NumberOfPoints == 0 || !StoresStaticPoints(s.Header.Codec))
     {
       throw FormatError("unexpected PREF chunk at offset " + std::to_string(c.Offset));
     }
     s.Reference = std::make_shared<PointReference>(ParsePointReference(c.Reader(), s.Header));
+    if (!s.Reference->Static() && !method.PredictsCoefficients)
+    {
+      throw FormatError("a displacement PREF chunk in a block of " + std::string(MethodName(s.Header.Codec)) +
+        " at offset " + std::to_string(c.Offset));
+    }
     s.GeometryBytes += c.Size + ChunkOverhead;
   }
   else if (const ArrayCoder* coder = ArrayCoderOfChunk(c.Type))

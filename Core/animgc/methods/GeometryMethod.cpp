@@ -118,6 +118,11 @@ bool ReadsSinglePrecision(Method m)
   return MethodOf(m).Traits().ReadsSinglePrecision;
 }
 
+bool StoresStaticPoints(Method m)
+{
+  return !MethodOf(m).Traits().SpansBlocks;
+}
+
 BlockPrediction PredictionFor(
   Method codec, bool pointsHaveNeighbours, std::int64_t numberOfPoints, const EncoderOptions& options)
 {

@@ -193,5 +193,8 @@ const char* MethodName(Method method);
 bool UsesObjects(Method m);
 /// Methods whose encoder reads a float32 trajectory matrix as it is held.
 bool ReadsSinglePrecision(Method m);
+/// Methods whose blocks store a static mesh once, exactly (PREF without an
+/// array: StaticPoints): all but those whose geometry spans blocks.
+bool StoresStaticPoints(Method m);
 
 } // namespace animgc
