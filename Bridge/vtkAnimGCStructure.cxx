@@ -173,21 +173,6 @@ TreeNode Describe(vtkDataObject* o, std::vector<vtkDataSet*>& leaves)
   return node;
 }
 
-void CollectMutableLeaves(TreeNode& node, std::vector<TreeNode*>& leaves)
-{
-  if (IsComposite(node.Kind))
-  {
-    for (TreeNode& child : node.Children)
-    {
-      CollectMutableLeaves(child, leaves);
-    }
-  }
-  else if (node.Kind != TreeKind::Empty)
-  {
-    leaves.push_back(&node);
-  }
-}
-
 vtkDataSetAttributes* AttributesOf(vtkDataSet* data, Association where)
 {
   return where == Association::Point ? static_cast<vtkDataSetAttributes*>(data->GetPointData())
@@ -534,8 +519,7 @@ FlatInput FlattenInput(vtkDataObject* input, std::vector<std::string>& dropped, 
   }
   std::vector<vtkDataSet*> data;
   auto tree = std::make_shared<TreeNode>(Describe(input, data));
-  std::vector<TreeNode*> nodes;
-  CollectMutableLeaves(*tree, nodes);
+  const std::vector<TreeNode*> nodes = LeavesOf(*tree);
   if (data.empty())
   {
     throw InputError(std::string("the ") + input->GetClassName() + " has no blocks");

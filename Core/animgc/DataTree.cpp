@@ -13,11 +13,13 @@ constexpr int MaxTreeDepth = 64;
 constexpr std::int64_t MaxExtent = std::int64_t(1) << 31;
 constexpr std::uint8_t LastKind = static_cast<std::uint8_t>(TreeKind::StructuredGrid);
 
-void CollectLeaves(const TreeNode& node, std::vector<const TreeNode*>& leaves)
+/// Node is TreeNode or const TreeNode: the leaves, in depth-first order.
+template <typename Node>
+void CollectLeaves(Node& node, std::vector<Node*>& leaves)
 {
   if (IsComposite(node.Kind))
   {
-    for (const TreeNode& child : node.Children)
+    for (Node& child : node.Children)
     {
       CollectLeaves(child, leaves);
     }
@@ -341,6 +343,13 @@ std::int64_t StructuredCells(const std::array<std::int64_t, 6>& extent)
 std::vector<const TreeNode*> LeavesOf(const TreeNode& root)
 {
   std::vector<const TreeNode*> leaves;
+  CollectLeaves(root, leaves);
+  return leaves;
+}
+
+std::vector<TreeNode*> LeavesOf(TreeNode& root)
+{
+  std::vector<TreeNode*> leaves;
   CollectLeaves(root, leaves);
   return leaves;
 }

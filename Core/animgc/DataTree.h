@@ -87,6 +87,7 @@ std::int64_t StructuredCells(const std::array<std::int64_t, 6>& extent);
 
 /// The leaves in depth-first order (the order of their points in the flat mesh).
 std::vector<const TreeNode*> LeavesOf(const TreeNode& root);
+std::vector<TreeNode*> LeavesOf(TreeNode& root);
 
 /// Whether the flat mesh's point order carries the structure (several
 /// leaves, or a structured one): then the encoder keeps it whatever
