@@ -164,10 +164,11 @@ bool vtkAnimGCReader::Load()
   for (const animgc::CompressedSequence& block : in.File->Blocks)
   {
     in.ConstantArrays.emplace_back();
-    for (const animgc::ArrayTrack& track : block.Arrays)
+    for (std::size_t a = 0; a < block.Arrays.size(); ++a)
     {
-      in.ConstantArrays.back().push_back(
-        track.Constant ? animgc::bridge::ToVTKArray(track.Info, track.Frames.front()) : nullptr);
+      // Decoded once: a bounded array constant in time holds no frames of its own.
+      const animgc::ArrayTrack& track = block.Arrays[a];
+      in.ConstantArrays.back().push_back(track.Constant ? animgc::bridge::ToVTKArray(track.Info, block.ArrayAt(a, 0)) : nullptr);
     }
   }
   this->UpdateProgress(1.0);

@@ -6,7 +6,9 @@ the layouts [tuples, components, frames], [frames, tuples, components] and
 (zfpy, tolerance = the same bound, [tuples, components, frames], or
 [tuples x components, frames] when a dimension exceeds zfpy's 2^16) and
 zstd -19 of the raw values.
-Run with the venv's python (bench/setup_peers.sh):
+An entry NAME#STEP is one step of an array of a changing mesh: the peers
+code each step on its own and the figures are summed; entries cells:* are
+the connectivity. Run with the venv's python (bench/setup_peers.sh):
     python bench/array_peers.py IN.npz BOUND [BOUND ...]  > peers.json
 """
 import io
@@ -66,28 +68,40 @@ def zstd(values):
     return dict(bytes=len(packed), max_error=0.0, seconds=time.perf_counter() - started)
 
 
+def combined(results):
+    """One figure for an array coded one step at a time: the bytes and
+    seconds summed, the worst error and the first step's layout."""
+    out = dict(results[0])
+    for key in ("bytes", "seconds", "decode_seconds"):
+        if key in out:
+            out[key] = sum(r[key] for r in results)
+    out["max_error"] = max(r["max_error"] for r in results)
+    return out
+
+
 def main():
     data = np.load(sys.argv[1])
-    if sys.argv[2:] == ["--connectivity-only"]:
-        cells = [data[k] for k in data.files if k.startswith(CELLS)]
-        json.dump({"connectivity_zstd": zstd(np.concatenate([c.astype(np.int32).ravel() for c in cells]))["bytes"]
-                   if cells else 0}, sys.stdout)
-        return
     bounds = [float(b) for b in sys.argv[2:]]
     result = {"arrays": {}, "zstd": {}}
     # The connectivity a user stores beside the compressed fields (zstd -19
-    # of the offsets and indices as int32, and the cell types).
+    # of the offsets and indices as int32, and the cell types), of every
+    # step when the mesh changes.
     cells = [data[k] for k in data.files if k.startswith(CELLS)]
     result["connectivity_zstd"] = zstd(np.concatenate([c.astype(np.int32).ravel() for c in cells]))["bytes"] if cells else 0
-    for name in (k for k in data.files if not k.startswith(CELLS)):
-        values = data[name]
-        finite = values[np.isfinite(values)]
+    # NAME#STEP: an array of a changing mesh, one step per entry.
+    names = {}
+    for key in (k for k in data.files if not k.startswith(CELLS)):
+        names.setdefault(key.split("#")[0], []).append(data[key])
+    for name, parts in names.items():
+        finite = np.concatenate([p[np.isfinite(p)] for p in parts])
         spread = float(finite.max() - finite.min())
-        result["arrays"][name] = dict(range=spread, raw_bytes=int(values.nbytes), shape=list(values.shape))
-        result["zstd"][name] = zstd(values)
+        result["arrays"][name] = dict(range=spread, raw_bytes=int(sum(p.nbytes for p in parts)),
+                                      shape=list(parts[0].shape) if len(parts) == 1 else [len(parts)] + list(parts[0].shape[1:]))
+        result["zstd"][name] = combined([zstd(p) for p in parts])
         for bound in bounds:
             entry = result.setdefault(repr(bound), {})
-            entry[name] = dict(sz3=sz3(values, bound * spread), zfp=zfp(values, bound * spread))
+            entry[name] = dict(sz3=combined([sz3(p, bound * spread) for p in parts]),
+                               zfp=combined([zfp(p, bound * spread) for p in parts]))
     json.dump(result, sys.stdout, indent=1)
 
 

@@ -1,8 +1,12 @@
 """Arrays under an error bound against SZ3, ZFP and zstd on simulations.
 
-Run:  build/bin/animgc-pvpython bench/run_arrays.py [--bounds 1e-2,1e-3,1e-4] [PVD ...]
+Run:  build/bin/animgc-pvpython bench/run_arrays.py [--bounds 1e-2,1e-3,1e-4] [FILE ...]
 (default: ../shared/data/plate/plate.pvd and, when present, the larger plate
-that bench/make_large_plate.py writes). For each relative bound b, AnimGC
+that bench/make_large_plate.py writes; any file ParaView opens), or
+      build/bin/animgc-pvpython bench/run_arrays.py --solver all
+for the solver outputs of animgc_tools.solver_outputs at their bench size
+(Exodus, a legacy series, a P1-DG XDMF checkpoint, a remeshed AVS UCD
+series, an image-data series). For each relative bound b, AnimGC
 writes the whole file with ArrayErrorBound = b and MaxVertexError = b x the
 points' coordinate range (the points under the same bound as SZ3 gets); the
 decoded file's largest error of every array and of the points is measured
@@ -15,6 +19,7 @@ import argparse
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -29,75 +34,137 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
-def frames_of(proxy, times):
-    """{name: [frames, tuples, components] float32} for the points and every
-    floating-point point and cell array."""
-    out = {}
-    for t in times:
-        proxy.UpdatePipeline(t)
-        data = servermanager.Fetch(proxy)
-        entries = [("points", numpy_support.vtk_to_numpy(data.GetPoints().GetData()))]
-        for attributes in (data.GetPointData(), data.GetCellData()):
+def leaves(data):
+    """The datasets of a composite dataset, depth first, or the dataset itself."""
+    if not data.IsA("vtkCompositeDataSet"):
+        return [data]
+    found, iterator = [], data.NewIterator()
+    iterator.InitTraversal()
+    while not iterator.IsDoneWithTraversal():
+        found.append(iterator.GetCurrentDataObject())
+        iterator.GoToNextItem()
+    return found
+
+
+def snapshot(proxy, t):
+    """{name: [tuples, components] float32} of one step: the points (of the
+    datasets that hold them) and every floating-point point and cell array,
+    the leaves of a tree one after another; and the connectivity a user
+    stores beside them (unstructured grids and polygons)."""
+    proxy.UpdatePipeline(t)
+    arrays, cells = {}, {}
+    for leaf in leaves(proxy.GetClientSideObject().GetOutputDataObject(0)):  # Fetch cannot move a partitioned collection
+        entries = []
+        if leaf.IsA("vtkPointSet") and leaf.GetPoints() is not None:
+            entries.append(("points", numpy_support.vtk_to_numpy(leaf.GetPoints().GetData())))
+        for attributes in (leaf.GetPointData(), leaf.GetCellData()):
             for a in range(attributes.GetNumberOfArrays()):
                 array = attributes.GetArray(a)
                 if array is not None and array.GetDataType() in (10, 11):  # VTK_FLOAT, VTK_DOUBLE
                     entries.append((array.GetName(), numpy_support.vtk_to_numpy(array)))
         for name, values in entries:
-            out.setdefault(name, []).append(np.array(values, dtype=np.float32).reshape(values.shape[0], -1))
-    return {name: np.array(v) for name, v in out.items()}
+            arrays.setdefault(name, []).append(np.array(values, dtype=np.float32).reshape(values.shape[0], -1))
+        lists = []
+        if leaf.IsA("vtkUnstructuredGrid"):
+            lists = [("cells", leaf.GetCells()), ("types", None)]
+        elif leaf.IsA("vtkPolyData"):
+            lists = [("polys", leaf.GetPolys()), ("lines", leaf.GetLines()), ("verts", leaf.GetVerts())]
+        for kind, cell_array in lists:
+            parts = [numpy_support.vtk_to_numpy(leaf.GetCellTypesArray())] if cell_array is None else \
+                [numpy_support.vtk_to_numpy(cell_array.GetOffsetsArray()),
+                 numpy_support.vtk_to_numpy(cell_array.GetConnectivityArray())]
+            cells.setdefault(kind, []).extend(parts)
+    return {k: np.concatenate(v) for k, v in arrays.items()}, {k: np.concatenate(v) for k, v in cells.items() if v}
 
 
-def run(pvd, bounds, peers_python, work, reuse_peers=False):
-    name = os.path.splitext(os.path.basename(pvd))[0]
-    source = simple.OpenDataFile(pvd)
-    times = list(source.TimestepValues)
-    originals = frames_of(source, times)
-    npz = os.path.join(work, name + ".npz")
-    source.UpdatePipeline(times[0])
-    first = servermanager.Fetch(source)
+def frames_of(proxy, times):
+    """Per name, [frames, tuples, components] when every step has the same
+    tuples, else the list of each step's [tuples, components]; and the
+    connectivity entries of the npz the peers read (the first step's when
+    the mesh never changes, else every step's)."""
+    steps = [snapshot(proxy, t) for t in times]
+    out = {}
+    for name in steps[0][0]:
+        frames = [s[0][name] for s in steps if name in s[0]]
+        out[name] = np.array(frames) if len({f.shape for f in frames}) == 1 and len(frames) == len(steps) else frames
+    same_mesh = all(s[1].keys() == steps[0][1].keys() and all(np.array_equal(s[1][k], steps[0][1][k]) for k in s[1])
+                    for s in steps)
     cells = {}
-    if first.IsA("vtkUnstructuredGrid"):
-        cells = {"cells:offsets": numpy_support.vtk_to_numpy(first.GetCells().GetOffsetsArray()),
-                 "cells:connectivity": numpy_support.vtk_to_numpy(first.GetCells().GetConnectivityArray()),
-                 "cells:types": numpy_support.vtk_to_numpy(first.GetCellTypesArray())}
-    np.savez(npz, **originals, **cells)
+    for f, (_, connectivity) in enumerate(steps[:1] if same_mesh else steps):
+        cells.update({"cells:%s#%d" % (k, f): v for k, v in connectivity.items()})
+    return out, cells
+
+
+def npz_entries(originals):
+    """An array of a changing mesh goes to the peers one step at a time
+    (NAME#STEP, [1, tuples, components]): each step is a file of its own."""
+    entries = {}
+    for name, values in originals.items():
+        if isinstance(values, list):
+            entries.update({"%s#%d" % (name, f): v[None] for f, v in enumerate(values)})
+        else:
+            entries[name] = values
+    return entries
+
+
+def worst_error(restored, original):
+    if isinstance(original, list):
+        return max(float(np.abs(r.astype(np.float64) - o).max()) for r, o in zip(restored, original))
+    return float(np.abs(restored.astype(np.float64) - original).max())
+
+
+def input_bytes(path):
+    """The bytes of the input as the solver wrote it: every file of its folder."""
+    folder = os.path.dirname(path if isinstance(path, str) else path[0])
+    return sum(os.path.getsize(os.path.join(folder, f)) for f in os.listdir(folder)
+               if os.path.isfile(os.path.join(folder, f)))
+
+
+def run(path, bounds, peers_python, work, reuse_peers=False, name=None):
+    name = name or os.path.splitext(os.path.basename(path if isinstance(path, str) else path[0]))[0]
+    source = simple.OpenDataFile(path)
+    times = list(source.TimestepValues) if source.TimestepValues else [0.0]
+    originals, cells = frames_of(source, times)
+    npz = os.path.join(work, name + ".npz")
+    np.savez(npz, **npz_entries(originals), **cells)
     previous = os.path.join(HERE, "results", "arrays-%s.json" % name)
     peers = None
     if reuse_peers and os.path.exists(previous):
         peers = json.load(open(previous))["peers"]
-        if "connectivity_zstd" not in peers:
-            peers["connectivity_zstd"] = json.loads(subprocess.run(
-                [peers_python, os.path.join(HERE, "array_peers.py"), npz, "--connectivity-only"], check=True,
-                capture_output=True, text=True).stdout)["connectivity_zstd"]
     done = None if peers else subprocess.run([peers_python, os.path.join(HERE, "array_peers.py"), npz] + [repr(b) for b in bounds],
                           capture_output=True, text=True)
     if done is not None and done.returncode != 0:
         sys.exit("bench/array_peers.py failed:\n" + done.stderr)
     peers = peers or json.loads(done.stdout)
-    series = sum(os.path.getsize(p) for p in glob.glob(os.path.join(os.path.dirname(pvd), "*.vtu")))
-    result = dict(name=name, frames=len(times), series_bytes=series, peers=peers, animgc={})
+    result = dict(name=name, frames=len(times), series_bytes=input_bytes(path), peers=peers, animgc={})
     for bound in bounds:
         agc = os.path.join(work, "%s-%g.agc" % (name, bound))
-        point_bound = bound * peers["arrays"]["points"]["range"]
+        point_bound = bound * peers["arrays"]["points"]["range"] if "points" in peers["arrays"] else 0.0
         started = time.perf_counter()
         simple.SaveData(agc, proxy=source, ArrayErrorBound=bound, MaxVertexError=point_bound)
         seconds = time.perf_counter() - started
         decoded = simple.OpenDataFile(agc)
-        measured = {k: 0.0 for k in originals}
         started = time.perf_counter()
-        restored = frames_of(decoded, times)
+        restored, _ = frames_of(decoded, times)
         decode_seconds = time.perf_counter() - started
-        for key, values in originals.items():
-            measured[key] = float(np.abs(restored[key].astype(np.float64) - values).max())
+        measured = {key: worst_error(restored[key], values) for key, values in originals.items()}
         simple.Delete(decoded)
         info = animgc.info(agc)
-        chunks = {a["name"]: a["bytes"] for a in info["blocks"][0]["arrays"]}
-        chunks["points"] = info["geometry_bytes"] + sum(c["bytes"] + 16 for c in info["chunks"] if c["type"] == "VCOR")
+        chunks = {}
+        for block in info["blocks"]:
+            for a in block["arrays"]:
+                chunks[a["name"]] = chunks.get(a["name"], 0) + a["bytes"]
+        chunks["points"] = info["geometry_bytes"] + sum(c["bytes"] + 16 for c in info["chunks"] if c["type"] in ("VCOR", "PREF"))
         result["animgc"][repr(bound)] = dict(bytes=os.path.getsize(agc), seconds=seconds, decode_seconds=decode_seconds,
                                              max_error=measured, chunk_bytes=chunks)
         print("%s %g: %d bytes in %.1f s" % (name, bound, os.path.getsize(agc), seconds), file=sys.stderr)
     simple.Delete(source)
     return result
+
+
+def over_bound(error, bound, spread):
+    """error in units of the bound (an array of one value must be exact)."""
+    return error / (bound * spread) if spread > 0 else (0.0 if error == 0 else float("inf"))
 
 
 def report(r):
@@ -116,8 +183,8 @@ def report(r):
         peer = r["peers"][bound]
         sz3 = sum(p["sz3"]["bytes"] for p in peer.values())
         zfp = sum(p["zfp"]["bytes"] for p in peer.values())
-        worst = max(ours["max_error"][k] / (float(bound) * arrays[k]["range"]) for k in arrays)
-        worst_sz3 = max(peer[k]["sz3"]["max_error"] / (float(bound) * arrays[k]["range"]) for k in arrays)
+        worst = max(over_bound(ours["max_error"][k], float(bound), arrays[k]["range"]) for k in arrays)
+        worst_sz3 = max(over_bound(peer[k]["sz3"]["max_error"], float(bound), arrays[k]["range"]) for k in arrays)
         arrays_alone = sum(ours["chunk_bytes"].get(k, 0) for k in arrays)
         print("| %s | %d | %d | %d | %d | **%.2fx** | %.2fx | %.1fx | %.3f, %.3f | %.1f, %.1f |" % (
             bound, ours["bytes"], sz3 + connectivity, zfp + connectivity, zstd + connectivity,
@@ -131,24 +198,57 @@ def report(r):
             p = r["peers"][bound][k]
             print("| %s | %s | %d | %d (%s) | %d | %.3f |" % (bound, k, ours["chunk_bytes"].get(k, 0), p["sz3"]["bytes"],
                                                              p["sz3"]["layout"], p["zfp"]["bytes"],
-                                                             ours["max_error"][k] / (float(bound) * arrays[k]["range"])))
+                                                             over_bound(ours["max_error"][k], float(bound), arrays[k]["range"])))
+
+
+# The solver outputs of issue 31 (animgc_tools.solver_outputs at its bench
+# size): name, the writer (meshio in its venv, or VTK's), its case.
+SOLVER_CASES = [("exodus", "vtk", "exodus"), ("legacy", "vtk", "legacy"), ("xdmf-dg", "meshio", "xdmf-dg"),
+                ("ucd", "meshio", "ucd"), ("image", "vtk", "vti")]
+
+
+def solver_inputs(names):
+    """Writes the chosen solver cases under build/bench-data/solver; returns (name, file) pairs."""
+    sys.path.insert(0, os.path.join(ROOT, "Python"))
+    from animgc_tools import solver_outputs
+    made = []
+    for name, writer, kind in SOLVER_CASES:
+        if names and name not in names:
+            continue
+        folder = os.path.join(ROOT, "build", "bench-data", "solver", name)
+        if os.path.isdir(folder):
+            for f in os.listdir(folder):
+                os.remove(os.path.join(folder, f))
+        written = solver_outputs.write_vtk_case(kind, folder, "bench") if writer == "vtk" else \
+            solver_outputs.write_meshio_case_in_venv(kind, folder, "bench")
+        if kind == "legacy":  # the first file's name; a series is opened as the list of its files
+            written = sorted(glob.glob(os.path.join(folder, "*.vtk")), key=lambda p: int(re.findall(r"\d+", p)[-1]))
+        made.append((name, written if isinstance(written, str) or len(written) > 1 else written[0]))
+    return made
 
 
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("inputs", nargs="*")
     parser.add_argument("--bounds", default="1e-2,1e-3,1e-4")
+    parser.add_argument("--solver", default=None, metavar="NAMES",
+                        help="the solver outputs (all, or some of %s, comma-separated) instead of the inputs"
+                        % ",".join(c[0] for c in SOLVER_CASES))
     parser.add_argument("--reuse-peers", action="store_true",
                         help="take the peers' figures from the last bench/results/arrays-<name>.json (they depend only on the data)")
     args = parser.parse_args()
-    inputs = args.inputs or [p for p in (os.path.join(ROOT, "..", "shared", "data", "plate", "plate.pvd"),
-                                         os.path.join(ROOT, "build", "bench-data", "plate-large", "plate-large.pvd"))
-                             if os.path.exists(p)]
+    if args.solver:
+        inputs = solver_inputs([] if args.solver == "all" else args.solver.split(","))
+    else:
+        inputs = [(None, os.path.abspath(p)) for p in args.inputs or [
+            p for p in (os.path.join(ROOT, "..", "shared", "data", "plate", "plate.pvd"),
+                        os.path.join(ROOT, "build", "bench-data", "plate-large", "plate-large.pvd")) if os.path.exists(p)]]
     peers_python = subprocess.run(["bash", os.path.join(HERE, "setup_peers.sh")], check=True, capture_output=True,
                                   text=True).stdout.strip()
     work = scratch_directory("animgc-arrays-")
-    for pvd in inputs:
-        r = run(os.path.abspath(pvd), [float(b) for b in args.bounds.split(",")], peers_python, work, args.reuse_peers)
+    for name, path in inputs:
+        r = run(path, [float(b) for b in args.bounds.split(",")], peers_python, work, args.reuse_peers,
+                name and "solver-" + name)
         with open(os.path.join(HERE, "results", "arrays-%s.json" % r["name"]), "w") as out:
             json.dump(r, out, indent=1)
         report(r)

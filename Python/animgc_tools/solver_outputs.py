@@ -67,18 +67,21 @@ def heat_run(points, tets, steps, deforming=False):
     return frames
 
 
-def remeshed_run(steps):
+def remeshed_run(steps, box=(5, 4, 3), growth=1):
     """A mesh that changes every step (as AMR or remeshing gives): step s
-    has a box of 5 + s points along x, with a temperature point field and a
-    density cell field."""
+    has a box of box[0] + growth x s points along x, with a temperature
+    point field and density, pressure and energy cell fields."""
     frames = []
     for s in range(steps):
-        points, tets = box_mesh(nx=5 + s, ny=4, nz=3)
+        points, tets = box_mesh(nx=box[0] + growth * s, ny=box[1], nz=box[2])
         t = 0.1 * (s + 1)
         temperature = 300.0 + 50.0 * np.sin(3.0 * points[:, 0] + t)
-        density = (1.0 + 0.1 * points[tets].mean(axis=1)[:, 1] * t).astype(np.float64)
-        frames.append({"time": t, "points": points, "tets": tets,
-                       "point_data": {"Temperature": temperature}, "cell_data": {"Density": density}})
+        centres = points[tets].mean(axis=1)
+        density = (1.0 + 0.1 * centres[:, 1] * t).astype(np.float64)
+        pressure = 1e5 * (1.0 + 0.2 * np.exp(-((centres[:, 0] - 0.3 * t) ** 2) / 0.05) * np.cos(4.0 * centres[:, 2]))
+        energy = pressure / (0.4 * density)
+        frames.append({"time": t, "points": points, "tets": tets, "point_data": {"Temperature": temperature},
+                       "cell_data": {"Density": density, "Pressure": pressure, "Energy": energy}})
     return frames
 
 
@@ -129,17 +132,53 @@ def write_ucd_series(folder, frames, name="UCD"):
     return paths
 
 
-def write_meshio_case(kind, folder):
+# The sizes of the cases: "test" (small, for the test suite) and "bench"
+# (the shapes of the solver outputs issue 31 measured: a 21-step Exodus run
+# of about 3,800 points, a 5-step P1-DG checkpoint of 3,072 cells, a
+# 251-step diffusion series of 864 points, an 11-step remeshed run of
+# 5-9k points, an image-data sequence). Per case: box points along x, y, z
+# and the steps.
+SIZES = {
+    "test": {"box": (9, 7, 4), "exodus": 10, "legacy": 8, "xdmf": 12, "xdmf-dg": 5, "xml": 8, "ensight": 6,
+             "dg-box": (9, 7, 4), "legacy-box": (9, 7, 4), "ucd": (6, (5, 4, 3), 1), "grid": ((12, 9, 5), 6)},
+    "bench": {"box": (22, 13, 13), "exodus": 21, "legacy": 251, "xdmf": 12, "xdmf-dg": 5, "xml": 8, "ensight": 6,
+              "dg-box": (9, 9, 9), "legacy-box": (12, 9, 8), "ucd": (11, (25, 14, 14), 2), "grid": ((48, 40, 24), 12)},
+}
+
+
+def write_meshio_case(kind, folder, size="test"):
     os.makedirs(folder, exist_ok=True)
-    points, tets = box_mesh()
+    sizes = SIZES[size]
+    points, tets = box_mesh(*sizes["box"])
     if kind == "xdmf":
-        return [write_xdmf(folder, points, tets, heat_run(points, tets, 12))]
+        return [write_xdmf(folder, points, tets, heat_run(points, tets, sizes["xdmf"]))]
     if kind == "xdmf-dg":
-        dg_points, dg_tets, frames = dg_copy(points, tets, heat_run(points, tets, 5))
+        points, tets = box_mesh(*sizes["dg-box"])
+        dg_points, dg_tets, frames = dg_copy(points, tets, heat_run(points, tets, sizes["xdmf-dg"]))
         return [write_xdmf(folder, dg_points, dg_tets, frames, name="dg")]
     if kind == "ucd":
-        return write_ucd_series(folder, remeshed_run(6))
+        steps, box, growth = sizes["ucd"]
+        return write_ucd_series(folder, remeshed_run(steps, box, growth))
     raise SystemExit("unknown meshio case %r (xdmf, xdmf-dg, ucd)" % kind)
+
+
+def write_meshio_case_in_venv(kind, folder, size="test"):
+    """write_meshio_case run in the writers' venv (scripts/setup-writers.sh,
+    made on first use); returns the files written."""
+    import subprocess
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    done = subprocess.run(["bash", os.path.join(root, "scripts", "setup-writers.sh")],
+                          capture_output=True, text=True, timeout=900)
+    if done.returncode != 0:
+        raise RuntimeError("setup-writers.sh failed: " + done.stderr[-2000:])
+    python = done.stdout.strip().splitlines()[-1]
+    env = dict(os.environ, PYTHONPATH=os.path.join(root, "Python"))
+    env.pop("LD_PRELOAD", None)
+    done = subprocess.run([python, "-m", "animgc_tools.solver_outputs", kind, folder, size],
+                          capture_output=True, text=True, env=env, timeout=600)
+    if done.returncode != 0:
+        raise RuntimeError("the meshio writer failed: " + done.stderr[-2000:])
+    return done.stdout.split()
 
 
 # ---- VTK writers (run under pvpython) -------------------------------------
@@ -165,20 +204,24 @@ def to_vtk_grid(points, tets, point_data, cell_data):
     return grid
 
 
-def write_vtk_case(kind, folder):
+def write_vtk_case(kind, folder, size="test"):
     """Writes a case with VTK's writers; returns the file a user opens."""
     os.makedirs(folder, exist_ok=True)
-    points, tets = box_mesh()
+    sizes = SIZES[size]
+    points, tets = box_mesh(*sizes["box"])
     if kind in ("exodus", "exodus-deforming"):
-        return write_exodus(folder, points, tets, heat_run(points, tets, 10, deforming=kind.endswith("deforming")))
+        return write_exodus(folder, points, tets,
+                            heat_run(points, tets, sizes["exodus"], deforming=kind.endswith("deforming")))
     if kind == "legacy":
-        return write_legacy_series(folder, points, tets, heat_run(points, tets, 8))
+        points, tets = box_mesh(*sizes["legacy-box"])
+        return write_legacy_series(folder, points, tets, heat_run(points, tets, sizes["legacy"]))
     if kind in ("vti", "vtr", "vts"):
-        return write_structured_pvd(folder, kind)
+        dims, steps = sizes["grid"]
+        return write_structured_pvd(folder, kind, steps, dims)
     if kind in ("vtu", "vtp", "pvtu"):
-        return write_xml_pvd(folder, kind, points, tets, heat_run(points, tets, 8, deforming=True))
+        return write_xml_pvd(folder, kind, points, tets, heat_run(points, tets, sizes["xml"], deforming=True))
     if kind == "ensight":
-        return write_ensight(folder, points, tets, heat_run(points, tets, 6))
+        return write_ensight(folder, points, tets, heat_run(points, tets, sizes["ensight"]))
     raise SystemExit("unknown VTK case %r" % kind)
 
 
@@ -316,14 +359,13 @@ def write_legacy_series(folder, points, tets, frames):
     return paths[0]
 
 
-def write_structured_pvd(folder, kind, steps=6):
+def write_structured_pvd(folder, kind, steps=6, dims=(12, 9, 5)):
     """A .pvd of image, rectilinear or structured grids with a travelling wave."""
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonCore import vtkPoints
     from vtkmodules.vtkCommonDataModel import vtkImageData, vtkRectilinearGrid, vtkStructuredGrid
     from vtkmodules.vtkIOXML import vtkXMLImageDataWriter, vtkXMLRectilinearGridWriter, vtkXMLStructuredGridWriter
     from animgc_tools import collection
-    dims = (12, 9, 5)
     xs, ys, zs = (np.linspace(0.0, 1.0, dims[0]) ** 1.2, np.linspace(0.0, 0.7, dims[1]), np.linspace(0.0, 0.3, dims[2]))
     grid_points = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), axis=-1).transpose(2, 1, 0, 3).reshape(-1, 3)
     entries = []
@@ -333,7 +375,7 @@ def write_structured_pvd(folder, kind, steps=6):
             data = vtkImageData()
             data.SetDimensions(*dims)
             data.SetOrigin(0.5, -0.25, 0.0)
-            data.SetSpacing(0.1, 0.08, 0.075)
+            data.SetSpacing(1.2 / dims[0], 0.72 / dims[1], 0.375 / dims[2])  # 0.1, 0.08, 0.075 at the test size
             at = np.array([data.GetPoint(i) for i in range(data.GetNumberOfPoints())])
             writer = vtkXMLImageDataWriter()
         elif kind == "vtr":
@@ -353,7 +395,7 @@ def write_structured_pvd(folder, kind, steps=6):
             data.SetPoints(vtk_points)
             at = moved
             writer = vtkXMLStructuredGridWriter()
-        wave = np.sin(4.0 * at[:, 0] - 3.0 * t) * np.cos(3.0 * at[:, 1])
+        wave = np.sin(4.0 * at[:, 0] - 3.0 * t) * np.cos(3.0 * at[:, 1] + 2.0 * at[:, 2])
         array = numpy_support.numpy_to_vtk(wave.astype(np.float32), deep=1)
         array.SetName("Wave")
         data.GetPointData().AddArray(array)
@@ -370,7 +412,7 @@ def write_structured_pvd(folder, kind, steps=6):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        raise SystemExit("usage: python -m animgc_tools.solver_outputs KIND FOLDER")
-    for written in write_meshio_case(sys.argv[1], sys.argv[2]):
+    if len(sys.argv) not in (3, 4):
+        raise SystemExit("usage: python -m animgc_tools.solver_outputs KIND FOLDER [test|bench]")
+    for written in write_meshio_case(*sys.argv[1:]):
         print(written)

@@ -258,7 +258,7 @@ TEST(ArrayCodec, FileRoundTripKeepsExactArraysExact)
   int bary = 0;
   for (const ChunkSummary& c : file.Chunks)
   {
-    bary += c.Type == chunk::BoundedArray;
+    bary += c.Type == chunk::BoundedArray || c.Type == chunk::PredictedArray;
   }
   EXPECT_EQ(bary, 1) << "only Temperature is coded under a bound";
   EXPECT_GT(outcome.File.BoundedArrayBytes, 0u);

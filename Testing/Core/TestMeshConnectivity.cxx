@@ -261,20 +261,49 @@ TEST(MeshConnectivity, CellsListedInRowsAreCodedByThePreviousCellsShape)
   const std::int64_t points = (n + 1) * (n + 1) * (n + 1);
   const std::int64_t cells = 6 * n * n * n;
   // In rows, each tetrahedron is its predecessor shifted by one point except
-  // where a row of the grid ends: the patterned coding (3) is chosen and
-  // spends far less than the general coding's byte or more per tetrahedron.
+  // where a row of the grid ends: a predicted coding (3: the previous cell's
+  // shape; 4: a lagged cell's shape and step) is chosen and spends far less
+  // than the general coding's byte or more per tetrahedron.
   const Topology rows = GridTetrahedra(n, true);
   const CodedTopology inRows = CodeTopology(rows, points);
   EXPECT_EQ(inRows.Decoded, rows);
-  EXPECT_EQ(inRows.Coding, 3);
+  EXPECT_TRUE(inRows.Coding == 3 || inRows.Coding == 4) << int(inRows.Coding);
   EXPECT_LT(inRows.Chunk.size(), static_cast<std::size_t>(cells / 8));
-  // Hexahedron by hexahedron, neighbours differ in shape; with random
-  // corners, a predecessor's shape only adds noise: the general coding (0)
-  // is kept there, and both round trip.
+  // Hexahedron by hexahedron, each cut alike: a cell is the one six before
+  // shifted by one point, so the lagged coding (4) predicts it exactly,
+  // where the previous cell's shape differs.
   const Topology byHex = GridTetrahedra(n, false);
   const CodedTopology perHex = CodeTopology(byHex, points);
   EXPECT_EQ(perHex.Decoded, byHex);
-  EXPECT_GT(perHex.Chunk.size(), inRows.Chunk.size() * 4);
+  EXPECT_EQ(perHex.Coding, 4);
+  EXPECT_LT(perHex.Chunk.size(), static_cast<std::size_t>(cells / 8));
+  // Rows whose hexahedra come in a random order: the previous cell's shape
+  // still predicts, but the steps from cell to cell are random, and a lagged
+  // step's prediction only adds noise: coding 3 is kept, and round trips.
+  Topology shuffled;
+  shuffled.Kind = rows.Kind;
+  shuffled.Lists.resize(1);
+  shuffled.Lists[0].Offsets = { 0 };
+  std::vector<std::int64_t> order(static_cast<std::size_t>(n * n * n));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(3));
+  for (int tet = 0; tet < 6; ++tet)
+  {
+    for (std::int64_t hex : order)
+    {
+      const std::int64_t c = tet * n * n * n + hex;
+      const auto& from = rows.Lists[0];
+      shuffled.Lists[0].Connectivity.insert(shuffled.Lists[0].Connectivity.end(), from.Connectivity.begin() + from.Offsets[c],
+        from.Connectivity.begin() + from.Offsets[c + 1]);
+      shuffled.Lists[0].Offsets.push_back(static_cast<std::int64_t>(shuffled.Lists[0].Connectivity.size()));
+      shuffled.CellTypes.push_back(10);
+    }
+  }
+  const CodedTopology shuffledCoded = CodeTopology(shuffled, points);
+  EXPECT_EQ(shuffledCoded.Decoded, shuffled);
+  EXPECT_EQ(shuffledCoded.Coding, 3);
+  // With random corners, a predecessor's shape only adds noise: the
+  // general coding (0) is kept there, and it round trips.
   Topology scattered = rows;
   std::mt19937 rng(7);
   std::uniform_int_distribution<std::int64_t> anyPoint(0, points - 1);

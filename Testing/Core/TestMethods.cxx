@@ -315,7 +315,7 @@ TEST(ArrayCoders, AToyCoderIsChosenWhenSmallerThroughOneRegistration)
   EncoderOptions options;
   options.ArrayErrors.Absolute["Small"] = 2e-3;
   const CompressedSequence before = CompressedSequence::FromBytes(EncodeSequence(sheet, options).File);
-  EXPECT_TRUE(test::HasChunk(before, chunk::BoundedArray));
+  EXPECT_TRUE(test::HasChunk(before, chunk::BoundedArray) || test::HasChunk(before, chunk::PredictedArray));
   EXPECT_FALSE(test::HasChunk(before, ToyArrayChunk));
 
   RegisterArrayCoder(std::make_unique<ToyArrayCoder>()); // the one line a new coder needs
@@ -325,6 +325,7 @@ TEST(ArrayCoders, AToyCoderIsChosenWhenSmallerThroughOneRegistration)
   const CompressedSequence after = CompressedSequence::FromBytes(file);
   EXPECT_TRUE(test::HasChunk(after, ToyArrayChunk));
   EXPECT_FALSE(test::HasChunk(after, chunk::BoundedArray));
+  EXPECT_FALSE(test::HasChunk(after, chunk::PredictedArray));
   EXPECT_LT(after.ArrayBytes[0], before.ArrayBytes[0]);
   for (std::int64_t f = 0; f < sheet.NumberOfFrames(); ++f)
   {

@@ -18,24 +18,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 ARRAY_BOUND = 1e-4  # the writer's default ArrayErrorBound, relative to each array's range
 
 
-def writers_python():
-    """The venv with meshio (scripts/setup-writers.sh), made on first use."""
-    done = subprocess.run(["bash", os.path.join(ROOT, "scripts", "setup-writers.sh")],
-                          capture_output=True, text=True, timeout=900)
-    if done.returncode != 0:
-        raise RuntimeError("setup-writers.sh failed: " + done.stderr[-2000:])
-    return done.stdout.strip().splitlines()[-1]
-
-
 def meshio_case(kind):
-    folder = os.path.join(WORK, "meshio-" + kind)
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "Python"))
-    env.pop("LD_PRELOAD", None)
-    done = subprocess.run([writers_python(), "-m", "animgc_tools.solver_outputs", kind, folder],
-                          capture_output=True, text=True, env=env, timeout=300)
-    if done.returncode != 0:
-        raise RuntimeError("the meshio writer failed: " + done.stderr[-2000:])
-    return done.stdout.split()
+    return solver_outputs.write_meshio_case_in_venv(kind, os.path.join(WORK, "meshio-" + kind))
 
 
 def frames(proxy):

@@ -93,7 +93,7 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     std::shared_ptr<const DecodedArray> bounded = ParseBoundedArray(c.Reader(), *coder, s.Header);
     ArrayTrack track;
     track.Info = bounded->Info;
-    track.Constant = false;
+    track.Constant = bounded->Constant;
     s.Arrays.push_back(std::move(track));
     s.Bounded.push_back(std::move(bounded));
     s.ArrayBytes.push_back(c.Size + ChunkOverhead);

@@ -1,6 +1,7 @@
 #include "animgc/file/FileWriter.h"
 
 #include "animgc/format/Container.h"
+#include "animgc/methods/ArrayCoder.h"
 #include "animgc/methods/Corrections.h"
 
 #include <string>
@@ -43,7 +44,7 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& s
   for (const SideChunk& c : sideChunks)
   {
     container.Add(c.Type, c.Payload);
-    if (c.Type == std::string(chunk::BoundedArray))
+    if (ArrayCoderOfChunk(c.Type))
     {
       result.BoundedArrayBytes += c.Payload.size() + ChunkOverhead;
     }

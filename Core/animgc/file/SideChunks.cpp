@@ -67,28 +67,51 @@ enum class CellListCoding : std::uint8_t
   Triangles = 1,          // EncodeTriangles: Draco's Edgebreaker, original orders kept
   TrianglesCoderOrder = 2, // EncodeTrianglesInCoderOrder (PreservePointOrder off)
   GeneralPatterned = 3,   // EncodeCellList with each cell's shape predicted from the previous cell's
+  GeneralLagged = 4,      // EncodeCellList with each cell predicted from the cell a lag before (format 1.4)
 };
 
 /// Positions in a cell with a model of their own (later ones share the last):
 /// a tetrahedron's or hexahedron's corners differ in their typical offsets.
 constexpr std::size_t CornerModels = 8;
+// The lags a lagged cell list tries, on its first cells: a grid cut into
+// cells of one pattern (a box into six tetrahedra per hexahedron, five, or
+// two prisms) lists like cells that far apart.
+constexpr std::int64_t CellLags[] = { 2, 3, 4, 5, 6, 8, 10, 12, 24 };
+constexpr std::int64_t CellsToChooseLag = 8192;
+constexpr std::uint32_t MaxCellLag = 1u << 16;
+
+/// How a cell list's cells are predicted: Lag 0, not at all; else a cell's
+/// other indices are predicted by its first plus the offsets of the cell
+/// Lag before from that cell's first, when both have the same size; with
+/// FirstDelta, its first index's step from the previous cell is also
+/// predicted by that cell's step.
+struct CellPrediction
+{
+  std::int64_t Lag = 0;
+  bool FirstDelta = false;
+};
 
 /// Cell lists coded as cell sizes and index deltas with adaptive integer
 /// models: a cell's first index relative to the previous cell's first, the
 /// others relative to their cell's first. Mesh files list neighbouring
-/// cells together, so the deltas are small. Patterned (coding 3), a cell's
-/// other indices are predicted by its first plus the previous cell's
-/// offsets from its own first when both cells have the same size: a mesh
-/// cut from a structured grid lists its cells in rows of equal shape, where
-/// the prediction is exact; each corner position has its own model.
-/// Returns nothing when a patterned residual does not fit 32 bits.
-std::optional<Bytes> EncodeCellList(const CellList& list, bool patterned)
+/// cells together, so the deltas are small. Predicted from the previous
+/// cell (coding 3), a mesh cut from a structured grid in rows of equal
+/// shape is predicted exactly; from a cell a lag before (coding 4), so is
+/// a grid whose every hexahedron is cut alike. Each corner position has its
+/// own model. Returns nothing when a residual does not fit 32 bits.
+std::optional<Bytes> EncodeCellList(const CellList& list, CellPrediction prediction, std::int64_t cells)
 {
   RangeEncoder encoder;
   IntegerModel sizes, firsts;
-  std::vector<IntegerModel> others(patterned ? CornerModels : 1);
-  std::int64_t previousFirst = 0, previousBegin = 0, previousSize = 0;
-  for (std::int64_t c = 0; c < list.NumberOfCells(); ++c)
+  std::vector<IntegerModel> others(prediction.Lag > 0 ? CornerModels : 1);
+  std::int64_t previousFirst = 0, previousCell = -1;
+  const std::int64_t lag = prediction.Lag;
+  const auto fits = [](std::int64_t v) {
+    return v <= std::numeric_limits<std::int32_t>::max() && v >= std::numeric_limits<std::int32_t>::min();
+  };
+  // The first index of each cell coded so far that holds one, for the lag's reference.
+  std::vector<std::int64_t> firstOf(static_cast<std::size_t>(cells), -1);
+  for (std::int64_t c = 0; c < cells; ++c)
   {
     const std::int64_t begin = list.Offsets[c], end = list.Offsets[c + 1];
     sizes.Encode(encoder, static_cast<std::uint32_t>(end - begin));
@@ -97,14 +120,29 @@ std::optional<Bytes> EncodeCellList(const CellList& list, bool patterned)
       continue;
     }
     const std::int64_t first = list.Connectivity[begin];
-    firsts.Encode(encoder, ZigZag(static_cast<std::int32_t>(first - previousFirst)));
-    const bool predicted = patterned && end - begin == previousSize;
+    firstOf[static_cast<std::size_t>(c)] = first;
+    // Coding 3 refers to the previous cell that holds points.
+    const std::int64_t reference = prediction.FirstDelta ? c - lag : previousCell;
+    const bool shaped = lag > 0 && reference >= 0 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
+      list.Offsets[reference + 1] - list.Offsets[reference] == end - begin;
+    std::int64_t step = first - previousFirst;
+    if (prediction.FirstDelta && reference >= 1 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
+      firstOf[static_cast<std::size_t>(reference - 1)] >= 0 && firstOf[static_cast<std::size_t>(c - 1)] >= 0)
+    {
+      step -= firstOf[static_cast<std::size_t>(reference)] - firstOf[static_cast<std::size_t>(reference - 1)];
+    }
+    if (!fits(step))
+    {
+      return std::nullopt;
+    }
+    firsts.Encode(encoder, ZigZag(static_cast<std::int32_t>(step)));
     for (std::int64_t k = begin + 1; k < end; ++k)
     {
       const std::int64_t offset = list.Connectivity[k] - first;
-      const std::int64_t prediction = predicted ? list.Connectivity[previousBegin + (k - begin)] - previousFirst : 0;
-      const std::int64_t residual = offset - prediction;
-      if (residual > std::numeric_limits<std::int32_t>::max() || residual < std::numeric_limits<std::int32_t>::min())
+      const std::int64_t predicted =
+        shaped ? list.Connectivity[list.Offsets[reference] + (k - begin)] - firstOf[static_cast<std::size_t>(reference)] : 0;
+      const std::int64_t residual = offset - predicted;
+      if (!fits(residual))
       {
         return std::nullopt;
       }
@@ -112,8 +150,7 @@ std::optional<Bytes> EncodeCellList(const CellList& list, bool patterned)
       model.Encode(encoder, ZigZag(static_cast<std::int32_t>(residual)));
     }
     previousFirst = first;
-    previousBegin = begin;
-    previousSize = end - begin;
+    previousCell = c;
   }
   return encoder.Finish();
 }
@@ -124,17 +161,43 @@ struct GeneralCellList
   Bytes Stream;
 };
 
-/// The patterned coding wins on meshes listed in rows and loses a little on
-/// others: the smaller stream is kept.
+/// The smallest stream of the codings of any cells: none, predicted from
+/// the previous cell, or from the cell a lag before (the lag that codes the
+/// first cells best).
 GeneralCellList EncodeGeneralCellList(const CellList& list)
 {
-  Bytes general = *EncodeCellList(list, false);
-  std::optional<Bytes> patterned = EncodeCellList(list, true);
-  if (patterned && patterned->size() < general.size())
+  const std::int64_t cells = list.NumberOfCells();
+  GeneralCellList best{ CellListCoding::General, *EncodeCellList(list, {}, cells) };
+  const auto keep = [&](CellListCoding coding, std::optional<Bytes> stream) {
+    if (stream && stream->size() < best.Stream.size())
+    {
+      best = { coding, std::move(*stream) };
+    }
+  };
+  keep(CellListCoding::GeneralPatterned, EncodeCellList(list, { 1, false }, cells));
+  std::int64_t bestLag = 0;
+  std::size_t bestSize = std::numeric_limits<std::size_t>::max();
+  for (std::int64_t lag : CellLags)
   {
-    return { CellListCoding::GeneralPatterned, std::move(*patterned) };
+    const std::optional<Bytes> trial = EncodeCellList(list, { lag, true }, std::min(cells, CellsToChooseLag));
+    if (lag < cells && trial && trial->size() < bestSize)
+    {
+      bestSize = trial->size();
+      bestLag = lag;
+    }
   }
-  return { CellListCoding::General, std::move(general) };
+  if (bestLag > 0)
+  {
+    std::optional<Bytes> lagged = EncodeCellList(list, { bestLag, true }, cells);
+    if (lagged)
+    {
+      ByteWriter w;
+      w.U32(static_cast<std::uint32_t>(bestLag));
+      w.Raw(lagged->data(), lagged->size());
+      keep(CellListCoding::GeneralLagged, std::move(w.Data));
+    }
+  }
+  return best;
 }
 
 CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t numberOfPoints)
@@ -165,40 +228,71 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     }
     return list;
   }
-  const bool patterned = coding == static_cast<std::uint8_t>(CellListCoding::GeneralPatterned);
-  if (coding != static_cast<std::uint8_t>(CellListCoding::General) && !patterned)
+  CellPrediction prediction;
+  if (coding == static_cast<std::uint8_t>(CellListCoding::GeneralPatterned))
+  {
+    prediction = { 1, false };
+  }
+  else if (coding != static_cast<std::uint8_t>(CellListCoding::General) &&
+    coding != static_cast<std::uint8_t>(CellListCoding::GeneralLagged))
   {
     r.Fail("unknown cell list coding " + std::to_string(coding));
   }
-  const std::uint64_t size = r.Count(1);
+  std::uint64_t size = r.Count(1);
+  if (coding == static_cast<std::uint8_t>(CellListCoding::GeneralLagged))
+  {
+    const std::uint32_t lag = r.U32();
+    if (lag < 1 || lag > MaxCellLag || size < 4)
+    {
+      r.Fail("a cell list lag of " + std::to_string(lag));
+    }
+    prediction = { static_cast<std::int64_t>(lag), true };
+    size -= 4;
+  }
   const std::uint8_t* stream = r.Take(size);
   RangeDecoder decoder(stream, size, "connectivity");
   IntegerModel sizes, firsts;
-  std::vector<IntegerModel> others(patterned ? CornerModels : 1);
+  std::vector<IntegerModel> others(prediction.Lag > 0 ? CornerModels : 1);
   CellList list;
-  std::int64_t previousFirst = 0, previousBegin = 0, previousSize = 0;
-  for (std::uint64_t c = 0; c < cells; ++c)
+  std::vector<std::int64_t> firstOf;
+  std::int64_t previousFirst = 0, previousCell = -1;
+  for (std::uint64_t u = 0; u < cells; ++u)
   {
+    const std::int64_t c = static_cast<std::int64_t>(u);
     const std::uint32_t n = sizes.Decode(decoder);
     if (list.Connectivity.size() + n > indices)
     {
       r.Fail("cells hold more indices than announced");
     }
+    firstOf.push_back(-1);
     if (n > 0)
     {
       const std::int64_t begin = static_cast<std::int64_t>(list.Connectivity.size());
-      const std::int64_t first = previousFirst + UnZigZag(firsts.Decode(decoder));
+      const std::int64_t reference = prediction.FirstDelta ? c - prediction.Lag : previousCell;
+      const bool shaped = prediction.Lag > 0 && reference >= 0 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
+        list.Offsets[reference + 1] - list.Offsets[reference] == static_cast<std::int64_t>(n);
+      std::int64_t step = UnZigZag(firsts.Decode(decoder));
+      if (prediction.FirstDelta && reference >= 1 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
+        firstOf[static_cast<std::size_t>(reference - 1)] >= 0 && firstOf[static_cast<std::size_t>(c - 1)] >= 0)
+      {
+        step += firstOf[static_cast<std::size_t>(reference)] - firstOf[static_cast<std::size_t>(reference - 1)];
+      }
+      const std::int64_t first = previousFirst + step;
+      if (std::abs(first) > static_cast<std::int64_t>(MaxPoints) * 4)
+      {
+        r.Fail("a cell's first index is out of range");
+      }
       list.Connectivity.push_back(first);
-      const bool predicted = patterned && static_cast<std::int64_t>(n) == previousSize;
+      firstOf.back() = first;
       for (std::uint32_t k = 1; k < n; ++k)
       {
-        const std::int64_t prediction = predicted ? list.Connectivity[previousBegin + k] - previousFirst : 0;
+        const std::int64_t predicted =
+          shaped ? list.Connectivity[list.Offsets[reference] + k] - firstOf[static_cast<std::size_t>(reference)] : 0;
         IntegerModel& model = others[std::min<std::size_t>(k - 1, others.size() - 1)];
-        list.Connectivity.push_back(first + prediction + UnZigZag(model.Decode(decoder)));
+        list.Connectivity.push_back(first + predicted + UnZigZag(model.Decode(decoder)));
       }
       previousFirst = first;
-      previousBegin = begin;
-      previousSize = n;
+      previousCell = c;
     }
     list.Offsets.push_back(static_cast<std::int64_t>(list.Connectivity.size()));
   }
@@ -547,10 +641,12 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
   }
   for (const ArrayTrack& track : s.Arrays)
   {
+    Bytes exact = SerializeArray(track);
     const auto bound = bounds.find({ track.Info.Where, track.Info.Name });
     if (bound != bounds.end() && MayBeBounded(track))
     {
-      // The smallest payload of the coders that code it.
+      // The smallest payload of the coders that code it, unless the exact
+      // values take less (values of few digits compress well losslessly).
       std::optional<Bytes> smallest;
       const ArrayCoder* chosen = nullptr;
       for (const ArrayCoder* coder : ArrayCoders())
@@ -562,13 +658,13 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
           chosen = coder;
         }
       }
-      if (chosen)
+      if (chosen && smallest->size() < exact.size())
       {
         chunks.push_back({ chosen->ChunkType(), SerializeBoundedArray(track.Info, *smallest) });
         continue;
       }
     }
-    chunks.push_back({ chunk::Array, SerializeArray(track) });
+    chunks.push_back({ chunk::Array, std::move(exact) });
   }
   return chunks;
 }

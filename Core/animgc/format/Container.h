@@ -13,7 +13,7 @@ namespace animgc
 
 constexpr std::array<std::uint8_t, 8> FileMagic{ 0x89, 'A', 'G', 'C', 0x0D, 0x0A, 0x1A, 0x0A };
 constexpr std::uint16_t FormatMajorVersion = 1;
-constexpr std::uint16_t FormatMinorVersion = 3;
+constexpr std::uint16_t FormatMinorVersion = 4;
 /// Bytes before the first chunk: magic and two version numbers.
 constexpr std::size_t FilePreambleSize = 12;
 /// Bytes around a payload: type (4), length (8) and CRC (4).
@@ -29,7 +29,8 @@ constexpr const char* Block = "BLCK"; // the header of each further block
 constexpr const char* Topology = "TOPO";
 constexpr const char* Tree = "TREE"; // the composite or structured dataset the mesh was flattened from
 constexpr const char* Array = "ARAY";
-constexpr const char* BoundedArray = "BARY"; // an array coded under an error bound
+constexpr const char* BoundedArray = "BARY"; // an array coded under an error bound (trajectory PCA)
+constexpr const char* PredictedArray = "BPRD"; // an array coded under an error bound (prediction)
 constexpr const char* PointReference = "PREF"; // the points are this reference plus a displacement array
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";

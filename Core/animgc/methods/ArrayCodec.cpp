@@ -1,5 +1,7 @@
 #include "animgc/methods/ArrayCodec.h"
 
+#include "animgc/methods/ArrayLevels.h"
+
 #include "animgc/analysis/Pca.h"
 #include "animgc/Errors.h"
 #include "animgc/coding/RangeCoder.h"
@@ -19,12 +21,7 @@ namespace animgc
 
 namespace
 {
-// The residual step leaves the bound a margin for the rounding of the
-// prediction (the decoder computes it with the same code, in the same order).
-constexpr double StepShrink = 1.0 - 1.0 / (1 << 20);
-// Bounds finer than this fraction of the range are stored losslessly: the
-// levels must fit the integer coder, and float32 values hold no more.
-constexpr double FinestRelativeBound = 1.0 / (1 << 26);
+using namespace levels;
 constexpr int MaxBasisVectors = 128;
 constexpr Eigen::Index MaxPcaColumns = 4096; // the Gram matrix of more columns is not worth it
 // Quantization of the prediction, as fractions of the bound: coarse enough
@@ -33,69 +30,12 @@ constexpr Eigen::Index MaxPcaColumns = 4096; // the Gram matrix of more columns 
 constexpr double BasisStepOfBound = 0.125;  // at the basis vector's largest coefficient
 constexpr double CoefficientStepOfBound = 2.0;
 constexpr double MeanStepOfBound = 0.5;
-constexpr double LargestLevel = double(1 << 27);
 constexpr std::uint64_t MaxValues = std::uint64_t(1) << 34; // per array and block
-// Frames whose residual levels share one range-coder stream: the adaptive
-// models learn once per group instead of once per frame (2.6 % smaller on
-// plate), and a frame decodes with at most FramesPerStream - 1 others.
-constexpr std::int64_t FramesPerStream = 16;
-constexpr std::uint32_t MaxFramesPerStream = 1u << 16;
-
 bool IsIdName(const std::string& name)
 {
   return name == "GlobalIds" || name == "GlobalPointIds" || name == "GlobalCellIds" || name == "PedigreeIds" ||
     name.rfind("vtkOriginal", 0) == 0 || name == "vtkGhostType" || name == "vtkValidPointMask";
 }
-
-/// value in the array's type, as the reader outputs it.
-double Rounded(double value, ScalarType type)
-{
-  return type == ScalarType::Float ? static_cast<double>(static_cast<float>(value)) : value;
-}
-
-std::uint32_t Signed(std::int64_t v)
-{
-  return ZigZag(static_cast<std::int32_t>(v));
-}
-
-/// The bits an adaptive integer coder spends on a set of levels, estimated
-/// from their bit lengths (IntegerModel codes the length, then the bits
-/// below the leading one).
-class LevelCost
-{
-public:
-  void Add(std::int64_t level)
-  {
-    std::uint32_t z = Signed(level);
-    int length = 0;
-    while (z)
-    {
-      ++length;
-      z >>= 1;
-    }
-    ++Lengths[static_cast<std::size_t>(length)];
-  }
-  double Bits() const
-  {
-    double n = 0.0, bits = 0.0;
-    for (std::size_t l = 0; l < Lengths.size(); ++l)
-    {
-      n += static_cast<double>(Lengths[l]);
-      bits += static_cast<double>(Lengths[l]) * static_cast<double>(l > 0 ? l - 1 : 0);
-    }
-    for (std::int64_t c : Lengths)
-    {
-      if (c > 0)
-      {
-        bits -= static_cast<double>(c) * std::log2(static_cast<double>(c) / n);
-      }
-    }
-    return bits;
-  }
-
-private:
-  std::array<std::int64_t, 34> Lengths{};
-};
 
 /// Cost of columns x n levels coded in one stream, as they are and as
 /// differences from the previous entry of their column: {as is, differences}.
@@ -116,28 +56,6 @@ std::array<double, 2> ColumnCosts(std::int64_t columns, std::int64_t n, const Le
   }
   return { plain.Bits(), differences.Bits() };
 }
-
-/// Levels coded with three adaptive models chosen by the previous symbol's size.
-class LevelCoder
-{
-public:
-  void Encode(RangeEncoder& encoder, std::int64_t level)
-  {
-    const std::uint32_t z = Signed(level);
-    Models[Context].Encode(encoder, z);
-    Context = z == 0 ? 0 : z < 5 ? 1 : 2;
-  }
-  std::int64_t Decode(RangeDecoder& decoder)
-  {
-    const std::uint32_t z = Models[Context].Decode(decoder);
-    Context = z == 0 ? 0 : z < 5 ? 1 : 2;
-    return UnZigZag(z);
-  }
-
-private:
-  std::array<IntegerModel, 3> Models;
-  int Context = 0;
-};
 
 /// The prediction of value (row, col) from the dequantized mean, basis and
 /// coefficients: one function for the encoder and the decoder, so that both
@@ -204,7 +122,7 @@ bool MayBeBounded(const ArrayTrack& track)
 {
   const ArrayInfo& info = track.Info;
   constexpr std::uint8_t globalIds = 5, pedigreeIds = 6;
-  return !track.Constant && (info.Type == ScalarType::Float || info.Type == ScalarType::Double) &&
+  return (info.Type == ScalarType::Float || info.Type == ScalarType::Double) &&
     (info.Where == Association::Point || info.Where == Association::Cell) && info.Role != globalIds &&
     info.Role != pedigreeIds && !IsIdName(info.Name) && !track.Frames.empty();
 }
@@ -499,7 +417,7 @@ std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound)
   const std::int64_t tuples = track.Frames.front().Tuples;
   const int c = track.Info.Components;
   const std::int64_t cols = frames * c;
-  if (!(bound > 0.0) || !std::isfinite(bound) || tuples <= 0 || !MayBeBounded(track))
+  if (!(bound > 0.0) || !std::isfinite(bound) || tuples <= 0 || !MayBeBounded(track) || track.Constant)
   {
     return std::nullopt;
   }
@@ -616,7 +534,7 @@ std::optional<PointReference> FindPointReference(const Sequence& sequence, const
   for (const ArrayTrack& track : sequence.Arrays)
   {
     const ArrayInfo& info = track.Info;
-    if (info.Where != Association::Point || info.Components != 3 || !MayBeBounded(track) ||
+    if (info.Where != Association::Point || info.Components != 3 || !MayBeBounded(track) || track.Constant ||
       !bounds.count({ info.Where, info.Name }) || track.Frames.size() != static_cast<std::size_t>(sequence.NumberOfFrames()))
     {
       continue;

@@ -33,11 +33,12 @@ namespace animgc
 using ArrayBounds = std::map<std::pair<Association, std::string>, double>;
 
 /// Whether an array may be coded under an error bound at all: floating
-/// point, per point or per cell, changing in time, and not an id array.
+/// point, per point or per cell, and not an id array.
 bool MayBeBounded(const ArrayTrack& track);
 
-/// The BARY payload of track with no value farther than bound (> 0) from
-/// its original, or nothing when the array is better stored losslessly (no
+/// The BARY payload of track (changing in time) with no value farther than
+/// bound (> 0) from its original, or nothing when the array is better
+/// stored losslessly (constant in time: BPRD codes it once; no
 /// finite value, a bound too fine for the values' range, or a payload no
 /// smaller than the raw values).
 std::optional<Bytes> EncodeBoundedArray(const ArrayTrack& track, double bound);

@@ -24,6 +24,7 @@ public:
   virtual ~DecodedArray() = default;
   ArrayInfo Info;
   double Bound = 0.0; // the largest error any value may have
+  bool Constant = false; // one frame coded, the same in every frame
   /// The values of frame f, in the array's type. Throws FormatError when
   /// the frame's data is corrupt.
   virtual ArrayValues Frame(std::int64_t f) const = 0;

@@ -1,6 +1,7 @@
 #include "animgc/methods/MethodTable.h"
 
 #include "animgc/methods/ArrayCodec.h"
+#include "animgc/methods/PredictiveArrayCodec.h"
 
 namespace animgc
 {
@@ -28,6 +29,7 @@ std::vector<std::unique_ptr<ArrayCoder>> BuiltInArrayCoders()
 {
   std::vector<std::unique_ptr<ArrayCoder>> coders;
   coders.push_back(MakeTrajectoryArrayCoder()); // ArrayCodec.cpp
+  coders.push_back(MakePredictiveArrayCoder()); // PredictiveArrayCodec.cpp
   return coders;
 }
 

@@ -1,0 +1,462 @@
+#include "animgc/methods/PredictiveArrayCodec.h"
+
+#include "animgc/Errors.h"
+#include "animgc/coding/RangeCoder.h"
+#include "animgc/format/Container.h"
+#include "animgc/methods/ArrayCodec.h"
+#include "animgc/methods/ArrayLevels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace animgc
+{
+
+namespace
+{
+using namespace levels;
+
+constexpr std::uint64_t MaxValues = std::uint64_t(1) << 34; // per array and block
+
+/// How a frame's levels of one component are predicted, with L the
+/// array's lag: the tuple L before is the likeliest neighbour (1 in most
+/// files; a mesh cut into cells of one pattern, as a box into six
+/// tetrahedra per hexahedron, lists like cells L apart).
+enum class Prediction : std::uint32_t
+{
+  PreviousTuple = 0, // x[i-L]
+  Linear = 1,        // 2 x[i-L] - x[i-2L]
+  PreviousFrame = 2, // y[i]
+  FrameAndTuple = 3, // y[i] + x[i-L] - y[i-L]
+};
+constexpr std::uint32_t Predictions = 4;
+constexpr std::int64_t Lags[] = { 1, 2, 3, 4, 5, 6, 8, 12, 16, 24 };
+constexpr std::uint32_t MaxLag = 1u << 16;
+
+/// The prediction of level i of x (this frame's component) from the levels
+/// before it and from y (the previous frame's, or null in a group's first frame).
+inline std::int64_t Predict(Prediction mode, const std::int64_t* x, const std::int64_t* y, std::int64_t i, std::int64_t lag)
+{
+  switch (mode)
+  {
+    case Prediction::PreviousTuple:
+      return i >= lag ? x[i - lag] : i > 0 ? x[i - 1] : 0;
+    case Prediction::Linear:
+      return i >= 2 * lag ? 2 * x[i - lag] - x[i - 2 * lag] : i > 0 ? x[i - 1] : 0;
+    case Prediction::PreviousFrame:
+      return y[i];
+    case Prediction::FrameAndTuple:
+      return i >= lag ? y[i] + x[i - lag] - y[i - lag] : y[i];
+  }
+  return 0;
+}
+
+// Levels count units of step / FineUnits. The predictions are exact
+// integers on both sides, and a prediction between two steps is kept as it
+// is (closed loop on the decoded values, as SZ predicts): a field that
+// changes by a fraction of the step per tuple then costs no more than a
+// constant one, where levels rounded to whole steps would alternate.
+constexpr std::int64_t FineUnits = 64;
+constexpr double LargestFineLevel = 0x1p50; // a corrupt prediction stops here, far from overflow
+
+/// The values the levels stand for: lowest + level x fine step, in the
+/// array's type. One function for the encoder and the decoder, so that
+/// both round alike.
+struct Lattice
+{
+  double Lowest = 0.0;
+  double FineStep = 0.0;
+  double At(std::int64_t level) const { return Lowest + static_cast<double>(level) * FineStep; }
+};
+
+struct Escape
+{
+  std::int64_t Position; // within the frame: component * tuples + tuple
+  double Value;
+};
+
+/// One component of one frame coded with one prediction: the residuals (in
+/// steps), the levels the decoder rebuilds, the values stored exactly
+/// (their position: the tuple) and the residuals' estimated bits.
+struct CodedComponent
+{
+  std::vector<std::int64_t> Levels;
+  std::vector<std::int32_t> Residuals;
+  std::vector<Escape> Escapes;
+  double Bits = 0.0;
+};
+
+CodedComponent CodeComponent(const std::vector<double>& values, const std::int64_t* y, Prediction mode,
+  std::int64_t lag, const Lattice& lattice, double bound, ScalarType type)
+{
+  const std::int64_t tuples = static_cast<std::int64_t>(values.size());
+  CodedComponent out;
+  out.Levels.resize(values.size());
+  out.Residuals.resize(values.size());
+  std::int64_t* x = out.Levels.data();
+  LevelCost cost;
+  for (std::int64_t i = 0; i < tuples; ++i)
+  {
+    const double v = values[static_cast<std::size_t>(i)];
+    const std::int64_t p = Predict(mode, x, y, i, lag);
+    std::int64_t r = 0;
+    bool held = false;
+    if (std::isfinite(v))
+    {
+      const double e = ((v - lattice.Lowest) / lattice.FineStep - static_cast<double>(p)) / FineUnits;
+      if (std::abs(e) < LargestLevel)
+      {
+        r = std::llround(e);
+        held = std::abs(Rounded(lattice.At(p + r * FineUnits), type) - v) <= bound;
+      }
+    }
+    if (!held)
+    {
+      r = 0;
+      out.Escapes.push_back({ i, v });
+    }
+    x[i] = p + r * FineUnits;
+    out.Residuals[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(r);
+    cost.Add(r);
+  }
+  out.Bits = cost.Bits();
+  return out;
+}
+
+/// Component comp of frame f as doubles.
+std::vector<double> ComponentValues(const ArrayTrack& track, std::int64_t f, int comp, std::int64_t tuples)
+{
+  const int c = track.Info.Components;
+  const Bytes& bytes = track.Frames[static_cast<std::size_t>(f)].Values;
+  std::vector<double> values(static_cast<std::size_t>(tuples));
+  for (std::int64_t i = 0; i < tuples; ++i)
+  {
+    values[static_cast<std::size_t>(i)] = NumericValue(track.Info.Type, bytes, static_cast<std::size_t>(i * c + comp));
+  }
+  return values;
+}
+
+/// The cheapest prediction of a component (y: the previous frame's levels,
+/// or null in a group's first frame), coded.
+std::pair<Prediction, CodedComponent> CheapestPrediction(const std::vector<double>& values, const std::int64_t* y,
+  std::int64_t lag, const Lattice& lattice, double bound, ScalarType type)
+{
+  const std::uint32_t modes = y ? Predictions : 2;
+  std::pair<Prediction, CodedComponent> best{ Prediction::PreviousTuple,
+    CodeComponent(values, y, Prediction::PreviousTuple, lag, lattice, bound, type) };
+  for (std::uint32_t m = 1; m < modes; ++m)
+  {
+    CodedComponent candidate = CodeComponent(values, y, static_cast<Prediction>(m), lag, lattice, bound, type);
+    if (candidate.Bits < best.second.Bits)
+    {
+      best = { static_cast<Prediction>(m), std::move(candidate) };
+    }
+  }
+  return best;
+}
+
+/// The lag whose prediction of the first frame costs least.
+std::int64_t CheapestLag(const ArrayTrack& track, std::int64_t tuples, const Lattice& lattice, double bound)
+{
+  std::vector<std::vector<double>> first;
+  for (int comp = 0; comp < track.Info.Components; ++comp)
+  {
+    first.push_back(ComponentValues(track, 0, comp, tuples));
+  }
+  std::int64_t best = 1;
+  double bestBits = std::numeric_limits<double>::infinity();
+  for (std::int64_t lag : Lags)
+  {
+    if (lag >= tuples && lag > 1)
+    {
+      break;
+    }
+    double bits = 0.0;
+    for (const std::vector<double>& values : first)
+    {
+      bits += CheapestPrediction(values, nullptr, lag, lattice, bound, track.Info.Type).second.Bits;
+    }
+    if (bits < bestBits)
+    {
+      bestBits = bits;
+      best = lag;
+    }
+  }
+  return best;
+}
+
+class PredictedArray final : public DecodedArray
+{
+public:
+  static std::shared_ptr<const PredictedArray> Parse(
+    ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames);
+  ArrayValues Frame(std::int64_t f) const override;
+
+private:
+  std::int64_t Tuples = 0;
+  std::int64_t Frames = 0; // coded: 1 when constant in time
+  Lattice Levels;
+  std::int64_t FramesPerStream = 1;
+  std::int64_t Lag = 1;
+  std::vector<Bytes> Streams;
+  std::vector<std::uint32_t> StreamEscapes;
+};
+
+std::shared_ptr<const PredictedArray> PredictedArray::Parse(
+  ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames)
+{
+  auto a = std::make_shared<PredictedArray>();
+  a->Info = info;
+  a->Tuples = tuples;
+  const int c = info.Components;
+  if (info.Type != ScalarType::Float && info.Type != ScalarType::Double)
+  {
+    r.Fail("bounded array '" + info.Name + "' is not of a floating-point type");
+  }
+  a->Constant = r.U8() != 0;
+  a->Frames = a->Constant ? 1 : frames;
+  if (tuples <= 0 || frames <= 0 ||
+    static_cast<std::uint64_t>(a->Frames * c) > MaxValues / static_cast<std::uint64_t>(tuples))
+  {
+    r.Fail("bounded array '" + info.Name + "' has an implausible size");
+  }
+  a->Bound = r.F64();
+  const double step = r.F64();
+  a->Levels = { r.F64(), step / FineUnits };
+  if (!(a->Bound > 0.0) || !std::isfinite(a->Bound) || !(step > 0.0) || step > 2.0 * a->Bound ||
+    !std::isfinite(a->Levels.Lowest))
+  {
+    r.Fail("bounded array '" + info.Name + "' has invalid steps");
+  }
+  const std::uint32_t group = r.U32();
+  if (group < 1 || group > MaxFramesPerStream)
+  {
+    r.Fail("bounded array '" + info.Name + "' has " + std::to_string(group) + " frames per stream");
+  }
+  a->FramesPerStream = static_cast<std::int64_t>(group);
+  const std::uint32_t lag = r.U32();
+  if (lag < 1 || lag > MaxLag)
+  {
+    r.Fail("bounded array '" + info.Name + "' has a prediction lag of " + std::to_string(lag));
+  }
+  a->Lag = static_cast<std::int64_t>(lag);
+  const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(info.Type));
+  for (std::int64_t first = 0; first < a->Frames; first += a->FramesPerStream)
+  {
+    const std::uint64_t framesInGroup = static_cast<std::uint64_t>(std::min(a->Frames - first, a->FramesPerStream));
+    const std::uint32_t escapes = r.U32();
+    Bytes stream = r.Blob();
+    const std::uint64_t values = static_cast<std::uint64_t>(tuples) * c * framesInGroup;
+    if (escapes > values || stream.size() < escapes * elementSize ||
+      values > (stream.size() - escapes * elementSize) * MaxSymbolsPerByte(1) + 64)
+    {
+      r.Fail("bounded array '" + info.Name + "' frame " + std::to_string(first) + " cannot hold its values");
+    }
+    a->StreamEscapes.push_back(escapes);
+    a->Streams.push_back(std::move(stream));
+  }
+  return a;
+}
+
+ArrayValues PredictedArray::Frame(std::int64_t f) const
+{
+  if (Constant)
+  {
+    f = 0;
+  }
+  const int c = Info.Components;
+  const ScalarType type = Info.Type;
+  const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(type));
+  const std::size_t g = static_cast<std::size_t>(f / FramesPerStream);
+  const Bytes& stream = Streams[g];
+  const std::size_t exactBytes = StreamEscapes[g] * elementSize;
+  const std::string context = "bounded array '" + Info.Name + "' frame " + std::to_string(f);
+  RangeDecoder decoder(stream.data(), stream.size() - exactBytes, context);
+  LevelCoder coder;
+  IntegerModel modes, count, gaps;
+  std::vector<std::int64_t> levels(static_cast<std::size_t>(Tuples * c)), previous;
+  ArrayValues out;
+  out.Tuples = Tuples;
+  std::uint64_t exactBefore = 0; // the group's exact values of the frames before f
+  const std::int64_t first = static_cast<std::int64_t>(g) * FramesPerStream;
+  for (std::int64_t frame = first; frame <= f; ++frame)
+  {
+    for (int comp = 0; comp < c; ++comp)
+    {
+      const std::uint32_t mode = modes.Decode(decoder);
+      if (mode >= Predictions || (frame == first && mode >= 2))
+      {
+        throw FormatError(context + ": unknown prediction " + std::to_string(mode));
+      }
+      std::int64_t* x = levels.data() + comp * Tuples;
+      const std::int64_t* y = frame == first ? nullptr : previous.data() + comp * Tuples;
+      for (std::int64_t i = 0; i < Tuples; ++i)
+      {
+        x[i] = Predict(static_cast<Prediction>(mode), x, y, i, Lag) + FineUnits * coder.Decode(decoder);
+        if (std::abs(static_cast<double>(x[i])) > LargestFineLevel)
+        {
+          throw FormatError(context + ": a level is out of range");
+        }
+      }
+    }
+    const bool wanted = frame == f;
+    if (wanted)
+    {
+      out.Values.resize(static_cast<std::size_t>(Tuples * c) * elementSize);
+      for (int comp = 0; comp < c; ++comp)
+      {
+        for (std::int64_t i = 0; i < Tuples; ++i)
+        {
+          SetFloatingValue(type, out.Values, static_cast<std::size_t>(i * c + comp),
+            Levels.At(levels[static_cast<std::size_t>(comp * Tuples + i)]));
+        }
+      }
+    }
+    const std::uint32_t escapes = count.Decode(decoder);
+    if (exactBefore + escapes > StreamEscapes[g])
+    {
+      throw FormatError(context + ": more exact values than the stream holds");
+    }
+    std::int64_t position = -1;
+    for (std::uint32_t e = 0; e < escapes; ++e)
+    {
+      position += 1 + static_cast<std::int64_t>(gaps.Decode(decoder));
+      if (position >= Tuples * c)
+      {
+        throw FormatError(context + ": an exact value is outside the array");
+      }
+      if (wanted)
+      {
+        const std::int64_t comp = position / Tuples, tuple = position % Tuples;
+        const std::uint8_t* exact = stream.data() + stream.size() - exactBytes + (exactBefore + e) * elementSize;
+        std::memcpy(out.Values.data() + static_cast<std::size_t>(tuple * c + comp) * elementSize, exact, elementSize);
+      }
+    }
+    exactBefore += escapes;
+    previous.swap(levels);
+    levels.resize(previous.size());
+  }
+  return out;
+}
+
+class PredictiveArrayCoder final : public ArrayCoder
+{
+public:
+  const char* Name() const override { return "Prediction"; }
+  const char* ChunkType() const override { return chunk::PredictedArray; }
+  std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const override
+  {
+    return EncodePredictedArray(track, bound);
+  }
+  std::shared_ptr<const DecodedArray> Decode(
+    ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames) const override
+  {
+    return PredictedArray::Parse(reader, info, tuples, frames);
+  }
+};
+} // namespace
+
+std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
+{
+  if (!(bound > 0.0) || !std::isfinite(bound) || !MayBeBounded(track))
+  {
+    return std::nullopt;
+  }
+  const ScalarType type = track.Info.Type;
+  const int c = track.Info.Components;
+  const std::int64_t frames = static_cast<std::int64_t>(track.Frames.size());
+  const std::int64_t tuples = track.Frames.front().Tuples;
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (const ArrayValues& v : track.Frames)
+  {
+    if (v.Tuples != tuples)
+    {
+      return std::nullopt;
+    }
+    const std::size_t n = static_cast<std::size_t>(tuples * c);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double x = NumericValue(type, v.Values, k);
+      if (std::isfinite(x))
+      {
+        lowest = std::min(lowest, x);
+        highest = std::max(highest, x);
+      }
+    }
+  }
+  const double range = highest - lowest;
+  if (tuples <= 0 || !(lowest <= highest) || !std::isfinite(range) || range * FinestRelativeBound > bound)
+  {
+    return std::nullopt; // no finite value, or a bound the levels cannot reach
+  }
+  const double step = 2.0 * bound * StepShrink;
+  const Lattice lattice{ lowest, step / FineUnits };
+  const std::int64_t lag = CheapestLag(track, tuples, lattice, bound);
+
+  ByteWriter w;
+  w.U8(track.Constant ? 1 : 0);
+  w.F64(bound);
+  w.F64(step);
+  w.F64(lowest);
+  w.U32(static_cast<std::uint32_t>(FramesPerStream));
+  w.U32(static_cast<std::uint32_t>(lag));
+  const int elementSize = ScalarSize(type);
+  for (std::int64_t first = 0; first < frames; first += FramesPerStream)
+  {
+    RangeEncoder encoder;
+    LevelCoder coder;
+    IntegerModel modes, count, gaps;
+    Bytes exact;
+    std::uint32_t exactValues = 0;
+    std::vector<std::vector<std::int64_t>> previous(static_cast<std::size_t>(c));
+    for (std::int64_t f = first; f < std::min<std::int64_t>(frames, first + FramesPerStream); ++f)
+    {
+      std::vector<Escape> frameEscapes;
+      for (int comp = 0; comp < c; ++comp)
+      {
+        const std::int64_t* y = f == first ? nullptr : previous[static_cast<std::size_t>(comp)].data();
+        auto [mode, coded] = CheapestPrediction(ComponentValues(track, f, comp, tuples), y, lag, lattice, bound, type);
+        modes.Encode(encoder, static_cast<std::uint32_t>(mode));
+        for (std::int32_t r : coded.Residuals)
+        {
+          coder.Encode(encoder, r);
+        }
+        for (const Escape& e : coded.Escapes)
+        {
+          frameEscapes.push_back({ comp * tuples + e.Position, e.Value });
+        }
+        previous[static_cast<std::size_t>(comp)] = std::move(coded.Levels);
+      }
+      count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
+      std::int64_t previousPosition = -1;
+      for (const Escape& e : frameEscapes)
+      {
+        gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
+        previousPosition = e.Position;
+        exact.resize(exact.size() + static_cast<std::size_t>(elementSize));
+        SetFloatingValue(type, exact, exactValues++, e.Value);
+      }
+    }
+    Bytes stream = encoder.Finish();
+    stream.insert(stream.end(), exact.begin(), exact.end());
+    w.U32(exactValues);
+    w.Blob(stream);
+  }
+  const std::uint64_t rawBytes = static_cast<std::uint64_t>(tuples * c * frames * elementSize);
+  if (w.Data.size() >= rawBytes)
+  {
+    return std::nullopt;
+  }
+  return std::move(w.Data);
+}
+
+std::unique_ptr<ArrayCoder> MakePredictiveArrayCoder()
+{
+  return std::make_unique<PredictiveArrayCoder>();
+}
+
+} // namespace animgc
