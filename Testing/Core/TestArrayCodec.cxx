@@ -9,6 +9,7 @@
 #include "animgc/format/Container.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/methods/ArrayCodec.h"
+#include "animgc/methods/PredictiveArrayCodec.h"
 
 #include <gtest/gtest.h>
 
@@ -79,11 +80,15 @@ ArrayTrack Field(const std::string& name, ScalarType type, std::int64_t tuples, 
   return track;
 }
 
-/// Round trip of track through a BARY chunk; checks every value against the
-/// bound and returns the largest error and the payload's size.
-std::pair<double, std::size_t> RoundTrip(const ArrayTrack& track, double bound)
+/// Round trip of track through the chunk of an ArrayCoder (BARY unless
+/// told); checks every value against the bound (a track constant in time,
+/// in each of frames frames) and returns the largest error and the
+/// payload's size.
+std::pair<double, std::size_t> RoundTrip(
+  const ArrayTrack& track, double bound, const char* chunkType = chunk::BoundedArray, std::int64_t frames = 0)
 {
-  const std::optional<Bytes> payload = EncodeBoundedArray(track, bound);
+  const ArrayCoder& coder = *ArrayCoderOfChunk(chunkType);
+  const std::optional<Bytes> payload = coder.Encode(track, bound);
   EXPECT_TRUE(payload.has_value()) << track.Info.Name;
   if (!payload)
   {
@@ -91,24 +96,27 @@ std::pair<double, std::size_t> RoundTrip(const ArrayTrack& track, double bound)
   }
   ByteReader r(payload->data(), payload->size(), "test");
   const std::int64_t tuples = track.Frames.front().Tuples;
-  const BoundedArray decoded = BoundedArray::Parse(r, track.Info, tuples, static_cast<std::int64_t>(track.Frames.size()));
+  frames = frames > 0 ? frames : static_cast<std::int64_t>(track.Frames.size());
+  const std::shared_ptr<const DecodedArray> decoded = coder.Decode(r, track.Info, tuples, frames);
   EXPECT_TRUE(r.AtEnd());
+  EXPECT_EQ(decoded->Constant, track.Constant);
   double largest = 0.0;
   const std::size_t n = static_cast<std::size_t>(tuples * track.Info.Components);
-  for (std::size_t f = 0; f < track.Frames.size(); ++f)
+  for (std::int64_t f = 0; f < frames; ++f)
   {
-    const ArrayValues values = decoded.Frame(static_cast<std::int64_t>(f));
-    EXPECT_EQ(values.Values.size(), track.Frames[f].Values.size());
+    const ArrayValues& original = track.Frames[track.Constant ? 0 : static_cast<std::size_t>(f)];
+    const ArrayValues values = decoded->Frame(f);
+    EXPECT_EQ(values.Values.size(), original.Values.size());
     for (std::size_t k = 0; k < n; ++k)
     {
-      const double original = Get(track.Frames[f], track.Info.Type, k);
+      const double was = Get(original, track.Info.Type, k);
       const double restored = Get(values, track.Info.Type, k);
-      if (!std::isfinite(original))
+      if (!std::isfinite(was))
       {
-        EXPECT_TRUE(std::isnan(original) ? std::isnan(restored) : restored == original) << "frame " << f << " value " << k;
+        EXPECT_TRUE(std::isnan(was) ? std::isnan(restored) : restored == was) << "frame " << f << " value " << k;
         continue;
       }
-      const double error = std::abs(restored - original);
+      const double error = std::abs(restored - was);
       EXPECT_LE(error, bound) << track.Info.Name << " frame " << f << " value " << k;
       largest = std::max(largest, error);
     }
@@ -417,4 +425,172 @@ TEST(ArrayCodec, ADisplacementIsNotStoredTwice)
   EXPECT_FALSE(coded.Blocks.front().Reference);
   const std::vector<Sequence> moved = SolverOutput(nx, ny, frames, 1e-3);
   EXPECT_FALSE(FindPointReference(moved.front(), ResolveArrayBounds(moved, ArrayErrorSettings{})).has_value());
+}
+
+// ---- BPRD: arrays by prediction (methods/PredictiveArrayCodec) -------------
+
+namespace
+{
+/// track reduced to its first frame, constant in time.
+ArrayTrack FirstFrameOnly(ArrayTrack track)
+{
+  track.Frames.resize(1);
+  track.Constant = true;
+  return track;
+}
+
+/// A cell array of a box cut into six tetrahedra per hexahedron, listed
+/// hexahedron by hexahedron: each value is its hexahedron's smooth value
+/// plus the offset of its tetrahedron's place (period 6).
+ArrayTrack SixPerHexahedron(std::int64_t hexahedra)
+{
+  ArrayTrack track = Field("Pressure", ScalarType::Double, 6 * hexahedra, 1, 1);
+  track.Info.Where = Association::Cell;
+  track.Constant = true;
+  const double place[6] = { 0.0, 3.1, -2.2, 5.3, 1.7, -4.4 };
+  for (std::int64_t c = 0; c < 6 * hexahedra; ++c)
+  {
+    Set(track.Frames[0], ScalarType::Double, static_cast<std::size_t>(c), std::sin(0.01 * (c / 6)) + place[c % 6]);
+  }
+  return track;
+}
+} // namespace
+
+TEST(PredictiveArrayCodec, EveryValueWithinTheBoundInOneShortAndLongBlocks)
+{
+  for (const ScalarType type : { ScalarType::Float, ScalarType::Double })
+  {
+    for (const int frames : { 1, 3, 20 }) // 20 spans two groups of frames
+    {
+      const ArrayTrack track = Field("Temperature", type, 800, 2, frames);
+      const std::size_t raw = 800 * 2 * frames * static_cast<std::size_t>(ScalarSize(type));
+      for (const double relative : { 1e-2, 1e-4 })
+      {
+        const double bound = relative * 2.0;
+        const auto [largest, bytes] = RoundTrip(track, bound, chunk::PredictedArray);
+        EXPECT_GT(largest, 0.1 * bound) << "a lossy coder uses its bound";
+        EXPECT_LT(bytes, raw / 2) << frames << " frames, relative " << relative;
+      }
+    }
+  }
+}
+
+TEST(PredictiveArrayCodec, AnArrayConstantInTimeIsCodedOnce)
+{
+  const ArrayTrack once = FirstFrameOnly(Field("Material", ScalarType::Float, 600, 1, 1));
+  const auto [largest, bytes] = RoundTrip(once, 1e-3, chunk::PredictedArray, 25);
+  EXPECT_GT(largest, 0.0);
+  // Coded once: no larger than the same values coded as one frame of a block.
+  ArrayTrack oneFrame = once;
+  oneFrame.Constant = false;
+  EXPECT_EQ(bytes, EncodePredictedArray(oneFrame, 1e-3)->size());
+  EXPECT_FALSE(EncodeBoundedArray(once, 1e-3).has_value()) << "the trajectory coder codes frames";
+}
+
+TEST(PredictiveArrayCodec, SpecialValuesSurviveExactly)
+{
+  ArrayTrack track = Field("Pressure", ScalarType::Double, 300, 2, 12);
+  const double specials[] = { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  for (std::size_t f = 0; f < track.Frames.size(); ++f)
+  {
+    for (std::size_t k = f; k < 600; k += 37)
+    {
+      Set(track.Frames[f], ScalarType::Double, k, specials[k % 3]);
+    }
+  }
+  RoundTrip(track, 1e-3, chunk::PredictedArray);
+  RoundTrip(Field("Kelvin", ScalarType::Float, 400, 1, 5, 1e-3, 300.0), 2e-5, chunk::PredictedArray);
+  RoundTrip(Field("Huge", ScalarType::Double, 200, 1, 3, 1e300), 1e296, chunk::PredictedArray);
+}
+
+TEST(PredictiveArrayCodec, AFieldChangingByAFractionOfTheStepCostsAlmostNothing)
+{
+  // A ramp rising 0.3 steps per tuple: levels rounded to whole steps rise
+  // by 0 or 1 (0.88 bits each, the entropy of 0.3); predicted in closed loop
+  // by the slope learnt over eight decoded values, a fraction of a step, the
+  // rises are mostly predicted.
+  const std::int64_t tuples = 20000;
+  const double bound = 1e-3, step = 2.0 * bound;
+  ArrayTrack ramp = Field("Ramp", ScalarType::Double, tuples, 1, 1);
+  ramp.Constant = true;
+  for (std::int64_t i = 0; i < tuples; ++i)
+  {
+    Set(ramp.Frames[0], ScalarType::Double, static_cast<std::size_t>(i), 0.3 * step * static_cast<double>(i));
+  }
+  const auto [largest, bytes] = RoundTrip(ramp, bound, chunk::PredictedArray);
+  EXPECT_LT(bytes, static_cast<std::size_t>(tuples / 16)) << "under 1/2 bit per value";
+}
+
+TEST(PredictiveArrayCodec, CellsListedInAPatternArePredictedFromTheirLikeCell)
+{
+  // The tetrahedra six apart share their place in the hexahedron; the tuple
+  // before differs by the places' offsets (thousands of steps). Predicted
+  // from six before, each value costs a small fraction of the ~11 bits the
+  // offsets' jumps need.
+  const std::int64_t hexahedra = 4000;
+  const auto [largest, bytes] = RoundTrip(SixPerHexahedron(hexahedra), 1e-3, chunk::PredictedArray);
+  EXPECT_LT(bytes, static_cast<std::size_t>(6 * hexahedra / 4)) << "under 2 bits per value";
+}
+
+TEST(PredictiveArrayCodec, CorruptPayloadsAreFormatErrors)
+{
+  const ArrayTrack track = Field("Temperature", ScalarType::Float, 200, 2, 18);
+  const ArrayCoder& coder = *ArrayCoderOfChunk(chunk::PredictedArray);
+  const Bytes payload = *coder.Encode(track, 1e-3);
+  std::mt19937 rng(11);
+  int failures = 0;
+  for (int trial = 0; trial < 400; ++trial)
+  {
+    Bytes bad = payload;
+    if (trial % 3 == 0)
+    {
+      bad.resize(rng() % bad.size());
+    }
+    else
+    {
+      bad[rng() % bad.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+    }
+    try
+    {
+      ByteReader r(bad.data(), bad.size(), "test");
+      const std::shared_ptr<const DecodedArray> a = coder.Decode(r, track.Info, 200, 18);
+      for (std::int64_t f = 0; f < 18; ++f)
+      {
+        (void)a->Frame(f);
+      }
+    }
+    catch (const FormatError&)
+    {
+      ++failures;
+    }
+  }
+  EXPECT_GT(failures, 50); // and none of the others crashed (the sanitizer run checks their reads)
+}
+
+TEST(PredictiveArrayCodec, AFileKeepsAConstantArrayConstantAndWithinItsBound)
+{
+  const int nx = 12, ny = 10, frames = 6;
+  std::vector<Sequence> blocks = test::WavingGridBlocks(nx, ny, frames, 1.0, test::GridTriangles(nx, ny));
+  const ArrayTrack material = FirstFrameOnly(Field("Conductivity", ScalarType::Double, nx * ny, 1, 1, 5.0));
+  blocks.front().Arrays = { material };
+  EncoderOptions options;
+  options.ArrayErrors.Relative = 1e-3;
+  const RateOutcome outcome = EncodeBlocksToTarget(blocks, options, {});
+  const CompressedSequence d = CompressedFile::FromBytes(outcome.File.File).Blocks.front();
+  EXPECT_TRUE(test::HasChunk(d, chunk::PredictedArray));
+  ASSERT_EQ(d.Arrays.size(), 1u);
+  EXPECT_TRUE(d.Arrays[0].Constant);
+  const double bound = d.ArrayBound(0);
+  EXPECT_GT(bound, 0.0);
+  for (int f = 0; f < frames; ++f)
+  {
+    const ArrayValues v = d.ArrayAt(0, f);
+    for (int k = 0; k < nx * ny; ++k)
+    {
+      EXPECT_LE(std::abs(Get(v, ScalarType::Double, static_cast<std::size_t>(k)) -
+                  Get(material.Frames[0], ScalarType::Double, static_cast<std::size_t>(k))),
+        bound);
+    }
+  }
 }

@@ -88,7 +88,8 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
       << ", \"basis_vectors\": " << (b.Bounded[a] ? b.Bounded[a]->BasisVectors() : 0) << ", \"bytes\": " << b.ArrayBytes[a]
       << "}";
   }
-  o << "], \"point_reference\": " << (b.Reference ? Quoted(b.Reference->Array) : std::string("null"));
+  o << "], \"point_reference\": " << (b.Reference ? Quoted(b.Reference->Array) : std::string("null"))
+    << ", \"point_bound\": " << (b.Reference ? b.Reference->Bound : 0.0);
   o << ", \"tree\": ";
   if (b.Structure)
   {

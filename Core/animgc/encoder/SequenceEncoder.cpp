@@ -54,8 +54,11 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   SideChunks = SideChunksOf(sequence, arrays);
   // Points that never move are stored once, exactly; points that are a
   // reference plus a displacement array, as the reference (PREF).
+  // A one-frame block's points (a remeshed or AMR step) are coded by
+  // prediction under the vertex bound, or exactly when that takes less.
   std::optional<PointReference> reference;
-  if (!options.OmitGeometry && StoresStaticPoints(options.Codec))
+  const bool staticPath = !options.OmitGeometry && StoresStaticPoints(options.Codec) && sequence.NumberOfPoints > 0;
+  if (staticPath)
   {
     reference = StaticPoints(sequence, options.StaticWithin);
   }
@@ -63,7 +66,15 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     reference = FindPointReference(sequence, arrays);
   }
-  if (reference)
+  if (!reference && staticPath && sequence.NumberOfFrames() == 1 && options.StaticWithin > 0.0)
+  {
+    Bytes exact = SerializePointReference(FirstFramePoints(sequence), sequence.PointType);
+    std::optional<Bytes> bounded = SerializeBoundedPoints(sequence, options.StaticWithin);
+    const bool smaller = bounded && bounded->size() < exact.size();
+    SideChunks.push_back({ smaller ? chunk::BoundedPoints : chunk::PointReference, smaller ? std::move(*bounded) : std::move(exact) });
+    FromArray = true;
+  }
+  else if (reference)
   {
     SideChunks.push_back({ chunk::PointReference, SerializePointReference(*reference, sequence.PointType) });
     FromArray = true;

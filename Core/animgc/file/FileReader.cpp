@@ -74,13 +74,16 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     s.Bounded.push_back(nullptr);
     s.ArrayBytes.push_back(c.Size + ChunkOverhead);
   }
-  else if (c.Type == chunk::PointReference)
+  else if (c.Type == chunk::PointReference || c.Type == chunk::BoundedPoints)
   {
-    if (s.Reference || s.Header.NumberOfPoints == 0 || !StoresStaticPoints(s.Header.Codec))
+    if (s.Reference || s.Header.NumberOfPoints == 0 || !StoresStaticPoints(s.Header.Codec) ||
+      (c.Type == chunk::BoundedPoints && s.Header.NumberOfFrames() != 1))
     {
-      throw FormatError("unexpected PREF chunk at offset " + std::to_string(c.Offset));
+      throw FormatError("unexpected " + c.Type + " chunk at offset " + std::to_string(c.Offset));
     }
-    s.Reference = std::make_shared<PointReference>(ParsePointReference(c.Reader(), s.Header));
+    s.Reference = std::make_shared<PointReference>(c.Type == chunk::PointReference
+        ? ParsePointReference(c.Reader(), s.Header)
+        : ParseBoundedPoints(c.Reader(), s.Header));
     if (!s.Reference->Static() && !method.PredictsCoefficients)
     {
       throw FormatError("a displacement PREF chunk in a block of " + std::string(MethodName(s.Header.Codec)) +

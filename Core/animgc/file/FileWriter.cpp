@@ -48,7 +48,7 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& s
     {
       result.BoundedArrayBytes += c.Payload.size() + ChunkOverhead;
     }
-    else if (c.Type == std::string(chunk::PointReference))
+    else if (c.Type == std::string(chunk::PointReference) || c.Type == std::string(chunk::BoundedPoints))
     {
       result.GeometryBytes += c.Payload.size() + ChunkOverhead; // the points' own part; the rest is the array's
     }

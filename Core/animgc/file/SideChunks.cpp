@@ -7,8 +7,11 @@
 #include "animgc/coding/RangeCoder.h"
 #include "animgc/format/Container.h"
 #include "animgc/format/Lossless.h"
+#include "animgc/methods/ArrayCodec.h"
+#include "animgc/methods/PredictiveArrayCodec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -627,6 +630,63 @@ PointReference ParsePointReference(ByteReader r, const FileHeader& h)
   for (std::size_t k = 0; k < reference.Points.size(); ++k)
   {
     reference.Points[k] = NumericValue(h.PointType, values, (k % 3) * points + k / 3);
+  }
+  return reference;
+}
+
+namespace
+{
+ArrayInfo PointsAsArray(ScalarType pointType)
+{
+  ArrayInfo info;
+  info.Where = Association::Point;
+  info.Name = "Points";
+  info.Type = pointType;
+  info.Components = 3;
+  return info;
+}
+} // namespace
+
+std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound)
+{
+  if (sequence.NumberOfFrames() != 1 || sequence.NumberOfPoints <= 0)
+  {
+    return std::nullopt;
+  }
+  const PointReference first = FirstFramePoints(sequence);
+  ArrayTrack track;
+  track.Info = PointsAsArray(sequence.PointType);
+  track.Constant = true;
+  ArrayValues values;
+  values.Tuples = sequence.NumberOfPoints;
+  values.Values.resize(first.Points.size() * static_cast<std::size_t>(ScalarSize(sequence.PointType)));
+  for (std::size_t k = 0; k < first.Points.size(); ++k)
+  {
+    SetFloatingValue(sequence.PointType, values.Values, k, first.Points[k]);
+  }
+  track.Frames = { std::move(values) };
+  return EncodePredictedArray(track, vertexBound / std::sqrt(3.0));
+}
+
+PointReference ParseBoundedPoints(ByteReader r, const FileHeader& h)
+{
+  if (h.NumberOfPoints <= 0 || (h.PointType != ScalarType::Float && h.PointType != ScalarType::Double))
+  {
+    r.Fail("bounded points in a block without floating-point points");
+  }
+  const std::shared_ptr<const DecodedArray> decoded =
+    ArrayCoderOfChunk(chunk::PredictedArray)->Decode(r, PointsAsArray(h.PointType), h.NumberOfPoints, 1);
+  if (!r.AtEnd())
+  {
+    r.Fail("unexpected bytes after the bounded points");
+  }
+  const ArrayValues values = decoded->Frame(0);
+  PointReference reference;
+  reference.Bound = decoded->Bound * std::sqrt(3.0);
+  reference.Points.resize(static_cast<std::size_t>(3 * h.NumberOfPoints));
+  for (std::size_t k = 0; k < reference.Points.size(); ++k)
+  {
+    reference.Points[k] = NumericValue(h.PointType, values.Values, k);
   }
   return reference;
 }

@@ -2,8 +2,9 @@
 // every type (triangles through Draco's Edgebreaker, other lists as sizes and
 // index deltas), and one ARAY per point, cell or field array stored exactly,
 // each frame predicted from the previous one, byte-shuffled and
-// zstd-compressed, or one BARY per array coded under an error bound
-// (methods/ArrayCodec).
+// zstd-compressed, or one chunk per array coded under an error bound (the
+// smallest of the ArrayCoders': BARY, methods/ArrayCodec; BPRD,
+// methods/PredictiveArrayCodec); PREF or PBND, points stored once.
 #pragma once
 
 #include "animgc/Sequence.h"
@@ -39,6 +40,12 @@ Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload);
 Bytes SerializePointReference(const PointReference& reference, ScalarType pointType);
 /// Throws FormatError unless it holds 3 values per point of the header.
 PointReference ParsePointReference(ByteReader r, const FileHeader& header);
+/// A one-frame block's points as a static reference with no point farther
+/// than vertexBound from its original (chunk PBND: the BPRD payload of the
+/// points, each coordinate within vertexBound / sqrt(3)), or nothing when
+/// the predictive coder refuses them.
+std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound);
+PointReference ParseBoundedPoints(ByteReader r, const FileHeader& header);
 /// A bounded array's chunk (BARY, or another coder's), decoded by the coder that owns its type.
 std::shared_ptr<const DecodedArray> ParseBoundedArray(ByteReader r, const ArrayCoder& coder, const FileHeader& header);
 

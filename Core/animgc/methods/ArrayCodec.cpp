@@ -509,6 +509,12 @@ std::optional<PointReference> StaticPoints(const Sequence& sequence, double with
   {
     return std::nullopt;
   }
+  return FirstFramePoints(sequence);
+}
+
+PointReference FirstFramePoints(const Sequence& sequence)
+{
+  const TrajectoryMatrix& b = sequence.Trajectories;
   PointReference reference;
   reference.Points.resize(static_cast<std::size_t>(3 * sequence.NumberOfPoints));
   for (Eigen::Index i = 0; i < sequence.NumberOfPoints; ++i)

@@ -50,6 +50,7 @@ struct PointReference
 {
   std::string Array;                // the point array the points add to the reference; empty: none (static points)
   std::vector<double> Points;       // 3 per point
+  double Bound = 0.0;               // chunk PBND: no point farther than this from its original; 0: exact
   bool Static() const { return Array.empty(); }
 };
 
@@ -58,6 +59,8 @@ struct PointReference
 /// this from its first-frame position), the first frame's as a reference
 /// with no array. The file then stores them once, exactly, and no geometry.
 std::optional<PointReference> StaticPoints(const Sequence& sequence, double within = 0.0);
+/// The first frame's points as a static reference.
+PointReference FirstFramePoints(const Sequence& sequence);
 
 /// Array a of sequence is a displacement when it is a bounded (bounds names
 /// it) float or double point array of 3 components and the points minus it

@@ -32,8 +32,23 @@ enum class Prediction : std::uint32_t
   Linear = 1,        // 2 x[i-L] - x[i-2L]
   PreviousFrame = 2, // y[i]
   FrameAndTuple = 3, // y[i] + x[i-L] - y[i-L]
+  SmoothSlope = 4,   // x[i-L] + (x[i-L] - x[i-(S+1)L]) / S: a slope below a step, learnt over S tuples
 };
-constexpr std::uint32_t Predictions = 4;
+constexpr std::uint32_t Predictions = 5;
+
+/// Whether a prediction needs the previous frame.
+constexpr bool UsesPreviousFrame(Prediction mode)
+{
+  return mode == Prediction::PreviousFrame || mode == Prediction::FrameAndTuple;
+}
+
+constexpr std::int64_t SlopeTuples = 8; // S: longer windows follow the decoded values too slowly (measured on a ramp)
+
+/// a / SlopeTuples rounded to nearest, halves away from zero: exact integers on both sides.
+inline std::int64_t SlopeRounded(std::int64_t a)
+{
+  return a >= 0 ? (a + SlopeTuples / 2) / SlopeTuples : -((-a + SlopeTuples / 2) / SlopeTuples);
+}
 constexpr std::int64_t Lags[] = { 1, 2, 3, 4, 5, 6, 8, 12, 16, 24 };
 constexpr std::uint32_t MaxLag = 1u << 16;
 
@@ -51,15 +66,20 @@ inline std::int64_t Predict(Prediction mode, const std::int64_t* x, const std::i
       return y[i];
     case Prediction::FrameAndTuple:
       return i >= lag ? y[i] + x[i - lag] - y[i - lag] : y[i];
+    case Prediction::SmoothSlope:
+      return i >= (SlopeTuples + 1) * lag ? x[i - lag] + SlopeRounded(x[i - lag] - x[i - (SlopeTuples + 1) * lag])
+        : i > 0                          ? x[i - 1]
+                                         : 0;
   }
   return 0;
 }
 
 // Levels count units of step / FineUnits. The predictions are exact
 // integers on both sides, and a prediction between two steps is kept as it
-// is (closed loop on the decoded values, as SZ predicts): a field that
-// changes by a fraction of the step per tuple then costs no more than a
-// constant one, where levels rounded to whole steps would alternate.
+// is (closed loop on the decoded values, as SZ predicts): with the smooth
+// slope's fractional steps, a field that changes by a fraction of the step
+// per tuple costs almost nothing, where levels rounded to whole steps would
+// alternate.
 constexpr std::int64_t FineUnits = 64;
 constexpr double LargestFineLevel = 0x1p50; // a corrupt prediction stops here, far from overflow
 
@@ -145,11 +165,14 @@ std::vector<double> ComponentValues(const ArrayTrack& track, std::int64_t f, int
 std::pair<Prediction, CodedComponent> CheapestPrediction(const std::vector<double>& values, const std::int64_t* y,
   std::int64_t lag, const Lattice& lattice, double bound, ScalarType type)
 {
-  const std::uint32_t modes = y ? Predictions : 2;
   std::pair<Prediction, CodedComponent> best{ Prediction::PreviousTuple,
     CodeComponent(values, y, Prediction::PreviousTuple, lag, lattice, bound, type) };
-  for (std::uint32_t m = 1; m < modes; ++m)
+  for (std::uint32_t m = 1; m < Predictions; ++m)
   {
+    if (!y && UsesPreviousFrame(static_cast<Prediction>(m)))
+    {
+      continue;
+    }
     CodedComponent candidate = CodeComponent(values, y, static_cast<Prediction>(m), lag, lattice, bound, type);
     if (candidate.Bits < best.second.Bits)
     {
@@ -288,7 +311,7 @@ ArrayValues PredictedArray::Frame(std::int64_t f) const
     for (int comp = 0; comp < c; ++comp)
     {
       const std::uint32_t mode = modes.Decode(decoder);
-      if (mode >= Predictions || (frame == first && mode >= 2))
+      if (mode >= Predictions || (frame == first && UsesPreviousFrame(static_cast<Prediction>(mode))))
       {
         throw FormatError(context + ": unknown prediction " + std::to_string(mode));
       }

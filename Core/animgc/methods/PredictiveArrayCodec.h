@@ -7,8 +7,9 @@
 //
 // Each frame's levels of a component are predicted from a tuple before
 // (mesh files list neighbours together; the lag, chosen per array, says how
-// far back), linearly from two, from the previous frame, or from the
-// previous frame plus the change along the tuples, whichever costs least, and the prediction
+// far back), linearly from two, by a slope learnt over eight, from the
+// previous frame, or from the previous frame plus the change along the
+// tuples, whichever costs least, and the prediction
 // errors are range-coded. Levels are exact integers, so the encoder and
 // the decoder predict alike; no decoded value is farther than the bound
 // from its original. Values the bound cannot hold (NaN, Inf, a float32
