@@ -128,3 +128,37 @@ TEST(StaticPoints, PointsThatMoveWithinTheVertexBoundAreStatic)
   EXPECT_FALSE(test::HasChunk(CompressedSequence::FromBytes(EncodeBlocksToTarget({ sheet }, options, withKG).File.File),
     chunk::PointReference));
 }
+
+TEST(StaticPoints, AOneFrameBlockIsCodedByPredictionWithinTheVertexBound)
+{
+  // One frame of the sheet (a remeshed or AMR step): under MaxVertexError
+  // alone its points are coded once by prediction (PBND), every point within
+  // the bound and the measured error the decoded file's; a bound finer than
+  // the levels reach keeps them exact (PREF); with a KG target, the
+  // geometry method codes them as before.
+  const Sequence single = StaticSheet(ScalarType::Double, 1);
+  const double diagonal = (single.Trajectories.ToDouble().colwise().maxCoeff() -
+    single.Trajectories.ToDouble().colwise().minCoeff()).leftCols(3).norm();
+  EncoderOptions options;
+  options.Codec = Method::SCPCA;
+  RateTarget bound;
+  bound.MaxVertexError = 1e-3 * diagonal;
+  const RateOutcome outcome = EncodeBlocksToTarget({ single }, options, bound);
+  const CompressedSequence decoded = CompressedSequence::FromBytes(outcome.File.File);
+  EXPECT_TRUE(test::HasChunk(decoded, chunk::BoundedPoints));
+  EXPECT_FALSE(test::HasChunk(decoded, chunk::ClusteredGeometry));
+  const double worst =
+    (decoded.Trajectories() - single.Trajectories.ToDouble()).leftCols(3).rowwise().norm().maxCoeff();
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LE(worst, bound.MaxVertexError);
+  EXPECT_DOUBLE_EQ(outcome.Errors.MaxError, worst);
+  EXPECT_LT(outcome.File.GeometryBytes, static_cast<std::uint64_t>(3 * single.NumberOfPoints * 8 / 4));
+  bound.MaxVertexError = 1e-12 * diagonal;
+  const CompressedSequence exact = CompressedSequence::FromBytes(EncodeBlocksToTarget({ single }, options, bound).File.File);
+  EXPECT_TRUE(test::HasChunk(exact, chunk::PointReference));
+  EXPECT_TRUE((exact.Trajectories().array() == single.Trajectories.ToDouble().array()).all());
+  RateTarget kg;
+  kg.KGError = 0.5;
+  const CompressedSequence searched = CompressedSequence::FromBytes(EncodeBlocksToTarget({ single }, options, kg).File.File);
+  EXPECT_FALSE(test::HasChunk(searched, chunk::BoundedPoints));
+}

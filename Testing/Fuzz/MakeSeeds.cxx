@@ -131,6 +131,15 @@ int main(int argc, char* argv[])
     RateTarget bound;
     bound.MaxVertexError = 1e-3;
     Write(dir, "PCA-corrections", EncodeBlocksToTarget(builder.Finish(), options, bound).File.File);
+    // One-frame blocks (a remeshed run): points by prediction (PBND), the array under its bound (BPRD).
+    BlockSequenceBuilder remeshed(2);
+    AddFrames(remeshed, 1, 0, 6, 5, false, DatasetKind::UnstructuredGrid);
+    AddFrames(remeshed, 1, 1, 7, 5, false, DatasetKind::UnstructuredGrid);
+    EncoderOptions bounded;
+    bounded.ArrayErrors.Relative = 1e-3;
+    RateTarget vertexBound;
+    vertexBound.MaxVertexError = 1e-2;
+    Write(dir, "one-frame-blocks", EncodeBlocksToTarget(remeshed.Finish(), bounded, vertexBound).File.File);
     // A dataset tree (TREE): a named leaf with an absent array and field data, an empty block.
     BlockSequenceBuilder treeBuilder(5);
     AddFrames(treeBuilder, 5, 0, 5, 4, false, DatasetKind::UnstructuredGrid);
