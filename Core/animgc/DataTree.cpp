@@ -340,6 +340,59 @@ std::int64_t StructuredCells(const std::array<std::int64_t, 6>& extent)
   return std::max<std::int64_t>(d[0] - 1, 1) * std::max<std::int64_t>(d[1] - 1, 1) * std::max<std::int64_t>(d[2] - 1, 1);
 }
 
+std::optional<std::vector<double>> ImpliedPoints(const TreeNode& root)
+{
+  std::vector<double> xyz;
+  for (const TreeNode* leaf : LeavesOf(root))
+  {
+    if (leaf->Points == 0)
+    {
+      continue;
+    }
+    if (leaf->Kind != TreeKind::ImageData && leaf->Kind != TreeKind::RectilinearGrid)
+    {
+      return std::nullopt;
+    }
+    const auto d = ExtentDimensions(leaf->Extent);
+    if (d[0] * d[1] * d[2] != leaf->Points)
+    {
+      return std::nullopt;
+    }
+    for (std::int64_t k = 0; k < d[2]; ++k)
+    {
+      for (std::int64_t j = 0; j < d[1]; ++j)
+      {
+        for (std::int64_t i = 0; i < d[0]; ++i)
+        {
+          const std::int64_t local[3] = { i, j, k };
+          for (int axis = 0; axis < 3; ++axis)
+          {
+            if (leaf->Kind == TreeKind::RectilinearGrid)
+            {
+              const std::vector<double>& c = leaf->Coordinates[static_cast<std::size_t>(axis)];
+              if (static_cast<std::int64_t>(c.size()) != d[static_cast<std::size_t>(axis)])
+              {
+                return std::nullopt;
+              }
+              xyz.push_back(c[static_cast<std::size_t>(local[axis])]);
+              continue;
+            }
+            // origin + direction (spacing * index), the index within the extent (its start included).
+            double x = leaf->Origin[static_cast<std::size_t>(axis)];
+            for (int b = 0; b < 3; ++b)
+            {
+              const double index = static_cast<double>(local[b] + leaf->Extent[static_cast<std::size_t>(2 * b)]);
+              x += leaf->Direction[static_cast<std::size_t>(3 * axis + b)] * (index * leaf->Spacing[static_cast<std::size_t>(b)]);
+            }
+            xyz.push_back(x);
+          }
+        }
+      }
+    }
+  }
+  return xyz;
+}
+
 std::vector<const TreeNode*> LeavesOf(const TreeNode& root)
 {
   std::vector<const TreeNode*> leaves;

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <optional>
 #include <vector>
 
 namespace animgc
@@ -88,6 +89,13 @@ std::int64_t StructuredCells(const std::array<std::int64_t, 6>& extent);
 /// The leaves in depth-first order (the order of their points in the flat mesh).
 std::vector<const TreeNode*> LeavesOf(const TreeNode& root);
 std::vector<TreeNode*> LeavesOf(TreeNode& root);
+
+/// The points of a tree whose every leaf with points is an image or a
+/// rectilinear grid, in the flat mesh's order (3 per point: the leaves one
+/// after another, x fastest), computed from their extents, origins,
+/// spacings, directions or coordinates; nothing when a leaf's points are
+/// explicit. The encoder uses them only where they equal the input's.
+std::optional<std::vector<double>> ImpliedPoints(const TreeNode& root);
 
 /// Whether the flat mesh's point order carries the structure (several
 /// leaves, or a structured one): then the encoder keeps it whatever

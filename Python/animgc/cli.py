@@ -100,6 +100,8 @@ def _print_info(d):
         print(line)
         if b.get("point_reference"):
             print("  points: a reference stored once plus the array %s (no geometry coded)" % b["point_reference"])
+        elif b.get("point_reference") == "" and b.get("points_implied"):
+            print("  points: the same in every frame, implied by the tree's grids (none stored)")
         elif b.get("point_reference") == "" and b.get("point_bound"):
             print("  points: one frame, coded by prediction within %.6g (no geometry coded)" % b["point_bound"])
         elif b.get("point_reference") == "":

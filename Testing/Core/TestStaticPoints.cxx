@@ -4,6 +4,7 @@
 // frame's raw coordinates, and the errors are zero, not infinite.
 #include "TestSupport.h"
 
+#include "animgc/DataTree.h"
 #include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/file/FileReader.h"
@@ -161,4 +162,75 @@ TEST(StaticPoints, AOneFrameBlockIsCodedByPredictionWithinTheVertexBound)
   kg.KGError = 0.5;
   const CompressedSequence searched = CompressedSequence::FromBytes(EncodeBlocksToTarget({ single }, options, kg).File.File);
   EXPECT_FALSE(test::HasChunk(searched, chunk::BoundedPoints));
+}
+
+namespace
+{
+/// An image of 5 x 4 x 3 points (extent starting at 2 along x) over frames,
+/// its points computed as origin + index x spacing, its voxels as cells;
+/// with perturb, one coordinate a float's step away from the grid's in every frame.
+std::vector<Sequence> StaticImage(int frames, bool perturb)
+{
+  TreeNode image;
+  image.Kind = TreeKind::ImageData;
+  image.Extent = { 2, 6, 0, 3, 0, 2 };
+  image.Origin = { 0.5, -0.25, 0.0 };
+  image.Spacing = { 0.1, 0.08, 0.075 };
+  image.Points = 5 * 4 * 3;
+  image.Cells = 4 * 3 * 2;
+  const auto at = [](int i, int j, int k) { return i + 5 * (j + 4 * k); };
+  BlockSequenceBuilder builder(frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    std::vector<double> xyz;
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i)
+        {
+          xyz.push_back(static_cast<float>(0.5 + (i + 2) * 0.1));
+          xyz.push_back(static_cast<float>(-0.25 + j * 0.08));
+          xyz.push_back(static_cast<float>(k * 0.075));
+        }
+    if (perturb)
+    {
+      xyz[7] = std::nextafter(static_cast<float>(xyz[7]), 1.0f);
+    }
+    Topology voxels;
+    voxels.Kind = DatasetKind::UnstructuredGrid;
+    voxels.Lists.resize(1);
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 4; ++i)
+        {
+          for (int corner = 0; corner < 8; ++corner)
+          {
+            voxels.Lists[0].Connectivity.push_back(at(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1)));
+          }
+          voxels.Lists[0].Offsets.push_back(static_cast<std::int64_t>(voxels.Lists[0].Connectivity.size()));
+          voxels.CellTypes.push_back(11);
+        }
+    builder.AddFrame(0.5 * f, xyz.data(), 60, ScalarType::Float, std::move(voxels), {},
+      std::make_shared<const TreeNode>(image));
+  }
+  return builder.Finish();
+}
+} // namespace
+
+TEST(StaticPoints, AnImagesPointsComeFromItsTree)
+{
+  // The TREE holds the image's extent, origin and spacing: its static points
+  // are not stored (PGRD), and decode as the input's, bit for bit. A point
+  // that differs from the grid's keeps them stored (PREF).
+  const std::vector<Sequence> image = StaticImage(4, false);
+  const CompressedSequence decoded =
+    CompressedFile::FromBytes(EncodeBlocksToTarget(image, EncoderOptions{}, {}).File.File).Blocks.front();
+  EXPECT_TRUE(test::HasChunk(decoded, chunk::TreePoints));
+  EXPECT_FALSE(test::HasChunk(decoded, chunk::PointReference));
+  EXPECT_TRUE((decoded.Trajectories().array() == image.front().Trajectories.ToDouble().array()).all());
+  const std::vector<Sequence> moved = StaticImage(4, true);
+  const CompressedSequence stored =
+    CompressedFile::FromBytes(EncodeBlocksToTarget(moved, EncoderOptions{}, {}).File.File).Blocks.front();
+  EXPECT_FALSE(test::HasChunk(stored, chunk::TreePoints));
+  EXPECT_TRUE(test::HasChunk(stored, chunk::PointReference));
+  EXPECT_TRUE((stored.Trajectories().array() == moved.front().Trajectories.ToDouble().array()).all());
 }

@@ -44,8 +44,9 @@ def frame(f):
     arrays = {
         "Temperature": 300 + 20 * np.sin(0.4 * x + 0.25 * f) * np.cos(0.2 * ijk[:, 1]),
         "Stress": np.stack([np.sin(0.1 * (c + 1) * x + 0.2 * f) * 1e6 for c in range(9)], axis=1),  # a tensor
-        "Masked": np.where(np.arange(n) % 7 == f % 7, np.nan, np.cos(0.3 * x - 0.1 * f)),
-        "Unbounded": np.where(np.arange(n) == 3, np.inf, 0.5 * np.sin(x + f)),
+        # Values of few distinct numbers would be kept exactly (smaller so): these vary along every axis.
+        "Masked": np.where(np.arange(n) % 7 == f % 7, np.nan, np.cos(0.3 * x - 0.1 * f + 0.2 * ijk[:, 1] + 0.1 * ijk[:, 2])),
+        "Unbounded": np.where(np.arange(n) == 3, np.inf, 0.5 * np.sin(x + f + 0.3 * ijk[:, 1] + 0.7 * ijk[:, 2])),
         "Kept": np.sin(0.7 * x + f),
         "Label": (np.arange(n) * (f + 1)) % 11,
         "GlobalIds": np.arange(n, dtype=np.float64),

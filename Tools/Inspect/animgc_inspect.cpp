@@ -89,7 +89,8 @@ void Block(std::ostream& o, const animgc::CompressedSequence& b, std::int64_t fi
       << "}";
   }
   o << "], \"point_reference\": " << (b.Reference ? Quoted(b.Reference->Array) : std::string("null"))
-    << ", \"point_bound\": " << (b.Reference ? b.Reference->Bound : 0.0);
+    << ", \"point_bound\": " << (b.Reference ? b.Reference->Bound : 0.0)
+    << ", \"points_implied\": " << (b.Reference && b.Reference->Implied ? "true" : "false");
   o << ", \"tree\": ";
   if (b.Structure)
   {

@@ -1,5 +1,6 @@
 #include "animgc/encoder/SequenceEncoder.h"
 
+#include "animgc/DataTree.h"
 #include "animgc/Errors.h"
 #include "animgc/format/Container.h"
 #include "animgc/file/SideChunks.h"
@@ -40,6 +41,27 @@ PredictionPlan PlanOverMesh(const Sequence& sequence, const std::vector<int>& la
 }
 }
 
+namespace
+{
+/// Whether implied points, rounded to the point type, are the held ones bit for bit.
+bool SameInPointType(const std::vector<double>& implied, const std::vector<double>& held, ScalarType pointType)
+{
+  if (implied.size() != held.size())
+  {
+    return false;
+  }
+  for (std::size_t k = 0; k < held.size(); ++k)
+  {
+    const double rounded = pointType == ScalarType::Float ? static_cast<double>(static_cast<float>(implied[k])) : implied[k];
+    if (!(rounded == held[k]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
 SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions& options, const ProgressCallback& progress)
   : Source(sequence)
   , Settings(options)
@@ -66,7 +88,14 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     reference = FindPointReference(sequence, arrays);
   }
-  if (!reference && staticPath && sequence.NumberOfFrames() == 1 && options.StaticWithin > 0.0)
+  const std::optional<std::vector<double>> implied =
+    reference && reference->Static() && sequence.Structure ? ImpliedPoints(*sequence.Structure) : std::nullopt;
+  if (implied && SameInPointType(*implied, reference->Points, sequence.PointType))
+  {
+    SideChunks.push_back({ chunk::TreePoints, {} }); // image and rectilinear grids: the TREE holds their points
+    FromArray = true;
+  }
+  else if (!reference && staticPath && sequence.NumberOfFrames() == 1 && options.StaticWithin > 0.0)
   {
     Bytes exact = SerializePointReference(FirstFramePoints(sequence), sequence.PointType);
     std::optional<Bytes> bounded = SerializeBoundedPoints(sequence, options.StaticWithin);

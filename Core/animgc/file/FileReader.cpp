@@ -74,6 +74,28 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     s.Bounded.push_back(nullptr);
     s.ArrayBytes.push_back(c.Size + ChunkOverhead);
   }
+  else if (c.Type == chunk::TreePoints)
+  {
+    const std::optional<std::vector<double>> implied = s.Structure ? ImpliedPoints(*s.Structure) : std::nullopt;
+    if (s.Reference || !StoresStaticPoints(s.Header.Codec) || c.Size != 0 || !implied ||
+      implied->size() != static_cast<std::size_t>(3 * s.Header.NumberOfPoints) || s.Header.NumberOfPoints == 0)
+    {
+      throw FormatError("a PGRD chunk without the image or rectilinear grids of its points at offset " +
+        std::to_string(c.Offset));
+    }
+    auto reference = std::make_shared<PointReference>();
+    reference->Points = *implied;
+    reference->Implied = true;
+    if (s.Header.PointType == ScalarType::Float)
+    {
+      for (double& x : reference->Points)
+      {
+        x = static_cast<float>(x);
+      }
+    }
+    s.Reference = std::move(reference);
+    s.GeometryBytes += ChunkOverhead;
+  }
   else if (c.Type == chunk::PointReference || c.Type == chunk::BoundedPoints)
   {
     if (s.Reference || s.Header.NumberOfPoints == 0 || !StoresStaticPoints(s.Header.Codec) ||

@@ -270,7 +270,6 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     firstOf.push_back(-1);
     if (n > 0)
     {
-      const std::int64_t begin = static_cast<std::int64_t>(list.Connectivity.size());
       const std::int64_t reference = prediction.FirstDelta ? c - prediction.Lag : previousCell;
       const bool shaped = prediction.Lag > 0 && reference >= 0 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
         list.Offsets[reference + 1] - list.Offsets[reference] == static_cast<std::int64_t>(n);

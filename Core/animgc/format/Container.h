@@ -33,6 +33,7 @@ constexpr const char* BoundedArray = "BARY"; // an array coded under an error bo
 constexpr const char* PredictedArray = "BPRD"; // an array coded under an error bound (prediction)
 constexpr const char* PointReference = "PREF"; // the points are this reference plus a displacement array
 constexpr const char* BoundedPoints = "PBND"; // a one-frame block's points under the vertex bound (format 1.4)
+constexpr const char* TreePoints = "PGRD"; // static points the TREE's grids imply: none stored (format 1.4)
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";
 constexpr const char* Prediction = "PRED"; // the geometry chunk's levels are residuals of a prediction (mesh, time)

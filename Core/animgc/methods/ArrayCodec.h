@@ -51,6 +51,7 @@ struct PointReference
   std::string Array;                // the point array the points add to the reference; empty: none (static points)
   std::vector<double> Points;       // 3 per point
   double Bound = 0.0;               // chunk PBND: no point farther than this from its original; 0: exact
+  bool Implied = false;             // chunk PGRD: computed from the block's TREE, none stored
   bool Static() const { return Array.empty(); }
 };
 
