@@ -45,7 +45,8 @@ def frame(f):
         "Temperature": 300 + 20 * np.sin(0.4 * x + 0.25 * f) * np.cos(0.2 * ijk[:, 1]),
         "Stress": np.stack([np.sin(0.1 * (c + 1) * x + 0.2 * f) * 1e6 for c in range(9)], axis=1),  # a tensor
         # Values of few distinct numbers would be kept exactly (smaller so): these vary along every axis.
-        "Masked": np.where(np.arange(n) % 7 == f % 7, np.nan, np.cos(0.3 * x - 0.1 * f + 0.2 * ijk[:, 1] + 0.1 * ijk[:, 2])),
+        "Masked": np.where(np.arange(n) % 7 == f % 7, np.nan,
+                           np.cos(0.3 * x - 0.1 * f + 0.2 * ijk[:, 1]) + 0.3 * np.sin(1.3 * np.arange(n) + 0.4 * f)),
         "Unbounded": np.where(np.arange(n) == 3, np.inf, 0.5 * np.sin(x + f + 0.3 * ijk[:, 1] + 0.7 * ijk[:, 2])),
         "Kept": np.sin(0.7 * x + f),
         "Label": (np.arange(n) * (f + 1)) % 11,
