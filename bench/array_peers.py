@@ -1,5 +1,5 @@
 """The peers of the array benchmark on a simulation's arrays (an .npz of
-[frames, tuples, components] float32 arrays, as bench/run_arrays.py writes
+[frames, tuples, components] float32 or float64 arrays, as bench/run_arrays.py writes
 it): SZ3 (hdf5plugin, absolute bound = relative bound x the array's range,
 the layouts [tuples, components, frames], [frames, tuples, components] and
 [components, tuples, frames], the best one kept), ZFP fixed accuracy

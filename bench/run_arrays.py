@@ -47,7 +47,7 @@ def leaves(data):
 
 
 def snapshot(proxy, t):
-    """{name: [tuples, components] float32} of one step: the points (of the
+    """{name: [tuples, components] in its own precision (float32 or float64)} of one step: the points (of the
     datasets that hold them) and every floating-point point and cell array,
     the leaves of a tree one after another; and the connectivity a user
     stores beside them (unstructured grids and polygons)."""
@@ -63,7 +63,8 @@ def snapshot(proxy, t):
                 if array is not None and array.GetDataType() in (10, 11):  # VTK_FLOAT, VTK_DOUBLE
                     entries.append((array.GetName(), numpy_support.vtk_to_numpy(array)))
         for name, values in entries:
-            arrays.setdefault(name, []).append(np.array(values, dtype=np.float32).reshape(values.shape[0], -1))
+            # In the array's own precision: a float64 array cast to float32 would add its rounding to the errors.
+            arrays.setdefault(name, []).append(np.array(values).reshape(values.shape[0], -1))
         lists = []
         if leaf.IsA("vtkUnstructuredGrid"):
             lists = [("cells", leaf.GetCells()), ("types", None)]
@@ -170,13 +171,13 @@ def over_bound(error, bound, spread):
 def report(r):
     arrays = r["peers"]["arrays"]
     raw = sum(a["raw_bytes"] for a in arrays.values())
-    print("\n%s: %d frames, raw float32 %d bytes, .vtu series %d bytes" % (r["name"], r["frames"], raw, r["series_bytes"]))
+    print("\n%s: %d frames, raw %d bytes, input files %d bytes" % (r["name"], r["frames"], raw, r["series_bytes"]))
     connectivity = r["peers"].get("connectivity_zstd", 0)
     print("\nThe peers' files: the points and arrays as they code them, plus the connectivity with zstd -19 (%d bytes); "
           "AnimGC's: the whole .agc. Arrays alone: AnimGC's BARY chunks and point reference against the peers' arrays "
           "and points.\n" % connectivity)
     print("| bound | AnimGC .agc | SZ3 + connectivity | ZFP + connectivity | zstd -19 | SZ3 / AnimGC | arrays alone: SZ3 / AnimGC "
-          "| series / AnimGC | worst error / bound: AnimGC, SZ3 | encode s: AnimGC (read + write), SZ3 |")
+          "| input files / AnimGC | worst error / bound: AnimGC, SZ3 | encode s: AnimGC (read + write), SZ3 |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     zstd = sum(v["bytes"] for v in r["peers"]["zstd"].values())
     for bound, ours in r["animgc"].items():
