@@ -76,6 +76,10 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
   }
   else if (c.Type == chunk::TreePoints)
   {
+    if (s.Structure)
+    {
+      ValidateTree(*s.Structure, s.Header.NumberOfPoints, s.Header.NumberOfCells); // before its points are made
+    }
     const std::optional<std::vector<double>> implied = s.Structure ? ImpliedPoints(*s.Structure) : std::nullopt;
     if (s.Reference || !StoresStaticPoints(s.Header.Codec) || c.Size != 0 || !implied ||
       implied->size() != static_cast<std::size_t>(3 * s.Header.NumberOfPoints) || s.Header.NumberOfPoints == 0)
