@@ -111,11 +111,6 @@ std::vector<std::int64_t> DecodeLevels(ByteReader& r, std::size_t count, bool di
   return levels;
 }
 
-struct Escape
-{
-  std::int64_t Position; // within the frame: component * tuples + tuple
-  double Value;
-};
 } // namespace
 
 bool MayBeBounded(const ArrayTrack& track)
@@ -369,16 +364,13 @@ ArrayResiduals ResidualsOfArray(
 void WriteResidualStreams(ByteWriter& w, const ArrayResiduals& r, ScalarType type, std::int64_t frames, int c,
   std::int64_t tuples, bool predictResidual)
 {
-  const int elementSize = ScalarSize(type);
   w.U32(static_cast<std::uint32_t>(FramesPerStream));
   for (std::int64_t first = 0; first < frames; first += FramesPerStream)
   {
     // The models carry over the group's frames: they learn once per group.
     RangeEncoder encoder;
     LevelCoder coder;
-    IntegerModel count, gaps;
-    Bytes exact;
-    std::uint32_t exactValues = 0;
+    EscapeWriter exact(type);
     for (std::int64_t f = first; f < std::min<std::int64_t>(frames, first + FramesPerStream); ++f)
     {
       for (int comp = 0; comp < c; ++comp)
@@ -391,21 +383,10 @@ void WriteResidualStreams(ByteWriter& w, const ArrayResiduals& r, ScalarType typ
           previous = column[i];
         }
       }
-      const auto& frameEscapes = r.Escapes[static_cast<std::size_t>(f)];
-      count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
-      std::int64_t previousPosition = -1;
-      for (const Escape& e : frameEscapes)
-      {
-        gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
-        previousPosition = e.Position;
-        exact.resize(exact.size() + static_cast<std::size_t>(elementSize));
-        SetFloatingValue(type, exact, exactValues++, e.Value);
-      }
+      exact.Frame(encoder, r.Escapes[static_cast<std::size_t>(f)]);
     }
-    Bytes stream = encoder.Finish();
-    stream.insert(stream.end(), exact.begin(), exact.end());
-    w.U32(exactValues);
-    w.Blob(stream);
+    w.U32(exact.Stored());
+    w.Blob(exact.Finish(encoder.Finish()));
   }
 }
 } // namespace
@@ -684,16 +665,13 @@ ArrayValues BoundedArray::Frame(std::int64_t f) const
   const ScalarType type = Info.Type;
   const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(type));
   const std::size_t g = static_cast<std::size_t>(f / FramesPerStream);
-  const Bytes& stream = Streams[g];
-  const std::size_t exactBytes = StreamEscapes[g] * elementSize;
+  EscapeReader exact(Streams[g], StreamEscapes[g], type);
   const std::string context = "bounded array '" + Info.Name + "' frame " + std::to_string(f);
-  RangeDecoder decoder(stream.data(), stream.size() - exactBytes, context);
+  RangeDecoder decoder(Streams[g].data(), exact.RangeBytes(), context);
   ArrayValues out;
   out.Tuples = Tuples;
   out.Values.resize(static_cast<std::size_t>(Tuples * c) * elementSize);
   LevelCoder coder;
-  IntegerModel count, gaps;
-  std::uint64_t exactBefore = 0; // the group's exact values of the frames before f
   for (std::int64_t frame = static_cast<std::int64_t>(g) * FramesPerStream; frame <= f; ++frame)
   {
     const bool wanted = frame == f;
@@ -716,27 +694,7 @@ ArrayValues BoundedArray::Frame(std::int64_t f) const
         }
       }
     }
-    const std::uint32_t escapes = count.Decode(decoder);
-    if (exactBefore + escapes > StreamEscapes[g])
-    {
-      throw FormatError(context + ": more exact values than the stream holds");
-    }
-    std::int64_t position = -1;
-    for (std::uint32_t e = 0; e < escapes; ++e)
-    {
-      position += 1 + static_cast<std::int64_t>(gaps.Decode(decoder));
-      if (position >= Tuples * c)
-      {
-        throw FormatError(context + ": an exact value is outside the array");
-      }
-      if (wanted)
-      {
-        const std::int64_t comp = position / Tuples, tuple = position % Tuples;
-        const std::uint8_t* exact = stream.data() + stream.size() - exactBytes + (exactBefore + e) * elementSize;
-        std::memcpy(out.Values.data() + static_cast<std::size_t>(tuple * c + comp) * elementSize, exact, elementSize);
-      }
-    }
-    exactBefore += escapes;
+    exact.Frame(decoder, Tuples, c, wanted ? &out.Values : nullptr, context);
   }
   return out;
 }

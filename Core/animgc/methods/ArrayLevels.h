@@ -3,12 +3,16 @@
 // and adaptive coder (ArrayCodec.cpp's BARY, PredictiveArrayCodec.cpp's BPRD).
 #pragma once
 
+#include "animgc/Errors.h"
 #include "animgc/Sequence.h"
 #include "animgc/coding/RangeCoder.h"
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
 
 namespace animgc
 {
@@ -98,6 +102,99 @@ public:
 private:
   std::array<IntegerModel, 3> Models;
   int Context = 0;
+};
+
+/// A value stored exactly: the bound cannot hold it (NaN, Inf, a rounding
+/// that would exceed it).
+struct Escape
+{
+  std::int64_t Position; // within the frame: component * tuples + tuple
+  double Value;
+};
+
+/// The exact values of a group of frames: per frame, their count and the
+/// gaps between their positions in the group's range-coder stream; their
+/// bytes, in the element type, after the stream.
+class EscapeWriter
+{
+public:
+  explicit EscapeWriter(ScalarType type)
+    : Type(type)
+  {
+  }
+  void Frame(RangeEncoder& encoder, const std::vector<Escape>& escapes)
+  {
+    Count.Encode(encoder, static_cast<std::uint32_t>(escapes.size()));
+    std::int64_t previous = -1;
+    for (const Escape& e : escapes)
+    {
+      Gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previous - 1));
+      previous = e.Position;
+      Exact.resize(Exact.size() + static_cast<std::size_t>(ScalarSize(Type)));
+      SetFloatingValue(Type, Exact, Values++, e.Value);
+    }
+  }
+  std::uint32_t Stored() const { return Values; }
+  /// The group's stream followed by the exact values' bytes.
+  Bytes Finish(Bytes stream) const
+  {
+    stream.insert(stream.end(), Exact.begin(), Exact.end());
+    return stream;
+  }
+
+private:
+  ScalarType Type;
+  IntegerModel Count, Gaps;
+  Bytes Exact;
+  std::uint32_t Values = 0;
+};
+
+/// Reads what EscapeWriter wrote, frame by frame, from a group's stream
+/// that holds escapes exact values (checked against the stream at parse).
+class EscapeReader
+{
+public:
+  EscapeReader(const Bytes& stream, std::uint32_t escapes, ScalarType type)
+    : Stream(stream)
+    , Escapes(escapes)
+    , ElementSize(static_cast<std::size_t>(ScalarSize(type)))
+  {
+  }
+  /// The bytes of the range-coder stream, before the exact values.
+  std::size_t RangeBytes() const { return Stream.size() - Escapes * ElementSize; }
+  /// One frame's exact values of an array of tuples x components; written
+  /// into values (the frame's, interleaved) unless it is null.
+  void Frame(RangeDecoder& decoder, std::int64_t tuples, int components, Bytes* values, const std::string& context)
+  {
+    const std::uint32_t escapes = Count.Decode(decoder);
+    if (Before + escapes > Escapes)
+    {
+      throw FormatError(context + ": more exact values than the stream holds");
+    }
+    std::int64_t position = -1;
+    for (std::uint32_t e = 0; e < escapes; ++e)
+    {
+      position += 1 + static_cast<std::int64_t>(Gaps.Decode(decoder));
+      if (position >= tuples * components)
+      {
+        throw FormatError(context + ": an exact value is outside the array");
+      }
+      if (values)
+      {
+        const std::int64_t comp = position / tuples, tuple = position % tuples;
+        const std::uint8_t* exact = Stream.data() + RangeBytes() + (Before + e) * ElementSize;
+        std::memcpy(values->data() + static_cast<std::size_t>(tuple * components + comp) * ElementSize, exact, ElementSize);
+      }
+    }
+    Before += escapes;
+  }
+
+private:
+  const Bytes& Stream;
+  std::uint32_t Escapes;
+  std::size_t ElementSize;
+  IntegerModel Count, Gaps;
+  std::uint64_t Before = 0; // the group's exact values of the frames read so far
 };
 
 } // namespace levels

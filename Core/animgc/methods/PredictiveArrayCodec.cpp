@@ -93,12 +93,6 @@ struct Lattice
   double At(std::int64_t level) const { return Lowest + static_cast<double>(level) * FineStep; }
 };
 
-struct Escape
-{
-  std::int64_t Position; // within the frame: component * tuples + tuple
-  double Value;
-};
-
 /// One component of one frame coded with one prediction: the residuals (in
 /// steps), the levels the decoder rebuilds, the values stored exactly
 /// (their position: the tuple) and the residuals' estimated bits.
@@ -295,16 +289,14 @@ ArrayValues PredictedArray::Frame(std::int64_t f) const
   const ScalarType type = Info.Type;
   const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(type));
   const std::size_t g = static_cast<std::size_t>(f / FramesPerStream);
-  const Bytes& stream = Streams[g];
-  const std::size_t exactBytes = StreamEscapes[g] * elementSize;
+  EscapeReader exact(Streams[g], StreamEscapes[g], type);
   const std::string context = "bounded array '" + Info.Name + "' frame " + std::to_string(f);
-  RangeDecoder decoder(stream.data(), stream.size() - exactBytes, context);
+  RangeDecoder decoder(Streams[g].data(), exact.RangeBytes(), context);
   LevelCoder coder;
-  IntegerModel modes, count, gaps;
+  IntegerModel modes;
   std::vector<std::int64_t> levels(static_cast<std::size_t>(Tuples * c)), previous;
   ArrayValues out;
   out.Tuples = Tuples;
-  std::uint64_t exactBefore = 0; // the group's exact values of the frames before f
   const std::int64_t first = static_cast<std::int64_t>(g) * FramesPerStream;
   for (std::int64_t frame = first; frame <= f; ++frame)
   {
@@ -339,27 +331,7 @@ ArrayValues PredictedArray::Frame(std::int64_t f) const
         }
       }
     }
-    const std::uint32_t escapes = count.Decode(decoder);
-    if (exactBefore + escapes > StreamEscapes[g])
-    {
-      throw FormatError(context + ": more exact values than the stream holds");
-    }
-    std::int64_t position = -1;
-    for (std::uint32_t e = 0; e < escapes; ++e)
-    {
-      position += 1 + static_cast<std::int64_t>(gaps.Decode(decoder));
-      if (position >= Tuples * c)
-      {
-        throw FormatError(context + ": an exact value is outside the array");
-      }
-      if (wanted)
-      {
-        const std::int64_t comp = position / Tuples, tuple = position % Tuples;
-        const std::uint8_t* exact = stream.data() + stream.size() - exactBytes + (exactBefore + e) * elementSize;
-        std::memcpy(out.Values.data() + static_cast<std::size_t>(tuple * c + comp) * elementSize, exact, elementSize);
-      }
-    }
-    exactBefore += escapes;
+    exact.Frame(decoder, Tuples, c, wanted ? &out.Values : nullptr, context);
     previous.swap(levels);
     levels.resize(previous.size());
   }
@@ -432,9 +404,8 @@ std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
   {
     RangeEncoder encoder;
     LevelCoder coder;
-    IntegerModel modes, count, gaps;
-    Bytes exact;
-    std::uint32_t exactValues = 0;
+    IntegerModel modes;
+    EscapeWriter exact(type);
     std::vector<std::vector<std::int64_t>> previous(static_cast<std::size_t>(c));
     for (std::int64_t f = first; f < std::min<std::int64_t>(frames, first + FramesPerStream); ++f)
     {
@@ -454,20 +425,10 @@ std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
         }
         previous[static_cast<std::size_t>(comp)] = std::move(coded.Levels);
       }
-      count.Encode(encoder, static_cast<std::uint32_t>(frameEscapes.size()));
-      std::int64_t previousPosition = -1;
-      for (const Escape& e : frameEscapes)
-      {
-        gaps.Encode(encoder, static_cast<std::uint32_t>(e.Position - previousPosition - 1));
-        previousPosition = e.Position;
-        exact.resize(exact.size() + static_cast<std::size_t>(elementSize));
-        SetFloatingValue(type, exact, exactValues++, e.Value);
-      }
+      exact.Frame(encoder, frameEscapes);
     }
-    Bytes stream = encoder.Finish();
-    stream.insert(stream.end(), exact.begin(), exact.end());
-    w.U32(exactValues);
-    w.Blob(stream);
+    w.U32(exact.Stored());
+    w.Blob(exact.Finish(encoder.Finish()));
   }
   const std::uint64_t rawBytes = static_cast<std::uint64_t>(tuples * c * frames * elementSize);
   if (w.Data.size() >= rawBytes)
