@@ -32,6 +32,7 @@ add_library(AnimGCCore STATIC
   animgc/methods/ArrayBounds.cpp
   animgc/methods/ArrayCoder.cpp
   animgc/methods/ArrayCodec.cpp
+  animgc/methods/MeshTraversal.cpp
   animgc/methods/PredictiveArrayCodec.cpp
   animgc/methods/ClusteredCodec.cpp
   animgc/methods/ClusteredMethod.cpp

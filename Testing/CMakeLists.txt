@@ -8,6 +8,7 @@ add_executable(AnimGCCoreTests
   Core/TestDistortion.cxx
   Core/TestHausdorff.cxx
   Core/TestMeshConnectivity.cxx
+  Core/TestMeshTraversal.cxx
   Core/TestMethods.cxx
   Core/TestPca.cxx
   Core/TestPrediction.cxx

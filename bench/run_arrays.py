@@ -1,4 +1,4 @@
-"""Arrays under an error bound against SZ3, ZFP and zstd on simulations.
+"""Arrays under an error bound against SZ3, ZFP, SPERR and zstd on simulations.
 
 Run:  build/bin/animgc-pvpython bench/run_arrays.py [--bounds 1e-2,1e-3,1e-4] [FILE ...]
 (default: ../shared/data/plate/plate.pvd and, when present, the larger plate
@@ -10,8 +10,8 @@ series, an image-data series). For each relative bound b, AnimGC
 writes the whole file with ArrayErrorBound = b and MaxVertexError = b x the
 points' coordinate range (the points under the same bound as SZ3 gets); the
 decoded file's largest error of every array and of the points is measured
-here, value by value. The peers (bench/array_peers.py, in the venv of
-bench/setup_peers.sh) get the points and every array with the same
+here, value by value. The peers (bench/array_peers.py, in the venvs of
+scripts/venv.sh: SZ3, ZFP and zstd in one, SPERR in its own) get the points and every array with the same
 absolute bounds. Writes bench/results/arrays-<name>.json and prints the
 tables of docs/BENCHMARKS.md.
 """
@@ -121,7 +121,26 @@ def input_bytes(path):
                if os.path.isfile(os.path.join(folder, f)))
 
 
-def run(path, bounds, peers_python, work, reuse_peers=False, name=None):
+def peers_of(npz, bounds):
+    """The peers' figures on the arrays of npz: SZ3, ZFP and zstd from the
+    peers' venv, SPERR from its own, merged per bound and array."""
+    figures = []
+    for kind, codecs in (("peers", "sz3,zfp,zstd"), ("sperr", "sperr")):
+        python = subprocess.run(["bash", os.path.join(ROOT, "scripts", "venv.sh"), kind], check=True, capture_output=True,
+                                text=True).stdout.strip()
+        done = subprocess.run([python, os.path.join(HERE, "array_peers.py"), "--codecs", codecs, npz] + [repr(b) for b in bounds],
+                              capture_output=True, text=True)
+        if done.returncode != 0:
+            sys.exit("bench/array_peers.py --codecs %s failed:\n%s" % (codecs, done.stderr))
+        figures.append(json.loads(done.stdout))
+    peers, sperr = figures
+    for bound in bounds:
+        for name, codecs in sperr[repr(bound)].items():
+            peers[repr(bound)][name].update(codecs)
+    return peers
+
+
+def run(path, bounds, work, reuse_peers=False, name=None):
     name = name or os.path.splitext(os.path.basename(path if isinstance(path, str) else path[0]))[0]
     source = simple.OpenDataFile(path)
     times = list(source.TimestepValues) if source.TimestepValues else [0.0]
@@ -132,11 +151,7 @@ def run(path, bounds, peers_python, work, reuse_peers=False, name=None):
     peers = None
     if reuse_peers and os.path.exists(previous):
         peers = json.load(open(previous))["peers"]
-    done = None if peers else subprocess.run([peers_python, os.path.join(HERE, "array_peers.py"), npz] + [repr(b) for b in bounds],
-                          capture_output=True, text=True)
-    if done is not None and done.returncode != 0:
-        sys.exit("bench/array_peers.py failed:\n" + done.stderr)
-    peers = peers or json.loads(done.stdout)
+    peers = peers or peers_of(npz, bounds)
     result = dict(name=name, frames=len(times), series_bytes=input_bytes(path), peers=peers, animgc={})
     for bound in bounds:
         agc = os.path.join(work, "%s-%g.agc" % (name, bound))
@@ -176,30 +191,34 @@ def report(r):
     print("\nThe peers' files: the points and arrays as they code them, plus the connectivity with zstd -19 (%d bytes); "
           "AnimGC's: the whole .agc. Arrays alone: AnimGC's BARY chunks and point reference against the peers' arrays "
           "and points.\n" % connectivity)
-    print("| bound | AnimGC .agc | SZ3 + connectivity | ZFP + connectivity | zstd -19 | SZ3 / AnimGC | arrays alone: SZ3 / AnimGC "
-          "| input files / AnimGC | worst error / bound: AnimGC, SZ3 | encode s: AnimGC (read + write), SZ3 |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| bound | AnimGC .agc | SZ3 + connectivity | ZFP + connectivity | SPERR + connectivity | zstd -19 | SZ3 / AnimGC "
+          "| arrays alone: SZ3 / AnimGC | input files / AnimGC | worst error / bound: AnimGC, SZ3, SPERR "
+          "| encode s: AnimGC (read + write), SZ3, SPERR |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     zstd = sum(v["bytes"] for v in r["peers"]["zstd"].values())
     for bound, ours in r["animgc"].items():
         peer = r["peers"][bound]
         sz3 = sum(p["sz3"]["bytes"] for p in peer.values())
         zfp = sum(p["zfp"]["bytes"] for p in peer.values())
+        sperr = sum(p["sperr"]["bytes"] for p in peer.values())
         worst = max(over_bound(ours["max_error"][k], float(bound), arrays[k]["range"]) for k in arrays)
-        worst_sz3 = max(over_bound(peer[k]["sz3"]["max_error"], float(bound), arrays[k]["range"]) for k in arrays)
+        worst_peer = {codec: max(over_bound(peer[k][codec]["max_error"], float(bound), arrays[k]["range"]) for k in arrays)
+                      for codec in ("sz3", "sperr")}
         arrays_alone = sum(ours["chunk_bytes"].get(k, 0) for k in arrays)
-        print("| %s | %d | %d | %d | %d | **%.2fx** | %.2fx | %.1fx | %.3f, %.3f | %.1f, %.1f |" % (
-            bound, ours["bytes"], sz3 + connectivity, zfp + connectivity, zstd + connectivity,
-            (sz3 + connectivity) / ours["bytes"], sz3 / arrays_alone, r["series_bytes"] / ours["bytes"], worst, worst_sz3,
-            ours["seconds"], sum(p["sz3"]["seconds"] for p in peer.values())))
+        print("| %s | %d | %d | %d | %d | %d | **%.2fx** | %.2fx | %.1fx | %.3f, %.3f, %.3f | %.1f, %.1f, %.1f |" % (
+            bound, ours["bytes"], sz3 + connectivity, zfp + connectivity, sperr + connectivity, zstd + connectivity,
+            (sz3 + connectivity) / ours["bytes"], sz3 / arrays_alone, r["series_bytes"] / ours["bytes"], worst,
+            worst_peer["sz3"], worst_peer["sperr"], ours["seconds"], sum(p["sz3"]["seconds"] for p in peer.values()),
+            sum(p["sperr"]["seconds"] for p in peer.values())))
     print("\nPer array (bytes; AnimGC's chunk, the points' being the geometry and its corrections):\n")
-    print("| bound | array | AnimGC | SZ3 (layout) | ZFP | AnimGC error / bound |")
-    print("|---|---|---|---|---|---|")
+    print("| bound | array | AnimGC | SZ3 (layout) | ZFP | SPERR (layout) | AnimGC error / bound |")
+    print("|---|---|---|---|---|---|---|")
     for bound, ours in r["animgc"].items():
         for k in arrays:
             p = r["peers"][bound][k]
-            print("| %s | %s | %d | %d (%s) | %d | %.3f |" % (bound, k, ours["chunk_bytes"].get(k, 0), p["sz3"]["bytes"],
-                                                             p["sz3"]["layout"], p["zfp"]["bytes"],
-                                                             over_bound(ours["max_error"][k], float(bound), arrays[k]["range"])))
+            print("| %s | %s | %d | %d (%s) | %d | %d (%s) | %.3f |" % (
+                bound, k, ours["chunk_bytes"].get(k, 0), p["sz3"]["bytes"], p["sz3"]["layout"], p["zfp"]["bytes"],
+                p["sperr"]["bytes"], p["sperr"]["layout"], over_bound(ours["max_error"][k], float(bound), arrays[k]["range"])))
 
 
 # The solver outputs of issue 31 (animgc_tools.solver_outputs at its bench
@@ -244,11 +263,9 @@ def main():
         inputs = [(None, os.path.abspath(p)) for p in args.inputs or [
             p for p in (os.path.join(ROOT, "..", "shared", "data", "plate", "plate.pvd"),
                         os.path.join(ROOT, "build", "bench-data", "plate-large", "plate-large.pvd")) if os.path.exists(p)]]
-    peers_python = subprocess.run(["bash", os.path.join(HERE, "setup_peers.sh")], check=True, capture_output=True,
-                                  text=True).stdout.strip()
     work = scratch_directory("animgc-arrays-")
     for name, path in inputs:
-        r = run(path, [float(b) for b in args.bounds.split(",")], peers_python, work, args.reuse_peers,
+        r = run(path, [float(b) for b in args.bounds.split(",")], work, args.reuse_peers,
                 name and "solver-" + name)
         with open(os.path.join(HERE, "results", "arrays-%s.json" % r["name"]), "w") as out:
             json.dump(r, out, indent=1)

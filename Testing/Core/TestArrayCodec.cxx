@@ -9,6 +9,7 @@
 #include "animgc/format/Container.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/methods/ArrayCodec.h"
+#include "animgc/methods/MeshTraversal.h"
 #include "animgc/methods/PredictiveArrayCodec.h"
 
 #include <gtest/gtest.h>
@@ -84,11 +85,11 @@ ArrayTrack Field(const std::string& name, ScalarType type, std::int64_t tuples, 
 /// told); checks every value against the bound (a track constant in time,
 /// in each of frames frames) and returns the largest error and the
 /// payload's size.
-std::pair<double, std::size_t> RoundTrip(
-  const ArrayTrack& track, double bound, const char* chunkType = chunk::BoundedArray, std::int64_t frames = 0)
+std::pair<double, std::size_t> RoundTrip(const ArrayTrack& track, double bound,
+  const char* chunkType = chunk::BoundedArray, std::int64_t frames = 0, const BlockMesh* mesh = nullptr)
 {
   const ArrayCoder& coder = *ArrayCoderOfChunk(chunkType);
-  const std::optional<Bytes> payload = coder.Encode(track, bound);
+  const std::optional<Bytes> payload = coder.Encode(track, bound, mesh);
   EXPECT_TRUE(payload.has_value()) << track.Info.Name;
   if (!payload)
   {
@@ -97,7 +98,7 @@ std::pair<double, std::size_t> RoundTrip(
   ByteReader r(payload->data(), payload->size(), "test");
   const std::int64_t tuples = track.Frames.front().Tuples;
   frames = frames > 0 ? frames : static_cast<std::int64_t>(track.Frames.size());
-  const std::shared_ptr<const DecodedArray> decoded = coder.Decode(r, track.Info, tuples, frames);
+  const std::shared_ptr<const DecodedArray> decoded = coder.Decode(r, track.Info, tuples, frames, mesh);
   EXPECT_TRUE(r.AtEnd());
   EXPECT_EQ(decoded->Constant, track.Constant);
   double largest = 0.0;
@@ -537,7 +538,7 @@ TEST(PredictiveArrayCodec, CorruptPayloadsAreFormatErrors)
 {
   const ArrayTrack track = Field("Temperature", ScalarType::Float, 200, 2, 18);
   const ArrayCoder& coder = *ArrayCoderOfChunk(chunk::PredictedArray);
-  const Bytes payload = *coder.Encode(track, 1e-3);
+  const Bytes payload = *coder.Encode(track, 1e-3, nullptr);
   std::mt19937 rng(11);
   int failures = 0;
   for (int trial = 0; trial < 400; ++trial)
@@ -554,7 +555,7 @@ TEST(PredictiveArrayCodec, CorruptPayloadsAreFormatErrors)
     try
     {
       ByteReader r(bad.data(), bad.size(), "test");
-      const std::shared_ptr<const DecodedArray> a = coder.Decode(r, track.Info, 200, 18);
+      const std::shared_ptr<const DecodedArray> a = coder.Decode(r, track.Info, 200, 18, nullptr);
       for (std::int64_t f = 0; f < 18; ++f)
       {
         (void)a->Frame(f);

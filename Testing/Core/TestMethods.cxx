@@ -264,7 +264,7 @@ class ToyArrayCoder final : public ArrayCoder
 public:
   const char* Name() const override { return "Zeros"; }
   const char* ChunkType() const override { return ToyArrayChunk; }
-  std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const override
+  std::optional<Bytes> Encode(const ArrayTrack& track, double bound, const BlockMesh*) const override
   {
     for (const ArrayValues& frame : track.Frames)
     {
@@ -278,7 +278,8 @@ public:
     }
     return Bytes{};
   }
-  std::shared_ptr<const DecodedArray> Decode(ByteReader&, const ArrayInfo& info, std::int64_t tuples, std::int64_t) const override
+  std::shared_ptr<const DecodedArray> Decode(
+    ByteReader&, const ArrayInfo& info, std::int64_t tuples, std::int64_t, const BlockMesh*) const override
   {
     return std::make_shared<Zeros>(info, tuples);
   }

@@ -15,7 +15,12 @@ enum CellCode
   Pixel = 8, Quad = 9, Tetra = 10, Voxel = 11, Hexahedron = 12, Wedge = 13, Pyramid = 14,
   PentagonalPrism = 15, HexagonalPrism = 16, QuadraticEdge = 21, QuadraticTriangle = 22,
   QuadraticQuad = 23, QuadraticTetra = 24, QuadraticHexahedron = 25, QuadraticWedge = 26,
-  QuadraticPyramid = 27, Polyhedron = 42
+  QuadraticPyramid = 27, BiquadraticQuad = 28, TriquadraticHexahedron = 29, QuadraticLinearQuad = 30,
+  QuadraticLinearWedge = 31, BiquadraticQuadraticWedge = 32, BiquadraticQuadraticHexahedron = 33,
+  BiquadraticTriangle = 34, CubicLine = 35, QuadraticPolygon = 36, TriquadraticPyramid = 37, Polyhedron = 42,
+  LagrangeCurve = 68, LagrangeTriangle = 69, LagrangeQuadrilateral = 70, LagrangeTetrahedron = 71,
+  LagrangeHexahedron = 72, LagrangeWedge = 73, LagrangePyramid = 74, BezierCurve = 75, BezierTriangle = 76,
+  BezierQuadrilateral = 77, BezierTetrahedron = 78, BezierHexahedron = 79, BezierWedge = 80, BezierPyramid = 81
 };
 
 const std::vector<Pair>& EdgeTable(int type)
@@ -346,6 +351,51 @@ MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints, 
     g.IncidentEdges[fill[g.Edges[k][1]]++] = k;
   }
   return g;
+}
+
+int CellDimension(int vtkType)
+{
+  switch (vtkType)
+  {
+    case Vertex:
+    case PolyVertex:
+      return 0;
+    case Line:
+    case PolyLine:
+    case QuadraticEdge:
+    case CubicLine:
+    case LagrangeCurve:
+    case BezierCurve:
+      return 1;
+    case Tetra:
+    case Voxel:
+    case Hexahedron:
+    case Wedge:
+    case Pyramid:
+    case PentagonalPrism:
+    case HexagonalPrism:
+    case QuadraticTetra:
+    case QuadraticHexahedron:
+    case QuadraticWedge:
+    case QuadraticPyramid:
+    case TriquadraticHexahedron:
+    case QuadraticLinearWedge:
+    case BiquadraticQuadraticWedge:
+    case BiquadraticQuadraticHexahedron:
+    case TriquadraticPyramid:
+    case Polyhedron:
+    case LagrangeTetrahedron:
+    case LagrangeHexahedron:
+    case LagrangeWedge:
+    case LagrangePyramid:
+    case BezierTetrahedron:
+    case BezierHexahedron:
+    case BezierWedge:
+    case BezierPyramid:
+      return 3;
+    default:
+      return 2;
+  }
 }
 
 } // namespace animgc

@@ -39,4 +39,8 @@ struct MeshGraph
 /// they are a tenth of a large mesh's graph.
 MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints, bool withTriangleEdges = true);
 
+/// The dimension of a VTK cell type: 0 for vertices, 1 for lines, 2 for
+/// surface cells, 3 for volumes; 2 for types not known here.
+int CellDimension(int vtkType);
+
 } // namespace animgc

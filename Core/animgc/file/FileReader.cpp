@@ -6,6 +6,7 @@
 #include "animgc/format/Container.h"
 #include "animgc/file/SideChunks.h"
 #include "animgc/methods/GeometryMethod.h"
+#include "animgc/methods/MeshTraversal.h"
 
 #include <algorithm>
 #include <map>
@@ -53,8 +54,9 @@ bool IsGeometryChunk(const std::string& type)
 }
 
 /// The side chunks of a block (TOPO, ARAY, PREF, the array coders' BARY) into s; false for
-/// another chunk. The caller refuses a second TOPO.
-bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequence& s)
+/// another chunk. The caller refuses a second TOPO. mesh: the block's
+/// cells once its TOPO is read, else null.
+bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequence& s, const BlockMesh* mesh)
 {
   if (c.Type == chunk::Topology)
   {
@@ -109,7 +111,7 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     }
     s.Reference = std::make_shared<PointReference>(c.Type == chunk::PointReference
         ? ParsePointReference(c.Reader(), s.Header)
-        : ParseBoundedPoints(c.Reader(), s.Header));
+        : ParseBoundedPoints(c.Reader(), s.Header, mesh));
     if (!s.Reference->Static() && !method.PredictsCoefficients)
     {
       throw FormatError("a displacement PREF chunk in a block of " + std::string(MethodName(s.Header.Codec)) +
@@ -119,7 +121,7 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
   }
   else if (const ArrayCoder* coder = ArrayCoderOfChunk(c.Type))
   {
-    std::shared_ptr<const DecodedArray> bounded = ParseBoundedArray(c.Reader(), *coder, s.Header);
+    std::shared_ptr<const DecodedArray> bounded = ParseBoundedArray(c.Reader(), *coder, s.Header, mesh);
     ArrayTrack track;
     track.Info = bounded->Info;
     track.Constant = bounded->Constant;
@@ -152,6 +154,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     bytesToEnd[i - begin] = bytesToEnd[i - begin + 1] + chunks[i].Size + ChunkOverhead;
   }
   bool haveTopology = false;
+  std::optional<BlockMesh> mesh; // once TOPO is read; s.Cells stays in place until the block is parsed
   for (std::size_t i = begin + 1; i < end; ++i)
   {
     const Chunk& c = chunks[i];
@@ -160,9 +163,13 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     {
       throw FormatError("second TOPO chunk in a block at offset " + std::to_string(c.Offset));
     }
-    if (ReadSideChunk(c, traits, s))
+    if (ReadSideChunk(c, traits, s, mesh ? &*mesh : nullptr))
     {
-      haveTopology = haveTopology || c.Type == chunk::Topology;
+      if (c.Type == chunk::Topology)
+      {
+        haveTopology = true;
+        mesh.emplace(s.Cells, s.Header.NumberOfPoints);
+      }
     }
     else if (decoder->Read(c, bytesToEnd[i - begin], s.Header, haveTopology ? &s.Cells : nullptr, decoded))
     {

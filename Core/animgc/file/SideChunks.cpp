@@ -8,6 +8,7 @@
 #include "animgc/format/Container.h"
 #include "animgc/format/Lossless.h"
 #include "animgc/methods/ArrayCodec.h"
+#include "animgc/methods/MeshTraversal.h"
 #include "animgc/methods/PredictiveArrayCodec.h"
 
 #include <algorithm>
@@ -575,14 +576,15 @@ Bytes SerializeBoundedArray(const ArrayInfo& info, const Bytes& payload)
   return std::move(w.Data);
 }
 
-std::shared_ptr<const DecodedArray> ParseBoundedArray(ByteReader r, const ArrayCoder& coder, const FileHeader& h)
+std::shared_ptr<const DecodedArray> ParseBoundedArray(
+  ByteReader r, const ArrayCoder& coder, const FileHeader& h, const BlockMesh* mesh)
 {
   const ArrayInfo info = ReadArrayInfo(r);
   if (info.Where == Association::Field)
   {
     r.Fail("bounded array '" + info.Name + "' is a field array");
   }
-  std::shared_ptr<const DecodedArray> array = coder.Decode(r, info, TuplesOf(info, h), h.NumberOfFrames());
+  std::shared_ptr<const DecodedArray> array = coder.Decode(r, info, TuplesOf(info, h), h.NumberOfFrames(), mesh);
   if (!r.AtEnd())
   {
     r.Fail("unexpected bytes after bounded array '" + info.Name + "'");
@@ -664,17 +666,19 @@ std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double ver
     SetFloatingValue(sequence.PointType, values.Values, k, first.Points[k]);
   }
   track.Frames = { std::move(values) };
-  return EncodePredictedArray(track, vertexBound / std::sqrt(3.0));
+  const BlockMesh mesh(sequence.Cells, sequence.NumberOfPoints);
+  return EncodePredictedArray(
+    track, vertexBound / std::sqrt(3.0), mesh.Traversal(Association::Point, sequence.NumberOfPoints).get());
 }
 
-PointReference ParseBoundedPoints(ByteReader r, const FileHeader& h)
+PointReference ParseBoundedPoints(ByteReader r, const FileHeader& h, const BlockMesh* mesh)
 {
   if (h.NumberOfPoints <= 0 || (h.PointType != ScalarType::Float && h.PointType != ScalarType::Double))
   {
     r.Fail("bounded points in a block without floating-point points");
   }
   const std::shared_ptr<const DecodedArray> decoded =
-    ArrayCoderOfChunk(chunk::PredictedArray)->Decode(r, PointsAsArray(h.PointType), h.NumberOfPoints, 1);
+    ArrayCoderOfChunk(chunk::PredictedArray)->Decode(r, PointsAsArray(h.PointType), h.NumberOfPoints, 1, mesh);
   if (!r.AtEnd())
   {
     r.Fail("unexpected bytes after the bounded points");
@@ -698,6 +702,7 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
   {
     chunks.push_back({ chunk::Tree, SerializeTree(*s.Structure) });
   }
+  const BlockMesh mesh(s.Cells, s.NumberOfPoints); // its traversals are built for the first array that asks
   for (const ArrayTrack& track : s.Arrays)
   {
     Bytes exact = SerializeArray(track);
@@ -710,7 +715,7 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
       const ArrayCoder* chosen = nullptr;
       for (const ArrayCoder* coder : ArrayCoders())
       {
-        std::optional<Bytes> payload = coder->Encode(track, bound->second);
+        std::optional<Bytes> payload = coder->Encode(track, bound->second, &mesh);
         if (payload && (!smallest || payload->size() < smallest->size()))
         {
           smallest = std::move(payload);

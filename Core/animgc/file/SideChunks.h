@@ -45,9 +45,12 @@ PointReference ParsePointReference(ByteReader r, const FileHeader& header);
 /// points, each coordinate within vertexBound / sqrt(3)), or nothing when
 /// the predictive coder refuses them.
 std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound);
-PointReference ParseBoundedPoints(ByteReader r, const FileHeader& header);
-/// A bounded array's chunk (BARY, or another coder's), decoded by the coder that owns its type.
-std::shared_ptr<const DecodedArray> ParseBoundedArray(ByteReader r, const ArrayCoder& coder, const FileHeader& header);
+/// mesh: the block's cells as read from its TOPO (null before it).
+PointReference ParseBoundedPoints(ByteReader r, const FileHeader& header, const BlockMesh* mesh);
+/// A bounded array's chunk (BARY, or another coder's), decoded by the coder
+/// that owns its type; mesh: the block's cells as read from its TOPO (null before it).
+std::shared_ptr<const DecodedArray> ParseBoundedArray(
+  ByteReader r, const ArrayCoder& coder, const FileHeader& header, const BlockMesh* mesh);
 
 /// The general cell-list coder's stream (cell sizes and index deltas, the
 /// smaller of coding 0 and 3), which TOPO uses for lists the triangle coder

@@ -711,12 +711,12 @@ class TrajectoryArrayCoder final : public ArrayCoder
 public:
   const char* Name() const override { return "TrajectoryPCA"; }
   const char* ChunkType() const override { return chunk::BoundedArray; }
-  std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const override
+  std::optional<Bytes> Encode(const ArrayTrack& track, double bound, const BlockMesh*) const override
   {
     return EncodeBoundedArray(track, bound);
   }
-  std::shared_ptr<const DecodedArray> Decode(
-    ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames) const override
+  std::shared_ptr<const DecodedArray> Decode(ByteReader& reader, const ArrayInfo& info, std::int64_t tuples,
+    std::int64_t frames, const BlockMesh*) const override
   {
     return std::make_shared<BoundedArray>(BoundedArray::Parse(reader, info, tuples, frames));
   }

@@ -17,6 +17,8 @@
 namespace animgc
 {
 
+class BlockMesh; // MeshTraversal.h
+
 /// An array decoded from its chunk; frames are reconstructed on demand.
 class DecodedArray
 {
@@ -41,11 +43,12 @@ public:
   virtual const char* ChunkType() const = 0;
   /// The payload of track (MayBeBounded) with no value farther than bound
   /// (> 0) from its original, or nothing when it is better stored exactly.
-  virtual std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const = 0;
+  /// mesh: the block's cells, which the decoder has too (null: none).
+  virtual std::optional<Bytes> Encode(const ArrayTrack& track, double bound, const BlockMesh* mesh) const = 0;
   /// tuples: the block's points or cells for the array's association.
   /// Throws FormatError on any inconsistency.
-  virtual std::shared_ptr<const DecodedArray> Decode(
-    ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames) const = 0;
+  virtual std::shared_ptr<const DecodedArray> Decode(ByteReader& reader, const ArrayInfo& info, std::int64_t tuples,
+    std::int64_t frames, const BlockMesh* mesh) const = 0;
 };
 
 /// The registered coders, in the order of registration (the first of

@@ -5,6 +5,7 @@
 #include "animgc/format/Container.h"
 #include "animgc/methods/ArrayCodec.h"
 #include "animgc/methods/ArrayLevels.h"
+#include "animgc/methods/MeshTraversal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,14 +34,29 @@ enum class Prediction : std::uint32_t
   PreviousFrame = 2, // y[i]
   FrameAndTuple = 3, // y[i] + x[i-L] - y[i-L]
   SmoothSlope = 4,   // x[i-L] + (x[i-L] - x[i-(S+1)L]) / S: a slope below a step, learnt over S tuples
+  // Along the mesh (MeshTraversal.h), in its visiting order; m(x): the mean
+  // of x over the neighbours of i visited before it.
+  MeshMean = 5,      // m(x)
+  FrameAndMesh = 6,  // y[i] + m(x - y)
+  MeshLinear = 7,    // the mean over the neighbours p of 2 x[p] - x[d(p)], d(p): the tuple before p on its shortest path
 };
-constexpr std::uint32_t Predictions = 5;
+constexpr std::uint32_t Predictions = 8;
 
 /// Whether a prediction needs the previous frame.
 constexpr bool UsesPreviousFrame(Prediction mode)
 {
-  return mode == Prediction::PreviousFrame || mode == Prediction::FrameAndTuple;
+  return mode == Prediction::PreviousFrame || mode == Prediction::FrameAndTuple || mode == Prediction::FrameAndMesh;
 }
+
+/// Whether a prediction visits the tuples along the mesh.
+constexpr bool AlongMesh(Prediction mode)
+{
+  return mode == Prediction::MeshMean || mode == Prediction::FrameAndMesh || mode == Prediction::MeshLinear;
+}
+
+// The flags of the array's first byte.
+constexpr std::uint8_t ConstantFlag = 1; // one frame coded, the same in every frame
+constexpr std::uint8_t MeshFlag = 2;     // some prediction runs along the mesh: the reader builds its traversal
 
 constexpr std::int64_t SlopeTuples = 8; // S: longer windows follow the decoded values too slowly (measured on a ramp)
 
@@ -51,6 +67,44 @@ inline std::int64_t SlopeRounded(std::int64_t a)
 }
 constexpr std::int64_t Lags[] = { 1, 2, 3, 4, 5, 6, 8, 12, 16, 24 };
 constexpr std::uint32_t MaxLag = 1u << 16;
+
+/// a / n rounded to nearest, halves away from zero (n > 0).
+inline std::int64_t RoundedQuotient(std::int64_t a, std::int64_t n)
+{
+  return a >= 0 ? (a + n / 2) / n : -((-a + n / 2) / n);
+}
+
+/// The prediction of the k-th tuple the mesh visits, from the levels of x
+/// visited before it and from y (the previous frame's, or null). A tuple
+/// that starts a part of the mesh is predicted from the one visited before.
+inline std::int64_t PredictAlongMesh(
+  Prediction mode, const std::int64_t* x, const std::int64_t* y, const MeshTraversal& t, std::int64_t k)
+{
+  const std::int64_t i = t.Order[static_cast<std::size_t>(k)];
+  const std::int64_t begin = t.ParentOffsets[static_cast<std::size_t>(k)];
+  const std::int64_t end = t.ParentOffsets[static_cast<std::size_t>(k + 1)];
+  const bool withFrame = mode == Prediction::FrameAndMesh;
+  if (begin == end)
+  {
+    return withFrame ? y[i] : k > 0 ? x[t.Order[static_cast<std::size_t>(k - 1)]] : 0;
+  }
+  std::int64_t sum = 0;
+  for (std::int64_t e = begin; e < end; ++e)
+  {
+    const std::int64_t p = t.Parents[static_cast<std::size_t>(e)];
+    if (mode == Prediction::MeshLinear)
+    {
+      const std::int64_t d = t.Discoverer[static_cast<std::size_t>(p)];
+      sum += d >= 0 ? 2 * x[p] - x[d] : x[p];
+    }
+    else
+    {
+      sum += withFrame ? x[p] - y[p] : x[p];
+    }
+  }
+  const std::int64_t mean = RoundedQuotient(sum, end - begin);
+  return withFrame ? y[i] + mean : mean;
+}
 
 /// The prediction of level i of x (this frame's component) from the levels
 /// before it and from y (the previous frame's, or null in a group's first frame).
@@ -70,8 +124,24 @@ inline std::int64_t Predict(Prediction mode, const std::int64_t* x, const std::i
       return i >= (SlopeTuples + 1) * lag ? x[i - lag] + SlopeRounded(x[i - lag] - x[i - (SlopeTuples + 1) * lag])
         : i > 0                          ? x[i - 1]
                                          : 0;
+    case Prediction::MeshMean:
+    case Prediction::FrameAndMesh:
+    case Prediction::MeshLinear:
+      break; // PredictAlongMesh
   }
   return 0;
+}
+
+/// The level of the k-th tuple coded: in the file's order, or along the mesh.
+inline std::int64_t VisitedTuple(Prediction mode, const MeshTraversal* t, std::int64_t k)
+{
+  return AlongMesh(mode) ? t->Order[static_cast<std::size_t>(k)] : k;
+}
+
+inline std::int64_t PredictVisited(Prediction mode, const std::int64_t* x, const std::int64_t* y,
+  const MeshTraversal* t, std::int64_t k, std::int64_t lag)
+{
+  return AlongMesh(mode) ? PredictAlongMesh(mode, x, y, *t, k) : Predict(mode, x, y, k, lag);
 }
 
 // Levels count units of step / FineUnits. The predictions are exact
@@ -105,7 +175,7 @@ struct CodedComponent
 };
 
 CodedComponent CodeComponent(const std::vector<double>& values, const std::int64_t* y, Prediction mode,
-  std::int64_t lag, const Lattice& lattice, double bound, ScalarType type)
+  std::int64_t lag, const MeshTraversal* mesh, const Lattice& lattice, double bound, ScalarType type)
 {
   const std::int64_t tuples = static_cast<std::int64_t>(values.size());
   CodedComponent out;
@@ -113,10 +183,11 @@ CodedComponent CodeComponent(const std::vector<double>& values, const std::int64
   out.Residuals.resize(values.size());
   std::int64_t* x = out.Levels.data();
   LevelCost cost;
-  for (std::int64_t i = 0; i < tuples; ++i)
+  for (std::int64_t k = 0; k < tuples; ++k)
   {
+    const std::int64_t i = VisitedTuple(mode, mesh, k);
     const double v = values[static_cast<std::size_t>(i)];
-    const std::int64_t p = Predict(mode, x, y, i, lag);
+    const std::int64_t p = PredictVisited(mode, x, y, mesh, k, lag);
     std::int64_t r = 0;
     bool held = false;
     if (std::isfinite(v))
@@ -134,8 +205,13 @@ CodedComponent CodeComponent(const std::vector<double>& values, const std::int64
       out.Escapes.push_back({ i, v });
     }
     x[i] = p + r * FineUnits;
-    out.Residuals[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(r);
+    out.Residuals[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(r);
     cost.Add(r);
+  }
+  if (AlongMesh(mode))
+  {
+    std::sort(out.Escapes.begin(), out.Escapes.end(),
+      [](const Escape& a, const Escape& b) { return a.Position < b.Position; });
   }
   out.Bits = cost.Bits();
   return out;
@@ -155,19 +231,20 @@ std::vector<double> ComponentValues(const ArrayTrack& track, std::int64_t f, int
 }
 
 /// The cheapest prediction of a component (y: the previous frame's levels,
-/// or null in a group's first frame), coded.
+/// or null in a group's first frame; mesh: null when the block has none), coded.
 std::pair<Prediction, CodedComponent> CheapestPrediction(const std::vector<double>& values, const std::int64_t* y,
-  std::int64_t lag, const Lattice& lattice, double bound, ScalarType type)
+  std::int64_t lag, const MeshTraversal* mesh, const Lattice& lattice, double bound, ScalarType type)
 {
   std::pair<Prediction, CodedComponent> best{ Prediction::PreviousTuple,
-    CodeComponent(values, y, Prediction::PreviousTuple, lag, lattice, bound, type) };
+    CodeComponent(values, y, Prediction::PreviousTuple, lag, mesh, lattice, bound, type) };
   for (std::uint32_t m = 1; m < Predictions; ++m)
   {
-    if (!y && UsesPreviousFrame(static_cast<Prediction>(m)))
+    const Prediction mode = static_cast<Prediction>(m);
+    if ((!y && UsesPreviousFrame(mode)) || (!mesh && AlongMesh(mode)))
     {
       continue;
     }
-    CodedComponent candidate = CodeComponent(values, y, static_cast<Prediction>(m), lag, lattice, bound, type);
+    CodedComponent candidate = CodeComponent(values, y, mode, lag, mesh, lattice, bound, type);
     if (candidate.Bits < best.second.Bits)
     {
       best = { static_cast<Prediction>(m), std::move(candidate) };
@@ -176,7 +253,8 @@ std::pair<Prediction, CodedComponent> CheapestPrediction(const std::vector<doubl
   return best;
 }
 
-/// The lag whose prediction of the first frame costs least.
+/// The lag whose prediction of the first frame costs least (of the
+/// predictions in the file's order: the mesh's do not depend on it).
 std::int64_t CheapestLag(const ArrayTrack& track, std::int64_t tuples, const Lattice& lattice, double bound)
 {
   std::vector<std::vector<double>> first;
@@ -195,7 +273,7 @@ std::int64_t CheapestLag(const ArrayTrack& track, std::int64_t tuples, const Lat
     double bits = 0.0;
     for (const std::vector<double>& values : first)
     {
-      bits += CheapestPrediction(values, nullptr, lag, lattice, bound, track.Info.Type).second.Bits;
+      bits += CheapestPrediction(values, nullptr, lag, nullptr, lattice, bound, track.Info.Type).second.Bits;
     }
     if (bits < bestBits)
     {
@@ -210,7 +288,7 @@ class PredictedArray final : public DecodedArray
 {
 public:
   static std::shared_ptr<const PredictedArray> Parse(
-    ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames);
+    ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames, const BlockMesh* mesh);
   ArrayValues Frame(std::int64_t f) const override;
 
 private:
@@ -219,12 +297,13 @@ private:
   Lattice Levels;
   std::int64_t FramesPerStream = 1;
   std::int64_t Lag = 1;
+  std::shared_ptr<const MeshTraversal> Mesh; // when a prediction runs along it
   std::vector<Bytes> Streams;
   std::vector<std::uint32_t> StreamEscapes;
 };
 
 std::shared_ptr<const PredictedArray> PredictedArray::Parse(
-  ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames)
+  ByteReader& r, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames, const BlockMesh* mesh)
 {
   auto a = std::make_shared<PredictedArray>();
   a->Info = info;
@@ -234,7 +313,12 @@ std::shared_ptr<const PredictedArray> PredictedArray::Parse(
   {
     r.Fail("bounded array '" + info.Name + "' is not of a floating-point type");
   }
-  a->Constant = r.U8() != 0;
+  const std::uint8_t flags = r.U8();
+  if (flags & ~(ConstantFlag | MeshFlag))
+  {
+    r.Fail("bounded array '" + info.Name + "' has unknown flags " + std::to_string(flags));
+  }
+  a->Constant = (flags & ConstantFlag) != 0;
   a->Frames = a->Constant ? 1 : frames;
   if (tuples <= 0 || frames <= 0 ||
     static_cast<std::uint64_t>(a->Frames * c) > MaxValues / static_cast<std::uint64_t>(tuples))
@@ -261,6 +345,14 @@ std::shared_ptr<const PredictedArray> PredictedArray::Parse(
     r.Fail("bounded array '" + info.Name + "' has a prediction lag of " + std::to_string(lag));
   }
   a->Lag = static_cast<std::int64_t>(lag);
+  if (flags & MeshFlag)
+  {
+    a->Mesh = mesh ? mesh->Traversal(info.Where, tuples) : nullptr;
+    if (!a->Mesh)
+    {
+      r.Fail("bounded array '" + info.Name + "' is predicted along a mesh its block does not have");
+    }
+  }
   const std::size_t elementSize = static_cast<std::size_t>(ScalarSize(info.Type));
   for (std::int64_t first = 0; first < a->Frames; first += a->FramesPerStream)
   {
@@ -303,15 +395,17 @@ ArrayValues PredictedArray::Frame(std::int64_t f) const
     for (int comp = 0; comp < c; ++comp)
     {
       const std::uint32_t mode = modes.Decode(decoder);
-      if (mode >= Predictions || (frame == first && UsesPreviousFrame(static_cast<Prediction>(mode))))
+      const Prediction prediction = static_cast<Prediction>(mode);
+      if (mode >= Predictions || (frame == first && UsesPreviousFrame(prediction)) || (!Mesh && AlongMesh(prediction)))
       {
         throw FormatError(context + ": unknown prediction " + std::to_string(mode));
       }
       std::int64_t* x = levels.data() + comp * Tuples;
       const std::int64_t* y = frame == first ? nullptr : previous.data() + comp * Tuples;
-      for (std::int64_t i = 0; i < Tuples; ++i)
+      for (std::int64_t k = 0; k < Tuples; ++k)
       {
-        x[i] = Predict(static_cast<Prediction>(mode), x, y, i, Lag) + FineUnits * coder.Decode(decoder);
+        const std::int64_t i = VisitedTuple(prediction, Mesh.get(), k);
+        x[i] = PredictVisited(prediction, x, y, Mesh.get(), k, Lag) + FineUnits * coder.Decode(decoder);
         if (std::abs(static_cast<double>(x[i])) > LargestFineLevel)
         {
           throw FormatError(context + ": a level is out of range");
@@ -343,19 +437,20 @@ class PredictiveArrayCoder final : public ArrayCoder
 public:
   const char* Name() const override { return "Prediction"; }
   const char* ChunkType() const override { return chunk::PredictedArray; }
-  std::optional<Bytes> Encode(const ArrayTrack& track, double bound) const override
+  std::optional<Bytes> Encode(const ArrayTrack& track, double bound, const BlockMesh* mesh) const override
   {
-    return EncodePredictedArray(track, bound);
+    const std::int64_t tuples = track.Frames.empty() ? 0 : track.Frames.front().Tuples;
+    return EncodePredictedArray(track, bound, mesh ? mesh->Traversal(track.Info.Where, tuples).get() : nullptr);
   }
-  std::shared_ptr<const DecodedArray> Decode(
-    ByteReader& reader, const ArrayInfo& info, std::int64_t tuples, std::int64_t frames) const override
+  std::shared_ptr<const DecodedArray> Decode(ByteReader& reader, const ArrayInfo& info, std::int64_t tuples,
+    std::int64_t frames, const BlockMesh* mesh) const override
   {
-    return PredictedArray::Parse(reader, info, tuples, frames);
+    return PredictedArray::Parse(reader, info, tuples, frames, mesh);
   }
 };
 } // namespace
 
-std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
+std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound, const MeshTraversal* mesh)
 {
   if (!(bound > 0.0) || !std::isfinite(bound) || !MayBeBounded(track))
   {
@@ -391,14 +486,13 @@ std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
   const double step = 2.0 * bound * StepShrink;
   const Lattice lattice{ lowest, step / FineUnits };
   const std::int64_t lag = CheapestLag(track, tuples, lattice, bound);
+  if (mesh && mesh->Tuples() != tuples)
+  {
+    mesh = nullptr;
+  }
 
-  ByteWriter w;
-  w.U8(track.Constant ? 1 : 0);
-  w.F64(bound);
-  w.F64(step);
-  w.F64(lowest);
-  w.U32(static_cast<std::uint32_t>(FramesPerStream));
-  w.U32(static_cast<std::uint32_t>(lag));
+  ByteWriter streams; // after the header, whose flags say whether the mesh was used
+  bool usedMesh = false;
   const int elementSize = ScalarSize(type);
   for (std::int64_t first = 0; first < frames; first += FramesPerStream)
   {
@@ -413,7 +507,8 @@ std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
       for (int comp = 0; comp < c; ++comp)
       {
         const std::int64_t* y = f == first ? nullptr : previous[static_cast<std::size_t>(comp)].data();
-        auto [mode, coded] = CheapestPrediction(ComponentValues(track, f, comp, tuples), y, lag, lattice, bound, type);
+        auto [mode, coded] = CheapestPrediction(ComponentValues(track, f, comp, tuples), y, lag, mesh, lattice, bound, type);
+        usedMesh = usedMesh || AlongMesh(mode);
         modes.Encode(encoder, static_cast<std::uint32_t>(mode));
         for (std::int32_t r : coded.Residuals)
         {
@@ -427,9 +522,17 @@ std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound)
       }
       exact.Frame(encoder, frameEscapes);
     }
-    w.U32(exact.Stored());
-    w.Blob(exact.Finish(encoder.Finish()));
+    streams.U32(exact.Stored());
+    streams.Blob(exact.Finish(encoder.Finish()));
   }
+  ByteWriter w;
+  w.U8(static_cast<std::uint8_t>((track.Constant ? ConstantFlag : 0) | (usedMesh ? MeshFlag : 0)));
+  w.F64(bound);
+  w.F64(step);
+  w.F64(lowest);
+  w.U32(static_cast<std::uint32_t>(FramesPerStream));
+  w.U32(static_cast<std::uint32_t>(lag));
+  w.Data.insert(w.Data.end(), streams.Data.begin(), streams.Data.end());
   const std::uint64_t rawBytes = static_cast<std::uint64_t>(tuples * c * frames * elementSize);
   if (w.Data.size() >= rawBytes)
   {

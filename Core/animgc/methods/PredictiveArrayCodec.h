@@ -8,8 +8,10 @@
 // Each frame's levels of a component are predicted from a tuple before
 // (mesh files list neighbours together; the lag, chosen per array, says how
 // far back), linearly from two, by a slope learnt over eight, from the
-// previous frame, or from the previous frame plus the change along the
-// tuples, whichever costs least, and the prediction
+// previous frame, from the previous frame plus the change along the
+// tuples, or, visiting the tuples along the block's mesh (MeshTraversal.h),
+// from the mean of the neighbours visited before or the previous frame
+// plus their mean change, whichever costs least, and the prediction
 // errors are range-coded. Levels are exact integers, so the encoder and
 // the decoder predict alike; no decoded value is farther than the bound
 // from its original. Values the bound cannot hold (NaN, Inf, a float32
@@ -26,10 +28,13 @@
 namespace animgc
 {
 
+struct MeshTraversal;
+
 /// The BPRD payload of track (MayBeBounded, constant in time or not) with
 /// no value farther than bound (> 0) from its original, or nothing when it
-/// is better stored exactly.
-std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound);
+/// is better stored exactly. mesh: the traversal of the track's points or
+/// cells, or null.
+std::optional<Bytes> EncodePredictedArray(const ArrayTrack& track, double bound, const MeshTraversal* mesh = nullptr);
 
 /// The predictive coder as an ArrayCoder (chunk BPRD).
 std::unique_ptr<ArrayCoder> MakePredictiveArrayCoder();

@@ -1,0 +1,221 @@
+#include "animgc/methods/MeshTraversal.h"
+
+#include "animgc/analysis/MeshGraph.h"
+
+#include <algorithm>
+#include <deque>
+
+namespace animgc
+{
+
+namespace
+{
+/// Neighbours of each tuple (CSR), each list ascending without repeats.
+struct Adjacency
+{
+  std::vector<std::int64_t> Offsets;
+  std::vector<std::int64_t> Indices;
+};
+
+Adjacency PointAdjacency(const Topology& cells, std::int64_t points)
+{
+  const MeshGraph graph = BuildMeshGraph(cells, points, false);
+  Adjacency a;
+  a.Offsets.assign(static_cast<std::size_t>(points + 1), 0);
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    a.Offsets[static_cast<std::size_t>(p + 1)] = a.Offsets[static_cast<std::size_t>(p)] +
+      graph.IncidentOffsets[static_cast<std::size_t>(p + 1)] - graph.IncidentOffsets[static_cast<std::size_t>(p)];
+  }
+  a.Indices.resize(static_cast<std::size_t>(a.Offsets.back()));
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    std::int64_t* out = a.Indices.data() + a.Offsets[static_cast<std::size_t>(p)];
+    for (std::int64_t k = graph.IncidentOffsets[static_cast<std::size_t>(p)];
+         k < graph.IncidentOffsets[static_cast<std::size_t>(p + 1)]; ++k)
+    {
+      const auto& edge = graph.Edges[static_cast<std::size_t>(graph.IncidentEdges[static_cast<std::size_t>(k)])];
+      *out++ = edge[0] == p ? edge[1] : edge[0];
+    }
+    std::sort(a.Indices.data() + a.Offsets[static_cast<std::size_t>(p)], out);
+  }
+  return a;
+}
+
+/// Cells are neighbours when they share as many points as a face of the
+/// cell has at least (3 in a volume, 2 on a surface, 1 along a line).
+Adjacency CellAdjacency(const Topology& cells, std::int64_t points)
+{
+  struct CellPoints
+  {
+    const std::int64_t* Begin;
+    std::int64_t Size;
+    int Shared;
+  };
+  std::vector<CellPoints> all;
+  const int polyDataDimensions[4] = { 0, 1, 2, 2 }; // vertices, lines, polygons, strips
+  for (std::size_t l = 0; l < cells.Lists.size(); ++l)
+  {
+    const CellList& list = cells.Lists[l];
+    for (std::int64_t c = 0; c < list.NumberOfCells(); ++c)
+    {
+      const std::size_t index = all.size();
+      const int dimension = cells.Kind == DatasetKind::PolyData ? polyDataDimensions[std::min<std::size_t>(l, 3)]
+        : index < cells.CellTypes.size()                       ? CellDimension(cells.CellTypes[index])
+                                                               : 2;
+      const std::int64_t begin = list.Offsets[static_cast<std::size_t>(c)];
+      all.push_back({ list.Connectivity.data() + begin, list.Offsets[static_cast<std::size_t>(c + 1)] - begin, dimension });
+    }
+  }
+  const std::int64_t n = static_cast<std::int64_t>(all.size());
+  // The cells of each point (CSR).
+  std::vector<std::int64_t> pointOffsets(static_cast<std::size_t>(points + 1), 0), pointCells;
+  for (const CellPoints& c : all)
+  {
+    for (std::int64_t k = 0; k < c.Size; ++k)
+    {
+      ++pointOffsets[static_cast<std::size_t>(c.Begin[k] + 1)];
+    }
+  }
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    pointOffsets[static_cast<std::size_t>(p + 1)] += pointOffsets[static_cast<std::size_t>(p)];
+  }
+  pointCells.resize(static_cast<std::size_t>(pointOffsets.back()));
+  std::vector<std::int64_t> fill(pointOffsets.begin(), pointOffsets.end() - 1);
+  for (std::int64_t c = 0; c < n; ++c)
+  {
+    for (std::int64_t k = 0; k < all[static_cast<std::size_t>(c)].Size; ++k)
+    {
+      pointCells[static_cast<std::size_t>(fill[static_cast<std::size_t>(all[static_cast<std::size_t>(c)].Begin[k])]++)] = c;
+    }
+  }
+  Adjacency a;
+  a.Offsets.push_back(0);
+  std::vector<std::int64_t> shared(static_cast<std::size_t>(n), 0), touched;
+  for (std::int64_t c = 0; c < n; ++c)
+  {
+    const CellPoints& cell = all[static_cast<std::size_t>(c)];
+    touched.clear();
+    for (std::int64_t k = 0; cell.Shared > 0 && k < cell.Size; ++k)
+    {
+      const std::int64_t p = cell.Begin[k];
+      for (std::int64_t j = pointOffsets[static_cast<std::size_t>(p)]; j < pointOffsets[static_cast<std::size_t>(p + 1)]; ++j)
+      {
+        const std::int64_t d = pointCells[static_cast<std::size_t>(j)];
+        if (d != c && shared[static_cast<std::size_t>(d)]++ == 0)
+        {
+          touched.push_back(d);
+        }
+      }
+    }
+    std::sort(touched.begin(), touched.end());
+    for (std::int64_t d : touched)
+    {
+      if (shared[static_cast<std::size_t>(d)] >= cell.Shared)
+      {
+        a.Indices.push_back(d);
+      }
+      shared[static_cast<std::size_t>(d)] = 0;
+    }
+    a.Offsets.push_back(static_cast<std::int64_t>(a.Indices.size()));
+  }
+  return a;
+}
+
+MeshTraversal BreadthFirst(const Adjacency& a, std::int64_t tuples)
+{
+  MeshTraversal t;
+  t.Order.reserve(static_cast<std::size_t>(tuples));
+  std::vector<std::int64_t> position(static_cast<std::size_t>(tuples), -1);
+  std::vector<std::int64_t> discoverer(static_cast<std::size_t>(tuples), -1);
+  std::deque<std::int64_t> queue;
+  std::int64_t nextRoot = 0;
+  while (static_cast<std::int64_t>(t.Order.size()) < tuples)
+  {
+    while (position[static_cast<std::size_t>(nextRoot)] >= 0)
+    {
+      ++nextRoot;
+    }
+    position[static_cast<std::size_t>(nextRoot)] = static_cast<std::int64_t>(t.Order.size());
+    t.Order.push_back(nextRoot);
+    queue.push_back(nextRoot);
+    while (!queue.empty())
+    {
+      const std::int64_t i = queue.front();
+      queue.pop_front();
+      for (std::int64_t k = a.Offsets[static_cast<std::size_t>(i)]; k < a.Offsets[static_cast<std::size_t>(i + 1)]; ++k)
+      {
+        const std::int64_t j = a.Indices[static_cast<std::size_t>(k)];
+        if (position[static_cast<std::size_t>(j)] < 0)
+        {
+          position[static_cast<std::size_t>(j)] = static_cast<std::int64_t>(t.Order.size());
+          discoverer[static_cast<std::size_t>(j)] = i;
+          t.Order.push_back(j);
+          queue.push_back(j);
+        }
+      }
+    }
+  }
+  t.ParentOffsets.reserve(static_cast<std::size_t>(tuples + 1));
+  t.ParentOffsets.push_back(0);
+  for (std::int64_t k = 0; k < tuples; ++k)
+  {
+    const std::int64_t i = t.Order[static_cast<std::size_t>(k)];
+    std::int64_t parents = 0;
+    for (std::int64_t e = a.Offsets[static_cast<std::size_t>(i)];
+         e < a.Offsets[static_cast<std::size_t>(i + 1)] && parents < MeshTraversal::MaxParents; ++e)
+    {
+      const std::int64_t j = a.Indices[static_cast<std::size_t>(e)];
+      if (position[static_cast<std::size_t>(j)] < k)
+      {
+        t.Parents.push_back(j);
+        ++parents;
+      }
+    }
+    t.ParentOffsets.push_back(static_cast<std::int64_t>(t.Parents.size()));
+  }
+  t.Discoverer = std::move(discoverer);
+  return t;
+}
+} // namespace
+
+std::shared_ptr<const MeshTraversal> TraversalOf(const Topology& cells, std::int64_t points, Association where)
+{
+  const std::int64_t tuples = where == Association::Point ? points : cells.NumberOfCells();
+  if (tuples <= 0 || points <= 0 || (where != Association::Point && where != Association::Cell))
+  {
+    return nullptr;
+  }
+  cells.Validate(points); // the point indices the tables below are indexed by
+  const Adjacency a = where == Association::Point ? PointAdjacency(cells, points) : CellAdjacency(cells, points);
+  if (a.Offsets.size() != static_cast<std::size_t>(tuples + 1) || a.Indices.empty())
+  {
+    return nullptr;
+  }
+  return std::make_shared<const MeshTraversal>(BreadthFirst(a, tuples));
+}
+
+BlockMesh::BlockMesh(const Topology& cells, std::int64_t points)
+  : Cells(cells)
+  , Points(points)
+{
+}
+
+std::shared_ptr<const MeshTraversal> BlockMesh::Traversal(Association where, std::int64_t tuples) const
+{
+  if (where != Association::Point && where != Association::Cell)
+  {
+    return nullptr;
+  }
+  const std::size_t k = where == Association::Point ? 0 : 1;
+  std::lock_guard<std::mutex> lock(Building);
+  if (!Built[k])
+  {
+    Built[k] = true;
+    Traversals[k] = TraversalOf(Cells, Points, where);
+  }
+  return Traversals[k] && Traversals[k]->Tuples() == tuples ? Traversals[k] : nullptr;
+}
+
+} // namespace animgc
