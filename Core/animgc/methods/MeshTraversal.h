@@ -36,7 +36,7 @@ struct MeshTraversal
   std::int64_t Tuples() const { return static_cast<std::int64_t>(Order.size()); }
 };
 
-/// The traversal of a block's points (neighbours: points of a cell) or cells
+/// The traversal of a block's points (neighbours: the ends of a cell's edges) or cells
 /// (neighbours: cells sharing a face, an edge for surface cells, a point
 /// for lines), or null when no tuple has a neighbour. Throws InputError
 /// when a cell's point is not one of the points.
