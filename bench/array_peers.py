@@ -64,7 +64,8 @@ def sperr_stream(x, bound):
     component axis), as a user would."""
     from numcodecs_wasm_sperr import Sperr
     squeezed = np.ascontiguousarray(x.reshape([n for n in x.shape if n > 1] or [1]))
-    codec = Sperr(mode="pwe", pwe=bound)
+    # Its error must be positive: a constant array's (bound 0) codes exactly under the tiniest one.
+    codec = Sperr(mode="pwe", pwe=max(bound, np.finfo(np.float64).tiny))
     started = time.perf_counter()
     packed = codec.encode(squeezed)
     seconds = time.perf_counter() - started
