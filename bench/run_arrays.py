@@ -170,7 +170,7 @@ def run(path, bounds, work, reuse_peers=False, name=None):
         for block in info["blocks"]:
             for a in block["arrays"]:
                 chunks[a["name"]] = chunks.get(a["name"], 0) + a["bytes"]
-        chunks["points"] = info["geometry_bytes"] + sum(c["bytes"] + 16 for c in info["chunks"] if c["type"] in ("VCOR", "PREF"))
+        chunks["points"] = info["geometry_bytes"] + sum(c["bytes"] + 16 for c in info["chunks"] if c["type"] == "VCOR")  # geometry_bytes holds PREF, PBND and PGRD
         result["animgc"][repr(bound)] = dict(bytes=os.path.getsize(agc), seconds=seconds, decode_seconds=decode_seconds,
                                              max_error=measured, chunk_bytes=chunks)
         print("%s %g: %d bytes in %.1f s" % (name, bound, os.path.getsize(agc), seconds), file=sys.stderr)

@@ -87,13 +87,19 @@ def remeshed_run(steps, box=(5, 4, 3), growth=1):
 
 def dg_copy(points, tets, frames):
     """The P1-DG layout FEniCS writes: every cell's points apart (4 per
-    tetrahedron), the fields sampled at them."""
+    tetrahedron), the fields sampled at them, each cell's values moved by
+    a jump of up to 0.1 % of the field's range (smooth over the cells'
+    centres), as a DG solution is discontinuous between cells."""
     dg_points = points[tets].reshape(-1, 3)
     dg_tets = np.arange(dg_points.shape[0], dtype=np.int64).reshape(-1, 4)
+    centres = points[tets].mean(axis=1)
+    shape = np.sin(7.0 * centres[:, 0] + 3.0 * centres[:, 1]) * np.cos(5.0 * centres[:, 2] + 11.0 * centres[:, 0])
     out = []
     for frame in frames:
+        temperature = frame["point_data"]["Temperature"]
+        jump = 1e-3 * float(np.ptp(temperature)) * shape
         out.append({"time": frame["time"], "points": dg_points,
-                    "point_data": {"Temperature": frame["point_data"]["Temperature"][tets].reshape(-1)},
+                    "point_data": {"Temperature": (temperature[tets] + jump[:, None]).reshape(-1)},
                     "cell_data": {}})
     return dg_points, dg_tets, out
 

@@ -270,3 +270,115 @@ TEST(PredictiveArrayCodec, AOneFrameBlockInAnyNumberingKeepsItsBoundsThroughAFil
     EXPECT_LE((points.row(p).leftCols(3).transpose() - original).norm(), 1e-3);
   }
 }
+
+namespace
+{
+/// The P1-DG layout of a tetrahedral box (every cell's 4 points apart), a
+/// smooth field over two frames with a jump of 0.1 % of its range per cell,
+/// as a DG solution has; apart: every copy of a point moved by 1e-9 per copy,
+/// so that none coincides.
+std::vector<Sequence> DiscontinuousBlock(int n, bool apart)
+{
+  const Box box = TetrahedralBox(n, Shuffled(n * n * n, 0));
+  const std::vector<std::int64_t>& corners = box.Cells.Lists[0].Connectivity;
+  const std::int64_t points = static_cast<std::int64_t>(corners.size());
+  std::vector<double> xyz(static_cast<std::size_t>(3 * points));
+  std::vector<std::array<std::int64_t, 4>> tets;
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      xyz[static_cast<std::size_t>(3 * p + d)] = box.Points[static_cast<std::size_t>(3 * corners[p] + d)] + (apart ? 1e-9 * p : 0.0);
+    }
+  }
+  for (std::int64_t c = 0; c < points / 4; ++c)
+  {
+    tets.push_back({ 4 * c, 4 * c + 1, 4 * c + 2, 4 * c + 3 });
+  }
+  ArrayInfo info;
+  info.Name = "Temperature";
+  info.Type = ScalarType::Double;
+  info.Components = 1;
+  info.Where = Association::Point;
+  BlockSequenceBuilder builder(2);
+  for (int f = 0; f < 2; ++f)
+  {
+    ArrayValues v;
+    v.Tuples = points;
+    v.Values.resize(static_cast<std::size_t>(8 * points));
+    for (std::int64_t p = 0; p < points; ++p)
+    {
+      const double* at = box.Points.data() + 3 * corners[p];
+      double centre[3] = { 0, 0, 0 };
+      for (std::int64_t k = p / 4 * 4; k < p / 4 * 4 + 4; ++k)
+      {
+        for (int d = 0; d < 3; ++d)
+        {
+          centre[d] += 0.25 * box.Points[static_cast<std::size_t>(3 * corners[k] + d)];
+        }
+      }
+      // The field's range is about 2.4; the jump changes smoothly from cell to cell.
+      const double jump = 2.4e-3 * std::sin(0.7 * centre[0] + 0.4 * centre[1]) * std::cos(0.5 * centre[2]);
+      const double value = (1.0 + 0.1 * f) * SmoothField(at[0], at[1], at[2]) + jump;
+      std::memcpy(v.Values.data() + 8 * p, &value, 8);
+    }
+    builder.AddFrame(f, xyz.data(), points, ScalarType::Double, Tetrahedra(tets), { { info, std::move(v) } });
+  }
+  return builder.Finish();
+}
+} // namespace
+
+TEST(MeshTraversal, CoincidentPointsAreLinkedAndTheFirstVisitedIsTheirPartner)
+{
+  // Two triangles apart (a crack): 1 and 3 at the same place, 2 and 4 too.
+  Topology cells = Tetrahedra({});
+  cells.Kind = DatasetKind::PolyData;
+  cells.CellTypes.clear();
+  cells.Lists.assign(4, CellList{});
+  cells.Lists[2].Connectivity = { 0, 1, 2, 3, 4, 5 };
+  cells.Lists[2].Offsets = { 0, 3, 6 };
+  const std::vector<double> xyz = { 0, 0, 0, 1, 0, 0, 0, 1, 0, /**/ 1, 0, 0, 0, 1, 0, 1, 1, 0 };
+  const std::shared_ptr<const MeshTraversal> t = TraversalOf(cells, 6, Association::Point, { &xyz, ScalarType::Float });
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->Order, (std::vector<std::int64_t>{ 0, 1, 2, 3, 4, 5 })) << "one part through the coincident points";
+  EXPECT_EQ(t->Partner, (std::vector<std::int64_t>{ -1, -1, -1, 1, 2, -1 }));
+  EXPECT_EQ(ParentsOf(*t, 3), std::vector<std::int64_t>{ 1 }) << "the coincident point";
+  EXPECT_EQ(ParentsOf(*t, 4), (std::vector<std::int64_t>{ 2, 3 })) << "the coincident point and an edge's";
+  const std::shared_ptr<const MeshTraversal> alone = TraversalOf(cells, 6, Association::Point);
+  ASSERT_TRUE(alone);
+  EXPECT_TRUE(alone->Partner.empty());
+  EXPECT_EQ(ParentsOf(*alone, 3), std::vector<std::int64_t>{}) << "without the points, two parts";
+}
+
+TEST(PredictiveArrayCodec, ADiscontinuousFieldIsPredictedFromTheCoincidentPoints)
+{
+  // The points are static (PREF, before the arrays): both sides know which
+  // coincide, and a point's value is its partner's plus the cell's jump.
+  const int n = 7;
+  RateTarget none;
+  EncoderOptions options;
+  options.ArrayErrors.Relative = 1e-3;
+  std::vector<std::uint64_t> arrayBytes;
+  for (bool apart : { false, true })
+  {
+    const std::vector<Sequence> blocks = DiscontinuousBlock(n, apart);
+    const EncodedFile file = EncodeBlocksToTarget(blocks, options, none).File;
+    const CompressedSequence d = CompressedSequence::FromBytes(file.File);
+    ASSERT_EQ(d.Arrays.size(), 1u);
+    const auto position = [&](const char* type) {
+      return std::find_if(d.Chunks.begin(), d.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; }) -
+        d.Chunks.begin();
+    };
+    EXPECT_LT(position(chunk::PointReference), position(chunk::PredictedArray)) << "the points before the arrays";
+    for (std::int64_t f = 0; f < 2; ++f)
+    {
+      const ArrayValues original = blocks[0].Arrays[0].Frames[static_cast<std::size_t>(f)];
+      EXPECT_LE(LargestError(d.ArrayAt(0, f), original), d.ArrayBound(0));
+    }
+    arrayBytes.push_back(d.ArrayBytes[0]);
+  }
+  // Apart, a point has only its own cell's three to go by (measured: 0.44;
+  // 0.23 without the jumps, the cost of the points visited first).
+  EXPECT_LT(static_cast<double>(arrayBytes[0]), 0.6 * static_cast<double>(arrayBytes[1]))
+    << arrayBytes[0] << " against " << arrayBytes[1];
+}

@@ -64,7 +64,8 @@ struct DistributedEncoder::Analysis
   EncoderOptions Options;
   Communicator& Comm;
   Sequence Side;                   // rank 0 only: the file's side data
-  std::vector<SideChunk> SideChunks;   // rank 0 only: its TOPO and array chunks
+  std::vector<SideChunk> SideChunks;   // rank 0 only: its TOPO, points and array chunks
+  std::optional<PointReference> StaticReference; // rank 0 only: the points of a static mesh
   DistributedEncoding Layout;      // the figures every encoding shares: rows, sizes
   std::vector<Eigen::Index> Owned; // local points this piece stores
   std::array<double, 6> Bounds{};
@@ -79,10 +80,12 @@ struct DistributedEncoder::Analysis
   /// The bounds and the mean trajectory over every piece's stored points.
   void ReduceBoundsAndMean();
   /// Collective: when every piece's points stay where they are in every
-  /// frame (within StaticWithin), rank 0 adds the first frame of all points
-  /// as a static PREF, as a serial run does (StaticPoints), and no geometry
+  /// frame (within StaticWithin), rank 0 keeps the first frame of all points
+  /// for a static PREF, as a serial run does (StaticPoints), and no geometry
   /// is coded.
   bool StoreStaticPoints();
+  /// Rank 0's TOPO, points (the static reference) and array chunks.
+  void CodeSideChunks();
 };
 
 DistributedEncoding DistributedEncoder::Analysis::Write(
@@ -184,7 +187,7 @@ bool DistributedEncoder::Analysis::StoreStaticPoints()
   }
   const Eigen::MatrixXd whole = RowsOnRoot(first, share);
   OnRoot(comm, [&] {
-    PointReference reference;
+    PointReference& reference = a.StaticReference.emplace();
     reference.Points.resize(static_cast<std::size_t>(3 * whole.rows()));
     for (Eigen::Index i = 0; i < whole.rows(); ++i)
     {
@@ -193,9 +196,21 @@ bool DistributedEncoder::Analysis::StoreStaticPoints()
         reference.Points[static_cast<std::size_t>(3 * i + c)] = whole(i, c);
       }
     }
-    a.SideChunks.push_back({ chunk::PointReference, SerializePointReference(reference, a.Side.PointType) });
   });
   return true;
+}
+
+void DistributedEncoder::Analysis::CodeSideChunks()
+{
+  OnRoot(Comm, [&] {
+    std::optional<SideChunk> points;
+    if (StaticReference)
+    {
+      points = SideChunk{ chunk::PointReference, SerializePointReference(*StaticReference, Side.PointType) };
+    }
+    SideChunks = SideChunksOf(Side, ArrayBoundsOf(Side, Options), std::move(points),
+      StaticReference ? &StaticReference->Points : nullptr);
+  });
 }
 
 DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const EncoderOptions& options, bool reorder,
@@ -213,11 +228,6 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
   // Rank 0 assembles the side data; each piece learns its points' file rows.
   AssembledPieces assembled = AssemblePieces(piece, reorder, comm);
   a.Side = std::move(assembled.Side);
-  if (comm.Rank() == 0)
-  {
-    a.SideChunks = SideChunksOf(a.Side, ArrayBoundsOf(a.Side, options));
-  }
-  ReportProgress(progress, 0.2);
   DistributedEncoding& layout = a.Layout;
   layout.FileRows = std::move(assembled.FileRows);
   layout.Stored = std::move(assembled.Stored);
@@ -231,7 +241,10 @@ DistributedEncoder::DistributedEncoder(const SequencePiece& piece, const Encoder
     }
   }
   a.ReduceBoundsAndMean();
-  if (a.StoreStaticPoints())
+  const bool storedStatic = a.StoreStaticPoints();
+  a.CodeSideChunks();
+  ReportProgress(progress, 0.2);
+  if (storedStatic)
   {
     ReportProgress(progress, 1.0);
     return;

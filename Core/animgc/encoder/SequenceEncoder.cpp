@@ -73,7 +73,6 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   const GeometryMethod& method = MethodOf(options.Codec);
   const ArrayBounds arrays = ArrayBoundsOf(sequence, options);
-  SideChunks = SideChunksOf(sequence, arrays);
   // Points that never move are stored once, exactly; points that are a
   // reference plus a displacement array, as the reference (PREF).
   // A one-frame block's points (a remeshed or AMR step) are coded by
@@ -90,24 +89,28 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   }
   const std::optional<std::vector<double>> implied =
     reference && reference->Static() && sequence.Structure ? ImpliedPoints(*sequence.Structure) : std::nullopt;
+  std::optional<SideChunk> points;
+  const std::vector<double>* exactPoints = nullptr; // those of a PREF chunk
   if (implied && SameInPointType(*implied, reference->Points, sequence.PointType))
   {
-    SideChunks.push_back({ chunk::TreePoints, {} }); // image and rectilinear grids: the TREE holds their points
-    FromArray = true;
+    points = SideChunk{ chunk::TreePoints, {} }; // image and rectilinear grids: the TREE holds their points
   }
   else if (!reference && staticPath && sequence.NumberOfFrames() == 1 && options.StaticWithin > 0.0)
   {
-    Bytes exact = SerializePointReference(FirstFramePoints(sequence), sequence.PointType);
+    reference = FirstFramePoints(sequence);
+    Bytes exact = SerializePointReference(*reference, sequence.PointType);
     std::optional<Bytes> bounded = SerializeBoundedPoints(sequence, options.StaticWithin);
     const bool smaller = bounded && bounded->size() < exact.size();
-    SideChunks.push_back({ smaller ? chunk::BoundedPoints : chunk::PointReference, smaller ? std::move(*bounded) : std::move(exact) });
-    FromArray = true;
+    points = SideChunk{ smaller ? chunk::BoundedPoints : chunk::PointReference, smaller ? std::move(*bounded) : std::move(exact) };
+    exactPoints = smaller ? nullptr : &reference->Points;
   }
   else if (reference)
   {
-    SideChunks.push_back({ chunk::PointReference, SerializePointReference(*reference, sequence.PointType) });
-    FromArray = true;
+    points = SideChunk{ chunk::PointReference, SerializePointReference(*reference, sequence.PointType) };
+    exactPoints = &reference->Points;
   }
+  FromArray = points.has_value();
+  SideChunks = SideChunksOf(sequence, arrays, std::move(points), exactPoints);
   Bounds = BoundsOf(sequence.Trajectories);
   ReleaseFreedMemory(); // the connectivity coder's tables
   if (progress)

@@ -165,10 +165,14 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     }
     if (ReadSideChunk(c, traits, s, mesh ? &*mesh : nullptr))
     {
-      if (c.Type == chunk::Topology)
+      haveTopology = haveTopology || c.Type == chunk::Topology;
+      // The arrays after a PREF may be predicted from the points at their
+      // coordinates (the encoder puts it first; older files, after them).
+      if (haveTopology && (c.Type == chunk::Topology || c.Type == chunk::PointReference))
       {
-        haveTopology = true;
-        mesh.emplace(s.Cells, s.Header.NumberOfPoints);
+        const bool exact = s.Reference && s.Reference->Bound == 0.0 && !s.Reference->Implied;
+        mesh.emplace(s.Cells, s.Header.NumberOfPoints,
+          ExactPoints{ exact ? &s.Reference->Points : nullptr, s.Header.PointType });
       }
     }
     else if (decoder->Read(c, bytesToEnd[i - begin], s.Header, haveTopology ? &s.Cells : nullptr, decoded))

@@ -694,7 +694,8 @@ PointReference ParseBoundedPoints(ByteReader r, const FileHeader& h, const Block
   return reference;
 }
 
-std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds)
+std::vector<SideChunk> SideChunksOf(
+  const Sequence& s, const ArrayBounds& bounds, std::optional<SideChunk> points, const std::vector<double>* exactPoints)
 {
   std::vector<SideChunk> chunks{ { chunk::Topology,
     SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) } };
@@ -702,7 +703,12 @@ std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds
   {
     chunks.push_back({ chunk::Tree, SerializeTree(*s.Structure) });
   }
-  const BlockMesh mesh(s.Cells, s.NumberOfPoints); // its traversals are built for the first array that asks
+  if (points)
+  {
+    chunks.push_back(std::move(*points)); // before the arrays: the reader has it for them
+  }
+  // Its traversals are built for the first array that asks.
+  const BlockMesh mesh(s.Cells, s.NumberOfPoints, { exactPoints, s.PointType });
   for (const ArrayTrack& track : s.Arrays)
   {
     Bytes exact = SerializeArray(track);

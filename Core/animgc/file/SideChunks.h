@@ -12,6 +12,7 @@
 #include "animgc/format/FileHeader.h"
 #include "animgc/methods/ArrayCodec.h"
 
+#include <optional>
 #include <vector>
 
 namespace animgc
@@ -23,9 +24,12 @@ struct SideChunk
   Bytes Payload;
 };
 
-/// TOPO, TREE when the sequence has a structure, then one chunk per array of the sequence: BARY for the arrays
-/// bounds names that the bounded coder takes, ARAY for the others.
-std::vector<SideChunk> SideChunksOf(const Sequence& sequence, const ArrayBounds& bounds = {});
+/// TOPO, TREE when the sequence has a structure, the points' chunk when given (PREF, PBND or PGRD), then
+/// one chunk per array of the sequence: the smallest of the array coders' chunks for the arrays bounds
+/// names, ARAY for the others. exactPoints: the points PREF holds, when it is the points' chunk (the
+/// arrays' coders may then predict a point from the points at its coordinates).
+std::vector<SideChunk> SideChunksOf(const Sequence& sequence, const ArrayBounds& bounds = {},
+  std::optional<SideChunk> points = std::nullopt, const std::vector<double>* exactPoints = nullptr);
 
 /// trianglesInCoderOrder: the Edgebreaker stream of the triangles in the
 /// coder's order (Sequence::TrianglesInCoderOrder), used when it decodes to

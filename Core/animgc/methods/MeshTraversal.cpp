@@ -3,6 +3,8 @@
 #include "animgc/analysis/MeshGraph.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <deque>
 
 namespace animgc
@@ -123,6 +125,116 @@ Adjacency CellAdjacency(const Topology& cells, std::int64_t points)
   return a;
 }
 
+/// The points at the same coordinates, in their stored type bit for bit
+/// (points of a non-finite coordinate are in none): groups of two or more,
+/// each ascending.
+std::vector<std::vector<std::int64_t>> CoincidentGroups(ExactPoints exact, std::int64_t points)
+{
+  struct Keyed
+  {
+    std::array<std::uint64_t, 3> Key;
+    std::int64_t Point;
+  };
+  std::vector<Keyed> keyed;
+  keyed.reserve(static_cast<std::size_t>(points));
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    Keyed k{ {}, p };
+    bool finite = true;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double x = (*exact.Coordinates)[static_cast<std::size_t>(3 * p + c)];
+      finite = finite && std::isfinite(x);
+      if (exact.Type == ScalarType::Float)
+      {
+        const float f = static_cast<float>(x);
+        std::uint32_t bits = 0;
+        std::memcpy(&bits, &f, sizeof bits);
+        k.Key[static_cast<std::size_t>(c)] = bits;
+      }
+      else
+      {
+        std::memcpy(&k.Key[static_cast<std::size_t>(c)], &x, sizeof x);
+      }
+    }
+    if (finite)
+    {
+      keyed.push_back(k);
+    }
+  }
+  std::sort(keyed.begin(), keyed.end(),
+    [](const Keyed& a, const Keyed& b) { return a.Key != b.Key ? a.Key < b.Key : a.Point < b.Point; });
+  std::vector<std::vector<std::int64_t>> groups;
+  for (std::size_t begin = 0, end = 0; begin < keyed.size(); begin = end)
+  {
+    for (end = begin + 1; end < keyed.size() && keyed[end].Key == keyed[begin].Key; ++end)
+    {
+    }
+    if (end - begin > 1)
+    {
+      groups.emplace_back();
+      for (std::size_t k = begin; k < end; ++k)
+      {
+        groups.back().push_back(keyed[k].Point);
+      }
+    }
+  }
+  return groups;
+}
+
+/// a with each group's members linked in a chain, so that a search that
+/// reaches one reaches them all.
+Adjacency WithCoincidentLinks(const Adjacency& a, const std::vector<std::vector<std::int64_t>>& groups)
+{
+  const std::size_t n = a.Offsets.size() - 1;
+  std::vector<std::vector<std::int64_t>> extra(n);
+  for (const std::vector<std::int64_t>& g : groups)
+  {
+    for (std::size_t k = 0; k + 1 < g.size(); ++k)
+    {
+      extra[static_cast<std::size_t>(g[k])].push_back(g[k + 1]);
+      extra[static_cast<std::size_t>(g[k + 1])].push_back(g[k]);
+    }
+  }
+  Adjacency out;
+  out.Offsets.push_back(0);
+  for (std::size_t p = 0; p < n; ++p)
+  {
+    std::vector<std::int64_t>& list = extra[p];
+    list.insert(list.end(), a.Indices.begin() + a.Offsets[p], a.Indices.begin() + a.Offsets[p + 1]);
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    out.Indices.insert(out.Indices.end(), list.begin(), list.end());
+    out.Offsets.push_back(static_cast<std::int64_t>(out.Indices.size()));
+    std::vector<std::int64_t>().swap(list);
+  }
+  return out;
+}
+
+/// Partner of the traversal: each group's first visited member, for the others.
+std::vector<std::int64_t> CoincidentPartners(const MeshTraversal& t, const std::vector<std::vector<std::int64_t>>& groups)
+{
+  std::vector<std::int64_t> position(t.Order.size());
+  for (std::size_t k = 0; k < t.Order.size(); ++k)
+  {
+    position[static_cast<std::size_t>(t.Order[k])] = static_cast<std::int64_t>(k);
+  }
+  std::vector<std::int64_t> partner(t.Order.size(), -1);
+  for (const std::vector<std::int64_t>& g : groups)
+  {
+    const std::int64_t first = *std::min_element(g.begin(), g.end(),
+      [&](std::int64_t a, std::int64_t b) { return position[static_cast<std::size_t>(a)] < position[static_cast<std::size_t>(b)]; });
+    for (std::int64_t p : g)
+    {
+      if (p != first)
+      {
+        partner[static_cast<std::size_t>(p)] = first;
+      }
+    }
+  }
+  return partner;
+}
+
 MeshTraversal BreadthFirst(const Adjacency& a, std::int64_t tuples)
 {
   MeshTraversal t;
@@ -180,7 +292,8 @@ MeshTraversal BreadthFirst(const Adjacency& a, std::int64_t tuples)
 }
 } // namespace
 
-std::shared_ptr<const MeshTraversal> TraversalOf(const Topology& cells, std::int64_t points, Association where)
+std::shared_ptr<const MeshTraversal> TraversalOf(
+  const Topology& cells, std::int64_t points, Association where, ExactPoints exact)
 {
   const std::int64_t tuples = where == Association::Point ? points : cells.NumberOfCells();
   if (tuples <= 0 || points <= 0 || (where != Association::Point && where != Association::Cell))
@@ -188,17 +301,34 @@ std::shared_ptr<const MeshTraversal> TraversalOf(const Topology& cells, std::int
     return nullptr;
   }
   cells.Validate(points); // the point indices the tables below are indexed by
-  const Adjacency a = where == Association::Point ? PointAdjacency(cells, points) : CellAdjacency(cells, points);
+  Adjacency a = where == Association::Point ? PointAdjacency(cells, points) : CellAdjacency(cells, points);
+  std::vector<std::vector<std::int64_t>> groups;
+  const bool coincident = where == Association::Point && exact.Coordinates &&
+    exact.Coordinates->size() == static_cast<std::size_t>(3 * points);
+  if (coincident)
+  {
+    groups = CoincidentGroups(exact, points);
+    if (!groups.empty())
+    {
+      a = WithCoincidentLinks(a, groups);
+    }
+  }
   if (a.Offsets.size() != static_cast<std::size_t>(tuples + 1) || a.Indices.empty())
   {
     return nullptr;
   }
-  return std::make_shared<const MeshTraversal>(BreadthFirst(a, tuples));
+  auto t = std::make_shared<MeshTraversal>(BreadthFirst(a, tuples));
+  if (!groups.empty())
+  {
+    t->Partner = CoincidentPartners(*t, groups);
+  }
+  return t;
 }
 
-BlockMesh::BlockMesh(const Topology& cells, std::int64_t points)
+BlockMesh::BlockMesh(const Topology& cells, std::int64_t points, ExactPoints exact)
   : Cells(cells)
   , Points(points)
+  , Exact(exact)
 {
 }
 
@@ -213,7 +343,7 @@ std::shared_ptr<const MeshTraversal> BlockMesh::Traversal(Association where, std
   if (!Built[k])
   {
     Built[k] = true;
-    Traversals[k] = TraversalOf(Cells, Points, where);
+    Traversals[k] = TraversalOf(Cells, Points, where, Exact);
   }
   return Traversals[k] && Traversals[k]->Tuples() == tuples ? Traversals[k] : nullptr;
 }

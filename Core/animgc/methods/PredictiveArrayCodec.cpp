@@ -39,8 +39,9 @@ enum class Prediction : std::uint32_t
   MeshMean = 5,      // m(x)
   FrameAndMesh = 6,  // y[i] + m(x - y)
   MeshLinear = 7,    // the mean over the neighbours p of 2 x[p] - x[d(p)], d(p): the tuple before p on its shortest path
+  Coincident = 8,    // x[c], c: the first point visited at the same coordinates; else m(x)
 };
-constexpr std::uint32_t Predictions = 8;
+constexpr std::uint32_t Predictions = 9;
 
 /// Whether a prediction needs the previous frame.
 constexpr bool UsesPreviousFrame(Prediction mode)
@@ -51,7 +52,15 @@ constexpr bool UsesPreviousFrame(Prediction mode)
 /// Whether a prediction visits the tuples along the mesh.
 constexpr bool AlongMesh(Prediction mode)
 {
-  return mode == Prediction::MeshMean || mode == Prediction::FrameAndMesh || mode == Prediction::MeshLinear;
+  return mode == Prediction::MeshMean || mode == Prediction::FrameAndMesh || mode == Prediction::MeshLinear ||
+    mode == Prediction::Coincident;
+}
+
+/// Whether the traversal t allows the prediction: along the mesh, a mesh;
+/// from coincident points, some.
+inline bool Allowed(Prediction mode, const MeshTraversal* t)
+{
+  return !AlongMesh(mode) || (t && (mode != Prediction::Coincident || !t->Partner.empty()));
 }
 
 // The flags of the array's first byte.
@@ -81,6 +90,10 @@ inline std::int64_t PredictAlongMesh(
   Prediction mode, const std::int64_t* x, const std::int64_t* y, const MeshTraversal& t, std::int64_t k)
 {
   const std::int64_t i = t.Order[static_cast<std::size_t>(k)];
+  if (mode == Prediction::Coincident && t.Partner[static_cast<std::size_t>(i)] >= 0)
+  {
+    return x[t.Partner[static_cast<std::size_t>(i)]];
+  }
   const std::int64_t begin = t.ParentOffsets[static_cast<std::size_t>(k)];
   const std::int64_t end = t.ParentOffsets[static_cast<std::size_t>(k + 1)];
   const bool withFrame = mode == Prediction::FrameAndMesh;
@@ -127,6 +140,7 @@ inline std::int64_t Predict(Prediction mode, const std::int64_t* x, const std::i
     case Prediction::MeshMean:
     case Prediction::FrameAndMesh:
     case Prediction::MeshLinear:
+    case Prediction::Coincident:
       break; // PredictAlongMesh
   }
   return 0;
@@ -240,7 +254,7 @@ std::pair<Prediction, CodedComponent> CheapestPrediction(const std::vector<doubl
   for (std::uint32_t m = 1; m < Predictions; ++m)
   {
     const Prediction mode = static_cast<Prediction>(m);
-    if ((!y && UsesPreviousFrame(mode)) || (!mesh && AlongMesh(mode)))
+    if ((!y && UsesPreviousFrame(mode)) || !Allowed(mode, mesh))
     {
       continue;
     }
@@ -396,7 +410,7 @@ ArrayValues PredictedArray::Frame(std::int64_t f) const
     {
       const std::uint32_t mode = modes.Decode(decoder);
       const Prediction prediction = static_cast<Prediction>(mode);
-      if (mode >= Predictions || (frame == first && UsesPreviousFrame(prediction)) || (!Mesh && AlongMesh(prediction)))
+      if (mode >= Predictions || (frame == first && UsesPreviousFrame(prediction)) || !Allowed(prediction, Mesh.get()))
       {
         throw FormatError(context + ": unknown prediction " + std::to_string(mode));
       }
