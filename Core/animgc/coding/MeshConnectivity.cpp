@@ -222,13 +222,47 @@ public:
   bool Build(const std::vector<Triangle>& triangles, std::int64_t)
   {
     Points.clear();
+    Dense.clear();
+    std::int64_t lowest = 0, highest = -1;
     for (const Triangle& t : triangles)
     {
-      Points.insert(Points.end(), t.begin(), t.end());
+      for (std::int64_t p : t)
+      {
+        lowest = std::min(lowest, p);
+        highest = std::max(highest, p);
+      }
     }
-    std::sort(Points.begin(), Points.end());
-    Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
-    Points.shrink_to_fit(); // it held every corner
+    if (lowest >= 0 && highest < 3 * static_cast<std::int64_t>(triangles.size()))
+    {
+      // Indices from 0 below the corner count (every mesh's): a table of
+      // slots instead of a binary search per corner, the same slots.
+      Dense.assign(static_cast<std::size_t>(highest + 1), -1);
+      for (const Triangle& t : triangles)
+      {
+        for (std::int64_t p : t)
+        {
+          Dense[static_cast<std::size_t>(p)] = 0;
+        }
+      }
+      for (std::int64_t p = 0; p <= highest; ++p)
+      {
+        if (Dense[static_cast<std::size_t>(p)] == 0)
+        {
+          Dense[static_cast<std::size_t>(p)] = static_cast<std::int64_t>(Points.size());
+          Points.push_back(p);
+        }
+      }
+    }
+    else
+    {
+      for (const Triangle& t : triangles)
+      {
+        Points.insert(Points.end(), t.begin(), t.end());
+      }
+      std::sort(Points.begin(), Points.end());
+      Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
+      Points.shrink_to_fit(); // it held every corner
+    }
     Offsets.assign(Points.size() + 1, 0);
     for (const Triangle& t : triangles)
     {
@@ -281,11 +315,16 @@ private:
   /// Index of p among the points of the triangles, or -1.
   std::int64_t Slot(std::int64_t p) const
   {
+    if (!Dense.empty())
+    {
+      return p >= 0 && p < static_cast<std::int64_t>(Dense.size()) ? Dense[static_cast<std::size_t>(p)] : -1;
+    }
     const auto it = std::lower_bound(Points.begin(), Points.end(), p);
     return it != Points.end() && *it == p ? it - Points.begin() : -1;
   }
 
   std::vector<std::int64_t> Points;  // the points of the triangles, ascending
+  std::vector<std::int64_t> Dense;   // when not empty: the slot of each index up to the largest, -1 for none
   std::vector<std::int64_t> Offsets; // per point, CSR into Corners
   std::vector<std::int64_t> Ends;    // per point, the end of its unused corners
   std::vector<Corner> Corners;
