@@ -194,30 +194,63 @@ void WriteBlocks(const std::vector<std::vector<std::uint32_t>>& columns, const s
   }
 }
 
-Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<int>& bits,
-  const std::vector<UniformQuantizer>& ranges, const char* what, const LevelCoding& coding)
+/// The streams WriteBlocks wrote, taken from the payload and not yet
+/// decoded: per bit count (most bits first), its columns and its stream.
+struct BlockStreams
 {
-  Eigen::MatrixXd m(rows, static_cast<Eigen::Index>(bits.size()));
+  struct Group
+  {
+    int Bits;
+    std::vector<Eigen::Index> Columns;
+    const std::uint8_t* Data;
+    std::uint64_t Size;
+  };
+  std::vector<Group> Groups;
+  Eigen::Index Columns = 0;
+};
+
+BlockStreams TakeBlocks(ByteReader& in, const std::vector<int>& bits)
+{
   std::map<int, std::vector<Eigen::Index>, std::greater<int>> blocks;
   for (std::size_t j = 0; j < bits.size(); ++j)
   {
     blocks[bits[j]].push_back(static_cast<Eigen::Index>(j));
   }
-  for (const auto& [q, columns] : blocks)
+  BlockStreams taken;
+  taken.Columns = static_cast<Eigen::Index>(bits.size());
+  for (auto& [q, columns] : blocks)
   {
     const std::uint64_t size = in.Count(1);
     const std::uint8_t* coded = in.Take(size);
-    const std::vector<std::vector<std::uint32_t>> levels =
-      DecodeLevelColumns(coded, size, columns.size(), static_cast<std::size_t>(rows), q, coding, what);
-    for (std::size_t k = 0; k < columns.size(); ++k)
+    taken.Groups.push_back({ q, std::move(columns), coded, size });
+  }
+  return taken;
+}
+
+Eigen::MatrixXd DecodeBlocks(const BlockStreams& taken, Eigen::Index rows, const std::vector<UniformQuantizer>& ranges,
+  const char* what, const LevelCoding& coding)
+{
+  Eigen::MatrixXd m(rows, taken.Columns);
+  for (const BlockStreams::Group& group : taken.Groups)
+  {
+    const std::vector<std::vector<std::uint32_t>> levels = DecodeLevelColumns(
+      group.Data, group.Size, group.Columns.size(), static_cast<std::size_t>(rows), group.Bits, coding, what);
+    for (std::size_t k = 0; k < group.Columns.size(); ++k)
     {
+      const Eigen::Index column = group.Columns[k];
       for (Eigen::Index i = 0; i < rows; ++i)
       {
-        m(i, columns[k]) = ranges[columns[k]].Dequantize(levels[k][static_cast<std::size_t>(i)]);
+        m(i, column) = ranges[static_cast<std::size_t>(column)].Dequantize(levels[k][static_cast<std::size_t>(i)]);
       }
     }
   }
   return m;
+}
+
+Eigen::MatrixXd ReadBlocks(ByteReader& in, Eigen::Index rows, const std::vector<int>& bits,
+  const std::vector<UniformQuantizer>& ranges, const char* what, const LevelCoding& coding)
+{
+  return DecodeBlocks(TakeBlocks(in, bits), rows, ranges, what, coding);
 }
 
 /// Squared reconstruction error of every row of b in every cluster (eq. 2.8),
@@ -735,6 +768,10 @@ ClusteredGeometry DecodeClusteredGeometry(
     plan.emplace(*prediction.Mesh, g.Labels, k);
   }
   const LevelCoding inTime{ nullptr, prediction.InTime };
+  // The clusters' coefficients (most of the work: the closed-loop
+  // prediction) are decoded after the payload is read, a cluster per thread.
+  std::vector<BlockStreams> coefficientStreams(static_cast<std::size_t>(k));
+  std::vector<std::vector<UniformQuantizer>> coefficientRangesOf(static_cast<std::size_t>(k));
   for (int j = 0; j < k; ++j)
   {
     PcaGeometry c;
@@ -779,14 +816,26 @@ ClusteredGeometry DecodeClusteredGeometry(
       }
     }
     c.Basis = ReadBlocks(in, 3 * numberOfFrames, bits, basisRanges, "cluster eigen-trajectories", inTime);
-    CoefficientCoding coding(plan ? &plan->Clusters[j] : nullptr, prediction.LeastSquares);
-    c.Coefficients = ReadBlocks(in, members, bits, coefficientRanges, "cluster coefficients", coding.Coding());
+    coefficientStreams[static_cast<std::size_t>(j)] = TakeBlocks(in, bits);
+    coefficientRangesOf[static_cast<std::size_t>(j)] = std::move(coefficientRanges);
     g.Clusters.push_back(std::move(c));
   }
   if (!in.AtEnd())
   {
     in.Fail("unexpected bytes after the clustered geometry");
   }
+  const ScopedThreads everyCore(0); // a reader has no Threads setting; serial inside a caller's parallel loop
+  ForEachPiece(k, [&](std::int64_t j) {
+    const std::size_t cluster = static_cast<std::size_t>(j);
+    if (g.Members[cluster].empty())
+    {
+      return;
+    }
+    CoefficientCoding coding(plan ? &plan->Clusters[cluster] : nullptr, prediction.LeastSquares);
+    g.Clusters[cluster].Coefficients = DecodeBlocks(coefficientStreams[cluster],
+      static_cast<Eigen::Index>(g.Members[cluster].size()), coefficientRangesOf[cluster], "cluster coefficients",
+      coding.Coding());
+  });
   return g;
 }
 
