@@ -1,6 +1,7 @@
 #include "animgc/analysis/MeshGraph.h"
 
 #include <algorithm>
+#include <numeric>
 
 namespace animgc
 {
@@ -84,6 +85,38 @@ int CornerCount(int type)
     case QuadraticPyramid: return 5;
     default: return 0;
   }
+}
+
+/// The pairs in ascending order: by their first point into buckets (a
+/// counting pass: a large mesh has millions of edges), each bucket sorted;
+/// a plain sort when a point is outside [0, points).
+void SortPairs(std::vector<std::array<std::int64_t, 2>>& pairs, std::int64_t points)
+{
+  const bool inRange = points > 0 && std::all_of(pairs.begin(), pairs.end(),
+    [points](const std::array<std::int64_t, 2>& e) { return e[0] >= 0 && e[0] < points; });
+  if (!inRange || pairs.size() < static_cast<std::size_t>(points))
+  {
+    std::sort(pairs.begin(), pairs.end());
+    return;
+  }
+  std::vector<std::int64_t> offsets(static_cast<std::size_t>(points + 1), 0);
+  for (const auto& e : pairs)
+  {
+    ++offsets[static_cast<std::size_t>(e[0] + 1)];
+  }
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<std::array<std::int64_t, 2>> sorted(pairs.size());
+  std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
+  for (const auto& e : pairs)
+  {
+    sorted[static_cast<std::size_t>(fill[static_cast<std::size_t>(e[0])]++)] = e;
+  }
+  std::vector<std::array<std::int64_t, 2>>().swap(pairs);
+  for (std::int64_t p = 0; p < points; ++p)
+  {
+    std::sort(sorted.begin() + offsets[static_cast<std::size_t>(p)], sorted.begin() + offsets[static_cast<std::size_t>(p + 1)]);
+  }
+  pairs = std::move(sorted);
 }
 
 struct Collector
@@ -315,7 +348,7 @@ MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints, 
 
   MeshGraph g;
   g.NumberOfPoints = numberOfPoints;
-  std::sort(c.Pairs.begin(), c.Pairs.end());
+  SortPairs(c.Pairs, numberOfPoints);
   c.Pairs.erase(std::unique(c.Pairs.begin(), c.Pairs.end()), c.Pairs.end());
   c.Pairs.shrink_to_fit(); // it held every cell's edges, each shared edge twice
   g.Edges = std::move(c.Pairs);
