@@ -2,12 +2,15 @@
 
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/file/FileReader.h"
+#include "animgc/methods/PcaCodec.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/parallel/Threads.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -114,4 +117,52 @@ TEST(Threads, TheFileIsTheSameBytesWhateverTheThreads)
     EXPECT_EQ(serial, threaded) << MethodName(m);
     EXPECT_LT(KGError(s.Trajectories.ToDouble(), CompressedSequence::FromBytes(serial).Trajectories()), 2.0) << MethodName(m);
   }
+}
+
+TEST(Threads, ADecoderUsesEveryCoreUnlessItsCallerChose)
+{
+  EXPECT_EQ(DecoderThreads(), ResolveThreads(0)) << "no scope: every core";
+  {
+    const ScopedThreads scope(3);
+    EXPECT_EQ(DecoderThreads(), 3);
+  }
+  std::atomic<int> insidePieces{ 0 };
+  {
+    const ScopedThreads scope(2);
+    ForEachPiece(4, [&](std::int64_t) { insidePieces += DecoderThreads(); });
+  }
+  EXPECT_EQ(insidePieces.load(), 4) << "one thread in each piece of a parallel loop";
+  EXPECT_EQ(DecoderThreads(), ResolveThreads(0)) << "the scopes are gone";
+}
+
+TEST(Threads, ALargeFrameIsTheSameBitsOnEveryCore)
+{
+  // Above two pieces of points, FramePoints runs on DecoderThreads().
+  PcaGeometry g;
+  const Eigen::Index points = 300000, frames = 2, components = 4;
+  g.Mean = Eigen::RowVectorXd::LinSpaced(3 * frames, 0.1, 0.7);
+  g.Basis = Eigen::MatrixXd::Random(3 * frames, components);
+  g.Coefficients = Eigen::MatrixXd::Random(points, components);
+  std::vector<double> serial(static_cast<std::size_t>(3 * points)), parallel(serial.size()), direct(serial.size());
+  {
+    const ScopedThreads one(1);
+    g.FramePoints(1, serial.data());
+  }
+  {
+    const ScopedThreads two(2);
+    g.FramePoints(1, parallel.data());
+  }
+  EXPECT_EQ(serial, parallel);
+  // The frame is the mean plus the coefficients times the basis (a second implementation).
+  const Eigen::MatrixXd expected = (g.Coefficients * g.Basis.middleRows(3, 3).transpose()).rowwise() +
+    g.Mean.segment(3, 3);
+  double largest = 0.0;
+  for (Eigen::Index p = 0; p < points; ++p)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      largest = std::max(largest, std::abs(serial[static_cast<std::size_t>(3 * p + c)] - expected(p, c)));
+    }
+  }
+  EXPECT_LT(largest, 1e-12);
 }

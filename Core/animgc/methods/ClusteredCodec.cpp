@@ -824,7 +824,7 @@ ClusteredGeometry DecodeClusteredGeometry(
   {
     in.Fail("unexpected bytes after the clustered geometry");
   }
-  const ScopedThreads everyCore(0); // a reader has no Threads setting; serial inside a caller's parallel loop
+  const ScopedThreads threads(DecoderThreads());
   ForEachPiece(k, [&](std::int64_t j) {
     const std::size_t cluster = static_cast<std::size_t>(j);
     if (g.Members[cluster].empty())

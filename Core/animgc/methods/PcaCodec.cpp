@@ -112,34 +112,40 @@ void PcaGeometry::FramePoints(Eigen::Index f, double* xyz, const std::int64_t* d
   // the compiler vectorizes over the points (a general matrix product
   // would pack the N_v x c coefficients again for every frame).
   constexpr Eigen::Index BlockPoints = 256;
+  // Large frames on every core, by pieces of points: each point's sum is
+  // the same whichever thread makes it.
+  constexpr Eigen::Index PiecePoints = 1 << 16;
   const Eigen::Index n = NumberOfPoints(), c = Basis.cols();
   const double mx = Mean[3 * f], my = Mean[3 * f + 1], mz = Mean[3 * f + 2];
-  alignas(64) double x[BlockPoints], y[BlockPoints], z[BlockPoints];
-  for (Eigen::Index first = 0; first < n; first += BlockPoints)
-  {
-    const Eigen::Index count = std::min(BlockPoints, n - first);
-    std::fill_n(x, count, 0.0);
-    std::fill_n(y, count, 0.0);
-    std::fill_n(z, count, 0.0);
-    for (Eigen::Index k = 0; k < c; ++k)
+  const ScopedThreads threads(n >= 2 * PiecePoints ? DecoderThreads() : 1);
+  ForEachRange(n, PiecePoints, [&](std::int64_t pieceFirst, std::int64_t pieceSize) {
+    alignas(64) double x[BlockPoints], y[BlockPoints], z[BlockPoints];
+    for (Eigen::Index first = pieceFirst; first < pieceFirst + pieceSize; first += BlockPoints)
     {
-      const double* column = Coefficients.col(k).data() + first;
-      const double bx = Basis(3 * f, k), by = Basis(3 * f + 1, k), bz = Basis(3 * f + 2, k);
+      const Eigen::Index count = std::min(BlockPoints, pieceFirst + pieceSize - first);
+      std::fill_n(x, count, 0.0);
+      std::fill_n(y, count, 0.0);
+      std::fill_n(z, count, 0.0);
+      for (Eigen::Index k = 0; k < c; ++k)
+      {
+        const double* column = Coefficients.col(k).data() + first;
+        const double bx = Basis(3 * f, k), by = Basis(3 * f + 1, k), bz = Basis(3 * f + 2, k);
+        for (Eigen::Index v = 0; v < count; ++v)
+        {
+          x[v] += column[v] * bx;
+          y[v] += column[v] * by;
+          z[v] += column[v] * bz;
+        }
+      }
       for (Eigen::Index v = 0; v < count; ++v)
       {
-        x[v] += column[v] * bx;
-        y[v] += column[v] * by;
-        z[v] += column[v] * bz;
+        double* out = xyz + 3 * (destination ? destination[first + v] : first + v);
+        out[0] = mx + x[v];
+        out[1] = my + y[v];
+        out[2] = mz + z[v];
       }
     }
-    for (Eigen::Index v = 0; v < count; ++v)
-    {
-      double* out = xyz + 3 * (destination ? destination[first + v] : first + v);
-      out[0] = mx + x[v];
-      out[1] = my + y[v];
-      out[2] = mz + z[v];
-    }
-  }
+  });
 }
 
 Eigen::MatrixXd PcaGeometry::Trajectories() const

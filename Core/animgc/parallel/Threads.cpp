@@ -18,6 +18,7 @@ namespace
 {
 thread_local int ThreadsOfThisThread = 1;
 thread_local bool InsidePiece = false; // a ScopedThreads there keeps the count at 1
+thread_local int Scopes = 0;           // the ScopedThreads alive on this thread
 }
 
 int ResolveThreads(int requested)
@@ -33,16 +34,23 @@ ScopedThreads::ScopedThreads(int requested)
   : Previous(ThreadsOfThisThread)
 {
   ThreadsOfThisThread = InsidePiece ? 1 : ResolveThreads(requested);
+  ++Scopes;
 }
 
 ScopedThreads::~ScopedThreads()
 {
   ThreadsOfThisThread = Previous;
+  --Scopes;
 }
 
 int CurrentThreads()
 {
   return ThreadsOfThisThread;
+}
+
+int DecoderThreads()
+{
+  return Scopes > 0 || InsidePiece ? ThreadsOfThisThread : ResolveThreads(0);
 }
 
 void ForEachPiece(std::int64_t pieces, const std::function<void(std::int64_t)>& work,

@@ -33,6 +33,11 @@ private:
 /// The calling thread's current count (1 outside any ScopedThreads).
 int CurrentThreads();
 
+/// For a decoder, which has no Threads setting: the calling thread's count
+/// when a ScopedThreads chose one (an encoder measuring its own file, a
+/// piece of a parallel loop: 1), else every core.
+int DecoderThreads();
+
 /// Calls work(piece) once for every piece in [0, pieces), on up to
 /// CurrentThreads() threads; returns when all are done. The first exception
 /// thrown by a piece is rethrown here (the other pieces still finish).
