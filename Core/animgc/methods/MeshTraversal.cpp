@@ -300,6 +300,18 @@ std::shared_ptr<const MeshTraversal> TraversalOf(
   {
     return nullptr;
   }
+  // The tables below are indexed by point: their memory follows the cells'
+  // corners, not the point count a file claims (more points than corners:
+  // most in no cell, no traversal worth building).
+  std::uint64_t corners = cells.Faces.size();
+  for (const CellList& list : cells.Lists)
+  {
+    corners += list.Connectivity.size();
+  }
+  if (static_cast<std::uint64_t>(points) > corners)
+  {
+    return nullptr;
+  }
   cells.Validate(points); // the point indices the tables below are indexed by
   Adjacency a = where == Association::Point ? PointAdjacency(cells, points) : CellAdjacency(cells, points);
   std::vector<std::vector<std::int64_t>> groups;

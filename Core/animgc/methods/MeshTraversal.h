@@ -52,8 +52,9 @@ struct ExactPoints
 /// The traversal of a block's points (neighbours: the ends of a cell's
 /// edges, and with exact points, the points at the same coordinates) or
 /// cells (neighbours: cells sharing a face, an edge for surface cells, a
-/// point for lines), or null when no tuple has a neighbour. Throws
-/// InputError when a cell's point is not one of the points.
+/// point for lines), or null when no tuple has a neighbour or there are
+/// more points than the cells' corners. Throws InputError when a cell's
+/// point is not one of the points.
 std::shared_ptr<const MeshTraversal> TraversalOf(
   const Topology& cells, std::int64_t points, Association where, ExactPoints exact = {});
 
