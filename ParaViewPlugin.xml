@@ -272,6 +272,35 @@
           processes). The file is the same bytes whatever the number.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="FramesPerWindow"
+                         command="SetFramesPerWindow"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1073741824" />
+        <Documentation>
+          Frames the writer holds before it codes them: a sequence longer
+          than a window is coded as windows of this many frames, each a block
+          of the file with its own basis, encoded while the time steps are
+          read, so memory follows the window, not the sequence. Rate and
+          error targets hold in every window, so for the whole file.
+          0 (default): the most frames that fit MemoryBudget; the whole
+          sequence (one block, as without windows) when it fits. Not used by
+          M-OPCA and G-PCA, which code every block together.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MemoryBudget"
+                            command="SetMemoryBudget"
+                            number_of_elements="1"
+                            default_values="0"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1073741824" />
+        <Documentation>
+          With FramesPerWindow 0: the memory (MiB) a window of frames and its
+          encode may take, counted as 7 times the window's raw bytes (the
+          writer's measured peak). 0 (default): half the machine's memory.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
                          number_of_elements="1"
@@ -481,6 +510,8 @@
           <Property name="TemporalLayers" />
           <Property name="QualityLayers" />
           <Property name="Threads" />
+          <Property name="FramesPerWindow" />
+          <Property name="MemoryBudget" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -586,6 +617,8 @@
         <Property name="TemporalLayers" />
         <Property name="QualityLayers" />
         <Property name="Threads" />
+        <Property name="FramesPerWindow" />
+        <Property name="MemoryBudget" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />
@@ -662,6 +695,8 @@
           <Property name="TemporalLayers" />
           <Property name="QualityLayers" />
           <Property name="Threads" />
+          <Property name="FramesPerWindow" />
+          <Property name="MemoryBudget" />
         </ExposedProperties>
       </SubProxy>
       <PropertyGroup label="Compression">
@@ -681,6 +716,8 @@
         <Property name="TemporalLayers" />
         <Property name="QualityLayers" />
         <Property name="Threads" />
+        <Property name="FramesPerWindow" />
+        <Property name="MemoryBudget" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

@@ -32,6 +32,8 @@ void vtkAnimGCCompressionSettings::ForEachOption(Visit&& visit, animgc::EncoderO
   visit(this->QualityLayers, o.Svd.QualityLayers);
   visit(this->ArrayErrorBound, o.ArrayErrors.Relative);
   visit(this->Threads, o.Threads);
+  visit(this->FramesPerWindow, o.Windows.FramesPerWindow);
+  visit(this->MemoryBudget, o.Windows.MemoryBudget);
   visit(this->TargetBitsPerVertexFrame, t.BitsPerVertexFrame);
   visit(this->TargetKGError, t.KGError);
   visit(this->MaxVertexError, t.MaxVertexError);
@@ -77,6 +79,26 @@ void vtkAnimGCCompressionSettings::SetThreads(int threads)
   if (threads != this->Threads)
   {
     this->Threads = threads;
+    this->Modified();
+  }
+}
+
+void vtkAnimGCCompressionSettings::SetFramesPerWindow(vtkIdType frames)
+{
+  frames = std::clamp<vtkIdType>(frames, 0, animgc::WindowSettings::MaximumFramesPerWindow);
+  if (frames != this->FramesPerWindow)
+  {
+    this->FramesPerWindow = frames;
+    this->Modified();
+  }
+}
+
+void vtkAnimGCCompressionSettings::SetMemoryBudget(double mebibytes)
+{
+  mebibytes = std::clamp(mebibytes, 0.0, animgc::WindowSettings::MaximumMemoryBudget);
+  if (mebibytes != this->MemoryBudget)
+  {
+    this->MemoryBudget = mebibytes;
     this->Modified();
   }
 }
@@ -154,6 +176,8 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "SpatialLayers: " << this->SpatialLayers << "\n"
      << indent << "TemporalLayers: " << this->TemporalLayers << "\n"
      << indent << "Threads: " << this->Threads << "\n"
+     << indent << "FramesPerWindow: " << this->FramesPerWindow << "\n"
+     << indent << "MemoryBudget: " << this->MemoryBudget << "\n"
      << indent << "QualityLayers: " << this->QualityLayers << "\n"
      << indent << "ArrayErrorBound: " << this->ArrayErrorBound << "\n"
      << indent << "LosslessArrays: " << this->LosslessArrays.size() << "\n"

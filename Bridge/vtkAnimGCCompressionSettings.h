@@ -159,6 +159,19 @@ public:
   ///@}
 
   ///@{
+  /// Windows (animgc::WindowSettings): FramesPerWindow > 0 codes a block
+  /// of more frames as windows of that many frames, each a block of the
+  /// file; 0 takes the most frames that fit MemoryBudget (MiB; 0: half the
+  /// machine's memory), the whole sequence when it fits. A serial write of
+  /// several windows is encoded window by window during the time sweep.
+  /// Both clamped to the Core's ranges (0..WindowSettings's maxima).
+  virtual void SetFramesPerWindow(vtkIdType frames);
+  vtkGetMacro(FramesPerWindow, vtkIdType);
+  virtual void SetMemoryBudget(double mebibytes);
+  vtkGetMacro(MemoryBudget, double);
+  ///@}
+
+  ///@{
   /// The point and cell arrays' errors: ArrayErrorBound is the largest error
   /// of any value as a fraction of its array's range over the sequence (0:
   /// every array exact); LosslessArrays are stored exactly; an absolute
@@ -199,6 +212,8 @@ protected:
   double MaxVertexError;
   int PreservePointOrder = 1; // the writer's and the filter's (vtkAnimGCEncoding's Compress)
   int Threads;
+  vtkIdType FramesPerWindow;
+  double MemoryBudget;
   vtkIdType MinimumObjectPoints;
   double StaticTolerance;
   int SpatialLayers;

@@ -65,17 +65,41 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
   return encoded;
 }
 
-void FrameCollector::Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel)
+void FrameCollector::Start(
+  std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel, const ProgressCallback& progress)
 {
   this->Reset();
+  Steps = steps;
+  StreamProgress = progress;
   if (parallel)
   {
     Piece.emplace(steps);
+    return;
   }
-  else
+  const EncoderOptions options = OptionsOf(settings);
+  const bool single = ReadsSinglePrecision(options.Codec);
+  if (options.Codec == Method::MOPCA || options.Codec == Method::GlobalPCA)
   {
-    Builder.emplace(steps, ReadsSinglePrecision(OptionsOf(settings).Codec));
+    Builder.emplace(steps, single);
+    return;
   }
+  Stream.emplace(options, TargetOf(settings));
+  const bool reorder = !settings->GetPreservePointOrder();
+  std::int64_t done = 0;
+  Builder.emplace(steps, single, options.Windows,
+    [this, reorder, done](Sequence& block) mutable
+    {
+      std::vector<Sequence> one(1);
+      std::swap(one.front(), block);
+      StreamedPointOrder.push_back(
+        reorder ? std::move(ReorderBlocksToCoderOrder(one).front()) : std::vector<std::int64_t>{});
+      const double frames = static_cast<double>(one.front().NumberOfFrames());
+      Stream->Add(one.front(), [&](double p) {
+        EncodedShare = (static_cast<double>(done) + p * frames) / static_cast<double>(Steps);
+        ReportStreaming();
+      });
+      done += one.front().NumberOfFrames();
+    });
 }
 
 void FrameCollector::Add(const FlatInput& frame, double time, const ArrayExclusions& excluded)
@@ -91,6 +115,16 @@ void FrameCollector::Add(const FlatInput& frame, double time, const ArrayExclusi
   else
   {
     AddFrame(*Builder, frame.Mesh, time, excluded, Skipped, frame.Structure);
+    ++StepsRead;
+    ReportStreaming();
+  }
+}
+
+void FrameCollector::ReportStreaming() const
+{
+  if (StreamProgress && Streaming())
+  {
+    StreamProgress(0.5 * (static_cast<double>(StepsRead) / static_cast<double>(Steps) + EncodedShare));
   }
 }
 
@@ -105,9 +139,15 @@ void FrameCollector::KeepError(const std::string& error)
 RateOutcome FrameCollector::Compress(vtkAnimGCCompressionSettings* settings, const ProgressCallback& progress,
   std::vector<std::vector<std::int64_t>>& pointFromFile)
 {
+  const bool streaming = Builder->Streaming();
   std::vector<Sequence> blocks = Builder->Finish();
   Builder.reset();
-  return bridge::Compress(blocks, settings, progress, pointFromFile);
+  if (!streaming)
+  {
+    return bridge::Compress(blocks, settings, progress, pointFromFile);
+  }
+  pointFromFile = std::move(StreamedPointOrder);
+  return Stream->Finish();
 }
 
 DistributedEncoding FrameCollector::CompressPieces(
@@ -119,6 +159,11 @@ DistributedEncoding FrameCollector::CompressPieces(
 void FrameCollector::Reset()
 {
   Builder.reset();
+  Stream.reset();
+  StreamedPointOrder.clear();
+  StreamProgress = {};
+  Steps = StepsRead = 0;
+  EncodedShare = 0.0;
   Piece.reset();
   Error.clear();
   Skipped.clear();

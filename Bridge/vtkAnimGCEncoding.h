@@ -52,8 +52,15 @@ class ANIMGCBRIDGE_EXPORT FrameCollector
 {
 public:
   /// At the sweep's first step: float32 points held as float32 when the
-  /// settings' method reads them so.
-  void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel);
+  /// settings' method reads them so. Serial, with the settings' windows
+  /// (none for M-OPCA and G-PCA, which code every block together): a
+  /// sequence that does not fit one window is encoded window by window
+  /// while the sweep goes on (Streaming); progress then tells the share of
+  /// the work done, half the steps read, half the steps encoded.
+  void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel,
+    const ProgressCallback& progress = {});
+  /// Whether the frames are encoded window by window as they come.
+  bool Streaming() const { return Builder && Builder->Streaming(); }
   /// Adds the next frame (a parallel run after an error: nothing); throws what is wrong with it.
   void Add(const FlatInput& frame, double time, const ArrayExclusions& excluded);
   /// A parallel run keeps its first error until the sweep's end.
@@ -70,6 +77,12 @@ public:
 
 private:
   std::optional<BlockSequenceBuilder> Builder;
+  std::optional<BlockStreamEncoder> Stream; // serial with windows
+  std::vector<std::vector<std::int64_t>> StreamedPointOrder; // per streamed block, as Compress's pointFromFile
+  ProgressCallback StreamProgress;
+  std::int64_t Steps = 0, StepsRead = 0;
+  double EncodedShare = 0.0; // of the steps, streaming
+  void ReportStreaming() const;
   std::optional<PieceCollector> Piece;
   std::string Error;
 };

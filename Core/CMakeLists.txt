@@ -12,6 +12,7 @@ add_library(AnimGCCore STATIC
   animgc/DataTree.cpp
   animgc/Rate.cpp
   animgc/Sequence.cpp
+  animgc/Windows.cpp
   animgc/analysis/Clustering.cpp
   animgc/analysis/MeshGraph.cpp
   animgc/analysis/Pca.cpp

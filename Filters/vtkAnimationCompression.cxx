@@ -206,7 +206,8 @@ int vtkAnimationCompression::RequestData(
     {
       if (in.Cache.Sweep.Index() == 0)
       {
-        in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, in.Cache.Controller != nullptr);
+        in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, in.Cache.Controller != nullptr,
+          [this](double share) { this->UpdateProgress(0.9 * share); });
       }
       in.Frames.Add({ input, nullptr }, in.Cache.Sweep.Time(), {});
     }
@@ -220,7 +221,10 @@ int vtkAnimationCompression::RequestData(
       // Every process must visit every step; the error is agreed on after.
       in.Frames.KeepError(e.what());
     }
-    this->UpdateProgress(0.4 * (in.Cache.Sweep.Index() + 1) / steps);
+    if (!in.Frames.Streaming())
+    {
+      this->UpdateProgress(0.4 * (in.Cache.Sweep.Index() + 1) / steps);
+    }
     if (in.Cache.Sweep.Advance(request))
     {
       return 1;

@@ -147,7 +147,10 @@ bool vtkAnimGCReader::Load()
   {
     for (const animgc::CompressedSequence& block : in.File->Blocks)
     {
-      in.Topology.push_back(animgc::bridge::NewDataSetWithTopology(block));
+      // Windows of one mesh share its dataset (the output shallow-copies it).
+      in.Topology.push_back(block.CellsOfPreviousBlock && !in.Topology.empty()
+          ? in.Topology.back()
+          : animgc::bridge::NewDataSetWithTopology(block));
       in.Leaves.push_back(block.Structure ? animgc::bridge::CutLeaves(in.Topology.back(), *block.Structure)
                                           : animgc::bridge::LeafTemplates{});
     }

@@ -173,7 +173,9 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   }
   if (in.Sweep.Index() == 0 && !in.Sweep.Retried())
   {
-    in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, parallel);
+    // A sequence coded window by window is encoded during the sweep.
+    in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, parallel,
+      [this](double share) { this->UpdateProgress(0.95 * share); });
     in.Dropped.clear();
     in.EmptySteps.clear();
     in.Reread.clear();
@@ -203,7 +205,10 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     }
     in.Frames.KeepError(e.what());
   }
-  this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
+  if (!in.Frames.Streaming())
+  {
+    this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
+  }
   if (in.Sweep.Advance(request))
   {
     return 1;

@@ -6,6 +6,8 @@
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
 //        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG] [--peak-trace]
+//                           [--frames-per-window W]
+//        (--frames-per-window: encoded window by window as the writer streams, never more than W frames held)
 //        (a generated waving sheet, float32, compressed (into FILE.agc if given) with N threads
 //        (default: every core) and decoded with progress; peak memory against raw; --dump
 //        writes the points for the peers: u64 N_v, u64 N_f, float32 [N_f][N_v][3]; --target-kg
@@ -36,6 +38,7 @@
 #include <fstream>
 #include <iostream>
 #include <malloc.h>
+#include <optional>
 #include <string>
 
 namespace
@@ -251,6 +254,123 @@ int Connectivity(const char* trianglesPath, std::int64_t points)
 /// A generated sheet of about POINTS points waving over FRAMES frames
 /// (float32 input), compressed and decoded by the Core with progress on
 /// stderr; peak memory against the raw float32 size.
+/// The cells of a side x side sheet: two triangles per square.
+animgc::Topology SheetCells(std::int64_t side)
+{
+  animgc::Topology cells;
+  cells.Lists.resize(4);
+  for (std::int64_t j = 0; j + 1 < side; ++j)
+  {
+    for (std::int64_t i = 0; i + 1 < side; ++i)
+    {
+      const std::int64_t a = j * side + i, b = a + 1, c = a + side, d = c + 1;
+      cells.Lists[2].Connectivity.insert(cells.Lists[2].Connectivity.end(), { a, b, d, a, d, c });
+      cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(cells.Lists[2].Connectivity.size()) - 3);
+      cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(cells.Lists[2].Connectivity.size()));
+    }
+  }
+  return cells;
+}
+
+/// Point v of the waving sheet at frame f, rounded to float32 as the
+/// writer's input is (bench/make_sheet_pvd.py makes the same points).
+void SheetPoint(std::int64_t side, std::int64_t v, std::int64_t f, float* xyz)
+{
+  const double t = 0.05 * static_cast<double>(f);
+  const double x = static_cast<double>(v % side) / side, y = static_cast<double>(v / side) / side;
+  xyz[0] = static_cast<float>(x + 0.02 * std::sin(6 * y + t));
+  xyz[1] = static_cast<float>(y);
+  xyz[2] = static_cast<float>(0.1 * std::sin(8 * x - 3 * t) * std::cos(5 * y + t) + 0.05 * x * y * std::sin(2 * t));
+}
+
+/// The sheet of Large encoded window by window as the writer streams it
+/// (BlockSequenceBuilder's sink into BlockStreamEncoder): only a window of
+/// frames is ever held. Each window's block is decoded and checked against
+/// it while it is held (open and frame times are summed over the windows).
+int LargeWindowed(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads,
+  std::int64_t framesPerWindow)
+{
+  const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
+  const std::int64_t points = side * side;
+  const animgc::Topology cells = SheetCells(side);
+  const double rawMegabytes = 12.0 * static_cast<double>(points) * static_cast<double>(frames) / (1024.0 * 1024.0);
+  animgc::EncoderOptions options;
+  options.Codec = static_cast<animgc::Method>(method);
+  options.Rate.EnergyThreshold = 99.99;
+  options.Threads = threads;
+  options.Windows.FramesPerWindow = framesPerWindow;
+  animgc::BlockStreamEncoder stream(options, {});
+  double windowRaw = 0.0, encodeSeconds = 0.0, encodePeak = 0.0, openSeconds = 0.0, framesSeconds = 0.0, error = 0.0;
+  std::vector<double> xyz(static_cast<std::size_t>(3 * points));
+  std::optional<animgc::CompressedSequence> previous; // the window decoded last: the next may refer to its cells
+  animgc::BlockSequenceBuilder builder(frames, animgc::ReadsSinglePrecision(options.Codec), options.Windows,
+    [&](animgc::Sequence& window)
+    {
+      windowRaw = std::max(windowRaw, 12.0 * static_cast<double>(points * window.NumberOfFrames()) / (1024.0 * 1024.0));
+      auto start = std::chrono::steady_clock::now();
+      stream.Add(window);
+      encodeSeconds += Seconds(start);
+      encodePeak = PeakMegabytes();
+      std::cerr << "window of " << window.NumberOfFrames() << " frames from t = " << window.Times.front()
+                << " encoded, peak " << encodePeak << " MiB\n";
+      start = std::chrono::steady_clock::now();
+      animgc::CompressedSequence decoded =
+        animgc::CompressedSequence::FromBytes(stream.LastBlockFile(), previous ? &*previous : nullptr);
+      openSeconds += Seconds(start);
+      for (std::int64_t f = 0; f < window.NumberOfFrames(); ++f)
+      {
+        start = std::chrono::steady_clock::now();
+        decoded.FramePoints(f, xyz.data());
+        framesSeconds += Seconds(start);
+        for (std::int64_t v = 0; v < points; ++v)
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            error = std::max(error, std::abs(xyz[static_cast<std::size_t>(3 * v + c)] - window.Trajectories(v, 3 * f + c)));
+          }
+        }
+      }
+      previous.reset();
+      previous.emplace(std::move(decoded));
+    });
+  for (std::int64_t f = 0; f < frames; ++f)
+  {
+    for (std::int64_t v = 0; v < points; ++v)
+    {
+      float p[3];
+      SheetPoint(side, v, f, p);
+      std::copy(p, p + 3, xyz.begin() + 3 * v);
+    }
+    if (builder.CurrentCells())
+    {
+      builder.AddFrameOnSameCells(static_cast<double>(f), xyz.data(), points, animgc::ScalarType::Float, {});
+    }
+    else
+    {
+      animgc::Topology copy = cells;
+      builder.AddFrame(static_cast<double>(f), xyz.data(), points, animgc::ScalarType::Float, std::move(copy), {});
+    }
+  }
+  builder.Finish();
+  const std::size_t windows = stream.Blocks();
+  const animgc::RateOutcome outcome = stream.Finish();
+  if (output)
+  {
+    std::ofstream(output, std::ios::binary)
+      .write(reinterpret_cast<const char*>(outcome.File.File.data()), static_cast<std::streamsize>(outcome.File.File.size()));
+  }
+  std::printf("{\"points\": %lld, \"frames\": %lld, \"frames_per_window\": %lld, \"windows\": %zu, "
+              "\"method\": \"%s\", \"threads\": %d, \"raw_float32_mb\": %.1f, \"window_raw_mb\": %.1f, "
+              "\"file_bytes\": %zu, \"encode_seconds\": %.2f, \"open_seconds\": %.3f, "
+              "\"decode_frames_seconds\": %.3f, \"max_error\": %.4g, \"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, "
+              "\"peak_over_window_raw\": %.2f}\n",
+    static_cast<long long>(points), static_cast<long long>(frames), static_cast<long long>(framesPerWindow), windows,
+    animgc::MethodName(options.Codec), animgc::ResolveThreads(threads), rawMegabytes, windowRaw,
+    outcome.File.File.size(), encodeSeconds, openSeconds, framesSeconds, error, encodePeak, PeakMegabytes(),
+    PeakMegabytes() / windowRaw);
+  return 0;
+}
+
 int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads, const char* dump, bool peakTrace,
   double targetKG)
 {
@@ -258,30 +378,20 @@ int Large(std::int64_t targetPoints, std::int64_t frames, int method, const char
   animgc::Sequence s;
   s.NumberOfPoints = side * side;
   s.PointType = animgc::ScalarType::Float;
-  s.Cells.Lists.resize(4);
-  for (std::int64_t j = 0; j + 1 < side; ++j)
-  {
-    for (std::int64_t i = 0; i + 1 < side; ++i)
-    {
-      const std::int64_t a = j * side + i, b = a + 1, c = a + side, d = c + 1;
-      s.Cells.Lists[2].Connectivity.insert(s.Cells.Lists[2].Connectivity.end(), { a, b, d, a, d, c });
-      s.Cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(s.Cells.Lists[2].Connectivity.size()) - 3);
-      s.Cells.Lists[2].Offsets.push_back(static_cast<std::int64_t>(s.Cells.Lists[2].Connectivity.size()));
-    }
-  }
+  s.Cells = SheetCells(side);
   // Held as a writer holds float32 points (TrajectoryMatrix).
   s.Trajectories.Resize(s.NumberOfPoints, 3 * frames, animgc::ReadsSinglePrecision(static_cast<animgc::Method>(method)));
   for (std::int64_t f = 0; f < frames; ++f)
   {
     s.Times.push_back(static_cast<double>(f));
-    const double t = 0.05 * static_cast<double>(f);
     for (std::int64_t v = 0; v < s.NumberOfPoints; ++v)
     {
-      const double x = static_cast<double>(v % side) / side, y = static_cast<double>(v / side) / side;
-      s.Trajectories.Set(v, 3 * f, static_cast<float>(x + 0.02 * std::sin(6 * y + t)));
-      s.Trajectories.Set(v, 3 * f + 1, static_cast<float>(y));
-      s.Trajectories.Set(v, 3 * f + 2,
-        static_cast<float>(0.1 * std::sin(8 * x - 3 * t) * std::cos(5 * y + t) + 0.05 * x * y * std::sin(2 * t)));
+      float p[3];
+      SheetPoint(side, v, f, p);
+      for (int c = 0; c < 3; ++c)
+      {
+        s.Trajectories.Set(v, 3 * f + c, p[c]);
+      }
     }
   }
   if (dump)
@@ -457,6 +567,7 @@ int main(int argc, char* argv[])
       int threads = 0;
       double targetKG = 0.0;
       bool peakTrace = false;
+      std::int64_t framesPerWindow = 0;
       for (int a = 5; a < argc; ++a)
       {
         if (std::string(argv[a]) == "--peak-trace")
@@ -467,6 +578,11 @@ int main(int argc, char* argv[])
         if (std::string(argv[a]) == "--target-kg" && a + 1 < argc)
         {
           targetKG = std::stod(argv[++a]);
+          continue;
+        }
+        if (std::string(argv[a]) == "--frames-per-window" && a + 1 < argc)
+        {
+          framesPerWindow = std::stoll(argv[++a]);
           continue;
         }
         if (std::string(argv[a]) == "--threads" && a + 1 < argc)
@@ -481,6 +597,10 @@ int main(int argc, char* argv[])
         {
           output = argv[a];
         }
+      }
+      if (framesPerWindow > 0)
+      {
+        return LargeWindowed(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, framesPerWindow);
       }
       return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump, peakTrace, targetKG);
     }
@@ -506,6 +626,7 @@ int main(int argc, char* argv[])
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
-               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG]\n";
+               "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG] "
+               "[--frames-per-window W]\n";
   return 1;
 }

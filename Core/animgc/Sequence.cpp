@@ -396,9 +396,56 @@ Sequence SequenceBuilder::FinishEarly()
   return Finish();
 }
 
-BlockSequenceBuilder::BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat)
+namespace
+{
+template <typename T>
+void Digest(std::uint64_t& h, const std::vector<T>& values)
+{
+  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+  const std::size_t n = values.size() * sizeof(T);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    h = (h ^ bytes[i]) * 1099511628211ull;
+  }
+  h = (h ^ n) * 1099511628211ull; // the length: lists of other sizes differ
+}
+}
+
+std::uint64_t CellsDigest(const Topology& cells)
+{
+  std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(cells.Kind);
+  for (const CellList& list : cells.Lists)
+  {
+    Digest(h, list.Offsets);
+    Digest(h, list.Connectivity);
+  }
+  Digest(h, cells.CellTypes);
+  Digest(h, cells.Faces);
+  Digest(h, cells.FaceLocations);
+  return h;
+}
+
+std::uint64_t FrameBytes(std::int64_t numberOfPoints, ScalarType pointType,
+  const std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays)
+{
+  std::uint64_t bytes = static_cast<std::uint64_t>(numberOfPoints) * 3 * static_cast<std::uint64_t>(ScalarSize(pointType));
+  for (const auto& entry : arrays)
+  {
+    bytes += entry.second.Values.size();
+    for (const std::string& s : entry.second.Strings)
+    {
+      bytes += s.size();
+    }
+  }
+  return bytes;
+}
+
+BlockSequenceBuilder::BlockSequenceBuilder(
+  std::int64_t numberOfFrames, bool singleWhenFloat, std::optional<WindowSettings> windows, BlockSink sink)
   : Expected(numberOfFrames)
   , SingleWhenFloat(singleWhenFloat)
+  , Windows(windows)
+  , Sink(std::move(sink))
 {
   if (numberOfFrames < 1)
   {
@@ -424,16 +471,20 @@ void NamingSequenceStep(std::int64_t step, const Add& add)
 }
 }
 
-void BlockSequenceBuilder::CheckSameType(const Sequence& previous, DatasetKind kind, const TreeNode* structure) const
+void BlockSequenceBuilder::CheckSameType(DatasetKind kind, const TreeNode* structure) const
 {
+  if (!Ended)
+  {
+    return;
+  }
   const auto typeOf = [](DatasetKind k, const TreeNode* tree) {
     return std::string(tree ? ClassName(tree->Kind) : k == DatasetKind::PolyData ? "vtkPolyData" : "vtkUnstructuredGrid");
   };
-  const TreeNode* before = previous.Structure.get();
-  if (previous.Cells.Kind != kind || !before != !structure || (before && before->Kind != structure->Kind))
+  const TreeNode* before = PreviousStructure.get();
+  if (PreviousKind != kind || !before != !structure || (before && before->Kind != structure->Kind))
   {
     throw InputError("the data type changes at time step " + std::to_string(Added) + ", from " +
-      typeOf(previous.Cells.Kind, before) + " to " + typeOf(kind, structure) +
+      typeOf(PreviousKind, before) + " to " + typeOf(kind, structure) +
       "; a file holds one type (split the series, or make every step the same type)");
   }
 }
@@ -451,6 +502,40 @@ void BlockSequenceBuilder::CheckNext(double time) const
   }
 }
 
+void BlockSequenceBuilder::EndBlock()
+{
+  Sequence block = Current->FinishEarly();
+  block.ContinuesPreviousCells = WindowContinues;
+  WindowContinues = false;
+  Current.reset();
+  Ended = true;
+  PreviousKind = block.Cells.Kind;
+  PreviousStructure = block.Structure;
+  AnyPoints = AnyPoints || block.NumberOfPoints > 0;
+  if (Streams && Sink)
+  {
+    Sink(block);
+  }
+  else
+  {
+    Blocks.push_back(std::move(block));
+  }
+}
+
+void BlockSequenceBuilder::StartBlock(std::int64_t numberOfPoints, ScalarType pointType,
+  const std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays, std::shared_ptr<const TreeNode> structure)
+{
+  const std::int64_t remaining = Expected - Added;
+  WindowLength = remaining;
+  if (Windows && (Added == 0 || Streams))
+  {
+    WindowLength = WindowFrames(*Windows, FrameBytes(numberOfPoints, pointType, arrays), remaining);
+    Streams = Streams || WindowLength < remaining;
+  }
+  Current = std::make_unique<SequenceBuilder>(WindowLength, true, SingleWhenFloat);
+  Current->SetStructure(std::move(structure));
+}
+
 void BlockSequenceBuilder::AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints,
   ScalarType pointType, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
 {
@@ -459,8 +544,22 @@ void BlockSequenceBuilder::AddFrameOnSameCells(double time, const double* points
   {
     throw std::logic_error("AddFrameOnSameCells for a frame that does not continue the block");
   }
-  NamingSequenceStep(Added,
-    [&]() { Current->AddFrameOnSameCells(time, points, numberOfPoints, pointType, std::move(arrays)); });
+  if (WindowFull())
+  {
+    // The next window of the same mesh: a block of its own.
+    Topology cells = *Current->CurrentCells();
+    std::shared_ptr<const TreeNode> structure = Current->CurrentStructure();
+    EndBlock();
+    StartBlock(numberOfPoints, pointType, arrays, std::move(structure));
+    WindowContinues = true;
+    NamingSequenceStep(Added,
+      [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(cells), std::move(arrays)); });
+  }
+  else
+  {
+    NamingSequenceStep(Added,
+      [&]() { Current->AddFrameOnSameCells(time, points, numberOfPoints, pointType, std::move(arrays)); });
+  }
   LastTime = time;
   ++Added;
 }
@@ -470,19 +569,20 @@ void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int6
   std::shared_ptr<const TreeNode> structure)
 {
   CheckNext(time);
-  if (Current && (!Current->Continues(numberOfPoints, topology) || !Current->ContinuesStructure(structure.get())))
+  bool continues = false;
+  if (Current)
   {
-    Blocks.push_back(Current->FinishEarly());
-    Current.reset();
+    continues = Current->Continues(numberOfPoints, topology) && Current->ContinuesStructure(structure.get());
+    if (!continues || WindowFull())
+    {
+      EndBlock();
+    }
   }
   if (!Current)
   {
-    if (!Blocks.empty())
-    {
-      CheckSameType(Blocks.back(), topology.Kind, structure.get());
-    }
-    Current = std::make_unique<SequenceBuilder>(Expected - Added, true, SingleWhenFloat);
-    Current->SetStructure(std::move(structure));
+    CheckSameType(topology.Kind, structure.get());
+    StartBlock(numberOfPoints, pointType, arrays, std::move(structure));
+    WindowContinues = continues;
   }
   NamingSequenceStep(Added,
     [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays)); });
@@ -496,9 +596,8 @@ std::vector<Sequence> BlockSequenceBuilder::Finish()
   {
     throw InputError("expected " + std::to_string(Expected) + " time steps, got " + std::to_string(Added));
   }
-  Blocks.push_back(Current->FinishEarly());
-  Current.reset();
-  if (std::all_of(Blocks.begin(), Blocks.end(), [](const Sequence& b) { return b.NumberOfPoints == 0; }))
+  EndBlock();
+  if (!AnyPoints)
   {
     throw InputError("no time step has points");
   }

@@ -4,11 +4,14 @@
 
 #include "animgc/TrajectoryMatrix.h"
 #include "animgc/Bytes.h"
+#include "animgc/Windows.h"
 
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -156,9 +159,16 @@ struct Sequence
   /// The composite or structured dataset the frames were flattened from
   /// (DataTree.h); null for a plain mesh. The same in every frame of a block.
   std::shared_ptr<const TreeNode> Structure;
+  /// Set by BlockSequenceBuilder on a window that continues the previous
+  /// block's mesh (the same points and cells).
+  bool ContinuesPreviousCells = false;
 
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
 };
+
+/// A digest of a topology (FNV-1a over its lists, cell types and faces):
+/// equal cells give equal digests.
+std::uint64_t CellsDigest(const Topology& cells);
 
 /// Frame matrix A (eq. 1.5-1.6), 3N_v x N_f, from the trajectory matrix B.
 Eigen::MatrixXd FrameMatrix(const Eigen::MatrixXd& trajectories);
@@ -221,6 +231,7 @@ public:
   void SetStructure(std::shared_ptr<const TreeNode> structure) { Result.Structure = std::move(structure); }
   /// Whether frames of this structure continue the sequence.
   bool ContinuesStructure(const TreeNode* structure) const;
+  const std::shared_ptr<const TreeNode>& CurrentStructure() const { return Result.Structure; }
 
 private:
   /// topology: nullptr when the caller vouched for the current cells.
@@ -233,14 +244,25 @@ private:
   bool SingleWhenFloat = true;
 };
 
+/// The raw bytes of one frame: its points and its arrays' values.
+std::uint64_t FrameBytes(std::int64_t numberOfPoints, ScalarType pointType,
+  const std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays);
+
 /// Builds a block-isomorphic sequence frame by frame: a new block, an
 /// isomorphic Sequence of its own, starts whenever the number of points or
 /// the connectivity changes (thesis Algorithm 4.1, compared exactly).
+/// With windows, a builder whose first frame tells that the sequence does
+/// not fit one window streams: a block also ends after a window's frames
+/// (WindowFrames, from the frame's bytes at each block's first frame), and
+/// each finished block goes to the sink instead of being kept.
 class BlockSequenceBuilder
 {
 public:
-  /// singleWhenFloat: as SequenceBuilder's, for every block.
-  explicit BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat = true);
+  using BlockSink = std::function<void(Sequence& block)>;
+  /// singleWhenFloat: as SequenceBuilder's, for every block. windows: none
+  /// keeps every frame (no windows, no sink).
+  explicit BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat = true,
+    std::optional<WindowSettings> windows = std::nullopt, BlockSink sink = {});
   /// structure: the frame's dataset tree (null for a plain mesh); a new
   /// block also starts when it differs from the current block's.
   void AddFrame(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
@@ -256,21 +278,38 @@ public:
   const Topology* CurrentCells() const { return Current ? Current->CurrentCells() : nullptr; }
   std::int64_t CurrentPoints() const { return Current ? Current->CurrentPoints() : 0; }
   std::int64_t FramesAdded() const { return Added; }
-  /// The blocks in time order; throws InputError if frames are missing or
-  /// no frame has points.
+  /// Whether the blocks go to the sink (decided at the first frame).
+  bool Streaming() const { return Streams; }
+  /// The blocks in time order (none when streaming: the last went to the
+  /// sink); throws InputError if frames are missing or no frame has points.
   std::vector<Sequence> Finish();
 
 private:
+  /// The current block ends: to the sink when streaming, else kept.
+  void EndBlock();
+  /// A block starts with a frame of these points and arrays.
+  void StartBlock(std::int64_t numberOfPoints, ScalarType pointType,
+    const std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays, std::shared_ptr<const TreeNode> structure);
+  bool WindowFull() const { return Streams && Current && Current->FramesAdded() == WindowLength; }
   /// Throws InputError when the frame is one too many or its time does not increase.
   void CheckNext(double time) const;
   /// Throws InputError when a new block's data type is not the previous block's (the file has one).
-  void CheckSameType(const Sequence& previous, DatasetKind kind, const TreeNode* structure) const;
+  void CheckSameType(DatasetKind kind, const TreeNode* structure) const;
   std::vector<Sequence> Blocks;
+  bool Streams = false;
+  std::int64_t WindowLength = 0; // frames of the current block's window
+  bool WindowContinues = false;  // the current block is a window cut from the previous one's mesh
+  bool AnyPoints = false;
+  bool Ended = false;            // a block has ended: the previous type is known
+  DatasetKind PreviousKind = DatasetKind::PolyData;
+  std::shared_ptr<const TreeNode> PreviousStructure;
   std::unique_ptr<SequenceBuilder> Current;
   std::int64_t Expected;
   std::int64_t Added = 0;
   double LastTime = 0.0;
   bool SingleWhenFloat = true;
+  std::optional<WindowSettings> Windows;
+  BlockSink Sink;
 };
 
 } // namespace animgc

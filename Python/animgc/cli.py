@@ -154,6 +154,13 @@ def parser():
                         help="an array to store exactly (repeatable)")
     c.add_argument("--threads", type=int, metavar="N",
                    help="threads of the encoder (default 0: one per core); the file does not depend on it")
+    windows = c.add_argument_group("windows (memory that follows a window of frames, not the sequence)")
+    windows.add_argument("--frames-per-window", type=int, metavar="W",
+                         help="code the sequence as windows of W frames, each encoded as soon as it is read "
+                              "(default 0: the most that fit --memory-budget, the whole sequence when it fits)")
+    windows.add_argument("--memory-budget", type=float, metavar="MIB",
+                         help="with --frames-per-window 0: the memory a window and its encode may take "
+                              "(default 0: half the machine's memory)")
     c.add_argument("--all-metrics", action="store_true",
                    help="report every metric of compare (STED, AISTED, DMPD, ...), not only the errors the encoder "
                         "measured (KG, max, RMS): reads both sequences again")
@@ -189,8 +196,10 @@ def run(args):
 
     if args.command == "compress":
         properties = _properties(args.set)
-        if args.threads is not None:
-            properties["Threads"] = args.threads
+        for name, value in (("Threads", args.threads), ("FramesPerWindow", args.frames_per_window),
+                            ("MemoryBudget", args.memory_budget)):
+            if value is not None:
+                properties[name] = value
         figures = animgc.compress(args.input, args.output, method=args.method, target_bpvf=args.target_bpvf,
                                   target_kg=args.target_kg, max_error=args.max_error,
                                   progress=_progress("compress"), array_error_bound=args.array_error_bound,

@@ -244,3 +244,236 @@ TEST(Blocks, SingleBlockFilesAreUnchanged)
   ASSERT_EQ(blocks.size(), 1u);
   EXPECT_EQ(EncodeBlocksToTarget(blocks, {}, {}).File.File, EncodeToTarget(blocks[0], {}, {}).File.File);
 }
+
+TEST(Windows, FramesPerWindowOrTheBudgetSetTheWindow)
+{
+  WindowSettings explicitly;
+  explicitly.FramesPerWindow = 5;
+  EXPECT_EQ(WindowFrames(explicitly, 4096, 12), 5);
+  EXPECT_EQ(WindowFrames(explicitly, 4096, 3), 3);
+  WindowSettings budget;
+  budget.MemoryBudget = 1.0; // MiB: 1048576 / (7 x 4096) = 36.57 frames
+  EXPECT_EQ(WindowBytesPerFrameBytes, 7.0);
+  EXPECT_EQ(WindowFrames(budget, 4096, 100), 36);
+  EXPECT_EQ(WindowFrames(budget, 4096, 36), 36);
+  EXPECT_EQ(WindowFrames(budget, 4096, 20), 20);
+  EXPECT_EQ(WindowFrames(budget, 1 << 30, 20), 1); // one frame over the budget still makes a window
+  WindowSettings machine; // half the machine's memory holds a small sequence whole
+  EXPECT_EQ(WindowFrames(machine, 4096, 1000), 1000);
+}
+
+namespace
+{
+/// A 6 x 5 grid waving over frames frames, built with windows of w frames;
+/// the frames after the first are added on the same cells when sameCells.
+std::vector<Sequence> BuildWindowed(int frames, std::int64_t w, bool sameCells, bool* streamed = nullptr)
+{
+  std::vector<Sequence> sunk;
+  WindowSettings windows;
+  windows.FramesPerWindow = w;
+  BlockSequenceBuilder builder(frames, true, windows, [&](Sequence& b) { sunk.push_back(std::move(b)); });
+  for (int f = 0; f < frames; ++f)
+  {
+    Frame g = Grid(6, 5, 0.2 * f);
+    if (sameCells && f > 0)
+    {
+      builder.AddFrameOnSameCells(0.5 * f, g.Xyz.data(), g.Points, ScalarType::Double, PointIds(g.Points));
+    }
+    else
+    {
+      builder.AddFrame(0.5 * f, g.Xyz.data(), g.Points, ScalarType::Double, std::move(g.Cells), PointIds(g.Points));
+    }
+  }
+  if (streamed)
+  {
+    *streamed = builder.Streaming();
+  }
+  std::vector<Sequence> kept = builder.Finish();
+  if (!sunk.empty())
+  {
+    EXPECT_TRUE(kept.empty());
+    return sunk;
+  }
+  return kept;
+}
+}
+
+TEST(Windows, BuilderCutsWindowsAndStreamsThem)
+{
+  std::vector<Frame> whole;
+  for (int f = 0; f < 10; ++f)
+  {
+    whole.push_back(Grid(6, 5, 0.2 * f));
+  }
+  const Sequence one = Build(whole).front();
+  for (bool sameCells : { false, true })
+  {
+    bool streamed = false;
+    const std::vector<Sequence> windows = BuildWindowed(10, 4, sameCells, &streamed);
+    EXPECT_TRUE(streamed);
+    ASSERT_EQ(windows.size(), 3u);
+    const std::vector<std::int64_t> lengths{ 4, 4, 2 };
+    std::int64_t first = 0;
+    for (std::size_t w = 0; w < 3; ++w)
+    {
+      const Sequence& s = windows[w];
+      ASSERT_EQ(s.NumberOfFrames(), lengths[w]);
+      EXPECT_TRUE(s.Cells == one.Cells);
+      for (std::int64_t f = 0; f < s.NumberOfFrames(); ++f)
+      {
+        EXPECT_EQ(s.Times[f], one.Times[first + f]);
+        for (int k = 0; k < 3; ++k)
+        {
+          for (std::int64_t i = 0; i < s.NumberOfPoints; ++i)
+          {
+            EXPECT_EQ(s.Trajectories(i, 3 * f + k), one.Trajectories(i, 3 * (first + f) + k));
+          }
+        }
+      }
+      ASSERT_EQ(s.Arrays.size(), 1u);
+      EXPECT_TRUE(s.Arrays[0].Frames.front() == one.Arrays[0].Frames.front());
+      first += lengths[w];
+    }
+    // A window as long as the sequence: no streaming, today's one block.
+    const std::vector<Sequence> single = BuildWindowed(10, 10, sameCells, &streamed);
+    EXPECT_FALSE(streamed);
+    ASSERT_EQ(single.size(), 1u);
+    EXPECT_EQ(single.front().Trajectories, one.Trajectories);
+  }
+}
+
+TEST(Windows, WindowsAlsoCutWherePointsOrConnectivityChange)
+{
+  const std::vector<Frame> frames = Frames();
+  std::vector<Sequence> sunk;
+  WindowSettings windows;
+  windows.FramesPerWindow = 2;
+  BlockSequenceBuilder builder(static_cast<std::int64_t>(frames.size()), true, windows,
+    [&](Sequence& b) { sunk.push_back(std::move(b)); });
+  for (std::size_t f = 0; f < frames.size(); ++f)
+  {
+    Topology cells = frames[f].Cells;
+    builder.AddFrame(0.5 * static_cast<double>(f), frames[f].Xyz.data(), frames[f].Points, ScalarType::Double,
+      std::move(cells), PointIds(frames[f].Points));
+  }
+  EXPECT_TRUE(builder.Finish().empty());
+  std::vector<std::int64_t> lengths;
+  for (const Sequence& s : sunk)
+  {
+    lengths.push_back(s.NumberOfFrames());
+  }
+  EXPECT_EQ(lengths, (std::vector<std::int64_t>{ 2, 2, 1, 2, 1, 1 }));
+}
+
+TEST(Windows, TargetsHoldForTheWholeWindowedFile)
+{
+  constexpr int frames = 20;
+  const std::vector<Sequence> windows = BuildWindowed(frames, 6, true);
+  ASSERT_EQ(windows.size(), 4u);
+  std::vector<Frame> originals;
+  for (int f = 0; f < frames; ++f)
+  {
+    originals.push_back(Grid(6, 5, 0.2 * f));
+  }
+  for (Method method : { Method::PCA, Method::SCPCA })
+  {
+    EncoderOptions options;
+    options.Codec = method;
+    options.Clustered.Clusters = 2;
+    RateTarget kg;
+    kg.KGError = 1.0;
+    kg.MaxVertexError = 0.02;
+    BlockStreamEncoder stream(options, kg);
+    for (const Sequence& w : windows)
+    {
+      stream.Add(w);
+    }
+    const RateOutcome r = stream.Finish();
+    const CompressedFile file = CompressedFile::FromBytes(r.File.File);
+    ASSERT_EQ(file.Blocks.size(), 4u);
+    ASSERT_EQ(file.NumberOfFrames(), frames);
+    // The whole file's KG error and largest error, from the decoded frames.
+    double squared = 0.0, spread = 0.0, largest = 0.0;
+    for (std::int64_t f = 0; f < frames; ++f)
+    {
+      EXPECT_EQ(file.Times[static_cast<std::size_t>(f)], 0.5 * static_cast<double>(f));
+      const auto [b, local] = file.Locate(f);
+      const std::vector<double>& original = originals[static_cast<std::size_t>(f)].Xyz;
+      std::vector<double> xyz(original.size());
+      file.Blocks[b].FramePoints(local, xyz.data());
+      double centroid[3] = { 0, 0, 0 };
+      for (std::size_t i = 0; i < original.size(); ++i)
+      {
+        centroid[i % 3] += original[i] / static_cast<double>(original.size() / 3);
+      }
+      for (std::size_t i = 0; i < original.size(); i += 3)
+      {
+        double d = 0.0;
+        for (std::size_t k = 0; k < 3; ++k)
+        {
+          d += (xyz[i + k] - original[i + k]) * (xyz[i + k] - original[i + k]);
+          spread += (original[i + k] - centroid[k]) * (original[i + k] - centroid[k]);
+        }
+        squared += d;
+        largest = std::max(largest, std::sqrt(d));
+      }
+    }
+    const double wholeKG = 100.0 * std::sqrt(squared / spread);
+    EXPECT_LE(wholeKG, 1.0) << MethodName(method);
+    EXPECT_LE(largest, 0.02) << MethodName(method);
+    EXPECT_NEAR(r.Errors.KGError, wholeKG, 1e-9 * wholeKG + 1e-12) << MethodName(method);
+    EXPECT_TRUE(r.Met) << r.Note;
+  }
+  EncoderOptions together;
+  together.Codec = Method::MOPCA;
+  EXPECT_THROW(BlockStreamEncoder(together, {}), InputError);
+}
+
+TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
+{
+  const std::vector<Sequence> windows = BuildWindowed(10, 4, true);
+  ASSERT_EQ(windows.size(), 3u);
+  EXPECT_FALSE(windows[0].ContinuesPreviousCells);
+  EXPECT_TRUE(windows[1].ContinuesPreviousCells && windows[2].ContinuesPreviousCells);
+  BlockStreamEncoder stream({}, {});
+  std::vector<Bytes> own; // each window's file, TOPO included
+  for (const Sequence& w : windows)
+  {
+    own.push_back(EncodeToTarget(w, {}, {}).File.File);
+    stream.Add(w);
+  }
+  const Bytes joined = stream.Finish().File.File;
+  const CompressedFile file = CompressedFile::FromBytes(joined);
+  ASSERT_EQ(file.Blocks.size(), 3u);
+  std::size_t topologies = 0, references = 0;
+  for (const ChunkSummary& c : file.Chunks)
+  {
+    topologies += c.Type == "TOPO";
+    references += c.Type == "TPRV";
+  }
+  EXPECT_EQ(topologies, 1u);
+  EXPECT_EQ(references, 2u);
+  for (const CompressedSequence& b : file.Blocks)
+  {
+    EXPECT_TRUE(b.Cells == windows[0].Cells);
+  }
+  // The same file as the windows' own files joined, less two TOPO payloads.
+  std::uint64_t topologyBytes = 0;
+  for (const ChunkSummary& c : CompressedFile::FromBytes(own[1]).Chunks)
+  {
+    topologyBytes += c.Type == "TOPO" ? c.Size : 0;
+  }
+  EXPECT_GT(topologyBytes, 0u);
+  EXPECT_EQ(joined.size(), JoinBlockFiles(own).size() - 2 * topologyBytes);
+  // A TPRV needs a block of as many points and cells before it.
+  EXPECT_THROW(CompressedSequence::FromBytes(WithPreviousCells(own[1])), FormatError);
+  const CompressedSequence first = CompressedSequence::FromBytes(own[0]);
+  EXPECT_TRUE(CompressedSequence::FromBytes(WithPreviousCells(own[1]), &first).Cells == windows[0].Cells);
+  std::vector<Frame> other;
+  for (int f = 0; f < 3; ++f)
+  {
+    other.push_back(Grid(4, 4, 0.1 * f));
+  }
+  const CompressedSequence smaller = CompressedSequence::FromBytes(EncodeToTarget(Build(other).front(), {}, {}).File.File);
+  EXPECT_THROW(CompressedSequence::FromBytes(WithPreviousCells(own[1]), &smaller), FormatError);
+}

@@ -140,6 +140,8 @@ int main(int argc, char* argv[])
       { "SpatialLayers", [&] { return s->GetSpatialLayers(); } },
       { "TemporalLayers", [&] { return s->GetTemporalLayers(); } },
       { "QualityLayers", [&] { return s->GetQualityLayers(); } }, { "Threads", [&] { return s->GetThreads(); } },
+      { "FramesPerWindow", [&] { return static_cast<double>(s->GetFramesPerWindow()); } },
+      { "MemoryBudget", [&] { return s->GetMemoryBudget(); } },
       { "PreservePointOrder", [&] { return s->GetPreservePointOrder(); } },
       { "SubtractiveRadius", [&] { return s->GetSubtractiveRadius(); } } });
 
@@ -174,7 +176,9 @@ int main(int argc, char* argv[])
 
   // The ranges the Core checks, as the XML shows and the setters clamp them.
   const std::pair<const char*, double> ranges[] = { { "QuantizationBits", animgc::MaximumQuantizationBits },
-    { "Threads", animgc::MaximumThreads }, { "ArrayErrorBound", animgc::ArrayErrorSettings::MaximumRelative } };
+    { "Threads", animgc::MaximumThreads }, { "ArrayErrorBound", animgc::ArrayErrorSettings::MaximumRelative },
+    { "FramesPerWindow", static_cast<double>(animgc::WindowSettings::MaximumFramesPerWindow) },
+    { "MemoryBudget", animgc::WindowSettings::MaximumMemoryBudget } };
   for (const auto& [name, maximum] : ranges)
   {
     CHECK(DomainMax(root, "CompressionSettings", name) == maximum, name << "'s XML range");
@@ -182,9 +186,13 @@ int main(int argc, char* argv[])
   s->SetQuantizationBits(1000);
   s->SetThreads(100000);
   s->SetArrayErrorBound(1e9);
+  s->SetFramesPerWindow(-3);
+  s->SetMemoryBudget(1e300);
   CHECK(s->GetQuantizationBits() == animgc::MaximumQuantizationBits, "QuantizationBits clamped to the Core's");
   CHECK(s->GetThreads() == animgc::MaximumThreads, "Threads clamped to the Core's");
   CHECK(s->GetArrayErrorBound() == animgc::ArrayErrorSettings::MaximumRelative, "ArrayErrorBound clamped");
+  CHECK(s->GetFramesPerWindow() == 0, "FramesPerWindow clamped");
+  CHECK(s->GetMemoryBudget() == animgc::WindowSettings::MaximumMemoryBudget, "MemoryBudget clamped");
   if (Failures)
   {
     std::cerr << Failures << " failures\n";

@@ -140,6 +140,17 @@ int main(int argc, char* argv[])
     RateTarget vertexBound;
     vertexBound.MaxVertexError = 1e-2;
     Write(dir, "one-frame-blocks", EncodeBlocksToTarget(remeshed.Finish(), bounded, vertexBound).File.File);
+    // Windows of one mesh (TPRV), then a remesh, streamed as a writer does.
+    {
+      WindowSettings windows;
+      windows.FramesPerWindow = 3;
+      BlockStreamEncoder stream(bounded, {});
+      BlockSequenceBuilder windowed(10, true, windows, [&](Sequence& window) { stream.Add(window); });
+      AddFrames(windowed, 7, 0, 5, 4, false, DatasetKind::PolyData);
+      AddFrames(windowed, 3, 7, 4, 4, false, DatasetKind::PolyData);
+      windowed.Finish();
+      Write(dir, "windows", stream.Finish().File.File);
+    }
     // A dataset tree (TREE): a named leaf with an absent array and field data, an empty block.
     BlockSequenceBuilder treeBuilder(5);
     AddFrames(treeBuilder, 5, 0, 5, 4, false, DatasetKind::UnstructuredGrid);

@@ -84,6 +84,29 @@ def dataset_arrays(dataset):
     return found
 
 
+def array_over_time(proxy, times, association, name):
+    """An array (association "POINTS" or "CELLS"; name None: the points) of
+    proxy's output at every time, in its own type: (frames, tuples, components)."""
+    import numpy as np
+    from paraview import servermanager
+    from vtkmodules.util import numpy_support
+
+    out = []
+    for t in times:
+        proxy.UpdatePipeline(t)
+        data = servermanager.Fetch(proxy)
+        data = data.GetBlock(0) if data.IsA("vtkMultiBlockDataSet") else data
+        if name is None:
+            array = data.GetPoints().GetData()
+        else:
+            attributes = data.GetPointData() if association == "POINTS" else data.GetCellData()
+            array = attributes.GetArray(name)
+        assert array is not None, (name, t)
+        v = numpy_support.vtk_to_numpy(array)
+        out.append(v.reshape(v.shape[0], -1))
+    return np.array(out)
+
+
 def assert_same_grid(test, original, decoded, cells):
     """decoded is an unstructured grid with original's point type and exactly
     cells, a list of (VTK cell type, point ids)."""

@@ -72,19 +72,7 @@ def write_series():
     return collection.write_series(os.path.join(WORK, "grid"), "grid", [(t, frame(f)) for f, t in enumerate(TIMES)])
 
 
-def values(proxy, times, association, name):
-    """The array at every time, a (frames, tuples, components) array."""
-    out = []
-    for t in times:
-        proxy.UpdatePipeline(t)
-        data = servermanager.Fetch(proxy)
-        data = data.GetBlock(0) if data.IsA("vtkMultiBlockDataSet") else data
-        attributes = data.GetPointData() if association == "POINTS" else data.GetCellData()
-        array = attributes.GetArray(name)
-        assert array is not None, (name, t)
-        v = numpy_support.vtk_to_numpy(array)
-        out.append(v.reshape(v.shape[0], -1))
-    return np.array(out)
+values = animgc_test.array_over_time
 
 
 def decoded_again(agc):

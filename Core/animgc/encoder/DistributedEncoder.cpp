@@ -6,6 +6,7 @@
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/file/SideChunks.h"
+#include "animgc/methods/MeshTraversal.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/parallel/Threads.h"
 
@@ -208,8 +209,9 @@ void DistributedEncoder::Analysis::CodeSideChunks()
     {
       points = SideChunk{ chunk::PointReference, SerializePointReference(*StaticReference, Side.PointType) };
     }
-    SideChunks = SideChunksOf(Side, ArrayBoundsOf(Side, Options), std::move(points),
-      StaticReference ? &StaticReference->Points : nullptr);
+    const BlockMesh mesh(Side.Cells, Side.NumberOfPoints,
+      ExactPoints{ StaticReference ? &StaticReference->Points : nullptr, Side.PointType });
+    SideChunks = SideChunksOf(Side, ArrayBoundsOf(Side, Options), std::move(points), mesh);
   });
 }
 

@@ -384,40 +384,79 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
     throw InputError("the sequence has no block");
   }
   const double vertexFrames = static_cast<double>(VertexFrames(blocks));
-  RateOutcome total;
-  std::vector<Bytes> files;
-  std::vector<ErrorSummary> errors;
-  double done = 0.0, largest = -1.0;
-  for (std::size_t i = 0; i < blocks.size(); ++i)
+  BlockStreamEncoder stream(options, target);
+  double done = 0.0;
+  for (const Sequence& block : blocks)
   {
-    const Sequence& block = blocks[i];
     const double share = static_cast<double>(block.NumberOfPoints) * static_cast<double>(block.NumberOfFrames());
-    RateOutcome r;
-    if (block.NumberOfPoints == 0)
-    {
-      r.File = SequenceEncoder(block, options).Encode(options.Rate);
-    }
-    else
-    {
-      r = EncodeToTarget(block, options, target, [&](double p)
-        { if (progress) progress((done + p * share) / vertexFrames); });
-    }
+    stream.Add(block, [&](double p) { if (progress) progress((done + p * share) / vertexFrames); });
     done += share;
-    if (share > largest)
-    {
-      largest = share;
-      total.EnergyThreshold = r.EnergyThreshold;
-      total.QuantizationBits = r.QuantizationBits;
-    }
-    total.File.GeometryBytes += r.File.GeometryBytes;
-    total.File.CorrectionBytes += r.File.CorrectionBytes;
-    AddPartOutcome(total, r, "block " + std::to_string(i));
-    errors.push_back(r.Errors);
-    files.push_back(std::move(r.File.File));
   }
-  total.File.File = JoinBlockFiles(files);
-  total.Errors = CombineErrors(errors);
-  total.VertexFrames = VertexFrames(blocks);
+  return stream.Finish();
+}
+
+BlockStreamEncoder::BlockStreamEncoder(const EncoderOptions& options, const RateTarget& target)
+  : Options(options)
+  , Target(target)
+{
+  if (options.Codec == Method::MOPCA || options.Codec == Method::GlobalPCA)
+  {
+    throw InputError(std::string(MethodName(options.Codec)) + " codes a whole sequence of blocks together, not block by block");
+  }
+  if (!options.Arrays)
+  {
+    Seen.emplace(options.ArrayErrors);
+  }
+}
+
+void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& progress)
+{
+  const double share = static_cast<double>(block.NumberOfPoints) * static_cast<double>(block.NumberOfFrames());
+  if (Seen)
+  {
+    Seen->Add(block);
+    Options.Arrays = Seen->Bounds();
+  }
+  const std::uint64_t cells = CellsDigest(block.Cells);
+  const bool sameCells = block.ContinuesPreviousCells && block.NumberOfPoints == PreviousPoints && cells == PreviousCells;
+  PreviousPoints = block.NumberOfPoints;
+  PreviousCells = cells;
+  RateOutcome r;
+  if (block.NumberOfPoints == 0)
+  {
+    r.File = SequenceEncoder(block, Options).Encode(Options.Rate);
+  }
+  else
+  {
+    r = EncodeToTarget(block, Options, Target, progress);
+  }
+  if (share > Largest)
+  {
+    Largest = share;
+    Total.EnergyThreshold = r.EnergyThreshold;
+    Total.QuantizationBits = r.QuantizationBits;
+  }
+  Total.File.GeometryBytes += r.File.GeometryBytes;
+  Total.File.CorrectionBytes += r.File.CorrectionBytes;
+  AddPartOutcome(Total, r, "block " + std::to_string(Files.size()));
+  Errors.push_back(r.Errors);
+  // Encoded (and measured) as a file of its own, then joined referring to the cells before it.
+  Files.push_back(sameCells ? WithPreviousCells(r.File.File) : std::move(r.File.File));
+  VertexFramesAdded += block.NumberOfPoints * block.NumberOfFrames();
+}
+
+RateOutcome BlockStreamEncoder::Finish()
+{
+  if (Files.empty())
+  {
+    throw InputError("the sequence has no block");
+  }
+  RateOutcome total = std::move(Total);
+  total.File.File = Files.size() == 1 ? std::move(Files.front()) : JoinBlockFiles(Files);
+  total.Errors = CombineErrors(Errors);
+  total.VertexFrames = VertexFramesAdded;
+  Files.clear();
+  Errors.clear();
   return total;
 }
 

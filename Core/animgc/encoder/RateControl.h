@@ -89,4 +89,38 @@ RateOutcome EncodeToTarget(const Sequence& sequence, const EncoderOptions& optio
 RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const EncoderOptions& options,
   const RateTarget& target, const ProgressCallback& progress = {});
 
+/// EncodeBlocksToTarget's blocks given one at a time (a writer's windows,
+/// BlockSequenceBuilder's sink): each is encoded when given and only its
+/// bytes are kept. Options without resolved Arrays resolve each block's
+/// bounds over the blocks given so far (ArrayRanges): a relative bound
+/// holds for the whole sequence, and is tighter where the range seen up to
+/// a block is smaller than the whole. A window that continues the previous
+/// block's mesh (Sequence::ContinuesPreviousCells, its digest checked)
+/// refers to that block's cells (TPRV). Not for M-OPCA and G-PCA, which code all blocks
+/// together (InputError).
+class BlockStreamEncoder
+{
+public:
+  BlockStreamEncoder(const EncoderOptions& options, const RateTarget& target);
+  /// progress: of this block's encode.
+  void Add(const Sequence& block, const ProgressCallback& progress = {});
+  std::size_t Blocks() const { return Files.size(); }
+  /// The single-block file of the block added last.
+  const Bytes& LastBlockFile() const { return Files.back(); }
+  /// The joined file; throws InputError when no block was added.
+  RateOutcome Finish();
+
+private:
+  EncoderOptions Options;
+  RateTarget Target;
+  std::optional<ArrayRanges> Seen; // when the options leave the bounds to the blocks
+  RateOutcome Total;
+  std::vector<Bytes> Files;
+  std::vector<ErrorSummary> Errors;
+  std::int64_t VertexFramesAdded = 0;
+  double Largest = -1.0; // vertex-frames of the largest block so far
+  std::int64_t PreviousPoints = -1;   // of the block added last
+  std::uint64_t PreviousCells = 0;    // its CellsDigest
+};
+
 } // namespace animgc

@@ -4,6 +4,7 @@
 #include "animgc/Errors.h"
 #include "animgc/format/Container.h"
 #include "animgc/file/SideChunks.h"
+#include "animgc/methods/MeshTraversal.h"
 #include "animgc/parallel/Threads.h"
 
 #include <string>
@@ -91,6 +92,9 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
     reference && reference->Static() && sequence.Structure ? ImpliedPoints(*sequence.Structure) : std::nullopt;
   std::optional<SideChunk> points;
   const std::vector<double>* exactPoints = nullptr; // those of a PREF chunk
+  // The cells' traversals, built for the first coder that asks: one without
+  // exact points serves PBND and then the arrays.
+  std::optional<BlockMesh> plainMesh, exactMesh;
   if (implied && SameInPointType(*implied, reference->Points, sequence.PointType))
   {
     points = SideChunk{ chunk::TreePoints, {} }; // image and rectilinear grids: the TREE holds their points
@@ -99,7 +103,8 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     reference = FirstFramePoints(sequence);
     Bytes exact = SerializePointReference(*reference, sequence.PointType);
-    std::optional<Bytes> bounded = SerializeBoundedPoints(sequence, options.StaticWithin);
+    plainMesh.emplace(sequence.Cells, sequence.NumberOfPoints);
+    std::optional<Bytes> bounded = SerializeBoundedPoints(sequence, options.StaticWithin, *plainMesh);
     const bool smaller = bounded && bounded->size() < exact.size();
     points = SideChunk{ smaller ? chunk::BoundedPoints : chunk::PointReference, smaller ? std::move(*bounded) : std::move(exact) };
     exactPoints = smaller ? nullptr : &reference->Points;
@@ -110,7 +115,15 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
     exactPoints = &reference->Points;
   }
   FromArray = points.has_value();
-  SideChunks = SideChunksOf(sequence, arrays, std::move(points), exactPoints);
+  if (exactPoints)
+  {
+    exactMesh.emplace(sequence.Cells, sequence.NumberOfPoints, ExactPoints{ exactPoints, sequence.PointType });
+  }
+  else if (!plainMesh)
+  {
+    plainMesh.emplace(sequence.Cells, sequence.NumberOfPoints);
+  }
+  SideChunks = SideChunksOf(sequence, arrays, std::move(points), exactPoints ? *exactMesh : *plainMesh);
   Bounds = BoundsOf(sequence.Trajectories);
   ReleaseFreedMemory(); // the connectivity coder's tables
   if (progress)

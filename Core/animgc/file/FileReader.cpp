@@ -53,14 +53,26 @@ bool IsGeometryChunk(const std::string& type)
   return false;
 }
 
-/// The side chunks of a block (TOPO, ARAY, PREF, the array coders' BARY) into s; false for
+/// The side chunks of a block (TOPO or TPRV, ARAY, PREF, the array coders' BARY) into s; false for
 /// another chunk. The caller refuses a second TOPO. mesh: the block's
-/// cells once its TOPO is read, else null.
-bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequence& s, const BlockMesh* mesh)
+/// cells once its TOPO is read, else null; previous: the block before, if any.
+bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequence& s, const BlockMesh* mesh,
+  const CompressedSequence* previous)
 {
   if (c.Type == chunk::Topology)
   {
     s.Cells = ParseTopology(c.Reader(), s.Header);
+  }
+  else if (c.Type == chunk::PreviousTopology)
+  {
+    if (!previous || c.Size != 0 || previous->Header.NumberOfPoints != s.Header.NumberOfPoints ||
+      previous->Header.Kind != s.Header.Kind || previous->Cells.NumberOfCells() != s.Header.NumberOfCells)
+    {
+      throw FormatError("a TPRV chunk at offset " + std::to_string(c.Offset) +
+        " without a previous block of as many points and cells");
+    }
+    s.Cells = previous->Cells;
+    s.CellsOfPreviousBlock = true;
   }
   else if (c.Type == chunk::Tree)
   {
@@ -138,7 +150,8 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
 
 /// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
 /// before end.
-CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated)
+CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated,
+  const CompressedSequence* previous)
 {
   CompressedSequence s;
   s.Header = ParseHeader(chunks[begin].Reader(), IsRegisteredMethod);
@@ -159,16 +172,17 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   {
     const Chunk& c = chunks[i];
     s.Chunks.push_back({ c.Type, c.Offset, c.Size });
-    if (c.Type == chunk::Topology && haveTopology)
+    const bool topology = c.Type == chunk::Topology || c.Type == chunk::PreviousTopology;
+    if (topology && haveTopology)
     {
       throw FormatError("second TOPO chunk in a block at offset " + std::to_string(c.Offset));
     }
-    if (ReadSideChunk(c, traits, s, mesh ? &*mesh : nullptr))
+    if (ReadSideChunk(c, traits, s, mesh ? &*mesh : nullptr, previous))
     {
-      haveTopology = haveTopology || c.Type == chunk::Topology;
+      haveTopology = haveTopology || topology;
       // The arrays after a PREF may be predicted from the points at their
       // coordinates (the encoder puts it first; older files, after them).
-      if (haveTopology && (c.Type == chunk::Topology || c.Type == chunk::PointReference))
+      if (haveTopology && (topology || c.Type == chunk::PointReference))
       {
         const bool exact = s.Reference && s.Reference->Bound == 0.0 && !s.Reference->Implied;
         mesh.emplace(s.Cells, s.Header.NumberOfPoints,
@@ -382,7 +396,7 @@ std::int64_t CodedObject::LocalFrame(std::int64_t f) const
   return static_cast<std::int64_t>(std::lower_bound(Frames.begin(), Frames.end(), f) - Frames.begin());
 }
 
-CompressedFile CompressedFile::FromBytes(const Bytes& file)
+CompressedFile CompressedFile::FromBytes(const Bytes& file, const CompressedSequence* previous)
 {
   std::uint64_t truncatedAt = 0;
   const std::vector<Chunk> chunks = ParseContainer(file, &truncatedAt);
@@ -414,7 +428,8 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file)
     {
       continue;
     }
-    CompressedSequence block = ParseBlock(chunks, begin, i, truncatedAt > 0 && i == blockChunks);
+    CompressedSequence block = ParseBlock(
+      chunks, begin, i, truncatedAt > 0 && i == blockChunks, f.Blocks.empty() ? previous : &f.Blocks.back());
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
@@ -488,9 +503,9 @@ std::pair<std::size_t, std::int64_t> CompressedFile::Locate(std::int64_t f) cons
   return { block, f - FirstFrame[block] };
 }
 
-CompressedSequence CompressedSequence::FromBytes(const Bytes& file)
+CompressedSequence CompressedSequence::FromBytes(const Bytes& file, const CompressedSequence* previous)
 {
-  CompressedFile f = CompressedFile::FromBytes(file);
+  CompressedFile f = CompressedFile::FromBytes(file, previous);
   if (f.Blocks.size() != 1)
   {
     throw FormatError("the file holds a block-isomorphic sequence of " + std::to_string(f.Blocks.size()) +

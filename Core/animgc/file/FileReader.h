@@ -44,11 +44,14 @@ class CompressedSequence
 public:
   /// Throws FormatError naming the chunk and offset on any corruption, and
   /// for a file of several blocks (read those with CompressedFile).
-  static CompressedSequence FromBytes(const Bytes& file);
+  /// previous: the block before this one's in a file of blocks (a
+  /// windowed encoder's single-block file may refer to its cells, TPRV).
+  static CompressedSequence FromBytes(const Bytes& file, const CompressedSequence* previous = nullptr);
   static CompressedSequence FromFile(const std::string& path);
 
   FileHeader Header;
   Topology Cells;
+  bool CellsOfPreviousBlock = false; // TPRV: Cells is a copy of the previous block's
   /// TREE: the dataset tree the mesh was flattened from (DataTree.h), or null.
   std::shared_ptr<const TreeNode> Structure;
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
@@ -131,7 +134,8 @@ struct ObjectGeometry
 struct CompressedFile
 {
   /// Throws FormatError naming the chunk and offset on any corruption.
-  static CompressedFile FromBytes(const Bytes& file);
+  /// previous: as CompressedSequence::FromBytes's, for the first block.
+  static CompressedFile FromBytes(const Bytes& file, const CompressedSequence* previous = nullptr);
   static CompressedFile FromFile(const std::string& path);
 
   std::vector<CompressedSequence> Blocks;

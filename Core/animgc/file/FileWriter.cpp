@@ -106,6 +106,21 @@ Bytes JoinBlockFiles(const std::vector<Bytes>& files)
   return JoinChunks(files, nullptr).Finish();
 }
 
+Bytes WithPreviousCells(const Bytes& file)
+{
+  ContainerWriter container;
+  for (const Chunk& c : ParseContainer(file))
+  {
+    if (c.Type == chunk::End)
+    {
+      continue;
+    }
+    const bool cells = c.Type == chunk::Topology;
+    container.Add(cells ? chunk::PreviousTopology : c.Type.c_str(), cells ? Bytes{} : Bytes(c.Payload, c.Payload + c.Size));
+  }
+  return container.Finish();
+}
+
 Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects)
 {
   ContainerWriter container = JoinChunks(files, &maps);

@@ -44,6 +44,10 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& s
 /// every block after the first becomes BLCK).
 Bytes JoinBlockFiles(const std::vector<Bytes>& files);
 
+/// A single-block file with its TOPO replaced by an empty TPRV: the block,
+/// joined after one of the same points and cells, refers to those cells.
+Bytes WithPreviousCells(const Bytes& file);
+
 /// M-OPCA and G-PCA: the blocks' files (without geometry) joined, each
 /// block's OMAP (maps[b]) after its TOPO, then the coded objects (OBJS).
 Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects);

@@ -648,7 +648,7 @@ ArrayInfo PointsAsArray(ScalarType pointType)
 }
 } // namespace
 
-std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound)
+std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound, const BlockMesh& mesh)
 {
   if (sequence.NumberOfFrames() != 1 || sequence.NumberOfPoints <= 0)
   {
@@ -666,7 +666,6 @@ std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double ver
     SetFloatingValue(sequence.PointType, values.Values, k, first.Points[k]);
   }
   track.Frames = { std::move(values) };
-  const BlockMesh mesh(sequence.Cells, sequence.NumberOfPoints);
   return EncodePredictedArray(
     track, vertexBound / std::sqrt(3.0), mesh.Traversal(Association::Point, sequence.NumberOfPoints).get());
 }
@@ -695,7 +694,7 @@ PointReference ParseBoundedPoints(ByteReader r, const FileHeader& h, const Block
 }
 
 std::vector<SideChunk> SideChunksOf(
-  const Sequence& s, const ArrayBounds& bounds, std::optional<SideChunk> points, const std::vector<double>* exactPoints)
+  const Sequence& s, const ArrayBounds& bounds, std::optional<SideChunk> points, const BlockMesh& mesh)
 {
   std::vector<SideChunk> chunks{ { chunk::Topology,
     SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) } };
@@ -707,8 +706,6 @@ std::vector<SideChunk> SideChunksOf(
   {
     chunks.push_back(std::move(*points)); // before the arrays: the reader has it for them
   }
-  // Its traversals are built for the first array that asks.
-  const BlockMesh mesh(s.Cells, s.NumberOfPoints, { exactPoints, s.PointType });
   for (const ArrayTrack& track : s.Arrays)
   {
     Bytes exact = SerializeArray(track);

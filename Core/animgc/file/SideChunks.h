@@ -26,10 +26,10 @@ struct SideChunk
 
 /// TOPO, TREE when the sequence has a structure, the points' chunk when given (PREF, PBND or PGRD), then
 /// one chunk per array of the sequence: the smallest of the array coders' chunks for the arrays bounds
-/// names, ARAY for the others. exactPoints: the points PREF holds, when it is the points' chunk (the
-/// arrays' coders may then predict a point from the points at its coordinates).
-std::vector<SideChunk> SideChunksOf(const Sequence& sequence, const ArrayBounds& bounds = {},
-  std::optional<SideChunk> points = std::nullopt, const std::vector<double>* exactPoints = nullptr);
+/// names, ARAY for the others. mesh: the sequence's cells for the arrays' coders, with the points PREF
+/// holds when it is the points' chunk (they may then predict a point from the points at its coordinates).
+std::vector<SideChunk> SideChunksOf(
+  const Sequence& sequence, const ArrayBounds& bounds, std::optional<SideChunk> points, const BlockMesh& mesh);
 
 /// trianglesInCoderOrder: the Edgebreaker stream of the triangles in the
 /// coder's order (Sequence::TrianglesInCoderOrder), used when it decodes to
@@ -48,7 +48,8 @@ PointReference ParsePointReference(ByteReader r, const FileHeader& header);
 /// than vertexBound from its original (chunk PBND: the BPRD payload of the
 /// points, each coordinate within vertexBound / sqrt(3)), or nothing when
 /// the predictive coder refuses them.
-std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound);
+/// mesh: the sequence's cells, without exact points.
+std::optional<Bytes> SerializeBoundedPoints(const Sequence& sequence, double vertexBound, const BlockMesh& mesh);
 /// mesh: the block's cells as read from its TOPO (null before it).
 PointReference ParseBoundedPoints(ByteReader r, const FileHeader& header, const BlockMesh* mesh);
 /// A bounded array's chunk (BARY, or another coder's), decoded by the coder

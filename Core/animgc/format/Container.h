@@ -13,7 +13,7 @@ namespace animgc
 
 constexpr std::array<std::uint8_t, 8> FileMagic{ 0x89, 'A', 'G', 'C', 0x0D, 0x0A, 0x1A, 0x0A };
 constexpr std::uint16_t FormatMajorVersion = 1;
-constexpr std::uint16_t FormatMinorVersion = 5;
+constexpr std::uint16_t FormatMinorVersion = 6;
 /// Bytes before the first chunk: magic and two version numbers.
 constexpr std::size_t FilePreambleSize = 12;
 /// Bytes around a payload: type (4), length (8) and CRC (4).
@@ -27,6 +27,7 @@ namespace chunk
 constexpr const char* Header = "HEAD";
 constexpr const char* Block = "BLCK"; // the header of each further block
 constexpr const char* Topology = "TOPO";
+constexpr const char* PreviousTopology = "TPRV"; // in place of TOPO: the previous block's cells (format 1.6)
 constexpr const char* Tree = "TREE"; // the composite or structured dataset the mesh was flattened from
 constexpr const char* Array = "ARAY";
 constexpr const char* BoundedArray = "BARY"; // an array coded under an error bound (trajectory PCA)

@@ -25,51 +25,61 @@ void ArrayErrorSettings::Validate() const
   }
 }
 
-ArrayBounds ResolveArrayBounds(const std::vector<const Sequence*>& blocks, const ArrayErrorSettings& settings)
+ArrayRanges::ArrayRanges(const ArrayErrorSettings& settings)
+  : Settings(settings)
 {
   settings.Validate();
-  struct Range
+}
+
+void ArrayRanges::Add(const Sequence& block)
+{
+  for (const ArrayTrack& track : block.Arrays)
   {
-    double Lowest = std::numeric_limits<double>::infinity();
-    double Highest = -std::numeric_limits<double>::infinity();
-  };
-  std::map<std::pair<Association, std::string>, Range> ranges;
-  for (const Sequence* block : blocks)
-  {
-    for (const ArrayTrack& track : block->Arrays)
+    if (!MayBeBounded(track) || Settings.Lossless.count(track.Info.Name))
     {
-      if (!MayBeBounded(track) || settings.Lossless.count(track.Info.Name))
+      continue;
+    }
+    Range& range = Ranges[{ track.Info.Where, track.Info.Name }];
+    for (const ArrayValues& v : track.Frames)
+    {
+      const std::size_t n = v.Values.size() / static_cast<std::size_t>(ScalarSize(track.Info.Type));
+      for (std::size_t k = 0; k < n; ++k)
       {
-        continue;
-      }
-      Range& range = ranges[{ track.Info.Where, track.Info.Name }];
-      for (const ArrayValues& v : track.Frames)
-      {
-        const std::size_t n = v.Values.size() / static_cast<std::size_t>(ScalarSize(track.Info.Type));
-        for (std::size_t k = 0; k < n; ++k)
+        const double x = NumericValue(track.Info.Type, v.Values, k);
+        if (std::isfinite(x))
         {
-          const double x = NumericValue(track.Info.Type, v.Values, k);
-          if (std::isfinite(x))
-          {
-            range.Lowest = std::min(range.Lowest, x);
-            range.Highest = std::max(range.Highest, x);
-          }
+          range.Lowest = std::min(range.Lowest, x);
+          range.Highest = std::max(range.Highest, x);
         }
       }
     }
   }
+}
+
+ArrayBounds ArrayRanges::Bounds() const
+{
   ArrayBounds bounds;
-  for (const auto& [key, range] : ranges)
+  for (const auto& [key, range] : Ranges)
   {
-    const auto absolute = settings.Absolute.find(key.second);
-    const double bound = absolute != settings.Absolute.end() ? absolute->second
-                                                             : settings.Relative * (range.Highest - range.Lowest);
+    const auto absolute = Settings.Absolute.find(key.second);
+    const double bound = absolute != Settings.Absolute.end() ? absolute->second
+                                                             : Settings.Relative * (range.Highest - range.Lowest);
     if (bound > 0.0 && std::isfinite(bound))
     {
       bounds[key] = bound;
     }
   }
   return bounds;
+}
+
+ArrayBounds ResolveArrayBounds(const std::vector<const Sequence*>& blocks, const ArrayErrorSettings& settings)
+{
+  ArrayRanges ranges(settings);
+  for (const Sequence* block : blocks)
+  {
+    ranges.Add(*block);
+  }
+  return ranges.Bounds();
 }
 
 ArrayBounds ResolveArrayBounds(const std::vector<Sequence>& blocks, const ArrayErrorSettings& settings)

@@ -7,6 +7,7 @@
 #include "animgc/Sequence.h"
 #include "animgc/methods/ArrayCodec.h"
 
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -36,6 +37,28 @@ struct ArrayErrorSettings
 /// named Lossless, without finite values or of range 0 (with no absolute
 /// bound) are left out, so stored exactly.
 ArrayBounds ResolveArrayBounds(const std::vector<const Sequence*>& blocks, const ArrayErrorSettings& settings);
+
+/// The range of the finite values of each array that may be bounded, by
+/// association and name, over the blocks added so far: a stream of windows
+/// resolves each window's bounds over the frames up to its end.
+class ArrayRanges
+{
+public:
+  /// Validates settings (ArrayErrorSettings::Validate).
+  explicit ArrayRanges(const ArrayErrorSettings& settings);
+  void Add(const Sequence& block);
+  /// ResolveArrayBounds over the blocks added.
+  ArrayBounds Bounds() const;
+
+private:
+  struct Range
+  {
+    double Lowest = std::numeric_limits<double>::infinity();
+    double Highest = -std::numeric_limits<double>::infinity();
+  };
+  ArrayErrorSettings Settings;
+  std::map<std::pair<Association, std::string>, Range> Ranges;
+};
 ArrayBounds ResolveArrayBounds(const std::vector<Sequence>& blocks, const ArrayErrorSettings& settings);
 
 } // namespace animgc

@@ -5,6 +5,7 @@
 #include "animgc/Bytes.h"
 #include "animgc/Rate.h"
 #include "animgc/Sequence.h"
+#include "animgc/Windows.h"
 #include "animgc/format/FileHeader.h"
 #include "animgc/methods/ArrayBounds.h"
 #include "animgc/methods/ClusteredCodec.h"
@@ -50,6 +51,9 @@ struct EncoderOptions
   /// Threads for the analysis and the coding (0: every core); the file is
   /// the same bytes whatever the count (parallel/Threads.h).
   int Threads = 0;
+  /// How many frames a writer holds before it codes them as a block of the
+  /// file (Windows.h; BlockSequenceBuilder).
+  WindowSettings Windows;
 };
 
 /// The options a user starts from (the defaults of the plugin's settings,

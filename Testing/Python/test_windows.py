@@ -1,0 +1,112 @@
+"""Windows of frames (issue 32): SaveData with FramesPerWindow or a
+MemoryBudget writes a file of one block per window, encoded while the time
+steps are read. The plate simulation of ../shared/data comes back with
+every time value, every array value within its bound (a relative bound is
+resolved over the frames up to each window's end, so it is recomputed here
+from that range), the same bytes from the command line, and as many windows as the
+budget allows; an animation's vertices stay within MaxVertexError in every
+window, and the progress bar only moves forward."""
+import os
+import subprocess
+import unittest
+
+import numpy as np
+import animgc
+import animgc_test
+from paraview import servermanager, simple
+from vtkmodules.util import numpy_support
+
+WORK = animgc_test.workdir()
+
+
+def values(proxy, times, association, name):
+    """animgc_test.array_over_time in float64 (the errors are taken in it)."""
+    return animgc_test.array_over_time(proxy, times, association, name).astype(np.float64)
+
+
+def window_lengths(agc):
+    return [block["frames"] for block in animgc.info(agc)["blocks"]]
+
+
+class Windows(unittest.TestCase):
+    def test_plate_in_windows(self):
+        pvd = animgc_test.shared_data("plate", "plate.pvd")
+        source = simple.OpenDataFile(pvd)
+        times = list(source.TimestepValues)
+        frames = len(times)
+        agc = os.path.join(WORK, "plate-windows.agc")
+        simple.SaveData(agc, proxy=source, FramesPerWindow=40)
+        expected = [40] * (frames // 40) + ([frames % 40] if frames % 40 else [])
+        self.assertEqual(window_lengths(agc), expected)
+        decoded = simple.OpenDataFile(agc)
+        self.assertEqual(list(decoded.TimestepValues), times)
+        for association, name in [("POINTS", "Displacement"), ("POINTS", "Velocity"), ("POINTS", "Temperature"),
+                                  ("CELLS", "VonMises")]:
+            original = values(source, times, association, name)
+            restored = values(decoded, times, association, name)
+            first = 0
+            for length in expected:
+                window, seen = slice(first, first + length), original[:first + length]
+                bound = 1e-4 * (seen.max() - seen.min())
+                error = np.abs(restored[window] - original[window]).max()
+                self.assertLessEqual(error, bound, "%s, frames %d-%d" % (name, first, first + length - 1))
+                first += length
+        # The command line passes the same setting: the same bytes.
+        cli = os.path.join(WORK, "plate-cli.agc")
+        subprocess.run([os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc"), "compress", pvd, cli,
+                        "--frames-per-window", "40"], check=True, capture_output=True)
+        with open(agc, "rb") as a, open(cli, "rb") as b:
+            self.assertEqual(a.read(), b.read())
+        one = os.path.join(WORK, "plate-one.agc")
+        simple.SaveData(one, proxy=source)
+        self.assertEqual(window_lengths(one), [frames])
+        print("plate: %d bytes in windows of 40 frames, %d in one block" % (os.path.getsize(agc), os.path.getsize(one)))
+
+    def test_memory_budget_sets_the_window(self):
+        pvd = animgc_test.shared_data("plate", "plate.pvd")
+        source = simple.OpenDataFile(pvd)
+        source.UpdatePipeline(source.TimestepValues[0])
+        data = servermanager.Fetch(source)
+        data = data.GetBlock(0) if data.IsA("vtkMultiBlockDataSet") else data
+        # A frame's raw bytes: its points and every point, cell and field array.
+        frame_bytes = numpy_support.vtk_to_numpy(data.GetPoints().GetData()).nbytes
+        for attributes in (data.GetPointData(), data.GetCellData(), data.GetFieldData()):
+            for a in range(attributes.GetNumberOfArrays()):
+                array = attributes.GetArray(a)
+                if array is not None:
+                    frame_bytes += numpy_support.vtk_to_numpy(array).nbytes
+        # Room for 50.5 frames at 7 bytes per raw byte: windows of 50.
+        budget = 7.0 * frame_bytes * 50.5 / 2 ** 20
+        agc = os.path.join(WORK, "plate-budget.agc")
+        simple.SaveData(agc, proxy=source, MemoryBudget=budget)
+        frames = len(source.TimestepValues)
+        self.assertEqual(window_lengths(agc), [50] * (frames // 50) + ([frames % 50] if frames % 50 else []))
+
+    def test_animation_within_max_vertex_error(self):
+        pvd = animgc_test.shared_data("horse-gallop", "horse-gallop.pvd")
+        source = simple.OpenDataFile(pvd)
+        times = list(source.TimestepValues)
+        agc = os.path.join(WORK, "horse.agc")
+        bound = 1e-3
+        seen = []
+        figures = animgc.compress(pvd, agc, max_error=bound, FramesPerWindow=16, progress=seen.append)
+        self.assertTrue(figures["TargetMet"])
+        # Windows are encoded during the sweep: the bar moves forward only.
+        self.assertEqual(seen, sorted(seen))
+        self.assertGreater(len(set(seen)), len(times) // 2)
+        lengths = window_lengths(agc)
+        self.assertEqual(sum(lengths), len(times))
+        self.assertEqual(len(lengths), -(-len(times) // 16))
+        original = values(source, times, "POINTS", None)
+        restored = values(simple.OpenDataFile(agc), times, "POINTS", None)
+        distance = np.sqrt(((restored - original) ** 2).sum(axis=2)).max()
+        self.assertLessEqual(distance, bound)
+        self.assertAlmostEqual(figures["MaxError"], distance, delta=1e-6 * bound)
+        # The Animation Compression filter streams the same windows: the same points.
+        shown = simple.AnimationCompression(Input=source, MaxVertexError=bound, FramesPerWindow=16)
+        last = [len(times) - 1]
+        np.testing.assert_array_equal(values(shown, [times[-1]], "POINTS", None), restored[last])
+
+
+if __name__ == "__main__":
+    unittest.main()
