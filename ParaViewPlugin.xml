@@ -547,6 +547,34 @@
           keeps every array.
         </Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="AppendSteps"
+                         command="SetAppendSteps"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          In situ (Catalyst, pvbatch): each write adds the input's current
+          step to the file instead of visiting every time step, so that a
+          running simulation can hand its steps over one by one. Each window
+          of FramesPerWindow steps (which must be set) is encoded and
+          appended when it is full; the file on disk is complete after every
+          window, and a run that stops keeps the windows written.
+          FinishAppending (or deleting the writer) appends the last, partial
+          window. The time of a step is its data time, else the time asked
+          for. One process; not with M-OPCA or G-PCA.
+        </Documentation>
+      </IntVectorProperty>
+      <Property name="FinishAppending" command="FinishAppending" panel_visibility="never">
+        <Documentation>
+          With AppendSteps: appends the last, partial window and ends the
+          file; the next write starts a new file.
+        </Documentation>
+      </Property>
+      <IntVectorProperty name="NumberOfWindowsAppended" command="GetNumberOfWindowsAppended" information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>With AppendSteps: the windows the file holds so far.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="CompressedBytes" command="GetCompressedBytes" information_only="1">
         <SimpleIdTypeInformationHelper />
         <Documentation>Size of the last file written, in bytes.</Documentation>

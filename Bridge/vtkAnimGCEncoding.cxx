@@ -2,7 +2,9 @@
 
 #include "vtkAnimGCCompressionSettings.h"
 
+#include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
+#include "animgc/format/Container.h"
 
 #include <vtkPointSet.h>
 
@@ -83,10 +85,33 @@ void FrameCollector::Start(
     Builder.emplace(steps, single);
     return;
   }
+  StartStream(settings, steps);
+}
+
+void FrameCollector::StartAppending(vtkAnimGCCompressionSettings* settings, const std::string& path)
+{
+  this->Reset();
+  const EncoderOptions options = OptionsOf(settings);
+  if (options.Codec == Method::MOPCA || options.Codec == Method::GlobalPCA)
+  {
+    throw InputError("M-OPCA and G-PCA code every block of the file together, so they cannot append windows; "
+                     "choose another method");
+  }
+  if (options.Windows.FramesPerWindow < 1)
+  {
+    throw InputError("appending steps needs FramesPerWindow, the number of steps of each window the file receives");
+  }
+  Appender.emplace(path);
+  StartStream(settings, BlockSequenceBuilder::OpenEnded);
+}
+
+void FrameCollector::StartStream(vtkAnimGCCompressionSettings* settings, std::int64_t steps)
+{
+  const EncoderOptions options = OptionsOf(settings);
   Stream.emplace(options, TargetOf(settings));
   const bool reorder = !settings->GetPreservePointOrder();
   std::int64_t done = 0;
-  Builder.emplace(steps, single, options.Windows,
+  Builder.emplace(steps, ReadsSinglePrecision(options.Codec), options.Windows,
     [this, reorder, done](Sequence& block) mutable
     {
       std::vector<Sequence> one(1);
@@ -99,6 +124,10 @@ void FrameCollector::Start(
         ReportStreaming();
       });
       done += one.front().NumberOfFrames();
+      if (Appender)
+      {
+        Appender->Append(Stream->LastBlockFile());
+      }
     });
 }
 
@@ -147,7 +176,12 @@ RateOutcome FrameCollector::Compress(vtkAnimGCCompressionSettings* settings, con
     return bridge::Compress(blocks, settings, progress, pointFromFile);
   }
   pointFromFile = std::move(StreamedPointOrder);
-  return Stream->Finish();
+  RateOutcome outcome = Stream->Finish();
+  if (Appender && outcome.File.File != ReadWholeFile(Appender->Path()))
+  {
+    throw std::runtime_error("the file on disk is not the windows encoded (another program changed it?)");
+  }
+  return outcome;
 }
 
 DistributedEncoding FrameCollector::CompressPieces(
@@ -160,6 +194,7 @@ void FrameCollector::Reset()
 {
   Builder.reset();
   Stream.reset();
+  Appender.reset();
   StreamedPointOrder.clear();
   StreamProgress = {};
   Steps = StepsRead = 0;

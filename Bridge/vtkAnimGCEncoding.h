@@ -11,6 +11,7 @@
 
 #include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/encoder/RateControl.h"
+#include "animgc/file/FileAppender.h"
 
 #include <optional>
 #include <string>
@@ -59,13 +60,25 @@ public:
   /// the work done, half the steps read, half the steps encoded.
   void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel,
     const ProgressCallback& progress = {});
+  /// In situ: the frames keep coming until Compress. Each window of the
+  /// settings' FramesPerWindow is encoded when full and appended to the file
+  /// at path, complete on disk after each window (BlockFileAppender). Throws
+  /// InputError for M-OPCA and G-PCA (they code every block together) and
+  /// without FramesPerWindow.
+  void StartAppending(vtkAnimGCCompressionSettings* settings, const std::string& path);
+  /// Whether StartAppending started this collection.
+  bool Appending() const { return Appender.has_value(); }
+  /// The windows appended to the file so far.
+  std::size_t WindowsAppended() const { return Appender ? Appender->Blocks() : 0; }
   /// Whether the frames are encoded window by window as they come.
   bool Streaming() const { return Builder && Builder->Streaming(); }
   /// Adds the next frame (a parallel run after an error: nothing); throws what is wrong with it.
   void Add(const FlatInput& frame, double time, const ArrayExclusions& excluded);
   /// A parallel run keeps its first error until the sweep's end.
   void KeepError(const std::string& error);
-  /// Serial: the blocks collected, encoded (Compress); the frames are freed first.
+  /// Serial: the blocks collected, encoded (Compress); the frames are freed
+  /// first. Appending: the last window appended, and the file on disk
+  /// checked against the blocks encoded.
   RateOutcome Compress(vtkAnimGCCompressionSettings* settings, const ProgressCallback& progress,
     std::vector<std::vector<std::int64_t>>& pointFromFile);
   /// Parallel, collective: the pieces encoded (CompressPieces), the kept error agreed on first.
@@ -77,7 +90,10 @@ public:
 
 private:
   std::optional<BlockSequenceBuilder> Builder;
+  /// The builder of a serial run with windows: full windows go to Stream (and to Appender).
+  void StartStream(vtkAnimGCCompressionSettings* settings, std::int64_t steps);
   std::optional<BlockStreamEncoder> Stream; // serial with windows
+  std::optional<BlockFileAppender> Appender; // in situ
   std::vector<std::vector<std::int64_t>> StreamedPointOrder; // per streamed block, as Compress's pointFromFile
   ProgressCallback StreamProgress;
   std::int64_t Steps = 0, StepsRead = 0;

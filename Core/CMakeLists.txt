@@ -24,6 +24,7 @@ add_library(AnimGCCore STATIC
   animgc/encoder/RateControl.cpp
   animgc/encoder/SequenceEncoder.cpp
   animgc/encoder/TrackedObjectEncoder.cpp
+  animgc/file/FileAppender.cpp
   animgc/file/FileReader.cpp
   animgc/file/FileWriter.cpp
   animgc/file/SideChunks.cpp

@@ -37,6 +37,10 @@ struct vtkAnimGCWriter::Internals
   std::vector<std::size_t> Reread;  // steps the input gave only when asked again
   animgc::FileFigures Figures;      // of the last file written
   animgc::ErrorSummary Errors;      // of the last file written against its input
+  std::string AppendError;          // appending stopped: every further write fails with it
+  std::int64_t StepsAppended = 0;
+  std::size_t WindowsAppended = 0;
+  std::string AppendingTo; // the file the steps go to
 };
 
 vtkAnimGCWriter::vtkAnimGCWriter()
@@ -47,6 +51,7 @@ vtkAnimGCWriter::vtkAnimGCWriter()
 
 vtkAnimGCWriter::~vtkAnimGCWriter()
 {
+  this->FinishAppending();
   this->SetFileName(nullptr);
   this->Settings->Delete();
 }
@@ -129,6 +134,11 @@ vtkTypeBool vtkAnimGCWriter::ProcessRequest(
 
 int vtkAnimGCWriter::RequestInformation(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
+  if (this->AppendSteps)
+  {
+    return 1; // the collection goes on from write to write
+  }
+  this->FinishAppending();
   this->Internal->Sweep.Reset(animgc::bridge::InputTimeSteps(inputVector[0]->GetInformationObject(0)));
   this->Internal->Frames.Reset();
   return 1;
@@ -137,6 +147,10 @@ int vtkAnimGCWriter::RequestInformation(vtkInformation*, vtkInformationVector** 
 int vtkAnimGCWriter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
   vtkInformation* inputInfo = inputVector[0]->GetInformationObject(0);
+  if (this->AppendSteps)
+  {
+    return 1; // the step the pipeline asks for
+  }
   this->Internal->Sweep.RequestCurrent(inputInfo);
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   if (controller && controller->GetNumberOfProcesses() > 1)
@@ -150,6 +164,12 @@ int vtkAnimGCWriter::RequestUpdateExtent(vtkInformation*, vtkInformationVector**
 
 int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector*)
 {
+  if (this->AppendSteps)
+  {
+    const bool appended = this->AppendCurrentStep(inputVector);
+    this->SetErrorCode(appended ? vtkErrorCode::NoError : vtkErrorCode::UserError);
+    return appended ? 1 : 0;
+  }
   Internals& in = *this->Internal;
   auto stop = [&](bool ok)
   {
@@ -223,6 +243,100 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     this->UpdateProgress(1.0);
   }
   return stop(written);
+}
+
+bool vtkAnimGCWriter::AppendCurrentStep(vtkInformationVector** inputVector)
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    vtkErrorMacro("AppendSteps writes from one process; this run has " << controller->GetNumberOfProcesses());
+    return false;
+  }
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro("No FileName set.");
+    return false;
+  }
+  if (!in.AppendError.empty())
+  {
+    vtkErrorMacro(<< in.AppendError);
+    return false;
+  }
+  vtkInformation* inputInfo = inputVector[0]->GetInformationObject(0);
+  vtkDataObject* data = vtkDataObject::GetData(inputVector[0]);
+  double time = static_cast<double>(in.StepsAppended);
+  if (data && data->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()))
+  {
+    time = data->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP());
+  }
+  else if (inputInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()))
+  {
+    time = inputInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+  }
+  if (in.Frames.Appending() && in.AppendingTo != this->FileName)
+  {
+    this->FinishAppending(); // a new file: the old one ends
+  }
+  try
+  {
+    if (!in.Frames.Appending())
+    {
+      in.Frames.StartAppending(this->Settings, this->FileName);
+      in.AppendingTo = this->FileName;
+      in.Dropped.clear();
+      in.StepsAppended = 0;
+    }
+    in.Frames.Add(animgc::bridge::FlattenInput(data, in.Dropped), time, in.Excluded);
+    ++in.StepsAppended;
+    in.WindowsAppended = in.Frames.WindowsAppended();
+  }
+  catch (const std::exception& e)
+  {
+    in.AppendError = "Appending to '" + std::string(this->FileName) + "' stopped at step " +
+      std::to_string(in.StepsAppended) + " (t = " + std::to_string(time) + "): " + e.what() + "; the file keeps the " +
+      std::to_string(in.Frames.WindowsAppended()) + " windows written before";
+    vtkErrorMacro(<< in.AppendError);
+    return false;
+  }
+  return true;
+}
+
+void vtkAnimGCWriter::FinishAppending()
+{
+  Internals& in = *this->Internal;
+  const bool collecting = in.Frames.Appending() && in.AppendError.empty();
+  in.AppendError.clear();
+  if (!collecting)
+  {
+    in.Frames.Reset();
+    return;
+  }
+  this->WarnAboutLeftOutArrays();
+  try
+  {
+    std::vector<std::vector<std::int64_t>> pointFromFile;
+    const animgc::RateOutcome outcome = in.Frames.Compress(this->Settings, {}, pointFromFile);
+    in.WindowsAppended = in.Frames.WindowsAppended();
+    in.Figures = animgc::FiguresOf(outcome);
+    in.Errors = outcome.Errors;
+    if (!outcome.Note.empty())
+    {
+      vtkWarningMacro("Rate control: " << outcome.Note);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Cannot finish '" << (this->FileName ? this->FileName : "") << "': " << e.what()
+      << "; the file keeps the windows appended before");
+  }
+  in.Frames.Reset();
+}
+
+int vtkAnimGCWriter::GetNumberOfWindowsAppended()
+{
+  return static_cast<int>(this->Internal->WindowsAppended);
 }
 
 bool vtkAnimGCWriter::CheckNoStepLost()

@@ -42,6 +42,20 @@ public:
   void SetSettings(vtkAnimGCCompressionSettings* settings);
   ///@}
 
+  ///@{
+  /// In situ (off by default): each write adds the input's current step
+  /// instead of visiting every time step; each window of the settings'
+  /// FramesPerWindow steps is encoded and appended to the file when full,
+  /// and the file is complete on disk after each window. FinishAppending
+  /// (or the writer's deletion) appends the last, partial window. Serial.
+  vtkSetMacro(AppendSteps, vtkTypeBool);
+  vtkGetMacro(AppendSteps, vtkTypeBool);
+  vtkBooleanMacro(AppendSteps, vtkTypeBool);
+  void FinishAppending();
+  /// The windows appended to the file since appending started.
+  int GetNumberOfWindowsAppended();
+  ///@}
+
   /// Includes the settings' modification time.
   vtkMTimeType GetMTime() override;
 
@@ -103,8 +117,12 @@ protected:
   bool CheckNoStepLost();
   bool WritePieces(vtkMultiProcessController* controller);
   void WarnAboutLeftOutArrays();
+  /// RequestData with AppendSteps: the input's current step added (its
+  /// data time, else the requested time, else its index as time).
+  bool AppendCurrentStep(vtkInformationVector** inputVector);
 
   char* FileName = nullptr;
+  vtkTypeBool AppendSteps = 0;
   vtkAnimGCCompressionSettings* Settings = nullptr;
 
 private:

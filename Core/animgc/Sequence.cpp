@@ -447,7 +447,11 @@ BlockSequenceBuilder::BlockSequenceBuilder(
   , Windows(windows)
   , Sink(std::move(sink))
 {
-  if (numberOfFrames < 1)
+  if (numberOfFrames == OpenEnded && (!windows || !Sink))
+  {
+    throw std::logic_error("an open-ended sequence needs windows and a sink");
+  }
+  if (numberOfFrames < 1 && numberOfFrames != OpenEnded)
   {
     throw InputError("the sequence has no time step");
   }
@@ -491,7 +495,7 @@ void BlockSequenceBuilder::CheckSameType(DatasetKind kind, const TreeNode* struc
 
 void BlockSequenceBuilder::CheckNext(double time) const
 {
-  if (Added >= Expected)
+  if (Expected != OpenEnded && Added >= Expected)
   {
     throw InputError("more frames than announced at time step " + std::to_string(Added));
   }
@@ -525,35 +529,72 @@ void BlockSequenceBuilder::EndBlock()
 void BlockSequenceBuilder::StartBlock(std::int64_t numberOfPoints, ScalarType pointType,
   const std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays, std::shared_ptr<const TreeNode> structure)
 {
-  const std::int64_t remaining = Expected - Added;
+  const bool openEnded = Expected == OpenEnded;
+  // Open-ended: as many as come (the file's limit is the stream encoder's check).
+  const std::int64_t remaining = openEnded ? std::numeric_limits<std::int64_t>::max() : Expected - Added;
   WindowLength = remaining;
   if (Windows && (Added == 0 || Streams))
   {
     WindowLength = WindowFrames(*Windows, FrameBytes(numberOfPoints, pointType, arrays), remaining);
-    Streams = Streams || WindowLength < remaining;
+    Streams = Streams || openEnded || WindowLength < remaining;
   }
   Current = std::make_unique<SequenceBuilder>(WindowLength, true, SingleWhenFloat);
   Current->SetStructure(std::move(structure));
+}
+
+namespace
+{
+bool SameStructure(const TreeNode* a, const TreeNode* b)
+{
+  return a == b || (a && b && *a == *b);
+}
+}
+
+bool BlockSequenceBuilder::ContinuesStructure(const TreeNode* structure) const
+{
+  if (Current)
+  {
+    return Current->ContinuesStructure(structure);
+  }
+  return !Held || SameStructure(Held->Structure.get(), structure);
+}
+
+const Topology* BlockSequenceBuilder::CurrentCells() const
+{
+  return Current ? Current->CurrentCells() : Held ? &Held->Cells : nullptr;
+}
+
+std::int64_t BlockSequenceBuilder::CurrentPoints() const
+{
+  return Current ? Current->CurrentPoints() : Held ? Held->Points : 0;
+}
+
+void BlockSequenceBuilder::EndFullWindow()
+{
+  if (WindowFull())
+  {
+    Held = WindowMesh{ *Current->CurrentCells(), Current->CurrentPoints(), Current->CurrentStructure() };
+    EndBlock();
+  }
 }
 
 void BlockSequenceBuilder::AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints,
   ScalarType pointType, std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays)
 {
   CheckNext(time);
-  if (!Current || numberOfPoints != Current->CurrentPoints())
+  if (numberOfPoints != CurrentPoints() || (!Current && !Held))
   {
     throw std::logic_error("AddFrameOnSameCells for a frame that does not continue the block");
   }
-  if (WindowFull())
+  if (!Current)
   {
     // The next window of the same mesh: a block of its own.
-    Topology cells = *Current->CurrentCells();
-    std::shared_ptr<const TreeNode> structure = Current->CurrentStructure();
-    EndBlock();
-    StartBlock(numberOfPoints, pointType, arrays, std::move(structure));
+    WindowMesh mesh = std::move(*Held);
+    Held.reset();
+    StartBlock(numberOfPoints, pointType, arrays, std::move(mesh.Structure));
     WindowContinues = true;
     NamingSequenceStep(Added,
-      [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(cells), std::move(arrays)); });
+      [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(mesh.Cells), std::move(arrays)); });
   }
   else
   {
@@ -562,6 +603,7 @@ void BlockSequenceBuilder::AddFrameOnSameCells(double time, const double* points
   }
   LastTime = time;
   ++Added;
+  EndFullWindow();
 }
 
 void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int64_t numberOfPoints,
@@ -573,10 +615,16 @@ void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int6
   if (Current)
   {
     continues = Current->Continues(numberOfPoints, topology) && Current->ContinuesStructure(structure.get());
-    if (!continues || WindowFull())
+    if (!continues)
     {
       EndBlock();
     }
+  }
+  else if (Held)
+  {
+    continues = ContinuesBlock(Held->Points, Held->Cells, numberOfPoints, topology) &&
+      SameStructure(Held->Structure.get(), structure.get());
+    Held.reset();
   }
   if (!Current)
   {
@@ -588,15 +636,24 @@ void BlockSequenceBuilder::AddFrame(double time, const double* points, std::int6
     [&]() { Current->AddFrame(time, points, numberOfPoints, pointType, std::move(topology), std::move(arrays)); });
   LastTime = time;
   ++Added;
+  EndFullWindow();
 }
 
 std::vector<Sequence> BlockSequenceBuilder::Finish()
 {
-  if (Added != Expected)
+  if (Expected == OpenEnded && Added == 0)
+  {
+    throw InputError("the sequence has no time step");
+  }
+  if (Expected != OpenEnded && Added != Expected)
   {
     throw InputError("expected " + std::to_string(Expected) + " time steps, got " + std::to_string(Added));
   }
-  EndBlock();
+  if (Current)
+  {
+    EndBlock();
+  }
+  Held.reset();
   if (!AnyPoints)
   {
     throw InputError("no time step has points");

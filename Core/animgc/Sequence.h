@@ -259,6 +259,9 @@ class BlockSequenceBuilder
 {
 public:
   using BlockSink = std::function<void(Sequence& block)>;
+  /// numberOfFrames when the frames keep coming until Finish (in situ):
+  /// with windows and a sink only, and always streaming.
+  static constexpr std::int64_t OpenEnded = -1;
   /// singleWhenFloat: as SequenceBuilder's, for every block. windows: none
   /// keeps every frame (no windows, no sink).
   explicit BlockSequenceBuilder(std::int64_t numberOfFrames, bool singleWhenFloat = true,
@@ -273,10 +276,10 @@ public:
   void AddFrameOnSameCells(double time, const double* points, std::int64_t numberOfPoints, ScalarType pointType,
     std::vector<std::pair<ArrayInfo, ArrayValues>>&& arrays);
   /// Whether a frame of this structure continues the current block.
-  bool ContinuesStructure(const TreeNode* structure) const { return !Current || Current->ContinuesStructure(structure); }
-  /// The current block's cells; nullptr before the first frame.
-  const Topology* CurrentCells() const { return Current ? Current->CurrentCells() : nullptr; }
-  std::int64_t CurrentPoints() const { return Current ? Current->CurrentPoints() : 0; }
+  bool ContinuesStructure(const TreeNode* structure) const;
+  /// The current block's cells (after a full window, that window's); nullptr before the first frame.
+  const Topology* CurrentCells() const;
+  std::int64_t CurrentPoints() const;
   std::int64_t FramesAdded() const { return Added; }
   /// Whether the blocks go to the sink (decided at the first frame).
   bool Streaming() const { return Streams; }
@@ -291,6 +294,16 @@ private:
   void StartBlock(std::int64_t numberOfPoints, ScalarType pointType,
     const std::vector<std::pair<ArrayInfo, ArrayValues>>& arrays, std::shared_ptr<const TreeNode> structure);
   bool WindowFull() const { return Streams && Current && Current->FramesAdded() == WindowLength; }
+  /// A full window goes to the sink at once (in situ, the file has it
+  /// before the next step comes); its mesh is held for the next window.
+  void EndFullWindow();
+  struct WindowMesh
+  {
+    Topology Cells;
+    std::int64_t Points = 0;
+    std::shared_ptr<const TreeNode> Structure;
+  };
+  std::optional<WindowMesh> Held; // the mesh of the window that ended full, until the next frame
   /// Throws InputError when the frame is one too many or its time does not increase.
   void CheckNext(double time) const;
   /// Throws InputError when a new block's data type is not the previous block's (the file has one).

@@ -2,7 +2,10 @@
 // decoded with every block's connectivity, arrays and geometry.
 #include "TestSupport.h"
 
+#include "animgc/file/FileAppender.h"
 #include "animgc/file/FileReader.h"
+#include "animgc/file/FileWriter.h"
+#include "animgc/format/Container.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/Errors.h"
 #include "animgc/metrics/KGError.h"
@@ -11,7 +14,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
+#include <unistd.h>
 
 using namespace animgc;
 
@@ -476,4 +481,91 @@ TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
   }
   const CompressedSequence smaller = CompressedSequence::FromBytes(EncodeToTarget(Build(other).front(), {}, {}).File.File);
   EXPECT_THROW(CompressedSequence::FromBytes(WithPreviousCells(own[1]), &smaller), FormatError);
+}
+
+TEST(Windows, AnOpenEndedBuilderSinksEachWindowWhenItFills)
+{
+  WindowSettings windows;
+  windows.FramesPerWindow = 4;
+  std::vector<Sequence> sunk;
+  BlockSequenceBuilder builder(BlockSequenceBuilder::OpenEnded, true, windows, [&](Sequence& b) { sunk.push_back(std::move(b)); });
+  EXPECT_THROW(BlockSequenceBuilder(BlockSequenceBuilder::OpenEnded), std::logic_error);
+  for (int f = 0; f < 10; ++f)
+  {
+    Frame g = Grid(6, 5, 0.2 * f);
+    if (f > 0 && f % 3 == 0)
+    {
+      builder.AddFrame(0.5 * f, g.Xyz.data(), g.Points, ScalarType::Double, std::move(g.Cells), PointIds(g.Points));
+    }
+    else if (f > 0)
+    {
+      builder.AddFrameOnSameCells(0.5 * f, g.Xyz.data(), g.Points, ScalarType::Double, PointIds(g.Points));
+    }
+    else
+    {
+      builder.AddFrame(0.5 * f, g.Xyz.data(), g.Points, ScalarType::Double, std::move(g.Cells), PointIds(g.Points));
+    }
+    // A window reaches the sink with its last frame, not with the next one's.
+    EXPECT_EQ(sunk.size(), static_cast<std::size_t>((f + 1) / 4)) << f;
+  }
+  EXPECT_TRUE(builder.Streaming());
+  EXPECT_TRUE(builder.Finish().empty());
+  const std::vector<Sequence> expected = BuildWindowed(10, 4, true);
+  ASSERT_EQ(sunk.size(), expected.size());
+  for (std::size_t w = 0; w < sunk.size(); ++w)
+  {
+    EXPECT_EQ(sunk[w].Times, expected[w].Times);
+    EXPECT_EQ(sunk[w].Trajectories, expected[w].Trajectories);
+    EXPECT_TRUE(sunk[w].Cells == expected[w].Cells);
+    EXPECT_EQ(sunk[w].ContinuesPreviousCells, w > 0);
+  }
+  BlockSequenceBuilder none(BlockSequenceBuilder::OpenEnded, true, windows, [](Sequence&) {});
+  EXPECT_THROW(none.Finish(), InputError);
+}
+
+TEST(Windows, AnAppendedFileIsCompleteAfterEachWindowAndACutKeepsTheWindowsBefore)
+{
+  const std::vector<Sequence> windows = BuildWindowed(10, 4, true);
+  ASSERT_EQ(windows.size(), 3u);
+  const auto dir = std::filesystem::temp_directory_path() / ("animgc-append-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "insitu.agc").string();
+  BlockStreamEncoder stream({}, {});
+  BlockFileAppender appender(path);
+  std::vector<std::uint64_t> sizes;
+  Bytes last;
+  for (std::size_t w = 0; w < windows.size(); ++w)
+  {
+    stream.Add(windows[w]);
+    last = stream.LastBlockFile();
+    appender.Append(last);
+    const Bytes onDisk = ReadWholeFile(path);
+    ASSERT_EQ(onDisk.size(), appender.FileBytes());
+    sizes.push_back(onDisk.size());
+    const CompressedFile file = CompressedFile::FromBytes(onDisk);
+    EXPECT_TRUE(file.Truncation.empty());
+    EXPECT_EQ(file.Blocks.size(), w + 1);
+    EXPECT_EQ(file.Times.back(), windows[w].Times.back());
+  }
+  const Bytes whole = ReadWholeFile(path);
+  EXPECT_EQ(whole, stream.Finish().File.File); // what BlockStreamEncoder joins, byte for byte
+  // A writer stopped while appending the last window: the file, cut anywhere
+  // in that window's bytes (its header's type written over the old end
+  // chunk, at least), reads the two windows before it and says so.
+  for (std::uint64_t cut = sizes[1] - ChunkOverhead + 4; cut < whole.size(); cut += 7)
+  {
+    const CompressedFile file = CompressedFile::FromBytes(Bytes(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(cut)));
+    ASSERT_EQ(file.Blocks.size(), 2u) << cut;
+    EXPECT_EQ(file.NumberOfFrames(), 8);
+    EXPECT_NE(file.Truncation.find("inside block 3"), std::string::npos) << file.Truncation;
+  }
+  // A cut in the first window leaves nothing to read.
+  for (std::uint64_t cut = FilePreambleSize; cut < sizes[0] - ChunkOverhead + 4; cut += 11)
+  {
+    EXPECT_THROW(CompressedFile::FromBytes(Bytes(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(cut))), FormatError) << cut;
+  }
+  // A file changed by someone else is not appended to.
+  WriteFileAtomically(path, Bytes(whole.begin(), whole.end() - 1));
+  EXPECT_THROW(appender.Append(last), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }

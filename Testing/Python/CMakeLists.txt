@@ -2,7 +2,7 @@
 set(launcher "${CMAKE_BINARY_DIR}/bin/animgc-pvpython")
 set(shared_data "${PROJECT_SOURCE_DIR}/../shared/data")
 foreach (name IN ITEMS test_plugin_loads test_sample_roundtrip test_unstructured_roundtrip test_distortion_reference test_distortion_invariance test_distortion_inputs test_correlation_thesis
-                       test_bad_input test_cow_roundtrip test_rate_control_cow test_segmentation test_composite_input test_svd_levels test_client_server test_nothing_lost test_cli test_python_api test_mpi_pieces test_mpi_writer test_mpi_distortion test_mpi_segmentation test_array_bounds test_static_mesh test_real_inputs test_windows)
+                       test_bad_input test_cow_roundtrip test_rate_control_cow test_segmentation test_composite_input test_svd_levels test_client_server test_nothing_lost test_cli test_python_api test_mpi_pieces test_mpi_writer test_mpi_distortion test_mpi_segmentation test_array_bounds test_static_mesh test_real_inputs test_windows test_insitu)
   add_test(NAME Python.${name}
     COMMAND "${launcher}" "${CMAKE_CURRENT_SOURCE_DIR}/${name}.py")
   set_tests_properties(Python.${name} PROPERTIES

@@ -412,6 +412,11 @@ BlockStreamEncoder::BlockStreamEncoder(const EncoderOptions& options, const Rate
 void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& progress)
 {
   const double share = static_cast<double>(block.NumberOfPoints) * static_cast<double>(block.NumberOfFrames());
+  FramesAdded += block.NumberOfFrames();
+  if (FramesAdded > MaxFrames)
+  {
+    throw InputError("more than " + std::to_string(MaxFrames) + " time steps, the most a file holds");
+  }
   if (Seen)
   {
     Seen->Add(block);

@@ -118,6 +118,7 @@ private:
   std::vector<Bytes> Files;
   std::vector<ErrorSummary> Errors;
   std::int64_t VertexFramesAdded = 0;
+  std::int64_t FramesAdded = 0;
   double Largest = -1.0; // vertex-frames of the largest block so far
   std::int64_t PreviousPoints = -1;   // of the block added last
   std::uint64_t PreviousCells = 0;    // its CellsDigest

@@ -9,6 +9,7 @@
 #include "animgc/methods/MeshTraversal.h"
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -404,19 +405,34 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file, const CompressedSequ
   {
     throw FormatError("the first chunk at offset " + std::to_string(FilePreambleSize) + " is not HEAD");
   }
-  // Only an SVD file's enhancement layers may be missing: a cut anywhere
-  // else is an error, as without truncatedAt.
+  // A file may end early in two places only: in an SVD file's enhancement
+  // layers (the last block keeps the layers before the cut), or inside a
+  // block after the first (its writer stopped while it appended a window:
+  // the blocks before it are read). A cut anywhere else is an error.
+  // The chunk the file ends in (at truncatedAt): a block's header tells
+  // that the blocks before it are complete; else the last block is not.
+  const bool cutInBlockHeader = truncatedAt > 0 && file.size() - truncatedAt >= 4 &&
+    std::memcmp(file.data() + truncatedAt, chunk::Block, 4) == 0;
   const std::string& lastType = chunks.back().Type;
-  if (truncatedAt > 0 && lastType != chunk::SvdBase && lastType != chunk::SvdSpatial && lastType != chunk::SvdTemporal &&
-    lastType != chunk::SvdQuality)
+  const bool layersCut = truncatedAt > 0 && !cutInBlockHeader && (lastType == chunk::SvdBase ||
+    lastType == chunk::SvdSpatial || lastType == chunk::SvdTemporal || lastType == chunk::SvdQuality);
+  std::size_t completeChunks = chunks.size();
+  if (truncatedAt > 0 && !layersCut && !cutInBlockHeader)
   {
-    throw FormatError("truncated file: it ends at offset " + std::to_string(truncatedAt) + " before its end chunk");
+    while (completeChunks > 1 && chunks[completeChunks - 1].Type != chunk::Block)
+    {
+      --completeChunks;
+    }
+    if (--completeChunks == 0)
+    {
+      throw FormatError("truncated file: it ends at offset " + std::to_string(file.size()) + " before its end chunk");
+    }
   }
   CompressedFile f;
   f.FileBytes = file.size();
   // M-OPCA's objects come last, after every block.
   const bool withObjects = chunks.back().Type == chunk::Objects;
-  const std::size_t blockChunks = chunks.size() - (withObjects ? 1 : 0);
+  const std::size_t blockChunks = completeChunks - (withObjects ? 1 : 0);
   std::size_t begin = 0;
   for (std::size_t i = 1; i <= blockChunks; ++i)
   {
@@ -429,7 +445,7 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file, const CompressedSequ
       continue;
     }
     CompressedSequence block = ParseBlock(
-      chunks, begin, i, truncatedAt > 0 && i == blockChunks, f.Blocks.empty() ? previous : &f.Blocks.back());
+      chunks, begin, i, layersCut && i == blockChunks, f.Blocks.empty() ? previous : &f.Blocks.back());
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
@@ -459,7 +475,13 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file, const CompressedSequ
   {
     throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
   }
-  if (truncatedAt > 0)
+  if (truncatedAt > 0 && !layersCut)
+  {
+    f.Truncation = "the file ends at offset " + std::to_string(file.size()) + ", inside block " +
+      std::to_string(f.Blocks.size() + 1) + " (its writer stopped while it appended that block): the " +
+      std::to_string(f.Blocks.size()) + " blocks before it, " + std::to_string(f.NumberOfFrames()) + " frames, are read";
+  }
+  if (layersCut)
   {
     const ScalableGeometry& g = *f.Blocks.back().Scalable;
     f.Truncation = "the file ends at offset " + std::to_string(truncatedAt) + ", before its end chunk: the last block holds spatial layers 1.." +

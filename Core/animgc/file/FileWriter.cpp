@@ -106,6 +106,16 @@ Bytes JoinBlockFiles(const std::vector<Bytes>& files)
   return JoinChunks(files, nullptr).Finish();
 }
 
+Bytes AppendedBlock(const Bytes& file)
+{
+  ContainerWriter container(false);
+  for (const Chunk& c : ParseContainer(file))
+  {
+    container.Add(c.Type == chunk::Header ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
+  }
+  return container.Finish();
+}
+
 Bytes WithPreviousCells(const Bytes& file)
 {
   ContainerWriter container;

@@ -44,6 +44,11 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& s
 /// every block after the first becomes BLCK).
 Bytes JoinBlockFiles(const std::vector<Bytes>& files);
 
+/// The chunks that add a single-block file's block to a file of blocks
+/// written before it: its HEAD as BLCK, its other chunks, a new AEND; they
+/// take the place of that file's AEND.
+Bytes AppendedBlock(const Bytes& file);
+
 /// A single-block file with its TOPO replaced by an empty TPRV: the block,
 /// joined after one of the same points and cells, refers to those cells.
 Bytes WithPreviousCells(const Bytes& file);

@@ -55,8 +55,13 @@ std::uint32_t Crc32(const std::uint8_t* data, std::size_t size, std::uint32_t cr
   return ~crc;
 }
 
-ContainerWriter::ContainerWriter()
+ContainerWriter::ContainerWriter(bool withPreamble)
+  : Preamble(withPreamble)
 {
+  if (!withPreamble)
+  {
+    return;
+  }
   ByteWriter w;
   w.Raw(FileMagic.data(), FileMagic.size());
   w.U16(FormatMajorVersion);
@@ -71,7 +76,7 @@ void ContainerWriter::Add(const char* type, const Bytes& payload)
   w.U64(payload.size());
   w.Raw(payload.data(), payload.size());
   // The first chunk's CRC also covers the preamble (magic and versions).
-  const std::uint32_t preambleCrc = File.size() == FilePreambleSize ? Crc32(File.data(), FilePreambleSize) : 0;
+  const std::uint32_t preambleCrc = Preamble && File.size() == FilePreambleSize ? Crc32(File.data(), FilePreambleSize) : 0;
   w.U32(Crc32(w.Data.data(), w.Data.size(), preambleCrc));
   File.insert(File.end(), w.Data.begin(), w.Data.end());
 }

@@ -64,13 +64,16 @@ struct Chunk
 class ContainerWriter
 {
 public:
-  ContainerWriter();
+  /// withPreamble false: chunks that continue a file already begun (no
+  /// magic, versions or preamble CRC), as an appended block's.
+  explicit ContainerWriter(bool withPreamble = true);
   void Add(const char* type, const Bytes& payload);
   /// Appends the end chunk and returns the file.
   Bytes Finish();
 
 private:
   Bytes File;
+  bool Preamble = true;
 };
 
 /// Checks magic, version, every CRC and the end chunk. The chunks point into file.
