@@ -145,8 +145,10 @@ struct CompressedFile
   std::uint64_t FileBytes = 0;
   std::uint64_t GeometryBytes = 0;
   std::int64_t VertexFrames = 0;        // sum over frames of their point count, for bpvf
-  /// Empty, or why the file holds fewer layers than it was written with
-  /// (an SVD file cut inside or after its enhancement layers).
+  /// Empty, or why the file holds less than it was written with: an SVD
+  /// file cut inside or after its enhancement layers, or a file cut inside
+  /// a block after the first (its writer stopped while appending it; the
+  /// blocks before it are read).
   std::string Truncation;
 
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }

@@ -1,6 +1,7 @@
 #include "animgc/methods/GeometryMethod.h"
 
 #include "animgc/Errors.h"
+#include "animgc/coding/RangeCoder.h"
 #include "animgc/methods/MethodTable.h"
 
 #include <algorithm>
@@ -159,11 +160,8 @@ public:
         throw FormatError("unexpected PRED chunk at offset " + std::to_string(c.Offset));
       }
       const auto [coefficients, inTime] = ParsePrediction(c.Reader());
-      if (coefficients != CoefficientPrediction::None)
-      {
-        Mesh.emplace(*cells, header.NumberOfPoints);
-      }
-      Prediction = GeometryPrediction{ Mesh ? &*Mesh : nullptr, coefficients == CoefficientPrediction::LeastSquares, inTime };
+      AlongMesh = coefficients != CoefficientPrediction::None;
+      Prediction = GeometryPrediction{ nullptr, coefficients == CoefficientPrediction::LeastSquares, inTime };
       out.Bytes += c.Size + ChunkOverhead;
       return true;
     }
@@ -175,6 +173,15 @@ public:
     {
       throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
     }
+    // A prediction along the mesh reads a coefficient or a cluster label of
+    // every point from this chunk, at least one binary decision each: a
+    // block that claims more points than the chunk can hold gets no mesh
+    // (whose tables its claim would size), and its decode fails on its counts.
+    if (AlongMesh && cells && static_cast<std::uint64_t>(header.NumberOfPoints) <= MaxSymbolsPerByte(1) * c.Size)
+    {
+      Mesh.emplace(*cells, header.NumberOfPoints);
+      Prediction->Mesh = &*Mesh;
+    }
     ByteReader r = c.Reader();
     out.Geometry = Decode(r, header.NumberOfPoints, header.NumberOfFrames(), Prediction.value_or(GeometryPrediction{}));
     out.Bytes += c.Size + ChunkOverhead;
@@ -185,6 +192,7 @@ public:
 private:
   const char* GeometryChunk;
   CoefficientDecode Decode;
+  bool AlongMesh = false; // PRED predicts the coefficients along the mesh
   std::optional<PredictionMesh> Mesh;
   std::optional<GeometryPrediction> Prediction;
 };
