@@ -11,7 +11,7 @@ arrays Displacement (3), Velocity (3) and Temperature (1) and the cell array
 Slope (1, per triangle).
 
     animgc-pvbatch examples/insitu/plate_simulation.py OUT.agc
-        [--steps 60] [--frames-per-window 10] [--max-vertex-error 1e-4]
+        [--steps 60] [--grid 41] [--frames-per-window 10] [--max-vertex-error 1e-4]
         [--array-error-bound 1e-3] [--stop-after K] [--reference REF.npz]
 
 --stop-after K ends the process after step K without finishing anything, as
@@ -44,9 +44,10 @@ def laplacian(u, h):
 
 
 class PlateSolver:
-    def __init__(self, dt=0.05):
-        self.points, self.triangles, self.shape, self.h = plate()
-        self.dt, self.time = dt, 0.0
+    def __init__(self, nx=41):
+        self.points, self.triangles, self.shape, self.h = plate(nx, (nx - 1) // 2 + 1)
+        # The largest stable step of both explicit schemes (wave: c dt / h = 0.5; heat: kappa dt / h^2 = 0.2).
+        self.dt, self.time = min(0.5 * self.h, 0.2 * self.h * self.h / 0.04), 0.0
         self.w = np.zeros(self.shape)       # deflection
         self.w_old = np.zeros(self.shape)
         self.T = np.full(self.shape, 20.0)  # temperature
@@ -57,12 +58,12 @@ class PlateSolver:
     def step(self):
         dt, h, t = self.dt, self.h, self.time + self.dt
         pulse = -0.02 * np.exp(-((self.x - (0.4 + 0.8 * t)) / 0.25) ** 2) * (t < 4.0)
-        # Leapfrog for w_tt = c^2 lap w - damping w_t + pulse (c = 1: c dt / h = 0.5, stable).
+        # Leapfrog for w_tt = c^2 lap w - damping w_t + pulse (c = 1).
         velocity = (self.w - self.w_old) / dt
         w_new = 2 * self.w - self.w_old + dt * dt * (laplacian(self.w, h) - 0.2 * velocity + pulse)
         w_new[0, :] = w_new[-1, :] = w_new[:, 0] = w_new[:, -1] = 0.0
         self.w_old, self.w = self.w, w_new
-        # Explicit heat equation, kappa dt / h^2 = 0.2 (stable below 0.25), 20 degrees at both ends.
+        # Explicit heat equation (kappa = 0.04, stable below kappa dt / h^2 = 0.25), 20 degrees at both ends.
         source = 40.0 * np.exp(-((self.x - (4.0 - 0.7 * t)) ** 2 + (self.y - 1.0 - 0.5 * np.sin(t)) ** 2) / 0.08)
         self.T = self.T + dt * (0.04 * laplacian(self.T, h) + source)
         self.T[0, :] = self.T[-1, :] = 20.0
@@ -109,6 +110,7 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("output")
     parser.add_argument("--steps", type=int, default=60)
+    parser.add_argument("--grid", type=int, default=41, help="points along the plate's length (odd)")
     parser.add_argument("--frames-per-window", type=int, default=10)
     parser.add_argument("--max-vertex-error", type=float, default=1e-4)
     parser.add_argument("--array-error-bound", type=float, default=1e-3)
@@ -127,18 +129,18 @@ def main(argv):
 
     bridge.initialize()
     bridge.add_pipeline(os.path.join(HERE, "agc_pipeline.py"), 2)
-    solver, grid = PlateSolver(), vtkUnstructuredGrid()
+    solver, grid = PlateSolver(args.grid), vtkUnstructuredGrid()
     reference = {"times": [], "points": [], "Temperature": [], "Slope": []}
     for n in range(args.steps):
         solver.step()
         points, point_arrays, cell_arrays = solver.frame()
         to_grid(grid, points, point_arrays, cell_arrays, solver.triangles)
         bridge.coprocess(solver.time, n, grid, name="input")
-        reference["times"].append(solver.time)
-        reference["points"].append(points.astype(np.float32))
-        reference["Temperature"].append(point_arrays["Temperature"].astype(np.float32))
-        reference["Slope"].append(cell_arrays["Slope"].astype(np.float32))
-        if args.reference:
+        if args.reference:  # rewritten every step, so that a stopped run has it too
+            reference["times"].append(solver.time)
+            reference["points"].append(points.astype(np.float32))
+            reference["Temperature"].append(point_arrays["Temperature"].astype(np.float32))
+            reference["Slope"].append(cell_arrays["Slope"].astype(np.float32))
             np.savez(args.reference, **{k: np.asarray(v) for k, v in reference.items()})
         print("step %d t = %.3f max |w| %.4f" % (n + 1, solver.time, np.abs(solver.w).max()), flush=True)
         if n + 1 == args.stop_after:
