@@ -3,6 +3,7 @@ steps to Catalyst, whose pipeline appends them to an .agc window by window.
 The file is checked against the frames the solver gave (saved by the
 example beside it): after a full run, after a run that stops between
 windows as a crash does, and cut inside its last window."""
+import ast
 import os
 import subprocess
 import sys
@@ -113,6 +114,98 @@ class InSitu(unittest.TestCase):
         self.assertIn("is incomplete", said)
         self.assertIn("inside block 4", said)
         self.check_frames(decoded, np.load(ref), 3 * WINDOW)
+
+
+# A pvpython loop appending steps of a waving 5 x 5 grid by hand (no
+# Catalyst): step `bad` has a non-finite point.
+APPEND_LOOP = """
+import math, sys
+from paraview import simple
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkCellArray
+path, window, steps, bad, method = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+grid = vtkPolyData()
+cells = vtkCellArray()
+for i in range(4):
+    for j in range(4):
+        a = 5 * i + j
+        cells.InsertNextCell(3, [a, a + 5, a + 6])
+        cells.InsertNextCell(3, [a, a + 6, a + 1])
+grid.SetPolys(cells)
+producer = simple.TrivialProducer()
+producer.GetClientSideObject().SetOutput(grid)
+writer = simple.CreateWriter(path, producer, AppendSteps=1, FramesPerWindow=window, Method=method)
+for step in range(steps):
+    points = vtkPoints()
+    for i in range(5):
+        for j in range(5):
+            z = float("nan") if step == bad and i == 2 else 0.1 * math.sin(0.7 * step + i + 0.5 * j)
+            points.InsertNextPoint(i, j, z)
+    grid.SetPoints(points)
+    grid.Modified()
+    producer.MarkModified(producer)
+    writer.UpdatePipeline(0.5 * step)
+    writer.UpdatePropertyInformation()
+    print("STEP", step, "WINDOWS", writer.GetPropertyValue("NumberOfWindowsAppended"), flush=True)
+writer.InvokeCommand("FinishAppending")
+writer.UpdatePropertyInformation()
+print("FINISHED", writer.GetPropertyValue("NumberOfWindowsAppended"), int(writer.GetPropertyValue("CompressedBytes")))
+"""
+
+
+def append_by_hand(name, window, steps, bad=-1, method="PCA"):
+    script = os.path.join(WORK, "append_loop.py")
+    with open(script, "w") as out:
+        out.write(APPEND_LOOP)
+    path = os.path.join(WORK, name + ".agc")
+    done = subprocess.run([os.environ["ANIMGC_LAUNCHER"], script, path, str(window), str(steps), str(bad), method],
+                          capture_output=True, text=True, timeout=300)
+    return done.returncode, done.stdout + done.stderr, path
+
+
+class AppendingByHand(unittest.TestCase):
+    def test_windows_appear_as_they_fill_and_the_times_are_the_asked_ones(self):
+        rc, output, path = append_by_hand("hand", 3, 7)
+        self.assertEqual(rc, 0, output)
+        # A window is written with its last step: after steps 2 and 5.
+        for step, windows in ((0, 0), (1, 0), (2, 1), (4, 1), (5, 2), (6, 2)):
+            self.assertIn("STEP %d WINDOWS %d" % (step, windows), output)
+        self.assertIn("FINISHED 3 %d" % os.path.getsize(path), output)
+        rc, said, decoded = read_back_points(path)
+        self.assertEqual(rc, 0, said)
+        np.testing.assert_allclose(decoded["times"], 0.5 * np.arange(7), rtol=0, atol=0)
+
+    def test_a_bad_step_stops_appending_and_keeps_the_windows_before(self):
+        rc, output, path = append_by_hand("bad", 3, 7, bad=4)
+        self.assertIn("stopped at step 4 (t = 2.000000): non-finite coordinate", output)
+        self.assertIn("the file keeps the 1 windows written before", output)
+        self.assertIn("FINISHED 1", output)
+        rc, said, decoded = read_back_points(path)
+        self.assertEqual(rc, 0, said)
+        np.testing.assert_allclose(decoded["times"], [0.0, 0.5, 1.0], rtol=0, atol=0)
+
+    def test_settings_that_cannot_append_are_named(self):
+        rc, output, path = append_by_hand("nowindow", 0, 2)
+        self.assertIn("appending steps needs FramesPerWindow", output)
+        self.assertFalse(os.path.exists(path))
+        rc, output, path = append_by_hand("mopca", 2, 2, method="M-OPCA")
+        self.assertIn("M-OPCA and G-PCA code every block of the file together", output)
+        self.assertFalse(os.path.exists(path))
+
+
+def read_back_points(path):
+    """The file's times through ParaView's reader in a fresh pvpython."""
+    code = (
+        "from paraview import simple\n"
+        "r = simple.AnimGCReader(FileName=%r)\n"
+        "print('TIMES', list(r.TimestepValues) if hasattr(r.TimestepValues, '__len__') else [r.TimestepValues])\n"
+    ) % path
+    rc, output = animgc_test.run_pvpython(code)
+    times = None
+    for line in output.splitlines():
+        if line.startswith("TIMES "):
+            times = ast.literal_eval(line[6:])
+    return rc, output, {"times": np.asarray(times)}
 
 
 if __name__ == "__main__":
