@@ -350,24 +350,31 @@ TEST(Windows, BuilderCutsWindowsAndStreamsThem)
 TEST(Windows, WindowsAlsoCutWherePointsOrConnectivityChange)
 {
   const std::vector<Frame> frames = Frames();
-  std::vector<Sequence> sunk;
-  WindowSettings windows;
-  windows.FramesPerWindow = 2;
-  BlockSequenceBuilder builder(static_cast<std::int64_t>(frames.size()), true, windows,
-    [&](Sequence& b) { sunk.push_back(std::move(b)); });
-  for (std::size_t f = 0; f < frames.size(); ++f)
+  // Announced, and open-ended as in situ: the same windows.
+  for (const std::int64_t announced : { static_cast<std::int64_t>(frames.size()), BlockSequenceBuilder::OpenEnded })
   {
-    Topology cells = frames[f].Cells;
-    builder.AddFrame(0.5 * static_cast<double>(f), frames[f].Xyz.data(), frames[f].Points, ScalarType::Double,
-      std::move(cells), PointIds(frames[f].Points));
+    std::vector<Sequence> sunk;
+    WindowSettings windows;
+    windows.FramesPerWindow = 2;
+    BlockSequenceBuilder builder(announced, true, windows, [&](Sequence& b) { sunk.push_back(std::move(b)); });
+    for (std::size_t f = 0; f < frames.size(); ++f)
+    {
+      Topology cells = frames[f].Cells;
+      builder.AddFrame(0.5 * static_cast<double>(f), frames[f].Xyz.data(), frames[f].Points, ScalarType::Double,
+        std::move(cells), PointIds(frames[f].Points));
+    }
+    EXPECT_TRUE(builder.Finish().empty());
+    std::vector<std::int64_t> lengths;
+    std::vector<bool> continues;
+    for (const Sequence& s : sunk)
+    {
+      lengths.push_back(s.NumberOfFrames());
+      continues.push_back(s.ContinuesPreviousCells);
+    }
+    EXPECT_EQ(lengths, (std::vector<std::int64_t>{ 2, 2, 1, 2, 1, 1 })) << announced;
+    // Only a window cut from the same mesh continues the previous cells.
+    EXPECT_EQ(continues, (std::vector<bool>{ false, true, false, false, true, false })) << announced;
   }
-  EXPECT_TRUE(builder.Finish().empty());
-  std::vector<std::int64_t> lengths;
-  for (const Sequence& s : sunk)
-  {
-    lengths.push_back(s.NumberOfFrames());
-  }
-  EXPECT_EQ(lengths, (std::vector<std::int64_t>{ 2, 2, 1, 2, 1, 1 }));
 }
 
 TEST(Windows, TargetsHoldForTheWholeWindowedFile)
