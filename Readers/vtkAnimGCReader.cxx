@@ -122,7 +122,8 @@ bool vtkAnimGCReader::Load()
   try
   {
     this->UpdateProgress(0.0);
-    in.File = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::FromFile(this->FileName));
+    // Only the first block's geometry now; the others' when a frame of theirs is asked for.
+    in.File = std::make_unique<animgc::CompressedFile>(animgc::CompressedFile::OpenFile(this->FileName));
     this->UpdateProgress(0.8);
   }
   catch (const std::exception& e)
@@ -248,6 +249,16 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
   }
   const std::size_t f = static_cast<std::size_t>(frames[visible]);
   const auto [blockIndex, local] = file.Locate(static_cast<std::int64_t>(f));
+  try
+  {
+    in.File->DecodeBlock(blockIndex);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Cannot read block " << blockIndex << " (frames from " << file.FirstFrame[blockIndex] << ") of '"
+                                       << this->FileName << "': " << e.what());
+    return 0;
+  }
   const animgc::CompressedSequence& sequence = file.Blocks[blockIndex];
   // A block of a tree is decoded whole (its leaves cut from the flat mesh),
   // by the first process of a parallel run; the others give the tree's shape.

@@ -38,6 +38,7 @@
 #include <fstream>
 #include <iostream>
 #include <malloc.h>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -128,31 +129,39 @@ int Metrics(const char* trajectoriesPath, const char* trianglesPath)
 /// frame: seconds and MB/s of float32 output, best of three runs.
 int Decode(const char* path)
 {
-  std::ifstream in(path, std::ios::binary);
-  const animgc::Bytes file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  double open = 1e300, frames = 1e300;
-  std::int64_t nv = 0, nf = 0;
+  // As the reader opens a file: the first block's geometry at the open, a
+  // later block's when its first frame is asked for (counted in the frames).
+  const auto file = std::make_shared<const animgc::Bytes>(animgc::ReadWholeFile(path));
+  double open = 1e300, everyBlock = 1e300, frames = 1e300;
+  std::int64_t vertexFrames = 0;
+  std::size_t blocks = 0;
   double checksum = 0.0;
   for (int run = 0; run < 3; ++run)
   {
     auto start = std::chrono::steady_clock::now();
-    const animgc::CompressedSequence decoded = animgc::CompressedSequence::FromBytes(file);
+    animgc::CompressedFile opened = animgc::CompressedFile::Open(file);
     open = std::min(open, Seconds(start));
-    nv = decoded.Header.NumberOfPoints;
-    nf = decoded.Header.NumberOfFrames();
-    std::vector<double> xyz(static_cast<std::size_t>(3 * nv));
+    blocks = opened.Blocks.size();
+    vertexFrames = opened.VertexFrames;
+    std::vector<double> xyz;
     start = std::chrono::steady_clock::now();
-    for (std::int64_t f = 0; f < nf; ++f)
+    for (std::int64_t f = 0; f < opened.NumberOfFrames(); ++f)
     {
-      decoded.FramePoints(f, xyz.data());
-      checksum += xyz[0];
+      const auto [b, local] = opened.Locate(f);
+      opened.DecodeBlock(b);
+      xyz.resize(static_cast<std::size_t>(3 * opened.Blocks[b].Header.NumberOfPoints));
+      opened.Blocks[b].FramePoints(local, xyz.data());
+      checksum += xyz.empty() ? 0.0 : xyz[0];
     }
     frames = std::min(frames, Seconds(start));
+    start = std::chrono::steady_clock::now();
+    (void)animgc::CompressedFile::FromBytes(*file);
+    everyBlock = std::min(everyBlock, Seconds(start));
   }
-  const double megabytes = 12.0 * static_cast<double>(nv * nf) / 1e6;
-  std::printf("{\"open_seconds\": %.4f, \"frames_seconds\": %.4f, \"frames_mb_per_s\": %.1f, "
-              "\"open_and_frames_mb_per_s\": %.1f, \"checksum\": %.6g}\n",
-    open, frames, megabytes / frames, megabytes / (open + frames), checksum);
+  const double megabytes = 12.0 * static_cast<double>(vertexFrames) / 1e6;
+  std::printf("{\"blocks\": %zu, \"open_seconds\": %.4f, \"open_every_block_seconds\": %.4f, \"frames_seconds\": %.4f, "
+              "\"frames_mb_per_s\": %.1f, \"open_and_frames_mb_per_s\": %.1f, \"checksum\": %.6g}\n",
+    blocks, open, everyBlock, frames, megabytes / frames, megabytes / (open + frames), checksum);
   return 0;
 }
 

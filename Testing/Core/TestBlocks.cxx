@@ -576,3 +576,69 @@ TEST(Windows, AnAppendedFileIsCompleteAfterEachWindowAndACutKeepsTheWindowsBefor
   EXPECT_THROW(appender.Append(last), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
+
+TEST(Windows, OpeningDecodesTheFirstBlockAndTheOthersWhenAsked)
+{
+  const std::vector<Sequence> windows = BuildWindowed(10, 4, true);
+  for (Method method : { Method::PCA, Method::SCPCA, Method::SVD })
+  {
+    EncoderOptions options;
+    options.Codec = method;
+    options.Clustered.Clusters = 2;
+    BlockStreamEncoder stream(options, {});
+    for (const Sequence& w : windows)
+    {
+      stream.Add(w);
+    }
+    const auto bytes = std::make_shared<const Bytes>(stream.Finish().File.File);
+    const CompressedFile eager = CompressedFile::FromBytes(*bytes);
+    CompressedFile lazy = CompressedFile::Open(bytes);
+    ASSERT_EQ(lazy.Blocks.size(), 3u);
+    EXPECT_EQ(lazy.GeometryBytes, eager.GeometryBytes) << MethodName(method);
+    EXPECT_EQ(lazy.Times, eager.Times);
+    const bool defers = method != Method::SVD; // SVD's layers are read whole
+    EXPECT_FALSE(lazy.Blocks[0].GeometryDeferred());
+    for (std::size_t b = 0; b < 3; ++b)
+    {
+      EXPECT_EQ(lazy.Blocks[b].GeometryDeferred(), defers && b > 0) << MethodName(method) << " " << b;
+      std::vector<double> xyz(static_cast<std::size_t>(3 * lazy.Blocks[b].Header.NumberOfPoints));
+      if (lazy.Blocks[b].GeometryDeferred())
+      {
+        EXPECT_THROW(lazy.Blocks[b].FramePoints(0, xyz.data()), std::logic_error);
+      }
+      lazy.DecodeBlock(b);
+      EXPECT_FALSE(lazy.Blocks[b].GeometryDeferred());
+      EXPECT_EQ(lazy.Blocks[b].Trajectories(), eager.Blocks[b].Trajectories()) << MethodName(method) << " " << b;
+    }
+  }
+  // A geometry chunk corrupt under a valid CRC in the last block: the file
+  // opens, the block's decode names the chunk.
+  BlockStreamEncoder stream({}, {});
+  for (const Sequence& w : windows)
+  {
+    stream.Add(w);
+  }
+  const Bytes good = stream.Finish().File.File;
+  const std::vector<Chunk> chunks = ParseContainer(good);
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < chunks.size(); ++i)
+  {
+    last = chunks[i].Type == "GPCA" ? i : last;
+  }
+  ContainerWriter corrupt;
+  for (std::size_t i = 0; i < chunks.size(); ++i)
+  {
+    corrupt.Add(chunks[i].Type.c_str(), Bytes(chunks[i].Payload, chunks[i].Payload + (i == last ? chunks[i].Size / 2 : chunks[i].Size)));
+  }
+  CompressedFile opened = CompressedFile::Open(std::make_shared<const Bytes>(corrupt.Finish()));
+  opened.DecodeBlock(1);
+  try
+  {
+    opened.DecodeBlock(2);
+    ADD_FAILURE() << "a corrupt deferred block decoded";
+  }
+  catch (const FormatError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("GPCA"), std::string::npos) << e.what();
+  }
+}

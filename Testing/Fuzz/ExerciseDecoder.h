@@ -7,6 +7,8 @@
 #include "animgc/methods/SpatialLayers.h"
 
 #include <cstdint>
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace animgc::fuzz
@@ -44,14 +46,37 @@ inline void Exercise(const CompressedFile& file)
 /// Anything else (another exception, a crash) is a bug.
 inline bool DecodeAndExercise(const std::uint8_t* data, std::size_t size)
 {
+  bool decoded = true;
   try
   {
     Exercise(CompressedFile::FromBytes(Bytes(data, data + size)));
-    return true;
   }
   catch (const FormatError&)
   {
-    return false;
+    decoded = false;
   }
+  // The reader's way: opened with the later blocks' geometry deferred, each
+  // decoded when asked for; it must refuse what the above refused, no other way.
+  try
+  {
+    CompressedFile opened = CompressedFile::Open(std::make_shared<const Bytes>(data, data + size));
+    for (std::size_t b = 0; b < opened.Blocks.size(); ++b)
+    {
+      opened.DecodeBlock(b);
+    }
+    Exercise(opened);
+    if (!decoded)
+    {
+      throw std::logic_error("a file refused whole decodes block by block");
+    }
+  }
+  catch (const FormatError&)
+  {
+    if (decoded)
+    {
+      throw std::logic_error("a file decoded whole is refused block by block");
+    }
+  }
+  return decoded;
 }
 } // namespace animgc::fuzz

@@ -9,6 +9,7 @@ window, and the progress bar only moves forward."""
 import os
 import subprocess
 import unittest
+import zlib
 
 import numpy as np
 import animgc
@@ -106,6 +107,48 @@ class Windows(unittest.TestCase):
         shown = simple.AnimationCompression(Input=source, MaxVertexError=bound, FramesPerWindow=16)
         last = [len(times) - 1]
         np.testing.assert_array_equal(values(shown, [times[-1]], "POINTS", None), restored[last])
+
+    def test_a_corrupt_later_window_fails_when_its_frames_are_asked_for(self):
+        # The reader decodes a window's geometry when a frame of it is asked
+        # for: a file whose last window's geometry chunk is cut short (under
+        # a valid CRC) opens and shows its first frames, then names the block.
+        pvd = animgc_test.shared_data("horse-gallop", "horse-gallop.pvd")
+        good = os.path.join(WORK, "horse_windows.agc")
+        animgc.compress(pvd, good, FramesPerWindow=16)
+        with open(good, "rb") as f:
+            data = f.read()
+        chunks, offset = [], 12
+        while offset < len(data):
+            kind, size = data[offset:offset + 4], int.from_bytes(data[offset + 4:offset + 12], "little")
+            chunks.append((kind, data[offset + 12:offset + 12 + size]))
+            offset += 16 + size
+        last = max(i for i, (kind, _) in enumerate(chunks) if kind in (b"CPCA", b"GPCA"))
+        blocks = sum(kind in (b"HEAD", b"BLCK") for kind, _ in chunks)
+        out = bytearray(data[:12])
+        for i, (kind, payload) in enumerate(chunks):
+            if i == last:
+                payload = payload[: len(payload) // 2]
+            chunk = kind + len(payload).to_bytes(8, "little") + payload
+            crc = zlib.crc32(chunk, zlib.crc32(data[:12]) if i == 0 else 0)
+            out += chunk + crc.to_bytes(4, "little")
+        bad = os.path.join(WORK, "horse_corrupt_window.agc")
+        with open(bad, "wb") as f:
+            f.write(out)
+        code = (
+            "from paraview import simple, servermanager\n"
+            "r = simple.AnimGCReader(FileName=%r)\n"
+            "times = r.TimestepValues\n"
+            "r.UpdatePipeline(times[0])\n"
+            "print('FIRST', servermanager.Fetch(r).GetNumberOfPoints(), flush=True)\n"
+            "r.UpdatePipeline(times[-1])\n"
+            "print('LAST', r.GetDataInformation().GetNumberOfPoints(), flush=True)\n"
+        ) % bad
+        rc, output = animgc_test.run_pvpython(code)
+        self.assertEqual(rc, 0, output)
+        self.assertRegex(output, r"FIRST [1-9][0-9]*")
+        self.assertIn("Cannot read block %d (frames from " % (blocks - 1), output)
+        self.assertIn("GPCA" if b"GPCA" in (k for k, _ in chunks) else "CPCA", output)
+        self.assertIn("LAST 0", output)
 
 
 if __name__ == "__main__":

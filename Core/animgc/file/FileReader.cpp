@@ -13,6 +13,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 
 namespace animgc
 {
@@ -151,8 +152,10 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
 
 /// One block's chunks: chunks[begin] is its HEAD or BLCK, the block ends
 /// before end.
+/// deferFrom: the file the chunks point into, to keep a coefficient
+/// method's geometry chunks for DecodeGeometry instead of decoding them.
 CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated,
-  const CompressedSequence* previous)
+  const CompressedSequence* previous, std::shared_ptr<const Bytes> deferFrom = nullptr)
 {
   CompressedSequence s;
   s.Header = ParseHeader(chunks[begin].Reader(), IsRegisteredMethod);
@@ -161,6 +164,14 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   const MethodTraits traits = method.Traits();
   const std::unique_ptr<BlockDecoder> decoder = method.Decoder();
   DecodedGeometry decoded;
+  std::shared_ptr<CompressedSequence::DeferredGeometry> deferred;
+  const std::vector<std::string> geometryTypes = method.ChunkTypes();
+  if (deferFrom && traits.PredictsCoefficients && !traits.SpansBlocks)
+  {
+    deferred = std::make_shared<CompressedSequence::DeferredGeometry>();
+    deferred->Source = std::move(deferFrom);
+  }
+  bool deferredGeometry = false; // a geometry chunk (not PRED alone) was kept
   // The block's bytes from each chunk on, framing included.
   std::vector<std::uint64_t> bytesToEnd(end - begin + 1, 0);
   for (std::size_t i = end; i-- > begin;)
@@ -189,6 +200,14 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
         mesh.emplace(s.Cells, s.Header.NumberOfPoints,
           ExactPoints{ exact ? &s.Reference->Points : nullptr, s.Header.PointType });
       }
+    }
+    else if (deferred && std::find(geometryTypes.begin(), geometryTypes.end(), c.Type) != geometryTypes.end())
+    {
+      deferred->Chunks.push_back(c);
+      deferred->BytesToEnd.push_back(bytesToEnd[i - begin]);
+      deferred->WithCells.push_back(haveTopology);
+      s.GeometryBytes += c.Size + ChunkOverhead;
+      deferredGeometry = deferredGeometry || c.Type != chunk::Prediction;
     }
     else if (decoder->Read(c, bytesToEnd[i - begin], s.Header, haveTopology ? &s.Cells : nullptr, decoded))
     {
@@ -230,11 +249,21 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   {
     ValidateTree(*s.Structure, s.Header.NumberOfPoints, s.Header.NumberOfCells);
   }
-  decoder->Finish(truncated, where, decoded);
-  s.Geometry = std::move(decoded.Geometry);
-  s.Scalable = std::move(decoded.Scalable);
-  s.GeometryBytes += decoded.Bytes;
   bool haveGeometry = decoded.Present;
+  if (deferred && !deferred->Chunks.empty())
+  {
+    deferred->Where = where;
+    s.Deferred = std::move(deferred);
+    haveGeometry = deferredGeometry; // its chunks' own checks wait for DecodeGeometry
+  }
+  else
+  {
+    decoder->Finish(truncated, where, decoded);
+    s.Geometry = std::move(decoded.Geometry);
+    s.Scalable = std::move(decoded.Scalable);
+    s.GeometryBytes += decoded.Bytes;
+    haveGeometry = decoded.Present;
+  }
   if (s.Reference && s.Reference->Static())
   {
     if (haveGeometry)
@@ -399,6 +428,23 @@ std::int64_t CodedObject::LocalFrame(std::int64_t f) const
 
 CompressedFile CompressedFile::FromBytes(const Bytes& file, const CompressedSequence* previous)
 {
+  return Parse(file, previous, nullptr);
+}
+
+CompressedFile CompressedFile::Open(std::shared_ptr<const Bytes> file)
+{
+  const Bytes& bytes = *file;
+  return Parse(bytes, nullptr, std::move(file));
+}
+
+CompressedFile CompressedFile::OpenFile(const std::string& path)
+{
+  return Open(std::make_shared<const Bytes>(ReadWholeFile(path)));
+}
+
+CompressedFile CompressedFile::Parse(
+  const Bytes& file, const CompressedSequence* previous, std::shared_ptr<const Bytes> deferFrom)
+{
   std::uint64_t truncatedAt = 0;
   const std::vector<Chunk> chunks = ParseContainer(file, &truncatedAt);
   if (chunks.empty() || chunks.front().Type != chunk::Header)
@@ -444,8 +490,9 @@ CompressedFile CompressedFile::FromBytes(const Bytes& file, const CompressedSequ
     {
       continue;
     }
-    CompressedSequence block = ParseBlock(
-      chunks, begin, i, layersCut && i == blockChunks, f.Blocks.empty() ? previous : &f.Blocks.back());
+    // The first block is what the first frame needs: decoded at once.
+    CompressedSequence block = ParseBlock(chunks, begin, i, layersCut && i == blockChunks,
+      f.Blocks.empty() ? previous : &f.Blocks.back(), f.Blocks.empty() ? nullptr : deferFrom);
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
@@ -547,8 +594,42 @@ ArrayValues CompressedSequence::ArrayAt(std::size_t a, std::int64_t f) const
   return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
 }
 
+void CompressedSequence::DecodeGeometry()
+{
+  if (!Deferred)
+  {
+    return;
+  }
+  const DeferredGeometry& d = *Deferred;
+  const std::unique_ptr<BlockDecoder> decoder = MethodOf(Header.Codec).Decoder();
+  DecodedGeometry decoded;
+  for (std::size_t k = 0; k < d.Chunks.size(); ++k)
+  {
+    if (!decoder->Read(d.Chunks[k], d.BytesToEnd[k], Header, d.WithCells[k] ? &Cells : nullptr, decoded))
+    {
+      throw std::logic_error("a deferred chunk " + d.Chunks[k].Type + " its method does not read");
+    }
+  }
+  decoder->Finish(false, d.Where, decoded);
+  Geometry = std::move(decoded.Geometry);
+  Scalable = std::move(decoded.Scalable);
+  Deferred.reset();
+}
+
+namespace
+{
+void RequireGeometry(const CompressedSequence& s)
+{
+  if (s.GeometryDeferred())
+  {
+    throw std::logic_error("a block's geometry is used before CompressedFile::DecodeBlock decoded it");
+  }
+}
+}
+
 void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 {
+  RequireGeometry(*this);
   if (!HasFullGeometry())
   {
     throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
@@ -585,11 +666,13 @@ void RoundToPointType(ScalarType type, double* xyz, std::int64_t count)
 
 void CompressedSequence::FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const
 {
+  RequireGeometry(*this);
   FramePoints(f, Gather(points), xyz);
 }
 
 CompressedSequence::GatheredPoints CompressedSequence::Gather(std::vector<std::int64_t> ascending) const
 {
+  RequireGeometry(*this);
   GatheredPoints g;
   if (!Objects && !Reference && HasFullGeometry())
   {
@@ -601,6 +684,7 @@ CompressedSequence::GatheredPoints CompressedSequence::Gather(std::vector<std::i
 
 void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const
 {
+  RequireGeometry(*this);
   if (!HasFullGeometry())
   {
     throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
@@ -663,6 +747,7 @@ void CompressedSequence::ReferencePoints(std::int64_t f, const std::vector<std::
 
 Eigen::MatrixXd CompressedSequence::UncorrectedTrajectories() const
 {
+  RequireGeometry(*this);
   if (!Reference)
   {
     return Geometry.Trajectories();
@@ -673,6 +758,7 @@ Eigen::MatrixXd CompressedSequence::UncorrectedTrajectories() const
 
 Eigen::MatrixXd CompressedSequence::Trajectories() const
 {
+  RequireGeometry(*this);
   if (!HasFullGeometry())
   {
     throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");

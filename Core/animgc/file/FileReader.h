@@ -5,6 +5,7 @@
 #pragma once
 
 #include "animgc/Sequence.h"
+#include "animgc/format/Container.h"
 #include "animgc/format/FileHeader.h"
 #include "animgc/methods/ArrayCodec.h"
 #include "animgc/methods/ClusteredCodec.h"
@@ -82,6 +83,22 @@ public:
   std::shared_ptr<ScalableGeometry> Scalable;
   /// Whether full-resolution frames can be reconstructed (FramePoints, Trajectories).
   bool HasFullGeometry() const { return !Scalable || Scalable->Complete(); }
+  /// A block of a file opened with its geometry deferred (CompressedFile::
+  /// Open): its geometry chunks, decoded by DecodeGeometry. Until then the
+  /// geometry methods throw std::logic_error.
+  struct DeferredGeometry
+  {
+    std::shared_ptr<const Bytes> Source; // the file the chunks point into
+    std::vector<Chunk> Chunks;           // the method's (PRED, GPCA or CPCA)
+    std::vector<std::uint64_t> BytesToEnd; // of the block from each chunk on
+    std::vector<bool> WithCells;           // whether each came after the block's TOPO
+    std::string Where;
+  };
+  std::shared_ptr<const DeferredGeometry> Deferred;
+  bool GeometryDeferred() const { return Deferred != nullptr; }
+  /// Decodes the deferred geometry chunks (nothing when none are); throws
+  /// FormatError naming the chunk on corruption.
+  void DecodeGeometry();
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
@@ -137,6 +154,15 @@ struct CompressedFile
   /// previous: as CompressedSequence::FromBytes's, for the first block.
   static CompressedFile FromBytes(const Bytes& file, const CompressedSequence* previous = nullptr);
   static CompressedFile FromFile(const std::string& path);
+  /// As FromBytes, but only the first block's geometry is decoded: the
+  /// others' (PCA coefficient methods; SVD and M-OPCA are decoded whole)
+  /// wait for DecodeBlock, so that opening costs what the first frame
+  /// needs. Everything else (the container, every CRC, the cells, the
+  /// arrays' headers) is checked at once.
+  static CompressedFile Open(std::shared_ptr<const Bytes> file);
+  static CompressedFile OpenFile(const std::string& path);
+  /// Block b's geometry decoded, if it was deferred (Open).
+  void DecodeBlock(std::size_t b) { Blocks[b].DecodeGeometry(); }
 
   std::vector<CompressedSequence> Blocks;
   std::vector<std::int64_t> FirstFrame; // of each block
@@ -154,6 +180,10 @@ struct CompressedFile
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
   /// The block of frame f and f's index within it.
   std::pair<std::size_t, std::int64_t> Locate(std::int64_t f) const;
+
+private:
+  /// deferFrom: Open's file (file is *deferFrom), or null to decode every block.
+  static CompressedFile Parse(const Bytes& file, const CompressedSequence* previous, std::shared_ptr<const Bytes> deferFrom);
 };
 
 /// The points of a piece decoded from a file every process holds: their
