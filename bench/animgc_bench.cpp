@@ -132,7 +132,7 @@ int Decode(const char* path)
   // As the reader opens a file: the first block's geometry at the open, a
   // later block's when its first frame is asked for (counted in the frames).
   const auto file = std::make_shared<const animgc::Bytes>(animgc::ReadWholeFile(path));
-  double open = 1e300, everyBlock = 1e300, frames = 1e300;
+  double open = 1e300, everyBlock = 1e300, frames = 1e300, later = 1e300;
   std::int64_t vertexFrames = 0;
   std::size_t blocks = 0;
   double checksum = 0.0;
@@ -144,24 +144,32 @@ int Decode(const char* path)
     blocks = opened.Blocks.size();
     vertexFrames = opened.VertexFrames;
     std::vector<double> xyz;
-    start = std::chrono::steady_clock::now();
+    double reconstruct = 0.0, blocks = 0.0;
     for (std::int64_t f = 0; f < opened.NumberOfFrames(); ++f)
     {
       const auto [b, local] = opened.Locate(f);
+      start = std::chrono::steady_clock::now();
       opened.DecodeBlock(b);
+      blocks += Seconds(start);
+      start = std::chrono::steady_clock::now();
       xyz.resize(static_cast<std::size_t>(3 * opened.Blocks[b].Header.NumberOfPoints));
       opened.Blocks[b].FramePoints(local, xyz.data());
+      reconstruct += Seconds(start);
       checksum += xyz.empty() ? 0.0 : xyz[0];
     }
-    frames = std::min(frames, Seconds(start));
+    frames = std::min(frames, reconstruct);
+    later = std::min(later, blocks);
     start = std::chrono::steady_clock::now();
     (void)animgc::CompressedFile::FromBytes(*file);
     everyBlock = std::min(everyBlock, Seconds(start));
   }
   const double megabytes = 12.0 * static_cast<double>(vertexFrames) / 1e6;
-  std::printf("{\"blocks\": %zu, \"open_seconds\": %.4f, \"open_every_block_seconds\": %.4f, \"frames_seconds\": %.4f, "
-              "\"frames_mb_per_s\": %.1f, \"open_and_frames_mb_per_s\": %.1f, \"checksum\": %.6g}\n",
-    blocks, open, everyBlock, frames, megabytes / frames, megabytes / (open + frames), checksum);
+  // frames: the reconstruction of every frame; later_blocks: the later
+  // blocks' geometry decodes on the way (what playback adds to the open).
+  std::printf("{\"blocks\": %zu, \"open_seconds\": %.4f, \"open_every_block_seconds\": %.4f, "
+              "\"later_blocks_seconds\": %.4f, \"frames_seconds\": %.4f, \"frames_mb_per_s\": %.1f, "
+              "\"open_and_frames_mb_per_s\": %.1f, \"checksum\": %.6g}\n",
+    blocks, open, everyBlock, later, frames, megabytes / frames, megabytes / (open + later + frames), checksum);
   return 0;
 }
 
