@@ -328,7 +328,7 @@ void vtkAnimGCWriter::FinishAppending()
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro("Cannot finish '" << (this->FileName ? this->FileName : "") << "': " << e.what()
+    vtkErrorMacro("Cannot finish '" << in.AppendingTo << "': " << e.what()
       << "; the file keeps the windows appended before");
   }
   in.Frames.Reset();

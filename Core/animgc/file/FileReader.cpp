@@ -249,7 +249,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   {
     ValidateTree(*s.Structure, s.Header.NumberOfPoints, s.Header.NumberOfCells);
   }
-  bool haveGeometry = decoded.Present;
+  bool haveGeometry = false;
   if (deferred && !deferred->Chunks.empty())
   {
     deferred->Where = where;
