@@ -383,10 +383,18 @@ void SequenceBuilder::Add(double time, const double* points, std::int64_t number
   ++Added;
 }
 
+namespace
+{
+/// The same dataset tree (both null for a plain mesh).
+bool SameStructure(const TreeNode* a, const TreeNode* b)
+{
+  return a == b || (a && b && *a == *b);
+}
+}
+
 bool SequenceBuilder::ContinuesStructure(const TreeNode* structure) const
 {
-  const TreeNode* current = Result.Structure.get();
-  return Added == 0 || current == structure || (current && structure && *current == *structure);
+  return Added == 0 || SameStructure(Result.Structure.get(), structure);
 }
 
 Sequence SequenceBuilder::FinishEarly()
@@ -540,14 +548,6 @@ void BlockSequenceBuilder::StartBlock(std::int64_t numberOfPoints, ScalarType po
   }
   Current = std::make_unique<SequenceBuilder>(WindowLength, true, SingleWhenFloat);
   Current->SetStructure(std::move(structure));
-}
-
-namespace
-{
-bool SameStructure(const TreeNode* a, const TreeNode* b)
-{
-  return a == b || (a && b && *a == *b);
-}
 }
 
 bool BlockSequenceBuilder::ContinuesStructure(const TreeNode* structure) const
