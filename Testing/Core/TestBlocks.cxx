@@ -15,6 +15,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -641,4 +642,71 @@ TEST(Windows, OpeningDecodesTheFirstBlockAndTheOthersWhenAsked)
   {
     EXPECT_NE(std::string(e.what()).find("GPCA"), std::string::npos) << e.what();
   }
+}
+
+TEST(Windows, AnSCpcaWindowOfTheSameMeshStartsFromThePreviousWindowsClusters)
+{
+  // Three bands of a grid, each with its own motion; the bands trade
+  // amplitudes between the windows, so that subtractive clustering of the
+  // second window alone numbers them otherwise.
+  const int nx = 12, ny = 6, frames = 12, w = 6;
+  const auto band = [](int i) { return i / 4; };
+  std::vector<Sequence> windows;
+  WindowSettings settings;
+  settings.FramesPerWindow = w;
+  BlockSequenceBuilder builder(frames, true, settings, [&](Sequence& b) { windows.push_back(std::move(b)); });
+  for (int f = 0; f < frames; ++f)
+  {
+    Frame g = Grid(nx, ny, 0.0);
+    const double amplitudes[2][3] = { { 3.0, 1.0, 0.3 }, { 0.3, 3.0, 1.0 } };
+    for (int j = 0; j < ny; ++j)
+    {
+      for (int i = 0; i < nx; ++i)
+      {
+        const int b = band(i);
+        g.Xyz[static_cast<std::size_t>(3 * (j * nx + i) + 2)] =
+          amplitudes[f / w][b] * std::sin(0.7 * f + 2.0 * b) + 0.01 * j;
+      }
+    }
+    if (f > 0)
+    {
+      builder.AddFrameOnSameCells(f, g.Xyz.data(), g.Points, ScalarType::Double, {});
+    }
+    else
+    {
+      builder.AddFrame(f, g.Xyz.data(), g.Points, ScalarType::Double, std::move(g.Cells), {});
+    }
+  }
+  ASSERT_TRUE(builder.Finish().empty());
+  ASSERT_EQ(windows.size(), 2u);
+  EncoderOptions options;
+  options.Codec = Method::SCPCA;
+  options.Clustered.Clusters = 3;
+  BlockStreamEncoder stream(options, {});
+  stream.Add(windows[0]);
+  stream.Add(windows[1]);
+  const CompressedFile file = CompressedFile::FromBytes(stream.Finish().File.File);
+  const std::vector<int> alone =
+    CompressedSequence::FromBytes(EncodeToTarget(windows[1], options, {}).File.File).Geometry.Labels;
+  // Each band's label, or -1 when a band's points are split.
+  const auto numbering = [&](const std::vector<int>& labels)
+  {
+    std::vector<int> of(3, -2);
+    for (int j = 0; j < ny; ++j)
+    {
+      for (int i = 0; i < nx; ++i)
+      {
+        int& b = of[static_cast<std::size_t>(band(i))];
+        const int label = labels[static_cast<std::size_t>(j * nx + i)];
+        b = b == -2 || b == label ? label : -1;
+      }
+    }
+    return of;
+  };
+  const std::vector<int> first = numbering(file.Blocks[0].Geometry.Labels);
+  ASSERT_EQ(std::set<int>(first.begin(), first.end()), (std::set<int>{ 0, 1, 2 })) << "a cluster per band";
+  const std::vector<int> own = numbering(alone);
+  ASSERT_EQ(std::set<int>(own.begin(), own.end()), (std::set<int>{ 0, 1, 2 }));
+  ASSERT_NE(own, first) << "the case does not tell a seeded clustering from a fresh one";
+  EXPECT_EQ(numbering(file.Blocks[1].Geometry.Labels), first);
 }

@@ -110,6 +110,62 @@ TEST(KMeans, ObjectiveNeverIncreasesAndStopsWhenNoLabelChanges)
   EXPECT_DOUBLE_EQ(again.Objective[0], again.Objective[1]);
 }
 
+TEST(KMeans, StopsWhenNoMoreThanTheSettledRowsMove)
+{
+  const auto [b, truth] = SeparatedGroups(3, 20, 5, 9);
+  Eigen::MatrixXd start(3, b.cols());
+  for (int j = 0; j < 3; ++j)
+  {
+    start.row(j) = b.row(j); // all from group 0
+  }
+  // Every row moves from none in the first pass: settled at once, the
+  // labels are each row's nearest start (computed here directly).
+  const KMeansResult once = KMeans(b, start, 200, nullptr, b.rows());
+  EXPECT_EQ(once.Iterations, 0);
+  ASSERT_EQ(once.Objective.size(), 1u);
+  for (Eigen::Index i = 0; i < b.rows(); ++i)
+  {
+    Eigen::Index nearest = 0;
+    (start.rowwise() - b.row(i)).rowwise().squaredNorm().minCoeff(&nearest);
+    EXPECT_EQ(once.Labels[static_cast<std::size_t>(i)], nearest) << i;
+  }
+  EXPECT_EQ(once.Centres, start);
+  const KMeansResult full = KMeans(b, start, 200);
+  EXPECT_GT(full.Iterations, 1);
+  EXPECT_LT(full.Objective.back(), once.Objective.back());
+}
+
+TEST(ClusteredCodec, SeedLabelsStartSubtractiveClusteringsKMeans)
+{
+  const auto [b, truth] = SeparatedGroups(4, 25, 8, 11);
+  ClusteredSettings settings;
+  settings.Clusters = 4;
+  const std::vector<int> fresh = AnalyzeClusters(b, settings).Labels;
+  // The groups numbered otherwise than a fresh clustering numbers them:
+  // K-means from their means keeps that numbering.
+  std::vector<int> renumbered(truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i)
+  {
+    renumbered[i] = (fresh[i] + 1) % 4;
+  }
+  settings.SeedLabels = renumbered;
+  EXPECT_EQ(AnalyzeClusters(b, settings).Labels, renumbered);
+  // Seeds that do not label every row with 0..K-1, or leave a cluster
+  // empty, are not used.
+  std::vector<int> three = renumbered;
+  for (int& label : three)
+  {
+    label = std::min(label, 2);
+  }
+  std::vector<int> outOfRange = renumbered;
+  outOfRange[7] = 4;
+  for (const std::vector<int>& unusable : { std::vector<int>(renumbered.begin() + 1, renumbered.end()), three, outOfRange })
+  {
+    settings.SeedLabels = unusable;
+    EXPECT_EQ(AnalyzeClusters(b, settings).Labels, fresh);
+  }
+}
+
 TEST(BitAllocation, FollowsEquation215)
 {
   Eigen::VectorXd ev(5);

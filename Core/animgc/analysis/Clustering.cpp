@@ -538,7 +538,41 @@ void AddRowsByLabel(const Stored& b, const std::vector<int>& labels, Eigen::Inde
 }
 
 template <typename Stored>
-KMeansResult KMeans(const Stored& b, const Eigen::MatrixXd& initialCentres, int maxIterations, const RowShare* share)
+LabelMeans MeansByLabel(const Stored& b, const std::vector<int>& labels, Eigen::Index k, const RowShare* share)
+{
+  // Each column summed down the rows (the matrix is column-major).
+  LabelMeans out;
+  out.Means = Eigen::MatrixXd::Zero(k, b.cols());
+  out.Counts.assign(static_cast<std::size_t>(k), 0);
+  for (Eigen::Index i = 0; i < b.rows(); ++i)
+  {
+    ++out.Counts[labels[i]];
+  }
+  ForEachRange(b.cols(), SumColumns,
+    [&](Eigen::Index first, Eigen::Index count) { AddRowsByLabel(b, labels, first, count, out.Means); });
+  if (share)
+  {
+    SumOver(*share->Comm, out.Means);
+    std::vector<double> all(out.Counts.begin(), out.Counts.end());
+    share->Comm->Sum(all.data(), all.size());
+    std::copy(all.begin(), all.end(), out.Counts.begin());
+  }
+  for (Eigen::Index j = 0; j < k; ++j)
+  {
+    if (out.Counts[j] > 0)
+    {
+      out.Means.row(j) /= static_cast<double>(out.Counts[j]);
+    }
+  }
+  return out;
+}
+
+template LabelMeans MeansByLabel(const Eigen::MatrixXd&, const std::vector<int>&, Eigen::Index, const RowShare*);
+template LabelMeans MeansByLabel(const Eigen::MatrixXf&, const std::vector<int>&, Eigen::Index, const RowShare*);
+
+template <typename Stored>
+KMeansResult KMeans(const Stored& b, const Eigen::MatrixXd& initialCentres, int maxIterations, const RowShare* share,
+  std::int64_t settledMoves)
 {
   Communicator* comm = share ? share->Comm : nullptr;
   KMeansResult r;
@@ -576,46 +610,31 @@ KMeansResult KMeans(const Stored& b, const Eigen::MatrixXd& initialCentres, int 
       });
     // Summed in row order whatever the threads.
     double objective = 0.0;
-    bool changed = false;
+    double movedRows = 0.0;
     for (std::size_t i = 0; i < distances.size(); ++i)
     {
       objective += distances[i];
-      changed = changed || moved[i];
+      movedRows += moved[i];
     }
     if (comm)
     {
-      double flags[2] = { objective, changed ? 1.0 : 0.0 };
-      comm->Sum(flags, 2);
-      objective = flags[0];
-      changed = flags[1] > 0.0;
+      double sums[2] = { objective, movedRows };
+      comm->Sum(sums, 2);
+      objective = sums[0];
+      movedRows = sums[1];
     }
     r.Objective.push_back(objective);
-    if (!changed)
+    if (movedRows <= static_cast<double>(settledMoves))
     {
       break;
     }
-    // eq. 2.19: centres become the means of their clusters, each column
-    // summed down the rows (the matrix is column-major).
-    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, b.cols());
-    std::vector<std::int64_t> counts(static_cast<std::size_t>(k), 0);
-    for (Eigen::Index i = 0; i < b.rows(); ++i)
-    {
-      ++counts[r.Labels[i]];
-    }
-    ForEachRange(b.cols(), SumColumns,
-      [&](Eigen::Index first, Eigen::Index count) { AddRowsByLabel(b, r.Labels, first, count, sums); });
-    if (comm)
-    {
-      SumOver(*comm, sums);
-      std::vector<double> all(counts.begin(), counts.end());
-      comm->Sum(all.data(), all.size());
-      std::copy(all.begin(), all.end(), counts.begin());
-    }
+    // eq. 2.19: centres become the means of their clusters.
+    const LabelMeans means = MeansByLabel(b, r.Labels, k, share);
     for (Eigen::Index j = 0; j < k; ++j)
     {
-      if (counts[j] > 0)
+      if (means.Counts[j] > 0)
       {
-        r.Centres.row(j) = sums.row(j) / static_cast<double>(counts[j]);
+        r.Centres.row(j) = means.Means.row(j);
       }
     }
   }
@@ -626,8 +645,8 @@ template std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXd&, in
   const std::function<void(double)>&, const RowShare*);
 template std::vector<std::int64_t> SubtractiveCentres(const Eigen::MatrixXf&, int, const SubtractiveOptions&,
   const std::function<void(double)>&, const RowShare*);
-template KMeansResult KMeans(const Eigen::MatrixXd&, const Eigen::MatrixXd&, int, const RowShare*);
-template KMeansResult KMeans(const Eigen::MatrixXf&, const Eigen::MatrixXd&, int, const RowShare*);
+template KMeansResult KMeans(const Eigen::MatrixXd&, const Eigen::MatrixXd&, int, const RowShare*, std::int64_t);
+template KMeansResult KMeans(const Eigen::MatrixXf&, const Eigen::MatrixXd&, int, const RowShare*, std::int64_t);
 
 std::vector<std::int64_t> RandomCentres(std::int64_t numberOfPoints, int clusters, std::uint64_t seed)
 {

@@ -60,13 +60,27 @@ struct KMeansResult
   int Iterations = 0;
 };
 
-/// K-means (eq. 2.16-2.19) from the given centre rows, until no label changes
-/// (or maxIterations). An emptied cluster keeps its previous centre.
+/// K-means (eq. 2.16-2.19) from the given centre rows, until no more than
+/// settledMoves rows (of all processes) change cluster in an iteration, or
+/// maxIterations. An emptied cluster keeps its previous centre.
 /// With a share (collective): this process's rows, their labels; the
 /// centres and the objective are the whole matrix's.
 /// Stored: as SubtractiveCentres's.
 template <typename Stored>
 KMeansResult KMeans(const Stored& trajectories, const Eigen::MatrixXd& initialCentres, int maxIterations = 200,
+  const RowShare* share = nullptr, std::int64_t settledMoves = 0);
+
+struct LabelMeans
+{
+  Eigen::MatrixXd Means;             // K x 3N_f; a row of no member is zero
+  std::vector<std::int64_t> Counts;  // members of each label
+};
+
+/// The mean trajectory of each label's rows (eq. 2.19), labels within 0..K-1.
+/// With a share (collective): this process's rows and labels, the means and
+/// counts the whole matrix's.
+template <typename Stored>
+LabelMeans MeansByLabel(const Stored& trajectories, const std::vector<int>& labels, Eigen::Index k,
   const RowShare* share = nullptr);
 
 /// A deterministic pseudo-random choice of K distinct vertex indices.

@@ -294,6 +294,10 @@ RateOutcome EncodeToTarget(
   const SequenceEncoder encoder(sequence, analysed, [&](double p) { if (progress) progress(0.3 * p); });
   const ErrorSummary spreads = SpreadsOf(sequence.Trajectories);
   RateOutcome out;
+  if (options.Codec == Method::SCPCA)
+  {
+    out.PointClusters = encoder.PointClusters();
+  }
   // Each trial's file and its errors, by rate: the chosen one is the final
   // file (without corrections).
   std::map<std::pair<double, int>, std::pair<EncodedFile, ErrorSummary>> trials;
@@ -426,6 +430,8 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   const bool sameCells = block.ContinuesPreviousCells && block.NumberOfPoints == PreviousPoints && cells == PreviousCells;
   PreviousPoints = block.NumberOfPoints;
   PreviousCells = cells;
+  Options.Clustered.SeedLabels = sameCells ? std::move(PreviousClusters) : std::vector<int>{};
+  PreviousClusters.clear();
   RateOutcome r;
   if (block.NumberOfPoints == 0)
   {
@@ -445,6 +451,7 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   Total.File.CorrectionBytes += r.File.CorrectionBytes;
   AddPartOutcome(Total, r, "block " + std::to_string(Files.size()));
   Errors.push_back(r.Errors);
+  PreviousClusters = std::move(r.PointClusters);
   // Encoded (and measured) as a file of its own, then joined referring to the cells before it.
   Files.push_back(sameCells ? WithPreviousCells(r.File.File) : std::move(r.File.File));
   VertexFramesAdded += block.NumberOfPoints * block.NumberOfFrames();

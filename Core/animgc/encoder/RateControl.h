@@ -35,6 +35,9 @@ struct RateOutcome : RateChoice
   EncodedFile File;
   std::int64_t VertexFrames = 0; // of the sequence the file holds
   ErrorSummary Errors; // of the decoded final file
+  /// S-CPCA: the points' clusters, which the next window of the same
+  /// points starts its K-means from (BlockStreamEncoder); else empty.
+  std::vector<int> PointClusters;
 };
 
 /// Adds the outcome of a part of a file (a block's, an object's) to the
@@ -96,7 +99,8 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
 /// holds for the whole sequence, and is tighter where the range seen up to
 /// a block is smaller than the whole. A window that continues the previous
 /// block's mesh (Sequence::ContinuesPreviousCells, its digest checked)
-/// refers to that block's cells (TPRV). Not for M-OPCA and G-PCA, which code all blocks
+/// refers to that block's cells (TPRV) and, with S-CPCA, starts from its
+/// clusters (ClusteredSettings::SeedLabels). Not for M-OPCA and G-PCA, which code all blocks
 /// together (InputError).
 class BlockStreamEncoder
 {
@@ -122,6 +126,7 @@ private:
   double Largest = -1.0; // vertex-frames of the largest block so far
   std::int64_t PreviousPoints = -1;   // of the block added last
   std::uint64_t PreviousCells = 0;    // its CellsDigest
+  std::vector<int> PreviousClusters;  // its RateOutcome::PointClusters
 };
 
 } // namespace animgc

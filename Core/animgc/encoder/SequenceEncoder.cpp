@@ -162,6 +162,12 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   stage(1.0);
 }
 
+std::vector<int> SequenceEncoder::PointClusters() const
+{
+  int clusters = 0;
+  return Analysis ? Analysis->PointClusters(clusters) : std::vector<int>{};
+}
+
 std::vector<std::int64_t> SequenceEncoder::ComponentsAt(const Rate& rate) const
 {
   return Analysis ? Analysis->ComponentsAt(rate) : std::vector<std::int64_t>{};

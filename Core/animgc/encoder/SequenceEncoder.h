@@ -61,6 +61,9 @@ public:
   /// keep the same ones at the same bits make the same geometry. Empty
   /// where that is not known (SVD, no geometry coded).
   std::vector<std::int64_t> ComponentsAt(const Rate& rate) const;
+  /// The points' clusters of a clustered method's analysis (PCA: one of
+  /// every point); empty when no geometry is coded.
+  std::vector<int> PointClusters() const;
   const Sequence& Input() const { return Source; }
   /// Whether the points are a reference plus a displacement array (PREF).
   bool PointsFromArray() const { return FromArray; }

@@ -315,6 +315,27 @@ void DropUnselectable(PrincipalTrajectories& pca, const ClusteredSettings& s)
     pca.Basis = pca.Basis.leftCols(kept).eval();
   }
 }
+
+/// A seeded K-means stops when fewer than this share of the points (1 in
+/// SeededSettledShare) changes cluster.
+constexpr Eigen::Index SeededSettledShare = 1000;
+
+/// S-CPCA's centres from a previous clustering of the same rows (SeedLabels):
+/// its clusters' means on these trajectories; none (zero rows) when there is
+/// no usable one.
+template <typename Stored>
+Eigen::MatrixXd SeedCentres(const Stored& b, const ClusteredSettings& s, int k, const RowShare* share)
+{
+  const bool labelsEveryRow = static_cast<Eigen::Index>(s.SeedLabels.size()) == b.rows() &&
+    std::all_of(s.SeedLabels.begin(), s.SeedLabels.end(), [k](int label) { return label >= 0 && label < k; });
+  if (s.Method != Clusterer::Subtractive || share || !labelsEveryRow)
+  {
+    return {};
+  }
+  LabelMeans seeded = MeansByLabel(b, s.SeedLabels, k);
+  const bool noneEmpty = std::all_of(seeded.Counts.begin(), seeded.Counts.end(), [](std::int64_t n) { return n > 0; });
+  return noneEmpty ? std::move(seeded.Means) : Eigen::MatrixXd();
+}
 }
 
 template <typename Stored>
@@ -367,13 +388,21 @@ ClusterModel AnalyzeClusters(
   }
   const int k = static_cast<int>(std::min<Eigen::Index>(s.Clusters, allRows));
   ClusterModel model;
-  std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive
-    ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { ReportProgress(progress, 0.3 * p); }, share)
-    : RandomCentres(allRows, k, s.RandomSeed);
+  Eigen::MatrixXd centres = SeedCentres(b, s, k, share);
+  const bool seeded = centres.rows() > 0;
+  if (!seeded)
+  {
+    std::vector<std::int64_t> seeds = s.Method == Clusterer::Subtractive
+      ? SubtractiveCentres(b, k, s.Subtractive, [&progress](double p) { ReportProgress(progress, 0.3 * p); }, share)
+      : RandomCentres(allRows, k, s.RandomSeed);
+    centres = share ? WholeRows(b, *share, seeds) : Rows(b, seeds);
+  }
   ReportProgress(progress, 0.3);
   // Both start from the nearest-centre assignment around the seed trajectories.
-  const KMeansResult kmeans = KMeans(b, share ? WholeRows(b, *share, seeds) : Rows(b, seeds),
-    s.Method == Clusterer::Subtractive ? s.MaxIterations : 1, share);
+  // From a previous window's clusters, the labels settle within a few
+  // iterations and then a few points trade places for many more.
+  const KMeansResult kmeans = KMeans(b, centres, s.Method == Clusterer::Subtractive ? s.MaxIterations : 1, share,
+    seeded ? allRows / SeededSettledShare : 0);
   model.Labels = kmeans.Labels;
   model.Iterations = kmeans.Iterations;
   ReportProgress(progress, 0.5);

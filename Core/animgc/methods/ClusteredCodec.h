@@ -43,6 +43,11 @@ struct ClusteredSettings
   int MaxIterations = 30;
   double Tolerance = 1e-3;         // CPCA: relative change of the mean reconstruction error
   std::vector<int> Labels;         // Fixed: the cluster of each vertex, 0 .. K-1 (K is then ignored)
+  // Subtractive, serial: a previous clustering of the same points (the
+  // window before, of the same mesh) that K-means starts from, in place of
+  // subtractive centres; ignored unless it labels every row with 0 .. K-1
+  // and leaves no cluster empty.
+  std::vector<int> SeedLabels;
   // The rates the analysis will be encoded at, so that each cluster keeps
   // only the basis vectors they can select: those that reach KeptEnergy
   // percent, and at least KeptComponents. The default keeps them all (an
