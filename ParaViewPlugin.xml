@@ -286,7 +286,9 @@
           error targets hold in every window, so for the whole file.
           0 (default): the most frames that fit MemoryBudget; the whole
           sequence (one block, as without windows) when it fits. Not used by
-          M-OPCA and G-PCA, which code every block together.
+          M-OPCA and G-PCA, which code every block together. A parallel write
+          (pvbatch, pvserver) windows each process's piece with this setting
+          alone: MemoryBudget is not applied there.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MemoryBudget"

@@ -187,7 +187,123 @@ RateOutcome FrameCollector::Compress(vtkAnimGCCompressionSettings* settings, con
 DistributedEncoding FrameCollector::CompressPieces(
   vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress, SequencePiece* finished)
 {
-  return bridge::CompressPieces(*Piece, Error, settings, comm, progress, finished);
+  if (!Windows)
+  {
+    return bridge::CompressPieces(*Piece, Error, settings, comm, progress, finished);
+  }
+  if (!Windows->Failed.empty())
+  {
+    throw InputError(Windows->Failed); // every process has it
+  }
+  EncodePieceWindow(); // reports as the windows before it did, not by progress
+  if (!Windows->Failed.empty())
+  {
+    throw InputError(Windows->Failed);
+  }
+  DistributedEncoding total = std::move(Windows->Total);
+  double bytes = 0.0;
+  if (comm.Rank() == 0)
+  {
+    total.File.File = JoinBlockFiles(Windows->Files);
+    bytes = static_cast<double>(total.File.File.size());
+  }
+  comm.Sum(&bytes, 1);
+  total.FileBytes = static_cast<std::uint64_t>(bytes);
+  Windows.reset();
+  return total;
+}
+
+void FrameCollector::StartPieceWindows(
+  std::int64_t steps, vtkAnimGCCompressionSettings* settings, Communicator& comm, const ProgressCallback& progress)
+{
+  this->Start(steps, settings, true, progress);
+  const std::int64_t frames = OptionsOf(settings).Windows.FramesPerWindow;
+  if (frames > 0 && frames < steps)
+  {
+    Windows.emplace();
+    Windows->Comm = &comm;
+    Windows->Settings = settings;
+    Windows->Frames = frames;
+    Piece.emplace(frames);
+  }
+}
+
+void FrameCollector::PieceStepDone()
+{
+  if (!Windows)
+  {
+    return;
+  }
+  ++StepsRead;
+  ReportStreaming();
+  if (StepsRead < Steps && StepsRead % Windows->Frames == 0)
+  {
+    EncodePieceWindow();
+    Piece.emplace(std::min(Windows->Frames, Steps - StepsRead));
+  }
+}
+
+void FrameCollector::EncodePieceWindow()
+{
+  PieceWindows& w = *Windows;
+  if (!w.Failed.empty())
+  {
+    return; // every process skips it: the failure was agreed
+  }
+  const std::int64_t first = w.Total.NumberOfFrames;
+  DistributedEncoding window;
+  try
+  {
+    window = bridge::CompressPieces(*Piece, Error, w.Settings, *w.Comm,
+      [&](double p)
+      {
+        EncodedShare = (static_cast<double>(first) + p * static_cast<double>(w.Frames)) / static_cast<double>(Steps);
+        ReportStreaming();
+      });
+  }
+  catch (const InputError& e)
+  {
+    // CompressPieces agrees on its errors, so every process is here.
+    w.Failed = "the window of steps " + std::to_string(first) + " on: " + e.what();
+    return;
+  }
+  if (w.Comm->Rank() == 0)
+  {
+    Bytes topology;
+    for (const Chunk& c : ParseContainer(window.File.File))
+    {
+      if (c.Type == chunk::Topology)
+      {
+        topology.assign(c.Payload, c.Payload + c.Size);
+      }
+    }
+    // Equal TOPO payloads are equal cells in the same point order.
+    const bool sameCells = !w.Files.empty() && topology == w.PreviousTopology;
+    w.Files.push_back(sameCells ? WithPreviousCells(window.File.File) : std::move(window.File.File));
+    w.PreviousTopology = std::move(topology);
+  }
+  DistributedEncoding& total = w.Total;
+  if (total.NumberOfFrames == 0)
+  {
+    total.Rate = window.Rate; // the first window is one of the largest
+    total.NumberOfPoints = window.NumberOfPoints;
+  }
+  else
+  {
+    total.Rate.Met = total.Rate.Met && window.Rate.Met;
+    total.Rate.Evaluations += window.Rate.Evaluations;
+    if (!window.Rate.Note.empty())
+    {
+      total.Rate.Note += (total.Rate.Note.empty() ? "" : "; ") +
+        ("block " + std::to_string(w.Files.size() - 1) + ": " + window.Rate.Note);
+    }
+  }
+  total.NumberOfFrames += window.NumberOfFrames;
+  total.File.GeometryBytes += window.File.GeometryBytes;
+  total.File.Components += window.File.Components;
+  total.File.CorrectedVertices += window.File.CorrectedVertices;
+  total.FileRows = std::move(window.FileRows);
+  total.Stored = std::move(window.Stored);
 }
 
 void FrameCollector::Reset()
@@ -200,6 +316,7 @@ void FrameCollector::Reset()
   Steps = StepsRead = 0;
   EncodedShare = 0.0;
   Piece.reset();
+  Windows.reset();
   Error.clear();
   Skipped.clear();
   StructureFlattened = false;

@@ -70,8 +70,8 @@ public:
   bool Appending() const { return Appender.has_value(); }
   /// The windows appended to the file so far.
   std::size_t WindowsAppended() const { return Appender ? Appender->Blocks() : 0; }
-  /// Whether the frames are encoded window by window as they come.
-  bool Streaming() const { return Builder && Builder->Streaming(); }
+  /// Whether the frames are encoded window by window as they come (serial or parallel).
+  bool Streaming() const { return (Builder && Builder->Streaming()) || Windows; }
   /// Adds the next frame (a parallel run after an error: nothing); throws what is wrong with it.
   void Add(const FlatInput& frame, double time, const ArrayExclusions& excluded);
   /// A parallel run keeps its first error until the sweep's end.
@@ -82,8 +82,21 @@ public:
   RateOutcome Compress(vtkAnimGCCompressionSettings* settings, const ProgressCallback& progress,
     std::vector<std::vector<std::int64_t>>& pointFromFile);
   /// Parallel, collective: the pieces encoded (CompressPieces), the kept error agreed on first.
+  /// With windows (StartPieceWindows): the last window encoded, then the
+  /// windows joined on rank 0 (TPRV where a window's cells are the one
+  /// before's); the figures are the whole file's.
   DistributedEncoding CompressPieces(vtkAnimGCCompressionSettings* settings, Communicator& comm,
     const ProgressCallback& progress, SequencePiece* finished = nullptr);
+  /// Parallel, at the sweep's first step, instead of Start: with the
+  /// settings' FramesPerWindow below the step count, each process holds a
+  /// window of its piece; every process calls PieceStepDone after each step
+  /// (whatever the step gave), which encodes a full window (collective) and
+  /// keeps its bytes on rank 0. Without FramesPerWindow: Start's one piece
+  /// (the MemoryBudget is not applied: it would choose per process).
+  void StartPieceWindows(std::int64_t steps, vtkAnimGCCompressionSettings* settings, Communicator& comm,
+    const ProgressCallback& progress = {});
+  /// Collective with windows (see StartPieceWindows); otherwise nothing.
+  void PieceStepDone();
   void Reset();
   std::vector<std::string> Skipped; // arrays that cannot be stored (AddFrame's)
   bool StructureFlattened = false;  // a parallel run kept a tree's leaves as one mesh
@@ -101,6 +114,19 @@ private:
   void ReportStreaming() const;
   std::optional<PieceCollector> Piece;
   std::string Error;
+  /// A parallel run's windows (StartPieceWindows).
+  struct PieceWindows
+  {
+    Communicator* Comm = nullptr;
+    vtkAnimGCCompressionSettings* Settings = nullptr;
+    std::int64_t Frames = 0;        // per window
+    std::vector<Bytes> Files;       // rank 0: each window's file, TPRV swapped in
+    Bytes PreviousTopology;         // rank 0: the TOPO payload of the window before
+    DistributedEncoding Total;      // the figures of the windows so far
+    std::string Failed;             // the agreed error of a window's encode: the later ones are skipped
+  };
+  std::optional<PieceWindows> Windows;
+  void EncodePieceWindow();
 };
 
 } // namespace bridge

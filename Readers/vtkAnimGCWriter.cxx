@@ -41,6 +41,7 @@ struct vtkAnimGCWriter::Internals
   std::int64_t StepsAppended = 0;
   std::size_t WindowsAppended = 0;
   std::string AppendingTo; // the file the steps go to
+  std::optional<animgc::bridge::ControllerCommunicator> Comm; // parallel: the windows' collectives during the sweep
 };
 
 vtkAnimGCWriter::vtkAnimGCWriter()
@@ -194,8 +195,16 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   if (in.Sweep.Index() == 0 && !in.Sweep.Retried())
   {
     // A sequence coded window by window is encoded during the sweep.
-    in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, parallel,
-      [this](double share) { this->UpdateProgress(0.95 * share); });
+    const auto progress = [this](double share) { this->UpdateProgress(0.95 * share); };
+    if (parallel)
+    {
+      in.Comm.emplace(controller);
+      in.Frames.StartPieceWindows(static_cast<std::int64_t>(steps), this->Settings, *in.Comm, progress);
+    }
+    else
+    {
+      in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, false, progress);
+    }
     in.Dropped.clear();
     in.EmptySteps.clear();
     in.Reread.clear();
@@ -224,6 +233,17 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
       return stop(false);
     }
     in.Frames.KeepError(e.what());
+  }
+  if (parallel)
+  {
+    try
+    {
+      in.Frames.PieceStepDone(); // every process, every step: a full window is encoded together
+    }
+    catch (const std::exception& e)
+    {
+      in.Frames.KeepError(e.what());
+    }
   }
   if (!in.Frames.Streaming())
   {

@@ -5,7 +5,9 @@ serial frames up to float rounding, with the same KG error; the filter's
 figures are the serial filter's and each process shows its points'
 reconstruction; with PCA, S-CPCA, CPCA, SVD and OPCA; a rate or error target
 chooses the serial rate, a vertex error bound the serial corrections;
-unusable settings fail on every process without a file."""
+unusable settings fail on every process without a file; with
+FramesPerWindow each process holds a window of its piece and the file is
+the serial windowed file's blocks."""
 import os
 import re
 import unittest
@@ -13,6 +15,7 @@ import unittest
 import json
 
 import numpy as np
+import animgc
 import animgc_test
 from animgc_tools import collection, series
 from paraview import simple
@@ -36,7 +39,7 @@ writer.Method = method
 for setting in extra:
     if "=" in setting:
         name, value = setting.split("=")
-        setattr(writer, name, float(value))
+        setattr(writer, name, int(value) if value.isdigit() else float(value))
 writer.UpdatePipeline()
 writer.UpdatePropertyInformation()
 print("RANK %d BPVF %.17g" % (rank, writer.GetProperty("AchievedBitsPerVertexFrame").GetElement(0)))
@@ -133,6 +136,44 @@ class Writer(unittest.TestCase):
         self.assertAlmostEqual(kg_error(original, parallel), kg_error(original, serial), delta=1e-9)
         self.assertGreater(kg_error(original, serial), 0.0)
 
+    def test_two_processes_write_windows_of_their_pieces(self):
+        # Windows of 50 of the cow's 204 steps: five blocks, the later four
+        # referring to the first's cells, as the serial writer's windows;
+        # PCA's windows are the serial ones up to float rounding, S-CPCA's
+        # cluster each window afresh (no seed in parallel) under the same target.
+        cow, partitioned = self.cow, self.partitioned
+        original = np.array([numpy_support.vtk_to_numpy(series.fetch(cow, t).GetPoints().GetData())
+                             for t in cow.TimestepValues]).astype(np.float64)
+        for method in ("PCA", "S-CPCA"):
+            with self.subTest(method=method):
+                serial_agc = os.path.join(WORK, "serial-windows-%s.agc" % method)
+                simple.SaveData(serial_agc, proxy=cow, Method=method, FramesPerWindow=50, TargetKGError=0.5)
+                parallel_agc = os.path.join(WORK, "parallel-windows-%s.agc" % method)
+                log = self.run_pvbatch(partitioned, parallel_agc, method, "FramesPerWindow=50", "TargetKGError=0.5")
+                layout = animgc.info(parallel_agc)
+                self.assertEqual([b["frames"] for b in layout["blocks"]], [50, 50, 50, 50, 4])
+                kinds = [c["type"] for c in layout["chunks"]]
+                self.assertEqual((kinds.count("TOPO"), kinds.count("TPRV")), (1, 4))
+                bpvf = [float(v) for v in re.findall(r"BPVF ([0-9.eE+-]+\d)", log)]
+                self.assertEqual(len(bpvf), 2, log)
+                for value in bpvf:
+                    self.assertAlmostEqual(value, 8.0 * os.path.getsize(parallel_agc) / (2904 * 204), places=12)
+                serial, serial_cells, serial_times = frames(serial_agc)
+                parallel, parallel_cells, parallel_times = frames(parallel_agc)
+                self.assertEqual(parallel_times, serial_times)
+                np.testing.assert_array_equal(parallel_cells, serial_cells)
+                error = kg_error(original, parallel)
+                self.assertGreater(error, 0.0)
+                if method == "S-CPCA":
+                    # Other clusters, the same target per window: close to the serial file.
+                    self.assertLess(abs(error / kg_error(original, serial) - 1.0), 0.05)
+                    self.assertLess(abs(os.path.getsize(parallel_agc) / os.path.getsize(serial_agc) - 1.0), 0.05)
+                else:
+                    self.assertAlmostEqual(error, kg_error(original, serial), delta=1e-9)
+                    self.assertEqual(os.path.getsize(parallel_agc), os.path.getsize(serial_agc))
+                    extent = np.ptp(original.reshape(-1, 3), axis=0).max()
+                    self.assertLess(np.abs(parallel - serial).max(), 1e-6 * extent)
+
     def test_a_target_chooses_the_serial_rate_in_two_processes(self):
         # The serial writer's search, with its trials measured over the two pieces.
         for method, target in (("PCA", "TargetKGError=0.5"), ("S-CPCA", "TargetBitsPerVertexFrame=3"),
@@ -142,7 +183,7 @@ class Writer(unittest.TestCase):
                 serial_agc = os.path.join(WORK, "serial-target-%s.agc" % method)
                 writer = simple.CreateWriter(serial_agc, self.cow)
                 writer.Method = method
-                setattr(writer, name, float(value))
+                setattr(writer, name, int(value) if value.isdigit() else float(value))
                 writer.UpdatePipeline()
                 writer.UpdatePropertyInformation()
                 expected = (writer.GetProperty("SelectedEnergyThreshold").GetElement(0),
@@ -224,6 +265,13 @@ class Writer(unittest.TestCase):
         log = self.run_pvbatch(partitioned, bounded, "PCA", "MaxVertexError=1e-9")
         self.assertIn("is below what float32 coordinates of this size can hold", log)
         self.assertFalse(os.path.exists(bounded))
+        # A window's encode that fails stops every process at once; the later windows are not tried.
+        for args, message in ((("M-OPCA",), "not M-OPCA"), (("PCA", "without-ids"), "needs each piece's global point ids")):
+            windowed = os.path.join(WORK, "refused-windows.agc")
+            log = self.run_pvbatch(partitioned, windowed, *args, "FramesPerWindow=50")
+            self.assertIn("the window of steps 0 on: ", log)
+            self.assertIn(message, log)
+            self.assertFalse(os.path.exists(windowed))
 
 
 if __name__ == "__main__":
