@@ -19,19 +19,33 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 
 
+def sheet_points(v, side, t):
+    """The float32 points of the sheet's vertices v (indices into side x side) at time t."""
+    x = (v % side).astype(np.float64) / side
+    y = (v // side).astype(np.float64) / side
+    points = np.empty((len(v), 3), dtype=np.float32)
+    points[:, 0] = x + 0.02 * np.sin(6 * y + t)
+    points[:, 1] = y
+    points[:, 2] = 0.1 * np.sin(8 * x - 3 * t) * np.cos(5 * y + t) + 0.05 * x * y * np.sin(2 * t)
+    return points
+
+
+def sheet_triangles(side, rows):
+    """The triangles of the first `rows` rows of squares, numbered from the first row's first point."""
+    i, j = np.meshgrid(np.arange(side - 1), np.arange(rows))
+    a = (j * side + i).ravel()
+    b, c = a + 1, a + side
+    d = c + 1
+    return np.stack([np.stack([a, b, d], 1), np.stack([a, d, c], 1)], 1).reshape(-1, 3)
+
+
 def main():
     target, frames, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
     lzma = len(sys.argv) > 4 and sys.argv[4] == "lzma"
     side = int(np.sqrt(float(target)))
     os.makedirs(out, exist_ok=True)
     v = np.arange(side * side)
-    x = (v % side).astype(np.float64) / side
-    y = (v // side).astype(np.float64) / side
-    i, j = np.meshgrid(np.arange(side - 1), np.arange(side - 1))
-    a = (j * side + i).ravel()
-    b, c = a + 1, a + side
-    d = c + 1
-    triangles = np.stack([np.stack([a, b, d], 1), np.stack([a, d, c], 1)], 1).reshape(-1, 3)
+    triangles = sheet_triangles(side, side - 1)
     polys = vtkCellArray()
     polys.SetData(numpy_to_vtkIdTypeArray(np.arange(0, 3 * len(triangles) + 1, 3, dtype=np.int64), deep=1),
                   numpy_to_vtkIdTypeArray(triangles.ravel().astype(np.int64), deep=1))
@@ -39,11 +53,7 @@ def main():
     with open(os.path.join(out, "sheet.f32"), "wb") as dump:
         np.array([side * side, frames], dtype=np.uint64).tofile(dump)
         for f in range(frames):
-            t = 0.05 * f
-            points = np.empty((side * side, 3), dtype=np.float32)
-            points[:, 0] = x + 0.02 * np.sin(6 * y + t)
-            points[:, 1] = y
-            points[:, 2] = 0.1 * np.sin(8 * x - 3 * t) * np.cos(5 * y + t) + 0.05 * x * y * np.sin(2 * t)
+            points = sheet_points(v, side, 0.05 * f)
             points.tofile(dump)
             mesh = vtkPolyData()
             p = vtkPoints()
@@ -66,4 +76,5 @@ def main():
     print(side * side, frames)
 
 
-main()
+if __name__ == "__main__":
+    main()

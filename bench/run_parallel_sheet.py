@@ -18,9 +18,12 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# The sheet's formula is bench/make_sheet_pvd.py's (animgc_bench's Large).
+# The sheet is bench/make_sheet_pvd.py's (animgc_bench's Large).
 SHEET = r'''
+import sys
 import numpy as np
+sys.path.insert(0, BENCH)
+from make_sheet_pvd import sheet_points, sheet_triangles
 from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray
@@ -29,18 +32,10 @@ info = self.GetOutputInformation(0)
 piece, pieces = info.Get(sddp.UPDATE_PIECE_NUMBER()), info.Get(sddp.UPDATE_NUMBER_OF_PIECES())
 t = 0.05 * (info.Get(sddp.UPDATE_TIME_STEP()) if info.Has(sddp.UPDATE_TIME_STEP()) else 0.0)
 side = SIDE
-first, last = piece * (side - 1) // pieces, (piece + 1) * (side - 1) // pieces  # rows of triangles
+first, last = piece * (side - 1) // pieces, (piece + 1) * (side - 1) // pieces  # rows of squares
 v = np.arange(first * side, (last + 1) * side)
-x = (v % side).astype(np.float64) / side
-y = (v // side).astype(np.float64) / side
-points = np.empty((len(v), 3), dtype=np.float32)
-points[:, 0] = x + 0.02 * np.sin(6 * y + t)
-points[:, 1] = y
-points[:, 2] = 0.1 * np.sin(8 * x - 3 * t) * np.cos(5 * y + t) + 0.05 * x * y * np.sin(2 * t)
-i, j = np.meshgrid(np.arange(side - 1), np.arange(last - first))
-a = (j * side + i).ravel()
-b, c = a + 1, a + side
-triangles = np.stack([np.stack([a, b, c + 1], 1), np.stack([a, c + 1, c], 1)], 1).reshape(-1, 3)
+points = sheet_points(v, side, t)
+triangles = sheet_triangles(side, last - first)
 polys = vtkCellArray()
 polys.SetData(numpy_to_vtkIdTypeArray(np.arange(0, 3 * len(triangles) + 1, 3, dtype=np.int64), deep=1),
               numpy_to_vtkIdTypeArray(triangles.ravel().astype(np.int64), deep=1))
@@ -73,7 +68,7 @@ def worker(points, frames, window, out, threads):
     rank = vtkProcessModule.GetProcessModule().GetPartitionId()
     side = int(points ** 0.5)
     source = simple.ProgrammableSource(OutputDataSetType="vtkPolyData")
-    source.Script = SHEET.replace("SIDE", str(side))
+    source.Script = SHEET.replace("SIDE", str(side)).replace("BENCH", repr(os.path.join(ROOT, "bench")))
     source.ScriptRequestInformation = INFORMATION.replace("FRAMES", str(frames))
     writer = simple.CreateWriter(out, source)
     writer.Method = "S-CPCA"
