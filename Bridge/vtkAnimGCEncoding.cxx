@@ -251,13 +251,14 @@ void FrameCollector::EncodePieceWindow()
     return; // every process skips it: the failure was agreed
   }
   const std::int64_t first = w.Total.NumberOfFrames;
+  const std::int64_t frames = std::min(w.Frames, Steps - first);
   DistributedEncoding window;
   try
   {
     window = bridge::CompressPieces(*Piece, Error, w.Settings, *w.Comm,
       [&](double p)
       {
-        EncodedShare = (static_cast<double>(first) + p * static_cast<double>(w.Frames)) / static_cast<double>(Steps);
+        EncodedShare = (static_cast<double>(first) + p * static_cast<double>(frames)) / static_cast<double>(Steps);
         ReportStreaming();
       });
   }
@@ -283,25 +284,16 @@ void FrameCollector::EncodePieceWindow()
     w.PreviousTopology = std::move(topology);
   }
   DistributedEncoding& total = w.Total;
-  if (total.NumberOfFrames == 0)
+  if (first == 0)
   {
-    total.Rate = window.Rate; // the first window is one of the largest
+    // The first window's rate: it is one of the largest (BlockStreamEncoder reports the largest block's).
+    total.Rate.EnergyThreshold = window.Rate.EnergyThreshold;
+    total.Rate.QuantizationBits = window.Rate.QuantizationBits;
     total.NumberOfPoints = window.NumberOfPoints;
   }
-  else
-  {
-    total.Rate.Met = total.Rate.Met && window.Rate.Met;
-    total.Rate.Evaluations += window.Rate.Evaluations;
-    if (!window.Rate.Note.empty())
-    {
-      total.Rate.Note += (total.Rate.Note.empty() ? "" : "; ") +
-        ("block " + std::to_string(w.Files.size() - 1) + ": " + window.Rate.Note);
-    }
-  }
+  AddPartOutcome(total.Rate, total.File, window.Rate, window.File, "block " + std::to_string(first / w.Frames));
   total.NumberOfFrames += window.NumberOfFrames;
   total.File.GeometryBytes += window.File.GeometryBytes;
-  total.File.Components += window.File.Components;
-  total.File.CorrectedVertices += window.File.CorrectedVertices;
   total.FileRows = std::move(window.FileRows);
   total.Stored = std::move(window.Stored);
 }

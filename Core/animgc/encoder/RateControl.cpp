@@ -474,13 +474,19 @@ RateOutcome BlockStreamEncoder::Finish()
 
 void AddPartOutcome(RateOutcome& total, const RateOutcome& part, const std::string& label)
 {
-  total.File.Components += part.File.Components;
-  total.File.CorrectedVertices += part.File.CorrectedVertices;
-  total.Evaluations += part.Evaluations;
-  total.Met = total.Met && part.Met;
-  if (!part.Note.empty())
+  AddPartOutcome(total, total.File, part, part.File, label);
+}
+
+void AddPartOutcome(RateChoice& totalRate, EncodedFile& totalFile, const RateChoice& partRate,
+  const EncodedFile& partFile, const std::string& label)
+{
+  totalFile.Components += partFile.Components;
+  totalFile.CorrectedVertices += partFile.CorrectedVertices;
+  totalRate.Evaluations += partRate.Evaluations;
+  totalRate.Met = totalRate.Met && partRate.Met;
+  if (!partRate.Note.empty())
   {
-    total.Note += (total.Note.empty() ? "" : "; ") + (label + ": " + part.Note);
+    totalRate.Note += (totalRate.Note.empty() ? "" : "; ") + (label + ": " + partRate.Note);
   }
 }
 

@@ -44,6 +44,9 @@ struct RateOutcome : RateChoice
 /// whole file's: components, corrected vertices, evaluations, whether the
 /// target was met, and the part's note under its label.
 void AddPartOutcome(RateOutcome& total, const RateOutcome& part, const std::string& label);
+/// The same for a rate and a file held apart (a parallel run's DistributedEncoding).
+void AddPartOutcome(RateChoice& totalRate, EncodedFile& totalFile, const RateChoice& partRate,
+  const EncodedFile& partFile, const std::string& label);
 
 /// The figures of an outcome's file.
 FileFigures FiguresOf(const RateOutcome& outcome);
