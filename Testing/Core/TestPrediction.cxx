@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <numeric>
 #include <random>
 
 using namespace animgc;
@@ -164,6 +166,75 @@ TEST(Prediction, ClustersPredictFromTheirOwnMembersOnly)
     EXPECT_EQ(DecodeLevelColumns(coded.data(), coded.size(), 1, levels.size(), 10, LevelCoding{ &c, false }, "test")[0],
       levels);
   }
+}
+
+namespace
+{
+void ExpectSamePlans(const PredictionPlan& a, const PredictionPlan& b)
+{
+  ASSERT_EQ(a.Clusters.size(), b.Clusters.size());
+  for (std::size_t j = 0; j < a.Clusters.size(); ++j)
+  {
+    EXPECT_EQ(a.Clusters[j].Order, b.Clusters[j].Order);
+    EXPECT_EQ(a.Clusters[j].TermOffsets, b.Clusters[j].TermOffsets);
+    EXPECT_EQ(a.Clusters[j].Terms, b.Clusters[j].Terms);
+    EXPECT_EQ(a.Clusters[j].NeighbourOffsets, b.Clusters[j].NeighbourOffsets);
+    EXPECT_EQ(a.Clusters[j].Neighbours, b.Clusters[j].Neighbours);
+  }
+}
+} // namespace
+
+TEST(Prediction, ATriangleMeshPlansAsItsMeshGraphDoes)
+{
+  // Triangles alone take a shorter way to their neighbours than the mesh
+  // graph of any cells; a vertex cell (no edge, no triangle) sends the same
+  // triangles the graph's way. Shuffled point numbers and three clusters.
+  const int nx = 23, ny = 17, points = nx * ny;
+  std::vector<std::int64_t> shuffled(points);
+  std::iota(shuffled.begin(), shuffled.end(), 0);
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(7));
+  Topology triangles = test::GridTriangles(nx, ny);
+  for (std::int64_t& id : triangles.Lists[2].Connectivity)
+  {
+    id = shuffled[static_cast<std::size_t>(id)];
+  }
+  Topology withVertex = triangles;
+  withVertex.Lists[0].Connectivity = { 0 };
+  withVertex.Lists[0].Offsets = { 0, 1 };
+  std::vector<int> labels(points);
+  std::mt19937 rng(11);
+  for (int& label : labels)
+  {
+    label = static_cast<int>(rng() % 3);
+  }
+  ExpectSamePlans(PredictionPlan(PredictionMesh(triangles, points), labels, 3),
+    PredictionPlan(PredictionMesh(withVertex, points), labels, 3));
+  // The same triangles as VTK_TRIANGLE cells of an unstructured grid.
+  Topology grid;
+  grid.Kind = DatasetKind::UnstructuredGrid;
+  grid.Lists = { triangles.Lists[2] };
+  grid.CellTypes.assign(static_cast<std::size_t>(grid.Lists[0].NumberOfCells()), 5);
+  ExpectSamePlans(PredictionPlan(PredictionMesh(grid, points), labels, 3),
+    PredictionPlan(PredictionMesh(withVertex, points), labels, 3));
+}
+
+TEST(Prediction, ADegenerateTrianglesEdgeStillJoinsItsPoints)
+{
+  // (2, 2, 3) has no area but joins 2 and 3, as the mesh graph's edges say:
+  // 3 is reached from 2 and predicts from it as its neighbour.
+  Topology cells;
+  cells.Lists.resize(4);
+  cells.Lists[2].Connectivity = { 0, 1, 2, 2, 2, 3 };
+  cells.Lists[2].Offsets = { 0, 3, 6 };
+  const PredictionMesh mesh(cells, 4);
+  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  ASSERT_EQ(plan.Order, (std::vector<std::int64_t>{ 0, 1, 2, 3 }));
+  EXPECT_EQ(std::vector<std::int64_t>(plan.Neighbours.begin() + plan.NeighbourOffsets[3],
+              plan.Neighbours.begin() + plan.NeighbourOffsets[4]),
+    (std::vector<std::int64_t>{ 2 }));
+  // Its prediction is 2's level alone (no parallelogram through the degenerate one).
+  ASSERT_EQ(plan.TermOffsets[4] - plan.TermOffsets[3], 1);
+  EXPECT_EQ(plan.Terms[static_cast<std::size_t>(plan.TermOffsets[3])], (std::array<std::int64_t, 3>{ 2, 2, 2 }));
 }
 
 TEST(Prediction, TimeExtrapolationPredictsLinearMotionExactly)

@@ -1,8 +1,10 @@
 #include "animgc/methods/CoefficientPrediction.h"
 
 #include "animgc/Errors.h"
+#include "animgc/analysis/MeshGraph.h"
 #include "animgc/coding/Quantizer.h"
 #include "animgc/coding/RangeCoder.h"
+#include "animgc/parallel/Threads.h"
 
 #include <algorithm>
 #include <cmath>
@@ -131,15 +133,92 @@ double ResidualCost(std::int64_t residual)
 }
 } // namespace
 
+namespace
+{
+/// The triangles of cells that are all triangles (polygons of three points
+/// in a vtkPolyData, VTK_TRIANGLE cells in an unstructured grid), none
+/// degenerate and every corner a point; nothing otherwise. Their mesh
+/// graph is then the triangles' edges alone.
+std::optional<std::vector<std::array<std::int64_t, 3>>> PlainTriangles(const Topology& cells, std::int64_t points)
+{
+  constexpr int VtkTriangle = 5;
+  const CellList* list = nullptr;
+  if (cells.Kind == DatasetKind::PolyData)
+  {
+    // Vertices, lines, polygons, strips (BuildMeshGraph reads these four).
+    for (std::size_t l = 0; l < cells.Lists.size() && l < 4; ++l)
+    {
+      if (cells.Lists[l].NumberOfCells() <= 0)
+      {
+        continue;
+      }
+      if (l != 2)
+      {
+        return std::nullopt;
+      }
+      list = &cells.Lists[l];
+    }
+  }
+  else if (!cells.Lists.empty())
+  {
+    list = &cells.Lists[0];
+    const std::int64_t n = list->NumberOfCells();
+    if (static_cast<std::int64_t>(cells.CellTypes.size()) < n ||
+      !std::all_of(cells.CellTypes.begin(), cells.CellTypes.begin() + std::max<std::int64_t>(n, 0),
+        [](std::uint8_t type) { return type == VtkTriangle; }))
+    {
+      return std::nullopt;
+    }
+  }
+  if (!list || list->NumberOfCells() <= 0)
+  {
+    return std::nullopt;
+  }
+  std::vector<std::array<std::int64_t, 3>> triangles;
+  triangles.reserve(static_cast<std::size_t>(list->NumberOfCells()));
+  for (std::int64_t cell = 0; cell < list->NumberOfCells(); ++cell)
+  {
+    const std::int64_t begin = list->Offsets[static_cast<std::size_t>(cell)];
+    if (list->Offsets[static_cast<std::size_t>(cell) + 1] - begin != 3 || begin < 0 ||
+      begin + 3 > static_cast<std::int64_t>(list->Connectivity.size()))
+    {
+      return std::nullopt;
+    }
+    const std::int64_t* ids = list->Connectivity.data() + begin;
+    const std::array<std::int64_t, 3> t{ ids[0], ids[1], ids[2] };
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] ||
+      std::any_of(t.begin(), t.end(), [points](std::int64_t v) { return v < 0 || v >= points; }))
+    {
+      return std::nullopt;
+    }
+    triangles.push_back(t);
+  }
+  return triangles;
+}
+
+/// Points per piece of the neighbour lists' threads.
+constexpr std::int64_t NeighbourPiece = 1 << 16;
+} // namespace
+
 PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoints)
-  // The prediction never reads the triangles' edges.
-  : Graph(BuildMeshGraph(cells, numberOfPoints, /*withTriangleEdges=*/false))
+  : Points(numberOfPoints)
 {
   const std::size_t points = static_cast<std::size_t>(numberOfPoints);
-  const auto& triangles = Graph.Triangles;
+  std::optional<std::vector<std::array<std::int64_t, 3>>> plain = PlainTriangles(cells, numberOfPoints);
+  std::optional<MeshGraph> graph; // cells other than triangles: their edges are not the triangles'
+  if (plain)
+  {
+    Triangles = std::move(*plain);
+  }
+  else
+  {
+    // The prediction never reads the triangles' edges.
+    graph.emplace(BuildMeshGraph(cells, numberOfPoints, /*withTriangleEdges=*/false));
+    Triangles = std::move(graph->Triangles);
+  }
   // Each point's triangles (CSR).
   PointTriangleOffsets.assign(points + 1, 0);
-  for (const auto& tri : triangles)
+  for (const auto& tri : Triangles)
   {
     for (std::int64_t v : tri)
     {
@@ -149,12 +228,73 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
   std::partial_sum(PointTriangleOffsets.begin(), PointTriangleOffsets.end(), PointTriangleOffsets.begin());
   PointTriangles.resize(static_cast<std::size_t>(PointTriangleOffsets.back()));
   std::vector<std::int64_t> next(PointTriangleOffsets.begin(), PointTriangleOffsets.end() - 1);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
+  for (std::size_t t = 0; t < Triangles.size(); ++t)
   {
-    for (std::int64_t v : triangles[t])
+    for (std::int64_t v : Triangles[t])
     {
       PointTriangles[static_cast<std::size_t>(next[static_cast<std::size_t>(v)]++)] = static_cast<std::int64_t>(t);
     }
+  }
+  std::vector<std::int64_t>().swap(next);
+
+  // Each point's neighbours, ascending: the graph's edges in its order, or
+  // the other corners of the point's triangles (the same set).
+  NeighbourOffsets.assign(points + 1, 0);
+  if (graph)
+  {
+    for (std::size_t p = 0; p < points; ++p)
+    {
+      NeighbourOffsets[p + 1] = graph->IncidentOffsets[p + 1];
+    }
+    Neighbours.resize(graph->IncidentEdges.size());
+    for (std::size_t p = 0; p < points; ++p)
+    {
+      for (std::int64_t k = graph->IncidentOffsets[p]; k < graph->IncidentOffsets[p + 1]; ++k)
+      {
+        const auto& edge = graph->Edges[static_cast<std::size_t>(graph->IncidentEdges[static_cast<std::size_t>(k)])];
+        Neighbours[static_cast<std::size_t>(k)] = edge[0] == static_cast<std::int64_t>(p) ? edge[1] : edge[0];
+      }
+    }
+    graph.reset();
+  }
+  else
+  {
+    // Counted, then written: each piece of points sorts its own lists.
+    const auto cornersOf = [this](std::int64_t p, std::vector<std::int64_t>& out)
+    {
+      out.clear();
+      for (std::int64_t k = PointTriangleOffsets[static_cast<std::size_t>(p)];
+           k < PointTriangleOffsets[static_cast<std::size_t>(p) + 1]; ++k)
+      {
+        for (std::int64_t v : Triangles[static_cast<std::size_t>(PointTriangles[static_cast<std::size_t>(k)])])
+        {
+          if (v != p)
+          {
+            out.push_back(v);
+          }
+        }
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+    };
+    ForEachRange(numberOfPoints, NeighbourPiece, [&](std::int64_t first, std::int64_t size) {
+      std::vector<std::int64_t> corners;
+      for (std::int64_t p = first; p < first + size; ++p)
+      {
+        cornersOf(p, corners);
+        NeighbourOffsets[static_cast<std::size_t>(p) + 1] = static_cast<std::int64_t>(corners.size());
+      }
+    });
+    std::partial_sum(NeighbourOffsets.begin(), NeighbourOffsets.end(), NeighbourOffsets.begin());
+    Neighbours.resize(static_cast<std::size_t>(NeighbourOffsets.back()));
+    ForEachRange(numberOfPoints, NeighbourPiece, [&](std::int64_t first, std::int64_t size) {
+      std::vector<std::int64_t> corners;
+      for (std::int64_t p = first; p < first + size; ++p)
+      {
+        cornersOf(p, corners);
+        std::copy(corners.begin(), corners.end(), Neighbours.begin() + NeighbourOffsets[static_cast<std::size_t>(p)]);
+      }
+    });
   }
 
   // Breadth first over the points: a point's triangle corners, then its
@@ -179,15 +319,14 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
       const std::int64_t p = Traversal[head++];
       for (std::int64_t k = PointTriangleOffsets[p]; k < PointTriangleOffsets[p + 1]; ++k)
       {
-        for (std::int64_t v : triangles[static_cast<std::size_t>(PointTriangles[static_cast<std::size_t>(k)])])
+        for (std::int64_t v : Triangles[static_cast<std::size_t>(PointTriangles[static_cast<std::size_t>(k)])])
         {
           reach(v);
         }
       }
-      for (std::int64_t k = Graph.IncidentOffsets[p]; k < Graph.IncidentOffsets[p + 1]; ++k)
+      for (std::int64_t k = NeighbourOffsets[p]; k < NeighbourOffsets[p + 1]; ++k)
       {
-        const auto& edge = Graph.Edges[static_cast<std::size_t>(Graph.IncidentEdges[static_cast<std::size_t>(k)])];
-        reach(edge[0] == p ? edge[1] : edge[0]);
+        reach(Neighbours[static_cast<std::size_t>(k)]);
       }
     }
   }
@@ -217,7 +356,7 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     c.TermOffsets.push_back(0);
     c.NeighbourOffsets.push_back(0);
   }
-  const auto& triangles = mesh.Graph.Triangles;
+  const auto& triangles = mesh.Triangles;
   for (std::int64_t v : mesh.Traversal)
   {
     const int label = labels[static_cast<std::size_t>(v)];
@@ -276,10 +415,9 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     }
     if (plan.Terms.size() == first)
     {
-      for (std::int64_t k = mesh.Graph.IncidentOffsets[v]; k < mesh.Graph.IncidentOffsets[v + 1]; ++k)
+      for (std::int64_t k = mesh.NeighbourOffsets[v]; k < mesh.NeighbourOffsets[v + 1]; ++k)
       {
-        const auto& edge = mesh.Graph.Edges[static_cast<std::size_t>(mesh.Graph.IncidentEdges[static_cast<std::size_t>(k)])];
-        const std::int64_t u = edge[0] == v ? edge[1] : edge[0];
+        const std::int64_t u = mesh.Neighbours[static_cast<std::size_t>(k)];
         if (coded(u))
         {
           term(u, u, u);
@@ -291,10 +429,9 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
       const std::int64_t previous = plan.Order.back();
       plan.Terms.push_back({ previous, previous, previous });
     }
-    for (std::int64_t k = mesh.Graph.IncidentOffsets[v]; k < mesh.Graph.IncidentOffsets[v + 1]; ++k)
+    for (std::int64_t k = mesh.NeighbourOffsets[v]; k < mesh.NeighbourOffsets[v + 1]; ++k)
     {
-      const auto& edge = mesh.Graph.Edges[static_cast<std::size_t>(mesh.Graph.IncidentEdges[static_cast<std::size_t>(k)])];
-      const std::int64_t u = edge[0] == v ? edge[1] : edge[0];
+      const std::int64_t u = mesh.Neighbours[static_cast<std::size_t>(k)];
       if (coded(u))
       {
         plan.Neighbours.push_back(row[static_cast<std::size_t>(u)]);

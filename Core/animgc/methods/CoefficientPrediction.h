@@ -8,7 +8,6 @@
 #pragma once
 
 #include "animgc/Sequence.h"
-#include "animgc/analysis/MeshGraph.h"
 #include "animgc/Bytes.h"
 
 #include <algorithm>
@@ -34,16 +33,18 @@ constexpr CoefficientPrediction LastCoefficientPrediction = CoefficientPredictio
 /// The connectivity side of the prediction, computed once per block: the
 /// points in the order of a breadth-first traversal of the triangles
 /// (restarting at the lowest point not yet reached), each point's
-/// triangles, the triangles of each edge and each point's edges.
+/// triangles and each point's mesh neighbours (MeshGraph's edges).
 class PredictionMesh
 {
 public:
   PredictionMesh(const Topology& cells, std::int64_t numberOfPoints);
-  std::int64_t NumberOfPoints() const { return Graph.NumberOfPoints; }
+  std::int64_t NumberOfPoints() const { return Points; }
 
 private:
   friend struct PredictionPlan;
-  MeshGraph Graph;
+  std::int64_t Points = 0;
+  std::vector<std::array<std::int64_t, 3>> Triangles; // MeshGraph's: the cells' triangles, none degenerate
+  std::vector<std::int64_t> NeighbourOffsets, Neighbours; // CSR, each point's in ascending order
   std::vector<std::int64_t> Traversal;      // points in coding order
   std::vector<std::int64_t> Position;       // Position[Traversal[k]] = k
   std::vector<std::int64_t> PointTriangleOffsets, PointTriangles; // CSR, each point's in triangle order
