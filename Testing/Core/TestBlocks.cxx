@@ -644,6 +644,62 @@ TEST(Windows, OpeningDecodesTheFirstBlockAndTheOthersWhenAsked)
   }
 }
 
+TEST(Windows, BlocksOfTheSameCellsShareOnePredictionMesh)
+{
+  // Windows of 4 frames: frames 0-3 on one triangulation, 4-11 on its
+  // flipped diagonals (a block with its own cells, then one that refers to
+  // them, TPRV). Decoded whole, out of order or each block alone, every
+  // block decodes alike: each finds the prediction mesh of its own cells.
+  WindowSettings windows;
+  windows.FramesPerWindow = 4;
+  EncoderOptions options;
+  options.Codec = Method::PCA;
+  BlockStreamEncoder stream(options, {});
+  BlockSequenceBuilder builder(12, true, windows, [&](Sequence& b) { stream.Add(b); });
+  for (int f = 0; f < 12; ++f)
+  {
+    Frame g = Grid(6, 5, 0.2 * f, f >= 4);
+    builder.AddFrame(0.5 * f, g.Xyz.data(), g.Points, ScalarType::Double, std::move(g.Cells), PointIds(g.Points));
+  }
+  ASSERT_TRUE(builder.Finish().empty());
+  const auto bytes = std::make_shared<const Bytes>(stream.Finish().File.File);
+  CompressedFile alone = CompressedFile::Open(bytes);
+  ASSERT_EQ(alone.Blocks.size(), 3u);
+  ASSERT_FALSE(alone.Blocks[1].CellsOfPreviousBlock);
+  ASSERT_TRUE(alone.Blocks[2].CellsOfPreviousBlock);
+  EXPECT_EQ(alone.KeptMesh.Mesh, nullptr); // no block after the first has its cells
+  for (std::size_t b : { 1u, 2u })
+  {
+    alone.KeptMesh = {};
+    alone.DecodeBlock(b);
+  }
+  const CompressedFile whole = CompressedFile::FromBytes(*bytes);
+  CompressedFile lazy = CompressedFile::Open(bytes);
+  lazy.DecodeBlock(2);
+  ASSERT_NE(lazy.KeptMesh.Mesh, nullptr); // block 1, still to decode, has the same cells
+  EXPECT_EQ(lazy.KeptMesh.CellsBlock, 1u);
+  lazy.DecodeBlock(1);
+  EXPECT_EQ(lazy.KeptMesh.Mesh, nullptr);
+  for (std::size_t b = 0; b < 3; ++b)
+  {
+    EXPECT_EQ(whole.Blocks[b].Trajectories(), alone.Blocks[b].Trajectories()) << b;
+    EXPECT_EQ(lazy.Blocks[b].Trajectories(), alone.Blocks[b].Trajectories()) << b;
+  }
+  // The mesh kept is the one used: block 0's cells' mesh for block 1's does not decode it.
+  CompressedFile misled = CompressedFile::Open(bytes);
+  misled.KeptMesh = { 1, std::make_shared<const PredictionMesh>(misled.Blocks[0].Cells, 30) };
+  bool same = false;
+  try
+  {
+    misled.DecodeBlock(1);
+    same = misled.Blocks[1].Trajectories() == alone.Blocks[1].Trajectories();
+  }
+  catch (const FormatError&)
+  {
+  }
+  EXPECT_FALSE(same);
+}
+
 TEST(Windows, AnSCpcaWindowOfTheSameMeshStartsFromThePreviousWindowsClusters)
 {
   // Three bands of a grid, each with its own motion; the bands trade

@@ -75,6 +75,7 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     }
     s.Cells = previous->Cells;
     s.CellsOfPreviousBlock = true;
+    s.CellsBlock = previous->CellsBlock;
   }
   else if (c.Type == chunk::Tree)
   {
@@ -155,9 +156,11 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
 /// deferFrom: the file the chunks point into, to keep a coefficient
 /// method's geometry chunks for DecodeGeometry instead of decoding them.
 CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated,
-  const CompressedSequence* previous, std::shared_ptr<const Bytes> deferFrom = nullptr)
+  const CompressedSequence* previous, std::size_t index, KeptPredictionMesh& kept,
+  std::shared_ptr<const Bytes> deferFrom = nullptr)
 {
   CompressedSequence s;
+  s.CellsBlock = index;
   s.Header = ParseHeader(chunks[begin].Reader(), IsRegisteredMethod);
   s.Chunks.push_back({ chunks[begin].Type, chunks[begin].Offset, chunks[begin].Size });
   const GeometryMethod& method = MethodOf(s.Header.Codec);
@@ -192,6 +195,10 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     if (ReadSideChunk(c, traits, s, mesh ? &*mesh : nullptr, previous))
     {
       haveTopology = haveTopology || topology;
+      if (topology && kept.Mesh && kept.CellsBlock == s.CellsBlock)
+      {
+        decoder->ReuseMesh(kept.Mesh);
+      }
       // The arrays after a PREF may be predicted from the points at their
       // coordinates (the encoder puts it first; older files, after them).
       if (haveTopology && (topology || c.Type == chunk::PointReference))
@@ -263,6 +270,10 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     s.Scalable = std::move(decoded.Scalable);
     s.GeometryBytes += decoded.Bytes;
     haveGeometry = decoded.Present;
+    if (std::shared_ptr<const PredictionMesh> used = decoder->MeshUsed())
+    {
+      kept = { s.CellsBlock, std::move(used) };
+    }
   }
   if (s.Reference && s.Reference->Static())
   {
@@ -437,6 +448,21 @@ CompressedFile CompressedFile::Open(std::shared_ptr<const Bytes> file)
   return Parse(bytes, nullptr, std::move(file));
 }
 
+void CompressedFile::DecodeBlock(std::size_t b)
+{
+  Blocks[b].DecodeGeometry(&KeptMesh);
+  ReleaseMeshIfDone();
+}
+
+void CompressedFile::ReleaseMeshIfDone()
+{
+  if (KeptMesh.Mesh && std::none_of(Blocks.begin(), Blocks.end(), [this](const CompressedSequence& block)
+                         { return block.GeometryDeferred() && block.CellsBlock == KeptMesh.CellsBlock; }))
+  {
+    KeptMesh = {};
+  }
+}
+
 CompressedFile CompressedFile::OpenFile(const std::string& path)
 {
   return Open(std::make_shared<const Bytes>(ReadWholeFile(path)));
@@ -492,7 +518,8 @@ CompressedFile CompressedFile::Parse(
     }
     // The first block is what the first frame needs: decoded at once.
     CompressedSequence block = ParseBlock(chunks, begin, i, layersCut && i == blockChunks,
-      f.Blocks.empty() ? previous : &f.Blocks.back(), f.Blocks.empty() ? nullptr : deferFrom);
+      f.Blocks.empty() ? previous : &f.Blocks.back(), f.Blocks.size(), f.KeptMesh,
+      f.Blocks.empty() ? nullptr : deferFrom);
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
@@ -518,6 +545,7 @@ CompressedFile CompressedFile::Parse(
     f.Blocks.push_back(std::move(block));
     begin = i;
   }
+  f.ReleaseMeshIfDone();
   if (f.NumberOfFrames() > MaxFrames)
   {
     throw FormatError("the file holds more than " + std::to_string(MaxFrames) + " frames");
@@ -594,7 +622,7 @@ ArrayValues CompressedSequence::ArrayAt(std::size_t a, std::int64_t f) const
   return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
 }
 
-void CompressedSequence::DecodeGeometry()
+void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept)
 {
   if (!Deferred)
   {
@@ -602,6 +630,10 @@ void CompressedSequence::DecodeGeometry()
   }
   const DeferredGeometry& d = *Deferred;
   const std::unique_ptr<BlockDecoder> decoder = MethodOf(Header.Codec).Decoder();
+  if (kept && kept->Mesh && kept->CellsBlock == CellsBlock)
+  {
+    decoder->ReuseMesh(kept->Mesh);
+  }
   DecodedGeometry decoded;
   for (std::size_t k = 0; k < d.Chunks.size(); ++k)
   {
@@ -614,6 +646,11 @@ void CompressedSequence::DecodeGeometry()
   Geometry = std::move(decoded.Geometry);
   Scalable = std::move(decoded.Scalable);
   Deferred.reset();
+  std::shared_ptr<const PredictionMesh> used = decoder->MeshUsed();
+  if (kept && used)
+  {
+    *kept = { CellsBlock, std::move(used) };
+  }
 }
 
 namespace

@@ -38,6 +38,15 @@ struct ObjectPlacement
   std::int64_t FirstRow = 0; // of the component's first point among the object's points
 };
 
+/// The coefficient prediction's mesh of a block's cells, kept for the
+/// blocks after it that refer to the same cells (TPRV, a window of the
+/// same mesh): a window of 10^6 points then skips the mesh's 0.3 s.
+struct KeptPredictionMesh
+{
+  std::size_t CellsBlock = 0; // CompressedSequence::CellsBlock of the cells it was built for
+  std::shared_ptr<const PredictionMesh> Mesh;
+};
+
 /// A decoded .agc file: everything but the per-frame geometry is expanded at
 /// load time; frames are reconstructed on demand from the decoded basis.
 class CompressedSequence
@@ -53,6 +62,7 @@ public:
   FileHeader Header;
   Topology Cells;
   bool CellsOfPreviousBlock = false; // TPRV: Cells is a copy of the previous block's
+  std::size_t CellsBlock = 0;        // the block whose TOPO Cells are: its own, or one before it (TPRV)
   /// TREE: the dataset tree the mesh was flattened from (DataTree.h), or null.
   std::shared_ptr<const TreeNode> Structure;
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here
@@ -97,8 +107,10 @@ public:
   std::shared_ptr<const DeferredGeometry> Deferred;
   bool GeometryDeferred() const { return Deferred != nullptr; }
   /// Decodes the deferred geometry chunks (nothing when none are); throws
-  /// FormatError naming the chunk on corruption.
-  void DecodeGeometry();
+  /// FormatError naming the chunk on corruption. kept: the prediction mesh
+  /// of an earlier block, used when it is of these cells, and replaced by
+  /// the one this block used.
+  void DecodeGeometry(KeptPredictionMesh* kept = nullptr);
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
@@ -162,7 +174,7 @@ struct CompressedFile
   static CompressedFile Open(std::shared_ptr<const Bytes> file);
   static CompressedFile OpenFile(const std::string& path);
   /// Block b's geometry decoded, if it was deferred (Open).
-  void DecodeBlock(std::size_t b) { Blocks[b].DecodeGeometry(); }
+  void DecodeBlock(std::size_t b);
 
   std::vector<CompressedSequence> Blocks;
   std::vector<std::int64_t> FirstFrame; // of each block
@@ -176,12 +188,16 @@ struct CompressedFile
   /// a block after the first (its writer stopped while appending it; the
   /// blocks before it are read).
   std::string Truncation;
+  /// The last prediction mesh decoded with, while later blocks refer to its cells.
+  KeptPredictionMesh KeptMesh;
 
   std::int64_t NumberOfFrames() const { return static_cast<std::int64_t>(Times.size()); }
   /// The block of frame f and f's index within it.
   std::pair<std::size_t, std::int64_t> Locate(std::int64_t f) const;
 
 private:
+  /// Frees KeptMesh once no block still to be decoded has its cells.
+  void ReleaseMeshIfDone();
   /// deferFrom: Open's file (file is *deferFrom), or null to decode every block.
   static CompressedFile Parse(const Bytes& file, const CompressedSequence* previous, std::shared_ptr<const Bytes> deferFrom);
 };

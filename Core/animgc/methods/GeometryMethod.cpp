@@ -179,8 +179,15 @@ public:
     // (whose tables its claim would size), and its decode fails on its counts.
     if (AlongMesh && cells && static_cast<std::uint64_t>(header.NumberOfPoints) <= MaxSymbolsPerByte(1) * c.Size)
     {
-      Mesh.emplace(*cells, header.NumberOfPoints);
-      Prediction->Mesh = &*Mesh;
+      if (!Mesh || Mesh->NumberOfPoints() != header.NumberOfPoints)
+      {
+        Mesh = std::make_shared<const PredictionMesh>(*cells, header.NumberOfPoints);
+      }
+      Prediction->Mesh = Mesh.get();
+    }
+    else
+    {
+      Mesh.reset();
     }
     ByteReader r = c.Reader();
     out.Geometry = Decode(r, header.NumberOfPoints, header.NumberOfFrames(), Prediction.value_or(GeometryPrediction{}));
@@ -189,11 +196,14 @@ public:
     return true;
   }
 
+  void ReuseMesh(std::shared_ptr<const PredictionMesh> mesh) override { Mesh = std::move(mesh); }
+  std::shared_ptr<const PredictionMesh> MeshUsed() const override { return Prediction && Prediction->Mesh ? Mesh : nullptr; }
+
 private:
   const char* GeometryChunk;
   CoefficientDecode Decode;
   bool AlongMesh = false; // PRED predicts the coefficients along the mesh
-  std::optional<PredictionMesh> Mesh;
+  std::shared_ptr<const PredictionMesh> Mesh;
   std::optional<GeometryPrediction> Prediction;
 };
 }

@@ -117,6 +117,11 @@ public:
     DecodedGeometry& out) = 0;
   /// After the block's last chunk (truncated: the file was cut short).
   virtual void Finish(bool truncated, const std::string& where, DecodedGeometry& out);
+  /// A coefficient prediction's mesh of this block's cells, built for an
+  /// earlier block of the same cells (TPRV): used instead of building one.
+  virtual void ReuseMesh(std::shared_ptr<const PredictionMesh>) {}
+  /// The prediction mesh it built or reused, else null.
+  virtual std::shared_ptr<const PredictionMesh> MeshUsed() const { return nullptr; }
 };
 
 /// The decoder of a method that PredictsCoefficients: an optional PRED,
