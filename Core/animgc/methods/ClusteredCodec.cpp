@@ -791,6 +791,7 @@ ClusteredGeometry DecodeClusteredGeometry(
     g.Labels.push_back(static_cast<int>(labels[i]));
     g.Members[labels[i]].push_back(static_cast<std::int64_t>(i));
   }
+  const ScopedThreads threads(DecoderThreads());
   std::optional<PredictionPlan> plan;
   if (prediction.Mesh)
   {
@@ -853,7 +854,6 @@ ClusteredGeometry DecodeClusteredGeometry(
   {
     in.Fail("unexpected bytes after the clustered geometry");
   }
-  const ScopedThreads threads(DecoderThreads());
   ForEachPiece(k, [&](std::int64_t j) {
     const std::size_t cluster = static_cast<std::size_t>(j);
     if (g.Members[cluster].empty())

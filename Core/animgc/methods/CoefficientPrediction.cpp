@@ -347,106 +347,106 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     row[p] = count[static_cast<std::size_t>(labels[p])]++;
   }
   Clusters.resize(static_cast<std::size_t>(clusters));
-  for (std::size_t j = 0; j < Clusters.size(); ++j)
-  {
-    Cluster& c = Clusters[j];
-    c.Order.reserve(static_cast<std::size_t>(count[j]));
-    c.TermOffsets.reserve(static_cast<std::size_t>(count[j]) + 1);
-    c.NeighbourOffsets.reserve(static_cast<std::size_t>(count[j]) + 1);
-    c.TermOffsets.push_back(0);
-    c.NeighbourOffsets.push_back(0);
-  }
   const auto& triangles = mesh.Triangles;
-  for (std::int64_t v : mesh.Traversal)
-  {
-    const int label = labels[static_cast<std::size_t>(v)];
-    const std::int64_t position = mesh.Position[static_cast<std::size_t>(v)];
-    const auto coded = [&](std::int64_t u)
-    { return labels[static_cast<std::size_t>(u)] == label && mesh.Position[static_cast<std::size_t>(u)] < position; };
-    Cluster& plan = Clusters[static_cast<std::size_t>(label)];
-    const std::size_t first = plan.Terms.size();
-    const auto term = [&](std::int64_t a, std::int64_t b, std::int64_t c)
+  // A cluster's plan reads its own members in traversal order alone: a cluster per thread.
+  ForEachPiece(clusters, [&](std::int64_t j) {
+    const int label = static_cast<int>(j);
+    Cluster& plan = Clusters[static_cast<std::size_t>(j)];
+    plan.Order.reserve(static_cast<std::size_t>(count[static_cast<std::size_t>(j)]));
+    plan.TermOffsets.reserve(static_cast<std::size_t>(count[static_cast<std::size_t>(j)]) + 1);
+    plan.NeighbourOffsets.reserve(static_cast<std::size_t>(count[static_cast<std::size_t>(j)]) + 1);
+    plan.TermOffsets.push_back(0);
+    plan.NeighbourOffsets.push_back(0);
+    for (std::int64_t v : mesh.Traversal)
     {
-      plan.Terms.push_back(
-        { row[static_cast<std::size_t>(a)], row[static_cast<std::size_t>(b)], row[static_cast<std::size_t>(c)] });
-    };
-    const std::int64_t* own = mesh.PointTriangles.data() + mesh.PointTriangleOffsets[v];
-    const std::int64_t* ownEnd = mesh.PointTriangles.data() + mesh.PointTriangleOffsets[v + 1];
-    for (const std::int64_t* t = own; t != ownEnd; ++t)
-    {
-      const auto& tri = triangles[static_cast<std::size_t>(*t)];
-      const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
-      const std::int64_t a = tri[(corner + 1) % 3], b = tri[(corner + 2) % 3];
-      if (!coded(a) || !coded(b))
+      if (labels[static_cast<std::size_t>(v)] != label)
       {
         continue;
       }
-      // The triangles across the edge (a, b) opposite to v: a's triangles
-      // that have b, in triangle order (a quad's diagonal is no edge of the
-      // graph, so the graph's edges cannot say).
-      for (std::int64_t k = mesh.PointTriangleOffsets[a]; k < mesh.PointTriangleOffsets[a + 1]; ++k)
+      const std::int64_t position = mesh.Position[static_cast<std::size_t>(v)];
+      const auto coded = [&](std::int64_t u)
+      { return labels[static_cast<std::size_t>(u)] == label && mesh.Position[static_cast<std::size_t>(u)] < position; };
+      const std::size_t first = plan.Terms.size();
+      const auto term = [&](std::int64_t a, std::int64_t b, std::int64_t c)
       {
-        const auto& across = triangles[static_cast<std::size_t>(mesh.PointTriangles[static_cast<std::size_t>(k)])];
-        if (across[0] != b && across[1] != b && across[2] != b)
+        plan.Terms.push_back(
+          { row[static_cast<std::size_t>(a)], row[static_cast<std::size_t>(b)], row[static_cast<std::size_t>(c)] });
+      };
+      const std::int64_t* own = mesh.PointTriangles.data() + mesh.PointTriangleOffsets[v];
+      const std::int64_t* ownEnd = mesh.PointTriangles.data() + mesh.PointTriangleOffsets[v + 1];
+      for (const std::int64_t* t = own; t != ownEnd; ++t)
+      {
+        const auto& tri = triangles[static_cast<std::size_t>(*t)];
+        const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+        const std::int64_t a = tri[(corner + 1) % 3], b = tri[(corner + 2) % 3];
+        if (!coded(a) || !coded(b))
         {
           continue;
         }
-        for (std::int64_t c : across)
+        // The triangles across the edge (a, b) opposite to v: a's triangles
+        // that have b, in triangle order (a quad's diagonal is no edge of the
+        // graph, so the graph's edges cannot say).
+        for (std::int64_t k = mesh.PointTriangleOffsets[a]; k < mesh.PointTriangleOffsets[a + 1]; ++k)
         {
-          if (c != a && c != b && c != v && coded(c))
+          const auto& across = triangles[static_cast<std::size_t>(mesh.PointTriangles[static_cast<std::size_t>(k)])];
+          if (across[0] != b && across[1] != b && across[2] != b)
           {
-            term(a, b, c);
+            continue;
+          }
+          for (std::int64_t c : across)
+          {
+            if (c != a && c != b && c != v && coded(c))
+            {
+              term(a, b, c);
+            }
           }
         }
       }
-    }
-    if (plan.Terms.size() == first)
-    {
-      for (const std::int64_t* t = own; t != ownEnd; ++t)
+      if (plan.Terms.size() == first)
       {
-        for (std::int64_t u : triangles[static_cast<std::size_t>(*t)])
+        for (const std::int64_t* t = own; t != ownEnd; ++t)
         {
-          if (u != v && coded(u))
+          for (std::int64_t u : triangles[static_cast<std::size_t>(*t)])
+          {
+            if (u != v && coded(u))
+            {
+              term(u, u, u);
+            }
+          }
+        }
+      }
+      if (plan.Terms.size() == first)
+      {
+        for (std::int64_t k = mesh.NeighbourOffsets[v]; k < mesh.NeighbourOffsets[v + 1]; ++k)
+        {
+          const std::int64_t u = mesh.Neighbours[static_cast<std::size_t>(k)];
+          if (coded(u))
           {
             term(u, u, u);
           }
         }
       }
-    }
-    if (plan.Terms.size() == first)
-    {
+      if (plan.Terms.size() == first && !plan.Order.empty())
+      {
+        const std::int64_t previous = plan.Order.back();
+        plan.Terms.push_back({ previous, previous, previous });
+      }
       for (std::int64_t k = mesh.NeighbourOffsets[v]; k < mesh.NeighbourOffsets[v + 1]; ++k)
       {
         const std::int64_t u = mesh.Neighbours[static_cast<std::size_t>(k)];
         if (coded(u))
         {
-          term(u, u, u);
+          plan.Neighbours.push_back(row[static_cast<std::size_t>(u)]);
         }
       }
+      plan.Order.push_back(row[static_cast<std::size_t>(v)]);
+      plan.TermOffsets.push_back(static_cast<std::int64_t>(plan.Terms.size()));
+      plan.NeighbourOffsets.push_back(static_cast<std::int64_t>(plan.Neighbours.size()));
     }
-    if (plan.Terms.size() == first && !plan.Order.empty())
-    {
-      const std::int64_t previous = plan.Order.back();
-      plan.Terms.push_back({ previous, previous, previous });
-    }
-    for (std::int64_t k = mesh.NeighbourOffsets[v]; k < mesh.NeighbourOffsets[v + 1]; ++k)
-    {
-      const std::int64_t u = mesh.Neighbours[static_cast<std::size_t>(k)];
-      if (coded(u))
-      {
-        plan.Neighbours.push_back(row[static_cast<std::size_t>(u)]);
-      }
-    }
-    plan.Order.push_back(row[static_cast<std::size_t>(v)]);
-    plan.TermOffsets.push_back(static_cast<std::int64_t>(plan.Terms.size()));
-    plan.NeighbourOffsets.push_back(static_cast<std::int64_t>(plan.Neighbours.size()));
-  }
-  for (Cluster& c : Clusters)
-  {
     // Their growth left up to twice the room: the plan lives through the encode.
-    c.Terms.shrink_to_fit();
-    c.Neighbours.shrink_to_fit();
-  }
+    plan.Terms.shrink_to_fit();
+    plan.Neighbours.shrink_to_fit();
+  });
 }
 
 NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
