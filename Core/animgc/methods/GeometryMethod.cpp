@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/coding/RangeCoder.h"
 #include "animgc/methods/MethodTable.h"
+#include "animgc/parallel/Threads.h"
 
 #include <algorithm>
 
@@ -181,6 +182,7 @@ public:
     {
       if (!Mesh || Mesh->NumberOfPoints() != header.NumberOfPoints)
       {
+        const ScopedThreads threads(DecoderThreads());
         Mesh = std::make_shared<const PredictionMesh>(*cells, header.NumberOfPoints);
       }
       Prediction->Mesh = Mesh.get();
