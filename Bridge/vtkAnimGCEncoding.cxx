@@ -4,7 +4,6 @@
 
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
-#include "animgc/format/Container.h"
 
 #include <vtkPointSet.h>
 
@@ -270,14 +269,7 @@ void FrameCollector::EncodePieceWindow()
   }
   if (w.Comm->Rank() == 0)
   {
-    Bytes topology;
-    for (const Chunk& c : ParseContainer(window.File.File))
-    {
-      if (c.Type == chunk::Topology)
-      {
-        topology.assign(c.Payload, c.Payload + c.Size);
-      }
-    }
+    Bytes topology = TopologyPayload(window.File.File);
     // Equal TOPO payloads are equal cells in the same point order.
     const bool sameCells = !w.Files.empty() && topology == w.PreviousTopology;
     w.Files.push_back(sameCells ? WithPreviousCells(window.File.File) : std::move(window.File.File));

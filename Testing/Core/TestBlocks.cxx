@@ -478,6 +478,12 @@ TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
   }
   EXPECT_GT(topologyBytes, 0u);
   EXPECT_EQ(joined.size(), JoinBlockFiles(own).size() - 2 * topologyBytes);
+  // Byte for byte (the stream encoder stores the first window's cells'
+  // payload for the others instead of coding them again).
+  EXPECT_EQ(joined, JoinBlockFiles({ own[0], WithPreviousCells(own[1]), WithPreviousCells(own[2]) }));
+  EncoderOptions given;
+  given.CodedCells = std::make_shared<const Bytes>(TopologyPayload(own[0]));
+  EXPECT_EQ(EncodeToTarget(windows[1], given, {}).File.File, own[1]);
   // A TPRV needs a block of as many points and cells before it.
   EXPECT_THROW(CompressedSequence::FromBytes(WithPreviousCells(own[1])), FormatError);
   const CompressedSequence first = CompressedSequence::FromBytes(own[0]);

@@ -432,6 +432,7 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   PreviousCells = cells;
   Options.Clustered.SeedLabels = sameCells ? std::move(PreviousClusters) : std::vector<int>{};
   PreviousClusters.clear();
+  Options.CodedCells = sameCells ? PreviousTopology : nullptr;
   RateOutcome r;
   if (block.NumberOfPoints == 0)
   {
@@ -452,6 +453,11 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   AddPartOutcome(Total, r, "block " + std::to_string(Files.size()));
   Errors.push_back(r.Errors);
   PreviousClusters = std::move(r.PointClusters);
+  if (!sameCells)
+  {
+    Bytes cells = TopologyPayload(r.File.File);
+    PreviousTopology = cells.empty() ? nullptr : std::make_shared<const Bytes>(std::move(cells));
+  }
   // Encoded (and measured) as a file of its own, then joined referring to the cells before it.
   Files.push_back(sameCells ? WithPreviousCells(r.File.File) : std::move(r.File.File));
   VertexFramesAdded += block.NumberOfPoints * block.NumberOfFrames();

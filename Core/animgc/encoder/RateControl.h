@@ -130,6 +130,7 @@ private:
   std::int64_t PreviousPoints = -1;   // of the block added last
   std::uint64_t PreviousCells = 0;    // its CellsDigest
   std::vector<int> PreviousClusters;  // its RateOutcome::PointClusters
+  std::shared_ptr<const Bytes> PreviousTopology; // the TOPO payload of its cells
 };
 
 } // namespace animgc

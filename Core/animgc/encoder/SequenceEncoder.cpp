@@ -123,7 +123,8 @@ SequenceEncoder::SequenceEncoder(const Sequence& sequence, const EncoderOptions&
   {
     plainMesh.emplace(sequence.Cells, sequence.NumberOfPoints);
   }
-  SideChunks = SideChunksOf(sequence, arrays, std::move(points), exactPoints ? *exactMesh : *plainMesh);
+  SideChunks = SideChunksOf(
+    sequence, arrays, std::move(points), exactPoints ? *exactMesh : *plainMesh, options.CodedCells.get());
   Bounds = BoundsOf(sequence.Trajectories);
   ReleaseFreedMemory(); // the connectivity coder's tables
   if (progress)

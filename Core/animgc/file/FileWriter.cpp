@@ -131,6 +131,18 @@ Bytes WithPreviousCells(const Bytes& file)
   return container.Finish();
 }
 
+Bytes TopologyPayload(const Bytes& file)
+{
+  for (const Chunk& c : ParseContainer(file))
+  {
+    if (c.Type == chunk::Topology)
+    {
+      return Bytes(c.Payload, c.Payload + c.Size);
+    }
+  }
+  return {};
+}
+
 Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects)
 {
   ContainerWriter container = JoinChunks(files, &maps);

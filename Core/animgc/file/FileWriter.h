@@ -53,6 +53,9 @@ Bytes AppendedBlock(const Bytes& file);
 /// joined after one of the same points and cells, refers to those cells.
 Bytes WithPreviousCells(const Bytes& file);
 
+/// The TOPO payload of a single-block file (empty when it has none).
+Bytes TopologyPayload(const Bytes& file);
+
 /// M-OPCA and G-PCA: the blocks' files (without geometry) joined, each
 /// block's OMAP (maps[b]) after its TOPO, then the coded objects (OBJS).
 Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects);

@@ -693,11 +693,11 @@ PointReference ParseBoundedPoints(ByteReader r, const FileHeader& h, const Block
   return reference;
 }
 
-std::vector<SideChunk> SideChunksOf(
-  const Sequence& s, const ArrayBounds& bounds, std::optional<SideChunk> points, const BlockMesh& mesh)
+std::vector<SideChunk> SideChunksOf(const Sequence& s, const ArrayBounds& bounds, std::optional<SideChunk> points,
+  const BlockMesh& mesh, const Bytes* codedCells)
 {
   std::vector<SideChunk> chunks{ { chunk::Topology,
-    SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) } };
+    codedCells ? *codedCells : SerializeTopology(s.Cells, s.NumberOfPoints, s.TrianglesInCoderOrder) } };
   if (s.Structure)
   {
     chunks.push_back({ chunk::Tree, SerializeTree(*s.Structure) });

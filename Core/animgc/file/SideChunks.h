@@ -28,8 +28,9 @@ struct SideChunk
 /// one chunk per array of the sequence: the smallest of the array coders' chunks for the arrays bounds
 /// names, ARAY for the others. mesh: the sequence's cells for the arrays' coders, with the points PREF
 /// holds when it is the points' chunk (they may then predict a point from the points at its coordinates).
-std::vector<SideChunk> SideChunksOf(
-  const Sequence& sequence, const ArrayBounds& bounds, std::optional<SideChunk> points, const BlockMesh& mesh);
+/// codedCells: the TOPO payload of sequence's cells when already coded, else null.
+std::vector<SideChunk> SideChunksOf(const Sequence& sequence, const ArrayBounds& bounds,
+  std::optional<SideChunk> points, const BlockMesh& mesh, const Bytes* codedCells = nullptr);
 
 /// trianglesInCoderOrder: the Edgebreaker stream of the triangles in the
 /// coder's order (Sequence::TrianglesInCoderOrder), used when it decodes to

@@ -13,6 +13,7 @@
 #include "animgc/methods/SvdCodec.h"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 namespace animgc
@@ -54,6 +55,10 @@ struct EncoderOptions
   /// How many frames a writer holds before it codes them as a block of the
   /// file (Windows.h; BlockSequenceBuilder).
   WindowSettings Windows;
+  /// The TOPO payload of these very cells, coded for the window before
+  /// (BlockStreamEncoder, which checked that the cells are the same):
+  /// stored instead of coding them again. Null: the cells are coded.
+  std::shared_ptr<const Bytes> CodedCells;
 };
 
 /// The options a user starts from (the defaults of the plugin's settings,
