@@ -436,7 +436,7 @@ void AttachArray(vtkDataSetAttributes* attributes, vtkAbstractArray* array, std:
 
 vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const CompressedSequence& sequence)
 {
-  return NewDataSetWithTopology(sequence.Cells);
+  return NewDataSetWithTopology(sequence.Cells());
 }
 
 vtkSmartPointer<vtkPointSet> NewDataSetWithTopology(const Topology& t)

@@ -286,7 +286,7 @@ int vtkAnimGCReader::RequestData(vtkInformation*, vtkInformationVector**, vtkInf
     const animgc::SpatialLayers& decomposition = sequence.Scalable->Decomposition();
     coarse.Points = decomposition.PointsUpTo(layer);
     coarse.Topology = animgc::bridge::NewDataSetWithTopology(
-      animgc::LayerTopology(sequence.Cells, decomposition, layer, coarse.Points));
+      animgc::LayerTopology(sequence.Cells(), decomposition, layer, coarse.Points));
     coarse.Shown = layer;
   }
   const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())

@@ -196,7 +196,7 @@ TEST(Blocks, FilesRoundTripEveryBlockAndCombineTheErrors)
       EXPECT_EQ(file.Times[static_cast<std::size_t>(f)], 0.5 * static_cast<double>(f));
       const auto [b, local] = file.Locate(f);
       const CompressedSequence& block = file.Blocks[b];
-      EXPECT_EQ(block.Cells, frames[static_cast<std::size_t>(f)].Cells) << "frame " << f;
+      EXPECT_EQ(block.Cells(), frames[static_cast<std::size_t>(f)].Cells) << "frame " << f;
       ASSERT_EQ(block.Header.NumberOfPoints, frames[static_cast<std::size_t>(f)].Points);
       ASSERT_EQ(block.Arrays.size(), 1u);
       EXPECT_EQ(block.ArrayAt(0, local).Values, PointIds(block.Header.NumberOfPoints).front().second.Values);
@@ -468,7 +468,7 @@ TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
   EXPECT_EQ(references, 2u);
   for (const CompressedSequence& b : file.Blocks)
   {
-    EXPECT_TRUE(b.Cells == windows[0].Cells);
+    EXPECT_TRUE(b.Cells() == windows[0].Cells);
   }
   // The same file as the windows' own files joined, less two TOPO payloads.
   std::uint64_t topologyBytes = 0;
@@ -487,7 +487,7 @@ TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
   // A TPRV needs a block of as many points and cells before it.
   EXPECT_THROW(CompressedSequence::FromBytes(WithPreviousCells(own[1])), FormatError);
   const CompressedSequence first = CompressedSequence::FromBytes(own[0]);
-  EXPECT_TRUE(CompressedSequence::FromBytes(WithPreviousCells(own[1]), &first).Cells == windows[0].Cells);
+  EXPECT_TRUE(CompressedSequence::FromBytes(WithPreviousCells(own[1]), &first).Cells() == windows[0].Cells);
   std::vector<Frame> other;
   for (int f = 0; f < 3; ++f)
   {
@@ -693,7 +693,7 @@ TEST(Windows, BlocksOfTheSameCellsShareOnePredictionMesh)
   }
   // The mesh kept is the one used: block 0's cells' mesh for block 1's does not decode it.
   CompressedFile misled = CompressedFile::Open(bytes);
-  misled.KeptMesh = { 1, std::make_shared<const PredictionMesh>(misled.Blocks[0].Cells, 30) };
+  misled.KeptMesh = { 1, std::make_shared<const PredictionMesh>(misled.Blocks[0].Cells(), 30) };
   bool same = false;
   try
   {

@@ -101,7 +101,7 @@ void ExpectSameSideData(const Sequence& s, const CompressedSequence& d)
   EXPECT_EQ(d.Header.Times, s.Times);
   EXPECT_EQ(d.Header.NumberOfPoints, s.NumberOfPoints);
   EXPECT_EQ(d.Header.PointType, s.PointType);
-  EXPECT_TRUE(d.Cells == s.Cells);
+  EXPECT_TRUE(d.Cells() == s.Cells);
   ASSERT_EQ(d.Arrays.size(), s.Arrays.size());
   for (std::size_t a = 0; a < s.Arrays.size(); ++a)
   {

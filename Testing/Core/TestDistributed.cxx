@@ -345,7 +345,7 @@ TEST(Distributed, PiecesGiveTheSerialFileUpToRounding)
         const CompressedSequence b = CompressedSequence::FromBytes(parallel.File);
         EXPECT_EQ(b.Header.Times, a.Header.Times);
         EXPECT_EQ(b.Header.Bounds, a.Header.Bounds);
-        EXPECT_TRUE(b.Cells == a.Cells);
+        EXPECT_TRUE(b.Cells() == a.Cells());
         ASSERT_EQ(b.Arrays.size(), a.Arrays.size());
         for (std::size_t k = 0; k < a.Arrays.size(); ++k)
         {
@@ -596,7 +596,7 @@ TEST(Distributed, AProcessWithoutPointsOrArraysTakesPart)
     ASSERT_EQ(files[0].size(), serial.File.size());
     const CompressedSequence a = CompressedSequence::FromBytes(serial.File);
     const CompressedSequence b = CompressedSequence::FromBytes(files[0]);
-    EXPECT_TRUE(b.Cells == a.Cells);
+    EXPECT_TRUE(b.Cells() == a.Cells());
     const double tolerance = (method == Method::PCA ? 1e-9 : 1e-7) * Diagonal(a.Header.Bounds);
     EXPECT_LE((b.Trajectories() - a.Trajectories()).cwiseAbs().maxCoeff(), tolerance);
   }

@@ -86,7 +86,7 @@ void ExpectFileRoundTrip(const std::vector<std::int64_t>& triangles, std::int64_
   s.NumberOfPoints = points;
   s.Times = { 0.0 };
   s.Trajectories = test::ExactRankTrajectories(points, 1, 1, 4);
-  EXPECT_EQ(CompressedSequence::FromBytes(EncodeSequence(s, {}).File).Cells, s.Cells);
+  EXPECT_EQ(CompressedSequence::FromBytes(EncodeSequence(s, {}).File).Cells(), s.Cells);
 }
 
 } // namespace
@@ -191,7 +191,7 @@ TEST(MeshConnectivity, FileConnectivityShrinksAndRoundTrips)
   s.Trajectories = test::ExactRankTrajectories(1200, 2, 1, 4);
   const EncodedFile file = EncodeSequence(s, {});
   const CompressedSequence back = CompressedSequence::FromBytes(file.File);
-  EXPECT_EQ(back.Cells, s.Cells);
+  EXPECT_EQ(back.Cells(), s.Cells);
   // 2262 triangles: a general delta coder needs well over a byte each.
   EXPECT_LT(TopologyBytes(file.File), 2262u / 2);
 }
@@ -399,7 +399,7 @@ TEST(MeshConnectivity, CoderOrderRenumbersEverythingConsistently)
   // The file stores the coder's order, without the orders' information.
   const EncodedFile reordered = EncodeSequence(s, {});
   const CompressedSequence back = CompressedSequence::FromBytes(reordered.File);
-  EXPECT_EQ(back.Cells, s.Cells);
+  EXPECT_EQ(back.Cells(), s.Cells);
   EXPECT_LT(2 * TopologyBytes(reordered.File), TopologyBytes(EncodeSequence(original, {}).File));
 }
 

@@ -348,7 +348,7 @@ TEST(SvdCodec, EveryLayerDecodesAndFilesCutAtLayerBoundariesHoldThoseLayers)
     }
   }
   // Every spatial layer's point count matches the decomposition of the decoded cells.
-  const SpatialLayers d = DecomposeSpatialLayers(full.Blocks[0].Cells, nx * ny, spatial);
+  const SpatialLayers d = DecomposeSpatialLayers(full.Blocks[0].Cells(), nx * ny, spatial);
   for (int l = 1; l <= spatial; ++l)
   {
     EXPECT_EQ(g.Decomposition().PointsUpTo(l), d.PointsUpTo(l));

@@ -37,7 +37,7 @@ inline void Exercise(const CompressedFile& file)
       const std::vector<std::int64_t> base = g.Decomposition().PointsUpTo(1);
       std::vector<double> coarse(3 * base.size());
       g.Points(base, 0, coarse.data());
-      (void)LayerTopology(block.Cells, g.Decomposition(), 1, base);
+      (void)LayerTopology(block.Cells(), g.Decomposition(), 1, base);
     }
   }
 }

@@ -4,7 +4,6 @@
 
 #include "animgc/Errors.h"
 #include "animgc/coding/RangeCoder.h"
-#include "animgc/parallel/Threads.h"
 
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
@@ -286,14 +285,10 @@ public:
           triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3], static_cast<std::int64_t>(t) };
       }
     }
-    // Each point's own corners: a piece of points per thread.
-    ForEachRange(static_cast<std::int64_t>(Points.size()), 1 << 16, [this](std::int64_t first, std::int64_t size) {
-      for (std::int64_t slot = first; slot < first + size; ++slot)
-      {
-        std::sort(Corners.begin() + Offsets[static_cast<std::size_t>(slot)],
-          Corners.begin() + Ends[static_cast<std::size_t>(slot)]);
-      }
-    });
+    for (std::size_t slot = 0; slot < Points.size(); ++slot)
+    {
+      std::sort(Corners.begin() + Offsets[slot], Corners.begin() + Ends[slot]);
+    }
     Used.assign(triangles.size(), false);
     return true;
   }
@@ -446,7 +441,6 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
 
 std::vector<std::int64_t> DecodeTriangles(ByteReader& r, std::int64_t numberOfPoints, std::int64_t triangles)
 {
-  const ScopedThreads threads(DecoderThreads());
   const Bytes draco = r.Blob();
   const std::uint64_t orderSize = r.Count(1);
   const std::uint8_t* order = r.Take(orderSize);

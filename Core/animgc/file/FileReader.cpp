@@ -63,17 +63,17 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
 {
   if (c.Type == chunk::Topology)
   {
-    s.Cells = ParseTopology(c.Reader(), s.Header);
+    s.SharedCells = std::make_shared<const Topology>(ParseTopology(c.Reader(), s.Header));
   }
   else if (c.Type == chunk::PreviousTopology)
   {
     if (!previous || c.Size != 0 || previous->Header.NumberOfPoints != s.Header.NumberOfPoints ||
-      previous->Header.Kind != s.Header.Kind || previous->Cells.NumberOfCells() != s.Header.NumberOfCells)
+      previous->Header.Kind != s.Header.Kind || previous->Cells().NumberOfCells() != s.Header.NumberOfCells)
     {
       throw FormatError("a TPRV chunk at offset " + std::to_string(c.Offset) +
         " without a previous block of as many points and cells");
     }
-    s.Cells = previous->Cells;
+    s.SharedCells = previous->SharedCells;
     s.CellsOfPreviousBlock = true;
     s.CellsBlock = previous->CellsBlock;
   }
@@ -182,7 +182,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     bytesToEnd[i - begin] = bytesToEnd[i - begin + 1] + chunks[i].Size + ChunkOverhead;
   }
   bool haveTopology = false;
-  std::optional<BlockMesh> mesh; // once TOPO is read; s.Cells stays in place until the block is parsed
+  std::optional<BlockMesh> mesh; // once TOPO is read; it refers to the shared cells
   for (std::size_t i = begin + 1; i < end; ++i)
   {
     const Chunk& c = chunks[i];
@@ -204,7 +204,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       if (haveTopology && (topology || c.Type == chunk::PointReference))
       {
         const bool exact = s.Reference && s.Reference->Bound == 0.0 && !s.Reference->Implied;
-        mesh.emplace(s.Cells, s.Header.NumberOfPoints,
+        mesh.emplace(s.Cells(), s.Header.NumberOfPoints,
           ExactPoints{ exact ? &s.Reference->Points : nullptr, s.Header.PointType });
       }
     }
@@ -216,7 +216,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
       s.GeometryBytes += c.Size + ChunkOverhead;
       deferredGeometry = deferredGeometry || c.Type != chunk::Prediction;
     }
-    else if (decoder->Read(c, bytesToEnd[i - begin], s.Header, haveTopology ? &s.Cells : nullptr, decoded))
+    else if (decoder->Read(c, bytesToEnd[i - begin], s.Header, haveTopology ? &s.Cells() : nullptr, decoded))
     {
     }
     else if (c.Type == chunk::Corrections)
@@ -373,7 +373,7 @@ void PlaceBlock(CompressedSequence& block, const std::shared_ptr<const ObjectGeo
   {
     r.Fail("unknown placement mode " + std::to_string(mode));
   }
-  const std::vector<std::int32_t> components = ConnectedComponents(block.Header.NumberOfPoints, block.Cells);
+  const std::vector<std::int32_t> components = ConnectedComponents(block.Header.NumberOfPoints, block.Cells());
   const std::uint64_t count = r.Count(12);
   const std::int32_t expected = components.empty() ? 0 : *std::max_element(components.begin(), components.end()) + 1;
   if (count != static_cast<std::uint64_t>(expected))
@@ -637,7 +637,7 @@ void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept)
   DecodedGeometry decoded;
   for (std::size_t k = 0; k < d.Chunks.size(); ++k)
   {
-    if (!decoder->Read(d.Chunks[k], d.BytesToEnd[k], Header, d.WithCells[k] ? &Cells : nullptr, decoded))
+    if (!decoder->Read(d.Chunks[k], d.BytesToEnd[k], Header, d.WithCells[k] ? &Cells() : nullptr, decoded))
     {
       throw std::logic_error("a deferred chunk " + d.Chunks[k].Type + " its method does not read");
     }

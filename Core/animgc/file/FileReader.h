@@ -60,8 +60,10 @@ public:
   static CompressedSequence FromFile(const std::string& path);
 
   FileHeader Header;
-  Topology Cells;
-  bool CellsOfPreviousBlock = false; // TPRV: Cells is a copy of the previous block's
+  /// The block's cells, shared with the blocks after it that refer to them (TPRV).
+  const Topology& Cells() const { return *SharedCells; }
+  std::shared_ptr<const Topology> SharedCells = std::make_shared<const Topology>();
+  bool CellsOfPreviousBlock = false; // TPRV: the previous block's cells
   std::size_t CellsBlock = 0;        // the block whose TOPO Cells are: its own, or one before it (TPRV)
   /// TREE: the dataset tree the mesh was flattened from (DataTree.h), or null.
   std::shared_ptr<const TreeNode> Structure;
