@@ -683,7 +683,7 @@ TEST(Windows, BlocksOfTheSameCellsShareOnePredictionMesh)
   CompressedFile lazy = CompressedFile::Open(bytes);
   lazy.DecodeBlock(2);
   ASSERT_NE(lazy.KeptMesh.Mesh, nullptr); // block 1, still to decode, has the same cells
-  EXPECT_EQ(lazy.KeptMesh.CellsBlock, 1u);
+  EXPECT_EQ(lazy.KeptMesh.Cells, lazy.Blocks[1].SharedCells);
   lazy.DecodeBlock(1);
   EXPECT_EQ(lazy.KeptMesh.Mesh, nullptr);
   for (std::size_t b = 0; b < 3; ++b)
@@ -693,7 +693,8 @@ TEST(Windows, BlocksOfTheSameCellsShareOnePredictionMesh)
   }
   // The mesh kept is the one used: block 0's cells' mesh for block 1's does not decode it.
   CompressedFile misled = CompressedFile::Open(bytes);
-  misled.KeptMesh = { 1, std::make_shared<const PredictionMesh>(misled.Blocks[0].Cells(), 30) };
+  misled.KeptMesh = { misled.Blocks[1].SharedCells,
+    std::make_shared<const PredictionMesh>(misled.Blocks[0].Cells(), 30) };
   bool same = false;
   try
   {

@@ -75,7 +75,6 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
     }
     s.SharedCells = previous->SharedCells;
     s.CellsOfPreviousBlock = true;
-    s.CellsBlock = previous->CellsBlock;
   }
   else if (c.Type == chunk::Tree)
   {
@@ -156,11 +155,9 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
 /// deferFrom: the file the chunks point into, to keep a coefficient
 /// method's geometry chunks for DecodeGeometry instead of decoding them.
 CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated,
-  const CompressedSequence* previous, std::size_t index, KeptPredictionMesh& kept,
-  std::shared_ptr<const Bytes> deferFrom = nullptr)
+  const CompressedSequence* previous, KeptPredictionMesh& kept, std::shared_ptr<const Bytes> deferFrom = nullptr)
 {
   CompressedSequence s;
-  s.CellsBlock = index;
   s.Header = ParseHeader(chunks[begin].Reader(), IsRegisteredMethod);
   s.Chunks.push_back({ chunks[begin].Type, chunks[begin].Offset, chunks[begin].Size });
   const GeometryMethod& method = MethodOf(s.Header.Codec);
@@ -195,7 +192,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     if (ReadSideChunk(c, traits, s, mesh ? &*mesh : nullptr, previous))
     {
       haveTopology = haveTopology || topology;
-      if (topology && kept.Mesh && kept.CellsBlock == s.CellsBlock)
+      if (topology && kept.Mesh && kept.Cells == s.SharedCells)
       {
         decoder->ReuseMesh(kept.Mesh);
       }
@@ -272,7 +269,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     haveGeometry = decoded.Present;
     if (std::shared_ptr<const PredictionMesh> used = decoder->MeshUsed())
     {
-      kept = { s.CellsBlock, std::move(used) };
+      kept = { s.SharedCells, std::move(used) };
     }
   }
   if (s.Reference && s.Reference->Static())
@@ -457,7 +454,7 @@ void CompressedFile::DecodeBlock(std::size_t b)
 void CompressedFile::ReleaseMeshIfDone()
 {
   if (KeptMesh.Mesh && std::none_of(Blocks.begin(), Blocks.end(), [this](const CompressedSequence& block)
-                         { return block.GeometryDeferred() && block.CellsBlock == KeptMesh.CellsBlock; }))
+                         { return block.GeometryDeferred() && block.SharedCells == KeptMesh.Cells; }))
   {
     KeptMesh = {};
   }
@@ -518,7 +515,7 @@ CompressedFile CompressedFile::Parse(
     }
     // The first block is what the first frame needs: decoded at once.
     CompressedSequence block = ParseBlock(chunks, begin, i, layersCut && i == blockChunks,
-      f.Blocks.empty() ? previous : &f.Blocks.back(), f.Blocks.size(), f.KeptMesh,
+      f.Blocks.empty() ? previous : &f.Blocks.back(), f.KeptMesh,
       f.Blocks.empty() ? nullptr : deferFrom);
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
@@ -630,7 +627,7 @@ void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept)
   }
   const DeferredGeometry& d = *Deferred;
   const std::unique_ptr<BlockDecoder> decoder = MethodOf(Header.Codec).Decoder();
-  if (kept && kept->Mesh && kept->CellsBlock == CellsBlock)
+  if (kept && kept->Mesh && kept->Cells == SharedCells)
   {
     decoder->ReuseMesh(kept->Mesh);
   }
@@ -649,7 +646,7 @@ void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept)
   std::shared_ptr<const PredictionMesh> used = decoder->MeshUsed();
   if (kept && used)
   {
-    *kept = { CellsBlock, std::move(used) };
+    *kept = { SharedCells, std::move(used) };
   }
 }
 

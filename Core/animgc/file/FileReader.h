@@ -43,7 +43,7 @@ struct ObjectPlacement
 /// same mesh): a window of 10^6 points then skips the mesh's 0.3 s.
 struct KeptPredictionMesh
 {
-  std::size_t CellsBlock = 0; // CompressedSequence::CellsBlock of the cells it was built for
+  std::shared_ptr<const Topology> Cells; // the CompressedSequence::SharedCells it was built for
   std::shared_ptr<const PredictionMesh> Mesh;
 };
 
@@ -64,7 +64,6 @@ public:
   const Topology& Cells() const { return *SharedCells; }
   std::shared_ptr<const Topology> SharedCells = std::make_shared<const Topology>();
   bool CellsOfPreviousBlock = false; // TPRV: the previous block's cells
-  std::size_t CellsBlock = 0;        // the block whose TOPO Cells are: its own, or one before it (TPRV)
   /// TREE: the dataset tree the mesh was flattened from (DataTree.h), or null.
   std::shared_ptr<const TreeNode> Structure;
   std::vector<ArrayTrack> Arrays; // in the file's order; an array under a bound has no Frames here

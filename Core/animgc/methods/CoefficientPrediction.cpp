@@ -2,6 +2,7 @@
 
 #include "animgc/Errors.h"
 #include "animgc/analysis/MeshGraph.h"
+#include "animgc/coding/MeshConnectivity.h"
 #include "animgc/coding/Quantizer.h"
 #include "animgc/coding/RangeCoder.h"
 #include "animgc/parallel/Threads.h"
@@ -131,69 +132,56 @@ double ResidualCost(std::int64_t residual)
 {
   return std::log2(1.0 + 2.0 * static_cast<double>(residual < 0 ? -residual : residual));
 }
-} // namespace
 
-namespace
-{
 /// The triangles of cells that are all triangles (polygons of three points
 /// in a vtkPolyData, VTK_TRIANGLE cells in an unstructured grid), none
 /// degenerate and every corner a point; nothing otherwise. Their mesh
 /// graph is then the triangles' edges alone.
 std::optional<std::vector<std::array<std::int64_t, 3>>> PlainTriangles(const Topology& cells, std::int64_t points)
 {
-  constexpr int VtkTriangle = 5;
-  const CellList* list = nullptr;
+  // BuildMeshGraph reads a polydata's first four lists (vertices, lines,
+  // polygons, strips) and an unstructured grid's one, where a cell without
+  // a type is no triangle.
+  std::size_t triangleList = 0;
   if (cells.Kind == DatasetKind::PolyData)
   {
-    // Vertices, lines, polygons, strips (BuildMeshGraph reads these four).
+    triangleList = 2;
     for (std::size_t l = 0; l < cells.Lists.size() && l < 4; ++l)
     {
-      if (cells.Lists[l].NumberOfCells() <= 0)
-      {
-        continue;
-      }
-      if (l != 2)
+      if (l != triangleList && cells.Lists[l].NumberOfCells() > 0)
       {
         return std::nullopt;
       }
-      list = &cells.Lists[l];
     }
   }
-  else if (!cells.Lists.empty())
-  {
-    list = &cells.Lists[0];
-    const std::int64_t n = list->NumberOfCells();
-    if (static_cast<std::int64_t>(cells.CellTypes.size()) < n ||
-      !std::all_of(cells.CellTypes.begin(), cells.CellTypes.begin() + std::max<std::int64_t>(n, 0),
-        [](std::uint8_t type) { return type == VtkTriangle; }))
-    {
-      return std::nullopt;
-    }
-  }
-  if (!list || list->NumberOfCells() <= 0)
+  else if (cells.Lists.empty() || static_cast<std::int64_t>(cells.CellTypes.size()) != cells.Lists[0].NumberOfCells())
   {
     return std::nullopt;
   }
-  std::vector<std::array<std::int64_t, 3>> triangles;
-  triangles.reserve(static_cast<std::size_t>(list->NumberOfCells()));
-  for (std::int64_t cell = 0; cell < list->NumberOfCells(); ++cell)
+  if (triangleList >= cells.Lists.size() || !IsTriangleList(cells, triangleList))
   {
-    const std::int64_t begin = list->Offsets[static_cast<std::size_t>(cell)];
-    if (list->Offsets[static_cast<std::size_t>(cell) + 1] - begin != 3 || begin < 0 ||
-      begin + 3 > static_cast<std::int64_t>(list->Connectivity.size()))
+    return std::nullopt;
+  }
+  const CellList& list = cells.Lists[triangleList];
+  std::vector<std::array<std::int64_t, 3>> out;
+  out.reserve(static_cast<std::size_t>(list.NumberOfCells()));
+  for (std::int64_t cell = 0; cell < list.NumberOfCells(); ++cell)
+  {
+    const std::int64_t begin = list.Offsets[static_cast<std::size_t>(cell)];
+    if (begin < 0 || begin + 3 > static_cast<std::int64_t>(list.Connectivity.size()))
     {
       return std::nullopt;
     }
-    const std::int64_t* ids = list->Connectivity.data() + begin;
+    const std::int64_t* ids = list.Connectivity.data() + begin;
     const std::array<std::int64_t, 3> t{ ids[0], ids[1], ids[2] };
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] ||
       std::any_of(t.begin(), t.end(), [points](std::int64_t v) { return v < 0 || v >= points; }))
     {
       return std::nullopt;
     }
-    triangles.push_back(t);
+    out.push_back(t);
   }
-  return triangles;
+  return out;
 }
 
 /// Points per piece of the neighbour lists' threads.
