@@ -48,6 +48,7 @@ std::int64_t Predict(const PredictionPlan::Cluster& plan, std::size_t k, const s
 /// parallelograms (whole terms, in the plan's order), then its other coded
 /// neighbours; prior: the weights of the parallelograms' mean (sum 1).
 constexpr int MaxStencil = 6;
+constexpr int MaxWeights = MaxStencil - 1; // the stencil's first point is the base
 int StencilOf(const PredictionPlan::Cluster& plan, std::size_t k, std::array<std::int64_t, MaxStencil>& rows,
   std::array<double, MaxStencil>& prior)
 {
@@ -454,59 +455,28 @@ NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
     SumOffsets.push_back(SumOffsets.back() + m * (m + 1) / 2 + m);
   }
   Sums.assign(static_cast<std::size_t>(SumOffsets.back()), 0.0);
+  for (std::size_t k = 0; k < plan.Order.size(); ++k)
+  {
+    if (StencilOffsets[k + 1] - StencilOffsets[k] > 1)
+    {
+      SolveOrder.push_back(static_cast<std::int64_t>(k));
+    }
+  }
+  std::stable_sort(SolveOrder.begin(), SolveOrder.end(), [&](std::int64_t p, std::int64_t q)
+    { return StencilOffsets[p + 1] - StencilOffsets[p] < StencilOffsets[q + 1] - StencilOffsets[q]; });
 }
 
 std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const
 {
   const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
-  const double* prior = StencilPrior.data() + StencilOffsets[k];
   const int m = static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1;
   if (Columns == 0 || m < 1)
   {
     return animgc::Predict(Plan, k, levels, maxLevel);
   }
-  // (G + mu I) w = h + mu prior, by Gaussian elimination in a fixed order.
-  const double* sums = Sums.data() + SumOffsets[k];
-  double a[MaxStencil - 1][MaxStencil] = {};
-  double trace = 0.0;
-  for (int i = 0, u = 0; i < m; ++i)
-  {
-    for (int j = i; j < m; ++j, ++u)
-    {
-      a[i][j] = sums[u];
-      a[j][i] = sums[u];
-    }
-    trace += a[i][i];
-  }
-  const double mu = RidgeFraction * trace / m + 1e-9;
-  for (int i = 0; i < m; ++i)
-  {
-    a[i][i] += mu;
-    a[i][m] = sums[m * (m + 1) / 2 + i] + mu * prior[i + 1];
-  }
-  for (int p = 0; p < m; ++p)
-  {
-    for (int i = p + 1; i < m; ++i)
-    {
-      const double f = a[i][p] / a[p][p];
-      for (int j = p; j <= m; ++j)
-      {
-        a[i][j] -= f * a[p][j];
-      }
-    }
-  }
+  const double* w = Weights.data() + k * MaxWeights;
   const double base = levels[static_cast<std::size_t>(rows[0])];
   double prediction = base;
-  double w[MaxStencil - 1] = {};
-  for (int i = m - 1; i >= 0; --i)
-  {
-    double r = a[i][m];
-    for (int j = i + 1; j < m; ++j)
-    {
-      r -= a[i][j] * w[j];
-    }
-    w[i] = r / a[i][i];
-  }
   for (int i = 0; i < m; ++i)
   {
     prediction += w[i] * (static_cast<double>(levels[static_cast<std::size_t>(rows[i + 1])]) - base);
@@ -527,7 +497,7 @@ void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& le
     return;
   }
   const double base = levels[static_cast<std::size_t>(rows[0])];
-  double x[MaxStencil - 1];
+  double x[MaxWeights];
   for (int i = 0; i < m; ++i)
   {
     x[i] = static_cast<double>(levels[static_cast<std::size_t>(rows[i + 1])]) - base;
@@ -545,6 +515,135 @@ void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& le
   {
     sums[m * (m + 1) / 2 + i] += x[i] * target;
   }
+}
+
+namespace
+{
+/// Positions solved together, one per lane of a vector.
+constexpr int Lanes = 4;
+using LaneVector = double __attribute__((vector_size(Lanes * sizeof(double))));
+
+/// Positions per piece of the fit's passes on every core (a multiple of Lanes).
+constexpr std::int64_t PiecePositions = 1 << 14;
+}
+
+template <int M>
+void NeighbourhoodFit::SolveWeights(const std::int64_t* positions, int count)
+{
+  // (G + mu I) w = h + mu prior, by Gaussian elimination in a fixed order,
+  // for Lanes positions at once. A position of m < M weights is padded with
+  // identity rows and zero columns: its real unknowns then see exactly the
+  // operations they would alone (the padding adds and subtracts zeros), so
+  // its weights are the same to the bit in any lane and with any M.
+  LaneVector a[M][M + 1];
+  for (int i = 0; i < M; ++i)
+  {
+    for (int j = 0; j <= M; ++j)
+    {
+      a[i][j] = LaneVector{};
+    }
+  }
+  for (int l = 0; l < Lanes; ++l)
+  {
+    const std::int64_t k = positions[std::min(l, count - 1)];
+    const int m = l < count ? static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1 : 0;
+    const double* sums = Sums.data() + SumOffsets[k];
+    const double* prior = StencilPrior.data() + StencilOffsets[k];
+    double trace = 0.0;
+    for (int i = 0, u = 0; i < m; ++i)
+    {
+      for (int j = i; j < m; ++j, ++u)
+      {
+        a[i][j][l] = sums[u];
+        a[j][i][l] = sums[u];
+      }
+      trace += a[i][i][l];
+    }
+    const double mu = m > 0 ? RidgeFraction * trace / m + 1e-9 : 0.0;
+    for (int i = 0; i < m; ++i)
+    {
+      a[i][i][l] += mu;
+      a[i][M][l] = sums[m * (m + 1) / 2 + i] + mu * prior[i + 1];
+    }
+    for (int i = m; i < M; ++i)
+    {
+      a[i][i][l] = 1.0;
+    }
+  }
+  for (int p = 0; p < M; ++p)
+  {
+    for (int i = p + 1; i < M; ++i)
+    {
+      const LaneVector f = a[i][p] / a[p][p];
+      for (int j = p; j <= M; ++j)
+      {
+        a[i][j] -= f * a[p][j];
+      }
+    }
+  }
+  LaneVector w[M];
+  for (int i = M - 1; i >= 0; --i)
+  {
+    LaneVector r = a[i][M];
+    for (int j = i + 1; j < M; ++j)
+    {
+      r -= a[i][j] * w[j];
+    }
+    w[i] = r / a[i][i];
+  }
+  for (int l = 0; l < count; ++l)
+  {
+    double* out = Weights.data() + positions[l] * MaxWeights;
+    for (int i = 0; i < M; ++i)
+    {
+      out[i] = w[i][l];
+    }
+  }
+}
+
+void NeighbourhoodFit::LearnColumn(const std::vector<std::uint32_t>& levels)
+{
+  // Each position's sums are its own: pieces on every core.
+  ForEachRange(static_cast<std::int64_t>(Plan.Order.size()), PiecePositions,
+    [&](std::int64_t first, std::int64_t size)
+    {
+      for (std::int64_t k = first; k < first + size; ++k)
+      {
+        Learn(static_cast<std::size_t>(k), levels);
+      }
+    });
+  ++Columns;
+  WeightsSolved = false;
+}
+
+void NeighbourhoodFit::BeginColumn()
+{
+  if (Columns == 0 || WeightsSolved)
+  {
+    return;
+  }
+  Weights.resize(Plan.Order.size() * MaxWeights);
+  // SolveOrder runs by ascending weight count: a group of lanes is solved
+  // at the count of its last position, so padding is rare.
+  ForEachRange(static_cast<std::int64_t>(SolveOrder.size()), PiecePositions,
+    [&](std::int64_t first, std::int64_t size)
+    {
+      for (std::int64_t g = first; g < first + size; g += Lanes)
+      {
+        const int count = static_cast<int>(std::min<std::int64_t>(Lanes, first + size - g));
+        const std::int64_t* positions = SolveOrder.data() + g;
+        const std::int64_t last = positions[count - 1];
+        switch (StencilOffsets[last + 1] - StencilOffsets[last] - 1)
+        {
+          case 1: SolveWeights<1>(positions, count); break;
+          case 2: SolveWeights<2>(positions, count); break;
+          case 3: SolveWeights<3>(positions, count); break;
+          case 4: SolveWeights<4>(positions, count); break;
+          default: SolveWeights<MaxWeights>(positions, count); break;
+        }
+      }
+    });
+  WeightsSolved = true;
 }
 
 CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares)
@@ -617,6 +716,10 @@ Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>
   IntegerModel residuals;
   for (const std::vector<std::uint32_t>* levels : columns)
   {
+    if (fit)
+    {
+      fit->BeginColumn();
+    }
     for (std::size_t k = 0; k < plan.Order.size(); ++k)
     {
       const std::int64_t level = (*levels)[static_cast<std::size_t>(plan.Order[k])];
@@ -624,11 +727,7 @@ Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>
     }
     if (fit)
     {
-      for (std::size_t k = 0; k < plan.Order.size(); ++k)
-      {
-        fit->Learn(k, *levels);
-      }
-      fit->ColumnDone();
+      fit->LearnColumn(*levels);
     }
   }
   return encoder.Finish();
@@ -645,6 +744,10 @@ std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t
   std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
   for (std::vector<std::uint32_t>& column : levels)
   {
+    if (fit)
+    {
+      fit->BeginColumn();
+    }
     for (std::size_t k = 0; k < rows; ++k)
     {
       column[static_cast<std::size_t>(plan.Order[k])] = CheckedLevel(
@@ -652,11 +755,7 @@ std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t
     }
     if (fit)
     {
-      for (std::size_t k = 0; k < rows; ++k)
-      {
-        fit->Learn(k, column);
-      }
-      fit->ColumnDone();
+      fit->LearnColumn(column);
     }
   }
   return levels;

@@ -87,20 +87,31 @@ class NeighbourhoodFit
 {
 public:
   explicit NeighbourhoodFit(const PredictionPlan::Cluster& plan);
+  /// Solves every position's weights for the column about to be coded,
+  /// before its first Predict (on every core: the weights depend on the
+  /// sums of the columns before, not on this column's levels).
+  void BeginColumn();
   /// The prediction at position k of the plan from the levels already known.
   std::int64_t Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const;
-  /// Adds the column's now known level at position k to the fit's sums.
-  void Learn(std::size_t k, const std::vector<std::uint32_t>& levels);
-  /// Called after each whole column.
-  void ColumnDone() { ++Columns; }
+  /// Adds a whole column's now known levels to the fit's sums.
+  void LearnColumn(const std::vector<std::uint32_t>& levels);
 
 private:
+  /// Adds the column's level at position k to the fit's sums.
+  void Learn(std::size_t k, const std::vector<std::uint32_t>& levels);
+  /// The weights of count (at most a vector's lanes) positions of at most M weights.
+  template <int M>
+  void SolveWeights(const std::int64_t* positions, int count);
+
   const PredictionPlan::Cluster& Plan;
   std::vector<std::int64_t> StencilOffsets; // per position, CSR into StencilRows and StencilPrior
   std::vector<std::int64_t> StencilRows;    // s_0 .. s_m
   std::vector<double> StencilPrior;         // their weights in the parallelograms' mean
   std::vector<std::int64_t> SumOffsets; // per position, CSR into Sums: m (m + 1) / 2 + m for m weights
   std::vector<double> Sums;             // the normal equations' upper triangle, then the right-hand side
+  std::vector<double> Weights;          // per position, MaxStencil - 1: solved from Sums by BeginColumn
+  std::vector<std::int64_t> SolveOrder; // the positions with weights, by ascending weight count
+  bool WeightsSolved = false;
   std::int64_t Columns = 0;
 };
 
