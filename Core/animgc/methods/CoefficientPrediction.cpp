@@ -336,6 +336,18 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     row[p] = count[static_cast<std::size_t>(labels[p])]++;
   }
   Clusters.resize(static_cast<std::size_t>(clusters));
+  // Each cluster's members in traversal order, so that a cluster's thread
+  // does not read every point's label.
+  std::vector<std::int64_t> memberOffsets(static_cast<std::size_t>(clusters) + 1, 0);
+  std::partial_sum(count.begin(), count.end(), memberOffsets.begin() + 1);
+  std::vector<std::int64_t> traversed(points);
+  {
+    std::vector<std::int64_t> next(memberOffsets.begin(), memberOffsets.end() - 1);
+    for (std::int64_t v : mesh.Traversal)
+    {
+      traversed[static_cast<std::size_t>(next[static_cast<std::size_t>(labels[static_cast<std::size_t>(v)])]++)] = v;
+    }
+  }
   const auto& triangles = mesh.Triangles;
   // A cluster's plan reads its own members in traversal order alone: a cluster per thread.
   ForEachPiece(clusters, [&](std::int64_t j) {
@@ -346,12 +358,9 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
     plan.NeighbourOffsets.reserve(static_cast<std::size_t>(count[static_cast<std::size_t>(j)]) + 1);
     plan.TermOffsets.push_back(0);
     plan.NeighbourOffsets.push_back(0);
-    for (std::int64_t v : mesh.Traversal)
+    for (std::int64_t member = memberOffsets[static_cast<std::size_t>(j)]; member < memberOffsets[static_cast<std::size_t>(j) + 1]; ++member)
     {
-      if (labels[static_cast<std::size_t>(v)] != label)
-      {
-        continue;
-      }
+      const std::int64_t v = traversed[static_cast<std::size_t>(member)];
       const std::int64_t position = mesh.Position[static_cast<std::size_t>(v)];
       const auto coded = [&](std::int64_t u)
       { return labels[static_cast<std::size_t>(u)] == label && mesh.Position[static_cast<std::size_t>(u)] < position; };
