@@ -126,6 +126,255 @@ TEST(Prediction, LeastSquaresFitIsKeptAcrossStreams)
   EXPECT_EQ(DecodeLevelColumns(b.data(), b.size(), 3, nx * ny, 10, decoding.Coding(), "test"), second);
 }
 
+namespace
+{
+/// The least-squares predictions of one cluster's columns as docs/FORMAT.md
+/// (PRED, least squares) states them, one position at a time: the stencil
+/// from the plan's terms and neighbours, the normal equations' sums, the
+/// elimination without pivoting and the back substitution.
+class FormatLeastSquares
+{
+public:
+  explicit FormatLeastSquares(const PredictionPlan::Cluster& plan)
+    : Plan(plan)
+  {
+    for (std::size_t k = 0; k < plan.Order.size(); ++k)
+    {
+      std::vector<std::int64_t> rows;
+      std::vector<int> uses;
+      int terms = 0;
+      for (std::int64_t t = plan.TermOffsets[k]; t < plan.TermOffsets[k + 1]; ++t)
+      {
+        std::vector<std::int64_t> grown = rows;
+        std::vector<int> grownUses = uses;
+        for (int corner = 0; corner < 3; ++corner)
+        {
+          const std::int64_t r = plan.Terms[static_cast<std::size_t>(t)][static_cast<std::size_t>(corner)];
+          const auto at = std::find(grown.begin(), grown.end(), r);
+          const std::size_t i = static_cast<std::size_t>(at - grown.begin());
+          if (at == grown.end())
+          {
+            grown.push_back(r);
+            grownUses.push_back(0);
+          }
+          grownUses[i] += corner == 2 ? -1 : 1;
+        }
+        if (grown.size() > 6)
+        {
+          break;
+        }
+        rows = grown;
+        uses = grownUses;
+        ++terms;
+      }
+      std::vector<double> prior;
+      for (int u : uses)
+      {
+        prior.push_back(static_cast<double>(u) / terms);
+      }
+      for (std::int64_t n = plan.NeighbourOffsets[k]; n < plan.NeighbourOffsets[k + 1] && rows.size() < 6; ++n)
+      {
+        const std::int64_t r = plan.Neighbours[static_cast<std::size_t>(n)];
+        if (std::find(rows.begin(), rows.end(), r) == rows.end())
+        {
+          rows.push_back(r);
+          prior.push_back(0.0);
+        }
+      }
+      const std::size_t m = rows.empty() ? 0 : rows.size() - 1;
+      Stencils.push_back({ rows, prior, std::vector<std::vector<double>>(m, std::vector<double>(m, 0.0)),
+        std::vector<double>(m, 0.0) });
+    }
+  }
+
+  std::int64_t Parallelogram(std::size_t k, const std::vector<std::uint32_t>& l, std::int64_t maxLevel) const
+  {
+    const std::int64_t n = Plan.TermOffsets[k + 1] - Plan.TermOffsets[k];
+    if (n == 0)
+    {
+      return 0;
+    }
+    std::int64_t sum = 0;
+    for (std::int64_t t = Plan.TermOffsets[k]; t < Plan.TermOffsets[k + 1]; ++t)
+    {
+      const auto& [a, b, c] = Plan.Terms[static_cast<std::size_t>(t)];
+      sum += static_cast<std::int64_t>(l[a]) + l[b] - l[c];
+    }
+    const std::int64_t q = 2 * sum + n, d = 2 * n;
+    return std::clamp<std::int64_t>(q / d - (q % d != 0 && q < 0 ? 1 : 0), 0, maxLevel);
+  }
+
+  std::int64_t Predict(std::size_t k, const std::vector<std::uint32_t>& l, std::int64_t maxLevel) const
+  {
+    const Stencil& s = Stencils[k];
+    const int m = static_cast<int>(s.H.size());
+    if (Columns == 0 || m < 1)
+    {
+      return Parallelogram(k, l, maxLevel);
+    }
+    double trace = 0.0;
+    for (int i = 0; i < m; ++i)
+    {
+      trace += s.G[i][i];
+    }
+    const double mu = 1e-4 * trace / m + 1e-9;
+    std::vector<std::vector<double>> a(m, std::vector<double>(m + 1));
+    for (int i = 0; i < m; ++i)
+    {
+      for (int j = 0; j < m; ++j)
+      {
+        a[i][j] = s.G[std::min(i, j)][std::max(i, j)] + (i == j ? mu : 0.0);
+      }
+      a[i][m] = s.H[i] + mu * s.Prior[i + 1];
+    }
+    for (int p = 0; p < m; ++p)
+    {
+      for (int i = p + 1; i < m; ++i)
+      {
+        const double f = a[i][p] / a[p][p];
+        for (int j = p; j <= m; ++j)
+        {
+          a[i][j] -= f * a[p][j];
+        }
+      }
+    }
+    std::vector<double> w(m);
+    for (int i = m - 1; i >= 0; --i)
+    {
+      double r = a[i][m];
+      for (int j = i + 1; j < m; ++j)
+      {
+        r -= a[i][j] * w[j];
+      }
+      w[i] = r / a[i][i];
+    }
+    const double base = l[s.Rows[0]];
+    double y = base;
+    for (int i = 0; i < m; ++i)
+    {
+      y += w[i] * (static_cast<double>(l[s.Rows[i + 1]]) - base);
+    }
+    if (!(std::abs(y) < 4.0 * static_cast<double>(maxLevel) + 4.0))
+    {
+      return Parallelogram(k, l, maxLevel);
+    }
+    return std::clamp<std::int64_t>(std::llround(y), 0, maxLevel);
+  }
+
+  int Weights(std::size_t k) const { return static_cast<int>(Stencils[k].H.size()); }
+
+  void Learn(const std::vector<std::uint32_t>& l)
+  {
+    for (std::size_t k = 0; k < Stencils.size(); ++k)
+    {
+      Stencil& s = Stencils[k];
+      const int m = static_cast<int>(s.H.size());
+      for (int i = 0; i < m; ++i)
+      {
+        const double xi = static_cast<double>(l[s.Rows[i + 1]]) - static_cast<double>(l[s.Rows[0]]);
+        for (int j = i; j < m; ++j)
+        {
+          s.G[i][j] += xi * (static_cast<double>(l[s.Rows[j + 1]]) - static_cast<double>(l[s.Rows[0]]));
+        }
+        s.H[i] += xi * (static_cast<double>(l[Plan.Order[k]]) - static_cast<double>(l[s.Rows[0]]));
+      }
+    }
+    ++Columns;
+  }
+
+private:
+  struct Stencil
+  {
+    std::vector<std::int64_t> Rows;
+    std::vector<double> Prior;
+    std::vector<std::vector<double>> G; // upper triangle used
+    std::vector<double> H;
+  };
+  const PredictionPlan::Cluster& Plan;
+  std::vector<Stencil> Stencils;
+  int Columns = 0;
+};
+} // namespace
+
+TEST(Prediction, LeastSquaresPredictsAsTheFormatSays)
+{
+  // Every position of every cluster, in every column, against the format's
+  // statement of the predictor computed one position at a time: the fit
+  // solves all positions' weights together, by vectors of positions with
+  // padded systems, which must not change a bit. Triangles and quads in
+  // clusters, in stripes or scattered, give systems of every size; the
+  // levels are smooth along the rows, with noise.
+  std::vector<int> sizes(7, 0);
+  for (int run = 0; run < 6; ++run)
+  {
+    const int cells = run % 3; // triangles, quads, or four triangles around each square's centre
+    const bool scattered = run >= 3;
+    const int nx = 37, ny = 29, columns = 6;
+    Topology topology = test::GridPolygons(nx, ny, cells == 1);
+    int points = nx * ny;
+    if (cells == 2)
+    {
+      // Corners of valence 8: more coded neighbours than the plain grid's.
+      CellList& polys = topology.Lists[2];
+      polys.Connectivity.clear();
+      polys.Offsets = { 0 };
+      for (int j = 0; j + 1 < ny; ++j)
+      {
+        for (int i = 0; i + 1 < nx; ++i)
+        {
+          const std::int64_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1, centre = points++;
+          for (const auto& [p, q] : { std::pair{ a, b }, std::pair{ b, d }, std::pair{ d, c }, std::pair{ c, a } })
+          {
+            polys.Connectivity.insert(polys.Connectivity.end(), { p, q, centre });
+            polys.Offsets.push_back(static_cast<std::int64_t>(polys.Connectivity.size()));
+          }
+        }
+      }
+    }
+    const PredictionMesh mesh(topology, points);
+    std::vector<int> labels(points);
+    std::mt19937 rng(static_cast<unsigned>(run) + 5);
+    for (int i = 0; i < points; ++i)
+    {
+      labels[i] = scattered ? static_cast<int>(rng() % 3) : (i % nx) / 13;
+    }
+    const PredictionPlan plan(mesh, labels, 3);
+    for (const PredictionPlan::Cluster& cluster : plan.Clusters)
+    {
+      const std::size_t rows = cluster.Order.size();
+      std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
+      for (int c = 0; c < columns; ++c)
+      {
+        for (std::size_t r = 0; r < rows; ++r)
+        {
+          levels[c][r] = static_cast<std::uint32_t>((500 + 3 * (c + 1) * r + rng() % 40) % 4096);
+        }
+      }
+      NeighbourhoodFit fit(cluster);
+      FormatLeastSquares reference(cluster);
+      int differing = 0;
+      for (int c = 0; c < columns; ++c)
+      {
+        fit.BeginColumn();
+        for (std::size_t k = 0; k < rows; ++k)
+        {
+          differing += fit.Predict(k, levels[c], 4095) != reference.Predict(k, levels[c], 4095);
+        }
+        fit.LearnColumn(levels[c]);
+        reference.Learn(levels[c]);
+      }
+      EXPECT_EQ(differing, 0);
+      for (std::size_t k = 0; k < rows; ++k)
+      {
+        ++sizes[static_cast<std::size_t>(reference.Weights(k))];
+      }
+    }
+  }
+  // Systems of 1 .. 4 weights were all met (so lanes of mixed sizes, padded).
+  EXPECT_EQ(std::count_if(sizes.begin() + 1, sizes.begin() + 5, [](int n) { return n > 0; }), 4)
+    << sizes[1] << " " << sizes[2] << " " << sizes[3] << " " << sizes[4];
+}
+
 TEST(Prediction, ClustersPredictFromTheirOwnMembersOnly)
 {
   // Two clusters interleaved in stripes: a member's levels index its own
