@@ -49,6 +49,12 @@ std::int64_t Predict(const PredictionPlan::Cluster& plan, std::size_t k, const s
 /// neighbours; prior: the weights of the parallelograms' mean (sum 1).
 constexpr int MaxStencil = 6;
 constexpr int MaxWeights = MaxStencil - 1; // the stencil's first point is the base
+
+/// The number of weights of position k of a stencil CSR (-1 for an empty stencil).
+int WeightCount(const std::vector<std::int64_t>& stencilOffsets, std::size_t k)
+{
+  return static_cast<int>(stencilOffsets[k + 1] - stencilOffsets[k]) - 1;
+}
 int StencilOf(const PredictionPlan::Cluster& plan, std::size_t k, std::array<std::int64_t, MaxStencil>& rows,
   std::array<double, MaxStencil>& prior)
 {
@@ -462,23 +468,22 @@ NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
     StencilOffsets.push_back(static_cast<std::int64_t>(StencilRows.size()));
     const std::int64_t m = std::max(0, count - 1);
     SumOffsets.push_back(SumOffsets.back() + m * (m + 1) / 2 + m);
-  }
-  Sums.assign(static_cast<std::size_t>(SumOffsets.back()), 0.0);
-  for (std::size_t k = 0; k < plan.Order.size(); ++k)
-  {
-    if (StencilOffsets[k + 1] - StencilOffsets[k] > 1)
+    if (m >= 1)
     {
       SolveOrder.push_back(static_cast<std::int64_t>(k));
     }
   }
-  std::stable_sort(SolveOrder.begin(), SolveOrder.end(), [&](std::int64_t p, std::int64_t q)
-    { return StencilOffsets[p + 1] - StencilOffsets[p] < StencilOffsets[q + 1] - StencilOffsets[q]; });
+  Sums.assign(static_cast<std::size_t>(SumOffsets.back()), 0.0);
+  std::stable_sort(SolveOrder.begin(), SolveOrder.end(), [&](std::int64_t p, std::int64_t q) {
+    return WeightCount(StencilOffsets, static_cast<std::size_t>(p)) <
+      WeightCount(StencilOffsets, static_cast<std::size_t>(q));
+  });
 }
 
 std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const
 {
   const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
-  const int m = static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1;
+  const int m = WeightCount(StencilOffsets, k);
   if (Columns == 0 || m < 1)
   {
     return animgc::Predict(Plan, k, levels, maxLevel);
@@ -500,7 +505,7 @@ std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uin
 void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& levels)
 {
   const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
-  const int m = static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1;
+  const int m = WeightCount(StencilOffsets, k);
   if (m < 1)
   {
     return;
@@ -555,7 +560,7 @@ void NeighbourhoodFit::SolveWeights(const std::int64_t* positions, int count)
   for (int l = 0; l < Lanes; ++l)
   {
     const std::int64_t k = positions[std::min(l, count - 1)];
-    const int m = l < count ? static_cast<int>(StencilOffsets[k + 1] - StencilOffsets[k]) - 1 : 0;
+    const int m = l < count ? WeightCount(StencilOffsets, static_cast<std::size_t>(k)) : 0;
     const double* sums = Sums.data() + SumOffsets[k];
     const double* prior = StencilPrior.data() + StencilOffsets[k];
     double trace = 0.0;
@@ -622,12 +627,11 @@ void NeighbourhoodFit::LearnColumn(const std::vector<std::uint32_t>& levels)
       }
     });
   ++Columns;
-  WeightsSolved = false;
 }
 
 void NeighbourhoodFit::BeginColumn()
 {
-  if (Columns == 0 || WeightsSolved)
+  if (Columns == 0)
   {
     return;
   }
@@ -641,8 +645,7 @@ void NeighbourhoodFit::BeginColumn()
       {
         const int count = static_cast<int>(std::min<std::int64_t>(Lanes, first + size - g));
         const std::int64_t* positions = SolveOrder.data() + g;
-        const std::int64_t last = positions[count - 1];
-        switch (StencilOffsets[last + 1] - StencilOffsets[last] - 1)
+        switch (WeightCount(StencilOffsets, static_cast<std::size_t>(positions[count - 1])))
         {
           case 1: SolveWeights<1>(positions, count); break;
           case 2: SolveWeights<2>(positions, count); break;
@@ -652,7 +655,6 @@ void NeighbourhoodFit::BeginColumn()
         }
       }
     });
-  WeightsSolved = true;
 }
 
 CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares)

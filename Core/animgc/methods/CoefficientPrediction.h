@@ -88,8 +88,8 @@ class NeighbourhoodFit
 public:
   explicit NeighbourhoodFit(const PredictionPlan::Cluster& plan);
   /// Solves every position's weights for the column about to be coded,
-  /// before its first Predict (on every core: the weights depend on the
-  /// sums of the columns before, not on this column's levels).
+  /// once per column before its first Predict (on every core: the weights
+  /// depend on the sums of the columns before, not on this column's levels).
   void BeginColumn();
   /// The prediction at position k of the plan from the levels already known.
   std::int64_t Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const;
@@ -111,7 +111,6 @@ private:
   std::vector<double> Sums;             // the normal equations' upper triangle, then the right-hand side
   std::vector<double> Weights;          // per position, MaxStencil - 1: solved from Sums by BeginColumn
   std::vector<std::int64_t> SolveOrder; // the positions with weights, by ascending weight count
-  bool WeightsSolved = false;
   std::int64_t Columns = 0;
 };
 
