@@ -24,7 +24,9 @@ add_executable(AnimGCCoreTests
   Core/TestDistributed.cxx
   Core/TestThreads.cxx
   Core/TestTrajectoryMatrix.cxx)
-target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main)
+# draco: a test writes Draco streams itself to compare with the coder's.
+find_package(draco CONFIG REQUIRED)
+target_link_libraries(AnimGCCoreTests PRIVATE AnimGC::Core GTest::gtest GTest::gtest_main draco::draco)
 target_compile_definitions(AnimGCCoreTests PRIVATE
   ANIMGC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ANIMGC_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/regressions"

@@ -8,6 +8,8 @@
 #include "animgc/Errors.h"
 #include "animgc/coding/MeshConnectivity.h"
 
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -89,7 +91,77 @@ void ExpectFileRoundTrip(const std::vector<std::int64_t>& triangles, std::int64_
   EXPECT_EQ(CompressedSequence::FromBytes(EncodeSequence(s, {}).File).Cells(), s.Cells);
 }
 
+/// A side x side grid closed into a torus, two triangles per square.
+std::vector<std::int64_t> TorusConnectivity(std::int64_t side)
+{
+  std::vector<std::int64_t> out;
+  for (std::int64_t j = 0; j < side; ++j)
+  {
+    for (std::int64_t i = 0; i < side; ++i)
+    {
+      const std::int64_t a = j * side + i, b = j * side + (i + 1) % side, c = (j + 1) % side * side + i,
+                         d = (j + 1) % side * side + (i + 1) % side;
+      out.insert(out.end(), { a, b, d, a, d, c });
+    }
+  }
+  return out;
+}
+
+/// Draco's stream of the triangles with each point's index as its int32
+/// attribute, written here with Draco's own API at one speed setting.
+std::size_t DracoIndexedStreamSize(const std::vector<std::int64_t>& triangles, std::int64_t points, int speed)
+{
+  draco::Mesh mesh;
+  mesh.set_num_points(static_cast<std::uint32_t>(points));
+  draco::GeometryAttribute index;
+  index.Init(draco::GeometryAttribute::POSITION, nullptr, 1, draco::DT_INT32, false, 4, 0);
+  const int attribute = mesh.AddAttribute(index, true, static_cast<std::uint32_t>(points));
+  for (std::int32_t p = 0; p < points; ++p)
+  {
+    mesh.attribute(attribute)->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(p)), &p);
+  }
+  for (std::size_t c = 0; c < triangles.size(); c += 3)
+  {
+    mesh.AddFace({ draco::PointIndex(static_cast<std::uint32_t>(triangles[c])),
+      draco::PointIndex(static_cast<std::uint32_t>(triangles[c + 1])),
+      draco::PointIndex(static_cast<std::uint32_t>(triangles[c + 2])) });
+  }
+  draco::Encoder encoder;
+  encoder.SetSpeedOptions(speed, speed);
+  encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  draco::EncoderBuffer buffer;
+  EXPECT_TRUE(encoder.EncodeMeshToBuffer(mesh, &buffer).ok());
+  return buffer.size();
+}
+
 } // namespace
+
+TEST(MeshConnectivity, KeptOrderStoresTheSmallerOfDracosTwoStreams)
+{
+  // FORMAT.md's coding 1 begins with the Draco stream: the smaller of
+  // Draco's speed 0 and speed 2 encodes (speed 2 decodes faster). Measured
+  // here: speed 2 is smaller on the grids, speed 0 on the 80 x 80 torus.
+  int fasterKept = 0, smallestKept = 0;
+  const std::vector<std::int64_t> grid = GridConnectivity(40, 40);
+  const std::vector<std::pair<std::vector<std::int64_t>, std::int64_t>> meshes = { { grid, 1600 },
+    { Scrambled(grid, 1600, 3), 1600 }, { TorusConnectivity(80), 6400 } };
+  for (const auto& [input, points] : meshes)
+  {
+    const std::optional<Bytes> coded = EncodeTriangles(input, points);
+    ASSERT_TRUE(coded.has_value());
+    ByteReader r(coded->data(), coded->size(), "test");
+    const std::size_t stored = r.Blob().size();
+    const std::size_t smallest = DracoIndexedStreamSize(input, points, 0);
+    const std::size_t faster = DracoIndexedStreamSize(input, points, 2);
+    EXPECT_EQ(stored, std::min(smallest, faster)) << points << " points";
+    fasterKept += faster <= smallest;
+    smallestKept += smallest < faster;
+    EXPECT_EQ(RoundTrip(*coded, points, static_cast<std::int64_t>(input.size() / 3)), input);
+  }
+  // The meshes exercise both choices.
+  EXPECT_GT(fasterKept, 0);
+  EXPECT_GT(smallestKept, 0);
+}
 
 TEST(MeshConnectivity, GridRoundTripsWithEveryOrderKept)
 {

@@ -25,6 +25,11 @@ using Triangle = std::array<std::int64_t, 3>;
 
 /// Draco's best-compression setting; its streams are deterministic.
 constexpr int DracoSpeed = 0;
+/// Draco's speed 2: a plain parallelogram predicts the point-index attribute
+/// instead of the constrained multi-parallelogram, and its stream decodes
+/// in about two thirds of the time (10^6 points: 0.52 -> 0.34 s); on some
+/// meshes it is also the smaller stream.
+constexpr int DracoFasterSpeed = 2;
 
 /// The bitstream version Draco 1.5 writes, the only one a file of ours holds.
 constexpr std::uint32_t DracoStreamMajor = 2;
@@ -34,7 +39,8 @@ constexpr std::uint32_t DracoStreamMinor = 2;
 /// its "position": the point's original index (Draco predicts it from the
 /// neighbours, parallelogram, which is how the permutation gets cheap), or 0
 /// for every point when the decoder's order is to be kept.
-Bytes DracoEncode(const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints, bool withPointIndex)
+Bytes DracoEncode(
+  const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints, bool withPointIndex, int speed = DracoSpeed)
 {
   draco::Mesh mesh;
   mesh.set_num_points(static_cast<draco::PointIndex::ValueType>(numberOfPoints));
@@ -53,7 +59,7 @@ Bytes DracoEncode(const std::vector<std::int64_t>& connectivity, std::int64_t nu
       draco::PointIndex(static_cast<std::uint32_t>(connectivity[c + 2])) });
   }
   draco::Encoder encoder;
-  encoder.SetSpeedOptions(DracoSpeed, DracoSpeed);
+  encoder.SetSpeedOptions(speed, speed);
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   draco::EncoderBuffer buffer;
   if (!encoder.EncodeMeshToBuffer(mesh, &buffer).ok())
@@ -205,7 +211,9 @@ Triangle Canonical(const Triangle& t)
 class Incidence
 {
 public:
-  using Corner = std::array<std::int64_t, 3>; // (next, previous, triangle)
+  // (next, previous, triangle): Draco's point values are int32 and its
+  // face count 32 bits, so a corner takes 12 bytes instead of 24.
+  using Corner = std::array<std::uint32_t, 3>;
   /// A point's unused triangles.
   struct Range
   {
@@ -282,7 +290,8 @@ public:
       for (int k = 0; k < 3; ++k)
       {
         Corners[static_cast<std::size_t>(Ends[static_cast<std::size_t>(Slot(triangles[t][k]))]++)] = {
-          triangles[t][(k + 1) % 3], triangles[t][(k + 2) % 3], static_cast<std::int64_t>(t) };
+          static_cast<std::uint32_t>(triangles[t][(k + 1) % 3]), static_cast<std::uint32_t>(triangles[t][(k + 2) % 3]),
+          static_cast<std::uint32_t>(t) };
       }
     }
     for (std::size_t slot = 0; slot < Points.size(); ++slot)
@@ -386,7 +395,7 @@ std::optional<Bytes> EncodeOrder(
     previousFirst = corner[0];
     const Incidence::Range candidates = incidence.Candidates(corner[0]);
     const auto match = std::find_if(candidates.begin(), candidates.end(),
-      [corner](const std::array<std::int64_t, 3>& c) { return c[0] == corner[1] && c[1] == corner[2]; });
+      [corner](const Incidence::Corner& c) { return c[0] == corner[1] && c[1] == corner[2]; });
     if (match == candidates.end())
     {
       return std::nullopt; // Draco changed or dropped this triangle
@@ -409,7 +418,14 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
   {
     return std::nullopt;
   }
-  const Bytes draco = DracoEncode(connectivity, numberOfPoints, true);
+  // The smaller of two Draco streams, the faster to decode when they tie
+  // (the order stream is the same for both: it reads the triangle set).
+  Bytes draco = DracoEncode(connectivity, numberOfPoints, true, DracoFasterSpeed);
+  Bytes bestCompression = DracoEncode(connectivity, numberOfPoints, true, DracoSpeed);
+  if (!bestCompression.empty() && (draco.empty() || bestCompression.size() < draco.size()))
+  {
+    draco = std::move(bestCompression);
+  }
   if (draco.empty())
   {
     return std::nullopt;
@@ -487,7 +503,7 @@ std::vector<std::int64_t> DecodeTriangles(ByteReader& r, std::int64_t numberOfPo
     {
       r.Fail("triangle " + std::to_string(t) + " is not in the Draco stream");
     }
-    const std::array<std::int64_t, 3> chosen = candidates[choice];
+    const Incidence::Corner chosen = candidates[choice];
     connectivity.insert(connectivity.end(), { first, chosen[0], chosen[1] });
     incidence.Use(chosen[2]);
   }
