@@ -166,6 +166,32 @@ TEST(ClusteredCodec, SeedLabelsStartSubtractiveClusteringsKMeans)
   }
 }
 
+TEST(ClusteredCodec, SeedLabelsAreKeptWhenKMeansWouldMoveFewerThanOneInTwenty)
+{
+  // 200 rows in 4 groups: K-means from any seed near the groups finds them.
+  const auto [b, truth] = SeparatedGroups(4, 50, 8, 11);
+  ClusteredSettings settings;
+  settings.Clusters = 4;
+  const std::vector<int> fresh = AnalyzeClusters(b, settings).Labels;
+  ASSERT_TRUE(SamePartition(fresh, truth));
+  const auto withWrong = [&fresh](int wrong)
+  {
+    std::vector<int> seed = fresh;
+    for (int i = 0; i < wrong; ++i)
+    {
+      const std::size_t row = static_cast<std::size_t>(21 * i);
+      seed[row] = (seed[row] + 1) % 4;
+    }
+    return seed;
+  };
+  // 9 rows in another group than their own (fewer than 200 / 20): kept.
+  settings.SeedLabels = withWrong(9);
+  EXPECT_EQ(AnalyzeClusters(b, settings).Labels, settings.SeedLabels);
+  // 10 rows: K-means takes them back to their groups.
+  settings.SeedLabels = withWrong(10);
+  EXPECT_EQ(AnalyzeClusters(b, settings).Labels, fresh);
+}
+
 TEST(BitAllocation, FollowsEquation215)
 {
   Eigen::VectorXd ev(5);

@@ -36,7 +36,7 @@ TEST(Prediction, ParallelogramsPredictALinearFieldExactly)
   // field itself: only the traversal's first points cost anything.
   const int nx = 60, ny = 50;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
   ASSERT_EQ(plan.Order.size(), static_cast<std::size_t>(nx * ny));
   std::vector<std::vector<std::uint32_t>> linear(2, std::vector<std::uint32_t>(nx * ny));
   std::vector<std::vector<std::uint32_t>> random(2, std::vector<std::uint32_t>(nx * ny));
@@ -72,7 +72,7 @@ TEST(Prediction, LeastSquaresLearnsTheWeightsOfAnAffineMotion)
   // column, with nothing to fit, is predicted by the parallelograms' mean.
   const int nx = 40, ny = 30, columns = 12;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> jitter(-0.3, 0.3), height(0.0, 2.0), direction(-400.0, 400.0);
   std::vector<std::array<double, 3>> rest(nx * ny);
@@ -107,7 +107,7 @@ TEST(Prediction, LeastSquaresFitIsKeptAcrossStreams)
   // encoder's did, on smooth and on random levels.
   const int nx = 25, ny = 20;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
   std::mt19937 rng(13);
   std::vector<std::vector<std::uint32_t>> first(3, std::vector<std::uint32_t>(nx * ny)), second = first;
   for (int i = 0; i < nx * ny; ++i)
@@ -467,6 +467,32 @@ TEST(Prediction, ATriangleMeshPlansAsItsMeshGraphDoes)
     PredictionPlan(PredictionMesh(withVertex, points), labels, 3));
 }
 
+TEST(Prediction, AMeshKeepsItsLastPlanForTheSameLabels)
+{
+  const int nx = 20, ny = 15, points = nx * ny;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), points);
+  std::vector<int> labels(points);
+  for (int i = 0; i < points; ++i)
+  {
+    labels[i] = (i % nx) / 4 % 3;
+  }
+  const std::shared_ptr<const PredictionPlan> first = mesh.PlanFor(labels, 3);
+  ExpectSamePlans(*first, PredictionPlan(mesh, labels, 3));
+  // The same labels (a copy of the mesh too): the plan made before.
+  EXPECT_EQ(mesh.PlanFor(std::vector<int>(labels), 3), first);
+  EXPECT_EQ(PredictionMesh(mesh).PlanFor(labels, 3), first);
+  // One point moved: a new plan, the plan of the new labels.
+  std::vector<int> moved = labels;
+  moved[37] = (moved[37] + 1) % 3;
+  const std::shared_ptr<const PredictionPlan> second = mesh.PlanFor(moved, 3);
+  EXPECT_NE(second, first);
+  ExpectSamePlans(*second, PredictionPlan(mesh, moved, 3));
+  // The same labels counted as more clusters: another plan as well.
+  EXPECT_EQ(mesh.PlanFor(moved, 4)->Clusters.size(), 4u);
+  // The first plan lives on with whoever holds it.
+  ExpectSamePlans(*first, PredictionPlan(mesh, labels, 3));
+}
+
 TEST(Prediction, ADegenerateTrianglesEdgeStillJoinsItsPoints)
 {
   // (2, 2, 3) has no area but joins 2 and 3, as the mesh graph's edges say:
@@ -476,7 +502,7 @@ TEST(Prediction, ADegenerateTrianglesEdgeStillJoinsItsPoints)
   cells.Lists[2].Connectivity = { 0, 1, 2, 2, 2, 3 };
   cells.Lists[2].Offsets = { 0, 3, 6 };
   const PredictionMesh mesh(cells, 4);
-  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
   ASSERT_EQ(plan.Order, (std::vector<std::int64_t>{ 0, 1, 2, 3 }));
   EXPECT_EQ(std::vector<std::int64_t>(plan.Neighbours.begin() + plan.NeighbourOffsets[3],
               plan.Neighbours.begin() + plan.NeighbourOffsets[4]),
@@ -554,7 +580,7 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
 {
   const int nx = 20, ny = 20;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = *WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
   std::vector<std::uint32_t> levels(nx * ny);
   for (std::size_t i = 0; i < levels.size(); ++i)
   {

@@ -320,6 +320,23 @@ void DropUnselectable(PrincipalTrajectories& pca, const ClusteredSettings& s)
 /// SeededSettledShare) changes cluster.
 constexpr Eigen::Index SeededSettledShare = 1000;
 
+/// A seeded window keeps the previous window's labels when its K-means
+/// moves fewer than 1 in SeededKeptShare points: the decoder then reuses
+/// the previous window's prediction plan (PredictionMesh::PlanFor), and the
+/// points' moves would buy little (docs/DECISIONS.md, "Windows of frames").
+constexpr Eigen::Index SeededKeptShare = 20;
+
+/// Whether fewer than bound labels differ between a and b (of one size).
+bool MovedFewerThan(const std::vector<int>& a, const std::vector<int>& b, Eigen::Index bound)
+{
+  Eigen::Index moved = 0;
+  for (std::size_t i = 0; i < a.size() && moved < bound; ++i)
+  {
+    moved += a[i] != b[i];
+  }
+  return moved < bound;
+}
+
 /// S-CPCA's centres from a previous clustering of the same rows (SeedLabels):
 /// its clusters' means on these trajectories; none (zero rows) when there is
 /// no usable one.
@@ -403,7 +420,8 @@ ClusterModel AnalyzeClusters(
   // iterations and then a few points trade places for many more.
   const KMeansResult kmeans = KMeans(b, centres, s.Method == Clusterer::Subtractive ? s.MaxIterations : 1, share,
     seeded ? allRows / SeededSettledShare : 0);
-  model.Labels = kmeans.Labels;
+  model.Labels = seeded && MovedFewerThan(kmeans.Labels, s.SeedLabels, allRows / SeededKeptShare) ? s.SeedLabels
+                                                                                                  : kmeans.Labels;
   model.Iterations = kmeans.Iterations;
   ReportProgress(progress, 0.5);
 
@@ -792,11 +810,9 @@ ClusteredGeometry DecodeClusteredGeometry(
     g.Members[labels[i]].push_back(static_cast<std::int64_t>(i));
   }
   const ScopedThreads threads(DecoderThreads());
-  std::optional<PredictionPlan> plan;
-  if (prediction.Mesh)
-  {
-    plan.emplace(*prediction.Mesh, g.Labels, k);
-  }
+  // A window that kept the previous window's clusters reuses its plan.
+  const std::shared_ptr<const PredictionPlan> plan =
+    prediction.Mesh ? prediction.Mesh->PlanFor(g.Labels, k) : nullptr;
   const LevelCoding inTime{ nullptr, prediction.InTime };
   // The clusters' coefficients (most of the work: the closed-loop
   // prediction) are decoded after the payload is read, a cluster per thread.

@@ -327,6 +327,19 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
   }
 }
 
+std::shared_ptr<const PredictionPlan> PredictionMesh::PlanFor(const std::vector<int>& labels, int clusters) const
+{
+  const std::lock_guard<std::mutex> hold(Last->Lock);
+  if (!Last->Plan || Last->Clusters != clusters || Last->Labels != labels)
+  {
+    Last->Plan.reset(); // before the new one is made: one plan at a time
+    Last->Plan = std::make_shared<const PredictionPlan>(*this, labels, clusters);
+    Last->Labels = labels;
+    Last->Clusters = clusters;
+  }
+  return Last->Plan;
+}
+
 PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int>& labels, int clusters)
 {
   const std::size_t points = static_cast<std::size_t>(mesh.NumberOfPoints());
@@ -667,8 +680,8 @@ CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool l
 }
 
 CoefficientCoding::CoefficientCoding(const GeometryPrediction& prediction)
-  : WholeMesh(prediction.Plan ? std::nullopt : WholeMeshPlan(prediction.Mesh))
-  , Plan(prediction.Plan ? &prediction.Plan->Clusters.at(0) : WholeMesh ? &*WholeMesh : nullptr)
+  : WholeMesh(prediction.Plan ? nullptr : WholeMeshPlan(prediction.Mesh))
+  , Plan(prediction.Plan ? &prediction.Plan->Clusters.at(0) : WholeMesh ? &WholeMesh->Clusters.at(0) : nullptr)
 {
   if (Plan && prediction.LeastSquares)
   {
@@ -681,14 +694,13 @@ LevelCoding CoefficientCoding::Coding()
   return LevelCoding{ Plan, false, Fit ? &*Fit : nullptr };
 }
 
-std::optional<PredictionPlan::Cluster> WholeMeshPlan(const PredictionMesh* mesh)
+std::shared_ptr<const PredictionPlan> WholeMeshPlan(const PredictionMesh* mesh)
 {
   if (!mesh)
   {
-    return std::nullopt;
+    return nullptr;
   }
-  return std::move(
-    PredictionPlan(*mesh, std::vector<int>(static_cast<std::size_t>(mesh->NumberOfPoints()), 0), 1).Clusters[0]);
+  return mesh->PlanFor(std::vector<int>(static_cast<std::size_t>(mesh->NumberOfPoints()), 0), 1);
 }
 
 namespace

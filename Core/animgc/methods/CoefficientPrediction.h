@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -34,14 +36,28 @@ constexpr CoefficientPrediction LastCoefficientPrediction = CoefficientPredictio
 /// points in the order of a breadth-first traversal of the triangles
 /// (restarting at the lowest point not yet reached), each point's
 /// triangles and each point's mesh neighbours (MeshGraph's edges).
+struct PredictionPlan;
 class PredictionMesh
 {
 public:
   PredictionMesh(const Topology& cells, std::int64_t numberOfPoints);
   std::int64_t NumberOfPoints() const { return Points; }
+  /// The plan of these labels on this mesh: the one made last when its
+  /// labels are these (the next window of a sequence that kept its
+  /// clusters, plain PCA's every window), else a new one that replaces it.
+  /// Safe from several threads.
+  std::shared_ptr<const PredictionPlan> PlanFor(const std::vector<int>& labels, int clusters) const;
 
 private:
   friend struct PredictionPlan;
+  struct LastPlan
+  {
+    std::mutex Lock;
+    std::vector<int> Labels;
+    int Clusters = 0;
+    std::shared_ptr<const PredictionPlan> Plan;
+  };
+  std::shared_ptr<LastPlan> Last = std::make_shared<LastPlan>(); // shared by copies: the same mesh
   std::int64_t Points = 0;
   std::vector<std::array<std::int64_t, 3>> Triangles; // MeshGraph's: the cells' triangles, none degenerate
   std::vector<std::int64_t> NeighbourOffsets, Neighbours; // CSR, each point's in ascending order
@@ -115,7 +131,7 @@ private:
 };
 
 /// The plan of plain PCA, one cluster of every point; nothing without a mesh.
-std::optional<PredictionPlan::Cluster> WholeMeshPlan(const PredictionMesh* mesh);
+std::shared_ptr<const PredictionPlan> WholeMeshPlan(const PredictionMesh* mesh);
 
 /// What a block's PRED chunk says, with the mesh the decoder builds for it.
 struct GeometryPrediction
@@ -157,7 +173,7 @@ public:
   LevelCoding Coding();
 
 private:
-  std::optional<PredictionPlan::Cluster> WholeMesh;
+  std::shared_ptr<const PredictionPlan> WholeMesh;
   const PredictionPlan::Cluster* Plan;
   std::optional<NeighbourhoodFit> Fit;
 };
