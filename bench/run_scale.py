@@ -62,7 +62,7 @@ def main():
             decoded["open_seconds"], decoded["frames_mb_per_s"], both, sz3["sz3_decode_seconds"],
             both / sz3["sz3_decode_seconds"], encoded["peak_over_window_raw"], encoded["file_bytes"], sz3["sz3_bytes"],
             encoded["file_bytes"] / sz3["sz3_bytes"]))
-    print("| goal | | at most 0.5x | under 0.5 at 10^6 | at least 1000 | at most 0.5x | a window | |")
+    print("| goal | at most 0.5x | under 0.5 at 10^6 | at least 1000 | at most 0.5x | a window | |")
 
 
 if __name__ == "__main__":
