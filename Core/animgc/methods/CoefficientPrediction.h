@@ -32,11 +32,12 @@ enum class CoefficientPrediction : std::uint8_t
 };
 constexpr CoefficientPrediction LastCoefficientPrediction = CoefficientPrediction::LeastSquares;
 
+struct PredictionPlan;
+
 /// The connectivity side of the prediction, computed once per block: the
 /// points in the order of a breadth-first traversal of the triangles
 /// (restarting at the lowest point not yet reached), each point's
 /// triangles and each point's mesh neighbours (MeshGraph's edges).
-struct PredictionPlan;
 class PredictionMesh
 {
 public:
