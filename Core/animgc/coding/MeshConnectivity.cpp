@@ -39,25 +39,31 @@ constexpr std::uint32_t DracoStreamMinor = 2;
 /// its "position": the point's original index (Draco predicts it from the
 /// neighbours, parallelogram, which is how the permutation gets cheap), or 0
 /// for every point when the decoder's order is to be kept.
-Bytes DracoEncode(
-  const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints, bool withPointIndex, int speed = DracoSpeed)
+std::unique_ptr<draco::Mesh> DracoMesh(
+  const std::vector<std::int64_t>& connectivity, std::int64_t numberOfPoints, bool withPointIndex)
 {
-  draco::Mesh mesh;
-  mesh.set_num_points(static_cast<draco::PointIndex::ValueType>(numberOfPoints));
+  auto mesh = std::make_unique<draco::Mesh>();
+  mesh->set_num_points(static_cast<draco::PointIndex::ValueType>(numberOfPoints));
   draco::GeometryAttribute index;
   index.Init(draco::GeometryAttribute::POSITION, nullptr, 1, draco::DT_INT32, false, 4, 0);
-  const int attribute = mesh.AddAttribute(index, true, static_cast<std::uint32_t>(numberOfPoints));
+  const int attribute = mesh->AddAttribute(index, true, static_cast<std::uint32_t>(numberOfPoints));
   for (std::int64_t i = 0; i < numberOfPoints; ++i)
   {
     const std::int32_t value = withPointIndex ? static_cast<std::int32_t>(i) : 0;
-    mesh.attribute(attribute)->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)), &value);
+    mesh->attribute(attribute)->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(i)), &value);
   }
   for (std::size_t c = 0; c + 2 < connectivity.size(); c += 3)
   {
-    mesh.AddFace({ draco::PointIndex(static_cast<std::uint32_t>(connectivity[c])),
+    mesh->AddFace({ draco::PointIndex(static_cast<std::uint32_t>(connectivity[c])),
       draco::PointIndex(static_cast<std::uint32_t>(connectivity[c + 1])),
       draco::PointIndex(static_cast<std::uint32_t>(connectivity[c + 2])) });
   }
+  return mesh;
+}
+
+/// The mesh's Edgebreaker stream at a Draco speed; empty if Draco refuses it.
+Bytes DracoEncode(const draco::Mesh& mesh, int speed = DracoSpeed)
+{
   draco::Encoder encoder;
   encoder.SetSpeedOptions(speed, speed);
   encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
@@ -420,8 +426,12 @@ std::optional<Bytes> EncodeTriangles(const std::vector<std::int64_t>& connectivi
   }
   // The smaller of two Draco streams, the faster to decode when they tie
   // (the order stream is the same for both: it reads the triangle set).
-  Bytes draco = DracoEncode(connectivity, numberOfPoints, true, DracoFasterSpeed);
-  Bytes bestCompression = DracoEncode(connectivity, numberOfPoints, true, DracoSpeed);
+  Bytes draco, bestCompression;
+  {
+    const std::unique_ptr<draco::Mesh> mesh = DracoMesh(connectivity, numberOfPoints, true);
+    draco = DracoEncode(*mesh, DracoFasterSpeed);
+    bestCompression = DracoEncode(*mesh, DracoSpeed);
+  }
   if (!bestCompression.empty() && (draco.empty() || bestCompression.size() < draco.size()))
   {
     draco = std::move(bestCompression);
@@ -547,9 +557,9 @@ std::optional<CoderOrder> EncodeTrianglesInCoderOrder(
   // The stream with point indices tells which original point each decoded
   // one is; the stream without them is the one stored. Both traverse the
   // same connectivity, which the comparison below confirms.
-  const Bytes indexed = DracoEncode(connectivity, numberOfPoints, true);
+  const Bytes indexed = DracoEncode(*DracoMesh(connectivity, numberOfPoints, true));
   CoderOrder order;
-  order.Stream = DracoEncode(connectivity, numberOfPoints, false);
+  order.Stream = DracoEncode(*DracoMesh(connectivity, numberOfPoints, false));
   if (indexed.empty() || order.Stream.empty())
   {
     return std::nullopt;
