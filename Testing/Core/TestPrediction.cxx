@@ -14,6 +14,7 @@
 #include <memory>
 #include <numeric>
 #include <random>
+#include <thread>
 
 using namespace animgc;
 
@@ -36,7 +37,8 @@ TEST(Prediction, ParallelogramsPredictALinearFieldExactly)
   // field itself: only the traversal's first points cost anything.
   const int nx = 60, ny = 50;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
+  const auto whole = WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster& plan = whole->Clusters.at(0);
   ASSERT_EQ(plan.Order.size(), static_cast<std::size_t>(nx * ny));
   std::vector<std::vector<std::uint32_t>> linear(2, std::vector<std::uint32_t>(nx * ny));
   std::vector<std::vector<std::uint32_t>> random(2, std::vector<std::uint32_t>(nx * ny));
@@ -72,7 +74,8 @@ TEST(Prediction, LeastSquaresLearnsTheWeightsOfAnAffineMotion)
   // column, with nothing to fit, is predicted by the parallelograms' mean.
   const int nx = 40, ny = 30, columns = 12;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
+  const auto whole = WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster& plan = whole->Clusters.at(0);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> jitter(-0.3, 0.3), height(0.0, 2.0), direction(-400.0, 400.0);
   std::vector<std::array<double, 3>> rest(nx * ny);
@@ -107,7 +110,8 @@ TEST(Prediction, LeastSquaresFitIsKeptAcrossStreams)
   // encoder's did, on smooth and on random levels.
   const int nx = 25, ny = 20;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
+  const auto whole = WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster& plan = whole->Clusters.at(0);
   std::mt19937 rng(13);
   std::vector<std::vector<std::uint32_t>> first(3, std::vector<std::uint32_t>(nx * ny)), second = first;
   for (int i = 0; i < nx * ny; ++i)
@@ -493,6 +497,59 @@ TEST(Prediction, AMeshKeepsItsLastPlanForTheSameLabels)
   ExpectSamePlans(*first, PredictionPlan(mesh, labels, 3));
 }
 
+TEST(Prediction, FitsOfOnePlanShareItsStencilAndNothingElse)
+{
+  // A cluster's stencil is made once, whichever thread asks first, and kept
+  // with the plan; a fit on it after another fit predicts as a fit on a
+  // plan of its own (the sums stay each fit's).
+  const int nx = 24, ny = 18, points = nx * ny;
+  const PredictionMesh mesh(test::GridTriangles(nx, ny), points);
+  std::vector<int> labels(points);
+  for (int i = 0; i < points; ++i)
+  {
+    labels[i] = (i / nx) / 6;
+  }
+  const std::shared_ptr<const PredictionPlan> kept = mesh.PlanFor(labels, 3);
+  const PredictionPlan::Cluster& cluster = kept->Clusters.at(1);
+  std::vector<const FitStencil*> seen(4, nullptr);
+  {
+    std::vector<std::thread> askers;
+    for (std::size_t t = 0; t < seen.size(); ++t)
+    {
+      askers.emplace_back([&, t] { seen[t] = &cluster.Stencil(); });
+    }
+    for (std::thread& asker : askers)
+    {
+      asker.join();
+    }
+  }
+  for (const FitStencil* stencil : seen)
+  {
+    EXPECT_EQ(stencil, seen[0]);
+  }
+  EXPECT_EQ(&mesh.PlanFor(labels, 3)->Clusters.at(1).Stencil(), seen[0]);
+
+  const std::size_t members = cluster.Order.size();
+  std::mt19937 rng(17);
+  std::vector<std::vector<std::uint32_t>> earlier(4, std::vector<std::uint32_t>(members)), later = earlier;
+  for (std::size_t i = 0; i < members; ++i)
+  {
+    for (std::size_t j = 0; j < earlier.size(); ++j)
+    {
+      earlier[j][i] = rng() % 2048;
+      later[j][i] = static_cast<std::uint32_t>((500 + (j + 2) * (i % nx) * (i / nx + 1)) % 2048);
+    }
+  }
+  CoefficientCoding first(&cluster, true);
+  EncodeLevelColumns(Pointers(earlier), 11, first.Coding());
+  CoefficientCoding second(&cluster, true);
+  const Bytes shared = EncodeLevelColumns(Pointers(later), 11, second.Coding());
+  const PredictionPlan own(mesh, labels, 3);
+  EXPECT_NE(&own.Clusters.at(1).Stencil(), seen[0]);
+  CoefficientCoding alone(&own.Clusters.at(1), true);
+  EXPECT_EQ(shared, EncodeLevelColumns(Pointers(later), 11, alone.Coding()));
+}
+
 TEST(Prediction, ADegenerateTrianglesEdgeStillJoinsItsPoints)
 {
   // (2, 2, 3) has no area but joins 2 and 3, as the mesh graph's edges say:
@@ -502,7 +559,8 @@ TEST(Prediction, ADegenerateTrianglesEdgeStillJoinsItsPoints)
   cells.Lists[2].Connectivity = { 0, 1, 2, 2, 2, 3 };
   cells.Lists[2].Offsets = { 0, 3, 6 };
   const PredictionMesh mesh(cells, 4);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
+  const auto whole = WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster& plan = whole->Clusters.at(0);
   ASSERT_EQ(plan.Order, (std::vector<std::int64_t>{ 0, 1, 2, 3 }));
   EXPECT_EQ(std::vector<std::int64_t>(plan.Neighbours.begin() + plan.NeighbourOffsets[3],
               plan.Neighbours.begin() + plan.NeighbourOffsets[4]),
@@ -580,7 +638,8 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
 {
   const int nx = 20, ny = 20;
   const PredictionMesh mesh(test::GridTriangles(nx, ny), nx * ny);
-  const PredictionPlan::Cluster plan = WholeMeshPlan(&mesh)->Clusters.at(0);
+  const auto whole = WholeMeshPlan(&mesh);
+  const PredictionPlan::Cluster& plan = whole->Clusters.at(0);
   std::vector<std::uint32_t> levels(nx * ny);
   for (std::size_t i = 0; i < levels.size(); ++i)
   {

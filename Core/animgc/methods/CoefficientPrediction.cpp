@@ -466,19 +466,26 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
   });
 }
 
-NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
-  : Plan(plan)
+const FitStencil& PredictionPlan::Cluster::Stencil() const
+{
+  std::call_once(Slot->Made, [&] { Slot->Stencil = std::make_shared<const FitStencil>(*this); });
+  return *Slot->Stencil;
+}
+
+FitStencil::FitStencil(const PredictionPlan::Cluster& plan)
 {
   std::array<std::int64_t, MaxStencil> rows{};
   std::array<double, MaxStencil> prior{};
-  StencilOffsets.push_back(0);
+  Offsets.reserve(plan.Order.size() + 1);
+  SumOffsets.reserve(plan.Order.size() + 1);
+  Offsets.push_back(0);
   SumOffsets.push_back(0);
   for (std::size_t k = 0; k < plan.Order.size(); ++k)
   {
     const int count = StencilOf(plan, k, rows, prior);
-    StencilRows.insert(StencilRows.end(), rows.begin(), rows.begin() + count);
-    StencilPrior.insert(StencilPrior.end(), prior.begin(), prior.begin() + count);
-    StencilOffsets.push_back(static_cast<std::int64_t>(StencilRows.size()));
+    Rows.insert(Rows.end(), rows.begin(), rows.begin() + count);
+    Prior.insert(Prior.end(), prior.begin(), prior.begin() + count);
+    Offsets.push_back(static_cast<std::int64_t>(Rows.size()));
     const std::int64_t m = std::max(0, count - 1);
     SumOffsets.push_back(SumOffsets.back() + m * (m + 1) / 2 + m);
     if (m >= 1)
@@ -486,17 +493,26 @@ NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
       SolveOrder.push_back(static_cast<std::int64_t>(k));
     }
   }
-  Sums.assign(static_cast<std::size_t>(SumOffsets.back()), 0.0);
+  // Kept with the plan: without the room their growth left.
+  Rows.shrink_to_fit();
+  Prior.shrink_to_fit();
+  SolveOrder.shrink_to_fit();
   std::stable_sort(SolveOrder.begin(), SolveOrder.end(), [&](std::int64_t p, std::int64_t q) {
-    return WeightCount(StencilOffsets, static_cast<std::size_t>(p)) <
-      WeightCount(StencilOffsets, static_cast<std::size_t>(q));
+    return WeightCount(Offsets, static_cast<std::size_t>(p)) < WeightCount(Offsets, static_cast<std::size_t>(q));
   });
+}
+
+NeighbourhoodFit::NeighbourhoodFit(const PredictionPlan::Cluster& plan)
+  : Plan(plan)
+  , Stencil(plan.Stencil())
+  , Sums(static_cast<std::size_t>(Stencil.SumOffsets.back()), 0.0)
+{
 }
 
 std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const
 {
-  const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
-  const int m = WeightCount(StencilOffsets, k);
+  const std::int64_t* rows = Stencil.Rows.data() + Stencil.Offsets[k];
+  const int m = WeightCount(Stencil.Offsets, k);
   if (Columns == 0 || m < 1)
   {
     return animgc::Predict(Plan, k, levels, maxLevel);
@@ -517,8 +533,8 @@ std::int64_t NeighbourhoodFit::Predict(std::size_t k, const std::vector<std::uin
 
 void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& levels)
 {
-  const std::int64_t* rows = StencilRows.data() + StencilOffsets[k];
-  const int m = WeightCount(StencilOffsets, k);
+  const std::int64_t* rows = Stencil.Rows.data() + Stencil.Offsets[k];
+  const int m = WeightCount(Stencil.Offsets, k);
   if (m < 1)
   {
     return;
@@ -530,7 +546,7 @@ void NeighbourhoodFit::Learn(std::size_t k, const std::vector<std::uint32_t>& le
     x[i] = static_cast<double>(levels[static_cast<std::size_t>(rows[i + 1])]) - base;
   }
   const double target = static_cast<double>(levels[static_cast<std::size_t>(Plan.Order[k])]) - base;
-  double* sums = Sums.data() + SumOffsets[k];
+  double* sums = Sums.data() + Stencil.SumOffsets[k];
   for (int i = 0, u = 0; i < m; ++i)
   {
     for (int j = i; j < m; ++j, ++u)
@@ -573,9 +589,9 @@ void NeighbourhoodFit::SolveWeights(const std::int64_t* positions, int count)
   for (int l = 0; l < Lanes; ++l)
   {
     const std::int64_t k = positions[std::min(l, count - 1)];
-    const int m = l < count ? WeightCount(StencilOffsets, static_cast<std::size_t>(k)) : 0;
-    const double* sums = Sums.data() + SumOffsets[k];
-    const double* prior = StencilPrior.data() + StencilOffsets[k];
+    const int m = l < count ? WeightCount(Stencil.Offsets, static_cast<std::size_t>(k)) : 0;
+    const double* sums = Sums.data() + Stencil.SumOffsets[k];
+    const double* prior = Stencil.Prior.data() + Stencil.Offsets[k];
     double trace = 0.0;
     for (int i = 0, u = 0; i < m; ++i)
     {
@@ -651,14 +667,14 @@ void NeighbourhoodFit::BeginColumn()
   Weights.resize(Plan.Order.size() * MaxWeights);
   // SolveOrder runs by ascending weight count: a group of lanes is solved
   // at the count of its last position, so padding is rare.
-  ForEachRange(static_cast<std::int64_t>(SolveOrder.size()), PiecePositions,
+  ForEachRange(static_cast<std::int64_t>(Stencil.SolveOrder.size()), PiecePositions,
     [&](std::int64_t first, std::int64_t size)
     {
       for (std::int64_t g = first; g < first + size; g += Lanes)
       {
         const int count = static_cast<int>(std::min<std::int64_t>(Lanes, first + size - g));
-        const std::int64_t* positions = SolveOrder.data() + g;
-        switch (WeightCount(StencilOffsets, static_cast<std::size_t>(positions[count - 1])))
+        const std::int64_t* positions = Stencil.SolveOrder.data() + g;
+        switch (WeightCount(Stencil.Offsets, static_cast<std::size_t>(positions[count - 1])))
         {
           case 1: SolveWeights<1>(positions, count); break;
           case 2: SolveWeights<2>(positions, count); break;

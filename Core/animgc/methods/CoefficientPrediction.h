@@ -33,6 +33,7 @@ enum class CoefficientPrediction : std::uint8_t
 constexpr CoefficientPrediction LastCoefficientPrediction = CoefficientPrediction::LeastSquares;
 
 struct PredictionPlan;
+struct FitStencil;
 
 /// The connectivity side of the prediction, computed once per block: the
 /// points in the order of a breadth-first traversal of the triangles
@@ -81,11 +82,39 @@ struct PredictionPlan
     std::vector<std::array<std::int64_t, 3>> Terms; // member rows (a, b, c): a + b - c
     std::vector<std::int64_t> NeighbourOffsets;     // per position in Order, CSR into Neighbours
     std::vector<std::int64_t> Neighbours;           // member rows of its mesh neighbours coded before it
+
+    /// The least-squares fit's stencil of this cluster, made on its first
+    /// use and kept with the plan: every window that reuses the plan, and
+    /// every trial of the encoder's rate search, shares it. Safe from
+    /// several threads.
+    const FitStencil& Stencil() const;
+
+  private:
+    struct StencilSlot
+    {
+      std::once_flag Made;
+      std::shared_ptr<const FitStencil> Stencil;
+    };
+    std::unique_ptr<StencilSlot> Slot = std::make_unique<StencilSlot>();
   };
   std::vector<Cluster> Clusters;
 
   /// labels: each point's cluster (0 .. clusters - 1), all points.
   PredictionPlan(const PredictionMesh& mesh, const std::vector<int>& labels, int clusters);
+};
+
+/// Which coded points predict each position of a cluster's plan, and the
+/// fit's layout there (LeastSquares): the part of the fit that depends on
+/// the plan alone.
+struct FitStencil
+{
+  std::vector<std::int64_t> Offsets;    // per position, CSR into Rows and Prior
+  std::vector<std::int64_t> Rows;       // s_0 .. s_m
+  std::vector<double> Prior;            // their weights in the parallelograms' mean
+  std::vector<std::int64_t> SumOffsets; // per position, CSR into the fit's sums: m (m + 1) / 2 + m for m weights
+  std::vector<std::int64_t> SolveOrder; // the positions with weights, by ascending weight count
+
+  explicit FitStencil(const PredictionPlan::Cluster& plan);
 };
 
 /// The least-squares neighbourhood predictor (LeastSquares; after Váša &
@@ -121,13 +150,9 @@ private:
   void SolveWeights(const std::int64_t* positions, int count);
 
   const PredictionPlan::Cluster& Plan;
-  std::vector<std::int64_t> StencilOffsets; // per position, CSR into StencilRows and StencilPrior
-  std::vector<std::int64_t> StencilRows;    // s_0 .. s_m
-  std::vector<double> StencilPrior;         // their weights in the parallelograms' mean
-  std::vector<std::int64_t> SumOffsets; // per position, CSR into Sums: m (m + 1) / 2 + m for m weights
-  std::vector<double> Sums;             // the normal equations' upper triangle, then the right-hand side
-  std::vector<double> Weights;          // per position, MaxStencil - 1: solved from Sums by BeginColumn
-  std::vector<std::int64_t> SolveOrder; // the positions with weights, by ascending weight count
+  const FitStencil& Stencil;    // the plan's
+  std::vector<double> Sums;     // per Stencil.SumOffsets: the normal equations' upper triangle, then the right-hand side
+  std::vector<double> Weights;  // per position, MaxStencil - 1: solved from Sums by BeginColumn
   std::int64_t Columns = 0;
 };
 
