@@ -646,27 +646,21 @@ void NeighbourhoodFit::SolveWeights(const std::int64_t* positions, int count)
 
 void NeighbourhoodFit::LearnColumn(const std::vector<std::uint32_t>& levels)
 {
-  // Each position's sums are its own: pieces on every core.
-  ForEachRange(static_cast<std::int64_t>(Plan.Order.size()), PiecePositions,
-    [&](std::int64_t first, std::int64_t size)
-    {
-      for (std::int64_t k = first; k < first + size; ++k)
-      {
-        Learn(static_cast<std::size_t>(k), levels);
-      }
-    });
-  ++Columns;
+  Learned.assign(levels.begin(), levels.end());
+  Unsummed = true;
 }
 
 void NeighbourhoodFit::BeginColumn()
 {
-  if (Columns == 0)
+  if (!Unsummed)
   {
     return;
   }
   Weights.resize(Plan.Order.size() * MaxWeights);
-  // SolveOrder runs by ascending weight count: a group of lanes is solved
-  // at the count of its last position, so padding is rare.
+  // SolveOrder holds every position with weights (the only ones Learn
+  // sums), by ascending weight count: a group of lanes is solved at the
+  // count of its last position, so padding is rare. Each group's sums are
+  // summed and solved while in cache; each position's sums are its own.
   ForEachRange(static_cast<std::int64_t>(Stencil.SolveOrder.size()), PiecePositions,
     [&](std::int64_t first, std::int64_t size)
     {
@@ -674,6 +668,10 @@ void NeighbourhoodFit::BeginColumn()
       {
         const int count = static_cast<int>(std::min<std::int64_t>(Lanes, first + size - g));
         const std::int64_t* positions = Stencil.SolveOrder.data() + g;
+        for (int l = 0; l < count; ++l)
+        {
+          Learn(static_cast<std::size_t>(positions[l]), Learned);
+        }
         switch (WeightCount(Stencil.Offsets, static_cast<std::size_t>(positions[count - 1])))
         {
           case 1: SolveWeights<1>(positions, count); break;
@@ -684,6 +682,8 @@ void NeighbourhoodFit::BeginColumn()
         }
       }
     });
+  Unsummed = false;
+  ++Columns;
 }
 
 CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares)

@@ -133,13 +133,16 @@ class NeighbourhoodFit
 {
 public:
   explicit NeighbourhoodFit(const PredictionPlan::Cluster& plan);
-  /// Solves every position's weights for the column about to be coded,
-  /// once per column before its first Predict (on every core: the weights
-  /// depend on the sums of the columns before, not on this column's levels).
+  /// Adds the column learned last to the sums and solves every position's
+  /// weights for the column about to be coded, once per column before its
+  /// first Predict (on every core: the weights depend on the sums of the
+  /// columns before, not on this column's levels).
   void BeginColumn();
   /// The prediction at position k of the plan from the levels already known.
   std::int64_t Predict(std::size_t k, const std::vector<std::uint32_t>& levels, std::uint32_t maxLevel) const;
-  /// Adds a whole column's now known levels to the fit's sums.
+  /// Takes a whole column's now known levels for the fit's sums. They are
+  /// summed by the next BeginColumn, in the pass that solves the weights
+  /// (one pass over the sums per column; a cluster's last column is never summed).
   void LearnColumn(const std::vector<std::uint32_t>& levels);
 
 private:
@@ -153,7 +156,9 @@ private:
   const FitStencil& Stencil;    // the plan's
   std::vector<double> Sums;     // per Stencil.SumOffsets: the normal equations' upper triangle, then the right-hand side
   std::vector<double> Weights;  // per position, MaxStencil - 1: solved from Sums by BeginColumn
-  std::int64_t Columns = 0;
+  std::vector<std::uint32_t> Learned; // the column LearnColumn took, for the next BeginColumn
+  bool Unsummed = false;              // Learned is not in Sums yet
+  std::int64_t Columns = 0;           // the columns in Sums
 };
 
 /// The plan of plain PCA, one cluster of every point; nothing without a mesh.
