@@ -304,7 +304,7 @@ Topology GridTetrahedra(int n, bool inRows)
   return t;
 }
 
-/// TOPO of t alone, its first list's coding byte, and the parsed topology.
+/// TOPO of t alone, the coding byte of its list `list`, and the parsed topology.
 struct CodedTopology
 {
   Bytes Chunk;
@@ -312,12 +312,26 @@ struct CodedTopology
   Topology Decoded;
 };
 
-CodedTopology CodeTopology(const Topology& t, std::int64_t points)
+CodedTopology CodeTopology(const Topology& t, std::int64_t points, std::size_t list = 0)
 {
   CodedTopology coded;
   coded.Chunk = SerializeTopology(t, points, {});
-  // kind (u8), lists (u32), then the first list's cells and indices (u64 each).
-  coded.Coding = coded.Chunk.at(1 + 4 + 8 + 8);
+  // kind (u8), lists (u32), then per list its cells and indices (u64 each),
+  // its coding (u8) and, for the lists before, a general coding's u64 + bytes.
+  std::size_t at = 1 + 4;
+  for (std::size_t l = 0;; ++l)
+  {
+    at += 8 + 8;
+    coded.Coding = coded.Chunk.at(at);
+    if (l == list)
+    {
+      break;
+    }
+    EXPECT_TRUE(coded.Coding == 0 || coded.Coding >= 3) << "list " << l;
+    std::uint64_t size = 0;
+    std::memcpy(&size, coded.Chunk.data() + at + 1, sizeof size);
+    at += 1 + 8 + size;
+  }
   FileHeader header;
   header.Kind = t.Kind;
   header.NumberOfPoints = points;
@@ -334,21 +348,24 @@ TEST(MeshConnectivity, CellsListedInRowsAreCodedByThePreviousCellsShape)
   const std::int64_t cells = 6 * n * n * n;
   // In rows, each tetrahedron is its predecessor shifted by one point except
   // where a row of the grid ends: a predicted coding (3: the previous cell's
-  // shape; 4: a lagged cell's shape and step) is chosen and spends far less
-  // than the general coding's byte or more per tetrahedron.
+  // shape; 4: a lagged cell's shape and step; 5: 4 with runs of exact cells)
+  // is chosen and spends far less than the general coding's byte or more
+  // per tetrahedron.
   const Topology rows = GridTetrahedra(n, true);
   const CodedTopology inRows = CodeTopology(rows, points);
   EXPECT_EQ(inRows.Decoded, rows);
-  EXPECT_TRUE(inRows.Coding == 3 || inRows.Coding == 4) << int(inRows.Coding);
+  EXPECT_TRUE(inRows.Coding == 3 || inRows.Coding == 4 || inRows.Coding == 5) << int(inRows.Coding);
   EXPECT_LT(inRows.Chunk.size(), static_cast<std::size_t>(cells / 8));
   // Hexahedron by hexahedron, each cut alike: a cell is the one six before
-  // shifted by one point, so the lagged coding (4) predicts it exactly,
-  // where the previous cell's shape differs.
+  // shifted by one point, so the lagged coding predicts it exactly, where
+  // the previous cell's shape differs; only the first cells and the first
+  // tetrahedron after each break of the grid's rows and planes (n^2 of
+  // them) are coded in full, the rest as runs (coding 5).
   const Topology byHex = GridTetrahedra(n, false);
   const CodedTopology perHex = CodeTopology(byHex, points);
   EXPECT_EQ(perHex.Decoded, byHex);
-  EXPECT_EQ(perHex.Coding, 4);
-  EXPECT_LT(perHex.Chunk.size(), static_cast<std::size_t>(cells / 8));
+  EXPECT_EQ(perHex.Coding, 5);
+  EXPECT_LT(perHex.Chunk.size(), static_cast<std::size_t>(64 + 4 * n * n));
   // Rows whose hexahedra come in a random order: the previous cell's shape
   // still predicts, but the steps from cell to cell are random, and a lagged
   // step's prediction only adds noise: coding 3 is kept, and round trips.
@@ -397,6 +414,49 @@ TEST(MeshConnectivity, CellsListedInRowsAreCodedByThePreviousCellsShape)
   mixed.CellTypes.insert(mixed.CellTypes.begin() + 2, 12);
   const CodedTopology mixedCoded = CodeTopology(mixed, points);
   EXPECT_EQ(mixedCoded.Decoded, mixed);
+}
+
+TEST(MeshConnectivity, TrianglesCutFromAGridAreRunsOfTheCellsTwoBefore)
+{
+  // Two triangles per square, row by row: each triangle is the one two
+  // before shifted by one point, except the first of each row (its first
+  // point steps 2, not 1) and the first two, so ny cells are coded in full
+  // and the rest as runs; far smaller than Draco's stream.
+  const int nx = 40, ny = 30;
+  const Topology grid = test::GridTriangles(nx, ny);
+  const CodedTopology coded = CodeTopology(grid, nx * ny, 2);
+  EXPECT_EQ(coded.Decoded, grid);
+  EXPECT_EQ(coded.Coding, 5);
+  // kind, lists, three empty lists' counts and codings, the cell-type block.
+  EXPECT_LT(coded.Chunk.size(), static_cast<std::size_t>(128 + 8 * ny));
+  EXPECT_LT(coded.Chunk.size(), EncodeTriangles(grid.Lists[2].Connectivity, nx * ny)->size());
+  // The same triangles in a mesh file's other orders: no lag predicts
+  // them, Draco's stream (coding 1) is kept.
+  Topology scrambled = grid;
+  scrambled.Lists[2].Connectivity = Scrambled(grid.Lists[2].Connectivity, nx * ny, 5);
+  const CodedTopology dracoCoded = CodeTopology(scrambled, nx * ny, 2);
+  EXPECT_EQ(dracoCoded.Decoded, scrambled);
+  EXPECT_EQ(dracoCoded.Coding, 1);
+  // Corrupt runs: a run past the list's end, bits flipped anywhere; each a
+  // format error or cells of in-range points.
+  FileHeader header;
+  header.Kind = grid.Kind;
+  header.NumberOfPoints = nx * ny;
+  header.NumberOfCells = grid.NumberOfCells();
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    Bytes flipped = coded.Chunk;
+    flipped[rng() % flipped.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+    try
+    {
+      const Topology out = ParseTopology(ByteReader(flipped.data(), flipped.size(), "TOPO"), header);
+      EXPECT_EQ(out.NumberOfCells(), grid.NumberOfCells());
+    }
+    catch (const FormatError&)
+    {
+    }
+  }
 }
 
 TEST(MeshConnectivity, CoderOrderRenumbersEverythingConsistently)

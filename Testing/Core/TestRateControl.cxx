@@ -133,11 +133,12 @@ TEST(RateControl, LandsWhereItPromisesCheckedOnTheDecodedFile)
     const EncoderOptions o = ThreeClusters(m);
     {
       RateTarget t;
-      t.BitsPerVertexFrame = 4.0;
+      // Below the highest quality's rate on this sheet, above the lowest's.
+      t.BitsPerVertexFrame = 3.5;
       const RateOutcome r = EncodeToTarget(s, o, t);
       const double bpvf = BitsPerVertexFrame(r.File.File.size(), s.NumberOfPoints, s.NumberOfFrames());
-      EXPECT_LE(bpvf, 4.0);
-      EXPECT_GE(bpvf, 0.97 * 4.0) << r.Note;
+      EXPECT_LE(bpvf, t.BitsPerVertexFrame);
+      EXPECT_GE(bpvf, 0.97 * t.BitsPerVertexFrame) << r.Note;
       EXPECT_TRUE(r.Met);
     }
     {

@@ -252,7 +252,8 @@ RateChoice SearchRate(const RateTarget& target, int initialBits, const RateTrial
   if (size && out.Met && chosen.BitsPerVertexFrame < 0.97 * target.BitsPerVertexFrame)
   {
     out.Note = "the best file within the target has " + std::to_string(chosen.BitsPerVertexFrame) +
-      " bpvf: more than 3 % below it (the highest quality is reached)";
+      " bpvf: more than 3 % below it" +
+      (bestQuality >= MaxQuality ? " (the highest quality is reached)" : " (the next larger file is above it)");
   }
   out.EnergyThreshold = chosenBits.EnergyOf(bestQuality);
   out.QuantizationBits = bestBits;

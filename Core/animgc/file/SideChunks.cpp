@@ -72,6 +72,7 @@ enum class CellListCoding : std::uint8_t
   TrianglesCoderOrder = 2, // EncodeTrianglesInCoderOrder (PreservePointOrder off)
   GeneralPatterned = 3,   // EncodeCellList with each cell's shape predicted from the previous cell's
   GeneralLagged = 4,      // EncodeCellList with each cell predicted from the cell a lag before (format 1.4)
+  GeneralLaggedRuns = 5,  // as 4, runs of cells equal to their prediction coded as their length (format 1.7)
 };
 
 /// Positions in a cell with a model of their own (later ones share the last):
@@ -83,6 +84,9 @@ constexpr std::size_t CornerModels = 8;
 constexpr std::int64_t CellLags[] = { 2, 3, 4, 5, 6, 8, 10, 12, 24 };
 constexpr std::int64_t CellsToChooseLag = 8192;
 constexpr std::uint32_t MaxCellLag = 1u << 16;
+// The longest run a lagged list with runs codes; a longer one goes on after
+// a cell coded in full.
+constexpr std::uint32_t MaxCellRun = 1u << 30;
 
 /// How a cell list's cells are predicted: Lag 0, not at all; else a cell's
 /// other indices are predicted by its first plus the offsets of the cell
@@ -93,6 +97,11 @@ struct CellPrediction
 {
   std::int64_t Lag = 0;
   bool FirstDelta = false;
+  /// Coding 5: before each cell coded in full, the number of cells before it
+  /// that equal their prediction (the size of the cell Lag before, every
+  /// residual 0), which are not coded otherwise. A grid's cells decode as
+  /// copies, without a range-coded symbol each.
+  bool Runs = false;
 };
 
 /// Cell lists coded as cell sizes and index deltas with adaptive integer
@@ -106,7 +115,7 @@ struct CellPrediction
 std::optional<Bytes> EncodeCellList(const CellList& list, CellPrediction prediction, std::int64_t cells)
 {
   RangeEncoder encoder;
-  IntegerModel sizes, firsts;
+  IntegerModel sizes, firsts, runs;
   std::vector<IntegerModel> others(prediction.Lag > 0 ? CornerModels : 1);
   std::int64_t previousFirst = 0, previousCell = -1;
   const std::int64_t lag = prediction.Lag;
@@ -115,46 +124,76 @@ std::optional<Bytes> EncodeCellList(const CellList& list, CellPrediction predict
   };
   // The first index of each cell coded so far that holds one, for the lag's reference.
   std::vector<std::int64_t> firstOf(static_cast<std::size_t>(cells), -1);
+  std::vector<std::uint32_t> residuals; // a cell's: its first index's step, then its other indices, zigzagged
+  std::uint32_t run = 0;
   for (std::int64_t c = 0; c < cells; ++c)
   {
     const std::int64_t begin = list.Offsets[c], end = list.Offsets[c + 1];
-    sizes.Encode(encoder, static_cast<std::uint32_t>(end - begin));
-    if (end == begin)
+    residuals.clear();
+    std::int64_t first = 0;
+    if (end > begin)
     {
-      continue;
-    }
-    const std::int64_t first = list.Connectivity[begin];
-    firstOf[static_cast<std::size_t>(c)] = first;
-    // Coding 3 refers to the previous cell that holds points.
-    const std::int64_t reference = prediction.FirstDelta ? c - lag : previousCell;
-    const bool shaped = lag > 0 && reference >= 0 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
-      list.Offsets[reference + 1] - list.Offsets[reference] == end - begin;
-    std::int64_t step = first - previousFirst;
-    if (prediction.FirstDelta && reference >= 1 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
-      firstOf[static_cast<std::size_t>(reference - 1)] >= 0 && firstOf[static_cast<std::size_t>(c - 1)] >= 0)
-    {
-      step -= firstOf[static_cast<std::size_t>(reference)] - firstOf[static_cast<std::size_t>(reference - 1)];
-    }
-    if (!fits(step))
-    {
-      return std::nullopt;
-    }
-    firsts.Encode(encoder, ZigZag(static_cast<std::int32_t>(step)));
-    for (std::int64_t k = begin + 1; k < end; ++k)
-    {
-      const std::int64_t offset = list.Connectivity[k] - first;
-      const std::int64_t predicted =
-        shaped ? list.Connectivity[list.Offsets[reference] + (k - begin)] - firstOf[static_cast<std::size_t>(reference)] : 0;
-      const std::int64_t residual = offset - predicted;
-      if (!fits(residual))
+      first = list.Connectivity[begin];
+      firstOf[static_cast<std::size_t>(c)] = first;
+      // Coding 3 refers to the previous cell that holds points.
+      const std::int64_t reference = prediction.FirstDelta ? c - lag : previousCell;
+      const bool shaped = lag > 0 && reference >= 0 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
+        list.Offsets[reference + 1] - list.Offsets[reference] == end - begin;
+      std::int64_t step = first - previousFirst;
+      if (prediction.FirstDelta && reference >= 1 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
+        firstOf[static_cast<std::size_t>(reference - 1)] >= 0 && firstOf[static_cast<std::size_t>(c - 1)] >= 0)
+      {
+        step -= firstOf[static_cast<std::size_t>(reference)] - firstOf[static_cast<std::size_t>(reference - 1)];
+      }
+      if (!fits(step))
       {
         return std::nullopt;
       }
-      IntegerModel& model = others[std::min<std::size_t>(static_cast<std::size_t>(k - begin - 1), others.size() - 1)];
-      model.Encode(encoder, ZigZag(static_cast<std::int32_t>(residual)));
+      residuals.push_back(ZigZag(static_cast<std::int32_t>(step)));
+      for (std::int64_t k = begin + 1; k < end; ++k)
+      {
+        const std::int64_t offset = list.Connectivity[k] - first;
+        const std::int64_t predicted = shaped
+          ? list.Connectivity[list.Offsets[reference] + (k - begin)] - firstOf[static_cast<std::size_t>(reference)]
+          : 0;
+        const std::int64_t residual = offset - predicted;
+        if (!fits(residual))
+        {
+          return std::nullopt;
+        }
+        residuals.push_back(ZigZag(static_cast<std::int32_t>(residual)));
+      }
     }
-    previousFirst = first;
-    previousCell = c;
+    const bool exact = prediction.Runs && c >= lag && run < MaxCellRun &&
+      end - begin == list.Offsets[c - lag + 1] - list.Offsets[c - lag] &&
+      std::all_of(residuals.begin(), residuals.end(), [](std::uint32_t r) { return r == 0; });
+    if (exact)
+    {
+      ++run;
+    }
+    else
+    {
+      if (prediction.Runs)
+      {
+        runs.Encode(encoder, run);
+        run = 0;
+      }
+      sizes.Encode(encoder, static_cast<std::uint32_t>(end - begin));
+      for (std::size_t k = 0; k < residuals.size(); ++k)
+      {
+        IntegerModel& model = k == 0 ? firsts : others[std::min(k - 1, others.size() - 1)];
+        model.Encode(encoder, residuals[k]);
+      }
+    }
+    if (end > begin)
+    {
+      previousFirst = first;
+      previousCell = c;
+    }
+  }
+  if (run > 0)
+  {
+    runs.Encode(encoder, run);
   }
   return encoder.Finish();
 }
@@ -190,15 +229,15 @@ GeneralCellList EncodeGeneralCellList(const CellList& list)
       bestLag = lag;
     }
   }
-  if (bestLag > 0)
+  for (const bool runs : { false, true })
   {
-    std::optional<Bytes> lagged = EncodeCellList(list, { bestLag, true }, cells);
+    std::optional<Bytes> lagged = bestLag > 0 ? EncodeCellList(list, { bestLag, true, runs }, cells) : std::nullopt;
     if (lagged)
     {
       ByteWriter w;
       w.U32(static_cast<std::uint32_t>(bestLag));
       w.Raw(lagged->data(), lagged->size());
-      keep(CellListCoding::GeneralLagged, std::move(w.Data));
+      keep(runs ? CellListCoding::GeneralLaggedRuns : CellListCoding::GeneralLagged, std::move(w.Data));
     }
   }
   return best;
@@ -238,32 +277,64 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     prediction = { 1, false };
   }
   else if (coding != static_cast<std::uint8_t>(CellListCoding::General) &&
-    coding != static_cast<std::uint8_t>(CellListCoding::GeneralLagged))
+    coding != static_cast<std::uint8_t>(CellListCoding::GeneralLagged) &&
+    coding != static_cast<std::uint8_t>(CellListCoding::GeneralLaggedRuns))
   {
     r.Fail("unknown cell list coding " + std::to_string(coding));
   }
+  const bool lagged = coding == static_cast<std::uint8_t>(CellListCoding::GeneralLagged) ||
+    coding == static_cast<std::uint8_t>(CellListCoding::GeneralLaggedRuns);
   std::uint64_t size = r.Count(1);
-  if (coding == static_cast<std::uint8_t>(CellListCoding::GeneralLagged))
+  if (lagged)
   {
     const std::uint32_t lag = r.U32();
     if (lag < 1 || lag > MaxCellLag || size < 4)
     {
       r.Fail("a cell list lag of " + std::to_string(lag));
     }
-    prediction = { static_cast<std::int64_t>(lag), true };
+    prediction = { static_cast<std::int64_t>(lag), true,
+      coding == static_cast<std::uint8_t>(CellListCoding::GeneralLaggedRuns) };
     size -= 4;
   }
   const std::uint8_t* stream = r.Take(size);
   RangeDecoder decoder(stream, size, "connectivity");
-  IntegerModel sizes, firsts;
+  IntegerModel sizes, firsts, runs;
   std::vector<IntegerModel> others(prediction.Lag > 0 ? CornerModels : 1);
   CellList list;
   std::vector<std::int64_t> firstOf;
   std::int64_t previousFirst = 0, previousCell = -1;
+  std::uint64_t run = 0;        // cells left in the current run
+  bool runStarted = false;      // the run before the next cell coded in full was read
   for (std::uint64_t u = 0; u < cells; ++u)
   {
     const std::int64_t c = static_cast<std::int64_t>(u);
-    const std::uint32_t n = sizes.Decode(decoder);
+    if (prediction.Runs && !runStarted)
+    {
+      run = runs.Decode(decoder);
+      if (run > cells - u)
+      {
+        r.Fail("a run of " + std::to_string(run) + " cells past the list's end");
+      }
+      runStarted = true;
+    }
+    // A cell of a run: the size of the cell a lag before, every residual 0.
+    const bool exact = run > 0;
+    if (exact)
+    {
+      if (c < prediction.Lag)
+      {
+        r.Fail("a run of cells before the lag's first reference");
+      }
+      --run;
+    }
+    else
+    {
+      runStarted = false;
+    }
+    const auto residual = [&](IntegerModel& model) { return exact ? 0 : UnZigZag(model.Decode(decoder)); };
+    const std::uint32_t n = exact
+      ? static_cast<std::uint32_t>(list.Offsets[c - prediction.Lag + 1] - list.Offsets[c - prediction.Lag])
+      : sizes.Decode(decoder);
     if (list.Connectivity.size() + n > indices)
     {
       r.Fail("cells hold more indices than announced");
@@ -274,7 +345,7 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
       const std::int64_t reference = prediction.FirstDelta ? c - prediction.Lag : previousCell;
       const bool shaped = prediction.Lag > 0 && reference >= 0 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
         list.Offsets[reference + 1] - list.Offsets[reference] == static_cast<std::int64_t>(n);
-      std::int64_t step = UnZigZag(firsts.Decode(decoder));
+      std::int64_t step = residual(firsts);
       if (prediction.FirstDelta && reference >= 1 && firstOf[static_cast<std::size_t>(reference)] >= 0 &&
         firstOf[static_cast<std::size_t>(reference - 1)] >= 0 && firstOf[static_cast<std::size_t>(c - 1)] >= 0)
       {
@@ -292,7 +363,7 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
         const std::int64_t predicted =
           shaped ? list.Connectivity[list.Offsets[reference] + k] - firstOf[static_cast<std::size_t>(reference)] : 0;
         IntegerModel& model = others[std::min<std::size_t>(k - 1, others.size() - 1)];
-        list.Connectivity.push_back(first + predicted + UnZigZag(model.Decode(decoder)));
+        list.Connectivity.push_back(first + predicted + residual(model));
       }
       previousFirst = first;
       previousCell = c;
@@ -355,13 +426,15 @@ Bytes SerializeTopology(const Topology& t, std::int64_t numberOfPoints, const By
     {
       triangles = EncodeTriangles(list.Connectivity, numberOfPoints);
     }
-    if (triangles)
+    // Triangles cut from a grid are predicted exactly from the cell a lag
+    // before: smaller than Draco's stream and several times faster to decode.
+    const GeneralCellList general = EncodeGeneralCellList(list);
+    if (triangles && triangles->size() <= sizeof(std::uint64_t) + general.Stream.size())
     {
       w.U8(static_cast<std::uint8_t>(CellListCoding::Triangles));
       w.Raw(triangles->data(), triangles->size());
       continue;
     }
-    const GeneralCellList general = EncodeGeneralCellList(list);
     w.U8(static_cast<std::uint8_t>(general.Coding));
     w.Blob(general.Stream);
   }
