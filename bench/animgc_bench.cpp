@@ -5,6 +5,8 @@
 //        (METHOD: 1 PCA, 2 CPCA, 3 S-CPCA; ALLOCATION: 0 uniform, 1 non-uniform)
 //        animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64
 //        animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS
+//        animgc_bench sheet-cells SIDE (the waving sheet's triangles: the TOPO the writer codes
+//        against Draco's stream alone, bytes and seconds to code and to decode, best of three)
 //        animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG] [--peak-trace]
 //                           [--frames-per-window W]
 //        (--frames-per-window: encoded window by window as the writer streams, never more than W frames held)
@@ -27,6 +29,7 @@
 #include "animgc/metrics/KGError.h"
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/coding/MeshConnectivity.h"
+#include "animgc/format/FileHeader.h"
 #include "animgc/format/Lossless.h"
 #include "animgc/parallel/Threads.h"
 #include "BenchInput.h"
@@ -37,6 +40,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <malloc.h>
 #include <memory>
 #include <optional>
@@ -287,6 +291,48 @@ animgc::Topology SheetCells(std::int64_t side)
     }
   }
   return cells;
+}
+
+/// The sheet's cells as the writer codes them (TOPO) against Draco's
+/// stream with both orders kept (TOPO coding 1), each encoded and decoded.
+int SheetCellsCoding(std::int64_t side)
+{
+  const animgc::Topology cells = SheetCells(side);
+  animgc::FileHeader header;
+  header.Kind = cells.Kind;
+  header.NumberOfPoints = side * side;
+  header.NumberOfCells = cells.NumberOfCells();
+  const std::vector<std::int64_t>& triangles = cells.Lists[2].Connectivity;
+  double topologyEncode = 1e300, topologyDecode = 1e300, dracoEncode = 1e300, dracoDecode = 1e300;
+  animgc::Bytes topology;
+  std::optional<animgc::Bytes> draco;
+  for (int run = 0; run < 3; ++run)
+  {
+    auto start = std::chrono::steady_clock::now();
+    topology = animgc::SerializeTopology(cells, side * side, {});
+    topologyEncode = std::min(topologyEncode, Seconds(start));
+    start = std::chrono::steady_clock::now();
+    if (!(animgc::ParseTopology(animgc::ByteReader(topology.data(), topology.size(), "TOPO"), header) == cells))
+    {
+      throw std::runtime_error("the sheet's TOPO does not decode to its cells");
+    }
+    topologyDecode = std::min(topologyDecode, Seconds(start));
+    start = std::chrono::steady_clock::now();
+    draco = animgc::EncodeTriangles(triangles, side * side);
+    dracoEncode = std::min(dracoEncode, Seconds(start));
+    start = std::chrono::steady_clock::now();
+    animgc::ByteReader r(draco->data(), draco->size(), "Draco");
+    if (animgc::DecodeTriangles(r, side * side, static_cast<std::int64_t>(triangles.size() / 3)) != triangles)
+    {
+      throw std::runtime_error("Draco's stream does not decode to the sheet's triangles");
+    }
+    dracoDecode = std::min(dracoDecode, Seconds(start));
+  }
+  std::printf("{\"triangles\": %zu, \"topo_bytes\": %zu, \"topo_encode_seconds\": %.4f, "
+              "\"topo_decode_seconds\": %.4f, \"draco_order_kept_bytes\": %zu, \"draco_encode_seconds\": %.4f, "
+              "\"draco_decode_seconds\": %.4f}\n",
+    triangles.size() / 3, topology.size(), topologyEncode, topologyDecode, draco->size(), dracoEncode, dracoDecode);
+  return 0;
 }
 
 /// Point v of the waving sheet at frame f, rounded to float32 as the
@@ -629,6 +675,10 @@ int main(int argc, char* argv[])
     {
       return Connectivity(argv[2], std::stoll(argv[3]));
     }
+    if (argc == 3 && std::string(argv[1]) == "sheet-cells")
+    {
+      return SheetCellsCoding(std::stoll(argv[2]));
+    }
     if (argc == 4 && std::string(argv[1]) == "metrics")
     {
       return Metrics(argv[2], argv[3]);
@@ -642,6 +692,7 @@ int main(int argc, char* argv[])
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
+               "       animgc_bench sheet-cells SIDE\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
                "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG] "
                "[--frames-per-window W]\n";

@@ -421,14 +421,17 @@ Bytes SerializeTopology(const Topology& t, std::int64_t numberOfPoints, const By
       w.Blob(trianglesInCoderOrder);
       continue;
     }
+    // Triangles cut from a grid are predicted exactly from the cell a lag
+    // before: smaller than Draco's stream and several times faster to decode.
+    // Draco runs unless the general stream is below the fewest bytes a
+    // Draco stream of the list can take (the decoder's bound).
+    const GeneralCellList general = EncodeGeneralCellList(list);
     std::optional<Bytes> triangles;
-    if (IsTriangleList(t, l))
+    if (IsTriangleList(t, l) &&
+      static_cast<std::uint64_t>(list.NumberOfCells()) / MaxDracoTrianglesPerByte <= general.Stream.size())
     {
       triangles = EncodeTriangles(list.Connectivity, numberOfPoints);
     }
-    // Triangles cut from a grid are predicted exactly from the cell a lag
-    // before: smaller than Draco's stream and several times faster to decode.
-    const GeneralCellList general = EncodeGeneralCellList(list);
     if (triangles && triangles->size() <= sizeof(std::uint64_t) + general.Stream.size())
     {
       w.U8(static_cast<std::uint8_t>(CellListCoding::Triangles));
