@@ -309,6 +309,7 @@ struct CodedTopology
 {
   Bytes Chunk;
   std::uint8_t Coding = 0;
+  std::size_t ListOffset = 0; // where the list's cell count (u64) is
   Topology Decoded;
 };
 
@@ -321,6 +322,7 @@ CodedTopology CodeTopology(const Topology& t, std::int64_t points, std::size_t l
   std::size_t at = 1 + 4;
   for (std::size_t l = 0;; ++l)
   {
+    coded.ListOffset = at;
     at += 8 + 8;
     coded.Coding = coded.Chunk.at(at);
     if (l == list)
@@ -443,6 +445,33 @@ TEST(MeshConnectivity, TrianglesCutFromAGridAreRunsOfTheCellsTwoBefore)
   header.Kind = grid.Kind;
   header.NumberOfPoints = nx * ny;
   header.NumberOfCells = grid.NumberOfCells();
+  // A ladder of 2,000,000 quads, each the quad before shifted by two
+  // points: as runs about 10^5 cells a byte, above the reader's bound, so
+  // the writer keeps another coding and the list round trips.
+  const std::int64_t rungs = 2000000;
+  Topology row;
+  row.Kind = DatasetKind::PolyData;
+  row.Lists.resize(4);
+  for (std::int64_t q = 0; q < rungs; ++q)
+  {
+    row.Lists[2].Connectivity.insert(row.Lists[2].Connectivity.end(), { 2 * q, 2 * q + 1, 2 * q + 3, 2 * q + 2 });
+    row.Lists[2].Offsets.push_back(4 * (q + 1));
+  }
+  const CodedTopology longRow = CodeTopology(row, 2 * rungs + 2, 2);
+  EXPECT_EQ(longRow.Decoded, row);
+  EXPECT_NE(longRow.Coding, 5);
+  // A list claiming far more cells than its bytes can hold as runs is
+  // refused before anything is decoded (the header allows them).
+  {
+    Bytes inflated = coded.Chunk;
+    const std::uint64_t claimed = std::uint64_t(1) << 34;
+    std::memcpy(inflated.data() + coded.ListOffset, &claimed, sizeof claimed);
+    const std::uint64_t indices = 3 * claimed;
+    std::memcpy(inflated.data() + coded.ListOffset + 8, &indices, sizeof indices);
+    FileHeader large = header;
+    large.NumberOfCells = static_cast<std::int64_t>(claimed);
+    EXPECT_THROW(ParseTopology(ByteReader(inflated.data(), inflated.size(), "TOPO"), large), FormatError);
+  }
   std::mt19937 rng(11);
   for (int trial = 0; trial < 300; ++trial)
   {

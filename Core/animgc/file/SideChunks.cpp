@@ -87,6 +87,11 @@ constexpr std::uint32_t MaxCellLag = 1u << 16;
 // The longest run a lagged list with runs codes; a longer one goes on after
 // a cell coded in full.
 constexpr std::uint32_t MaxCellRun = 1u << 30;
+// A ceiling on the cells a byte of a list with runs holds, checked before
+// anything is decoded, as MaxSymbolsPerByte bounds the other codings: a grid
+// cut into cells alike codes about one cell per row in full (the 10^6-point
+// sheet: 2,900 cells per byte); a list above it takes coding 4.
+constexpr std::uint64_t MaxRunCellsPerByte = 1u << 16;
 
 /// How a cell list's cells are predicted: Lag 0, not at all; else a cell's
 /// other indices are predicted by its first plus the offsets of the cell
@@ -232,6 +237,10 @@ GeneralCellList EncodeGeneralCellList(const CellList& list)
   for (const bool runs : { false, true })
   {
     std::optional<Bytes> lagged = bestLag > 0 ? EncodeCellList(list, { bestLag, true, runs }, cells) : std::nullopt;
+    if (lagged && runs && static_cast<std::uint64_t>(cells) / MaxRunCellsPerByte >= lagged->size())
+    {
+      lagged.reset();
+    }
     if (lagged)
     {
       ByteWriter w;
@@ -295,6 +304,10 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     prediction = { static_cast<std::int64_t>(lag), true,
       coding == static_cast<std::uint8_t>(CellListCoding::GeneralLaggedRuns) };
     size -= 4;
+    if (prediction.Runs && cells / MaxRunCellsPerByte >= size)
+    {
+      r.Fail(std::to_string(cells) + " cells in a " + std::to_string(size) + "-byte list with runs");
+    }
   }
   const std::uint8_t* stream = r.Take(size);
   RangeDecoder decoder(stream, size, "connectivity");
