@@ -93,6 +93,12 @@ constexpr std::uint32_t MaxCellRun = 1u << 30;
 // sheet: 2,900 cells per byte); a list above it takes coding 4.
 constexpr std::uint64_t MaxRunCellsPerByte = 1u << 16;
 
+/// Whether a list with runs of this many cells may take a stream of this size.
+bool RunsWithinBound(std::uint64_t cells, std::uint64_t streamBytes)
+{
+  return cells / MaxRunCellsPerByte < streamBytes;
+}
+
 /// How a cell list's cells are predicted: Lag 0, not at all; else a cell's
 /// other indices are predicted by its first plus the offsets of the cell
 /// Lag before from that cell's first, when both have the same size; with
@@ -237,7 +243,7 @@ GeneralCellList EncodeGeneralCellList(const CellList& list)
   for (const bool runs : { false, true })
   {
     std::optional<Bytes> lagged = bestLag > 0 ? EncodeCellList(list, { bestLag, true, runs }, cells) : std::nullopt;
-    if (lagged && runs && static_cast<std::uint64_t>(cells) / MaxRunCellsPerByte >= lagged->size())
+    if (lagged && runs && !RunsWithinBound(static_cast<std::uint64_t>(cells), lagged->size()))
     {
       lagged.reset();
     }
@@ -304,7 +310,7 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
     prediction = { static_cast<std::int64_t>(lag), true,
       coding == static_cast<std::uint8_t>(CellListCoding::GeneralLaggedRuns) };
     size -= 4;
-    if (prediction.Runs && cells / MaxRunCellsPerByte >= size)
+    if (prediction.Runs && !RunsWithinBound(cells, size))
     {
       r.Fail(std::to_string(cells) + " cells in a " + std::to_string(size) + "-byte list with runs");
     }
