@@ -1,5 +1,7 @@
 #include "animgc/analysis/MeshGraph.h"
 
+#include "animgc/GroupByKey.h"
+
 #include <algorithm>
 #include <numeric>
 
@@ -99,18 +101,14 @@ void SortPairs(std::vector<std::array<std::int64_t, 2>>& pairs, std::int64_t poi
     std::sort(pairs.begin(), pairs.end());
     return;
   }
-  std::vector<std::int64_t> offsets(static_cast<std::size_t>(points + 1), 0);
-  for (const auto& e : pairs)
-  {
-    ++offsets[static_cast<std::size_t>(e[0] + 1)];
-  }
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  std::vector<std::array<std::int64_t, 2>> sorted(pairs.size());
-  std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
-  for (const auto& e : pairs)
-  {
-    sorted[static_cast<std::size_t>(fill[static_cast<std::size_t>(e[0])]++)] = e;
-  }
+  std::vector<std::int64_t> offsets;
+  std::vector<std::array<std::int64_t, 2>> sorted;
+  GroupByKey<std::array<std::int64_t, 2>>(static_cast<std::size_t>(points), [&pairs](const auto& emit) {
+    for (const auto& e : pairs)
+    {
+      emit(static_cast<std::size_t>(e[0]), e);
+    }
+  }, offsets, sorted);
   std::vector<std::array<std::int64_t, 2>>().swap(pairs);
   for (std::int64_t p = 0; p < points; ++p)
   {
@@ -366,23 +364,13 @@ MeshGraph BuildMeshGraph(const Topology& topology, std::int64_t numberOfPoints, 
       g.TriangleEdges.push_back({ g.FindEdge(t[1], t[2]), g.FindEdge(t[2], t[0]), g.FindEdge(t[0], t[1]) });
     }
   }
-  g.IncidentOffsets.assign(static_cast<std::size_t>(numberOfPoints) + 1, 0);
-  for (const auto& e : g.Edges)
-  {
-    ++g.IncidentOffsets[e[0] + 1];
-    ++g.IncidentOffsets[e[1] + 1];
-  }
-  for (std::int64_t i = 0; i < numberOfPoints; ++i)
-  {
-    g.IncidentOffsets[i + 1] += g.IncidentOffsets[i];
-  }
-  g.IncidentEdges.resize(g.IncidentOffsets.back());
-  std::vector<std::int64_t> fill(g.IncidentOffsets.begin(), g.IncidentOffsets.end() - 1);
-  for (std::int64_t k = 0; k < g.NumberOfEdges(); ++k)
-  {
-    g.IncidentEdges[fill[g.Edges[k][0]]++] = k;
-    g.IncidentEdges[fill[g.Edges[k][1]]++] = k;
-  }
+  GroupByKey<std::int64_t>(static_cast<std::size_t>(numberOfPoints), [&g](const auto& emit) {
+    for (std::int64_t k = 0; k < g.NumberOfEdges(); ++k)
+    {
+      emit(static_cast<std::size_t>(g.Edges[k][0]), k);
+      emit(static_cast<std::size_t>(g.Edges[k][1]), k);
+    }
+  }, g.IncidentOffsets, g.IncidentEdges);
   return g;
 }
 

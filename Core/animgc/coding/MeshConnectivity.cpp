@@ -3,6 +3,7 @@
 #include "animgc/DataTree.h"
 
 #include "animgc/Errors.h"
+#include "animgc/GroupByKey.h"
 #include "animgc/coding/RangeCoder.h"
 
 #include <draco/compression/decode.h>
@@ -277,27 +278,23 @@ public:
       Points.erase(std::unique(Points.begin(), Points.end()), Points.end());
       Points.shrink_to_fit(); // it held every corner
     }
-    Offsets.assign(Points.size() + 1, 0);
-    for (const Triangle& t : triangles)
-    {
-      for (std::int64_t p : t)
+    GroupByKey<Corner>(Points.size(), [this, &triangles](const auto& emit) {
+      for (std::size_t t = 0; t < triangles.size(); ++t)
       {
-        if (++Offsets[static_cast<std::size_t>(Slot(p)) + 1] > static_cast<std::int64_t>(MaxTrianglesPerVertex))
+        for (int k = 0; k < 3; ++k)
         {
-          return false;
+          emit(static_cast<std::size_t>(Slot(triangles[t][k])),
+            Corner{ static_cast<std::uint32_t>(triangles[t][(k + 1) % 3]),
+              static_cast<std::uint32_t>(triangles[t][(k + 2) % 3]), static_cast<std::uint32_t>(t) });
         }
       }
-    }
-    std::partial_sum(Offsets.begin(), Offsets.end(), Offsets.begin());
-    Corners.resize(static_cast<std::size_t>(Offsets.back()));
-    Ends.assign(Offsets.begin(), Offsets.end() - 1);
-    for (std::size_t t = 0; t < triangles.size(); ++t)
+    }, Offsets, Corners);
+    Ends.assign(Offsets.begin() + 1, Offsets.end());
+    for (std::size_t slot = 0; slot < Points.size(); ++slot)
     {
-      for (int k = 0; k < 3; ++k)
+      if (Ends[slot] - Offsets[slot] > static_cast<std::int64_t>(MaxTrianglesPerVertex))
       {
-        Corners[static_cast<std::size_t>(Ends[static_cast<std::size_t>(Slot(triangles[t][k]))]++)] = {
-          static_cast<std::uint32_t>(triangles[t][(k + 1) % 3]), static_cast<std::uint32_t>(triangles[t][(k + 2) % 3]),
-          static_cast<std::uint32_t>(t) };
+        return false;
       }
     }
     for (std::size_t slot = 0; slot < Points.size(); ++slot)

@@ -3,11 +3,6 @@
 namespace animgc
 {
 
-namespace
-{
-constexpr std::uint32_t TopValue = 1u << 24;
-}
-
 void RangeEncoder::EncodeBit(std::uint16_t& probability, int bit)
 {
   const std::uint32_t bound = (Range >> ProbabilityBits) * probability;
@@ -22,7 +17,7 @@ void RangeEncoder::EncodeBit(std::uint16_t& probability, int bit)
     Range -= bound;
     probability -= probability >> AdaptationShift;
   }
-  while (Range < TopValue)
+  while (Range < RangeTopValue)
   {
     Range <<= 8;
     ShiftLow();
@@ -68,38 +63,9 @@ RangeDecoder::RangeDecoder(const std::uint8_t* data, std::size_t size, std::stri
   }
 }
 
-std::uint8_t RangeDecoder::NextByte()
+void RangeDecoder::StreamEndsEarly() const
 {
-  if (Pos >= Size)
-  {
-    throw FormatError(Context + ": entropy-coded stream ends early");
-  }
-  return Data[Pos++];
-}
-
-int RangeDecoder::DecodeBit(std::uint16_t& probability)
-{
-  const std::uint32_t bound = (Range >> ProbabilityBits) * probability;
-  int bit;
-  if (Code < bound)
-  {
-    Range = bound;
-    probability += (ProbabilityOne - probability) >> AdaptationShift;
-    bit = 0;
-  }
-  else
-  {
-    Code -= bound;
-    Range -= bound;
-    probability -= probability >> AdaptationShift;
-    bit = 1;
-  }
-  while (Range < TopValue)
-  {
-    Range <<= 8;
-    Code = (Code << 8) | NextByte();
-  }
-  return bit;
+  throw FormatError(Context + ": entropy-coded stream ends early");
 }
 
 SymbolModel::SymbolModel(int bits)

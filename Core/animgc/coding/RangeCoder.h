@@ -17,6 +17,8 @@ namespace animgc
 constexpr int ProbabilityBits = 15;
 constexpr std::uint16_t ProbabilityOne = 1u << ProbabilityBits;
 constexpr int AdaptationShift = 5;
+/// The coder renormalizes (a byte in or out) while its range is below this.
+constexpr std::uint32_t RangeTopValue = 1u << 24;
 
 class RangeEncoder
 {
@@ -40,10 +42,42 @@ class RangeDecoder
 public:
   /// Throws FormatError (naming context) when the stream ends early.
   RangeDecoder(const std::uint8_t* data, std::size_t size, std::string context);
-  int DecodeBit(std::uint16_t& probability);
+  /// Inline: the decoders of the levels spend most of their time here.
+  int DecodeBit(std::uint16_t& probability)
+  {
+    const std::uint32_t bound = (Range >> ProbabilityBits) * probability;
+    int bit;
+    if (Code < bound)
+    {
+      Range = bound;
+      probability += (ProbabilityOne - probability) >> AdaptationShift;
+      bit = 0;
+    }
+    else
+    {
+      Code -= bound;
+      Range -= bound;
+      probability -= probability >> AdaptationShift;
+      bit = 1;
+    }
+    while (Range < RangeTopValue)
+    {
+      Range <<= 8;
+      Code = (Code << 8) | NextByte();
+    }
+    return bit;
+  }
 
 private:
-  std::uint8_t NextByte();
+  std::uint8_t NextByte()
+  {
+    if (Pos >= Size)
+    {
+      StreamEndsEarly();
+    }
+    return Data[Pos++];
+  }
+  [[noreturn]] void StreamEndsEarly() const;
 
   const std::uint8_t* Data;
   std::size_t Size;

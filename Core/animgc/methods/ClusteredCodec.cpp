@@ -870,8 +870,15 @@ ClusteredGeometry DecodeClusteredGeometry(
   {
     in.Fail("unexpected bytes after the clustered geometry");
   }
-  ForEachPiece(k, [&](std::int64_t j) {
-    const std::size_t cluster = static_cast<std::size_t>(j);
+  // The largest decodes first, so that the threads finish together; the
+  // clusters' levels do not depend on the order.
+  std::vector<std::size_t> largestFirst(static_cast<std::size_t>(k));
+  std::iota(largestFirst.begin(), largestFirst.end(), std::size_t(0));
+  const auto work = [&g](std::size_t j) { return g.Members[j].size() * static_cast<std::size_t>(g.Clusters[j].Basis.cols()); };
+  std::stable_sort(largestFirst.begin(), largestFirst.end(),
+    [&work](std::size_t a, std::size_t b) { return work(a) > work(b); });
+  ForEachPiece(k, [&](std::int64_t piece) {
+    const std::size_t cluster = largestFirst[static_cast<std::size_t>(piece)];
     if (g.Members[cluster].empty())
     {
       return;

@@ -1,6 +1,7 @@
 #include "animgc/methods/CoefficientPrediction.h"
 
 #include "animgc/Errors.h"
+#include "animgc/GroupByKey.h"
 #include "animgc/analysis/MeshGraph.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/coding/Quantizer.h"
@@ -212,25 +213,15 @@ PredictionMesh::PredictionMesh(const Topology& cells, std::int64_t numberOfPoint
     Triangles = std::move(graph->Triangles);
   }
   // Each point's triangles (CSR).
-  PointTriangleOffsets.assign(points + 1, 0);
-  for (const auto& tri : Triangles)
-  {
-    for (std::int64_t v : tri)
+  GroupByKey<std::int64_t>(points, [this](const auto& emit) {
+    for (std::size_t t = 0; t < Triangles.size(); ++t)
     {
-      ++PointTriangleOffsets[static_cast<std::size_t>(v) + 1];
+      for (std::int64_t v : Triangles[t])
+      {
+        emit(static_cast<std::size_t>(v), static_cast<std::int64_t>(t));
+      }
     }
-  }
-  std::partial_sum(PointTriangleOffsets.begin(), PointTriangleOffsets.end(), PointTriangleOffsets.begin());
-  PointTriangles.resize(static_cast<std::size_t>(PointTriangleOffsets.back()));
-  std::vector<std::int64_t> next(PointTriangleOffsets.begin(), PointTriangleOffsets.end() - 1);
-  for (std::size_t t = 0; t < Triangles.size(); ++t)
-  {
-    for (std::int64_t v : Triangles[t])
-    {
-      PointTriangles[static_cast<std::size_t>(next[static_cast<std::size_t>(v)]++)] = static_cast<std::int64_t>(t);
-    }
-  }
-  std::vector<std::int64_t>().swap(next);
+  }, PointTriangleOffsets, PointTriangles);
 
   // Each point's neighbours, ascending: the graph's edges in its order, or
   // the other corners of the point's triangles (the same set).
@@ -357,16 +348,13 @@ PredictionPlan::PredictionPlan(const PredictionMesh& mesh, const std::vector<int
   Clusters.resize(static_cast<std::size_t>(clusters));
   // Each cluster's members in traversal order, so that a cluster's thread
   // does not read every point's label.
-  std::vector<std::int64_t> memberOffsets(static_cast<std::size_t>(clusters) + 1, 0);
-  std::partial_sum(count.begin(), count.end(), memberOffsets.begin() + 1);
-  std::vector<std::int64_t> traversed(points);
-  {
-    std::vector<std::int64_t> next(memberOffsets.begin(), memberOffsets.end() - 1);
+  std::vector<std::int64_t> memberOffsets, traversed;
+  GroupByKey<std::int64_t>(static_cast<std::size_t>(clusters), [&mesh, &labels](const auto& emit) {
     for (std::int64_t v : mesh.Traversal)
     {
-      traversed[static_cast<std::size_t>(next[static_cast<std::size_t>(labels[static_cast<std::size_t>(v)])]++)] = v;
+      emit(static_cast<std::size_t>(labels[static_cast<std::size_t>(v)]), v);
     }
-  }
+  }, memberOffsets, traversed);
   const auto& triangles = mesh.Triangles;
   // A cluster's plan reads its own members in traversal order alone: a cluster per thread.
   ForEachPiece(clusters, [&](std::int64_t j) {

@@ -1,5 +1,6 @@
 #include "animgc/methods/MeshTraversal.h"
 
+#include "animgc/GroupByKey.h"
 #include "animgc/analysis/MeshGraph.h"
 
 #include <algorithm>
@@ -71,27 +72,17 @@ Adjacency CellAdjacency(const Topology& cells, std::int64_t points)
   }
   const std::int64_t n = static_cast<std::int64_t>(all.size());
   // The cells of each point (CSR).
-  std::vector<std::int64_t> pointOffsets(static_cast<std::size_t>(points + 1), 0), pointCells;
-  for (const CellPoints& c : all)
-  {
-    for (std::int64_t k = 0; k < c.Size; ++k)
+  std::vector<std::int64_t> pointOffsets, pointCells;
+  GroupByKey<std::int64_t>(static_cast<std::size_t>(points), [&all, n](const auto& emit) {
+    for (std::int64_t c = 0; c < n; ++c)
     {
-      ++pointOffsets[static_cast<std::size_t>(c.Begin[k] + 1)];
+      const CellPoints& cell = all[static_cast<std::size_t>(c)];
+      for (std::int64_t k = 0; k < cell.Size; ++k)
+      {
+        emit(static_cast<std::size_t>(cell.Begin[k]), c);
+      }
     }
-  }
-  for (std::int64_t p = 0; p < points; ++p)
-  {
-    pointOffsets[static_cast<std::size_t>(p + 1)] += pointOffsets[static_cast<std::size_t>(p)];
-  }
-  pointCells.resize(static_cast<std::size_t>(pointOffsets.back()));
-  std::vector<std::int64_t> fill(pointOffsets.begin(), pointOffsets.end() - 1);
-  for (std::int64_t c = 0; c < n; ++c)
-  {
-    for (std::int64_t k = 0; k < all[static_cast<std::size_t>(c)].Size; ++k)
-    {
-      pointCells[static_cast<std::size_t>(fill[static_cast<std::size_t>(all[static_cast<std::size_t>(c)].Begin[k])]++)] = c;
-    }
-  }
+  }, pointOffsets, pointCells);
   Adjacency a;
   a.Offsets.push_back(0);
   std::vector<std::int64_t> shared(static_cast<std::size_t>(n), 0), touched;
