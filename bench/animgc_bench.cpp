@@ -363,7 +363,7 @@ int LargeWindowed(std::int64_t targetPoints, std::int64_t frames, int method, co
   options.Threads = threads;
   options.Windows.FramesPerWindow = framesPerWindow;
   animgc::BlockStreamEncoder stream(options, {});
-  double windowRaw = 0.0, encodeSeconds = 0.0, encodePeak = 0.0, openSeconds = 0.0, framesSeconds = 0.0, error = 0.0;
+  double windowRaw = 0.0, encodeSeconds = 0.0, encodePeak = 0.0, windowChecksSeconds = 0.0, framesSeconds = 0.0, error = 0.0;
   std::vector<double> xyz(static_cast<std::size_t>(3 * points));
   std::optional<animgc::CompressedSequence> previous; // the window decoded last: the next may refer to its cells
   animgc::BlockSequenceBuilder builder(frames, animgc::ReadsSinglePrecision(options.Codec), options.Windows,
@@ -376,10 +376,13 @@ int LargeWindowed(std::int64_t targetPoints, std::int64_t frames, int method, co
       encodePeak = PeakMegabytes();
       std::cerr << "window of " << window.NumberOfFrames() << " frames from t = " << window.Times.front()
                 << " encoded, peak " << encodePeak << " MiB\n";
+      // Each window opened alone as it is written, with its own mesh and
+      // plan (the reader shares them across windows): a check, not the
+      // reader's open, which `decode` times.
       start = std::chrono::steady_clock::now();
       animgc::CompressedSequence decoded =
         animgc::CompressedSequence::FromBytes(stream.LastBlockFile(), previous ? &*previous : nullptr);
-      openSeconds += Seconds(start);
+      windowChecksSeconds += Seconds(start);
       for (std::int64_t f = 0; f < window.NumberOfFrames(); ++f)
       {
         start = std::chrono::steady_clock::now();
@@ -424,12 +427,12 @@ int LargeWindowed(std::int64_t targetPoints, std::int64_t frames, int method, co
   }
   std::printf("{\"points\": %lld, \"frames\": %lld, \"frames_per_window\": %lld, \"windows\": %zu, "
               "\"method\": \"%s\", \"threads\": %d, \"raw_float32_mb\": %.1f, \"window_raw_mb\": %.1f, "
-              "\"file_bytes\": %zu, \"encode_seconds\": %.2f, \"open_seconds\": %.3f, "
+              "\"file_bytes\": %zu, \"encode_seconds\": %.2f, \"window_checks_seconds\": %.3f, "
               "\"decode_frames_seconds\": %.3f, \"max_error\": %.4g, \"peak_mb_encode\": %.1f, \"peak_mb\": %.1f, "
               "\"peak_over_window_raw\": %.2f}\n",
     static_cast<long long>(points), static_cast<long long>(frames), static_cast<long long>(framesPerWindow), windows,
     animgc::MethodName(options.Codec), animgc::ResolveThreads(threads), rawMegabytes, windowRaw,
-    outcome.File.File.size(), encodeSeconds, openSeconds, framesSeconds, error, encodePeak, PeakMegabytes(),
+    outcome.File.File.size(), encodeSeconds, windowChecksSeconds, framesSeconds, error, encodePeak, PeakMegabytes(),
     PeakMegabytes() / windowRaw);
   return 0;
 }
