@@ -379,6 +379,49 @@ TEST(Prediction, LeastSquaresPredictsAsTheFormatSays)
     << sizes[1] << " " << sizes[2] << " " << sizes[3] << " " << sizes[4];
 }
 
+TEST(Prediction, AFitOfHugePageBuffersPredictsAsTheFormatSays)
+{
+  // A cluster of 320 x 300 points: its fit's weights (6 doubles a position)
+  // and sums pass LargeBufferBytes, so they take the huge-page buffers,
+  // which are aligned to a huge page; the predictions stay the format's.
+  const int nx = 320, ny = 300, columns = 3;
+  const PredictionMesh mesh(test::GridPolygons(nx, ny, false), nx * ny);
+  const PredictionPlan plan(mesh, std::vector<int>(nx * ny, 0), 1);
+  const PredictionPlan::Cluster& cluster = plan.Clusters[0];
+  ASSERT_GE(cluster.Order.size() * 6 * sizeof(double), LargeBufferBytes);
+  std::mt19937 rng(17);
+  std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(cluster.Order.size()));
+  for (int c = 0; c < columns; ++c)
+  {
+    for (std::size_t r = 0; r < levels[c].size(); ++r)
+    {
+      levels[c][r] = static_cast<std::uint32_t>((700 + (c + 2) * (r % nx) + 5 * (r / nx) + rng() % 30) % 4096);
+    }
+  }
+  NeighbourhoodFit fit(cluster);
+  FormatLeastSquares reference(cluster);
+  std::int64_t differing = 0;
+  for (int c = 0; c < columns; ++c)
+  {
+    fit.BeginColumn();
+    for (std::size_t k = 0; k < levels[c].size(); ++k)
+    {
+      differing += fit.Predict(k, levels[c], 4095) != reference.Predict(k, levels[c], 4095);
+    }
+    fit.LearnColumn(levels[c]);
+    reference.Learn(levels[c]);
+  }
+  EXPECT_EQ(differing, 0);
+
+  const LargeVector<double> large(LargeBufferBytes / sizeof(double), 0.25);
+  const LargeVector<double> small(100, 0.5);
+  EXPECT_EQ(std::count(large.begin(), large.end(), 0.25), static_cast<std::ptrdiff_t>(large.size()));
+  EXPECT_EQ(std::count(small.begin(), small.end(), 0.5), 100);
+#if defined(__linux__)
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % HugePageBytes, 0u);
+#endif
+}
+
 TEST(Prediction, ClustersPredictFromTheirOwnMembersOnly)
 {
   // Two clusters interleaved in stripes: a member's levels index its own

@@ -9,6 +9,7 @@
 
 #include "animgc/Sequence.h"
 #include "animgc/Bytes.h"
+#include "animgc/LargeBuffer.h"
 
 #include <algorithm>
 #include <array>
@@ -154,8 +155,8 @@ private:
 
   const PredictionPlan::Cluster& Plan;
   const FitStencil& Stencil;    // the plan's
-  std::vector<double> Sums;     // per Stencil.SumOffsets: the normal equations' upper triangle, then the right-hand side
-  std::vector<double> Weights;  // per position, MaxStencil - 1: solved from Sums by BeginColumn
+  LargeVector<double> Sums;     // per Stencil.SumOffsets: the normal equations' upper triangle, then the right-hand side
+  LargeVector<double> Weights;  // per position, MaxStencil - 1: solved from Sums by BeginColumn
   std::vector<std::uint32_t> Learned; // the column LearnColumn took, for the next BeginColumn
   bool Unsummed = false;              // Learned is not in Sums yet
   std::int64_t Columns = 0;           // the columns in Sums
