@@ -76,6 +76,21 @@ EncodedFile WriteBlockFile(const Sequence& side, const std::vector<SideChunk>& s
 
 namespace
 {
+/// A block file's chunks added to container: its header as a BLCK unless
+/// it is the file's first block, map (an OMAP) after its TOPO when given.
+void AddBlockChunks(ContainerWriter& container, const Bytes& file, bool firstBlock, const Bytes* map)
+{
+  for (const Chunk& c : ParseContainer(file))
+  {
+    const bool header = c.Type == chunk::Header;
+    container.Add(header && !firstBlock ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
+    if (map && c.Type == chunk::Topology)
+    {
+      container.Add(chunk::ObjectMap, *map);
+    }
+  }
+}
+
 /// The blocks' chunks in one container; maps: an OMAP after each block's
 /// TOPO (M-OPCA, G-PCA), or none.
 ContainerWriter JoinChunks(const std::vector<Bytes>& files, const std::vector<Bytes>* maps)
@@ -83,15 +98,7 @@ ContainerWriter JoinChunks(const std::vector<Bytes>& files, const std::vector<By
   ContainerWriter container;
   for (std::size_t b = 0; b < files.size(); ++b)
   {
-    for (const Chunk& c : ParseContainer(files[b]))
-    {
-      const bool header = c.Type == chunk::Header;
-      container.Add(header && b > 0 ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
-      if (maps && c.Type == chunk::Topology)
-      {
-        container.Add(chunk::ObjectMap, (*maps)[b]);
-      }
-    }
+    AddBlockChunks(container, files[b], b == 0, maps ? &(*maps)[b] : nullptr);
   }
   return container;
 }
@@ -109,10 +116,7 @@ Bytes JoinBlockFiles(const std::vector<Bytes>& files)
 Bytes AppendedBlock(const Bytes& file)
 {
   ContainerWriter container(false);
-  for (const Chunk& c : ParseContainer(file))
-  {
-    container.Add(c.Type == chunk::Header ? chunk::Block : c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
-  }
+  AddBlockChunks(container, file, false, nullptr);
   return container.Finish();
 }
 
