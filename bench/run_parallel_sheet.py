@@ -12,9 +12,8 @@ Run from the repository with build/ built and mpirun on the PATH.
 import argparse
 import json
 import os
-import re
-import subprocess
-import sys
+
+import parallel_runs
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -96,15 +95,11 @@ def main():
     if args.worker:
         worker(args.points, args.frames, args.frames_per_window, args.out, args.threads)
         return
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))}
-    command = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(args.processes),
-               os.path.join(ROOT, "build", "bin", "animgc-pvbatch"), "--sym", os.path.abspath(__file__),
-               str(args.points), str(args.frames), str(args.frames_per_window), os.path.abspath(args.out),
-               "--threads", str(args.threads), "--worker"]
-    done = subprocess.run(command, capture_output=True, text=True, env=env)
-    results = [json.loads(m) for m in re.findall(r"^RESULT (.*)$", done.stdout, re.M)]
-    if done.returncode != 0 or len(results) != args.processes or not os.path.exists(args.out):
-        raise SystemExit(done.stdout + done.stderr)
+    results = parallel_runs.run(os.path.join(ROOT, "build", "bin", "animgc-pvbatch"), args.processes,
+                                os.path.abspath(__file__), args.points, args.frames, args.frames_per_window,
+                                os.path.abspath(args.out), "--threads", args.threads, "--worker")
+    if not os.path.exists(args.out):
+        raise SystemExit("the run wrote no " + args.out)
     raw = 12.0 * results[0]["points"] * args.frames / 2 ** 20
     window_raw = raw * args.frames_per_window / args.frames
     print(json.dumps({"processes": args.processes, "points": results[0]["points"], "frames": args.frames,
