@@ -499,8 +499,8 @@ CompressedFile CompressedFile::Parse(
   }
   CompressedFile f;
   f.FileBytes = file.size();
-  // M-OPCA's objects come last, after every block.
-  const bool withObjects = chunks.back().Type == chunk::Objects;
+  // M-OPCA's objects come last, after every block (of those complete).
+  const bool withObjects = chunks[completeChunks - 1].Type == chunk::Objects;
   const std::size_t blockChunks = completeChunks - (withObjects ? 1 : 0);
   std::size_t begin = 0;
   for (std::size_t i = 1; i <= blockChunks; ++i)
@@ -541,6 +541,10 @@ CompressedFile CompressedFile::Parse(
     block.FileBytes = file.size();
     f.Blocks.push_back(std::move(block));
     begin = i;
+  }
+  if (f.Blocks.empty())
+  {
+    throw FormatError("the file holds no complete block");
   }
   f.ReleaseMeshIfDone();
   if (f.NumberOfFrames() > MaxFrames)

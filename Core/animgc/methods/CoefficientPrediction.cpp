@@ -52,7 +52,7 @@ constexpr int MaxStencil = 6;
 constexpr int MaxWeights = MaxStencil - 1; // the stencil's first point is the base
 
 /// The number of weights of position k of a stencil CSR (-1 for an empty stencil).
-int WeightCount(const std::vector<std::int64_t>& stencilOffsets, std::size_t k)
+int WeightCount(const LargeVector<std::int64_t>& stencilOffsets, std::size_t k)
 {
   return static_cast<int>(stencilOffsets[k + 1] - stencilOffsets[k]) - 1;
 }

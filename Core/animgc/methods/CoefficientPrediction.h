@@ -109,11 +109,12 @@ struct PredictionPlan
 /// the plan alone.
 struct FitStencil
 {
-  std::vector<std::int64_t> Offsets;    // per position, CSR into Rows and Prior
-  std::vector<std::int64_t> Rows;       // s_0 .. s_m
-  std::vector<double> Prior;            // their weights in the parallelograms' mean
-  std::vector<std::int64_t> SumOffsets; // per position, CSR into the fit's sums: m (m + 1) / 2 + m for m weights
-  std::vector<std::int64_t> SolveOrder; // the positions with weights, by ascending weight count
+  // Huge-page buffers: at 10^7 points their growth faulted in 4 KB pages.
+  LargeVector<std::int64_t> Offsets;    // per position, CSR into Rows and Prior
+  LargeVector<std::int64_t> Rows;       // s_0 .. s_m
+  LargeVector<double> Prior;            // their weights in the parallelograms' mean
+  LargeVector<std::int64_t> SumOffsets; // per position, CSR into the fit's sums: m (m + 1) / 2 + m for m weights
+  LargeVector<std::int64_t> SolveOrder; // the positions with weights, by ascending weight count
 
   explicit FitStencil(const PredictionPlan::Cluster& plan);
 };
