@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Paired A/B of two builds opening the same file: `animgc_bench decode`
 of the build before and of this one, in turn, PAIRS times; prints each
-run's figures and, per figure, both medians and the median of the paired
-ratios (this build / the build before). Pairing keeps the ratio when the
+run's figures and, per figure, every run's value of both builds and the
+median of the paired ratios (this build / the build before). Pairing keeps the ratio when the
 machine's speed drifts; only the ratios mean anything between days.
 
     python3 bench/run_decode_pairs.py OLD/build/bin/animgc_bench build/bin/animgc_bench FILE.agc [PAIRS]
@@ -26,7 +26,7 @@ def main():
     before, this, path = sys.argv[1:4]
     pairs = int(sys.argv[4]) if len(sys.argv) == 5 else 3
     runs = {"before": [], "this": []}
-    for pair in range(pairs):
+    for _ in range(pairs):
         for name, bench in (("before", before), ("this", this)):
             runs[name].append(decode(bench, path))
             print(name, json.dumps({k: runs[name][-1][k] for k in FIGURES}), flush=True)

@@ -381,14 +381,15 @@ TEST(Prediction, LeastSquaresPredictsAsTheFormatSays)
 
 TEST(Prediction, AFitOfHugePageBuffersPredictsAsTheFormatSays)
 {
-  // A cluster of 320 x 300 points: its fit's weights (6 doubles a position)
-  // and sums pass LargeBufferBytes, so they take the huge-page buffers,
-  // which are aligned to a huge page; the predictions stay the format's.
-  const int nx = 320, ny = 300, columns = 3;
+  // A cluster of 340 x 320 points: its fit's weights (MaxStencil - 1 = 5
+  // doubles a position, CoefficientPrediction.h) and sums pass
+  // LargeBufferBytes, so they take the huge-page buffers, which are
+  // aligned to a huge page; the predictions stay the format's.
+  const int nx = 340, ny = 320, columns = 3;
   const PredictionMesh mesh(test::GridPolygons(nx, ny, false), nx * ny);
   const PredictionPlan plan(mesh, std::vector<int>(nx * ny, 0), 1);
   const PredictionPlan::Cluster& cluster = plan.Clusters[0];
-  ASSERT_GE(cluster.Order.size() * 6 * sizeof(double), LargeBufferBytes);
+  ASSERT_GE(cluster.Order.size() * 5 * sizeof(double), LargeBufferBytes);
   std::mt19937 rng(17);
   std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(cluster.Order.size()));
   for (int c = 0; c < columns; ++c)
