@@ -23,6 +23,17 @@ constexpr std::size_t HugePageBytes = std::size_t(1) << 21;
 /// Below this a buffer is an ordinary allocation (the rounding would waste too much).
 constexpr std::size_t LargeBufferBytes = 2 * HugePageBytes;
 
+/// Whether a buffer of this size is aligned and marked for huge pages.
+constexpr bool OnHugePages(std::size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  return bytes >= LargeBufferBytes;
+#else
+  (void)bytes;
+  return false;
+#endif
+}
+
 template <typename T>
 struct LargeBufferAllocator
 {
@@ -40,32 +51,30 @@ struct LargeBufferAllocator
       throw std::bad_array_new_length();
     }
     const std::size_t bytes = n * sizeof(T);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (bytes >= LargeBufferBytes)
+    if (!OnHugePages(bytes))
     {
-      const std::size_t rounded = (bytes + HugePageBytes - 1) / HugePageBytes * HugePageBytes;
-      void* p = std::aligned_alloc(HugePageBytes, rounded);
-      if (!p)
-      {
-        throw std::bad_alloc();
-      }
-      // A hint: without huge pages the buffer works as before.
-      (void)madvise(p, rounded, MADV_HUGEPAGE);
-      return static_cast<T*>(p);
+      return std::allocator<T>().allocate(n);
     }
+    const std::size_t rounded = (bytes + HugePageBytes - 1) / HugePageBytes * HugePageBytes;
+    void* p = std::aligned_alloc(HugePageBytes, rounded);
+    if (!p)
+    {
+      throw std::bad_alloc();
+    }
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    // A hint: without huge pages the buffer works as before.
+    (void)madvise(p, rounded, MADV_HUGEPAGE);
 #endif
-    return std::allocator<T>().allocate(n);
+    return static_cast<T*>(p);
   }
 
   void deallocate(T* p, std::size_t n) noexcept
   {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (n * sizeof(T) >= LargeBufferBytes)
+    if (OnHugePages(n * sizeof(T)))
     {
       std::free(p);
       return;
     }
-#endif
     std::allocator<T>().deallocate(p, n);
   }
 

@@ -542,10 +542,6 @@ CompressedFile CompressedFile::Parse(
     f.Blocks.push_back(std::move(block));
     begin = i;
   }
-  if (f.Blocks.empty())
-  {
-    throw FormatError("the file holds no complete block");
-  }
   f.ReleaseMeshIfDone();
   if (f.NumberOfFrames() > MaxFrames)
   {
