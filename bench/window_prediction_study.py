@@ -11,7 +11,12 @@ values:
   values per column) and the components of what is left are coded; at
   most --cap columns are carried (those of the most energy);
 - inherited, running split: the same, each window's squared-error budget
-  its share of the target over the frames seen so far, not its own.
+  its share of the target over the frames seen so far, not its own;
+- two passes, sketch L: a first pass over the windows keeps a Frequent
+  Directions sketch (Liberty 2013) of the whole sequence's coefficient
+  columns, N_v x 2L values at most; the second codes the fewest of the
+  sketch's directions that meet the target over the whole sequence once,
+  and each window only their eigen-trajectories (3W values per column).
 
 Run:  build/bin/animgc-pvpython --no-mpi bench/window_prediction_study.py [cow horse-gallop ...]
 Prints each variant's cost as a ratio to one block's.
@@ -72,21 +77,62 @@ def proxy_cost(x, window, kg, inherit=False, running=False, cap=64):
     return cost
 
 
+def frequent_directions(x, window, ell):
+    """The sketch's left singular vectors, N_v x at most ell, by descending
+    sketch energy, from the centred windows seen one after the other."""
+    sketch = np.zeros((x.shape[0], 0))
+    for first in range(0, x.shape[1] // 3, window):
+        w = x[:, 3 * first:3 * min(x.shape[1] // 3, first + window)]
+        sketch = np.hstack([sketch, w - w.mean(axis=0)])
+        if sketch.shape[1] >= 2 * ell:
+            u, s, _ = np.linalg.svd(sketch, full_matrices=False)
+            shrunk = np.sqrt(np.maximum(s[:ell] ** 2 - s[ell] ** 2, 0.0))
+            sketch = u[:, :ell] * shrunk
+    u, s, _ = np.linalg.svd(sketch, full_matrices=False)
+    return u[:, :min(ell, u.shape[1])]
+
+
+def two_pass_cost(x, window, kg, ell):
+    """The windowed file of one shared set of directions: N_v per column
+    once, 3W per column and 3W for the mean per window; the fewest columns
+    that meet the target over the whole sequence (the running split at
+    the last window)."""
+    points, frames = x.shape[0], x.shape[1] // 3
+    basis = frequent_directions(x, window, ell)
+    captured, total = np.zeros(basis.shape[1]), 0.0
+    for first in range(0, frames, window):
+        w = x[:, 3 * first:3 * min(frames, first + window)]
+        centred = w - w.mean(axis=0)
+        captured += ((basis.T @ centred) ** 2).sum(axis=1)
+        total += (centred ** 2).sum()
+    left = total - np.append(0.0, np.cumsum(captured))  # left[c]: the energy after c columns
+    budget = (kg / 100.0) ** 2 * spread(x)
+    if not (left <= budget).any():
+        return float("nan")  # the sketch holds too few directions for the target
+    c = int(np.argmax(left <= budget))
+    return points * c + x.shape[1] * (c + 1)
+
+
 parser = argparse.ArgumentParser()
 parser.add_argument("sequences", nargs="*", default=["cow", "chicken", "dance", "horse-gallop"])
 parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data"))
 parser.add_argument("--windows", default="25,50,100")
 parser.add_argument("--target-kg", type=float, default=0.5)
 parser.add_argument("--cap", type=int, default=64)
+parser.add_argument("--sketches", default="32,64,128", help="the two-pass variant's sketch sizes L")
 args = parser.parse_args()
-print("| sequence | W | independent | inherited | inherited, running split |")
-print("|---|---|---|---|---|")
+sketches = [int(ell) for ell in args.sketches.split(",")]
+print("| sequence (one block's components) | W | independent | inherited | inherited, running split |" +
+      "".join(" two passes, L = %d |" % ell for ell in sketches))
+print("|---|---|---|---|---|" + "---|" * len(sketches))
 for name in args.sequences:
     x = trajectories(os.path.join(args.data, name))
     one = proxy_cost(x, x.shape[1] // 3, args.target_kg)
+    components = (one - x.shape[1]) // (x.shape[0] + x.shape[1])  # one = N_v c + 3N_f (c + 1)
     for window in (int(w) for w in args.windows.split(",")):
         if window >= x.shape[1] // 3:
             continue
         ratios = [proxy_cost(x, window, args.target_kg, inherit, running, args.cap) / one
                   for inherit, running in ((False, False), (True, False), (True, True))]
-        print("| %s | %d | %.2fx | %.2fx | %.2fx |" % ((name, window) + tuple(ratios)), flush=True)
+        ratios += [two_pass_cost(x, window, args.target_kg, ell) / one for ell in sketches]
+        print(("| %s | %d |" + " %.3fx |" * len(ratios)) % (("%s (%d)" % (name, components), window) + tuple(ratios)), flush=True)
