@@ -187,7 +187,10 @@
           neighbours close. Only the difference from the prediction is
           coded: the decoded geometry is the same as with None, the file
           smaller (LeastSquares 3-6 % below Parallelogram on the reference
-          sequences). None codes the quantization levels themselves.
+          sequences). With LeastSquares, a block that Parallelogram codes
+          in fewer bytes is written with it (few components per cluster
+          leave the fit little to learn from). None codes the quantization
+          levels themselves.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="RandomSeed"

@@ -4,6 +4,7 @@
 #include "TestSupport.h"
 
 #include "animgc/Errors.h"
+#include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/methods/CoefficientPrediction.h"
@@ -676,6 +677,72 @@ TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
       db.Chunks.begin(), db.Chunks.end(), [](const ChunkSummary& c) { return c.Type == "PRED"; });
     EXPECT_TRUE(hasPrediction) << MethodName(method);
   }
+}
+
+TEST(Prediction, TheRateControlKeepsTheSmallerOfTheTwoPredictions)
+{
+  // SmallerPrediction: with least squares asked for, the file is the
+  // smaller of the files each prediction alone makes, byte for byte (both
+  // decode to the same geometry, so the corrections of a vertex bound are
+  // the same too). The waving sheet's few columns favour the parallelogram;
+  // an irregular surface moving affinely favours the fit (its premise).
+  const int nx = 24, ny = 18, frames = 30;
+  Sequence waving;
+  waving.NumberOfPoints = nx * ny;
+  waving.Trajectories = test::WavingSheet(nx, ny, frames);
+  Sequence affine = waving;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3), height(0.0, 3.0), entry(-1.0, 1.0);
+  Eigen::MatrixXd rest(nx * ny, 3);
+  for (int i = 0; i < nx * ny; ++i)
+  {
+    rest.row(i) << i % nx + jitter(rng), i / nx + jitter(rng), height(rng);
+  }
+  Eigen::MatrixXd moved(nx * ny, 3 * frames);
+  for (int f = 0; f < frames; ++f)
+  {
+    Eigen::Matrix3d map = Eigen::Matrix3d::Identity();
+    for (int k = 0; k < 9; ++k)
+    {
+      map(k / 3, k % 3) += 0.4 * entry(rng);
+    }
+    moved.middleCols(3 * f, 3) = rest * map.transpose();
+  }
+  affine.Trajectories = moved;
+  int parallelogramKept = 0, leastSquaresKept = 0;
+  for (Sequence* s : { &waving, &affine })
+  {
+    s->Cells = test::GridTriangles(nx, ny);
+    s->Times.clear();
+    for (int f = 0; f < frames; ++f)
+    {
+      s->Times.push_back(f);
+    }
+    for (Method method : { Method::PCA, Method::SCPCA })
+    for (double bound : { 0.0, 0.002 })
+    {
+      EncoderOptions fit;
+      fit.Codec = method;
+      fit.Rate = { 99.99, 0, 12 };
+      fit.SmallerPrediction = false;
+      EncoderOptions parallelogram = fit;
+      parallelogram.Prediction = CoefficientPrediction::Parallelogram;
+      EncoderOptions smaller = fit;
+      smaller.SmallerPrediction = true;
+      RateTarget target;
+      target.MaxVertexError = bound;
+      const Bytes a = EncodeToTarget(*s, fit, target).File.File;
+      const Bytes b = EncodeToTarget(*s, parallelogram, target).File.File;
+      ASSERT_NE(a, b);
+      EXPECT_EQ(EncodeToTarget(*s, smaller, target).File.File, b.size() < a.size() ? b : a)
+        << MethodName(method) << " " << bound;
+      EXPECT_EQ(CompressedSequence::FromBytes(a).Trajectories(), CompressedSequence::FromBytes(b).Trajectories());
+      (b.size() < a.size() ? parallelogramKept : leastSquaresKept) += 1;
+    }
+  }
+  // Both outcomes were met, so both paths were checked.
+  EXPECT_GT(parallelogramKept, 0);
+  EXPECT_GT(leastSquaresKept, 0);
 }
 
 TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)

@@ -291,6 +291,25 @@ DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCor
   return a.Write(WithPrediction(std::move(coded.Geometry), a.Prediction), rate, corrections);
 }
 
+bool DistributedEncoder::PredictsByLeastSquares() const
+{
+  return State->Geometry && State->Prediction.Coefficients == CoefficientPrediction::LeastSquares;
+}
+
+DistributedEncoding DistributedEncoder::EncodeWithPrediction(
+  const Rate& rate, CoefficientPrediction coefficients, const VertexCorrections* corrections) const
+{
+  const Analysis& a = *State;
+  if (!a.Geometry || !a.Prediction.NeedsMesh() || coefficients == a.Prediction.Coefficients)
+  {
+    return Encode(rate, corrections);
+  }
+  const ScopedThreads threads(ThreadsPerProcess(a.Options, a.Comm));
+  const BlockPrediction replaced = a.Prediction.Replaced(coefficients);
+  BlockAnalysis::Coded coded = a.Geometry->Encode(rate, replaced.With(a.Mesh), nullptr);
+  return a.Write(WithPrediction(std::move(coded.Geometry), replaced), rate, corrections);
+}
+
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,
   const Rate& rate, bool reorder, Communicator& comm, const ProgressCallback& progress)
 {
@@ -377,6 +396,7 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
   }
   const Rate rate{ choice.EnergyThreshold, searched ? 0 : options.Rate.Components, choice.QuantizationBits };
   DistributedEncoding result = encoder.Encode(rate);
+  const CoefficientPrediction prediction = KeepSmallerPrediction(encoder, options, rate, result);
   if (target.MaxVertexError > 0.0)
   {
     // Each process finds its stored points' corrections; rank 0 codes them all.
@@ -393,7 +413,7 @@ DistributedEncoding EncodeDistributedToTarget(const SequencePiece& piece, const 
       piece.Local.Trajectories.Visit([&](const auto& b) { return StoredRows(b, layout.Stored); }),
       StoredRows(decoded.Trajectories, layout.Stored), target.MaxVertexError,
       decoded.File.Header.PointType == ScalarType::Float, &stored);
-    result = encoder.Encode(rate, &corrections);
+    result = encoder.EncodeWithPrediction(rate, prediction, &corrections);
     const ErrorSummary errors = SummarizeErrors(
       piece.Local.Trajectories, ReconstructPiece(result, comm).Trajectories, layout.Stored, comm);
     if (errors.MaxError > target.MaxVertexError)

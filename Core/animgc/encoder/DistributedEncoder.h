@@ -32,6 +32,8 @@ struct DistributedEncoding
   RateChoice Rate;
 };
 
+inline std::uint64_t FileSize(const DistributedEncoding& encoded) { return encoded.FileBytes; }
+
 /// The parallel counterpart of SequenceEncoder: the constructor (collective)
 /// assembles the file's side data on rank 0 and analyses the sequence the
 /// pieces make up (the reduced spectrum, the clusters or the SVD spectrum and
@@ -48,6 +50,10 @@ public:
 
   /// corrections are read on rank 0: the whole file's (ComputeCorrections with a share).
   DistributedEncoding Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
+  /// As SequenceEncoder's, on every process.
+  bool PredictsByLeastSquares() const;
+  DistributedEncoding EncodeWithPrediction(
+    const Rate& rate, CoefficientPrediction coefficients, const VertexCorrections* corrections = nullptr) const;
   /// What every encoding shares: the sizes and this piece's file rows.
   const DistributedEncoding& Layout() const;
   /// SequenceEncoder::ComponentsAt's figure, the same on every process.

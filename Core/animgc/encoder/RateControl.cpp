@@ -345,12 +345,13 @@ RateOutcome EncodeToTarget(
     std::tie(out.File, out.Errors) = MeasuredFile(encoder, rate, spreads, clusterTrials);
   }
   trials.clear();
+  const CoefficientPrediction prediction = KeepSmallerPrediction(encoder, options, rate, out.File);
   if (target.MaxVertexError > 0.0)
   {
     const CompressedSequence decoded = CompressedSequence::FromBytes(out.File.File);
     const VertexCorrections corrections = ComputeCorrections(sequence.Trajectories, decoded.UncorrectedTrajectories(),
       target.MaxVertexError, sequence.PointType == ScalarType::Float);
-    out.File = encoder.Encode(rate, &corrections);
+    out.File = encoder.EncodeWithPrediction(rate, prediction, &corrections);
     out.Errors = ErrorsOfFile(sequence, spreads, out.File);
   }
   const ErrorSummary& e = out.Errors;

@@ -79,6 +79,29 @@ RateChoice SearchRate(const RateTarget& target, int initialBits, const RateTrial
 /// bpvf with MaxVertexError.
 void CheckTarget(const RateTarget& target);
 
+inline std::uint64_t FileSize(const EncodedFile& file) { return file.File.size(); }
+
+/// SmallerPrediction (EncoderOptions): when the encoder (SequenceEncoder or
+/// DistributedEncoder) predicts by least squares, file, made at rate, is
+/// replaced by the encoder's file at rate with the parallelogram when that
+/// is smaller. Both decode to the same geometry, so the errors hold.
+/// Returns the coefficients' prediction of the file kept.
+template <typename Encoder, typename File>
+CoefficientPrediction KeepSmallerPrediction(const Encoder& encoder, const EncoderOptions& options, const Rate& rate, File& file)
+{
+  if (!options.SmallerPrediction || !encoder.PredictsByLeastSquares())
+  {
+    return options.Prediction;
+  }
+  File parallelogram = encoder.EncodeWithPrediction(rate, CoefficientPrediction::Parallelogram);
+  if (FileSize(parallelogram) >= FileSize(file))
+  {
+    return options.Prediction;
+  }
+  file = std::move(parallelogram);
+  return CoefficientPrediction::Parallelogram;
+}
+
 /// Encodes sequence to meet target. Without a bpvf or KG target the
 /// options' own rate settings are used (and MaxVertexError applied to them).
 /// A bpvf target together with MaxVertexError is refused (InputError): the

@@ -176,16 +176,27 @@ std::vector<std::int64_t> SequenceEncoder::ComponentsAt(const Rate& rate) const
 
 EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
 {
-  return Encoded(rate, corrections, nullptr).File;
+  return Encoded(rate, corrections, nullptr, Prediction).File;
+}
+
+EncodedFile SequenceEncoder::EncodeWithPrediction(
+  const Rate& rate, CoefficientPrediction coefficients, const VertexCorrections* corrections) const
+{
+  if (!Prediction.NeedsMesh() || coefficients == Prediction.Coefficients)
+  {
+    return Encode(rate, corrections);
+  }
+  // The trials' cluster payloads are coded with the block's own prediction: none are reused.
+  return Encoded(rate, corrections, nullptr, Prediction.Replaced(coefficients)).File;
 }
 
 SequenceEncoder::Measured SequenceEncoder::EncodeMeasured(const Rate& rate, ClusterTrials& trials) const
 {
-  return Encoded(rate, nullptr, &trials);
+  return Encoded(rate, nullptr, &trials, Prediction);
 }
 
-SequenceEncoder::Measured SequenceEncoder::Encoded(
-  const Rate& rate, const VertexCorrections* corrections, ClusterTrials* trials) const
+SequenceEncoder::Measured SequenceEncoder::Encoded(const Rate& rate, const VertexCorrections* corrections,
+  ClusterTrials* trials, const BlockPrediction& prediction) const
 {
   const ScopedThreads threads(Settings.Threads);
   Measured out;
@@ -196,10 +207,10 @@ SequenceEncoder::Measured SequenceEncoder::Encoded(
     out.File = WriteBlockFile(Source, SideChunks, Bounds, rate, none, corrections);
     return out;
   }
-  BlockAnalysis::Coded coded = Analysis->Encode(rate, Prediction.With(std::nullopt, Plan), trials);
+  BlockAnalysis::Coded coded = Analysis->Encode(rate, prediction.With(std::nullopt, Plan), trials);
   out.Errors = std::move(coded.Errors);
   out.File = WriteBlockFile(
-    Source, SideChunks, Bounds, rate, WithPrediction(std::move(coded.Geometry), Prediction), corrections);
+    Source, SideChunks, Bounds, rate, WithPrediction(std::move(coded.Geometry), prediction), corrections);
   return out;
 }
 

@@ -45,6 +45,14 @@ public:
   SequenceEncoder& operator=(const SequenceEncoder&) = delete;
   /// corrections: the chunk VCOR (MaxVertexError), or none.
   EncodedFile Encode(const Rate& rate, const VertexCorrections* corrections = nullptr) const;
+  /// Whether the block's coefficients are predicted by least squares, so
+  /// that the parallelogram may code them in fewer bytes (SmallerPrediction).
+  bool PredictsByLeastSquares() const { return Prediction.Coefficients == CoefficientPrediction::LeastSquares; }
+  /// Encode with the coefficients' prediction replaced by coefficients
+  /// (the same geometry, other level streams; a block without a mesh
+  /// prediction keeps none).
+  EncodedFile EncodeWithPrediction(
+    const Rate& rate, CoefficientPrediction coefficients, const VertexCorrections* corrections = nullptr) const;
   struct Measured
   {
     EncodedFile File;
@@ -70,7 +78,8 @@ public:
   const EncoderOptions& Options() const { return Settings; }
 
 private:
-  Measured Encoded(const Rate& rate, const VertexCorrections* corrections, ClusterTrials* trials) const;
+  Measured Encoded(const Rate& rate, const VertexCorrections* corrections, ClusterTrials* trials,
+    const BlockPrediction& prediction) const;
   const Sequence& Source;
   EncoderOptions Settings;
   std::vector<SideChunk> SideChunks; // TOPO, then one ARAY or BARY per array

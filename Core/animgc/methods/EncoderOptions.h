@@ -49,6 +49,13 @@ struct EncoderOptions
   /// (the decoded geometry is the same either way; CoefficientPrediction.h).
   CoefficientPrediction Prediction = CoefficientPrediction::LeastSquares;
   bool TemporalPrediction = true;
+  /// With LeastSquares: a block whose coefficient levels the parallelogram
+  /// codes in fewer bytes is written with the parallelogram (the rate
+  /// control's chosen file, coded once more; the same decoded geometry).
+  /// Few columns per cluster leave the fit little to learn from: the waving
+  /// sheet's files are 5-8 % smaller so, and open in less time (DECISIONS
+  /// "The smaller of the two predictions").
+  bool SmallerPrediction = true;
   /// Threads for the analysis and the coding (0: every core); the file is
   /// the same bytes whatever the count (parallel/Threads.h).
   int Threads = 0;
@@ -92,6 +99,14 @@ struct BlockPrediction
   bool NeedsMesh() const { return Coefficients != CoefficientPrediction::None; }
   /// What the payload coders predict, with the mesh built when NeedsMesh()
   /// and, when built with the analysis, its plan for the clusters.
+  /// The same with the coefficients predicted otherwise (the payload to match).
+  BlockPrediction Replaced(CoefficientPrediction coefficients) const
+  {
+    BlockPrediction p = *this;
+    p.Coefficients = coefficients;
+    p.Payload = SerializePrediction(coefficients, Temporal);
+    return p;
+  }
   GeometryPrediction With(
     const std::optional<PredictionMesh>& mesh, const std::optional<PredictionPlan>& plan = std::nullopt) const
   {
