@@ -450,9 +450,16 @@ TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
   EXPECT_TRUE(windows[1].ContinuesPreviousCells && windows[2].ContinuesPreviousCells);
   BlockStreamEncoder stream({}, {});
   std::vector<Bytes> own; // each window's file, TOPO included
+  EncoderOptions later;   // the later windows code with the first one's prediction
+  later.SmallerPrediction = false;
   for (const Sequence& w : windows)
   {
-    own.push_back(EncodeToTarget(w, {}, {}).File.File);
+    const RateOutcome alone = EncodeToTarget(w, own.empty() ? EncoderOptions{} : later, {});
+    own.push_back(alone.File.File);
+    if (own.size() == 1)
+    {
+      later.Prediction = alone.Prediction;
+    }
     stream.Add(w);
   }
   const Bytes joined = stream.Finish().File.File;
@@ -481,7 +488,7 @@ TEST(Windows, WindowsOfOneMeshReferToTheFirstWindowsCells)
   // Byte for byte (the stream encoder stores the first window's cells'
   // payload for the others instead of coding them again).
   EXPECT_EQ(joined, JoinBlockFiles({ own[0], WithPreviousCells(own[1]), WithPreviousCells(own[2]) }));
-  EncoderOptions given;
+  EncoderOptions given = later;
   given.CodedCells = std::make_shared<const Bytes>(TopologyPayload(own[0]));
   EXPECT_EQ(EncodeToTarget(windows[1], given, {}).File.File, own[1]);
   // A TPRV needs a block of as many points and cells before it.

@@ -346,6 +346,7 @@ RateOutcome EncodeToTarget(
   }
   trials.clear();
   const CoefficientPrediction prediction = KeepSmallerPrediction(encoder, options, rate, out.File);
+  out.Prediction = prediction;
   if (target.MaxVertexError > 0.0)
   {
     const CompressedSequence decoded = CompressedSequence::FromBytes(out.File.File);
@@ -402,7 +403,8 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
 }
 
 BlockStreamEncoder::BlockStreamEncoder(const EncoderOptions& options, const RateTarget& target)
-  : Options(options)
+  : Given(options)
+  , Options(options)
   , Target(target)
 {
   if (options.Codec == Method::MOPCA || options.Codec == Method::GlobalPCA)
@@ -435,6 +437,9 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   Options.Clustered.SeedLabels = sameCells ? std::move(PreviousClusters) : std::vector<int>{};
   PreviousClusters.clear();
   Options.CodedCells = sameCells ? PreviousTopology : nullptr;
+  // A mesh's later windows code as its first chose: the choice costs a coding.
+  Options.Prediction = sameCells ? PreviousPrediction : Given.Prediction;
+  Options.SmallerPrediction = !sameCells && Given.SmallerPrediction;
   RateOutcome r;
   if (block.NumberOfPoints == 0)
   {
@@ -455,6 +460,7 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   AddPartOutcome(Total, r, "block " + std::to_string(Files.size()));
   Errors.push_back(r.Errors);
   PreviousClusters = std::move(r.PointClusters);
+  PreviousPrediction = r.Prediction;
   if (!sameCells)
   {
     Bytes cells = TopologyPayload(r.File.File);

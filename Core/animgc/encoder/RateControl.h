@@ -38,6 +38,9 @@ struct RateOutcome : RateChoice
   /// S-CPCA: the points' clusters, which the next window of the same
   /// points starts its K-means from (BlockStreamEncoder); else empty.
   std::vector<int> PointClusters;
+  /// The coefficients' prediction of the file (KeepSmallerPrediction's
+  /// choice), which the next window of the same cells keeps.
+  CoefficientPrediction Prediction = CoefficientPrediction::None;
 };
 
 /// Adds the outcome of a part of a file (a block's, an object's) to the
@@ -125,9 +128,10 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
 /// holds for the whole sequence, and is tighter where the range seen up to
 /// a block is smaller than the whole. A window that continues the previous
 /// block's mesh (Sequence::ContinuesPreviousCells, its digest checked)
-/// refers to that block's cells (TPRV) and, with S-CPCA, starts from its
-/// clusters (ClusteredSettings::SeedLabels). Not for M-OPCA and G-PCA, which code all blocks
-/// together (InputError).
+/// refers to that block's cells (TPRV), with S-CPCA, starts from its
+/// clusters (ClusteredSettings::SeedLabels), and keeps its coefficients'
+/// prediction (SmallerPrediction chooses on a mesh's first window only).
+/// Not for M-OPCA and G-PCA, which code all blocks together (InputError).
 class BlockStreamEncoder
 {
 public:
@@ -141,7 +145,8 @@ public:
   RateOutcome Finish();
 
 private:
-  EncoderOptions Options;
+  const EncoderOptions Given; // as the caller gave them
+  EncoderOptions Options;     // this block's
   RateTarget Target;
   std::optional<ArrayRanges> Seen; // when the options leave the bounds to the blocks
   RateOutcome Total;
@@ -153,6 +158,7 @@ private:
   std::int64_t PreviousPoints = -1;   // of the block added last
   std::uint64_t PreviousCells = 0;    // its CellsDigest
   std::vector<int> PreviousClusters;  // its RateOutcome::PointClusters
+  CoefficientPrediction PreviousPrediction = CoefficientPrediction::None; // its RateOutcome::Prediction
   std::shared_ptr<const Bytes> PreviousTopology; // the TOPO payload of its cells
 };
 
