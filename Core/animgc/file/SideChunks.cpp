@@ -321,6 +321,14 @@ CellList DecodeCellList(ByteReader& r, std::int64_t cellsInHeader, std::int64_t 
   std::vector<IntegerModel> others(prediction.Lag > 0 ? CornerModels : 1);
   CellList list;
   std::vector<std::int64_t> firstOf;
+  // Room for the cells announced, as many as the stream can carry and at
+  // most a cap, so that a corrupt count reserves little: the growth's
+  // copies were a third of a 10^6-point grid's cell decode.
+  constexpr std::uint64_t MaxReservedCells = 1 << 22, MaxReservedIndices = 1 << 24;
+  const std::uint64_t carried = prediction.Runs ? cells : std::min<std::uint64_t>(cells, (size + 1) * MaxSymbolsPerByte(1));
+  list.Offsets.reserve(std::min(carried, MaxReservedCells) + 1);
+  firstOf.reserve(std::min(carried, MaxReservedCells));
+  list.Connectivity.reserve(std::min(indices, MaxReservedIndices));
   std::int64_t previousFirst = 0, previousCell = -1;
   std::uint64_t run = 0;        // cells left in the current run
   bool runStarted = false;      // the run before the next cell coded in full was read
