@@ -55,11 +55,17 @@ def fewest_components(residual, budget):
     return u[:, :c] * s[:c], left[c]
 
 
+def windows(x, window):
+    """Each window's first frame and its columns of x, in time order."""
+    frames = x.shape[1] // 3
+    for first in range(0, frames, window):
+        yield first, x[:, 3 * first:3 * min(frames, first + window)]
+
+
 def proxy_cost(x, window, kg, inherit=False, running=False, cap=64):
     points, frames = x.shape[0], x.shape[1] // 3
     cost, carried = 0, np.zeros((points, 0))
-    for first in range(0, frames, window):
-        w = x[:, 3 * first:3 * min(frames, first + window)]
+    for first, w in windows(x, window):
         centred = w - w.mean(axis=0)
         seen = x[:, :3 * min(frames, first + window)]
         budget = (kg / 100.0) ** 2 * (spread(seen) * w.shape[1] / seen.shape[1] if running else spread(w))
@@ -81,8 +87,7 @@ def frequent_directions(x, window, ell):
     """The sketch's left singular vectors, N_v x at most ell, by descending
     sketch energy, from the centred windows seen one after the other."""
     sketch = np.zeros((x.shape[0], 0))
-    for first in range(0, x.shape[1] // 3, window):
-        w = x[:, 3 * first:3 * min(x.shape[1] // 3, first + window)]
+    for _, w in windows(x, window):
         sketch = np.hstack([sketch, w - w.mean(axis=0)])
         if sketch.shape[1] >= 2 * ell:
             u, s, _ = np.linalg.svd(sketch, full_matrices=False)
@@ -97,11 +102,9 @@ def two_pass_cost(x, window, kg, ell):
     once, 3W per column and 3W for the mean per window; the fewest columns
     that meet the target over the whole sequence (the running split at
     the last window)."""
-    points, frames = x.shape[0], x.shape[1] // 3
     basis = frequent_directions(x, window, ell)
     captured, total = np.zeros(basis.shape[1]), 0.0
-    for first in range(0, frames, window):
-        w = x[:, 3 * first:3 * min(frames, first + window)]
+    for _, w in windows(x, window):
         centred = w - w.mean(axis=0)
         captured += ((basis.T @ centred) ** 2).sum(axis=1)
         total += (centred ** 2).sum()
@@ -110,7 +113,7 @@ def two_pass_cost(x, window, kg, ell):
     if not (left <= budget).any():
         return float("nan")  # the sketch holds too few directions for the target
     c = int(np.argmax(left <= budget))
-    return points * c + x.shape[1] * (c + 1)
+    return x.shape[0] * c + x.shape[1] * (c + 1)
 
 
 parser = argparse.ArgumentParser()

@@ -78,6 +78,8 @@ struct DistributedEncoder::Analysis
   /// The file of a block geometry (its payloads on rank 0), written on rank
   /// 0; its figures on every process.
   DistributedEncoding Write(const BlockGeometry& geometry, const Rate& rate, const VertexCorrections* corrections) const;
+  /// The file at rate with the given prediction (PRED), on every process.
+  DistributedEncoding Encode(const Rate& rate, const VertexCorrections* corrections, const BlockPrediction& prediction) const;
   /// The bounds and the mean trajectory over every piece's stored points.
   void ReduceBoundsAndMean();
   /// Collective: when every piece's points stay where they are in every
@@ -277,18 +279,23 @@ std::vector<std::int64_t> DistributedEncoder::ComponentsAt(const Rate& rate) con
   return State->Geometry ? State->Geometry->ComponentsAt(rate) : std::vector<std::int64_t>{};
 }
 
-DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
+DistributedEncoding DistributedEncoder::Analysis::Encode(
+  const Rate& rate, const VertexCorrections* corrections, const BlockPrediction& prediction) const
 {
-  const Analysis& a = *State;
-  const ScopedThreads threads(ThreadsPerProcess(a.Options, a.Comm));
-  if (!a.Geometry)
+  const ScopedThreads threads(ThreadsPerProcess(Options, Comm));
+  if (!Geometry)
   {
     BlockGeometry none; // static points: the PREF among the side chunks
-    none.Codec = a.Options.Codec;
-    return a.Write(none, rate, corrections);
+    none.Codec = Options.Codec;
+    return Write(none, rate, corrections);
   }
-  BlockAnalysis::Coded coded = a.Geometry->Encode(rate, a.Prediction.With(a.Mesh), nullptr);
-  return a.Write(WithPrediction(std::move(coded.Geometry), a.Prediction), rate, corrections);
+  BlockAnalysis::Coded coded = Geometry->Encode(rate, prediction.With(Mesh), nullptr);
+  return Write(WithPrediction(std::move(coded.Geometry), prediction), rate, corrections);
+}
+
+DistributedEncoding DistributedEncoder::Encode(const Rate& rate, const VertexCorrections* corrections) const
+{
+  return State->Encode(rate, corrections, State->Prediction);
 }
 
 bool DistributedEncoder::PredictsByLeastSquares() const
@@ -299,15 +306,7 @@ bool DistributedEncoder::PredictsByLeastSquares() const
 DistributedEncoding DistributedEncoder::EncodeWithPrediction(
   const Rate& rate, CoefficientPrediction coefficients, const VertexCorrections* corrections) const
 {
-  const Analysis& a = *State;
-  if (!a.Geometry || !a.Prediction.NeedsMesh() || coefficients == a.Prediction.Coefficients)
-  {
-    return Encode(rate, corrections);
-  }
-  const ScopedThreads threads(ThreadsPerProcess(a.Options, a.Comm));
-  const BlockPrediction replaced = a.Prediction.Replaced(coefficients);
-  BlockAnalysis::Coded coded = a.Geometry->Encode(rate, replaced.With(a.Mesh), nullptr);
-  return a.Write(WithPrediction(std::move(coded.Geometry), replaced), rate, corrections);
+  return State->Encode(rate, corrections, State->Prediction.Replaced(coefficients));
 }
 
 DistributedEncoding EncodeDistributed(const SequencePiece& piece, const EncoderOptions& options,

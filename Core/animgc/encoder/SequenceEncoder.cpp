@@ -182,10 +182,6 @@ EncodedFile SequenceEncoder::Encode(const Rate& rate, const VertexCorrections* c
 EncodedFile SequenceEncoder::EncodeWithPrediction(
   const Rate& rate, CoefficientPrediction coefficients, const VertexCorrections* corrections) const
 {
-  if (!Prediction.NeedsMesh() || coefficients == Prediction.Coefficients)
-  {
-    return Encode(rate, corrections);
-  }
   // The trials' cluster payloads are coded with the block's own prediction: none are reused.
   return Encoded(rate, corrections, nullptr, Prediction.Replaced(coefficients)).File;
 }

@@ -97,16 +97,21 @@ struct BlockPrediction
   CoefficientPrediction Coefficients = CoefficientPrediction::None;
   bool Temporal = false;
   bool NeedsMesh() const { return Coefficients != CoefficientPrediction::None; }
-  /// What the payload coders predict, with the mesh built when NeedsMesh()
-  /// and, when built with the analysis, its plan for the clusters.
-  /// The same with the coefficients predicted otherwise (the payload to match).
+  /// The same with the coefficients predicted otherwise (the payload to
+  /// match); a block without a prediction along the mesh keeps none.
   BlockPrediction Replaced(CoefficientPrediction coefficients) const
   {
+    if (!NeedsMesh())
+    {
+      return *this;
+    }
     BlockPrediction p = *this;
     p.Coefficients = coefficients;
     p.Payload = SerializePrediction(coefficients, Temporal);
     return p;
   }
+  /// What the payload coders predict, with the mesh built when NeedsMesh()
+  /// and, when built with the analysis, its plan for the clusters.
   GeometryPrediction With(
     const std::optional<PredictionMesh>& mesh, const std::optional<PredictionPlan>& plan = std::nullopt) const
   {
