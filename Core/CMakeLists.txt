@@ -14,6 +14,7 @@ add_library(AnimGCCore STATIC
   animgc/Sequence.cpp
   animgc/Windows.cpp
   animgc/analysis/Clustering.cpp
+  animgc/analysis/FrequentDirections.cpp
   animgc/analysis/MeshGraph.cpp
   animgc/analysis/Pca.cpp
   animgc/analysis/Segmentation.cpp
@@ -23,6 +24,7 @@ add_library(AnimGCCore STATIC
   animgc/encoder/DistributedEncoder.cpp
   animgc/encoder/RateControl.cpp
   animgc/encoder/SequenceEncoder.cpp
+  animgc/encoder/SharedCoefficients.cpp
   animgc/encoder/TrackedObjectEncoder.cpp
   animgc/file/FileAppender.cpp
   animgc/file/FileReader.cpp

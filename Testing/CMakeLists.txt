@@ -15,6 +15,7 @@ add_executable(AnimGCCoreTests
   Core/TestRangeCoder.cxx
   Core/TestRateControl.cxx
   Core/TestSegmentation.cxx
+  Core/TestSharedCoefficients.cxx
   Core/TestStaticPoints.cxx
   Core/TestDataTree.cxx
   Core/TestSvd.cxx

@@ -24,6 +24,7 @@
 #include "animgc/file/FileReader.h"
 #include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
+#include "animgc/encoder/SharedCoefficients.h"
 #include "animgc/file/SideChunks.h"
 #include "animgc/metrics/Distortion.h"
 #include "animgc/metrics/KGError.h"
@@ -614,6 +615,82 @@ int Segmentation(std::int64_t targetPoints, std::int64_t frames)
   return 0;
 }
 
+/// One block, independent windows and windows sharing the first one's
+/// coefficients (two passes) of a dumped sequence at a KG target.
+int SharedWindows(const char* trajectoriesPath, const char* trianglesPath, std::int64_t framesPerWindow, double kg,
+  int method, Eigen::Index directions)
+{
+  animgc::Sequence whole;
+  whole.Trajectories = bench::ReadTrajectories(trajectoriesPath);
+  whole.NumberOfPoints = whole.Trajectories.rows();
+  whole.PointType = animgc::ScalarType::Float;
+  whole.Cells = ReadTriangles(trianglesPath);
+  const std::int64_t frames = whole.Trajectories.cols() / 3;
+  std::vector<animgc::Sequence> windows;
+  for (std::int64_t first = 0; first < frames; first += framesPerWindow)
+  {
+    const std::int64_t count = std::min(framesPerWindow, frames - first);
+    animgc::Sequence w;
+    w.NumberOfPoints = whole.NumberOfPoints;
+    w.PointType = whole.PointType;
+    w.Cells = whole.Cells;
+    w.Trajectories = Eigen::MatrixXd(whole.Trajectories.Visit(
+      [&](const auto& b) { return Eigen::MatrixXd(b.middleCols(3 * first, 3 * count).template cast<double>()); }));
+    for (std::int64_t f = first; f < first + count; ++f)
+    {
+      w.Times.push_back(static_cast<double>(f));
+      whole.Times.push_back(static_cast<double>(f));
+    }
+    w.ContinuesPreviousCells = first > 0;
+    windows.push_back(std::move(w));
+  }
+  animgc::EncoderOptions options;
+  options.Codec = static_cast<animgc::Method>(method);
+  animgc::RateTarget target;
+  target.KGError = kg;
+  const animgc::RateOutcome one = animgc::EncodeToTarget(whole, options, target);
+  animgc::BlockStreamEncoder independent(options, target);
+  for (const animgc::Sequence& w : windows)
+  {
+    independent.Add(w);
+  }
+  const animgc::RateOutcome alone = independent.Finish();
+  std::printf("{\"windows\": %zu, \"one_block_bytes\": %zu, \"one_block_kg\": %.4f, \"independent_bytes\": %zu, "
+              "\"independent_kg\": %.4f",
+    windows.size(), one.File.File.size(), one.Errors.KGError, alone.File.File.size(), alone.Errors.KGError);
+  // The first pass, then the second.
+  animgc::CoefficientSketch sketch(directions);
+  auto start = std::chrono::steady_clock::now();
+  for (const animgc::Sequence& w : windows)
+  {
+    sketch.Add(w);
+  }
+  const double sketchSeconds = Seconds(start);
+  {
+    animgc::BlockStreamEncoder shared(options, target);
+    shared.ShareCoefficients(sketch.Directions());
+    start = std::chrono::steady_clock::now();
+    for (const animgc::Sequence& w : windows)
+    {
+      shared.Add(w);
+    }
+    const animgc::RateOutcome together = shared.Finish();
+    const double encodeSeconds = Seconds(start);
+    const animgc::CompressedFile file = animgc::CompressedFile::FromBytes(together.File.File);
+    int sharing = 0;
+    for (const animgc::ChunkSummary& c : file.Chunks)
+    {
+      sharing += c.Type == animgc::chunk::SharedPcaGeometry;
+    }
+    std::printf(", \"two_passes\": {\"bytes\": %zu, \"kg\": %.4f, \"sharing_windows\": %d, \"key_components\": %lld, "
+                "\"encode_seconds\": %.3f}",
+      together.File.File.size(), together.Errors.KGError, sharing,
+      static_cast<long long>(file.Blocks.front().Geometry.TotalComponents()), encodeSeconds);
+  }
+  std::printf(", \"sketch_seconds\": %.3f}\n", sketchSeconds);
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   try
@@ -682,6 +759,11 @@ int main(int argc, char* argv[])
     {
       return SheetCellsCoding(std::stoll(argv[2]));
     }
+    if (argc >= 6 && argc <= 8 && std::string(argv[1]) == "shared-windows")
+    {
+      return SharedWindows(argv[2], argv[3], std::stoll(argv[4]), std::stod(argv[5]), argc > 6 ? std::stoi(argv[6]) : 1,
+        argc > 7 ? std::stoll(argv[7]) : animgc::CoefficientSketch::DefaultDirections);
+    }
     if (argc == 4 && std::string(argv[1]) == "metrics")
     {
       return Metrics(argv[2], argv[3]);
@@ -694,6 +776,7 @@ int main(int argc, char* argv[])
   }
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
+               "       animgc_bench shared-windows TRAJECTORIES.f64 TRIANGLES.i64 FRAMES_PER_WINDOW KG [METHOD [DIRECTIONS]]\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench sheet-cells SIDE\n"
                "       animgc_bench segmentation POINTS FRAMES\n"

@@ -4,6 +4,7 @@
 #include "animgc/Figures.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/metrics/KGError.h"
+#include "animgc/encoder/SharedCoefficients.h"
 #include "animgc/encoder/TrackedObjectEncoder.h"
 #include "animgc/parallel/Threads.h"
 
@@ -447,7 +448,7 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   }
   else
   {
-    r = EncodeToTarget(block, Options, Target, progress);
+    r = EncodeSharing(block, sameCells, progress);
   }
   if (share > Largest)
   {
@@ -469,6 +470,86 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
   // Encoded (and measured) as a file of its own, then joined referring to the cells before it.
   Files.push_back(sameCells ? WithPreviousCells(r.File.File) : std::move(r.File.File));
   VertexFramesAdded += block.NumberOfPoints * block.NumberOfFrames();
+}
+
+void BlockStreamEncoder::ShareCoefficients(std::shared_ptr<const SequenceDirections> directions)
+{
+  KeyWith.reset();
+  if (directions && Given.Codec == Method::PCA && Target.BitsPerVertexFrame == 0.0 && Target.MaxVertexError == 0.0)
+  {
+    const Eigen::Index fewest = FewestColumnsFor(*directions, Target);
+    KeyWith = KeyColumns{ std::move(directions), fewest };
+  }
+  Key.reset();
+  Shared = {};
+}
+
+RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCells, const ProgressCallback& progress)
+{
+  Options.KeyCoefficients.reset();
+  Options.SharedCoefficients.reset();
+  if (!KeyWith)
+  {
+    return EncodeToTarget(block, Options, Target, progress);
+  }
+  // The KG target split as the windows come: each may spend what the
+  // windows before it left of the target over the frames so far, so that
+  // a window the shared coefficients fit less well borrows from the others.
+  RateTarget target = Target;
+  if (Target.KGError > 0.0)
+  {
+    const double spread = SpreadsOf(block.Trajectories).Spread;
+    const double allowed = std::pow(Target.KGError / 100.0, 2) * (Shared.Spread + spread) - Shared.SquaredError;
+    target.KGError = spread > 0.0 ? 100.0 * std::sqrt(std::max(allowed, 0.0) / spread) : Target.KGError;
+  }
+  const auto spent = [this](RateOutcome r)
+  {
+    Shared.Spread += r.Errors.Spread;
+    Shared.SquaredError += r.Errors.SquaredError;
+    return r;
+  };
+  const bool shares = block.NumberOfPoints == KeyWith->Directions->Columns.rows();
+  if (shares && Key && sameCells)
+  {
+    EncoderOptions shared = Options;
+    shared.SharedCoefficients = EarlierCoefficients{ Key, static_cast<std::uint32_t>(Files.size() - KeyIndex) };
+    shared.Prediction = CoefficientPrediction::None; // no coefficients to predict
+    shared.SmallerPrediction = false;
+    // The window's own share first: what it leaves is kept for a window
+    // the coefficients fit less well (their floor is fixed by the key's).
+    RateTarget own = target;
+    own.KGError = std::min(Target.KGError, target.KGError);
+    for (const RateTarget* t : { &own, &target })
+    {
+      RateOutcome r = EncodeToTarget(block, shared, *t, progress);
+      if (r.Met)
+      {
+        r.Prediction = Options.Prediction; // the mesh's, for the windows after it
+        return spent(std::move(r));
+      }
+      if (!(target.KGError > Target.KGError))
+      {
+        break; // no more to borrow
+      }
+    }
+  }
+  if (!shares || Key)
+  {
+    return spent(EncodeToTarget(block, Options, target, progress));
+  }
+  Options.KeyCoefficients = KeyWith;
+  RateOutcome r = spent(EncodeToTarget(block, Options, target, progress));
+  Options.KeyCoefficients.reset();
+  // The coefficients as a reader decodes them, for the windows after it.
+  CompressedSequence decoded = CompressedSequence::FromBytes(r.File.File);
+  const bool coded = std::any_of(decoded.Chunks.begin(), decoded.Chunks.end(),
+    [](const ChunkSummary& c) { return c.Type == chunk::PcaGeometry; });
+  if (coded && decoded.Geometry.Clusters.size() == 1)
+  {
+    Key = std::make_shared<const PcaGeometry>(std::move(decoded.Geometry.Clusters.front()));
+    KeyIndex = Files.size();
+  }
+  return r;
 }
 
 RateOutcome BlockStreamEncoder::Finish()

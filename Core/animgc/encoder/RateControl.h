@@ -136,6 +136,13 @@ class BlockStreamEncoder
 {
 public:
   BlockStreamEncoder(const EncoderOptions& options, const RateTarget& target);
+  /// Two passes (SharedCoefficients.h), PCA with a KG target or none:
+  /// directions, the sketch of the windows to come (CoefficientSketch), are
+  /// coded as the coefficients of the first of them (at least the
+  /// FewestColumnsFor the target), and each later window of the same mesh
+  /// codes only its mean and eigen-trajectories against them (GPCS),
+  /// unless it cannot meet the target so: then it is coded on its own.
+  void ShareCoefficients(std::shared_ptr<const SequenceDirections> directions);
   /// progress: of this block's encode.
   void Add(const Sequence& block, const ProgressCallback& progress = {});
   std::size_t Blocks() const { return Files.size(); }
@@ -160,6 +167,12 @@ private:
   std::vector<int> PreviousClusters;  // its RateOutcome::PointClusters
   CoefficientPrediction PreviousPrediction = CoefficientPrediction::None; // its RateOutcome::Prediction
   std::shared_ptr<const Bytes> PreviousTopology; // the TOPO payload of its cells
+  std::optional<KeyColumns> KeyWith; // ShareCoefficients's directions and the fewest the target needs
+  std::shared_ptr<const PcaGeometry> Key;          // the key window's decoded geometry, once coded
+  std::size_t KeyIndex = 0;                         // its block
+  ErrorSummary Shared; // the Spread and SquaredError of the windows coded since ShareCoefficients
+  /// The block's outcome coded as the options say, sharing coefficients where it can.
+  RateOutcome EncodeSharing(const Sequence& block, bool sameCells, const ProgressCallback& progress);
 };
 
 } // namespace animgc

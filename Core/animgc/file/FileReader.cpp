@@ -41,18 +41,19 @@ Eigen::MatrixXd FramesAsTrajectories(std::int64_t points, std::int64_t frames, c
   return b;
 }
 
+/// Whether type is one of method's geometry chunks.
+bool IsGeometryChunkOf(Method method, const std::string& type)
+{
+  const std::vector<std::string> types = MethodOf(method).ChunkTypes();
+  return std::find(types.begin(), types.end(), type) != types.end();
+}
+
 /// Whether type is a chunk of some method's geometry.
 bool IsGeometryChunk(const std::string& type)
 {
-  for (const GeometryMethod* m : Methods())
-  {
-    const std::vector<std::string> types = m->ChunkTypes();
-    if (std::find(types.begin(), types.end(), type) != types.end())
-    {
-      return true;
-    }
-  }
-  return false;
+  const std::vector<const GeometryMethod*> methods = Methods();
+  return std::any_of(methods.begin(), methods.end(),
+    [&](const GeometryMethod* m) { return IsGeometryChunkOf(m->Id(), type); });
 }
 
 /// The side chunks of a block (TOPO or TPRV, ARAY, PREF, the array coders' BARY) into s; false for
@@ -154,8 +155,10 @@ bool ReadSideChunk(const Chunk& c, const MethodTraits& method, CompressedSequenc
 /// before end.
 /// deferFrom: the file the chunks point into, to keep a coefficient
 /// method's geometry chunks for DecodeGeometry instead of decoding them.
+/// earlier: the decoded blocks before it, for a chunk that takes a key block's coefficients.
 CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begin, std::size_t end, bool truncated,
-  const CompressedSequence* previous, KeptPredictionMesh& kept, std::shared_ptr<const Bytes> deferFrom = nullptr)
+  const CompressedSequence* previous, KeptPredictionMesh& kept, const BlockDecoder::EarlierGeometry& earlier,
+  std::shared_ptr<const Bytes> deferFrom = nullptr)
 {
   CompressedSequence s;
   s.Header = ParseHeader(chunks[begin].Reader(), IsRegisteredMethod);
@@ -163,6 +166,7 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   const GeometryMethod& method = MethodOf(s.Header.Codec);
   const MethodTraits traits = method.Traits();
   const std::unique_ptr<BlockDecoder> decoder = method.Decoder();
+  decoder->TakeCoefficientsFrom(earlier);
   DecodedGeometry decoded;
   std::shared_ptr<CompressedSequence::DeferredGeometry> deferred;
   const std::vector<std::string> geometryTypes = method.ChunkTypes();
@@ -298,6 +302,25 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
     throw FormatError("no geometry chunk" + where);
   }
   return s;
+}
+
+/// The block whose coefficients a chunk of the block after blocks[0 ..
+/// index) takes (TakesEarlierCoefficients), blocksBack before it; previous:
+/// the block before blocks[0], if any. It must code its own coefficients.
+const CompressedSequence& KeyBlockOf(const std::vector<CompressedSequence>& blocks, std::size_t index,
+  std::uint32_t blocksBack, const CompressedSequence* previous)
+{
+  const CompressedSequence* key = blocksBack <= index ? &blocks[index - blocksBack]
+    : blocksBack == index + 1                         ? previous
+                                                      : nullptr;
+  const bool codesOwn = key && std::any_of(key->Chunks.begin(), key->Chunks.end(), [](const ChunkSummary& c)
+    { return c.Type != chunk::Prediction && IsGeometryChunk(c.Type) && !TakesEarlierCoefficients(c.Type); });
+  if (!codesOwn)
+  {
+    throw FormatError("block " + std::to_string(index + 1) + " takes the coefficients of the block " +
+      std::to_string(blocksBack) + " before it, which codes none of its own");
+  }
+  return *key;
 }
 
 ObjectGeometry ParseObjects(const Chunk& c, const CompressedFile& f)
@@ -447,7 +470,14 @@ CompressedFile CompressedFile::Open(std::shared_ptr<const Bytes> file)
 
 void CompressedFile::DecodeBlock(std::size_t b)
 {
-  Blocks[b].DecodeGeometry(&KeptMesh);
+  const ClusteredGeometry* key = nullptr;
+  if (Blocks[b].CoefficientsBlock >= 0)
+  {
+    const std::size_t k = static_cast<std::size_t>(Blocks[b].CoefficientsBlock);
+    DecodeBlock(k); // a key codes its own coefficients: no further back
+    key = &Blocks[k].Geometry;
+  }
+  Blocks[b].DecodeGeometry(&KeptMesh, key);
   ReleaseMeshIfDone();
 }
 
@@ -513,10 +543,27 @@ CompressedFile CompressedFile::Parse(
     {
       continue;
     }
+    const std::size_t index = f.Blocks.size();
+    const auto earlier = [&f, index, previous](std::uint32_t back) -> const ClusteredGeometry&
+    { return KeyBlockOf(f.Blocks, index, back, previous).Geometry; };
     // The first block is what the first frame needs: decoded at once.
     CompressedSequence block = ParseBlock(chunks, begin, i, layersCut && i == blockChunks,
-      f.Blocks.empty() ? previous : &f.Blocks.back(), f.KeptMesh,
+      f.Blocks.empty() ? previous : &f.Blocks.back(), f.KeptMesh, earlier,
       f.Blocks.empty() ? nullptr : deferFrom);
+    for (std::size_t k = begin + 1; k < i; ++k)
+    {
+      if (TakesEarlierCoefficients(chunks[k].Type) && IsGeometryChunkOf(block.Header.Codec, chunks[k].Type))
+      {
+        ByteReader r = chunks[k].Reader();
+        const std::uint32_t back = SharedCoefficientsBlocksBack(r);
+        const CompressedSequence& key = KeyBlockOf(f.Blocks, index, back, previous);
+        if (key.Header.Codec != block.Header.Codec || key.Header.NumberOfPoints != block.Header.NumberOfPoints)
+        {
+          r.Fail("the key block " + std::to_string(back) + " before is of another method or other points");
+        }
+        block.CoefficientsBlock = back <= index ? static_cast<std::int64_t>(index - back) : -1;
+      }
+    }
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
     {
       throw FormatError("the block at offset " + std::to_string(chunks[begin].Offset) + " mixes M-OPCA with other methods");
@@ -619,7 +666,7 @@ ArrayValues CompressedSequence::ArrayAt(std::size_t a, std::int64_t f) const
   return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
 }
 
-void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept)
+void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept, const ClusteredGeometry* key)
 {
   if (!Deferred)
   {
@@ -627,6 +674,11 @@ void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept)
   }
   const DeferredGeometry& d = *Deferred;
   const std::unique_ptr<BlockDecoder> decoder = MethodOf(Header.Codec).Decoder();
+  if (key)
+  {
+    // Its position was checked when the file was opened.
+    decoder->TakeCoefficientsFrom([key](std::uint32_t) -> const ClusteredGeometry& { return *key; });
+  }
   if (kept && kept->Mesh && kept->Cells == SharedCells)
   {
     decoder->ReuseMesh(kept->Mesh);

@@ -111,7 +111,12 @@ public:
   /// FormatError naming the chunk on corruption. kept: the prediction mesh
   /// of an earlier block, used when it is of these cells, and replaced by
   /// the one this block used.
-  void DecodeGeometry(KeptPredictionMesh* kept = nullptr);
+  /// key: the decoded geometry of the block CoefficientsBlock, when it is set.
+  void DecodeGeometry(KeptPredictionMesh* kept = nullptr, const ClusteredGeometry* key = nullptr);
+  /// GPCS: the block of the file whose coefficients this one takes (a key
+  /// block, decoded first by CompressedFile::DecodeBlock); else -1 (also
+  /// when the key is the block before a single-block file, FromBytes's previous).
+  std::int64_t CoefficientsBlock = -1;
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point

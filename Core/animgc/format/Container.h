@@ -13,7 +13,7 @@ namespace animgc
 
 constexpr std::array<std::uint8_t, 8> FileMagic{ 0x89, 'A', 'G', 'C', 0x0D, 0x0A, 0x1A, 0x0A };
 constexpr std::uint16_t FormatMajorVersion = 1;
-constexpr std::uint16_t FormatMinorVersion = 7;
+constexpr std::uint16_t FormatMinorVersion = 8;
 /// Bytes before the first chunk: magic and two version numbers.
 constexpr std::size_t FilePreambleSize = 12;
 /// Bytes around a payload: type (4), length (8) and CRC (4).
@@ -37,6 +37,7 @@ constexpr const char* BoundedPoints = "PBND"; // a one-frame block's points unde
 constexpr const char* TreePoints = "PGRD"; // static points the TREE's grids imply: none stored (format 1.4)
 constexpr const char* PcaGeometry = "GPCA";
 constexpr const char* ClusteredGeometry = "CPCA";
+constexpr const char* SharedPcaGeometry = "GPCS"; // GPCA without coefficients: a key block's before it (format 1.8)
 constexpr const char* Prediction = "PRED"; // the geometry chunk's levels are residuals of a prediction (mesh, time)
 constexpr const char* Corrections = "VCOR";
 constexpr const char* ObjectMap = "OMAP"; // M-OPCA: a block's components in the coded objects

@@ -19,6 +19,31 @@
 namespace animgc
 {
 
+/// Two passes over a sequence of windows (DECISIONS "Windows sharing the
+/// first block's coefficients"): the whole sequence's leading directions,
+/// from a first pass, which a key block codes as its coefficients.
+struct SequenceDirections
+{
+  Eigen::MatrixXd Columns;     // N_v x r: the directions times their singular values, leading first
+  Eigen::VectorXd Energies;    // their squared singular values, descending
+  double SequenceEnergy = 0.0; // |A|_F^2 of the whole sequence centred frame by frame
+  double ShrunkEnergy = 0.0;   // what the sketch may have lost of a direction's energy (FD's shrinks)
+};
+
+/// A key block's coefficients: the leading directions, at least Fewest of them.
+struct KeyColumns
+{
+  std::shared_ptr<const SequenceDirections> Directions;
+  Eigen::Index Fewest = 0;
+};
+
+/// The decoded coefficients of a key block, which a later block takes.
+struct EarlierCoefficients
+{
+  std::shared_ptr<const PcaGeometry> Key;
+  std::uint32_t BlocksBack = 1; // the key is this many blocks before the block coded
+};
+
 struct EncoderOptions
 {
   Method Codec = Method::PCA;
@@ -66,6 +91,11 @@ struct EncoderOptions
   /// (BlockStreamEncoder, which checked that the cells are the same):
   /// stored instead of coding them again. Null: the cells are coded.
   std::shared_ptr<const Bytes> CodedCells;
+  /// PCA, two passes: the block is a key block whose coefficients are the
+  /// leading of these directions (BlockStreamEncoder::ShareCoefficients).
+  std::optional<KeyColumns> KeyCoefficients;
+  /// PCA, two passes: the block codes no coefficients but takes these (GPCS).
+  std::optional<EarlierCoefficients> SharedCoefficients;
 };
 
 /// The options a user starts from (the defaults of the plugin's settings,

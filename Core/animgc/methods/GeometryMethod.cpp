@@ -147,9 +147,12 @@ namespace
 class CoefficientBlockDecoder final : public BlockDecoder
 {
 public:
-  CoefficientBlockDecoder(const char* geometryChunk, CoefficientDecode decode)
+  CoefficientBlockDecoder(
+    const char* geometryChunk, CoefficientDecode decode, const char* sharedChunk, SharedCoefficientDecode sharedDecode)
     : GeometryChunk(geometryChunk)
+    , SharedChunk(sharedChunk)
     , Decode(decode)
+    , SharedDecode(sharedDecode)
   {
   }
   bool Read(const Chunk& c, std::uint64_t, const FileHeader& header, const Topology* cells, DecodedGeometry& out) override
@@ -166,13 +169,28 @@ public:
       out.Bytes += c.Size + ChunkOverhead;
       return true;
     }
-    if (c.Type != GeometryChunk)
+    const bool shared = SharedChunk && c.Type == SharedChunk;
+    if (c.Type != GeometryChunk && !shared)
     {
       return false;
     }
-    if (out.Present || header.NumberOfPoints == 0)
+    if (out.Present || header.NumberOfPoints == 0 || (shared && AlongMesh))
     {
       throw FormatError("unexpected geometry chunk " + c.Type + " at offset " + std::to_string(c.Offset));
+    }
+    if (shared)
+    {
+      ByteReader r = c.Reader();
+      const std::uint32_t back = SharedCoefficientsBlocksBack(r);
+      if (!Earlier)
+      {
+        r.Fail("a block that takes an earlier block's coefficients, read without the blocks before it");
+      }
+      const ClusteredGeometry& key = Earlier(back);
+      out.Geometry = SharedDecode(r, header.NumberOfPoints, header.NumberOfFrames(), Prediction.value_or(GeometryPrediction{}), key);
+      out.Bytes += c.Size + ChunkOverhead;
+      out.Present = true;
+      return true;
     }
     // A prediction along the mesh reads a coefficient or a cluster label of
     // every point from this chunk, at least one binary decision each: a
@@ -199,20 +217,30 @@ public:
   }
 
   void ReuseMesh(std::shared_ptr<const PredictionMesh> mesh) override { Mesh = std::move(mesh); }
+  void TakeCoefficientsFrom(EarlierGeometry earlier) override { Earlier = std::move(earlier); }
   std::shared_ptr<const PredictionMesh> MeshUsed() const override { return Prediction && Prediction->Mesh ? Mesh : nullptr; }
 
 private:
   const char* GeometryChunk;
+  const char* SharedChunk;
   CoefficientDecode Decode;
+  SharedCoefficientDecode SharedDecode;
+  EarlierGeometry Earlier;
   bool AlongMesh = false; // PRED predicts the coefficients along the mesh
   std::shared_ptr<const PredictionMesh> Mesh;
   std::optional<GeometryPrediction> Prediction;
 };
 }
 
-std::unique_ptr<BlockDecoder> CoefficientDecoder(const char* geometryChunk, CoefficientDecode decode)
+std::unique_ptr<BlockDecoder> CoefficientDecoder(
+  const char* geometryChunk, CoefficientDecode decode, const char* sharedChunk, SharedCoefficientDecode sharedDecode)
 {
-  return std::make_unique<CoefficientBlockDecoder>(geometryChunk, decode);
+  return std::make_unique<CoefficientBlockDecoder>(geometryChunk, decode, sharedChunk, sharedDecode);
+}
+
+bool TakesEarlierCoefficients(const std::string& chunkType)
+{
+  return chunkType == chunk::SharedPcaGeometry;
 }
 
 OwnedRows GatherOwnedRows(const PieceInput& input)

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -122,13 +123,28 @@ public:
   virtual void ReuseMesh(std::shared_ptr<const PredictionMesh>) {}
   /// The prediction mesh it built or reused, else null.
   virtual std::shared_ptr<const PredictionMesh> MeshUsed() const { return nullptr; }
+  /// The decoded geometry of the block blocksBack blocks before this one,
+  /// for a chunk that takes an earlier block's coefficients (GPCS); throws
+  /// FormatError when there is no such block.
+  using EarlierGeometry = std::function<const ClusteredGeometry&(std::uint32_t blocksBack)>;
+  virtual void TakeCoefficientsFrom(EarlierGeometry) {}
 };
+
+/// Whether a geometry chunk codes no coefficients of its own but takes an
+/// earlier block's (a key block's; GPCS).
+bool TakesEarlierCoefficients(const std::string& chunkType);
 
 /// The decoder of a method that PredictsCoefficients: an optional PRED,
 /// then its one geometry chunk, decoded with PRED's prediction.
 using CoefficientDecode = ClusteredGeometry (*)(
   ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction);
-std::unique_ptr<BlockDecoder> CoefficientDecoder(const char* geometryChunk, CoefficientDecode decode);
+/// A chunk that takes a key block's coefficients, read after its blocks-back field.
+using SharedCoefficientDecode = ClusteredGeometry (*)(ByteReader& reader, Eigen::Index numberOfPoints,
+  Eigen::Index numberOfFrames, const GeometryPrediction& prediction, const ClusteredGeometry& key);
+/// sharedChunk, if given: the method's chunk in place of geometryChunk that
+/// takes an earlier block's coefficients (TakeCoefficientsFrom).
+std::unique_ptr<BlockDecoder> CoefficientDecoder(const char* geometryChunk, CoefficientDecode decode,
+  const char* sharedChunk = nullptr, SharedCoefficientDecode sharedDecode = nullptr);
 
 /// What the encoders and the reader ask of a method.
 struct MethodTraits

@@ -30,6 +30,35 @@ void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out, const LevelCod
   WriteQuantizedColumns(quantizers, QuantizeColumns(m, quantizers), bits, out, coding);
 }
 
+/// Appends the bits and the quantized mean; returns the dequantized mean.
+Eigen::VectorXd EncodeMean(const Eigen::VectorXd& mean, int bits, ByteWriter& out, const LevelCoding& coding)
+{
+  Eigen::MatrixXd quantized = mean;
+  out.U8(static_cast<std::uint8_t>(bits));
+  EncodeColumns(quantized, bits, out, coding);
+  return quantized.col(0);
+}
+
+/// The eigen-trajectories (3N_f x c) that fit B around mean best for the
+/// given coefficients (N_v x c), by least squares: (C^T C)^-1 C^T (B - 1 mean^T).
+template <typename Stored>
+Eigen::MatrixXd FitEigenTrajectories(const Stored& stored, const Eigen::VectorXd& mean, const Eigen::MatrixXd& coefficients)
+{
+  const Eigen::Index c = coefficients.cols();
+  // C^T B by blocks of rows: no double copy of a float32 B.
+  Eigen::MatrixXd projected = Eigen::MatrixXd::Zero(c, stored.cols());
+  const Eigen::Index rowsPerBlock = RowsPerBlock(stored.cols());
+  for (Eigen::Index first = 0; first < stored.rows(); first += rowsPerBlock)
+  {
+    const Eigen::Index rows = std::min(rowsPerBlock, stored.rows() - first);
+    projected.noalias() += coefficients.middleRows(first, rows).transpose() *
+      stored.middleRows(first, rows).template cast<double>();
+  }
+  projected.noalias() -= coefficients.colwise().sum().transpose() * mean.transpose();
+  const Eigen::LDLT<Eigen::MatrixXd> gram(coefficients.transpose() * coefficients);
+  return gram.solve(projected).transpose();
+}
+
 Eigen::MatrixXd DecodeColumns(
   ByteReader& in, Eigen::Index rows, Eigen::Index cols, int bits, const char* what, const LevelCoding& coding)
 {
@@ -185,10 +214,7 @@ PcaModel EncodePcaModel(
   PcaModel model;
   // Closed loop: each stage is computed from the already-quantized earlier
   // stages, so quantization errors of the mean and basis are compensated.
-  Eigen::MatrixXd quantizedMean = mean;
-  model.Prefix.U8(static_cast<std::uint8_t>(bits));
-  EncodeColumns(quantizedMean, bits, model.Prefix, inTime);
-  model.Mean = quantizedMean.col(0);
+  model.Mean = EncodeMean(mean, bits, model.Prefix, inTime);
 
   const Eigen::Index c = ComponentsAtRate(pca, rate);
   const double total = TotalEnergy(pca);
@@ -263,6 +289,76 @@ PcaEncoding EncodePcaGeometry(const Stored& stored, const Rate& rate,
   return result;
 }
 
+template <typename Stored>
+PcaEncoding EncodePcaKeyGeometry(const Stored& stored, const Eigen::MatrixXd& columns, const Rate& rate,
+  const GeometryPrediction& prediction, PcaGeometry* decoded)
+{
+  rate.Validate("PCA");
+  const int bits = rate.QuantizationBits;
+  const LevelCoding inTime{ nullptr, prediction.InTime };
+  ByteWriter out;
+  const Eigen::VectorXd mean = EncodeMean(ColumnMeans(stored).transpose(), bits, out, inTime);
+  Eigen::MatrixXd coefficients = columns;
+  ByteWriter coded;
+  if (columns.cols() > 0)
+  {
+    CoefficientCoding coding(prediction);
+    EncodeColumns(coefficients, bits, coded, coding.Coding());
+  }
+  // The coefficients first, then what fits them: the closed loop runs the other way than GPCA's.
+  Eigen::MatrixXd basis = columns.cols() > 0 ? FitEigenTrajectories(stored, mean, coefficients)
+                                             : Eigen::MatrixXd(stored.cols(), 0);
+  out.U32(static_cast<std::uint32_t>(columns.cols()));
+  if (columns.cols() > 0)
+  {
+    EncodeColumns(basis, bits, out, inTime);
+    out.Raw(coded.Data.data(), coded.Data.size());
+  }
+  if (decoded)
+  {
+    decoded->Mean = mean.transpose();
+    decoded->Basis = std::move(basis);
+    decoded->Coefficients = std::move(coefficients);
+  }
+  PcaEncoding result;
+  result.Payload = std::move(out.Data);
+  result.Components = columns.cols();
+  return result;
+}
+
+template <typename Stored>
+PcaEncoding EncodePcaSharedGeometry(const Stored& stored, const PcaGeometry& key, std::uint32_t blocksBack,
+  const Rate& rate, const GeometryPrediction& prediction, PcaGeometry* decoded)
+{
+  rate.Validate("PCA");
+  if (blocksBack < 1 || key.NumberOfPoints() != stored.rows())
+  {
+    throw std::logic_error("a shared-coefficient block needs an earlier key block of its points");
+  }
+  const int bits = rate.QuantizationBits;
+  const LevelCoding inTime{ nullptr, prediction.InTime };
+  ByteWriter out;
+  out.U32(blocksBack);
+  const Eigen::VectorXd mean = EncodeMean(ColumnMeans(stored).transpose(), bits, out, inTime);
+  const Eigen::Index c = key.Coefficients.cols();
+  Eigen::MatrixXd basis = c > 0 ? FitEigenTrajectories(stored, mean, key.Coefficients) : Eigen::MatrixXd(stored.cols(), 0);
+  out.U32(static_cast<std::uint32_t>(c));
+  if (c > 0)
+  {
+    EncodeColumns(basis, bits, out, inTime);
+  }
+  if (decoded)
+  {
+    decoded->Mean = mean.transpose();
+    decoded->Basis = std::move(basis);
+    decoded->Coefficients = key.Coefficients;
+  }
+  PcaEncoding result;
+  result.Payload = std::move(out.Data);
+  result.Components = c;
+  return result;
+}
+
 template PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd&, const SpectrumNeed&);
 template PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXf&, const SpectrumNeed&);
 template Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd&, const PcaModel&);
@@ -272,21 +368,75 @@ template PcaEncoding EncodePcaGeometry(const Eigen::MatrixXd&, const Rate&, cons
 template PcaEncoding EncodePcaGeometry(const Eigen::MatrixXf&, const Rate&, const ProgressCallback&,
   const PrincipalTrajectories*, const GeometryPrediction&, PcaGeometry*);
 
-PcaGeometry DecodePcaGeometry(
-  ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
+template PcaEncoding EncodePcaKeyGeometry(
+  const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Rate&, const GeometryPrediction&, PcaGeometry*);
+template PcaEncoding EncodePcaKeyGeometry(
+  const Eigen::MatrixXf&, const Eigen::MatrixXd&, const Rate&, const GeometryPrediction&, PcaGeometry*);
+template PcaEncoding EncodePcaSharedGeometry(
+  const Eigen::MatrixXd&, const PcaGeometry&, std::uint32_t, const Rate&, const GeometryPrediction&, PcaGeometry*);
+template PcaEncoding EncodePcaSharedGeometry(
+  const Eigen::MatrixXf&, const PcaGeometry&, std::uint32_t, const Rate&, const GeometryPrediction&, PcaGeometry*);
+
+namespace
 {
-  const LevelCoding inTime{ nullptr, prediction.InTime };
+int DecodeBits(ByteReader& in)
+{
   const int bits = in.U8();
   if (bits < 1 || bits > 24)
   {
     in.Fail("quantization bits " + std::to_string(bits) + " outside 1..24");
   }
+  return bits;
+}
+}
+
+std::uint32_t SharedCoefficientsBlocksBack(ByteReader& in)
+{
+  const std::uint32_t back = in.U32();
+  if (back < 1)
+  {
+    in.Fail("a block cannot take its own coefficients");
+  }
+  return back;
+}
+
+PcaGeometry DecodePcaSharedGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction, const PcaGeometry& key)
+{
+  const LevelCoding inTime{ nullptr, prediction.InTime };
+  const int bits = DecodeBits(in);
   PcaGeometry g;
   g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory", inTime).transpose();
   const std::uint32_t c = in.U32();
-  if (c > std::min<Eigen::Index>(numberOfPoints, 3 * numberOfFrames))
+  if (key.NumberOfPoints() != numberOfPoints || c > key.Coefficients.cols() || c > in.Remaining() / 16)
   {
-    in.Fail("component count " + std::to_string(c) + " exceeds the sequence's rank bound");
+    in.Fail(std::to_string(c) + " components of a key block of " + std::to_string(key.Coefficients.cols()) +
+      " components and " + std::to_string(key.NumberOfPoints()) + " points, for " + std::to_string(numberOfPoints));
+  }
+  g.Basis = c > 0 ? DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories", inTime)
+                  : Eigen::MatrixXd(3 * numberOfFrames, 0);
+  g.Coefficients = key.Coefficients.leftCols(c);
+  if (!in.AtEnd())
+  {
+    in.Fail("unexpected bytes after the geometry");
+  }
+  return g;
+}
+
+PcaGeometry DecodePcaGeometry(
+  ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
+{
+  const LevelCoding inTime{ nullptr, prediction.InTime };
+  const int bits = DecodeBits(in);
+  PcaGeometry g;
+  g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory", inTime).transpose();
+  const std::uint32_t c = in.U32();
+  // Not bounded by 3N_f: a key block codes coefficients for the windows
+  // after it too (EncodePcaKeyGeometry). Each column has two ranges of 16
+  // bytes, so a corrupt count allocates nothing the payload cannot hold.
+  if (c > numberOfPoints || c > in.Remaining() / 32)
+  {
+    in.Fail("component count " + std::to_string(c) + " exceeds the sequence's " + std::to_string(numberOfPoints) + " points");
   }
   if (c > 0)
   {

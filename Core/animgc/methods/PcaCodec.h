@@ -88,6 +88,33 @@ std::vector<std::uint32_t> QuantizeColumns(Eigen::MatrixXd& m, const std::vector
 void WriteQuantizedColumns(const std::vector<UniformQuantizer>& quantizers, const std::vector<std::uint32_t>& levels,
   int bits, ByteWriter& out, const LevelCoding& coding);
 
+/// Windows sharing the first block's coefficients (two passes; DECISIONS
+/// "Windows sharing the first block's coefficients").
+/// The key block: its coefficients are the given columns (N_v x c: the
+/// whole sequence's leading directions, from a sketch), quantized first
+/// and coded as prediction says; its mean and eigen-trajectories are
+/// fitted to them (closed loop). A GPCA payload, read by DecodePcaGeometry.
+template <typename Stored>
+PcaEncoding EncodePcaKeyGeometry(const Stored& trajectories, const Eigen::MatrixXd& columns, const Rate& rate,
+  const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
+
+/// A block that takes the decoded coefficients of the key block blocksBack
+/// blocks before it: its GPCS payload holds that count, then GPCA's bits,
+/// mean, component count and eigen-trajectories (fitted to key's
+/// coefficients, closed loop), no coefficients.
+template <typename Stored>
+PcaEncoding EncodePcaSharedGeometry(const Stored& trajectories, const PcaGeometry& key, std::uint32_t blocksBack,
+  const Rate& rate, const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
+
+/// A GPCS payload's first field: how many blocks before its own the key
+/// block is (at least 1; FormatError otherwise).
+std::uint32_t SharedCoefficientsBlocksBack(ByteReader& reader);
+
+/// The rest of a GPCS payload, for key's decoded geometry (of as many
+/// points, with at least the payload's components).
+PcaGeometry DecodePcaSharedGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction, const PcaGeometry& key);
+
 /// Decodes a GPCA payload for a sequence of the given size; prediction:
 /// what the block's PRED says.
 PcaGeometry DecodePcaGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,

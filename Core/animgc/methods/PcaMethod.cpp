@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <stdexcept>
 
 namespace animgc
 {
@@ -24,10 +26,10 @@ BlockGeometry PcaBlockGeometry(PcaEncoding pca)
   return g;
 }
 
-class PcaSpectrumAnalysis : public BlockAnalysis
+/// PCA's analyses: one cluster of every point.
+class OneClusterAnalysis : public BlockAnalysis
 {
 public:
-  std::vector<std::int64_t> ComponentsAt(const Rate& rate) const override { return { ComponentsAtRate(Spectrum, rate) }; }
   std::vector<int> PointClusters(int& clusters) const override
   {
     clusters = 1;
@@ -35,9 +37,29 @@ public:
   }
 
 protected:
-  PrincipalTrajectories Spectrum;
   std::int64_t NumberOfPoints = 0;
 };
+
+class PcaSpectrumAnalysis : public OneClusterAnalysis
+{
+public:
+  std::vector<std::int64_t> ComponentsAt(const Rate& rate) const override { return { ComponentsAtRate(Spectrum, rate) }; }
+
+protected:
+  PrincipalTrajectories Spectrum;
+};
+
+/// The errors trials measure on a serial block's decoded geometry, if asked.
+std::optional<ErrorSummary> MeasuredWith(ClusterTrials* trials, const PcaGeometry& geometry, std::int64_t points)
+{
+  if (!trials)
+  {
+    return std::nullopt;
+  }
+  std::vector<std::int64_t> everyRow(static_cast<std::size_t>(points));
+  std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
+  return trials->MeasureOf(geometry, everyRow);
+}
 
 class SerialPca final : public PcaSpectrumAnalysis
 {
@@ -55,18 +77,95 @@ public:
     PcaGeometry geometry;
     PcaEncoding pca = Source.Trajectories.Visit([&](const auto& b)
       { return EncodePcaGeometry(b, rate, {}, &Spectrum, prediction, trials ? &geometry : nullptr); });
-    if (trials)
-    {
-      std::vector<std::int64_t> everyRow(static_cast<std::size_t>(Source.NumberOfPoints));
-      std::iota(everyRow.begin(), everyRow.end(), std::int64_t(0));
-      out.Errors = trials->MeasureOf(geometry, everyRow);
-    }
+    out.Errors = MeasuredWith(trials, geometry, Source.NumberOfPoints);
     out.Geometry = PcaBlockGeometry(std::move(pca));
     return out;
   }
 
 private:
   const Sequence& Source;
+};
+
+/// A key block: its coefficients are the leading of the whole sequence's
+/// directions, at least the FewestColumns, more where the energy threshold
+/// asks for them; the mean and eigen-trajectories fit them.
+class KeyPca final : public OneClusterAnalysis
+{
+public:
+  KeyPca(const Sequence& sequence, KeyColumns key)
+    : Source(sequence)
+    , Directions(std::move(key.Directions))
+    , Fewest(key.Fewest)
+  {
+    NumberOfPoints = sequence.NumberOfPoints;
+    if (!Directions || Directions->Columns.rows() != NumberOfPoints)
+    {
+      throw std::logic_error("a key block's directions are of other points");
+    }
+  }
+  std::vector<std::int64_t> ComponentsAt(const Rate& rate) const override
+  {
+    const Eigen::VectorXd& e = Directions->Energies;
+    const Eigen::Index available = e.size();
+    const Eigen::Index asked = rate.Components > 0
+      ? rate.Components
+      : ComponentsForEnergy(e, rate.EnergyThreshold, std::max(0.0, Directions->SequenceEnergy - e.sum()));
+    return { std::min(available, std::max(asked, Fewest)) };
+  }
+  Coded Encode(const Rate& rate, const GeometryPrediction& prediction, ClusterTrials* trials) const override
+  {
+    Coded out;
+    PcaGeometry geometry;
+    const Eigen::Index c = ComponentsAt(rate).front();
+    PcaEncoding pca = Source.Trajectories.Visit([&](const auto& b)
+      { return EncodePcaKeyGeometry(b, Directions->Columns.leftCols(c), rate, prediction, trials ? &geometry : nullptr); });
+    out.Errors = MeasuredWith(trials, geometry, NumberOfPoints);
+    out.Geometry = PcaBlockGeometry(std::move(pca));
+    return out;
+  }
+
+private:
+  const Sequence& Source;
+  std::shared_ptr<const SequenceDirections> Directions;
+  Eigen::Index Fewest = 0;
+};
+
+/// A block that takes a key block's decoded coefficients (GPCS): only its
+/// mean and eigen-trajectories are coded, so only the bits choose its rate.
+class SharedPca final : public OneClusterAnalysis
+{
+public:
+  SharedPca(const Sequence& sequence, EarlierCoefficients earlier)
+    : Source(sequence)
+    , Earlier(std::move(earlier))
+  {
+    NumberOfPoints = sequence.NumberOfPoints;
+    if (!Earlier.Key || Earlier.Key->NumberOfPoints() != NumberOfPoints)
+    {
+      throw std::logic_error("a block takes the coefficients of a key block of other points");
+    }
+  }
+  std::vector<std::int64_t> ComponentsAt(const Rate&) const override { return { Earlier.Key->Coefficients.cols() }; }
+  Coded Encode(const Rate& rate, const GeometryPrediction& prediction, ClusterTrials* trials) const override
+  {
+    if (prediction.Mesh)
+    {
+      throw std::logic_error("a block without coefficients predicts none along the mesh");
+    }
+    Coded out;
+    PcaGeometry geometry;
+    PcaEncoding pca = Source.Trajectories.Visit([&](const auto& b) {
+      return EncodePcaSharedGeometry(b, *Earlier.Key, Earlier.BlocksBack, rate, prediction, trials ? &geometry : nullptr);
+    });
+    out.Errors = MeasuredWith(trials, geometry, NumberOfPoints);
+    out.Geometry = PcaBlockGeometry(std::move(pca));
+    out.Geometry.Chunks.front().Type = chunk::SharedPcaGeometry;
+    return out;
+  }
+
+private:
+  const Sequence& Source;
+  EarlierCoefficients Earlier;
 };
 
 /// The spectrum reduced over the pieces; rank 0 quantizes the model, every
@@ -224,25 +323,51 @@ ClusteredGeometry DecodePcaBlock(
   return ClusteredGeometry::FromPca(DecodePcaGeometry(reader, numberOfPoints, numberOfFrames, prediction));
 }
 
+ClusteredGeometry DecodeSharedPcaBlock(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction, const ClusteredGeometry& key)
+{
+  if (key.Clusters.size() != 1)
+  {
+    reader.Fail("the key block's geometry is not PCA's");
+  }
+  return ClusteredGeometry::FromPca(
+    DecodePcaSharedGeometry(reader, numberOfPoints, numberOfFrames, prediction, key.Clusters.front()));
+}
+
 class PcaMethod final : public GeometryMethod
 {
 public:
   Method Id() const override { return Method::PCA; }
   const char* Name() const override { return "PCA"; }
   MethodTraits Traits() const override { return CoefficientMethodTraits(); }
-  std::vector<std::string> ChunkTypes() const override { return { chunk::Prediction, chunk::PcaGeometry }; }
+  std::vector<std::string> ChunkTypes() const override
+  {
+    return { chunk::Prediction, chunk::PcaGeometry, chunk::SharedPcaGeometry };
+  }
   std::unique_ptr<BlockAnalysis> Analyse(
     const Sequence& sequence, const EncoderOptions& options, const ProgressCallback&) const override
   {
+    if (options.SharedCoefficients)
+    {
+      return std::make_unique<SharedPca>(sequence, *options.SharedCoefficients);
+    }
+    if (options.KeyCoefficients)
+    {
+      return std::make_unique<KeyPca>(sequence, *options.KeyCoefficients);
+    }
     return std::make_unique<SerialPca>(sequence, options);
   }
   std::unique_ptr<BlockAnalysis> AnalysePieces(const PieceInput& input) const override
   {
+    if (input.Options.SharedCoefficients || input.Options.KeyCoefficients)
+    {
+      throw std::logic_error("windows sharing coefficients are encoded serially");
+    }
     return std::make_unique<PiecesPca>(input);
   }
   std::unique_ptr<BlockDecoder> Decoder() const override
   {
-    return CoefficientDecoder(chunk::PcaGeometry, DecodePcaBlock);
+    return CoefficientDecoder(chunk::PcaGeometry, DecodePcaBlock, chunk::SharedPcaGeometry, DecodeSharedPcaBlock);
   }
 };
 }

@@ -1,0 +1,257 @@
+// Windows sharing the first window's coefficients (two passes): the
+// Frequent Directions sketch against its guarantee, and files whose later
+// windows code no coefficients (GPCS) against independent windows and one block.
+#include "TestSupport.h"
+
+#include "animgc/Errors.h"
+#include "animgc/analysis/FrequentDirections.h"
+#include "animgc/encoder/RateControl.h"
+#include "animgc/encoder/SharedCoefficients.h"
+#include "animgc/file/FileReader.h"
+#include "animgc/format/Container.h"
+#include "animgc/metrics/KGError.h"
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace animgc;
+
+namespace
+{
+Eigen::MatrixXd RandomMatrix(Eigen::Index rows, Eigen::Index cols, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+  {
+    m.data()[i] = normal(rng);
+  }
+  return m;
+}
+
+/// S S^T of a sketch, from its directions.
+Eigen::MatrixXd SketchGram(const FrequentDirections& sketch)
+{
+  const FrequentDirections::Directions d = sketch.Leading();
+  return d.Vectors * d.SquaredValues.asDiagonal() * d.Vectors.transpose();
+}
+
+void AppendInPieces(FrequentDirections& sketch, const Eigen::MatrixXd& a, Eigen::Index piece)
+{
+  for (Eigen::Index first = 0; first < a.cols(); first += piece)
+  {
+    sketch.Append(a.middleCols(first, std::min(piece, a.cols() - first)));
+  }
+}
+
+/// A sheet of nx x ny points waving over frames, cut into windows of
+/// framesPerWindow frames, as BlockSequenceBuilder marks them.
+std::vector<Sequence> SheetWindows(int nx, int ny, int frames, int framesPerWindow, Sequence* whole)
+{
+  const Eigen::MatrixXd b = test::WavingSheet(nx, ny, frames);
+  whole->NumberOfPoints = nx * ny;
+  whole->Cells = test::GridTriangles(nx, ny);
+  whole->PointType = ScalarType::Double;
+  whole->Trajectories = b;
+  std::vector<Sequence> windows;
+  for (int first = 0; first < frames; first += framesPerWindow)
+  {
+    const int count = std::min(framesPerWindow, frames - first);
+    Sequence w;
+    w.NumberOfPoints = nx * ny;
+    w.Cells = whole->Cells;
+    w.PointType = ScalarType::Double;
+    w.Trajectories = Eigen::MatrixXd(b.middleCols(3 * first, 3 * count));
+    for (int f = first; f < first + count; ++f)
+    {
+      w.Times.push_back(0.1 * f);
+    }
+    w.ContinuesPreviousCells = first > 0;
+    windows.push_back(std::move(w));
+  }
+  whole->Times.clear();
+  for (int f = 0; f < frames; ++f)
+  {
+    whole->Times.push_back(0.1 * f);
+  }
+  return windows;
+}
+
+std::size_t CountChunks(const CompressedFile& f, const std::string& type)
+{
+  return static_cast<std::size_t>(std::count_if(
+    f.Chunks.begin(), f.Chunks.end(), [&](const ChunkSummary& c) { return c.Type == type; }));
+}
+
+Eigen::MatrixXd AllFrames(const CompressedFile& f)
+{
+  Eigen::MatrixXd b(f.Blocks.front().Header.NumberOfPoints, 3 * f.NumberOfFrames());
+  for (std::size_t k = 0; k < f.Blocks.size(); ++k)
+  {
+    b.middleCols(3 * f.FirstFrame[k], 3 * f.Blocks[k].NumberOfFrames()) = f.Blocks[k].Trajectories();
+  }
+  return b;
+}
+}
+
+TEST(FrequentDirections, TheSketchLosesNoMoreThanItsBound)
+{
+  // A decaying spectrum plus noise, appended a few columns at a time.
+  const Eigen::Index rows = 120, cols = 300, directions = 12;
+  Eigen::MatrixXd a = RandomMatrix(rows, 20, 1) * Eigen::VectorXd::LinSpaced(20, 3.0, 0.1).asDiagonal() *
+    RandomMatrix(20, cols, 2);
+  a += 0.05 * RandomMatrix(rows, cols, 3);
+  FrequentDirections sketch(rows, directions);
+  AppendInPieces(sketch, a, 7);
+  EXPECT_NEAR(sketch.AppendedEnergy(), a.squaredNorm(), 1e-9 * a.squaredNorm());
+  const Eigen::MatrixXd lost = a * a.transpose() - SketchGram(sketch);
+  const Eigen::VectorXd lostEigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(lost).eigenvalues();
+  const double scale = a.squaredNorm();
+  EXPECT_GE(lostEigenvalues.minCoeff(), -1e-9 * scale); // the sketch never adds
+  EXPECT_LE(lostEigenvalues.maxCoeff(), sketch.LostEnergyBound() * (1.0 + 1e-9));
+  // |A - A_k|_F^2 / (L - k) for every k < L (Ghashami et al. 2016, Theorem 1.1).
+  const Eigen::VectorXd singular = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
+  EXPECT_GT(sketch.LostEnergyBound(), 0.0); // the sketch did shrink
+  for (Eigen::Index k = 0; k < directions; ++k)
+  {
+    const double tail = singular.tail(singular.size() - k).squaredNorm();
+    EXPECT_LE(lostEigenvalues.maxCoeff(), tail / static_cast<double>(directions - k) * (1.0 + 1e-9)) << k;
+  }
+}
+
+TEST(FrequentDirections, AMatrixOfFewerDirectionsIsKeptExactly)
+{
+  const Eigen::MatrixXd a = RandomMatrix(80, 5, 4) * RandomMatrix(5, 200, 5);
+  FrequentDirections sketch(80, 8);
+  AppendInPieces(sketch, a, 9);
+  const Eigen::MatrixXd gram = a * a.transpose();
+  EXPECT_LE((gram - SketchGram(sketch)).norm(), 1e-9 * gram.norm());
+  EXPECT_EQ(sketch.Leading().SquaredValues.size(), 5);
+}
+
+TEST(SharedCoefficients, LaterWindowsCodeNoCoefficientsAndTheTargetHolds)
+{
+  Sequence whole;
+  const std::vector<Sequence> windows = SheetWindows(40, 30, 100, 20, &whole);
+  EncoderOptions options;
+  options.Codec = Method::PCA;
+  RateTarget target;
+  target.KGError = 1.0;
+  BlockStreamEncoder independent(options, target), shared(options, target);
+  CoefficientSketch sketch;
+  for (const Sequence& w : windows)
+  {
+    sketch.Add(w);
+  }
+  shared.ShareCoefficients(sketch.Directions());
+  for (const Sequence& w : windows)
+  {
+    independent.Add(w);
+    shared.Add(w);
+  }
+  const RateOutcome alone = independent.Finish(), together = shared.Finish();
+  const auto bytes = std::make_shared<const Bytes>(together.File.File);
+  const CompressedFile file = CompressedFile::FromBytes(*bytes);
+  ASSERT_EQ(file.Blocks.size(), windows.size());
+  EXPECT_EQ(CountChunks(file, chunk::PcaGeometry), 1u);
+  EXPECT_EQ(CountChunks(file, chunk::SharedPcaGeometry), windows.size() - 1);
+  // The target holds over the decoded file, measured here on its frames.
+  const double kg = KGError(test::WavingSheet(40, 30, 100), AllFrames(file));
+  EXPECT_LE(kg, 1.0);
+  EXPECT_NEAR(kg, together.Errors.KGError, 1e-9);
+  // Coefficients once instead of once per window.
+  const std::uint64_t oneBlock = EncodeToTarget(whole, options, target).File.File.size();
+  EXPECT_LT(bytes->size(), alone.File.File.size() / 2);
+  EXPECT_LT(static_cast<double>(bytes->size()), 1.5 * static_cast<double>(oneBlock)) << oneBlock;
+  // Opened lazily, any block decodes first (its key block before it).
+  CompressedFile lazy = CompressedFile::Open(bytes);
+  for (std::size_t b = windows.size(); b-- > 1;)
+  {
+    EXPECT_TRUE(lazy.Blocks[b].GeometryDeferred());
+    EXPECT_EQ(lazy.Blocks[b].CoefficientsBlock, 0);
+    lazy.DecodeBlock(b);
+    EXPECT_EQ(lazy.Blocks[b].Trajectories(), file.Blocks[b].Trajectories()) << b;
+  }
+}
+
+namespace
+{
+/// The file with the blocks-back field of its n-th GPCS chunk replaced.
+Bytes WithBlocksBack(const Bytes& file, std::size_t n, std::uint32_t back)
+{
+  ContainerWriter rewritten;
+  std::size_t seen = 0;
+  for (const Chunk& c : ParseContainer(file))
+  {
+    Bytes payload(c.Payload, c.Payload + c.Size);
+    if (c.Type == chunk::SharedPcaGeometry && seen++ == n)
+    {
+      for (int i = 0; i < 4; ++i)
+      {
+        payload[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(back >> (8 * i));
+      }
+    }
+    rewritten.Add(c.Type.c_str(), payload);
+  }
+  return rewritten.Finish();
+}
+
+void ExpectRefused(const Bytes& file, const std::string& words)
+{
+  for (bool lazily : { false, true })
+  {
+    try
+    {
+      if (lazily)
+      {
+        CompressedFile f = CompressedFile::Open(std::make_shared<const Bytes>(file));
+        for (std::size_t b = 0; b < f.Blocks.size(); ++b)
+        {
+          f.DecodeBlock(b);
+        }
+      }
+      else
+      {
+        CompressedFile::FromBytes(file);
+      }
+      ADD_FAILURE() << "read a file whose block takes coefficients it cannot (" << words << ")";
+    }
+    catch (const FormatError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  }
+}
+}
+
+TEST(SharedCoefficients, ABlockTakesTheCoefficientsOfAnEarlierKeyBlockOnly)
+{
+  Sequence whole;
+  const std::vector<Sequence> windows = SheetWindows(14, 12, 30, 10, &whole);
+  CoefficientSketch sketch;
+  for (const Sequence& w : windows)
+  {
+    sketch.Add(w);
+  }
+  BlockStreamEncoder stream({}, {});
+  stream.ShareCoefficients(sketch.Directions());
+  for (const Sequence& w : windows)
+  {
+    stream.Add(w);
+  }
+  const Bytes file = stream.Finish().File.File;
+  ASSERT_EQ(CountChunks(CompressedFile::FromBytes(file), chunk::SharedPcaGeometry), 2u);
+  // The third block takes the first's (2 back); its own, the second's (a
+  // block that takes coefficients itself) or a block before the file: refused.
+  EXPECT_NO_THROW(CompressedFile::FromBytes(WithBlocksBack(file, 1, 2)));
+  ExpectRefused(WithBlocksBack(file, 1, 0), "its own coefficients");
+  ExpectRefused(WithBlocksBack(file, 1, 1), "codes none of its own");
+  ExpectRefused(WithBlocksBack(file, 1, 3), "codes none of its own");
+  // One window alone: nothing to share, no sketch directions.
+  CoefficientSketch one;
+  one.Add(windows.front());
+  EXPECT_EQ(one.Directions(), nullptr);
+}
