@@ -306,6 +306,26 @@
           writer's measured peak). 0 (default): half the machine's memory.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ShareCoefficients"
+                         command="SetShareCoefficients"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          PCA with windows (FramesPerWindow or MemoryBudget cut the sequence):
+          the writer reads the time steps twice. The first sweep sketches the
+          whole sequence's motion (a Frequent Directions sketch, about 2 KiB
+          per point); in the second the first window codes those directions
+          as its coefficients and every later window of the same mesh codes
+          only its mean and eigen-trajectories against them, so the file is
+          close to one block's (2-16 % larger on the reference animations
+          at TargetKGError 0.5, where independent windows cost 1.4-3.6 times
+          one block). With TargetKGError or no target; a bit-rate target,
+          MaxVertexError, other methods and the compression filter code the
+          windows on their own. Off by default: the input is read once.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"
                          command="SetPreservePointOrder"
                          number_of_elements="1"
@@ -517,6 +537,7 @@
           <Property name="Threads" />
           <Property name="FramesPerWindow" />
           <Property name="MemoryBudget" />
+          <Property name="ShareCoefficients" />
         </ExposedProperties>
       </SubProxy>
       <StringVectorProperty name="ExcludePointArrays"
@@ -652,6 +673,7 @@
         <Property name="Threads" />
         <Property name="FramesPerWindow" />
         <Property name="MemoryBudget" />
+        <Property name="ShareCoefficients" />
       </PropertyGroup>
       <PropertyGroup label="Rate control">
         <Property name="TargetBitsPerVertexFrame" />

@@ -34,6 +34,7 @@ void vtkAnimGCCompressionSettings::ForEachOption(Visit&& visit, animgc::EncoderO
   visit(this->Threads, o.Threads);
   visit(this->FramesPerWindow, o.Windows.FramesPerWindow);
   visit(this->MemoryBudget, o.Windows.MemoryBudget);
+  visit(this->ShareCoefficients, o.Windows.ShareCoefficients);
   visit(this->TargetBitsPerVertexFrame, t.BitsPerVertexFrame);
   visit(this->TargetKGError, t.KGError);
   visit(this->MaxVertexError, t.MaxVertexError);
@@ -177,6 +178,7 @@ void vtkAnimGCCompressionSettings::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "TemporalLayers: " << this->TemporalLayers << "\n"
      << indent << "Threads: " << this->Threads << "\n"
      << indent << "FramesPerWindow: " << this->FramesPerWindow << "\n"
+     << indent << "ShareCoefficients: " << this->ShareCoefficients << "\n"
      << indent << "MemoryBudget: " << this->MemoryBudget << "\n"
      << indent << "QualityLayers: " << this->QualityLayers << "\n"
      << indent << "ArrayErrorBound: " << this->ArrayErrorBound << "\n"

@@ -169,6 +169,10 @@ public:
   vtkGetMacro(FramesPerWindow, vtkIdType);
   virtual void SetMemoryBudget(double mebibytes);
   vtkGetMacro(MemoryBudget, double);
+  /// PCA with several windows: the writer reads the input twice and the
+  /// windows after the first code no coefficients of their own.
+  vtkSetMacro(ShareCoefficients, int);
+  vtkGetMacro(ShareCoefficients, int);
   ///@}
 
   ///@{
@@ -214,6 +218,7 @@ protected:
   int Threads;
   vtkIdType FramesPerWindow;
   double MemoryBudget;
+  int ShareCoefficients;
   vtkIdType MinimumObjectPoints;
   double StaticTolerance;
   int SpatialLayers;

@@ -66,9 +66,45 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
   return encoded;
 }
 
+bool FrameCollector::SketchesFirst(vtkAnimGCCompressionSettings* settings, std::int64_t steps)
+{
+  const EncoderOptions options = OptionsOf(settings);
+  const RateTarget target = TargetOf(settings);
+  return options.Windows.ShareCoefficients && options.Codec == Method::PCA && steps > 1 &&
+    target.BitsPerVertexFrame == 0.0 && target.MaxVertexError == 0.0;
+}
+
+void FrameCollector::StartSketch(std::int64_t steps, vtkAnimGCCompressionSettings* settings)
+{
+  this->Reset();
+  Steps = steps;
+  Sketch.emplace();
+  const EncoderOptions options = OptionsOf(settings);
+  const bool reorder = !settings->GetPreservePointOrder();
+  Builder.emplace(steps, ReadsSinglePrecision(options.Codec), options.Windows,
+    [this, reorder](Sequence& block) { Sketch->Add(InCoderOrder(block, reorder).front()); });
+}
+
+void FrameCollector::FinishSketch()
+{
+  Builder->Finish(); // a sequence of one window gives the sketch nothing: no sharing
+  Builder.reset();
+  SketchedDirections = Sketch->Directions();
+  Sketch.reset();
+}
+
+std::vector<Sequence> FrameCollector::InCoderOrder(Sequence& block, bool reorder)
+{
+  std::vector<Sequence> one(1);
+  std::swap(one.front(), block);
+  StreamedPointOrder.push_back(reorder ? std::move(ReorderBlocksToCoderOrder(one).front()) : std::vector<std::int64_t>{});
+  return one;
+}
+
 void FrameCollector::Start(
   std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel, const ProgressCallback& progress)
 {
+  std::shared_ptr<const SequenceDirections> directions = std::move(SketchedDirections);
   this->Reset();
   Steps = steps;
   StreamProgress = progress;
@@ -85,6 +121,10 @@ void FrameCollector::Start(
     return;
   }
   StartStream(settings, steps);
+  if (directions)
+  {
+    Stream->ShareCoefficients(std::move(directions));
+  }
 }
 
 void FrameCollector::StartAppending(vtkAnimGCCompressionSettings* settings, const std::string& path)
@@ -113,10 +153,7 @@ void FrameCollector::StartStream(vtkAnimGCCompressionSettings* settings, std::in
   Builder.emplace(steps, ReadsSinglePrecision(options.Codec), options.Windows,
     [this, reorder, done](Sequence& block) mutable
     {
-      std::vector<Sequence> one(1);
-      std::swap(one.front(), block);
-      StreamedPointOrder.push_back(
-        reorder ? std::move(ReorderBlocksToCoderOrder(one).front()) : std::vector<std::int64_t>{});
+      std::vector<Sequence> one = InCoderOrder(block, reorder);
       const double frames = static_cast<double>(one.front().NumberOfFrames());
       Stream->Add(one.front(), [&](double p) {
         EncodedShare = (static_cast<double>(done) + p * frames) / static_cast<double>(Steps);
@@ -294,6 +331,8 @@ void FrameCollector::Reset()
 {
   Builder.reset();
   Stream.reset();
+  Sketch.reset();
+  SketchedDirections.reset();
   Appender.reset();
   StreamedPointOrder.clear();
   StreamProgress = {};

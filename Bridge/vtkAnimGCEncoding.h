@@ -11,6 +11,7 @@
 
 #include "animgc/encoder/DistributedEncoder.h"
 #include "animgc/encoder/RateControl.h"
+#include "animgc/encoder/SharedCoefficients.h"
 #include "animgc/file/FileAppender.h"
 
 #include <optional>
@@ -60,6 +61,16 @@ public:
   /// the work done, half the steps read, half the steps encoded.
   void Start(std::int64_t steps, vtkAnimGCCompressionSettings* settings, bool parallel,
     const ProgressCallback& progress = {});
+  /// Two passes (the settings' ShareCoefficients, with PCA and a KG target
+  /// or none): whether a serial writer sweeps the steps once first,
+  /// StartSketch to FinishSketch, before the sweep that encodes.
+  static bool SketchesFirst(vtkAnimGCCompressionSettings* settings, std::int64_t steps);
+  /// The first sweep: its frames (Add) cut into the windows the second
+  /// will cut, in the order it will store, and sketched (CoefficientSketch).
+  void StartSketch(std::int64_t steps, vtkAnimGCCompressionSettings* settings);
+  /// After the first sweep: the next Start's windows share the first
+  /// one's coefficients (BlockStreamEncoder::ShareCoefficients), when they can.
+  void FinishSketch();
   /// In situ: the frames keep coming until Compress. Each window of the
   /// settings' FramesPerWindow is encoded when full and appended to the file
   /// at path, complete on disk after each window (BlockFileAppender). Throws
@@ -106,6 +117,11 @@ private:
   /// The builder of a serial run with windows: full windows go to Stream (and to Appender).
   void StartStream(vtkAnimGCCompressionSettings* settings, std::int64_t steps);
   std::optional<BlockStreamEncoder> Stream; // serial with windows
+  std::optional<CoefficientSketch> Sketch;  // the first of two sweeps
+  std::shared_ptr<const SequenceDirections> SketchedDirections; // for the next Start
+  /// block, reordered to the connectivity coder's order when asked, as a
+  /// block of one; its point order is kept for Compress's pointFromFile.
+  std::vector<Sequence> InCoderOrder(Sequence& block, bool reorder);
   std::optional<BlockFileAppender> Appender; // in situ
   std::vector<std::vector<std::int64_t>> StreamedPointOrder; // per streamed block, as Compress's pointFromFile
   ProgressCallback StreamProgress;

@@ -145,6 +145,12 @@ void TimeStepSweep::Stop(vtkInformation* request)
   RetriedStep = static_cast<std::size_t>(-1);
 }
 
+void TimeStepSweep::Rewind(vtkInformation* request)
+{
+  Stop(request);
+  request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
+}
+
 void ForwardRequestedTime(vtkInformation* outputInfo, vtkInformation* inputInfo)
 {
   if (outputInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP()))

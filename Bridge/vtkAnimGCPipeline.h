@@ -50,6 +50,8 @@ public:
   bool ContinueForRequestedTime(vtkInformation* request, vtkInformation* outputInfo) const;
   /// Ends the loop: clears CONTINUE_EXECUTING and rewinds.
   void Stop(vtkInformation* request);
+  /// After the last step: the sweep starts over at the first step (CONTINUE_EXECUTING set).
+  void Rewind(vtkInformation* request);
   /// Asks for the current step again by way of a neighbouring one (with
   /// CONTINUE_EXECUTING set): a file series reader re-executed on the same
   /// file without reading its information again gives an empty output

@@ -42,7 +42,16 @@ struct vtkAnimGCWriter::Internals
   std::size_t WindowsAppended = 0;
   std::string AppendingTo; // the file the steps go to
   std::optional<animgc::bridge::ControllerCommunicator> Comm; // parallel: the windows' collectives during the sweep
+  bool Sketching = false;   // the first of two sweeps (ShareCoefficients)
+  bool SecondSweep = false; // the sweep after it, which encodes
 };
+
+namespace
+{
+/// With two sweeps, the share of the progress bar the first takes (it
+/// reads the steps and sketches them, about a third of the work).
+constexpr double SketchProgressShare = 0.3;
+}
 
 vtkAnimGCWriter::vtkAnimGCWriter()
   : Settings(vtkAnimGCCompressionSettings::New())
@@ -177,6 +186,7 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     this->SetErrorCode(ok ? vtkErrorCode::NoError : vtkErrorCode::UserError);
     in.Sweep.Stop(request);
     in.Frames.Reset();
+    in.Sketching = in.SecondSweep = false;
     return ok ? 1 : 0;
   };
   if (!this->FileName || !*this->FileName)
@@ -195,11 +205,18 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
   if (in.Sweep.Index() == 0 && !in.Sweep.Retried())
   {
     // A sequence coded window by window is encoded during the sweep.
-    const auto progress = [this](double share) { this->UpdateProgress(0.95 * share); };
+    const double first = in.SecondSweep ? SketchProgressShare : 0.0;
+    const auto progress = [this, first](double share) { this->UpdateProgress(first + (0.95 - first) * share); };
     if (parallel)
     {
       in.Comm.emplace(controller);
       in.Frames.StartPieceWindows(static_cast<std::int64_t>(steps), this->Settings, *in.Comm, progress);
+    }
+    else if (!in.SecondSweep &&
+      animgc::bridge::FrameCollector::SketchesFirst(this->Settings, static_cast<std::int64_t>(steps)))
+    {
+      in.Frames.StartSketch(static_cast<std::int64_t>(steps), this->Settings);
+      in.Sketching = true;
     }
     else
     {
@@ -245,12 +262,32 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
       in.Frames.KeepError(e.what());
     }
   }
-  if (!in.Frames.Streaming())
+  if (in.Sketching)
+  {
+    this->UpdateProgress(SketchProgressShare * (in.Sweep.Index() + 1) / steps);
+  }
+  else if (!in.Frames.Streaming())
   {
     this->UpdateProgress(0.5 * (in.Sweep.Index() + 1) / steps);
   }
   if (in.Sweep.Advance(request))
   {
+    return 1;
+  }
+  if (in.Sketching)
+  {
+    try
+    {
+      in.Frames.FinishSketch();
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro("Cannot compress '" << this->FileName << "': " << e.what());
+      return stop(false);
+    }
+    in.Sketching = false;
+    in.SecondSweep = true;
+    in.Sweep.Rewind(request); // the same steps again, encoded this time
     return 1;
   }
   if (!parallel && !this->CheckNoStepLost())

@@ -15,6 +15,10 @@ struct WindowSettings
   /// With FramesPerWindow 0: the MiB a window and its encode may take (0:
   /// half the machine's memory); a sequence that fits is one window.
   double MemoryBudget = 0.0;
+  /// PCA, a writer that can read its input twice: a first sweep sketches
+  /// the sequence and the windows share the first one's coefficients
+  /// (CoefficientSketch, BlockStreamEncoder::ShareCoefficients).
+  bool ShareCoefficients = false;
   static constexpr std::int64_t MaximumFramesPerWindow = 1 << 30;
   static constexpr double MaximumMemoryBudget = 1 << 30; // MiB
 };

@@ -161,6 +161,9 @@ def parser():
     windows.add_argument("--memory-budget", type=float, metavar="MIB",
                          help="with --frames-per-window 0: the memory a window and its encode may take "
                               "(default 0: half the machine's memory)")
+    windows.add_argument("--share-coefficients", action="store_true",
+                         help="PCA with windows: read the input twice, so that the windows after the first code no "
+                              "coefficients of their own (a file close to one block's instead of 1.4-3.6 times it)")
     c.add_argument("--all-metrics", action="store_true",
                    help="report every metric of compare (STED, AISTED, DMPD, ...), not only the errors the encoder "
                         "measured (KG, max, RMS): reads both sequences again")
@@ -197,7 +200,8 @@ def run(args):
     if args.command == "compress":
         properties = _properties(args.set)
         for name, value in (("Threads", args.threads), ("FramesPerWindow", args.frames_per_window),
-                            ("MemoryBudget", args.memory_budget)):
+                            ("MemoryBudget", args.memory_budget),
+                            ("ShareCoefficients", 1 if args.share_coefficients else None)):
             if value is not None:
                 properties[name] = value
         figures = animgc.compress(args.input, args.output, method=args.method, target_bpvf=args.target_bpvf,

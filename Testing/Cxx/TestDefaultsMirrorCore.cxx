@@ -142,6 +142,7 @@ int main(int argc, char* argv[])
       { "QualityLayers", [&] { return s->GetQualityLayers(); } }, { "Threads", [&] { return s->GetThreads(); } },
       { "FramesPerWindow", [&] { return static_cast<double>(s->GetFramesPerWindow()); } },
       { "MemoryBudget", [&] { return s->GetMemoryBudget(); } },
+      { "ShareCoefficients", [&] { return s->GetShareCoefficients(); } },
       { "PreservePointOrder", [&] { return s->GetPreservePointOrder(); } },
       { "SubtractiveRadius", [&] { return s->GetSubtractiveRadius(); } } });
 

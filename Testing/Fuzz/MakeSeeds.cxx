@@ -9,6 +9,7 @@
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/format/Container.h"
 #include "animgc/encoder/RateControl.h"
+#include "animgc/encoder/SharedCoefficients.h"
 
 #include <cmath>
 #include <cstring>
@@ -150,6 +151,29 @@ int main(int argc, char* argv[])
       AddFrames(windowed, 3, 7, 4, 4, false, DatasetKind::PolyData);
       windowed.Finish();
       Write(dir, "windows", stream.Finish().File.File);
+    }
+    // Windows of one mesh sharing the first one's coefficients (GPCS), two passes.
+    {
+      WindowSettings windows;
+      windows.FramesPerWindow = 3;
+      std::vector<Sequence> cut;
+      BlockSequenceBuilder windowed(9, true, windows, [&](Sequence& window) { cut.push_back(window); });
+      AddFrames(windowed, 9, 0, 5, 4, false, DatasetKind::PolyData);
+      windowed.Finish();
+      CoefficientSketch sketch;
+      for (const Sequence& w : cut)
+      {
+        sketch.Add(w);
+      }
+      EncoderOptions pca;
+      pca.Rate.QuantizationBits = 8;
+      BlockStreamEncoder stream(pca, {});
+      stream.ShareCoefficients(sketch.Directions());
+      for (const Sequence& w : cut)
+      {
+        stream.Add(w);
+      }
+      Write(dir, "shared-coefficients", stream.Finish().File.File);
     }
     // A dataset tree (TREE): a named leaf with an absent array and field data, an empty block.
     BlockSequenceBuilder treeBuilder(5);

@@ -63,6 +63,41 @@ class Windows(unittest.TestCase):
         self.assertEqual(window_lengths(one), [frames])
         print("plate: %d bytes in windows of 40 frames, %d in one block" % (os.path.getsize(agc), os.path.getsize(one)))
 
+    def test_windows_sharing_the_first_ones_coefficients(self):
+        # ShareCoefficients: the writer sweeps the steps twice, the windows
+        # after the first code no coefficients (GPCS), and the KG target
+        # holds over the file, measured here on what the reader outputs.
+        pvd = animgc_test.shared_data("cow", "cow.pvd")
+        source = simple.OpenDataFile(pvd)
+        times = list(source.TimestepValues)
+        alone, shared = os.path.join(WORK, "cow-windows.agc"), os.path.join(WORK, "cow-shared.agc")
+        animgc.compress(pvd, alone, method="PCA", target_kg=0.5, FramesPerWindow=50)
+        seen = []
+        figures = animgc.compress(pvd, shared, method="PCA", target_kg=0.5, FramesPerWindow=50, ShareCoefficients=1,
+                                  progress=seen.append)
+        self.assertTrue(figures["TargetMet"])
+        self.assertEqual(seen, sorted(seen))
+        types = [c["type"] for c in animgc.info(shared)["chunks"]]
+        windows = -(-len(times) // 50)
+        self.assertEqual((types.count("GPCA"), types.count("GPCS")), (1, windows - 1))
+        self.assertNotIn("GPCS", [c["type"] for c in animgc.info(alone)["chunks"]])
+        self.assertLess(os.path.getsize(shared), 0.75 * os.path.getsize(alone))
+        original = values(source, times, "POINTS", None)
+        restored = values(simple.OpenDataFile(shared), times, "POINTS", None)
+        centred = original - original.mean(axis=1, keepdims=True)
+        kg = 100.0 * np.sqrt(((restored - original) ** 2).sum() / (centred ** 2).sum())
+        self.assertLessEqual(kg, 0.5)
+        self.assertAlmostEqual(figures["KGError"], kg, delta=1e-4)
+        # The command line's flag: the same bytes.
+        cli = os.path.join(WORK, "cow-shared-cli.agc")
+        subprocess.run([os.path.join(os.path.dirname(os.environ["ANIMGC_LAUNCHER"]), "animgc"), "compress", pvd, cli,
+                        "--method", "PCA", "--target-kg", "0.5", "--frames-per-window", "50", "--share-coefficients"],
+                       check=True, capture_output=True)
+        with open(shared, "rb") as a, open(cli, "rb") as b:
+            self.assertEqual(a.read(), b.read())
+        print("cow, PCA at KG 0.5 %%, windows of 50: %d bytes sharing, %d on their own" %
+              (os.path.getsize(shared), os.path.getsize(alone)))
+
     def test_memory_budget_sets_the_window(self):
         pvd = animgc_test.shared_data("plate", "plate.pvd")
         source = simple.OpenDataFile(pvd)
