@@ -321,9 +321,10 @@
           only its mean and eigen-trajectories against them, so the file is
           close to one block's (2-16 % larger on the reference animations
           at TargetKGError 0.5, where independent windows cost 1.4-3.6 times
-          one block). With TargetKGError or no target; a bit-rate target,
-          MaxVertexError, other methods and the compression filter code the
-          windows on their own. Off by default: the input is read once.
+          one block). With TargetKGError or no target, in a serial write; a
+          bit-rate target, MaxVertexError, other methods, a parallel write and
+          the compression filter code the windows on their own. Off by
+          default: the input is read once.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="PreservePointOrder"

@@ -70,8 +70,10 @@ bool FrameCollector::SketchesFirst(vtkAnimGCCompressionSettings* settings, std::
 {
   const EncoderOptions options = OptionsOf(settings);
   const RateTarget target = TargetOf(settings);
+  // A window as long as the sequence (or a budget it fits) leaves nothing to share.
+  const std::int64_t frames = options.Windows.FramesPerWindow;
   return options.Windows.ShareCoefficients && options.Codec == Method::PCA && steps > 1 &&
-    target.BitsPerVertexFrame == 0.0 && target.MaxVertexError == 0.0;
+    (frames == 0 || frames < steps) && target.BitsPerVertexFrame == 0.0 && target.MaxVertexError == 0.0;
 }
 
 void FrameCollector::StartSketch(std::int64_t steps, vtkAnimGCCompressionSettings* settings)

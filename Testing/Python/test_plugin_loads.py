@@ -22,12 +22,19 @@ class PluginLoads(unittest.TestCase):
         import xml.etree.ElementTree as ET
         from paraview import simple
         xml = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "ParaViewPlugin.xml")
-        settings = next(p for p in ET.parse(xml).iter("Proxy") if p.get("name") == "CompressionSettings")
+        tree = ET.parse(xml)
+        settings = next(p for p in tree.iter("Proxy") if p.get("name") == "CompressionSettings")
+        shown_names = {e.get("name") for e in next(p for p in tree.iter("SourceProxy")
+                                                   if p.get("name") == "AnimationCompression").iter("Property")}
         proxy = simple.AnimationCompression(Input=simple.Sphere())
         checked = 0
+        writer_only = []
         for prop in settings:
             default = prop.get("default_values")
             if prop.tag not in ("IntVectorProperty", "DoubleVectorProperty") or default is None:
+                continue
+            if prop.get("name") not in shown_names:
+                writer_only.append(prop.get("name"))
                 continue
             entries = {e.get("value"): e.get("text") for e in prop.iter("Entry")}
             expected = entries[default] if entries else float(default)
@@ -35,6 +42,8 @@ class PluginLoads(unittest.TestCase):
             self.assertEqual(shown, expected, prop.get("name"))
             checked += 1
         self.assertGreater(checked, 15)
+        # The writer's second sweep of the time steps: the filter has none.
+        self.assertEqual(writer_only, ["ShareCoefficients"])
 
 if __name__ == "__main__":
     animgc_test.main()

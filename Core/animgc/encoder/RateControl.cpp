@@ -492,9 +492,9 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   {
     return EncodeToTarget(block, Options, Target, progress);
   }
-  // The KG target split as the windows come: each may spend what the
-  // windows before it left of the target over the frames so far, so that
-  // a window the shared coefficients fit less well borrows from the others.
+  // The KG target split as the windows come: target is what the windows
+  // before this one left of the target over the frames so far, so that a
+  // window the shared coefficients fit less well borrows from the others.
   RateTarget target = Target;
   if (Target.KGError > 0.0)
   {
@@ -502,6 +502,16 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     const double allowed = std::pow(Target.KGError / 100.0, 2) * (Shared.Spread + spread) - Shared.SquaredError;
     target.KGError = spread > 0.0 ? 100.0 * std::sqrt(std::max(allowed, 0.0) / spread) : Target.KGError;
   }
+  // A window may be coded more than once: its progress only moves forward.
+  double reached = 0.0;
+  const ProgressCallback forward = [&reached, &progress](double p)
+  {
+    reached = std::max(reached, p);
+    if (progress)
+    {
+      progress(reached);
+    }
+  };
   const auto spent = [this](RateOutcome r)
   {
     Shared.Spread += r.Errors.Spread;
@@ -521,7 +531,7 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     own.KGError = std::min(Target.KGError, target.KGError);
     for (const RateTarget* t : { &own, &target })
     {
-      RateOutcome r = EncodeToTarget(block, shared, *t, progress);
+      RateOutcome r = EncodeToTarget(block, shared, *t, forward);
       if (r.Met)
       {
         r.Prediction = Options.Prediction; // the mesh's, for the windows after it
@@ -535,7 +545,7 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   }
   if (!shares || Key)
   {
-    return spent(EncodeToTarget(block, Options, target, progress));
+    return spent(EncodeToTarget(block, Options, target, forward));
   }
   Options.KeyCoefficients = KeyWith;
   RateOutcome r = spent(EncodeToTarget(block, Options, target, progress));

@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/TrajectoryMatrix.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace animgc
@@ -55,9 +56,11 @@ std::shared_ptr<const SequenceDirections> CoefficientSketch::Directions() const
     return nullptr;
   }
   FrequentDirections::Directions leading = Sketch->Leading();
+  // The L it resolves; those after them are what its shrinks left.
+  const Eigen::Index kept = std::min(Resolved, leading.SquaredValues.size());
   auto d = std::make_shared<SequenceDirections>();
-  d->Columns = std::move(leading.Vectors);
-  d->Energies = std::move(leading.SquaredValues);
+  d->Columns = leading.Vectors.leftCols(kept);
+  d->Energies = leading.SquaredValues.head(kept);
   d->Columns *= d->Energies.cwiseSqrt().asDiagonal();
   d->SequenceEnergy = Sketch->AppendedEnergy();
   d->ShrunkEnergy = Sketch->LostEnergyBound();
