@@ -17,7 +17,11 @@ from paraview import simple
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 parser = argparse.ArgumentParser()
-parser.add_argument("sequences", nargs="*", default=["cow", "chicken", "dance", "horse-gallop"])
+parser.add_argument("sequences", nargs="*", default=["cow", "chicken", "dance", "horse-gallop", "sheet"],
+                    help="animations of --data, or sheet (bench/make_sheet_pvd.py's)")
+parser.add_argument("--sheet-points", type=int, default=10000)
+parser.add_argument("--sheet-frames", type=int, default=400)
+parser.add_argument("--launcher", default=os.path.join(HERE, "..", "build", "bin", "animgc-pvpython"))
 parser.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data"))
 parser.add_argument("--tool", default=os.path.join(HERE, "..", "build", "bin", "animgc_bench"))
 parser.add_argument("--kg", type=float, default=0.5)
@@ -29,9 +33,15 @@ print("| sequence (frames) | W | one block: bytes, KG % | independent windows | 
       "windows sharing, key components |")
 print("|---|---|---|---|---|")
 for name in args.sequences:
-    source = simple.PVDReader(FileName=os.path.join(args.data, name, name + ".pvd"))
+    pvd = os.path.join(args.data, name, name + ".pvd")
+    if name == "sheet":
+        pvd = os.path.join(work, "sheet", "sheet.pvd")
+        subprocess.run([args.launcher, "--no-mpi", os.path.join(HERE, "make_sheet_pvd.py"), str(args.sheet_points),
+                        str(args.sheet_frames), os.path.dirname(pvd)], check=True, capture_output=True)
+        name = "sheet of %d points" % args.sheet_points
+    source = simple.PVDReader(FileName=pvd)
     times = list(source.TimestepValues)
-    raw, tri = os.path.join(work, name + ".f64"), os.path.join(work, name + ".i64")
+    raw, tri = os.path.join(work, "trajectories.f64"), os.path.join(work, "triangles.i64")
     series.dump_trajectories(raw, series.trajectories(source, times))
     series.dump_triangles(tri, series.fetch(source, times[0]))
     for w in (int(x) for x in args.windows.split(",")):

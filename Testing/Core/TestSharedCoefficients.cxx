@@ -250,6 +250,24 @@ TEST(SharedCoefficients, ABlockTakesTheCoefficientsOfAnEarlierKeyBlockOnly)
   ExpectRefused(WithBlocksBack(file, 1, 0), "its own coefficients");
   ExpectRefused(WithBlocksBack(file, 1, 1), "codes none of its own");
   ExpectRefused(WithBlocksBack(file, 1, 3), "codes none of its own");
+  // A block of both chunks cannot be a key: the decodes would chain.
+  ContainerWriter both;
+  std::size_t blocks = 0;
+  Bytes keyPayload;
+  for (const Chunk& c : ParseContainer(WithBlocksBack(file, 1, 1)))
+  {
+    blocks += c.Type == chunk::Header || c.Type == chunk::Block;
+    if (c.Type == chunk::PcaGeometry)
+    {
+      keyPayload.assign(c.Payload, c.Payload + c.Size);
+    }
+    if (c.Type == chunk::SharedPcaGeometry && blocks == 2)
+    {
+      both.Add(chunk::PcaGeometry, keyPayload);
+    }
+    both.Add(c.Type.c_str(), Bytes(c.Payload, c.Payload + c.Size));
+  }
+  ExpectRefused(both.Finish(), "at offset");
   // One window alone: nothing to share, no sketch directions.
   CoefficientSketch one;
   one.Add(windows.front());

@@ -557,9 +557,12 @@ CompressedFile CompressedFile::Parse(
         ByteReader r = chunks[k].Reader();
         const std::uint32_t back = SharedCoefficientsBlocksBack(r);
         const CompressedSequence& key = KeyBlockOf(f.Blocks, index, back, previous);
-        if (key.Header.Codec != block.Header.Codec || key.Header.NumberOfPoints != block.Header.NumberOfPoints)
+        if (key.Header.Codec != block.Header.Codec || key.Header.NumberOfPoints != block.Header.NumberOfPoints ||
+          key.CoefficientsBlock >= 0)
         {
-          r.Fail("the key block " + std::to_string(back) + " before is of another method or other points");
+          // A key that took coefficients itself (a corrupt block of both chunks) would chain the decodes.
+          r.Fail("the key block " + std::to_string(back) + " before is of another method or other points, or takes "
+                 "another block's coefficients");
         }
         block.CoefficientsBlock = back <= index ? static_cast<std::int64_t>(index - back) : -1;
       }
