@@ -66,14 +66,27 @@ DistributedEncoding CompressPieces(PieceCollector& collected, const std::string&
   return encoded;
 }
 
+namespace
+{
+/// block as a block of one, reordered to the connectivity coder's order
+/// when asked; pointFromFile: the original index of each point it stores
+/// (empty without reordering), as Compress's.
+std::vector<Sequence> InCoderOrder(Sequence& block, bool reorder, std::vector<std::int64_t>& pointFromFile)
+{
+  std::vector<Sequence> one(1);
+  std::swap(one.front(), block);
+  pointFromFile = reorder ? std::move(ReorderBlocksToCoderOrder(one).front()) : std::vector<std::int64_t>{};
+  return one;
+}
+}
+
 bool FrameCollector::SketchesFirst(vtkAnimGCCompressionSettings* settings, std::int64_t steps)
 {
   const EncoderOptions options = OptionsOf(settings);
-  const RateTarget target = TargetOf(settings);
   // A window as long as the sequence (or a budget it fits) leaves nothing to share.
   const std::int64_t frames = options.Windows.FramesPerWindow;
-  return options.Windows.ShareCoefficients && options.Codec == Method::PCA && steps > 1 &&
-    (frames == 0 || frames < steps) && target.BitsPerVertexFrame == 0.0 && target.MaxVertexError == 0.0;
+  return options.Windows.ShareCoefficients && CanShareCoefficients(options, TargetOf(settings)) && steps > 1 &&
+    (frames == 0 || frames < steps);
 }
 
 void FrameCollector::StartSketch(std::int64_t steps, vtkAnimGCCompressionSettings* settings)
@@ -84,7 +97,11 @@ void FrameCollector::StartSketch(std::int64_t steps, vtkAnimGCCompressionSetting
   const EncoderOptions options = OptionsOf(settings);
   const bool reorder = !settings->GetPreservePointOrder();
   Builder.emplace(steps, ReadsSinglePrecision(options.Codec), options.Windows,
-    [this, reorder](Sequence& block) { Sketch->Add(InCoderOrder(block, reorder).front()); });
+    [this, reorder](Sequence& block)
+    {
+      std::vector<std::int64_t> unused; // the second sweep keeps the point order
+      Sketch->Add(InCoderOrder(block, reorder, unused).front());
+    });
 }
 
 void FrameCollector::FinishSketch()
@@ -93,14 +110,6 @@ void FrameCollector::FinishSketch()
   Builder.reset();
   SketchedDirections = Sketch->Directions();
   Sketch.reset();
-}
-
-std::vector<Sequence> FrameCollector::InCoderOrder(Sequence& block, bool reorder)
-{
-  std::vector<Sequence> one(1);
-  std::swap(one.front(), block);
-  StreamedPointOrder.push_back(reorder ? std::move(ReorderBlocksToCoderOrder(one).front()) : std::vector<std::int64_t>{});
-  return one;
 }
 
 void FrameCollector::Start(
@@ -155,7 +164,8 @@ void FrameCollector::StartStream(vtkAnimGCCompressionSettings* settings, std::in
   Builder.emplace(steps, ReadsSinglePrecision(options.Codec), options.Windows,
     [this, reorder, done](Sequence& block) mutable
     {
-      std::vector<Sequence> one = InCoderOrder(block, reorder);
+      StreamedPointOrder.emplace_back();
+      std::vector<Sequence> one = InCoderOrder(block, reorder, StreamedPointOrder.back());
       const double frames = static_cast<double>(one.front().NumberOfFrames());
       Stream->Add(one.front(), [&](double p) {
         EncodedShare = (static_cast<double>(done) + p * frames) / static_cast<double>(Steps);

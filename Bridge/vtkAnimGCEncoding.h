@@ -119,9 +119,6 @@ private:
   std::optional<BlockStreamEncoder> Stream; // serial with windows
   std::optional<CoefficientSketch> Sketch;  // the first of two sweeps
   std::shared_ptr<const SequenceDirections> SketchedDirections; // for the next Start
-  /// block, reordered to the connectivity coder's order when asked, as a
-  /// block of one; its point order is kept for Compress's pointFromFile.
-  std::vector<Sequence> InCoderOrder(Sequence& block, bool reorder);
   std::optional<BlockFileAppender> Appender; // in situ
   std::vector<std::vector<std::int64_t>> StreamedPointOrder; // per streamed block, as Compress's pointFromFile
   ProgressCallback StreamProgress;

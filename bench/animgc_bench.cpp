@@ -666,27 +666,25 @@ int SharedWindows(const char* trajectoriesPath, const char* trianglesPath, std::
     sketch.Add(w);
   }
   const double sketchSeconds = Seconds(start);
+  animgc::BlockStreamEncoder shared(options, target);
+  shared.ShareCoefficients(sketch.Directions());
+  start = std::chrono::steady_clock::now();
+  for (const animgc::Sequence& w : windows)
   {
-    animgc::BlockStreamEncoder shared(options, target);
-    shared.ShareCoefficients(sketch.Directions());
-    start = std::chrono::steady_clock::now();
-    for (const animgc::Sequence& w : windows)
-    {
-      shared.Add(w);
-    }
-    const animgc::RateOutcome together = shared.Finish();
-    const double encodeSeconds = Seconds(start);
-    const animgc::CompressedFile file = animgc::CompressedFile::FromBytes(together.File.File);
-    int sharing = 0;
-    for (const animgc::ChunkSummary& c : file.Chunks)
-    {
-      sharing += c.Type == animgc::chunk::SharedPcaGeometry;
-    }
-    std::printf(", \"two_passes\": {\"bytes\": %zu, \"kg\": %.4f, \"sharing_windows\": %d, \"key_components\": %lld, "
-                "\"encode_seconds\": %.3f}",
-      together.File.File.size(), together.Errors.KGError, sharing,
-      static_cast<long long>(file.Blocks.front().Geometry.TotalComponents()), encodeSeconds);
+    shared.Add(w);
   }
+  const animgc::RateOutcome together = shared.Finish();
+  const double encodeSeconds = Seconds(start);
+  const animgc::CompressedFile file = animgc::CompressedFile::FromBytes(together.File.File);
+  int sharing = 0;
+  for (const animgc::ChunkSummary& c : file.Chunks)
+  {
+    sharing += c.Type == animgc::chunk::SharedPcaGeometry;
+  }
+  std::printf(", \"two_passes\": {\"bytes\": %zu, \"kg\": %.4f, \"sharing_windows\": %d, \"key_components\": %lld, "
+              "\"encode_seconds\": %.3f}",
+    together.File.File.size(), together.Errors.KGError, sharing,
+    static_cast<long long>(file.Blocks.front().Geometry.TotalComponents()), encodeSeconds);
   std::printf(", \"sketch_seconds\": %.3f}\n", sketchSeconds);
   return 0;
 }

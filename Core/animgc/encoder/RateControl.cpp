@@ -475,7 +475,7 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
 void BlockStreamEncoder::ShareCoefficients(std::shared_ptr<const SequenceDirections> directions)
 {
   KeyWith.reset();
-  if (directions && Given.Codec == Method::PCA && Target.BitsPerVertexFrame == 0.0 && Target.MaxVertexError == 0.0)
+  if (directions && CanShareCoefficients(Given, Target))
   {
     const Eigen::Index fewest = FewestColumnsFor(*directions, Target);
     KeyWith = KeyColumns{ std::move(directions), fewest };

@@ -67,6 +67,11 @@ std::shared_ptr<const SequenceDirections> CoefficientSketch::Directions() const
   return d;
 }
 
+bool CanShareCoefficients(const EncoderOptions& options, const RateTarget& target)
+{
+  return options.Codec == Method::PCA && target.BitsPerVertexFrame == 0.0 && target.MaxVertexError == 0.0;
+}
+
 Eigen::Index FewestColumnsFor(const SequenceDirections& directions, const RateTarget& target)
 {
   if (target.KGError <= 0.0)

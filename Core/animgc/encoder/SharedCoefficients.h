@@ -44,6 +44,11 @@ private:
   int Windows = 0;
 };
 
+/// Whether windows coded with these options towards this target can share
+/// the first one's coefficients: PCA with a KG target or none (a bit-rate
+/// target or MaxVertexError codes each window on its own).
+bool CanShareCoefficients(const EncoderOptions& options, const RateTarget& target);
+
 /// Of the truncation and the quantization, the share of a KG target's
 /// squared error the key block's directions may leave (the rest is for
 /// quantization). 0.3 and 0.7 made larger files of three of the four
