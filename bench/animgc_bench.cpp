@@ -655,9 +655,10 @@ int SharedWindows(const char* trajectoriesPath, const char* trianglesPath, std::
     independent.Add(w);
   }
   const animgc::RateOutcome alone = independent.Finish();
-  std::printf("{\"windows\": %zu, \"one_block_bytes\": %zu, \"one_block_kg\": %.4f, \"independent_bytes\": %zu, "
-              "\"independent_kg\": %.4f",
-    windows.size(), one.File.File.size(), one.Errors.KGError, alone.File.File.size(), alone.Errors.KGError);
+  std::printf("{\"windows\": %zu, \"one_block_bytes\": %zu, \"one_block_kg\": %.4f, \"one_block_components\": %lld, "
+              "\"one_block_bits\": %d, \"independent_bytes\": %zu, \"independent_kg\": %.4f",
+    windows.size(), one.File.File.size(), one.Errors.KGError, static_cast<long long>(one.File.Components),
+    one.QuantizationBits, alone.File.File.size(), alone.Errors.KGError);
   // The first pass, then the second.
   animgc::CoefficientSketch sketch(directions);
   auto start = std::chrono::steady_clock::now();
@@ -685,7 +686,18 @@ int SharedWindows(const char* trajectoriesPath, const char* trianglesPath, std::
               "\"encode_seconds\": %.3f}",
     together.File.File.size(), together.Errors.KGError, sharing,
     static_cast<long long>(file.Blocks.front().Geometry.TotalComponents()), encodeSeconds);
-  std::printf(", \"sketch_seconds\": %.3f}\n", sketchSeconds);
+  std::printf(", \"geometry_chunks\": [");
+  bool first = true;
+  for (const animgc::ChunkSummary& c : file.Chunks)
+  {
+    if (c.Type == animgc::chunk::PcaGeometry || c.Type == animgc::chunk::SharedPcaGeometry)
+    {
+      const std::uint8_t bits = together.File.File[c.Offset + 12 + (c.Type == animgc::chunk::PcaGeometry ? 0 : 4)];
+      std::printf("%s[\"%s\", %llu, %d]", first ? "" : ", ", c.Type.c_str(), static_cast<unsigned long long>(c.Size), bits);
+      first = false;
+    }
+  }
+  std::printf("], \"sketch_seconds\": %.3f}\n", sketchSeconds);
   return 0;
 }
 

@@ -9,9 +9,11 @@
 #include "animgc/encoder/SharedCoefficients.h"
 #include "animgc/file/FileReader.h"
 #include "animgc/format/Container.h"
+#include "animgc/methods/PcaCodec.h"
 #include "animgc/metrics/KGError.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -274,4 +276,100 @@ TEST(SharedCoefficients, ABlockTakesTheCoefficientsOfAnEarlierKeyBlockOnly)
   CoefficientSketch one;
   one.Add(windows.front());
   EXPECT_EQ(one.Directions(), nullptr);
+}
+
+TEST(SharedCoefficients, TheResidualOffCoefficientsIsTheLeastSquaresFitsError)
+{
+  // A second implementation: B fitted to [1 C] by a QR least-squares solve.
+  const Eigen::MatrixXd b = RandomMatrix(60, 24, 6) + 5.0 * Eigen::MatrixXd::Ones(60, 24);
+  Eigen::MatrixXd c = RandomMatrix(60, 4, 7);
+  c.col(3) = c.col(1) + 1e-14 * c.col(2); // a dependent column counts once
+  Eigen::MatrixXd design(60, 4);
+  design << Eigen::VectorXd::Ones(60), c.leftCols(3);
+  const Eigen::MatrixXd fit = design * design.colPivHouseholderQr().solve(b);
+  const double residual = (b - fit).squaredNorm();
+  EXPECT_NEAR(ResidualOffCoefficients(b, c), residual, 1e-9 * residual);
+  EXPECT_NEAR(ResidualOffCoefficients(Eigen::MatrixXf(b.cast<float>()), c), residual, 1e-5 * residual);
+  // No coefficients: the spread around the column means.
+  EXPECT_NEAR(ResidualOffCoefficients(b, Eigen::MatrixXd(60, 0)), (b.rowwise() - b.colwise().mean()).squaredNorm(),
+    1e-9 * b.squaredNorm());
+}
+
+TEST(SharedCoefficients, AnExactSketchEstimatesTheWindowsResidualExactly)
+{
+  // Windows of a rank-5 motion: a sketch of 8 directions is exact (no
+  // shrink), so its estimate of the residual off any coefficients is the
+  // windows' own, measured window by window.
+  const Eigen::MatrixXd motion = RandomMatrix(50, 5, 8) * RandomMatrix(5, 60, 9);
+  std::vector<Sequence> windows;
+  CoefficientSketch sketch(8);
+  for (int first = 0; first < 20; first += 5)
+  {
+    Sequence w;
+    w.NumberOfPoints = 50;
+    w.Trajectories = Eigen::MatrixXd(motion.middleCols(3 * first, 15));
+    w.Times.assign(5, 0.0);
+    sketch.Add(w);
+    windows.push_back(std::move(w));
+  }
+  const std::shared_ptr<const SequenceDirections> d = sketch.Directions();
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->Frames, 20);
+  EXPECT_LE(d->ShrunkEnergy, 1e-9 * d->SequenceEnergy);
+  for (int bits : { 4, 8, 16 })
+  {
+    const Eigen::MatrixXd key = QuantizedCoefficients(d->Columns.leftCols(3), bits);
+    double measured = 0.0;
+    for (const Sequence& w : windows)
+    {
+      measured += ResidualOffCoefficients(w.Trajectories.ToDouble(), key);
+    }
+    EXPECT_NEAR(EstimatedResidualOff(*d, key), measured, 1e-9 * d->SequenceEnergy) << bits;
+  }
+}
+
+TEST(SharedCoefficients, AKeyCodesItsCoefficientsAtTheirOwnBits)
+{
+  const Eigen::MatrixXd b = RandomMatrix(40, 30, 10);
+  const Eigen::MatrixXd columns = RandomMatrix(40, 6, 11);
+  Rate rate;
+  rate.QuantizationBits = 12;
+  PcaGeometry coded;
+  const PcaEncoding key = EncodePcaKeyGeometry(b, columns, rate, 5, {}, &coded);
+  EXPECT_EQ(key.Payload.front(), 12 + 128); // the flag: a byte of the coefficients' bits follows the count
+  ByteReader reader(key.Payload.data(), key.Payload.size(), "key");
+  const PcaGeometry decoded = DecodePcaGeometry(reader, 40, 10);
+  EXPECT_EQ(decoded.Coefficients, coded.Coefficients);
+  EXPECT_EQ(decoded.Basis, coded.Basis);
+  // Within half a step of 5 bits of each column's range, and at most 2^5 values.
+  for (Eigen::Index j = 0; j < columns.cols(); ++j)
+  {
+    const double step = (columns.col(j).maxCoeff() - columns.col(j).minCoeff()) / 31.0;
+    EXPECT_LE((decoded.Coefficients.col(j) - columns.col(j)).cwiseAbs().maxCoeff(), 0.5 * step * (1.0 + 1e-9));
+    std::vector<double> values(decoded.Coefficients.col(j).data(), decoded.Coefficients.col(j).data() + 40);
+    std::sort(values.begin(), values.end());
+    EXPECT_LE(std::unique(values.begin(), values.end()) - values.begin(), 32);
+  }
+  EXPECT_EQ(decoded.Coefficients, QuantizedCoefficients(columns, 5));
+  // The same bits as the rate's: no flag, GPCA as before 1.9.
+  EXPECT_EQ(EncodePcaKeyGeometry(b, columns, rate, 12).Payload, EncodePcaKeyGeometry(b, columns, rate).Payload);
+  EXPECT_EQ(EncodePcaKeyGeometry(b, columns, rate).Payload.front(), 12);
+  // A corrupt byte of the coefficients' bits is refused.
+  Bytes corrupt = key.Payload;
+  // bits, the mean's range and coded length and bytes, the count: then the coefficients' bits.
+  ByteReader prefix(key.Payload.data(), key.Payload.size(), "key");
+  prefix.U8();
+  for (int i = 0; i < 2; ++i)
+  {
+    prefix.F64();
+  }
+  const std::uint64_t meanBytes = prefix.U64();
+  const std::size_t bitsAt = 1 + 16 + 8 + static_cast<std::size_t>(meanBytes) + 4;
+  ASSERT_EQ(corrupt[bitsAt], 5);
+  for (std::uint8_t bad : { 0, 25 })
+  {
+    corrupt[bitsAt] = bad;
+    ByteReader r(corrupt.data(), corrupt.size(), "key");
+    EXPECT_THROW(DecodePcaGeometry(r, 40, 10), FormatError) << int(bad);
+  }
 }

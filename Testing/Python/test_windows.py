@@ -82,6 +82,11 @@ class Windows(unittest.TestCase):
         self.assertEqual((types.count("GPCA"), types.count("GPCS")), (1, windows - 1))
         self.assertNotIn("GPCS", [c["type"] for c in animgc.info(alone)["chunks"]])
         self.assertLess(os.path.getsize(shared), 0.75 * os.path.getsize(alone))
+        # Issue 32's bound: windows within 5 % of one block at the same KG target.
+        one = os.path.join(WORK, "cow-one.agc")
+        animgc.compress(pvd, one, method="PCA", target_kg=0.5)
+        self.assertEqual(window_lengths(one), [len(times)])
+        self.assertLess(os.path.getsize(shared), 1.05 * os.path.getsize(one))
         original = values(source, times, "POINTS", None)
         restored = values(simple.OpenDataFile(shared), times, "POINTS", None)
         centred = original - original.mean(axis=1, keepdims=True)
@@ -95,8 +100,8 @@ class Windows(unittest.TestCase):
                        check=True, capture_output=True)
         with open(shared, "rb") as a, open(cli, "rb") as b:
             self.assertEqual(a.read(), b.read())
-        print("cow, PCA at KG 0.5 %%, windows of 50: %d bytes sharing, %d on their own" %
-              (os.path.getsize(shared), os.path.getsize(alone)))
+        print("cow, PCA at KG 0.5 %%, windows of 50: %d bytes sharing, %d on their own, %d in one block" %
+              (os.path.getsize(shared), os.path.getsize(alone), os.path.getsize(one)))
 
     def test_memory_budget_sets_the_window(self):
         pvd = animgc_test.shared_data("plate", "plate.pvd")

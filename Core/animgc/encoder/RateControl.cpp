@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/Figures.h"
 #include "animgc/file/FileReader.h"
+#include "animgc/methods/PcaCodec.h"
 #include "animgc/metrics/KGError.h"
 #include "animgc/encoder/SharedCoefficients.h"
 #include "animgc/encoder/TrackedObjectEncoder.h"
@@ -14,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <tuple>
+#include <vector>
 
 namespace animgc
 {
@@ -475,13 +477,17 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
 void BlockStreamEncoder::ShareCoefficients(std::shared_ptr<const SequenceDirections> directions)
 {
   KeyWith.reset();
+  Budget.reset();
   if (directions && CanShareCoefficients(Given, Target))
   {
     const Eigen::Index fewest = FewestColumnsFor(*directions, Target);
+    if (Target.KGError > 0.0)
+    {
+      Budget = std::make_shared<SharedErrorBudget>(directions, Target.KGError, fewest);
+    }
     KeyWith = KeyColumns{ std::move(directions), fewest };
   }
   Key.reset();
-  Shared = {};
 }
 
 RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCells, const ProgressCallback& progress)
@@ -492,16 +498,17 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   {
     return EncodeToTarget(block, Options, Target, progress);
   }
-  // The KG target split as the windows come: target is what the windows
-  // before this one left of the target over the frames so far, so that a
-  // window the shared coefficients fit less well borrows from the others.
-  RateTarget target = Target;
-  if (Target.KGError > 0.0)
+  const double spread = SpreadsOf(block.Trajectories).Spread;
+  // A squared error the block may leave as its KG target.
+  const auto targetOf = [&](double allowed)
   {
-    const double spread = SpreadsOf(block.Trajectories).Spread;
-    const double allowed = std::pow(Target.KGError / 100.0, 2) * (Shared.Spread + spread) - Shared.SquaredError;
-    target.KGError = spread > 0.0 ? 100.0 * std::sqrt(std::max(allowed, 0.0) / spread) : Target.KGError;
-  }
+    RateTarget t = Target;
+    if (Budget && spread > 0.0)
+    {
+      t.KGError = 100.0 * std::sqrt(std::max(allowed, 0.0) / spread);
+    }
+    return t;
+  };
   // A window may be coded more than once: its progress only moves forward.
   double reached = 0.0;
   const ProgressCallback forward = [&reached, &progress](double p)
@@ -512,10 +519,13 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
       progress(reached);
     }
   };
-  const auto spent = [this](RateOutcome r)
+  const std::int64_t frames = block.NumberOfFrames();
+  const auto spent = [&](RateOutcome r, double residual)
   {
-    Shared.Spread += r.Errors.Spread;
-    Shared.SquaredError += r.Errors.SquaredError;
+    if (Budget)
+    {
+      Budget->Spend(frames, r.Errors.SquaredError, residual);
+    }
     return r;
   };
   const bool shares = block.NumberOfPoints == KeyWith->Directions->Columns.rows();
@@ -525,30 +535,35 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     shared.SharedCoefficients = EarlierCoefficients{ Key, static_cast<std::uint32_t>(Files.size() - KeyIndex) };
     shared.Prediction = CoefficientPrediction::None; // no coefficients to predict
     shared.SmallerPrediction = false;
-    // The window's own share first: what it leaves is kept for a window
-    // the coefficients fit less well (their floor is fixed by the key's).
-    RateTarget own = target;
-    own.KGError = std::min(Target.KGError, target.KGError);
-    for (const RateTarget* t : { &own, &target })
+    const double residual = Budget ? block.Trajectories.Visit(
+      [&](const auto& b) { return ResidualOffCoefficients(b, Key->Coefficients); }) : 0.0;
+    // The window's own share first, then all that the later windows'
+    // residuals leave; below its residual no bits meet a target.
+    std::vector<RateTarget> tries{ Target };
+    if (Budget)
     {
-      RateOutcome r = EncodeToTarget(block, shared, *t, forward);
+      tries = { targetOf(Budget->Allowed(frames, residual)), targetOf(Budget->MostAllowed(residual)) };
+      if (!(Budget->MostAllowed(residual) > residual))
+      {
+        tries.clear();
+      }
+    }
+    for (const RateTarget& t : tries)
+    {
+      RateOutcome r = EncodeToTarget(block, shared, t, forward);
       if (r.Met)
       {
         r.Prediction = Options.Prediction; // the mesh's, for the windows after it
-        return spent(std::move(r));
-      }
-      if (!(target.KGError > Target.KGError))
-      {
-        break; // no more to borrow
+        return spent(std::move(r), residual);
       }
     }
   }
   if (!shares || Key)
   {
-    return spent(EncodeToTarget(block, Options, target, forward));
+    return spent(EncodeToTarget(block, Options, targetOf(Budget ? Budget->Allowed(frames, 0.0) : 0.0), forward), 0.0);
   }
   Options.KeyCoefficients = KeyWith;
-  RateOutcome r = spent(EncodeToTarget(block, Options, target, progress));
+  RateOutcome r = EncodeToTarget(block, Options, Target, forward);
   Options.KeyCoefficients.reset();
   // The coefficients as a reader decodes them, for the windows after it.
   CompressedSequence decoded = CompressedSequence::FromBytes(r.File.File);
@@ -559,7 +574,39 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     Key = std::make_shared<const PcaGeometry>(std::move(decoded.Geometry.Clusters.front()));
     KeyIndex = Files.size();
   }
-  return r;
+  if (!Budget)
+  {
+    return r;
+  }
+  if (!Key)
+  {
+    return spent(std::move(r), 0.0);
+  }
+  const auto residualOf = [&block](const Eigen::MatrixXd& coefficients)
+  { return block.Trajectories.Visit([&](const auto& b) { return ResidualOffCoefficients(b, coefficients); }); };
+  // The key's coefficients serve every window: coded at bits of their own
+  // when the model says fewer than its window's make a smaller file.
+  const Eigen::MatrixXd columns = KeyWith->Directions->Columns.leftCols(Key->Coefficients.cols());
+  const int coefficientBits = Budget->KeyCoefficientBits(
+    columns, r.QuantizationBits, frames, r.Errors.SquaredError - residualOf(Key->Coefficients));
+  if (coefficientBits < r.QuantizationBits)
+  {
+    KeyColumns own = *KeyWith;
+    own.Fewest = columns.cols();
+    own.CoefficientBits = coefficientBits;
+    Options.KeyCoefficients = own;
+    const double residual = residualOf(QuantizedCoefficients(columns, coefficientBits));
+    RateOutcome coarser = EncodeToTarget(block, Options, targetOf(Budget->Allowed(frames, residual)), forward);
+    Options.KeyCoefficients.reset();
+    if (coarser.Met)
+    {
+      r = std::move(coarser);
+      Key = std::make_shared<const PcaGeometry>(
+        std::move(CompressedSequence::FromBytes(r.File.File).Geometry.Clusters.front()));
+    }
+  }
+  Budget->KeyCoded(EstimatedResidualOff(*KeyWith->Directions, Key->Coefficients));
+  return spent(std::move(r), residualOf(Key->Coefficients));
 }
 
 RateOutcome BlockStreamEncoder::Finish()

@@ -132,6 +132,8 @@ RateOutcome EncodeBlocksToTarget(const std::vector<Sequence>& blocks, const Enco
 /// clusters (ClusteredSettings::SeedLabels), and keeps its coefficients'
 /// prediction (SmallerPrediction chooses on a mesh's first window only).
 /// Not for M-OPCA and G-PCA, which code all blocks together (InputError).
+class SharedErrorBudget;
+
 class BlockStreamEncoder
 {
 public:
@@ -170,7 +172,7 @@ private:
   std::optional<KeyColumns> KeyWith; // ShareCoefficients's directions and the fewest the target needs
   std::shared_ptr<const PcaGeometry> Key;          // the key window's decoded geometry, once coded
   std::size_t KeyIndex = 0;                         // its block
-  ErrorSummary Shared; // the Spread and SquaredError of the windows coded since ShareCoefficients
+  std::shared_ptr<SharedErrorBudget> Budget; // the KG target's split over the windows, with KeyWith and a KG target
   /// The block's outcome coded as the options say, sharing coefficients where it can.
   RateOutcome EncodeSharing(const Sequence& block, bool sameCells, const ProgressCallback& progress);
 };

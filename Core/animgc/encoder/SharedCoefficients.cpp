@@ -2,9 +2,12 @@
 
 #include "animgc/Errors.h"
 #include "animgc/TrajectoryMatrix.h"
+#include "animgc/methods/PcaCodec.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 namespace animgc
 {
@@ -45,6 +48,7 @@ void CoefficientSketch::Add(const Sequence& window)
     return;
   }
   ++Windows;
+  Frames += window.NumberOfFrames();
   window.Trajectories.Visit([&](const auto& b)
     { Sketch->Append(b.template cast<double>().rowwise() - ColumnMeans(b)); });
 }
@@ -64,6 +68,7 @@ std::shared_ptr<const SequenceDirections> CoefficientSketch::Directions() const
   d->Columns *= d->Energies.cwiseSqrt().asDiagonal();
   d->SequenceEnergy = Sketch->AppendedEnergy();
   d->ShrunkEnergy = Sketch->LostEnergyBound();
+  d->Frames = Frames;
   return d;
 }
 
@@ -72,25 +77,108 @@ bool CanShareCoefficients(const EncoderOptions& options, const RateTarget& targe
   return options.Codec == Method::PCA && target.BitsPerVertexFrame == 0.0 && target.MaxVertexError == 0.0;
 }
 
+double EstimatedResidual(const SequenceDirections& directions, Eigen::Index columns)
+{
+  // Each direction holds at least its sketched energy and at most the
+  // sketch's shrinks more: the lower end (the upper end, SequenceEnergy
+  // minus the sketched energies, asked for 91 columns of the cow where one
+  // block keeps 57).
+  columns = std::min(columns, directions.Energies.size());
+  const double left = directions.SequenceEnergy - directions.Energies.head(columns).sum();
+  return std::max(0.0, left - static_cast<double>(columns) * directions.ShrunkEnergy);
+}
+
+double EstimatedResidualOff(const SequenceDirections& directions, const Eigen::MatrixXd& coefficients)
+{
+  // Off the sketched directions, what they hold beyond the coefficients' span; the rest of the energy is outside both.
+  const double outside = directions.SequenceEnergy - directions.Columns.squaredNorm();
+  const double left = outside + ResidualOffCoefficients(directions.Columns, coefficients);
+  return std::max(0.0, left - static_cast<double>(coefficients.cols()) * directions.ShrunkEnergy);
+}
+
 Eigen::Index FewestColumnsFor(const SequenceDirections& directions, const RateTarget& target)
 {
   if (target.KGError <= 0.0)
   {
     return 0;
   }
-  const double share = TruncationShareOfTarget * std::pow(target.KGError / 100.0, 2);
-  const double allowed = share * directions.SequenceEnergy;
-  // Each direction holds at least its sketched energy and at most the
-  // sketch's shrinks more: the residual of c of them is estimated by its
-  // lower end (the upper end, SequenceEnergy minus the sketched energies,
-  // asked for 91 columns of the cow where one block keeps 57).
-  double left = directions.SequenceEnergy;
+  const double allowed = TruncationShareOfTarget * std::pow(target.KGError / 100.0, 2) * directions.SequenceEnergy;
   Eigen::Index c = 0;
-  while (c < directions.Energies.size() && left - static_cast<double>(c) * directions.ShrunkEnergy > allowed)
+  while (c < directions.Energies.size() && EstimatedResidual(directions, c) > allowed)
   {
-    left -= directions.Energies[c++];
+    ++c;
   }
   return c;
+}
+
+SharedErrorBudget::SharedErrorBudget(
+  std::shared_ptr<const SequenceDirections> directions, double kgPercent, Eigen::Index columns)
+  : Directions(std::move(directions))
+  , Total(std::pow(kgPercent / 100.0, 2) * Directions->SequenceEnergy)
+  , Estimated(EstimatedResidual(*Directions, columns))
+{
+}
+
+int SharedErrorBudget::KeyCoefficientBits(
+  const Eigen::MatrixXd& columns, int bits, std::int64_t frames, double quantization) const
+{
+  const double points = static_cast<double>(columns.rows());
+  const double sequenceFrames = static_cast<double>(Directions->Frames);
+  // Every frame's mean and eigen-trajectories quantized as the key window's are.
+  const double quantizationAtBits = std::max(quantization, 0.0) * sequenceFrames / static_cast<double>(frames);
+  int best = bits;
+  double cheapest = std::numeric_limits<double>::infinity();
+  for (int coefficientBits = bits; coefficientBits >= MinimumQuantizationBits; --coefficientBits)
+  {
+    const double left = Total - Spent - EstimatedResidualOff(*Directions, QuantizedCoefficients(columns, coefficientBits));
+    if (!(left > 0.0))
+    {
+      break;
+    }
+    const double finer = quantizationAtBits > 0.0 ? std::ceil(std::log(quantizationAtBits / left) / std::log(4.0)) : 0.0;
+    const double basisBits = std::max<double>(MinimumQuantizationBits, bits + finer);
+    if (basisBits > MaximumQuantizationBits)
+    {
+      break;
+    }
+    // Per component: the key's coefficients, and every frame's eigen-trajectory values.
+    const double cost = points * coefficientBits + 3.0 * sequenceFrames * basisBits;
+    if (cost < cheapest)
+    {
+      cheapest = cost;
+      best = coefficientBits;
+    }
+  }
+  return best;
+}
+
+void SharedErrorBudget::KeyCoded(double sequenceResidual)
+{
+  Estimated = sequenceResidual;
+}
+
+double SharedErrorBudget::MostAllowed(double residual) const
+{
+  const double later = std::max(0.0, Estimated - ResidualSpent - residual);
+  return Total - Spent - later;
+}
+
+double SharedErrorBudget::Allowed(std::int64_t frames, double residual) const
+{
+  const double most = MostAllowed(residual);
+  const std::int64_t left = Directions->Frames - FramesSpent;
+  if (frames >= left || most <= residual)
+  {
+    return most;
+  }
+  return residual + (most - residual) * static_cast<double>(frames) / static_cast<double>(left);
+}
+
+void SharedErrorBudget::Spend(std::int64_t frames, double squaredError, double residual)
+{
+  FramesSpent += frames;
+  Spent += squaredError;
+  ResidualSpent += residual;
 }
 
 } // namespace animgc

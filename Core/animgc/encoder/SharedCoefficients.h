@@ -42,6 +42,7 @@ private:
   std::uint64_t Cells = 0; // CellsDigest of the first window's
   bool OneMesh = true;
   int Windows = 0;
+  std::int64_t Frames = 0;
 };
 
 /// Whether windows coded with these options towards this target can share
@@ -53,11 +54,58 @@ bool CanShareCoefficients(const EncoderOptions& options, const RateTarget& targe
 /// squared error the key block's directions may leave (the rest is for
 /// quantization). 0.3 and 0.7 made larger files of three of the four
 /// animations (BENCHMARKS "Windows sharing the first window's coefficients").
-constexpr double TruncationShareOfTarget = 0.5;
+constexpr double TruncationShareOfTarget = 0.7;
+
+/// The residual of the whole sequence off its leading columns directions,
+/// estimated from the sketch (the lower end of what it can be).
+double EstimatedResidual(const SequenceDirections& directions, Eigen::Index columns);
+
+/// The residual of the whole sequence off these coefficients (a key's
+/// decoded ones), estimated from the sketch as EstimatedResidual is.
+double EstimatedResidualOff(const SequenceDirections& directions, const Eigen::MatrixXd& coefficients);
 
 /// The fewest leading directions whose estimate of the whole sequence's
 /// residual is within TruncationShareOfTarget of target's KG error (all
 /// of them when none is; 0 without a KG target).
 Eigen::Index FewestColumnsFor(const SequenceDirections& directions, const RateTarget& target);
+
+/// A KG target's squared error split over the windows that share a key's
+/// coefficients, as they come. Each window may leave its residual off the
+/// shared coefficients (ResidualOffCoefficients), which no bits lower, and
+/// its frames' share of what is left for quantization once the later
+/// windows' residuals (estimated from the sketch, corrected by those
+/// measured) are set aside: the quantization error spread evenly over the
+/// frames, not the total, so that a window the coefficients fit well does
+/// not spend what one they fit less well needs (DECISIONS).
+class SharedErrorBudget
+{
+public:
+  /// columns: how many of the directions the key codes.
+  SharedErrorBudget(std::shared_ptr<const SequenceDirections> directions, double kgPercent, Eigen::Index columns);
+  /// The bits of a key's coefficients (the leading columns of the
+  /// directions) that make the smallest file by a model: a key window of
+  /// frames frames coded at bits left quantization error of its mean and
+  /// eigen-trajectories; each coefficient bit fewer leaves more residual
+  /// over the sequence (EstimatedResidualOff), which every window's
+  /// eigen-trajectories then pay for with finer bits, a quarter of the
+  /// error a bit. bits when no fewer are worth it.
+  int KeyCoefficientBits(const Eigen::MatrixXd& columns, int bits, std::int64_t frames, double quantization) const;
+  /// The key was coded: the sequence's residual off its decoded coefficients.
+  void KeyCoded(double sequenceResidual);
+  /// The squared error the next window, of frames frames and this residual, may leave.
+  double Allowed(std::int64_t frames, double residual) const;
+  /// The most it may leave: all but the later windows' residuals.
+  double MostAllowed(double residual) const;
+  /// The next window was coded with this error and residual.
+  void Spend(std::int64_t frames, double squaredError, double residual);
+
+private:
+  std::shared_ptr<const SequenceDirections> Directions;
+  double Total = 0.0;     // the whole sequence's allowed squared error
+  double Estimated = 0.0; // EstimatedResidual of the key's columns
+  double Spent = 0.0;
+  double ResidualSpent = 0.0;
+  std::int64_t FramesSpent = 0;
+};
 
 } // namespace animgc

@@ -28,6 +28,7 @@ struct SequenceDirections
   Eigen::VectorXd Energies;    // their squared singular values, descending
   double SequenceEnergy = 0.0; // |A|_F^2 of the whole sequence centred frame by frame
   double ShrunkEnergy = 0.0;   // what the sketch may have lost of a direction's energy (FD's shrinks)
+  std::int64_t Frames = 0;     // of the whole sequence
 };
 
 /// A key block's coefficients: the leading directions, at least Fewest of them.
@@ -35,6 +36,7 @@ struct KeyColumns
 {
   std::shared_ptr<const SequenceDirections> Directions;
   Eigen::Index Fewest = 0;
+  int CoefficientBits = 0; // the coefficients' own bits; 0: the rate's
 };
 
 /// The decoded coefficients of a key block, which a later block takes.

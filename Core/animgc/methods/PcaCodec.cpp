@@ -7,6 +7,7 @@
 #include "animgc/parallel/Threads.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <optional>
@@ -30,11 +31,15 @@ void EncodeColumns(Eigen::MatrixXd& m, int bits, ByteWriter& out, const LevelCod
   WriteQuantizedColumns(quantizers, QuantizeColumns(m, quantizers), bits, out, coding);
 }
 
-/// Appends the bits and the quantized mean; returns the dequantized mean.
-Eigen::VectorXd EncodeMean(const Eigen::VectorXd& mean, int bits, ByteWriter& out, const LevelCoding& coding)
+/// GPCA's bits byte with this flag: a byte of the coefficients' own bits follows the component count (1.9).
+constexpr std::uint8_t OwnCoefficientBits = 0x80;
+
+/// Appends the bits (with flags) and the quantized mean; returns the dequantized mean.
+Eigen::VectorXd EncodeMean(
+  const Eigen::VectorXd& mean, int bits, ByteWriter& out, const LevelCoding& coding, std::uint8_t flags = 0)
 {
   Eigen::MatrixXd quantized = mean;
-  out.U8(static_cast<std::uint8_t>(bits));
+  out.U8(static_cast<std::uint8_t>(bits | flags));
   EncodeColumns(quantized, bits, out, coding);
   return quantized.col(0);
 }
@@ -291,24 +296,35 @@ PcaEncoding EncodePcaGeometry(const Stored& stored, const Rate& rate,
 
 template <typename Stored>
 PcaEncoding EncodePcaKeyGeometry(const Stored& stored, const Eigen::MatrixXd& columns, const Rate& rate,
-  const GeometryPrediction& prediction, PcaGeometry* decoded)
+  int coefficientBits, const GeometryPrediction& prediction, PcaGeometry* decoded)
 {
   rate.Validate("PCA");
   const int bits = rate.QuantizationBits;
+  if (coefficientBits == 0)
+  {
+    coefficientBits = bits;
+  }
+  Rate{ 0.0, 0, coefficientBits }.Validate("PCA");
   const LevelCoding inTime{ nullptr, prediction.InTime };
   ByteWriter out;
-  const Eigen::VectorXd mean = EncodeMean(ColumnMeans(stored).transpose(), bits, out, inTime);
+  const bool ownBits = coefficientBits != bits;
+  const Eigen::VectorXd mean =
+    EncodeMean(ColumnMeans(stored).transpose(), bits, out, inTime, ownBits ? OwnCoefficientBits : 0);
   Eigen::MatrixXd coefficients = columns;
   ByteWriter coded;
   if (columns.cols() > 0)
   {
     CoefficientCoding coding(prediction);
-    EncodeColumns(coefficients, bits, coded, coding.Coding());
+    EncodeColumns(coefficients, coefficientBits, coded, coding.Coding());
   }
   // The coefficients first, then what fits them: the closed loop runs the other way than GPCA's.
   Eigen::MatrixXd basis = columns.cols() > 0 ? FitEigenTrajectories(stored, mean, coefficients)
                                              : Eigen::MatrixXd(stored.cols(), 0);
   out.U32(static_cast<std::uint32_t>(columns.cols()));
+  if (ownBits)
+  {
+    out.U8(static_cast<std::uint8_t>(coefficientBits));
+  }
   if (columns.cols() > 0)
   {
     EncodeColumns(basis, bits, out, inTime);
@@ -359,6 +375,49 @@ PcaEncoding EncodePcaSharedGeometry(const Stored& stored, const PcaGeometry& key
   return result;
 }
 
+template <typename Stored>
+double ResidualOffCoefficients(const Stored& stored, const Eigen::MatrixXd& coefficients)
+{
+  if (coefficients.rows() != stored.rows())
+  {
+    throw std::logic_error("coefficients of other points");
+  }
+  const Eigen::RowVectorXd mean = ColumnMeans(stored);
+  Eigen::MatrixXd centred = coefficients.rowwise() - coefficients.colwise().mean();
+  const Eigen::Index c = centred.cols();
+  Eigen::MatrixXd projected = Eigen::MatrixXd::Zero(c, stored.cols());
+  double energy = 0.0;
+  const Eigen::Index rowsPerBlock = RowsPerBlock(stored.cols());
+  Eigen::MatrixXd rowsAround;
+  for (Eigen::Index first = 0; first < stored.rows(); first += rowsPerBlock)
+  {
+    const Eigen::Index rows = std::min(rowsPerBlock, stored.rows() - first);
+    rowsAround = stored.middleRows(first, rows).template cast<double>().rowwise() - mean;
+    energy += rowsAround.squaredNorm();
+    projected.noalias() += centred.middleRows(first, rows).transpose() * rowsAround;
+  }
+  if (c == 0)
+  {
+    return energy;
+  }
+  // |P B|^2 = tr(B^T C G^+ C^T B): G's eigen-decomposition, small directions dropped.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(centred.transpose() * centred);
+  const Eigen::VectorXd& values = gram.eigenvalues();
+  const double floor = values.size() > 0 ? 1e-12 * values.maxCoeff() : 0.0;
+  const Eigen::MatrixXd along = gram.eigenvectors().transpose() * projected;
+  double explained = 0.0;
+  for (Eigen::Index j = 0; j < values.size(); ++j)
+  {
+    if (values[j] > floor)
+    {
+      explained += along.row(j).squaredNorm() / values[j];
+    }
+  }
+  return std::max(0.0, energy - explained);
+}
+
+template double ResidualOffCoefficients(const Eigen::MatrixXd&, const Eigen::MatrixXd&);
+template double ResidualOffCoefficients(const Eigen::MatrixXf&, const Eigen::MatrixXd&);
 template PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXd&, const SpectrumNeed&);
 template PrincipalTrajectories PcaSpectrum(const Eigen::MatrixXf&, const SpectrumNeed&);
 template Eigen::MatrixXd FitPcaCoefficients(const Eigen::MatrixXd&, const PcaModel&);
@@ -369,9 +428,17 @@ template PcaEncoding EncodePcaGeometry(const Eigen::MatrixXf&, const Rate&, cons
   const PrincipalTrajectories*, const GeometryPrediction&, PcaGeometry*);
 
 template PcaEncoding EncodePcaKeyGeometry(
-  const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Rate&, const GeometryPrediction&, PcaGeometry*);
+  const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Rate&, int, const GeometryPrediction&, PcaGeometry*);
 template PcaEncoding EncodePcaKeyGeometry(
-  const Eigen::MatrixXf&, const Eigen::MatrixXd&, const Rate&, const GeometryPrediction&, PcaGeometry*);
+  const Eigen::MatrixXf&, const Eigen::MatrixXd&, const Rate&, int, const GeometryPrediction&, PcaGeometry*);
+
+Eigen::MatrixXd QuantizedCoefficients(const Eigen::MatrixXd& columns, int bits)
+{
+  Eigen::MatrixXd quantized = columns;
+  ByteWriter unused;
+  EncodeColumns(quantized, bits, unused, LevelCoding{});
+  return quantized;
+}
 template PcaEncoding EncodePcaSharedGeometry(
   const Eigen::MatrixXd&, const PcaGeometry&, std::uint32_t, const Rate&, const GeometryPrediction&, PcaGeometry*);
 template PcaEncoding EncodePcaSharedGeometry(
@@ -379,14 +446,18 @@ template PcaEncoding EncodePcaSharedGeometry(
 
 namespace
 {
-int DecodeBits(ByteReader& in)
+int CheckedBits(ByteReader& in, int bits)
 {
-  const int bits = in.U8();
   if (bits < 1 || bits > 24)
   {
     in.Fail("quantization bits " + std::to_string(bits) + " outside 1..24");
   }
   return bits;
+}
+
+int DecodeBits(ByteReader& in)
+{
+  return CheckedBits(in, in.U8());
 }
 }
 
@@ -404,10 +475,12 @@ PcaGeometry DecodePcaSharedGeometry(ByteReader& in, Eigen::Index numberOfPoints,
   const GeometryPrediction& prediction, const PcaGeometry& key)
 {
   const LevelCoding inTime{ nullptr, prediction.InTime };
-  const int bits = DecodeBits(in);
+  const std::uint8_t bitsByte = in.U8();
+  const int bits = CheckedBits(in, bitsByte & ~OwnCoefficientBits);
   PcaGeometry g;
   g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory", inTime).transpose();
   const std::uint32_t c = in.U32();
+  const int coefficientBits = (bitsByte & OwnCoefficientBits) != 0 ? DecodeBits(in) : bits;
   if (key.NumberOfPoints() != numberOfPoints || c > key.Coefficients.cols() || c > in.Remaining() / 16)
   {
     in.Fail(std::to_string(c) + " components of a key block of " + std::to_string(key.Coefficients.cols()) +
@@ -427,10 +500,12 @@ PcaGeometry DecodePcaGeometry(
   ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
 {
   const LevelCoding inTime{ nullptr, prediction.InTime };
-  const int bits = DecodeBits(in);
+  const std::uint8_t bitsByte = in.U8();
+  const int bits = CheckedBits(in, bitsByte & ~OwnCoefficientBits);
   PcaGeometry g;
   g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory", inTime).transpose();
   const std::uint32_t c = in.U32();
+  const int coefficientBits = (bitsByte & OwnCoefficientBits) != 0 ? DecodeBits(in) : bits;
   // Not bounded by 3N_f: a key block codes coefficients for the windows
   // after it too (EncodePcaKeyGeometry). Each column has two ranges of 16
   // bytes, so a corrupt count allocates nothing the payload cannot hold.
@@ -442,7 +517,7 @@ PcaGeometry DecodePcaGeometry(
   {
     g.Basis = DecodeColumns(in, 3 * numberOfFrames, c, bits, "eigen-trajectories", inTime);
     CoefficientCoding coding(prediction);
-    g.Coefficients = DecodeColumns(in, numberOfPoints, c, bits, "coefficients", coding.Coding());
+    g.Coefficients = DecodeColumns(in, numberOfPoints, c, coefficientBits, "coefficients", coding.Coding());
   }
   else
   {

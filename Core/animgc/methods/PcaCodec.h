@@ -94,9 +94,14 @@ void WriteQuantizedColumns(const std::vector<UniformQuantizer>& quantizers, cons
 /// whole sequence's leading directions, from a sketch), quantized first
 /// and coded as prediction says; its mean and eigen-trajectories are
 /// fitted to them (closed loop). A GPCA payload, read by DecodePcaGeometry.
+/// coefficientBits: the coefficients' own bits (they serve every window
+/// of the sequence; 0: the rate's, as GPCA's other matrices').
 template <typename Stored>
 PcaEncoding EncodePcaKeyGeometry(const Stored& trajectories, const Eigen::MatrixXd& columns, const Rate& rate,
-  const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
+  int coefficientBits = 0, const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
+
+/// The columns as EncodePcaKeyGeometry codes them at these bits, dequantized.
+Eigen::MatrixXd QuantizedCoefficients(const Eigen::MatrixXd& columns, int bits);
 
 /// A block that takes the decoded coefficients of the key block blocksBack
 /// blocks before it: its GPCS payload holds that count, then GPCA's bits,
@@ -105,6 +110,13 @@ PcaEncoding EncodePcaKeyGeometry(const Stored& trajectories, const Eigen::Matrix
 template <typename Stored>
 PcaEncoding EncodePcaSharedGeometry(const Stored& trajectories, const PcaGeometry& key, std::uint32_t blocksBack,
   const Rate& rate, const GeometryPrediction& prediction = {}, PcaGeometry* decoded = nullptr);
+
+/// The least squared error of B fitted to these coefficients (N_v x c)
+/// with its own mean and eigen-trajectories, unquantized: what a block
+/// sharing them leaves whatever its bits (projected off the centred
+/// coefficients, whose near-dependent directions count once).
+template <typename Stored>
+double ResidualOffCoefficients(const Stored& trajectories, const Eigen::MatrixXd& coefficients);
 
 /// A GPCS payload's first field: how many blocks before its own the key
 /// block is (at least 1; FormatError otherwise).

@@ -96,6 +96,7 @@ public:
     : Source(sequence)
     , Directions(std::move(key.Directions))
     , Fewest(key.Fewest)
+    , CoefficientBits(key.CoefficientBits)
   {
     NumberOfPoints = sequence.NumberOfPoints;
     if (!Directions || Directions->Columns.rows() != NumberOfPoints)
@@ -107,6 +108,10 @@ public:
   {
     const Eigen::VectorXd& e = Directions->Energies;
     const Eigen::Index available = e.size();
+    if (Fewest > 0)
+    {
+      return { std::min(available, Fewest) };
+    }
     const Eigen::Index asked = rate.Components > 0
       ? rate.Components
       : ComponentsForEnergy(e, rate.EnergyThreshold, std::max(0.0, Directions->SequenceEnergy - e.sum()));
@@ -118,7 +123,10 @@ public:
     PcaGeometry geometry;
     const Eigen::Index c = ComponentsAt(rate).front();
     PcaEncoding pca = Source.Trajectories.Visit([&](const auto& b)
-      { return EncodePcaKeyGeometry(b, Directions->Columns.leftCols(c), rate, prediction, trials ? &geometry : nullptr); });
+      {
+        return EncodePcaKeyGeometry(
+          b, Directions->Columns.leftCols(c), rate, CoefficientBits, prediction, trials ? &geometry : nullptr);
+      });
     out.Errors = MeasuredWith(trials, geometry, NumberOfPoints);
     out.Geometry = PcaBlockGeometry(std::move(pca));
     return out;
@@ -128,6 +136,7 @@ private:
   const Sequence& Source;
   std::shared_ptr<const SequenceDirections> Directions;
   Eigen::Index Fewest = 0;
+  int CoefficientBits = 0;
 };
 
 /// A block that takes a key block's decoded coefficients (GPCS): only its
