@@ -93,8 +93,8 @@ void FrameCollector::StartSketch(std::int64_t steps, vtkAnimGCCompressionSetting
 {
   this->Reset();
   Steps = steps;
-  Sketch.emplace();
   const EncoderOptions options = OptionsOf(settings);
+  Sketch.emplace(CoefficientSketch::DefaultDirections, BudgetBytes(options.Windows));
   const bool reorder = !settings->GetPreservePointOrder();
   Builder.emplace(steps, ReadsSinglePrecision(options.Codec), options.Windows,
     [this, reorder](Sequence& block)

@@ -686,18 +686,35 @@ int SharedWindows(const char* trajectoriesPath, const char* trianglesPath, std::
               "\"encode_seconds\": %.3f}",
     together.File.File.size(), together.Errors.KGError, sharing,
     static_cast<long long>(file.Blocks.front().Geometry.TotalComponents()), encodeSeconds);
+  // The key's bits: its mean's and eigen-trajectories', and its coefficients' (FORMAT.md GPCA, 1.9).
+  int keyBits = 0, keyCoefficientBits = 0;
   std::printf(", \"geometry_chunks\": [");
   bool first = true;
   for (const animgc::ChunkSummary& c : file.Chunks)
   {
-    if (c.Type == animgc::chunk::PcaGeometry || c.Type == animgc::chunk::SharedPcaGeometry)
+    if (c.Type != animgc::chunk::PcaGeometry && c.Type != animgc::chunk::SharedPcaGeometry)
     {
-      const std::uint8_t bits = together.File.File[c.Offset + 12 + (c.Type == animgc::chunk::PcaGeometry ? 0 : 4)];
-      std::printf("%s[\"%s\", %llu, %d]", first ? "" : ", ", c.Type.c_str(), static_cast<unsigned long long>(c.Size), bits);
-      first = false;
+      continue;
+    }
+    std::printf("%s[\"%s\", %llu]", first ? "" : ", ", c.Type.c_str(), static_cast<unsigned long long>(c.Size));
+    first = false;
+    if (c.Type == animgc::chunk::PcaGeometry && keyBits == 0)
+    {
+      animgc::ByteReader r(together.File.File.data() + c.Offset + 12, c.Size, "key");
+      const std::uint8_t bits = r.U8();
+      keyBits = keyCoefficientBits = bits & 0x7f;
+      if (bits & 0x80)
+      {
+        r.F64();
+        r.F64();
+        r.Take(r.U64());
+        r.U32();
+        keyCoefficientBits = r.U8();
+      }
     }
   }
-  std::printf("], \"sketch_seconds\": %.3f}\n", sketchSeconds);
+  std::printf("], \"key_bits\": %d, \"key_coefficient_bits\": %d", keyBits, keyCoefficientBits);
+  std::printf(", \"sketch_seconds\": %.3f}\n", sketchSeconds);
   return 0;
 }
 

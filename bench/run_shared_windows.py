@@ -29,8 +29,8 @@ parser.add_argument("--windows", default="25,50,100")
 parser.add_argument("--directions", type=int, default=0, help="the sketch's L (0: the encoder's default)")
 args = parser.parse_args()
 work = scratch_directory("animgc-shared-windows-")
-print("| sequence (frames) | W | one block: bytes, KG % | independent windows | two passes: bytes x one block, KG %, "
-      "windows sharing, key components |")
+print("| sequence (frames) | W | one block: bytes, KG %, components, bits | independent windows | two passes: bytes x one "
+      "block, KG %, windows sharing, key components, key bits (coefficients') |")
 print("|---|---|---|---|---|")
 for name in args.sequences:
     pvd = os.path.join(args.data, name, name + ".pvd")
@@ -50,7 +50,7 @@ for name in args.sequences:
             command.append(str(args.directions))
         d = json.loads(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
         one, two = d["one_block_bytes"], d["two_passes"]
-        print("| %s (%d) | %d | %d, %.3f | %.2fx (%.3f) | %.3fx, %.3f, %d of %d, %d |" % (
-            name, len(times), w, one, d["one_block_kg"], d["independent_bytes"] / one, d["independent_kg"],
-            two["bytes"] / one, two["kg"], two["sharing_windows"], d["windows"] - 1, two["key_components"]),
-            flush=True)
+        print("| %s (%d) | %d | %d, %.3f, %d, %d | %.2fx (%.3f) | %.3fx, %.3f, %d of %d, %d, %d (%d) |" % (
+            name, len(times), w, one, d["one_block_kg"], d["one_block_components"], d["one_block_bits"],
+            d["independent_bytes"] / one, d["independent_kg"], two["bytes"] / one, two["kg"], two["sharing_windows"],
+            d["windows"] - 1, two["key_components"], d["key_bits"], d["key_coefficient_bits"]), flush=True)

@@ -32,6 +32,10 @@ constexpr double WindowBytesPerFrameBytes = 7.0;
 /// The machine's physical memory in bytes (0 when it cannot be told).
 std::uint64_t PhysicalMemoryBytes();
 
+/// The bytes a writer may take: MemoryBudget, else half the machine's
+/// memory (0 when neither can be told).
+double BudgetBytes(const WindowSettings& settings);
+
 /// The frames of the next window of a block whose frames take
 /// bytesPerFrame each, remainingFrames of the sequence left: FramesPerWindow
 /// when set, else the most frames the budget holds (at least 1); never more

@@ -373,3 +373,58 @@ TEST(SharedCoefficients, AKeyCodesItsCoefficientsAtTheirOwnBits)
     EXPECT_THROW(DecodePcaGeometry(r, 40, 10), FormatError) << int(bad);
   }
 }
+
+TEST(SharedCoefficients, TheSketchTakesAQuarterOfTheWritersBudgetAtMost)
+{
+  // 1,200 points within 1 MiB: the sketch's peak, 5 doubles a point and
+  // direction, may take 256 KiB, so 5 directions (240,000 bytes), not 6.
+  Sequence whole;
+  const std::vector<Sequence> windows = SheetWindows(40, 30, 60, 20, &whole);
+  CoefficientSketch sketch(CoefficientSketch::DefaultDirections, 1024.0 * 1024.0);
+  for (const Sequence& w : windows)
+  {
+    sketch.Add(w);
+  }
+  const std::shared_ptr<const SequenceDirections> d = sketch.Directions();
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->Columns.cols(), 5);
+  // Fewer directions than the target needs: the file still meets it.
+  RateTarget target;
+  target.KGError = 0.5;
+  BlockStreamEncoder stream({}, target);
+  stream.ShareCoefficients(d);
+  for (const Sequence& w : windows)
+  {
+    stream.Add(w);
+  }
+  const CompressedFile file = CompressedFile::FromBytes(stream.Finish().File.File);
+  EXPECT_LE(KGError(test::WavingSheet(40, 30, 60), AllFrames(file)), 0.5);
+  // No budget: the default directions (as many as the motion has, at most).
+  CoefficientSketch unbounded;
+  for (const Sequence& w : windows)
+  {
+    unbounded.Add(w);
+  }
+  EXPECT_GT(unbounded.Directions()->Columns.cols(), 5);
+  // Directions of another motion (rank 5: its own residual is nothing):
+  // the key cannot meet the target on its window, so no window shares them.
+  const Eigen::MatrixXd other = RandomMatrix(1200, 5, 12) * RandomMatrix(5, 60, 13);
+  CoefficientSketch elsewhere;
+  for (int first = 0; first < 20; first += 10)
+  {
+    Sequence w;
+    w.NumberOfPoints = 1200;
+    w.Trajectories = Eigen::MatrixXd(other.middleCols(3 * first, 30));
+    w.Times.assign(10, 0.0);
+    elsewhere.Add(w);
+  }
+  BlockStreamEncoder misled({}, target);
+  misled.ShareCoefficients(elsewhere.Directions());
+  for (const Sequence& w : windows)
+  {
+    misled.Add(w);
+  }
+  const CompressedFile alone = CompressedFile::FromBytes(misled.Finish().File.File);
+  EXPECT_EQ(CountChunks(alone, chunk::SharedPcaGeometry), 0u);
+  EXPECT_LE(KGError(test::WavingSheet(40, 30, 60), AllFrames(alone)), 0.5);
+}

@@ -174,6 +174,16 @@ int main(int argc, char* argv[])
         stream.Add(w);
       }
       Write(dir, "shared-coefficients", stream.Finish().File.File);
+      // At a KG target: the key's coefficients at bits of their own (GPCA's flag, 1.9).
+      RateTarget target;
+      target.KGError = 2.0;
+      BlockStreamEncoder toTarget(pca, target);
+      toTarget.ShareCoefficients(sketch.Directions());
+      for (const Sequence& w : cut)
+      {
+        toTarget.Add(w);
+      }
+      Write(dir, "shared-coefficients-kg", toTarget.Finish().File.File);
     }
     // A dataset tree (TREE): a named leaf with an absent array and field data, an empty block.
     BlockSequenceBuilder treeBuilder(5);

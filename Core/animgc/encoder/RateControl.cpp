@@ -484,10 +484,21 @@ void BlockStreamEncoder::ShareCoefficients(std::shared_ptr<const SequenceDirecti
     if (Target.KGError > 0.0)
     {
       Budget = std::make_shared<SharedErrorBudget>(directions, Target.KGError, fewest);
+      if (!Budget->Feasible())
+      {
+        Budget.reset();
+        return; // too few directions sketched for the target: windows on their own
+      }
     }
     KeyWith = KeyColumns{ std::move(directions), fewest };
   }
   Key.reset();
+}
+
+namespace
+{
+/// The KG target (percent) of a window that may leave nothing.
+constexpr double MinimumSharedKG = 1e-9;
 }
 
 RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCells, const ProgressCallback& progress)
@@ -505,7 +516,8 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     RateTarget t = Target;
     if (Budget && spread > 0.0)
     {
-      t.KGError = 100.0 * std::sqrt(std::max(allowed, 0.0) / spread);
+      // Nothing left still asks for the best the block can do, not for no target.
+      t.KGError = std::max(100.0 * std::sqrt(std::max(allowed, 0.0) / spread), MinimumSharedKG);
     }
     return t;
   };
@@ -524,7 +536,7 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   {
     if (Budget)
     {
-      Budget->Spend(frames, r.Errors.SquaredError, residual);
+      Budget->Spend(frames, spread, r.Errors.SquaredError, residual);
     }
     return r;
   };
@@ -560,11 +572,18 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   }
   if (!shares || Key)
   {
-    return spent(EncodeToTarget(block, Options, targetOf(Budget ? Budget->Allowed(frames, 0.0) : 0.0), forward), 0.0);
+    return spent(EncodeToTarget(block, Options, targetOf(Budget ? Budget->OnItsOwn(spread) : 0.0), forward), 0.0);
   }
   Options.KeyCoefficients = KeyWith;
   RateOutcome r = EncodeToTarget(block, Options, Target, forward);
   Options.KeyCoefficients.reset();
+  if (!r.Met)
+  {
+    // The directions cannot meet the target on the key's own window: none shares them.
+    KeyWith.reset();
+    Budget.reset();
+    return EncodeToTarget(block, Options, Target, forward);
+  }
   // The coefficients as a reader decodes them, for the windows after it.
   CompressedSequence decoded = CompressedSequence::FromBytes(r.File.File);
   const bool coded = std::any_of(decoded.Chunks.begin(), decoded.Chunks.end(),

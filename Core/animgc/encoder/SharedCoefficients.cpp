@@ -12,8 +12,9 @@
 namespace animgc
 {
 
-CoefficientSketch::CoefficientSketch(Eigen::Index directions)
+CoefficientSketch::CoefficientSketch(Eigen::Index directions, double budgetBytes)
   : Resolved(directions)
+  , BudgetBytes(budgetBytes)
 {
   if (directions < 1)
   {
@@ -34,6 +35,7 @@ void CoefficientSketch::Add(const Sequence& window)
     Cells = cells;
     if (Points > 0)
     {
+      Resolved = DirectionsWithin(Resolved, Points, BudgetBytes);
       Sketch.emplace(Points, Resolved);
     }
   }
@@ -51,6 +53,17 @@ void CoefficientSketch::Add(const Sequence& window)
   Frames += window.NumberOfFrames();
   window.Trajectories.Visit([&](const auto& b)
     { Sketch->Append(b.template cast<double>().rowwise() - ColumnMeans(b)); });
+}
+
+Eigen::Index CoefficientSketch::DirectionsWithin(Eigen::Index directions, std::int64_t points, double budgetBytes)
+{
+  if (!(budgetBytes > 0.0) || points < 1)
+  {
+    return directions;
+  }
+  const double bytesPerDirection = DoublesPerPointAndDirection * sizeof(double) * static_cast<double>(points);
+  const double fits = std::floor(ShareOfBudget * budgetBytes / bytesPerDirection);
+  return std::max<Eigen::Index>(1, std::min<double>(static_cast<double>(directions), fits));
 }
 
 std::shared_ptr<const SequenceDirections> CoefficientSketch::Directions() const
@@ -174,9 +187,21 @@ double SharedErrorBudget::Allowed(std::int64_t frames, double residual) const
   return residual + (most - residual) * static_cast<double>(frames) / static_cast<double>(left);
 }
 
-void SharedErrorBudget::Spend(std::int64_t frames, double squaredError, double residual)
+bool SharedErrorBudget::Feasible() const
+{
+  return Estimated <= TruncationShareOfTarget * Total;
+}
+
+double SharedErrorBudget::OnItsOwn(double spread) const
+{
+  const double left = Directions->SequenceEnergy - SpreadSpent;
+  return left > spread ? (Total - Spent) * spread / left : Total - Spent;
+}
+
+void SharedErrorBudget::Spend(std::int64_t frames, double spread, double squaredError, double residual)
 {
   FramesSpent += frames;
+  SpreadSpent += spread;
   Spent += squaredError;
   ResidualSpent += residual;
 }

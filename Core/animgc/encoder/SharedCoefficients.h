@@ -27,7 +27,17 @@ public:
   /// columns than one block keeps, or fell back to their own (BENCHMARKS
   /// "Windows sharing the first window's coefficients").
   static constexpr Eigen::Index DefaultDirections = 128;
-  explicit CoefficientSketch(Eigen::Index directions = DefaultDirections);
+  /// Doubles per point and direction at the sketch's peak (Directions():
+  /// its 2L columns, their 2L leading vectors, the L handed on).
+  static constexpr double DoublesPerPointAndDirection = 5.0;
+  /// Of a writer's memory budget, the share the sketch may take (the
+  /// windows of the second pass hold the L directions besides theirs).
+  static constexpr double ShareOfBudget = 0.25;
+  /// budgetBytes > 0: fewer directions when the first window's points
+  /// would make the sketch take more than ShareOfBudget of it.
+  explicit CoefficientSketch(Eigen::Index directions = DefaultDirections, double budgetBytes = 0.0);
+  /// The directions a sketch of this many points resolves within budgetBytes (at least 1).
+  static Eigen::Index DirectionsWithin(Eigen::Index directions, std::int64_t points, double budgetBytes);
   /// A window of the sequence: its columns centred frame by frame.
   void Add(const Sequence& window);
   /// The whole sequence's directions, or null when its windows cannot
@@ -37,6 +47,7 @@ public:
 
 private:
   Eigen::Index Resolved;
+  double BudgetBytes = 0.0;
   std::optional<FrequentDirections> Sketch;
   std::int64_t Points = -1;
   std::uint64_t Cells = 0; // CellsDigest of the first window's
@@ -96,14 +107,21 @@ public:
   double Allowed(std::int64_t frames, double residual) const;
   /// The most it may leave: all but the later windows' residuals.
   double MostAllowed(double residual) const;
+  /// Whether the key's directions leave the quantization anything: their
+  /// estimated residual is within TruncationShareOfTarget of the target.
+  bool Feasible() const;
+  /// The squared error a window of this spread coded on its own (not
+  /// sharing) may leave: its spread's share of what is left.
+  double OnItsOwn(double spread) const;
   /// The next window was coded with this error and residual.
-  void Spend(std::int64_t frames, double squaredError, double residual);
+  void Spend(std::int64_t frames, double spread, double squaredError, double residual);
 
 private:
   std::shared_ptr<const SequenceDirections> Directions;
   double Total = 0.0;     // the whole sequence's allowed squared error
   double Estimated = 0.0; // EstimatedResidual of the key's columns
   double Spent = 0.0;
+  double SpreadSpent = 0.0;
   double ResidualSpent = 0.0;
   std::int64_t FramesSpent = 0;
 };
