@@ -28,6 +28,7 @@
 #include "animgc/file/SideChunks.h"
 #include "animgc/metrics/Distortion.h"
 #include "animgc/metrics/KGError.h"
+#include "animgc/methods/PcaCodec.h"
 #include "animgc/analysis/Segmentation.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/format/FileHeader.h"
@@ -718,6 +719,77 @@ int SharedWindows(const char* trajectoriesPath, const char* trianglesPath, std::
   return 0;
 }
 
+/// One block's PCA as GPCA codes it (the model quantized first, the
+/// coefficients fitted to it, one bits for both) against a block coded as
+/// a key is (the coefficients quantized first at bits of their own, the
+/// mean and eigen-trajectories fitted to them), without prediction: the
+/// smallest payload of each within the KG target over a grid of rates.
+int OwnCoefficientBits(const char* trajectoriesPath, double kg)
+{
+  const Eigen::MatrixXd b = bench::ReadTrajectories(trajectoriesPath);
+  const animgc::PrincipalTrajectories spectrum = animgc::PcaSpectrum(b);
+  const auto measured = [&](const animgc::PcaGeometry& g) { return animgc::KGError(b, g.Trajectories()); };
+  const Eigen::Index most = std::min<Eigen::Index>(spectrum.Basis.cols(), 160);
+  std::size_t plain = SIZE_MAX;
+  int plainComponents = 0, plainBits = 0;
+  for (int c = 4; c <= most; c += 4)
+  {
+    for (int bits = 6; bits <= 16; ++bits)
+    {
+      animgc::Rate rate;
+      rate.Components = c;
+      rate.QuantizationBits = bits;
+      animgc::PcaGeometry g;
+      const std::size_t bytes = animgc::EncodePcaGeometry(b, rate, {}, &spectrum, {}, &g).Payload.size();
+      if (measured(g) <= kg)
+      {
+        if (bytes < plain)
+        {
+          plain = bytes;
+          plainComponents = c;
+          plainBits = bits;
+        }
+        break; // more bits: a larger payload
+      }
+    }
+  }
+  // The coefficients of the block's own principal trajectories, around its mean.
+  const Eigen::MatrixXd coefficients = (b.rowwise() - b.colwise().mean()) * spectrum.Basis.leftCols(most);
+  std::size_t own = SIZE_MAX;
+  int ownComponents = 0, ownBits = 0, ownCoefficientBits = 0;
+  for (int c = std::max(4, plainComponents - 12); c <= std::min<int>(most, plainComponents + 12); c += 4)
+  {
+    for (int coefficientBits = 5; coefficientBits <= plainBits; ++coefficientBits)
+    {
+      for (int bits = std::max(6, coefficientBits - 2); bits <= 16; ++bits)
+      {
+        animgc::Rate rate;
+        rate.QuantizationBits = bits;
+        animgc::PcaGeometry g;
+        const std::size_t bytes =
+          animgc::EncodePcaKeyGeometry(b, coefficients.leftCols(c), rate, coefficientBits, {}, &g).Payload.size();
+        if (measured(g) <= kg)
+        {
+          if (bytes < own)
+          {
+            own = bytes;
+            ownComponents = c;
+            ownBits = bits;
+            ownCoefficientBits = coefficientBits;
+          }
+          break;
+        }
+      }
+    }
+  }
+  std::printf("{\"kg\": %.3f, \"one_bits\": {\"bytes\": %zu, \"components\": %d, \"bits\": %d}, "
+              "\"own_coefficient_bits\": {\"bytes\": %zu, \"components\": %d, \"bits\": %d, \"coefficient_bits\": %d}, "
+              "\"ratio\": %.3f}\n",
+    kg, plain, plainComponents, plainBits, own, ownComponents, ownBits, ownCoefficientBits,
+    static_cast<double>(own) / static_cast<double>(plain));
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   try
@@ -786,6 +858,10 @@ int main(int argc, char* argv[])
     {
       return SheetCellsCoding(std::stoll(argv[2]));
     }
+    if (argc == 4 && std::string(argv[1]) == "own-coefficient-bits")
+    {
+      return OwnCoefficientBits(argv[2], std::stod(argv[3]));
+    }
     if (argc >= 6 && argc <= 8 && std::string(argv[1]) == "shared-windows")
     {
       return SharedWindows(argv[2], argv[3], std::stoll(argv[4]), std::stod(argv[5]), argc > 6 ? std::stoi(argv[6]) : 1,
@@ -804,6 +880,7 @@ int main(int argc, char* argv[])
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
                "       animgc_bench shared-windows TRAJECTORIES.f64 TRIANGLES.i64 FRAMES_PER_WINDOW KG [METHOD [DIRECTIONS]]\n"
+               "       animgc_bench own-coefficient-bits TRAJECTORIES.f64 KG\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
                "       animgc_bench sheet-cells SIDE\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
