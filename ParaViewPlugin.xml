@@ -315,13 +315,13 @@
         <Documentation>
           PCA with windows (FramesPerWindow or MemoryBudget cut the sequence):
           the writer reads the time steps twice. The first sweep sketches the
-          whole sequence's motion (a Frequent Directions sketch, about 2 KiB
-          per point); in the second the first window codes those directions
-          as its coefficients and every later window of the same mesh codes
-          only its mean and eigen-trajectories against them, so the file is
-          close to one block's (2-16 % larger on the reference animations
-          at TargetKGError 0.5, where independent windows cost 1.4-3.6 times
-          one block). With TargetKGError or no target, in a serial write; a
+          whole sequence's motion (a Frequent Directions sketch, up to 5 KiB
+          per point at its peak, at most a quarter of MemoryBudget); in the
+          second the first window codes those directions as its coefficients
+          and every later window of the same mesh codes only its mean and
+          eigen-trajectories against them, so the file is about one block's
+          (0.79-1.03 times on the reference animations at TargetKGError 0.5,
+          where independent windows cost 1.4-3.6 times one block). With TargetKGError or no target, in a serial write; a
           bit-rate target, MaxVertexError, other methods, a parallel write and
           the compression filter code the windows on their own. Off by
           default: the input is read once.

@@ -608,7 +608,7 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   const Eigen::MatrixXd columns = KeyWith->Directions->Columns.leftCols(Key->Coefficients.cols());
   const int coefficientBits = Budget->KeyCoefficientBits(
     columns, r.QuantizationBits, frames, r.Errors.SquaredError - residualOf(Key->Coefficients));
-  if (coefficientBits < r.QuantizationBits)
+  if (columns.cols() > 0 && coefficientBits < r.QuantizationBits)
   {
     KeyColumns own = *KeyWith;
     own.Fewest = columns.cols();

@@ -140,10 +140,12 @@ public:
   BlockStreamEncoder(const EncoderOptions& options, const RateTarget& target);
   /// Two passes (SharedCoefficients.h), PCA with a KG target or none:
   /// directions, the sketch of the windows to come (CoefficientSketch), are
-  /// coded as the coefficients of the first of them (at least the
-  /// FewestColumnsFor the target), and each later window of the same mesh
-  /// codes only its mean and eigen-trajectories against them (GPCS),
-  /// unless it cannot meet the target so: then it is coded on its own.
+  /// coded as the coefficients of the first of them (the FewestColumnsFor
+  /// the target, at the bits SharedErrorBudget::KeyCoefficientBits
+  /// chooses), and each later window of the same mesh codes only its mean
+  /// and eigen-trajectories against them (GPCS), at the share of the
+  /// target SharedErrorBudget gives it, unless it cannot meet the target
+  /// so: then it is coded on its own.
   void ShareCoefficients(std::shared_ptr<const SequenceDirections> directions);
   /// progress: of this block's encode.
   void Add(const Sequence& block, const ProgressCallback& progress = {});

@@ -87,8 +87,9 @@ private:
 };
 
 /// A key block: its coefficients are the leading of the whole sequence's
-/// directions, at least the FewestColumns, more where the energy threshold
-/// asks for them; the mean and eigen-trajectories fit them.
+/// directions, the Fewest a KG target needs (without one, as many as the
+/// energy threshold asks for), at the key's own coefficient bits when
+/// given; the mean and eigen-trajectories fit them.
 class KeyPca final : public OneClusterAnalysis
 {
 public:
