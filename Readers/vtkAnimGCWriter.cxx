@@ -202,11 +202,11 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     in.Sweep.EndDetour(request); // the neighbouring step of a retry: not this sweep's frame
     return 1;
   }
+  // A sequence coded window by window is encoded during the sweep.
+  const double first = in.SecondSweep ? SketchProgressShare : 0.0;
+  const auto progress = [this, first](double share) { this->UpdateProgress(first + (0.95 - first) * share); };
   if (in.Sweep.Index() == 0 && !in.Sweep.Retried())
   {
-    // A sequence coded window by window is encoded during the sweep.
-    const double first = in.SecondSweep ? SketchProgressShare : 0.0;
-    const auto progress = [this, first](double share) { this->UpdateProgress(first + (0.95 - first) * share); };
     if (parallel)
     {
       in.Comm.emplace(controller);
@@ -241,6 +241,13 @@ int vtkAnimGCWriter::RequestData(vtkInformation* request, vtkInformationVector**
     }
     in.EmptySteps.push_back(empty);
     in.Frames.Add(frame, in.Sweep.Time(), in.Excluded);
+    if (in.Sketching && !in.Frames.Streaming())
+    {
+      // The first step's window holds every step: no window to share with, one sweep.
+      in.Sketching = false;
+      in.Frames.Start(static_cast<std::int64_t>(steps), this->Settings, false, progress);
+      in.Frames.Add(frame, in.Sweep.Time(), in.Excluded);
+    }
   }
   catch (const std::exception& e)
   {

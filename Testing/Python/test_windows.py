@@ -6,6 +6,7 @@ resolved over the frames up to each window's end, so it is recomputed here
 from that range), the same bytes from the command line, and as many windows as the
 budget allows; an animation's vertices stay within MaxVertexError in every
 window, and the progress bar only moves forward."""
+import builtins
 import os
 import subprocess
 import unittest
@@ -62,6 +63,32 @@ class Windows(unittest.TestCase):
         simple.SaveData(one, proxy=source)
         self.assertEqual(window_lengths(one), [frames])
         print("plate: %d bytes in windows of 40 frames, %d in one block" % (os.path.getsize(agc), os.path.getsize(one)))
+
+    def test_sharing_a_sequence_one_window_holds_reads_it_once(self):
+        # ShareCoefficients where the budget holds the whole cow: no window
+        # to share with, so the writer sweeps the steps once (counted by a
+        # filter between the reader and the writer) and writes the file it
+        # writes without ShareCoefficients; with windows it sweeps twice.
+        source = simple.OpenDataFile(animgc_test.shared_data("cow", "cow.pvd"))
+        steps = len(source.TimestepValues)
+        counted = simple.ProgrammableFilter(Input=source)
+        counted.CopyArrays = 0
+        counted.Script = ("import builtins\nbuiltins.animgc_test_executions += 1\n"
+                          "self.GetOutputDataObject(0).ShallowCopy(self.GetInputDataObject(0, 0))")
+
+        def executions(output, **properties):
+            builtins.animgc_test_executions = 0
+            animgc.compress(counted, os.path.join(WORK, output), method="PCA", target_kg=0.5, **properties)
+            return builtins.animgc_test_executions
+
+        # One sweep, and at most the pipeline's update before it.
+        self.assertLessEqual(executions("cow-fits-sharing.agc", ShareCoefficients=1), steps + 1)
+        self.assertLessEqual(executions("cow-fits.agc"), steps + 1)
+        with open(os.path.join(WORK, "cow-fits-sharing.agc"), "rb") as a, \
+                open(os.path.join(WORK, "cow-fits.agc"), "rb") as b:
+            self.assertEqual(a.read(), b.read())
+        self.assertGreaterEqual(executions("cow-fits-windows.agc", ShareCoefficients=1, FramesPerWindow=50), 2 * steps)
+        simple.Delete(counted)
 
     def test_windows_sharing_the_first_ones_coefficients(self):
         # ShareCoefficients: the writer sweeps the steps twice, the windows
