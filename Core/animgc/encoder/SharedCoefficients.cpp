@@ -156,11 +156,12 @@ int SharedErrorBudget::KeyCoefficientBits(
     }
     // Per component: the key's coefficients, and every frame's eigen-trajectory values.
     const double cost = points * coefficientBits + 3.0 * sequenceFrames * basisBits;
-    if (cost < cheapest)
+    if (!(cost < cheapest))
     {
-      cheapest = cost;
-      best = coefficientBits;
+      break; // each projection costs N_v L c: stop at the model's first minimum
     }
+    cheapest = cost;
+    best = coefficientBits;
   }
   return best;
 }

@@ -63,12 +63,12 @@ bool CanShareCoefficients(const EncoderOptions& options, const RateTarget& targe
 
 /// Of the truncation and the quantization, the share of a KG target's
 /// squared error the key block's directions may leave (the rest is for
-/// quantization). 0.3 and 0.7 made larger files of three of the four
-/// animations (BENCHMARKS "Windows sharing the first window's coefficients").
+/// quantization). With SharedErrorBudget's split, 0.5 and 0.6 made larger
+/// files (DECISIONS "Windows sharing the first block's coefficients").
 constexpr double TruncationShareOfTarget = 0.7;
 
-/// The residual of the whole sequence off its leading columns directions,
-/// estimated from the sketch (the lower end of what it can be).
+/// The residual of the whole sequence off its leading `columns`
+/// directions, estimated from the sketch (the lower end of what it can be).
 double EstimatedResidual(const SequenceDirections& directions, Eigen::Index columns);
 
 /// The residual of the whole sequence off these coefficients (a key's
@@ -99,7 +99,8 @@ public:
   /// eigen-trajectories; each coefficient bit fewer leaves more residual
   /// over the sequence (EstimatedResidualOff), which every window's
   /// eigen-trajectories then pay for with finer bits, a quarter of the
-  /// error a bit. bits when no fewer are worth it.
+  /// error a bit. bits when no fewer are worth it; fewer are tried until
+  /// the model's cost rises.
   int KeyCoefficientBits(const Eigen::MatrixXd& columns, int bits, std::int64_t frames, double quantization) const;
   /// The key was coded: the sequence's residual off its decoded coefficients.
   void KeyCoded(double sequenceResidual);
@@ -107,7 +108,7 @@ public:
   double Allowed(std::int64_t frames, double residual) const;
   /// The most it may leave: all but the later windows' residuals.
   double MostAllowed(double residual) const;
-  /// Whether the key's directions leave the quantization anything: their
+  /// Whether the key's directions leave the quantization its share: their
   /// estimated residual is within TruncationShareOfTarget of the target.
   bool Feasible() const;
   /// The squared error a window of this spread coded on its own (not
@@ -119,7 +120,7 @@ public:
 private:
   std::shared_ptr<const SequenceDirections> Directions;
   double Total = 0.0;     // the whole sequence's allowed squared error
-  double Estimated = 0.0; // EstimatedResidual of the key's columns
+  double Estimated = 0.0; // EstimatedResidual of the key's columns, then EstimatedResidualOff its decoded ones
   double Spent = 0.0;
   double SpreadSpent = 0.0;
   double ResidualSpent = 0.0;
