@@ -16,6 +16,7 @@
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 
 using namespace animgc;
@@ -49,22 +50,18 @@ void AppendInPieces(FrequentDirections& sketch, const Eigen::MatrixXd& a, Eigen:
   }
 }
 
-/// A sheet of nx x ny points waving over frames, cut into windows of
-/// framesPerWindow frames, as BlockSequenceBuilder marks them.
-std::vector<Sequence> SheetWindows(int nx, int ny, int frames, int framesPerWindow, Sequence* whole)
+/// The frames of b (N_v x 3 frames) cut into windows of framesPerWindow
+/// frames on these cells, as BlockSequenceBuilder marks them.
+std::vector<Sequence> CutIntoWindows(const Eigen::MatrixXd& b, const Topology& cells, int framesPerWindow)
 {
-  const Eigen::MatrixXd b = test::WavingSheet(nx, ny, frames);
-  whole->NumberOfPoints = nx * ny;
-  whole->Cells = test::GridTriangles(nx, ny);
-  whole->PointType = ScalarType::Double;
-  whole->Trajectories = b;
+  const int frames = static_cast<int>(b.cols() / 3);
   std::vector<Sequence> windows;
   for (int first = 0; first < frames; first += framesPerWindow)
   {
     const int count = std::min(framesPerWindow, frames - first);
     Sequence w;
-    w.NumberOfPoints = nx * ny;
-    w.Cells = whole->Cells;
+    w.NumberOfPoints = b.rows();
+    w.Cells = cells;
     w.PointType = ScalarType::Double;
     w.Trajectories = Eigen::MatrixXd(b.middleCols(3 * first, 3 * count));
     for (int f = first; f < first + count; ++f)
@@ -74,6 +71,19 @@ std::vector<Sequence> SheetWindows(int nx, int ny, int frames, int framesPerWind
     w.ContinuesPreviousCells = first > 0;
     windows.push_back(std::move(w));
   }
+  return windows;
+}
+
+/// A sheet of nx x ny points waving over frames, cut into windows of
+/// framesPerWindow frames.
+std::vector<Sequence> SheetWindows(int nx, int ny, int frames, int framesPerWindow, Sequence* whole)
+{
+  const Eigen::MatrixXd b = test::WavingSheet(nx, ny, frames);
+  whole->NumberOfPoints = nx * ny;
+  whole->Cells = test::GridTriangles(nx, ny);
+  whole->PointType = ScalarType::Double;
+  whole->Trajectories = b;
+  std::vector<Sequence> windows = CutIntoWindows(b, whole->Cells, framesPerWindow);
   whole->Times.clear();
   for (int f = 0; f < frames; ++f)
   {
@@ -181,8 +191,8 @@ TEST(SharedCoefficients, LaterWindowsCodeNoCoefficientsAndTheTargetHolds)
 
 namespace
 {
-/// The file with the blocks-back field of its n-th GPCS chunk replaced.
-Bytes WithBlocksBack(const Bytes& file, std::size_t n, std::uint32_t back)
+/// The file with the payload of its n-th GPCS chunk edited.
+Bytes WithSharedPayload(const Bytes& file, std::size_t n, const std::function<void(Bytes&)>& edit)
 {
   ContainerWriter rewritten;
   std::size_t seen = 0;
@@ -191,14 +201,23 @@ Bytes WithBlocksBack(const Bytes& file, std::size_t n, std::uint32_t back)
     Bytes payload(c.Payload, c.Payload + c.Size);
     if (c.Type == chunk::SharedPcaGeometry && seen++ == n)
     {
-      for (int i = 0; i < 4; ++i)
-      {
-        payload[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(back >> (8 * i));
-      }
+      edit(payload);
     }
     rewritten.Add(c.Type.c_str(), payload);
   }
   return rewritten.Finish();
+}
+
+/// The file with the blocks-back field of its n-th GPCS chunk replaced.
+Bytes WithBlocksBack(const Bytes& file, std::size_t n, std::uint32_t back)
+{
+  return WithSharedPayload(file, n, [back](Bytes& payload)
+    {
+      for (int i = 0; i < 4; ++i)
+      {
+        payload[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(back >> (8 * i));
+      }
+    });
 }
 
 void ExpectRefused(const Bytes& file, const std::string& words)
@@ -272,6 +291,8 @@ TEST(SharedCoefficients, ABlockTakesTheCoefficientsOfAnEarlierKeyBlockOnly)
   }
   // (Read whole, block 1's two geometry chunks fail first, however they do.)
   ExpectRefused(both.Finish(), "");
+  // GPCA's own-coefficient-bits flag has no place in a GPCS's bits byte.
+  ExpectRefused(WithSharedPayload(file, 0, [](Bytes& payload) { payload[4] |= 0x80; }), "quantization bits");
   // One window alone: nothing to share, no sketch directions.
   CoefficientSketch one;
   one.Add(windows.front());
@@ -300,17 +321,11 @@ TEST(SharedCoefficients, AnExactSketchEstimatesTheWindowsResidualExactly)
   // Windows of a rank-5 motion: a sketch of 8 directions is exact (no
   // shrink), so its estimate of the residual off any coefficients is the
   // windows' own, measured window by window.
-  const Eigen::MatrixXd motion = RandomMatrix(50, 5, 8) * RandomMatrix(5, 60, 9);
-  std::vector<Sequence> windows;
+  const std::vector<Sequence> windows = CutIntoWindows(RandomMatrix(50, 5, 8) * RandomMatrix(5, 60, 9), {}, 5);
   CoefficientSketch sketch(8);
-  for (int first = 0; first < 20; first += 5)
+  for (const Sequence& w : windows)
   {
-    Sequence w;
-    w.NumberOfPoints = 50;
-    w.Trajectories = Eigen::MatrixXd(motion.middleCols(3 * first, 15));
-    w.Times.assign(5, 0.0);
     sketch.Add(w);
-    windows.push_back(std::move(w));
   }
   const std::shared_ptr<const SequenceDirections> d = sketch.Directions();
   ASSERT_NE(d, nullptr);
@@ -408,14 +423,9 @@ TEST(SharedCoefficients, TheSketchTakesAQuarterOfTheWritersBudgetAtMost)
   EXPECT_GT(unbounded.Directions()->Columns.cols(), 5);
   // Directions of another motion (rank 5: its own residual is nothing):
   // the key cannot meet the target on its window, so no window shares them.
-  const Eigen::MatrixXd other = RandomMatrix(1200, 5, 12) * RandomMatrix(5, 60, 13);
   CoefficientSketch elsewhere;
-  for (int first = 0; first < 20; first += 10)
+  for (const Sequence& w : CutIntoWindows(RandomMatrix(1200, 5, 12) * RandomMatrix(5, 60, 13), {}, 10))
   {
-    Sequence w;
-    w.NumberOfPoints = 1200;
-    w.Trajectories = Eigen::MatrixXd(other.middleCols(3 * first, 30));
-    w.Times.assign(10, 0.0);
     elsewhere.Add(w);
   }
   BlockStreamEncoder misled({}, target);

@@ -510,6 +510,9 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     return EncodeToTarget(block, Options, Target, progress);
   }
   const double spread = SpreadsOf(block.Trajectories).Spread;
+  // What the block leaves off these coefficients whatever its bits.
+  const auto residualOf = [&block](const Eigen::MatrixXd& coefficients)
+  { return block.Trajectories.Visit([&](const auto& b) { return ResidualOffCoefficients(b, coefficients); }); };
   // A squared error the block may leave as its KG target.
   const auto targetOf = [&](double allowed)
   {
@@ -547,8 +550,7 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
     shared.SharedCoefficients = EarlierCoefficients{ Key, static_cast<std::uint32_t>(Files.size() - KeyIndex) };
     shared.Prediction = CoefficientPrediction::None; // no coefficients to predict
     shared.SmallerPrediction = false;
-    const double residual = Budget ? block.Trajectories.Visit(
-      [&](const auto& b) { return ResidualOffCoefficients(b, Key->Coefficients); }) : 0.0;
+    const double residual = Budget ? residualOf(Key->Coefficients) : 0.0;
     // The window's own share first, then all that the later windows'
     // residuals leave; below its residual no bits meet a target.
     std::vector<RateTarget> tries{ Target };
@@ -601,31 +603,32 @@ RateOutcome BlockStreamEncoder::EncodeSharing(const Sequence& block, bool sameCe
   {
     return spent(std::move(r), 0.0);
   }
-  const auto residualOf = [&block](const Eigen::MatrixXd& coefficients)
-  { return block.Trajectories.Visit([&](const auto& b) { return ResidualOffCoefficients(b, coefficients); }); };
   // The key's coefficients serve every window: coded at bits of their own
   // when the model says fewer than its window's make a smaller file.
+  double residual = residualOf(Key->Coefficients);
   const Eigen::MatrixXd columns = KeyWith->Directions->Columns.leftCols(Key->Coefficients.cols());
-  const int coefficientBits = Budget->KeyCoefficientBits(
-    columns, r.QuantizationBits, frames, r.Errors.SquaredError - residualOf(Key->Coefficients));
+  const int coefficientBits =
+    Budget->KeyCoefficientBits(columns, r.QuantizationBits, frames, r.Errors.SquaredError - residual);
   if (columns.cols() > 0 && coefficientBits < r.QuantizationBits)
   {
     KeyColumns own = *KeyWith;
     own.Fewest = columns.cols();
     own.CoefficientBits = coefficientBits;
     Options.KeyCoefficients = own;
-    const double residual = residualOf(QuantizedCoefficients(columns, coefficientBits));
-    RateOutcome coarser = EncodeToTarget(block, Options, targetOf(Budget->Allowed(frames, residual)), forward);
+    // The coefficients as the key codes them at those bits, as a reader decodes them.
+    const double coarserResidual = residualOf(QuantizedCoefficients(columns, coefficientBits));
+    RateOutcome coarser = EncodeToTarget(block, Options, targetOf(Budget->Allowed(frames, coarserResidual)), forward);
     Options.KeyCoefficients.reset();
     if (coarser.Met)
     {
       r = std::move(coarser);
+      residual = coarserResidual;
       Key = std::make_shared<const PcaGeometry>(
         std::move(CompressedSequence::FromBytes(r.File.File).Geometry.Clusters.front()));
     }
   }
   Budget->KeyCoded(EstimatedResidualOff(*KeyWith->Directions, Key->Coefficients));
-  return spent(std::move(r), residualOf(Key->Coefficients));
+  return spent(std::move(r), residual);
 }
 
 RateOutcome BlockStreamEncoder::Finish()

@@ -475,12 +475,10 @@ PcaGeometry DecodePcaSharedGeometry(ByteReader& in, Eigen::Index numberOfPoints,
   const GeometryPrediction& prediction, const PcaGeometry& key)
 {
   const LevelCoding inTime{ nullptr, prediction.InTime };
-  const std::uint8_t bitsByte = in.U8();
-  const int bits = CheckedBits(in, bitsByte & ~OwnCoefficientBits);
+  const int bits = DecodeBits(in);
   PcaGeometry g;
   g.Mean = DecodeColumns(in, 3 * numberOfFrames, 1, bits, "mean trajectory", inTime).transpose();
   const std::uint32_t c = in.U32();
-  const int coefficientBits = (bitsByte & OwnCoefficientBits) != 0 ? DecodeBits(in) : bits;
   if (key.NumberOfPoints() != numberOfPoints || c > key.Coefficients.cols() || c > in.Remaining() / 16)
   {
     in.Fail(std::to_string(c) + " components of a key block of " + std::to_string(key.Coefficients.cols()) +
