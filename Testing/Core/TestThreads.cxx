@@ -166,3 +166,58 @@ TEST(Threads, ALargeFrameIsTheSameBitsOnEveryCore)
   }
   EXPECT_LT(largest, 1e-12);
 }
+
+TEST(Threads, AFrameOfClustersIsSharedOutByPiecesOfEveryCluster)
+{
+  // Clusters below two pieces each still share a frame out; each point is
+  // its own cluster's frame at its place, and float rounding in the pieces
+  // is RoundToPointType's (a GCC 12 vectorization once dropped it for x, y).
+  ClusteredGeometry g;
+  const Eigen::Index frames = 3;
+  g.NumberOfFrames = frames;
+  const std::vector<Eigen::Index> sizes = { 20000, 9000, 1 };
+  for (std::size_t j = 0; j < sizes.size(); ++j)
+  {
+    PcaGeometry c;
+    c.Mean = Eigen::RowVectorXd::LinSpaced(3 * frames, 0.1 * double(j + 1), 0.7);
+    c.Basis = Eigen::MatrixXd::Random(3 * frames, static_cast<Eigen::Index>(j) + 2);
+    c.Coefficients = Eigen::MatrixXd::Random(sizes[j], c.Basis.cols());
+    g.Clusters.push_back(c);
+    g.Members.emplace_back();
+    g.NumberOfPoints += sizes[j];
+  }
+  // Members interleaved: point p is in cluster p % 3 while that one has room.
+  for (Eigen::Index p = 0, j = 0; p < g.NumberOfPoints; ++j)
+  {
+    auto& members = g.Members[static_cast<std::size_t>(j % 3)];
+    if (static_cast<Eigen::Index>(members.size()) < sizes[static_cast<std::size_t>(j % 3)])
+    {
+      members.push_back(p++);
+    }
+  }
+  std::vector<double> expected(static_cast<std::size_t>(3 * g.NumberOfPoints));
+  for (std::size_t j = 0; j < sizes.size(); ++j)
+  {
+    std::vector<double> own(static_cast<std::size_t>(3 * sizes[j]));
+    g.Clusters[j].FramePoints(2, own.data());
+    for (std::size_t i = 0; i < g.Members[j].size(); ++i)
+    {
+      std::copy_n(own.data() + 3 * i, 3, expected.data() + 3 * g.Members[j][i]);
+    }
+  }
+  for (const bool roundToFloat : { false, true })
+  {
+    std::vector<double> reference = expected;
+    if (roundToFloat)
+    {
+      RoundToPointType(ScalarType::Float, reference.data(), static_cast<std::int64_t>(reference.size()));
+    }
+    for (const int threads : { 1, 2 })
+    {
+      const ScopedThreads scope(threads);
+      std::vector<double> decoded(expected.size(), std::nan(""));
+      g.FramePoints(2, decoded.data(), roundToFloat);
+      EXPECT_EQ(decoded, reference) << threads << " threads, rounded " << roundToFloat;
+    }
+  }
+}

@@ -730,16 +730,21 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
     FramePoints(f, all, xyz);
     return;
   }
+  // Without corrections to add first, the geometry's pieces round as they write.
+  const bool roundedInPieces = !Reference && Corrections.Count() == 0 && Header.PointType == ScalarType::Float;
   if (Reference)
   {
     ReferencePoints(f, nullptr, xyz);
   }
   else
   {
-    Geometry.FramePoints(f, xyz);
+    Geometry.FramePoints(f, xyz, roundedInPieces);
   }
   Corrections.Apply(f, xyz);
-  RoundToPointType(Header.PointType, xyz, 3 * Header.NumberOfPoints);
+  if (!roundedInPieces)
+  {
+    RoundToPointType(Header.PointType, xyz, 3 * Header.NumberOfPoints);
+  }
 }
 
 void RoundToPointType(ScalarType type, double* xyz, std::int64_t count)

@@ -717,15 +717,30 @@ ClusteredGeometry ClusteredGeometry::FromPca(PcaGeometry pca)
   return g;
 }
 
-void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz) const
+void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz, bool roundToFloat) const
 {
+  // Every cluster's pieces in one loop: a cluster alone is often too small
+  // to share out, the frame is not (the clusters write disjoint points).
+  struct Piece
+  {
+    std::size_t Cluster;
+    Eigen::Index First, Count;
+  };
+  std::vector<Piece> pieces;
   for (std::size_t j = 0; j < Clusters.size(); ++j)
   {
-    if (!Members[j].empty())
+    const auto n = static_cast<Eigen::Index>(Members[j].size());
+    for (Eigen::Index first = 0; first < n; first += PcaGeometry::PiecePoints)
     {
-      Clusters[j].FramePoints(f, xyz, Members[j].data());
+      pieces.push_back({ j, first, std::min(PcaGeometry::PiecePoints, n - first) });
     }
   }
+  const ScopedThreads threads(pieces.size() >= 2 ? DecoderThreads() : 1);
+  ForEachPiece(static_cast<std::int64_t>(pieces.size()), [&](std::int64_t p) {
+    const Piece& piece = pieces[static_cast<std::size_t>(p)];
+    Clusters[piece.Cluster].FramePointsOf(
+      f, piece.First, piece.Count, xyz, Members[piece.Cluster].data(), roundToFloat);
+  });
 }
 
 ClusteredGeometry ClusteredGeometry::Restricted(const std::vector<std::int64_t>& points) const

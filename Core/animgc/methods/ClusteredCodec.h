@@ -108,7 +108,8 @@ struct ClusteredGeometry
   Eigen::Index NumberOfFrames = 0;
 
   static ClusteredGeometry FromPca(PcaGeometry pca);
-  void FramePoints(Eigen::Index f, double* xyz) const;
+  /// roundToFloat: as PcaGeometry::FramePointsOf's.
+  void FramePoints(Eigen::Index f, double* xyz, bool roundToFloat = false) const;
   /// The geometry of the given points (ascending) alone: their coefficient
   /// rows gathered, so that a frame of them is one product per cluster.
   ClusteredGeometry Restricted(const std::vector<std::int64_t>& points) const;

@@ -19,10 +19,27 @@ namespace animgc
 namespace
 {
 /// floor(a / b) for b > 0.
-std::int64_t FloorDivide(std::int64_t a, std::int64_t b)
+inline std::int64_t FloorDivide(std::int64_t a, std::int64_t b)
 {
   const std::int64_t q = a / b;
   return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/// The mean of n terms whose sum is sum, rounded half up: floor((2 sum + n) / 2n).
+/// The usual counts by constants, which the compiler turns into products
+/// (a division is a fifth of the closed-loop decode's prediction).
+std::int64_t RoundedMean(std::int64_t sum, std::int64_t n)
+{
+  switch (n)
+  {
+    case 1: return sum;
+    case 2: return FloorDivide(2 * sum + 2, 4);
+    case 3: return FloorDivide(2 * sum + 3, 6);
+    case 4: return FloorDivide(2 * sum + 4, 8);
+    case 5: return FloorDivide(2 * sum + 5, 10);
+    case 6: return FloorDivide(2 * sum + 6, 12);
+    default: return FloorDivide(2 * sum + n, 2 * n);
+  }
 }
 
 /// The level the plan predicts at position k from the levels already known.
@@ -43,7 +60,7 @@ std::int64_t Predict(const PredictionPlan::Cluster& plan, std::size_t k, const s
   }
   // The mean, rounded half up, within the column's levels.
   const std::int64_t n = end - begin;
-  return std::clamp<std::int64_t>(FloorDivide(2 * sum + n, 2 * n), 0, maxLevel);
+  return std::clamp<std::int64_t>(RoundedMean(sum, n), 0, maxLevel);
 }
 /// The points that predict position k (at most MaxStencil): those of its
 /// parallelograms (whole terms, in the plan's order), then its other coded

@@ -141,45 +141,69 @@ void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
 
 void PcaGeometry::FramePoints(Eigen::Index f, double* xyz, const std::int64_t* destination) const
 {
+  // Large frames on every core, by pieces of points: each point's sum is
+  // the same whichever thread makes it.
+  const Eigen::Index n = NumberOfPoints();
+  const ScopedThreads threads(n >= 2 * PiecePoints ? DecoderThreads() : 1);
+  ForEachRange(n, PiecePoints, [&](std::int64_t first, std::int64_t count) {
+    FramePointsOf(f, first, count, xyz, destination);
+  });
+}
+
+void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::Index pieceSize, double* xyz,
+  const std::int64_t* destination, bool roundToFloat) const
+{
   // Points by blocks, components outermost: each step reads a column
   // segment of the coefficients and updates the block's x, y, z, a loop
   // the compiler vectorizes over the points (a general matrix product
   // would pack the N_v x c coefficients again for every frame).
   constexpr Eigen::Index BlockPoints = 256;
-  // Large frames on every core, by pieces of points: each point's sum is
-  // the same whichever thread makes it.
-  constexpr Eigen::Index PiecePoints = 1 << 16;
-  const Eigen::Index n = NumberOfPoints(), c = Basis.cols();
+  const Eigen::Index c = Basis.cols();
   const double mx = Mean[3 * f], my = Mean[3 * f + 1], mz = Mean[3 * f + 2];
-  const ScopedThreads threads(n >= 2 * PiecePoints ? DecoderThreads() : 1);
-  ForEachRange(n, PiecePoints, [&](std::int64_t pieceFirst, std::int64_t pieceSize) {
-    alignas(64) double x[BlockPoints], y[BlockPoints], z[BlockPoints];
-    for (Eigen::Index first = pieceFirst; first < pieceFirst + pieceSize; first += BlockPoints)
+  alignas(64) double x[BlockPoints], y[BlockPoints], z[BlockPoints];
+  for (Eigen::Index first = pieceFirst; first < pieceFirst + pieceSize; first += BlockPoints)
+  {
+    const Eigen::Index count = std::min(BlockPoints, pieceFirst + pieceSize - first);
+    std::fill_n(x, count, 0.0);
+    std::fill_n(y, count, 0.0);
+    std::fill_n(z, count, 0.0);
+    for (Eigen::Index k = 0; k < c; ++k)
     {
-      const Eigen::Index count = std::min(BlockPoints, pieceFirst + pieceSize - first);
-      std::fill_n(x, count, 0.0);
-      std::fill_n(y, count, 0.0);
-      std::fill_n(z, count, 0.0);
-      for (Eigen::Index k = 0; k < c; ++k)
-      {
-        const double* column = Coefficients.col(k).data() + first;
-        const double bx = Basis(3 * f, k), by = Basis(3 * f + 1, k), bz = Basis(3 * f + 2, k);
-        for (Eigen::Index v = 0; v < count; ++v)
-        {
-          x[v] += column[v] * bx;
-          y[v] += column[v] * by;
-          z[v] += column[v] * bz;
-        }
-      }
+      const double* column = Coefficients.col(k).data() + first;
+      const double bx = Basis(3 * f, k), by = Basis(3 * f + 1, k), bz = Basis(3 * f + 2, k);
       for (Eigen::Index v = 0; v < count; ++v)
       {
-        double* out = xyz + 3 * (destination ? destination[first + v] : first + v);
-        out[0] = mx + x[v];
-        out[1] = my + y[v];
-        out[2] = mz + z[v];
+        x[v] += column[v] * bx;
+        y[v] += column[v] * by;
+        z[v] += column[v] * bz;
       }
     }
-  });
+    for (Eigen::Index v = 0; v < count; ++v)
+    {
+      x[v] += mx;
+      y[v] += my;
+      z[v] += mz;
+    }
+    if (roundToFloat)
+    {
+      // In the block's own arrays: GCC 12's vectorizer dropped the rounding
+      // of x and y when it was done in the scattered writes below.
+      for (double* coordinates : { x, y, z })
+      {
+        for (Eigen::Index v = 0; v < count; ++v)
+        {
+          coordinates[v] = static_cast<float>(coordinates[v]);
+        }
+      }
+    }
+    for (Eigen::Index v = 0; v < count; ++v)
+    {
+      double* out = xyz + 3 * (destination ? destination[first + v] : first + v);
+      out[0] = x[v];
+      out[1] = y[v];
+      out[2] = z[v];
+    }
+  }
 }
 
 Eigen::MatrixXd PcaGeometry::Trajectories() const

@@ -30,6 +30,15 @@ struct PcaGeometry
   void FramePoints(Eigen::Index f, double* xyz) const;
   /// The same with point v's position at xyz + 3 * destination[v].
   void FramePoints(Eigen::Index f, double* xyz, const std::int64_t* destination) const;
+  /// Points [first, first + count) alone, on the calling thread: a piece of
+  /// a frame that several geometries (a file's clusters) share out.
+  /// roundToFloat: each coordinate rounded to float32 as it is written (a
+  /// float32 file's output, without a second pass over the frame).
+  void FramePointsOf(Eigen::Index f, Eigen::Index first, Eigen::Index count, double* xyz,
+    const std::int64_t* destination, bool roundToFloat = false) const;
+  /// Points per piece when a frame is shared out over threads: big enough
+  /// that a piece outweighs a thread's start (about 0.1 ms of products).
+  static constexpr Eigen::Index PiecePoints = 1 << 14;
   Eigen::MatrixXd Trajectories() const;
 };
 
