@@ -10,7 +10,9 @@
 #include <vtkDataArray.h>
 #include <vtkDataArrayRange.h>
 #include <vtkDataSetAttributes.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
 #include <vtkPointData.h>
@@ -26,6 +28,7 @@
 #include <numeric>
 #include <set>
 #include <tuple>
+#include <type_traits>
 
 namespace animgc
 {
@@ -489,21 +492,49 @@ vtkSmartPointer<vtkPoints> DecodedPoints(
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
   points->SetNumberOfPoints(static_cast<vtkIdType>(n));
-  for (std::size_t k = 0; k < n; ++k)
+  // Into the array's own values: a SetPoint per point was an eighth of
+  // playing back a file of 10^6 points.
+  const auto copy = [&](auto* values)
   {
-    points->SetPoint(static_cast<vtkIdType>(position ? (*position)[k] : k), &xyz[3 * k]);
+    using Value = std::remove_pointer_t<decltype(values)>;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      Value* out = values + 3 * (position ? (*position)[k] : k);
+      out[0] = static_cast<Value>(xyz[3 * k]);
+      out[1] = static_cast<Value>(xyz[3 * k + 1]);
+      out[2] = static_cast<Value>(xyz[3 * k + 2]);
+    }
+  };
+  if (auto* values = vtkArrayDownCast<vtkFloatArray>(points->GetData()))
+  {
+    copy(values->GetPointer(0));
+  }
+  else
+  {
+    copy(vtkArrayDownCast<vtkDoubleArray>(points->GetData())->GetPointer(0));
   }
   return points;
 }
 
 vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f)
 {
-  std::vector<double> xyz(static_cast<std::size_t>(3 * block.Header.NumberOfPoints));
-  if (!xyz.empty())
+  // Decoded into the points' own array, in their type.
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  points->SetNumberOfPoints(static_cast<vtkIdType>(block.Header.NumberOfPoints));
+  if (block.Header.NumberOfPoints == 0)
   {
-    block.FramePoints(f, xyz.data());
+    return points;
   }
-  return DecodedPoints(block, xyz);
+  if (auto* values = vtkArrayDownCast<vtkFloatArray>(points->GetData()))
+  {
+    block.FramePoints(f, values->GetPointer(0));
+  }
+  else
+  {
+    block.FramePoints(f, vtkArrayDownCast<vtkDoubleArray>(points->GetData())->GetPointer(0));
+  }
+  return points;
 }
 
 vtkSmartPointer<vtkPoints> LayerPoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)

@@ -271,6 +271,13 @@ TEST(RateControl, TheMeasuredGeometryIsWhatTheReaderDecodes)
           {
             reader.FramePoints(f, theirs.data());
             ASSERT_EQ(ours[static_cast<std::size_t>(f)], theirs) << "frame " << f;
+            if (type == ScalarType::Float)
+            {
+              // The float32 output (the reader's VTK points) is the same values.
+              std::vector<float> asFloat(theirs.size());
+              reader.FramePoints(f, asFloat.data());
+              ASSERT_EQ(std::vector<double>(asFloat.begin(), asFloat.end()), theirs) << "frame " << f;
+            }
           }
         }
       }
@@ -281,6 +288,27 @@ TEST(RateControl, TheMeasuredGeometryIsWhatTheReaderDecodes)
   svd.Codec = Method::SVD;
   ClusterTrials none([](const PcaGeometry&, const std::vector<std::int64_t>&) { return ErrorSummary{}; });
   EXPECT_FALSE(SequenceEncoder(s, svd).EncodeMeasured(svd.Rate, none).Errors.has_value());
+}
+
+TEST(RateControl, AFloatFramesCorrectionsComeBeforeItsRounding)
+{
+  // With vertex corrections the float32 output is the corrected doubles
+  // rounded (the order CompressedSequence::FramePoints adds them in).
+  Sequence s = Sheet(14, 12, 20);
+  s.PointType = ScalarType::Float;
+  s.Trajectories = Eigen::MatrixXf(s.Trajectories.ToDouble().cast<float>());
+  RateTarget bound;
+  bound.MaxVertexError = 2e-4;
+  const CompressedSequence reader = CompressedSequence::FromBytes(EncodeToTarget(s, {}, bound).File.File);
+  ASSERT_GT(reader.Corrections.Count(), 0);
+  std::vector<double> doubles(static_cast<std::size_t>(3 * s.NumberOfPoints));
+  std::vector<float> floats(doubles.size());
+  for (Eigen::Index f = 0; f < s.NumberOfFrames(); ++f)
+  {
+    reader.FramePoints(f, doubles.data());
+    reader.FramePoints(f, floats.data());
+    ASSERT_EQ(std::vector<double>(floats.begin(), floats.end()), doubles) << "frame " << f;
+  }
 }
 
 TEST(RateControl, ClustersReusedFromEarlierTrialsGiveTheSameFileAndErrors)

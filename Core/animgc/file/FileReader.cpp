@@ -747,6 +747,24 @@ void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
   }
 }
 
+void CompressedSequence::FramePoints(std::int64_t f, float* xyz) const
+{
+  if (Objects || Reference || Corrections.Count() != 0)
+  {
+    // Their sums are made in doubles first.
+    std::vector<double> values(static_cast<std::size_t>(3 * Header.NumberOfPoints));
+    FramePoints(f, values.data());
+    std::copy(values.begin(), values.end(), xyz);
+    return;
+  }
+  RequireGeometry(*this);
+  if (!HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
+  Geometry.FramePoints(f, xyz);
+}
+
 void RoundToPointType(ScalarType type, double* xyz, std::int64_t count)
 {
   if (type == ScalarType::Float)

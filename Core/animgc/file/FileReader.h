@@ -122,6 +122,8 @@ public:
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point
   /// type: exactly what a reader outputs.
   void FramePoints(std::int64_t f, double* xyz) const;
+  /// The same as float32 values (a float32 file's output, written once).
+  void FramePoints(std::int64_t f, float* xyz) const;
   /// The same for the given points only (ascending, in range; 3 values per
   /// point): a piece of a distributed dataset decodes its own rows.
   void FramePoints(std::int64_t f, const std::vector<std::int64_t>& points, double* xyz) const;

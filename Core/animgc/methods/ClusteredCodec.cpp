@@ -717,7 +717,10 @@ ClusteredGeometry ClusteredGeometry::FromPca(PcaGeometry pca)
   return g;
 }
 
-void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz, bool roundToFloat) const
+namespace
+{
+template <typename Coordinate>
+void FramePointsByPieces(const ClusteredGeometry& g, Eigen::Index f, Coordinate* xyz, bool roundToFloat)
 {
   // Every cluster's pieces in one loop: a cluster alone is often too small
   // to share out, the frame is not (the clusters write disjoint points).
@@ -727,9 +730,9 @@ void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz, bool roundToFlo
     Eigen::Index First, Count;
   };
   std::vector<Piece> pieces;
-  for (std::size_t j = 0; j < Clusters.size(); ++j)
+  for (std::size_t j = 0; j < g.Clusters.size(); ++j)
   {
-    const auto n = static_cast<Eigen::Index>(Members[j].size());
+    const auto n = static_cast<Eigen::Index>(g.Members[j].size());
     for (Eigen::Index first = 0; first < n; first += PcaGeometry::PiecePoints)
     {
       pieces.push_back({ j, first, std::min(PcaGeometry::PiecePoints, n - first) });
@@ -738,9 +741,20 @@ void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz, bool roundToFlo
   const ScopedThreads threads(pieces.size() >= 2 ? DecoderThreads() : 1);
   ForEachPiece(static_cast<std::int64_t>(pieces.size()), [&](std::int64_t p) {
     const Piece& piece = pieces[static_cast<std::size_t>(p)];
-    Clusters[piece.Cluster].FramePointsOf(
-      f, piece.First, piece.Count, xyz, Members[piece.Cluster].data(), roundToFloat);
+    g.Clusters[piece.Cluster].FramePointsOf(
+      f, piece.First, piece.Count, xyz, g.Members[piece.Cluster].data(), roundToFloat);
   });
+}
+} // namespace
+
+void ClusteredGeometry::FramePoints(Eigen::Index f, double* xyz, bool roundToFloat) const
+{
+  FramePointsByPieces(*this, f, xyz, roundToFloat);
+}
+
+void ClusteredGeometry::FramePoints(Eigen::Index f, float* xyz) const
+{
+  FramePointsByPieces(*this, f, xyz, true);
 }
 
 ClusteredGeometry ClusteredGeometry::Restricted(const std::vector<std::int64_t>& points) const

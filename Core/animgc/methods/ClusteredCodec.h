@@ -110,6 +110,8 @@ struct ClusteredGeometry
   static ClusteredGeometry FromPca(PcaGeometry pca);
   /// roundToFloat: as PcaGeometry::FramePointsOf's.
   void FramePoints(Eigen::Index f, double* xyz, bool roundToFloat = false) const;
+  /// The same rounded to float32 and written as such (a float32 file's output).
+  void FramePoints(Eigen::Index f, float* xyz) const;
   /// The geometry of the given points (ascending) alone: their coefficient
   /// rows gathered, so that a frame of them is one product per cluster.
   ClusteredGeometry Restricted(const std::vector<std::int64_t>& points) const;

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <type_traits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -150,7 +151,8 @@ void PcaGeometry::FramePoints(Eigen::Index f, double* xyz, const std::int64_t* d
   });
 }
 
-void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::Index pieceSize, double* xyz,
+template <typename Coordinate>
+void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::Index pieceSize, Coordinate* xyz,
   const std::int64_t* destination, bool roundToFloat) const
 {
   // Points by blocks, components outermost: each step reads a column
@@ -184,7 +186,7 @@ void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::
       y[v] += my;
       z[v] += mz;
     }
-    if (roundToFloat)
+    if (roundToFloat && std::is_same_v<Coordinate, double>)
     {
       // In the block's own arrays: GCC 12's vectorizer dropped the rounding
       // of x and y when it was done in the scattered writes below.
@@ -198,13 +200,15 @@ void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::
     }
     for (Eigen::Index v = 0; v < count; ++v)
     {
-      double* out = xyz + 3 * (destination ? destination[first + v] : first + v);
-      out[0] = x[v];
-      out[1] = y[v];
-      out[2] = z[v];
+      Coordinate* out = xyz + 3 * (destination ? destination[first + v] : first + v);
+      out[0] = static_cast<Coordinate>(x[v]);
+      out[1] = static_cast<Coordinate>(y[v]);
+      out[2] = static_cast<Coordinate>(z[v]);
     }
   }
 }
+template void PcaGeometry::FramePointsOf(Eigen::Index, Eigen::Index, Eigen::Index, double*, const std::int64_t*, bool) const;
+template void PcaGeometry::FramePointsOf(Eigen::Index, Eigen::Index, Eigen::Index, float*, const std::int64_t*, bool) const;
 
 Eigen::MatrixXd PcaGeometry::Trajectories() const
 {

@@ -33,8 +33,10 @@ struct PcaGeometry
   /// Points [first, first + count) alone, on the calling thread: a piece of
   /// a frame that several geometries (a file's clusters) share out.
   /// roundToFloat: each coordinate rounded to float32 as it is written (a
-  /// float32 file's output, without a second pass over the frame).
-  void FramePointsOf(Eigen::Index f, Eigen::Index first, Eigen::Index count, double* xyz,
+  /// float32 file's output, without a second pass over the frame); float
+  /// output (Coordinate = float) is rounded so.
+  template <typename Coordinate>
+  void FramePointsOf(Eigen::Index f, Eigen::Index first, Eigen::Index count, Coordinate* xyz,
     const std::int64_t* destination, bool roundToFloat = false) const;
   /// Points per piece when a frame is shared out over threads: big enough
   /// that a piece outweighs a thread's start (about 0.1 ms of products).
