@@ -132,7 +132,8 @@ int Metrics(const char* trajectoriesPath, const char* trianglesPath)
 }
 
 /// Opening an .agc file (parsing, decoding the levels) and decoding every
-/// frame: seconds and MB/s of float32 output, best of three runs.
+/// frame in the points' type (float32 output for a float32 file, as the
+/// reader's): seconds and MB/s of float32 output, best of three runs.
 int Decode(const char* path)
 {
   // As the reader opens a file: the first block's geometry at the open, a
@@ -149,7 +150,9 @@ int Decode(const char* path)
     open = std::min(open, Seconds(start));
     blocks = opened.Blocks.size();
     vertexFrames = opened.VertexFrames;
+    // In the points' type, as the reader decodes into its VTK points.
     std::vector<double> xyz;
+    std::vector<float> xyz32;
     double reconstruct = 0.0, blocks = 0.0;
     for (std::int64_t f = 0; f < opened.NumberOfFrames(); ++f)
     {
@@ -158,10 +161,19 @@ int Decode(const char* path)
       opened.DecodeBlock(b);
       blocks += Seconds(start);
       start = std::chrono::steady_clock::now();
-      xyz.resize(static_cast<std::size_t>(3 * opened.Blocks[b].Header.NumberOfPoints));
-      opened.Blocks[b].FramePoints(local, xyz.data());
+      const auto coordinates = static_cast<std::size_t>(3 * opened.Blocks[b].Header.NumberOfPoints);
+      if (opened.Blocks[b].Header.PointType == animgc::ScalarType::Float)
+      {
+        xyz32.resize(coordinates);
+        opened.Blocks[b].FramePoints(local, xyz32.data());
+      }
+      else
+      {
+        xyz.resize(coordinates);
+        opened.Blocks[b].FramePoints(local, xyz.data());
+      }
       reconstruct += Seconds(start);
-      checksum += xyz.empty() ? 0.0 : xyz[0];
+      checksum += coordinates == 0 ? 0.0 : xyz32.empty() ? xyz[0] : xyz32[0];
     }
     frames = std::min(frames, reconstruct);
     later = std::min(later, blocks);
