@@ -714,28 +714,30 @@ TEST(Windows, BlocksOfTheSameCellsShareOnePredictionMesh)
   EXPECT_FALSE(same);
 }
 
-TEST(Windows, AnSCpcaWindowOfTheSameMeshStartsFromThePreviousWindowsClusters)
+namespace
 {
-  // Three bands of a grid, each with its own motion; the bands trade
-  // amplitudes between the windows, so that subtractive clustering of the
-  // second window alone numbers them otherwise.
-  const int nx = 12, ny = 6, frames = 12, w = 6;
-  const auto band = [](int i) { return i / 4; };
+/// Windows of w frames of a grid of three bands of 4 columns, each with
+/// its own motion; the bands trade amplitudes from window to window, so
+/// that subtractive clustering of a later window alone numbers them otherwise.
+constexpr int BandColumns = 12, BandRows = 6;
+int BandOf(int column) { return column / 4; }
+std::vector<Sequence> BandWindows(int frames, int w)
+{
   std::vector<Sequence> windows;
   WindowSettings settings;
   settings.FramesPerWindow = w;
   BlockSequenceBuilder builder(frames, true, settings, [&](Sequence& b) { windows.push_back(std::move(b)); });
   for (int f = 0; f < frames; ++f)
   {
-    Frame g = Grid(nx, ny, 0.0);
-    const double amplitudes[2][3] = { { 3.0, 1.0, 0.3 }, { 0.3, 3.0, 1.0 } };
-    for (int j = 0; j < ny; ++j)
+    Frame g = Grid(BandColumns, BandRows, 0.0);
+    const double amplitudes[3][3] = { { 3.0, 1.0, 0.3 }, { 0.3, 3.0, 1.0 }, { 1.0, 0.3, 3.0 } };
+    for (int j = 0; j < BandRows; ++j)
     {
-      for (int i = 0; i < nx; ++i)
+      for (int i = 0; i < BandColumns; ++i)
       {
-        const int b = band(i);
-        g.Xyz[static_cast<std::size_t>(3 * (j * nx + i) + 2)] =
-          amplitudes[f / w][b] * std::sin(0.7 * f + 2.0 * b) + 0.01 * j;
+        const int b = BandOf(i);
+        g.Xyz[static_cast<std::size_t>(3 * (j * BandColumns + i) + 2)] =
+          amplitudes[(f / w) % 3][b] * std::sin(0.7 * f + 2.0 * b) + 0.01 * j;
       }
     }
     if (f > 0)
@@ -747,7 +749,16 @@ TEST(Windows, AnSCpcaWindowOfTheSameMeshStartsFromThePreviousWindowsClusters)
       builder.AddFrame(f, g.Xyz.data(), g.Points, ScalarType::Double, std::move(g.Cells), {});
     }
   }
-  ASSERT_TRUE(builder.Finish().empty());
+  EXPECT_TRUE(builder.Finish().empty());
+  return windows;
+}
+} // namespace
+
+TEST(Windows, AnSCpcaWindowOfTheSameMeshStartsFromThePreviousWindowsClusters)
+{
+  const int nx = BandColumns, ny = BandRows;
+  const auto band = BandOf;
+  const std::vector<Sequence> windows = BandWindows(12, 6);
   ASSERT_EQ(windows.size(), 2u);
   EncoderOptions options;
   options.Codec = Method::SCPCA;
@@ -779,4 +790,124 @@ TEST(Windows, AnSCpcaWindowOfTheSameMeshStartsFromThePreviousWindowsClusters)
   ASSERT_EQ(std::set<int>(own.begin(), own.end()), (std::set<int>{ 0, 1, 2 }));
   ASSERT_NE(own, first) << "the case does not tell a seeded clustering from a fresh one";
   EXPECT_EQ(numbering(file.Blocks[1].Geometry.Labels), first);
+}
+
+namespace
+{
+/// The file with the cluster labels that the given blocks' CPCA take from
+/// the block before coded in them again (as before 1.10).
+Bytes WithClusterLabelsCoded(const Bytes& file, const std::set<std::size_t>& blocks)
+{
+  ContainerWriter container;
+  Bytes coded; // the last label stream coded: its u64 size and bytes
+  std::size_t block = 0;
+  for (const Chunk& c : ParseContainer(file))
+  {
+    block += c.Type == "BLCK";
+    if (c.Type == "AEND")
+    {
+      continue;
+    }
+    Bytes payload(c.Payload, c.Payload + c.Size);
+    if (c.Type == "CPCA")
+    {
+      std::uint64_t size = 0;
+      std::memcpy(&size, payload.data() + 3, 8);
+      if (size > 0)
+      {
+        coded.assign(payload.begin() + 3, payload.begin() + 11 + static_cast<std::ptrdiff_t>(size));
+      }
+      else if (blocks.count(block) > 0)
+      {
+        Bytes whole(payload.begin(), payload.begin() + 3);
+        whole.insert(whole.end(), coded.begin(), coded.end());
+        whole.insert(whole.end(), payload.begin() + 11, payload.end());
+        payload = std::move(whole);
+      }
+    }
+    container.Add(c.Type.c_str(), payload);
+  }
+  return container.Finish();
+}
+} // namespace
+
+TEST(Windows, AWindowOfThePreviousWindowsClustersTakesItsLabels)
+{
+  const std::vector<Sequence> windows = BandWindows(18, 6);
+  ASSERT_EQ(windows.size(), 3u);
+  EncoderOptions options;
+  options.Codec = Method::SCPCA;
+  options.Clustered.Clusters = 3;
+  BlockStreamEncoder stream(options, {});
+  for (const Sequence& w : windows)
+  {
+    stream.Add(w);
+  }
+  const RateOutcome outcome = stream.Finish();
+  const Bytes& file = outcome.File.File;
+  const CompressedFile eager = CompressedFile::FromBytes(file);
+  ASSERT_EQ(eager.Blocks.size(), 3u);
+  ASSERT_EQ(eager.Blocks[1].Geometry.Labels, eager.Blocks[0].Geometry.Labels) << "the case keeps the clusters";
+  ASSERT_EQ(eager.Blocks[2].Geometry.Labels, eager.Blocks[0].Geometry.Labels);
+  std::vector<bool> takes;
+  for (const Chunk& c : ParseContainer(file))
+  {
+    if (c.Type == "CPCA")
+    {
+      takes.push_back(TakesPreviousClusterLabels(c.Reader()));
+    }
+  }
+  EXPECT_EQ(takes, (std::vector<bool>{ false, true, true }));
+  // The reference: the labels coded in every block, read as before 1.10.
+  const Bytes coded = WithClusterLabelsCoded(file, { 1, 2 });
+  const CompressedFile reference = CompressedFile::FromBytes(coded);
+  std::uint64_t labelBytes = 0;
+  std::memcpy(&labelBytes, ChunkPayload(JoinBlockFiles({ file }), "CPCA").data() + 3, 8);
+  EXPECT_EQ(coded.size(), file.size() + 2 * labelBytes);
+  EXPECT_EQ(outcome.File.GeometryBytes, eager.GeometryBytes) << "the outcome counts the bytes left out";
+  for (std::size_t b = 0; b < 3; ++b)
+  {
+    EXPECT_EQ(eager.Blocks[b].Trajectories(), reference.Blocks[b].Trajectories()) << b;
+  }
+  // Opened, a seek to the last window first: its labels from the first block.
+  const auto bytes = std::make_shared<const Bytes>(file);
+  CompressedFile lazy = CompressedFile::Open(bytes);
+  EXPECT_EQ(lazy.Blocks[2].LabelsBlock, 0);
+  lazy.DecodeBlock(2);
+  lazy.DecodeBlock(1);
+  for (std::size_t b = 0; b < 3; ++b)
+  {
+    EXPECT_EQ(lazy.Blocks[b].Trajectories(), reference.Blocks[b].Trajectories()) << b;
+  }
+  // Block 1 coding its labels again: block 2 takes block 1's, decoded alone while block 1 waits.
+  CompressedFile second = CompressedFile::Open(std::make_shared<const Bytes>(WithClusterLabelsCoded(file, { 1 })));
+  EXPECT_EQ(second.Blocks[2].LabelsBlock, 1);
+  second.DecodeBlock(2);
+  EXPECT_TRUE(second.Blocks[1].GeometryDeferred());
+  EXPECT_EQ(second.Blocks[2].Trajectories(), reference.Blocks[2].Trajectories());
+  // A first block cannot take labels; a block of other points before cannot give them.
+  const Bytes later = JoinBlockFiles({ file }); // the whole file, for its chunks
+  ContainerWriter alone;
+  std::size_t block = 0;
+  for (const Chunk& c : ParseContainer(later))
+  {
+    block += c.Type == "BLCK";
+    if (block == 1 && c.Type != "AEND")
+    {
+      alone.Add(c.Type == "BLCK" ? "HEAD" : c.Type == "TPRV" ? "TOPO" : c.Type.c_str(),
+        c.Type == "TPRV" ? ChunkPayload(file, "TOPO") : Bytes(c.Payload, c.Payload + c.Size));
+    }
+  }
+  const Bytes firstTakes = alone.Finish();
+  EXPECT_THROW(CompressedFile::FromBytes(firstTakes), FormatError);
+  EXPECT_THROW(CompressedFile::Open(std::make_shared<const Bytes>(firstTakes)), FormatError);
+  std::vector<Frame> other;
+  for (int f = 0; f < 3; ++f)
+  {
+    other.push_back(Grid(4, 4, 0.1 * f));
+  }
+  EncoderOptions small = options;
+  const CompressedSequence smaller = CompressedSequence::FromBytes(EncodeToTarget(Build(other).front(), small, {}).File.File);
+  EXPECT_THROW(CompressedSequence::FromBytes(firstTakes, &smaller), FormatError);
+  EXPECT_NO_THROW(CompressedSequence::FromBytes(firstTakes, &eager.Blocks[0]));
 }

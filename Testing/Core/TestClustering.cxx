@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
+#include <cstring>
+
 #include <map>
 #include <random>
 #include <set>
@@ -199,6 +203,58 @@ TEST(BitAllocation, FollowsEquation215)
   // q_i = 12 - ceil(log2(lambda_1 / lambda_i) / 2): 12, 11, 8, 5, then 12 - 17 < 2 dropped.
   EXPECT_EQ(AllocateBits(ev, 12, BitAllocation::NonUniform), (std::vector<int>{ 12, 11, 8, 5 }));
   EXPECT_EQ(AllocateBits(ev, 12, BitAllocation::Uniform), (std::vector<int>{ 12, 12, 12, 12, 12 }));
+}
+
+TEST(ClusteredCodec, APayloadTakesThePreviousBlocksLabelsOnlyWhenTheyAreItsOwn)
+{
+  // Two groups of 40 rows; the second payload codes the same labels with
+  // other trajectories. Left out (1.10), they come from the previous
+  // block: the same geometry as the payload that codes them.
+  Eigen::MatrixXd b(80, 30);
+  b.topRows(40) = test::ExactRankTrajectories(40, 10, 3, 1);
+  b.bottomRows(40) = test::ExactRankTrajectories(40, 10, 3, 2).array() + 50.0;
+  ClusteredSettings settings;
+  settings.Clusters = 2;
+  const ClusterModel model = AnalyzeClusters(b, settings);
+  Rate rate;
+  rate.Components = 2;
+  const Bytes first = EncodeClusteredGeometry(b, model, rate, BitAllocation::Uniform).Payload;
+  const Eigen::MatrixXd moved = b.array() * 1.5 + 2.0;
+  const Bytes second = EncodeClusteredGeometry(moved, model, rate, BitAllocation::Uniform).Payload;
+  const std::optional<Bytes> shorter = WithPreviousClusterLabels(second, first);
+  ASSERT_TRUE(shorter.has_value());
+  const ByteReader firstReader(first.data(), first.size(), "first");
+  const std::vector<int> labels = DecodeClusterLabels(firstReader, 80);
+  EXPECT_EQ(labels, model.Labels);
+  EXPECT_FALSE(TakesPreviousClusterLabels(firstReader));
+  const ByteReader shorterReader(shorter->data(), shorter->size(), "second");
+  EXPECT_TRUE(TakesPreviousClusterLabels(shorterReader));
+  // The label stream's bytes and no more are left out.
+  std::uint64_t streamBytes = 0;
+  std::memcpy(&streamBytes, first.data() + 3, 8);
+  EXPECT_EQ(shorter->size(), second.size() - streamBytes);
+  ByteReader whole(second.data(), second.size(), "whole");
+  ByteReader taking = shorterReader;
+  EXPECT_EQ(DecodeClusteredGeometry(taking, 80, 10, {}, &labels).Trajectories(),
+    DecodeClusteredGeometry(whole, 80, 10).Trajectories());
+  // Refused: no labels before, other points, an index beyond K.
+  ByteReader none = shorterReader;
+  EXPECT_THROW(DecodeClusteredGeometry(none, 80, 10), FormatError);
+  const std::vector<int> fewer(79, 0);
+  ByteReader shortLabels = shorterReader;
+  EXPECT_THROW(DecodeClusteredGeometry(shortLabels, 80, 10, {}, &fewer), FormatError);
+  std::vector<int> beyond = labels;
+  beyond[7] = 2;
+  ByteReader beyondK = shorterReader;
+  EXPECT_THROW(DecodeClusteredGeometry(beyondK, 80, 10, {}, &beyond), FormatError);
+  // Nothing is left out for other labels or another K.
+  Bytes otherLabels = first;
+  otherLabels[3 + 8] ^= 1; // the label stream's first byte
+  EXPECT_FALSE(WithPreviousClusterLabels(second, otherLabels));
+  Bytes otherK = first;
+  otherK[0] = 3;
+  EXPECT_FALSE(WithPreviousClusterLabels(second, otherK));
+  EXPECT_FALSE(WithPreviousClusterLabels(second, {}));
 }
 
 TEST(ClusteredCodec, BlocksRoundTripAndExactRankClustersAreExact)

@@ -152,6 +152,21 @@ int main(int argc, char* argv[])
       windowed.Finish();
       Write(dir, "windows", stream.Finish().File.File);
     }
+    // S-CPCA windows of one mesh keeping the first window's clusters (CPCA
+    // label streams left out, 1.10).
+    {
+      WindowSettings windows;
+      windows.FramesPerWindow = 3;
+      EncoderOptions clustered;
+      clustered.Codec = Method::SCPCA;
+      clustered.Clustered.Clusters = 2;
+      clustered.Rate.QuantizationBits = 8;
+      BlockStreamEncoder stream(clustered, {});
+      BlockSequenceBuilder windowed(9, true, windows, [&](Sequence& window) { stream.Add(window); });
+      AddFrames(windowed, 9, 0, 5, 4, false, DatasetKind::PolyData);
+      windowed.Finish();
+      Write(dir, "windows-cluster-labels", stream.Finish().File.File);
+    }
     // Windows of one mesh sharing the first one's coefficients (GPCS), two passes.
     {
       WindowSettings windows;

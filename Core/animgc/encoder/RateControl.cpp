@@ -434,7 +434,8 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
     Options.Arrays = Seen->Bounds();
   }
   const std::uint64_t cells = CellsDigest(block.Cells);
-  const bool sameCells = block.ContinuesPreviousCells && block.NumberOfPoints == PreviousPoints && cells == PreviousCells;
+  const bool samePoints = block.NumberOfPoints == PreviousPoints;
+  const bool sameCells = block.ContinuesPreviousCells && samePoints && cells == PreviousCells;
   PreviousPoints = block.NumberOfPoints;
   PreviousCells = cells;
   Options.Clustered.SeedLabels = sameCells ? std::move(PreviousClusters) : std::vector<int>{};
@@ -469,8 +470,22 @@ void BlockStreamEncoder::Add(const Sequence& block, const ProgressCallback& prog
     Bytes cells = TopologyPayload(r.File.File);
     PreviousTopology = cells.empty() ? nullptr : std::make_shared<const Bytes>(std::move(cells));
   }
-  // Encoded (and measured) as a file of its own, then joined referring to the cells before it.
-  Files.push_back(sameCells ? WithPreviousCells(r.File.File) : std::move(r.File.File));
+  // Encoded (and measured) as a file of its own, then joined referring to
+  // the cells and the cluster labels before it when they are the same.
+  Bytes file = sameCells ? WithPreviousCells(r.File.File) : std::move(r.File.File);
+  Bytes clustered = ChunkPayload(file, chunk::ClusteredGeometry);
+  const std::optional<Bytes> withoutLabels =
+    samePoints && !clustered.empty() ? WithPreviousClusterLabels(clustered, PreviousClustered) : std::nullopt;
+  if (withoutLabels)
+  {
+    file = WithChunkPayload(file, chunk::ClusteredGeometry, *withoutLabels);
+    Total.File.GeometryBytes -= clustered.size() - withoutLabels->size();
+  }
+  else
+  {
+    PreviousClustered = std::move(clustered);
+  }
+  Files.push_back(std::move(file));
   VertexFramesAdded += block.NumberOfPoints * block.NumberOfFrames();
 }
 

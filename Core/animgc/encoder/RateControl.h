@@ -171,6 +171,7 @@ private:
   std::vector<int> PreviousClusters;  // its RateOutcome::PointClusters
   CoefficientPrediction PreviousPrediction = CoefficientPrediction::None; // its RateOutcome::Prediction
   std::shared_ptr<const Bytes> PreviousTopology; // the TOPO payload of its cells
+  Bytes PreviousClustered; // its CPCA payload as coded (with the labels it may share), or empty
   std::optional<KeyColumns> KeyWith; // ShareCoefficients's directions and the fewest the target needs
   std::shared_ptr<const PcaGeometry> Key;          // the key window's decoded geometry, once coded
   std::size_t KeyIndex = 0;                         // its block

@@ -167,6 +167,9 @@ CompressedSequence ParseBlock(const std::vector<Chunk>& chunks, std::size_t begi
   const MethodTraits traits = method.Traits();
   const std::unique_ptr<BlockDecoder> decoder = method.Decoder();
   decoder->TakeCoefficientsFrom(earlier);
+  // A block decoded now follows blocks decoded before it (FromBytes; Open's first has none).
+  decoder->TakeLabelsFrom(previous && !previous->GeometryDeferred() && previous->Header.Codec == s.Header.Codec
+      ? &previous->Geometry.Labels : nullptr);
   DecodedGeometry decoded;
   std::shared_ptr<CompressedSequence::DeferredGeometry> deferred;
   const std::vector<std::string> geometryTypes = method.ChunkTypes();
@@ -470,6 +473,10 @@ CompressedFile CompressedFile::Open(std::shared_ptr<const Bytes> file)
 
 void CompressedFile::DecodeBlock(std::size_t b)
 {
+  if (!Blocks[b].GeometryDeferred())
+  {
+    return;
+  }
   const ClusteredGeometry* key = nullptr;
   if (Blocks[b].CoefficientsBlock >= 0)
   {
@@ -477,8 +484,29 @@ void CompressedFile::DecodeBlock(std::size_t b)
     DecodeBlock(k); // a key codes its own coefficients: no further back
     key = &Blocks[k].Geometry;
   }
-  Blocks[b].DecodeGeometry(&KeptMesh, key);
+  std::vector<int> labels;
+  if (Blocks[b].LabelsBlock >= 0)
+  {
+    labels = Blocks[static_cast<std::size_t>(Blocks[b].LabelsBlock)].ClusterLabels();
+  }
+  Blocks[b].DecodeGeometry(&KeptMesh, key, Blocks[b].LabelsBlock >= 0 ? &labels : nullptr);
   ReleaseMeshIfDone();
+}
+
+std::vector<int> CompressedSequence::ClusterLabels() const
+{
+  if (!Deferred)
+  {
+    return Geometry.Labels;
+  }
+  for (const Chunk& c : Deferred->Chunks)
+  {
+    if (c.Type == chunk::ClusteredGeometry)
+    {
+      return DecodeClusterLabels(c.Reader(), Header.NumberOfPoints);
+    }
+  }
+  throw FormatError("a block takes the cluster indices of a block without them" + Deferred->Where);
 }
 
 void CompressedFile::ReleaseMeshIfDone()
@@ -565,6 +593,22 @@ CompressedFile CompressedFile::Parse(
                  "another block's coefficients");
         }
         block.CoefficientsBlock = back <= index ? static_cast<std::int64_t>(index - back) : -1;
+      }
+      if (chunks[k].Type == chunk::ClusteredGeometry && IsGeometryChunkOf(block.Header.Codec, chunks[k].Type) &&
+        block.Header.NumberOfPoints > 0 && TakesPreviousClusterLabels(chunks[k].Reader()))
+      {
+        // previous (FromBytes's, before the first block) is decoded: ParseBlock took its labels.
+        const CompressedSequence* before = f.Blocks.empty() ? previous : &f.Blocks.back();
+        if (!before || before->Header.Codec != block.Header.Codec ||
+          before->Header.NumberOfPoints != block.Header.NumberOfPoints)
+        {
+          throw FormatError("the CPCA chunk at offset " + std::to_string(chunks[k].Offset) +
+            " takes the cluster indices of the block before, which is of another method or other points, or none");
+        }
+        if (!f.Blocks.empty())
+        {
+          block.LabelsBlock = before->LabelsBlock >= 0 ? before->LabelsBlock : static_cast<std::int64_t>(index - 1);
+        }
       }
     }
     if (!f.Blocks.empty() && block.Header.Codec != f.Blocks.front().Header.Codec && (UsesObjects(block.Header.Codec) || UsesObjects(f.Blocks.front().Header.Codec)))
@@ -669,7 +713,7 @@ ArrayValues CompressedSequence::ArrayAt(std::size_t a, std::int64_t f) const
   return t.Constant ? t.Frames.front() : t.Frames[static_cast<std::size_t>(f)];
 }
 
-void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept, const ClusteredGeometry* key)
+void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept, const ClusteredGeometry* key, const std::vector<int>* labels)
 {
   if (!Deferred)
   {
@@ -677,6 +721,7 @@ void CompressedSequence::DecodeGeometry(KeptPredictionMesh* kept, const Clustere
   }
   const DeferredGeometry& d = *Deferred;
   const std::unique_ptr<BlockDecoder> decoder = MethodOf(Header.Codec).Decoder();
+  decoder->TakeLabelsFrom(labels);
   if (key)
   {
     // Its position was checked when the file was opened.

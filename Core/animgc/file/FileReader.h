@@ -112,11 +112,20 @@ public:
   /// of an earlier block, used when it is of these cells, and replaced by
   /// the one this block used.
   /// key: the decoded geometry of the block CoefficientsBlock, when it is set.
-  void DecodeGeometry(KeptPredictionMesh* kept = nullptr, const ClusteredGeometry* key = nullptr);
+  /// labels: the cluster labels of the block LabelsBlock, when it is set.
+  void DecodeGeometry(KeptPredictionMesh* kept = nullptr, const ClusteredGeometry* key = nullptr,
+    const std::vector<int>* labels = nullptr);
   /// GPCS: the block of the file whose coefficients this one takes (a key
   /// block, decoded first by CompressedFile::DecodeBlock); else -1 (also
   /// when the key is the block before a single-block file, FromBytes's previous).
   std::int64_t CoefficientsBlock = -1;
+  /// CPCA that takes the previous block's cluster labels (1.10): the
+  /// nearest block before it that codes them, whose labels CompressedFile::
+  /// DecodeBlock hands over (decoding them alone when that block waits); else -1.
+  std::int64_t LabelsBlock = -1;
+  /// The cluster labels of this block: its decoded geometry's, or, while it
+  /// waits, decoded alone from its CPCA chunk (which must code them).
+  std::vector<int> ClusterLabels() const;
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point

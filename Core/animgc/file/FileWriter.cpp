@@ -137,14 +137,32 @@ Bytes WithPreviousCells(const Bytes& file)
 
 Bytes TopologyPayload(const Bytes& file)
 {
+  return ChunkPayload(file, chunk::Topology);
+}
+
+Bytes ChunkPayload(const Bytes& file, const char* type)
+{
   for (const Chunk& c : ParseContainer(file))
   {
-    if (c.Type == chunk::Topology)
+    if (c.Type == type)
     {
       return Bytes(c.Payload, c.Payload + c.Size);
     }
   }
   return {};
+}
+
+Bytes WithChunkPayload(const Bytes& file, const char* type, const Bytes& payload)
+{
+  ContainerWriter container;
+  for (const Chunk& c : ParseContainer(file))
+  {
+    if (c.Type != chunk::End)
+    {
+      container.Add(c.Type.c_str(), c.Type == type ? payload : Bytes(c.Payload, c.Payload + c.Size));
+    }
+  }
+  return container.Finish();
 }
 
 Bytes JoinObjectBlockFiles(const std::vector<Bytes>& files, const std::vector<Bytes>& maps, const Bytes& objects)

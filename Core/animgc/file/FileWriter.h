@@ -55,6 +55,10 @@ Bytes WithPreviousCells(const Bytes& file);
 
 /// The TOPO payload of a single-block file (empty when it has none).
 Bytes TopologyPayload(const Bytes& file);
+/// The payload of a single-block file's chunk of this type (empty when it has none).
+Bytes ChunkPayload(const Bytes& file, const char* type);
+/// A single-block file with that chunk's payload replaced.
+Bytes WithChunkPayload(const Bytes& file, const char* type, const Bytes& payload);
 
 /// M-OPCA and G-PCA: the blocks' files (without geometry) joined, each
 /// block's OMAP (maps[b]) after its TOPO, then the coded objects (OBJS).

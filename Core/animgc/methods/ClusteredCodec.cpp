@@ -810,33 +810,118 @@ int ClusteredGeometry::TotalComponents() const
   return total;
 }
 
-ClusteredGeometry DecodeClusteredGeometry(
-  ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
+namespace
+{
+/// The start of a CPCA payload: K, the reference bits, the allocation, checked.
+struct ClusteredParameters
+{
+  int K, ReferenceBits, Allocation;
+};
+ClusteredParameters ReadClusteredParameters(ByteReader& in)
+{
+  ClusteredParameters p;
+  p.K = in.U8();
+  p.ReferenceBits = in.U8();
+  p.Allocation = in.U8();
+  if (p.K < 1 || p.ReferenceBits < MinimumQuantizationBits || p.ReferenceBits > MaximumQuantizationBits ||
+    p.Allocation > 1)
+  {
+    in.Fail("invalid clustered PCA parameters");
+  }
+  return p;
+}
+
+/// The coded labels after the parameters (or none: the previous block's).
+std::vector<int> ReadClusterLabels(ByteReader& in, int k, Eigen::Index numberOfPoints, const std::vector<int>* previous)
+{
+  const std::uint64_t labelSize = in.Count(1);
+  std::vector<int> labels;
+  if (labelSize == 0 && numberOfPoints > 0)
+  {
+    if (!previous)
+    {
+      in.Fail("the cluster indices are the previous block's, and there is no previous clustered block");
+    }
+    if (static_cast<Eigen::Index>(previous->size()) != numberOfPoints)
+    {
+      in.Fail("the cluster indices are the previous block's, of " + std::to_string(previous->size()) +
+        " points, not " + std::to_string(numberOfPoints));
+    }
+    labels = *previous;
+  }
+  else
+  {
+    const int labelBits = std::max(1, static_cast<int>(std::ceil(std::log2(std::max(k, 2)))));
+    const std::uint8_t* labelStream = in.Take(labelSize);
+    const std::vector<std::uint32_t> coded =
+      DecodeSymbols(labelStream, labelSize, static_cast<std::size_t>(numberOfPoints), labelBits, "cluster indices");
+    labels.assign(coded.begin(), coded.end());
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i)
+  {
+    if (labels[i] < 0 || labels[i] >= k)
+    {
+      in.Fail("cluster index " + std::to_string(labels[i]) + " of vertex " + std::to_string(i) + " exceeds K");
+    }
+  }
+  return labels;
+}
+} // namespace
+
+bool TakesPreviousClusterLabels(ByteReader reader)
+{
+  ReadClusteredParameters(reader);
+  return reader.Count(1) == 0;
+}
+
+std::vector<int> DecodeClusterLabels(ByteReader reader, Eigen::Index numberOfPoints)
+{
+  const ClusteredParameters p = ReadClusteredParameters(reader);
+  return ReadClusterLabels(reader, p.K, numberOfPoints, nullptr);
+}
+
+std::optional<Bytes> WithPreviousClusterLabels(const Bytes& payload, const Bytes& previous)
+{
+  // K, the bits, the allocation (3 bytes), then the label stream's u64 size and bytes.
+  constexpr std::size_t SizeAt = 3, StreamAt = SizeAt + 8;
+  const auto streamEnd = [](const Bytes& p) -> std::size_t
+  {
+    if (p.size() < StreamAt)
+    {
+      return 0;
+    }
+    std::uint64_t size = 0;
+    for (int b = 7; b >= 0; --b)
+    {
+      size = (size << 8) | p[SizeAt + static_cast<std::size_t>(b)];
+    }
+    return size == 0 || size > p.size() - StreamAt ? 0 : StreamAt + static_cast<std::size_t>(size);
+  };
+  const std::size_t end = streamEnd(payload);
+  if (end == 0 || end != streamEnd(previous) || payload[0] != previous[0] ||
+    !std::equal(payload.begin() + StreamAt, payload.begin() + static_cast<std::ptrdiff_t>(end), previous.begin() + StreamAt))
+  {
+    return std::nullopt;
+  }
+  Bytes shorter(payload.begin(), payload.begin() + static_cast<std::ptrdiff_t>(StreamAt));
+  std::fill(shorter.begin() + SizeAt, shorter.end(), std::uint8_t(0));
+  shorter.insert(shorter.end(), payload.begin() + static_cast<std::ptrdiff_t>(end), payload.end());
+  return shorter;
+}
+
+ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction, const std::vector<int>* previousLabels)
 {
   ClusteredGeometry g;
   g.NumberOfPoints = numberOfPoints;
   g.NumberOfFrames = numberOfFrames;
-  const int k = in.U8();
-  const int referenceBits = in.U8();
-  const int allocation = in.U8();
-  if (k < 1 || referenceBits < MinimumQuantizationBits || referenceBits > MaximumQuantizationBits || allocation > 1)
-  {
-    in.Fail("invalid clustered PCA parameters");
-  }
-  const int labelBits = std::max(1, static_cast<int>(std::ceil(std::log2(std::max(k, 2)))));
-  const std::uint64_t labelSize = in.Count(1);
-  const std::uint8_t* labelStream = in.Take(labelSize);
-  const std::vector<std::uint32_t> labels =
-    DecodeSymbols(labelStream, labelSize, static_cast<std::size_t>(numberOfPoints), labelBits, "cluster indices");
+  const ClusteredParameters parameters = ReadClusteredParameters(in);
+  const int k = parameters.K, referenceBits = parameters.ReferenceBits;
+  g.Labels = ReadClusterLabels(in, k, numberOfPoints, previousLabels);
   g.Members.resize(static_cast<std::size_t>(k));
-  for (std::size_t i = 0; i < labels.size(); ++i)
+  for (std::size_t i = 0; i < g.Labels.size(); ++i)
   {
-    if (labels[i] >= static_cast<std::uint32_t>(k))
-    {
-      in.Fail("cluster index " + std::to_string(labels[i]) + " of vertex " + std::to_string(i) + " exceeds K");
-    }
-    g.Labels.push_back(static_cast<int>(labels[i]));
-    g.Members[labels[i]].push_back(static_cast<std::int64_t>(i));
+    g.Members[static_cast<std::size_t>(g.Labels[i])].push_back(static_cast<std::int64_t>(i));
   }
   const ScopedThreads threads(DecoderThreads());
   // A window that kept the previous window's clusters reuses its plan.

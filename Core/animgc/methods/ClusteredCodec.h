@@ -16,6 +16,7 @@
 #include <map>
 #include <mutex>
 #include <tuple>
+#include <optional>
 #include <vector>
 
 namespace animgc
@@ -173,8 +174,21 @@ ClusteredEncoding EncodeClusteredGeometry(const Stored& trajectories, const Clus
   const Rate& rate, BitAllocation allocation, const RowShare* share = nullptr, const GeometryPrediction& prediction = {},
   ClusterTrials* trials = nullptr);
 
-/// prediction: what the block's PRED says.
+/// prediction: what the block's PRED says. previousLabels: the cluster
+/// labels of the block before (decoded), for a payload that takes them
+/// (TakesPreviousClusterLabels); a FormatError when it takes them and there
+/// are none, or they do not fit its points and clusters.
 ClusteredGeometry DecodeClusteredGeometry(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
-  const GeometryPrediction& prediction = {});
+  const GeometryPrediction& prediction = {}, const std::vector<int>* previousLabels = nullptr);
+
+/// Whether a CPCA payload takes the previous block's cluster labels (1.10:
+/// a label stream of no bytes; a coded stream has at least five).
+bool TakesPreviousClusterLabels(ByteReader reader);
+/// A CPCA payload's cluster labels alone (one that codes them).
+std::vector<int> DecodeClusterLabels(ByteReader reader, Eigen::Index numberOfPoints);
+/// payload with its label stream left out when previous (the CPCA payload
+/// of the block before, of as many points) codes the same K and label
+/// stream; else nothing.
+std::optional<Bytes> WithPreviousClusterLabels(const Bytes& payload, const Bytes& previous);
 
 } // namespace animgc

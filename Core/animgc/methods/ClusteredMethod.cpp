@@ -139,10 +139,10 @@ private:
   OwnedRows Stored;
 };
 
-ClusteredGeometry DecodeClusteredBlock(
-  ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
+ClusteredGeometry DecodeClusteredBlock(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction, const std::vector<int>* previousLabels)
 {
-  return DecodeClusteredGeometry(reader, numberOfPoints, numberOfFrames, prediction);
+  return DecodeClusteredGeometry(reader, numberOfPoints, numberOfFrames, prediction, previousLabels);
 }
 
 class ClusteredMethod final : public GeometryMethod

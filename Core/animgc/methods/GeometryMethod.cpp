@@ -210,7 +210,8 @@ public:
       Mesh.reset();
     }
     ByteReader r = c.Reader();
-    out.Geometry = Decode(r, header.NumberOfPoints, header.NumberOfFrames(), Prediction.value_or(GeometryPrediction{}));
+    out.Geometry =
+      Decode(r, header.NumberOfPoints, header.NumberOfFrames(), Prediction.value_or(GeometryPrediction{}), PreviousLabels);
     out.Bytes += c.Size + ChunkOverhead;
     out.Present = true;
     return true;
@@ -218,6 +219,7 @@ public:
 
   void ReuseMesh(std::shared_ptr<const PredictionMesh> mesh) override { Mesh = std::move(mesh); }
   void TakeCoefficientsFrom(EarlierGeometry earlier) override { Earlier = std::move(earlier); }
+  void TakeLabelsFrom(const std::vector<int>* labels) override { PreviousLabels = labels; }
   std::shared_ptr<const PredictionMesh> MeshUsed() const override { return Prediction && Prediction->Mesh ? Mesh : nullptr; }
 
 private:
@@ -226,6 +228,7 @@ private:
   CoefficientDecode Decode;
   SharedCoefficientDecode SharedDecode;
   EarlierGeometry Earlier;
+  const std::vector<int>* PreviousLabels = nullptr;
   bool AlongMesh = false; // PRED predicts the coefficients along the mesh
   std::shared_ptr<const PredictionMesh> Mesh;
   std::optional<GeometryPrediction> Prediction;

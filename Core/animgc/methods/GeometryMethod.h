@@ -128,6 +128,9 @@ public:
   /// FormatError when there is no such block.
   using EarlierGeometry = std::function<const ClusteredGeometry&(std::uint32_t blocksBack)>;
   virtual void TakeCoefficientsFrom(EarlierGeometry) {}
+  /// The cluster labels of the block before (decoded; they outlive the
+  /// decoder), for a chunk that takes them (1.10), or null.
+  virtual void TakeLabelsFrom(const std::vector<int>*) {}
 };
 
 /// Whether a geometry chunk codes no coefficients of its own but takes an
@@ -135,9 +138,10 @@ public:
 bool TakesEarlierCoefficients(const std::string& chunkType);
 
 /// The decoder of a method that PredictsCoefficients: an optional PRED,
-/// then its one geometry chunk, decoded with PRED's prediction.
-using CoefficientDecode = ClusteredGeometry (*)(
-  ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction);
+/// then its one geometry chunk, decoded with PRED's prediction (and the
+/// previous block's cluster labels, TakeLabelsFrom's, or null).
+using CoefficientDecode = ClusteredGeometry (*)(ByteReader& reader, Eigen::Index numberOfPoints,
+  Eigen::Index numberOfFrames, const GeometryPrediction& prediction, const std::vector<int>* previousLabels);
 /// A chunk that takes a key block's coefficients, read after its blocks-back field.
 using SharedCoefficientDecode = ClusteredGeometry (*)(ByteReader& reader, Eigen::Index numberOfPoints,
   Eigen::Index numberOfFrames, const GeometryPrediction& prediction, const ClusteredGeometry& key);

@@ -327,8 +327,8 @@ BlockAnalysis::Coded PiecesPca::Encode(const Rate& rate, const GeometryPredictio
   return out;
 }
 
-ClusteredGeometry DecodePcaBlock(
-  ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames, const GeometryPrediction& prediction)
+ClusteredGeometry DecodePcaBlock(ByteReader& reader, Eigen::Index numberOfPoints, Eigen::Index numberOfFrames,
+  const GeometryPrediction& prediction, const std::vector<int>*)
 {
   return ClusteredGeometry::FromPca(DecodePcaGeometry(reader, numberOfPoints, numberOfFrames, prediction));
 }
