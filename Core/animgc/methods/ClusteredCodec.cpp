@@ -227,22 +227,30 @@ BlockStreams TakeBlocks(ByteReader& in, const std::vector<int>& bits)
   return taken;
 }
 
+/// One stream's columns, dequantized into their columns of m (rows x all columns).
+void DecodeGroupInto(const BlockStreams::Group& group, const std::vector<UniformQuantizer>& ranges, const char* what,
+  const LevelCoding& coding, Eigen::MatrixXd& m)
+{
+  const Eigen::Index rows = m.rows();
+  const std::vector<std::vector<std::uint32_t>> levels = DecodeLevelColumns(
+    group.Data, group.Size, group.Columns.size(), static_cast<std::size_t>(rows), group.Bits, coding, what);
+  for (std::size_t k = 0; k < group.Columns.size(); ++k)
+  {
+    const Eigen::Index column = group.Columns[k];
+    for (Eigen::Index i = 0; i < rows; ++i)
+    {
+      m(i, column) = ranges[static_cast<std::size_t>(column)].Dequantize(levels[k][static_cast<std::size_t>(i)]);
+    }
+  }
+}
+
 Eigen::MatrixXd DecodeBlocks(const BlockStreams& taken, Eigen::Index rows, const std::vector<UniformQuantizer>& ranges,
   const char* what, const LevelCoding& coding)
 {
   Eigen::MatrixXd m(rows, taken.Columns);
   for (const BlockStreams::Group& group : taken.Groups)
   {
-    const std::vector<std::vector<std::uint32_t>> levels = DecodeLevelColumns(
-      group.Data, group.Size, group.Columns.size(), static_cast<std::size_t>(rows), group.Bits, coding, what);
-    for (std::size_t k = 0; k < group.Columns.size(); ++k)
-    {
-      const Eigen::Index column = group.Columns[k];
-      for (Eigen::Index i = 0; i < rows; ++i)
-      {
-        m(i, column) = ranges[static_cast<std::size_t>(column)].Dequantize(levels[k][static_cast<std::size_t>(i)]);
-      }
-    }
+    DecodeGroupInto(group, ranges, what, coding, m);
   }
   return m;
 }
@@ -984,23 +992,50 @@ ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfP
   {
     in.Fail("unexpected bytes after the clustered geometry");
   }
+  // Without the least-squares fit, which learns from a cluster's columns
+  // in turn, each stream of a cluster decodes alone: the threads take
+  // streams, not clusters (5 clusters on 2 threads took 3 clusters' time).
   // The largest decodes first, so that the threads finish together; the
-  // clusters' levels do not depend on the order.
-  std::vector<std::size_t> largestFirst(static_cast<std::size_t>(k));
-  std::iota(largestFirst.begin(), largestFirst.end(), std::size_t(0));
-  const auto work = [&g](std::size_t j) { return g.Members[j].size() * static_cast<std::size_t>(g.Clusters[j].Basis.cols()); };
-  std::stable_sort(largestFirst.begin(), largestFirst.end(),
-    [&work](std::size_t a, std::size_t b) { return work(a) > work(b); });
-  ForEachPiece(k, [&](std::int64_t piece) {
-    const std::size_t cluster = largestFirst[static_cast<std::size_t>(piece)];
-    if (g.Members[cluster].empty())
+  // levels do not depend on the order.
+  struct Task
+  {
+    std::size_t Cluster;
+    std::size_t Group; // every group of the cluster with the fit
+    std::size_t Work;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(k); ++j)
+  {
+    const std::size_t rows = g.Members[j].size();
+    if (rows == 0)
     {
+      continue;
+    }
+    g.Clusters[j].Coefficients.resize(static_cast<Eigen::Index>(rows), coefficientStreams[j].Columns);
+    if (prediction.LeastSquares)
+    {
+      tasks.push_back({ j, 0, rows * static_cast<std::size_t>(coefficientStreams[j].Columns) });
+      continue;
+    }
+    for (std::size_t group = 0; group < coefficientStreams[j].Groups.size(); ++group)
+    {
+      tasks.push_back({ j, group, rows * coefficientStreams[j].Groups[group].Columns.size() });
+    }
+  }
+  std::stable_sort(tasks.begin(), tasks.end(), [](const Task& a, const Task& b) { return a.Work > b.Work; });
+  ForEachPiece(static_cast<std::int64_t>(tasks.size()), [&](std::int64_t piece) {
+    const Task& task = tasks[static_cast<std::size_t>(piece)];
+    CoefficientCoding coding(plan ? &plan->Clusters[task.Cluster] : nullptr, prediction.LeastSquares);
+    const BlockStreams& streams = coefficientStreams[task.Cluster];
+    Eigen::MatrixXd& coefficients = g.Clusters[task.Cluster].Coefficients;
+    if (prediction.LeastSquares)
+    {
+      coefficients = DecodeBlocks(streams, coefficients.rows(), coefficientRangesOf[task.Cluster], "cluster coefficients",
+        coding.Coding());
       return;
     }
-    CoefficientCoding coding(plan ? &plan->Clusters[cluster] : nullptr, prediction.LeastSquares);
-    g.Clusters[cluster].Coefficients = DecodeBlocks(coefficientStreams[cluster],
-      static_cast<Eigen::Index>(g.Members[cluster].size()), coefficientRangesOf[cluster], "cluster coefficients",
-      coding.Coding());
+    DecodeGroupInto(streams.Groups[task.Group], coefficientRangesOf[task.Cluster], "cluster coefficients",
+      coding.Coding(), coefficients);
   });
   return g;
 }
