@@ -485,17 +485,38 @@ void RequirePolyDataOrUnstructuredGrid(vtkInformation* portInfo)
   portInfo->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
 }
 
+namespace
+{
+/// n points in the block's point type; write(values) fills their array's
+/// float or double values (3 per point) in place: a SetPoint per point was
+/// an eighth of playing back a file of 10^6 points.
+template <typename Write>
+vtkSmartPointer<vtkPoints> PointsOfBlockType(const CompressedSequence& block, std::size_t n, const Write& write)
+{
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
+  points->SetNumberOfPoints(static_cast<vtkIdType>(n));
+  if (n == 0)
+  {
+    return points;
+  }
+  if (auto* values = vtkArrayDownCast<vtkFloatArray>(points->GetData()))
+  {
+    write(values->GetPointer(0));
+  }
+  else
+  {
+    write(vtkArrayDownCast<vtkDoubleArray>(points->GetData())->GetPointer(0));
+  }
+  return points;
+}
+}
+
 vtkSmartPointer<vtkPoints> DecodedPoints(
   const CompressedSequence& block, const std::vector<double>& xyz, const std::vector<std::size_t>* position)
 {
   const std::size_t n = xyz.size() / 3;
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  points->SetNumberOfPoints(static_cast<vtkIdType>(n));
-  // Into the array's own values: a SetPoint per point was an eighth of
-  // playing back a file of 10^6 points.
-  const auto copy = [&](auto* values)
-  {
+  return PointsOfBlockType(block, n, [&](auto* values) {
     using Value = std::remove_pointer_t<decltype(values)>;
     for (std::size_t k = 0; k < n; ++k)
     {
@@ -504,37 +525,14 @@ vtkSmartPointer<vtkPoints> DecodedPoints(
       out[1] = static_cast<Value>(xyz[3 * k + 1]);
       out[2] = static_cast<Value>(xyz[3 * k + 2]);
     }
-  };
-  if (auto* values = vtkArrayDownCast<vtkFloatArray>(points->GetData()))
-  {
-    copy(values->GetPointer(0));
-  }
-  else
-  {
-    copy(vtkArrayDownCast<vtkDoubleArray>(points->GetData())->GetPointer(0));
-  }
-  return points;
+  });
 }
 
 vtkSmartPointer<vtkPoints> FramePoints(const CompressedSequence& block, std::int64_t f)
 {
   // Decoded into the points' own array, in their type.
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataType(block.Header.PointType == ScalarType::Double ? VTK_DOUBLE : VTK_FLOAT);
-  points->SetNumberOfPoints(static_cast<vtkIdType>(block.Header.NumberOfPoints));
-  if (block.Header.NumberOfPoints == 0)
-  {
-    return points;
-  }
-  if (auto* values = vtkArrayDownCast<vtkFloatArray>(points->GetData()))
-  {
-    block.FramePoints(f, values->GetPointer(0));
-  }
-  else
-  {
-    block.FramePoints(f, vtkArrayDownCast<vtkDoubleArray>(points->GetData())->GetPointer(0));
-  }
-  return points;
+  return PointsOfBlockType(block, static_cast<std::size_t>(block.Header.NumberOfPoints),
+    [&](auto* values) { block.FramePoints(f, values); });
 }
 
 vtkSmartPointer<vtkPoints> LayerPoints(const CompressedSequence& block, const std::vector<std::int64_t>& points, std::int64_t f)

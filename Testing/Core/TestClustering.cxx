@@ -60,6 +60,23 @@ bool SamePartition(const std::vector<int>& a, const std::vector<int>& b)
   }
   return true;
 }
+
+/// 80 trajectories of 10 frames: two groups of 40, each exactly rank 3
+/// around its own mean.
+Eigen::MatrixXd TwoExactRankGroups()
+{
+  Eigen::MatrixXd b(80, 30);
+  b.topRows(40) = test::ExactRankTrajectories(40, 10, 3, 1);
+  b.bottomRows(40) = test::ExactRankTrajectories(40, 10, 3, 2).array() + 50.0;
+  return b;
+}
+
+ClusterModel TwoClusters(const Eigen::MatrixXd& b)
+{
+  ClusteredSettings settings;
+  settings.Clusters = 2;
+  return AnalyzeClusters(b, settings);
+}
 }
 
 TEST(Subtractive, CentresEqualTheLiteralComputation)
@@ -210,12 +227,8 @@ TEST(ClusteredCodec, APayloadTakesThePreviousBlocksLabelsOnlyWhenTheyAreItsOwn)
   // Two groups of 40 rows; the second payload codes the same labels with
   // other trajectories. Left out (1.10), they come from the previous
   // block: the same geometry as the payload that codes them.
-  Eigen::MatrixXd b(80, 30);
-  b.topRows(40) = test::ExactRankTrajectories(40, 10, 3, 1);
-  b.bottomRows(40) = test::ExactRankTrajectories(40, 10, 3, 2).array() + 50.0;
-  ClusteredSettings settings;
-  settings.Clusters = 2;
-  const ClusterModel model = AnalyzeClusters(b, settings);
+  const Eigen::MatrixXd b = TwoExactRankGroups();
+  const ClusterModel model = TwoClusters(b);
   Rate rate;
   rate.Components = 2;
   const Bytes first = EncodeClusteredGeometry(b, model, rate, BitAllocation::Uniform).Payload;
@@ -259,13 +272,8 @@ TEST(ClusteredCodec, APayloadTakesThePreviousBlocksLabelsOnlyWhenTheyAreItsOwn)
 
 TEST(ClusteredCodec, BlocksRoundTripAndExactRankClustersAreExact)
 {
-  // Two groups, each exactly rank 3 around its own mean.
-  Eigen::MatrixXd b(80, 30);
-  b.topRows(40) = test::ExactRankTrajectories(40, 10, 3, 1);
-  b.bottomRows(40) = test::ExactRankTrajectories(40, 10, 3, 2).array() + 50.0;
-  ClusteredSettings settings;
-  settings.Clusters = 2;
-  const ClusterModel model = AnalyzeClusters(b, settings);
+  const Eigen::MatrixXd b = TwoExactRankGroups();
+  const ClusterModel model = TwoClusters(b);
   Rate rate;
   rate.Components = 3;
   rate.QuantizationBits = 24;

@@ -484,20 +484,22 @@ void CompressedFile::DecodeBlock(std::size_t b)
     DecodeBlock(k); // a key codes its own coefficients: no further back
     key = &Blocks[k].Geometry;
   }
-  std::vector<int> labels;
+  const std::vector<int>* labels = nullptr;
+  std::vector<int> decodedAlone; // the labels of a block that waits
   if (Blocks[b].LabelsBlock >= 0)
   {
-    labels = Blocks[static_cast<std::size_t>(Blocks[b].LabelsBlock)].ClusterLabels();
+    const CompressedSequence& coding = Blocks[static_cast<std::size_t>(Blocks[b].LabelsBlock)];
+    labels = coding.GeometryDeferred() ? &(decodedAlone = coding.WaitingClusterLabels()) : &coding.Geometry.Labels;
   }
-  Blocks[b].DecodeGeometry(&KeptMesh, key, Blocks[b].LabelsBlock >= 0 ? &labels : nullptr);
+  Blocks[b].DecodeGeometry(&KeptMesh, key, labels);
   ReleaseMeshIfDone();
 }
 
-std::vector<int> CompressedSequence::ClusterLabels() const
+std::vector<int> CompressedSequence::WaitingClusterLabels() const
 {
   if (!Deferred)
   {
-    return Geometry.Labels;
+    throw std::logic_error("the cluster labels of a decoded block are its geometry's");
   }
   for (const Chunk& c : Deferred->Chunks)
   {
@@ -759,15 +761,21 @@ void RequireGeometry(const CompressedSequence& s)
     throw std::logic_error("a block's geometry is used before CompressedFile::DecodeBlock decoded it");
   }
 }
+
+/// As RequireGeometry, and the geometry is complete (not SVD's lower layers alone).
+void RequireFullGeometry(const CompressedSequence& s)
+{
+  RequireGeometry(s);
+  if (!s.HasFullGeometry())
+  {
+    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
+  }
+}
 }
 
 void CompressedSequence::FramePoints(std::int64_t f, double* xyz) const
 {
-  RequireGeometry(*this);
-  if (!HasFullGeometry())
-  {
-    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
-  }
+  RequireFullGeometry(*this);
   if (Objects)
   {
     std::vector<std::int64_t> all(PointObject.size());
@@ -802,11 +810,7 @@ void CompressedSequence::FramePoints(std::int64_t f, float* xyz) const
     std::copy(values.begin(), values.end(), xyz);
     return;
   }
-  RequireGeometry(*this);
-  if (!HasFullGeometry())
-  {
-    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
-  }
+  RequireFullGeometry(*this);
   Geometry.FramePoints(f, xyz);
 }
 
@@ -841,11 +845,7 @@ CompressedSequence::GatheredPoints CompressedSequence::Gather(std::vector<std::i
 
 void CompressedSequence::FramePoints(std::int64_t f, const GatheredPoints& gathered, double* xyz) const
 {
-  RequireGeometry(*this);
-  if (!HasFullGeometry())
-  {
-    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
-  }
+  RequireFullGeometry(*this);
   const std::vector<std::int64_t>& points = gathered.Points;
   if (Objects)
   {
@@ -915,11 +915,7 @@ Eigen::MatrixXd CompressedSequence::UncorrectedTrajectories() const
 
 Eigen::MatrixXd CompressedSequence::Trajectories() const
 {
-  RequireGeometry(*this);
-  if (!HasFullGeometry())
-  {
-    throw FormatError("the file holds only the lower SVD layers: no full-resolution frames");
-  }
+  RequireFullGeometry(*this);
   if (Objects || Reference)
   {
     return FramesAsTrajectories(Header.NumberOfPoints, NumberOfFrames(),

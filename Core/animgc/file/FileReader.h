@@ -123,9 +123,9 @@ public:
   /// nearest block before it that codes them, whose labels CompressedFile::
   /// DecodeBlock hands over (decoding them alone when that block waits); else -1.
   std::int64_t LabelsBlock = -1;
-  /// The cluster labels of this block: its decoded geometry's, or, while it
-  /// waits, decoded alone from its CPCA chunk (which must code them).
-  std::vector<int> ClusterLabels() const;
+  /// The cluster labels of this block while its geometry waits, decoded
+  /// alone from its CPCA chunk (which must code them).
+  std::vector<int> WaitingClusterLabels() const;
 
   std::int64_t NumberOfFrames() const { return Header.NumberOfFrames(); }
   /// Positions of frame f as 3 * N_v doubles, rounded to the stored point

@@ -898,11 +898,8 @@ std::optional<Bytes> WithPreviousClusterLabels(const Bytes& payload, const Bytes
     {
       return 0;
     }
-    std::uint64_t size = 0;
-    for (int b = 7; b >= 0; --b)
-    {
-      size = (size << 8) | p[SizeAt + static_cast<std::size_t>(b)];
-    }
+    ByteReader sizeField(p.data() + SizeAt, 8, "CPCA");
+    const std::uint64_t size = sizeField.U64();
     return size == 0 || size > p.size() - StreamAt ? 0 : StreamAt + static_cast<std::size_t>(size);
   };
   const std::size_t end = streamEnd(payload);
@@ -1000,42 +997,39 @@ ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfP
   struct Task
   {
     std::size_t Cluster;
-    std::size_t Group; // every group of the cluster with the fit
+    std::size_t FirstGroup, EndGroup; // its streams, decoded in turn with one coding
     std::size_t Work;
   };
   std::vector<Task> tasks;
   for (std::size_t j = 0; j < static_cast<std::size_t>(k); ++j)
   {
     const std::size_t rows = g.Members[j].size();
+    const std::vector<BlockStreams::Group>& groups = coefficientStreams[j].Groups;
     if (rows == 0)
     {
       continue;
     }
     g.Clusters[j].Coefficients.resize(static_cast<Eigen::Index>(rows), coefficientStreams[j].Columns);
-    if (prediction.LeastSquares)
+    const std::size_t perTask = prediction.LeastSquares ? groups.size() : 1;
+    for (std::size_t first = 0; first < groups.size(); first += perTask)
     {
-      tasks.push_back({ j, 0, rows * static_cast<std::size_t>(coefficientStreams[j].Columns) });
-      continue;
-    }
-    for (std::size_t group = 0; group < coefficientStreams[j].Groups.size(); ++group)
-    {
-      tasks.push_back({ j, group, rows * coefficientStreams[j].Groups[group].Columns.size() });
+      std::size_t columns = 0;
+      for (std::size_t group = first; group < first + perTask; ++group)
+      {
+        columns += groups[group].Columns.size();
+      }
+      tasks.push_back({ j, first, first + perTask, rows * columns });
     }
   }
   std::stable_sort(tasks.begin(), tasks.end(), [](const Task& a, const Task& b) { return a.Work > b.Work; });
   ForEachPiece(static_cast<std::int64_t>(tasks.size()), [&](std::int64_t piece) {
     const Task& task = tasks[static_cast<std::size_t>(piece)];
     CoefficientCoding coding(plan ? &plan->Clusters[task.Cluster] : nullptr, prediction.LeastSquares);
-    const BlockStreams& streams = coefficientStreams[task.Cluster];
-    Eigen::MatrixXd& coefficients = g.Clusters[task.Cluster].Coefficients;
-    if (prediction.LeastSquares)
+    for (std::size_t group = task.FirstGroup; group < task.EndGroup; ++group)
     {
-      coefficients = DecodeBlocks(streams, coefficients.rows(), coefficientRangesOf[task.Cluster], "cluster coefficients",
-        coding.Coding());
-      return;
+      DecodeGroupInto(coefficientStreams[task.Cluster].Groups[group], coefficientRangesOf[task.Cluster],
+        "cluster coefficients", coding.Coding(), g.Clusters[task.Cluster].Coefficients);
     }
-    DecodeGroupInto(streams.Groups[task.Group], coefficientRangesOf[task.Cluster], "cluster coefficients",
-      coding.Coding(), coefficients);
   });
   return g;
 }

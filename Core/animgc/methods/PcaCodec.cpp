@@ -137,17 +137,12 @@ void WriteQuantizedColumns(const std::vector<UniformQuantizer>& quantizers, cons
 
 void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
 {
-  FramePoints(f, xyz, nullptr);
-}
-
-void PcaGeometry::FramePoints(Eigen::Index f, double* xyz, const std::int64_t* destination) const
-{
   // Large frames on every core, by pieces of points: each point's sum is
   // the same whichever thread makes it.
   const Eigen::Index n = NumberOfPoints();
   const ScopedThreads threads(n >= 2 * PiecePoints ? DecoderThreads() : 1);
   ForEachRange(n, PiecePoints, [&](std::int64_t first, std::int64_t count) {
-    FramePointsOf(f, first, count, xyz, destination);
+    FramePointsOf(f, first, count, xyz, nullptr);
   });
 }
 

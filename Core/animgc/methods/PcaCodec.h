@@ -28,10 +28,9 @@ struct PcaGeometry
   Eigen::Index NumberOfFrames() const { return Mean.size() / 3; }
   /// Writes the N_v x 3 positions of frame f, row-major (x0 y0 z0 x1 ...).
   void FramePoints(Eigen::Index f, double* xyz) const;
-  /// The same with point v's position at xyz + 3 * destination[v].
-  void FramePoints(Eigen::Index f, double* xyz, const std::int64_t* destination) const;
   /// Points [first, first + count) alone, on the calling thread: a piece of
-  /// a frame that several geometries (a file's clusters) share out.
+  /// a frame that several geometries (a file's clusters) share out; point
+  /// v at xyz + 3 * destination[v], or at its own row when destination is null.
   /// roundToFloat: each coordinate rounded to float32 as it is written (a
   /// float32 file's output, without a second pass over the frame); float
   /// output (Coordinate = float) is rounded so.
