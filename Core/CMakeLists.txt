@@ -18,6 +18,7 @@ add_library(AnimGCCore STATIC
   animgc/analysis/MeshGraph.cpp
   animgc/analysis/Pca.cpp
   animgc/analysis/Segmentation.cpp
+  animgc/coding/CountedCoder.cpp
   animgc/coding/MeshConnectivity.cpp
   animgc/coding/Quantizer.cpp
   animgc/coding/RangeCoder.cpp

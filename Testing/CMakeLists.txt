@@ -5,6 +5,7 @@ add_executable(AnimGCCoreTests
   Core/TestClustering.cxx
   Core/TestArrayCodec.cxx
   Core/TestContainer.cxx
+  Core/TestCountedCoder.cxx
   Core/TestDistortion.cxx
   Core/TestHausdorff.cxx
   Core/TestMeshConnectivity.cxx

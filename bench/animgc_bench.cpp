@@ -30,7 +30,9 @@
 #include "animgc/metrics/KGError.h"
 #include "animgc/methods/PcaCodec.h"
 #include "animgc/analysis/Segmentation.h"
+#include "animgc/coding/CountedCoder.h"
 #include "animgc/coding/MeshConnectivity.h"
+#include "animgc/coding/RangeCoder.h"
 #include "animgc/format/FileHeader.h"
 #include "animgc/format/Lossless.h"
 #include "animgc/parallel/Threads.h"
@@ -46,6 +48,7 @@
 #include <malloc.h>
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
 
 namespace
@@ -802,6 +805,52 @@ int OwnCoefficientBits(const char* trajectoriesPath, double kg)
   return 0;
 }
 
+/// The closed-loop residuals' two entropy coders on the same values: a
+/// two-sided geometric source of parameter p (zigzagged), best of 5 decodes.
+int EntropyCoders(std::size_t count, double p)
+{
+  std::mt19937 rng(1);
+  std::geometric_distribution<int> magnitude(1.0 - p);
+  std::bernoulli_distribution sign(0.5);
+  std::vector<std::uint32_t> values(count);
+  for (auto& v : values)
+  {
+    v = sign(rng) ? 2u * static_cast<std::uint32_t>(magnitude(rng)) : 2u * static_cast<std::uint32_t>(magnitude(rng)) + 1u;
+  }
+  animgc::RangeEncoder encoder;
+  animgc::IntegerModel model;
+  for (std::uint32_t v : values)
+  {
+    model.Encode(encoder, v);
+  }
+  const animgc::Bytes adaptive = encoder.Finish();
+  const animgc::Bytes counted = animgc::EncodeCounted(values);
+  double adaptiveSeconds = 1e30, countedSeconds = 1e30;
+  std::uint64_t checksum = 0;
+  for (int run = 0; run < 5; ++run)
+  {
+    auto start = std::chrono::steady_clock::now();
+    animgc::RangeDecoder decoder(adaptive.data(), adaptive.size(), "adaptive");
+    animgc::IntegerModel decoding;
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      checksum += decoding.Decode(decoder);
+    }
+    adaptiveSeconds = std::min(adaptiveSeconds, Seconds(start));
+    start = std::chrono::steady_clock::now();
+    const std::vector<std::uint32_t> decoded = animgc::DecodeCounted(counted.data(), counted.size(), count, "counted");
+    countedSeconds = std::min(countedSeconds, Seconds(start));
+    checksum += decoded.back();
+  }
+  std::printf("{\"values\": %zu, \"p\": %.2f, \"adaptive\": {\"bytes\": %zu, \"ns_per_value\": %.2f}, "
+              "\"counted\": {\"bytes\": %zu, \"ns_per_value\": %.2f}, \"bytes_ratio\": %.4f, \"decode_ratio\": %.3f, "
+              "\"checksum\": %llu}\n",
+    count, p, adaptive.size(), 1e9 * adaptiveSeconds / count, counted.size(), 1e9 * countedSeconds / count,
+    static_cast<double>(counted.size()) / adaptive.size(), countedSeconds / adaptiveSeconds,
+    static_cast<unsigned long long>(checksum));
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   try
@@ -879,6 +928,10 @@ int main(int argc, char* argv[])
       return SharedWindows(argv[2], argv[3], std::stoll(argv[4]), std::stod(argv[5]), argc > 6 ? std::stoi(argv[6]) : 1,
         argc > 7 ? std::stoll(argv[7]) : animgc::CoefficientSketch::DefaultDirections);
     }
+    if (argc == 4 && std::string(argv[1]) == "entropy")
+    {
+      return EntropyCoders(static_cast<std::size_t>(std::stoll(argv[2])), std::stod(argv[3]));
+    }
     if (argc == 4 && std::string(argv[1]) == "metrics")
     {
       return Metrics(argv[2], argv[3]);
@@ -891,6 +944,7 @@ int main(int argc, char* argv[])
   }
   std::cerr << "usage: animgc_bench codec TRAJECTORIES.f64 ENERGY_PERCENT QUANTIZATION_BITS\n"
                "       animgc_bench metrics TRAJECTORIES.f64 TRIANGLES.i64\n"
+               "       animgc_bench entropy VALUES GEOMETRIC_P\n"
                "       animgc_bench shared-windows TRAJECTORIES.f64 TRIANGLES.i64 FRAMES_PER_WINDOW KG [METHOD [DIRECTIONS]]\n"
                "       animgc_bench own-coefficient-bits TRAJECTORIES.f64 KG\n"
                "       animgc_bench connectivity TRIANGLES.i64 NUMBER_OF_POINTS\n"
