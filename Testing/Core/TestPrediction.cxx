@@ -7,6 +7,7 @@
 #include "animgc/encoder/RateControl.h"
 #include "animgc/encoder/SequenceEncoder.h"
 #include "animgc/file/FileReader.h"
+#include "animgc/format/Container.h"
 #include "animgc/methods/CoefficientPrediction.h"
 
 #include <gtest/gtest.h>
@@ -51,15 +52,20 @@ TEST(Prediction, ParallelogramsPredictALinearFieldExactly)
     random[0][i] = rng() % 4096;
     random[1][i] = rng() % 4096;
   }
-  const Bytes exact = EncodeLevelColumns(Pointers(linear), 12, LevelCoding{ &plan, false });
-  const Bytes noisy = EncodeLevelColumns(Pointers(random), 12, LevelCoding{ &plan, false });
-  // 6000 zero residuals: well under a bit each; random levels: near 12 bits.
-  EXPECT_LT(exact.size(), 6000u / 8 / 4);
-  EXPECT_GT(noisy.size(), 6000u * 11 / 8);
-  for (const auto& [columns, stream] : { std::pair{ &linear, &exact }, std::pair{ &random, &noisy } })
+  // Either residual coder: the adaptive one (before 1.11) and the counted
+  // one (every stream counted from 2^1 values).
+  for (std::uint8_t counted : { 0, 1 })
   {
-    EXPECT_EQ(DecodeLevelColumns(stream->data(), stream->size(), 2, nx * ny, 12, LevelCoding{ &plan, false }, "test"),
-      *columns);
+    const LevelCoding coding{ &plan, false, nullptr, counted };
+    const Bytes exact = EncodeLevelColumns(Pointers(linear), 12, coding);
+    const Bytes noisy = EncodeLevelColumns(Pointers(random), 12, coding);
+    // 6000 zero residuals: well under a bit each; random levels: near 12 bits.
+    EXPECT_LT(exact.size(), 6000u / 8 / 4) << counted;
+    EXPECT_GT(noisy.size(), 6000u * 11 / 8) << counted;
+    for (const auto& [columns, stream] : { std::pair{ &linear, &exact }, std::pair{ &random, &noisy } })
+    {
+      EXPECT_EQ(DecodeLevelColumns(stream->data(), stream->size(), 2, nx * ny, 12, coding, "test"), *columns) << counted;
+    }
   }
 }
 
@@ -95,7 +101,7 @@ TEST(Prediction, LeastSquaresLearnsTheWeightsOfAnAffineMotion)
   }
   const auto code = [&](bool leastSquares, std::size_t count)
   {
-    CoefficientCoding coding(&plan, leastSquares);
+    CoefficientCoding coding(&plan, leastSquares, CountedResidualsLog2);
     const std::vector<std::vector<std::uint32_t>> head(affine.begin(), affine.begin() + count);
     return EncodeLevelColumns(Pointers(head), 16, coding.Coding());
   };
@@ -123,12 +129,15 @@ TEST(Prediction, LeastSquaresFitIsKeptAcrossStreams)
       second[j][i] = rng() % 1024;
     }
   }
-  CoefficientCoding encoding(&plan, true);
-  const Bytes a = EncodeLevelColumns(Pointers(first), 12, encoding.Coding());
-  const Bytes b = EncodeLevelColumns(Pointers(second), 10, encoding.Coding());
-  CoefficientCoding decoding(&plan, true);
-  EXPECT_EQ(DecodeLevelColumns(a.data(), a.size(), 3, nx * ny, 12, decoding.Coding(), "test"), first);
-  EXPECT_EQ(DecodeLevelColumns(b.data(), b.size(), 3, nx * ny, 10, decoding.Coding(), "test"), second);
+  for (std::uint8_t counted : { 0, 1 })
+  {
+    CoefficientCoding encoding(&plan, true, counted);
+    const Bytes a = EncodeLevelColumns(Pointers(first), 12, encoding.Coding());
+    const Bytes b = EncodeLevelColumns(Pointers(second), 10, encoding.Coding());
+    CoefficientCoding decoding(&plan, true, counted);
+    EXPECT_EQ(DecodeLevelColumns(a.data(), a.size(), 3, nx * ny, 12, decoding.Coding(), "test"), first) << counted;
+    EXPECT_EQ(DecodeLevelColumns(b.data(), b.size(), 3, nx * ny, 10, decoding.Coding(), "test"), second) << counted;
+  }
 }
 
 namespace
@@ -585,13 +594,13 @@ TEST(Prediction, FitsOfOnePlanShareItsStencilAndNothingElse)
       later[j][i] = static_cast<std::uint32_t>((500 + (j + 2) * (i % nx) * (i / nx + 1)) % 2048);
     }
   }
-  CoefficientCoding first(&cluster, true);
+  CoefficientCoding first(&cluster, true, CountedResidualsLog2);
   EncodeLevelColumns(Pointers(earlier), 11, first.Coding());
-  CoefficientCoding second(&cluster, true);
+  CoefficientCoding second(&cluster, true, CountedResidualsLog2);
   const Bytes shared = EncodeLevelColumns(Pointers(later), 11, second.Coding());
   const PredictionPlan own(mesh, labels, 3);
   EXPECT_NE(&own.Clusters.at(1).Stencil(), seen[0]);
-  CoefficientCoding alone(&own.Clusters.at(1), true);
+  CoefficientCoding alone(&own.Clusters.at(1), true, CountedResidualsLog2);
   EXPECT_EQ(shared, EncodeLevelColumns(Pointers(later), 11, alone.Coding()));
 }
 
@@ -679,6 +688,66 @@ TEST(Prediction, DecodedGeometryIsTheSameAndTheFileSmaller)
   }
 }
 
+TEST(Prediction, ResidualsCountedOrAdaptiveDecodeToTheSameGeometry)
+{
+  // Which streams take the counted coder changes their bytes, not their
+  // levels: files with none counted (as before 1.11), the default's
+  // threshold (none of these streams reaches 2^14 values) and every stream
+  // counted decode to the same trajectories, and PRED says which.
+  const int nx = 24, ny = 18, frames = 30;
+  Sequence s;
+  s.NumberOfPoints = nx * ny;
+  s.Trajectories = test::WavingSheet(nx, ny, frames);
+  s.Cells = test::GridTriangles(nx, ny);
+  for (int f = 0; f < frames; ++f)
+  {
+    s.Times.push_back(f);
+  }
+  for (Method method : { Method::PCA, Method::SCPCA })
+  for (CoefficientPrediction prediction : { CoefficientPrediction::Parallelogram, CoefficientPrediction::LeastSquares })
+  {
+    SCOPED_TRACE(MethodName(method));
+    EncoderOptions o;
+    o.Codec = method;
+    o.Rate = { 99.99, 0, 14 };
+    o.Prediction = prediction;
+    o.SmallerPrediction = false;
+    std::vector<Bytes> files;
+    for (std::uint8_t from : { std::uint8_t(0), CountedResidualsLog2, std::uint8_t(1) })
+    {
+      o.CountedResidualsFromLog2 = from;
+      files.push_back(EncodeSequence(s, o).File);
+      const std::vector<Chunk> chunks = ParseContainer(files.back());
+      const auto pred = std::find_if(chunks.begin(), chunks.end(), [](const Chunk& c) { return c.Type == "PRED"; });
+      ASSERT_NE(pred, chunks.end());
+      ByteReader r = pred->Reader();
+      EXPECT_EQ(ParsePrediction(r).CountedFromLog2, from);
+    }
+    EXPECT_EQ(files[0].size(), files[1].size()); // the same streams, PRED's third byte aside
+    EXPECT_NE(files[2], files[1]);
+    const Eigen::MatrixXd adaptive = CompressedSequence::FromBytes(files[0]).Trajectories();
+    for (std::size_t k = 1; k < files.size(); ++k)
+    {
+      EXPECT_EQ(CompressedSequence::FromBytes(files[k]).Trajectories(), adaptive) << k;
+    }
+  }
+}
+
+TEST(Prediction, AParsedPredictionOfTwoBytesCodesItsResidualsAdaptively)
+{
+  // 1.10's PRED (two bytes) against 1.11's; a third byte for no prediction
+  // along the mesh, or a threshold beyond 2^40, is refused.
+  const auto parse = [](const Bytes& payload)
+  { return ParsePrediction(ByteReader(payload.data(), payload.size(), "PRED")); };
+  EXPECT_EQ(parse({ 1, 1 }).CountedFromLog2, 0);
+  EXPECT_EQ(parse({ 2, 0, 14 }).CountedFromLog2, 14);
+  EXPECT_EQ(parse(SerializePrediction({ CoefficientPrediction::LeastSquares, true, 9 })).CountedFromLog2, 9);
+  EXPECT_EQ(SerializePrediction({ CoefficientPrediction::None, true, 14 }).size(), 2u);
+  EXPECT_THROW(parse({ 0, 1, 14 }), FormatError);
+  EXPECT_THROW(parse({ 2, 0, 41 }), FormatError);
+  EXPECT_THROW(parse({ 2, 0, 14, 0 }), FormatError);
+}
+
 TEST(Prediction, TheRateControlKeepsTheSmallerOfTheTwoPredictions)
 {
   // SmallerPrediction: with least squares asked for, the file is the
@@ -762,7 +831,7 @@ TEST(Prediction, CorruptStreamsAreFormatErrorsNotCrashes)
     // The least-squares fit learns while it decodes: a fresh one per stream.
     const auto coding = [&]
     {
-      return std::make_unique<CoefficientCoding>(kind == 2 ? &plan : nullptr, true);
+      return std::make_unique<CoefficientCoding>(kind == 2 ? &plan : nullptr, true, CountedResidualsLog2);
     };
     const auto levelCoding = [&](CoefficientCoding& fit)
     { return kind == 0 ? LevelCoding{ &plan, false } : kind == 1 ? LevelCoding{ nullptr, true } : fit.Coding(); };

@@ -111,6 +111,20 @@ int main(int argc, char* argv[])
         Write(dir, name, EncodeBlocksToTarget(builder.Finish(), options, {}).File.File);
       }
     }
+    // Every stream of coefficient residuals under counted frequencies
+    // (format 1.11; the default counts only streams of 2^14 values and more).
+    for (Method method : { Method::PCA, Method::SCPCA })
+    {
+      BlockSequenceBuilder builder(9);
+      AddFrames(builder, 9, 0, 5, 4, false, DatasetKind::PolyData);
+      EncoderOptions options;
+      options.Codec = method;
+      options.Clustered.Clusters = 2;
+      options.Rate.QuantizationBits = 8;
+      options.CountedResidualsFromLog2 = 1;
+      Write(dir, std::string("counted-residuals-") + MethodName(method),
+        EncodeBlocksToTarget(builder.Finish(), options, {}).File.File);
+    }
     // Blocks: one object, then two, then one again.
     for (Method method : { Method::PCA, Method::MOPCA, Method::GlobalPCA, Method::SVD })
     {

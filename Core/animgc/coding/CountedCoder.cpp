@@ -8,8 +8,9 @@ namespace animgc
 namespace
 {
 constexpr std::uint32_t ScaleTotal = 1u << CountedScaleBits;
-/// The states live in [StateLow, 256 StateLow): a byte in or out renormalizes.
-constexpr std::uint32_t StateLow = 1u << 23;
+/// The states live in [StateLow, 2^32): a 16-bit word in or out
+/// renormalizes, and one always suffices (no loop, no branch to mispredict).
+constexpr std::uint32_t StateLow = 1u << 16;
 
 int BitLength(std::uint32_t v)
 {
@@ -186,11 +187,12 @@ Bytes EncodeCounted(const std::vector<std::uint32_t>& values)
   {
     const std::uint32_t s = SymbolOf(values[i]);
     std::uint32_t& x = states[i & 1];
-    const std::uint32_t limit = ((StateLow >> CountedScaleBits) << 8) * frequencies[s];
-    while (x >= limit)
+    const std::uint64_t limit = std::uint64_t((StateLow >> CountedScaleBits) << 16) * frequencies[s];
+    if (x >= limit)
     {
       reversed.push_back(static_cast<std::uint8_t>(x));
-      x >>= 8;
+      reversed.push_back(static_cast<std::uint8_t>(x >> 8));
+      x >>= 16;
     }
     x = ((x / frequencies[s]) << CountedScaleBits) + (x % frequencies[s]) + starts[s];
   }
@@ -259,32 +261,42 @@ std::vector<std::uint32_t> DecodeCounted(
     in.Fail("a counted stream without its two states");
   }
   const std::uint8_t* const ansEnd = ans + ansSize;
-  std::uint32_t states[2] = { 0, 0 };
-  for (std::uint32_t& x : states)
+  std::uint32_t x0 = 0, x1 = 0;
+  for (int b = 0; b < 4; ++b)
   {
-    for (int b = 0; b < 4; ++b)
-    {
-      x = (x << 8) | *ans++;
-    }
+    x0 = (x0 << 8) | ans[b];
+    x1 = (x1 << 8) | ans[4 + b];
   }
+  ans += 8;
   RawBitReader raw(data + (size - in.Remaining()), in.Remaining(), context);
-  for (std::size_t i = 0; i < count; ++i)
+  bool overrun = false;
+  // One value from state x: its symbol's slot, the state's step back, a
+  // word in when it fell below StateLow, chosen without a branch (a word
+  // past the end reads 0 and marks the stream overrun).
+  const auto next = [&](std::uint32_t& x)
   {
-    std::uint32_t& x = states[i & 1];
     const std::uint32_t slot = x & (ScaleTotal - 1);
     const std::uint32_t s = symbolAt[slot];
     x = frequencies[s] * (x >> CountedScaleBits) + slot - starts[s];
-    while (x < StateLow)
-    {
-      if (ans == ansEnd)
-      {
-        throw FormatError(context + ": the counted stream ends early");
-      }
-      x = (x << 8) | *ans++;
-    }
-    values[i] = s < CountedDirectSymbols ? s : ((1u << MantissaBits(s)) | raw.Get(MantissaBits(s)));
+    const bool fell = x < StateLow;
+    const bool inside = ansEnd - ans >= 2;
+    const std::uint32_t word = inside ? (std::uint32_t(ans[0]) << 8) | ans[1] : 0;
+    overrun |= fell && !inside;
+    x = fell ? (x << 16) | word : x;
+    ans += (fell && inside) ? 2 : 0;
+    return s < CountedDirectSymbols ? s : ((1u << MantissaBits(s)) | raw.Get(MantissaBits(s)));
+  };
+  std::size_t i = 0;
+  for (; i + 1 < count; i += 2)
+  {
+    values[i] = next(x0);
+    values[i + 1] = next(x1);
   }
-  if (ans != ansEnd || states[0] != StateLow || states[1] != StateLow || !raw.Exhausted())
+  if (i < count)
+  {
+    values[i] = next(x0);
+  }
+  if (overrun || ans != ansEnd || x0 != StateLow || x1 != StateLow || !raw.Exhausted())
   {
     throw FormatError(context + ": the counted stream does not end where its values do (corrupt)");
   }

@@ -13,7 +13,7 @@ namespace animgc
 
 constexpr std::array<std::uint8_t, 8> FileMagic{ 0x89, 'A', 'G', 'C', 0x0D, 0x0A, 0x1A, 0x0A };
 constexpr std::uint16_t FormatMajorVersion = 1;
-constexpr std::uint16_t FormatMinorVersion = 10;
+constexpr std::uint16_t FormatMinorVersion = 11;
 /// Bytes before the first chunk: magic and two version numbers.
 constexpr std::size_t FilePreambleSize = 12;
 /// Bytes around a payload: type (4), length (8) and CRC (4).

@@ -552,8 +552,8 @@ std::vector<std::uint32_t> InWholeOrder(
 /// decoded, if given, is set to what a reader decodes from it.
 template <typename Stored>
 void EncodeCluster(const Stored& b, const ClusterModel::Cluster& cluster, int referenceBits,
-  const std::vector<int>& bits, const RowShare* share, const PredictionPlan::Cluster* plan, bool leastSquares,
-  const LevelCoding& inTime, ByteWriter& out, PcaGeometry* decoded)
+  const std::vector<int>& bits, const RowShare* share, const PredictionPlan::Cluster* plan,
+  const GeometryPrediction& prediction, const LevelCoding& inTime, ByteWriter& out, PcaGeometry* decoded)
 {
   // Mean trajectory, uniformly quantized with q_ref bits (step xi).
   Eigen::MatrixXd mean = cluster.Mean.transpose();
@@ -606,7 +606,7 @@ void EncodeCluster(const Stored& b, const ClusterModel::Cluster& cluster, int re
   }
   out.Raw(ranges.Data.data(), ranges.Data.size());
   WriteBlocks(basisLevels, bits, out, inTime);
-  CoefficientCoding coding(plan, leastSquares);
+  CoefficientCoding coding(plan, prediction.LeastSquares, prediction.CountedFromLog2);
   WriteBlocks(coefficientLevels, bits, out, coding.Coding());
   if (decoded)
   {
@@ -670,7 +670,7 @@ ClusteredEncoding EncodeClusteredGeometry(const Stored& b, const ClusterModel& m
     ByteWriter part;
     PcaGeometry geometry;
     EncodeCluster(b, cluster, rate.QuantizationBits, bits, share, plan ? &plan->Clusters[j] : nullptr,
-      prediction.LeastSquares, inTime, part, trials ? &geometry : nullptr);
+      prediction, inTime, part, trials ? &geometry : nullptr);
     out.Raw(part.Data.data(), part.Data.size());
     if (trials)
     {
@@ -1024,7 +1024,8 @@ ClusteredGeometry DecodeClusteredGeometry(ByteReader& in, Eigen::Index numberOfP
   std::stable_sort(tasks.begin(), tasks.end(), [](const Task& a, const Task& b) { return a.Work > b.Work; });
   ForEachPiece(static_cast<std::int64_t>(tasks.size()), [&](std::int64_t piece) {
     const Task& task = tasks[static_cast<std::size_t>(piece)];
-    CoefficientCoding coding(plan ? &plan->Clusters[task.Cluster] : nullptr, prediction.LeastSquares);
+    CoefficientCoding coding(
+      plan ? &plan->Clusters[task.Cluster] : nullptr, prediction.LeastSquares, prediction.CountedFromLog2);
     for (std::size_t group = task.FirstGroup; group < task.EndGroup; ++group)
     {
       DecodeGroupInto(coefficientStreams[task.Cluster].Groups[group], coefficientRangesOf[task.Cluster],

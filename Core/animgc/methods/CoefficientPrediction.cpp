@@ -3,6 +3,7 @@
 #include "animgc/Errors.h"
 #include "animgc/GroupByKey.h"
 #include "animgc/analysis/MeshGraph.h"
+#include "animgc/coding/CountedCoder.h"
 #include "animgc/coding/MeshConnectivity.h"
 #include "animgc/coding/Quantizer.h"
 #include "animgc/coding/RangeCoder.h"
@@ -691,8 +692,9 @@ void NeighbourhoodFit::BeginColumn()
   ++Columns;
 }
 
-CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares)
+CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares, std::uint8_t countedFromLog2)
   : Plan(plan)
+  , CountedFromLog2(countedFromLog2)
 {
   if (plan && leastSquares)
   {
@@ -703,6 +705,7 @@ CoefficientCoding::CoefficientCoding(const PredictionPlan::Cluster* plan, bool l
 CoefficientCoding::CoefficientCoding(const GeometryPrediction& prediction)
   : WholeMesh(prediction.Plan ? nullptr : WholeMeshPlan(prediction.Mesh))
   , Plan(prediction.Plan ? &prediction.Plan->Clusters.at(0) : WholeMesh ? &WholeMesh->Clusters.at(0) : nullptr)
+  , CountedFromLog2(prediction.CountedFromLog2)
 {
   if (Plan && prediction.LeastSquares)
   {
@@ -712,7 +715,7 @@ CoefficientCoding::CoefficientCoding(const GeometryPrediction& prediction)
 
 LevelCoding CoefficientCoding::Coding()
 {
-  return LevelCoding{ Plan, false, Fit ? &*Fit : nullptr };
+  return LevelCoding{ Plan, false, Fit ? &*Fit : nullptr, CountedFromLog2 };
 }
 
 std::shared_ptr<const PredictionPlan> WholeMeshPlan(const PredictionMesh* mesh)
@@ -753,11 +756,12 @@ std::int64_t PredictAt(const PredictionPlan::Cluster& plan, const NeighbourhoodF
   return fit ? fit->Predict(k, levels, maxLevel) : Predict(plan, k, levels, maxLevel);
 }
 
-Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>& columns,
+/// The zigzagged residuals of the columns, column after column, each in the plan's order.
+std::vector<std::uint32_t> PredictionResiduals(const std::vector<const std::vector<std::uint32_t>*>& columns,
   const PredictionPlan::Cluster& plan, NeighbourhoodFit* fit, std::uint32_t maxLevel)
 {
-  RangeEncoder encoder;
-  IntegerModel residuals;
+  std::vector<std::uint32_t> residuals;
+  residuals.reserve(columns.size() * plan.Order.size());
   for (const std::vector<std::uint32_t>* levels : columns)
   {
     if (fit)
@@ -767,24 +771,68 @@ Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>
     for (std::size_t k = 0; k < plan.Order.size(); ++k)
     {
       const std::int64_t level = (*levels)[static_cast<std::size_t>(plan.Order[k])];
-      residuals.Encode(encoder, ZigZag(static_cast<std::int32_t>(level - PredictAt(plan, fit, k, *levels, maxLevel))));
+      residuals.push_back(ZigZag(static_cast<std::int32_t>(level - PredictAt(plan, fit, k, *levels, maxLevel))));
     }
     if (fit)
     {
       fit->LearnColumn(*levels);
     }
   }
+  return residuals;
+}
+
+Bytes EncodePredictedLevels(const std::vector<const std::vector<std::uint32_t>*>& columns,
+  const PredictionPlan::Cluster& plan, NeighbourhoodFit* fit, std::uint32_t maxLevel, std::uint8_t countedFromLog2)
+{
+  const std::vector<std::uint32_t> residuals = PredictionResiduals(columns, plan, fit, maxLevel);
+  if (IsCounted(residuals.size(), countedFromLog2))
+  {
+    return EncodeCounted(residuals);
+  }
+  RangeEncoder encoder;
+  IntegerModel model;
+  for (std::uint32_t r : residuals)
+  {
+    model.Encode(encoder, r);
+  }
   return encoder.Finish();
 }
 
+/// The residuals' next value: from the counted ones decoded beforehand, or
+/// the adaptive stream's next.
+class ResidualSource
+{
+public:
+  ResidualSource(
+    const std::uint8_t* data, std::size_t size, std::size_t count, std::uint8_t countedFromLog2, const char* what)
+  {
+    if (IsCounted(count, countedFromLog2))
+    {
+      Counted = DecodeCounted(data, size, count, what);
+    }
+    else
+    {
+      CheckLevelCount(count, 1, size, what);
+      Adaptive.emplace(data, size, what);
+    }
+  }
+  std::uint32_t Next() { return Adaptive ? Model.Decode(*Adaptive) : Counted[Position++]; }
+
+private:
+  std::vector<std::uint32_t> Counted;
+  std::size_t Position = 0;
+  std::optional<RangeDecoder> Adaptive;
+  IntegerModel Model;
+};
+
 std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t* data, std::size_t size,
   std::size_t columns, std::uint32_t maxLevel, const PredictionPlan::Cluster& plan, NeighbourhoodFit* fit,
-  const char* what)
+  std::uint8_t countedFromLog2, const char* what)
 {
   const std::size_t rows = plan.Order.size();
-  CheckLevelCount(rows, columns, size, what);
-  RangeDecoder decoder(data, size, what);
-  IntegerModel residuals;
+  // The plan's rows are the cluster's points and the caller holds their
+  // columns already: a counted stream's count needs no bound of its own.
+  ResidualSource residuals(data, size, rows * columns, countedFromLog2, what);
   std::vector<std::vector<std::uint32_t>> levels(columns, std::vector<std::uint32_t>(rows));
   for (std::vector<std::uint32_t>& column : levels)
   {
@@ -795,7 +843,7 @@ std::vector<std::vector<std::uint32_t>> DecodePredictedLevels(const std::uint8_t
     for (std::size_t k = 0; k < rows; ++k)
     {
       column[static_cast<std::size_t>(plan.Order[k])] = CheckedLevel(
-        PredictAt(plan, fit, k, column, maxLevel) + UnZigZag(residuals.Decode(decoder)), maxLevel, what);
+        PredictAt(plan, fit, k, column, maxLevel) + UnZigZag(residuals.Next()), maxLevel, what);
     }
     if (fit)
     {
@@ -860,27 +908,36 @@ std::vector<std::vector<std::uint32_t>> DecodeTrajectoryLevels(const std::uint8_
 }
 } // namespace
 
-Bytes SerializePrediction(CoefficientPrediction coefficients, bool inTime)
+Bytes SerializePrediction(const PredictionChunk& prediction)
 {
-  return { static_cast<std::uint8_t>(coefficients), static_cast<std::uint8_t>(inTime ? 1 : 0) };
+  Bytes payload{ static_cast<std::uint8_t>(prediction.Coefficients), static_cast<std::uint8_t>(prediction.InTime ? 1 : 0) };
+  if (prediction.Coefficients != CoefficientPrediction::None)
+  {
+    payload.push_back(prediction.CountedFromLog2);
+  }
+  return payload;
 }
 
-std::pair<CoefficientPrediction, bool> ParsePrediction(ByteReader r)
+PredictionChunk ParsePrediction(ByteReader r)
 {
   const std::uint8_t coefficients = r.U8();
   const std::uint8_t inTime = r.U8();
-  if (coefficients > static_cast<std::uint8_t>(LastCoefficientPrediction) || inTime > 1 || !r.AtEnd())
+  const bool third = !r.AtEnd();
+  const std::uint8_t counted = third ? r.U8() : 0;
+  if (coefficients > static_cast<std::uint8_t>(LastCoefficientPrediction) || inTime > 1 || counted > 40 ||
+    (third && coefficients == static_cast<std::uint8_t>(CoefficientPrediction::None)) || !r.AtEnd())
   {
-    r.Fail("unknown prediction " + std::to_string(coefficients) + ", " + std::to_string(inTime));
+    r.Fail("unknown prediction " + std::to_string(coefficients) + ", " + std::to_string(inTime) + ", " +
+      std::to_string(counted));
   }
-  return { static_cast<CoefficientPrediction>(coefficients), inTime == 1 };
+  return { static_cast<CoefficientPrediction>(coefficients), inTime == 1, counted };
 }
 
 Bytes EncodeLevelColumns(const std::vector<const std::vector<std::uint32_t>*>& columns, int bits, const LevelCoding& coding)
 {
   if (coding.Mesh)
   {
-    return EncodePredictedLevels(columns, *coding.Mesh, coding.Fit, MaxLevelOf(bits));
+    return EncodePredictedLevels(columns, *coding.Mesh, coding.Fit, MaxLevelOf(bits), coding.CountedFromLog2);
   }
   if (coding.InTime)
   {
@@ -899,7 +956,7 @@ std::vector<std::vector<std::uint32_t>> DecodeLevelColumns(const std::uint8_t* d
 {
   if (coding.Mesh)
   {
-    return DecodePredictedLevels(data, size, columns, MaxLevelOf(bits), *coding.Mesh, coding.Fit, what.c_str());
+    return DecodePredictedLevels(data, size, columns, MaxLevelOf(bits), *coding.Mesh, coding.Fit, coding.CountedFromLog2, what.c_str());
   }
   if (coding.InTime)
   {

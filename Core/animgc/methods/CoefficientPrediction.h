@@ -173,12 +173,37 @@ struct GeometryPrediction
   bool LeastSquares = false;            // with the least-squares neighbourhood fit
   bool InTime = false;                  // means and eigen-trajectories in time
   const PredictionPlan* Plan = nullptr; // Mesh's plan for the clusters, when the encoder's analysis built it
+  std::uint8_t CountedFromLog2 = 0;     // see PredictionChunk
 };
 
-/// PRED's payload: u8 CoefficientPrediction, u8 1 with the temporal prediction, else 0.
-Bytes SerializePrediction(CoefficientPrediction coefficients, bool inTime);
-/// Returns the coefficients' prediction and whether the trajectories are predicted in time.
-std::pair<CoefficientPrediction, bool> ParsePrediction(ByteReader r);
+/// The streams of residuals of at least 2^CountedResidualsLog2 values are
+/// under counted frequencies (CountedCoder.h) in what this encoder writes:
+/// below, the counted table's head (some 3 bytes a symbol present)
+/// outweighs what it saves (the animations' streams of 300-7,000 values:
+/// files 3-5 % larger) and the decode's time is small anyway.
+constexpr std::uint8_t CountedResidualsLog2 = 14;
+
+/// Whether a stream of residuals of this many values is under counted frequencies.
+inline bool IsCounted(std::size_t values, std::uint8_t countedFromLog2)
+{
+  return countedFromLog2 != 0 && values >= (std::size_t(1) << countedFromLog2);
+}
+
+/// What PRED says.
+struct PredictionChunk
+{
+  CoefficientPrediction Coefficients = CoefficientPrediction::None;
+  bool InTime = false;
+  /// Streams of residuals of at least 2^CountedFromLog2 values are under
+  /// counted frequencies, the others adaptive; 0: all adaptive (before 1.11).
+  std::uint8_t CountedFromLog2 = 0;
+};
+
+/// PRED's payload: u8 CoefficientPrediction, u8 1 with the temporal
+/// prediction, else 0; with a prediction along the mesh (from 1.11) a
+/// third u8, CountedFromLog2 (0..40; a PRED of two bytes means 0).
+Bytes SerializePrediction(const PredictionChunk& prediction);
+PredictionChunk ParsePrediction(ByteReader r);
 
 /// How a group of level columns of one bit count is coded: with a mesh
 /// plan (coefficients: residuals in the plan's order), in time
@@ -191,6 +216,7 @@ struct LevelCoding
   const PredictionPlan::Cluster* Mesh = nullptr;
   bool InTime = false;
   NeighbourhoodFit* Fit = nullptr; // with a mesh plan (LeastSquares): kept over all of a cluster's coefficient streams
+  std::uint8_t CountedFromLog2 = 0; // with a mesh plan: which streams' residuals are counted (IsCounted)
 };
 
 /// The coding of one cluster's coefficient columns: its plan, and the
@@ -198,7 +224,7 @@ struct LevelCoding
 class CoefficientCoding
 {
 public:
-  CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares);
+  CoefficientCoding(const PredictionPlan::Cluster* plan, bool leastSquares, std::uint8_t countedFromLog2);
   /// Plain PCA's: one cluster of every point, as the block's PRED says.
   explicit CoefficientCoding(const GeometryPrediction& prediction);
   CoefficientCoding(const CoefficientCoding&) = delete;
@@ -209,6 +235,7 @@ private:
   std::shared_ptr<const PredictionPlan> WholeMesh;
   const PredictionPlan::Cluster* Plan;
   std::optional<NeighbourhoodFit> Fit;
+  std::uint8_t CountedFromLog2;
 };
 
 /// One stream of the columns' levels (each of bits bits), column after column.

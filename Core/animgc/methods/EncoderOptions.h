@@ -76,6 +76,12 @@ struct EncoderOptions
   /// (the decoded geometry is the same either way; CoefficientPrediction.h).
   CoefficientPrediction Prediction = CoefficientPrediction::LeastSquares;
   bool TemporalPrediction = true;
+  /// Streams of coefficient residuals of at least 2^this values are coded
+  /// under counted frequencies, the others adaptively (0: all adaptive,
+  /// as before format 1.11; the decoded geometry is the same either way).
+  /// Not a user setting: tests and fuzz seeds lower it to reach the
+  /// counted coder on small meshes.
+  std::uint8_t CountedResidualsFromLog2 = CountedResidualsLog2;
   /// With LeastSquares: a block whose coefficient levels the parallelogram
   /// codes in fewer bytes is written with the parallelogram (the rate
   /// control's chosen file, coded once more; the same decoded geometry).
@@ -128,7 +134,9 @@ struct BlockPrediction
   Bytes Payload;
   CoefficientPrediction Coefficients = CoefficientPrediction::None;
   bool Temporal = false;
+  std::uint8_t CountedFromLog2 = 0; // EncoderOptions::CountedResidualsFromLog2
   bool NeedsMesh() const { return Coefficients != CoefficientPrediction::None; }
+  Bytes SerializedPayload() const { return SerializePrediction({ Coefficients, Temporal, CountedFromLog2 }); }
   /// The same with the coefficients predicted otherwise (the payload to
   /// match); a block without a prediction along the mesh keeps none.
   BlockPrediction Replaced(CoefficientPrediction coefficients) const
@@ -139,7 +147,7 @@ struct BlockPrediction
     }
     BlockPrediction p = *this;
     p.Coefficients = coefficients;
-    p.Payload = SerializePrediction(coefficients, Temporal);
+    p.Payload = p.SerializedPayload();
     return p;
   }
   /// What the payload coders predict, with the mesh built when NeedsMesh()
@@ -148,7 +156,7 @@ struct BlockPrediction
     const std::optional<PredictionMesh>& mesh, const std::optional<PredictionPlan>& plan = std::nullopt) const
   {
     return { mesh ? &*mesh : nullptr, Coefficients == CoefficientPrediction::LeastSquares, Temporal,
-      plan ? &*plan : nullptr };
+      plan ? &*plan : nullptr, CountedFromLog2 };
   }
 };
 /// None for a method whose geometry is no PCA coefficients (GeometryMethod.h).

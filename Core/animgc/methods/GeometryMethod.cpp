@@ -135,9 +135,10 @@ BlockPrediction PredictionFor(
   }
   p.Coefficients = pointsHaveNeighbours ? options.Prediction : CoefficientPrediction::None;
   p.Temporal = options.TemporalPrediction;
+  p.CountedFromLog2 = options.CountedResidualsFromLog2;
   if (p.NeedsMesh() || p.Temporal)
   {
-    p.Payload = SerializePrediction(p.Coefficients, p.Temporal);
+    p.Payload = p.SerializedPayload();
   }
   return p;
 }
@@ -163,9 +164,10 @@ public:
       {
         throw FormatError("unexpected PRED chunk at offset " + std::to_string(c.Offset));
       }
-      const auto [coefficients, inTime] = ParsePrediction(c.Reader());
-      AlongMesh = coefficients != CoefficientPrediction::None;
-      Prediction = GeometryPrediction{ nullptr, coefficients == CoefficientPrediction::LeastSquares, inTime };
+      const PredictionChunk parsed = ParsePrediction(c.Reader());
+      AlongMesh = parsed.Coefficients != CoefficientPrediction::None;
+      Prediction = GeometryPrediction{ nullptr, parsed.Coefficients == CoefficientPrediction::LeastSquares,
+        parsed.InTime, nullptr, parsed.CountedFromLog2 };
       out.Bytes += c.Size + ChunkOverhead;
       return true;
     }
