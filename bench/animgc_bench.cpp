@@ -368,7 +368,7 @@ void SheetPoint(std::int64_t side, std::int64_t v, std::int64_t f, float* xyz)
 /// frames is ever held. Each window's block is decoded and checked against
 /// it while it is held (open and frame times are summed over the windows).
 int LargeWindowed(std::int64_t targetPoints, std::int64_t frames, int method, const char* output, int threads,
-  std::int64_t framesPerWindow)
+  std::int64_t framesPerWindow, std::uint8_t countedFromLog2)
 {
   const std::int64_t side = static_cast<std::int64_t>(std::sqrt(static_cast<double>(targetPoints)));
   const std::int64_t points = side * side;
@@ -379,6 +379,7 @@ int LargeWindowed(std::int64_t targetPoints, std::int64_t frames, int method, co
   options.Rate.EnergyThreshold = 99.99;
   options.Threads = threads;
   options.Windows.FramesPerWindow = framesPerWindow;
+  options.CountedResidualsFromLog2 = countedFromLog2;
   animgc::BlockStreamEncoder stream(options, {});
   double windowRaw = 0.0, encodeSeconds = 0.0, encodePeak = 0.0, windowChecksSeconds = 0.0, framesSeconds = 0.0, error = 0.0;
   std::vector<double> xyz(static_cast<std::size_t>(3 * points));
@@ -871,8 +872,14 @@ int main(int argc, char* argv[])
       double targetKG = 0.0;
       bool peakTrace = false;
       std::int64_t framesPerWindow = 0;
+      std::uint8_t countedFromLog2 = animgc::CountedResidualsLog2;
       for (int a = 5; a < argc; ++a)
       {
+        if (std::string(argv[a]) == "--counted-from-log2" && a + 1 < argc)
+        {
+          countedFromLog2 = static_cast<std::uint8_t>(std::stoi(argv[++a]));
+          continue;
+        }
         if (std::string(argv[a]) == "--peak-trace")
         {
           peakTrace = true;
@@ -903,7 +910,8 @@ int main(int argc, char* argv[])
       }
       if (framesPerWindow > 0)
       {
-        return LargeWindowed(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, framesPerWindow);
+        return LargeWindowed(
+          std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, framesPerWindow, countedFromLog2);
       }
       return Large(std::stoll(argv[2]), std::stoll(argv[3]), std::stoi(argv[4]), output, threads, dump, peakTrace, targetKG);
     }
@@ -951,6 +959,6 @@ int main(int argc, char* argv[])
                "       animgc_bench sheet-cells SIDE\n"
                "       animgc_bench segmentation POINTS FRAMES\n"
                "       animgc_bench large POINTS FRAMES METHOD [FILE.agc] [--threads N] [--dump FILE.f32] [--target-kg KG] "
-               "[--frames-per-window W]\n";
+               "[--frames-per-window W [--counted-from-log2 T]]\n";
   return 1;
 }

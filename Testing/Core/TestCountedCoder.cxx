@@ -50,9 +50,10 @@ TEST(CountedCoder, RoundTripsEveryLengthOddAndEvenCounts)
 
 TEST(CountedCoder, ApproachesTheEntropyOfTheCountedSymbols)
 {
-  // A one-sided geometric source below the direct symbols: the rate is the
-  // empirical entropy of the values plus the head and the 12-bit
-  // frequencies' rounding (a fraction of a percent here).
+  // A one-sided geometric source below the direct symbols, independent
+  // values: the rate is the empirical entropy of the values plus the head
+  // and the 12-bit frequencies' rounding (a fraction of a percent here);
+  // contexts cannot find what is not there.
   std::mt19937 rng(3);
   std::geometric_distribution<int> dist(0.55);
   std::vector<std::uint32_t> values(200000);
@@ -69,7 +70,7 @@ TEST(CountedCoder, ApproachesTheEntropyOfTheCountedSymbols)
   }
   const Bytes coded = EncodeCounted(values);
   EXPECT_EQ(Decoded(coded, values.size()), values);
-  EXPECT_GT(coded.size() * 8.0, entropyBits);
+  EXPECT_GT(coded.size() * 8.0, 0.999 * entropyBits);
   EXPECT_LT(coded.size() * 8.0, entropyBits * 1.005 + 8 * 64);
 }
 
@@ -78,7 +79,8 @@ TEST(CountedCoder, OneValueRepeatedTakesOnlyItsHead)
   const std::vector<std::uint32_t> values(100000, 7);
   const Bytes coded = EncodeCounted(values);
   EXPECT_EQ(Decoded(coded, values.size()), values);
-  EXPECT_EQ(coded.size(), 1u + 3u + 8u + 8u); // table of one, the ANS size, the two states
+  // One context, its table (m = 8: seven zeros and 4096), the ANS size, the two states.
+  EXPECT_EQ(coded.size(), 1u + (1u + 7u + 2u) + 1u + 8u);
 }
 
 TEST(CountedCoder, RefusesEveryCutAndAChangedCount)
@@ -93,15 +95,44 @@ TEST(CountedCoder, RefusesEveryCutAndAChangedCount)
   EXPECT_THROW(Decoded(coded, values.size() + 1), FormatError);
 }
 
+TEST(CountedCoder, ContextsOfTheValuesBeforeFindALocalSpread)
+{
+  // Residuals whose spread changes along the stream (calm stretches and
+  // busy ones, as a mesh's regions): the contexts of the two values
+  // before separate them, so the stream is smaller than the order-0
+  // entropy of its values allows, and decodes.
+  std::mt19937 rng(5);
+  std::vector<std::uint32_t> values;
+  std::vector<double> counts(64, 0.0);
+  for (int stretch = 0; stretch < 40; ++stretch)
+  {
+    const std::vector<std::uint32_t> part = Residuals(1000, stretch % 2 ? 0.9 : 0.05, static_cast<unsigned>(stretch));
+    for (std::uint32_t v : part)
+    {
+      values.push_back(std::min<std::uint32_t>(v, 63));
+      ++counts[values.back()];
+    }
+  }
+  double entropyBits = 0.0;
+  for (double c : counts)
+  {
+    entropyBits += c > 0 ? -c * std::log2(c / values.size()) : 0.0;
+  }
+  const Bytes coded = EncodeCounted(values);
+  EXPECT_EQ(Decoded(coded, values.size()), values);
+  EXPECT_GT(coded[0], 1) << "contexts";
+  EXPECT_LT(coded.size() * 8.0, 0.9 * entropyBits);
+}
+
 TEST(CountedCoder, RefusesBadTablesAndMostFlippedBytes)
 {
   const std::vector<std::uint32_t> values = Residuals(3000, 0.7, 12);
   const Bytes coded = EncodeCounted(values);
-  Bytes unsorted = coded;
-  std::swap(unsorted[1], unsorted[4]); // the first two symbols out of order
-  EXPECT_THROW(Decoded(unsorted, values.size()), FormatError);
+  Bytes tooManyContexts = coded;
+  tooManyContexts[0] = 9;
+  EXPECT_THROW(Decoded(tooManyContexts, values.size()), FormatError);
   Bytes badSum = coded;
-  badSum[2] ^= 1; // the first frequency changed
+  badSum[2] ^= 1; // the first context's first frequency changed
   EXPECT_THROW(Decoded(badSum, values.size()), FormatError);
   // A flipped byte anywhere is refused or decodes to other values; never
   // undefined behaviour (the sanitized build runs this). Most are refused:
