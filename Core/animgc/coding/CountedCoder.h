@@ -1,15 +1,11 @@
 // Unsigned integers coded under frequencies counted from the block itself
-// (a semi-static model): range ANS with two interleaved states, the
-// counts in the stream's head. Decoding costs a table look-up per value
-// where the adaptive binary coder (RangeCoder.h) takes a binary decision
-// per bit of the value's length and mantissa; it is what the closed-loop
-// coefficient residuals use from format 1.11 (DECISIONS "Residuals under
-// counted frequencies").
-//
-// Stream: u8 n, then n x (u8 symbol, u16 frequency) in ascending symbol
-// order, the frequencies summing to 2^CountedScaleBits (nothing else when
-// n = 0); u64 size and that many bytes of the ANS stream; the raw mantissa
-// bits, least significant first, to the end. A value below
+// (a semi-static model) in up to 8 contexts of the two values before:
+// range ANS with two interleaved states, the tables in the stream's head.
+// Decoding costs a table look-up per value where the adaptive binary coder
+// (RangeCoder.h) takes a binary decision per bit of the value's length and
+// mantissa; it is what the large streams of closed-loop coefficient
+// residuals use from format 1.11 (docs/FORMAT.md "Counted frequencies",
+// DECISIONS "Residuals under counted frequencies"). A value below
 // CountedDirectSymbols is its own symbol; a larger one of bit length L is
 // the symbol CountedDirectSymbols + L - CountedFirstLength followed by its
 // L - 1 bits below the leading one, raw.
