@@ -27,20 +27,33 @@ inline std::int64_t FloorDivide(std::int64_t a, std::int64_t b)
 }
 
 /// The mean of n terms whose sum is sum, rounded half up: floor((2 sum + n) / 2n).
-/// The usual counts by constants, which the compiler turns into products
-/// (a division is a fifth of the closed-loop decode's prediction).
+/// For the usual counts (1-6 terms of levels below 2^32) by a product with
+/// the divisor's reciprocal, without a branch on n: a jump table on n
+/// mispredicted at most positions (the closed-loop decode's costliest line).
 std::int64_t RoundedMean(std::int64_t sum, std::int64_t n)
 {
-  switch (n)
+  constexpr int MaxFastTerms = 6;
+  constexpr std::int64_t maxSum = std::int64_t(MaxFastTerms) * 2 * (std::int64_t(1) << 32);
+  if (n > MaxFastTerms || sum >= maxSum || sum <= -maxSum)
   {
-    case 1: return sum;
-    case 2: return FloorDivide(2 * sum + 2, 4);
-    case 3: return FloorDivide(2 * sum + 3, 6);
-    case 4: return FloorDivide(2 * sum + 4, 8);
-    case 5: return FloorDivide(2 * sum + 5, 10);
-    case 6: return FloorDivide(2 * sum + 6, 12);
-    default: return FloorDivide(2 * sum + n, 2 * n);
+    return FloorDivide(2 * sum + n, 2 * n);
   }
+  // x = 2 sum + n + bias 2n >= 0 and below 2^41; floor(x / d) = (x M_d) >> 45
+  // for M_d = floor(2^45 / d) + 1: the product's error is below x / 2^45 <
+  // 1/16, less than the 1/d a fraction of x / d stays below 1 by.
+  constexpr std::int64_t bias = std::int64_t(1) << 37;
+  constexpr int shift = 45;
+  static constexpr std::array<std::uint64_t, MaxFastTerms + 1> reciprocal = [] {
+    std::array<std::uint64_t, MaxFastTerms + 1> m{};
+    for (int terms = 1; terms <= MaxFastTerms; ++terms)
+    {
+      m[terms] = (std::uint64_t(1) << shift) / std::uint64_t(2 * terms) + 1;
+    }
+    return m;
+  }();
+  const auto x = static_cast<std::uint64_t>(2 * sum + n + bias * 2 * n);
+  const auto quotient = static_cast<std::int64_t>((static_cast<unsigned __int128>(x) * reciprocal[n]) >> shift);
+  return quotient - bias;
 }
 
 /// The level the plan predicts at position k from the levels already known.
