@@ -8,6 +8,8 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include <random>
+
 using namespace animgc;
 
 TEST(Matrices, FrameAndTrajectoryLayoutsFollowTheThesis)
@@ -226,4 +228,41 @@ TEST(Metrics, KGErrorVariantsMatchTheirClosedForms)
   // A zero spread with a non-zero error is infinite, not NaN.
   Eigen::MatrixXd flat = Eigen::MatrixXd::Ones(2, 3);
   EXPECT_TRUE(std::isinf(KGErrorTemporalMean(flat, flat * 1.1)));
+}
+
+TEST(PcaCodec, AFramesPointsAreItsSumsInTheStatedOrderExactly)
+{
+  // FramePoints sums sum_k c_ik b_k in k order from 0, then adds the mean,
+  // whichever vector width the processor runs it with: the same doubles as
+  // these plain loops, bit for bit (a file decodes to the same points on
+  // every machine), over several blocks of points and an odd tail; the
+  // float output is those doubles rounded.
+  std::mt19937 rng(17);
+  std::normal_distribution<double> value(0.0, 3.0);
+  PcaGeometry g;
+  const Eigen::Index points = 1000, frames = 4, components = 5;
+  g.Mean = Eigen::RowVectorXd::NullaryExpr(3 * frames, [&] { return value(rng); });
+  g.Basis = Eigen::MatrixXd::NullaryExpr(3 * frames, components, [&] { return value(rng); });
+  g.Coefficients = Eigen::MatrixXd::NullaryExpr(points, components, [&] { return value(rng); });
+  std::vector<double> xyz(3 * points);
+  std::vector<float> xyzFloat(3 * points);
+  for (Eigen::Index f = 0; f < frames; ++f)
+  {
+    g.FramePoints(f, xyz.data());
+    g.FramePointsOf(f, 0, points, xyzFloat.data(), nullptr);
+    for (Eigen::Index i = 0; i < points; ++i)
+    {
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        double sum = 0.0;
+        for (Eigen::Index k = 0; k < components; ++k)
+        {
+          sum += g.Coefficients(i, k) * g.Basis(3 * f + axis, k);
+        }
+        sum += g.Mean[3 * f + axis];
+        ASSERT_EQ(xyz[3 * i + axis], sum) << i << " " << axis;
+        ASSERT_EQ(xyzFloat[3 * i + axis], static_cast<float>(sum)) << i << " " << axis;
+      }
+    }
+  }
 }

@@ -146,6 +146,23 @@ void PcaGeometry::FramePoints(Eigen::Index f, double* xyz) const
   });
 }
 
+namespace
+{
+/// One component's share of a block of points' x, y, z. Compiled for AVX2
+/// as well, chosen when the processor has it: wider vectors of the same
+/// IEEE products and sums (no fused multiply-add), so the same values.
+[[gnu::target_clones("avx2", "default")]] void AddComponent(const double* __restrict column, double bx, double by,
+  double bz, Eigen::Index count, double* __restrict x, double* __restrict y, double* __restrict z)
+{
+  for (Eigen::Index v = 0; v < count; ++v)
+  {
+    x[v] += column[v] * bx;
+    y[v] += column[v] * by;
+    z[v] += column[v] * bz;
+  }
+}
+} // namespace
+
 template <typename Coordinate>
 void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::Index pieceSize, Coordinate* xyz,
   const std::int64_t* destination, bool roundToFloat) const
@@ -166,14 +183,8 @@ void PcaGeometry::FramePointsOf(Eigen::Index f, Eigen::Index pieceFirst, Eigen::
     std::fill_n(z, count, 0.0);
     for (Eigen::Index k = 0; k < c; ++k)
     {
-      const double* column = Coefficients.col(k).data() + first;
-      const double bx = Basis(3 * f, k), by = Basis(3 * f + 1, k), bz = Basis(3 * f + 2, k);
-      for (Eigen::Index v = 0; v < count; ++v)
-      {
-        x[v] += column[v] * bx;
-        y[v] += column[v] * by;
-        z[v] += column[v] * bz;
-      }
+      AddComponent(Coefficients.col(k).data() + first, Basis(3 * f, k), Basis(3 * f + 1, k), Basis(3 * f + 2, k),
+        count, x, y, z);
     }
     for (Eigen::Index v = 0; v < count; ++v)
     {
