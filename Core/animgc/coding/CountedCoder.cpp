@@ -376,7 +376,7 @@ std::vector<std::uint32_t> DecodeCounted(
   }
   if (contexts > MaxContexts)
   {
-    in.Fail(std::to_string(contexts) + " contexts in a counted stream (at most 8)");
+    in.Fail(std::to_string(contexts) + " contexts in a counted stream (at most " + std::to_string(MaxContexts) + ")");
   }
   // Per context: each slot's symbol, and each symbol's frequency and start.
   std::vector<std::uint8_t> symbolAt(contexts * ScaleTotal, 0);

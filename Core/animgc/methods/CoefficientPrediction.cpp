@@ -937,7 +937,7 @@ PredictionChunk ParsePrediction(ByteReader r)
   const std::uint8_t inTime = r.U8();
   const bool third = !r.AtEnd();
   const std::uint8_t counted = third ? r.U8() : 0;
-  if (coefficients > static_cast<std::uint8_t>(LastCoefficientPrediction) || inTime > 1 || counted > 40 ||
+  if (coefficients > static_cast<std::uint8_t>(LastCoefficientPrediction) || inTime > 1 || counted > MaxCountedFromLog2 ||
     (third && coefficients == static_cast<std::uint8_t>(CoefficientPrediction::None)) || !r.AtEnd())
   {
     r.Fail("unknown prediction " + std::to_string(coefficients) + ", " + std::to_string(inTime) + ", " +

@@ -182,6 +182,8 @@ struct GeometryPrediction
 /// outweighs what it saves (the animations' streams of 300-7,000 values:
 /// files 3-5 % larger) and the decode's time is small anyway.
 constexpr std::uint8_t CountedResidualsLog2 = 14;
+/// The largest threshold PRED may state (2^40 values: beyond any stream).
+constexpr std::uint8_t MaxCountedFromLog2 = 40;
 
 /// Whether a stream of residuals of this many values is under counted frequencies.
 inline bool IsCounted(std::size_t values, std::uint8_t countedFromLog2)
@@ -201,7 +203,7 @@ struct PredictionChunk
 
 /// PRED's payload: u8 CoefficientPrediction, u8 1 with the temporal
 /// prediction, else 0; with a prediction along the mesh (from 1.11) a
-/// third u8, CountedFromLog2 (0..40; a PRED of two bytes means 0).
+/// third u8, CountedFromLog2 (0..MaxCountedFromLog2; a PRED of two bytes means 0).
 Bytes SerializePrediction(const PredictionChunk& prediction);
 PredictionChunk ParsePrediction(ByteReader r);
 
