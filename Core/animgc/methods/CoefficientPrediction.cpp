@@ -28,8 +28,8 @@ inline std::int64_t FloorDivide(std::int64_t a, std::int64_t b)
 
 /// The mean of n terms whose sum is sum, rounded half up: floor((2 sum + n) / 2n).
 /// For the usual counts (1-6 terms of levels below 2^32) by a product with
-/// the divisor's reciprocal, without a branch on n: a jump table on n
-/// mispredicted at most positions (the closed-loop decode's costliest line).
+/// the divisor's reciprocal, without a branch on n: the jump table a switch
+/// on n made was the closed-loop decode's costliest line (its mispredictions).
 std::int64_t RoundedMean(std::int64_t sum, std::int64_t n)
 {
   constexpr int MaxFastTerms = 6;
