@@ -216,14 +216,21 @@ std::uint64_t GetVarint(ByteReader& in)
 using Counts = std::array<std::uint64_t, CountedSymbols>;
 using Frequencies = std::array<std::uint32_t, CountedSymbols>;
 
-/// The table's bytes in the head: u8 m, then m varint frequencies.
-std::size_t TableBytes(const Frequencies& f)
+/// m, the symbols a table covers: up to the last one of a frequency.
+int TableLength(const Frequencies& f)
 {
   int m = CountedSymbols;
   while (m > 0 && f[static_cast<std::size_t>(m - 1)] == 0)
   {
     --m;
   }
+  return m;
+}
+
+/// The table's bytes in the head: u8 m, then m varint frequencies.
+std::size_t TableBytes(const Frequencies& f)
+{
+  const int m = TableLength(f);
   std::size_t bytes = 1;
   for (int s = 0; s < m; ++s)
   {
@@ -304,11 +311,7 @@ Bytes EncodeCounted(const std::vector<std::uint32_t>& values)
   out.U8(static_cast<std::uint8_t>(contexts));
   for (std::uint32_t c = 0; c < contexts; ++c)
   {
-    int m = CountedSymbols;
-    while (m > 0 && frequencies[c][static_cast<std::size_t>(m - 1)] == 0)
-    {
-      --m;
-    }
+    const int m = TableLength(frequencies[c]);
     out.U8(static_cast<std::uint8_t>(m));
     std::uint32_t start = 0;
     for (int s = 0; s < m; ++s)
